@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.25)
+project(kfgi VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# SLAMBench builds its C++ kernels with -O3; so do we (the benchmark world must not be a slow strawman).
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+option(KFGI_WERROR "Treat warnings as errors (CI)" OFF)
+add_compile_options(-Wall -Wextra)
+if(KFGI_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+enable_testing()
+find_package(GTest REQUIRED)
+include(GoogleTest)
+find_package(Threads REQUIRED)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
+include(KfgiClang)   # LLVM/Clang 19.1, pinned to one prefix
+
+# The program being improved: knows nothing of the engine.
+add_subdirectory(target-kfusion)
+# The engine and its front ends.
+add_subdirectory(lib)
+add_subdirectory(tools)
+add_subdirectory(test)

@@ -1,0 +1,1 @@
+# The engine: one library per concern. Nothing here knows KinectFusion.

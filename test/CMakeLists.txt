@@ -1,0 +1,3 @@
+# Unit tests (GoogleTest, label "unit") and end-to-end tests (shell, label "e2e"), all in ctest.
+add_subdirectory(unit)
+add_subdirectory(e2e)

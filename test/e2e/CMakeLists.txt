@@ -1,0 +1,10 @@
+# Each e2e test is a bash script run with the build's bin/ folder and the source root.
+function(kfgi_e2e_test name)
+  add_test(NAME e2e.${name}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${name}.sh
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(e2e.${name} PROPERTIES LABELS e2e
+    ENVIRONMENT "KFGI_BIN=${CMAKE_BINARY_DIR}/bin;KFGI_SRC=${CMAKE_SOURCE_DIR};KFGI_TMP=${CMAKE_CURRENT_BINARY_DIR}/tmp-${name}")
+endfunction()
+
+kfgi_e2e_test(kf_ate)

@@ -1,0 +1,9 @@
+function(kfgi_unit_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE GTest::gtest_main)
+  gtest_discover_tests(${name} PROPERTIES LABELS unit
+                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 30)
+endfunction()
+
+kfgi_unit_test(test_ate test_ate.cpp)
+target_link_libraries(test_ate PRIVATE kfusion_ate)
