@@ -10,3 +10,20 @@ target_link_libraries(kfusion_ate PRIVATE Eigen3::Eigen)
 
 add_executable(kf-ate src/kf_ate_main.cpp)
 target_link_libraries(kf-ate PRIVATE kfusion_ate CLI11::CLI11)
+
+find_package(PNG REQUIRED)
+find_package(nlohmann_json REQUIRED)
+
+# Image formats of the benchmark world (PNG via libpng, SLAMBench .raw).
+add_library(kfusion_io STATIC src/image_io.cpp)
+target_include_directories(kfusion_io PUBLIC include)
+target_link_libraries(kfusion_io PUBLIC PNG::PNG)
+
+# The synthetic living room: scene, trajectories, noise.
+add_library(kfusion_synth STATIC src/scene.cpp src/synth.cpp)
+target_include_directories(kfusion_synth PUBLIC include)
+target_link_libraries(kfusion_synth PUBLIC kfusion_io PRIVATE nlohmann_json::nlohmann_json)
+
+add_executable(kf-synth src/kf_synth_main.cpp)
+target_link_libraries(kf-synth PRIVATE kfusion_synth CLI11::CLI11)
+target_compile_definitions(kf-synth PRIVATE KFUSION_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

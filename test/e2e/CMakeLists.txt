@@ -8,3 +8,4 @@ function(kfgi_e2e_test name)
 endfunction()
 
 kfgi_e2e_test(kf_ate)
+kfgi_e2e_test(kf_synth)

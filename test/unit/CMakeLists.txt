@@ -7,3 +7,7 @@ endfunction()
 
 kfgi_unit_test(test_ate test_ate.cpp)
 target_link_libraries(test_ate PRIVATE kfusion_ate)
+
+kfgi_unit_test(test_synth test_synth.cpp)
+target_link_libraries(test_synth PRIVATE kfusion_synth)
+target_compile_definitions(test_synth PRIVATE KFUSION_DATA_DIR="${CMAKE_SOURCE_DIR}/target-kfusion/data")

@@ -1,0 +1,235 @@
+// kf-synth: ICL-NUIM-like living-room sequences with exact ground truth.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <unistd.h>
+
+#include "kfusion/synth.h"
+
+namespace fs = std::filesystem;
+using namespace kfusion;
+
+#ifndef KFUSION_DATA_DIR
+#define KFUSION_DATA_DIR "."
+#endif
+
+namespace {
+
+std::string defaultScene() {
+  if (const char* env = std::getenv("KFUSION_DATA_DIR")) return std::string(env) + "/living-room.json";
+  return std::string(KFUSION_DATA_DIR) + "/living-room.json";
+}
+
+void writeText(const fs::path& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+  if (!out) throw std::runtime_error(path.string() + ": write failed");
+}
+
+struct Settings {
+  std::string sequence, out, format = "icl", noise = "kinect", scene;
+  int frames = 0;
+  std::uint64_t seed = 1;
+  unsigned width = 640, height = 480;
+  bool force = false;
+};
+
+void generate(const Settings& s) {
+  const SequenceInfo& info = findSequence(s.sequence);
+  const int frames = s.frames > 0 ? s.frames : info.frames;
+  if (frames > info.frames) {
+    throw std::runtime_error("--frames " + std::to_string(frames) + ": " + info.name + " has only " +
+                             std::to_string(info.frames) + " frames");
+  }
+  const Scene scene = Scene::load(s.scene);
+  PinholeCamera cam;
+  cam.width = s.width;
+  cam.height = s.height;
+  cam.fx *= s.width / 640.0;
+  cam.fy *= s.height / 480.0;
+  cam.cx = (s.width - 1) / 2.0;
+  cam.cy = (s.height - 1) / 2.0;
+  const NoiseModel noise = s.noise == "none" ? NoiseModel::None : NoiseModel::Kinect;
+  const bool icl = s.format == "icl" || s.format == "both";
+  const bool raw = s.format == "raw" || s.format == "both";
+
+  const fs::path outDir(s.out);
+  if (fs::exists(outDir) && !fs::is_empty(outDir) && !s.force) {
+    throw std::runtime_error(s.out + ": folder exists and is not empty (use --force to replace it)");
+  }
+  // Everything is written beside the destination and renamed at the end: an interrupted run
+  // leaves no half-written sequence behind.
+  const fs::path tmp = outDir.string() + ".partial-" + std::to_string(getpid());
+  fs::remove_all(tmp);
+  fs::create_directories(tmp);
+  try {
+    if (icl) {
+      fs::create_directories(tmp / "depth");
+      fs::create_directories(tmp / "rgb");
+    }
+    std::unique_ptr<RawWriter> rawWriter;
+    if (raw) rawWriter = std::make_unique<RawWriter>((tmp / (info.name + ".raw")).string());
+    std::ofstream depthTxt, rgbTxt, gt(tmp / "groundtruth.txt");
+    if (icl) {
+      depthTxt.open(tmp / "depth.txt");
+      rgbTxt.open(tmp / "rgb.txt");
+      depthTxt << "# depth maps\n# file: '" << info.name << "' (kf-synth)\n# timestamp filename\n";
+      rgbTxt << "# color images\n# file: '" << info.name << "' (kf-synth)\n# timestamp filename\n";
+    }
+    gt << "# ground truth trajectory\n# file: '" << info.name
+       << "' (kf-synth)\n# timestamp tx ty tz qx qy qz qw\n";
+    char buf[256];
+    for (int i = 0; i < frames; ++i) {
+      const CameraPose pose = sequencePose(info.name, i);
+      const FrameImages img = renderFrame(scene, cam, pose, noise, s.seed, i);
+      std::snprintf(buf, sizeof buf, "%.6f", i / kFrameRate);
+      const std::string stamp = buf;
+      std::snprintf(buf, sizeof buf, "%04d.png", i);
+      const std::string file = buf;
+      if (icl) {
+        writeDepthPng((tmp / "depth" / file).string(), toDepthPng(img.depthMetres, cam.width, cam.height, 5000.0));
+        writeRgbPng((tmp / "rgb" / file).string(), img.rgb);
+        depthTxt << stamp << " depth/" << file << "\n";
+        rgbTxt << stamp << " rgb/" << file << "\n";
+      }
+      if (rawWriter) rawWriter->write(toDepthPng(img.depthMetres, cam.width, cam.height, 1000.0), img.rgb);
+      const auto q = quaternionOf(pose.rotation);
+      std::snprintf(buf, sizeof buf, "%s %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", stamp.c_str(),
+                    pose.position.x, pose.position.y, pose.position.z, q[0], q[1], q[2], q[3]);
+      gt << buf;
+    }
+    if (rawWriter) rawWriter->close();
+    if (!gt || (icl && (!depthTxt || !rgbTxt))) throw std::runtime_error(s.out + ": write failed");
+
+    const CameraPose first = sequencePose(info.name, 0);
+    const double volumeSize = 5.0;
+    char yaml[2048];
+    std::snprintf(yaml, sizeof yaml,
+                  "# Written by kf-synth. Read by kfusion-bench as its defaults for this folder.\n"
+                  "sequence: %s\nframes: %d\nrate_hz: 30\nwidth: %u\nheight: %u\n"
+                  "fx: %.6f\nfy: %.6f\ncx: %.6f\ncy: %.6f\n"
+                  "# fy is positive: image rows go down with the camera's y axis (real ICL-NUIM uses "
+                  "fy = -480).\n"
+                  "depth_scale: 5000      # depth PNG units per metre, 0 = missing\n"
+                  "depth_kind: z          # z-depth, not range along the ray\n"
+                  "raw_depth_scale: 1000  # .raw depth is in millimetres\n"
+                  "convention: camera x right, y down, z forward; world = KinectFusion volume "
+                  "frame (frame 0 has the identity rotation); poses camera-to-world\n"
+                  "noise: %s\nseed: %llu\nscene: %s\n"
+                  "kfusion:\n  volume_size: %.3f\n  initial_pose_factor: [%.6f, %.6f, %.6f]\n",
+                  info.name.c_str(), frames, cam.width, cam.height, cam.fx, cam.fy, cam.cx, cam.cy,
+                  s.noise.c_str(), static_cast<unsigned long long>(s.seed),
+                  fs::absolute(s.scene).lexically_normal().string().c_str(), volumeSize,
+                  first.position.x / volumeSize, first.position.y / volumeSize,
+                  first.position.z / volumeSize);
+    writeText(tmp / "camera.yaml", yaml);
+  } catch (...) {
+    fs::remove_all(tmp);
+    throw;
+  }
+  if (fs::exists(outDir)) fs::remove_all(outDir);
+  if (outDir.has_parent_path()) fs::create_directories(outDir.parent_path());
+  fs::rename(tmp, outDir);
+}
+
+// Every `every`-th frame of each sequence at 160x120, one row per sequence.
+void contactSheet(const std::string& path, const std::string& scenePath, int every) {
+  const Scene scene = Scene::load(scenePath);
+  PinholeCamera cam;
+  cam.width = 160;
+  cam.height = 120;
+  cam.fx /= 4;
+  cam.fy /= 4;
+  cam.cx = 79.5;
+  cam.cy = 59.5;
+  int columns = 0;
+  for (const auto& q : syntheticSequences()) columns = std::max(columns, (q.frames + every - 1) / every);
+  const unsigned gap = 2;
+  RgbImage sheet;
+  sheet.width = columns * (cam.width + gap);
+  sheet.height = syntheticSequences().size() * (cam.height + gap);
+  sheet.pixels.assign(static_cast<std::size_t>(sheet.width) * sheet.height * 3, 255);
+  int row = 0;
+  for (const auto& q : syntheticSequences()) {
+    for (int i = 0, c = 0; i < q.frames; i += every, ++c) {
+      const FrameImages img = renderFrame(scene, cam, sequencePose(q.name, i), NoiseModel::None, 0, i);
+      for (unsigned y = 0; y < cam.height; ++y) {
+        const std::size_t dst = ((row * (cam.height + gap) + y) * static_cast<std::size_t>(sheet.width) +
+                                 c * (cam.width + gap)) * 3;
+        std::copy_n(img.rgb.pixels.begin() + y * cam.width * 3, cam.width * 3, sheet.pixels.begin() + dst);
+      }
+    }
+    ++row;
+  }
+  writeRgbPng(path, sheet);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "kf-synth: ICL-NUIM-like living-room RGB-D sequences with exact ground truth.\n"
+      "Writes the TUM-compatible ICL-NUIM layout (depth/NNNN.png 16-bit at 5000 per metre, rgb/,\n"
+      "depth.txt, rgb.txt, groundtruth.txt, camera.yaml) and/or a SLAMBench 1 .raw file."};
+  Settings s;
+  s.scene = defaultScene();
+  bool list = false;
+  std::string sheet;
+  int every = 100;
+  app.add_option("--contact-sheet", sheet,
+                 "write a PNG of every --every'th frame of each sequence (one row each)");
+  app.add_option("--every", every, "frame step of the contact sheet")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_flag("--list", list, "print each sequence with its frame count, length and description");
+  app.add_option("--sequence", s.sequence, "lr-kt0, lr-kt1, lr-kt2 or lr-kt3");
+  app.add_option("--out", s.out, "output folder");
+  app.add_option("--frames", s.frames, "the first N frames (default: the full sequence)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--format", s.format, "icl, raw or both")
+      ->check(CLI::IsMember({"icl", "raw", "both"}))
+      ->capture_default_str();
+  app.add_option("--noise", s.noise, "kinect or none")
+      ->check(CLI::IsMember({"kinect", "none"}))
+      ->capture_default_str();
+  app.add_option("--seed", s.seed, "noise seed")->capture_default_str();
+  app.add_option("--width", s.width, "image width (intrinsics scale with it)")
+      ->check(CLI::Range(16u, 4096u))
+      ->capture_default_str();
+  app.add_option("--height", s.height, "image height")->check(CLI::Range(16u, 4096u))->capture_default_str();
+  app.add_option("--scene", s.scene, "scene file (JSON)")->capture_default_str();
+  app.add_flag("--force", s.force, "replace a non-empty output folder");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "kf-synth: " << e.what() << " (see kf-synth --help)\n";
+    return 2;
+  }
+  try {
+    if (list) {
+      std::printf("%-8s %7s %9s  %s\n", "sequence", "frames", "length", "description");
+      for (const auto& q : syntheticSequences()) {
+        std::printf("%-8s %7d %7.2f m  %s\n", q.name.c_str(), q.frames,
+                    trajectoryLength(q.name, q.frames), q.description.c_str());
+      }
+      return 0;
+    }
+    if (!sheet.empty()) {
+      contactSheet(sheet, s.scene, every);
+      std::printf("kf-synth: wrote %s\n", sheet.c_str());
+      return 0;
+    }
+    if (s.sequence.empty() || s.out.empty()) {
+      std::cerr << "kf-synth: --sequence and --out are required (or --list)\n";
+      return 2;
+    }
+    generate(s);
+    std::printf("kf-synth: wrote %s to %s\n", s.sequence.c_str(), s.out.c_str());
+  } catch (const std::exception& e) {
+    std::cerr << "kf-synth: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
