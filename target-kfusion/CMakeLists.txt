@@ -27,3 +27,21 @@ target_link_libraries(kfusion_synth PUBLIC kfusion_io PRIVATE nlohmann_json::nlo
 add_executable(kf-synth src/kf_synth_main.cpp)
 target_link_libraries(kf-synth PRIVATE kfusion_synth CLI11::CLI11)
 target_compile_definitions(kf-synth PRIVATE KFUSION_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+find_package(yaml-cpp REQUIRED)
+
+# The mutated translation unit alone, so a variant rebuilds only this object.
+# The 6x6 solve and the exponential map, which the kernels call but kfgi does not mutate.
+add_library(kfusion_solve STATIC src/solve.cpp)
+target_include_directories(kfusion_solve PUBLIC include)
+add_library(kfusion_kernels STATIC src/kernels.cpp)
+target_include_directories(kfusion_kernels PUBLIC include)
+target_link_libraries(kfusion_kernels PUBLIC kfusion_solve)
+
+# Everything else of the target that kfgi does not mutate (link it before the kernels).
+add_library(kfusion_core STATIC src/pipeline.cpp src/sequence.cpp)
+target_include_directories(kfusion_core PUBLIC include)
+target_link_libraries(kfusion_core PUBLIC kfusion_io kfusion_ate PRIVATE yaml-cpp)
+
+add_executable(kfusion-bench src/kfusion_bench_main.cpp)
+target_link_libraries(kfusion-bench PRIVATE kfusion_core kfusion_kernels CLI11::CLI11 nlohmann_json::nlohmann_json)

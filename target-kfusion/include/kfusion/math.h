@@ -16,6 +16,7 @@ struct uchar3 { std::uint8_t x, y, z; };
 struct uchar4 { std::uint8_t x, y, z, w; };
 
 inline float3 make_float3(float x, float y, float z) { return {x, y, z}; }
+inline float4 make_float4(float x, float y, float z, float w) { return {x, y, z, w}; }
 inline float3 operator+(float3 a, float3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 inline float3 operator-(float3 a, float3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 inline float3 operator-(float3 a) { return {-a.x, -a.y, -a.z}; }

@@ -1,0 +1,451 @@
+// The KinectFusion kernels: the one translation unit that kfgi indexes and mutates.
+// Written from Newcombe et al. 2011 and the SLAMBench 1 papers: each kernel is a plain loop
+// over an image or the volume. No macros around statements, no OpenMP, nothing but
+// kfusion/kernels.h and the C++ standard library.
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "kfusion/kernels.h"
+
+namespace kfusion {
+
+void Volume::init(unsigned resolution, float3 dimensions) {
+  sizeXY = {resolution, resolution};
+  sizeZ = resolution;
+  dim = dimensions;
+  data.resize(static_cast<std::size_t>(resolution) * resolution * resolution);
+  reset();
+}
+
+void Volume::reset() {
+  const short2 empty{32766, 0};
+  std::fill(data.begin(), data.end(), empty);
+}
+
+namespace {
+
+inline std::size_t voxelIndex(const Volume& v, unsigned x, unsigned y, unsigned z) {
+  return x + static_cast<std::size_t>(v.sizeXY.x) * (y + static_cast<std::size_t>(v.sizeXY.y) * z);
+}
+
+inline float voxelValue(const Volume& v, int x, int y, int z) {
+  return v.data[voxelIndex(v, x, y, z)].x * 0.00003051944088f;
+}
+
+// Trilinear interpolation of the tsdf at a point in metres.
+float interpolate(const Volume& v, float3 pos) {
+  const float sx = pos.x * v.sizeXY.x / v.dim.x - 0.5f;
+  const float sy = pos.y * v.sizeXY.y / v.dim.y - 0.5f;
+  const float sz = pos.z * v.sizeZ / v.dim.z - 0.5f;
+  const int bx = static_cast<int>(std::floor(sx));
+  const int by = static_cast<int>(std::floor(sy));
+  const int bz = static_cast<int>(std::floor(sz));
+  const float fx = sx - bx, fy = sy - by, fz = sz - bz;
+  const int x0 = std::max(bx, 0), y0 = std::max(by, 0), z0 = std::max(bz, 0);
+  const int x1 = std::min(bx + 1, static_cast<int>(v.sizeXY.x) - 1);
+  const int y1 = std::min(by + 1, static_cast<int>(v.sizeXY.y) - 1);
+  const int z1 = std::min(bz + 1, static_cast<int>(v.sizeZ) - 1);
+  const float c00 = voxelValue(v, x0, y0, z0) * (1 - fx) + voxelValue(v, x1, y0, z0) * fx;
+  const float c10 = voxelValue(v, x0, y1, z0) * (1 - fx) + voxelValue(v, x1, y1, z0) * fx;
+  const float c01 = voxelValue(v, x0, y0, z1) * (1 - fx) + voxelValue(v, x1, y0, z1) * fx;
+  const float c11 = voxelValue(v, x0, y1, z1) * (1 - fx) + voxelValue(v, x1, y1, z1) * fx;
+  const float c0 = c00 * (1 - fy) + c10 * fy;
+  const float c1 = c01 * (1 - fy) + c11 * fy;
+  return c0 * (1 - fz) + c1 * fz;
+}
+
+// Gradient of the tsdf by central differences one voxel either side.
+float3 gradient(const Volume& v, float3 pos) {
+  const float hx = v.dim.x / v.sizeXY.x, hy = v.dim.y / v.sizeXY.y, hz = v.dim.z / v.sizeZ;
+  float3 g;
+  g.x = interpolate(v, make_float3(pos.x + hx, pos.y, pos.z)) -
+        interpolate(v, make_float3(pos.x - hx, pos.y, pos.z));
+  g.y = interpolate(v, make_float3(pos.x, pos.y + hy, pos.z)) -
+        interpolate(v, make_float3(pos.x, pos.y - hy, pos.z));
+  g.z = interpolate(v, make_float3(pos.x, pos.y, pos.z + hz)) -
+        interpolate(v, make_float3(pos.x, pos.y, pos.z - hz));
+  return g;
+}
+
+// March one ray through the volume: the first zero crossing from + to -, refined linearly.
+// Returns the hit point and sets t (0 when nothing is hit).
+float3 marchRay(const Volume& volume, float3 origin, float3 direction, float nearPlane,
+                float farPlane, float step, float largeStep, float& tHit) {
+  tHit = 0;
+  const float3 invR = make_float3(1.0f / direction.x, 1.0f / direction.y, 1.0f / direction.z);
+  const float3 tBottom = -1.0f * invR * origin;
+  const float3 tTop = invR * (volume.dim - origin);
+  const float3 tMin = fminf(tTop, tBottom);
+  const float3 tMax = fmaxf(tTop, tBottom);
+  const float largestTMin = fmaxf3(tMin);
+  const float smallestTMax = fminf3(tMax);
+  const float tNear = std::fmax(largestTMin, nearPlane);
+  const float tFar = std::fmin(smallestTMax, farPlane);
+  if (!(tNear < tFar)) return make_float3(0, 0, 0);
+  float t = tNear;
+  float stepSize = largeStep;
+  float fT = interpolate(volume, origin + direction * t);
+  float fTT = 0;
+  if (fT > 0) {
+    for (; t < tFar; t += stepSize) {
+      fTT = interpolate(volume, origin + direction * t);
+      if (fTT < 0) break;
+      if (fTT < 0.8f) stepSize = step;
+      fT = fTT;
+    }
+    if (fTT < 0) {
+      t = t + stepSize * fTT / (fT - fTT);
+      tHit = t;
+      return origin + direction * t;
+    }
+  }
+  return make_float3(0, 0, 0);
+}
+
+inline uchar4 grey(std::uint8_t v) { return {v, v, v, 0}; }
+
+}  // namespace
+
+void mm2metersKernel(float* out, uint2 outSize, const std::uint16_t* in, uint2 inSize) {
+  const unsigned ratio = inSize.x / outSize.x;
+  for (unsigned y = 0; y < outSize.y; ++y) {
+    const std::uint16_t* row = in + static_cast<std::size_t>(y) * ratio * inSize.x;
+    for (unsigned x = 0; x < outSize.x; ++x) {
+      out[x + outSize.x * y] = row[x * ratio] / 1000.0f;
+    }
+  }
+}
+
+void bilateralFilterKernel(float* out, const float* in, uint2 size, const float* gaussian,
+                           float eDelta, int radius) {
+  const float e_d_squared_2 = eDelta * eDelta * 2;
+  const int w = static_cast<int>(size.x), h = static_cast<int>(size.y);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const int pos = x + y * w;
+      const float center = in[pos];
+      if (center == 0) {
+        out[pos] = 0;
+        continue;
+      }
+      float sum = 0.0f;
+      float t = 0.0f;
+      for (int i = -radius; i <= radius; ++i) {
+        const int yy = std::clamp(y + i, 0, h - 1);
+        for (int j = -radius; j <= radius; ++j) {
+          const int xx = std::clamp(x + j, 0, w - 1);
+          const float curPix = in[xx + yy * w];
+          if (curPix > 0) {
+            const float mod = (curPix - center) * (curPix - center);
+            const float factor =
+                gaussian[i + radius] * gaussian[j + radius] * std::exp(-mod / e_d_squared_2);
+            t += factor * curPix;
+            sum += factor;
+          }
+        }
+      }
+      out[pos] = t / sum;
+    }
+  }
+}
+
+void halfSampleRobustImageKernel(float* out, const float* in, uint2 inSize, float eDelta,
+                                 int radius) {
+  const unsigned outW = inSize.x / 2, outH = inSize.y / 2;
+  const int w = static_cast<int>(inSize.x), h = static_cast<int>(inSize.y);
+  for (unsigned y = 0; y < outH; ++y) {
+    for (unsigned x = 0; x < outW; ++x) {
+      const int cx = 2 * static_cast<int>(x), cy = 2 * static_cast<int>(y);
+      const float mcenter = in[cx + cy * w];
+      float sum = 0.0f;
+      float t = 0.0f;
+      for (int i = -radius + 1; i <= radius; ++i) {
+        for (int j = -radius + 1; j <= radius; ++j) {
+          const int xx = std::clamp(cx + j, 0, w - 1);
+          const int yy = std::clamp(cy + i, 0, h - 1);
+          const float current = in[xx + yy * w];
+          if (std::fabs(current - mcenter) < eDelta) {
+            sum += 1.0f;
+            t += current;
+          }
+        }
+      }
+      out[x + y * outW] = t / sum;
+    }
+  }
+}
+
+void depth2vertexKernel(float3* vertex, const float* depth, uint2 size, const Matrix4& invK) {
+  for (unsigned y = 0; y < size.y; ++y) {
+    for (unsigned x = 0; x < size.x; ++x) {
+      const unsigned pos = x + y * size.x;
+      if (depth[pos] > 0) {
+        vertex[pos] = depth[pos] * rotate(invK, make_float3(x, y, 1.f));
+      } else {
+        vertex[pos] = make_float3(0, 0, 0);
+      }
+    }
+  }
+}
+
+void vertex2normalKernel(float3* normal, const float3* vertex, uint2 size) {
+  for (unsigned y = 0; y < size.y; ++y) {
+    for (unsigned x = 0; x < size.x; ++x) {
+      const unsigned xl = x > 0 ? x - 1 : 0, xr = std::min(x + 1, size.x - 1);
+      const unsigned yu = y > 0 ? y - 1 : 0, yd = std::min(y + 1, size.y - 1);
+      const float3 left = vertex[xl + y * size.x];
+      const float3 right = vertex[xr + y * size.x];
+      const float3 up = vertex[x + yu * size.x];
+      const float3 down = vertex[x + yd * size.x];
+      if (left.z == 0 || right.z == 0 || up.z == 0 || down.z == 0) {
+        normal[x + y * size.x].x = kInvalidNormal;
+        continue;
+      }
+      const float3 dxv = right - left;
+      const float3 dyv = down - up;
+      normal[x + y * size.x] = normalize(cross(dyv, dxv));
+    }
+  }
+}
+
+void trackKernel(TrackData* output, const float3* inVertex, const float3* inNormal, uint2 inSize,
+                 const float3* refVertex, const float3* refNormal, uint2 refSize,
+                 const Matrix4& Ttrack, const Matrix4& view, float distThreshold,
+                 float normalThreshold) {
+  for (unsigned y = 0; y < inSize.y; ++y) {
+    for (unsigned x = 0; x < inSize.x; ++x) {
+      const unsigned pos = x + y * inSize.x;
+      TrackData& row = output[x + y * refSize.x];
+      if (inNormal[pos].x == kInvalidNormal) {
+        row.result = -1;
+        continue;
+      }
+      const float3 projectedVertex = Ttrack * inVertex[pos];
+      const float3 projectedPos = view * projectedVertex;
+      const float px = projectedPos.x / projectedPos.z + 0.5f;
+      const float py = projectedPos.y / projectedPos.z + 0.5f;
+      if (px < 0 || px > refSize.x - 1 || py < 0 || py > refSize.y - 1) {
+        row.result = -2;
+        continue;
+      }
+      const unsigned refPos = static_cast<unsigned>(px) + static_cast<unsigned>(py) * refSize.x;
+      const float3 referenceNormal = refNormal[refPos];
+      if (referenceNormal.x == kInvalidNormal) {
+        row.result = -3;
+        continue;
+      }
+      const float3 diff = refVertex[refPos] - projectedVertex;
+      const float3 projectedNormal = rotate(Ttrack, inNormal[pos]);
+      if (length(diff) > distThreshold) {
+        row.result = -4;
+        continue;
+      }
+      if (dot(projectedNormal, referenceNormal) < normalThreshold) {
+        row.result = -5;
+        continue;
+      }
+      row.result = 1;
+      row.error = dot(referenceNormal, diff);
+      row.J[0] = referenceNormal.x;
+      row.J[1] = referenceNormal.y;
+      row.J[2] = referenceNormal.z;
+      const float3 c = cross(projectedVertex, referenceNormal);
+      row.J[3] = c.x;
+      row.J[4] = c.y;
+      row.J[5] = c.z;
+    }
+  }
+}
+
+void reduceKernel(float* out, const TrackData* J, uint2 Jsize, uint2 size) {
+  // Per-row partial sums in double keep the totals exact enough at 640x480.
+  double sums[32];
+  std::fill(sums, sums + 32, 0.0);
+  for (unsigned y = 0; y < size.y; ++y) {
+    float rowSums[32];
+    std::fill(rowSums, rowSums + 32, 0.0f);
+    for (unsigned x = 0; x < size.x; ++x) {
+      const TrackData& row = J[x + y * Jsize.x];
+      if (row.result < 1) {
+        rowSums[29] += row.result == -4 ? 1 : 0;
+        rowSums[30] += row.result == -5 ? 1 : 0;
+        rowSums[31] += row.result > -4 ? 1 : 0;
+        continue;
+      }
+      rowSums[0] += row.error * row.error;
+      for (int i = 0; i < 6; ++i) rowSums[1 + i] += row.error * row.J[i];
+      int k = 7;
+      for (int i = 0; i < 6; ++i) {
+        for (int j = i; j < 6; ++j) {
+          rowSums[k] += row.J[i] * row.J[j];
+          ++k;
+        }
+      }
+      rowSums[28] += 1;
+    }
+    for (int i = 0; i < 32; ++i) sums[i] += rowSums[i];
+  }
+  for (int i = 0; i < 32; ++i) out[i] = static_cast<float>(sums[i]);
+}
+
+bool updatePoseKernel(Matrix4& pose, const float* output, float icpThreshold) {
+  float x[6];
+  solveNormalEquations(output, x);
+  const Matrix4 delta = exponentialMap(x);
+  pose = delta * pose;
+  float norm = 0;
+  for (int i = 0; i < 6; ++i) norm += x[i] * x[i];
+  return std::sqrt(norm) < icpThreshold;
+}
+
+bool checkPoseKernel(Matrix4& pose, const Matrix4& oldPose, const float* output, uint2 imageSize,
+                     float trackThreshold) {
+  const float inliers = output[28];
+  const float residual = inliers > 0 ? std::sqrt(output[0] / inliers) : 1e30f;
+  if (residual > 2e-2f || inliers / (imageSize.x * imageSize.y) < trackThreshold) {
+    pose = oldPose;
+    return false;
+  }
+  return true;
+}
+
+void integrateKernel(Volume& vol, const float* depth, uint2 depthSize, const Matrix4& invTrack,
+                     const Matrix4& K, float mu, float maxWeight) {
+  const float3 delta = rotate(invTrack, make_float3(0, 0, vol.dim.z / vol.sizeZ));
+  const float3 cameraDelta = rotate(K, delta);
+  const float vx = vol.dim.x / vol.sizeXY.x, vy = vol.dim.y / vol.sizeXY.y,
+              vz = vol.dim.z / vol.sizeZ;
+  for (unsigned y = 0; y < vol.sizeXY.y; ++y) {
+    for (unsigned x = 0; x < vol.sizeXY.x; ++x) {
+      float3 pos = invTrack * make_float3((x + 0.5f) * vx, (y + 0.5f) * vy, 0.5f * vz);
+      float3 cameraX = K * pos;
+      for (unsigned z = 0; z < vol.sizeZ; ++z, pos += delta, cameraX += cameraDelta) {
+        if (pos.z < 0.0001f) continue;
+        const float px = cameraX.x / cameraX.z + 0.5f;
+        const float py = cameraX.y / cameraX.z + 0.5f;
+        if (px < 0 || px > depthSize.x - 1 || py < 0 || py > depthSize.y - 1) continue;
+        const float d = depth[static_cast<unsigned>(px) + static_cast<unsigned>(py) * depthSize.x];
+        if (d == 0) continue;
+        const float ix = pos.x / pos.z, iy = pos.y / pos.z;
+        const float diff = (d - cameraX.z) * std::sqrt(1 + ix * ix + iy * iy);
+        if (diff > -mu) {
+          const float sdf = std::fmin(1.f, diff / mu);
+          short2& voxel = vol.data[voxelIndex(vol, x, y, z)];
+          const float tsdf = voxel.x * 0.00003051944088f;
+          const float weight = voxel.y;
+          const float updated = clampf((weight * tsdf + sdf) / (weight + 1), -1.f, 1.f);
+          voxel.x = static_cast<std::int16_t>(updated * 32766.0f);
+          voxel.y = static_cast<std::int16_t>(std::fmin(weight + 1, maxWeight));
+        }
+      }
+    }
+  }
+}
+
+void raycastKernel(float3* vertex, float3* normal, uint2 inputSize, const Volume& volume,
+                   const Matrix4& view, float nearPlane, float farPlane, float step,
+                   float largeStep) {
+  const float3 origin = translation(view);
+  for (unsigned y = 0; y < inputSize.y; ++y) {
+    for (unsigned x = 0; x < inputSize.x; ++x) {
+      const unsigned pos = x + y * inputSize.x;
+      const float3 direction = rotate(view, make_float3(x, y, 1.f));
+      float t = 0;
+      const float3 hit =
+          marchRay(volume, origin, direction, nearPlane, farPlane, step, largeStep, t);
+      if (t > 0) {
+        vertex[pos] = hit;
+        const float3 surfNorm = gradient(volume, hit);
+        if (length(surfNorm) == 0) {
+          normal[pos].x = kInvalidNormal;
+        } else {
+          normal[pos] = normalize(surfNorm);
+        }
+      } else {
+        vertex[pos] = make_float3(0, 0, 0);
+        normal[pos] = make_float3(kInvalidNormal, 0, 0);
+      }
+    }
+  }
+}
+
+void renderDepthKernel(uchar4* out, const float* depth, uint2 depthSize, float nearPlane,
+                       float farPlane) {
+  const float rangeScale = 1.0f / (farPlane - nearPlane);
+  for (unsigned y = 0; y < depthSize.y; ++y) {
+    for (unsigned x = 0; x < depthSize.x; ++x) {
+      const unsigned pos = x + y * depthSize.x;
+      const float d = depth[pos];
+      if (d < nearPlane) {
+        out[pos] = grey(255);
+        continue;
+      }
+      if (d > farPlane) {
+        out[pos] = grey(0);
+        continue;
+      }
+      // Hue from red (near) through green to blue (far).
+      const float h = (d - nearPlane) * rangeScale * 4.0f;
+      const int sector = std::min(3, static_cast<int>(h));
+      const float f = h - sector;
+      const std::uint8_t up = static_cast<std::uint8_t>(255 * f);
+      const std::uint8_t down = static_cast<std::uint8_t>(255 * (1 - f));
+      if (sector == 0) out[pos] = {255, up, 0, 0};
+      else if (sector == 1) out[pos] = {down, 255, 0, 0};
+      else if (sector == 2) out[pos] = {0, 255, up, 0};
+      else out[pos] = {0, down, 255, 0};
+    }
+  }
+}
+
+void renderTrackKernel(uchar4* out, const TrackData* data, uint2 outSize) {
+  for (unsigned y = 0; y < outSize.y; ++y) {
+    for (unsigned x = 0; x < outSize.x; ++x) {
+      const unsigned pos = x + outSize.x * y;
+      switch (data[pos].result) {
+        case 1: out[pos] = grey(128); break;
+        case -1: out[pos] = grey(0); break;
+        case -2: out[pos] = {255, 0, 0, 0}; break;
+        case -3: out[pos] = {0, 255, 0, 0}; break;
+        case -4: out[pos] = {0, 0, 255, 0}; break;
+        case -5: out[pos] = {255, 255, 0, 0}; break;
+        default: out[pos] = grey(255); break;
+      }
+    }
+  }
+}
+
+void renderVolumeKernel(uchar4* out, uint2 depthSize, const Volume& volume, const Matrix4& view,
+                        float nearPlane, float farPlane, float step, float largeStep,
+                        float3 light, float3 ambient) {
+  const float3 origin = translation(view);
+  for (unsigned y = 0; y < depthSize.y; ++y) {
+    for (unsigned x = 0; x < depthSize.x; ++x) {
+      const unsigned pos = x + y * depthSize.x;
+      const float3 direction = rotate(view, make_float3(x, y, 1.f));
+      float t = 0;
+      const float3 hit =
+          marchRay(volume, origin, direction, nearPlane, farPlane, step, largeStep, t);
+      if (t > 0) {
+        const float3 surfNorm = gradient(volume, hit);
+        if (length(surfNorm) > 0) {
+          const float3 diff = normalize(light - hit);
+          const float dir = std::fmax(dot(normalize(surfNorm), diff), 0.f);
+          const float3 col = make_float3(clampf(dir + ambient.x, 0.f, 1.f),
+                                         clampf(dir + ambient.y, 0.f, 1.f),
+                                         clampf(dir + ambient.z, 0.f, 1.f)) *
+                             255.0f;
+          out[pos] = {static_cast<std::uint8_t>(col.x), static_cast<std::uint8_t>(col.y),
+                      static_cast<std::uint8_t>(col.z), 0};
+        } else {
+          out[pos] = grey(0);
+        }
+      } else {
+        out[pos] = grey(0);
+      }
+    }
+  }
+}
+
+}  // namespace kfusion

@@ -1,0 +1,415 @@
+// kfusion-bench: runs our KinectFusion over a sequence the way SLAMBench 1 does and reports
+// the per-frame log, the trajectory and a metrics JSON (the contract the engine reads).
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "kfusion/ate.h"
+#include "kfusion/image_io.h"
+#include "kfusion/pipeline.h"
+#include "kfusion/sequence.h"
+
+using namespace kfusion;
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr int kMetricsVersion = 1;
+
+std::vector<double> parseList(const std::string& text, const std::string& option, std::size_t minN,
+                              std::size_t maxN) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    try {
+      std::size_t used = 0;
+      v.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (const std::exception&) {
+      throw CLI::ValidationError(option, "'" + text + "' is not a comma-separated list of numbers");
+    }
+  }
+  if (v.size() < minN || v.size() > maxN) {
+    throw CLI::ValidationError(option, "'" + text + "' needs " + std::to_string(minN) +
+                                           (minN == maxN ? "" : " to " + std::to_string(maxN)) +
+                                           " values");
+  }
+  return v;
+}
+
+double nowSeconds(clockid_t id) {
+  timespec ts;
+  clock_gettime(id, &ts);
+  return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+StampedPose toStamped(double stamp, const Matrix4& m) {
+  StampedPose p;
+  p.stamp = stamp;
+  p.t = {m.data[0].w, m.data[1].w, m.data[2].w};
+  const double r[9] = {m.data[0].x, m.data[0].y, m.data[0].z, m.data[1].x, m.data[1].y,
+                       m.data[1].z, m.data[2].x, m.data[2].y, m.data[2].z};
+  const double tr = r[0] + r[4] + r[8];
+  double qx, qy, qz, qw;
+  if (tr > 0) {
+    const double s = std::sqrt(tr + 1.0) * 2;
+    qw = 0.25 * s, qx = (r[7] - r[5]) / s, qy = (r[2] - r[6]) / s, qz = (r[3] - r[1]) / s;
+  } else if (r[0] > r[4] && r[0] > r[8]) {
+    const double s = std::sqrt(1.0 + r[0] - r[4] - r[8]) * 2;
+    qw = (r[7] - r[5]) / s, qx = 0.25 * s, qy = (r[1] + r[3]) / s, qz = (r[2] + r[6]) / s;
+  } else if (r[4] > r[8]) {
+    const double s = std::sqrt(1.0 + r[4] - r[0] - r[8]) * 2;
+    qw = (r[2] - r[6]) / s, qx = (r[1] + r[3]) / s, qy = 0.25 * s, qz = (r[5] + r[7]) / s;
+  } else {
+    const double s = std::sqrt(1.0 + r[8] - r[0] - r[4]) * 2;
+    qw = (r[3] - r[1]) / s, qx = (r[2] + r[6]) / s, qy = (r[5] + r[7]) / s, qz = 0.25 * s;
+  }
+  const double n = std::sqrt(qx * qx + qy * qy + qz * qz + qw * qw);
+  p.q = {qx / n, qy / n, qz / n, qw / n};
+  return p;
+}
+
+void writeRgba(const std::string& path, const std::vector<uchar4>& img, uint2 size) {
+  RgbImage out;
+  out.width = size.x;
+  out.height = size.y;
+  out.pixels.resize(img.size() * 3);
+  for (std::size_t i = 0; i < img.size(); ++i) {
+    out.pixels[3 * i] = img[i].x;
+    out.pixels[3 * i + 1] = img[i].y;
+    out.pixels[3 * i + 2] = img[i].z;
+  }
+  writeRgbPng(path, out);
+}
+
+struct Options {
+  std::string input, groundTruth, logFile, trajectoryFile, metricsFile, renderDir, timer = "wall";
+  std::string ratio, volumeRes, volumeSize, poseFactor, mu, icp, pyramid, integrationRate,
+      trackingRate, renderingRate, camera, renderFrames;
+  long frames = 0;
+  int repeat = 1;
+  bool kernelTimings = false, quiet = false;
+};
+
+struct RunResult {
+  std::array<double, 6> pipelines{};
+  std::vector<std::array<double, 6>> perFrame;
+  std::vector<Matrix4> poses;
+  std::vector<char> tracked, integrated;
+  std::vector<std::pair<std::string, double>> kernels;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "kfusion-bench: our sequential KinectFusion run SLAMBench-style over an ICL-NUIM/TUM folder\n"
+      "(depth.txt + 16-bit depth PNGs) or a SLAMBench .raw file. Options keep SLAMBench's letters;\n"
+      "a camera.yaml beside the input supplies the intrinsics and volume settings by default."};
+  Options o;
+  app.add_option("-i,--input-file", o.input, "ICL-NUIM/TUM folder or .raw file")->required();
+  app.add_option("-c,--compute-size-ratio", o.ratio, "compute-size ratio (default 1)");
+  app.add_option("-v,--volume-resolution", o.volumeRes, "voxels per side (default 256)");
+  app.add_option("-s,--volume-size", o.volumeSize, "volume size in metres, x or x,y,z (default 2)");
+  app.add_option("-p,--init-pose", o.poseFactor, "initial pose as fractions of the volume size (default 0.5,0.5,0)");
+  app.add_option("-m,--mu", o.mu, "TSDF truncation in metres (default 0.1)");
+  app.add_option("-l,--icp-threshold", o.icp, "ICP convergence threshold (default 1e-5)");
+  app.add_option("-y,--pyramid-levels", o.pyramid, "ICP iterations per level, finest first (default 10,5,4)");
+  app.add_option("-r,--integration-rate", o.integrationRate, "integrate every r-th frame (default 2)");
+  app.add_option("-t,--tracking-rate", o.trackingRate, "track every t-th frame (default 1)");
+  app.add_option("-z,--rendering-rate", o.renderingRate, "render every z-th frame (default 4)");
+  app.add_option("-k,--camera", o.camera, "fx,fy,cx,cy at input resolution (default 481.2,480,320,240)");
+  app.add_option("--frames", o.frames, "process only the first N frames")->check(CLI::PositiveNumber);
+  app.add_option("--groundtruth", o.groundTruth, "TUM-format ground truth (default: found beside the input)");
+  app.add_option("--log", o.logFile, "per-frame SLAMBench log (default: stdout)");
+  app.add_option("--trajectory", o.trajectoryFile, "estimated trajectory, TUM format");
+  app.add_option("--metrics", o.metricsFile, "metrics JSON (schema in the README)");
+  app.add_option("--timer", o.timer, "wall (CLOCK_MONOTONIC) or cpu (thread CPU time)")
+      ->check(CLI::IsMember({"wall", "cpu"}))->capture_default_str();
+  app.add_option("--repeat", o.repeat, "run the sequence R times; report per-pipeline medians")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_flag("--kernel-timings", o.kernelTimings, "per-kernel breakdown in the metrics and on stderr");
+  app.add_option("--render", o.renderDir, "write the rendered depth, track and volume images here");
+  app.add_option("--render-frames", o.renderFrames, "frames to render to --render (default: the last rendered)");
+  app.add_flag("-q,--quiet", o.quiet, "no log on stdout");
+
+  KFusionConfig cfg;
+  std::unique_ptr<DepthSequence> seq;
+  std::string gtPath;
+  std::set<long> renderSet;
+  try {
+    app.parse(argc, argv);
+    // Defaults: SLAMBench's, then camera.yaml beside the input, then the command line.
+    double depthScale = 5000;
+    CameraFile cam;
+    {
+      const fs::path in(o.input);
+      const fs::path yaml = (fs::is_directory(in) ? in : in.parent_path()) / "camera.yaml";
+      if (fs::exists(yaml)) cam = readCameraFile(yaml.string());
+      if (cam.depthScale) depthScale = *cam.depthScale;
+    }
+    seq = openDepthSequence(o.input, depthScale);
+    if (cam.fx && cam.fy && cam.cx && cam.cy) {
+      cfg.camera = {static_cast<float>(*cam.fx), static_cast<float>(*cam.fy),
+                    static_cast<float>(*cam.cx), static_cast<float>(*cam.cy)};
+    }
+    if (cam.volumeSize) cfg.volumeSize = make_float3(*cam.volumeSize, *cam.volumeSize, *cam.volumeSize);
+    if (cam.initialPoseFactor) {
+      const auto& p = *cam.initialPoseFactor;
+      cfg.initialPoseFactor = make_float3(p[0], p[1], p[2]);
+    }
+    auto uintOpt = [](const std::string& text, const std::string& name, unsigned& out) {
+      if (text.empty()) return;
+      const auto v = parseList(text, name, 1, 1);
+      if (v[0] < 1 || v[0] != std::floor(v[0])) throw CLI::ValidationError(name, "must be a positive integer");
+      out = static_cast<unsigned>(v[0]);
+    };
+    uintOpt(o.ratio, "-c", cfg.computeSizeRatio);
+    if (!o.volumeRes.empty()) {
+      const auto v = parseList(o.volumeRes, "-v", 1, 3);
+      for (double x : v) {
+        if (x != v[0]) throw CLI::ValidationError("-v", "only cubic volumes are supported");
+      }
+      if (v[0] < 8 || v[0] > 1024 || v[0] != std::floor(v[0])) throw CLI::ValidationError("-v", "must be an integer in 8..1024");
+      cfg.volumeResolution = static_cast<unsigned>(v[0]);
+    }
+    if (!o.volumeSize.empty()) {
+      const auto v = parseList(o.volumeSize, "-s", 1, 3);
+      cfg.volumeSize = v.size() == 1 ? make_float3(v[0], v[0], v[0]) : make_float3(v[0], v[1], v[2]);
+    }
+    if (!o.poseFactor.empty()) {
+      const auto v = parseList(o.poseFactor, "-p", 3, 3);
+      cfg.initialPoseFactor = make_float3(v[0], v[1], v[2]);
+    }
+    if (!o.mu.empty()) cfg.mu = parseList(o.mu, "-m", 1, 1)[0];
+    if (!o.icp.empty()) cfg.icpThreshold = parseList(o.icp, "-l", 1, 1)[0];
+    if (!o.pyramid.empty()) {
+      cfg.pyramid.clear();
+      for (double x : parseList(o.pyramid, "-y", 1, 6)) cfg.pyramid.push_back(static_cast<int>(x));
+    }
+    uintOpt(o.integrationRate, "-r", cfg.integrationRate);
+    uintOpt(o.trackingRate, "-t", cfg.trackingRate);
+    uintOpt(o.renderingRate, "-z", cfg.renderingRate);
+    if (!o.camera.empty()) {
+      const auto v = parseList(o.camera, "-k", 4, 4);
+      cfg.camera = make_float4(v[0], v[1], v[2], v[3]);
+    }
+    if (!o.renderFrames.empty()) {
+      for (double f : parseList(o.renderFrames, "--render-frames", 1, 100000)) renderSet.insert(static_cast<long>(f));
+    }
+    cfg.inputSize = {seq->width(), seq->height()};
+    gtPath = o.groundTruth.empty() ? seq->groundTruthBeside() : o.groundTruth;
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "kfusion-bench: " << e.what() << " (see kfusion-bench --help)\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "kfusion-bench: " << e.what() << "\n";
+    return 1;
+  }
+
+  try {
+    const std::size_t frames = o.frames > 0 ? std::min<std::size_t>(o.frames, seq->frames()) : seq->frames();
+    if (o.frames > 0 && static_cast<std::size_t>(o.frames) > seq->frames()) {
+      throw std::runtime_error(o.input + ": --frames " + std::to_string(o.frames) + " but the input has only " +
+                               std::to_string(seq->frames()) + " frames");
+    }
+    std::vector<StampedPose> groundTruth;
+    if (!gtPath.empty()) {
+      groundTruth = readTumTrajectory(gtPath);
+      if (groundTruth.size() < frames) {
+        throw std::runtime_error(gtPath + ": ground truth has " + std::to_string(groundTruth.size()) +
+                                 " poses for " + std::to_string(frames) + " frames");
+      }
+    }
+    // Real ICL-NUIM has fy < 0 (image rows go up). Flipping the rows and fy gives the same
+    // 3-D points, with the image orientation the kernels' normal convention expects.
+    const bool flipRows = cfg.camera.y < 0;
+    if (flipRows) {
+      cfg.camera.y = -cfg.camera.y;
+      cfg.camera.w = (seq->height() - 1) - cfg.camera.w;
+    }
+    const clockid_t clockId = o.timer == "cpu" ? CLOCK_THREAD_CPUTIME_ID : CLOCK_MONOTONIC;
+    const Clock clock = [clockId] { return nowSeconds(clockId); };
+    if (!o.renderDir.empty()) fs::create_directories(o.renderDir);
+
+    std::vector<RunResult> runs;
+    std::vector<std::uint16_t> mm, flipped;
+    for (int rep = 0; rep < o.repeat; ++rep) {
+      RunResult run;
+      KFusion kf(cfg);
+      kf.setClock(clock);
+      if (o.kernelTimings) kf.setKernelTimer(clock, &run.kernels);
+      long lastRendered = -1;
+      for (std::size_t f = 0; f < frames; ++f) {
+        std::array<double, 6> t{};
+        const double a0 = clock();
+        seq->read(f, mm);
+        if (flipRows) {
+          flipped.resize(mm.size());
+          const unsigned w = seq->width(), h = seq->height();
+          for (unsigned y = 0; y < h; ++y) std::copy_n(&mm[(h - 1 - y) * w], w, &flipped[y * w]);
+          mm.swap(flipped);
+        }
+        t[kAcquisition] = clock() - a0;
+        const auto r = kf.processFrame(mm.data(), static_cast<unsigned>(f), t);
+        for (int p = 0; p < 6; ++p) run.pipelines[p] += t[p];
+        run.perFrame.push_back(t);
+        run.poses.push_back(kf.pose());
+        run.tracked.push_back(r.tracked);
+        run.integrated.push_back(r.integrated);
+        if (rep == 0 && r.rendered && !o.renderDir.empty()) {
+          lastRendered = static_cast<long>(f);
+          if (renderSet.count(lastRendered)) {
+            char name[64];
+            for (const char* kind : {"depth", "track", "volume"}) {
+              std::snprintf(name, sizeof name, "%s_%04ld.png", kind, lastRendered);
+              const auto& img = kind[0] == 'd' ? kf.depthRender() : kind[0] == 't' ? kf.trackRender() : kf.volumeRender();
+              writeRgba((fs::path(o.renderDir) / name).string(), img, kf.computeSize());
+            }
+          }
+        }
+      }
+      if (rep == 0 && !o.renderDir.empty() && renderSet.empty() && lastRendered >= 0) {
+        char name[64];
+        for (const char* kind : {"depth", "track", "volume"}) {
+          std::snprintf(name, sizeof name, "%s_%04ld.png", kind, lastRendered);
+          const auto& img = kind[0] == 'd' ? kf.depthRender() : kind[0] == 't' ? kf.trackRender() : kf.volumeRender();
+          writeRgba((fs::path(o.renderDir) / name).string(), img, kf.computeSize());
+        }
+      }
+      runs.push_back(std::move(run));
+    }
+    const RunResult& first = runs.front();
+
+    // The SLAMBench per-frame log (first run).
+    std::ostringstream log;
+    log << "frame\tacquisition\tpreprocessing\ttracking\tintegration\traycasting\trendering\t"
+           "computation\ttotal\tX\tY\tZ\ttracked\tintegrated\n";
+    char line[512];
+    for (std::size_t f = 0; f < frames; ++f) {
+      const auto& t = first.perFrame[f];
+      const double computation = t[1] + t[2] + t[3] + t[4];
+      const auto& m = first.poses[f];
+      std::snprintf(line, sizeof line, "%zu\t%.9f\t%.9f\t%.9f\t%.9f\t%.9f\t%.9f\t%.9f\t%.9f\t%.6f\t%.6f\t%.6f\t%d\t%d\n",
+                    f, t[0], t[1], t[2], t[3], t[4], t[5], computation, computation + t[0] + t[5],
+                    m.data[0].w, m.data[1].w, m.data[2].w, first.tracked[f], first.integrated[f]);
+      log << line;
+    }
+    if (!o.logFile.empty()) {
+      std::ofstream out(o.logFile);
+      out << log.str();
+      if (!out) throw std::runtime_error(o.logFile + ": write failed");
+    } else if (!o.quiet) {
+      std::cout << log.str();
+    }
+
+    std::vector<StampedPose> estimate;
+    for (std::size_t f = 0; f < frames; ++f) estimate.push_back(toStamped(seq->stamp(f), first.poses[f]));
+    if (!o.trajectoryFile.empty()) writeTumTrajectory(o.trajectoryFile, estimate);
+
+    // Metrics: per-pipeline medians over the repeats.
+    nlohmann::ordered_json m;
+    m["schema"] = "kfusion-bench-metrics";
+    m["version"] = kMetricsVersion;
+    m["sequence"] = seq->name();
+    m["input"] = o.input;
+    m["frames"] = frames;
+    std::size_t tracked = 0, integrated = 0;
+    for (std::size_t f = 0; f < frames; ++f) {
+      tracked += first.tracked[f];
+      integrated += first.integrated[f];
+    }
+    m["tracked"] = tracked;
+    m["integrated"] = integrated;
+    m["timer"] = o.timer;
+    m["repeat"] = o.repeat;
+    nlohmann::ordered_json pipes;
+    double computation = 0, total = 0;
+    for (int p = 0; p < 6; ++p) {
+      std::vector<double> v;
+      for (const auto& r : runs) v.push_back(r.pipelines[p]);
+      const double med = median(v);
+      pipes[kPipelines[p]] = med;
+      if (p >= 1 && p <= 4) computation += med;
+      total += med;
+    }
+    m["pipelines"] = pipes;
+    m["computation"] = computation;
+    m["total"] = total;
+    if (!groundTruth.empty()) {
+      const AteResult ate = absoluteTrajectoryError(groundTruth, estimate);
+      m["ate"] = {{"rmse", ate.rmse}, {"mean", ate.mean}, {"median", ate.median}, {"std", ate.std},
+                  {"min", ate.min}, {"max", ate.max}, {"pairs", ate.pairs}};
+      const UnalignedError ue = unalignedError(groundTruth, estimate);
+      m["slambench_error"] = {{"mean", ue.mean}, {"max", ue.max}, {"pairs", ue.pairs}};
+      m["groundtruth"] = gtPath;
+    } else {
+      m["ate"] = nullptr;
+      m["slambench_error"] = nullptr;
+      m["groundtruth"] = nullptr;
+    }
+    m["status"] = "ok";
+    m["parameters"] = {
+        {"compute_size_ratio", cfg.computeSizeRatio},
+        {"volume_resolution", cfg.volumeResolution},
+        {"volume_size", {cfg.volumeSize.x, cfg.volumeSize.y, cfg.volumeSize.z}},
+        {"initial_pose_factor", {cfg.initialPoseFactor.x, cfg.initialPoseFactor.y, cfg.initialPoseFactor.z}},
+        {"mu", cfg.mu},
+        {"icp_threshold", cfg.icpThreshold},
+        {"pyramid", cfg.pyramid},
+        {"integration_rate", cfg.integrationRate},
+        {"tracking_rate", cfg.trackingRate},
+        {"rendering_rate", cfg.renderingRate},
+        {"camera", {cfg.camera.x, flipRows ? -cfg.camera.y : cfg.camera.y,
+                    flipRows ? (seq->height() - 1) - cfg.camera.w : cfg.camera.w, cfg.camera.w}},
+        {"input_size", {cfg.inputSize.x, cfg.inputSize.y}}};
+    m["parameters"]["camera"] = {cfg.camera.x, flipRows ? -cfg.camera.y : cfg.camera.y, cfg.camera.z,
+                                 flipRows ? (seq->height() - 1) - cfg.camera.w : cfg.camera.w};
+    if (o.kernelTimings) {
+      nlohmann::ordered_json k;
+      for (const auto& [name, seconds] : first.kernels) {
+        std::vector<double> v;
+        for (const auto& r : runs) {
+          for (const auto& [n2, s2] : r.kernels) {
+            if (n2 == name) v.push_back(s2);
+          }
+        }
+        k[name] = median(v);
+      }
+      m["kernels"] = k;
+      for (const auto& [name, seconds] : k.items()) {
+        std::fprintf(stderr, "kernel %-22s %10.6f s\n", name.c_str(), seconds.get<double>());
+      }
+    }
+    if (!o.metricsFile.empty()) {
+      std::ofstream out(o.metricsFile);
+      out << m.dump(2) << "\n";
+      if (!out) throw std::runtime_error(o.metricsFile + ": write failed");
+    }
+    std::fprintf(stderr, "kfusion-bench: %zu frames, %zu tracked, computation %.3f s (%.4f s/frame)",
+                 frames, tracked, computation, computation / frames);
+    if (!groundTruth.empty()) std::fprintf(stderr, ", ATE RMSE %.4f m", m["ate"]["rmse"].get<double>());
+    std::fprintf(stderr, "\n");
+  } catch (const std::exception& e) {
+    std::cerr << "kfusion-bench: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
