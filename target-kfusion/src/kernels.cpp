@@ -42,10 +42,11 @@ float interpolate(const Volume& v, float3 pos) {
   const int by = static_cast<int>(std::floor(sy));
   const int bz = static_cast<int>(std::floor(sz));
   const float fx = sx - bx, fy = sy - by, fz = sz - bz;
-  const int x0 = std::max(bx, 0), y0 = std::max(by, 0), z0 = std::max(bz, 0);
-  const int x1 = std::min(bx + 1, static_cast<int>(v.sizeXY.x) - 1);
-  const int y1 = std::min(by + 1, static_cast<int>(v.sizeXY.y) - 1);
-  const int z1 = std::min(bz + 1, static_cast<int>(v.sizeZ) - 1);
+  // Clamp both corners into the volume: gradients and refined hits may step just outside.
+  const int mx = static_cast<int>(v.sizeXY.x) - 1, my = static_cast<int>(v.sizeXY.y) - 1,
+            mz = static_cast<int>(v.sizeZ) - 1;
+  const int x0 = std::clamp(bx, 0, mx), y0 = std::clamp(by, 0, my), z0 = std::clamp(bz, 0, mz);
+  const int x1 = std::clamp(bx + 1, 0, mx), y1 = std::clamp(by + 1, 0, my), z1 = std::clamp(bz + 1, 0, mz);
   const float c00 = voxelValue(v, x0, y0, z0) * (1 - fx) + voxelValue(v, x1, y0, z0) * fx;
   const float c10 = voxelValue(v, x0, y1, z0) * (1 - fx) + voxelValue(v, x1, y1, z0) * fx;
   const float c01 = voxelValue(v, x0, y0, z1) * (1 - fx) + voxelValue(v, x1, y0, z1) * fx;

@@ -28,12 +28,22 @@ void writeText(const fs::path& path, const std::string& text) {
   if (!out) throw std::runtime_error(path.string() + ": write failed");
 }
 
+void flipRows(FrameImages& img, unsigned w, unsigned h) {
+  for (unsigned y = 0; y < h / 2; ++y) {
+    std::swap_ranges(img.depthMetres.begin() + y * w, img.depthMetres.begin() + (y + 1) * w,
+                     img.depthMetres.begin() + (h - 1 - y) * w);
+    std::swap_ranges(img.rgb.pixels.begin() + y * w * 3, img.rgb.pixels.begin() + (y + 1) * w * 3,
+                     img.rgb.pixels.begin() + (h - 1 - y) * w * 3);
+  }
+}
+
 struct Settings {
   std::string sequence, out, format = "icl", noise = "kinect", scene;
   int frames = 0;
   std::uint64_t seed = 1;
   unsigned width = 640, height = 480;
   bool force = false;
+  bool negativeFy = false;
 };
 
 void generate(const Settings& s) {
@@ -83,7 +93,8 @@ void generate(const Settings& s) {
     char buf[256];
     for (int i = 0; i < frames; ++i) {
       const CameraPose pose = sequencePose(info.name, i);
-      const FrameImages img = renderFrame(scene, cam, pose, noise, s.seed, i);
+      FrameImages img = renderFrame(scene, cam, pose, noise, s.seed, i);
+      if (s.negativeFy) flipRows(img, cam.width, cam.height);
       std::snprintf(buf, sizeof buf, "%.6f", i / kFrameRate);
       const std::string stamp = buf;
       std::snprintf(buf, sizeof buf, "%04d.png", i);
@@ -104,14 +115,16 @@ void generate(const Settings& s) {
     if (!gt || (icl && (!depthTxt || !rgbTxt))) throw std::runtime_error(s.out + ": write failed");
 
     const CameraPose first = sequencePose(info.name, 0);
+    const double fyOut = s.negativeFy ? -cam.fy : cam.fy;
+    const double cyOut = s.negativeFy ? (cam.height - 1) - cam.cy : cam.cy;
     const double volumeSize = 5.0;
     char yaml[2048];
     std::snprintf(yaml, sizeof yaml,
                   "# Written by kf-synth. Read by kfusion-bench as its defaults for this folder.\n"
                   "sequence: %s\nframes: %d\nrate_hz: 30\nwidth: %u\nheight: %u\n"
                   "fx: %.6f\nfy: %.6f\ncx: %.6f\ncy: %.6f\n"
-                  "# fy is positive: image rows go down with the camera's y axis (real ICL-NUIM uses "
-                  "fy = -480).\n"
+                  "# fy > 0: image rows go down with the camera's y axis; fy < 0 (--negative-fy, as "
+                  "real ICL-NUIM): rows are stored bottom-up.\n"
                   "depth_scale: 5000      # depth PNG units per metre, 0 = missing\n"
                   "depth_kind: z          # z-depth, not range along the ray\n"
                   "raw_depth_scale: 1000  # .raw depth is in millimetres\n"
@@ -119,7 +132,7 @@ void generate(const Settings& s) {
                   "frame (frame 0 has the identity rotation); poses camera-to-world\n"
                   "noise: %s\nseed: %llu\nscene: %s\n"
                   "kfusion:\n  volume_size: %.3f\n  initial_pose_factor: [%.6f, %.6f, %.6f]\n",
-                  info.name.c_str(), frames, cam.width, cam.height, cam.fx, cam.fy, cam.cx, cam.cy,
+                  info.name.c_str(), frames, cam.width, cam.height, cam.fx, fyOut, cam.cx, cyOut,
                   s.noise.c_str(), static_cast<unsigned long long>(s.seed),
                   fs::absolute(s.scene).lexically_normal().string().c_str(), volumeSize,
                   first.position.x / volumeSize, first.position.y / volumeSize,
@@ -199,6 +212,8 @@ int main(int argc, char** argv) {
   app.add_option("--height", s.height, "image height")->check(CLI::Range(16u, 4096u))->capture_default_str();
   app.add_option("--scene", s.scene, "scene file (JSON)")->capture_default_str();
   app.add_flag("--force", s.force, "replace a non-empty output folder");
+  app.add_flag("--negative-fy", s.negativeFy,
+               "store images bottom-up with fy < 0 and cy mirrored, as real ICL-NUIM does");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

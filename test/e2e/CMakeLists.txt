@@ -9,3 +9,4 @@ endfunction()
 
 kfgi_e2e_test(kf_ate)
 kfgi_e2e_test(kf_synth)
+kfgi_e2e_test(kfusion_bench)

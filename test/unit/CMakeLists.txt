@@ -11,3 +11,7 @@ target_link_libraries(test_ate PRIVATE kfusion_ate)
 kfgi_unit_test(test_synth test_synth.cpp)
 target_link_libraries(test_synth PRIVATE kfusion_synth)
 target_compile_definitions(test_synth PRIVATE KFUSION_DATA_DIR="${CMAKE_SOURCE_DIR}/target-kfusion/data")
+
+kfgi_unit_test(test_kernels test_kernels.cpp)
+target_link_libraries(test_kernels PRIVATE kfusion_core kfusion_kernels kfusion_synth)
+target_compile_definitions(test_kernels PRIVATE KFUSION_DATA_DIR="${CMAKE_SOURCE_DIR}/target-kfusion/data")

@@ -1,0 +1,60 @@
+# kfusion-bench end to end on short kf-synth sequences: outputs, formats, conventions, errors.
+source "$(dirname "$0")/lib.sh"
+S="$KFGI_BIN/kf-synth"; B="$KFGI_BIN/kfusion-bench"
+SMALL=(--frames 24 --width 160 --height 120)
+"$S" --sequence lr-kt1 --out kt1 "${SMALL[@]}" --format both >/dev/null
+"$S" --sequence lr-kt1 --out kt1neg "${SMALL[@]}" --negative-fy >/dev/null
+
+# A folder with camera.yaml just works; 128^3 keeps the test fast.
+"$B" -i kt1 -v 128 -z 8 --log log.txt --trajectory traj.txt --metrics m.json --render render --kernel-timings 2>err.txt
+[ "$(wc -l < log.txt)" -eq 25 ] || fail "log lines: $(wc -l < log.txt)"
+head -1 log.txt | grep -q $'^frame\tacquisition\tpreprocessing\ttracking\tintegration\traycasting\trendering\tcomputation\ttotal\tX\tY\tZ\ttracked\tintegrated$' || fail "log header"
+awk -F'\t' 'NR > 1 && NF != 14 { exit 1 }' log.txt || fail "log columns"
+# The first four frames are integrated, frame 0..3 cannot track (no raycast yet).
+awk -F'\t' 'NR >= 2 && NR <= 5 && $14 != 1 { exit 1 }' log.txt || fail "first frames not integrated"
+get() { grep -oE "\"$1\": [0-9.e+-]+" m.json | head -1 | awk '{print $2}'; }
+[ "$(get version)" = 1 ] || fail "metrics version"
+[ "$(get frames)" = 24 ] || fail "metrics frames"
+tracked=$(get tracked); [ "$tracked" -ge 19 ] || fail "tracked only $tracked of 24"
+rmse=$(get rmse); awk -v r="$rmse" 'BEGIN { exit !(r < 0.02) }' || fail "ATE RMSE $rmse"
+for p in acquisition preprocessing tracking integration raycasting rendering; do
+  grep -q "\"$p\": " m.json || fail "metrics lack $p"
+done
+grep -q '"status": "ok"' m.json || fail status
+grep -q '"raycast": ' m.json || fail "kernel timings"
+[ "$(grep -vc '^#' traj.txt)" -eq 24 ] || fail "trajectory poses"
+# kf-ate on the written trajectory agrees with the metrics.
+"$KFGI_BIN/kf-ate" --json kt1/groundtruth.txt traj.txt | grep -q '"compared_pose_pairs": 24' || fail "kf-ate pairs"
+for k in depth track volume; do [ -s render/${k}_0016.png ] || fail "render/${k}_0016.png"; done
+
+# The same sequence as .raw (depth in mm) tracks the same.
+"$B" -i kt1/lr-kt1.raw -v 128 -q --metrics raw.json 2>/dev/null
+grep -q "\"tracked\": $tracked" raw.json || fail "raw tracked $(grep tracked raw.json) vs $tracked"
+# Stored bottom-up with fy < 0 (real ICL-NUIM's convention): the same trajectory.
+"$B" -i kt1neg -v 128 -q --trajectory neg.txt --metrics neg.json 2>/dev/null
+grep -q "\"tracked\": $tracked" neg.json || fail "negative fy tracked $(grep tracked neg.json)"
+"$KFGI_BIN/kf-ate" traj.txt neg.txt | grep -qE "rmse 0\.000[0-9]+ m" || fail "negative fy trajectory differs"
+# Command-line options win over camera.yaml.
+"$B" -i kt1 -v 128 -q --frames 6 -s 4.0 --metrics s.json 2>/dev/null
+grep -A3 '"volume_size"' s.json | grep -q "4.0" || fail "-s did not override camera.yaml"
+# --repeat gives medians, the same counts.
+"$B" -i kt1 -v 64 -q --frames 6 --repeat 3 --timer cpu --metrics r.json 2>/dev/null
+grep -q '"repeat": 3' r.json && grep -q '"timer": "cpu"' r.json || fail "repeat/timer"
+
+# Bad input: one clear line naming the file and the problem, non-zero exit.
+expect_fail 1 "nowhere: no such file or folder" -- "$B" -i nowhere
+head -c 1000 kt1/lr-kt1.raw > trunc.raw
+expect_fail 1 "trunc.raw: truncated .raw file" -- "$B" -i trunc.raw
+mkdir bad8; cp kt1/depth.txt bad8/; mkdir bad8/depth; for f in kt1/depth/*.png; do cp kt1/rgb/$(basename $f) bad8/depth/; done
+expect_fail 1 "bad8/depth/0000.png: expected a 16-bit greyscale depth PNG, got 8-bit colour" -- "$B" -i bad8
+mkdir corrupt; cp -r kt1/depth kt1/depth.txt corrupt/; head -c 100 kt1/depth/0002.png > corrupt/depth/0002.png
+expect_fail 1 "corrupt/depth/0002.png: corrupt PNG" -- "$B" -i corrupt -v 64 -q
+"$S" --sequence lr-kt1 --out big --frames 2 --width 320 --height 240 --noise none >/dev/null
+mkdir mixed; cp -r kt1/depth kt1/depth.txt mixed/; cp big/depth/0001.png mixed/depth/0001.png
+expect_fail 1 "mixed/depth/0001.png: size 320x240 differs from the first frame's 160x120" -- "$B" -i mixed -v 64 -q
+head -10 kt1/groundtruth.txt > short-gt.txt
+expect_fail 1 "short-gt.txt: ground truth has 7 poses for 24 frames" -- "$B" -i kt1 --groundtruth short-gt.txt -q
+expect_fail 2 "kfusion-bench: .*--nonsense" -- "$B" -i kt1 --nonsense
+expect_fail 2 "-p.*needs 3 values" -- "$B" -i kt1 -p 0.5,0.5
+expect_fail 1 "--frames 99 but the input has only 24 frames" -- "$B" -i kt1 --frames 99
+echo ok
