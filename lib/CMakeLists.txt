@@ -1,1 +1,26 @@
 # The engine: one library per concern. Nothing here knows KinectFusion.
+find_package(SQLite3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+
+# db: the only library that includes SQLite. Migrations are embedded at build time.
+file(GLOB KFGI_MIGRATIONS ${CMAKE_SOURCE_DIR}/mutation-db/migrations/*.sql)
+set(KFGI_MIGRATIONS_H ${CMAKE_CURRENT_BINARY_DIR}/generated/migrations.h)
+add_custom_command(OUTPUT ${KFGI_MIGRATIONS_H}
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR}/mutation-db/migrations -DOUT=${KFGI_MIGRATIONS_H}
+          -P ${CMAKE_SOURCE_DIR}/cmake/EmbedMigrations.cmake
+  DEPENDS ${KFGI_MIGRATIONS} ${CMAKE_SOURCE_DIR}/cmake/EmbedMigrations.cmake)
+add_library(kfgi_db STATIC db/src/db.cpp db/src/index_model.cpp ${KFGI_MIGRATIONS_H})
+target_include_directories(kfgi_db PUBLIC db/include PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(kfgi_db PRIVATE SQLite::SQLite3)
+
+# config: target and search configs (YAML), validated.
+add_library(kfgi_config STATIC config/src/config.cpp)
+target_include_directories(kfgi_config PUBLIC config/include)
+target_link_libraries(kfgi_config PUBLIC kfgi_db PRIVATE yaml-cpp)
+
+# index: the only library that includes Clang headers.
+add_library(kfgi_index STATIC index/src/indexer.cpp)
+target_include_directories(kfgi_index PUBLIC index/include)
+target_link_libraries(kfgi_index PUBLIC kfgi_db kfgi_config PRIVATE kfgi_clang)
+target_compile_definitions(kfgi_index PRIVATE KFGI_CLANG_RESOURCE_DIR="${KFGI_CLANG_RESOURCE_DIR}")

@@ -1,0 +1,12 @@
+# Generates migrations.h: every mutation-db/migrations/NNN_*.sql as a string, in order.
+file(GLOB sql_files ${SRC}/*.sql)
+list(SORT sql_files)
+set(body "")
+set(count 0)
+foreach(f ${sql_files})
+  file(READ ${f} text)
+  string(APPEND body "R\"kfgisql(${text})kfgisql\",\n")
+  math(EXPR count "${count} + 1")
+endforeach()
+file(WRITE ${OUT}.tmp "// Generated from mutation-db/migrations by cmake/EmbedMigrations.cmake.\n#pragma once\n#include <cstddef>\nnamespace kfgi {\ninline const char* const kMigrations[] = {\n${body}};\ninline constexpr std::size_t kMigrationCount = ${count};\n}  // namespace kfgi\n")
+execute_process(COMMAND ${CMAKE_COMMAND} -E copy_if_different ${OUT}.tmp ${OUT})

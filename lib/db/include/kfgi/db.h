@@ -1,0 +1,39 @@
+// The mutation database: one SQLite file per target, schema applied by versioned migrations
+// (mutation-db/migrations, embedded at build time). The only code that includes SQLite.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "kfgi/index_model.h"
+
+struct sqlite3;
+
+namespace kfgi {
+
+class MutationDb {
+ public:
+  // Opens (creating when `create`) and migrates to the newest schema. Throws kfgi::Error
+  // naming the file when it is not a kfgi database or is newer than this build.
+  static MutationDb open(const std::string& path, bool create = true);
+  MutationDb(MutationDb&&) noexcept;
+  MutationDb& operator=(MutationDb&&) noexcept;
+  ~MutationDb();
+
+  int schemaVersion() const;
+  static int latestSchemaVersion();
+  const std::string& path() const { return path_; }
+
+  // Replaces the whole index in one transaction: on any error nothing changes.
+  void replaceIndex(const Index& index);
+  Index loadIndex() const;  // throws when the database holds no index
+  bool hasIndex() const;
+
+ private:
+  MutationDb(sqlite3* db, std::string path);
+  void exec(const std::string& sql) const;
+  sqlite3* db_ = nullptr;
+  std::string path_;
+};
+
+}  // namespace kfgi

@@ -1,0 +1,91 @@
+// The statement index of a target, as kf-index builds it and the mutation database stores it,
+// and the scope rules that say which edits may be made. No SQLite, no Clang here.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+namespace kfgi {
+
+struct SourceFile {
+  int id = 0;
+  std::string path;  // relative to the project root
+  std::string hash;  // contentHash(content)
+  std::string content;
+};
+
+struct Function {
+  int id = 0;
+  int fileId = 0;
+  std::string name, kernel, pipeline, returnType;
+  unsigned bodyBegin = 0, bodyEnd = 0;
+};
+
+struct NameRef {
+  std::string name, type, declKey;
+  bool isLocal = false;
+  bool operator==(const NameRef&) const = default;
+};
+
+struct Statement {
+  std::string id;
+  int fileId = 0, functionId = 0;
+  std::string kind;  // expr decl return break continue if for while do switch compound null other
+  std::string slot;  // stmt cond for_init for_cond for_inc
+  unsigned begin = 0, end = 0;
+  int lineBegin = 0, colBegin = 0, lineEnd = 0, colEnd = 0;
+  std::string text;
+  std::string parentId;
+  unsigned scopeBegin = 0;
+  int nesting = 0, loopDepth = 0;
+  bool inSwitch = false, needsLoop = false, hasReturn = false;
+  std::vector<NameRef> uses, declares;
+};
+
+struct Declaration {
+  int functionId = 0;
+  std::string statementId;  // empty for parameters
+  std::string name, type, declKey;
+  unsigned scopeBegin = 0, visibleFrom = 0, visibleTo = 0;
+};
+
+struct Index {
+  std::string target;
+  std::vector<SourceFile> files;
+  std::vector<Function> functions;
+  std::vector<Statement> statements;  // sorted by (file, begin)
+  std::vector<Declaration> declarations;
+
+  const Statement* findStatement(const std::string& id) const;
+  const Function* findFunction(int id) const;
+  const SourceFile* findFile(int id) const;
+  const SourceFile* findFile(const std::string& path) const;
+  void buildLookup();  // call after filling or changing the vectors
+
+ private:
+  std::unordered_map<std::string, std::size_t> byId_;
+};
+
+// FNV-1a 64-bit of the bytes, as 16 hex digits: the content hash of files and variants.
+std::string contentHash(const std::string& bytes);
+
+// May an edit be made? Each answer comes with the reason when it is no.
+class EditRules {
+ public:
+  explicit EditRules(const Index& index);
+  bool canDelete(const Statement& a, std::string* why = nullptr) const;
+  bool canInsertBefore(const Statement& a, const Statement& b, std::string* why = nullptr) const;
+  bool canReplace(const Statement& a, const Statement& b, std::string* why = nullptr) const;
+
+ private:
+  bool namesVisible(const Statement& a, const Statement& b, std::string* why) const;
+  bool contextFits(const Statement& a, const Statement& b, std::string* why) const;
+  bool declarationsStillNeeded(const Statement& a, const Statement* keeps, std::string* why) const;
+  const Index& index_;
+  std::unordered_map<int, std::vector<const Declaration*>> declsByFunction_;
+  std::unordered_map<int, std::vector<const Statement*>> statementsByFunction_;
+};
+
+}  // namespace kfgi

@@ -1,0 +1,268 @@
+#include "kfgi/db.h"
+
+#include <sqlite3.h>
+
+#include <filesystem>
+#include <utility>
+
+#include "kfgi/error.h"
+#include "migrations.h"  // generated: kMigrations[]
+
+namespace kfgi {
+
+namespace {
+
+class Stmt {
+ public:
+  Stmt(sqlite3* db, const char* sql) : db_(db) {
+    if (sqlite3_prepare_v2(db, sql, -1, &s_, nullptr) != SQLITE_OK) {
+      throw Error(std::string("database: cannot prepare '") + sql + "': " + sqlite3_errmsg(db));
+    }
+  }
+  ~Stmt() { sqlite3_finalize(s_); }
+  Stmt& bind(int i, long long v) {
+    sqlite3_bind_int64(s_, i, v);
+    return *this;
+  }
+  Stmt& bind(int i, const std::string& v) {
+    sqlite3_bind_text(s_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
+    return *this;
+  }
+  Stmt& bindBlob(int i, const std::string& v) {
+    sqlite3_bind_blob(s_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
+    return *this;
+  }
+  Stmt& bindNullable(int i, const std::string& v) {
+    if (v.empty()) sqlite3_bind_null(s_, i);
+    else bind(i, v);
+    return *this;
+  }
+  bool step() {
+    const int rc = sqlite3_step(s_);
+    if (rc == SQLITE_ROW) return true;
+    if (rc == SQLITE_DONE) return false;
+    throw Error(std::string("database: ") + sqlite3_errmsg(db_));
+  }
+  void run() {
+    step();
+    sqlite3_reset(s_);
+    sqlite3_clear_bindings(s_);
+  }
+  long long i64(int c) const { return sqlite3_column_int64(s_, c); }
+  std::string text(int c) const {
+    const auto* p = reinterpret_cast<const char*>(sqlite3_column_text(s_, c));
+    return p ? std::string(p, sqlite3_column_bytes(s_, c)) : std::string();
+  }
+  std::string blob(int c) const {
+    const auto* p = static_cast<const char*>(sqlite3_column_blob(s_, c));
+    return p ? std::string(p, sqlite3_column_bytes(s_, c)) : std::string();
+  }
+
+ private:
+  sqlite3* db_;
+  sqlite3_stmt* s_ = nullptr;
+};
+
+}  // namespace
+
+MutationDb::MutationDb(sqlite3* db, std::string path) : db_(db), path_(std::move(path)) {}
+MutationDb::MutationDb(MutationDb&& o) noexcept : db_(std::exchange(o.db_, nullptr)), path_(std::move(o.path_)) {}
+MutationDb& MutationDb::operator=(MutationDb&& o) noexcept {
+  std::swap(db_, o.db_);
+  std::swap(path_, o.path_);
+  return *this;
+}
+MutationDb::~MutationDb() {
+  if (db_) sqlite3_close(db_);
+}
+
+void MutationDb::exec(const std::string& sql) const {
+  char* err = nullptr;
+  if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
+    std::string msg = err ? err : "unknown error";
+    sqlite3_free(err);
+    throw Error(path_ + ": " + msg);
+  }
+}
+
+int MutationDb::latestSchemaVersion() { return static_cast<int>(kMigrationCount); }
+
+int MutationDb::schemaVersion() const {
+  Stmt s(db_, "PRAGMA user_version");
+  s.step();
+  return static_cast<int>(s.i64(0));
+}
+
+MutationDb MutationDb::open(const std::string& path, bool create) {
+  const bool existed = std::filesystem::exists(path);
+  if (!existed && !create) throw Error(path + ": no such mutation database");
+  sqlite3* raw = nullptr;
+  const int flags = SQLITE_OPEN_READWRITE | (create ? SQLITE_OPEN_CREATE : 0);
+  if (sqlite3_open_v2(path.c_str(), &raw, flags, nullptr) != SQLITE_OK) {
+    const std::string msg = raw ? sqlite3_errmsg(raw) : "out of memory";
+    sqlite3_close(raw);
+    throw Error(path + ": cannot open database: " + msg);
+  }
+  MutationDb db(raw, path);
+  sqlite3_busy_timeout(raw, 10000);
+  try {
+    db.exec("PRAGMA foreign_keys = ON");
+    // Not a database at all, or another application's: refuse before changing anything.
+    Stmt probe(raw, "SELECT count(*) FROM sqlite_master");
+    probe.step();
+    const long long objects = probe.i64(0);
+    int version = db.schemaVersion();
+    if (version == 0 && objects > 0) {
+      throw Error(path + ": not a kfgi mutation database (it has tables but no kfgi schema version)");
+    }
+    if (version > latestSchemaVersion()) {
+      throw Error(path + ": schema version " + std::to_string(version) +
+                  " is newer than this kfgi (" + std::to_string(latestSchemaVersion()) + ")");
+    }
+    for (; version < latestSchemaVersion(); ++version) {
+      db.exec("BEGIN IMMEDIATE");
+      try {
+        db.exec(kMigrations[version]);
+        db.exec("PRAGMA user_version = " + std::to_string(version + 1));
+        db.exec("COMMIT");
+      } catch (...) {
+        db.exec("ROLLBACK");
+        throw;
+      }
+    }
+  } catch (const Error&) {
+    if (!existed) {
+      sqlite3_close(db.db_);
+      db.db_ = nullptr;
+      std::filesystem::remove(path);
+    }
+    throw;
+  } catch (const std::exception& e) {
+    throw Error(path + ": " + e.what());
+  }
+  return db;
+}
+
+bool MutationDb::hasIndex() const {
+  Stmt s(db_, "SELECT count(*) FROM files");
+  s.step();
+  return s.i64(0) > 0;
+}
+
+void MutationDb::replaceIndex(const Index& index) {
+  exec("BEGIN IMMEDIATE");
+  try {
+    exec("DELETE FROM uses; DELETE FROM declares; DELETE FROM declarations; DELETE FROM statements;"
+         " DELETE FROM functions; DELETE FROM files;");
+    Stmt meta(db_, "INSERT OR REPLACE INTO meta(key, value) VALUES (?, ?)");
+    meta.bind(1, std::string("target")).bind(2, index.target).run();
+    Stmt file(db_, "INSERT INTO files(id, path, hash, content, indexed_at) VALUES (?, ?, ?, ?, datetime('now'))");
+    for (const auto& f : index.files) file.bind(1, f.id).bind(2, f.path).bind(3, f.hash).bindBlob(4, f.content).run();
+    Stmt fn(db_, "INSERT INTO functions(id, file_id, name, kernel, pipeline, return_type, body_begin, body_end)"
+                 " VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+    for (const auto& f : index.functions) {
+      fn.bind(1, f.id).bind(2, f.fileId).bind(3, f.name).bind(4, f.kernel).bind(5, f.pipeline)
+          .bind(6, f.returnType).bind(7, f.bodyBegin).bind(8, f.bodyEnd).run();
+    }
+    Stmt st(db_, "INSERT INTO statements(id, file_id, function_id, kind, slot, begin_offset, end_offset,"
+                 " line_begin, col_begin, line_end, col_end, text, parent_id, scope_begin, nesting,"
+                 " loop_depth, in_switch, needs_loop, has_return)"
+                 " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    Stmt use(db_, "INSERT INTO uses(statement_id, name, type, decl_key, is_local) VALUES (?, ?, ?, ?, ?)");
+    Stmt dec(db_, "INSERT INTO declares(statement_id, name, type, decl_key) VALUES (?, ?, ?, ?)");
+    for (const auto& s : index.statements) {
+      st.bind(1, s.id).bind(2, s.fileId).bind(3, s.functionId).bind(4, s.kind).bind(5, s.slot)
+          .bind(6, s.begin).bind(7, s.end).bind(8, s.lineBegin).bind(9, s.colBegin)
+          .bind(10, s.lineEnd).bind(11, s.colEnd).bind(12, s.text).bindNullable(13, s.parentId)
+          .bind(14, s.scopeBegin).bind(15, s.nesting).bind(16, s.loopDepth).bind(17, s.inSwitch)
+          .bind(18, s.needsLoop).bind(19, s.hasReturn).run();
+      for (const auto& u : s.uses) use.bind(1, s.id).bind(2, u.name).bind(3, u.type).bind(4, u.declKey).bind(5, u.isLocal).run();
+      for (const auto& d : s.declares) dec.bind(1, s.id).bind(2, d.name).bind(3, d.type).bind(4, d.declKey).run();
+    }
+    Stmt decl(db_, "INSERT INTO declarations(function_id, statement_id, name, type, decl_key, scope_begin,"
+                   " visible_from, visible_to) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+    for (const auto& d : index.declarations) {
+      decl.bind(1, d.functionId).bindNullable(2, d.statementId).bind(3, d.name).bind(4, d.type)
+          .bind(5, d.declKey).bind(6, d.scopeBegin).bind(7, d.visibleFrom).bind(8, d.visibleTo).run();
+    }
+    exec("COMMIT");
+  } catch (...) {
+    exec("ROLLBACK");
+    throw;
+  }
+}
+
+Index MutationDb::loadIndex() const {
+  if (!hasIndex()) throw Error(path_ + ": holds no index yet (run kf-index first)");
+  Index index;
+  {
+    Stmt s(db_, "SELECT value FROM meta WHERE key = 'target'");
+    if (s.step()) index.target = s.text(0);
+  }
+  {
+    Stmt s(db_, "SELECT id, path, hash, content FROM files ORDER BY id");
+    while (s.step()) index.files.push_back({static_cast<int>(s.i64(0)), s.text(1), s.text(2), s.blob(3)});
+  }
+  {
+    Stmt s(db_, "SELECT id, file_id, name, kernel, pipeline, return_type, body_begin, body_end FROM functions ORDER BY id");
+    while (s.step()) {
+      index.functions.push_back({static_cast<int>(s.i64(0)), static_cast<int>(s.i64(1)), s.text(2), s.text(3),
+                                 s.text(4), s.text(5), static_cast<unsigned>(s.i64(6)), static_cast<unsigned>(s.i64(7))});
+    }
+  }
+  {
+    Stmt s(db_, "SELECT id, file_id, function_id, kind, slot, begin_offset, end_offset, line_begin, col_begin,"
+                " line_end, col_end, text, parent_id, scope_begin, nesting, loop_depth, in_switch, needs_loop,"
+                " has_return FROM statements ORDER BY file_id, begin_offset, end_offset DESC");
+    while (s.step()) {
+      Statement st;
+      st.id = s.text(0);
+      st.fileId = static_cast<int>(s.i64(1));
+      st.functionId = static_cast<int>(s.i64(2));
+      st.kind = s.text(3);
+      st.slot = s.text(4);
+      st.begin = static_cast<unsigned>(s.i64(5));
+      st.end = static_cast<unsigned>(s.i64(6));
+      st.lineBegin = static_cast<int>(s.i64(7));
+      st.colBegin = static_cast<int>(s.i64(8));
+      st.lineEnd = static_cast<int>(s.i64(9));
+      st.colEnd = static_cast<int>(s.i64(10));
+      st.text = s.text(11);
+      st.parentId = s.text(12);
+      st.scopeBegin = static_cast<unsigned>(s.i64(13));
+      st.nesting = static_cast<int>(s.i64(14));
+      st.loopDepth = static_cast<int>(s.i64(15));
+      st.inSwitch = s.i64(16);
+      st.needsLoop = s.i64(17);
+      st.hasReturn = s.i64(18);
+      index.statements.push_back(std::move(st));
+    }
+  }
+  index.buildLookup();
+  {
+    Stmt s(db_, "SELECT statement_id, name, type, decl_key, is_local FROM uses ORDER BY rowid");
+    while (s.step()) {
+      auto* st = const_cast<Statement*>(index.findStatement(s.text(0)));
+      if (st) st->uses.push_back({s.text(1), s.text(2), s.text(3), s.i64(4) != 0});
+    }
+  }
+  {
+    Stmt s(db_, "SELECT statement_id, name, type, decl_key FROM declares ORDER BY rowid");
+    while (s.step()) {
+      auto* st = const_cast<Statement*>(index.findStatement(s.text(0)));
+      if (st) st->declares.push_back({s.text(1), s.text(2), s.text(3), true});
+    }
+  }
+  {
+    Stmt s(db_, "SELECT function_id, statement_id, name, type, decl_key, scope_begin, visible_from, visible_to"
+                " FROM declarations ORDER BY id");
+    while (s.step()) {
+      index.declarations.push_back({static_cast<int>(s.i64(0)), s.text(1), s.text(2), s.text(3), s.text(4),
+                                    static_cast<unsigned>(s.i64(5)), static_cast<unsigned>(s.i64(6)),
+                                    static_cast<unsigned>(s.i64(7))});
+    }
+  }
+  return index;
+}
+
+}  // namespace kfgi

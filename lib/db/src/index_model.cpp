@@ -1,0 +1,178 @@
+#include "kfgi/index_model.h"
+
+#include <algorithm>
+#include <cstdio>
+
+namespace kfgi {
+
+std::string contentHash(const std::string& bytes) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+void Index::buildLookup() {
+  byId_.clear();
+  for (std::size_t i = 0; i < statements.size(); ++i) byId_[statements[i].id] = i;
+}
+
+const Statement* Index::findStatement(const std::string& id) const {
+  auto it = byId_.find(id);
+  return it == byId_.end() ? nullptr : &statements[it->second];
+}
+
+const Function* Index::findFunction(int id) const {
+  for (const auto& f : functions) {
+    if (f.id == id) return &f;
+  }
+  return nullptr;
+}
+
+const SourceFile* Index::findFile(int id) const {
+  for (const auto& f : files) {
+    if (f.id == id) return &f;
+  }
+  return nullptr;
+}
+
+const SourceFile* Index::findFile(const std::string& path) const {
+  for (const auto& f : files) {
+    if (f.path == path) return &f;
+  }
+  return nullptr;
+}
+
+EditRules::EditRules(const Index& index) : index_(index) {
+  for (const auto& d : index.declarations) declsByFunction_[d.functionId].push_back(&d);
+  for (const auto& s : index.statements) statementsByFunction_[s.functionId].push_back(&s);
+}
+
+namespace {
+void say(std::string* why, const std::string& text) {
+  if (why) *why = text;
+}
+}  // namespace
+
+// Every local name B uses must resolve at A's position to a declaration of the same type;
+// names B uses that are global must be the same declaration (one translation unit).
+bool EditRules::namesVisible(const Statement& a, const Statement& b, std::string* why) const {
+  const auto it = declsByFunction_.find(a.functionId);
+  for (const NameRef& use : b.uses) {
+    if (!use.isLocal) {
+      if (a.fileId != b.fileId) {
+        say(why, "'" + use.name + "' is a global of another file");
+        return false;
+      }
+      continue;
+    }
+    const Declaration* found = nullptr;
+    if (it != declsByFunction_.end()) {
+      for (const Declaration* d : it->second) {
+        if (d->name != use.name || a.begin < d->visibleFrom || a.begin >= d->visibleTo) continue;
+        // The innermost visible declaration wins (shadowing).
+        if (!found || d->visibleFrom > found->visibleFrom) found = d;
+      }
+    }
+    if (!found) {
+      say(why, "'" + use.name + "' is not in scope at the target");
+      return false;
+    }
+    if (found->type != use.type) {
+      say(why, "'" + use.name + "' is " + found->type + " at the target, " + use.type + " in the ingredient");
+      return false;
+    }
+  }
+  return true;
+}
+
+bool EditRules::contextFits(const Statement& a, const Statement& b, std::string* why) const {
+  if (a.slot != b.slot) {
+    say(why, "slot " + b.slot + " cannot go into slot " + a.slot);
+    return false;
+  }
+  if (b.needsLoop && a.loopDepth == 0 && !(b.kind == "break" && a.inSwitch)) {
+    say(why, "break/continue outside a loop");
+    return false;
+  }
+  if (b.hasReturn) {
+    const Function* fa = index_.findFunction(a.functionId);
+    const Function* fb = index_.findFunction(b.functionId);
+    if (!fa || !fb || fa->returnType != fb->returnType) {
+      say(why, "return of another type");
+      return false;
+    }
+  }
+  // A declaration inserted into a scope must not redeclare a name of that scope.
+  if (!b.declares.empty()) {
+    const auto it = declsByFunction_.find(a.functionId);
+    if (it != declsByFunction_.end()) {
+      for (const NameRef& n : b.declares) {
+        for (const Declaration* d : it->second) {
+          if (d->scopeBegin == a.scopeBegin && d->name == n.name && d->statementId != a.id) {
+            say(why, "'" + n.name + "' is already declared in that scope");
+            return false;
+          }
+        }
+      }
+    }
+  }
+  return true;
+}
+
+// Deleting or replacing A removes the names it declares; refuse while a later statement of
+// the same scope uses one, unless the replacement declares it again with the same type.
+bool EditRules::declarationsStillNeeded(const Statement& a, const Statement* keeps,
+                                        std::string* why) const {
+  if (a.declares.empty()) return false;
+  const auto it = statementsByFunction_.find(a.functionId);
+  if (it == statementsByFunction_.end()) return false;
+  for (const NameRef& d : a.declares) {
+    if (keeps) {
+      bool kept = false;
+      for (const NameRef& k : keeps->declares) kept |= k.name == d.name && k.type == d.type;
+      if (kept) continue;
+    }
+    for (const Statement* s : it->second) {
+      if (s->begin < a.end) continue;
+      for (const NameRef& u : s->uses) {
+        if (u.declKey == d.declKey) {
+          say(why, "'" + d.name + "' is used later (line " + std::to_string(s->lineBegin) + ")");
+          return true;
+        }
+      }
+    }
+  }
+  return false;
+}
+
+bool EditRules::canDelete(const Statement& a, std::string* why) const {
+  if (a.slot != "stmt") {
+    say(why, "a " + a.slot + " slot can be replaced, not deleted");
+    return false;
+  }
+  return !declarationsStillNeeded(a, nullptr, why);
+}
+
+bool EditRules::canInsertBefore(const Statement& a, const Statement& b, std::string* why) const {
+  if (a.slot != "stmt" || b.slot != "stmt") {
+    say(why, "only statements can be inserted");
+    return false;
+  }
+  return contextFits(a, b, why) && namesVisible(a, b, why);
+}
+
+bool EditRules::canReplace(const Statement& a, const Statement& b, std::string* why) const {
+  if (a.id == b.id) {
+    say(why, "a statement replaced by itself");
+    return false;
+  }
+  if (!contextFits(a, b, why) || !namesVisible(a, b, why)) return false;
+  return !declarationsStillNeeded(a, &b, why);
+}
+
+}  // namespace kfgi

@@ -1,0 +1,32 @@
+// kf-index's engine: a Clang LibTooling pass that indexes every statement of the target's
+// function bodies, with exact byte ranges and scope facts. The only code that includes Clang.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "kfgi/config.h"
+#include "kfgi/index_model.h"
+
+namespace kfgi {
+
+struct IndexOptions {
+  std::vector<std::string> paths;       // files, or folders (= the compile database's files under them)
+  std::string buildDir;                 // holds compile_commands.json; "" = none (flags from extraArgs)
+  std::vector<std::string> extraArgs;   // after `--`
+  std::string projectRoot;              // stored paths are relative to it
+  std::string targetName;
+  std::map<std::string, FunctionRole> functions;  // qualified or simple name -> role
+};
+
+struct IndexReport {
+  Index index;
+  std::vector<std::string> skipped;  // "file:line: what and why", for what could not be indexed
+  int filesIndexed = 0;
+};
+
+// Throws kfgi::Error when no file could be parsed at all, naming the files and the reason.
+IndexReport indexSources(const IndexOptions& options);
+
+}  // namespace kfgi

@@ -1,0 +1,532 @@
+#include "kfgi/indexer.h"
+
+#include <clang/AST/ASTConsumer.h>
+#include <clang/AST/ASTContext.h>
+#include <clang/AST/RecursiveASTVisitor.h>
+#include <clang/Basic/SourceManager.h>
+#include <clang/Frontend/CompilerInstance.h>
+#include <clang/Frontend/FrontendAction.h>
+#include <clang/Lex/Lexer.h>
+#include <clang/Tooling/CompilationDatabase.h>
+#include <clang/Tooling/Tooling.h>
+#include <llvm/Support/raw_ostream.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <sstream>
+
+#include "kfgi/error.h"
+
+namespace fs = std::filesystem;
+using namespace clang;
+
+namespace kfgi {
+
+namespace {
+
+std::string kindOf(const Stmt* s) {
+  if (isa<Expr>(s)) return "expr";
+  if (isa<DeclStmt>(s)) return "decl";
+  if (isa<ReturnStmt>(s)) return "return";
+  if (isa<BreakStmt>(s)) return "break";
+  if (isa<ContinueStmt>(s)) return "continue";
+  if (isa<IfStmt>(s)) return "if";
+  if (isa<ForStmt>(s)) return "for";
+  if (isa<WhileStmt>(s)) return "while";
+  if (isa<DoStmt>(s)) return "do";
+  if (isa<SwitchStmt>(s)) return "switch";
+  if (isa<CompoundStmt>(s)) return "compound";
+  if (isa<NullStmt>(s)) return "null";
+  return "other";
+}
+
+// Does the statement's source range stop before its terminating ';'? (Declarations and null
+// statements include it; expression statements, return, break, continue, do and brace-less
+// bodies ending in one of those do not.)
+bool endsBeforeSemicolon(const Stmt* s) {
+  if (!s) return false;
+  if (isa<Expr>(s) || isa<ReturnStmt>(s) || isa<BreakStmt>(s) || isa<ContinueStmt>(s) ||
+      isa<DoStmt>(s) || isa<GotoStmt>(s)) {
+    return true;
+  }
+  if (const auto* i = dyn_cast<IfStmt>(s)) return endsBeforeSemicolon(i->getElse() ? i->getElse() : i->getThen());
+  if (const auto* f = dyn_cast<ForStmt>(s)) return endsBeforeSemicolon(f->getBody());
+  if (const auto* w = dyn_cast<WhileStmt>(s)) return endsBeforeSemicolon(w->getBody());
+  if (const auto* sw = dyn_cast<SwitchStmt>(s)) return endsBeforeSemicolon(sw->getBody());
+  return false;
+}
+
+std::string collapseSpace(const std::string& t) {
+  std::string out;
+  bool space = false;
+  for (char c : t) {
+    if (c == ' ' || c == '\t' || c == '\n' || c == '\r') {
+      space = !out.empty();
+      continue;
+    }
+    if (space) out += ' ';
+    space = false;
+    out += c;
+  }
+  return out;
+}
+
+// Collects the facts of one statement: names used from outside it, this, break/continue that
+// escape it, returns.
+class FactsVisitor : public RecursiveASTVisitor<FactsVisitor> {
+ public:
+  FactsVisitor(const SourceManager& sm, unsigned begin, unsigned end, FileID file)
+      : sm_(sm), begin_(begin), end_(end), file_(file) {}
+  bool TraverseLambdaExpr(LambdaExpr*) { return true; }  // a lambda's body is its own world
+  bool VisitDeclRefExpr(DeclRefExpr* e) {
+    const ValueDecl* d = e->getDecl();
+    if (!isa<VarDecl>(d) && !isa<FunctionDecl>(d) && !isa<EnumConstantDecl>(d)) return true;
+    const SourceLocation loc = sm_.getSpellingLoc(d->getLocation());
+    const bool inside = sm_.getFileID(loc) == file_ && sm_.getFileOffset(loc) >= begin_ &&
+                        sm_.getFileOffset(loc) < end_;
+    if (inside) return true;
+    NameRef r;
+    r.name = d->getNameAsString();
+    r.type = d->getType().getCanonicalType().getAsString();
+    r.declKey = keyOf(d);
+    const auto* v = dyn_cast<VarDecl>(d);
+    r.isLocal = v && v->isLocalVarDeclOrParm();
+    if (std::find(uses.begin(), uses.end(), r) == uses.end()) uses.push_back(r);
+    return true;
+  }
+  bool VisitCXXThisExpr(CXXThisExpr* e) {
+    NameRef r{"this", e->getType().getCanonicalType().getAsString(), "this", true};
+    if (std::find(uses.begin(), uses.end(), r) == uses.end()) uses.push_back(r);
+    return true;
+  }
+  bool VisitReturnStmt(ReturnStmt*) {
+    hasReturn = true;
+    return true;
+  }
+  std::string keyOf(const Decl* d) const {
+    const SourceLocation loc = sm_.getSpellingLoc(d->getLocation());
+    const auto name = sm_.getFilename(loc);
+    return std::string(name.empty() ? "<builtin>" : fs::path(std::string(name)).filename().string()) + ":" +
+           std::to_string(sm_.getFileOffset(loc));
+  }
+  std::vector<NameRef> uses;
+  bool hasReturn = false;
+
+ private:
+  const SourceManager& sm_;
+  unsigned begin_, end_;
+  FileID file_;
+};
+
+// break/continue in `s` that are not inside a loop (or, for break, a switch) within `s`.
+void escapingJumps(const Stmt* s, bool inLoop, bool inSwitch, bool& needs) {
+  if (!s || needs) return;
+  if (isa<LambdaExpr>(s)) return;
+  if (isa<ContinueStmt>(s) && !inLoop) needs = true;
+  if (isa<BreakStmt>(s) && !inLoop && !inSwitch) needs = true;
+  const bool loop = isa<ForStmt>(s) || isa<WhileStmt>(s) || isa<DoStmt>(s) || isa<CXXForRangeStmt>(s);
+  for (const Stmt* c : s->children()) escapingJumps(c, inLoop || loop, inSwitch || isa<SwitchStmt>(s), needs);
+}
+
+struct Shared {
+  const IndexOptions* options;
+  Index* index;
+  std::vector<std::string>* skipped;
+  std::set<std::string>* seenFiles;
+  int* nextFunctionId;
+};
+
+FunctionRole roleOf(const std::map<std::string, FunctionRole>& map, std::string qualified) {
+  const std::string anon = "(anonymous namespace)::";
+  for (std::size_t p; (p = qualified.find(anon)) != std::string::npos;) qualified.erase(p, anon.size());
+  std::string name = qualified;
+  while (true) {
+    auto it = map.find(name);
+    if (it != map.end()) return it->second;
+    const auto p = name.find("::");
+    if (p == std::string::npos) return {};
+    name = name.substr(p + 2);
+  }
+}
+
+class FileIndexer {
+ public:
+  FileIndexer(ASTContext& ctx, Shared& shared, int fileId, const std::string& relPath)
+      : ctx_(ctx), sm_(ctx.getSourceManager()), shared_(shared), fileId_(fileId), relPath_(relPath) {}
+
+  void function(const FunctionDecl* fd) {
+    const auto* body = dyn_cast_or_null<CompoundStmt>(fd->getBody());
+    if (!body) return;
+    const CharSourceRange bodyRange = fileRange(body->getSourceRange());
+    if (bodyRange.isInvalid()) {
+      skip(fd->getLocation(), "function body inside a macro");
+      return;
+    }
+    Function f;
+    f.id = (*shared_.nextFunctionId)++;
+    f.fileId = fileId_;
+    f.name = fd->getQualifiedNameAsString();
+    const FunctionRole role = roleOf(shared_.options->functions, f.name);
+    f.kernel = role.kernel;
+    f.pipeline = role.pipeline;
+    f.returnType = fd->getReturnType().getCanonicalType().getAsString();
+    f.bodyBegin = offset(bodyRange.getBegin());
+    f.bodyEnd = offset(bodyRange.getEnd());
+    fn_ = &f;
+    signature_ = f.name + " " + fd->getType().getCanonicalType().getAsString();
+    occurrences_.clear();
+    for (const ParmVarDecl* p : fd->parameters()) {
+      if (p->getName().empty()) continue;
+      declare(p, "", f.bodyBegin, f.bodyBegin, f.bodyEnd);
+    }
+    if (const auto* m = dyn_cast<CXXMethodDecl>(fd); m && m->isInstance()) {
+      Declaration d;
+      d.functionId = f.id;
+      d.name = "this";
+      d.type = m->getThisType().getCanonicalType().getAsString();
+      d.declKey = "this";
+      d.scopeBegin = f.bodyBegin;
+      d.visibleFrom = f.bodyBegin;
+      d.visibleTo = f.bodyEnd;
+      shared_.index->declarations.push_back(d);
+    }
+    compound(body, "", 1, 0, false);
+    shared_.index->functions.push_back(f);
+    fn_ = nullptr;
+  }
+
+ private:
+  CharSourceRange fileRange(SourceRange r) const {
+    return Lexer::makeFileCharRange(CharSourceRange::getTokenRange(r), sm_, ctx_.getLangOpts());
+  }
+  unsigned offset(SourceLocation l) const { return sm_.getFileOffset(l); }
+  void skip(SourceLocation l, const std::string& why) {
+    shared_.skipped->push_back(relPath_ + ":" + std::to_string(sm_.getSpellingLineNumber(l)) + ": " + why);
+  }
+
+  void declare(const VarDecl* v, const std::string& statementId, unsigned scopeBegin, unsigned from, unsigned to) {
+    Declaration d;
+    d.functionId = fn_->id;
+    d.statementId = statementId;
+    d.name = v->getNameAsString();
+    d.type = v->getType().getCanonicalType().getAsString();
+    d.declKey = keyOf(v);
+    d.scopeBegin = scopeBegin;
+    d.visibleFrom = from;
+    d.visibleTo = to;
+    shared_.index->declarations.push_back(d);
+  }
+  std::string keyOf(const Decl* d) const {
+    FactsVisitor k(sm_, 0, 0, FileID());
+    return k.keyOf(d);
+  }
+
+  // Records one statement or slot; returns its id ("" when it cannot be indexed).
+  std::string record(const Stmt* s, const std::string& slot, const std::string& parent, unsigned scopeBegin,
+                     int nesting, int loopDepth, bool inSwitch) {
+    CharSourceRange r = fileRange(s->getSourceRange());
+    if (r.isInvalid() || sm_.getFileID(r.getBegin()) != sm_.getMainFileID()) {
+      skip(s->getBeginLoc(), "statement begins or ends inside a macro");
+      return "";
+    }
+    unsigned b = offset(r.getBegin()), e = offset(r.getEnd());
+    if (slot == "stmt" && endsBeforeSemicolon(s)) {
+      const SourceLocation after = Lexer::findLocationAfterToken(r.getEnd().getLocWithOffset(-1), tok::semi, sm_,
+                                                                 ctx_.getLangOpts(), false);
+      if (after.isInvalid()) {
+        // The ';' may follow the last token directly; scan the raw text.
+        const StringRef buf = sm_.getBufferData(sm_.getMainFileID());
+        std::size_t p = e;
+        while (p < buf.size() && (buf[p] == ' ' || buf[p] == '\t' || buf[p] == '\n' || buf[p] == '\r')) ++p;
+        if (p < buf.size() && buf[p] == ';') {
+          e = static_cast<unsigned>(p + 1);
+        } else {
+          skip(s->getBeginLoc(), "no ';' found after the statement (macro?)");
+          return "";
+        }
+      } else {
+        e = offset(after);
+      }
+    }
+    const StringRef buf = sm_.getBufferData(sm_.getMainFileID());
+    std::string text = buf.substr(b, e - b).str();
+    if (slot == "for_init" && !text.empty() && text.back() == ';') {
+      text.pop_back();
+      --e;
+    }
+    Statement st;
+    st.fileId = fileId_;
+    st.functionId = fn_->id;
+    st.kind = kindOf(s);
+    st.slot = slot;
+    st.begin = b;
+    st.end = e;
+    const SourceLocation fileStart = sm_.getLocForStartOfFile(sm_.getMainFileID());
+    st.lineBegin = sm_.getLineNumber(sm_.getMainFileID(), b);
+    st.colBegin = sm_.getColumnNumber(sm_.getMainFileID(), b);
+    st.lineEnd = sm_.getLineNumber(sm_.getMainFileID(), e > b ? e - 1 : e);
+    st.colEnd = sm_.getColumnNumber(sm_.getMainFileID(), e > b ? e - 1 : e) + 1;
+    (void)fileStart;
+    st.text = text;
+    st.parentId = parent;
+    st.scopeBegin = scopeBegin;
+    st.nesting = nesting;
+    st.loopDepth = loopDepth;
+    st.inSwitch = inSwitch;
+    FactsVisitor facts(sm_, b, e, sm_.getMainFileID());
+    facts.TraverseStmt(const_cast<Stmt*>(s));
+    st.uses = facts.uses;
+    st.hasReturn = facts.hasReturn;
+    bool needs = false;
+    escapingJumps(s, false, false, needs);
+    st.needsLoop = needs;
+    if (const auto* ds = dyn_cast<DeclStmt>(s)) {
+      for (const Decl* d : ds->decls()) {
+        if (const auto* v = dyn_cast<VarDecl>(d)) {
+          st.declares.push_back({v->getNameAsString(), v->getType().getCanonicalType().getAsString(), keyOf(v), true});
+        }
+      }
+    }
+    // Stable id: file, function, slot, text, and which occurrence of that text in the function.
+    const std::string norm = collapseSpace(text);
+    const std::string key = relPath_ + "\n" + signature_ + "\n" + slot + "\n" + norm;
+    const int occurrence = occurrences_[key]++;
+    std::string id = "s" + contentHash(key + "\n" + std::to_string(occurrence)).substr(0, 12);
+    st.id = id;
+    shared_.index->statements.push_back(std::move(st));
+    return id;
+  }
+
+  void compound(const CompoundStmt* c, const std::string& parent, int nesting, int loopDepth, bool inSwitch) {
+    const CharSourceRange r = fileRange(c->getSourceRange());
+    if (r.isInvalid()) return;
+    const unsigned scopeBegin = offset(r.getBegin()), scopeEnd = offset(r.getEnd());
+    for (const Stmt* child : c->body()) {
+      if (isa<CaseStmt>(child) || isa<DefaultStmt>(child) || isa<LabelStmt>(child)) {
+        // Deleting a statement that carries a label would delete the label: index what it labels.
+        const Stmt* sub = child;
+        while (isa<SwitchCase>(sub) || isa<LabelStmt>(sub)) {
+          sub = isa<SwitchCase>(sub) ? cast<SwitchCase>(sub)->getSubStmt() : cast<LabelStmt>(sub)->getSubStmt();
+        }
+        nested(sub, parent, scopeBegin, nesting, loopDepth, inSwitch);
+        continue;
+      }
+      const std::string id = record(child, "stmt", parent, scopeBegin, nesting, loopDepth, inSwitch);
+      if (const auto* ds = dyn_cast<DeclStmt>(child); ds && !id.empty()) {
+        const unsigned declEnd = shared_.index->statements.back().end;
+        for (const Decl* d : ds->decls()) {
+          if (const auto* v = dyn_cast<VarDecl>(d)) declare(v, id, scopeBegin, declEnd, scopeEnd);
+        }
+      }
+      structure(child, id.empty() ? parent : id, scopeBegin, nesting, loopDepth, inSwitch);
+    }
+  }
+
+  // A sub-statement that is not a compound child: not indexed itself, but searched inside.
+  void nested(const Stmt* s, const std::string& parent, unsigned scopeBegin, int nesting, int loopDepth, bool inSwitch) {
+    if (!s) return;
+    if (const auto* c = dyn_cast<CompoundStmt>(s)) {
+      compound(c, parent, nesting + 1, loopDepth, inSwitch);
+      return;
+    }
+    structure(s, parent, scopeBegin, nesting, loopDepth, inSwitch);
+  }
+
+  void structure(const Stmt* s, const std::string& id, unsigned scopeBegin, int nesting, int loopDepth, bool inSwitch) {
+    if (const auto* i = dyn_cast<IfStmt>(s)) {
+      if (!i->getConditionVariable() && !i->getInit() && !i->isConsteval() && i->getCond()) {
+        record(i->getCond(), "cond", id, scopeBegin, nesting, loopDepth, inSwitch);
+      }
+      nested(i->getThen(), id, scopeBegin, nesting, loopDepth, inSwitch);
+      nested(i->getElse(), id, scopeBegin, nesting, loopDepth, inSwitch);
+    } else if (const auto* f = dyn_cast<ForStmt>(s)) {
+      const CharSourceRange fr = fileRange(f->getSourceRange());
+      const unsigned forBegin = fr.isValid() ? offset(fr.getBegin()) : scopeBegin;
+      const unsigned forEnd = fr.isValid() ? offset(fr.getEnd()) : scopeBegin;
+      if (f->getInit()) {
+        const std::string initId = record(f->getInit(), "for_init", id, forBegin, nesting, loopDepth, inSwitch);
+        if (const auto* ds = dyn_cast<DeclStmt>(f->getInit()); ds && !initId.empty()) {
+          const unsigned initEnd = shared_.index->statements.back().end;
+          for (const Decl* d : ds->decls()) {
+            if (const auto* v = dyn_cast<VarDecl>(d)) declare(v, initId, forBegin, initEnd, forEnd);
+          }
+        }
+      }
+      if (f->getCond() && !f->getConditionVariable()) record(f->getCond(), "for_cond", id, forBegin, nesting, loopDepth, inSwitch);
+      if (f->getInc()) record(f->getInc(), "for_inc", id, forBegin, nesting, loopDepth, inSwitch);
+      nested(f->getBody(), id, scopeBegin, nesting, loopDepth + 1, inSwitch);
+    } else if (const auto* w = dyn_cast<WhileStmt>(s)) {
+      if (!w->getConditionVariable()) record(w->getCond(), "cond", id, scopeBegin, nesting, loopDepth, inSwitch);
+      nested(w->getBody(), id, scopeBegin, nesting, loopDepth + 1, inSwitch);
+    } else if (const auto* d = dyn_cast<DoStmt>(s)) {
+      nested(d->getBody(), id, scopeBegin, nesting, loopDepth + 1, inSwitch);
+      record(d->getCond(), "cond", id, scopeBegin, nesting, loopDepth, inSwitch);
+    } else if (const auto* sw = dyn_cast<SwitchStmt>(s)) {
+      nested(sw->getBody(), id, scopeBegin, nesting, loopDepth, true);
+    } else if (const auto* c = dyn_cast<CompoundStmt>(s)) {
+      compound(c, id, nesting + 1, loopDepth, inSwitch);
+    } else if (const auto* r = dyn_cast<CXXForRangeStmt>(s)) {
+      nested(r->getBody(), id, scopeBegin, nesting, loopDepth + 1, inSwitch);
+    }
+  }
+
+  ASTContext& ctx_;
+  const SourceManager& sm_;
+  Shared& shared_;
+  int fileId_;
+  std::string relPath_;
+  Function* fn_ = nullptr;
+  std::string signature_;
+  std::map<std::string, int> occurrences_;
+};
+
+class Visitor : public RecursiveASTVisitor<Visitor> {
+ public:
+  Visitor(FileIndexer& fi, const SourceManager& sm) : fi_(fi), sm_(sm) {}
+  bool VisitFunctionDecl(FunctionDecl* fd) {
+    if (!fd->doesThisDeclarationHaveABody() || fd->isDependentContext() || fd->isImplicit()) return true;
+    if (!sm_.isInMainFile(sm_.getExpansionLoc(fd->getLocation()))) return true;
+    fi_.function(fd);
+    return true;
+  }
+  bool TraverseLambdaExpr(LambdaExpr*) { return true; }
+
+ private:
+  FileIndexer& fi_;
+  const SourceManager& sm_;
+};
+
+class Consumer : public ASTConsumer {
+ public:
+  explicit Consumer(Shared& shared) : shared_(shared) {}
+  void HandleTranslationUnit(ASTContext& ctx) override {
+    const SourceManager& sm = ctx.getSourceManager();
+    const auto entry = sm.getFileEntryRefForID(sm.getMainFileID());
+    if (!entry) return;
+    const std::string abs = fs::weakly_canonical(std::string(entry->getName())).string();
+    std::string rel = fs::path(abs).lexically_relative(shared_.options->projectRoot).string();
+    if (rel.empty() || rel.rfind("..", 0) == 0) rel = abs;
+    if (!shared_.seenFiles->insert(rel).second) return;
+    if (ctx.getDiagnostics().hasErrorOccurred()) {
+      shared_.skipped->push_back(rel + ": does not compile; not indexed");
+      return;
+    }
+    SourceFile f;
+    f.id = static_cast<int>(shared_.index->files.size()) + 1;
+    f.path = rel;
+    f.content = sm.getBufferData(sm.getMainFileID()).str();
+    f.hash = contentHash(f.content);
+    shared_.index->files.push_back(f);
+    FileIndexer fi(ctx, shared_, f.id, rel);
+    Visitor v(fi, sm);
+    v.TraverseDecl(ctx.getTranslationUnitDecl());
+  }
+
+ private:
+  Shared& shared_;
+};
+
+class Action : public ASTFrontendAction {
+ public:
+  explicit Action(Shared& shared) : shared_(shared) {}
+  std::unique_ptr<ASTConsumer> CreateASTConsumer(CompilerInstance&, StringRef) override {
+    return std::make_unique<Consumer>(shared_);
+  }
+
+ private:
+  Shared& shared_;
+};
+
+class Factory : public tooling::FrontendActionFactory {
+ public:
+  explicit Factory(Shared& shared) : shared_(shared) {}
+  std::unique_ptr<FrontendAction> create() override { return std::make_unique<Action>(shared_); }
+
+ private:
+  Shared& shared_;
+};
+
+}  // namespace
+
+IndexReport indexSources(const IndexOptions& o) {
+  IndexReport report;
+  report.index.target = o.targetName;
+  std::unique_ptr<tooling::CompilationDatabase> cdb;
+  std::string err;
+  if (!o.buildDir.empty()) {
+    cdb = tooling::CompilationDatabase::loadFromDirectory(o.buildDir, err);
+    if (!cdb) throw Error(o.buildDir + ": no compile_commands.json (" + err + ")");
+  } else {
+    std::vector<std::string> args = {"-std=c++20"};
+    args.insert(args.end(), o.extraArgs.begin(), o.extraArgs.end());
+    cdb = std::make_unique<tooling::FixedCompilationDatabase>(".", args);
+  }
+  // Folders mean the files of the compile database under them.
+  std::vector<std::string> files;
+  for (const auto& p : o.paths) {
+    if (fs::is_directory(p)) {
+      const std::string dir = fs::weakly_canonical(p).string() + "/";
+      for (const auto& f : cdb->getAllFiles()) {
+        if (fs::weakly_canonical(f).string().rfind(dir, 0) == 0) files.push_back(fs::weakly_canonical(f).string());
+      }
+    } else if (fs::exists(p)) {
+      files.push_back(fs::weakly_canonical(p).string());
+    } else {
+      throw Error(p + ": no such file or folder");
+    }
+  }
+  std::sort(files.begin(), files.end());
+  files.erase(std::unique(files.begin(), files.end()), files.end());
+  if (files.empty()) throw Error("nothing to index (no source files under the given paths in the compile database)");
+
+  tooling::ClangTool tool(*cdb, files);
+  tool.appendArgumentsAdjuster([](const tooling::CommandLineArguments& args, StringRef) {
+    tooling::CommandLineArguments out;
+    for (const auto& a : args) {
+      // g++-only flags clang rejects.
+      if (a.rfind("-fconcepts-diagnostics-depth", 0) == 0 || a == "-fno-fat-lto-objects") continue;
+      out.push_back(a);
+    }
+    return out;
+  });
+  std::vector<std::string> extra = {"-resource-dir=" KFGI_CLANG_RESOURCE_DIR, "-Wno-unknown-warning-option"};
+  if (!o.buildDir.empty()) extra.insert(extra.end(), o.extraArgs.begin(), o.extraArgs.end());
+  tool.appendArgumentsAdjuster(tooling::getInsertArgumentAdjuster(extra, tooling::ArgumentInsertPosition::END));
+  // Diagnostics of the files we index are the user's business, not ours: keep them quiet.
+  IgnoringDiagConsumer quiet;
+  tool.setDiagnosticConsumer(&quiet);
+  std::set<std::string> seen;
+  int nextFunctionId = 1;
+  Shared shared{&o, &report.index, &report.skipped, &seen, &nextFunctionId};
+  Factory factory(shared);
+  tool.run(&factory);
+  for (const auto& f : files) {
+    const std::string rel = fs::path(f).lexically_relative(o.projectRoot).string();
+    if (!seen.count(rel) && !seen.count(f)) report.skipped.push_back(rel + ": could not be parsed; not indexed");
+  }
+  report.filesIndexed = static_cast<int>(report.index.files.size());
+  if (report.index.files.empty()) {
+    std::string why;
+    for (const auto& s : report.skipped) why += "\n  " + s;
+    throw Error("no file could be indexed:" + why);
+  }
+  std::sort(report.index.statements.begin(), report.index.statements.end(), [](const Statement& a, const Statement& b) {
+    if (a.fileId != b.fileId) return a.fileId < b.fileId;
+    if (a.begin != b.begin) return a.begin < b.begin;
+    return a.end > b.end;
+  });
+  // Ids must be unique; a clash (same text, same function, same occurrence) cannot happen,
+  // but two functions with one qualified name (overloads) could: number them.
+  std::map<std::string, int> ids;
+  for (auto& s : report.index.statements) {
+    const int n = ids[s.id]++;
+    if (n > 0) s.id += "-" + std::to_string(n);
+  }
+  report.index.buildLookup();
+  return report;
+}
+
+}  // namespace kfgi

@@ -1,0 +1,153 @@
+// kf-index: index the statements of a target into its mutation database (clang-tidy's shape:
+// kf-index PATH... [-p BUILD_DIR] [-- EXTRA FLAGS]).
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "kfgi/config.h"
+#include "kfgi/db.h"
+#include "kfgi/error.h"
+#include "kfgi/indexer.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+void printStats(const kfgi::Index& index) {
+  std::map<std::string, int> byKind, byKernel, byPipeline;
+  std::map<int, const kfgi::Function*> fns;
+  for (const auto& f : index.functions) fns[f.id] = &f;
+  for (const auto& s : index.statements) {
+    byKind[s.slot == "stmt" ? s.kind : s.slot]++;
+    const kfgi::Function* f = fns[s.functionId];
+    byKernel[f && !f->kernel.empty() ? f->kernel : "(none)"]++;
+    byPipeline[f && !f->pipeline.empty() ? f->pipeline : "(none)"]++;
+  }
+  std::printf("statements: %zu in %zu functions of %zu files\n", index.statements.size(),
+              index.functions.size(), index.files.size());
+  auto table = [](const char* title, const std::map<std::string, int>& m) {
+    std::printf("\nper %s:\n", title);
+    for (const auto& [k, n] : m) std::printf("  %-24s %6d\n", k.c_str(), n);
+  };
+  table("kind", byKind);
+  table("kernel", byKernel);
+  table("pipeline", byPipeline);
+}
+
+nlohmann::ordered_json dump(const kfgi::Index& index) {
+  using nlohmann::ordered_json;
+  ordered_json j;
+  j["target"] = index.target;
+  j["files"] = ordered_json::array();
+  for (const auto& f : index.files) j["files"].push_back({{"id", f.id}, {"path", f.path}, {"hash", f.hash}});
+  j["functions"] = ordered_json::array();
+  for (const auto& f : index.functions) {
+    j["functions"].push_back({{"id", f.id}, {"file", f.fileId}, {"name", f.name}, {"kernel", f.kernel},
+                              {"pipeline", f.pipeline}, {"return_type", f.returnType}});
+  }
+  auto names = [](const std::vector<kfgi::NameRef>& v) {
+    ordered_json a = ordered_json::array();
+    for (const auto& n : v) a.push_back({{"name", n.name}, {"type", n.type}, {"decl", n.declKey}, {"local", n.isLocal}});
+    return a;
+  };
+  j["statements"] = ordered_json::array();
+  for (const auto& s : index.statements) {
+    j["statements"].push_back({{"id", s.id}, {"function", s.functionId}, {"kind", s.kind}, {"slot", s.slot},
+                               {"range", {s.begin, s.end}}, {"lines", {s.lineBegin, s.colBegin, s.lineEnd, s.colEnd}},
+                               {"text", s.text}, {"parent", s.parentId}, {"nesting", s.nesting},
+                               {"loop_depth", s.loopDepth}, {"declares", names(s.declares)}, {"uses", names(s.uses)}});
+  }
+  return j;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Everything after `--` goes to the compiler, as with clang-tidy.
+  std::vector<std::string> extra;
+  int ownArgc = argc;
+  for (int i = 1; i < argc; ++i) {
+    if (std::string(argv[i]) == "--") {
+      extra.assign(argv + i + 1, argv + argc);
+      ownArgc = i;
+      break;
+    }
+  }
+  CLI::App app{
+      "kf-index: index every statement of a target's function bodies into its mutation database\n"
+      "(SQLite) with Clang: byte ranges, kinds, kernel and pipeline, scope and types of names.\n"
+      "PATHs are files or folders (a folder means the files of the compile database under it);\n"
+      "with none, the config's files. Flags come from compile_commands.json; `-- FLAGS` adds more."};
+  std::vector<std::string> paths;
+  std::string buildDir, dbPath, configPath;
+  bool stats = false, dumpJson = false;
+  app.add_option("PATH", paths, "files or folders to index");
+  app.add_option("-p", buildDir, "folder with compile_commands.json (default: build/ of the project)");
+  app.add_option("--db", dbPath, "mutation database (default: mutation-db/<target>.sqlite)");
+  app.add_option("--config", configPath, "target config (default: configs/kfusion.yaml when present)");
+  app.add_flag("--stats", stats, "print counts per kind, kernel and pipeline");
+  app.add_flag("--dump", dumpJson, "print the index as JSON");
+  try {
+    app.parse(ownArgc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "kf-index: " << e.what() << " (see kf-index --help)\n";
+    return 2;
+  }
+  try {
+    kfgi::TargetConfig cfg;
+    if (configPath.empty() && fs::exists("configs/kfusion.yaml")) configPath = "configs/kfusion.yaml";
+    if (!configPath.empty()) {
+      cfg = kfgi::loadTargetConfig(configPath);
+    } else {
+      cfg.name = "target";
+      cfg.root = fs::current_path().string();
+    }
+    if (dbPath.empty()) dbPath = (fs::path(cfg.root) / "mutation-db" / (cfg.name + ".sqlite")).string();
+    const bool onlyRead = paths.empty() && (stats || dumpJson);
+    if (!onlyRead) {
+      if (paths.empty()) {
+        if (cfg.files.empty()) throw kfgi::Error("no PATH given and no config with index.files");
+        for (const auto& f : cfg.files) paths.push_back((fs::path(cfg.root) / f).string());
+      }
+      kfgi::IndexOptions o;
+      o.paths = paths;
+      o.extraArgs = extra;
+      o.projectRoot = cfg.root;
+      o.targetName = cfg.name;
+      o.functions = cfg.functions;
+      if (buildDir.empty()) {
+        const fs::path def = fs::path(cfg.root) / "build";
+        if (fs::exists(def / "compile_commands.json")) o.buildDir = def.string();
+      } else {
+        o.buildDir = buildDir;
+      }
+      const auto t0 = std::chrono::steady_clock::now();
+      const kfgi::IndexReport report = kfgi::indexSources(o);
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      for (const auto& s : report.skipped) std::cerr << "kf-index: skipped " << s << "\n";
+      fs::create_directories(fs::absolute(dbPath).parent_path());
+      kfgi::MutationDb db = kfgi::MutationDb::open(dbPath);
+      db.replaceIndex(report.index);
+      std::fprintf(stderr, "kf-index: %d file(s), %zu functions, %zu statements in %.2f s -> %s\n",
+                   report.filesIndexed, report.index.functions.size(), report.index.statements.size(),
+                   seconds, dbPath.c_str());
+      if (stats) printStats(report.index);
+      if (dumpJson) std::cout << dump(report.index).dump(1) << "\n";
+      return 0;
+    }
+    kfgi::MutationDb db = kfgi::MutationDb::open(dbPath, false);
+    const kfgi::Index index = db.loadIndex();
+    if (stats) printStats(index);
+    if (dumpJson) std::cout << dump(index).dump(1) << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "kf-index: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
