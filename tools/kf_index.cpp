@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
   app.add_option("--db", dbPath, "mutation database (default: mutation-db/<target>.sqlite)");
   app.add_option("--config", configPath, "target config (default: configs/kfusion.yaml when present)");
   app.add_flag("--stats", stats, "print counts per kind, kernel and pipeline");
-  app.add_flag("--dump", dumpJson, "print the index as JSON");
+  app.add_flag("--dump", dumpJson, "print the index as JSON (alone: of the existing database)");
   try {
     app.parse(ownArgc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -101,6 +101,7 @@ int main(int argc, char** argv) {
   }
   try {
     kfgi::TargetConfig cfg;
+    const bool configGiven = !configPath.empty();
     if (configPath.empty() && fs::exists("configs/kfusion.yaml")) configPath = "configs/kfusion.yaml";
     if (!configPath.empty()) {
       cfg = kfgi::loadTargetConfig(configPath);
@@ -109,7 +110,8 @@ int main(int argc, char** argv) {
       cfg.root = fs::current_path().string();
     }
     if (dbPath.empty()) dbPath = (fs::path(cfg.root) / "mutation-db" / (cfg.name + ".sqlite")).string();
-    const bool onlyRead = paths.empty() && (stats || dumpJson);
+    // `kf-index --stats` / `--dump` alone read the database; with PATHs or --config they index first.
+    const bool onlyRead = paths.empty() && !configGiven && (stats || dumpJson);
     if (!onlyRead) {
       if (paths.empty()) {
         if (cfg.files.empty()) throw kfgi::Error("no PATH given and no config with index.files");

@@ -15,3 +15,8 @@ target_compile_definitions(test_synth PRIVATE KFUSION_DATA_DIR="${CMAKE_SOURCE_D
 kfgi_unit_test(test_kernels test_kernels.cpp)
 target_link_libraries(test_kernels PRIVATE kfusion_core kfusion_kernels kfusion_synth)
 target_compile_definitions(test_kernels PRIVATE KFUSION_DATA_DIR="${CMAKE_SOURCE_DIR}/target-kfusion/data")
+
+find_package(SQLite3 REQUIRED)
+kfgi_unit_test(test_index test_index.cpp)
+target_link_libraries(test_index PRIVATE kfgi_index kfgi_db SQLite::SQLite3)
+target_compile_definitions(test_index PRIVATE KFGI_SRC="${CMAKE_SOURCE_DIR}")

@@ -59,6 +59,20 @@ bool endsBeforeSemicolon(const Stmt* s) {
   return false;
 }
 
+// Canonical type spelling, with the folder dropped from "(lambda at /abs/dir/file.cpp:3:4)" so
+// that the index does not depend on where the checkout lives.
+std::string typeName(QualType t) {
+  std::string s = t.getCanonicalType().getAsString();
+  const std::string marker = "(lambda at ";
+  for (std::size_t p = s.find(marker); p != std::string::npos; p = s.find(marker, p + 1)) {
+    const std::size_t start = p + marker.size();
+    const std::size_t close = s.find(')', start);
+    const std::size_t slash = s.rfind('/', close);
+    if (slash != std::string::npos && slash >= start) s.erase(start, slash + 1 - start);
+  }
+  return s;
+}
+
 std::string collapseSpace(const std::string& t) {
   std::string out;
   bool space = false;
@@ -90,7 +104,7 @@ class FactsVisitor : public RecursiveASTVisitor<FactsVisitor> {
     if (inside) return true;
     NameRef r;
     r.name = d->getNameAsString();
-    r.type = d->getType().getCanonicalType().getAsString();
+    r.type = typeName(d->getType());
     r.declKey = keyOf(d);
     const auto* v = dyn_cast<VarDecl>(d);
     r.isLocal = v && v->isLocalVarDeclOrParm();
@@ -98,7 +112,7 @@ class FactsVisitor : public RecursiveASTVisitor<FactsVisitor> {
     return true;
   }
   bool VisitCXXThisExpr(CXXThisExpr* e) {
-    NameRef r{"this", e->getType().getCanonicalType().getAsString(), "this", true};
+    NameRef r{"this", typeName(e->getType()), "this", true};
     if (std::find(uses.begin(), uses.end(), r) == uses.end()) uses.push_back(r);
     return true;
   }
@@ -172,11 +186,11 @@ class FileIndexer {
     const FunctionRole role = roleOf(shared_.options->functions, f.name);
     f.kernel = role.kernel;
     f.pipeline = role.pipeline;
-    f.returnType = fd->getReturnType().getCanonicalType().getAsString();
+    f.returnType = typeName(fd->getReturnType());
     f.bodyBegin = offset(bodyRange.getBegin());
     f.bodyEnd = offset(bodyRange.getEnd());
     fn_ = &f;
-    signature_ = f.name + " " + fd->getType().getCanonicalType().getAsString();
+    signature_ = f.name + " " + typeName(fd->getType());
     occurrences_.clear();
     for (const ParmVarDecl* p : fd->parameters()) {
       if (p->getName().empty()) continue;
@@ -186,7 +200,7 @@ class FileIndexer {
       Declaration d;
       d.functionId = f.id;
       d.name = "this";
-      d.type = m->getThisType().getCanonicalType().getAsString();
+      d.type = typeName(m->getThisType());
       d.declKey = "this";
       d.scopeBegin = f.bodyBegin;
       d.visibleFrom = f.bodyBegin;
@@ -212,7 +226,7 @@ class FileIndexer {
     d.functionId = fn_->id;
     d.statementId = statementId;
     d.name = v->getNameAsString();
-    d.type = v->getType().getCanonicalType().getAsString();
+    d.type = typeName(v->getType());
     d.declKey = keyOf(v);
     d.scopeBegin = scopeBegin;
     d.visibleFrom = from;
@@ -286,7 +300,7 @@ class FileIndexer {
     if (const auto* ds = dyn_cast<DeclStmt>(s)) {
       for (const Decl* d : ds->decls()) {
         if (const auto* v = dyn_cast<VarDecl>(d)) {
-          st.declares.push_back({v->getNameAsString(), v->getType().getCanonicalType().getAsString(), keyOf(v), true});
+          st.declares.push_back({v->getNameAsString(), typeName(v->getType()), keyOf(v), true});
         }
       }
     }

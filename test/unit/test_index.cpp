@@ -1,0 +1,140 @@
+#include <gtest/gtest.h>
+
+#include <sqlite3.h>
+
+#include <filesystem>
+
+#include "kfgi/db.h"
+#include "kfgi/error.h"
+#include "kfgi/indexer.h"
+
+namespace fs = std::filesystem;
+using namespace kfgi;
+
+namespace {
+
+const Index& sampleIndex() {
+  static const Index index = [] {
+    IndexOptions o;
+    o.paths = {KFGI_SRC "/test/data/index/sample.cpp"};
+    o.projectRoot = KFGI_SRC;
+    o.targetName = "sample";
+    o.functions["sum"] = {"sum", "compute"};
+    IndexReport r = indexSources(o);
+    return r.index;
+  }();
+  return index;
+}
+
+const Statement& byText(const std::string& text, const std::string& slot = "stmt") {
+  for (const auto& s : sampleIndex().statements) {
+    if (s.text == text && s.slot == slot) return s;
+  }
+  throw std::runtime_error("no statement '" + text + "'");
+}
+
+}  // namespace
+
+TEST(Indexer, RangesAreExactAndIncludeTheSemicolon) {
+  const Index& index = sampleIndex();
+  ASSERT_EQ(index.files.size(), 1u);
+  const std::string& src = index.files[0].content;
+  for (const auto& s : index.statements) {
+    EXPECT_EQ(src.substr(s.begin, s.end - s.begin), s.text) << s.id;
+    if (s.slot == "stmt" && s.kind != "if" && s.kind != "for" && s.kind != "while" && s.kind != "switch" &&
+        s.kind != "do") {
+      EXPECT_EQ(s.text.back(), ';') << s.text;
+    }
+  }
+  EXPECT_EQ(byText("do {\n    --k;\n  } while (k > 0);").kind, "do");
+  EXPECT_EQ(byText("i < n", "for_cond").loopDepth, 0);
+  EXPECT_EQ(byText("s += values[i];").loopDepth, 1);
+  const Function* f = index.findFunction(byText("int s = 0;").functionId);
+  ASSERT_NE(f, nullptr);
+  EXPECT_EQ(f->kernel, "sum");
+  EXPECT_EQ(f->pipeline, "compute");
+}
+
+TEST(EditRules, DeclarationsInUseCannotBeDeleted) {
+  EditRules rules(sampleIndex());
+  std::string why;
+  EXPECT_FALSE(rules.canDelete(byText("int s = 0;"), &why));
+  EXPECT_NE(why.find("'s' is used later"), std::string::npos) << why;
+  EXPECT_TRUE(rules.canDelete(byText("--k;")));
+  EXPECT_FALSE(rules.canDelete(byText("k < 3", "cond")));
+  // A replacement that declares the same name with the same type keeps the declaration.
+  EXPECT_FALSE(rules.canReplace(byText("int k = 0;"), byText("--k;")));
+}
+
+TEST(EditRules, IngredientsMustFindTheirNamesInScope) {
+  EditRules rules(sampleIndex());
+  std::string why;
+  EXPECT_FALSE(rules.canInsertBefore(byText("++global_counter;"), byText("s += values[i];"), &why));
+  EXPECT_NE(why.find("not in scope"), std::string::npos) << why;
+  // i lives only inside the loop.
+  EXPECT_FALSE(rules.canInsertBefore(byText("int k = 0;"), byText("s += values[i];")));
+  // k is declared after s: inserting a use of k before its declaration is refused.
+  EXPECT_FALSE(rules.canInsertBefore(byText("int k = 0;"), byText("--k;")));
+  EXPECT_TRUE(rules.canInsertBefore(byText("int sq;"), byText("--k;")));
+  // Globals are visible everywhere in their file.
+  EXPECT_TRUE(rules.canInsertBefore(byText("int sq;"), byText("++global_counter;")));
+}
+
+TEST(EditRules, ContextRules) {
+  EditRules rules(sampleIndex());
+  std::string why;
+  // break escapes: only into a loop or a switch.
+  EXPECT_FALSE(rules.canInsertBefore(byText("int sq;"), byText("break;"), &why));
+  EXPECT_TRUE(rules.canInsertBefore(byText("--k;"), byText("break;")));
+  // Conditions replace conditions only.
+  EXPECT_TRUE(rules.canReplace(byText("k < 3", "cond"), byText("k > 0", "cond")));
+  EXPECT_FALSE(rules.canReplace(byText("k < 3", "cond"), byText("--k;")));
+  // A declaration may not be inserted where its name is already declared.
+  EXPECT_FALSE(rules.canInsertBefore(byText("int sq;"), byText("int k = 0;"), &why));
+  EXPECT_NE(why.find("already declared"), std::string::npos) << why;
+  // Member code uses `this`: it cannot move into a free function.
+  EXPECT_FALSE(rules.canInsertBefore(byText("int sq;"), byText("total += v;")));
+}
+
+TEST(MutationDb, RoundTripsTheIndexAndRefusesForeignFiles) {
+  const std::string path = "roundtrip.sqlite";
+  fs::remove(path);
+  {
+    MutationDb db = MutationDb::open(path);
+    EXPECT_EQ(db.schemaVersion(), MutationDb::latestSchemaVersion());
+    EXPECT_FALSE(db.hasIndex());
+    EXPECT_THROW(db.loadIndex(), Error);
+    db.replaceIndex(sampleIndex());
+  }
+  MutationDb db = MutationDb::open(path, false);
+  const Index back = db.loadIndex();
+  const Index& orig = sampleIndex();
+  ASSERT_EQ(back.statements.size(), orig.statements.size());
+  for (std::size_t i = 0; i < orig.statements.size(); ++i) {
+    const Statement* s = back.findStatement(orig.statements[i].id);
+    ASSERT_NE(s, nullptr);
+    EXPECT_EQ(s->text, orig.statements[i].text);
+    EXPECT_EQ(s->begin, orig.statements[i].begin);
+    EXPECT_EQ(s->uses, orig.statements[i].uses);
+    EXPECT_EQ(s->declares.size(), orig.statements[i].declares.size());
+  }
+  EXPECT_EQ(back.declarations.size(), orig.declarations.size());
+  EXPECT_EQ(back.files[0].content, orig.files[0].content);
+
+  sqlite3* raw = nullptr;
+  sqlite3_open("foreign.sqlite", &raw);
+  sqlite3_exec(raw, "CREATE TABLE t(x)", nullptr, nullptr, nullptr);
+  sqlite3_close(raw);
+  try {
+    MutationDb::open("foreign.sqlite");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("foreign.sqlite: not a kfgi mutation database"), std::string::npos);
+  }
+  sqlite3_open("future.sqlite", &raw);
+  sqlite3_exec(raw, "PRAGMA user_version = 99", nullptr, nullptr, nullptr);
+  sqlite3_close(raw);
+  EXPECT_THROW(MutationDb::open("future.sqlite"), Error);
+  EXPECT_THROW(MutationDb::open("missing.sqlite", false), Error);
+  EXPECT_FALSE(fs::exists("missing.sqlite"));
+}
