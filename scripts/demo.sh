@@ -6,8 +6,17 @@ BIN="$BUILD/bin"
 OUT=${KFGI_DEMO_OUT:-demo-out}
 mkdir -p "$OUT"
 echo "demo: results go to $OUT/"
-echo "demo: 1. generating a short ICL-NUIM-like sequence (lr-kt1, 60 frames)"
+echo "demo: 1/4 generating a short ICL-NUIM-like sequence (lr-kt1, 60 frames, Kinect noise)"
 "$BIN/kf-synth" --sequence lr-kt1 --out "$OUT/data/lr-kt1" --frames 60 --force
 "$BIN/kf-synth" --contact-sheet "$OUT/contact-sheet.png" --every 100
-echo "demo: contact sheet of the four sequences: $OUT/contact-sheet.png"
-echo "demo: not built yet: kfusion-bench, kf-index, kf-patch, kf-eval, kf-search, kf-report"
+echo "demo: 2/4 benchmarking the target on it (SLAMBench ICL settings at -c 2)"
+"$BIN/kfusion-bench" -i "$OUT/data/lr-kt1" -c 2 --log "$OUT/lr-kt1.log" --trajectory "$OUT/lr-kt1.traj.txt" \
+  --metrics "$OUT/lr-kt1.metrics.json" --render "$OUT/render"
+echo "demo: 3/4 scoring the trajectory with kf-ate"
+"$BIN/kf-ate" "$OUT/data/lr-kt1/groundtruth.txt" "$OUT/lr-kt1.traj.txt"
+echo "demo: 4/4 indexing the target's kernels into the mutation database"
+"$BIN/kf-index" --config configs/kfusion.yaml -p "$BUILD" --db "$OUT/kfusion.sqlite" --stats
+echo
+echo "demo: done. Metrics: $OUT/lr-kt1.metrics.json, rendered reconstruction: $OUT/render/,"
+echo "      contact sheet: $OUT/contact-sheet.png, mutation database: $OUT/kfusion.sqlite"
+echo "demo: not built yet: kf-patch (patches), kf-eval (evaluation), kf-search (novelty search), kf-report"

@@ -62,6 +62,9 @@ TEST(EditRules, DeclarationsInUseCannotBeDeleted) {
   EXPECT_NE(why.find("'s' is used later"), std::string::npos) << why;
   EXPECT_TRUE(rules.canDelete(byText("--k;")));
   EXPECT_FALSE(rules.canDelete(byText("k < 3", "cond")));
+  EXPECT_FALSE(rules.canDelete(byText("return twice(s) + sq;"), &why));
+  EXPECT_NE(why.find("fall off its end"), std::string::npos) << why;
+  EXPECT_FALSE(rules.canReplace(byText("return twice(s) + sq;"), byText("--k;")));
   // A replacement that declares the same name with the same type keeps the declaration.
   EXPECT_FALSE(rules.canReplace(byText("int k = 0;"), byText("--k;")));
 }

@@ -150,9 +150,21 @@ bool EditRules::declarationsStillNeeded(const Statement& a, const Statement* kee
   return false;
 }
 
+// The return at the top of a non-void function's body is what keeps control from falling
+// off its end (-Werror=return-type, and undefined behaviour without it).
+bool EditRules::isFinalReturn(const Statement& a) const {
+  if (a.kind != "return" || a.nesting != 1) return false;
+  const Function* f = index_.findFunction(a.functionId);
+  return f && f->returnType != "void";
+}
+
 bool EditRules::canDelete(const Statement& a, std::string* why) const {
   if (a.slot != "stmt") {
     say(why, "a " + a.slot + " slot can be replaced, not deleted");
+    return false;
+  }
+  if (isFinalReturn(a)) {
+    say(why, "the function would fall off its end without this return");
     return false;
   }
   return !declarationsStillNeeded(a, nullptr, why);
@@ -172,6 +184,10 @@ bool EditRules::canReplace(const Statement& a, const Statement& b, std::string* 
     return false;
   }
   if (!contextFits(a, b, why) || !namesVisible(a, b, why)) return false;
+  if (isFinalReturn(a) && b.kind != "return") {
+    say(why, "the function would fall off its end without this return");
+    return false;
+  }
   return !declarationsStillNeeded(a, &b, why);
 }
 

@@ -80,6 +80,7 @@ class EditRules {
   bool canReplace(const Statement& a, const Statement& b, std::string* why = nullptr) const;
 
  private:
+  bool isFinalReturn(const Statement& a) const;
   bool namesVisible(const Statement& a, const Statement& b, std::string* why) const;
   bool contextFits(const Statement& a, const Statement& b, std::string* why) const;
   bool declarationsStillNeeded(const Statement& a, const Statement* keeps, std::string* why) const;
