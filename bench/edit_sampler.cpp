@@ -30,20 +30,25 @@ bool compiles(const std::string& command, const std::string& source, const fs::p
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 4 || std::string(argv[2]) != "--compile") {
+  if (argc < 2) {
     std::cerr << "usage: kfgi-edit-sampler DB --compile CMD [--samples N] [--seed S] [--deletions]\n";
     return 2;
   }
-  const std::string command = argv[3];
+  std::string command;
   int samples = 1000;
   unsigned seed = 1;
   bool deletions = false;
-  for (int i = 4; i < argc; ++i) {
+  for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--samples" && i + 1 < argc) samples = std::atoi(argv[++i]);
+    if (a == "--compile" && i + 1 < argc) command = argv[++i];
+    else if (a == "--samples" && i + 1 < argc) samples = std::atoi(argv[++i]);
     else if (a == "--seed" && i + 1 < argc) seed = static_cast<unsigned>(std::atoi(argv[++i]));
     else if (a == "--deletions") deletions = true;
     else { std::cerr << "kfgi-edit-sampler: unknown argument " << a << "\n"; return 2; }
+  }
+  if (command.empty()) {
+    std::cerr << "kfgi-edit-sampler: --compile CMD is required\n";
+    return 2;
   }
   try {
     const Index index = MutationDb::open(argv[1], false).loadIndex();

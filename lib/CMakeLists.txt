@@ -4,7 +4,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
 # db: the only library that includes SQLite. Migrations are embedded at build time.
-file(GLOB KFGI_MIGRATIONS ${CMAKE_SOURCE_DIR}/mutation-db/migrations/*.sql)
+file(GLOB KFGI_MIGRATIONS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/mutation-db/migrations/*.sql)
 set(KFGI_MIGRATIONS_H ${CMAKE_CURRENT_BINARY_DIR}/generated/migrations.h)
 add_custom_command(OUTPUT ${KFGI_MIGRATIONS_H}
   COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR}/mutation-db/migrations -DOUT=${KFGI_MIGRATIONS_H}

@@ -36,6 +36,10 @@ void printStats(const kfgi::Index& index) {
   table("kind", byKind);
   table("kernel", byKernel);
   table("pipeline", byPipeline);
+  std::map<std::string, int> skipped;
+  for (const auto& k : index.skipped) skipped[k.reason]++;
+  std::printf("\nskipped: %zu\n", index.skipped.size());
+  for (const auto& [reason, n] : skipped) std::printf("  %-44s %6d\n", reason.c_str(), n);
 }
 
 nlohmann::ordered_json dump(const kfgi::Index& index) {
@@ -84,11 +88,12 @@ int main(int argc, char** argv) {
       "with none, the config's files. Flags come from compile_commands.json; `-- FLAGS` adds more."};
   std::vector<std::string> paths;
   std::string buildDir, dbPath, configPath;
-  bool stats = false, dumpJson = false;
+  bool stats = false, dumpJson = false, keepGoing = false;
   app.add_option("PATH", paths, "files or folders to index");
   app.add_option("-p", buildDir, "folder with compile_commands.json (default: build/ of the project)");
   app.add_option("--db", dbPath, "mutation database (default: mutation-db/<target>.sqlite)");
   app.add_option("--config", configPath, "target config (default: configs/kfusion.yaml when present)");
+  app.add_flag("--keep-going", keepGoing, "skip files that do not parse (reported) instead of failing");
   app.add_flag("--stats", stats, "print counts per kind, kernel and pipeline");
   app.add_flag("--dump", dumpJson, "print the index as JSON (alone: of the existing database)");
   try {
@@ -123,6 +128,7 @@ int main(int argc, char** argv) {
       o.projectRoot = cfg.root;
       o.targetName = cfg.name;
       o.functions = cfg.functions;
+      o.keepGoing = keepGoing;
       if (buildDir.empty()) {
         const fs::path def = fs::path(cfg.root) / "build";
         if (fs::exists(def / "compile_commands.json")) o.buildDir = def.string();
@@ -132,7 +138,9 @@ int main(int argc, char** argv) {
       const auto t0 = std::chrono::steady_clock::now();
       const kfgi::IndexReport report = kfgi::indexSources(o);
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      for (const auto& s : report.skipped) std::cerr << "kf-index: skipped " << s << "\n";
+      for (const auto& s : report.index.skipped) {
+        std::cerr << "kf-index: skipped " << s.file << (s.line ? ":" + std::to_string(s.line) : "") << ": " << s.reason << "\n";
+      }
       fs::create_directories(fs::absolute(dbPath).parent_path());
       kfgi::MutationDb db = kfgi::MutationDb::open(dbPath);
       db.replaceIndex(report.index);

@@ -1,13 +1,20 @@
-# kf-index: golden dump of a small file, the kernels file, stable ids, stats, errors.
+# kf-index: golden dumps, the kernels file, stable ids, stats, errors, kept versions.
 source "$(dirname "$0")/lib.sh"
 I="$KFGI_BIN/kf-index"
+# Golden dumps: each test/data/index/NAME.cpp against NAME.expected.json (review by eye).
+for src in "$KFGI_SRC"/test/data/index/*.cpp; do
+  name=$(basename "$src" .cpp)
+  mkdir -p "golden-$name" && cp "$src" "golden-$name/"
+  (cd "golden-$name" && "$I" "$name.cpp" --db g.sqlite -- -std=c++20 2>err.txt && "$I" --db g.sqlite --dump > dump.json) \
+    || fail "index $name: $(cat golden-$name/err.txt)"
+  if ! diff -u "$KFGI_SRC/test/data/index/$name.expected.json" "golden-$name/dump.json" > "golden-$name.diff"; then
+    cat "golden-$name.diff" >&2
+    fail "golden dump of $name differs (if intended: cp $KFGI_TMP/golden-$name/dump.json test/data/index/$name.expected.json)"
+  fi
+done
+"$I" --db golden-constructs/g.sqlite --stats | grep -qE "template body \(dependent types\) +1" || fail "skipped template not counted"
 cp "$KFGI_SRC/test/data/index/sample.cpp" .
-"$I" sample.cpp --db g.sqlite -- -std=c++20 2>err.txt || fail "index sample: $(cat err.txt)"
-"$I" --db g.sqlite --dump > dump.json
-if ! diff -u "$KFGI_SRC/test/data/index/sample.expected.json" dump.json > golden.diff; then
-  cat golden.diff >&2
-  fail "golden dump differs (if the change is intended: cp $KFGI_TMP/dump.json test/data/index/sample.expected.json)"
-fi
+"$I" sample.cpp --db g.sqlite -- -std=c++20 2>/dev/null
 
 # The real input: the target's kernels, flags from the build's compile database.
 cd "$KFGI_SRC"
@@ -27,20 +34,28 @@ for p in preprocessing tracking integration raycasting rendering; do grep -qE "^
 cmp -s ids1.txt ids2.txt || fail "ids changed on re-index"
 [ "$(sort ids1.txt | uniq -d | wc -l)" -eq 0 ] || fail "duplicate ids"
 # An edit in one function leaves the ids of every other function alone.
+"$I" --db g.sqlite --dump > dump.json
 mkdir moved && cp sample.cpp moved/ && sed -i 's/++global_counter;/++global_counter; ++global_counter;/' moved/sample.cpp
 (cd moved && "$I" sample.cpp --db m.sqlite -- -std=c++20 2>/dev/null && "$I" --db m.sqlite --dump > dump.json)
-for id in $(grep -o '"id": "s[0-9a-f]*"' dump.json | sed -n '4,$p' | cut -d'"' -f4); do
+for id in $(grep -o '"id": "s[0-9a-f]*"' dump.json | sed -n '3,$p' | cut -d'"' -f4); do
   grep -q "\"$id\"" moved/dump.json || fail "id $id of an unchanged function changed"
 done
+# Every version of a file ever indexed is kept, so a patch against an old one is recognisable.
+cp moved/m.sqlite versions.sqlite
+"$I" sample.cpp --db versions.sqlite -- -std=c++20 2>/dev/null
+[ "$(sqlite3 versions.sqlite "SELECT count(*) FROM file_versions WHERE path = 'sample.cpp'")" -eq 2 ] || fail "old version not kept"
 
 # Errors: named input, non-zero exit, the database untouched.
 cp g.sqlite before.sqlite
 expect_fail 1 "nope.cpp: no such file or folder" -- "$I" nope.cpp --db g.sqlite
 cmp -s g.sqlite before.sqlite || fail "a failed run changed the database"
 printf 'int f( { return 0; }\n' > broken.cpp
-expect_fail 1 "broken.cpp: does not compile; not indexed" -- "$I" broken.cpp --db g.sqlite -- -std=c++20
+expect_fail 1 "broken.cpp: does not compile" -- "$I" broken.cpp sample.cpp --db g.sqlite -- -std=c++20
+grep -q "broken.cpp:1:.*error:" err.txt || fail "Clang's diagnostics not shown: $(cat err.txt)"
 cmp -s g.sqlite before.sqlite || fail "a failed run changed the database"
-printf 'CREATE TABLE other(x);' | sqlite3 other.sqlite 2>/dev/null || python3 -c "import sqlite3; sqlite3.connect('other.sqlite').execute('CREATE TABLE other(x)')"
+"$I" broken.cpp sample.cpp --keep-going --db kg.sqlite -- -std=c++20 2>/dev/null || fail "--keep-going"
+"$I" --db kg.sqlite --stats | grep -q "does not compile; not indexed" || fail "--keep-going did not record the skip"
+sqlite3 other.sqlite 'CREATE TABLE other(x);'
 cp other.sqlite other-before.sqlite
 expect_fail 1 "other.sqlite: not a kfgi mutation database" -- "$I" sample.cpp --db other.sqlite -- -std=c++20
 cmp -s other.sqlite other-before.sqlite || fail "touched a foreign database"

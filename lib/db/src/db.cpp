@@ -152,12 +152,19 @@ bool MutationDb::hasIndex() const {
 void MutationDb::replaceIndex(const Index& index) {
   exec("BEGIN IMMEDIATE");
   try {
-    exec("DELETE FROM uses; DELETE FROM declares; DELETE FROM declarations; DELETE FROM statements;"
+    exec("DELETE FROM skipped; DELETE FROM uses; DELETE FROM declares; DELETE FROM declarations; DELETE FROM statements;"
          " DELETE FROM functions; DELETE FROM files;");
     Stmt meta(db_, "INSERT OR REPLACE INTO meta(key, value) VALUES (?, ?)");
     meta.bind(1, std::string("target")).bind(2, index.target).run();
     Stmt file(db_, "INSERT INTO files(id, path, hash, content, indexed_at) VALUES (?, ?, ?, ?, datetime('now'))");
-    for (const auto& f : index.files) file.bind(1, f.id).bind(2, f.path).bind(3, f.hash).bindBlob(4, f.content).run();
+    Stmt version(db_, "INSERT OR IGNORE INTO file_versions(path, hash, content, first_indexed_at)"
+                      " VALUES (?, ?, ?, datetime('now'))");
+    for (const auto& f : index.files) {
+      file.bind(1, f.id).bind(2, f.path).bind(3, f.hash).bindBlob(4, f.content).run();
+      version.bind(1, f.path).bind(2, f.hash).bindBlob(3, f.content).run();
+    }
+    Stmt skip(db_, "INSERT INTO skipped(file, line, reason) VALUES (?, ?, ?)");
+    for (const auto& k : index.skipped) skip.bind(1, k.file).bind(2, k.line).bind(3, k.reason).run();
     Stmt fn(db_, "INSERT INTO functions(id, file_id, name, kernel, pipeline, return_type, body_begin, body_end)"
                  " VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
     for (const auto& f : index.functions) {
@@ -190,6 +197,14 @@ void MutationDb::replaceIndex(const Index& index) {
     exec("ROLLBACK");
     throw;
   }
+}
+
+std::vector<std::string> MutationDb::fileVersions(const std::string& path) const {
+  Stmt s(db_, "SELECT hash FROM file_versions WHERE path = ? ORDER BY first_indexed_at, rowid");
+  s.bind(1, path);
+  std::vector<std::string> out;
+  while (s.step()) out.push_back(s.text(0));
+  return out;
 }
 
 Index MutationDb::loadIndex() const {
@@ -239,6 +254,10 @@ Index MutationDb::loadIndex() const {
     }
   }
   index.buildLookup();
+  {
+    Stmt s(db_, "SELECT file, line, reason FROM skipped ORDER BY id");
+    while (s.step()) index.skipped.push_back({s.text(0), static_cast<int>(s.i64(1)), s.text(2)});
+  }
   {
     Stmt s(db_, "SELECT statement_id, name, type, decl_key, is_local FROM uses ORDER BY rowid");
     while (s.step()) {

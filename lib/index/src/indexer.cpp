@@ -39,6 +39,9 @@ std::string kindOf(const Stmt* s) {
   if (isa<DoStmt>(s)) return "do";
   if (isa<SwitchStmt>(s)) return "switch";
   if (isa<CompoundStmt>(s)) return "compound";
+  if (isa<CXXForRangeStmt>(s)) return "range_for";
+  if (isa<CXXTryStmt>(s)) return "try";
+  if (isa<GotoStmt>(s)) return "goto";
   if (isa<NullStmt>(s)) return "null";
   return "other";
 }
@@ -97,7 +100,7 @@ class FactsVisitor : public RecursiveASTVisitor<FactsVisitor> {
   bool TraverseLambdaExpr(LambdaExpr*) { return true; }  // a lambda's body is its own world
   bool VisitDeclRefExpr(DeclRefExpr* e) {
     const ValueDecl* d = e->getDecl();
-    if (!isa<VarDecl>(d) && !isa<FunctionDecl>(d) && !isa<EnumConstantDecl>(d)) return true;
+    if (!isa<VarDecl>(d) && !isa<FunctionDecl>(d) && !isa<EnumConstantDecl>(d) && !isa<BindingDecl>(d)) return true;
     const SourceLocation loc = sm_.getSpellingLoc(d->getLocation());
     const bool inside = sm_.getFileID(loc) == file_ && sm_.getFileOffset(loc) >= begin_ &&
                         sm_.getFileOffset(loc) < end_;
@@ -107,7 +110,7 @@ class FactsVisitor : public RecursiveASTVisitor<FactsVisitor> {
     r.type = typeName(d->getType());
     r.declKey = keyOf(d);
     const auto* v = dyn_cast<VarDecl>(d);
-    r.isLocal = v && v->isLocalVarDeclOrParm();
+    r.isLocal = (v && v->isLocalVarDeclOrParm()) || isa<BindingDecl>(d);
     if (std::find(uses.begin(), uses.end(), r) == uses.end()) uses.push_back(r);
     return true;
   }
@@ -148,7 +151,7 @@ void escapingJumps(const Stmt* s, bool inLoop, bool inSwitch, bool& needs) {
 struct Shared {
   const IndexOptions* options;
   Index* index;
-  std::vector<std::string>* skipped;
+  std::vector<Skipped>* skipped;
   std::set<std::string>* seenFiles;
   int* nextFunctionId;
 };
@@ -170,6 +173,8 @@ class FileIndexer {
  public:
   FileIndexer(ASTContext& ctx, Shared& shared, int fileId, const std::string& relPath)
       : ctx_(ctx), sm_(ctx.getSourceManager()), shared_(shared), fileId_(fileId), relPath_(relPath) {}
+
+  void skipFunction(const FunctionDecl* fd, const std::string& why) { skip(fd->getLocation(), why); }
 
   void function(const FunctionDecl* fd) {
     const auto* body = dyn_cast_or_null<CompoundStmt>(fd->getBody());
@@ -218,10 +223,17 @@ class FileIndexer {
   }
   unsigned offset(SourceLocation l) const { return sm_.getFileOffset(l); }
   void skip(SourceLocation l, const std::string& why) {
-    shared_.skipped->push_back(relPath_ + ":" + std::to_string(sm_.getSpellingLineNumber(l)) + ": " + why);
+    shared_.skipped->push_back({relPath_, static_cast<int>(sm_.getExpansionLineNumber(l)), why});
   }
 
   void declare(const VarDecl* v, const std::string& statementId, unsigned scopeBegin, unsigned from, unsigned to) {
+    if (const auto* dd = dyn_cast<DecompositionDecl>(v)) {
+      for (const BindingDecl* b : dd->bindings()) declareName(b, statementId, scopeBegin, from, to);
+      return;
+    }
+    declareName(v, statementId, scopeBegin, from, to);
+  }
+  void declareName(const ValueDecl* v, const std::string& statementId, unsigned scopeBegin, unsigned from, unsigned to) {
     Declaration d;
     d.functionId = fn_->id;
     d.statementId = statementId;
@@ -299,7 +311,11 @@ class FileIndexer {
     st.needsLoop = needs;
     if (const auto* ds = dyn_cast<DeclStmt>(s)) {
       for (const Decl* d : ds->decls()) {
-        if (const auto* v = dyn_cast<VarDecl>(d)) {
+        if (const auto* dd = dyn_cast<DecompositionDecl>(d)) {
+          for (const BindingDecl* b : dd->bindings()) {
+            st.declares.push_back({b->getNameAsString(), typeName(b->getType()), keyOf(b), true});
+          }
+        } else if (const auto* v = dyn_cast<VarDecl>(d)) {
           st.declares.push_back({v->getNameAsString(), typeName(v->getType()), keyOf(v), true});
         }
       }
@@ -384,6 +400,11 @@ class FileIndexer {
       compound(c, id, nesting + 1, loopDepth, inSwitch);
     } else if (const auto* r = dyn_cast<CXXForRangeStmt>(s)) {
       nested(r->getBody(), id, scopeBegin, nesting, loopDepth + 1, inSwitch);
+    } else if (const auto* t = dyn_cast<CXXTryStmt>(s)) {
+      nested(t->getTryBlock(), id, scopeBegin, nesting, loopDepth, inSwitch);
+      for (unsigned h = 0; h < t->getNumHandlers(); ++h) {
+        nested(t->getHandler(h)->getHandlerBlock(), id, scopeBegin, nesting, loopDepth, inSwitch);
+      }
     }
   }
 
@@ -401,8 +422,13 @@ class Visitor : public RecursiveASTVisitor<Visitor> {
  public:
   Visitor(FileIndexer& fi, const SourceManager& sm) : fi_(fi), sm_(sm) {}
   bool VisitFunctionDecl(FunctionDecl* fd) {
-    if (!fd->doesThisDeclarationHaveABody() || fd->isDependentContext() || fd->isImplicit()) return true;
+    if (!fd->doesThisDeclarationHaveABody() || fd->isImplicit()) return true;
     if (!sm_.isInMainFile(sm_.getExpansionLoc(fd->getLocation()))) return true;
+    if (fd->isDependentContext()) {
+      // A template's body has no types yet: the scope rules could not be checked.
+      fi_.skipFunction(fd, "template body (dependent types)");
+      return true;
+    }
     fi_.function(fd);
     return true;
   }
@@ -425,7 +451,7 @@ class Consumer : public ASTConsumer {
     if (rel.empty() || rel.rfind("..", 0) == 0) rel = abs;
     if (!shared_.seenFiles->insert(rel).second) return;
     if (ctx.getDiagnostics().hasErrorOccurred()) {
-      shared_.skipped->push_back(rel + ": does not compile; not indexed");
+      shared_.skipped->push_back({rel, 0, "does not compile; not indexed"});
       return;
     }
     SourceFile f;
@@ -506,27 +532,28 @@ IndexReport indexSources(const IndexOptions& o) {
     }
     return out;
   });
-  std::vector<std::string> extra = {"-resource-dir=" KFGI_CLANG_RESOURCE_DIR, "-Wno-unknown-warning-option"};
+  // -w: the target's warnings are not ours to report; errors still print.
+  std::vector<std::string> extra = {"-resource-dir=" KFGI_CLANG_RESOURCE_DIR, "-Wno-unknown-warning-option", "-w"};
   if (!o.buildDir.empty()) extra.insert(extra.end(), o.extraArgs.begin(), o.extraArgs.end());
   tool.appendArgumentsAdjuster(tooling::getInsertArgumentAdjuster(extra, tooling::ArgumentInsertPosition::END));
-  // Diagnostics of the files we index are the user's business, not ours: keep them quiet.
-  IgnoringDiagConsumer quiet;
-  tool.setDiagnosticConsumer(&quiet);
   std::set<std::string> seen;
   int nextFunctionId = 1;
-  Shared shared{&o, &report.index, &report.skipped, &seen, &nextFunctionId};
+  Shared shared{&o, &report.index, &report.index.skipped, &seen, &nextFunctionId};
   Factory factory(shared);
   tool.run(&factory);
   for (const auto& f : files) {
     const std::string rel = fs::path(f).lexically_relative(o.projectRoot).string();
-    if (!seen.count(rel) && !seen.count(f)) report.skipped.push_back(rel + ": could not be parsed; not indexed");
+    if (!seen.count(rel) && !seen.count(f)) report.index.skipped.push_back({rel, 0, "could not be parsed; not indexed"});
+  }
+  std::string broken;
+  for (const auto& s : report.index.skipped) {
+    if (s.line == 0) broken += (broken.empty() ? "" : ", ") + s.file;
+  }
+  if (!broken.empty() && !o.keepGoing) {
+    throw Error(broken + ": does not compile (Clang's errors above); nothing indexed (--keep-going skips such files)");
   }
   report.filesIndexed = static_cast<int>(report.index.files.size());
-  if (report.index.files.empty()) {
-    std::string why;
-    for (const auto& s : report.skipped) why += "\n  " + s;
-    throw Error("no file could be indexed:" + why);
-  }
+  if (report.index.files.empty()) throw Error("no file could be indexed (Clang's errors above)");
   std::sort(report.index.statements.begin(), report.index.statements.end(), [](const Statement& a, const Statement& b) {
     if (a.fileId != b.fileId) return a.fileId < b.fileId;
     if (a.begin != b.begin) return a.begin < b.begin;

@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "kfgi/index_model.h"
 
@@ -28,6 +29,8 @@ class MutationDb {
   void replaceIndex(const Index& index);
   Index loadIndex() const;  // throws when the database holds no index
   bool hasIndex() const;
+  // Hashes of every version of `path` ever indexed, oldest first (the current one included).
+  std::vector<std::string> fileVersions(const std::string& path) const;
 
  private:
   MutationDb(sqlite3* db, std::string path);

@@ -51,8 +51,16 @@ struct Declaration {
   unsigned scopeBegin = 0, visibleFrom = 0, visibleTo = 0;
 };
 
+// Something the indexer saw but could not index, and why.
+struct Skipped {
+  std::string file;
+  int line = 0;
+  std::string reason;
+};
+
 struct Index {
   std::string target;
+  std::vector<Skipped> skipped;
   std::vector<SourceFile> files;
   std::vector<Function> functions;
   std::vector<Statement> statements;  // sorted by (file, begin)

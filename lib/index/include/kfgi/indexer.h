@@ -18,15 +18,16 @@ struct IndexOptions {
   std::string projectRoot;              // stored paths are relative to it
   std::string targetName;
   std::map<std::string, FunctionRole> functions;  // qualified or simple name -> role
+  bool keepGoing = false;  // skip files that do not parse instead of failing
 };
 
 struct IndexReport {
-  Index index;
-  std::vector<std::string> skipped;  // "file:line: what and why", for what could not be indexed
+  Index index;  // index.skipped: what could not be indexed, and why
   int filesIndexed = 0;
 };
 
-// Throws kfgi::Error when no file could be parsed at all, naming the files and the reason.
+// Clang's diagnostics of files that do not parse go to stderr. Throws kfgi::Error naming the
+// files when one does not parse (unless keepGoing) or when none could be indexed.
 IndexReport indexSources(const IndexOptions& options);
 
 }  // namespace kfgi
