@@ -377,11 +377,10 @@ int main(int argc, char** argv) {
         {"integration_rate", cfg.integrationRate},
         {"tracking_rate", cfg.trackingRate},
         {"rendering_rate", cfg.renderingRate},
-        {"camera", {cfg.camera.x, flipRows ? -cfg.camera.y : cfg.camera.y,
-                    flipRows ? (seq->height() - 1) - cfg.camera.w : cfg.camera.w, cfg.camera.w}},
+        // As given (fy < 0 and its cy for bottom-up input), not as flipped internally.
+        {"camera", {cfg.camera.x, flipRows ? -cfg.camera.y : cfg.camera.y, cfg.camera.z,
+                    flipRows ? (seq->height() - 1) - cfg.camera.w : cfg.camera.w}},
         {"input_size", {cfg.inputSize.x, cfg.inputSize.y}}};
-    m["parameters"]["camera"] = {cfg.camera.x, flipRows ? -cfg.camera.y : cfg.camera.y, cfg.camera.z,
-                                 flipRows ? (seq->height() - 1) - cfg.camera.w : cfg.camera.w};
     if (o.kernelTimings) {
       nlohmann::ordered_json k;
       for (const auto& [name, seconds] : first.kernels) {

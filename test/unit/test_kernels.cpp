@@ -58,7 +58,8 @@ TEST(Kernels, VerticesAndNormalsOfAPlane) {
     EXPECT_NEAR(n.z, -1, 1e-6);  // towards the camera
   }
   depth[10] = 0;
-  vertex2normalKernel(normal.data(), (depth2vertexKernel(vertex.data(), depth.data(), size, inverseCameraMatrix(k)), vertex.data()), size);
+  depth2vertexKernel(vertex.data(), depth.data(), size, inverseCameraMatrix(k));
+  vertex2normalKernel(normal.data(), vertex.data(), size);
   EXPECT_EQ(normal[11].x, kInvalidNormal);  // a neighbour is missing
   EXPECT_EQ(normal[10 + 8].x, kInvalidNormal);
 }

@@ -290,12 +290,10 @@ class FileIndexer {
     st.slot = slot;
     st.begin = b;
     st.end = e;
-    const SourceLocation fileStart = sm_.getLocForStartOfFile(sm_.getMainFileID());
     st.lineBegin = sm_.getLineNumber(sm_.getMainFileID(), b);
     st.colBegin = sm_.getColumnNumber(sm_.getMainFileID(), b);
     st.lineEnd = sm_.getLineNumber(sm_.getMainFileID(), e > b ? e - 1 : e);
     st.colEnd = sm_.getColumnNumber(sm_.getMainFileID(), e > b ? e - 1 : e) + 1;
-    (void)fileStart;
     st.text = text;
     st.parentId = parent;
     st.scopeBegin = scopeBegin;
