@@ -22,7 +22,7 @@ target_link_libraries(kfusion_io PUBLIC PNG::PNG)
 # The synthetic living room: scene, trajectories, noise.
 add_library(kfusion_synth STATIC src/scene.cpp src/synth.cpp)
 target_include_directories(kfusion_synth PUBLIC include)
-target_link_libraries(kfusion_synth PUBLIC kfusion_io PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(kfusion_synth PUBLIC kfusion_io kfusion_ate PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(kf-synth src/kf_synth_main.cpp)
 target_link_libraries(kf-synth PRIVATE kfusion_synth CLI11::CLI11)

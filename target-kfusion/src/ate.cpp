@@ -171,6 +171,40 @@ AteResult absoluteTrajectoryError(const std::vector<StampedPose>& groundTruth,
   return alignAndMeasure(model, data);
 }
 
+std::array<double, 4> quaternionFromRotation(const std::array<double, 9>& m) {
+  // Shepperd's method: pick the largest diagonal combination for stability.
+  const double tr = m[0] + m[4] + m[8];
+  double qx, qy, qz, qw;
+  if (tr > 0) {
+    const double s = std::sqrt(tr + 1.0) * 2;
+    qw = 0.25 * s;
+    qx = (m[7] - m[5]) / s;
+    qy = (m[2] - m[6]) / s;
+    qz = (m[3] - m[1]) / s;
+  } else if (m[0] > m[4] && m[0] > m[8]) {
+    const double s = std::sqrt(1.0 + m[0] - m[4] - m[8]) * 2;
+    qw = (m[7] - m[5]) / s;
+    qx = 0.25 * s;
+    qy = (m[1] + m[3]) / s;
+    qz = (m[2] + m[6]) / s;
+  } else if (m[4] > m[8]) {
+    const double s = std::sqrt(1.0 + m[4] - m[0] - m[8]) * 2;
+    qw = (m[2] - m[6]) / s;
+    qx = (m[1] + m[3]) / s;
+    qy = 0.25 * s;
+    qz = (m[5] + m[7]) / s;
+  } else {
+    const double s = std::sqrt(1.0 + m[8] - m[0] - m[4]) * 2;
+    qw = (m[3] - m[1]) / s;
+    qx = (m[2] + m[6]) / s;
+    qy = (m[5] + m[7]) / s;
+    qz = 0.25 * s;
+  }
+  const double n = std::sqrt(qx * qx + qy * qy + qz * qz + qw * qw);
+  if (qw < 0) return {-qx / n, -qy / n, -qz / n, -qw / n};
+  return {qx / n, qy / n, qz / n, qw / n};
+}
+
 namespace {
 Eigen::Matrix3d rotationOf(const StampedPose& p) {
   Eigen::Quaterniond q(p.q[3], p.q[0], p.q[1], p.q[2]);

@@ -54,13 +54,7 @@ void generate(const Settings& s) {
                              std::to_string(info.frames) + " frames");
   }
   const Scene scene = Scene::load(s.scene);
-  PinholeCamera cam;
-  cam.width = s.width;
-  cam.height = s.height;
-  cam.fx *= s.width / 640.0;
-  cam.fy *= s.height / 480.0;
-  cam.cx = (s.width - 1) / 2.0;
-  cam.cy = (s.height - 1) / 2.0;
+  const PinholeCamera cam = iclCamera(s.width, s.height);
   const NoiseModel noise = s.noise == "none" ? NoiseModel::None : NoiseModel::Kinect;
   const bool icl = s.format == "icl" || s.format == "both";
   const bool raw = s.format == "raw" || s.format == "both";
@@ -106,7 +100,7 @@ void generate(const Settings& s) {
         rgbTxt << stamp << " rgb/" << file << "\n";
       }
       if (rawWriter) rawWriter->write(toDepthPng(img.depthMetres, cam.width, cam.height, 1000.0), img.rgb);
-      const auto q = quaternionOf(pose.rotation);
+      const auto q = quaternionFromRotation(pose.rotation);
       std::snprintf(buf, sizeof buf, "%s %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", stamp.c_str(),
                     pose.position.x, pose.position.y, pose.position.z, q[0], q[1], q[2], q[3]);
       gt << buf;
@@ -150,13 +144,7 @@ void generate(const Settings& s) {
 // Every `every`-th frame of each sequence at 160x120, one row per sequence.
 void contactSheet(const std::string& path, const std::string& scenePath, int every) {
   const Scene scene = Scene::load(scenePath);
-  PinholeCamera cam;
-  cam.width = 160;
-  cam.height = 120;
-  cam.fx /= 4;
-  cam.fy /= 4;
-  cam.cx = 79.5;
-  cam.cy = 59.5;
+  const PinholeCamera cam = iclCamera(160, 120);
   int columns = 0;
   for (const auto& q : syntheticSequences()) columns = std::max(columns, (q.frames + every - 1) / every);
   const unsigned gap = 2;

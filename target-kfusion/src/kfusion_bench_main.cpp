@@ -62,25 +62,8 @@ StampedPose toStamped(double stamp, const Matrix4& m) {
   StampedPose p;
   p.stamp = stamp;
   p.t = {m.data[0].w, m.data[1].w, m.data[2].w};
-  const double r[9] = {m.data[0].x, m.data[0].y, m.data[0].z, m.data[1].x, m.data[1].y,
-                       m.data[1].z, m.data[2].x, m.data[2].y, m.data[2].z};
-  const double tr = r[0] + r[4] + r[8];
-  double qx, qy, qz, qw;
-  if (tr > 0) {
-    const double s = std::sqrt(tr + 1.0) * 2;
-    qw = 0.25 * s, qx = (r[7] - r[5]) / s, qy = (r[2] - r[6]) / s, qz = (r[3] - r[1]) / s;
-  } else if (r[0] > r[4] && r[0] > r[8]) {
-    const double s = std::sqrt(1.0 + r[0] - r[4] - r[8]) * 2;
-    qw = (r[7] - r[5]) / s, qx = 0.25 * s, qy = (r[1] + r[3]) / s, qz = (r[2] + r[6]) / s;
-  } else if (r[4] > r[8]) {
-    const double s = std::sqrt(1.0 + r[4] - r[0] - r[8]) * 2;
-    qw = (r[2] - r[6]) / s, qx = (r[1] + r[3]) / s, qy = 0.25 * s, qz = (r[5] + r[7]) / s;
-  } else {
-    const double s = std::sqrt(1.0 + r[8] - r[0] - r[4]) * 2;
-    qw = (r[3] - r[1]) / s, qx = (r[2] + r[6]) / s, qy = (r[5] + r[7]) / s, qz = 0.25 * s;
-  }
-  const double n = std::sqrt(qx * qx + qy * qy + qz * qz + qw * qw);
-  p.q = {qx / n, qy / n, qz / n, qw / n};
+  p.q = quaternionFromRotation({m.data[0].x, m.data[0].y, m.data[0].z, m.data[1].x, m.data[1].y,
+                                m.data[1].z, m.data[2].x, m.data[2].y, m.data[2].z});
   return p;
 }
 
@@ -95,6 +78,17 @@ void writeRgba(const std::string& path, const std::vector<uchar4>& img, uint2 si
     out.pixels[3 * i + 2] = img[i].z;
   }
   writeRgbPng(path, out);
+}
+
+// The three rendered images of `frame`: depth_NNNN.png, track_NNNN.png, volume_NNNN.png.
+void writeRenders(const std::string& dir, const KFusion& kf, long frame) {
+  const std::pair<const char*, const std::vector<uchar4>*> images[] = {
+      {"depth", &kf.depthRender()}, {"track", &kf.trackRender()}, {"volume", &kf.volumeRender()}};
+  for (const auto& [kind, img] : images) {
+    char name[64];
+    std::snprintf(name, sizeof name, "%s_%04ld.png", kind, frame);
+    writeRgba((fs::path(dir) / name).string(), *img, kf.computeSize());
+  }
 }
 
 struct Options {
@@ -276,23 +270,11 @@ int main(int argc, char** argv) {
         run.integrated.push_back(r.integrated);
         if (rep == 0 && r.rendered && !o.renderDir.empty()) {
           lastRendered = static_cast<long>(f);
-          if (renderSet.count(lastRendered)) {
-            char name[64];
-            for (const char* kind : {"depth", "track", "volume"}) {
-              std::snprintf(name, sizeof name, "%s_%04ld.png", kind, lastRendered);
-              const auto& img = kind[0] == 'd' ? kf.depthRender() : kind[0] == 't' ? kf.trackRender() : kf.volumeRender();
-              writeRgba((fs::path(o.renderDir) / name).string(), img, kf.computeSize());
-            }
-          }
+          if (renderSet.count(lastRendered)) writeRenders(o.renderDir, kf, lastRendered);
         }
       }
       if (rep == 0 && !o.renderDir.empty() && renderSet.empty() && lastRendered >= 0) {
-        char name[64];
-        for (const char* kind : {"depth", "track", "volume"}) {
-          std::snprintf(name, sizeof name, "%s_%04ld.png", kind, lastRendered);
-          const auto& img = kind[0] == 'd' ? kf.depthRender() : kind[0] == 't' ? kf.trackRender() : kf.volumeRender();
-          writeRgba((fs::path(o.renderDir) / name).string(), img, kf.computeSize());
-        }
+        writeRenders(o.renderDir, kf, lastRendered);
       }
       runs.push_back(std::move(run));
     }

@@ -101,7 +101,6 @@ class TumFolder final : public DepthSequence {
   std::string groundTruthBeside() const override {
     return besideIfExists(dir_, {"groundtruth.txt", "groundtruth.freiburg"});
   }
-  std::string cameraFile() const override { return besideIfExists(dir_, {"camera.yaml"}); }
   std::string name() const override { return dir_.filename().string(); }
 
  private:
@@ -128,9 +127,6 @@ class RawFile final : public DepthSequence {
     const std::string own = path_.string() + ".gt.txt";
     if (fs::exists(own)) return own;
     return besideIfExists(dir, {"groundtruth.txt"});
-  }
-  std::string cameraFile() const override {
-    return besideIfExists(path_.parent_path().empty() ? fs::path(".") : path_.parent_path(), {"camera.yaml"});
   }
   std::string name() const override { return path_.stem().string(); }
 

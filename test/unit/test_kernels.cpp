@@ -162,13 +162,7 @@ TEST(Kernels, IntegrateThenRaycastAPlane) {
 
 TEST(Pipeline, IcpRecoversAKnownSmallMotion) {
   const Scene scene = Scene::load(KFUSION_DATA_DIR "/living-room.json");
-  PinholeCamera cam;
-  cam.width = 160;
-  cam.height = 120;
-  cam.fx /= 4;
-  cam.fy /= 4;
-  cam.cx = 79.5;
-  cam.cy = 59.5;
+  const PinholeCamera cam = iclCamera(160, 120);
   const CameraPose a = sequencePose("lr-kt1", 0);
   // b: 2 cm / -1 cm / 1.5 cm and 1.5 degrees about the vertical.
   CameraPose b = a;

@@ -107,13 +107,7 @@ TEST(SceneFile, BadInputNamesThePrimitive) {
 
 TEST(Synth, NoiselessFrameBackProjectsOntoTheScene) {
   const Scene scene = livingRoom();
-  PinholeCamera cam;
-  cam.width = 160;
-  cam.height = 120;
-  cam.fx /= 4;
-  cam.fy /= 4;
-  cam.cx = 79.5;
-  cam.cy = 59.5;
+  const PinholeCamera cam = iclCamera(160, 120);
   for (const char* seq : {"lr-kt0", "lr-kt2", "lr-kt3"}) {
     const CameraPose pose = sequencePose(seq, 200);
     const FrameImages img = renderFrame(scene, cam, pose, NoiseModel::None, 0, 200);
@@ -171,13 +165,7 @@ TEST(Synth, KinectNoiseMatchesTheModel) {
 
 TEST(Synth, SameSeedSameBytesOtherSeedOtherNoise) {
   const Scene scene = livingRoom();
-  PinholeCamera cam;
-  cam.width = 64;
-  cam.height = 48;
-  cam.fx /= 10;
-  cam.fy /= 10;
-  cam.cx = 31.5;
-  cam.cy = 23.5;
+  const PinholeCamera cam = iclCamera(64, 48);
   const CameraPose pose = sequencePose("lr-kt1", 10);
   const auto a = renderFrame(scene, cam, pose, NoiseModel::Kinect, 7, 10);
   const auto b = renderFrame(scene, cam, pose, NoiseModel::Kinect, 7, 10);
@@ -201,7 +189,7 @@ TEST(Synth, TrajectoriesAreSmoothAndStartAtIdentity) {
     }
     EXPECT_LT(maxSpeedJump, 0.05) << seq.name;  // m/s change per frame: no jumps
     EXPECT_LT(maxSpeed, 1.0) << seq.name;      // hand-held speeds
-    const auto q = quaternionOf(sequencePose(seq.name, seq.frames / 2).rotation);
+    const auto q = quaternionFromRotation(sequencePose(seq.name, seq.frames / 2).rotation);
     EXPECT_NEAR(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3], 1.0, 1e-12);
   }
   EXPECT_THROW(sequencePose("lr-kt9", 0), std::runtime_error);

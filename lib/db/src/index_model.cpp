@@ -19,6 +19,10 @@ std::string contentHash(const std::string& bytes) {
 void Index::buildLookup() {
   byId_.clear();
   for (std::size_t i = 0; i < statements.size(); ++i) byId_[statements[i].id] = i;
+  functionById_.clear();
+  for (std::size_t i = 0; i < functions.size(); ++i) functionById_[functions[i].id] = i;
+  fileById_.clear();
+  for (std::size_t i = 0; i < files.size(); ++i) fileById_[files[i].id] = i;
 }
 
 const Statement* Index::findStatement(const std::string& id) const {
@@ -27,17 +31,13 @@ const Statement* Index::findStatement(const std::string& id) const {
 }
 
 const Function* Index::findFunction(int id) const {
-  for (const auto& f : functions) {
-    if (f.id == id) return &f;
-  }
-  return nullptr;
+  auto it = functionById_.find(id);
+  return it == functionById_.end() ? nullptr : &functions[it->second];
 }
 
 const SourceFile* Index::findFile(int id) const {
-  for (const auto& f : files) {
-    if (f.id == id) return &f;
-  }
-  return nullptr;
+  auto it = fileById_.find(id);
+  return it == fileById_.end() ? nullptr : &files[it->second];
 }
 
 const SourceFile* Index::findFile(const std::string& path) const {

@@ -91,6 +91,14 @@ std::string collapseSpace(const std::string& t) {
   return out;
 }
 
+// "file.cpp:offset" of a declaration: the same declaration gives the same key in every run.
+std::string declKey(const SourceManager& sm, const Decl* d) {
+  const SourceLocation loc = sm.getSpellingLoc(d->getLocation());
+  const auto name = sm.getFilename(loc);
+  return std::string(name.empty() ? "<builtin>" : fs::path(std::string(name)).filename().string()) + ":" +
+         std::to_string(sm.getFileOffset(loc));
+}
+
 // Collects the facts of one statement: names used from outside it, this, break/continue that
 // escape it, returns.
 class FactsVisitor : public RecursiveASTVisitor<FactsVisitor> {
@@ -108,7 +116,7 @@ class FactsVisitor : public RecursiveASTVisitor<FactsVisitor> {
     NameRef r;
     r.name = d->getNameAsString();
     r.type = typeName(d->getType());
-    r.declKey = keyOf(d);
+    r.declKey = declKey(sm_, d);
     const auto* v = dyn_cast<VarDecl>(d);
     r.isLocal = (v && v->isLocalVarDeclOrParm()) || isa<BindingDecl>(d);
     if (std::find(uses.begin(), uses.end(), r) == uses.end()) uses.push_back(r);
@@ -122,12 +130,6 @@ class FactsVisitor : public RecursiveASTVisitor<FactsVisitor> {
   bool VisitReturnStmt(ReturnStmt*) {
     hasReturn = true;
     return true;
-  }
-  std::string keyOf(const Decl* d) const {
-    const SourceLocation loc = sm_.getSpellingLoc(d->getLocation());
-    const auto name = sm_.getFilename(loc);
-    return std::string(name.empty() ? "<builtin>" : fs::path(std::string(name)).filename().string()) + ":" +
-           std::to_string(sm_.getFileOffset(loc));
   }
   std::vector<NameRef> uses;
   bool hasReturn = false;
@@ -245,10 +247,7 @@ class FileIndexer {
     d.visibleTo = to;
     shared_.index->declarations.push_back(d);
   }
-  std::string keyOf(const Decl* d) const {
-    FactsVisitor k(sm_, 0, 0, FileID());
-    return k.keyOf(d);
-  }
+  std::string keyOf(const Decl* d) const { return declKey(sm_, d); }
 
   // Records one statement or slot; returns its id ("" when it cannot be indexed).
   std::string record(const Stmt* s, const std::string& slot, const std::string& parent, unsigned scopeBegin,

@@ -17,6 +17,9 @@ struct StampedPose {
   std::array<double, 4> q{0, 0, 0, 1};  // qx qy qz qw
 };
 
+// Unit quaternion (qx, qy, qz, qw), qw >= 0, of a row-major rotation matrix.
+std::array<double, 4> quaternionFromRotation(const std::array<double, 9>& rotation);
+
 // Reads "timestamp tx ty tz [qx qy qz qw]" lines; '#' comments, blank lines, commas and tabs
 // are accepted; lines may be unsorted (the result is sorted by time; a repeated stamp keeps
 // the last line, as a Python dict would). Throws std::runtime_error naming file:line.

@@ -33,7 +33,6 @@ class DepthSequence {
   virtual void read(std::size_t frame, std::vector<std::uint16_t>& mm) = 0;
   // The ground truth found beside the input, or "".
   virtual std::string groundTruthBeside() const = 0;
-  virtual std::string cameraFile() const = 0;  // camera.yaml beside the input, or ""
   virtual std::string name() const = 0;
 };
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "kfusion/ate.h"
 #include "kfusion/image_io.h"
 #include "kfusion/scene.h"
 
@@ -33,13 +34,16 @@ struct CameraPose {
 // The pose of `sequence` at frame `frame` (time frame / 30 s). Frame 0 of every sequence has
 // the identity rotation, so the world frame is the KinectFusion volume frame.
 CameraPose sequencePose(const std::string& sequence, int frame);
-std::array<double, 4> quaternionOf(const std::array<double, 9>& rotation);  // qx qy qz qw
 double trajectoryLength(const std::string& sequence, int frames);          // metres
 
 struct PinholeCamera {
   unsigned width = 640, height = 480;
   double fx = 481.2, fy = 480.0, cx = 319.5, cy = 239.5;
 };
+
+// ICL-NUIM's camera (640x480, fx 481.2, fy 480) resampled to width x height: focal lengths scale
+// with the size, the principal point stays at the image centre.
+PinholeCamera iclCamera(unsigned width, unsigned height);
 
 enum class NoiseModel { None, Kinect };
 

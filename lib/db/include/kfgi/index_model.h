@@ -74,6 +74,7 @@ struct Index {
 
  private:
   std::unordered_map<std::string, std::size_t> byId_;
+  std::unordered_map<int, std::size_t> functionById_, fileById_;
 };
 
 // FNV-1a 64-bit of the bytes, as 16 hex digits: the content hash of files and variants.
