@@ -30,7 +30,7 @@ KFusion::KFusion(const KFusionConfig& c) : cfg_(c) {
   volume_.init(c.volumeResolution, c.volumeSize);
 
   const std::size_t n = static_cast<std::size_t>(computeSize_.x) * computeSize_.y;
-  floatDepth_.assign(n, 0);
+  rawDepth_.assign(n, 0);
   gaussian_.resize(2 * c.bilateralRadius + 1);
   for (int i = 0; i < static_cast<int>(gaussian_.size()); ++i) {
     const int x = i - c.bilateralRadius;
@@ -79,7 +79,6 @@ void KFusion::timed(const char* kernel, const std::function<void()>& call) {
 bool KFusion::tracking(unsigned frame) {
   if (frame % cfg_.trackingRate != 0) return false;
   const int levels = static_cast<int>(cfg_.pyramid.size());
-  scaledDepth_[0] = floatDepth_;
   for (int i = 1; i < levels; ++i) {
     const uint2 prev{computeSize_.x >> (i - 1), computeSize_.y >> (i - 1)};
     timed("halfSampleRobustImage", [&] {
@@ -126,10 +125,9 @@ KFusion::FrameResult KFusion::processFrame(const std::uint16_t* depthMm, unsigne
   FrameResult r;
   double t0 = clock_();
   // Preprocessing.
-  std::vector<float>& raw = scaledDepth_[0];  // scratch at compute size
-  timed("mm2meters", [&] { mm2metersKernel(raw.data(), computeSize_, depthMm, cfg_.inputSize); });
+  timed("mm2meters", [&] { mm2metersKernel(rawDepth_.data(), computeSize_, depthMm, cfg_.inputSize); });
   timed("bilateralFilter", [&] {
-    bilateralFilterKernel(floatDepth_.data(), raw.data(), computeSize_, gaussian_.data(),
+    bilateralFilterKernel(scaledDepth_[0].data(), rawDepth_.data(), computeSize_, gaussian_.data(),
                           cfg_.eDelta, cfg_.bilateralRadius);
   });
   double t1 = clock_();
@@ -141,7 +139,7 @@ KFusion::FrameResult KFusion::processFrame(const std::uint16_t* depthMm, unsigne
   // Integration: tracked frames at the integration rate, and always the first four.
   if ((r.tracked && frame % cfg_.integrationRate == 0) || frame <= 3) {
     timed("integrate", [&] {
-      integrateKernel(volume_, floatDepth_.data(), computeSize_, inverseRigid(pose_),
+      integrateKernel(volume_, scaledDepth_[0].data(), computeSize_, inverseRigid(pose_),
                       scaledCamera(k_, 0), cfg_.mu, cfg_.maxWeight);
     });
     r.integrated = true;
@@ -164,7 +162,7 @@ KFusion::FrameResult KFusion::processFrame(const std::uint16_t* depthMm, unsigne
   // Rendering.
   if (frame % cfg_.renderingRate == 0) {
     timed("renderDepth", [&] {
-      renderDepthKernel(depthRender_.data(), floatDepth_.data(), computeSize_, cfg_.nearPlane,
+      renderDepthKernel(depthRender_.data(), scaledDepth_[0].data(), computeSize_, cfg_.nearPlane,
                         cfg_.farPlane);
     });
     timed("renderTrack", [&] { renderTrackKernel(trackRender_.data(), trackingResult_.data(), computeSize_); });

@@ -79,7 +79,8 @@ class KFusion {
   float4 k_;  // intrinsics at compute size
   Matrix4 pose_, raycastPose_;
   Volume volume_;
-  std::vector<float> floatDepth_, gaussian_;
+  std::vector<float> rawDepth_, gaussian_;
+  // The filtered depth pyramid; level 0 is the frame's filtered depth at compute size.
   std::vector<std::vector<float>> scaledDepth_;
   std::vector<std::vector<float3>> inputVertex_, inputNormal_;
   std::vector<float3> vertex_, normal_;
