@@ -58,6 +58,8 @@ nlohmann::ordered_json dump(const kfgi::Index& index) {
     for (const auto& n : v) a.push_back({{"name", n.name}, {"type", n.type}, {"decl", n.declKey}, {"local", n.isLocal}});
     return a;
   };
+  j["skipped"] = ordered_json::array();
+  for (const auto& k : index.skipped) j["skipped"].push_back({{"file", k.file}, {"line", k.line}, {"reason", k.reason}});
   j["statements"] = ordered_json::array();
   for (const auto& s : index.statements) {
     j["statements"].push_back({{"id", s.id}, {"function", s.functionId}, {"kind", s.kind}, {"slot", s.slot},
@@ -138,9 +140,10 @@ int main(int argc, char** argv) {
       const auto t0 = std::chrono::steady_clock::now();
       const kfgi::IndexReport report = kfgi::indexSources(o);
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      for (const auto& s : report.index.skipped) {
-        std::cerr << "kf-index: skipped " << s.file << (s.line ? ":" + std::to_string(s.line) : "") << ": " << s.reason << "\n";
-      }
+      // One line per reason here; every place is in --stats' counts and in --dump.
+      std::map<std::string, int> skippedByReason;
+      for (const auto& s : report.index.skipped) skippedByReason[s.reason]++;
+      for (const auto& [reason, n] : skippedByReason) std::cerr << "kf-index: skipped " << n << " x " << reason << "\n";
       fs::create_directories(fs::absolute(dbPath).parent_path());
       kfgi::MutationDb db = kfgi::MutationDb::open(dbPath);
       db.replaceIndex(report.index);

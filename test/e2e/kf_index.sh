@@ -4,7 +4,7 @@ I="$KFGI_BIN/kf-index"
 # Golden dumps: each test/data/index/NAME.cpp against NAME.expected.json (review by eye).
 for src in "$KFGI_SRC"/test/data/index/*.cpp; do
   name=$(basename "$src" .cpp)
-  mkdir -p "golden-$name" && cp "$src" "golden-$name/"
+  mkdir -p "golden-$name" && cp "$src" "$KFGI_SRC"/test/data/index/*.h "golden-$name/"
   (cd "golden-$name" && "$I" "$name.cpp" --db g.sqlite -- -std=c++20 2>err.txt && "$I" --db g.sqlite --dump > dump.json) \
     || fail "index $name: $(cat golden-$name/err.txt)"
   if ! diff -u "$KFGI_SRC/test/data/index/$name.expected.json" "golden-$name/dump.json" > "golden-$name.diff"; then
@@ -12,7 +12,12 @@ for src in "$KFGI_SRC"/test/data/index/*.cpp; do
     fail "golden dump of $name differs (if intended: cp $KFGI_TMP/golden-$name/dump.json test/data/index/$name.expected.json)"
   fi
 done
-"$I" --db golden-constructs/g.sqlite --stats | grep -qE "template body \(dependent types\) +1" || fail "skipped template not counted"
+"$I" --db golden-constructs/g.sqlite --stats > skipped.txt
+for reason in "template body \(dependent types\) +1" "inactive preprocessor branch +1" \
+              "function in a header \(only the given files are indexed\) +1"; do
+  grep -qE "$reason" skipped.txt || fail "skipped /$reason/ not counted: $(cat skipped.txt)"
+done
+"$I" --db golden-sample/g.sqlite --stats | grep -qE "lambda body +1" || fail "skipped lambda not counted"
 cp "$KFGI_SRC/test/data/index/sample.cpp" .
 "$I" sample.cpp --db g.sqlite -- -std=c++20 2>/dev/null
 

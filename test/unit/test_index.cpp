@@ -141,3 +141,28 @@ TEST(MutationDb, RoundTripsTheIndexAndRefusesForeignFiles) {
   EXPECT_THROW(MutationDb::open("missing.sqlite", false), Error);
   EXPECT_FALSE(fs::exists("missing.sqlite"));
 }
+
+TEST(MutationDb, KeepsTheIndexOfOlderFileVersions) {
+  const std::string path = "history.sqlite";
+  fs::remove(path);
+  MutationDb db = MutationDb::open(path);
+  Index v1 = sampleIndex();
+  db.replaceIndex(v1);
+  // A second version of the file: one statement's text changes, so its id does too.
+  Index v2 = v1;
+  v2.files[0].content += "\n// changed\n";
+  v2.files[0].hash = contentHash(v2.files[0].content);
+  const std::string oldId = v2.statements[0].id;
+  v2.statements[0].id = "s000000000000";
+  v2.buildLookup();
+  db.replaceIndex(v2);
+  EXPECT_EQ(db.loadIndex().findStatement(oldId), nullptr);
+  const auto history = db.statementHistory(oldId);
+  ASSERT_EQ(history.size(), 1u);
+  EXPECT_EQ(history[0].fileHash, v1.files[0].hash);
+  EXPECT_EQ(history[0].text, v1.statements[0].text);
+  EXPECT_EQ(history[0].begin, v1.statements[0].begin);
+  // An unchanged statement is in both versions.
+  EXPECT_EQ(db.statementHistory(v1.statements[1].id).size(), 2u);
+  EXPECT_EQ(db.fileVersions(v1.files[0].path).size(), 2u);
+}

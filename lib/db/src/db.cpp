@@ -3,6 +3,7 @@
 #include <sqlite3.h>
 
 #include <filesystem>
+#include <map>
 #include <utility>
 
 #include "kfgi/error.h"
@@ -175,6 +176,10 @@ void MutationDb::replaceIndex(const Index& index) {
                  " line_begin, col_begin, line_end, col_end, text, parent_id, scope_begin, nesting,"
                  " loop_depth, in_switch, needs_loop, has_return)"
                  " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    std::map<int, const SourceFile*> filesById;
+    for (const auto& f : index.files) filesById[f.id] = &f;
+    Stmt history(db_, "INSERT OR IGNORE INTO statement_history(file_path, file_hash, statement_id, slot, kind,"
+                      " begin_offset, end_offset, text) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
     Stmt use(db_, "INSERT INTO uses(statement_id, name, type, decl_key, is_local) VALUES (?, ?, ?, ?, ?)");
     Stmt dec(db_, "INSERT INTO declares(statement_id, name, type, decl_key) VALUES (?, ?, ?, ?)");
     for (const auto& s : index.statements) {
@@ -183,6 +188,10 @@ void MutationDb::replaceIndex(const Index& index) {
           .bind(10, s.lineEnd).bind(11, s.colEnd).bind(12, s.text).bindNullable(13, s.parentId)
           .bind(14, s.scopeBegin).bind(15, s.nesting).bind(16, s.loopDepth).bind(17, s.inSwitch)
           .bind(18, s.needsLoop).bind(19, s.hasReturn).run();
+      const auto file = filesById.find(s.fileId);
+      if (file == filesById.end()) throw Error(path_ + ": statement " + s.id + " names no indexed file");
+      history.bind(1, file->second->path).bind(2, file->second->hash).bind(3, s.id).bind(4, s.slot).bind(5, s.kind)
+          .bind(6, s.begin).bind(7, s.end).bind(8, s.text).run();
       for (const auto& u : s.uses) use.bind(1, s.id).bind(2, u.name).bind(3, u.type).bind(4, u.declKey).bind(5, u.isLocal).run();
       for (const auto& d : s.declares) dec.bind(1, s.id).bind(2, d.name).bind(3, d.type).bind(4, d.declKey).run();
     }
@@ -204,6 +213,19 @@ std::vector<std::string> MutationDb::fileVersions(const std::string& path) const
   s.bind(1, path);
   std::vector<std::string> out;
   while (s.step()) out.push_back(s.text(0));
+  return out;
+}
+
+std::vector<MutationDb::StatementVersion> MutationDb::statementHistory(const std::string& id) const {
+  Stmt s(db_, "SELECT h.file_path, h.file_hash, h.slot, h.kind, h.text, h.begin_offset, h.end_offset"
+              " FROM statement_history h LEFT JOIN file_versions v ON v.path = h.file_path AND v.hash = h.file_hash"
+              " WHERE h.statement_id = ? ORDER BY v.first_indexed_at, v.rowid");
+  s.bind(1, id);
+  std::vector<StatementVersion> out;
+  while (s.step()) {
+    out.push_back({s.text(0), s.text(1), s.text(2), s.text(3), s.text(4), static_cast<unsigned>(s.i64(5)),
+                   static_cast<unsigned>(s.i64(6))});
+  }
   return out;
 }
 

@@ -7,6 +7,8 @@
 #include <clang/Frontend/CompilerInstance.h>
 #include <clang/Frontend/FrontendAction.h>
 #include <clang/Lex/Lexer.h>
+#include <clang/Lex/PPCallbacks.h>
+#include <clang/Lex/Preprocessor.h>
 #include <clang/Tooling/CompilationDatabase.h>
 #include <clang/Tooling/Tooling.h>
 #include <llvm/Support/raw_ostream.h>
@@ -156,7 +158,14 @@ struct Shared {
   std::vector<Skipped>* skipped;
   std::set<std::string>* seenFiles;
   int* nextFunctionId;
+  std::set<std::string>* reportedHeaderFunctions;  // "file:line", reported once over all files
 };
+
+std::string relativeTo(const std::string& root, const std::string& path) {
+  const std::string abs = fs::weakly_canonical(path).string();
+  std::string rel = fs::path(abs).lexically_relative(root).string();
+  return rel.empty() || rel.rfind("..", 0) == 0 ? abs : rel;
+}
 
 FunctionRole roleOf(const std::map<std::string, FunctionRole>& map, std::string qualified) {
   const std::string anon = "(anonymous namespace)::";
@@ -177,6 +186,15 @@ class FileIndexer {
       : ctx_(ctx), sm_(ctx.getSourceManager()), shared_(shared), fileId_(fileId), relPath_(relPath) {}
 
   void skipFunction(const FunctionDecl* fd, const std::string& why) { skip(fd->getLocation(), why); }
+  void skipAt(SourceLocation l, const std::string& why) { skip(l, why); }
+  // A function defined in a (non-system) header: only the given translation units are indexed.
+  void skipInHeader(const FunctionDecl* fd) {
+    const SourceLocation loc = sm_.getExpansionLoc(fd->getLocation());
+    const std::string file = relativeTo(shared_.options->projectRoot, sm_.getFilename(loc).str());
+    const int line = static_cast<int>(sm_.getExpansionLineNumber(loc));
+    if (!shared_.reportedHeaderFunctions->insert(file + ":" + std::to_string(line)).second) return;
+    shared_.skipped->push_back({file, line, "function in a header (only the given files are indexed)"});
+  }
 
   void function(const FunctionDecl* fd) {
     const auto* body = dyn_cast_or_null<CompoundStmt>(fd->getBody());
@@ -420,7 +438,11 @@ class Visitor : public RecursiveASTVisitor<Visitor> {
   Visitor(FileIndexer& fi, const SourceManager& sm) : fi_(fi), sm_(sm) {}
   bool VisitFunctionDecl(FunctionDecl* fd) {
     if (!fd->doesThisDeclarationHaveABody() || fd->isImplicit()) return true;
-    if (!sm_.isInMainFile(sm_.getExpansionLoc(fd->getLocation()))) return true;
+    const SourceLocation loc = sm_.getExpansionLoc(fd->getLocation());
+    if (!sm_.isInMainFile(loc)) {
+      if (!sm_.isInSystemHeader(loc) && loc.isValid() && !sm_.getFilename(loc).empty()) fi_.skipInHeader(fd);
+      return true;
+    }
     if (fd->isDependentContext()) {
       // A template's body has no types yet: the scope rules could not be checked.
       fi_.skipFunction(fd, "template body (dependent types)");
@@ -429,23 +451,39 @@ class Visitor : public RecursiveASTVisitor<Visitor> {
     fi_.function(fd);
     return true;
   }
-  bool TraverseLambdaExpr(LambdaExpr*) { return true; }
+  // A lambda's body has its own returns and captures: not indexed, reported.
+  bool TraverseLambdaExpr(LambdaExpr* e) {
+    if (sm_.isInMainFile(sm_.getExpansionLoc(e->getBeginLoc()))) fi_.skipAt(e->getBeginLoc(), "lambda body");
+    return true;
+  }
 
  private:
   FileIndexer& fi_;
   const SourceManager& sm_;
 };
 
+// Lines of the main file where an inactive #if/#ifdef branch begins: its code is invisible.
+class InactiveBranches : public PPCallbacks {
+ public:
+  InactiveBranches(const SourceManager& sm, std::vector<int>& lines) : sm_(sm), lines_(lines) {}
+  void SourceRangeSkipped(SourceRange range, SourceLocation) override {
+    if (sm_.isInMainFile(range.getBegin())) lines_.push_back(static_cast<int>(sm_.getSpellingLineNumber(range.getBegin())));
+  }
+
+ private:
+  const SourceManager& sm_;
+  std::vector<int>& lines_;
+};
+
 class Consumer : public ASTConsumer {
  public:
   explicit Consumer(Shared& shared) : shared_(shared) {}
+  std::vector<int> inactiveLines;
   void HandleTranslationUnit(ASTContext& ctx) override {
     const SourceManager& sm = ctx.getSourceManager();
     const auto entry = sm.getFileEntryRefForID(sm.getMainFileID());
     if (!entry) return;
-    const std::string abs = fs::weakly_canonical(std::string(entry->getName())).string();
-    std::string rel = fs::path(abs).lexically_relative(shared_.options->projectRoot).string();
-    if (rel.empty() || rel.rfind("..", 0) == 0) rel = abs;
+    const std::string rel = relativeTo(shared_.options->projectRoot, std::string(entry->getName()));
     if (!shared_.seenFiles->insert(rel).second) return;
     if (ctx.getDiagnostics().hasErrorOccurred()) {
       shared_.skipped->push_back({rel, 0, "does not compile; not indexed"});
@@ -457,6 +495,7 @@ class Consumer : public ASTConsumer {
     f.content = sm.getBufferData(sm.getMainFileID()).str();
     f.hash = contentHash(f.content);
     shared_.index->files.push_back(f);
+    for (int line : inactiveLines) shared_.skipped->push_back({rel, line, "inactive preprocessor branch"});
     FileIndexer fi(ctx, shared_, f.id, rel);
     Visitor v(fi, sm);
     v.TraverseDecl(ctx.getTranslationUnitDecl());
@@ -469,8 +508,11 @@ class Consumer : public ASTConsumer {
 class Action : public ASTFrontendAction {
  public:
   explicit Action(Shared& shared) : shared_(shared) {}
-  std::unique_ptr<ASTConsumer> CreateASTConsumer(CompilerInstance&, StringRef) override {
-    return std::make_unique<Consumer>(shared_);
+  std::unique_ptr<ASTConsumer> CreateASTConsumer(CompilerInstance& ci, StringRef) override {
+    auto consumer = std::make_unique<Consumer>(shared_);
+    ci.getPreprocessor().addPPCallbacks(
+        std::make_unique<InactiveBranches>(ci.getSourceManager(), consumer->inactiveLines));
+    return consumer;
   }
 
  private:
@@ -535,7 +577,8 @@ IndexReport indexSources(const IndexOptions& o) {
   tool.appendArgumentsAdjuster(tooling::getInsertArgumentAdjuster(extra, tooling::ArgumentInsertPosition::END));
   std::set<std::string> seen;
   int nextFunctionId = 1;
-  Shared shared{&o, &report.index, &report.index.skipped, &seen, &nextFunctionId};
+  std::set<std::string> headerFunctions;
+  Shared shared{&o, &report.index, &report.index.skipped, &seen, &nextFunctionId, &headerFunctions};
   Factory factory(shared);
   tool.run(&factory);
   for (const auto& f : files) {

@@ -3,6 +3,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "constructs_helper.h"
+
 template <typename T>
 T twice(T v) {
   T r = v + v;
@@ -41,3 +43,7 @@ done:
   }
   return sum;
 }
+
+#ifdef KFGI_NEVER_DEFINED
+int hidden(int x) { return x * 2; }
+#endif

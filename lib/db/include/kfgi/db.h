@@ -32,6 +32,14 @@ class MutationDb {
   // Hashes of every version of `path` ever indexed, oldest first (the current one included).
   std::vector<std::string> fileVersions(const std::string& path) const;
 
+  // Where statement `id` was in each indexed file version that had it (oldest first): a patch
+  // naming an id that is here but not in the current index is stale.
+  struct StatementVersion {
+    std::string filePath, fileHash, slot, kind, text;
+    unsigned begin = 0, end = 0;
+  };
+  std::vector<StatementVersion> statementHistory(const std::string& id) const;
+
  private:
   MutationDb(sqlite3* db, std::string path);
   void exec(const std::string& sql) const;
