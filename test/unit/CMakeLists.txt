@@ -20,3 +20,7 @@ find_package(SQLite3 REQUIRED)
 kfgi_unit_test(test_index test_index.cpp)
 target_link_libraries(test_index PRIVATE kfgi_index kfgi_db SQLite::SQLite3)
 target_compile_definitions(test_index PRIVATE KFGI_SRC="${CMAKE_SOURCE_DIR}")
+
+kfgi_unit_test(test_patch test_patch.cpp)
+target_link_libraries(test_patch PRIVATE kfgi_patch kfgi_index kfgi_db)
+target_compile_definitions(test_patch PRIVATE KFGI_SRC="${CMAKE_SOURCE_DIR}")

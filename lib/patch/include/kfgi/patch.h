@@ -1,0 +1,106 @@
+// Patches: the individual of the search and what a person reviews. Edits name statements by
+// their stable ids; applying a patch splices byte ranges of the indexed sources (no reparse).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "kfgi/index_model.h"
+
+namespace kfgi {
+
+struct Edit {
+  enum class Kind { Delete, Insert, Replace };
+  Kind kind = Kind::Delete;
+  std::string target;      // the statement (or slot) edited
+  std::string ingredient;  // Insert: inserted before target; Replace: put in its place
+  int line = 0;            // line in the patch text it was read from (0: made in memory)
+  bool operator==(const Edit& o) const {
+    return kind == o.kind && target == o.target && ingredient == o.ingredient;
+  }
+};
+
+struct Patch {
+  std::vector<Edit> edits;
+  bool operator==(const Patch& o) const { return edits == o.edits; }
+};
+
+// Text form, one edit per line, a comment with file:line and an excerpt of each statement:
+//   delete s0123456789ab          # target-kfusion/src/kernels.cpp:120  sum += factor;
+//   insert s... before s...       # kernels.cpp:88 -> kernels.cpp:120  ...
+//   replace s... with s...        # ...
+// With an index the comments are written; parse ignores comments and blank lines.
+std::string printPatch(const Patch& patch, const Index* index = nullptr);
+// Throws kfgi::Error "ORIGIN:LINE: ..." on an unknown edit kind, a bad id or a truncated line.
+Patch parsePatch(const std::string& text, const std::string& origin);
+
+// Checks every edit against the current index: ids known, slot kinds compatible. `history`
+// says whether an id unknown to the index was in an older version of its file (stale).
+// Returns one message per problem ("ORIGIN:LINE: ..."), empty when the patch is valid.
+std::vector<std::string> checkPatch(const Patch& patch, const Index& index, const std::string& origin,
+                                    const std::function<bool(const std::string&)>& inHistory = nullptr);
+
+struct Variant {
+  std::map<std::string, std::string> files;  // path -> text, every indexed file
+  std::string hash;                          // content hash of all texts (and paths)
+  std::vector<int> applied;                  // indices of the edits applied
+  std::vector<std::pair<int, std::string>> skipped;  // edit index, why
+};
+
+// Applies edits in order to the original sources. GISMOE's rule for conflicts: an edit whose
+// target was already removed or replaced by an earlier edit (or that would cut through one)
+// is skipped and reported, never half-applied. Inserted statements get a newline and the
+// target's indentation; a deleted statement alone on its lines takes its lines with it.
+// Throws kfgi::Error when an edit names an id the index does not have.
+Variant applyPatch(const Patch& patch, const Index& index);
+
+// Unified diffs (3 lines of context, a/ and b/ prefixes) of every file the variant changes,
+// as `git apply` and `patch -p1` take them. Empty when nothing changes.
+std::string unifiedDiff(const Index& index, const Variant& variant, int context = 3);
+std::string unifiedDiff(const std::string& path, const std::string& before, const std::string& after,
+                        int context = 3);
+
+// How random edits are drawn.
+struct MutationWeights {
+  double remove = 1, insert = 1, replace = 1;  // per edit type
+  std::map<std::string, double> pipeline;      // per pipeline of the target; missing = 1
+};
+
+// A deterministic generator with a portable bounded draw (the standard distributions are
+// implementation-defined, and a search must replay exactly).
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed) : engine_(seed) {}
+  std::uint64_t next() { return engine_(); }
+  std::size_t below(std::size_t n);  // uniform in [0, n)
+  double unit();                     // uniform in [0, 1)
+  std::string state() const;         // for storing and restoring mid-search
+  void restore(const std::string& state);
+
+ private:
+  std::mt19937_64 engine_;
+};
+
+class Mutator {
+ public:
+  Mutator(const Index& index, MutationWeights weights = {});
+  // One random edit that the scope rules allow; throws kfgi::Error if none can be found.
+  Edit randomEdit(Rng& rng) const;
+  Patch mutate(const Patch& parent, Rng& rng) const;  // parent + one random edit
+  static Patch crossover(const Patch& a, const Patch& b);  // a's edits then b's
+  static Patch onePointCrossover(const Patch& a, const Patch& b, Rng& rng);
+
+ private:
+  const Statement& pickTarget(Rng& rng) const;
+  const Index& index_;
+  EditRules rules_;
+  MutationWeights weights_;
+  std::vector<double> cumulativeTargetWeight_;
+  std::map<std::string, std::vector<const Statement*>> bySlot_;
+};
+
+}  // namespace kfgi

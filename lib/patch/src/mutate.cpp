@@ -1,0 +1,104 @@
+#include <algorithm>
+#include <sstream>
+
+#include "kfgi/error.h"
+#include "kfgi/patch.h"
+
+namespace kfgi {
+
+std::size_t Rng::below(std::size_t n) {
+  if (n == 0) throw Error("Rng::below(0)");
+  // Lemire's multiply-shift: portable and, for n far below 2^64, unbiased enough to ignore.
+  return static_cast<std::size_t>((static_cast<unsigned __int128>(engine_()) * n) >> 64);
+}
+
+double Rng::unit() { return (engine_() >> 11) * (1.0 / 9007199254740992.0); }
+
+std::string Rng::state() const {
+  std::ostringstream out;
+  out << engine_;
+  return out.str();
+}
+
+void Rng::restore(const std::string& state) {
+  std::istringstream in(state);
+  in >> engine_;
+  if (!in) throw Error("cannot restore the random generator from its stored state");
+}
+
+Mutator::Mutator(const Index& index, MutationWeights weights)
+    : index_(index), rules_(index), weights_(std::move(weights)) {
+  double total = 0;
+  for (const Statement& s : index.statements) {
+    const Function* f = index.findFunction(s.functionId);
+    double w = 1;
+    if (f) {
+      const auto it = weights_.pipeline.find(f->pipeline);
+      if (it != weights_.pipeline.end()) w = it->second;
+    }
+    total += std::max(0.0, w);
+    cumulativeTargetWeight_.push_back(total);
+    bySlot_[s.slot].push_back(&s);
+  }
+  if (index.statements.empty() || total <= 0) throw Error("no statement can be a target (empty index or zero weights)");
+}
+
+const Statement& Mutator::pickTarget(Rng& rng) const {
+  const double r = rng.unit() * cumulativeTargetWeight_.back();
+  const auto it = std::upper_bound(cumulativeTargetWeight_.begin(), cumulativeTargetWeight_.end(), r);
+  const std::size_t i = std::min<std::size_t>(it - cumulativeTargetWeight_.begin(), index_.statements.size() - 1);
+  return index_.statements[i];
+}
+
+Edit Mutator::randomEdit(Rng& rng) const {
+  const double total = weights_.remove + weights_.insert + weights_.replace;
+  if (total <= 0) throw Error("all edit-type weights are zero");
+  for (int attempt = 0; attempt < 100000; ++attempt) {
+    const double r = rng.unit() * total;
+    const Statement& a = pickTarget(rng);
+    Edit e;
+    e.target = a.id;
+    if (r < weights_.remove) {
+      if (!rules_.canDelete(a)) continue;
+      e.kind = Edit::Kind::Delete;
+      return e;
+    }
+    const auto& pool = bySlot_.at(a.slot);
+    const Statement& b = *pool[rng.below(pool.size())];
+    e.ingredient = b.id;
+    if (r < weights_.remove + weights_.insert) {
+      if (!rules_.canInsertBefore(a, b)) continue;
+      e.kind = Edit::Kind::Insert;
+    } else {
+      if (!rules_.canReplace(a, b)) continue;
+      e.kind = Edit::Kind::Replace;
+    }
+    return e;
+  }
+  throw Error("no valid random edit found in 100000 attempts (is the index too small?)");
+}
+
+Patch Mutator::mutate(const Patch& parent, Rng& rng) const {
+  Patch child = parent;
+  child.edits.push_back(randomEdit(rng));
+  for (Edit& e : child.edits) e.line = 0;
+  return child;
+}
+
+Patch Mutator::crossover(const Patch& a, const Patch& b) {
+  Patch child = a;
+  child.edits.insert(child.edits.end(), b.edits.begin(), b.edits.end());
+  for (Edit& e : child.edits) e.line = 0;
+  return child;
+}
+
+Patch Mutator::onePointCrossover(const Patch& a, const Patch& b, Rng& rng) {
+  const std::size_t cutA = rng.below(a.edits.size() + 1), cutB = rng.below(b.edits.size() + 1);
+  Patch child;
+  child.edits.assign(a.edits.begin(), a.edits.begin() + cutA);
+  child.edits.insert(child.edits.end(), b.edits.begin() + cutB, b.edits.end());
+  for (Edit& e : child.edits) e.line = 0;
+  return child;
+}
+
+}  // namespace kfgi

@@ -1,0 +1,266 @@
+#include "kfgi/patch.h"
+
+#include <algorithm>
+#include <sstream>
+
+#include "kfgi/error.h"
+
+namespace kfgi {
+
+namespace {
+
+const char* kindWord(Edit::Kind k) {
+  switch (k) {
+    case Edit::Kind::Delete: return "delete";
+    case Edit::Kind::Insert: return "insert";
+    case Edit::Kind::Replace: return "replace";
+  }
+  return "?";
+}
+
+bool isId(const std::string& s) {
+  if (s.size() < 13 || s[0] != 's') return false;
+  for (std::size_t i = 1; i < s.size(); ++i) {
+    const char c = s[i];
+    if (!((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f') || c == '-')) return false;
+  }
+  return true;
+}
+
+std::string excerpt(const std::string& text, std::size_t max = 48) {
+  std::string one;
+  bool space = false;
+  for (char c : text) {
+    if (c == '\n' || c == '\t' || c == ' ' || c == '\r') {
+      space = !one.empty();
+      continue;
+    }
+    if (space) one += ' ';
+    space = false;
+    one += c;
+  }
+  if (one.size() > max) one = one.substr(0, max - 3) + "...";
+  return one;
+}
+
+std::string where(const Index& index, const Statement& s) {
+  const SourceFile* f = index.findFile(s.fileId);
+  return (f ? f->path : "?") + ":" + std::to_string(s.lineBegin);
+}
+
+}  // namespace
+
+std::string printPatch(const Patch& patch, const Index* index) {
+  std::ostringstream out;
+  for (const Edit& e : patch.edits) {
+    std::string line;
+    switch (e.kind) {
+      case Edit::Kind::Delete: line = "delete " + e.target; break;
+      case Edit::Kind::Insert: line = "insert " + e.ingredient + " before " + e.target; break;
+      case Edit::Kind::Replace: line = "replace " + e.target + " with " + e.ingredient; break;
+    }
+    const Statement* t = index ? index->findStatement(e.target) : nullptr;
+    const Statement* i = index && !e.ingredient.empty() ? index->findStatement(e.ingredient) : nullptr;
+    if (t) {
+      line.resize(std::max<std::size_t>(line.size(), 44), ' ');
+      line += "  # " + where(*index, *t) + " " + excerpt(t->text);
+      if (i) line += "  <-  " + where(*index, *i) + " " + excerpt(i->text);
+    }
+    out << line << "\n";
+  }
+  return out.str();
+}
+
+Patch parsePatch(const std::string& text, const std::string& origin) {
+  Patch p;
+  std::istringstream in(text);
+  std::string raw;
+  int lineNo = 0;
+  while (std::getline(in, raw)) {
+    ++lineNo;
+    const std::string line = raw.substr(0, raw.find('#'));
+    std::istringstream words(line);
+    std::vector<std::string> w;
+    for (std::string x; words >> x;) w.push_back(x);
+    if (w.empty()) continue;
+    const std::string at = origin + ":" + std::to_string(lineNo) + ": ";
+    Edit e;
+    e.line = lineNo;
+    if (w[0] == "delete") {
+      if (w.size() != 2) throw Error(at + "expected 'delete ID'");
+      e.kind = Edit::Kind::Delete;
+      e.target = w[1];
+    } else if (w[0] == "insert") {
+      if (w.size() != 4 || w[2] != "before") throw Error(at + "expected 'insert ID before ID'");
+      e.kind = Edit::Kind::Insert;
+      e.ingredient = w[1];
+      e.target = w[3];
+    } else if (w[0] == "replace") {
+      if (w.size() != 4 || w[2] != "with") throw Error(at + "expected 'replace ID with ID'");
+      e.kind = Edit::Kind::Replace;
+      e.target = w[1];
+      e.ingredient = w[3];
+    } else {
+      throw Error(at + "unknown edit '" + w[0] + "' (expected delete, insert or replace)");
+    }
+    for (const std::string* id : {&e.target, &e.ingredient}) {
+      if (!id->empty() && !isId(*id)) throw Error(at + "'" + *id + "' is not a statement id");
+    }
+    p.edits.push_back(e);
+  }
+  return p;
+}
+
+std::vector<std::string> checkPatch(const Patch& patch, const Index& index, const std::string& origin,
+                                    const std::function<bool(const std::string&)>& inHistory) {
+  std::vector<std::string> problems;
+  for (std::size_t k = 0; k < patch.edits.size(); ++k) {
+    const Edit& e = patch.edits[k];
+    const std::string at = origin + ":" + std::to_string(e.line ? e.line : static_cast<int>(k + 1)) + ": " +
+                           kindWord(e.kind) + ": ";
+    bool known = true;
+    for (const std::string* id : {&e.target, &e.ingredient}) {
+      if (id->empty() || index.findStatement(*id)) continue;
+      known = false;
+      if (inHistory && inHistory(*id)) {
+        problems.push_back(at + *id + " is stale: it is in an older version of its file, not in the current index");
+      } else {
+        problems.push_back(at + "unknown statement " + *id);
+      }
+    }
+    if (!known) continue;
+    const Statement& t = *index.findStatement(e.target);
+    const std::string file = index.findFile(t.fileId) ? index.findFile(t.fileId)->path : "?";
+    if (e.kind == Edit::Kind::Delete && t.slot != "stmt") {
+      problems.push_back(at + "a " + t.slot + " slot (" + file + ":" + std::to_string(t.lineBegin) +
+                         ") can be replaced, not deleted");
+    }
+    if (!e.ingredient.empty()) {
+      const Statement& i = *index.findStatement(e.ingredient);
+      if (i.slot != t.slot) {
+        problems.push_back(at + "wrong slot kind: " + i.slot + " " + e.ingredient + " cannot go into " + t.slot +
+                           " " + e.target + " (" + file + ":" + std::to_string(t.lineBegin) + ")");
+      }
+    }
+  }
+  return problems;
+}
+
+namespace {
+
+struct Splice {
+  unsigned begin, end;  // original range replaced (begin == end: pure insertion)
+  std::string text;
+  int order;            // edit index, for a stable order at one offset
+};
+
+// Start of the line holding `offset` when only spaces and tabs precede it there, else offset.
+unsigned lineStartIfAlone(const std::string& src, unsigned offset) {
+  unsigned start = offset;
+  while (start > 0 && (src[start - 1] == ' ' || src[start - 1] == '\t')) --start;
+  return (start == 0 || src[start - 1] == '\n') ? start : offset;
+}
+
+// [b, e) grown to whole lines when the statement is alone on them.
+std::pair<unsigned, unsigned> wholeLines(const std::string& src, unsigned b, unsigned e) {
+  unsigned start = b;
+  while (start > 0 && (src[start - 1] == ' ' || src[start - 1] == '\t')) --start;
+  if (start > 0 && src[start - 1] != '\n') return {b, e};
+  unsigned stop = e;
+  while (stop < src.size() && (src[stop] == ' ' || src[stop] == '\t' || src[stop] == '\r')) ++stop;
+  if (stop < src.size() && src[stop] != '\n') return {b, e};
+  return {start, stop < src.size() ? stop + 1 : stop};
+}
+
+}  // namespace
+
+Variant applyPatch(const Patch& patch, const Index& index) {
+  Variant v;
+  struct Taken {
+    unsigned begin, end;
+  };
+  std::map<int, std::vector<Taken>> removed;      // per file: ranges deleted or replaced
+  std::map<int, std::vector<unsigned>> insertedAt;  // per file: insertion points
+  std::map<int, std::vector<Splice>> splices;
+  for (std::size_t k = 0; k < patch.edits.size(); ++k) {
+    const Edit& e = patch.edits[k];
+    const Statement* t = index.findStatement(e.target);
+    const Statement* in = e.ingredient.empty() ? nullptr : index.findStatement(e.ingredient);
+    if (!t || (!e.ingredient.empty() && !in)) {
+      throw Error("edit " + std::to_string(k + 1) + ": unknown statement " + (t ? e.ingredient : e.target) +
+                  " (run kf-patch check)");
+    }
+    const int file = t->fileId;
+    std::string why;
+    for (const Taken& r : removed[file]) {
+      if (t->begin < r.end && r.begin < t->end) why = "its target was already removed or replaced by an earlier edit";
+    }
+    if (why.empty() && e.kind != Edit::Kind::Insert) {
+      for (unsigned p : insertedAt[file]) {
+        if (p > t->begin && p < t->end) why = "an earlier edit inserted into its target";
+      }
+    }
+    if (!why.empty()) {
+      v.skipped.emplace_back(static_cast<int>(k), why);
+      continue;
+    }
+    const std::string& src = index.findFile(file)->content;
+    switch (e.kind) {
+      case Edit::Kind::Delete: {
+        const auto [b, end] = wholeLines(src, t->begin, t->end);
+        splices[file].push_back({b, end, "", static_cast<int>(k)});
+        removed[file].push_back({t->begin, t->end});
+        break;
+      }
+      case Edit::Kind::Replace:
+        splices[file].push_back({t->begin, t->end, in->text, static_cast<int>(k)});
+        removed[file].push_back({t->begin, t->end});
+        break;
+      case Edit::Kind::Insert: {
+        // On a line of its own, the new statement gets a line of its own with the target's
+        // indentation; otherwise it goes right before the target, followed by a newline.
+        const unsigned at = lineStartIfAlone(src, t->begin);
+        const std::string text = at < t->begin ? src.substr(at, t->begin - at) + in->text + "\n" : in->text + "\n";
+        splices[file].push_back({at, at, text, static_cast<int>(k)});
+        insertedAt[file].push_back(t->begin);
+        break;
+      }
+    }
+    v.applied.push_back(static_cast<int>(k));
+  }
+  std::string all;
+  for (const SourceFile& f : index.files) {
+    std::string text = f.content;
+    auto it = splices.find(f.id);
+    if (it != splices.end()) {
+      auto& list = it->second;
+      // Pure insertions at an offset come before a removal starting there; edits in order.
+      std::stable_sort(list.begin(), list.end(), [](const Splice& a, const Splice& b) {
+        if (a.begin != b.begin) return a.begin < b.begin;
+        const bool ai = a.begin == a.end, bi = b.begin == b.end;
+        if (ai != bi) return ai;
+        return a.order < b.order;
+      });
+      std::string out;
+      out.reserve(text.size() + 256);
+      unsigned pos = 0;
+      for (const Splice& s : list) {
+        if (s.begin < pos) throw Error(f.path + ": overlapping splices (a kfgi bug): edit " + std::to_string(s.order + 1));
+        out.append(text, pos, s.begin - pos);
+        out += s.text;
+        pos = s.end;
+      }
+      out.append(text, pos, std::string::npos);
+      text = std::move(out);
+    }
+    all += f.path;
+    all += '\0';
+    all += text;
+    all += '\0';
+    v.files[f.path] = std::move(text);
+  }
+  v.hash = contentHash(all);
+  return v;
+}
+
+}  // namespace kfgi

@@ -1,0 +1,250 @@
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "kfgi/error.h"
+#include "kfgi/indexer.h"
+#include "kfgi/patch.h"
+
+namespace fs = std::filesystem;
+using namespace kfgi;
+
+namespace {
+
+// The real input: the target's kernels file.
+const Index& kernels() {
+  static const Index index = [] {
+    IndexOptions o;
+    o.paths = {KFGI_SRC "/target-kfusion/src/kernels.cpp"};
+    o.extraArgs = {"-I" KFGI_SRC "/target-kfusion/include"};
+    o.projectRoot = KFGI_SRC;
+    o.targetName = "kfusion";
+    o.functions = loadTargetConfig(KFGI_SRC "/configs/kfusion.yaml").functions;
+    return indexSources(o).index;
+  }();
+  return index;
+}
+
+const Index& sample() {
+  static const Index index = [] {
+    IndexOptions o;
+    o.paths = {KFGI_SRC "/test/data/index/sample.cpp"};
+    o.projectRoot = KFGI_SRC "/test/data/index";
+    return indexSources(o).index;
+  }();
+  return index;
+}
+
+const Statement& byText(const Index& index, const std::string& text, const std::string& slot = "stmt") {
+  for (const auto& s : index.statements) {
+    if (s.text == text && s.slot == slot) return s;
+  }
+  throw std::runtime_error("no statement '" + text + "'");
+}
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void writeFile(const fs::path& p, const std::string& text) {
+  fs::create_directories(p.parent_path());
+  std::ofstream(p, std::ios::binary) << text;
+}
+
+}  // namespace
+
+TEST(Patch, EmptyPatchGivesTheOriginalBytes) {
+  const Variant v = applyPatch(Patch{}, kernels());
+  ASSERT_EQ(v.files.size(), 1u);
+  EXPECT_EQ(v.files.begin()->second, kernels().files[0].content);
+  EXPECT_EQ(unifiedDiff(kernels(), v), "");
+}
+
+TEST(Patch, PrintParseRoundTripsOnThousandsOfRandomPatches) {
+  const Mutator mutator(kernels());
+  Rng rng(11);
+  for (int n = 0; n < 3000; ++n) {
+    Patch p;
+    const int edits = 1 + static_cast<int>(rng.below(6));
+    for (int k = 0; k < edits; ++k) p = mutator.mutate(p, rng);
+    ASSERT_EQ(parsePatch(printPatch(p, &kernels()), "p"), p);
+    ASSERT_EQ(parsePatch(printPatch(p), "p"), p);
+  }
+}
+
+TEST(Patch, DiffAppliedWithGitAndPatchGivesTheSameBytes) {
+  const Mutator mutator(kernels());
+  Rng rng(5);
+  const fs::path dir = fs::absolute("diff-property");
+  fs::remove_all(dir);
+  const std::string path = kernels().files[0].path;
+  int checked = 0, withSkips = 0;
+  for (int n = 0; n < 1000; ++n) {
+    Patch p;
+    const int edits = 1 + static_cast<int>(rng.below(8));
+    for (int k = 0; k < edits; ++k) p = mutator.mutate(p, rng);
+    const Variant v = applyPatch(p, kernels());
+    withSkips += !v.skipped.empty();
+    const std::string diff = unifiedDiff(kernels(), v);
+    if (diff.empty()) continue;
+    writeFile(dir / path, kernels().files[0].content);
+    writeFile(dir / "p.diff", diff);
+    // Every 10th through patch -p1, the rest through git apply.
+    const std::string cmd = n % 10 == 0 ? "cd " + dir.string() + " && patch -s -p1 < p.diff"
+                                        : "cd " + dir.string() + " && git apply p.diff";
+    ASSERT_EQ(std::system((cmd + " >/dev/null 2>&1").c_str()), 0) << printPatch(p) << diff;
+    ASSERT_EQ(readFile(dir / path), v.files.at(path)) << printPatch(p) << diff;
+    ++checked;
+  }
+  EXPECT_GT(checked, 900);
+  EXPECT_GT(withSkips, 10);  // the conflict rule was exercised
+}
+
+TEST(Patch, InsertionTakesTheTargetsIndentationAndDeletionItsLine) {
+  const Index& s = sample();
+  Patch p;
+  p.edits.push_back({Edit::Kind::Insert, byText(s, "--k;").id, byText(s, "int sq;").id});
+  const std::string out = applyPatch(p, s).files.at("sample.cpp");
+  EXPECT_NE(out.find("  do {\n    int sq;\n    --k;\n  } while"), std::string::npos) << out;
+  Patch d;
+  d.edits.push_back({Edit::Kind::Delete, byText(s, "--k;").id, ""});
+  const std::string del = applyPatch(d, s).files.at("sample.cpp");
+  EXPECT_NE(del.find("  do {\n  } while"), std::string::npos) << del;
+}
+
+TEST(Patch, ConflictsAreSkippedNeverHalfApplied) {
+  const Index& s = sample();
+  const std::string loop = byText(s, "for (int i = 0; i < n; ++i) {\n    if (values[i] < 0) continue;\n    s += values[i];\n  }").id;
+  const std::string inner = byText(s, "s += values[i];").id;
+  const std::string other = byText(s, "--k;").id;
+  Patch p;
+  p.edits.push_back({Edit::Kind::Delete, loop, ""});
+  p.edits.push_back({Edit::Kind::Replace, inner, other});   // inside the deleted loop
+  p.edits.push_back({Edit::Kind::Delete, loop, ""});        // already removed
+  Variant v = applyPatch(p, s);
+  ASSERT_EQ(v.skipped.size(), 2u);
+  EXPECT_EQ(v.skipped[0].first, 1);
+  EXPECT_NE(v.skipped[0].second.find("already removed or replaced"), std::string::npos);
+  // Inserting into a statement and then deleting the statement around it: the deletion is skipped.
+  Patch q;
+  q.edits.push_back({Edit::Kind::Insert, inner, other});
+  q.edits.push_back({Edit::Kind::Delete, loop, ""});
+  v = applyPatch(q, s);
+  ASSERT_EQ(v.skipped.size(), 1u);
+  EXPECT_EQ(v.skipped[0].first, 1);
+  EXPECT_NE(v.files.at("sample.cpp").find("    --k;\n    s += values[i];"), std::string::npos);
+  // Insert before A, then delete A: both apply; the new statement takes A's line.
+  Patch r;
+  r.edits.push_back({Edit::Kind::Insert, inner, other});
+  r.edits.push_back({Edit::Kind::Delete, inner, ""});
+  v = applyPatch(r, s);
+  EXPECT_TRUE(v.skipped.empty());
+  EXPECT_NE(v.files.at("sample.cpp").find("continue;\n    --k;\n  }"), std::string::npos) << v.files.at("sample.cpp");
+}
+
+TEST(Patch, SameCodeSameHash) {
+  const Index& s = sample();
+  Patch a, b;
+  a.edits.push_back({Edit::Kind::Delete, byText(s, "--k;").id, ""});
+  b = a;
+  b.edits.push_back({Edit::Kind::Delete, byText(s, "--k;").id, ""});  // skipped: same code
+  EXPECT_EQ(applyPatch(a, s).hash, applyPatch(b, s).hash);
+  EXPECT_NE(applyPatch(a, s).hash, applyPatch(Patch{}, s).hash);
+}
+
+TEST(PatchText, MalformedTextNamesTheLine) {
+  auto message = [](const std::string& text) {
+    try {
+      parsePatch(text, "p.patch");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_EQ(message("# c\n\nmove s0123456789ab\n"), "p.patch:3: unknown edit 'move' (expected delete, insert or replace)");
+  EXPECT_EQ(message("delete s0123456789ab\ninsert s0123456789ab before\n"), "p.patch:2: expected 'insert ID before ID'");
+  EXPECT_EQ(message("replace s0123456789ab with x12\n"), "p.patch:1: 'x12' is not a statement id");
+  EXPECT_EQ(message("delete\n"), "p.patch:1: expected 'delete ID'");
+}
+
+TEST(PatchText, CheckNamesUnknownStaleAndWrongSlots) {
+  const Index& s = sample();
+  const std::string text = "delete s0123456789ab\n"
+                           "replace " + byText(s, "k < 3", "cond").id + " with " + byText(s, "--k;").id + "\n"
+                           "delete " + byText(s, "k > 0", "cond").id + "\n"
+                           "delete s00000000beef\n";
+  const auto problems = checkPatch(parsePatch(text, "p.patch"), s, "p.patch",
+                                   [](const std::string& id) { return id == "s00000000beef"; });
+  ASSERT_EQ(problems.size(), 4u);
+  EXPECT_EQ(problems[0], "p.patch:1: delete: unknown statement s0123456789ab");
+  EXPECT_NE(problems[1].find("p.patch:2: replace: wrong slot kind: stmt"), std::string::npos) << problems[1];
+  EXPECT_NE(problems[2].find("p.patch:3: delete: a cond slot"), std::string::npos) << problems[2];
+  EXPECT_NE(problems[3].find("p.patch:4: delete: s00000000beef is stale"), std::string::npos) << problems[3];
+}
+
+TEST(Mutation, SeededAndRestorableAndOnlyValidEdits) {
+  const Index& k = kernels();
+  const Mutator mutator(k);
+  Rng a(42), b(42);
+  Patch pa, pb;
+  for (int i = 0; i < 20; ++i) {
+    pa = mutator.mutate(pa, a);
+    pb = mutator.mutate(pb, b);
+  }
+  EXPECT_EQ(pa, pb);
+  const std::string state = a.state();
+  const Edit next = mutator.randomEdit(a);
+  Rng c(0);
+  c.restore(state);
+  EXPECT_EQ(mutator.randomEdit(c), next);
+  const EditRules rules(k);
+  for (const Edit& e : pa.edits) {
+    const Statement& t = *k.findStatement(e.target);
+    if (e.kind == Edit::Kind::Delete) {
+      EXPECT_TRUE(rules.canDelete(t));
+    } else if (e.kind == Edit::Kind::Insert) {
+      EXPECT_TRUE(rules.canInsertBefore(t, *k.findStatement(e.ingredient)));
+    } else {
+      EXPECT_TRUE(rules.canReplace(t, *k.findStatement(e.ingredient)));
+    }
+  }
+  // Pipeline weights: with every pipeline but one at zero, every target is in that pipeline.
+  MutationWeights w;
+  for (const char* p : {"preprocessing", "tracking", "integration", "raycasting", "rendering"}) w.pipeline[p] = 0;
+  w.pipeline["integration"] = 1;
+  const Mutator only(k, w);
+  Rng r(1);
+  for (int i = 0; i < 50; ++i) {
+    const Edit e = only.randomEdit(r);
+    EXPECT_EQ(k.findFunction(k.findStatement(e.target)->functionId)->pipeline, "integration");
+  }
+}
+
+TEST(Mutation, Crossover) {
+  Patch a, b;
+  a.edits = {{Edit::Kind::Delete, "s000000000001", ""}, {Edit::Kind::Delete, "s000000000002", ""}};
+  b.edits = {{Edit::Kind::Delete, "s000000000003", ""}};
+  const Patch c = Mutator::crossover(a, b);
+  ASSERT_EQ(c.edits.size(), 3u);
+  EXPECT_EQ(c.edits[2].target, "s000000000003");
+  // One point: a prefix of a, then a suffix of b.
+  Rng rng(3);
+  std::set<std::size_t> sizes;
+  for (int i = 0; i < 50; ++i) {
+    const Patch d = Mutator::onePointCrossover(a, b, rng);
+    sizes.insert(d.edits.size());
+    std::size_t j = 0;
+    while (j < d.edits.size() && j < a.edits.size() && d.edits[j] == a.edits[j]) ++j;
+    const std::size_t rest = d.edits.size() - j;
+    ASSERT_LE(rest, b.edits.size());
+    for (std::size_t r = 0; r < rest; ++r) EXPECT_EQ(d.edits[j + r], b.edits[b.edits.size() - rest + r]);
+  }
+  EXPECT_GE(sizes.size(), 3u);
+}
