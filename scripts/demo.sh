@@ -6,17 +6,22 @@ BIN="$BUILD/bin"
 OUT=${KFGI_DEMO_OUT:-demo-out}
 mkdir -p "$OUT"
 echo "demo: results go to $OUT/"
-echo "demo: 1/4 generating a short ICL-NUIM-like sequence (lr-kt1, 60 frames, Kinect noise)"
+echo "demo: 1/5 generating a short ICL-NUIM-like sequence (lr-kt1, 60 frames, Kinect noise)"
 "$BIN/kf-synth" --sequence lr-kt1 --out "$OUT/data/lr-kt1" --frames 60 --force
 "$BIN/kf-synth" --contact-sheet "$OUT/contact-sheet.png" --every 100
-echo "demo: 2/4 benchmarking the target on it (SLAMBench ICL settings at -c 2)"
+echo "demo: 2/5 benchmarking the target on it (SLAMBench ICL settings at -c 2)"
 "$BIN/kfusion-bench" -i "$OUT/data/lr-kt1" -c 2 --log "$OUT/lr-kt1.log" --trajectory "$OUT/lr-kt1.traj.txt" \
   --metrics "$OUT/lr-kt1.metrics.json" --render "$OUT/render"
-echo "demo: 3/4 scoring the trajectory with kf-ate"
+echo "demo: 3/5 scoring the trajectory with kf-ate"
 "$BIN/kf-ate" "$OUT/data/lr-kt1/groundtruth.txt" "$OUT/lr-kt1.traj.txt"
-echo "demo: 4/4 indexing the target's kernels into the mutation database"
+echo "demo: 4/5 indexing the target's kernels into the mutation database"
 "$BIN/kf-index" --config configs/kfusion.yaml -p "$BUILD" --db "$OUT/kfusion.sqlite" --stats
+echo "demo: 5/5 drawing a random 3-edit patch of the kernels and its diff"
+"$BIN/kf-patch" --db "$OUT/kfusion.sqlite" random --edits 3 --seed 7 > "$OUT/random.patch"
+cat "$OUT/random.patch"
+"$BIN/kf-patch" --db "$OUT/kfusion.sqlite" diff "$OUT/random.patch" > "$OUT/random.diff"
+echo "demo: its unified diff: $OUT/random.diff ($(grep -c '^[-+][^-+]' "$OUT/random.diff") changed lines)"
 echo
 echo "demo: done. Metrics: $OUT/lr-kt1.metrics.json, rendered reconstruction: $OUT/render/,"
 echo "      contact sheet: $OUT/contact-sheet.png, mutation database: $OUT/kfusion.sqlite"
-echo "demo: not built yet: kf-patch (patches), kf-eval (evaluation), kf-search (novelty search), kf-report"
+echo "demo: not built yet: kf-eval (evaluation), kf-search (novelty search), kf-report"

@@ -33,7 +33,10 @@ std::string readPatchText(const std::string& path) {
 Patch loadChecked(const std::string& path, const Index& index, const MutationDb& db) {
   const Patch p = parsePatch(readPatchText(path), path);
   const auto problems =
-      checkPatch(p, index, path, [&](const std::string& id) { return !db.statementHistory(id).empty(); });
+      checkPatch(p, index, path, [&](const std::string& id) {
+        const auto versions = db.statementHistory(id);
+        return versions.empty() ? std::string() : versions.back().filePath;
+      });
   if (!problems.empty()) {
     std::string all;
     for (const auto& m : problems) all += (all.empty() ? "" : "\n") + m;

@@ -86,7 +86,7 @@ TEST(Patch, DiffAppliedWithGitAndPatchGivesTheSameBytes) {
   fs::remove_all(dir);
   const std::string path = kernels().files[0].path;
   int checked = 0, withSkips = 0;
-  for (int n = 0; n < 1000; ++n) {
+  for (int n = 0; n < 2000; ++n) {
     Patch p;
     const int edits = 1 + static_cast<int>(rng.below(8));
     for (int k = 0; k < edits; ++k) p = mutator.mutate(p, rng);
@@ -103,7 +103,7 @@ TEST(Patch, DiffAppliedWithGitAndPatchGivesTheSameBytes) {
     ASSERT_EQ(readFile(dir / path), v.files.at(path)) << printPatch(p) << diff;
     ++checked;
   }
-  EXPECT_GT(checked, 900);
+  EXPECT_GT(checked, 1800);
   EXPECT_GT(withSkips, 10);  // the conflict rule was exercised
 }
 
@@ -181,12 +181,14 @@ TEST(PatchText, CheckNamesUnknownStaleAndWrongSlots) {
                            "delete " + byText(s, "k > 0", "cond").id + "\n"
                            "delete s00000000beef\n";
   const auto problems = checkPatch(parsePatch(text, "p.patch"), s, "p.patch",
-                                   [](const std::string& id) { return id == "s00000000beef"; });
+                                   [](const std::string& id) { return id == "s00000000beef" ? std::string("sample.cpp") : std::string(); });
   ASSERT_EQ(problems.size(), 4u);
   EXPECT_EQ(problems[0], "p.patch:1: delete: unknown statement s0123456789ab");
   EXPECT_NE(problems[1].find("p.patch:2: replace: wrong slot kind: stmt"), std::string::npos) << problems[1];
   EXPECT_NE(problems[2].find("p.patch:3: delete: a cond slot"), std::string::npos) << problems[2];
-  EXPECT_NE(problems[3].find("p.patch:4: delete: s00000000beef is stale"), std::string::npos) << problems[3];
+  EXPECT_NE(problems[3].find("p.patch:4: delete: s00000000beef is stale: it is in an older version of sample.cpp"),
+            std::string::npos)
+      << problems[3];
 }
 
 TEST(Mutation, SeededAndRestorableAndOnlyValidEdits) {

@@ -112,8 +112,9 @@ Patch parsePatch(const std::string& text, const std::string& origin) {
 }
 
 std::vector<std::string> checkPatch(const Patch& patch, const Index& index, const std::string& origin,
-                                    const std::function<bool(const std::string&)>& inHistory) {
+                                    const std::function<std::string(const std::string&)>& history) {
   std::vector<std::string> problems;
+  const EditRules rules(index);
   for (std::size_t k = 0; k < patch.edits.size(); ++k) {
     const Edit& e = patch.edits[k];
     const std::string at = origin + ":" + std::to_string(e.line ? e.line : static_cast<int>(k + 1)) + ": " +
@@ -122,8 +123,10 @@ std::vector<std::string> checkPatch(const Patch& patch, const Index& index, cons
     for (const std::string* id : {&e.target, &e.ingredient}) {
       if (id->empty() || index.findStatement(*id)) continue;
       known = false;
-      if (inHistory && inHistory(*id)) {
-        problems.push_back(at + *id + " is stale: it is in an older version of its file, not in the current index");
+      const std::string oldFile = history ? history(*id) : "";
+      if (!oldFile.empty()) {
+        problems.push_back(at + *id + " is stale: it is in an older version of " + oldFile +
+                           ", not in the current index (re-make the patch against the current file)");
       } else {
         problems.push_back(at + "unknown statement " + *id);
       }
@@ -135,13 +138,19 @@ std::vector<std::string> checkPatch(const Patch& patch, const Index& index, cons
       problems.push_back(at + "a " + t.slot + " slot (" + file + ":" + std::to_string(t.lineBegin) +
                          ") can be replaced, not deleted");
     }
-    if (!e.ingredient.empty()) {
-      const Statement& i = *index.findStatement(e.ingredient);
-      if (i.slot != t.slot) {
-        problems.push_back(at + "wrong slot kind: " + i.slot + " " + e.ingredient + " cannot go into " + t.slot +
-                           " " + e.target + " (" + file + ":" + std::to_string(t.lineBegin) + ")");
-      }
+    const std::string place = " (" + file + ":" + std::to_string(t.lineBegin) + ")";
+    const Statement* i = e.ingredient.empty() ? nullptr : index.findStatement(e.ingredient);
+    if (i && i->slot != t.slot) {
+      problems.push_back(at + "wrong slot kind: " + i->slot + " " + e.ingredient + " cannot go into " + t.slot +
+                         " " + e.target + place);
+      continue;
     }
+    // The scope rules the search draws edits with: a hand-written edit must keep them too.
+    std::string why;
+    const bool allowed = e.kind == Edit::Kind::Delete   ? t.slot != "stmt" || rules.canDelete(t, &why)
+                         : e.kind == Edit::Kind::Insert ? rules.canInsertBefore(t, *i, &why)
+                                                        : rules.canReplace(t, *i, &why);
+    if (!allowed) problems.push_back(at + why + place);
   }
   return problems;
 }

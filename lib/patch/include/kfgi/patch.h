@@ -38,11 +38,13 @@ std::string printPatch(const Patch& patch, const Index* index = nullptr);
 // Throws kfgi::Error "ORIGIN:LINE: ..." on an unknown edit kind, a bad id or a truncated line.
 Patch parsePatch(const std::string& text, const std::string& origin);
 
-// Checks every edit against the current index: ids known, slot kinds compatible. `history`
-// says whether an id unknown to the index was in an older version of its file (stale).
+// Checks every edit against the current index: ids known, slot kinds compatible, the scope
+// rules of EditRules kept (a drawn edit always keeps them; a hand-written one may not).
+// `history` gives the file an id unknown to the index was in, in an older version ("" when
+// never seen): such an edit is stale.
 // Returns one message per problem ("ORIGIN:LINE: ..."), empty when the patch is valid.
 std::vector<std::string> checkPatch(const Patch& patch, const Index& index, const std::string& origin,
-                                    const std::function<bool(const std::string&)>& inHistory = nullptr);
+                                    const std::function<std::string(const std::string&)>& history = nullptr);
 
 struct Variant {
   std::map<std::string, std::string> files;  // path -> text, every indexed file
