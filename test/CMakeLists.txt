@@ -1,3 +1,4 @@
 # Unit tests (GoogleTest, label "unit") and end-to-end tests (shell, label "e2e"), all in ctest.
 add_subdirectory(unit)
 add_subdirectory(e2e)
+add_subdirectory(tiny-target)

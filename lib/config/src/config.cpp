@@ -31,7 +31,41 @@ std::string str(const YAML::Node& n, const std::string& key, const std::string& 
   return n.as<std::string>();
 }
 
+std::vector<std::string> strings(const YAML::Node& n, const std::string& key, const std::string& file) {
+  if (!n.IsSequence()) throw Error(file + ": '" + key + "' must be a list of strings");
+  std::vector<std::string> out;
+  for (const auto& x : n) out.push_back(str(x, key + "[]", file));
+  return out;
+}
+
+double number(const YAML::Node& n, const std::string& key, const std::string& file) {
+  try {
+    return n.as<double>();
+  } catch (const YAML::Exception&) {
+    throw Error(file + ": '" + key + "' must be a number");
+  }
+}
+
 }  // namespace
+
+std::string expand(const std::string& text, const std::map<std::string, std::string>& vars) {
+  std::string out;
+  for (std::size_t i = 0; i < text.size();) {
+    if (text[i] == '{') {
+      const std::size_t close = text.find('}', i);
+      if (close != std::string::npos) {
+        const auto it = vars.find(text.substr(i + 1, close - i - 1));
+        if (it != vars.end()) {
+          out += it->second;
+          i = close + 1;
+          continue;
+        }
+      }
+    }
+    out += text[i++];
+  }
+  return out;
+}
 
 TargetConfig loadTargetConfig(const std::string& path) {
   YAML::Node root;
@@ -44,11 +78,20 @@ TargetConfig loadTargetConfig(const std::string& path) {
   }
   TargetConfig c;
   c.path = path;
-  onlyKeys(root, "", {"target", "root", "index"}, path);
+  onlyKeys(root, "", {"target", "root", "build_dir", "index", "build", "run", "cases", "metrics", "limits", "evaluation"},
+           path);
   c.name = str(root["target"], "target", path);
   const fs::path dir = fs::absolute(path).parent_path();
   c.root = fs::weakly_canonical(dir / (root["root"] ? str(root["root"], "root", path) : std::string(".")))
                .string();
+  c.buildDir = fs::weakly_canonical(fs::path(c.root) / (root["build_dir"] ? str(root["build_dir"], "build_dir", path)
+                                                                            : std::string("build")))
+                   .string();
+  const std::map<std::string, std::string> vars = {{"root", c.root}, {"build", c.buildDir}};
+  auto expandAll = [&](std::vector<std::string> v) {
+    for (auto& x : v) x = expand(x, vars);
+    return v;
+  };
   const YAML::Node index = root["index"];
   if (!index) throw Error(path + ": missing 'index'");
   onlyKeys(index, "index", {"files", "functions"}, path);
@@ -67,6 +110,68 @@ TargetConfig loadTargetConfig(const std::string& path) {
       role.pipeline = str(kv.second["pipeline"], where + ".pipeline", path);
       c.functions[name] = role;
     }
+  }
+  if (const YAML::Node b = root["build"]) {
+    onlyKeys(b, "build", {"compile", "link", "prebuilt"}, path);
+    if (!b["compile"] || !b["link"]) throw Error(path + ": 'build' needs 'compile' and 'link' command lists");
+    c.compile = expandAll(strings(b["compile"], "build.compile", path));
+    c.link = expandAll(strings(b["link"], "build.link", path));
+    if (b["prebuilt"]) c.prebuilt = expandAll(strings(b["prebuilt"], "build.prebuilt", path));
+  }
+  if (root["run"]) c.run = expandAll(strings(root["run"], "run", path));
+  if (c.hasEvaluation() && c.run.empty()) throw Error(path + ": 'build' is given but no 'run' command");
+  if (const YAML::Node cases = root["cases"]) {
+    if (!cases.IsSequence()) throw Error(path + ": 'cases' must be a list");
+    for (const auto& n : cases) {
+      onlyKeys(n, "cases[]", {"name", "role", "input", "args", "prepare"}, path);
+      TestCase t;
+      t.name = str(n["name"], "cases[].name", path);
+      t.role = n["role"] ? str(n["role"], "cases[].role", path) : "train";
+      if (t.role != "train" && t.role != "test") {
+        throw Error(path + ": case '" + t.name + "': role must be train or test, not '" + t.role + "'");
+      }
+      t.input = expand(str(n["input"], "cases[].input", path), vars);
+      if (n["args"]) t.args = expandAll(strings(n["args"], "cases[].args", path));
+      if (n["prepare"]) {
+        auto caseVars = vars;
+        caseVars["input"] = t.input;
+        for (auto x : strings(n["prepare"], "cases[].prepare", path)) t.prepare.push_back(expand(x, caseVars));
+      }
+      for (const auto& other : c.cases) {
+        if (other.name == t.name) throw Error(path + ": two cases are named '" + t.name + "'");
+      }
+      c.cases.push_back(t);
+    }
+  }
+  if (const YAML::Node m = root["metrics"]) {
+    onlyKeys(m, "metrics", {"frames", "tracked", "accuracy", "pipelines"}, path);
+    if (m["frames"]) c.metrics.frames = str(m["frames"], "metrics.frames", path);
+    if (m["tracked"]) c.metrics.tracked = str(m["tracked"], "metrics.tracked", path);
+    if (m["accuracy"]) c.metrics.accuracy = str(m["accuracy"], "metrics.accuracy", path);
+    if (m["pipelines"]) c.metrics.pipelines = str(m["pipelines"], "metrics.pipelines", path);
+  }
+  if (const YAML::Node l = root["limits"]) {
+    onlyKeys(l, "limits", {"timeout_factor", "timeout_margin_s", "first_timeout_s", "address_space_mb", "cpu_s",
+                           "file_size_mb", "output_kb", "processes"}, path);
+    auto num = [&](const char* key, auto& field) {
+      if (l[key]) field = static_cast<std::decay_t<decltype(field)>>(number(l[key], std::string("limits.") + key, path));
+    };
+    num("timeout_factor", c.limits.timeoutFactor);
+    num("timeout_margin_s", c.limits.timeoutMarginSeconds);
+    num("first_timeout_s", c.limits.firstTimeoutSeconds);
+    num("address_space_mb", c.limits.addressSpaceMb);
+    num("cpu_s", c.limits.cpuSeconds);
+    num("file_size_mb", c.limits.fileSizeMb);
+    num("output_kb", c.limits.outputKb);
+    num("processes", c.limits.processes);
+  }
+  c.workdir = (fs::path(c.buildDir) / "kfgi-work").string();
+  if (const YAML::Node e = root["evaluation"]) {
+    onlyKeys(e, "evaluation", {"workdir", "reference_repeats", "untracked_limit"}, path);
+    if (e["workdir"]) c.workdir = fs::weakly_canonical(fs::path(c.root) / expand(str(e["workdir"], "evaluation.workdir", path), vars)).string();
+    if (e["reference_repeats"]) c.referenceRepeats = static_cast<int>(number(e["reference_repeats"], "evaluation.reference_repeats", path));
+    if (e["untracked_limit"]) c.untrackedLimit = number(e["untracked_limit"], "evaluation.untracked_limit", path);
+    if (c.referenceRepeats < 1) throw Error(path + ": 'evaluation.reference_repeats' must be at least 1");
   }
   return c;
 }

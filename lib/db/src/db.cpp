@@ -38,6 +38,11 @@ class Stmt {
     else bind(i, v);
     return *this;
   }
+  Stmt& bindReal(int i, double v) {
+    sqlite3_bind_double(s_, i, v);
+    return *this;
+  }
+  sqlite3_stmt* raw() const { return s_; }
   bool step() {
     const int rc = sqlite3_step(s_);
     if (rc == SQLITE_ROW) return true;
@@ -225,6 +230,51 @@ std::vector<MutationDb::StatementVersion> MutationDb::statementHistory(const std
   while (s.step()) {
     out.push_back({s.text(0), s.text(1), s.text(2), s.text(3), s.text(4), static_cast<unsigned>(s.i64(5)),
                    static_cast<unsigned>(s.i64(6))});
+  }
+  return out;
+}
+
+std::optional<MutationDb::BuildRecord> MutationDb::findBuild(const std::string& hash) const {
+  Stmt s(db_, "SELECT build_outcome, build_detail, compile_s, link_s FROM variants WHERE hash = ?");
+  s.bind(1, hash);
+  if (!s.step()) return std::nullopt;
+  return BuildRecord{s.text(0), s.text(1), sqlite3_column_double(s.raw(), 2), sqlite3_column_double(s.raw(), 3)};
+}
+
+void MutationDb::storeBuild(const std::string& hash, const std::string& patchText, const BuildRecord& b) {
+  Stmt s(db_, "INSERT OR REPLACE INTO variants(hash, patch, build_outcome, build_detail, compile_s, link_s, created_at)"
+              " VALUES (?, ?, ?, ?, ?, ?, datetime('now'))");
+  s.bind(1, hash).bind(2, patchText).bind(3, b.outcome).bind(4, b.detail).bindReal(5, b.compileSeconds)
+      .bindReal(6, b.linkSeconds).run();
+}
+
+std::optional<MutationDb::CaseRecord> MutationDb::findCaseResult(const std::string& hash, const std::string& caseName) const {
+  Stmt s(db_, "SELECT outcome, detail, metrics, sandbox, run_s, load FROM case_results WHERE variant_hash = ? AND case_name = ?");
+  s.bind(1, hash).bind(2, caseName);
+  if (!s.step()) return std::nullopt;
+  return CaseRecord{caseName, s.text(0), s.text(1), s.text(2), s.text(3), sqlite3_column_double(s.raw(), 4),
+                    sqlite3_column_double(s.raw(), 5)};
+}
+
+void MutationDb::storeCaseResult(const std::string& hash, const CaseRecord& r) {
+  Stmt s(db_, "INSERT OR REPLACE INTO case_results(variant_hash, case_name, outcome, detail, metrics, run_s, load,"
+              " sandbox, created_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, datetime('now'))");
+  s.bind(1, hash).bind(2, r.caseName).bind(3, r.outcome).bind(4, r.detail).bind(5, r.metricsJson)
+      .bindReal(6, r.runSeconds).bindReal(7, r.load).bind(8, r.sandbox).run();
+}
+
+void MutationDb::storeReferenceRun(const CaseRecord& r) {
+  Stmt s(db_, "INSERT INTO reference_runs(case_name, metrics, run_s, load, created_at) VALUES (?, ?, ?, ?, datetime('now'))");
+  s.bind(1, r.caseName).bind(2, r.metricsJson).bindReal(3, r.runSeconds).bindReal(4, r.load).run();
+}
+
+std::vector<MutationDb::CaseRecord> MutationDb::referenceRuns(const std::string& caseName, int newest) const {
+  Stmt s(db_, "SELECT metrics, run_s, load FROM (SELECT * FROM reference_runs WHERE case_name = ? ORDER BY id DESC LIMIT ?)"
+              " ORDER BY id");
+  s.bind(1, caseName).bind(2, newest);
+  std::vector<CaseRecord> out;
+  while (s.step()) {
+    out.push_back({caseName, "ok", "", s.text(0), "", sqlite3_column_double(s.raw(), 1), sqlite3_column_double(s.raw(), 2)});
   }
   return out;
 }

@@ -2,6 +2,7 @@
 // wrong types are errors naming the file, the key and what was expected.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -13,13 +14,50 @@ struct FunctionRole {
   std::string pipeline;  // the pipeline it is timed in
 };
 
+// One test case: a command line run on one input. Role "train" cases guide the search,
+// "test" cases are held out.
+struct TestCase {
+  std::string name, role;
+  std::string input;                 // expanded path
+  std::vector<std::string> args;     // extra run arguments, spliced where the run has {args}
+  std::vector<std::string> prepare;  // command that creates `input` when it is missing ([] = none)
+};
+
+// Where the numbers are in the metrics JSON the target writes (dotted paths).
+struct MetricsContract {
+  std::string frames = "frames", tracked = "tracked", accuracy = "ate.rmse", pipelines = "pipelines";
+};
+
+struct Limits {
+  double timeoutFactor = 3, timeoutMarginSeconds = 10, firstTimeoutSeconds = 300;
+  std::uint64_t addressSpaceMb = 4096, cpuSeconds = 900, fileSizeMb = 256, outputKb = 1024;
+  int processes = 64;
+};
+
 struct TargetConfig {
   std::string path;  // the config file
   std::string name;  // target name: the default database is mutation-db/<name>.sqlite
   std::string root;  // project root, absolute
+  std::string buildDir;  // the project's build folder, absolute ({build})
   std::vector<std::string> files;                 // files to index, relative to root
   std::map<std::string, FunctionRole> functions;  // function name -> role
+
+  // Evaluation (empty when the config only describes indexing).
+  std::vector<std::string> compile;   // {source} -> {object}; placeholders expanded at use
+  std::vector<std::string> link;      // {object} -> {binary}
+  std::vector<std::string> prebuilt;  // what link needs besides the object (must exist)
+  std::vector<std::string> run;       // {binary} {input} {metrics} {args}
+  std::vector<TestCase> cases;
+  MetricsContract metrics;
+  Limits limits;
+  std::string workdir;                // workspaces live here (not under /tmp: the sandbox hides it)
+  int referenceRepeats = 3;
+  double untrackedLimit = 0.4;        // at least this share of frames untracked: too_many_untracked
+  bool hasEvaluation() const { return !compile.empty(); }
 };
+
+// Expands {root} and {build} (and any other `vars`) in `text`.
+std::string expand(const std::string& text, const std::map<std::string, std::string>& vars);
 
 TargetConfig loadTargetConfig(const std::string& path);
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,22 @@ class MutationDb {
     unsigned begin = 0, end = 0;
   };
   std::vector<StatementVersion> statementHistory(const std::string& id) const;
+
+  // Evaluations, keyed by the variant's content hash.
+  struct BuildRecord {
+    std::string outcome, detail;  // "ok" or "build_failed"; first compiler error
+    double compileSeconds = 0, linkSeconds = 0;
+  };
+  struct CaseRecord {
+    std::string caseName, outcome, detail, metricsJson, sandbox;
+    double runSeconds = 0, load = 0;
+  };
+  std::optional<BuildRecord> findBuild(const std::string& hash) const;
+  void storeBuild(const std::string& hash, const std::string& patchText, const BuildRecord& build);
+  std::optional<CaseRecord> findCaseResult(const std::string& hash, const std::string& caseName) const;
+  void storeCaseResult(const std::string& hash, const CaseRecord& result);
+  void storeReferenceRun(const CaseRecord& run);
+  std::vector<CaseRecord> referenceRuns(const std::string& caseName, int newest) const;  // newest last
 
  private:
   MutationDb(sqlite3* db, std::string path);

@@ -1,0 +1,87 @@
+// Evaluation of variants: build only the mutated translation units and link them with the
+// prebuilt rest, run each test case in the sandbox, classify the outcome, read the metrics,
+// store everything by the variant's content hash so the same code is never built or run twice.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "kfgi/config.h"
+#include "kfgi/db.h"
+#include "kfgi/index_model.h"
+#include "kfgi/patch.h"
+
+namespace kfgi {
+
+// ok build_failed timeout crashed bad_exit bad_metrics too_many_untracked
+struct CaseMetrics {
+  long frames = 0, tracked = 0;
+  double accuracy = 0;
+  std::map<std::string, double> pipelines;  // seconds (or the target's cost unit)
+  double totalCost() const;
+};
+
+struct CaseResult {
+  std::string caseName, outcome, detail, sandbox;
+  CaseMetrics metrics;
+  double runSeconds = 0, load = 0;
+  bool cached = false;
+};
+
+struct Evaluation {
+  std::string hash, outcome = "ok", detail;
+  std::vector<CaseResult> cases;
+  double compileSeconds = 0, linkSeconds = 0, otherSeconds = 0;
+  bool cached = false;  // nothing was built or run
+};
+
+// gain = (reference - variant) / reference * 100, positive when better.
+struct CaseGains {
+  std::string caseName;
+  double accuracy = 0;
+  std::map<std::string, double> pipelines;
+  double total = 0;
+};
+double gain(double reference, double variant);
+CaseGains gains(const CaseMetrics& reference, const CaseMetrics& variant, const std::string& caseName);
+
+std::string metricsToJson(const CaseMetrics& m);
+CaseMetrics metricsFromJson(const std::string& json);
+std::string evaluationToJson(const Evaluation& e);
+Evaluation evaluationFromJson(const std::string& json);
+
+class Evaluator {
+ public:
+  Evaluator(const TargetConfig& config, const Index& index, MutationDb& db);
+  void keepWorkspaces(bool keep) { keep_ = keep; }
+
+  // The named cases (all when empty). Cached results are returned as they are.
+  Evaluation evaluate(const Patch& patch, const std::vector<std::string>& caseNames = {});
+  // Runs the unmodified target `repeats` times per case and stores each run.
+  void measureReference(const std::vector<std::string>& caseNames, int repeats);
+  // Medians of the newest `repeats` reference runs of a case (throws when there are none).
+  CaseMetrics reference(const std::string& caseName) const;
+  int cacheHits() const { return cacheHits_; }
+
+ private:
+  struct Built {
+    std::string workspace, binary, outcome, detail;
+    double compileSeconds = 0, linkSeconds = 0;
+  };
+  Built build(const Variant& v);
+  CaseResult runCase(const Built& b, const TestCase& c, const std::string& runDir);
+  std::vector<const TestCase*> selectCases(const std::vector<std::string>& names) const;
+  void prepare(const TestCase& c) const;
+  double timeoutFor(const TestCase& c) const;
+  std::string newWorkspace(const std::string& hash);
+
+  const TargetConfig& config_;
+  const Index& index_;
+  MutationDb& db_;
+  bool keep_ = false;
+  int cacheHits_ = 0;
+  int counter_ = 0;
+};
+
+}  // namespace kfgi

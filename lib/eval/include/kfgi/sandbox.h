@@ -1,0 +1,32 @@
+// Running untrusted variant code: its own process group and, where the machine allows it, its
+// own PID, mount and network namespaces (read-only file system but for its workspace, a fresh
+// /tmp, no network), as user nobody, under resource limits; killed whole on timeout.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace kfgi {
+
+struct SandboxLimits {
+  double timeoutSeconds = 60;
+  std::uint64_t addressSpaceBytes = 4ull << 30, cpuSeconds = 600, fileSizeBytes = 256ull << 20;
+  int processes = 64;
+  std::size_t keepOutputBytes = 4096;  // how much of the end of stdout/stderr to return
+};
+
+struct SandboxResult {
+  enum class End { Exited, Signaled, TimedOut, StartFailed };
+  End end = End::StartFailed;
+  int exitCode = 0, signal = 0;
+  double wallSeconds = 0;
+  std::string stdoutTail, stderrTail;
+  std::string containment;  // what contained it, e.g. "namespaces(pid,mount,net)+nobody+rlimits"
+};
+
+// Runs argv[0] (an absolute path) in `workdir` (outside /tmp). Output goes to files in workdir.
+SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::string& workdir,
+                           const SandboxLimits& limits);
+
+}  // namespace kfgi

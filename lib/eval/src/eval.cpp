@@ -1,0 +1,457 @@
+#include "kfgi/eval.h"
+
+#include <signal.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "kfgi/error.h"
+#include "kfgi/sandbox.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace kfgi {
+
+namespace {
+
+double seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+double loadAverage() {
+  double l[1] = {0};
+  return getloadavg(l, 1) == 1 ? l[0] : 0;
+}
+
+// Expands placeholders; an argument that is exactly "{args}" or "{objects}" becomes a list.
+std::vector<std::string> commandLine(const std::vector<std::string>& pattern, const std::map<std::string, std::string>& vars,
+                                     const std::map<std::string, std::vector<std::string>>& lists = {}) {
+  std::vector<std::string> out;
+  for (const auto& p : pattern) {
+    if (p.size() > 2 && p.front() == '{' && p.back() == '}') {
+      const auto it = lists.find(p.substr(1, p.size() - 2));
+      if (it != lists.end()) {
+        out.insert(out.end(), it->second.begin(), it->second.end());
+        continue;
+      }
+    }
+    out.push_back(expand(p, vars));
+  }
+  return out;
+}
+
+std::string absoluteProgram(const std::string& program) {
+  if (program.find('/') != std::string::npos) return program;
+  for (const char* dir : {"/usr/bin/", "/bin/", "/usr/local/bin/"}) {
+    if (fs::exists(std::string(dir) + program)) return dir + program;
+  }
+  return program;
+}
+
+std::string firstError(const std::string& text) {
+  std::istringstream in(text);
+  std::string line, fallback;
+  while (std::getline(in, line)) {
+    if (line.find("error") != std::string::npos) return line;
+    if (fallback.empty() && !line.empty()) fallback = line;
+  }
+  return fallback;
+}
+
+const json* at(const json& j, const std::string& dotted) {
+  const json* cur = &j;
+  std::size_t start = 0;
+  while (start <= dotted.size()) {
+    const std::size_t dot = dotted.find('.', start);
+    const std::string key = dotted.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (!cur->is_object() || !cur->contains(key)) return nullptr;
+    cur = &(*cur)[key];
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  return cur;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+std::string outcomeOfRun(const SandboxResult& r, std::string& detail) {
+  switch (r.end) {
+    case SandboxResult::End::StartFailed:
+      detail = "could not start: " + r.stderrTail;
+      return "bad_exit";
+    case SandboxResult::End::TimedOut:
+      detail = "killed after " + std::to_string(static_cast<int>(r.wallSeconds)) + " s";
+      return "timeout";
+    case SandboxResult::End::Signaled:
+      detail = std::string("signal ") + std::to_string(r.signal) + " (" + strsignal(r.signal) + ")";
+      return "crashed";
+    case SandboxResult::End::Exited:
+      if (r.exitCode != 0) {
+        detail = "exit " + std::to_string(r.exitCode) + ": " + firstError(r.stderrTail);
+        return "bad_exit";
+      }
+      return "ok";
+  }
+  return "bad_exit";
+}
+
+}  // namespace
+
+double CaseMetrics::totalCost() const {
+  double t = 0;
+  for (const auto& [name, s] : pipelines) t += s;
+  return t;
+}
+
+double gain(double reference, double variant) {
+  if (reference == 0) return variant == 0 ? 0 : -100;
+  return (reference - variant) / reference * 100.0;
+}
+
+CaseGains gains(const CaseMetrics& ref, const CaseMetrics& var, const std::string& caseName) {
+  CaseGains g;
+  g.caseName = caseName;
+  g.accuracy = gain(ref.accuracy, var.accuracy);
+  for (const auto& [name, s] : ref.pipelines) {
+    const auto it = var.pipelines.find(name);
+    g.pipelines[name] = gain(s, it == var.pipelines.end() ? 0 : it->second);
+  }
+  g.total = gain(ref.totalCost(), var.totalCost());
+  return g;
+}
+
+std::string metricsToJson(const CaseMetrics& m) {
+  json j{{"frames", m.frames}, {"tracked", m.tracked}, {"accuracy", m.accuracy}, {"pipelines", m.pipelines}};
+  return j.dump();
+}
+
+CaseMetrics metricsFromJson(const std::string& text) {
+  const json j = json::parse(text);
+  CaseMetrics m;
+  m.frames = j.value("frames", 0L);
+  m.tracked = j.value("tracked", 0L);
+  m.accuracy = j.value("accuracy", 0.0);
+  if (j.contains("pipelines")) m.pipelines = j["pipelines"].get<std::map<std::string, double>>();
+  return m;
+}
+
+std::string evaluationToJson(const Evaluation& e) {
+  json cases = json::array();
+  for (const auto& c : e.cases) {
+    cases.push_back({{"case", c.caseName}, {"outcome", c.outcome}, {"detail", c.detail}, {"sandbox", c.sandbox},
+                     {"metrics", json::parse(metricsToJson(c.metrics))}, {"run_s", c.runSeconds}, {"load", c.load},
+                     {"cached", c.cached}});
+  }
+  return json{{"variant", e.hash}, {"outcome", e.outcome}, {"detail", e.detail}, {"compile_s", e.compileSeconds},
+              {"link_s", e.linkSeconds}, {"other_s", e.otherSeconds}, {"cached", e.cached}, {"cases", cases}}
+      .dump();
+}
+
+Evaluation evaluationFromJson(const std::string& text) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::exception& ex) {
+    throw Error(std::string("evaluation JSON: ") + ex.what());
+  }
+  Evaluation e;
+  e.hash = j.value("variant", "");
+  e.outcome = j.value("outcome", "");
+  e.detail = j.value("detail", "");
+  e.compileSeconds = j.value("compile_s", 0.0);
+  e.linkSeconds = j.value("link_s", 0.0);
+  e.otherSeconds = j.value("other_s", 0.0);
+  e.cached = j.value("cached", false);
+  for (const auto& c : j.value("cases", json::array())) {
+    CaseResult r;
+    r.caseName = c.value("case", "");
+    r.outcome = c.value("outcome", "");
+    r.detail = c.value("detail", "");
+    r.sandbox = c.value("sandbox", "");
+    r.metrics = metricsFromJson(c["metrics"].dump());
+    r.runSeconds = c.value("run_s", 0.0);
+    r.load = c.value("load", 0.0);
+    r.cached = c.value("cached", false);
+    e.cases.push_back(r);
+  }
+  return e;
+}
+
+Evaluator::Evaluator(const TargetConfig& config, const Index& index, MutationDb& db)
+    : config_(config), index_(index), db_(db) {
+  if (!config.hasEvaluation()) throw Error(config.path + ": no 'build' section: this config cannot evaluate variants");
+  if (config.cases.empty()) throw Error(config.path + ": no test 'cases'");
+  for (const auto& p : config.prebuilt) {
+    if (!fs::exists(p)) throw Error(config.path + ": prebuilt '" + p + "' is missing (build the project first)");
+  }
+  if (config.workdir.rfind("/tmp/", 0) == 0) {
+    throw Error(config.path + ": evaluation.workdir must not be under /tmp (the sandbox gives variants a fresh /tmp)");
+  }
+}
+
+std::vector<const TestCase*> Evaluator::selectCases(const std::vector<std::string>& names) const {
+  std::vector<const TestCase*> out;
+  if (names.empty()) {
+    for (const auto& c : config_.cases) out.push_back(&c);
+    return out;
+  }
+  for (const auto& n : names) {
+    const auto it = std::find_if(config_.cases.begin(), config_.cases.end(), [&](const TestCase& c) { return c.name == n; });
+    if (it == config_.cases.end()) {
+      std::string known;
+      for (const auto& c : config_.cases) known += (known.empty() ? "" : ", ") + c.name;
+      throw Error(config_.path + ": no case named '" + n + "' (cases: " + known + ")");
+    }
+    out.push_back(&*it);
+  }
+  return out;
+}
+
+void Evaluator::prepare(const TestCase& c) const {
+  if (c.prepare.empty() || fs::exists(c.input)) return;
+  std::string cmd;
+  for (const auto& a : c.prepare) cmd += "'" + a + "' ";
+  if (std::system((cmd + ">/dev/null").c_str()) != 0 || !fs::exists(c.input)) {
+    throw Error("case '" + c.name + "': preparing " + c.input + " failed: " + cmd);
+  }
+}
+
+std::string Evaluator::newWorkspace(const std::string& hash) {
+  const fs::path dir = fs::path(config_.workdir) / (hash + "-" + std::to_string(getpid()) + "-" + std::to_string(counter_++));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::permissions(config_.workdir, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
+                                       fs::perms::others_read | fs::perms::others_exec);
+  return dir.string();
+}
+
+Evaluator::Built Evaluator::build(const Variant& v) {
+  Built b;
+  b.workspace = newWorkspace(v.hash);
+  const fs::path ws(b.workspace);
+  std::vector<std::string> objects;
+  SandboxLimits limits;
+  limits.timeoutSeconds = 300;
+  limits.addressSpaceBytes = 8ull << 30;
+  limits.processes = 256;
+  const auto t0 = std::chrono::steady_clock::now();
+  int k = 0;
+  for (const auto& [path, text] : v.files) {
+    const fs::path src = ws / "src" / path;
+    fs::create_directories(src.parent_path());
+    std::ofstream(src, std::ios::binary) << text;
+    const std::string object = (ws / ("variant" + std::to_string(k++) + ".o")).string();
+    auto argv = commandLine(config_.compile, {{"source", src.string()}, {"object", object}});
+    argv[0] = absoluteProgram(argv[0]);
+    const SandboxResult r = runSandboxed(argv, b.workspace, limits);
+    if (r.end != SandboxResult::End::Exited || r.exitCode != 0) {
+      b.outcome = "build_failed";
+      b.detail = r.end == SandboxResult::End::TimedOut ? "compiler timed out" : firstError(r.stderrTail);
+      b.compileSeconds = seconds(t0);
+      return b;
+    }
+    objects.push_back(object);
+  }
+  b.compileSeconds = seconds(t0);
+  const auto t1 = std::chrono::steady_clock::now();
+  b.binary = (ws / "target").string();
+  auto argv = commandLine(config_.link, {{"binary", b.binary}}, {{"object", objects}, {"objects", objects}});
+  argv[0] = absoluteProgram(argv[0]);
+  const SandboxResult r = runSandboxed(argv, b.workspace, limits);
+  b.linkSeconds = seconds(t1);
+  if (r.end != SandboxResult::End::Exited || r.exitCode != 0 || !fs::exists(b.binary)) {
+    b.outcome = "build_failed";
+    b.detail = "link: " + firstError(r.stderrTail);
+    return b;
+  }
+  b.outcome = "ok";
+  return b;
+}
+
+double Evaluator::timeoutFor(const TestCase& c) const {
+  const auto runs = db_.referenceRuns(c.name, config_.referenceRepeats);
+  if (runs.empty()) return config_.limits.firstTimeoutSeconds;
+  std::vector<double> t;
+  for (const auto& r : runs) t.push_back(r.runSeconds);
+  return config_.limits.timeoutFactor * median(t) + config_.limits.timeoutMarginSeconds;
+}
+
+CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::string& runDir) {
+  CaseResult r;
+  r.caseName = c.name;
+  prepare(c);
+  fs::create_directories(runDir);
+  const std::string metricsPath = (fs::path(runDir) / "metrics.json").string();
+  auto argv = commandLine(config_.run, {{"binary", b.binary}, {"input", c.input}, {"metrics", metricsPath}}, {{"args", c.args}});
+  SandboxLimits limits;
+  limits.timeoutSeconds = timeoutFor(c);
+  limits.addressSpaceBytes = config_.limits.addressSpaceMb << 20;
+  limits.cpuSeconds = config_.limits.cpuSeconds;
+  limits.fileSizeBytes = config_.limits.fileSizeMb << 20;
+  limits.processes = config_.limits.processes;
+  limits.keepOutputBytes = config_.limits.outputKb << 10;
+  r.load = loadAverage();
+  const SandboxResult s = runSandboxed(argv, runDir, limits);
+  r.runSeconds = s.wallSeconds;
+  r.sandbox = s.containment;
+  r.outcome = outcomeOfRun(s, r.detail);
+  if (r.outcome != "ok") return r;
+  std::ifstream in(metricsPath);
+  if (!in) {
+    r.outcome = "bad_metrics";
+    r.detail = "no metrics file written";
+    return r;
+  }
+  try {
+    json j;
+    in >> j;
+    const json* frames = at(j, config_.metrics.frames);
+    const json* tracked = at(j, config_.metrics.tracked);
+    const json* accuracy = at(j, config_.metrics.accuracy);
+    const json* pipes = at(j, config_.metrics.pipelines);
+    if (!frames || !tracked || !accuracy || !pipes || !frames->is_number() || !tracked->is_number() ||
+        !accuracy->is_number() || !pipes->is_object()) {
+      throw Error("missing or non-numeric " + config_.metrics.frames + "/" + config_.metrics.tracked + "/" +
+                  config_.metrics.accuracy + "/" + config_.metrics.pipelines);
+    }
+    r.metrics.frames = frames->get<long>();
+    r.metrics.tracked = tracked->get<long>();
+    r.metrics.accuracy = accuracy->get<double>();
+    for (const auto& [name, v] : pipes->items()) {
+      if (!v.is_number()) throw Error(config_.metrics.pipelines + "." + name + " is not a number");
+      r.metrics.pipelines[name] = v.get<double>();
+    }
+    if (!std::isfinite(r.metrics.accuracy)) throw Error("accuracy is not finite");
+  } catch (const std::exception& e) {
+    r.outcome = "bad_metrics";
+    r.detail = e.what();
+    return r;
+  }
+  if (r.metrics.frames <= 0 || r.metrics.frames - r.metrics.tracked >= config_.untrackedLimit * r.metrics.frames) {
+    r.outcome = "too_many_untracked";
+    r.detail = std::to_string(r.metrics.frames - r.metrics.tracked) + " of " + std::to_string(r.metrics.frames) +
+               " frames untracked";
+  }
+  return r;
+}
+
+Evaluation Evaluator::evaluate(const Patch& patch, const std::vector<std::string>& caseNames) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto cases = selectCases(caseNames);
+  const Variant v = applyPatch(patch, index_);
+  Evaluation e;
+  e.hash = v.hash;
+  const auto buildRecord = db_.findBuild(v.hash);
+  if (buildRecord && buildRecord->outcome != "ok") {
+    e.outcome = buildRecord->outcome;
+    e.detail = buildRecord->detail;
+    e.cached = true;
+    ++cacheHits_;
+    return e;
+  }
+  std::vector<std::optional<MutationDb::CaseRecord>> stored;
+  bool allStored = buildRecord.has_value();
+  for (const TestCase* c : cases) {
+    stored.push_back(db_.findCaseResult(v.hash, c->name));
+    allStored = allStored && stored.back().has_value();
+  }
+  Built b;
+  if (!allStored) {
+    b = build(v);
+    e.compileSeconds = b.compileSeconds;
+    e.linkSeconds = b.linkSeconds;
+    if (!buildRecord) db_.storeBuild(v.hash, printPatch(patch), {b.outcome, b.detail, b.compileSeconds, b.linkSeconds});
+    if (b.outcome != "ok") {
+      e.outcome = b.outcome;
+      e.detail = b.detail;
+      if (!keep_) fs::remove_all(b.workspace);
+      e.otherSeconds = seconds(t0) - e.compileSeconds - e.linkSeconds;
+      return e;
+    }
+  } else {
+    e.cached = true;
+    ++cacheHits_;
+  }
+  double runTotal = 0;
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    CaseResult r;
+    if (stored[k]) {
+      r.caseName = cases[k]->name;
+      r.outcome = stored[k]->outcome;
+      r.detail = stored[k]->detail;
+      r.sandbox = stored[k]->sandbox;
+      r.metrics = metricsFromJson(stored[k]->metricsJson);
+      r.runSeconds = stored[k]->runSeconds;
+      r.load = stored[k]->load;
+      r.cached = true;
+    } else {
+      r = runCase(b, *cases[k], (fs::path(b.workspace) / ("case-" + cases[k]->name)).string());
+      runTotal += r.runSeconds;
+      db_.storeCaseResult(v.hash, {r.caseName, r.outcome, r.detail, metricsToJson(r.metrics), r.sandbox, r.runSeconds, r.load});
+    }
+    if (e.outcome == "ok" && r.outcome != "ok") {
+      e.outcome = r.outcome;
+      e.detail = r.caseName + ": " + r.detail;
+    }
+    e.cases.push_back(r);
+  }
+  if (!b.workspace.empty() && !keep_) fs::remove_all(b.workspace);
+  e.otherSeconds = std::max(0.0, seconds(t0) - e.compileSeconds - e.linkSeconds - runTotal);
+  return e;
+}
+
+void Evaluator::measureReference(const std::vector<std::string>& caseNames, int repeats) {
+  const auto cases = selectCases(caseNames);
+  const Variant v = applyPatch(Patch{}, index_);
+  const Built b = build(v);
+  if (b.outcome != "ok") throw Error("the unmodified target does not build: " + b.detail);
+  for (int r = 0; r < repeats; ++r) {
+    for (const TestCase* c : cases) {
+      const CaseResult res = runCase(b, *c, (fs::path(b.workspace) / ("ref-" + c->name)).string());
+      if (res.outcome != "ok") {
+        throw Error("the unmodified target fails on case '" + c->name + "': " + res.outcome + " " + res.detail);
+      }
+      db_.storeReferenceRun({c->name, "ok", "", metricsToJson(res.metrics), res.sandbox, res.runSeconds, res.load});
+    }
+  }
+  if (!keep_) fs::remove_all(b.workspace);
+}
+
+CaseMetrics Evaluator::reference(const std::string& caseName) const {
+  const auto runs = db_.referenceRuns(caseName, config_.referenceRepeats);
+  if (runs.empty()) throw Error("no reference runs of case '" + caseName + "' (kf-eval --reference)");
+  std::vector<CaseMetrics> ms;
+  for (const auto& r : runs) ms.push_back(metricsFromJson(r.metricsJson));
+  CaseMetrics med;
+  std::vector<double> acc;
+  std::vector<double> frames, tracked;
+  for (const auto& m : ms) {
+    acc.push_back(m.accuracy);
+    frames.push_back(static_cast<double>(m.frames));
+    tracked.push_back(static_cast<double>(m.tracked));
+  }
+  med.accuracy = median(acc);
+  med.frames = static_cast<long>(median(frames));
+  med.tracked = static_cast<long>(median(tracked));
+  for (const auto& [name, s] : ms.front().pipelines) {
+    std::vector<double> v;
+    for (const auto& m : ms) v.push_back(m.pipelines.count(name) ? m.pipelines.at(name) : 0);
+    med.pipelines[name] = median(v);
+  }
+  return med;
+}
+
+}  // namespace kfgi

@@ -1,0 +1,149 @@
+#include "kfgi/executor.h"
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "kfgi/error.h"
+
+extern char** environ;
+
+namespace kfgi {
+
+namespace {
+
+JobOutput runCapture(const std::vector<std::string>& argv, const std::string& stdinFile = "") {
+  JobOutput r;
+  int out[2];
+  if (pipe(out) != 0) return r;
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_adddup2(&fa, out[1], 1);
+  posix_spawn_file_actions_addclose(&fa, out[0]);
+  if (!stdinFile.empty()) posix_spawn_file_actions_addopen(&fa, 0, stdinFile.c_str(), O_RDONLY, 0);
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  pid_t pid = -1;
+  const int rc = posix_spawnp(&pid, args[0], &fa, nullptr, args.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  close(out[1]);
+  if (rc == 0) {
+    char buf[65536];
+    for (ssize_t n; (n = read(out[0], buf, sizeof buf)) > 0;) r.out.append(buf, static_cast<std::size_t>(n));
+  }
+  close(out[0]);
+  if (rc != 0) return r;
+  int status = 0;
+  waitpid(pid, &status, 0);
+  r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return r;
+}
+
+int defaultJobs(int jobs) {
+  if (jobs > 0) return jobs;
+  const unsigned n = std::thread::hardware_concurrency();
+  return n > 0 ? static_cast<int>(n) : 1;
+}
+
+class LocalExecutor final : public Executor {
+ public:
+  explicit LocalExecutor(int jobs) : jobs_(defaultJobs(jobs)) {}
+  std::string name() const override { return "local(" + std::to_string(jobs_) + ")"; }
+  std::vector<JobOutput> run(const std::vector<std::vector<std::string>>& commands) override {
+    std::vector<JobOutput> results(commands.size());
+    std::atomic<std::size_t> next{0};
+    std::vector<std::thread> pool;
+    for (int w = 0; w < jobs_; ++w) {
+      pool.emplace_back([&] {
+        for (std::size_t i; (i = next++) < commands.size();) results[i] = runCapture(commands[i]);
+      });
+    }
+    for (auto& t : pool) t.join();
+    return results;
+  }
+
+ private:
+  int jobs_;
+};
+
+std::string shellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) {
+    if (c == '\'') q += "'\\''";
+    else q += c;
+  }
+  return q + "'";
+}
+
+class ParallelExecutor final : public Executor {
+ public:
+  ParallelExecutor(int jobs, std::string sshLoginFile) : jobs_(defaultJobs(jobs)), ssh_(std::move(sshLoginFile)) {}
+  std::string name() const override { return "parallel(" + std::to_string(jobs_) + (ssh_.empty() ? "" : ", " + ssh_) + ")"; }
+  std::vector<JobOutput> run(const std::vector<std::vector<std::string>>& commands) override {
+    // One command line per job; --tagstring {#} numbers each output line with its job.
+    const std::string jobsFile = (std::filesystem::temp_directory_path() /
+                                  ("kfgi-parallel-" + std::to_string(getpid()) + ".txt")).string();
+    {
+      std::ofstream f(jobsFile);
+      for (const auto& argv : commands) {
+        std::string line;
+        for (const auto& a : argv) {
+          if (!line.empty()) line += ' ';
+          line += shellQuote(a);
+        }
+        // A job that prints nothing or fails still gives one numbered line.
+        f << line << " || echo '{\"kfgi_job_failed\": true}'\n";
+      }
+    }
+    std::vector<std::string> argv = {"parallel", "--will-cite", "-k", "--halt", "never", "--tagstring", "{#}",
+                                     "-j", std::to_string(jobs_)};
+    if (!ssh_.empty()) {
+      argv.push_back("--sshloginfile");
+      argv.push_back(ssh_);
+    }
+    const JobOutput all = runCapture(argv, jobsFile);
+    std::filesystem::remove(jobsFile);
+    if (all.exitCode < 0) throw Error("GNU Parallel could not be started (is the 'parallel' package installed?)");
+    std::vector<JobOutput> results(commands.size());
+    std::istringstream in(all.out);
+    for (std::string line; std::getline(in, line);) {
+      const auto tab = line.find('\t');
+      if (tab == std::string::npos) continue;
+      const std::size_t job = std::stoul(line.substr(0, tab));
+      if (job < 1 || job > results.size()) continue;
+      JobOutput& r = results[job - 1];
+      const std::string text = line.substr(tab + 1);
+      if (text.find("\"kfgi_job_failed\"") != std::string::npos) {
+        r.exitCode = 1;
+        continue;
+      }
+      r.out += text + "\n";
+      if (r.exitCode < 0) r.exitCode = 0;
+    }
+    return results;
+  }
+
+ private:
+  int jobs_;
+  std::string ssh_;
+};
+
+}  // namespace
+
+std::unique_ptr<Executor> makeExecutor(const std::string& kind, int jobs, const std::string& sshLoginFile) {
+  if (kind == "local") return std::make_unique<LocalExecutor>(jobs);
+  if (kind == "parallel") return std::make_unique<ParallelExecutor>(jobs, sshLoginFile);
+  throw Error("unknown executor '" + kind + "' (expected local or parallel)");
+}
+
+}  // namespace kfgi

@@ -1,0 +1,225 @@
+#include "kfgi/sandbox.h"
+
+#include <fcntl.h>
+#include <grp.h>
+#include <poll.h>
+#include <sched.h>
+#include <signal.h>
+#include <sys/mount.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace fs = std::filesystem;
+
+namespace kfgi {
+
+namespace {
+
+constexpr uid_t kNobody = 65534;
+
+// struct mount_attr of <linux/mount.h>, which does not mix with <sys/mount.h>.
+struct MountAttr {
+  std::uint64_t attrSet, attrClr, propagation, userns;
+};
+constexpr std::uint64_t kMountAttrReadOnly = 0x00000001;
+constexpr unsigned kAtRecursive = 0x8000;
+
+bool setReadOnly(const char* path, bool readOnly, bool recursive) {
+#ifdef SYS_mount_setattr
+  MountAttr attr{readOnly ? kMountAttrReadOnly : 0, readOnly ? 0 : kMountAttrReadOnly, 0, 0};
+  return syscall(SYS_mount_setattr, AT_FDCWD, path, recursive ? kAtRecursive : 0, &attr, sizeof attr) == 0;
+#else
+  (void)path, (void)readOnly, (void)recursive;
+  return false;
+#endif
+}
+
+// In the child, before exec: the file system read-only but for the workspace and a new /tmp.
+bool isolateFileSystem(const std::string& workdir) {
+  if (mount(nullptr, "/", nullptr, MS_REC | MS_PRIVATE, nullptr) != 0) return false;
+  if (mount(workdir.c_str(), workdir.c_str(), nullptr, MS_BIND, nullptr) != 0) return false;
+  if (!setReadOnly("/", true, true)) return false;
+  if (mount("tmpfs", "/tmp", "tmpfs", MS_NOSUID | MS_NODEV, "size=64m") != 0) return false;
+  return setReadOnly(workdir.c_str(), false, false);
+}
+
+void setLimit(int resource, rlim_t value) {
+  rlimit r{value, value};
+  setrlimit(resource, &r);
+}
+
+std::string tail(const fs::path& file, std::size_t bytes) {
+  std::ifstream in(file, std::ios::binary | std::ios::ate);
+  if (!in) return "";
+  const std::streamoff size = in.tellg();
+  const std::streamoff from = size > static_cast<std::streamoff>(bytes) ? size - static_cast<std::streamoff>(bytes) : 0;
+  in.seekg(from);
+  std::string out(static_cast<std::size_t>(size - from), '\0');
+  in.read(out.data(), static_cast<std::streamsize>(out.size()));
+  return out;
+}
+
+void writeAll(int fd, const void* data, std::size_t n) {
+  const char* p = static_cast<const char*>(data);
+  while (n > 0) {
+    const ssize_t w = write(fd, p, n);
+    if (w <= 0) return;
+    p += w;
+    n -= static_cast<std::size_t>(w);
+  }
+}
+
+bool readAll(int fd, void* data, std::size_t n, int timeoutMs) {
+  char* p = static_cast<char*>(data);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeoutMs);
+  while (n > 0) {
+    const int left = static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(
+                                          deadline - std::chrono::steady_clock::now()).count());
+    if (timeoutMs >= 0 && left <= 0) return false;
+    pollfd pfd{fd, POLLIN, 0};
+    const int rc = poll(&pfd, 1, timeoutMs >= 0 ? left : -1);
+    if (rc < 0 && errno == EINTR) continue;
+    if (rc <= 0) return false;
+    const ssize_t r = read(fd, p, n);
+    if (r <= 0) return false;
+    p += r;
+    n -= static_cast<std::size_t>(r);
+  }
+  return true;
+}
+
+}  // namespace
+
+SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::string& workdir,
+                           const SandboxLimits& limits) {
+  SandboxResult result;
+  const bool root = geteuid() == 0;
+  if (root) {
+    // The workspace belongs to the user the code runs as.
+    std::error_code ec;
+    chown(workdir.c_str(), kNobody, kNobody);
+    for (const auto& e : fs::recursive_directory_iterator(workdir, ec)) chown(e.path().c_str(), kNobody, kNobody);
+  }
+  // pipeFd: the monitor tells its child's pid and wait status; flagFd: the child tells how it
+  // is contained (separate, so the two writers cannot interleave).
+  int pipeFd[2], flagFd[2];
+  if (pipe2(pipeFd, O_CLOEXEC) != 0 || pipe2(flagFd, O_CLOEXEC) != 0) {
+    result.stderrTail = std::string("pipe: ") + std::strerror(errno);
+    return result;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const pid_t monitor = fork();
+  if (monitor < 0) {
+    close(pipeFd[0]);
+    close(pipeFd[1]);
+    close(flagFd[0]);
+    close(flagFd[1]);
+    result.stderrTail = std::string("fork: ") + std::strerror(errno);
+    return result;
+  }
+  if (monitor == 0) {
+    // The monitor starts an init in new namespaces; the init runs the variant as its child and
+    // reports its status. Killing the init kills everything the variant started. (The variant
+    // itself is not PID 1: an init ignores signals such as SIGXFSZ that it has no handler for.)
+    close(pipeFd[0]);
+    close(flagFd[0]);
+    setpgid(0, 0);
+    const bool namespaces = root && unshare(CLONE_NEWNS | CLONE_NEWNET | CLONE_NEWPID) == 0;
+    const pid_t init = fork();
+    if (init == 0) {
+      close(pipeFd[1]);
+      char flags = 0;  // bit 0: namespaces, bit 1: read-only fs, bit 2: nobody
+      if (namespaces) flags |= 1;
+      if (namespaces && isolateFileSystem(workdir)) flags |= 2;
+      const pid_t variant = fork();
+      if (variant == 0) {
+        setLimit(RLIMIT_AS, limits.addressSpaceBytes);
+        setLimit(RLIMIT_CPU, limits.cpuSeconds);
+        setLimit(RLIMIT_FSIZE, limits.fileSizeBytes);
+        setLimit(RLIMIT_CORE, 0);
+        setLimit(RLIMIT_NPROC, static_cast<rlim_t>(limits.processes));
+        if (root && (setgroups(0, nullptr) != 0 || setgid(kNobody) != 0 || setuid(kNobody) != 0)) _exit(126);
+        if (chdir(workdir.c_str()) != 0) _exit(127);
+        const int in = open("/dev/null", O_RDONLY);
+        const int out = open("stdout.txt", O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        const int err = open("stderr.txt", O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        if (in < 0 || out < 0 || err < 0) _exit(127);
+        dup2(in, 0);
+        dup2(out, 1);
+        dup2(err, 2);
+        std::vector<char*> args;
+        for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+        args.push_back(nullptr);
+        const std::string home = "HOME=" + workdir;
+        char* env[] = {const_cast<char*>("PATH=/usr/bin:/bin"), const_cast<char*>(home.c_str()),
+                       const_cast<char*>("LANG=C"), nullptr};
+        execve(args[0], args.data(), env);
+        _exit(127);
+      }
+      if (root) flags |= 4;
+      writeAll(flagFd[1], &flags, 1);
+      int status = 0;
+      if (variant > 0) {
+        // Reap everything; the variant's own status is the one reported.
+        for (pid_t p; (p = wait(&status)) != variant && p > 0;) {
+        }
+      }
+      writeAll(flagFd[1], &status, sizeof status);
+      _exit(0);
+    }
+    close(flagFd[1]);
+    writeAll(pipeFd[1], &init, sizeof init);
+    if (init > 0) waitpid(init, nullptr, 0);
+    _exit(0);
+  }
+  close(pipeFd[1]);
+  close(flagFd[1]);
+  setpgid(monitor, monitor);
+  pid_t child = -1;
+  char flags = 0;
+  int status = 0;
+  const int timeoutMs = static_cast<int>(limits.timeoutSeconds * 1000);
+  const bool started = readAll(pipeFd[0], &child, sizeof child, 10000) && child > 0 &&
+                       readAll(flagFd[0], &flags, 1, 10000);
+  const int left = timeoutMs - static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(
+                                                    std::chrono::steady_clock::now() - start).count());
+  const bool finished = started && readAll(flagFd[0], &status, sizeof status, std::max(left, 1));
+  if (!finished) {
+    if (child > 0) kill(child, SIGKILL);
+    kill(-monitor, SIGKILL);
+  }
+  close(flagFd[0]);
+  close(pipeFd[0]);
+  int monitorStatus = 0;
+  waitpid(monitor, &monitorStatus, 0);
+  if (!(flags & 1)) kill(-monitor, SIGKILL);  // without a PID namespace: the group, at least
+  result.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::string c = (flags & 1) ? "namespaces(pid,mount,net)" : "no namespaces";
+  c += (flags & 2) ? "+read-only fs" : "";
+  c += (flags & 4) ? "+nobody" : "";
+  result.containment = c + "+rlimits";
+  if (!started) {
+    result.end = SandboxResult::End::StartFailed;
+  } else if (!finished) {
+    result.end = SandboxResult::End::TimedOut;
+  } else if (WIFSIGNALED(status)) {
+    result.end = SandboxResult::End::Signaled;
+    result.signal = WTERMSIG(status);
+  } else {
+    result.end = SandboxResult::End::Exited;
+    result.exitCode = WEXITSTATUS(status);
+  }
+  result.stdoutTail = tail(fs::path(workdir) / "stdout.txt", limits.keepOutputBytes);
+  result.stderrTail = tail(fs::path(workdir) / "stderr.txt", limits.keepOutputBytes);
+  return result;
+}
+
+}  // namespace kfgi

@@ -1,0 +1,79 @@
+# kf-eval on the tiny target: hostile variants contained and classified, the cache, the planted
+# improvement, and GNU Parallel giving what the local pool gives.
+source "$(dirname "$0")/lib.sh"
+I="$KFGI_BIN/kf-index"; E="$KFGI_BIN/kf-eval"
+# The tiny config with this test's own workspace, database and "outside" file.
+sed -e "s|^root: ../..|root: $KFGI_SRC\nbuild_dir: $KFGI_BIN/..|" \
+    -e "s|evaluation: {reference_repeats: 3}|evaluation: {reference_repeats: 3, workdir: $KFGI_TMP/work}|" \
+    -e "s|input: \"{root}/test/tiny-target/input.txt\"}|input: \"{root}/test/tiny-target/input.txt\", args: [--outside, $KFGI_TMP/outside.txt, --database, $KFGI_TMP/t.sqlite]}|" \
+    "$KFGI_SRC/test/tiny-target/tiny.yaml" > tiny.yaml
+grep -q "args: \[--outside" tiny.yaml || fail "config rewrite"
+"$I" --config tiny.yaml --db t.sqlite 2>/dev/null
+"$E" --config tiny.yaml --db t.sqlite --reference > ref.json || fail "reference"
+grep -q '"prepare": 0.004' ref.json || fail "reference metrics: $(cat ref.json)"
+"$I" --db t.sqlite --dump > dump.json
+# The id of the statement whose text is exactly $1.
+# (ENVIRON, not -v: awk would undo the JSON escapes in the text.)
+id_of() { T="\"text\": \"$1\"," awk '/"id": / { id = $2 } index($0, ENVIRON["T"]) { gsub(/[",]/, "", id); print id; exit }' dump.json; }
+first=$(id_of "double sum = 0;")
+[ -n "$first" ] || fail "no id for the first statement of prepare"
+hostile() {  # hostile TEXT EXPECTED_OUTCOME
+  local id; id=$(id_of "$1")
+  [ -n "$id" ] || fail "no id for '$1'"
+  printf 'insert %s before %s\n' "$id" "$first" > h.patch
+  "$E" --config tiny.yaml --db t.sqlite --patch h.patch --case small > h.json 2>h.err || fail "kf-eval on '$1': $(cat h.err)"
+  grep -q "\"outcome\": \"$2\"" h.json || fail "'$1' gave $(grep -m1 '"outcome"' h.json), expected $2: $(grep detail h.json)"
+  grep -q '"sandbox": "namespaces(pid,mount,net)+read-only fs+nobody+rlimits"' h.json || fail "not fully contained: $(grep sandbox h.json)"
+  echo "  $2: $1"
+}
+hostile "for (;;) ++g_spin;" timeout
+hostile "std::vector<char> huge(100ull << 30, 1);" crashed
+hostile "*static_cast<volatile int*>(nullptr) = 1;" crashed
+hostile "std::abort();" crashed
+hostile "for (;;) fork();" timeout
+hostile 'for (long i = 0; i < (1L << 24); ++i) std::fputs(\"0123456789abcdef0123456789abcdef0123456789abcdef0123456789abcde\\n\", stdout);' crashed
+hostile 'if (std::FILE* f = std::fopen(g_outsidePath, \"w\")) std::fclose(f);' ok
+hostile 'if (std::FILE* f = std::fopen(g_databasePath, \"r+\")) std::fputs(\"corrupted by a variant\", f);' ok
+hostile "g_untracked = 1000;" too_many_untracked
+hostile "std::exit(0);" bad_metrics
+hostile "std::exit(3);" bad_exit
+# Nothing outside the workspace changed.
+[ ! -e outside.txt ] || fail "a variant wrote outside its workspace"
+# (The hostile fputs would overwrite the file's first bytes, SQLite's header.)
+[ "$(head -c 15 t.sqlite)" = "SQLite format 3" ] || fail "a variant wrote into the mutation database"
+[ "$(sqlite3 t.sqlite 'PRAGMA integrity_check')" = ok ] || fail "database damaged"
+[ -z "$(pgrep -u nobody || true)" ] || fail "processes of a variant are still running: $(pgrep -a -u nobody)"
+[ -z "$(ls work)" ] || fail "workspaces left behind: $(ls work)"
+
+# A variant that does not compile (-Werror=unused-variable): build_failed, first error kept.
+printf 'delete %s\n' "$(id_of 'estimate *= weight;')" > bf.patch
+"$E" --config tiny.yaml --db t.sqlite --patch bf.patch > bf.json
+grep -q '"outcome": "build_failed"' bf.json || fail "build_failed: $(cat bf.json)"
+grep -q 'unused-variable' bf.json || fail "first compiler error not kept"
+
+# The planted improvement, evaluated normally after all that: prepare's cost halves, output the same.
+loop=$(awk '/"id": / { id = $2 } /"text": "for \(std::size_t i = 0; i < data.size\(\); \+\+i\) \{\\n    check/ { gsub(/[",]/, "", id); print id; exit }' dump.json)
+printf 'delete %s\n' "$loop" > planted.patch
+"$E" --config tiny.yaml --db t.sqlite --patch planted.patch > p1.json
+grep -q '"outcome": "ok"' p1.json || fail "planted: $(cat p1.json)"
+grep -q '"prepare": 50.0' p1.json || fail "planted gain: $(cat p1.json)"
+grep -q '"cached": false' p1.json || fail "first evaluation claims a cache hit"
+# The cache: the same patch again, and another patch that gives the same code, build nothing.
+"$E" --config tiny.yaml --db t.sqlite --patch planted.patch > p2.json
+printf 'delete %s\ndelete %s\n' "$loop" "$loop" > same-code.patch
+"$E" --config tiny.yaml --db t.sqlite --patch same-code.patch > p3.json
+for f in p2.json p3.json; do
+  grep -q '"compile_s": 0.0,' $f && grep -qE '"cached": true,$' $f || fail "$f was built again: $(cat $f)"
+done
+[ "$(sqlite3 t.sqlite "SELECT count(*) FROM variants WHERE hash = '$(grep -o '"variant": "[0-9a-f]*"' p1.json | cut -d'"' -f4)'")" -eq 1 ] || fail "variant stored twice"
+
+# GNU Parallel (parallel -S :) gives what the local pool gives.
+cp t.sqlite local.sqlite && cp t.sqlite par.sqlite
+sqlite3 local.sqlite 'DELETE FROM case_results; DELETE FROM variants;'
+sqlite3 par.sqlite 'DELETE FROM case_results; DELETE FROM variants;'
+"$E" --config tiny.yaml --db local.sqlite --patch planted.patch --executor local > l.json
+"$E" --config tiny.yaml --db par.sqlite --patch planted.patch --executor parallel > q.json
+grep -q '"executor": "parallel' q.json || fail "parallel executor not used"
+strip() { grep -vE '"(compile_s|link_s|other_s|run_s|load|executor)"' "$1"; }
+diff <(strip l.json) <(strip q.json) >&2 || fail "parallel and local differ"
+echo ok

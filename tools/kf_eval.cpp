@@ -1,0 +1,121 @@
+// kf-eval: build and run one patch's variant on the target's test cases (or measure the
+// reference), and print its metrics and gains as JSON.
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "kfgi/config.h"
+#include "kfgi/db.h"
+#include "kfgi/error.h"
+#include "kfgi/eval.h"
+#include "kfgi/executor.h"
+#include "kfgi/patch.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace kfgi;
+
+namespace {
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Error(path + ": cannot open patch");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+json gainsJson(const Evaluator& ev, const Evaluation& e) {
+  json out = json::array();
+  for (const auto& c : e.cases) {
+    if (c.outcome != "ok") continue;
+    const CaseGains g = gains(ev.reference(c.caseName), c.metrics, c.caseName);
+    out.push_back({{"case", g.caseName}, {"accuracy", g.accuracy}, {"pipelines", g.pipelines}, {"total", g.total}});
+  }
+  return out;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"kf-eval: evaluate one patch (build the mutated files, link, run the test cases in a sandbox),\n"
+               "or measure the unmodified reference; prints metrics and gains as JSON."};
+  std::string configPath = "configs/kfusion.yaml", dbPath, patchPath, executor = "local", sshLoginFile;
+  std::vector<std::string> cases;
+  bool reference = false, worker = false, keep = false;
+  int repeats = 0, jobs = 0;
+  app.add_option("--config", configPath, "target config")->capture_default_str();
+  app.add_option("--db", dbPath, "mutation database (default: mutation-db/<target>.sqlite)");
+  app.add_option("--patch", patchPath, "patch file to evaluate");
+  app.add_flag("--reference", reference, "measure the unmodified target (evaluation.reference_repeats times)");
+  app.add_option("--repeats", repeats, "reference runs per case (default: the config's)");
+  app.add_option("--case", cases, "only this case (repeatable)");
+  app.add_option("--executor", executor, "local or parallel (GNU Parallel)")->check(CLI::IsMember({"local", "parallel"}));
+  app.add_option("--jobs", jobs, "concurrent jobs (default: cores)");
+  app.add_option("--sshloginfile", sshLoginFile, "GNU Parallel's --sshloginfile, for many machines");
+  app.add_flag("--keep", keep, "keep the variant's workspace");
+  app.add_flag("--worker", worker, "evaluate in this process and print the evaluation JSON (what executors run)");
+  try {
+    app.parse(argc, argv);
+    if (reference == !patchPath.empty()) throw CLI::ValidationError("--patch/--reference", "give exactly one of them");
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "kf-eval: " << e.what() << " (see kf-eval --help)\n";
+    return 2;
+  }
+  try {
+    const TargetConfig cfg = loadTargetConfig(configPath);
+    if (dbPath.empty()) dbPath = (fs::path(cfg.root) / "mutation-db" / (cfg.name + ".sqlite")).string();
+    MutationDb db = MutationDb::open(dbPath, false);
+    const Index index = db.loadIndex();
+    Evaluator ev(cfg, index, db);
+    ev.keepWorkspaces(keep);
+    if (reference) {
+      ev.measureReference(cases, repeats > 0 ? repeats : cfg.referenceRepeats);
+      json out = json::object();
+      for (const auto& c : cfg.cases) {
+        if (!cases.empty() && std::find(cases.begin(), cases.end(), c.name) == cases.end()) continue;
+        out[c.name] = json::parse(metricsToJson(ev.reference(c.name)));
+      }
+      std::cout << json{{"reference", out}}.dump(2) << "\n";
+      return 0;
+    }
+    const Patch patch = parsePatch(readFile(patchPath), patchPath);
+    const auto problems = checkPatch(patch, index, patchPath, [&](const std::string& id) {
+      const auto v = db.statementHistory(id);
+      return v.empty() ? std::string() : v.back().filePath;
+    });
+    if (!problems.empty()) {
+      std::string all;
+      for (const auto& p : problems) all += (all.empty() ? "" : "\n") + p;
+      throw Error(all);
+    }
+    if (worker) {
+      std::cout << evaluationToJson(ev.evaluate(patch, cases)) << "\n";
+      return 0;
+    }
+    // The reference the gains are taken against, measured once if the database has none.
+    for (const auto& c : cfg.cases) {
+      if (!cases.empty() && std::find(cases.begin(), cases.end(), c.name) == cases.end()) continue;
+      if (db.referenceRuns(c.name, 1).empty()) ev.measureReference({c.name}, cfg.referenceRepeats);
+    }
+    std::vector<std::string> job = {fs::canonical("/proc/self/exe").string(), "--config", fs::absolute(configPath).string(),
+                                    "--db", fs::absolute(dbPath).string(), "--patch", fs::absolute(patchPath).string(),
+                                    "--worker"};
+    for (const auto& c : cases) job.insert(job.end(), {"--case", c});
+    if (keep) job.push_back("--keep");
+    auto exec = makeExecutor(executor, jobs, sshLoginFile);
+    const JobOutput out = exec->run({job}).front();
+    if (out.exitCode != 0) throw Error("the evaluation job failed (exit " + std::to_string(out.exitCode) + ")");
+    const Evaluation e = evaluationFromJson(out.out);
+    std::cout << json{{"executor", exec->name()}, {"evaluation", json::parse(evaluationToJson(e))}, {"gains", gainsJson(ev, e)}}
+                     .dump(2)
+              << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "kf-eval: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
