@@ -30,3 +30,33 @@ index:
     grey:        {kernel: render-helpers, pipeline: rendering}
     "Volume::init":                       {kernel: volume-setup, pipeline: integration}
     "Volume::reset":                      {kernel: volume-setup, pipeline: integration}
+
+# Evaluation of a variant: compile the mutated kernels alone (the flags of the Release build),
+# link with the prebuilt rest of kfusion-bench, run each case. Placeholders: {root} {build}
+# {source} {object} {binary} {input} {metrics} {args}.
+build:
+  compile: [g++, -std=c++20, -O3, -DNDEBUG, -Werror=return-type, "-I{root}/target-kfusion/include",
+            -c, "{source}", -o, "{object}"]
+  link: [g++, "{object}", "{build}/lib/libkfusion_bench_main.a", "{build}/lib/libkfusion_core.a",
+         "{build}/lib/libkfusion_solve.a", "{build}/lib/libkfusion_io.a", "{build}/lib/libkfusion_ate.a",
+         -lyaml-cpp, -lpng, -lz, -o, "{binary}"]
+  prebuilt: ["{build}/lib/libkfusion_bench_main.a", "{build}/lib/libkfusion_core.a", "{build}/lib/libkfusion_solve.a",
+             "{build}/lib/libkfusion_io.a", "{build}/lib/libkfusion_ate.a"]
+run: ["{binary}", -i, "{input}", -q, --metrics, "{metrics}", "{args}"]
+# The seed's split: lr-kt1 and lr-kt3 train, lr-kt0 and lr-kt2 held out; short generated
+# sequences (60 frames, 640x480, Kinect noise), SLAMBench's ICL settings at -c 2; camera.yaml
+# gives the intrinsics, volume size and initial pose.
+cases:
+  - {name: lr-kt1, role: train, input: "{root}/data/lr-kt1-60", args: [-c, "2"],
+     prepare: ["{build}/bin/kf-synth", --sequence, lr-kt1, --frames, "60", --out, "{input}"]}
+  - {name: lr-kt3, role: train, input: "{root}/data/lr-kt3-60", args: [-c, "2"],
+     prepare: ["{build}/bin/kf-synth", --sequence, lr-kt3, --frames, "60", --out, "{input}"]}
+  - {name: lr-kt0, role: test, input: "{root}/data/lr-kt0-60", args: [-c, "2"],
+     prepare: ["{build}/bin/kf-synth", --sequence, lr-kt0, --frames, "60", --out, "{input}"]}
+  - {name: lr-kt2, role: test, input: "{root}/data/lr-kt2-60", args: [-c, "2"],
+     prepare: ["{build}/bin/kf-synth", --sequence, lr-kt2, --frames, "60", --out, "{input}"]}
+# kfusion-bench's metrics JSON (schema kfusion-bench-metrics v1, see the README).
+metrics: {frames: frames, tracked: tracked, accuracy: ate.rmse, pipelines: pipelines}
+limits: {timeout_factor: 3, timeout_margin_s: 10, first_timeout_s: 600, address_space_mb: 4096, cpu_s: 900,
+         file_size_mb: 256, output_kb: 64, processes: 16}
+evaluation: {reference_repeats: 3, untracked_limit: 0.4}

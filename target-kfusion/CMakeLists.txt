@@ -43,5 +43,10 @@ add_library(kfusion_core STATIC src/pipeline.cpp src/sequence.cpp)
 target_include_directories(kfusion_core PUBLIC include)
 target_link_libraries(kfusion_core PUBLIC kfusion_io kfusion_ate PRIVATE yaml-cpp)
 
-add_executable(kfusion-bench src/kfusion_bench_main.cpp)
-target_link_libraries(kfusion-bench PRIVATE kfusion_core kfusion_kernels CLI11::CLI11 nlohmann_json::nlohmann_json)
+# The runner as a library, so that a variant is the mutated kernels object linked with the
+# prebuilt rest (see build.link in configs/kfusion.yaml).
+add_library(kfusion_bench_main STATIC src/kfusion_bench_main.cpp)
+target_link_libraries(kfusion_bench_main PUBLIC kfusion_core PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_executable(kfusion-bench src/kernels.cpp)
+target_include_directories(kfusion-bench PRIVATE include)
+target_link_libraries(kfusion-bench PRIVATE kfusion_bench_main kfusion_core kfusion_solve)

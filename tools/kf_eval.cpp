@@ -6,6 +6,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 
 #include "kfgi/config.h"
 #include "kfgi/db.h"
@@ -41,13 +42,14 @@ json gainsJson(const Evaluator& ev, const Evaluation& e) {
 int main(int argc, char** argv) {
   CLI::App app{"kf-eval: evaluate one patch (build the mutated files, link, run the test cases in a sandbox),\n"
                "or measure the unmodified reference; prints metrics and gains as JSON."};
-  std::string configPath = "configs/kfusion.yaml", dbPath, patchPath, executor = "local", sshLoginFile;
+  std::string configPath = "configs/kfusion.yaml", dbPath, executor = "local", sshLoginFile;
+  std::vector<std::string> patchPaths;
   std::vector<std::string> cases;
   bool reference = false, worker = false, keep = false;
   int repeats = 0, jobs = 0;
   app.add_option("--config", configPath, "target config")->capture_default_str();
   app.add_option("--db", dbPath, "mutation database (default: mutation-db/<target>.sqlite)");
-  app.add_option("--patch", patchPath, "patch file to evaluate");
+  app.add_option("--patch", patchPaths, "patch file to evaluate (repeatable: a batch)");
   app.add_flag("--reference", reference, "measure the unmodified target (evaluation.reference_repeats times)");
   app.add_option("--repeats", repeats, "reference runs per case (default: the config's)");
   app.add_option("--case", cases, "only this case (repeatable)");
@@ -58,7 +60,7 @@ int main(int argc, char** argv) {
   app.add_flag("--worker", worker, "evaluate in this process and print the evaluation JSON (what executors run)");
   try {
     app.parse(argc, argv);
-    if (reference == !patchPath.empty()) throw CLI::ValidationError("--patch/--reference", "give exactly one of them");
+    if (reference == !patchPaths.empty()) throw CLI::ValidationError("--patch/--reference", "give one or the other");
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
@@ -82,18 +84,23 @@ int main(int argc, char** argv) {
       std::cout << json{{"reference", out}}.dump(2) << "\n";
       return 0;
     }
-    const Patch patch = parsePatch(readFile(patchPath), patchPath);
-    const auto problems = checkPatch(patch, index, patchPath, [&](const std::string& id) {
-      const auto v = db.statementHistory(id);
-      return v.empty() ? std::string() : v.back().filePath;
-    });
-    if (!problems.empty()) {
-      std::string all;
-      for (const auto& p : problems) all += (all.empty() ? "" : "\n") + p;
-      throw Error(all);
+    std::vector<Patch> patches;
+    for (const auto& path : patchPaths) {
+      patches.push_back(parsePatch(readFile(path), path));
+      const auto problems = checkPatch(patches.back(), index, path, [&](const std::string& id) {
+        const auto v = db.statementHistory(id);
+        return v.empty() ? std::string() : v.back().filePath;
+      });
+      if (!problems.empty()) {
+        std::string all;
+        for (const auto& p : problems) all += (all.empty() ? "" : "\n") + p;
+        throw Error(all);
+      }
     }
+    const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const int buildSlots = jobs > 0 ? jobs : std::max(1, cores - 1);  // one core kept for timing
     if (worker) {
-      std::cout << evaluationToJson(ev.evaluate(patch, cases)) << "\n";
+      for (const auto& e : ev.evaluateBatch(patches, cases, buildSlots)) std::cout << evaluationToJson(e) << "\n";
       return 0;
     }
     // The reference the gains are taken against, measured once if the database has none.
@@ -101,18 +108,46 @@ int main(int argc, char** argv) {
       if (!cases.empty() && std::find(cases.begin(), cases.end(), c.name) == cases.end()) continue;
       if (db.referenceRuns(c.name, 1).empty()) ev.measureReference({c.name}, cfg.referenceRepeats);
     }
-    std::vector<std::string> job = {fs::canonical("/proc/self/exe").string(), "--config", fs::absolute(configPath).string(),
-                                    "--db", fs::absolute(dbPath).string(), "--patch", fs::absolute(patchPath).string(),
-                                    "--worker"};
-    for (const auto& c : cases) job.insert(job.end(), {"--case", c});
-    if (keep) job.push_back("--keep");
-    auto exec = makeExecutor(executor, jobs, sshLoginFile);
-    const JobOutput out = exec->run({job}).front();
-    if (out.exitCode != 0) throw Error("the evaluation job failed (exit " + std::to_string(out.exitCode) + ")");
-    const Evaluation e = evaluationFromJson(out.out);
-    std::cout << json{{"executor", exec->name()}, {"evaluation", json::parse(evaluationToJson(e))}, {"gains", gainsJson(ev, e)}}
-                     .dump(2)
-              << "\n";
+    // The same per-variant command for both executors. Locally one job evaluates the whole
+    // batch (builds overlap, timed runs do not); GNU Parallel gets one job per patch, so that
+    // many machines (--sshloginfile) can share them.
+    auto jobFor = [&](const std::vector<std::string>& paths) {
+      std::vector<std::string> job = {fs::canonical("/proc/self/exe").string(), "--config", fs::absolute(configPath).string(),
+                                      "--db", fs::absolute(dbPath).string(), "--worker"};
+      for (const auto& p : paths) job.insert(job.end(), {"--patch", fs::absolute(p).string()});
+      for (const auto& c : cases) job.insert(job.end(), {"--case", c});
+      if (jobs > 0) job.insert(job.end(), {"--jobs", std::to_string(jobs)});
+      if (keep) job.push_back("--keep");
+      return job;
+    };
+    std::vector<std::vector<std::string>> commands;
+    if (executor == "local") {
+      commands.push_back(jobFor(patchPaths));
+    } else {
+      for (const auto& p : patchPaths) commands.push_back(jobFor({p}));
+    }
+    auto exec = makeExecutor(executor, executor == "local" ? 1 : jobs, sshLoginFile);
+    std::vector<Evaluation> results;
+    for (const JobOutput& out : exec->run(commands)) {
+      if (out.exitCode != 0) throw Error("an evaluation job failed (exit " + std::to_string(out.exitCode) + ")");
+      std::istringstream lines(out.out);
+      for (std::string line; std::getline(lines, line);) {
+        if (!line.empty()) results.push_back(evaluationFromJson(line));
+      }
+    }
+    if (results.size() != patches.size()) throw Error("the executor returned " + std::to_string(results.size()) +
+                                                      " evaluations for " + std::to_string(patches.size()) + " patches");
+    json all = json::array();
+    for (std::size_t k = 0; k < results.size(); ++k) {
+      all.push_back({{"patch", patchPaths[k]}, {"evaluation", json::parse(evaluationToJson(results[k]))},
+                     {"gains", gainsJson(ev, results[k])}});
+    }
+    if (results.size() == 1) {
+      std::cout << json{{"executor", exec->name()}, {"evaluation", all[0]["evaluation"]}, {"gains", all[0]["gains"]}}.dump(2)
+                << "\n";
+    } else {
+      std::cout << json{{"executor", exec->name()}, {"evaluations", all}}.dump(2) << "\n";
+    }
   } catch (const std::exception& e) {
     std::cerr << "kf-eval: " << e.what() << "\n";
     return 1;

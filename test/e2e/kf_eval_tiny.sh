@@ -67,6 +67,12 @@ for f in p2.json p3.json; do
 done
 [ "$(sqlite3 t.sqlite "SELECT count(*) FROM variants WHERE hash = '$(grep -o '"variant": "[0-9a-f]*"' p1.json | cut -d'"' -f4)'")" -eq 1 ] || fail "variant stored twice"
 
+# A batch: builds overlap, timed runs do not; the same code twice in one batch runs once.
+printf 'delete %s\n' "$(id_of '++g_solveOps;')" > other.patch
+"$E" --config tiny.yaml --db t.sqlite --patch other.patch --patch planted.patch --patch other.patch --jobs 2 > batch.json
+[ "$(grep -c '"patch": ' batch.json)" -eq 3 ] || fail "batch: $(cat batch.json)"
+[ "$(grep -cE '^        "cached": true,$' batch.json)" -eq 2 ] || fail "batch cache: $(grep -n cached batch.json)"
+
 # GNU Parallel (parallel -S :) gives what the local pool gives.
 cp t.sqlite local.sqlite && cp t.sqlite par.sqlite
 sqlite3 local.sqlite 'DELETE FROM case_results; DELETE FROM variants;'

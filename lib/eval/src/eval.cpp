@@ -11,7 +11,10 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <atomic>
+#include <future>
 #include <sstream>
+#include <thread>
 
 #include "kfgi/error.h"
 #include "kfgi/sandbox.h"
@@ -230,7 +233,7 @@ void Evaluator::prepare(const TestCase& c) const {
 }
 
 std::string Evaluator::newWorkspace(const std::string& hash) {
-  const fs::path dir = fs::path(config_.workdir) / (hash + "-" + std::to_string(getpid()) + "-" + std::to_string(counter_++));
+  const fs::path dir = fs::path(config_.workdir) / (hash + "-" + std::to_string(getpid()) + "-" + std::to_string(counter_.fetch_add(1)));
   fs::remove_all(dir);
   fs::create_directories(dir);
   fs::permissions(config_.workdir, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
@@ -349,68 +352,132 @@ CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::stri
 }
 
 Evaluation Evaluator::evaluate(const Patch& patch, const std::vector<std::string>& caseNames) {
-  const auto t0 = std::chrono::steady_clock::now();
+  return evaluateBatch({patch}, caseNames, 1).front();
+}
+
+std::vector<Evaluation> Evaluator::evaluateBatch(const std::vector<Patch>& patches,
+                                                 const std::vector<std::string>& caseNames, int buildSlots) {
   const auto cases = selectCases(caseNames);
-  const Variant v = applyPatch(patch, index_);
-  Evaluation e;
-  e.hash = v.hash;
-  const auto buildRecord = db_.findBuild(v.hash);
-  if (buildRecord && buildRecord->outcome != "ok") {
-    e.outcome = buildRecord->outcome;
-    e.detail = buildRecord->detail;
-    e.cached = true;
-    ++cacheHits_;
-    return e;
-  }
-  std::vector<std::optional<MutationDb::CaseRecord>> stored;
-  bool allStored = buildRecord.has_value();
-  for (const TestCase* c : cases) {
-    stored.push_back(db_.findCaseResult(v.hash, c->name));
-    allStored = allStored && stored.back().has_value();
-  }
-  Built b;
-  if (!allStored) {
-    b = build(v);
-    e.compileSeconds = b.compileSeconds;
-    e.linkSeconds = b.linkSeconds;
-    if (!buildRecord) db_.storeBuild(v.hash, printPatch(patch), {b.outcome, b.detail, b.compileSeconds, b.linkSeconds});
-    if (b.outcome != "ok") {
-      e.outcome = b.outcome;
-      e.detail = b.detail;
-      if (!keep_) fs::remove_all(b.workspace);
-      e.otherSeconds = seconds(t0) - e.compileSeconds - e.linkSeconds;
-      return e;
+  struct Plan {
+    Variant variant;
+    std::optional<MutationDb::BuildRecord> build;
+    std::vector<std::optional<MutationDb::CaseRecord>> stored;
+    bool needsBuild = false;
+    int firstWithHash = -1;  // an earlier patch of this batch with the same code
+    double planSeconds = 0;  // applying the patch, cache look-ups
+  };
+  std::vector<Plan> plans(patches.size());
+  std::map<std::string, int> byHash;
+  for (std::size_t k = 0; k < patches.size(); ++k) {
+    Plan& p = plans[k];
+    const auto planStart = std::chrono::steady_clock::now();
+    p.variant = applyPatch(patches[k], index_);
+    const auto seen = byHash.find(p.variant.hash);
+    if (seen != byHash.end()) {
+      p.firstWithHash = seen->second;
+      continue;
     }
-  } else {
-    e.cached = true;
-    ++cacheHits_;
-  }
-  double runTotal = 0;
-  for (std::size_t k = 0; k < cases.size(); ++k) {
-    CaseResult r;
-    if (stored[k]) {
-      r.caseName = cases[k]->name;
-      r.outcome = stored[k]->outcome;
-      r.detail = stored[k]->detail;
-      r.sandbox = stored[k]->sandbox;
-      r.metrics = metricsFromJson(stored[k]->metricsJson);
-      r.runSeconds = stored[k]->runSeconds;
-      r.load = stored[k]->load;
-      r.cached = true;
-    } else {
-      r = runCase(b, *cases[k], (fs::path(b.workspace) / ("case-" + cases[k]->name)).string());
-      runTotal += r.runSeconds;
-      db_.storeCaseResult(v.hash, {r.caseName, r.outcome, r.detail, metricsToJson(r.metrics), r.sandbox, r.runSeconds, r.load});
+    byHash[p.variant.hash] = static_cast<int>(k);
+    p.build = db_.findBuild(p.variant.hash);
+    bool allStored = p.build.has_value();
+    for (const TestCase* c : cases) {
+      p.stored.push_back(db_.findCaseResult(p.variant.hash, c->name));
+      allStored = allStored && p.stored.back().has_value();
     }
-    if (e.outcome == "ok" && r.outcome != "ok") {
-      e.outcome = r.outcome;
-      e.detail = r.caseName + ": " + r.detail;
-    }
-    e.cases.push_back(r);
+    p.needsBuild = !allStored && !(p.build && p.build->outcome != "ok");
+    p.planSeconds = seconds(planStart);
   }
-  if (!b.workspace.empty() && !keep_) fs::remove_all(b.workspace);
-  e.otherSeconds = std::max(0.0, seconds(t0) - e.compileSeconds - e.linkSeconds - runTotal);
-  return e;
+  // Builds run ahead on `buildSlots` threads while the cases of earlier variants are timed here,
+  // one at a time, so that no two timed runs disturb each other.
+  std::vector<std::future<Built>> builds(patches.size());
+  std::vector<std::size_t> queue;
+  for (std::size_t k = 0; k < plans.size(); ++k) {
+    if (plans[k].needsBuild) queue.push_back(k);
+  }
+  std::atomic<std::size_t> nextBuild{0};
+  std::vector<std::promise<Built>> promises(patches.size());
+  for (std::size_t k : queue) builds[k] = promises[k].get_future();
+  std::vector<std::thread> builders;
+  for (int w = 0; w < std::max(1, buildSlots); ++w) {
+    builders.emplace_back([&] {
+      for (std::size_t q; (q = nextBuild++) < queue.size();) {
+        const std::size_t k = queue[q];
+        try {
+          promises[k].set_value(build(plans[k].variant));
+        } catch (...) {
+          promises[k].set_exception(std::current_exception());
+        }
+      }
+    });
+  }
+  std::vector<Evaluation> out(patches.size());
+  std::exception_ptr failure;
+  for (std::size_t k = 0; k < plans.size() && !failure; ++k) {
+    Plan& p = plans[k];
+    Evaluation& e = out[k];
+    e.hash = p.variant.hash;
+    if (p.firstWithHash >= 0) {
+      e = out[p.firstWithHash];
+      e.cached = true;
+      e.compileSeconds = e.linkSeconds = e.otherSeconds = 0;
+      for (auto& c : e.cases) c.cached = true;
+      ++cacheHits_;
+      continue;
+    }
+    try {
+      if (p.build && p.build->outcome != "ok") {
+        e.outcome = p.build->outcome;
+        e.detail = p.build->detail;
+        e.cached = true;
+        ++cacheHits_;
+        continue;
+      }
+      Built b;
+      if (p.needsBuild) {
+        b = builds[k].get();
+        e.compileSeconds = b.compileSeconds;
+        e.linkSeconds = b.linkSeconds;
+        if (!p.build) db_.storeBuild(e.hash, printPatch(patches[k]), {b.outcome, b.detail, b.compileSeconds, b.linkSeconds});
+        if (b.outcome != "ok") {
+          e.outcome = b.outcome;
+          e.detail = b.detail;
+          if (!keep_) fs::remove_all(b.workspace);
+          continue;
+        }
+      } else {
+        e.cached = true;
+        ++cacheHits_;
+      }
+      const auto afterBuild = std::chrono::steady_clock::now();
+      double runTotal = 0;
+      for (std::size_t c = 0; c < cases.size(); ++c) {
+        CaseResult r;
+        if (p.stored[c]) {
+          const auto& s = *p.stored[c];
+          r = {s.caseName, s.outcome, s.detail, s.sandbox, metricsFromJson(s.metricsJson), s.runSeconds, s.load, true};
+        } else {
+          r = runCase(b, *cases[c], (fs::path(b.workspace) / ("case-" + cases[c]->name)).string());
+          runTotal += r.runSeconds;
+          db_.storeCaseResult(e.hash, {r.caseName, r.outcome, r.detail, metricsToJson(r.metrics), r.sandbox,
+                                       r.runSeconds, r.load});
+        }
+        if (e.outcome == "ok" && r.outcome != "ok") {
+          e.outcome = r.outcome;
+          e.detail = r.caseName + ": " + r.detail;
+        }
+        e.cases.push_back(r);
+      }
+      if (!b.workspace.empty() && !keep_) fs::remove_all(b.workspace);
+      // Everything but compiling, linking and the timed runs: planning, cache look-ups, preparing
+      // inputs, storing, cleaning up.
+      e.otherSeconds = p.planSeconds + std::max(0.0, seconds(afterBuild) - runTotal);
+    } catch (...) {
+      failure = std::current_exception();
+    }
+  }
+  for (auto& t : builders) t.join();
+  if (failure) std::rethrow_exception(failure);
+  return out;
 }
 
 void Evaluator::measureReference(const std::vector<std::string>& caseNames, int repeats) {

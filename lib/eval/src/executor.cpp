@@ -107,9 +107,11 @@ class ParallelExecutor final : public Executor {
     }
     std::vector<std::string> argv = {"parallel", "--will-cite", "-k", "--halt", "never", "--tagstring", "{#}",
                                      "-j", std::to_string(jobs_)};
-    if (!ssh_.empty()) {
-      argv.push_back("--sshloginfile");
-      argv.push_back(ssh_);
+    // ":" is the local machine as an sshlogin: the same path as for remote machines.
+    if (ssh_.empty()) {
+      argv.insert(argv.end(), {"-S", ":"});
+    } else {
+      argv.insert(argv.end(), {"--sshloginfile", ssh_});
     }
     const JobOutput all = runCapture(argv, jobsFile);
     std::filesystem::remove(jobsFile);

@@ -3,6 +3,7 @@
 // store everything by the variant's content hash so the same code is never built or run twice.
 #pragma once
 
+#include <atomic>
 #include <map>
 #include <string>
 #include <vector>
@@ -58,6 +59,11 @@ class Evaluator {
 
   // The named cases (all when empty). Cached results are returned as they are.
   Evaluation evaluate(const Patch& patch, const std::vector<std::string>& caseNames = {});
+  // Many patches: builds run ahead on `buildSlots` threads while the cases are timed one at a
+  // time on this thread (a machine with few cores keeps one core for timing). Patches that give
+  // the same code are built and run once. Results in the order of `patches`.
+  std::vector<Evaluation> evaluateBatch(const std::vector<Patch>& patches, const std::vector<std::string>& caseNames,
+                                        int buildSlots);
   // Runs the unmodified target `repeats` times per case and stores each run.
   void measureReference(const std::vector<std::string>& caseNames, int repeats);
   // Medians of the newest `repeats` reference runs of a case (throws when there are none).
@@ -81,7 +87,7 @@ class Evaluator {
   MutationDb& db_;
   bool keep_ = false;
   int cacheHits_ = 0;
-  int counter_ = 0;
+  std::atomic<int> counter_{0};
 };
 
 }  // namespace kfgi
