@@ -72,6 +72,12 @@ printf 'delete %s\n' "$(id_of '++g_solveOps;')" > other.patch
 "$E" --config tiny.yaml --db t.sqlite --patch other.patch --patch planted.patch --patch other.patch --jobs 2 > batch.json
 [ "$(grep -c '"patch": ' batch.json)" -eq 3 ] || fail "batch: $(cat batch.json)"
 [ "$(grep -cE '^        "cached": true,$' batch.json)" -eq 2 ] || fail "batch cache: $(grep -n cached batch.json)"
+# evaluation.reference_every: the reference is measured again as evaluations go.
+before=$(sqlite3 t.sqlite "SELECT count(*) FROM reference_runs")
+sed 's|reference_repeats: 3,|reference_repeats: 3, reference_every: 1,|' tiny.yaml > every.yaml
+printf 'delete %s\n' "$(id_of '++g_prepareOps;')" > third.patch
+"$E" --config every.yaml --db t.sqlite --patch third.patch --case small > /dev/null
+[ "$(sqlite3 t.sqlite "SELECT count(*) FROM reference_runs")" -eq $((before + 1)) ] || fail "reference_every did not re-measure"
 
 # GNU Parallel (parallel -S :) gives what the local pool gives.
 cp t.sqlite local.sqlite && cp t.sqlite par.sqlite

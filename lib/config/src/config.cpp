@@ -167,9 +167,10 @@ TargetConfig loadTargetConfig(const std::string& path) {
   }
   c.workdir = (fs::path(c.buildDir) / "kfgi-work").string();
   if (const YAML::Node e = root["evaluation"]) {
-    onlyKeys(e, "evaluation", {"workdir", "reference_repeats", "untracked_limit"}, path);
+    onlyKeys(e, "evaluation", {"workdir", "reference_repeats", "reference_every", "untracked_limit"}, path);
     if (e["workdir"]) c.workdir = fs::weakly_canonical(fs::path(c.root) / expand(str(e["workdir"], "evaluation.workdir", path), vars)).string();
     if (e["reference_repeats"]) c.referenceRepeats = static_cast<int>(number(e["reference_repeats"], "evaluation.reference_repeats", path));
+    if (e["reference_every"]) c.referenceEvery = static_cast<int>(number(e["reference_every"], "evaluation.reference_every", path));
     if (e["untracked_limit"]) c.untrackedLimit = number(e["untracked_limit"], "evaluation.untracked_limit", path);
     if (c.referenceRepeats < 1) throw Error(path + ": 'evaluation.reference_repeats' must be at least 1");
   }

@@ -471,6 +471,11 @@ std::vector<Evaluation> Evaluator::evaluateBatch(const std::vector<Patch>& patch
       // Everything but compiling, linking and the timed runs: planning, cache look-ups, preparing
       // inputs, storing, cleaning up.
       e.otherSeconds = p.planSeconds + std::max(0.0, seconds(afterBuild) - runTotal);
+      if (config_.referenceEvery > 0 && runTotal > 0 && ++runsSinceReference_ >= config_.referenceEvery) {
+        runsSinceReference_ = 0;
+        measureReference(caseNames, 1);
+      }
+
     } catch (...) {
       failure = std::current_exception();
     }

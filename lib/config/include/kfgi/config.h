@@ -52,6 +52,7 @@ struct TargetConfig {
   Limits limits;
   std::string workdir;                // workspaces live here (not under /tmp: the sandbox hides it)
   int referenceRepeats = 3;
+  int referenceEvery = 0;             // re-measure the reference after this many evaluations (0: never)
   double untrackedLimit = 0.4;        // at least this share of frames untracked: too_many_untracked
   bool hasEvaluation() const { return !compile.empty(); }
 };

@@ -64,7 +64,9 @@ class Evaluator {
   // the same code are built and run once. Results in the order of `patches`.
   std::vector<Evaluation> evaluateBatch(const std::vector<Patch>& patches, const std::vector<std::string>& caseNames,
                                         int buildSlots);
-  // Runs the unmodified target `repeats` times per case and stores each run.
+  // Runs the unmodified target `repeats` times per case and stores each run. Batches also
+  // re-measure it once per case every evaluation.reference_every evaluations, so that gains are
+  // taken against a reference measured under the same machine load.
   void measureReference(const std::vector<std::string>& caseNames, int repeats);
   // Medians of the newest `repeats` reference runs of a case (throws when there are none).
   CaseMetrics reference(const std::string& caseName) const;
@@ -88,6 +90,7 @@ class Evaluator {
   bool keep_ = false;
   int cacheHits_ = 0;
   std::atomic<int> counter_{0};
+  int runsSinceReference_ = 0;
 };
 
 }  // namespace kfgi
