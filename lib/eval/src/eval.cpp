@@ -200,9 +200,6 @@ Evaluator::Evaluator(const TargetConfig& config, const Index& index, MutationDb&
   for (const auto& p : config.prebuilt) {
     if (!fs::exists(p)) throw Error(config.path + ": prebuilt '" + p + "' is missing (build the project first)");
   }
-  if (config.workdir.rfind("/tmp/", 0) == 0) {
-    throw Error(config.path + ": evaluation.workdir must not be under /tmp (the sandbox gives variants a fresh /tmp)");
-  }
 }
 
 std::vector<const TestCase*> Evaluator::selectCases(const std::vector<std::string>& names) const {

@@ -42,12 +42,12 @@ bool setReadOnly(const char* path, bool readOnly, bool recursive) {
 #endif
 }
 
-// In the child, before exec: the file system read-only but for the workspace and a new /tmp.
+// In the child, before exec: the whole file system read-only but for the workspace (/tmp
+// included: TMPDIR points into the workspace instead).
 bool isolateFileSystem(const std::string& workdir) {
   if (mount(nullptr, "/", nullptr, MS_REC | MS_PRIVATE, nullptr) != 0) return false;
   if (mount(workdir.c_str(), workdir.c_str(), nullptr, MS_BIND, nullptr) != 0) return false;
   if (!setReadOnly("/", true, true)) return false;
-  if (mount("tmpfs", "/tmp", "tmpfs", MS_NOSUID | MS_NODEV, "size=64m") != 0) return false;
   return setReadOnly(workdir.c_str(), false, false);
 }
 
@@ -158,9 +158,9 @@ SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::stri
         std::vector<char*> args;
         for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
         args.push_back(nullptr);
-        const std::string home = "HOME=" + workdir;
+        const std::string home = "HOME=" + workdir, tmp = "TMPDIR=" + workdir;
         char* env[] = {const_cast<char*>("PATH=/usr/bin:/bin"), const_cast<char*>(home.c_str()),
-                       const_cast<char*>("LANG=C"), nullptr};
+                       const_cast<char*>(tmp.c_str()), const_cast<char*>("LANG=C"), nullptr};
         execve(args[0], args.data(), env);
         _exit(127);
       }

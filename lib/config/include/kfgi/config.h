@@ -50,7 +50,7 @@ struct TargetConfig {
   std::vector<TestCase> cases;
   MetricsContract metrics;
   Limits limits;
-  std::string workdir;                // workspaces live here (not under /tmp: the sandbox hides it)
+  std::string workdir;                // workspaces live here
   int referenceRepeats = 3;
   int referenceEvery = 0;             // re-measure the reference after this many evaluations (0: never)
   double untrackedLimit = 0.4;        // at least this share of frames untracked: too_many_untracked

@@ -1,6 +1,6 @@
 // Running untrusted variant code: its own process group and, where the machine allows it, its
-// own PID, mount and network namespaces (read-only file system but for its workspace, a fresh
-// /tmp, no network), as user nobody, under resource limits; killed whole on timeout.
+// own PID, mount and network namespaces (read-only file system but for its workspace, which is
+// also its TMPDIR; no network), as user nobody, under resource limits; killed whole on timeout.
 #pragma once
 
 #include <cstdint>
@@ -25,7 +25,7 @@ struct SandboxResult {
   std::string containment;  // what contained it, e.g. "namespaces(pid,mount,net)+nobody+rlimits"
 };
 
-// Runs argv[0] (an absolute path) in `workdir` (outside /tmp). Output goes to files in workdir.
+// Runs argv[0] (an absolute path) in `workdir`. Output goes to files in workdir.
 SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::string& workdir,
                            const SandboxLimits& limits);
 
