@@ -24,3 +24,6 @@ target_compile_definitions(test_index PRIVATE KFGI_SRC="${CMAKE_SOURCE_DIR}")
 kfgi_unit_test(test_patch test_patch.cpp)
 target_link_libraries(test_patch PRIVATE kfgi_patch kfgi_index kfgi_db)
 target_compile_definitions(test_patch PRIVATE KFGI_SRC="${CMAKE_SOURCE_DIR}")
+
+kfgi_unit_test(test_search test_search.cpp)
+target_link_libraries(test_search PRIVATE kfgi_search)

@@ -279,6 +279,53 @@ std::vector<MutationDb::CaseRecord> MutationDb::referenceRuns(const std::string&
   return out;
 }
 
+int MutationDb::createRun(const std::string& method, std::uint64_t seed, const std::string& settingsJson,
+                          const std::string& folder) {
+  Stmt s(db_, "INSERT INTO runs(method, seed, settings, folder, started_at) VALUES (?, ?, ?, ?, datetime('now'))");
+  s.bind(1, method).bind(2, static_cast<long long>(seed)).bind(3, settingsJson).bind(4, folder).run();
+  return static_cast<int>(sqlite3_last_insert_rowid(db_));
+}
+
+MutationDb::RunRecord MutationDb::loadRun(int id) const {
+  Stmt s(db_, "SELECT method, seed, settings, folder FROM runs WHERE id = ?");
+  s.bind(1, id);
+  if (!s.step()) throw Error(path_ + ": no search run " + std::to_string(id));
+  return {id, s.text(0), s.text(2), s.text(3), static_cast<std::uint64_t>(s.i64(1))};
+}
+
+void MutationDb::storeGeneration(int runId, const GenerationRecord& g, const std::vector<IndividualRecord>& individuals) {
+  exec("BEGIN IMMEDIATE");
+  try {
+    Stmt gen(db_, "INSERT INTO generations(run_id, generation, evaluated, archive, next, rng_state, evaluations,"
+                  " cache_hits, completed_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, datetime('now'))");
+    gen.bind(1, runId).bind(2, g.generation).bind(3, g.evaluatedJson).bind(4, g.archiveJson).bind(5, g.nextJson)
+        .bind(6, g.rngState).bind(7, g.evaluations).bind(8, g.cacheHits).run();
+    Stmt ind(db_, "INSERT INTO individuals(run_id, generation, slot, patch, variant_hash, outcome, ext_gain, ate_gain,"
+                  " novelty) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    for (const auto& i : individuals) {
+      ind.bind(1, runId).bind(2, g.generation).bind(3, i.slot).bind(4, i.patch).bind(5, i.hash).bind(6, i.outcome);
+      if (i.valid) ind.bindReal(7, i.extGain).bindReal(8, i.ateGain).bindReal(9, i.novelty);
+      ind.run();
+    }
+    exec("COMMIT");
+  } catch (...) {
+    exec("ROLLBACK");
+    throw;
+  }
+}
+
+std::vector<MutationDb::GenerationRecord> MutationDb::generations(int runId) const {
+  Stmt s(db_, "SELECT generation, evaluated, archive, next, rng_state, evaluations, cache_hits FROM generations"
+              " WHERE run_id = ? ORDER BY generation");
+  s.bind(1, runId);
+  std::vector<GenerationRecord> out;
+  while (s.step()) {
+    out.push_back({static_cast<int>(s.i64(0)), s.text(1), s.text(2), s.text(3), s.text(4), static_cast<long>(s.i64(5)),
+                   static_cast<long>(s.i64(6))});
+  }
+  return out;
+}
+
 Index MutationDb::loadIndex() const {
   if (!hasIndex()) throw Error(path_ + ": holds no index yet (run kf-index first)");
   Index index;

@@ -2,6 +2,7 @@
 // (mutation-db/migrations, embedded at build time). The only code that includes SQLite.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -56,6 +57,29 @@ class MutationDb {
   void storeCaseResult(const std::string& hash, const CaseRecord& result);
   void storeReferenceRun(const CaseRecord& run);
   std::vector<CaseRecord> referenceRuns(const std::string& caseName, int newest) const;  // newest last
+
+  // Search runs.
+  struct RunRecord {
+    int id = 0;
+    std::string method, settingsJson, folder;
+    std::uint64_t seed = 0;
+  };
+  struct GenerationRecord {
+    int generation = 0;
+    std::string evaluatedJson, archiveJson, nextJson, rngState;
+    long evaluations = 0, cacheHits = 0;
+  };
+  struct IndividualRecord {
+    int slot = 0;
+    std::string patch, hash, outcome;
+    bool valid = false;
+    double extGain = 0, ateGain = 0, novelty = 0;
+  };
+  int createRun(const std::string& method, std::uint64_t seed, const std::string& settingsJson, const std::string& folder);
+  RunRecord loadRun(int id) const;  // throws naming the id when there is none
+  // One transaction: the generation and its individuals, or nothing.
+  void storeGeneration(int runId, const GenerationRecord& g, const std::vector<IndividualRecord>& individuals);
+  std::vector<GenerationRecord> generations(int runId) const;
 
  private:
   MutationDb(sqlite3* db, std::string path);

@@ -1,0 +1,136 @@
+// The search: GISMOE with Novelty Search (the seed's algorithm), NSGA-II on (EXT gain, ATE gain)
+// as the objective-based baseline, and random search; behaviour descriptors, novelty, Pareto fronts.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "kfgi/eval.h"
+#include "kfgi/patch.h"
+
+namespace kfgi {
+
+struct DescriptorSettings {
+  double lower = -45, increment = 10;
+  int bins = 18;  // N: bins run 0..N
+};
+
+// clamp(ceil((gain - lower) / increment), 0, N)
+int gainBin(double gain, const DescriptorSettings& s);
+
+using BehaviourDescriptor = std::vector<int>;
+// (q + p) x l bins: for each training case in order, the accuracy gain then each pipeline's gain
+// (pipelines in the given order).
+BehaviourDescriptor describe(const std::vector<CaseGains>& trainGains, const std::vector<std::string>& pipelines,
+                             const DescriptorSettings& s);
+int manhattan(const BehaviourDescriptor& a, const BehaviourDescriptor& b);
+
+// Every descriptor generated so far. Novelty: the mean Manhattan distance to the archive, or to
+// its k nearest when k > 0.
+class Archive {
+ public:
+  void add(const BehaviourDescriptor& d) { items_.push_back(d); }
+  double novelty(const BehaviourDescriptor& d, int k = 0) const;
+  const std::vector<BehaviourDescriptor>& items() const { return items_; }
+
+ private:
+  std::vector<BehaviourDescriptor> items_;
+};
+
+struct Objectives {
+  double ext = 0, ate = 0;  // mean gains over the training cases; larger is better
+};
+bool dominates(const Objectives& a, const Objectives& b);
+// Fronts of indices, best first (NSGA-II's fast non-dominated sort).
+std::vector<std::vector<int>> nondominatedSort(const std::vector<Objectives>& points);
+// Crowding distance of each member of one front (same order as `front`).
+std::vector<double> crowdingDistance(const std::vector<int>& front, const std::vector<Objectives>& points);
+// Indices of the non-dominated points.
+std::vector<int> paretoFront(const std::vector<Objectives>& points);
+
+struct SearchSettings {
+  std::string method = "novelty";  // novelty, objective (NSGA-II) or random
+  int population = 20, generations = 200;
+  long budget = 0;                  // evaluations (cache hits excluded); 0: no limit
+  double timeLimitSeconds = 0;      // 0: no limit
+  std::uint64_t seed = 1;
+  DescriptorSettings descriptor;
+  int nearest = 0;                  // k of the k-nearest novelty; 0: the whole archive
+  double parentShare = 0.5;         // the best this share by novelty are parents
+  double crossoverShare = 0.5;      // of the children, this share by crossover, the rest by mutation
+  MutationWeights weights;
+  std::vector<std::string> trainCases;  // empty: every case with role train
+  int buildSlots = 1;
+};
+std::string settingsToJson(const SearchSettings& s);
+
+// configs/search*.yaml: the target config (relative to the search config) and the settings.
+struct SearchConfig {
+  std::string targetConfig;
+  SearchSettings settings;
+};
+SearchConfig loadSearchConfig(const std::string& path);
+SearchSettings settingsFromJson(const std::string& json);
+
+struct Individual {
+  Patch patch;
+  std::string hash, outcome;
+  bool valid = false;  // evaluated ok on every training case: it has a descriptor
+  std::vector<CaseGains> gains;
+  Objectives objectives;
+  BehaviourDescriptor descriptor;
+  double novelty = 0;
+};
+
+struct GenerationSummary {
+  int generation = 0, generations = 0;
+  long evaluations = 0, cacheHits = 0, valid = 0, buildFailed = 0;
+  double bestExt = 0, bestAte = 0, seconds = 0;
+};
+
+// A run: everything it does is in the database when each generation completes, so a killed run
+// resumes from the last completed generation and, with the same seed, ends as an uninterrupted one.
+class Search {
+ public:
+  Search(const TargetConfig& config, const Index& index, MutationDb& db, Evaluator& evaluator);
+  int start(const SearchSettings& settings, const std::string& folder);  // create + resume; returns its id
+  int create(const SearchSettings& settings, const std::string& folder);  // store a new run, nothing else
+  void resume(int runId);                                                // continue a stored run
+  // Runs generations until the settings' end; calls `progress` after each.
+  void run(const std::function<void(const GenerationSummary&)>& progress);
+  const std::vector<Individual>& allValid() const { return allValid_; }
+  std::vector<Individual> paretoMembers() const;
+  const Archive& archive() const { return archive_; }
+  const std::vector<Patch>& population() const { return population_; }
+  int runId() const { return runId_; }
+  int completedGenerations() const { return generation_; }
+  const SearchSettings& settings() const { return settings_; }
+
+ private:
+  std::vector<Individual> evaluate(const std::vector<Patch>& patches);
+  std::vector<Patch> nextPopulation(std::vector<Individual>& evaluated);
+  Patch randomPatch(int edits);
+  const Individual& tournament(const std::vector<const Individual*>& pool, const std::vector<int>& rank,
+                               const std::vector<double>& crowd);
+
+  const TargetConfig& config_;
+  const Index& index_;
+  MutationDb& db_;
+  Evaluator& evaluator_;
+  SearchSettings settings_;
+  std::unique_ptr<Mutator> mutator_;
+  Rng rng_{1};
+  int runId_ = 0, generation_ = 0;  // completed generations
+  std::vector<Patch> population_;   // to be evaluated next
+  Archive archive_;
+  std::vector<Individual> allValid_;
+  long evaluations_ = 0, cacheHits_ = 0;
+  std::vector<std::string> trainCases_, pipelines_;
+  std::map<std::string, CaseMetrics> reference_;
+};
+
+}  // namespace kfgi

@@ -1,0 +1,342 @@
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "kfgi/error.h"
+#include "kfgi/search.h"
+
+using nlohmann::json;
+
+namespace kfgi {
+
+namespace {
+
+json gainsJson(const CaseGains& g) {
+  return {{"case", g.caseName}, {"accuracy", g.accuracy}, {"pipelines", g.pipelines}, {"total", g.total}};
+}
+
+CaseGains gainsFrom(const json& j) {
+  CaseGains g;
+  g.caseName = j.at("case").get<std::string>();
+  g.accuracy = j.at("accuracy").get<double>();
+  g.pipelines = j.at("pipelines").get<std::map<std::string, double>>();
+  g.total = j.at("total").get<double>();
+  return g;
+}
+
+json individualJson(const Individual& i) {
+  json gains = json::array();
+  for (const auto& g : i.gains) gains.push_back(gainsJson(g));
+  return {{"patch", printPatch(i.patch)}, {"hash", i.hash}, {"outcome", i.outcome}, {"valid", i.valid},
+          {"gains", gains}, {"ext", i.objectives.ext}, {"ate", i.objectives.ate}, {"descriptor", i.descriptor},
+          {"novelty", i.novelty}};
+}
+
+Individual individualFrom(const json& j) {
+  Individual i;
+  i.patch = parsePatch(j.at("patch").get<std::string>(), "stored individual");
+  i.hash = j.at("hash").get<std::string>();
+  i.outcome = j.at("outcome").get<std::string>();
+  i.valid = j.at("valid").get<bool>();
+  for (const auto& g : j.at("gains")) i.gains.push_back(gainsFrom(g));
+  i.objectives = {j.at("ext").get<double>(), j.at("ate").get<double>()};
+  i.descriptor = j.at("descriptor").get<BehaviourDescriptor>();
+  i.novelty = j.at("novelty").get<double>();
+  return i;
+}
+
+json patchesJson(const std::vector<Patch>& ps) {
+  json a = json::array();
+  for (const auto& p : ps) a.push_back(printPatch(p));
+  return a;
+}
+
+std::vector<Patch> patchesFrom(const json& a) {
+  std::vector<Patch> out;
+  for (const auto& t : a) out.push_back(parsePatch(t.get<std::string>(), "stored population"));
+  return out;
+}
+
+}  // namespace
+
+std::string settingsToJson(const SearchSettings& s) {
+  return json{{"method", s.method},
+              {"population", s.population},
+              {"generations", s.generations},
+              {"budget", s.budget},
+              {"time_limit_s", s.timeLimitSeconds},
+              {"seed", s.seed},
+              {"descriptor", {{"lower", s.descriptor.lower}, {"increment", s.descriptor.increment}, {"bins", s.descriptor.bins}}},
+              {"nearest", s.nearest},
+              {"parents", s.parentShare},
+              {"crossover", s.crossoverShare},
+              {"weights", {{"delete", s.weights.remove}, {"insert", s.weights.insert}, {"replace", s.weights.replace},
+                           {"pipelines", s.weights.pipeline}}},
+              {"train_cases", s.trainCases},
+              {"build_slots", s.buildSlots}}
+      .dump();
+}
+
+SearchSettings settingsFromJson(const std::string& text) {
+  const json j = json::parse(text);
+  SearchSettings s;
+  s.method = j.at("method");
+  s.population = j.at("population");
+  s.generations = j.at("generations");
+  s.budget = j.at("budget");
+  s.timeLimitSeconds = j.at("time_limit_s");
+  s.seed = j.at("seed");
+  s.descriptor = {j["descriptor"].at("lower"), j["descriptor"].at("increment"), j["descriptor"].at("bins")};
+  s.nearest = j.at("nearest");
+  s.parentShare = j.at("parents");
+  s.crossoverShare = j.at("crossover");
+  s.weights.remove = j["weights"].at("delete");
+  s.weights.insert = j["weights"].at("insert");
+  s.weights.replace = j["weights"].at("replace");
+  s.weights.pipeline = j["weights"].at("pipelines").get<std::map<std::string, double>>();
+  s.trainCases = j.at("train_cases").get<std::vector<std::string>>();
+  s.buildSlots = j.at("build_slots");
+  return s;
+}
+
+Search::Search(const TargetConfig& config, const Index& index, MutationDb& db, Evaluator& evaluator)
+    : config_(config), index_(index), db_(db), evaluator_(evaluator) {}
+
+int Search::start(const SearchSettings& settings, const std::string& folder) {
+  const int id = create(settings, folder);
+  resume(id);
+  return id;
+}
+
+int Search::create(const SearchSettings& settings, const std::string& folder) {
+  if (settings.method != "novelty" && settings.method != "objective" && settings.method != "random") {
+    throw Error("unknown search method '" + settings.method + "' (novelty, objective or random)");
+  }
+  if (settings.population < 2) throw Error("the population needs at least 2 individuals");
+  settings_ = settings;
+  if (settings_.trainCases.empty()) {
+    for (const auto& c : config_.cases) {
+      if (c.role == "train") settings_.trainCases.push_back(c.name);
+    }
+  }
+  if (settings_.trainCases.empty()) throw Error(config_.path + ": no case has role train");
+  runId_ = db_.createRun(settings_.method, settings_.seed, settingsToJson(settings_), folder);
+  return runId_;
+}
+
+void Search::resume(int runId) {
+  const MutationDb::RunRecord run = db_.loadRun(runId);
+  runId_ = runId;
+  settings_ = settingsFromJson(run.settingsJson);
+  mutator_ = std::make_unique<Mutator>(index_, settings_.weights);
+  trainCases_ = settings_.trainCases;
+  // The reference every gain of this run is taken against (measured now if there is none).
+  reference_.clear();
+  for (const auto& c : trainCases_) {
+    if (db_.referenceRuns(c, 1).empty()) evaluator_.measureReference({c}, config_.referenceRepeats);
+    reference_[c] = evaluator_.reference(c);
+  }
+  pipelines_.clear();
+  for (const auto& [name, s] : reference_.begin()->second.pipelines) pipelines_.push_back(name);
+  archive_ = Archive();
+  allValid_.clear();
+  const auto records = db_.generations(runId);
+  if (records.empty()) {
+    rng_ = Rng(settings_.seed);
+    population_.clear();
+    for (int i = 0; i < settings_.population; ++i) population_.push_back(randomPatch(1));
+    generation_ = 0;
+    evaluations_ = cacheHits_ = 0;
+    return;
+  }
+  for (const auto& r : records) {
+    for (const auto& j : json::parse(r.evaluatedJson)) {
+      Individual i = individualFrom(j);
+      if (i.valid) allValid_.push_back(std::move(i));
+    }
+  }
+  const auto& last = records.back();
+  for (const auto& d : json::parse(last.archiveJson)) archive_.add(d.get<BehaviourDescriptor>());
+  population_ = patchesFrom(json::parse(last.nextJson));
+  rng_.restore(last.rngState);
+  generation_ = last.generation + 1;
+  evaluations_ = last.evaluations;
+  cacheHits_ = last.cacheHits;
+}
+
+Patch Search::randomPatch(int edits) {
+  Patch p;
+  for (int k = 0; k < edits; ++k) p = mutator_->mutate(p, rng_);
+  return p;
+}
+
+std::vector<Individual> Search::evaluate(const std::vector<Patch>& patches) {
+  const auto results = evaluator_.evaluateBatch(patches, trainCases_, settings_.buildSlots);
+  std::vector<Individual> out;
+  for (std::size_t k = 0; k < patches.size(); ++k) {
+    const Evaluation& e = results[k];
+    Individual i;
+    i.patch = patches[k];
+    i.hash = e.hash;
+    i.outcome = e.outcome;
+    i.valid = e.outcome == "ok" && e.cases.size() == trainCases_.size();
+    if (e.cached) ++cacheHits_;
+    else ++evaluations_;
+    if (i.valid) {
+      for (const auto& c : e.cases) i.gains.push_back(gains(reference_.at(c.caseName), c.metrics, c.caseName));
+      for (const auto& g : i.gains) {
+        i.objectives.ext += g.total / static_cast<double>(i.gains.size());
+        i.objectives.ate += g.accuracy / static_cast<double>(i.gains.size());
+      }
+      i.descriptor = describe(i.gains, pipelines_, settings_.descriptor);
+    }
+    out.push_back(std::move(i));
+  }
+  return out;
+}
+
+const Individual& Search::tournament(const std::vector<const Individual*>& pool, const std::vector<int>& rank,
+                                     const std::vector<double>& crowd) {
+  const std::size_t a = rng_.below(pool.size()), b = rng_.below(pool.size());
+  if (rank[a] != rank[b]) return *pool[rank[a] < rank[b] ? a : b];
+  return *pool[crowd[a] >= crowd[b] ? a : b];
+}
+
+std::vector<Patch> Search::nextPopulation(std::vector<Individual>& evaluated) {
+  const int P = settings_.population;
+  std::vector<Patch> next;
+  if (settings_.method == "random") {
+    for (int i = 0; i < P; ++i) next.push_back(randomPatch(generation_ + 2));  // growing length
+    return next;
+  }
+  auto child = [&](const std::vector<const Individual*>& parents, const std::function<const Individual&()>& pick) {
+    if (parents.empty()) return randomPatch(1);
+    if (parents.size() >= 2 && rng_.unit() < settings_.crossoverShare) {
+      const Individual& a = pick();
+      const Individual& b = pick();
+      return Mutator::crossover(a.patch, b.patch);
+    }
+    return mutator_->mutate(pick().patch, rng_);
+  };
+  if (settings_.method == "novelty") {
+    std::vector<const Individual*> valid;
+    int invalid = 0;
+    for (const auto& i : evaluated) {
+      if (i.valid) valid.push_back(&i);
+      else ++invalid;
+    }
+    std::stable_sort(valid.begin(), valid.end(), [](const Individual* a, const Individual* b) { return a->novelty > b->novelty; });
+    const std::size_t nParents = std::min(valid.size(), static_cast<std::size_t>(std::ceil(settings_.parentShare * P)));
+    const std::vector<const Individual*> parents(valid.begin(), valid.begin() + nParents);
+    for (int k = 0; k < P - invalid; ++k) {
+      next.push_back(child(parents, [&]() -> const Individual& { return *parents[rng_.below(parents.size())]; }));
+    }
+    for (int k = 0; k < invalid; ++k) next.push_back(randomPatch(1));  // failed ones replaced by new random ones
+    return next;
+  }
+  // NSGA-II: survivors by fronts and crowding among the valid, then offspring by tournament.
+  std::vector<const Individual*> valid;
+  std::set<std::string> seen;
+  for (const auto& i : evaluated) {
+    if (i.valid && seen.insert(i.hash).second) valid.push_back(&i);
+  }
+  std::vector<Objectives> objs;
+  for (const auto* i : valid) objs.push_back(i->objectives);
+  std::vector<const Individual*> survivors;
+  std::vector<int> rank;
+  std::vector<double> crowd;
+  int r = 0;
+  for (const auto& front : nondominatedSort(objs)) {
+    const auto cd = crowdingDistance(front, objs);
+    std::vector<std::size_t> order(front.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cd[a] > cd[b]; });
+    for (std::size_t k : order) {
+      if (static_cast<int>(survivors.size()) >= P) break;
+      survivors.push_back(valid[front[k]]);
+      rank.push_back(r);
+      crowd.push_back(cd[k]);
+    }
+    ++r;
+  }
+  for (const auto* s : survivors) next.push_back(s->patch);
+  for (int k = 0; k < P; ++k) {
+    next.push_back(child(survivors, [&]() -> const Individual& { return tournament(survivors, rank, crowd); }));
+  }
+  for (int k = static_cast<int>(survivors.size()); k < P; ++k) next.push_back(randomPatch(1));
+  return next;
+}
+
+void Search::run(const std::function<void(const GenerationSummary&)>& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  while (generation_ < settings_.generations) {
+    if (settings_.budget > 0 && evaluations_ >= settings_.budget) break;
+    if (settings_.timeLimitSeconds > 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >= settings_.timeLimitSeconds) {
+      break;
+    }
+    std::vector<Individual> evaluated = evaluate(population_);
+    GenerationSummary summary;
+    summary.generation = generation_;
+    summary.generations = settings_.generations;
+    for (auto& i : evaluated) {
+      if (i.valid) archive_.add(i.descriptor);  // the current population is in the archive
+    }
+    for (auto& i : evaluated) {
+      if (i.valid) i.novelty = archive_.novelty(i.descriptor, settings_.nearest);
+      summary.valid += i.valid;
+      summary.buildFailed += i.outcome == "build_failed";
+    }
+    for (const auto& i : evaluated) {
+      if (i.valid) allValid_.push_back(i);
+    }
+    std::vector<Patch> next = nextPopulation(evaluated);
+    MutationDb::GenerationRecord rec;
+    rec.generation = generation_;
+    json ev = json::array();
+    std::vector<MutationDb::IndividualRecord> rows;
+    for (std::size_t k = 0; k < evaluated.size(); ++k) {
+      const Individual& i = evaluated[k];
+      ev.push_back(individualJson(i));
+      rows.push_back({static_cast<int>(k), printPatch(i.patch), i.hash, i.outcome, i.valid, i.objectives.ext,
+                      i.objectives.ate, i.novelty});
+    }
+    json arch = json::array();
+    for (const auto& d : archive_.items()) arch.push_back(d);
+    rec.evaluatedJson = ev.dump();
+    rec.archiveJson = arch.dump();
+    rec.nextJson = patchesJson(next).dump();
+    rec.rngState = rng_.state();
+    rec.evaluations = evaluations_;
+    rec.cacheHits = cacheHits_;
+    db_.storeGeneration(runId_, rec, rows);
+    population_ = std::move(next);
+    ++generation_;
+    summary.evaluations = evaluations_;
+    summary.cacheHits = cacheHits_;
+    for (const auto& i : allValid_) {
+      summary.bestExt = std::max(summary.bestExt, i.objectives.ext);
+      summary.bestAte = std::max(summary.bestAte, i.objectives.ate);
+    }
+    summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (progress) progress(summary);
+  }
+}
+
+std::vector<Individual> Search::paretoMembers() const {
+  std::vector<const Individual*> unique;
+  std::set<std::string> seen;
+  for (const auto& i : allValid_) {
+    if (seen.insert(i.hash).second) unique.push_back(&i);
+  }
+  std::vector<Objectives> objs;
+  for (const auto* i : unique) objs.push_back(i->objectives);
+  std::vector<Individual> out;
+  for (int k : paretoFront(objs)) out.push_back(*unique[k]);
+  std::sort(out.begin(), out.end(), [](const Individual& a, const Individual& b) { return a.objectives.ext > b.objectives.ext; });
+  return out;
+}
+
+}  // namespace kfgi

@@ -1,0 +1,70 @@
+# kf-search on the tiny target: --novelty and --objective find the planted improvement (deleting
+# the redundant loop halves prepare's cost); --random beside them; a run killed with SIGKILL at
+# random moments and resumed each time ends exactly as an uninterrupted run.
+source "$(dirname "$0")/lib.sh"
+I="$KFGI_BIN/kf-index"; S="$KFGI_BIN/kf-search"
+sed -e "s|^root: ../..|root: $KFGI_SRC\nbuild_dir: $KFGI_BIN/..|" \
+    -e "s|evaluation: {reference_repeats: 3}|evaluation: {reference_repeats: 3, workdir: $KFGI_TMP/work}|" \
+    "$KFGI_SRC/test/tiny-target/tiny.yaml" > tiny.yaml
+sed -e "s|^target: tiny.yaml|target: $KFGI_TMP/tiny.yaml|" "$KFGI_SRC/test/tiny-target/search.yaml" > search.yaml
+"$I" --config tiny.yaml --db base.sqlite 2>/dev/null
+# The planted improvement: a Pareto member with prepare's gain of 50 %.
+for method in novelty objective random; do
+  cp base.sqlite $method.sqlite
+  "$S" --$method --config search.yaml --db $method.sqlite --run run-$method --seed 3 2> $method.log || fail "$method: $(cat $method.log)"
+  [ -s run-$method/pareto.csv ] && [ -s run-$method/log.txt ] && [ -s run-$method/settings.json ] || fail "$method run folder"
+  found=$(awk -F, 'NR > 1 && $6 >= 49.9 { n++ } END { print n + 0 }' run-$method/pareto.csv)
+  echo "  $method: $(grep -c . run-$method/pareto.csv) lines in pareto.csv, planted improvement in $found member(s); $(tail -1 run-$method/log.txt)"
+  if [ $method != random ]; then [ "$found" -ge 1 ] || fail "$method did not find the planted improvement"; fi
+  ls run-$method/pareto/000.patch run-$method/pareto/000.diff >/dev/null || fail "$method: member patch/diff"
+done
+grep -q "^generation 4/4 " run-novelty/log.txt || fail "log lines"
+
+# Resume: an uninterrupted run, and a run killed 20 times at random moments, resumed each time.
+cp base.sqlite whole.sqlite
+"$S" --novelty --config search.yaml --db whole.sqlite --run whole --seed 5 --population 6 --generations 3 2>/dev/null
+cp base.sqlite killed.sqlite
+# Resume when the run folder exists; a kill before it was written means starting again.
+# (exec: `launch &` is then kf-search itself, so kill -9 reaches it.)
+launch() {
+  if [ -f killed/run.json ]; then
+    exec "$S" --resume killed 2>>launch.err
+  else
+    rm -rf killed
+    exec "$S" --novelty --config search.yaml --db killed.sqlite --run killed --seed 5 --population 6 --generations 3 2>>launch.err
+  fi
+}
+done_generations() { sqlite3 killed.sqlite 'SELECT count(*) FROM generations'; }
+kills=0 attempts=0
+RANDOM=7
+launch & pid=$!
+while [ $kills -lt 20 ]; do
+  sleep "0.$(( RANDOM % 9 + 1 ))"
+  if kill -0 $pid 2>/dev/null; then
+    kill -9 $pid 2>/dev/null || true
+    kills=$((kills + 1))
+  fi
+  wait $pid 2>/dev/null || true
+  [ "$(done_generations)" -eq 3 ] && break
+  attempts=$((attempts + 1))
+  [ $attempts -lt 200 ] || fail "the killed run makes no progress"
+  launch & pid=$!
+done
+wait $pid 2>/dev/null || true  # the last launch, left running by the loop
+[ "$(done_generations)" -eq 3 ] || (launch) || fail "final resume: $(grep kf-search: launch.err | tail -3)"
+[ $kills -ge 1 ] || fail "never killed"
+echo "  killed $kills times"
+q() { sqlite3 "$1" "SELECT archive || next FROM generations ORDER BY generation DESC LIMIT 1"; }
+[ "$(q whole.sqlite)" = "$(q killed.sqlite)" ] || fail "final population or archive differs after $kills kills"
+cmp -s whole/pareto.csv killed/pareto.csv || fail "Pareto front differs: $(diff whole/pareto.csv killed/pareto.csv)"
+[ "$(sqlite3 whole.sqlite 'SELECT group_concat(variant_hash) FROM individuals ORDER BY generation, slot')" = \
+  "$(sqlite3 killed.sqlite 'SELECT group_concat(variant_hash) FROM individuals ORDER BY generation, slot')" ] || fail "individuals differ"
+# No evaluation lost or run twice: the same variants evaluated, each once.
+[ "$(sqlite3 whole.sqlite 'SELECT count(*) FROM case_results')" = "$(sqlite3 killed.sqlite 'SELECT count(*) FROM case_results')" ] \
+  || fail "evaluations: $(sqlite3 whole.sqlite 'SELECT count(*) FROM case_results') vs $(sqlite3 killed.sqlite 'SELECT count(*) FROM case_results')"
+# Errors.
+expect_fail 2 "exactly one of --novelty" -- "$S" --config search.yaml --db base.sqlite
+expect_fail 1 "nowhere: not a kf-search run folder" -- "$S" --resume nowhere
+printf 'target: tiny.yaml\npopulaton: 3\n' > bad.yaml
+expect_fail 1 "bad.yaml: unknown key 'populaton'" -- "$S" --novelty --config bad.yaml --db base.sqlite
+echo ok

@@ -1,0 +1,78 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "kfgi/search.h"
+
+using namespace kfgi;
+
+TEST(Descriptor, BinEdgesAndBeyondBothEnds) {
+  const DescriptorSettings s;  // lower -45, increment 10, N 18
+  EXPECT_EQ(gainBin(-45.0, s), 0);
+  EXPECT_EQ(gainBin(-44.999, s), 1);
+  EXPECT_EQ(gainBin(-35.0, s), 1);
+  EXPECT_EQ(gainBin(-34.999, s), 2);
+  EXPECT_EQ(gainBin(0.0, s), 5);   // ceil(4.5)
+  EXPECT_EQ(gainBin(5.0, s), 5);   // ceil(5.0)
+  EXPECT_EQ(gainBin(5.001, s), 6);
+  EXPECT_EQ(gainBin(135.0, s), 18);
+  EXPECT_EQ(gainBin(135.001, s), 18);  // clamped at N
+  EXPECT_EQ(gainBin(1e9, s), 18);
+  EXPECT_EQ(gainBin(-1e9, s), 0);
+  EXPECT_EQ(gainBin(std::numeric_limits<double>::quiet_NaN(), s), 0);
+}
+
+TEST(Descriptor, LayoutIsAccuracyThenPipelinesPerCase) {
+  CaseGains a{"kt1", 10, {{"tracking", -50}, {"raycasting", 20}}, 0};
+  CaseGains b{"kt3", -45, {{"tracking", 0}, {"raycasting", 200}}, 0};
+  const auto d = describe({a, b}, {"raycasting", "tracking"}, DescriptorSettings{});
+  EXPECT_EQ(d, (BehaviourDescriptor{6, 7, 0, 0, 18, 5}));
+}
+
+TEST(Novelty, AgainstAHandComputedArchive) {
+  Archive archive;
+  archive.add({0, 0});
+  archive.add({2, 2});
+  archive.add({5, 1});
+  // Distances of (1, 1): 2, 2, 4 -> mean 8/3; the 2 nearest: 2.
+  EXPECT_DOUBLE_EQ(archive.novelty({1, 1}), 8.0 / 3.0);
+  EXPECT_DOUBLE_EQ(archive.novelty({1, 1}, 2), 2.0);
+  EXPECT_EQ(manhattan({1, 2, 3}, {3, 2, 1}), 4);
+  EXPECT_DOUBLE_EQ(Archive().novelty({1}), 0.0);
+}
+
+TEST(Nsga2, FrontsAndCrowdingOnATextbookExample) {
+  // Maximising both: (0,6) (1,5) (2,4) (3,3) are non-dominated; (2,2) next; (1,1) last.
+  const std::vector<Objectives> p = {{1, 5}, {2, 2}, {3, 3}, {1, 1}, {0, 6}, {2, 4}};
+  const auto fronts = nondominatedSort(p);
+  ASSERT_EQ(fronts.size(), 3u);
+  EXPECT_EQ(std::set<int>(fronts[0].begin(), fronts[0].end()), (std::set<int>{0, 2, 4, 5}));
+  EXPECT_EQ(fronts[1], std::vector<int>{1});
+  EXPECT_EQ(fronts[2], std::vector<int>{3});
+  const std::vector<int> f = {4, 0, 5, 2};  // (0,6) (1,5) (2,4) (3,3)
+  const auto cd = crowdingDistance(f, p);
+  EXPECT_TRUE(std::isinf(cd[0]));
+  EXPECT_TRUE(std::isinf(cd[3]));
+  EXPECT_DOUBLE_EQ(cd[1], 2.0 / 3.0 + 2.0 / 3.0);
+  EXPECT_DOUBLE_EQ(cd[2], 2.0 / 3.0 + 2.0 / 3.0);
+  EXPECT_TRUE(dominates({1, 1}, {1, 0}));
+  EXPECT_FALSE(dominates({1, 1}, {1, 1}));
+  EXPECT_EQ(paretoFront({{1, 1}, {1, 1}}).size(), 2u);  // ties stay
+}
+
+TEST(Settings, RoundTripThroughJson) {
+  SearchSettings s;
+  s.method = "objective";
+  s.population = 7;
+  s.seed = 99;
+  s.weights.pipeline["tracking"] = 2;
+  s.trainCases = {"a", "b"};
+  const SearchSettings t = settingsFromJson(settingsToJson(s));
+  EXPECT_EQ(t.method, "objective");
+  EXPECT_EQ(t.population, 7);
+  EXPECT_EQ(t.seed, 99u);
+  EXPECT_EQ(t.weights.pipeline.at("tracking"), 2);
+  EXPECT_EQ(t.trainCases, s.trainCases);
+}

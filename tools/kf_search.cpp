@@ -1,0 +1,190 @@
+// kf-search: GISMOE with Novelty Search (--novelty), NSGA-II (--objective) or random search
+// (--random) over patches of the target; resumable; writes a run folder.
+#include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "kfgi/config.h"
+#include "kfgi/db.h"
+#include "kfgi/error.h"
+#include "kfgi/eval.h"
+#include "kfgi/search.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace kfgi;
+
+namespace {
+
+double parseDuration(const std::string& text) {
+  if (text.empty()) return 0;
+  std::size_t used = 0;
+  const double v = std::stod(text, &used);
+  const std::string unit = text.substr(used);
+  if (unit.empty() || unit == "s") return v;
+  if (unit == "m") return v * 60;
+  if (unit == "h") return v * 3600;
+  throw Error("--time-limit '" + text + "': use a number with s, m or h");
+}
+
+void writeText(const fs::path& p, const std::string& text) {
+  std::ofstream out(p);
+  out << text;
+  if (!out) throw Error(p.string() + ": write failed");
+}
+
+// The run folder's view of the Pareto front: pareto.csv and each member's patch and diff.
+void writeFront(const fs::path& dir, const Search& search, const Index& index) {
+  const auto front = search.paretoMembers();
+  fs::create_directories(dir / "pareto");
+  for (const auto& e : fs::directory_iterator(dir / "pareto")) fs::remove(e.path());
+  std::string csv = "member,variant,ext_gain,ate_gain";
+  std::vector<std::string> pipes;
+  if (!front.empty() && !front[0].gains.empty()) {
+    for (const auto& [name, g] : front[0].gains[0].pipelines) pipes.push_back(name);
+  }
+  if (!front.empty()) {
+    for (const auto& g : front[0].gains) {
+      csv.append(",").append(g.caseName).append(".accuracy");
+      for (const auto& p : pipes) csv.append(",").append(g.caseName).append(".").append(p);
+    }
+  }
+  csv += ",edits\n";
+  int n = 0;
+  for (const auto& m : front) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%03d", n);
+    const std::string name = buf;
+    writeText(dir / "pareto" / (name + ".patch"), printPatch(m.patch, &index));
+    writeText(dir / "pareto" / (name + ".diff"), unifiedDiff(index, applyPatch(m.patch, index)));
+    csv.append(name).append(",").append(m.hash).append(",").append(std::to_string(m.objectives.ext));
+    csv.append(",").append(std::to_string(m.objectives.ate));
+    for (const auto& g : m.gains) {
+      csv.append(",").append(std::to_string(g.accuracy));
+      for (const auto& p : pipes) csv.append(",").append(std::to_string(g.pipelines.count(p) ? g.pipelines.at(p) : 0.0));
+    }
+    csv.append(",").append(std::to_string(m.patch.edits.size())).append("\n");
+    ++n;
+  }
+  writeText(dir / "pareto.csv", csv);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"kf-search: search for better variants of the target. --novelty: GISMOE with Novelty Search\n"
+               "(the seed's algorithm); --objective: NSGA-II on (EXT gain, ATE gain); --random: random patches\n"
+               "of growing length. Everything is stored as it happens; --resume DIR continues a killed run."};
+  bool novelty = false, objective = false, random = false;
+  std::string configPath = "configs/search.yaml", dbPath, runDir, resumeDir, timeLimit, executor = "local";
+  std::uint64_t seed = 0;
+  int generations = 0, population = 0, buildSlots = 0;
+  long budget = 0;
+  auto* methods = app.add_option_group("method");
+  methods->add_flag("--novelty", novelty, "GISMOE with Novelty Search");
+  methods->add_flag("--objective", objective, "NSGA-II");
+  methods->add_flag("--random", random, "random search");
+  app.add_option("--config", configPath, "search config")->capture_default_str();
+  app.add_option("--db", dbPath, "mutation database (default: the target's)");
+  app.add_option("--seed", seed, "random seed (default: the config's)");
+  app.add_option("--run", runDir, "run folder (default: runs/<method>-<time>)");
+  app.add_option("--resume", resumeDir, "continue the run in this folder");
+  app.add_option("--generations", generations, "generations");
+  app.add_option("--population", population, "population size");
+  app.add_option("--budget", budget, "stop after this many evaluations (cache hits excluded)");
+  app.add_option("--time-limit", timeLimit, "stop after this long, e.g. 8h, 30m, 90s");
+  app.add_option("--build-slots", buildSlots, "cores that build ahead while one core times the runs");
+  app.add_option("--executor", executor, "local (GNU Parallel for searches is not wired yet)")
+      ->check(CLI::IsMember({"local"}));
+  try {
+    app.parse(argc, argv);
+    if (resumeDir.empty() && novelty + objective + random != 1) {
+      throw CLI::ValidationError("method", "give exactly one of --novelty, --objective, --random (or --resume DIR)");
+    }
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "kf-search: " << e.what() << " (see kf-search --help)\n";
+    return 2;
+  }
+  try {
+    std::string targetPath;
+    int runId = 0;
+    SearchSettings settings;
+    if (!resumeDir.empty()) {
+      std::ifstream in(fs::path(resumeDir) / "run.json");
+      if (!in) throw Error(resumeDir + ": not a kf-search run folder (no run.json)");
+      json r;
+      in >> r;
+      runId = r.at("run_id");
+      targetPath = r.at("target_config");
+      if (dbPath.empty()) dbPath = r.at("db");
+      runDir = resumeDir;
+    } else {
+      const SearchConfig sc = loadSearchConfig(configPath);
+      settings = sc.settings;
+      targetPath = sc.targetConfig;
+      settings.method = novelty ? "novelty" : objective ? "objective" : "random";
+      if (seed) settings.seed = seed;
+      if (generations) settings.generations = generations;
+      if (population) settings.population = population;
+      if (budget) settings.budget = budget;
+      if (!timeLimit.empty()) settings.timeLimitSeconds = parseDuration(timeLimit);
+      if (buildSlots) settings.buildSlots = buildSlots;
+    }
+    const TargetConfig cfg = loadTargetConfig(targetPath);
+    if (dbPath.empty()) dbPath = (fs::path(cfg.root) / "mutation-db" / (cfg.name + ".sqlite")).string();
+    MutationDb db = MutationDb::open(dbPath, false);
+    const Index index = db.loadIndex();
+    Evaluator evaluator(cfg, index, db);
+    Search search(cfg, index, db, evaluator);
+    if (runId) {
+      search.resume(runId);
+    } else {
+      if (runDir.empty()) {
+        char stamp[32];
+        const std::time_t now = std::time(nullptr);
+        std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
+        runDir = (fs::path(cfg.root) / "runs" / (settings.method + "-" + stamp)).string();
+      }
+      if (fs::exists(runDir) && !fs::is_empty(runDir)) throw Error(runDir + ": run folder exists and is not empty");
+      fs::create_directories(runDir);
+      // run.json first: from here on the run can be resumed, whenever it is killed.
+      runId = search.create(settings, fs::absolute(runDir).string());
+      writeText(fs::path(runDir) / "run.json", json{{"run_id", runId}, {"db", fs::absolute(dbPath).string()},
+                                                    {"target_config", fs::absolute(targetPath).string()}}.dump(2) + "\n");
+      writeText(fs::path(runDir) / "settings.json", json::parse(settingsToJson(search.settings())).dump(2) + "\n");
+      fs::copy_file(targetPath, fs::path(runDir) / "target.yaml", fs::copy_options::overwrite_existing);
+      search.resume(runId);
+    }
+    std::ofstream log(fs::path(runDir) / "log.txt", std::ios::app);
+    const bool terminal = isatty(2);
+    int generationsThisProcess = 0;
+    search.run([&](const GenerationSummary& g) {
+      ++generationsThisProcess;
+      const double eta = g.seconds / generationsThisProcess * (g.generations - g.generation - 1);
+      char line[256];
+      std::snprintf(line, sizeof line,
+                    "generation %d/%d  evaluations %ld  cache hits %ld  valid %ld  best EXT %+.1f %%  best ATE %+.1f %%  ETA %.0f s",
+                    g.generation + 1, g.generations, g.evaluations, g.cacheHits, g.valid, g.bestExt, g.bestAte, eta);
+      log << line << "\n" << std::flush;
+      if (terminal) std::fprintf(stderr, "\r%s", line);
+      else std::fprintf(stderr, "%s\n", line);
+      writeFront(runDir, search, index);
+    });
+    if (terminal) std::fprintf(stderr, "\n");
+    writeFront(runDir, search, index);
+    std::fprintf(stderr, "kf-search: run %d, %d generations; Pareto front (%zu members) in %s\n", runId,
+                 search.completedGenerations(), search.paretoMembers().size(), (fs::path(runDir) / "pareto.csv").c_str());
+  } catch (const std::exception& e) {
+    std::cerr << "kf-search: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
