@@ -20,14 +20,6 @@ using nlohmann::json;
 using namespace kfgi;
 
 namespace {
-std::string readFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(path + ": cannot open patch");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 json gainsJson(const Evaluator& ev, const Evaluation& e) {
   json out = json::array();
   for (const auto& c : e.cases) {
@@ -85,18 +77,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     std::vector<Patch> patches;
-    for (const auto& path : patchPaths) {
-      patches.push_back(parsePatch(readFile(path), path));
-      const auto problems = checkPatch(patches.back(), index, path, [&](const std::string& id) {
-        const auto v = db.statementHistory(id);
-        return v.empty() ? std::string() : v.back().filePath;
-      });
-      if (!problems.empty()) {
-        std::string all;
-        for (const auto& p : problems) all += (all.empty() ? "" : "\n") + p;
-        throw Error(all);
-      }
-    }
+    for (const auto& path : patchPaths) patches.push_back(loadCheckedPatch(path, index, db));
     const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     const int buildSlots = jobs > 0 ? jobs : std::max(1, cores - 1);  // one core kept for timing
     if (worker) {

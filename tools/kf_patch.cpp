@@ -16,35 +16,6 @@ using namespace kfgi;
 
 namespace {
 
-std::string readPatchText(const std::string& path) {
-  if (path == "-") {
-    std::stringstream ss;
-    ss << std::cin.rdbuf();
-    return ss.str();
-  }
-  std::ifstream in(path);
-  if (!in) throw Error(path + ": cannot open patch");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-// Parses and checks against the current index; any problem is an error naming the line.
-Patch loadChecked(const std::string& path, const Index& index, const MutationDb& db) {
-  const Patch p = parsePatch(readPatchText(path), path);
-  const auto problems =
-      checkPatch(p, index, path, [&](const std::string& id) {
-        const auto versions = db.statementHistory(id);
-        return versions.empty() ? std::string() : versions.back().filePath;
-      });
-  if (!problems.empty()) {
-    std::string all;
-    for (const auto& m : problems) all += (all.empty() ? "" : "\n") + m;
-    throw Error(all);
-  }
-  return p;
-}
-
 std::string location(const Index& index, const Statement& s) {
   const SourceFile* f = index.findFile(s.fileId);
   const Function* fn = index.findFunction(s.functionId);
@@ -117,7 +88,7 @@ int main(int argc, char** argv) {
       std::cout << printPatch(p, &index);
       return 0;
     }
-    const Patch p = loadChecked(patchPath, index, db);
+    const Patch p = loadCheckedPatch(patchPath, index, db);
     if (*check) {
       std::cout << patchPath << ": ok, " << p.edits.size() << " edit(s) against " << dbPath << "\n";
       return 0;

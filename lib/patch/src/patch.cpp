@@ -1,8 +1,11 @@
 #include "kfgi/patch.h"
 
 #include <algorithm>
+#include <fstream>
+#include <iostream>
 #include <sstream>
 
+#include "kfgi/db.h"
 #include "kfgi/error.h"
 
 namespace kfgi {
@@ -153,6 +156,31 @@ std::vector<std::string> checkPatch(const Patch& patch, const Index& index, cons
     if (!allowed) problems.push_back(at + why + place);
   }
   return problems;
+}
+
+Patch loadCheckedPatch(const std::string& path, const Index& index, const MutationDb& db) {
+  std::stringstream text;
+  if (path == "-") {
+    text << std::cin.rdbuf();
+  } else {
+    std::ifstream in(path);
+    if (!in) throw Error(path + ": cannot open patch");
+    text << in.rdbuf();
+  }
+  const Patch p = parsePatch(text.str(), path);
+  const auto problems = checkPatch(p, index, path, [&](const std::string& id) {
+    const auto versions = db.statementHistory(id);
+    return versions.empty() ? std::string() : versions.back().filePath;
+  });
+  if (!problems.empty()) {
+    std::string all;
+    for (const auto& m : problems) {
+      if (!all.empty()) all += '\n';
+      all += m;
+    }
+    throw Error(all);
+  }
+  return p;
 }
 
 namespace {

@@ -46,6 +46,11 @@ Patch parsePatch(const std::string& text, const std::string& origin);
 std::vector<std::string> checkPatch(const Patch& patch, const Index& index, const std::string& origin,
                                     const std::function<std::string(const std::string&)>& history = nullptr);
 
+class MutationDb;
+// Reads a patch file ("-": stdin), parses it and checks it against `index`, stale ids named
+// through the database's statement history. Throws kfgi::Error with every problem, one a line.
+Patch loadCheckedPatch(const std::string& path, const Index& index, const MutationDb& db);
+
 struct Variant {
   std::map<std::string, std::string> files;  // path -> text, every indexed file
   std::string hash;                          // content hash of all texts (and paths)
