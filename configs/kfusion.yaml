@@ -45,15 +45,16 @@ build:
 run: ["{binary}", -i, "{input}", -q, --metrics, "{metrics}", "{args}"]
 # The seed's split: lr-kt1 and lr-kt3 train, lr-kt0 and lr-kt2 held out; short generated
 # sequences (60 frames, 640x480, Kinect noise), SLAMBench's ICL settings at -c 2; camera.yaml
-# gives the intrinsics, volume size and initial pose.
+# gives the intrinsics, volume size and initial pose. Timed by thread CPU time: on a shared
+# machine its spread is ~0.5 % of the mean against ~5.7 % for the wall clock (bench/eval.sh).
 cases:
-  - {name: lr-kt1, role: train, input: "{root}/data/lr-kt1-60", args: [-c, "2"],
+  - {name: lr-kt1, role: train, input: "{root}/data/lr-kt1-60", args: [-c, "2", --timer, cpu],
      prepare: ["{build}/bin/kf-synth", --sequence, lr-kt1, --frames, "60", --out, "{input}"]}
-  - {name: lr-kt3, role: train, input: "{root}/data/lr-kt3-60", args: [-c, "2"],
+  - {name: lr-kt3, role: train, input: "{root}/data/lr-kt3-60", args: [-c, "2", --timer, cpu],
      prepare: ["{build}/bin/kf-synth", --sequence, lr-kt3, --frames, "60", --out, "{input}"]}
-  - {name: lr-kt0, role: test, input: "{root}/data/lr-kt0-60", args: [-c, "2"],
+  - {name: lr-kt0, role: test, input: "{root}/data/lr-kt0-60", args: [-c, "2", --timer, cpu],
      prepare: ["{build}/bin/kf-synth", --sequence, lr-kt0, --frames, "60", --out, "{input}"]}
-  - {name: lr-kt2, role: test, input: "{root}/data/lr-kt2-60", args: [-c, "2"],
+  - {name: lr-kt2, role: test, input: "{root}/data/lr-kt2-60", args: [-c, "2", --timer, cpu],
      prepare: ["{build}/bin/kf-synth", --sequence, lr-kt2, --frames, "60", --out, "{input}"]}
 # kfusion-bench's metrics JSON (schema kfusion-bench-metrics v1, see the README).
 metrics: {frames: frames, tracked: tracked, accuracy: ate.rmse, pipelines: pipelines}
