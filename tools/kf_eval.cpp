@@ -92,32 +92,9 @@ int main(int argc, char** argv) {
     // The same per-variant command for both executors. Locally one job evaluates the whole
     // batch (builds overlap, timed runs do not); GNU Parallel gets one job per patch, so that
     // many machines (--sshloginfile) can share them.
-    auto jobFor = [&](const std::vector<std::string>& paths) {
-      std::vector<std::string> job = {fs::canonical("/proc/self/exe").string(), "--config", fs::absolute(configPath).string(),
-                                      "--db", fs::absolute(dbPath).string(), "--worker"};
-      for (const auto& p : paths) job.insert(job.end(), {"--patch", fs::absolute(p).string()});
-      for (const auto& c : cases) job.insert(job.end(), {"--case", c});
-      if (jobs > 0) job.insert(job.end(), {"--jobs", std::to_string(jobs)});
-      if (keep) job.push_back("--keep");
-      return job;
-    };
-    std::vector<std::vector<std::string>> commands;
-    if (executor == "local") {
-      commands.push_back(jobFor(patchPaths));
-    } else {
-      for (const auto& p : patchPaths) commands.push_back(jobFor({p}));
-    }
     auto exec = makeExecutor(executor, executor == "local" ? 1 : jobs, sshLoginFile);
-    std::vector<Evaluation> results;
-    for (const JobOutput& out : exec->run(commands)) {
-      if (out.exitCode != 0) throw Error("an evaluation job failed (exit " + std::to_string(out.exitCode) + ")");
-      std::istringstream lines(out.out);
-      for (std::string line; std::getline(lines, line);) {
-        if (!line.empty()) results.push_back(evaluationFromJson(line));
-      }
-    }
-    if (results.size() != patches.size()) throw Error("the executor returned " + std::to_string(results.size()) +
-                                                      " evaluations for " + std::to_string(patches.size()) + " patches");
+    const WorkerCommand command{fs::canonical("/proc/self/exe").string(), configPath, dbPath, cases, jobs, keep};
+    const std::vector<Evaluation> results = evaluateWithWorkers(*exec, command, patchPaths, executor != "local");
     json all = json::array();
     for (std::size_t k = 0; k < results.size(); ++k) {
       all.push_back({{"patch", patchPaths[k]}, {"evaluation", json::parse(evaluationToJson(results[k]))},

@@ -1,19 +1,23 @@
 // kf-search: GISMOE with Novelty Search (--novelty), NSGA-II (--objective) or random search
 // (--random) over patches of the target; resumable; writes a run folder.
 #include <CLI/CLI.hpp>
+#include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "kfgi/config.h"
 #include "kfgi/db.h"
 #include "kfgi/error.h"
 #include "kfgi/eval.h"
+#include "kfgi/executor.h"
 #include "kfgi/search.h"
 
 namespace fs = std::filesystem;
@@ -31,6 +35,26 @@ double parseDuration(const std::string& text) {
   if (unit == "m") return v * 60;
   if (unit == "h") return v * 3600;
   throw Error("--time-limit '" + text + "': use a number with s, m or h");
+}
+
+// One process per run folder: a POSIX write lock on DIR/lock, held until exit. The kernel drops
+// it when the process dies, however it dies, and (unlike flock) the sandbox's forked children do
+// not inherit it. A second kf-search on the same run fails at once, naming the holder.
+void lockRunFolder(const fs::path& dir) {
+  const fs::path p = dir / "lock";
+  const int fd = open(p.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) throw Error(p.string() + ": cannot open the run's lock file");
+  struct flock lk = {};
+  lk.l_type = F_WRLCK;
+  lk.l_whence = SEEK_SET;
+  if (fcntl(fd, F_SETLK, &lk) != 0) {
+    struct flock holder = lk;
+    const bool known = fcntl(fd, F_GETLK, &holder) == 0 && holder.l_type != F_UNLCK;
+    throw Error(dir.string() + ": the run is in use by another kf-search (pid " +
+                (known ? std::to_string(holder.l_pid) : std::string("unknown")) +
+                "); wait for it to end or kill it, then --resume");
+  }
+  // fd stays open on purpose: the lock lives as long as this process.
 }
 
 void writeText(const fs::path& p, const std::string& text) {
@@ -82,7 +106,8 @@ int main(int argc, char** argv) {
                "(the seed's algorithm); --objective: NSGA-II on (EXT gain, ATE gain); --random: random patches\n"
                "of growing length. Everything is stored as it happens; --resume DIR continues a killed run."};
   bool novelty = false, objective = false, random = false;
-  std::string configPath = "configs/search.yaml", dbPath, runDir, resumeDir, timeLimit, executor = "local";
+  std::string configPath = "configs/search.yaml", dbPath, runDir, resumeDir, timeLimit, executor = "local", sshLoginFile;
+  int jobs = 0;
   std::uint64_t seed = 0;
   int generations = 0, population = 0, buildSlots = 0;
   long budget = 0;
@@ -100,8 +125,13 @@ int main(int argc, char** argv) {
   app.add_option("--budget", budget, "stop after this many evaluations (cache hits excluded)");
   app.add_option("--time-limit", timeLimit, "stop after this long, e.g. 8h, 30m, 90s");
   app.add_option("--build-slots", buildSlots, "cores that build ahead while one core times the runs");
-  app.add_option("--executor", executor, "local (GNU Parallel for searches is not wired yet)")
-      ->check(CLI::IsMember({"local"}));
+  app.add_option("--executor", executor,
+                 "local: this process builds ahead and times the runs one at a time; parallel: GNU Parallel runs "
+                 "one kf-eval worker per variant (--jobs at once, on the machines of --sshloginfile)")
+      ->check(CLI::IsMember({"local", "parallel"}));
+  app.add_option("--jobs", jobs, "parallel: workers at once on each machine (default: its cores)");
+  app.add_option("--sshloginfile", sshLoginFile, "parallel: GNU Parallel's --sshloginfile (the database and the "
+                                                 "target's paths must be the same on every machine)");
   try {
     app.parse(argc, argv);
     if (resumeDir.empty() && novelty + objective + random != 1) {
@@ -126,6 +156,7 @@ int main(int argc, char** argv) {
       targetPath = r.at("target_config");
       if (dbPath.empty()) dbPath = r.at("db");
       runDir = resumeDir;
+      lockRunFolder(runDir);
     } else {
       const SearchConfig sc = loadSearchConfig(configPath);
       settings = sc.settings;
@@ -144,6 +175,40 @@ int main(int argc, char** argv) {
     const Index index = db.loadIndex();
     Evaluator evaluator(cfg, index, db);
     Search search(cfg, index, db, evaluator);
+    std::unique_ptr<Executor> exec;
+    if (executor == "parallel") {
+      exec = makeExecutor("parallel", jobs, sshLoginFile);
+      const std::string kfEval = (fs::canonical("/proc/self/exe").parent_path() / "kf-eval").string();
+      if (!fs::exists(kfEval)) throw Error(kfEval + ": kf-eval not found beside kf-search (the parallel executor runs it)");
+      search.setBatchEvaluation([&, kfEval](const std::vector<Patch>& patches, const std::vector<std::string>& cases) {
+        // One worker per distinct variant; duplicates within the batch share its evaluation.
+        const fs::path dir = fs::path(runDir) / "batch";
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+        std::vector<std::string> files, hashes;
+        std::vector<std::size_t> slot(patches.size());
+        for (std::size_t k = 0; k < patches.size(); ++k) {
+          const std::string hash = applyPatch(patches[k], index).hash;
+          const auto at = std::find(hashes.begin(), hashes.end(), hash);
+          slot[k] = static_cast<std::size_t>(at - hashes.begin());
+          if (at != hashes.end()) continue;
+          hashes.push_back(hash);
+          files.push_back((dir / (std::to_string(files.size()) + ".patch")).string());
+          writeText(files.back(), printPatch(patches[k], &index));
+        }
+        const WorkerCommand command{kfEval, targetPath, dbPath, cases, 0, false};
+        const std::vector<Evaluation> unique = evaluateWithWorkers(*exec, command, files, true);
+        std::vector<Evaluation> out;
+        std::vector<bool> used(unique.size(), false);
+        for (std::size_t k = 0; k < patches.size(); ++k) {
+          out.push_back(unique[slot[k]]);
+          if (used[slot[k]]) out.back().cached = true;
+          used[slot[k]] = true;
+        }
+        fs::remove_all(dir);
+        return out;
+      });
+    }
     if (runId) {
       search.resume(runId);
     } else {
@@ -155,6 +220,7 @@ int main(int argc, char** argv) {
       }
       if (fs::exists(runDir) && !fs::is_empty(runDir)) throw Error(runDir + ": run folder exists and is not empty");
       fs::create_directories(runDir);
+      lockRunFolder(runDir);
       // run.json first: from here on the run can be resumed, whenever it is killed.
       runId = search.create(settings, fs::absolute(runDir).string());
       writeText(fs::path(runDir) / "run.json", json{{"run_id", runId}, {"db", fs::absolute(dbPath).string()},
@@ -171,8 +237,10 @@ int main(int argc, char** argv) {
       const double eta = g.seconds / generationsThisProcess * (g.generations - g.generation - 1);
       char line[256];
       std::snprintf(line, sizeof line,
-                    "generation %d/%d  evaluations %ld  cache hits %ld  valid %ld  best EXT %+.1f %%  best ATE %+.1f %%  ETA %.0f s",
-                    g.generation + 1, g.generations, g.evaluations, g.cacheHits, g.valid, g.bestExt, g.bestAte, eta);
+                    "generation %d/%d  evaluations %ld  cache hits %ld  valid %ld  compile rate %.1f %%  best EXT %+.1f %%  "
+                    "best ATE %+.1f %%  ETA %.0f s",
+                    g.generation + 1, g.generations, g.evaluations, g.cacheHits, g.valid, 100 * g.compileRate, g.bestExt,
+                    g.bestAte, eta);
       log << line << "\n" << std::flush;
       if (terminal) std::fprintf(stderr, "\r%s", line);
       else std::fprintf(stderr, "%s\n", line);

@@ -16,7 +16,7 @@ grep -q '"raycasting": ' ref.json || fail "reference metrics: $(cat ref.json)"
 : > empty.patch
 "$E" --config kfusion.yaml --db k.sqlite --patch empty.patch --case lr-kt1 > e.json || fail "empty patch"
 grep -q '"outcome": "ok"' e.json || fail "the unmodified kernels: $(cat e.json)"
-grep -q '"sandbox": "namespaces(pid,mount,net)+read-only fs+nobody+rlimits"' e.json || fail "sandbox: $(grep sandbox e.json)"
+grep -q '"sandbox": "namespaces(pid,mount,net)+read-only fs+own uid+rlimits"' e.json || fail "sandbox: $(grep sandbox e.json)"
 awk '/"compile_s":/ { gsub(/,/, ""); exit !($2 > 0) }' e.json || fail "nothing was compiled"
 "$P" --db k.sqlite random --edits 2 --seed 4 > r.patch
 "$E" --config kfusion.yaml --db k.sqlite --patch r.patch --case lr-kt1 > r.json || fail "random patch: $(cat r.json)"

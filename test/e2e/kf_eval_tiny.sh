@@ -23,7 +23,7 @@ hostile() {  # hostile TEXT EXPECTED_OUTCOME
   printf 'insert %s before %s\n' "$id" "$first" > h.patch
   "$E" --config tiny.yaml --db t.sqlite --patch h.patch --case small > h.json 2>h.err || fail "kf-eval on '$1': $(cat h.err)"
   grep -q "\"outcome\": \"$2\"" h.json || fail "'$1' gave $(grep -m1 '"outcome"' h.json), expected $2: $(grep detail h.json)"
-  grep -q '"sandbox": "namespaces(pid,mount,net)+read-only fs+nobody+rlimits"' h.json || fail "not fully contained: $(grep sandbox h.json)"
+  grep -q '"sandbox": "namespaces(pid,mount,net)+read-only fs+own uid+rlimits"' h.json || fail "not fully contained: $(grep sandbox h.json)"
   echo "  $2: $1"
 }
 hostile "for (;;) ++g_spin;" timeout
@@ -42,7 +42,9 @@ hostile "std::exit(3);" bad_exit
 # (The hostile fputs would overwrite the file's first bytes, SQLite's header.)
 [ "$(head -c 15 t.sqlite)" = "SQLite format 3" ] || fail "a variant wrote into the mutation database"
 [ "$(sqlite3 t.sqlite 'PRAGMA integrity_check')" = ok ] || fail "database damaged"
-[ -z "$(pgrep -u nobody || true)" ] || fail "processes of a variant are still running: $(pgrep -a -u nobody)"
+# (Variants run as users 0x50000000 + n; only this test's: their command lines name its folder.)
+left=$(ps -eo uid=,pid=,args= | awk -v t="$KFGI_TMP/" '$1 >= 1342177280 && index($0, t)')
+[ -z "$left" ] || fail "processes of a variant are still running: $left"
 [ -z "$(ls work)" ] || fail "workspaces left behind: $(ls work)"
 
 # A variant that does not compile (-Werror=unused-variable): build_failed, first error kept.
@@ -78,6 +80,34 @@ sed 's|reference_repeats: 3,|reference_repeats: 3, reference_every: 1,|' tiny.ya
 printf 'delete %s\n' "$(id_of '++g_prepareOps;')" > third.patch
 "$E" --config every.yaml --db t.sqlite --patch third.patch --case small > /dev/null
 [ "$(sqlite3 t.sqlite "SELECT count(*) FROM reference_runs")" -eq $((before + 1)) ] || fail "reference_every did not re-measure"
+
+# A fork flood does not starve a variant that runs beside it (each run has a user of its own:
+# with one shared user, RLIMIT_NPROC made the other's execve fail, exit 127).
+cp t.sqlite side.sqlite
+sqlite3 side.sqlite 'DELETE FROM case_results; DELETE FROM variants;'
+printf 'insert %s before %s\n' "$(id_of "for (;;) fork();")" "$first" > flood.patch
+"$E" --config tiny.yaml --db side.sqlite --patch flood.patch --case small > flood.json 2>&1 &
+flood=$!
+flooding() { ps -eo uid= | awk '$1 >= 1342177280 { n++ } END { print n + 0 }'; }
+for _ in $(seq 200); do [ "$(flooding)" -ge 8 ] && break; sleep 0.1; done
+[ "$(flooding)" -ge 8 ] || fail "the fork flood did not start"
+# (A lower process limit beside it, as kfusion's 16 beside the tiny target's 32: the kernel
+# compares one user's count of processes with the limit of the process that calls execve.)
+sed 's/processes: 32}/processes: 8}/' tiny.yaml > few.yaml
+grep -q "processes: 8}" few.yaml || fail "config rewrite (processes)"
+"$E" --config few.yaml --db side.sqlite --patch planted.patch --case small > side.json || fail "beside the flood"
+wait $flood || true
+grep -q '"outcome": "ok"' side.json || fail "a variant beside a fork flood: $(grep -E '"(outcome|detail)"' side.json)"
+grep -q '"outcome": "timeout"' flood.json || fail "the flood: $(grep -E '"(outcome|detail)"' flood.json)"
+
+# A program the sandbox cannot start is the machine's failure, not the variant's: a clear error,
+# nothing stored (an exit 127 used to be stored as the variant's bad_exit).
+sed 's|^run: \["{binary}",|run: ["{build}/no-such-runner", "{binary}",|' tiny.yaml > norun.yaml
+grep -q "no-such-runner" norun.yaml || fail "config rewrite (run)"
+before=$(sqlite3 side.sqlite "SELECT count(*) FROM case_results")
+expect_fail 1 "case small: the sandbox could not start .*no-such-runner \(execve: No such file or directory\)" -- \
+  "$E" --config norun.yaml --db side.sqlite --patch other.patch --case small
+[ "$(sqlite3 side.sqlite "SELECT count(*) FROM case_results")" -eq "$before" ] || fail "a start failure was stored"
 
 # GNU Parallel (parallel -S :) gives what the local pool gives.
 cp t.sqlite local.sqlite && cp t.sqlite par.sqlite

@@ -62,6 +62,29 @@ cmp -s whole/pareto.csv killed/pareto.csv || fail "Pareto front differs: $(diff 
 # No evaluation lost or run twice: the same variants evaluated, each once.
 [ "$(sqlite3 whole.sqlite 'SELECT count(*) FROM case_results')" = "$(sqlite3 killed.sqlite 'SELECT count(*) FROM case_results')" ] \
   || fail "evaluations: $(sqlite3 whole.sqlite 'SELECT count(*) FROM case_results') vs $(sqlite3 killed.sqlite 'SELECT count(*) FROM case_results')"
+# GNU Parallel as the executor (one kf-eval worker per variant, two at once): the same run.
+cp base.sqlite par.sqlite
+"$S" --novelty --config search.yaml --db par.sqlite --run par --seed 5 --population 6 --generations 3 \
+  --executor parallel --jobs 2 2>par.log || fail "parallel executor: $(cat par.log)"
+[ "$(q whole.sqlite)" = "$(q par.sqlite)" ] || fail "parallel executor: final population or archive differs"
+cmp -s whole/pareto.csv par/pareto.csv || fail "parallel executor: Pareto front differs: $(diff whole/pareto.csv par/pareto.csv)"
+[ "$(sqlite3 whole.sqlite 'SELECT group_concat(variant_hash) FROM individuals ORDER BY generation, slot')" = \
+  "$(sqlite3 par.sqlite 'SELECT group_concat(variant_hash) FROM individuals ORDER BY generation, slot')" ] \
+  || fail "parallel executor: individuals differ"
+[ ! -e par/batch ] || fail "parallel executor left its batch folder"
+grep -q "compile rate [0-9.]* %" par/log.txt || fail "no compile rate in the log: $(tail -1 par/log.txt)"
+
+# One process per run: a second kf-search on a running run fails at once, naming it.
+cp base.sqlite busy.sqlite
+"$S" --novelty --config search.yaml --db busy.sqlite --run busy --seed 5 --population 6 --generations 40 2>/dev/null &
+busy=$!
+for _ in $(seq 100); do [ -f busy/run.json ] && break; sleep 0.1; done
+expect_fail 1 "busy: the run is in use by another kf-search \\(pid $busy\\)" -- "$S" --resume busy
+kill -9 $busy; wait $busy 2>/dev/null || true
+# Free again once it is gone (the kernel drops a dead process's lock): a resume gets going.
+timeout 3 "$S" --resume busy 2>busy.err || true
+! grep -q "in use" busy.err || fail "the lock outlived its process: $(cat busy.err)"
+
 # Errors.
 expect_fail 2 "exactly one of --novelty" -- "$S" --config search.yaml --db base.sqlite
 expect_fail 1 "nowhere: not a kf-search run folder" -- "$S" --resume nowhere

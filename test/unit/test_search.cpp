@@ -76,3 +76,48 @@ TEST(Settings, RoundTripThroughJson) {
   EXPECT_EQ(t.weights.pipeline.at("tracking"), 2);
   EXPECT_EQ(t.trainCases, s.trainCases);
 }
+
+namespace {
+Individual individual(const std::string& hash, bool valid, double novelty, double ext, double ate) {
+  Individual i;
+  i.hash = hash;
+  i.valid = valid;
+  i.outcome = valid ? "ok" : "build_failed";
+  i.novelty = novelty;
+  i.objectives = {ext, ate};
+  return i;
+}
+}  // namespace
+
+TEST(Selection, NeverPicksAnInvalidIndividual) {
+  // The invalid ones carry the highest novelty and dominating objectives: a selection that looked
+  // at them at all would pick them first.
+  std::vector<Individual> pop = {individual("a", false, 99, 90, 90), individual("b", true, 3, 1, 1),
+                                 individual("c", true, 5, 2, -1), individual("d", false, 98, 80, 80),
+                                 individual("e", true, 1, -1, 2), individual("f", true, 4, 0, 0)};
+  SearchSettings s;
+  s.population = 6;
+  s.method = "novelty";
+  const Selection n = selectParents(pop, s);
+  EXPECT_EQ(n.parents, (std::vector<int>{2, 5, 1}));  // best half of 6 by novelty, valid only
+  s.method = "objective";
+  const Selection o = selectParents(pop, s);
+  ASSERT_EQ(o.parents.size(), 4u);
+  for (int k : o.parents) EXPECT_TRUE(pop[k].valid) << pop[k].hash;
+  EXPECT_EQ(o.rank, (std::vector<int>{0, 0, 0, 1}));  // c, b, e on the first front, f behind b
+  // With every individual invalid there are no parents (the next population is all random).
+  for (auto& i : pop) i.valid = false;
+  for (const char* m : {"novelty", "objective"}) {
+    s.method = m;
+    EXPECT_TRUE(selectParents(pop, s).parents.empty()) << m;
+  }
+}
+
+TEST(Selection, NsgaKeepsOneCopyOfEachVariant) {
+  std::vector<Individual> pop = {individual("a", true, 0, 5, 5), individual("a", true, 0, 5, 5),
+                                 individual("b", true, 0, 1, 1)};
+  SearchSettings s;
+  s.population = 3;
+  s.method = "objective";
+  EXPECT_EQ(selectParents(pop, s).parents, (std::vector<int>{0, 2}));
+}

@@ -90,9 +90,23 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// A sandbox that cannot start the program (the machine out of processes, say) says nothing
+// about the variant: try again a little later, then fail the evaluation rather than store it.
+SandboxResult runStarted(const std::vector<std::string>& argv, const std::string& dir, const SandboxLimits& limits,
+                         const std::string& what) {
+  SandboxResult s;
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    if (attempt > 0) std::this_thread::sleep_for(std::chrono::seconds(2 * attempt));
+    s = runSandboxed(argv, dir, limits);
+    if (s.end != SandboxResult::End::StartFailed) return s;
+  }
+  throw Error(what + ": the sandbox could not start " + argv[0] + " (" + s.stderrTail +
+              ") in three tries; nothing stored for this variant");
+}
+
 std::string outcomeOfRun(const SandboxResult& r, std::string& detail) {
   switch (r.end) {
-    case SandboxResult::End::StartFailed:
+    case SandboxResult::End::StartFailed:  // runStarted throws these
       detail = "could not start: " + r.stderrTail;
       return "bad_exit";
     case SandboxResult::End::TimedOut:
@@ -256,7 +270,7 @@ Evaluator::Built Evaluator::build(const Variant& v) {
     const std::string object = (ws / ("variant" + std::to_string(k++) + ".o")).string();
     auto argv = commandLine(config_.compile, {{"source", src.string()}, {"object", object}});
     argv[0] = absoluteProgram(argv[0]);
-    const SandboxResult r = runSandboxed(argv, b.workspace, limits);
+    const SandboxResult r = runStarted(argv, b.workspace, limits, "compile");
     if (r.end != SandboxResult::End::Exited || r.exitCode != 0) {
       b.outcome = "build_failed";
       b.detail = r.end == SandboxResult::End::TimedOut ? "compiler timed out" : firstError(r.stderrTail);
@@ -270,7 +284,7 @@ Evaluator::Built Evaluator::build(const Variant& v) {
   b.binary = (ws / "target").string();
   auto argv = commandLine(config_.link, {{"binary", b.binary}}, {{"object", objects}, {"objects", objects}});
   argv[0] = absoluteProgram(argv[0]);
-  const SandboxResult r = runSandboxed(argv, b.workspace, limits);
+  const SandboxResult r = runStarted(argv, b.workspace, limits, "link");
   b.linkSeconds = seconds(t1);
   if (r.end != SandboxResult::End::Exited || r.exitCode != 0 || !fs::exists(b.binary)) {
     b.outcome = "build_failed";
@@ -304,7 +318,7 @@ CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::stri
   limits.processes = config_.limits.processes;
   limits.keepOutputBytes = config_.limits.outputKb << 10;
   r.load = loadAverage();
-  const SandboxResult s = runSandboxed(argv, runDir, limits);
+  const SandboxResult s = runStarted(argv, runDir, limits, "case " + c.name);
   r.runSeconds = s.wallSeconds;
   r.sandbox = s.containment;
   r.outcome = outcomeOfRun(s, r.detail);

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "kfgi/error.h"
+#include "kfgi/eval.h"
 
 extern char** environ;
 
@@ -146,6 +147,41 @@ std::unique_ptr<Executor> makeExecutor(const std::string& kind, int jobs, const 
   if (kind == "local") return std::make_unique<LocalExecutor>(jobs);
   if (kind == "parallel") return std::make_unique<ParallelExecutor>(jobs, sshLoginFile);
   throw Error("unknown executor '" + kind + "' (expected local or parallel)");
+}
+
+std::vector<Evaluation> evaluateWithWorkers(Executor& executor, const WorkerCommand& w,
+                                            const std::vector<std::string>& patchFiles, bool onePerPatch) {
+  namespace fs = std::filesystem;
+  auto jobFor = [&](const std::vector<std::string>& paths) {
+    std::vector<std::string> job = {w.kfEval, "--config", fs::absolute(w.config).string(), "--db",
+                                    fs::absolute(w.db).string(), "--worker"};
+    for (const auto& p : paths) job.insert(job.end(), {"--patch", fs::absolute(p).string()});
+    for (const auto& c : w.cases) job.insert(job.end(), {"--case", c});
+    if (w.jobs > 0) job.insert(job.end(), {"--jobs", std::to_string(w.jobs)});
+    if (w.keep) job.push_back("--keep");
+    return job;
+  };
+  std::vector<std::vector<std::string>> commands;
+  if (onePerPatch) {
+    for (const auto& p : patchFiles) commands.push_back(jobFor({p}));
+  } else if (!patchFiles.empty()) {
+    commands.push_back(jobFor(patchFiles));
+  }
+  std::vector<Evaluation> results;
+  for (const JobOutput& out : executor.run(commands)) {
+    if (out.exitCode != 0) {
+      throw Error("an evaluation job (" + executor.name() + ") failed with exit " + std::to_string(out.exitCode));
+    }
+    std::istringstream lines(out.out);
+    for (std::string line; std::getline(lines, line);) {
+      if (!line.empty()) results.push_back(evaluationFromJson(line));
+    }
+  }
+  if (results.size() != patchFiles.size()) {
+    throw Error("the executor " + executor.name() + " returned " + std::to_string(results.size()) + " evaluations for " +
+                std::to_string(patchFiles.size()) + " patches");
+  }
+  return results;
 }
 
 }  // namespace kfgi

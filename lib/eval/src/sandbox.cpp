@@ -15,6 +15,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
+#include <random>
 #include <sstream>
 
 namespace fs = std::filesystem;
@@ -23,7 +25,17 @@ namespace kfgi {
 
 namespace {
 
-constexpr uid_t kNobody = 65534;
+// Each run gets a user id of its own, from a range no system hands out (no passwd entry): the
+// kernel counts RLIMIT_NPROC per user, so with one shared user (nobody) a fork flood in one
+// sandbox, or many sandboxes at once, would make the others' execve fail (EAGAIN, exit 127).
+constexpr uid_t kUidBase = 0x50000000, kUidRange = 1u << 24;
+
+uid_t runUid() {
+  static std::mutex m;
+  static std::mt19937_64 gen{std::random_device{}() ^ (static_cast<std::uint64_t>(getpid()) << 20)};
+  std::lock_guard<std::mutex> lock(m);
+  return kUidBase + static_cast<uid_t>(gen() % kUidRange);
+}
 
 // struct mount_attr of <linux/mount.h>, which does not mix with <sys/mount.h>.
 struct MountAttr {
@@ -102,11 +114,12 @@ SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::stri
                            const SandboxLimits& limits) {
   SandboxResult result;
   const bool root = geteuid() == 0;
+  const uid_t uid = root ? runUid() : getuid();
   if (root) {
     // The workspace belongs to the user the code runs as.
     std::error_code ec;
-    chown(workdir.c_str(), kNobody, kNobody);
-    for (const auto& e : fs::recursive_directory_iterator(workdir, ec)) chown(e.path().c_str(), kNobody, kNobody);
+    chown(workdir.c_str(), uid, uid);
+    for (const auto& e : fs::recursive_directory_iterator(workdir, ec)) chown(e.path().c_str(), uid, uid);
   }
   // pipeFd: the monitor tells its child's pid and wait status; flagFd: the child tells how it
   // is contained (separate, so the two writers cannot interleave).
@@ -136,22 +149,32 @@ SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::stri
     const pid_t init = fork();
     if (init == 0) {
       close(pipeFd[1]);
-      char flags = 0;  // bit 0: namespaces, bit 1: read-only fs, bit 2: nobody
+      char flags = 0;  // bit 0: namespaces, bit 1: read-only fs, bit 2: a user of its own
       if (namespaces) flags |= 1;
       if (namespaces && isolateFileSystem(workdir)) flags |= 2;
+      // A step before execve that fails is the sandbox's failure, not the variant's: the child
+      // says which one through errPipe (closed by a successful execve).
+      int errPipe[2] = {-1, -1};
+      if (pipe2(errPipe, O_CLOEXEC) != 0) errPipe[0] = errPipe[1] = -1;
       const pid_t variant = fork();
       if (variant == 0) {
+        if (errPipe[0] >= 0) close(errPipe[0]);
+        auto fail = [&](const char* step) {
+          const std::string m = std::string(step) + ": " + std::strerror(errno);
+          if (errPipe[1] >= 0) writeAll(errPipe[1], m.data(), std::min<std::size_t>(m.size(), 255));
+          _exit(127);
+        };
         setLimit(RLIMIT_AS, limits.addressSpaceBytes);
         setLimit(RLIMIT_CPU, limits.cpuSeconds);
         setLimit(RLIMIT_FSIZE, limits.fileSizeBytes);
         setLimit(RLIMIT_CORE, 0);
         setLimit(RLIMIT_NPROC, static_cast<rlim_t>(limits.processes));
-        if (root && (setgroups(0, nullptr) != 0 || setgid(kNobody) != 0 || setuid(kNobody) != 0)) _exit(126);
-        if (chdir(workdir.c_str()) != 0) _exit(127);
+        if (root && (setgroups(0, nullptr) != 0 || setgid(uid) != 0 || setuid(uid) != 0)) fail("setuid");
+        if (chdir(workdir.c_str()) != 0) fail("chdir to the workspace");
         const int in = open("/dev/null", O_RDONLY);
         const int out = open("stdout.txt", O_WRONLY | O_CREAT | O_TRUNC, 0644);
         const int err = open("stderr.txt", O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (in < 0 || out < 0 || err < 0) _exit(127);
+        if (in < 0 || out < 0 || err < 0) fail("opening stdin/stdout/stderr");
         dup2(in, 0);
         dup2(out, 1);
         dup2(err, 2);
@@ -162,8 +185,9 @@ SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::stri
         char* env[] = {const_cast<char*>("PATH=/usr/bin:/bin"), const_cast<char*>(home.c_str()),
                        const_cast<char*>(tmp.c_str()), const_cast<char*>("LANG=C"), nullptr};
         execve(args[0], args.data(), env);
-        _exit(127);
+        fail("execve");
       }
+      if (errPipe[1] >= 0) close(errPipe[1]);
       if (root) flags |= 4;
       writeAll(flagFd[1], &flags, 1);
       int status = 0;
@@ -172,7 +196,20 @@ SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::stri
         for (pid_t p; (p = wait(&status)) != variant && p > 0;) {
         }
       }
+      char message[256] = {};
+      unsigned char length = 0;
+      if (errPipe[0] >= 0) {
+        const ssize_t n = read(errPipe[0], message, 255);
+        length = n > 0 ? static_cast<unsigned char>(n) : 0;
+      }
+      if (variant < 0) {
+        const std::string m = std::string("fork: ") + std::strerror(errno);
+        length = static_cast<unsigned char>(std::min<std::size_t>(m.size(), 255));
+        std::memcpy(message, m.data(), length);
+      }
       writeAll(flagFd[1], &status, sizeof status);
+      writeAll(flagFd[1], &length, 1);
+      writeAll(flagFd[1], message, length);
       _exit(0);
     }
     close(flagFd[1]);
@@ -192,6 +229,11 @@ SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::stri
   const int left = timeoutMs - static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(
                                                     std::chrono::steady_clock::now() - start).count());
   const bool finished = started && readAll(flagFd[0], &status, sizeof status, std::max(left, 1));
+  unsigned char length = 0;
+  char message[256] = {};
+  if (finished && readAll(flagFd[0], &length, 1, 1000) && length > 0) {
+    if (!readAll(flagFd[0], message, length, 1000)) length = 0;
+  }
   if (!finished) {
     if (child > 0) kill(child, SIGKILL);
     kill(-monitor, SIGKILL);
@@ -204,9 +246,9 @@ SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::stri
   result.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::string c = (flags & 1) ? "namespaces(pid,mount,net)" : "no namespaces";
   c += (flags & 2) ? "+read-only fs" : "";
-  c += (flags & 4) ? "+nobody" : "";
+  c += (flags & 4) ? "+own uid" : "";
   result.containment = c + "+rlimits";
-  if (!started) {
+  if (!started || length > 0) {
     result.end = SandboxResult::End::StartFailed;
   } else if (!finished) {
     result.end = SandboxResult::End::TimedOut;
@@ -219,6 +261,8 @@ SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::stri
   }
   result.stdoutTail = tail(fs::path(workdir) / "stdout.txt", limits.keepOutputBytes);
   result.stderrTail = tail(fs::path(workdir) / "stderr.txt", limits.keepOutputBytes);
+  if (length > 0) result.stderrTail = std::string(message, length);
+  else if (!started) result.stderrTail = "the sandbox's monitor did not report";
   return result;
 }
 

@@ -148,12 +148,15 @@ void Search::resume(int runId) {
     population_.clear();
     for (int i = 0; i < settings_.population; ++i) population_.push_back(randomPatch(1));
     generation_ = 0;
-    evaluations_ = cacheHits_ = 0;
+    evaluations_ = cacheHits_ = individuals_ = buildFailures_ = 0;
     return;
   }
+  individuals_ = buildFailures_ = 0;
   for (const auto& r : records) {
     for (const auto& j : json::parse(r.evaluatedJson)) {
       Individual i = individualFrom(j);
+      ++individuals_;
+      buildFailures_ += i.outcome == "build_failed";
       if (i.valid) allValid_.push_back(std::move(i));
     }
   }
@@ -173,7 +176,8 @@ Patch Search::randomPatch(int edits) {
 }
 
 std::vector<Individual> Search::evaluate(const std::vector<Patch>& patches) {
-  const auto results = evaluator_.evaluateBatch(patches, trainCases_, settings_.buildSlots);
+  const auto results = batch_ ? batch_(patches, trainCases_) : evaluator_.evaluateBatch(patches, trainCases_, settings_.buildSlots);
+  if (results.size() != patches.size()) throw Error("the batch evaluation returned the wrong number of evaluations");
   std::vector<Individual> out;
   for (std::size_t k = 0; k < patches.size(); ++k) {
     const Evaluation& e = results[k];
@@ -204,6 +208,43 @@ const Individual& Search::tournament(const std::vector<const Individual*>& pool,
   return *pool[crowd[a] >= crowd[b] ? a : b];
 }
 
+Selection selectParents(const std::vector<Individual>& evaluated, const SearchSettings& s) {
+  Selection sel;
+  std::vector<int> valid;
+  std::set<std::string> seen;
+  for (std::size_t k = 0; k < evaluated.size(); ++k) {
+    if (!evaluated[k].valid) continue;
+    // NSGA-II keeps one copy of each variant; novelty ranks every individual on its own.
+    if (s.method == "objective" && !seen.insert(evaluated[k].hash).second) continue;
+    valid.push_back(static_cast<int>(k));
+  }
+  if (s.method == "novelty") {
+    std::stable_sort(valid.begin(), valid.end(),
+                     [&](int a, int b) { return evaluated[a].novelty > evaluated[b].novelty; });
+    const std::size_t n = std::min(valid.size(), static_cast<std::size_t>(std::ceil(s.parentShare * s.population)));
+    sel.parents.assign(valid.begin(), valid.begin() + static_cast<std::ptrdiff_t>(n));
+    return sel;
+  }
+  // NSGA-II: survivors by fronts and crowding among the valid.
+  std::vector<Objectives> objs;
+  for (int k : valid) objs.push_back(evaluated[k].objectives);
+  int r = 0;
+  for (const auto& front : nondominatedSort(objs)) {
+    const auto cd = crowdingDistance(front, objs);
+    std::vector<std::size_t> order(front.size());
+    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cd[a] > cd[b]; });
+    for (std::size_t k : order) {
+      if (static_cast<int>(sel.parents.size()) >= s.population) break;
+      sel.parents.push_back(valid[front[k]]);
+      sel.rank.push_back(r);
+      sel.crowding.push_back(cd[k]);
+    }
+    ++r;
+  }
+  return sel;
+}
+
 std::vector<Patch> Search::nextPopulation(std::vector<Individual>& evaluated) {
   const int P = settings_.population;
   std::vector<Patch> next;
@@ -211,7 +252,10 @@ std::vector<Patch> Search::nextPopulation(std::vector<Individual>& evaluated) {
     for (int i = 0; i < P; ++i) next.push_back(randomPatch(generation_ + 2));  // growing length
     return next;
   }
-  auto child = [&](const std::vector<const Individual*>& parents, const std::function<const Individual&()>& pick) {
+  const Selection sel = selectParents(evaluated, settings_);
+  std::vector<const Individual*> parents;
+  for (int k : sel.parents) parents.push_back(&evaluated[k]);
+  auto child = [&](const std::function<const Individual&()>& pick) {
     if (parents.empty()) return randomPatch(1);
     if (parents.size() >= 2 && rng_.unit() < settings_.crossoverShare) {
       const Individual& a = pick();
@@ -221,51 +265,20 @@ std::vector<Patch> Search::nextPopulation(std::vector<Individual>& evaluated) {
     return mutator_->mutate(pick().patch, rng_);
   };
   if (settings_.method == "novelty") {
-    std::vector<const Individual*> valid;
-    int invalid = 0;
-    for (const auto& i : evaluated) {
-      if (i.valid) valid.push_back(&i);
-      else ++invalid;
-    }
-    std::stable_sort(valid.begin(), valid.end(), [](const Individual* a, const Individual* b) { return a->novelty > b->novelty; });
-    const std::size_t nParents = std::min(valid.size(), static_cast<std::size_t>(std::ceil(settings_.parentShare * P)));
-    const std::vector<const Individual*> parents(valid.begin(), valid.begin() + nParents);
+    const int invalid = static_cast<int>(
+        std::count_if(evaluated.begin(), evaluated.end(), [](const Individual& i) { return !i.valid; }));
     for (int k = 0; k < P - invalid; ++k) {
-      next.push_back(child(parents, [&]() -> const Individual& { return *parents[rng_.below(parents.size())]; }));
+      next.push_back(child([&]() -> const Individual& { return *parents[rng_.below(parents.size())]; }));
     }
     for (int k = 0; k < invalid; ++k) next.push_back(randomPatch(1));  // failed ones replaced by new random ones
     return next;
   }
-  // NSGA-II: survivors by fronts and crowding among the valid, then offspring by tournament.
-  std::vector<const Individual*> valid;
-  std::set<std::string> seen;
-  for (const auto& i : evaluated) {
-    if (i.valid && seen.insert(i.hash).second) valid.push_back(&i);
-  }
-  std::vector<Objectives> objs;
-  for (const auto* i : valid) objs.push_back(i->objectives);
-  std::vector<const Individual*> survivors;
-  std::vector<int> rank;
-  std::vector<double> crowd;
-  int r = 0;
-  for (const auto& front : nondominatedSort(objs)) {
-    const auto cd = crowdingDistance(front, objs);
-    std::vector<std::size_t> order(front.size());
-    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cd[a] > cd[b]; });
-    for (std::size_t k : order) {
-      if (static_cast<int>(survivors.size()) >= P) break;
-      survivors.push_back(valid[front[k]]);
-      rank.push_back(r);
-      crowd.push_back(cd[k]);
-    }
-    ++r;
-  }
-  for (const auto* s : survivors) next.push_back(s->patch);
+  // NSGA-II: the survivors, then as many offspring by binary tournament (rank, then crowding).
+  for (const auto* s : parents) next.push_back(s->patch);
   for (int k = 0; k < P; ++k) {
-    next.push_back(child(survivors, [&]() -> const Individual& { return tournament(survivors, rank, crowd); }));
+    next.push_back(child([&]() -> const Individual& { return tournament(parents, sel.rank, sel.crowding); }));
   }
-  for (int k = static_cast<int>(survivors.size()); k < P; ++k) next.push_back(randomPatch(1));
+  for (int k = static_cast<int>(parents.size()); k < P; ++k) next.push_back(randomPatch(1));
   return next;
 }
 
@@ -289,6 +302,8 @@ void Search::run(const std::function<void(const GenerationSummary&)>& progress) 
       summary.valid += i.valid;
       summary.buildFailed += i.outcome == "build_failed";
     }
+    individuals_ += static_cast<long>(evaluated.size());
+    buildFailures_ += summary.buildFailed;
     for (const auto& i : evaluated) {
       if (i.valid) allValid_.push_back(i);
     }
@@ -316,6 +331,7 @@ void Search::run(const std::function<void(const GenerationSummary&)>& progress) 
     ++generation_;
     summary.evaluations = evaluations_;
     summary.cacheHits = cacheHits_;
+    summary.compileRate = individuals_ ? 1.0 - static_cast<double>(buildFailures_) / static_cast<double>(individuals_) : 1.0;
     for (const auto& i : allValid_) {
       summary.bestExt = std::max(summary.bestExt, i.objectives.ext);
       summary.bestAte = std::max(summary.bestAte, i.objectives.ate);

@@ -24,4 +24,20 @@ class Executor {
 // kind: "local" or "parallel"; jobs <= 0 means the number of cores.
 std::unique_ptr<Executor> makeExecutor(const std::string& kind, int jobs, const std::string& sshLoginFile = "");
 
+struct Evaluation;
+// The per-variant command both kf-eval and kf-search hand an executor: `kf-eval --worker` on
+// patch files, against one target config and one mutation database (which workers on other
+// machines must reach at the same path).
+struct WorkerCommand {
+  std::string kfEval, config, db;
+  std::vector<std::string> cases;  // empty: every case
+  int jobs = 0;                    // build slots of each worker; 0: its default
+  bool keep = false;
+};
+// onePerPatch false: one job for the whole batch (its builds overlap, its timed runs do not);
+// true: one job per patch, so that GNU Parallel can spread them over machines. One Evaluation
+// per patch file, in order; throws when a job fails or returns the wrong number of lines.
+std::vector<Evaluation> evaluateWithWorkers(Executor& executor, const WorkerCommand& worker,
+                                            const std::vector<std::string>& patchFiles, bool onePerPatch);
+
 }  // namespace kfgi

@@ -1,6 +1,7 @@
 // Running untrusted variant code: its own process group and, where the machine allows it, its
 // own PID, mount and network namespaces (read-only file system but for its workspace, which is
-// also its TMPDIR; no network), as user nobody, under resource limits; killed whole on timeout.
+// also its TMPDIR; no network), as a user id of its own (none of the machine's
+// users), under resource limits; killed whole on timeout.
 #pragma once
 
 #include <cstdint>
@@ -17,12 +18,14 @@ struct SandboxLimits {
 };
 
 struct SandboxResult {
+  // StartFailed: the sandbox could not start the program (fork, setuid, chdir, execve...);
+  // stderrTail then says which step failed and why.
   enum class End { Exited, Signaled, TimedOut, StartFailed };
   End end = End::StartFailed;
   int exitCode = 0, signal = 0;
   double wallSeconds = 0;
   std::string stdoutTail, stderrTail;
-  std::string containment;  // what contained it, e.g. "namespaces(pid,mount,net)+nobody+rlimits"
+  std::string containment;  // what contained it, e.g. "namespaces(pid,mount,net)+read-only fs+own uid+rlimits"
 };
 
 // Runs argv[0] (an absolute path) in `workdir`. Output goes to files in workdir.

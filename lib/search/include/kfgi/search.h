@@ -86,11 +86,26 @@ struct Individual {
   double novelty = 0;
 };
 
+// Who may be a parent: only valid individuals, ever. novelty: the best `parentShare` of the
+// population by novelty; objective: NSGA-II's survivors (one per variant) by front, then
+// crowding, with their rank and crowding distance for the tournament. Indices into `evaluated`.
+struct Selection {
+  std::vector<int> parents, rank;
+  std::vector<double> crowding;
+};
+Selection selectParents(const std::vector<Individual>& evaluated, const SearchSettings& settings);
+
 struct GenerationSummary {
   int generation = 0, generations = 0;
-  long evaluations = 0, cacheHits = 0, valid = 0, buildFailed = 0;
+  long evaluations = 0, cacheHits = 0, valid = 0, buildFailed = 0;  // valid, buildFailed: this generation
+  double compileRate = 1;  // share of all individuals so far whose variant built
   double bestExt = 0, bestAte = 0, seconds = 0;
 };
+
+// How the search has a batch of patches evaluated on the training cases: one Evaluation per
+// patch, in order. The default is the Evaluator's own batch (builds ahead, timed runs one at a time).
+using BatchEvaluation =
+    std::function<std::vector<Evaluation>(const std::vector<Patch>& patches, const std::vector<std::string>& cases)>;
 
 // A run: everything it does is in the database when each generation completes, so a killed run
 // resumes from the last completed generation and, with the same seed, ends as an uninterrupted one.
@@ -100,6 +115,7 @@ class Search {
   int start(const SearchSettings& settings, const std::string& folder);  // create + resume; returns its id
   int create(const SearchSettings& settings, const std::string& folder);  // store a new run, nothing else
   void resume(int runId);                                                // continue a stored run
+  void setBatchEvaluation(BatchEvaluation f) { batch_ = std::move(f); }
   // Runs generations until the settings' end; calls `progress` after each.
   void run(const std::function<void(const GenerationSummary&)>& progress);
   const std::vector<Individual>& allValid() const { return allValid_; }
@@ -128,9 +144,10 @@ class Search {
   std::vector<Patch> population_;   // to be evaluated next
   Archive archive_;
   std::vector<Individual> allValid_;
-  long evaluations_ = 0, cacheHits_ = 0;
+  long evaluations_ = 0, cacheHits_ = 0, individuals_ = 0, buildFailures_ = 0;
   std::vector<std::string> trainCases_, pipelines_;
   std::map<std::string, CaseMetrics> reference_;
+  BatchEvaluation batch_;
 };
 
 }  // namespace kfgi
