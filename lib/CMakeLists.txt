@@ -39,3 +39,9 @@ target_link_libraries(kfgi_eval PUBLIC kfgi_patch kfgi_config kfgi_db PRIVATE nl
 add_library(kfgi_search STATIC search/src/front.cpp search/src/run.cpp search/src/search_config.cpp)
 target_include_directories(kfgi_search PUBLIC search/include)
 target_link_libraries(kfgi_search PUBLIC kfgi_eval kfgi_patch kfgi_db PRIVATE nlohmann_json::nlohmann_json yaml-cpp)
+
+# report: statistics (bootstrap, Wilcoxon, Mann-Whitney, hypervolume), A/B confirmation,
+# minimisation, ablation, held-out re-evaluation, reports with gnuplot figures, run comparison.
+add_library(kfgi_report STATIC report/src/stats.cpp)
+target_include_directories(kfgi_report PUBLIC report/include)
+target_link_libraries(kfgi_report PUBLIC kfgi_search kfgi_eval kfgi_patch kfgi_db PRIVATE nlohmann_json::nlohmann_json)

@@ -27,3 +27,6 @@ target_compile_definitions(test_patch PRIVATE KFGI_SRC="${CMAKE_SOURCE_DIR}")
 
 kfgi_unit_test(test_search test_search.cpp)
 target_link_libraries(test_search PRIVATE kfgi_search)
+
+kfgi_unit_test(test_stats test_stats.cpp)
+target_link_libraries(test_stats PRIVATE kfgi_report)

@@ -268,6 +268,13 @@ void MutationDb::storeReferenceRun(const CaseRecord& r) {
   s.bind(1, r.caseName).bind(2, r.metricsJson).bindReal(3, r.runSeconds).bindReal(4, r.load).run();
 }
 
+void MutationDb::storeAbRun(const std::string& hash, int pair, const std::string& arm, const CaseRecord& r) {
+  Stmt s(db_, "INSERT INTO ab_runs(variant_hash, case_name, pair, arm, metrics, run_s, load, created_at)"
+              " VALUES (?, ?, ?, ?, ?, ?, ?, datetime('now'))");
+  s.bind(1, hash).bind(2, r.caseName).bind(3, pair).bind(4, arm).bind(5, r.metricsJson).bindReal(6, r.runSeconds);
+  s.bindReal(7, r.load).run();
+}
+
 std::vector<MutationDb::CaseRecord> MutationDb::referenceRuns(const std::string& caseName, int newest) const {
   Stmt s(db_, "SELECT metrics, run_s, load FROM (SELECT * FROM reference_runs WHERE case_name = ? ORDER BY id DESC LIMIT ?)"
               " ORDER BY id");

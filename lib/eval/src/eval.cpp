@@ -513,6 +513,51 @@ void Evaluator::measureReference(const std::vector<std::string>& caseNames, int 
   if (!keep_) fs::remove_all(b.workspace);
 }
 
+std::vector<PairedRuns> Evaluator::measurePairs(const Patch& patch, const std::vector<std::string>& caseNames,
+                                                int pairs) {
+  const auto cases = selectCases(caseNames);
+  const Variant rv = applyPatch(Patch{}, index_), vv = applyPatch(patch, index_);
+  const Built ref = build(rv);
+  if (ref.outcome != "ok") throw Error("the unmodified target does not build: " + ref.detail);
+  const Built var = build(vv);
+  if (var.outcome != "ok") {
+    if (!keep_) fs::remove_all(ref.workspace);
+    throw Error("the variant " + vv.hash + " does not build: " + var.detail);
+  }
+  std::vector<PairedRuns> out;
+  std::exception_ptr failure;
+  try {
+    for (const TestCase* c : cases) {
+      PairedRuns pr;
+      pr.caseName = c->name;
+      for (int i = 0; i < pairs; ++i) {
+        for (int k = 0; k < 2; ++k) {
+          const bool isVariant = (k == 0) == (i % 2 == 1);  // R V, V R, R V, ...
+          const Built& b = isVariant ? var : ref;
+          const CaseResult r = runCase(b, *c, (fs::path(b.workspace) / ("ab-" + c->name)).string());
+          if (r.outcome != "ok") {
+            throw Error(std::string(isVariant ? "the variant " + vv.hash : std::string("the unmodified target")) +
+                        " fails on case '" + c->name + "' in A/B pair " + std::to_string(i + 1) + ": " + r.outcome + " " +
+                        r.detail);
+          }
+          db_.storeAbRun(vv.hash, i, isVariant ? "variant" : "reference",
+                         {c->name, "ok", "", metricsToJson(r.metrics), r.sandbox, r.runSeconds, r.load});
+          (isVariant ? pr.variant : pr.reference).push_back(r.metrics);
+        }
+      }
+      out.push_back(std::move(pr));
+    }
+  } catch (...) {
+    failure = std::current_exception();
+  }
+  if (!keep_) {
+    fs::remove_all(ref.workspace);
+    fs::remove_all(var.workspace);
+  }
+  if (failure) std::rethrow_exception(failure);
+  return out;
+}
+
 CaseMetrics Evaluator::reference(const std::string& caseName) const {
   const auto runs = db_.referenceRuns(caseName, config_.referenceRepeats);
   if (runs.empty()) throw Error("no reference runs of case '" + caseName + "' (kf-eval --reference)");

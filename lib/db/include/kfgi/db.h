@@ -58,6 +58,9 @@ class MutationDb {
   void storeReferenceRun(const CaseRecord& run);
   std::vector<CaseRecord> referenceRuns(const std::string& caseName, int newest) const;  // newest last
 
+  // Interleaved A/B runs of one variant against the reference (arm "reference" or "variant").
+  void storeAbRun(const std::string& hash, int pair, const std::string& arm, const CaseRecord& run);
+
   // Search runs.
   struct RunRecord {
     int id = 0;

@@ -52,6 +52,12 @@ CaseMetrics metricsFromJson(const std::string& json);
 std::string evaluationToJson(const Evaluation& e);
 Evaluation evaluationFromJson(const std::string& json);
 
+// Interleaved A/B runs of one case: reference[i] and variant[i] ran back to back.
+struct PairedRuns {
+  std::string caseName;
+  std::vector<CaseMetrics> reference, variant;
+};
+
 class Evaluator {
  public:
   Evaluator(const TargetConfig& config, const Index& index, MutationDb& db);
@@ -68,6 +74,10 @@ class Evaluator {
   // re-measure it once per case every evaluation.reference_every evaluations, so that gains are
   // taken against a reference measured under the same machine load.
   void measureReference(const std::vector<std::string>& caseNames, int repeats);
+  // Builds the reference and the variant once, then per case `pairs` times runs both back to
+  // back (who goes first alternates pair by pair), stores every run (ab_runs) and returns them.
+  // Throws when either fails on a case. Nothing is taken from the cache: this is the re-measure.
+  std::vector<PairedRuns> measurePairs(const Patch& patch, const std::vector<std::string>& caseNames, int pairs);
   // Medians of the newest `repeats` reference runs of a case (throws when there are none).
   CaseMetrics reference(const std::string& caseName) const;
   int cacheHits() const { return cacheHits_; }

@@ -1,0 +1,40 @@
+// Statistics for results a reviewer can trust: medians with bootstrap intervals, Wilcoxon's
+// signed-rank test for paired A/B runs, the Mann-Whitney U test between methods, and the
+// hypervolume of a two-objective front.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "kfgi/search.h"
+
+namespace kfgi {
+
+double median(std::vector<double> x);  // NaN when empty
+
+struct Interval {
+  double lo = 0, hi = 0;
+};
+// Percentile bootstrap interval of the median (`level` e.g. 0.95), `resamples` draws, seeded.
+Interval bootstrapMedian(const std::vector<double>& x, double level = 0.95, int resamples = 10000,
+                         std::uint64_t seed = 1);
+
+// Two-sided p-value of Wilcoxon's signed-rank test that the paired differences are centred on
+// zero. Zero differences are dropped (Wilcoxon's method); exact null distribution for up to
+// 25 non-zero differences, the normal approximation with tie and continuity correction beyond.
+// 1 when every difference is zero.
+double wilcoxonSignedRank(const std::vector<double>& differences);
+
+struct MannWhitney {
+  double u = 0;  // U of the first sample: the pairs (a, b) with a > b, ties counting one half
+  double p = 1;  // two-sided
+};
+// Exact null distribution when there are no ties and both samples have at most 20 values; the
+// normal approximation with tie and continuity correction otherwise.
+MannWhitney mannWhitneyU(const std::vector<double>& a, const std::vector<double>& b);
+
+// The area dominated by `front` (both objectives maximised) and bounded below by `reference`;
+// points that do not dominate the reference add nothing.
+double hypervolume(const std::vector<Objectives>& front, const Objectives& reference);
+
+}  // namespace kfgi

@@ -1,0 +1,81 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "kfgi/stats.h"
+
+using namespace kfgi;
+
+TEST(Stats, MedianAndBootstrapInterval) {
+  EXPECT_DOUBLE_EQ(median({3, 1, 2}), 2);
+  EXPECT_DOUBLE_EQ(median({4, 1, 2, 3}), 2.5);
+  EXPECT_TRUE(std::isnan(median({})));
+  std::vector<double> x;
+  for (int i = 1; i <= 101; ++i) x.push_back(i);
+  const Interval ci = bootstrapMedian(x, 0.95, 4000, 7);
+  EXPECT_LT(ci.lo, 51);
+  EXPECT_GT(ci.hi, 51);
+  EXPECT_GT(ci.lo, 35);  // the median of 101 values does not wander far
+  EXPECT_LT(ci.hi, 67);
+  const Interval again = bootstrapMedian(x, 0.95, 4000, 7);
+  EXPECT_EQ(ci.lo, again.lo);
+  EXPECT_EQ(ci.hi, again.hi);
+  const Interval constant = bootstrapMedian({50, 50, 50, 50});
+  EXPECT_DOUBLE_EQ(constant.lo, 50);
+  EXPECT_DOUBLE_EQ(constant.hi, 50);
+}
+
+TEST(Stats, WilcoxonSignedRankExactByHand) {
+  // |d| ranks 1..5, W+ = 11, W- = 4: 7 of the 32 sign patterns have W- <= 4 -> p = 14/32.
+  EXPECT_DOUBLE_EQ(wilcoxonSignedRank({1, 2, 3, -4, 5}), 14.0 / 32);
+  EXPECT_DOUBLE_EQ(wilcoxonSignedRank({1, 2, 3, 4, 5, 6}), 2.0 / 64);
+  EXPECT_DOUBLE_EQ(wilcoxonSignedRank({-0.5, -1.5, -2.5, -3.5, -4.5, -5.5}), 2.0 / 64);
+  EXPECT_DOUBLE_EQ(wilcoxonSignedRank({0, 0, 0}), 1);
+  EXPECT_DOUBLE_EQ(wilcoxonSignedRank({0, 1, 2, 3, 4, 5, 6}), 2.0 / 64);  // zeros dropped
+  // Ties: three equal |d| share rank 2; W+ = 4 of 12; 4 of 8 patterns have W+ >= 8 -> p = 1.
+  EXPECT_DOUBLE_EQ(wilcoxonSignedRank({1, 1, -1}), 1);
+}
+
+TEST(Stats, WilcoxonNormalApproximationBeyondTwentyFive) {
+  std::vector<double> d;
+  for (int i = 1; i <= 30; ++i) d.push_back(i);
+  // W+ = 465, mean 232.5, variance 2363.75: z = 232 / 48.62 = 4.77, p = 1.8e-6.
+  const double p = wilcoxonSignedRank(d);
+  EXPECT_GT(p, 1.5e-6);
+  EXPECT_LT(p, 2.1e-6);
+  // Balanced signs: no evidence at all.
+  for (std::size_t i = 0; i < d.size(); i += 2) d[i] = -d[i];
+  EXPECT_GT(wilcoxonSignedRank(d), 0.5);
+}
+
+TEST(Stats, MannWhitneyUExactByHand) {
+  MannWhitney r = mannWhitneyU({1, 2, 3}, {4, 5, 6});
+  EXPECT_DOUBLE_EQ(r.u, 0);
+  EXPECT_DOUBLE_EQ(r.p, 2.0 / 20);
+  r = mannWhitneyU({5, 6, 7, 8}, {1, 2, 3, 4});
+  EXPECT_DOUBLE_EQ(r.u, 16);
+  EXPECT_DOUBLE_EQ(r.p, 2.0 / 70);
+  // U = 3 of 9 (3>2, 5>2, 5>4); 7 of the 20 arrangements have U <= 3.
+  r = mannWhitneyU({1, 3, 5}, {2, 4, 6});
+  EXPECT_DOUBLE_EQ(r.u, 3);
+  EXPECT_DOUBLE_EQ(r.p, 14.0 / 20);
+  // Ties count one half and switch to the normal approximation.
+  r = mannWhitneyU({1, 1, 2}, {1, 2, 2});
+  EXPECT_DOUBLE_EQ(r.u, 3);
+  EXPECT_GT(r.p, 0.3);
+  EXPECT_LE(r.p, 1);
+}
+
+TEST(Stats, HypervolumeOfHandMadeFronts) {
+  const std::vector<Objectives> front = {{3, 1}, {2, 2}, {1, 3}};
+  EXPECT_DOUBLE_EQ(hypervolume(front, {0, 0}), 3 + 2 + 1);
+  // A dominated point and points that do not dominate the reference add nothing.
+  std::vector<Objectives> more = front;
+  more.push_back({1, 1});
+  more.push_back({-1, 5});
+  more.push_back({4, 0});
+  EXPECT_DOUBLE_EQ(hypervolume(more, {0, 0}), 6);
+  // A lower reference point: every rectangle grows.
+  EXPECT_DOUBLE_EQ(hypervolume(front, {-1, -1}), 4 * 2 + 3 * 1 + 2 * 1);
+  EXPECT_DOUBLE_EQ(hypervolume({}, {0, 0}), 0);
+}
