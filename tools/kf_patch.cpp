@@ -1,5 +1,6 @@
 // kf-patch: look at, check, apply and make patches (lists of statement edits).
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -9,7 +10,9 @@
 #include "kfgi/config.h"
 #include "kfgi/db.h"
 #include "kfgi/error.h"
+#include "kfgi/eval.h"
 #include "kfgi/patch.h"
+#include "kfgi/results.h"
 
 namespace fs = std::filesystem;
 using namespace kfgi;
@@ -42,6 +45,34 @@ void reportSkipped(const Variant& v, const Patch& p) {
   }
 }
 
+void writeFile(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  if (!out) throw Error(path + ": write failed");
+}
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+void printConfirmation(const Confirmation& c) {
+  std::printf("A/B confirmation of variant %s: %d interleaved pairs per case; median gain %%, %.0f %% bootstrap "
+              "interval, Wilcoxon signed-rank p\n",
+              c.hash.c_str(), c.pairs, 100 * c.level);
+  std::printf("%-10s %-16s %9s %21s %10s\n", "case", "measure", "median", "interval", "p");
+  for (const auto& e : c.estimates) {
+    std::printf("%-10s %-16s %+8.2f%% [%+8.2f%%, %+8.2f%%] %10.3g\n", e.caseName.c_str(), e.measure.c_str(), e.median,
+                e.interval.lo, e.interval.hi, e.p);
+  }
+}
+
+std::string scoredText(const Scored& s) {
+  if (!s.ok) return s.outcome;
+  return "EXT " + fmt("%+.2f", s.gains.ext) + " %, ATE " + fmt("%+.2f", s.gains.ate) + " %";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -58,7 +89,27 @@ int main(int argc, char** argv) {
   auto* apply = app.add_subcommand("apply", "write the variant's sources to --out DIR");
   auto* check = app.add_subcommand("check", "report unknown or stale ids and wrong slot kinds");
   auto* random = app.add_subcommand("random", "print a random valid patch");
-  for (auto* sub : {show, diff, apply, check}) sub->add_option("PATCH", patchPath, "patch file, or - for stdin")->required();
+  auto* confirmCmd = app.add_subcommand("confirm", "interleaved A/B runs against the reference: median gain, bootstrap "
+                                                   "interval and Wilcoxon p per pipeline and in total");
+  auto* minimiseCmd = app.add_subcommand("minimise", "delta debugging down to the smallest sub-patch whose gains stay "
+                                                     "within the confirmed interval; writes it and its diff");
+  auto* ablateCmd = app.add_subcommand("ablate", "each edit's contribution: the patch without it, and it alone");
+  int pairs = 10;
+  std::vector<std::string> cases;
+  std::string outPrefix;
+  double minExt = std::nan(""), minAte = std::nan("");
+  for (auto* sub : {show, diff, apply, check, confirmCmd, minimiseCmd, ablateCmd}) {
+    sub->add_option("PATCH", patchPath, "patch file, or - for stdin")->required();
+  }
+  for (auto* sub : {confirmCmd, minimiseCmd, ablateCmd}) {
+    sub->add_option("--case", cases, "case to measure on (repeatable; default: the training cases)");
+  }
+  for (auto* sub : {confirmCmd, minimiseCmd}) {
+    sub->add_option("--pairs", pairs, "A/B pairs per case")->check(CLI::Range(2, 100000))->capture_default_str();
+  }
+  minimiseCmd->add_option("--out", outPrefix, "write OUT.patch and OUT.diff (default: PATCH without .patch, plus .min)");
+  minimiseCmd->add_option("--min-ext", minExt, "keep sub-patches with mean EXT gain >= this (default: the confirmed lower bound)");
+  minimiseCmd->add_option("--min-ate", minAte, "keep sub-patches with mean ATE gain >= this (default: the confirmed lower bound)");
   apply->add_option("--out", outDir, "output folder")->required();
   apply->add_flag("--force", force, "write into a non-empty folder");
   random->add_option("--edits", edits, "number of edits")->check(CLI::PositiveNumber)->capture_default_str();
@@ -72,6 +123,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
+    const bool measures = *confirmCmd || *minimiseCmd || *ablateCmd;
+    if (measures && configPath.empty()) {
+      if (!fs::exists("configs/kfusion.yaml")) throw Error("confirm, minimise and ablate need --config (the target config)");
+      configPath = "configs/kfusion.yaml";
+    }
     if (dbPath.empty()) {
       if (configPath.empty() && fs::exists("configs/kfusion.yaml")) configPath = "configs/kfusion.yaml";
       if (configPath.empty()) throw Error("no --db given and no configs/kfusion.yaml here");
@@ -89,6 +145,59 @@ int main(int argc, char** argv) {
       return 0;
     }
     const Patch p = loadCheckedPatch(patchPath, index, db);
+    if (measures) {
+      const TargetConfig cfg = loadTargetConfig(configPath);
+      MutationDb wdb = MutationDb::open(dbPath, false);
+      Evaluator ev(cfg, index, wdb);
+      if (cases.empty()) {
+        for (const auto& c : cfg.cases) {
+          if (c.role == "train") cases.push_back(c.name);
+        }
+      }
+      for (const auto& c : cases) {
+        if (wdb.referenceRuns(c, 1).empty()) ev.measureReference({c}, cfg.referenceRepeats);
+      }
+      if (*confirmCmd) {
+        printConfirmation(confirm(ev, p, cases, pairs));
+        return 0;
+      }
+      if (*minimiseCmd) {
+        if (std::isnan(minExt) || std::isnan(minAte)) {
+          const Confirmation c = confirm(ev, p, cases, pairs);
+          printConfirmation(c);
+          if (std::isnan(minExt)) minExt = c.find("mean", "total").interval.lo;
+          if (std::isnan(minAte)) minAte = c.find("mean", "accuracy").interval.lo;
+        }
+        std::printf("minimise: keeping sub-patches with mean EXT gain >= %.2f %% and mean ATE gain >= %.2f %%\n", minExt,
+                    minAte);
+        const Minimisation m = minimise(ev, p, cases, minExt, minAte);
+        if (outPrefix.empty()) {
+          outPrefix = patchPath;
+          if (outPrefix.size() > 6 && outPrefix.substr(outPrefix.size() - 6) == ".patch") outPrefix.resize(outPrefix.size() - 6);
+          outPrefix += ".min";
+        }
+        writeFile(outPrefix + ".patch", printPatch(m.minimal, &index));
+        writeFile(outPrefix + ".diff", unifiedDiff(index, applyPatch(m.minimal, index)));
+        std::printf("minimise: %zu of %zu edit(s) kept after %d tests: %s (whole patch: %s)\n", m.minimal.edits.size(),
+                    p.edits.size(), m.tests, scoredText(m.result).c_str(), scoredText(m.full).c_str());
+        std::printf("minimise: %s.patch, %s.diff\n", outPrefix.c_str(), outPrefix.c_str());
+        return 0;
+      }
+      const Ablation a = ablate(ev, p, cases);
+      std::printf("ablation of %zu edit(s) on %zu case(s); whole patch: %s\n", p.edits.size(), cases.size(),
+                  scoredText(a.full).c_str());
+      std::printf("%4s %5s %10s %10s  %-28s %-28s %s\n", "rank", "edit", "EXT effect", "ATE effect", "without it",
+                  "it alone", "statement");
+      int rank = 0;
+      for (const auto& e : a.edits) {
+        const Statement* t = index.findStatement(e.edit.target);
+        const char* verb = e.edit.kind == Edit::Kind::Delete ? "delete" : e.edit.kind == Edit::Kind::Insert ? "insert" : "replace";
+        std::printf("%4d %5d %+9.2f%% %+9.2f%%  %-28s %-28s %s %s %s\n", ++rank, e.index + 1, e.extEffect, e.ateEffect,
+                    scoredText(e.without).c_str(), scoredText(e.alone).c_str(), verb, e.edit.target.c_str(),
+                    t ? location(index, *t).c_str() : "?");
+      }
+      return 0;
+    }
     if (*check) {
       std::cout << patchPath << ": ok, " << p.edits.size() << " edit(s) against " << dbPath << "\n";
       return 0;

@@ -48,6 +48,15 @@ double Archive::novelty(const BehaviourDescriptor& d, int k) const {
   return sum / static_cast<double>(n);
 }
 
+Objectives meanGains(const std::vector<CaseGains>& gains) {
+  Objectives o;
+  for (const auto& g : gains) {
+    o.ext += g.total / static_cast<double>(gains.size());
+    o.ate += g.accuracy / static_cast<double>(gains.size());
+  }
+  return o;
+}
+
 bool dominates(const Objectives& a, const Objectives& b) {
   return a.ext >= b.ext && a.ate >= b.ate && (a.ext > b.ext || a.ate > b.ate);
 }

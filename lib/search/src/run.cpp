@@ -190,10 +190,7 @@ std::vector<Individual> Search::evaluate(const std::vector<Patch>& patches) {
     else ++evaluations_;
     if (i.valid) {
       for (const auto& c : e.cases) i.gains.push_back(gains(reference_.at(c.caseName), c.metrics, c.caseName));
-      for (const auto& g : i.gains) {
-        i.objectives.ext += g.total / static_cast<double>(i.gains.size());
-        i.objectives.ate += g.accuracy / static_cast<double>(i.gains.size());
-      }
+      i.objectives = meanGains(i.gains);
       i.descriptor = describe(i.gains, pipelines_, settings_.descriptor);
     }
     out.push_back(std::move(i));

@@ -62,6 +62,8 @@ class Evaluator {
  public:
   Evaluator(const TargetConfig& config, const Index& index, MutationDb& db);
   void keepWorkspaces(bool keep) { keep_ = keep; }
+  const Index& index() const { return index_; }
+  const TargetConfig& config() const { return config_; }
 
   // The named cases (all when empty). Cached results are returned as they are.
   Evaluation evaluate(const Patch& patch, const std::vector<std::string>& caseNames = {});

@@ -45,6 +45,8 @@ struct Objectives {
   double ext = 0, ate = 0;  // mean gains over the training cases; larger is better
 };
 bool dominates(const Objectives& a, const Objectives& b);
+// The search's objectives: mean total (EXT) gain and mean accuracy (ATE) gain over the cases.
+Objectives meanGains(const std::vector<CaseGains>& gains);
 // Fronts of indices, best first (NSGA-II's fast non-dominated sort).
 std::vector<std::vector<int>> nondominatedSort(const std::vector<Objectives>& points);
 // Crowding distance of each member of one front (same order as `front`).

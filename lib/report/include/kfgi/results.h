@@ -1,0 +1,70 @@
+// What a user does with a patch the search found: confirm its gain by interleaved A/B runs,
+// minimise it to the edits that matter (delta debugging), and ablate it edit by edit.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "kfgi/eval.h"
+#include "kfgi/search.h"
+#include "kfgi/stats.h"
+
+namespace kfgi {
+
+// One measure (accuracy, a pipeline, total) of one case, or of the mean over the cases (case
+// "mean"): the median of the per-pair gains (%), its bootstrap interval, and Wilcoxon's p on the
+// paired differences reference - variant.
+struct GainEstimate {
+  std::string caseName, measure;
+  double median = 0;
+  Interval interval;
+  double p = 1;
+  int pairs = 0;
+};
+struct Confirmation {
+  std::string hash;
+  int pairs = 0;
+  double level = 0.95;
+  std::vector<GainEstimate> estimates;  // per case: accuracy, pipelines, total; then "mean"
+  const GainEstimate& find(const std::string& caseName, const std::string& measure) const;  // throws
+};
+Confirmation confirm(Evaluator& evaluator, const Patch& patch, const std::vector<std::string>& cases, int pairs,
+                     double level = 0.95, std::uint64_t seed = 1);
+// The same from runs already made (what confirm computes after measurePairs).
+Confirmation estimateGains(const std::string& hash, const std::vector<PairedRuns>& runs, double level,
+                           std::uint64_t seed);
+
+// One evaluation of a patch on the cases (cached), as the search sees it.
+struct Scored {
+  std::string hash, outcome;
+  bool ok = false;
+  Objectives gains;  // mean total and accuracy gains over the cases
+};
+std::vector<Scored> score(Evaluator& evaluator, const std::vector<Patch>& patches, const std::vector<std::string>& cases);
+
+// ddmin over the edits: the smallest sub-patch (1-minimal) whose evaluation is ok with mean EXT
+// gain >= minExt and mean ATE gain >= minAte. `tests` counts the sub-patches scored.
+struct Minimisation {
+  Patch minimal;
+  Scored full, result;
+  int tests = 0;
+};
+Minimisation minimise(Evaluator& evaluator, const Patch& patch, const std::vector<std::string>& cases, double minExt,
+                      double minAte);
+
+// Each edit's contribution: the patch without it and the edit alone. effect = full - without
+// (what is lost when the edit goes), sorted largest EXT effect first.
+struct EditEffect {
+  int index = 0;  // position in the patch, from 0
+  Edit edit;
+  Scored without, alone;
+  double extEffect = 0, ateEffect = 0;
+};
+struct Ablation {
+  Scored full;
+  std::vector<EditEffect> edits;
+};
+Ablation ablate(Evaluator& evaluator, const Patch& patch, const std::vector<std::string>& cases);
+
+}  // namespace kfgi
