@@ -2,12 +2,7 @@
 # kernels compile alone, link with the prebuilt rest, run in the sandbox, report metrics.
 source "$(dirname "$0")/lib.sh"
 I="$KFGI_BIN/kf-index"; E="$KFGI_BIN/kf-eval"; P="$KFGI_BIN/kf-patch"
-sed -e "s|^root: ..|root: $KFGI_SRC\nbuild_dir: $KFGI_BIN/..|" \
-    -e "s|{root}/data/|$KFGI_TMP/data/|g" \
-    -e 's|--frames, "60"|--frames, "16", --width, "160", --height, "120"|g' \
-    -e 's|args: \[-c, "2", --timer, cpu\]|args: [-c, "1", -v, "64"]|g' \
-    -e "s|evaluation: {reference_repeats: 3,|evaluation: {workdir: $KFGI_TMP/work, reference_repeats: 1,|" \
-    "$KFGI_SRC/configs/kfusion.yaml" > kfusion.yaml
+shrunk_kfusion_config > kfusion.yaml
 grep -q -- '--width, "160"' kfusion.yaml && grep -q "workdir: $KFGI_TMP/work" kfusion.yaml || fail "config rewrite"
 "$I" --config kfusion.yaml --db k.sqlite 2>/dev/null
 "$E" --config kfusion.yaml --db k.sqlite --reference --case lr-kt1 > ref.json || fail "reference"

@@ -10,3 +10,13 @@ expect_fail() {
   [ "$rc" -eq "$code" ] || fail "$* exited $rc, expected $code; stderr: $(cat err.txt)"
   grep -qE -- "$pattern" err.txt || fail "$*: stderr lacks /$pattern/: $(cat err.txt)"
 }
+# shrunk_kfusion_config > kfusion.yaml: the real kfusion config, shrunk for tests (16 frames of
+# 160x120, 64^3 voxels, one reference run), its data and workspaces in this test's folder.
+shrunk_kfusion_config() {
+  sed -e "s|^root: ..|root: $KFGI_SRC\nbuild_dir: $KFGI_BIN/..|" \
+      -e "s|{root}/data/|$KFGI_TMP/data/|g" \
+      -e 's|--frames, "60"|--frames, "16", --width, "160", --height, "120"|g' \
+      -e 's|args: \[-c, "2", --timer, cpu\]|args: [-c, "1", -v, "64"]|g' \
+      -e "s|evaluation: {reference_repeats: 3,|evaluation: {workdir: $KFGI_TMP/work, reference_repeats: 1,|" \
+      "$KFGI_SRC/configs/kfusion.yaml"
+}

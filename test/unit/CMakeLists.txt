@@ -30,3 +30,6 @@ target_link_libraries(test_search PRIVATE kfgi_search)
 
 kfgi_unit_test(test_stats test_stats.cpp)
 target_link_libraries(test_stats PRIVATE kfgi_report)
+
+kfgi_unit_test(test_report test_report.cpp)
+target_link_libraries(test_report PRIVATE kfgi_report)

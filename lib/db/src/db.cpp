@@ -294,10 +294,10 @@ int MutationDb::createRun(const std::string& method, std::uint64_t seed, const s
 }
 
 MutationDb::RunRecord MutationDb::loadRun(int id) const {
-  Stmt s(db_, "SELECT method, seed, settings, folder FROM runs WHERE id = ?");
+  Stmt s(db_, "SELECT method, seed, settings, folder, CAST(strftime('%s', started_at) AS INTEGER) FROM runs WHERE id = ?");
   s.bind(1, id);
   if (!s.step()) throw Error(path_ + ": no search run " + std::to_string(id));
-  return {id, s.text(0), s.text(2), s.text(3), static_cast<std::uint64_t>(s.i64(1))};
+  return {id, s.text(0), s.text(2), s.text(3), static_cast<std::uint64_t>(s.i64(1)), static_cast<double>(s.i64(4))};
 }
 
 void MutationDb::storeGeneration(int runId, const GenerationRecord& g, const std::vector<IndividualRecord>& individuals) {
@@ -322,14 +322,21 @@ void MutationDb::storeGeneration(int runId, const GenerationRecord& g, const std
 }
 
 std::vector<MutationDb::GenerationRecord> MutationDb::generations(int runId) const {
-  Stmt s(db_, "SELECT generation, evaluated, archive, next, rng_state, evaluations, cache_hits FROM generations"
-              " WHERE run_id = ? ORDER BY generation");
+  Stmt s(db_, "SELECT generation, evaluated, archive, next, rng_state, evaluations, cache_hits,"
+              " CAST(strftime('%s', completed_at) AS INTEGER) FROM generations WHERE run_id = ? ORDER BY generation");
   s.bind(1, runId);
   std::vector<GenerationRecord> out;
   while (s.step()) {
     out.push_back({static_cast<int>(s.i64(0)), s.text(1), s.text(2), s.text(3), s.text(4), static_cast<long>(s.i64(5)),
-                   static_cast<long>(s.i64(6))});
+                   static_cast<long>(s.i64(6)), static_cast<double>(s.i64(7))});
   }
+  return out;
+}
+
+std::vector<int> MutationDb::runIds() const {
+  Stmt s(db_, "SELECT id FROM runs ORDER BY id");
+  std::vector<int> out;
+  while (s.step()) out.push_back(static_cast<int>(s.i64(0)));
   return out;
 }
 

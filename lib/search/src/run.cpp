@@ -61,6 +61,12 @@ std::vector<Patch> patchesFrom(const json& a) {
 
 }  // namespace
 
+std::vector<Individual> individualsFromJson(const std::string& text) {
+  std::vector<Individual> out;
+  for (const auto& j : json::parse(text)) out.push_back(individualFrom(j));
+  return out;
+}
+
 std::string settingsToJson(const SearchSettings& s) {
   return json{{"method", s.method},
               {"population", s.population},
@@ -338,11 +344,11 @@ void Search::run(const std::function<void(const GenerationSummary&)>& progress) 
   }
 }
 
-std::vector<Individual> Search::paretoMembers() const {
+std::vector<Individual> paretoOf(const std::vector<Individual>& valid) {
   std::vector<const Individual*> unique;
   std::set<std::string> seen;
-  for (const auto& i : allValid_) {
-    if (seen.insert(i.hash).second) unique.push_back(&i);
+  for (const auto& i : valid) {
+    if (i.valid && seen.insert(i.hash).second) unique.push_back(&i);
   }
   std::vector<Objectives> objs;
   for (const auto* i : unique) objs.push_back(i->objectives);
@@ -351,5 +357,7 @@ std::vector<Individual> Search::paretoMembers() const {
   std::sort(out.begin(), out.end(), [](const Individual& a, const Individual& b) { return a.objectives.ext > b.objectives.ext; });
   return out;
 }
+
+std::vector<Individual> Search::paretoMembers() const { return paretoOf(allValid_); }
 
 }  // namespace kfgi

@@ -66,11 +66,13 @@ class MutationDb {
     int id = 0;
     std::string method, settingsJson, folder;
     std::uint64_t seed = 0;
+    double startedAt = 0;  // Unix seconds
   };
   struct GenerationRecord {
     int generation = 0;
     std::string evaluatedJson, archiveJson, nextJson, rngState;
     long evaluations = 0, cacheHits = 0;
+    double completedAt = 0;  // Unix seconds (set when loaded)
   };
   struct IndividualRecord {
     int slot = 0;
@@ -83,6 +85,7 @@ class MutationDb {
   // One transaction: the generation and its individuals, or nothing.
   void storeGeneration(int runId, const GenerationRecord& g, const std::vector<IndividualRecord>& individuals);
   std::vector<GenerationRecord> generations(int runId) const;
+  std::vector<int> runIds() const;
 
  private:
   MutationDb(sqlite3* db, std::string path);

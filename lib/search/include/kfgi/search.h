@@ -97,6 +97,12 @@ struct Selection {
 };
 Selection selectParents(const std::vector<Individual>& evaluated, const SearchSettings& settings);
 
+// The non-dominated ones among `valid` on (EXT, ATE), one per variant, best EXT first.
+std::vector<Individual> paretoOf(const std::vector<Individual>& valid);
+
+// A generation's individuals as stored (GenerationRecord::evaluatedJson).
+std::vector<Individual> individualsFromJson(const std::string& json);
+
 struct GenerationSummary {
   int generation = 0, generations = 0;
   long evaluations = 0, cacheHits = 0, valid = 0, buildFailed = 0;  // valid, buildFailed: this generation

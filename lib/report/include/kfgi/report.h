@@ -1,0 +1,64 @@
+// Reports of search runs: a self-contained folder (report.md and PNG figures made by gnuplot,
+// with the data and scripts that drew them), held-out re-evaluation of the Pareto members, and
+// the comparison of runs of different methods and seeds.
+#pragma once
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "kfgi/db.h"
+#include "kfgi/eval.h"
+#include "kfgi/search.h"
+
+namespace kfgi {
+
+// A run as stored: every generation's individuals, its front and its figures.
+struct RunData {
+  MutationDb::RunRecord record;
+  SearchSettings settings;
+  std::vector<std::vector<Individual>> generations;
+  std::vector<Individual> front;  // Pareto members on the training cases, best EXT first
+  long evaluations = 0, cacheHits = 0;
+  double wallSeconds = 0;  // from the run's start to its last completed generation
+};
+RunData loadRunData(const MutationDb& db, int runId);  // throws naming the run when it has no generation
+
+// A member re-measured on every given case (the training ones come from the cache).
+struct MemberResult {
+  Individual member;
+  Evaluation evaluation;
+  std::vector<CaseGains> gains;  // the cases that ran ok, in the order given
+};
+// Held-out evaluation: every member on `cases` (stored in the database as any evaluation).
+std::vector<MemberResult> evaluateMembers(Evaluator& evaluator, const std::vector<Individual>& members,
+                                          const std::vector<std::string>& cases, int buildSlots = 1);
+
+struct ReportOptions {
+  std::string out;               // the report folder
+  std::vector<std::string> cases;  // the cases members are shown on (default: every case)
+  std::vector<int> chosen;       // front members shown in detail (default: best EXT and best ATE)
+};
+// Writes out/report.md and its figures; returns the files written (figures first).
+std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, const ReportOptions& options);
+
+struct CompareOptions {
+  std::string out;
+  Objectives referencePoint{0, -10};  // the hypervolume's lower corner (EXT %, ATE %)
+  std::vector<std::string> heldOutCases;  // named in the page when the runs carry held-out gains
+};
+struct ComparedRun {
+  RunData run;
+  double bestHeldOutExt = std::nan("");  // NaN: not measured
+};
+// The best mean EXT gain on `cases` among the front's members that ran ok on all of them with a
+// mean ATE gain of at least `minAte` (NaN when none did).
+double bestHeldOutExt(Evaluator& evaluator, const RunData& run, const std::vector<std::string>& cases, double minAte);
+// Runs side by side: best gains, hypervolumes, Mann-Whitney U between methods, the fronts' figure.
+// Writes out/compare.md (+ figure, data); returns its text.
+std::string writeComparison(const std::vector<ComparedRun>& runs, const CompareOptions& options);
+
+// Runs gnuplot on a script in `dir`; throws with gnuplot's complaint when it fails.
+void runGnuplot(const std::string& dir, const std::string& script);
+
+}  // namespace kfgi

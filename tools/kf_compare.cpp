@@ -1,0 +1,77 @@
+// kf-compare: runs of different methods and seeds side by side: hypervolume of each front, best
+// training and held-out gains, Mann-Whitney U between methods, a figure of the fronts.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "kfgi/config.h"
+#include "kfgi/db.h"
+#include "kfgi/error.h"
+#include "kfgi/eval.h"
+#include "kfgi/report.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace kfgi;
+
+int main(int argc, char** argv) {
+  CLI::App app{"kf-compare: kf-search runs side by side (methods, seeds): hypervolume of each front, best gains on\n"
+               "the training and held-out cases, Mann-Whitney U tests between methods; compare.md and fronts.png."};
+  std::vector<std::string> runDirs;
+  std::string outDir = "compare", point = "0,-10";
+  bool heldOut = false;
+  app.add_option("RUN", runDirs, "kf-search run folders")->required();
+  app.add_option("--out", outDir, "output folder")->capture_default_str();
+  app.add_option("--reference-point", point, "hypervolume reference point EXT,ATE in %")->capture_default_str();
+  app.add_flag("--held-out", heldOut, "re-measure each front on the held-out cases (role test) and compare those gains");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "kf-compare: " << e.what() << " (see kf-compare --help)\n";
+    return 2;
+  }
+  try {
+    CompareOptions options;
+    options.out = outDir;
+    double ext = 0, ate = 0;
+    char extra = 0;
+    if (std::sscanf(point.c_str(), "%lf,%lf%c", &ext, &ate, &extra) != 2) {
+      throw Error("--reference-point '" + point + "': expected EXT,ATE (two numbers, e.g. 0,-10)");
+    }
+    options.referencePoint = {ext, ate};
+    std::vector<ComparedRun> runs;
+    for (const auto& dir : runDirs) {
+      std::ifstream in(fs::path(dir) / "run.json");
+      if (!in) throw Error(dir + ": not a kf-search run folder (no run.json)");
+      json r;
+      in >> r;
+      const TargetConfig cfg = loadTargetConfig(r.at("target_config").get<std::string>());
+      MutationDb db = MutationDb::open(r.at("db").get<std::string>(), false);
+      ComparedRun cr{loadRunData(db, r.at("run_id").get<int>())};
+      if (heldOut) {
+        std::vector<std::string> cases;
+        for (const auto& c : cfg.cases) {
+          if (c.role == "test") cases.push_back(c.name);
+        }
+        if (cases.empty()) throw Error(cfg.path + ": no case has role test (needed by --held-out)");
+        if (options.heldOutCases.empty()) options.heldOutCases = cases;
+        const Index index = db.loadIndex();
+        Evaluator evaluator(cfg, index, db);
+        cr.bestHeldOutExt = bestHeldOutExt(evaluator, cr.run, cases, options.referencePoint.ate);
+      }
+      runs.push_back(std::move(cr));
+    }
+    std::cout << writeComparison(runs, options);
+    std::cerr << "kf-compare: " << (fs::path(outDir) / "compare.md").string() << ", "
+              << (fs::path(outDir) / "fronts.png").string() << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "kf-compare: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
