@@ -56,6 +56,8 @@ cases:
      prepare: ["{build}/bin/kf-synth", --sequence, lr-kt0, --frames, "60", --out, "{input}"]}
   - {name: lr-kt2, role: test, input: "{root}/data/lr-kt2-60", args: [-c, "2", --timer, cpu],
      prepare: ["{build}/bin/kf-synth", --sequence, lr-kt2, --frames, "60", --out, "{input}"]}
+# kf-report's picture of a run: the last rendered volume image (SLAMBench's renderVolume).
+render: {args: [--render, "{render}"], image: "volume_*.png"}
 # kfusion-bench's metrics JSON (schema kfusion-bench-metrics v1, see the README).
 metrics: {frames: frames, tracked: tracked, accuracy: ate.rmse, pipelines: pipelines}
 limits: {timeout_factor: 3, timeout_margin_s: 10, first_timeout_s: 600, address_space_mb: 4096, cpu_s: 900,

@@ -10,7 +10,7 @@ sed -e "s|^target: kfusion.yaml|target: $KFGI_TMP/kfusion.yaml|" "$KFGI_SRC/conf
   || fail "search: $(cat search.log)"
 [ "$(grep -c . run/pareto.csv)" -ge 2 ] || fail "no valid individual in the short run: $(cat run/log.txt)"
 "$R" run 2> report.log || fail "kf-report: $(cat report.log)"
-for f in report.md front.png convergence.png member-000-gains.png member-000-pipelines.png member-000.diff; do
+for f in report.md front.png convergence.png member-000-gains.png member-000-pipelines.png member-000-render.png member-000.diff; do
   [ -s run/report/$f ] || fail "report: $f missing or empty"
 done
 for f in run/report/*.png; do

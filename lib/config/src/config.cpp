@@ -1,5 +1,6 @@
 #include "kfgi/config.h"
 
+#include <algorithm>
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
@@ -78,7 +79,7 @@ TargetConfig loadTargetConfig(const std::string& path) {
   }
   TargetConfig c;
   c.path = path;
-  onlyKeys(root, "", {"target", "root", "build_dir", "index", "build", "run", "cases", "metrics", "limits", "evaluation"},
+  onlyKeys(root, "", {"target", "root", "build_dir", "index", "build", "run", "cases", "metrics", "limits", "evaluation", "render"},
            path);
   c.name = str(root["target"], "target", path);
   const fs::path dir = fs::absolute(path).parent_path();
@@ -166,6 +167,14 @@ TargetConfig loadTargetConfig(const std::string& path) {
     num("processes", c.limits.processes);
   }
   c.workdir = (fs::path(c.buildDir) / "kfgi-work").string();
+  if (const YAML::Node r = root["render"]) {
+    onlyKeys(r, "render", {"args", "image"}, path);
+    c.renderArgs = expandAll(strings(r["args"], "render.args", path));
+    c.renderImage = str(r["image"], "render.image", path);
+    if (std::count(c.renderImage.begin(), c.renderImage.end(), '*') > 1 || c.renderImage.find('/') != std::string::npos) {
+      throw Error(path + ": 'render.image' must be a file name with at most one *");
+    }
+  }
   if (const YAML::Node e = root["evaluation"]) {
     onlyKeys(e, "evaluation", {"workdir", "reference_repeats", "reference_every", "untracked_limit"}, path);
     if (e["workdir"]) c.workdir = fs::weakly_canonical(fs::path(c.root) / expand(str(e["workdir"], "evaluation.workdir", path), vars)).string();

@@ -303,13 +303,16 @@ double Evaluator::timeoutFor(const TestCase& c) const {
   return config_.limits.timeoutFactor * median(t) + config_.limits.timeoutMarginSeconds;
 }
 
-CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::string& runDir) {
+CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::string& runDir,
+                              const std::vector<std::string>& extraArgs) {
   CaseResult r;
   r.caseName = c.name;
   prepare(c);
   fs::create_directories(runDir);
   const std::string metricsPath = (fs::path(runDir) / "metrics.json").string();
-  auto argv = commandLine(config_.run, {{"binary", b.binary}, {"input", c.input}, {"metrics", metricsPath}}, {{"args", c.args}});
+  std::vector<std::string> args = c.args;
+  args.insert(args.end(), extraArgs.begin(), extraArgs.end());
+  auto argv = commandLine(config_.run, {{"binary", b.binary}, {"input", c.input}, {"metrics", metricsPath}}, {{"args", args}});
   SandboxLimits limits;
   limits.timeoutSeconds = timeoutFor(c);
   limits.addressSpaceBytes = config_.limits.addressSpaceMb << 20;
@@ -556,6 +559,37 @@ std::vector<PairedRuns> Evaluator::measurePairs(const Patch& patch, const std::v
   }
   if (failure) std::rethrow_exception(failure);
   return out;
+}
+
+void Evaluator::renderPicture(const Patch& patch, const std::string& caseName, const std::string& outPath) {
+  if (config_.renderArgs.empty()) throw Error(config_.path + ": no 'render' section (args and image) for pictures");
+  const TestCase* c = selectCases({caseName}).front();
+  const Variant v = applyPatch(patch, index_);
+  const Built b = build(v);
+  if (b.outcome != "ok") throw Error("variant " + v.hash + " does not build: " + b.detail);
+  const fs::path runDir = fs::path(b.workspace) / ("render-" + c->name), renderDir = runDir / "render";
+  fs::create_directories(renderDir);
+  std::vector<std::string> extra;
+  for (const auto& a : config_.renderArgs) extra.push_back(expand(a, {{"render", renderDir.string()}}));
+  const CaseResult r = runCase(b, *c, runDir.string(), extra);
+  const std::string& pattern = config_.renderImage;
+  const std::size_t star = pattern.find('*');
+  std::string found;
+  for (const auto& e : fs::directory_iterator(renderDir)) {
+    const std::string name = e.path().filename().string();
+    const bool match = star == std::string::npos
+                           ? name == pattern
+                           : name.size() >= pattern.size() - 1 && name.compare(0, star, pattern, 0, star) == 0 &&
+                                 name.compare(name.size() - (pattern.size() - star - 1), std::string::npos, pattern, star + 1) == 0;
+    if (match && name > fs::path(found).filename().string()) found = e.path().string();
+  }
+  if (found.empty()) {
+    if (!keep_) fs::remove_all(b.workspace);
+    throw Error("case " + c->name + ": variant " + v.hash + " wrote no image matching '" + pattern + "' (" + r.outcome +
+                (r.detail.empty() ? "" : ": " + r.detail) + ")");
+  }
+  fs::copy_file(found, outPath, fs::copy_options::overwrite_existing);
+  if (!keep_) fs::remove_all(b.workspace);
 }
 
 CaseMetrics Evaluator::reference(const std::string& caseName) const {

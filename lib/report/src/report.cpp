@@ -301,6 +301,34 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
     const Variant v = applyPatch(r.member.patch, evaluator.index());
     writeText(out / ("member-" + name + ".patch"), printPatch(r.member.patch, &evaluator.index()));
     writeText(out / ("member-" + name + ".diff"), unifiedDiff(evaluator.index(), v));
+    std::string picture;
+    if (!cfg.renderArgs.empty()) {
+      // The rendered reconstruction of the first held-out case shown (else the first case).
+      std::string shownCase = cases.front();
+      for (const auto& c : cases) {
+        if (findCase(cfg, c)->role == "test") {
+          shownCase = c;
+          break;
+        }
+      }
+      const std::string refPng = "render-" + shownCase + "-reference.png";
+      if (!fs::exists(out / refPng)) evaluator.renderPicture(Patch{}, shownCase, (out / refPng).string());
+      const std::string varPng = "member-" + name + "-render-variant.png", both = "member-" + name + "-render.png";
+      try {
+        evaluator.renderPicture(r.member.patch, shownCase, (out / varPng).string());
+        writeText(out / ("member-" + name + "-render.gp"),
+                  "set terminal pngcairo size 1300,560 font 'sans,11'\nset output '" + both + "'\n"
+                  "set multiplot layout 1,2 title 'Member " + name + ": rendered reconstruction, case " + shownCase + "'\n"
+                  "unset border\nunset tics\nunset key\nset size ratio -1\nset autoscale fix\n"
+                  "set title 'reference'\nplot '" + refPng + "' binary filetype=png with rgbimage\n"
+                  "set title 'variant'\nplot '" + varPng + "' binary filetype=png with rgbimage\nunset multiplot\n");
+        runGnuplot(out.string(), "member-" + name + "-render.gp");
+        files.push_back((out / both).string());
+        picture = "![rendered reconstruction, reference and variant](" + both + ")\n\n";
+      } catch (const Error& e) {
+        picture = "No picture of the variant on " + shownCase + ": " + std::string(e.what()) + "\n\n";
+      }
+    }
     memberSections += "### Member " + name + " (variant `" + r.member.hash + "`, " +
                       std::to_string(r.member.patch.edits.size()) + " edit(s))\n\n"
                       "Training: EXT " + signedPct(nTrain ? meanTrainExt / nTrain : NAN) + ", ATE " +
@@ -310,7 +338,7 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
                       (r.evaluation.outcome == "ok" ? "" : " (" + r.evaluation.detail + ")") + ".\n\n"
                       "Patch: [member-" + name + ".patch](member-" + name + ".patch), diff: [member-" + name +
                       ".diff](member-" + name + ".diff).\n\n"
-                      "![gains per case](member-" + name + "-gains.png)\n\n![pipelines](member-" + name + "-pipelines.png)\n\n";
+                      "![gains per case](member-" + name + "-gains.png)\n\n![pipelines](member-" + name + "-pipelines.png)\n\n" + picture;
   }
 
   // The run's figures.

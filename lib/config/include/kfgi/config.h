@@ -54,6 +54,10 @@ struct TargetConfig {
   int referenceRepeats = 3;
   int referenceEvery = 0;             // re-measure the reference after this many evaluations (0: never)
   double untrackedLimit = 0.4;        // at least this share of frames untracked: too_many_untracked
+  // Optional picture of a run (kf-report): `renderArgs` appended to a case's run write images
+  // into the folder {render}; the last file there matching `renderImage` (one * allowed) is shown.
+  std::vector<std::string> renderArgs;
+  std::string renderImage;
   bool hasEvaluation() const { return !compile.empty(); }
 };
 

@@ -80,6 +80,10 @@ class Evaluator {
   // back (who goes first alternates pair by pair), stores every run (ab_runs) and returns them.
   // Throws when either fails on a case. Nothing is taken from the cache: this is the re-measure.
   std::vector<PairedRuns> measurePairs(const Patch& patch, const std::vector<std::string>& caseNames, int pairs);
+  // The target config's render picture of `patch` (the empty patch: the reference) on one case,
+  // copied to `outPath`. Builds and runs afresh; nothing is stored. Throws when the config has
+  // no `render` or the run wrote no matching image.
+  void renderPicture(const Patch& patch, const std::string& caseName, const std::string& outPath);
   // Medians of the newest `repeats` reference runs of a case (throws when there are none).
   CaseMetrics reference(const std::string& caseName) const;
   int cacheHits() const { return cacheHits_; }
@@ -90,7 +94,8 @@ class Evaluator {
     double compileSeconds = 0, linkSeconds = 0;
   };
   Built build(const Variant& v);
-  CaseResult runCase(const Built& b, const TestCase& c, const std::string& runDir);
+  CaseResult runCase(const Built& b, const TestCase& c, const std::string& runDir,
+                     const std::vector<std::string>& extraArgs = {});
   std::vector<const TestCase*> selectCases(const std::vector<std::string>& names) const;
   void prepare(const TestCase& c) const;
   double timeoutFor(const TestCase& c) const;
