@@ -3,18 +3,16 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <nlohmann/json.hpp>
 
 #include "kfgi/config.h"
 #include "kfgi/db.h"
 #include "kfgi/error.h"
 #include "kfgi/eval.h"
 #include "kfgi/report.h"
+#include "kfgi/search.h"
 
 namespace fs = std::filesystem;
-using nlohmann::json;
 using namespace kfgi;
 
 int main(int argc, char** argv) {
@@ -46,13 +44,10 @@ int main(int argc, char** argv) {
     options.referencePoint = {ext, ate};
     std::vector<ComparedRun> runs;
     for (const auto& dir : runDirs) {
-      std::ifstream in(fs::path(dir) / "run.json");
-      if (!in) throw Error(dir + ": not a kf-search run folder (no run.json)");
-      json r;
-      in >> r;
-      const TargetConfig cfg = loadTargetConfig(r.at("target_config").get<std::string>());
-      MutationDb db = MutationDb::open(r.at("db").get<std::string>(), false);
-      ComparedRun cr{loadRunData(db, r.at("run_id").get<int>())};
+      const RunFolder r = readRunFolder(dir);
+      const TargetConfig cfg = loadTargetConfig(r.targetConfig);
+      MutationDb db = MutationDb::open(r.db, false);
+      ComparedRun cr{loadRunData(db, r.runId)};
       if (heldOut) {
         std::vector<std::string> cases;
         for (const auto& c : cfg.cases) {

@@ -2,18 +2,16 @@
 // every Pareto member re-measured on the held-out cases.
 #include <CLI/CLI.hpp>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <nlohmann/json.hpp>
 
 #include "kfgi/config.h"
 #include "kfgi/db.h"
 #include "kfgi/error.h"
 #include "kfgi/eval.h"
 #include "kfgi/report.h"
+#include "kfgi/search.h"
 
 namespace fs = std::filesystem;
-using nlohmann::json;
 using namespace kfgi;
 
 int main(int argc, char** argv) {
@@ -23,13 +21,14 @@ int main(int argc, char** argv) {
   std::string runDir, outDir;
   std::vector<std::string> cases;
   std::vector<int> members;
-  bool noHeldOut = false;
+  bool noHeldOut = false, full = false;
   app.add_option("RUN", runDir, "kf-search run folder")->required();
   app.add_option("--out", outDir, "report folder (default: RUN/report)");
-  app.add_option("--case", cases, "show members on this case (repeatable; default: every case of the target config, "
-                                  "e.g. add full-length sequences there with role test)");
+  app.add_option("--case", cases, "show members on this case (repeatable; default: every train and test case of the "
+                                  "target config)");
   app.add_option("--member", members, "front member to show in detail (repeatable; default: best EXT and best ATE)");
   app.add_flag("--no-held-out", noHeldOut, "only the training cases (nothing new is run)");
+  app.add_flag("--full", full, "also the full-length cases (role full in the target config)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -39,20 +38,18 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    std::ifstream in(fs::path(runDir) / "run.json");
-    if (!in) throw Error(runDir + ": not a kf-search run folder (no run.json)");
-    json r;
-    in >> r;
-    const TargetConfig cfg = loadTargetConfig(r.at("target_config").get<std::string>());
-    MutationDb db = MutationDb::open(r.at("db").get<std::string>(), false);
+    const RunFolder r = readRunFolder(runDir);
+    const TargetConfig cfg = loadTargetConfig(r.targetConfig);
+    MutationDb db = MutationDb::open(r.db, false);
     const Index index = db.loadIndex();
     Evaluator evaluator(cfg, index, db);
-    const RunData run = loadRunData(db, r.at("run_id").get<int>());
+    const RunData run = loadRunData(db, r.runId);
     if (noHeldOut && cases.empty()) cases = run.settings.trainCases;
     ReportOptions options;
     options.out = outDir.empty() ? (fs::path(runDir) / "report").string() : outDir;
     options.cases = cases;
     options.chosen = members;
+    options.full = full;
     const auto files = writeReport(run, evaluator, options);
     for (const auto& f : files) {
       if (!fs::exists(f) || fs::file_size(f) == 0) throw Error(f + ": empty after writing");

@@ -148,13 +148,10 @@ int main(int argc, char** argv) {
     int runId = 0;
     SearchSettings settings;
     if (!resumeDir.empty()) {
-      std::ifstream in(fs::path(resumeDir) / "run.json");
-      if (!in) throw Error(resumeDir + ": not a kf-search run folder (no run.json)");
-      json r;
-      in >> r;
-      runId = r.at("run_id");
-      targetPath = r.at("target_config");
-      if (dbPath.empty()) dbPath = r.at("db");
+      const RunFolder r = readRunFolder(resumeDir);
+      runId = r.runId;
+      targetPath = r.targetConfig;
+      if (dbPath.empty()) dbPath = r.db;
       runDir = resumeDir;
       lockRunFolder(runDir);
     } else {

@@ -128,8 +128,8 @@ TargetConfig loadTargetConfig(const std::string& path) {
       TestCase t;
       t.name = str(n["name"], "cases[].name", path);
       t.role = n["role"] ? str(n["role"], "cases[].role", path) : "train";
-      if (t.role != "train" && t.role != "test") {
-        throw Error(path + ": case '" + t.name + "': role must be train or test, not '" + t.role + "'");
+      if (t.role != "train" && t.role != "test" && t.role != "full") {
+        throw Error(path + ": case '" + t.name + "': role must be train, test or full, not '" + t.role + "'");
       }
       t.input = expand(str(n["input"], "cases[].input", path), vars);
       if (n["args"]) t.args = expandAll(strings(n["args"], "cases[].args", path));

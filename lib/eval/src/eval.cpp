@@ -218,8 +218,10 @@ Evaluator::Evaluator(const TargetConfig& config, const Index& index, MutationDb&
 
 std::vector<const TestCase*> Evaluator::selectCases(const std::vector<std::string>& names) const {
   std::vector<const TestCase*> out;
-  if (names.empty()) {
-    for (const auto& c : config_.cases) out.push_back(&c);
+  if (names.empty()) {  // every case but the full-length ones, which run only when named
+    for (const auto& c : config_.cases) {
+      if (c.role != "full") out.push_back(&c);
+    }
     return out;
   }
   for (const auto& n : names) {

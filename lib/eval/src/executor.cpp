@@ -77,15 +77,6 @@ class LocalExecutor final : public Executor {
   int jobs_;
 };
 
-std::string shellQuote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) {
-    if (c == '\'') q += "'\\''";
-    else q += c;
-  }
-  return q + "'";
-}
-
 class ParallelExecutor final : public Executor {
  public:
   ParallelExecutor(int jobs, std::string sshLoginFile) : jobs_(defaultJobs(jobs)), ssh_(std::move(sshLoginFile)) {}
@@ -142,6 +133,15 @@ class ParallelExecutor final : public Executor {
 };
 
 }  // namespace
+
+std::string shellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) {
+    if (c == '\'') q += "'\\''";
+    else q += c;
+  }
+  return q + "'";
+}
 
 std::unique_ptr<Executor> makeExecutor(const std::string& kind, int jobs, const std::string& sshLoginFile) {
   if (kind == "local") return std::make_unique<LocalExecutor>(jobs);

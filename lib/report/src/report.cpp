@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "kfgi/error.h"
+#include "kfgi/executor.h"
 #include "kfgi/patch.h"
 #include "kfgi/stats.h"
 
@@ -33,15 +34,6 @@ void writeText(const fs::path& p, const std::string& text) {
   std::ofstream out(p, std::ios::binary);
   out << text;
   if (!out) throw Error(p.string() + ": write failed");
-}
-
-std::string quoted(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) {
-    if (c == '\'') q += "'\\''";
-    else q += c;
-  }
-  return q + "'";
 }
 
 void ensureReference(Evaluator& ev, const std::vector<std::string>& cases) {
@@ -67,12 +59,12 @@ const TestCase* findCase(const TargetConfig& cfg, const std::string& name) {
   return nullptr;
 }
 
-// Mean gains over the cases of one role that ran ok; NaN when none did.
-Objectives meanOverRole(const MemberResult& r, const TargetConfig& cfg, const std::string& role) {
+// Mean gains over the held-out cases (test and full) that ran ok; NaN when none did.
+Objectives meanHeldOut(const MemberResult& r, const TargetConfig& cfg) {
   std::vector<CaseGains> g;
   for (const auto& x : r.gains) {
     const TestCase* c = findCase(cfg, x.caseName);
-    if (c && c->role == role) g.push_back(x);
+    if (c && c->role != "train") g.push_back(x);
   }
   if (g.empty()) return {std::nan(""), std::nan("")};
   return meanGains(g);
@@ -109,7 +101,7 @@ const char* kPng = "set terminal pngcairo size 960,600 font 'sans,11'\n";
 
 void runGnuplot(const std::string& dir, const std::string& script) {
   const std::string err = script + ".err";
-  const std::string cmd = "cd " + quoted(dir) + " && gnuplot " + quoted(script) + " 2> " + quoted(err);
+  const std::string cmd = "cd " + shellQuote(dir) + " && gnuplot " + shellQuote(script) + " 2> " + shellQuote(err);
   const int rc = std::system(cmd.c_str());
   std::ifstream in(fs::path(dir) / err);
   std::stringstream text;
@@ -164,7 +156,9 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
   fs::create_directories(out);
   std::vector<std::string> cases = options.cases;
   if (cases.empty()) {
-    for (const auto& c : cfg.cases) cases.push_back(c.name);
+    for (const auto& c : cfg.cases) {
+      if (c.role != "full" || options.full) cases.push_back(c.name);
+    }
   }
   for (const auto& c : cases) {
     if (!findCase(cfg, c)) throw Error(cfg.path + ": no case named '" + c + "'");
@@ -306,7 +300,7 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
       // The rendered reconstruction of the first held-out case shown (else the first case).
       std::string shownCase = cases.front();
       for (const auto& c : cases) {
-        if (findCase(cfg, c)->role == "test") {
+        if (findCase(cfg, c)->role != "train") {
           shownCase = c;
           break;
         }
@@ -389,7 +383,7 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
       }
       md.append(" ").append(cell.empty() ? "n/a" : cell).append(" |");
     }
-    const Objectives test = meanOverRole(r, cfg, "test");
+    const Objectives test = meanHeldOut(r, cfg);
     md += " " + signedPct(test.ext) + " | " + signedPct(test.ate) + " |\n";
   }
   if (members.empty()) md += "\nNo valid individual: the front is empty.\n";

@@ -17,7 +17,7 @@ struct FunctionRole {
 // One test case: a command line run on one input. Role "train" cases guide the search,
 // "test" cases are held out.
 struct TestCase {
-  std::string name, role;
+  std::string name, role;  // train; test (held out); full (held out, long: run only when asked)
   std::string input;                 // expanded path
   std::vector<std::string> args;     // extra run arguments, spliced where the run has {args}
   std::vector<std::string> prepare;  // command that creates `input` when it is missing ([] = none)

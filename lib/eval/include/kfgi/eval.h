@@ -65,7 +65,7 @@ class Evaluator {
   const Index& index() const { return index_; }
   const TargetConfig& config() const { return config_; }
 
-  // The named cases (all when empty). Cached results are returned as they are.
+  // The named cases (when empty: all but those of role full). Cached results are returned as they are.
   Evaluation evaluate(const Patch& patch, const std::vector<std::string>& caseNames = {});
   // Many patches: builds run ahead on `buildSlots` threads while the cases are timed one at a
   // time on this thread (a machine with few cores keeps one core for timing). Patches that give

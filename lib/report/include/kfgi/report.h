@@ -36,7 +36,8 @@ std::vector<MemberResult> evaluateMembers(Evaluator& evaluator, const std::vecto
 
 struct ReportOptions {
   std::string out;               // the report folder
-  std::vector<std::string> cases;  // the cases members are shown on (default: every case)
+  std::vector<std::string> cases;  // the cases members are shown on (default: train and test ones)
+  bool full = false;               // with the default cases, the full-length ones (role full) too
   std::vector<int> chosen;       // front members shown in detail (default: best EXT and best ATE)
 };
 // Writes out/report.md and its figures; returns the files written (figures first).
