@@ -10,7 +10,7 @@ sed -e "s|^root: ../..|root: $KFGI_SRC\nbuild_dir: $KFGI_BIN/..|" \
 grep -q "args: \[--outside" tiny.yaml || fail "config rewrite"
 "$I" --config tiny.yaml --db t.sqlite 2>/dev/null
 "$E" --config tiny.yaml --db t.sqlite --reference > ref.json || fail "reference"
-grep -q '"prepare": 0.004' ref.json || fail "reference metrics: $(cat ref.json)"
+grep -q '"prepare": 0.008' ref.json && grep -q '"solve": 0.002' ref.json || fail "reference metrics: $(cat ref.json)"
 "$I" --db t.sqlite --dump > dump.json
 # The id of the statement whose text is exactly $1.
 # (ENVIRON, not -v: awk would undo the JSON escapes in the text.)
@@ -70,14 +70,14 @@ done
 [ "$(sqlite3 t.sqlite "SELECT count(*) FROM variants WHERE hash = '$(grep -o '"variant": "[0-9a-f]*"' p1.json | cut -d'"' -f4)'")" -eq 1 ] || fail "variant stored twice"
 
 # A batch: builds overlap, timed runs do not; the same code twice in one batch runs once.
-printf 'delete %s\n' "$(id_of '++g_solveOps;')" > other.patch
+printf 'delete %s\n' "$(id_of 'static_cast<void>(check);')" > other.patch
 "$E" --config tiny.yaml --db t.sqlite --patch other.patch --patch planted.patch --patch other.patch --jobs 2 > batch.json
 [ "$(grep -c '"patch": ' batch.json)" -eq 3 ] || fail "batch: $(cat batch.json)"
 [ "$(grep -cE '^        "cached": true,$' batch.json)" -eq 2 ] || fail "batch cache: $(grep -n cached batch.json)"
 # evaluation.reference_every: the reference is measured again as evaluations go.
 before=$(sqlite3 t.sqlite "SELECT count(*) FROM reference_runs")
 sed 's|reference_repeats: 3,|reference_repeats: 3, reference_every: 1,|' tiny.yaml > every.yaml
-printf 'delete %s\n' "$(id_of '++g_prepareOps;')" > third.patch
+printf 'delete %s\n' "$(id_of 'g_untracked = 1000;')" > third.patch
 "$E" --config every.yaml --db t.sqlite --patch third.patch --case small > /dev/null
 [ "$(sqlite3 t.sqlite "SELECT count(*) FROM reference_runs")" -eq $((before + 1)) ] || fail "reference_every did not re-measure"
 

@@ -1,6 +1,6 @@
 # kf-patch confirm / minimise / ablate on the tiny deterministic target: a patch padded with
 # neutral edits (in hazards(), never called) around the planted improvement (the redundant loop:
-# prepare's cost halves, the total drops by a third).
+# prepare's cost halves, the total drops by 40 %).
 source "$(dirname "$0")/lib.sh"
 I="$KFGI_BIN/kf-index"; P="$KFGI_BIN/kf-patch"
 sed -e "s|^root: ../..|root: $KFGI_SRC\nbuild_dir: $KFGI_BIN/..|" \
@@ -18,12 +18,12 @@ loop=$(awk '/"id": / { id = $2 } /"text": "for \(std::size_t i = 0; i < data.siz
 } > padded.patch
 [ "$(grep -c '^delete [0-9a-z]' padded.patch)" -eq 6 ] || fail "padded patch: $(cat padded.patch)"
 
-# confirm: every pair gives the true gains (op counts): prepare +50 %, total +33.33 %, accuracy 0;
+# confirm: every pair gives the true gains (op counts): prepare +50 %, total +40 %, accuracy 0;
 # the intervals contain them; four pairs all one way: exact Wilcoxon p = 2/16.
 "$P" --config tiny.yaml --db t.sqlite confirm padded.patch --pairs 4 > confirm.txt || fail "confirm"
 cat confirm.txt
 grep -qE '^small +prepare +\+50\.00% \[ *\+50\.00%, *\+50\.00%\] +0\.125$' confirm.txt || fail "prepare estimate"
-grep -qE '^mean +total +\+33\.33% \[ *\+33\.33%, *\+33\.33%\] +0\.125$' confirm.txt || fail "mean total estimate"
+grep -qE '^mean +total +\+40\.00% \[ *\+40\.00%, *\+40\.00%\] +0\.125$' confirm.txt || fail "mean total estimate"
 grep -qE '^mean +accuracy +\+0\.00% \[ *\+0\.00%, *\+0\.00%\] +1$' confirm.txt || fail "accuracy estimate"
 [ "$(sqlite3 t.sqlite "SELECT count(*) FROM ab_runs WHERE arm = 'variant'")" -eq 4 ] || fail "A/B runs not stored"
 [ "$(sqlite3 t.sqlite "SELECT count(*) FROM ab_runs WHERE arm = 'reference'")" -eq 4 ] || fail "A/B reference runs not stored"
@@ -34,12 +34,12 @@ cat minimise.txt
 [ "$(grep -c '^delete ' padded.min.patch)" -eq 1 ] && grep -q "^delete $loop" padded.min.patch \
   || fail "minimal patch: $(cat padded.min.patch)"
 grep -q '^-  for (std::size_t i = 0; i < data.size(); ++i) {' padded.min.diff || fail "minimal diff: $(cat padded.min.diff)"
-[ "$(grep -c '^-[^-]' padded.min.diff)" -eq 4 ] || fail "minimal diff deletes more than the loop: $(cat padded.min.diff)"
+[ "$(grep -c '^-[^-]' padded.min.diff)" -eq 3 ] || fail "minimal diff deletes more than the loop: $(cat padded.min.diff)"
 
 # ablate: the planted edit ranks first with the whole gain; the neutral ones add nothing.
 "$P" --config tiny.yaml --db t.sqlite ablate padded.patch > ablate.txt || fail "ablate"
 cat ablate.txt
-sed -n 3p ablate.txt | grep -qE "^ +1 +4 +\+33\.33% +\+0\.00% .* delete $loop .*\[stmt for, prepare/prepare\]" \
+sed -n 3p ablate.txt | grep -qE "^ +1 +4 +\+40\.00% +\+0\.00% .* delete $loop .*\[stmt for, prepare/prepare\]" \
   || fail "the planted edit is not ranked first: $(sed -n 3p ablate.txt)"
 [ "$(grep -cE '^ +[2-6] +[0-9] +\+0\.00% +\+0\.00%' ablate.txt)" -eq 5 ] || fail "neutral edits with an effect"
 

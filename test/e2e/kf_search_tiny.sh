@@ -8,12 +8,13 @@ sed -e "s|^root: ../..|root: $KFGI_SRC\nbuild_dir: $KFGI_BIN/..|" \
     "$KFGI_SRC/test/tiny-target/tiny.yaml" > tiny.yaml
 sed -e "s|^target: tiny.yaml|target: $KFGI_TMP/tiny.yaml|" "$KFGI_SRC/test/tiny-target/search.yaml" > search.yaml
 "$I" --config tiny.yaml --db base.sqlite 2>/dev/null
-# The planted improvement: a Pareto member with prepare's gain of 50 %.
+# The planted improvement: a Pareto member with prepare's gain of 50 % and no loss of accuracy
+# (deleting the first loop also halves prepare's work, but the estimate goes wrong).
 for method in novelty objective random; do
   cp base.sqlite $method.sqlite
   "$S" --$method --config search.yaml --db $method.sqlite --run run-$method --seed 3 2> $method.log || fail "$method: $(cat $method.log)"
   [ -s run-$method/pareto.csv ] && [ -s run-$method/log.txt ] && [ -s run-$method/settings.json ] || fail "$method run folder"
-  found=$(awk -F, 'NR > 1 && $6 >= 49.9 { n++ } END { print n + 0 }' run-$method/pareto.csv)
+  found=$(awk -F, 'NR > 1 && $6 >= 49.9 && $4 >= -0.001 { n++ } END { print n + 0 }' run-$method/pareto.csv)
   echo "  $method: $(grep -c . run-$method/pareto.csv) lines in pareto.csv, planted improvement in $found member(s); $(tail -1 run-$method/log.txt)"
   if [ $method != random ]; then [ "$found" -ge 1 ] || fail "$method did not find the planted improvement"; fi
   ls run-$method/pareto/000.patch run-$method/pareto/000.diff >/dev/null || fail "$method: member patch/diff"

@@ -1,5 +1,6 @@
 // The file kfgi mutates in the tiny target. prepare() holds a planted improvement: a redundant
-// loop whose deletion halves its work without changing any output. hazards() is never called;
+// loop whose deletion halves its work (element accesses, counted by Series) without changing
+// any output. hazards() is never called;
 // its statements are ingredients for the hostile-variant tests.
 #include "tiny.h"
 
@@ -9,33 +10,31 @@
 #include <atomic>
 #include <cstdlib>
 
-long g_prepareOps = 0, g_solveOps = 0, g_untracked = 0;
+long g_untracked = 0;
 const char* g_outsidePath = "";
 const char* g_databasePath = "";
 std::atomic<long> g_spin{0};
 
-double prepare(std::vector<double>& data) {
+double prepare(Series& data) {
   double sum = 0;
   for (std::size_t i = 0; i < data.size(); ++i) {
-    data[i] = data[i] * 0.5 + 1.0;
-    sum += data[i];
-    ++g_prepareOps;
+    const double x = data[i] * 0.5 + 1.0;
+    data[i] = x;
+    sum += x;
   }
   double check = 0;
   for (std::size_t i = 0; i < data.size(); ++i) {
-    check += data[i];
-    ++g_prepareOps;
+    check += data[i] * data[i];
   }
   static_cast<void>(check);
   return sum;
 }
 
-double solve(const std::vector<double>& data) {
+double solve(const Series& data) {
   const double weight = 1.0;
   double estimate = 0;
   for (std::size_t i = 0; i < data.size(); ++i) {
     estimate += data[i] / static_cast<double>(data.size());
-    ++g_solveOps;
   }
   estimate *= weight;
   return estimate;

@@ -33,8 +33,12 @@ int main(int argc, char** argv) {
     for (double x : data) s += (x * 0.5 + 1.0) / data.size();
     return s;
   }();
-  const double sum = prepare(data);
-  const double estimate = solve(data);
+  long prepareOps = 0, solveOps = 0;
+  Series series(data);
+  series.countInto(&prepareOps);
+  const double sum = prepare(series);
+  series.countInto(&solveOps);
+  const double estimate = solve(series);
   const long frames = static_cast<long>(data.size());
   const long tracked = frames - std::min(frames, g_untracked);
   std::FILE* out = std::fopen(metrics.c_str(), "w");
@@ -42,7 +46,7 @@ int main(int argc, char** argv) {
   std::fprintf(out,
                "{\"frames\": %ld, \"tracked\": %ld, \"ate\": {\"rmse\": %.12g}, \"checksum\": %.12g,\n"
                " \"pipelines\": {\"prepare\": %.9g, \"solve\": %.9g}}\n",
-               frames, tracked, std::fabs(estimate - truth) + 1e-6, sum, g_prepareOps * 1e-6, g_solveOps * 1e-6);
+               frames, tracked, std::fabs(estimate - truth) + 1e-6, sum, prepareOps * 1e-6, solveOps * 1e-6);
   std::fclose(out);
   return 0;
 }
