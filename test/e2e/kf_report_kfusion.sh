@@ -21,6 +21,7 @@ members=$(($(grep -c . run/pareto.csv) - 1))
 [ "$(sqlite3 k.sqlite "SELECT count(*) FROM case_results WHERE case_name IN ('lr-kt0', 'lr-kt2')")" -ge $((2 * members)) ] \
   || fail "held-out cases not measured for the $members member(s)"
 grep -q "lr-kt0 (test) EXT / ATE" run/report/report.md && grep -q "| evaluations per hour |" run/report/report.md \
+  && grep -qE "^\| load average when timed \| median [0-9.]+, max [0-9.]+ on [0-9]+ cores here" run/report/report.md \
   || fail "report.md: $(head -40 run/report/report.md)"
 [ "$(grep -cE '^\| 00[0-9] \| `[0-9a-f]{16}`' run/report/report.md)" -eq "$members" ] || fail "members in report.md"
 # A second report builds and runs nothing new: the held-out results come from the cache.

@@ -9,6 +9,7 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "kfgi/error.h"
 #include "kfgi/executor.h"
@@ -127,6 +128,15 @@ RunData loadRunData(const MutationDb& db, int runId) {
     }
   }
   r.front = paretoOf(valid);
+  std::set<std::string> seen;
+  for (const auto& g : r.generations) {
+    for (const auto& i : g) {
+      if (i.hash.empty() || !seen.insert(i.hash).second) continue;
+      for (const auto& c : r.settings.trainCases) {
+        if (const auto rec = db.findCaseResult(i.hash, c)) r.loads.push_back(rec->load);
+      }
+    }
+  }
   r.evaluations = gens.back().evaluations;
   r.cacheHits = gens.back().cacheHits;
   r.wallSeconds = std::max(0.0, gens.back().completedAt - r.record.startedAt);
@@ -363,6 +373,13 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
   row("failures by kind", failures.empty() ? "none" : failures);
   row("wall time", num(run.wallSeconds / 60, "%.1f") + " min");
   row("evaluations per hour", run.wallSeconds > 0 ? num(3600.0 * static_cast<double>(run.evaluations) / run.wallSeconds, "%.0f") : "n/a");
+  if (!run.loads.empty()) {
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    const double maxLoad = *std::max_element(run.loads.begin(), run.loads.end());
+    row("load average when timed", "median " + num(median(run.loads), "%.2f") + ", max " + num(maxLoad, "%.2f") + " on " +
+                                       std::to_string(cores) + " cores here" +
+                                       (maxLoad > 1.5 * cores ? " (some runs were timed on a busy machine: confirm gains with kf-patch confirm)" : ""));
+  }
   md += "\n## Pareto front (training cases)\n\n![front](front.png)\n\n| member | variant | edits | EXT (train) | ATE (train) |";
   for (const auto& c : cases) md += " " + c + " (" + findCase(cfg, c)->role + ") EXT / ATE |";
   md += " EXT (held out) | ATE (held out) |\n| --- | --- | --- | --- | --- |";

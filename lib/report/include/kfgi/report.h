@@ -21,6 +21,9 @@ struct RunData {
   std::vector<Individual> front;  // Pareto members on the training cases, best EXT first
   long evaluations = 0, cacheHits = 0;
   double wallSeconds = 0;  // from the run's start to its last completed generation
+  // 1-minute load average when each training-case run of the run's variants was timed (one per
+  // distinct variant and case; what a reader weighs the timings by).
+  std::vector<double> loads;
 };
 RunData loadRunData(const MutationDb& db, int runId);  // throws naming the run when it has no generation
 
