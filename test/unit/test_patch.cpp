@@ -233,7 +233,8 @@ TEST(Mutation, Crossover) {
   Patch a, b;
   a.edits = {{Edit::Kind::Delete, "s000000000001", ""}, {Edit::Kind::Delete, "s000000000002", ""}};
   b.edits = {{Edit::Kind::Delete, "s000000000003", ""}};
-  const Patch c = Mutator::crossover(a, b);
+  const Mutator mutator(kernels());
+  const Patch c = mutator.crossover(a, b);
   ASSERT_EQ(c.edits.size(), 3u);
   EXPECT_EQ(c.edits[2].target, "s000000000003");
   // One point: a prefix of a, then a suffix of b.
@@ -249,4 +250,52 @@ TEST(Mutation, Crossover) {
     for (std::size_t r = 0; r < rest; ++r) EXPECT_EQ(d.edits[j + r], b.edits[b.edits.size() - rest + r]);
   }
   EXPECT_GE(sizes.size(), 3u);
+}
+
+// Each edit fits alone, but two that bring the same name into one scope do not compile
+// ("redeclaration of 'float norm'": crossover of two parents that share an insert, seen in a
+// kfusion search). crossover drops the second, mutate never draws it.
+TEST(Mutation, NoTwoEditsDeclareTheSameNameInOneScope) {
+  const Index& k = kernels();
+  const Mutator mutator(k);
+  const EditRules rules(k);
+  const Statement* decl = nullptr;
+  const Statement* target = nullptr;
+  for (const Statement& d : k.statements) {
+    if (d.declares.empty() || d.slot != "stmt") continue;
+    for (const Statement& t : k.statements) {
+      if (rules.canInsertBefore(t, d)) {
+        decl = &d;
+        target = &t;
+        break;
+      }
+    }
+    if (decl) break;
+  }
+  ASSERT_NE(decl, nullptr);
+  Patch p;
+  p.edits = {{Edit::Kind::Insert, target->id, decl->id}};
+  EXPECT_TRUE(mutator.redeclares(p, p.edits[0]));
+  const Patch twice = mutator.crossover(p, p);
+  ASSERT_EQ(twice.edits.size(), 1u);
+  EXPECT_EQ(twice.edits[0], p.edits[0]);
+  // A deletion twice declares nothing: both stay (the patch applier reports the second).
+  Patch del;
+  del.edits = {{Edit::Kind::Delete, target->id, ""}};
+  EXPECT_EQ(mutator.crossover(del, del).edits.size(), 2u);
+  // The applied variant of the crossover has the declaration once.
+  const Variant v = applyPatch(mutator.crossover(p, p), k);
+  const std::string& code = v.files.begin()->second;
+  std::size_t count = 0;
+  for (std::size_t at = code.find(decl->text); at != std::string::npos; at = code.find(decl->text, at + 1)) ++count;
+  const std::string& original = k.files[0].content;
+  std::size_t before = 0;
+  for (std::size_t at = original.find(decl->text); at != std::string::npos; at = original.find(decl->text, at + 1)) ++before;
+  EXPECT_EQ(count, before + 1);
+  Rng rng(11);
+  for (int i = 0; i < 300; ++i) {
+    const Patch child = mutator.mutate(p, rng);
+    ASSERT_EQ(child.edits.size(), 2u);
+    EXPECT_FALSE(mutator.redeclares(p, child.edits[1])) << printPatch(child);
+  }
 }

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <sstream>
+#include <tuple>
 
 #include "kfgi/error.h"
 #include "kfgi/patch.h"
@@ -78,16 +79,50 @@ Edit Mutator::randomEdit(Rng& rng) const {
   throw Error("no valid random edit found in 100000 attempts (is the index too small?)");
 }
 
+namespace {
+// What an insert or replace declares, and where: (function, scope, name) for each name its
+// ingredient declares, in the target's scope. Nothing for a deletion or an unknown id.
+std::vector<std::tuple<int, unsigned, std::string>> declaredInto(const Index& index, const Edit& e) {
+  std::vector<std::tuple<int, unsigned, std::string>> out;
+  if (e.kind == Edit::Kind::Delete) return out;
+  const Statement* a = index.findStatement(e.target);
+  const Statement* b = index.findStatement(e.ingredient);
+  if (!a || !b) return out;
+  for (const NameRef& n : b->declares) out.emplace_back(a->functionId, a->scopeBegin, n.name);
+  return out;
+}
+}  // namespace
+
+bool Mutator::redeclares(const Patch& p, const Edit& e) const {
+  const auto mine = declaredInto(index_, e);
+  if (mine.empty()) return false;
+  for (const Edit& other : p.edits) {
+    for (const auto& d : declaredInto(index_, other)) {
+      if (std::find(mine.begin(), mine.end(), d) != mine.end()) return true;
+    }
+  }
+  return false;
+}
+
 Patch Mutator::mutate(const Patch& parent, Rng& rng) const {
   Patch child = parent;
-  child.edits.push_back(randomEdit(rng));
+  for (int attempt = 0;; ++attempt) {
+    const Edit e = randomEdit(rng);
+    if (!redeclares(parent, e)) {
+      child.edits.push_back(e);
+      break;
+    }
+    if (attempt == 10000) throw Error("no random edit fits beside the patch's " + std::to_string(parent.edits.size()) + " edits");
+  }
   for (Edit& e : child.edits) e.line = 0;
   return child;
 }
 
-Patch Mutator::crossover(const Patch& a, const Patch& b) {
+Patch Mutator::crossover(const Patch& a, const Patch& b) const {
   Patch child = a;
-  child.edits.insert(child.edits.end(), b.edits.begin(), b.edits.end());
+  for (const Edit& e : b.edits) {
+    if (!redeclares(child, e)) child.edits.push_back(e);
+  }
   for (Edit& e : child.edits) e.line = 0;
   return child;
 }

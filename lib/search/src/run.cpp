@@ -277,7 +277,7 @@ std::vector<Patch> Search::nextPopulation(std::vector<Individual>& evaluated) {
     if (parents.size() >= 2 && rng_.unit() < settings_.crossoverShare) {
       const Individual& a = pick();
       const Individual& b = pick();
-      return Mutator::crossover(a.patch, b.patch);
+      return mutator_->crossover(a.patch, b.patch);
     }
     return mutator_->mutate(pick().patch, rng_);
   };

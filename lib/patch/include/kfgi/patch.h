@@ -97,8 +97,13 @@ class Mutator {
   Mutator(const Index& index, MutationWeights weights = {});
   // One random edit that the scope rules allow; throws kfgi::Error if none can be found.
   Edit randomEdit(Rng& rng) const;
-  Patch mutate(const Patch& parent, Rng& rng) const;  // parent + one random edit
-  static Patch crossover(const Patch& a, const Patch& b);  // a's edits then b's
+  // parent + one random edit that brings no name into a scope where another of parent's edits
+  // brings it too (each would fit alone; together they redeclare it).
+  Patch mutate(const Patch& parent, Rng& rng) const;
+  // a's edits then b's, less b's edits that would redeclare a name one of the kept edits brings
+  // into the same scope.
+  Patch crossover(const Patch& a, const Patch& b) const;
+  bool redeclares(const Patch& p, const Edit& e) const;  // the clash mutate and crossover avoid
   static Patch onePointCrossover(const Patch& a, const Patch& b, Rng& rng);
 
  private:
