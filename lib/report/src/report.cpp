@@ -380,7 +380,7 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
                                        std::to_string(cores) + " cores here" +
                                        (maxLoad > 1.5 * cores ? " (some runs were timed on a busy machine: confirm gains with kf-patch confirm)" : ""));
   }
-  md += "\n## Pareto front (training cases)\n\n![front](front.png)\n\n| member | variant | edits | EXT (train) | ATE (train) |";
+  md += "\n## Pareto front (training cases)\n\n![front](front.png)\n\n| member | variant | edits | EXT (train, search) | ATE (train, search) |";
   for (const auto& c : cases) md += " " + c + " (" + findCase(cfg, c)->role + ") EXT / ATE |";
   md += " EXT (held out) | ATE (held out) |\n| --- | --- | --- | --- | --- |";
   for (std::size_t c = 0; c < cases.size() + 2; ++c) md += " --- |";
@@ -405,7 +405,10 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
   }
   if (members.empty()) md += "\nNo valid individual: the front is empty.\n";
   md += "\nEvery member was evaluated on every case shown (held-out ones too); results are stored in the "
-        "mutation database like any evaluation.\n\n## Convergence\n\n![convergence](convergence.png)\n\n## Chosen members\n\n" +
+        "mutation database like any evaluation. The search's columns are its gains against the reference as it was "
+        "then; the per-case columns are against the reference as it is now (the median of its latest runs, re-timed "
+        "as evaluations go), so the two differ by the machine's drift. Run-to-run noise is not shown here: "
+        "`kf-patch confirm` measures it.\n\n## Convergence\n\n![convergence](convergence.png)\n\n## Chosen members\n\n" +
         memberSections;
   writeText(out / "report.md", md);
   files.push_back((out / "report.md").string());
