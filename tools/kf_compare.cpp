@@ -49,10 +49,7 @@ int main(int argc, char** argv) {
       MutationDb db = MutationDb::open(r.db, false);
       ComparedRun cr{loadRunData(db, r.runId)};
       if (heldOut) {
-        std::vector<std::string> cases;
-        for (const auto& c : cfg.cases) {
-          if (c.role == "test") cases.push_back(c.name);
-        }
+        const std::vector<std::string> cases = casesWithRole(cfg, "test");
         if (cases.empty()) throw Error(cfg.path + ": no case has role test (needed by --held-out)");
         if (options.heldOutCases.empty()) options.heldOutCases = cases;
         const Index index = db.loadIndex();

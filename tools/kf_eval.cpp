@@ -85,10 +85,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     // The reference the gains are taken against, measured once if the database has none.
-    for (const auto& c : cfg.cases) {
-      if (!cases.empty() && std::find(cases.begin(), cases.end(), c.name) == cases.end()) continue;
-      if (db.referenceRuns(c.name, 1).empty()) ev.measureReference({c.name}, cfg.referenceRepeats);
-    }
+    ev.ensureReference(cases);
     // The same per-variant command for both executors. Locally one job evaluates the whole
     // batch (builds overlap, timed runs do not); GNU Parallel gets one job per patch, so that
     // many machines (--sshloginfile) can share them.

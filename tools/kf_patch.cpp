@@ -149,14 +149,8 @@ int main(int argc, char** argv) {
       const TargetConfig cfg = loadTargetConfig(configPath);
       MutationDb wdb = MutationDb::open(dbPath, false);
       Evaluator ev(cfg, index, wdb);
-      if (cases.empty()) {
-        for (const auto& c : cfg.cases) {
-          if (c.role == "train") cases.push_back(c.name);
-        }
-      }
-      for (const auto& c : cases) {
-        if (wdb.referenceRuns(c, 1).empty()) ev.measureReference({c}, cfg.referenceRepeats);
-      }
+      if (cases.empty()) cases = casesWithRole(cfg, "train");
+      ev.ensureReference(cases);
       if (*confirmCmd) {
         printConfirmation(confirm(ev, p, cases, pairs));
         return 0;

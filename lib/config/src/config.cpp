@@ -186,4 +186,12 @@ TargetConfig loadTargetConfig(const std::string& path) {
   return c;
 }
 
+std::vector<std::string> casesWithRole(const TargetConfig& config, const std::string& role) {
+  std::vector<std::string> out;
+  for (const auto& c : config.cases) {
+    if (c.role == role) out.push_back(c.name);
+  }
+  return out;
+}
+
 }  // namespace kfgi

@@ -501,6 +501,12 @@ std::vector<Evaluation> Evaluator::evaluateBatch(const std::vector<Patch>& patch
   return out;
 }
 
+void Evaluator::ensureReference(const std::vector<std::string>& caseNames) {
+  for (const TestCase* c : selectCases(caseNames)) {
+    if (db_.referenceRuns(c->name, 1).empty()) measureReference({c->name}, config_.referenceRepeats);
+  }
+}
+
 void Evaluator::measureReference(const std::vector<std::string>& caseNames, int repeats) {
   const auto cases = selectCases(caseNames);
   const Variant v = applyPatch(Patch{}, index_);

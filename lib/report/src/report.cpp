@@ -37,16 +37,6 @@ void writeText(const fs::path& p, const std::string& text) {
   if (!out) throw Error(p.string() + ": write failed");
 }
 
-void ensureReference(Evaluator& ev, const std::vector<std::string>& cases) {
-  for (const auto& c : cases) {
-    try {
-      ev.reference(c);
-    } catch (const Error&) {
-      ev.measureReference({c}, ev.config().referenceRepeats);
-    }
-  }
-}
-
 std::string memberName(int k) {
   char buf[16];
   std::snprintf(buf, sizeof buf, "%03d", k);
@@ -145,7 +135,7 @@ RunData loadRunData(const MutationDb& db, int runId) {
 
 std::vector<MemberResult> evaluateMembers(Evaluator& evaluator, const std::vector<Individual>& members,
                                           const std::vector<std::string>& cases, int buildSlots) {
-  ensureReference(evaluator, cases);
+  evaluator.ensureReference(cases);
   std::vector<Patch> patches;
   for (const auto& m : members) patches.push_back(m.patch);
   const auto evaluations = evaluator.evaluateBatch(patches, cases, buildSlots);

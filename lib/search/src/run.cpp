@@ -136,11 +136,7 @@ int Search::create(const SearchSettings& settings, const std::string& folder) {
   }
   if (settings.population < 2) throw Error("the population needs at least 2 individuals");
   settings_ = settings;
-  if (settings_.trainCases.empty()) {
-    for (const auto& c : config_.cases) {
-      if (c.role == "train") settings_.trainCases.push_back(c.name);
-    }
-  }
+  if (settings_.trainCases.empty()) settings_.trainCases = casesWithRole(config_, "train");
   if (settings_.trainCases.empty()) throw Error(config_.path + ": no case has role train");
   runId_ = db_.createRun(settings_.method, settings_.seed, settingsToJson(settings_), folder);
   return runId_;
@@ -154,10 +150,8 @@ void Search::resume(int runId) {
   trainCases_ = settings_.trainCases;
   // The reference every gain of this run is taken against (measured now if there is none).
   reference_.clear();
-  for (const auto& c : trainCases_) {
-    if (db_.referenceRuns(c, 1).empty()) evaluator_.measureReference({c}, config_.referenceRepeats);
-    reference_[c] = evaluator_.reference(c);
-  }
+  evaluator_.ensureReference(trainCases_);
+  for (const auto& c : trainCases_) reference_[c] = evaluator_.reference(c);
   pipelines_.clear();
   for (const auto& [name, s] : reference_.begin()->second.pipelines) pipelines_.push_back(name);
   archive_ = Archive();

@@ -66,4 +66,7 @@ std::string expand(const std::string& text, const std::map<std::string, std::str
 
 TargetConfig loadTargetConfig(const std::string& path);
 
+// The names of the config's cases of one role (train, test or full), in config order.
+std::vector<std::string> casesWithRole(const TargetConfig& config, const std::string& role);
+
 }  // namespace kfgi

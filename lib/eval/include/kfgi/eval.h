@@ -76,6 +76,9 @@ class Evaluator {
   // re-measure it once per case every evaluation.reference_every evaluations, so that gains are
   // taken against a reference measured under the same machine load.
   void measureReference(const std::vector<std::string>& caseNames, int repeats);
+  // Measures it (evaluation.reference_repeats runs) for each of the cases, picked as evaluate
+  // picks them, that has no stored reference run yet.
+  void ensureReference(const std::vector<std::string>& caseNames);
   // Builds the reference and the variant once, then per case `pairs` times runs both back to
   // back (who goes first alternates pair by pair), stores every run (ab_runs) and returns them.
   // Throws when either fails on a case. Nothing is taken from the cache: this is the re-measure.
