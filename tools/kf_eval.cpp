@@ -60,6 +60,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
+    if (worker) workerEndsWithParent();
     const TargetConfig cfg = loadTargetConfig(configPath);
     if (dbPath.empty()) dbPath = (fs::path(cfg.root) / "mutation-db" / (cfg.name + ".sqlite")).string();
     MutationDb db = MutationDb::open(dbPath, false);

@@ -207,12 +207,47 @@ Evaluation evaluationFromJson(const std::string& text) {
   return e;
 }
 
+struct Evaluator::Workspace {
+  std::string path;
+  bool keep = false;
+  ~Workspace() {
+    std::error_code ec;
+    if (!keep) fs::remove_all(path, ec);
+  }
+};
+
 Evaluator::Evaluator(const TargetConfig& config, const Index& index, MutationDb& db)
     : config_(config), index_(index), db_(db) {
   if (!config.hasEvaluation()) throw Error(config.path + ": no 'build' section: this config cannot evaluate variants");
   if (config.cases.empty()) throw Error(config.path + ": no test 'cases'");
   for (const auto& p : config.prebuilt) {
     if (!fs::exists(p)) throw Error(config.path + ": prebuilt '" + p + "' is missing (build the project first)");
+  }
+  removeAbandonedWorkspaces();
+}
+
+namespace {
+// A zombie (killed, not yet reaped) counts as gone.
+bool processRuns(pid_t pid) {
+  if (kill(pid, 0) != 0 && errno == ESRCH) return false;
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(stat, line)) return true;
+  const std::size_t close = line.rfind(')');
+  return close == std::string::npos || close + 2 >= line.size() || line[close + 2] != 'Z';
+}
+}  // namespace
+
+// Workspaces are named HASH-PID-N: one whose evaluator process is gone was left by a killed run.
+void Evaluator::removeAbandonedWorkspaces() const {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(config_.workdir, ec)) {
+    const std::string name = e.path().filename().string();
+    const std::size_t a = name.find('-'), b = a == std::string::npos ? a : name.find('-', a + 1);
+    if (b == std::string::npos || !e.is_directory(ec)) continue;
+    const std::string pid = name.substr(a + 1, b - a - 1);
+    if (pid.empty() || pid.size() > 9 || !std::all_of(pid.begin(), pid.end(), ::isdigit)) continue;
+    if (!processRuns(static_cast<pid_t>(std::stol(pid)))) fs::remove_all(e.path(), ec);
   }
 }
 
@@ -245,18 +280,22 @@ void Evaluator::prepare(const TestCase& c) const {
   }
 }
 
-std::string Evaluator::newWorkspace(const std::string& hash) {
+std::shared_ptr<Evaluator::Workspace> Evaluator::newWorkspace(const std::string& hash) {
   const fs::path dir = fs::path(config_.workdir) / (hash + "-" + std::to_string(getpid()) + "-" + std::to_string(counter_.fetch_add(1)));
   fs::remove_all(dir);
   fs::create_directories(dir);
+  auto ws = std::make_shared<Workspace>();
+  ws->path = dir.string();
+  ws->keep = keep_;
   fs::permissions(config_.workdir, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
                                        fs::perms::others_read | fs::perms::others_exec);
-  return dir.string();
+  return ws;
 }
 
 Evaluator::Built Evaluator::build(const Variant& v) {
   Built b;
-  b.workspace = newWorkspace(v.hash);
+  b.dir = newWorkspace(v.hash);
+  b.workspace = b.dir->path;
   const fs::path ws(b.workspace);
   std::vector<std::string> objects;
   SandboxLimits limits;
@@ -411,12 +450,13 @@ std::vector<Evaluation> Evaluator::evaluateBatch(const std::vector<Patch>& patch
     if (plans[k].needsBuild) queue.push_back(k);
   }
   std::atomic<std::size_t> nextBuild{0};
+  std::atomic<bool> stop{false};  // an evaluation failed: build nothing more
   std::vector<std::promise<Built>> promises(patches.size());
   for (std::size_t k : queue) builds[k] = promises[k].get_future();
   std::vector<std::thread> builders;
   for (int w = 0; w < std::max(1, buildSlots); ++w) {
     builders.emplace_back([&] {
-      for (std::size_t q; (q = nextBuild++) < queue.size();) {
+      for (std::size_t q; !stop && (q = nextBuild++) < queue.size();) {
         const std::size_t k = queue[q];
         try {
           promises[k].set_value(build(plans[k].variant));
@@ -457,7 +497,6 @@ std::vector<Evaluation> Evaluator::evaluateBatch(const std::vector<Patch>& patch
         if (b.outcome != "ok") {
           e.outcome = b.outcome;
           e.detail = b.detail;
-          if (!keep_) fs::remove_all(b.workspace);
           continue;
         }
       } else {
@@ -483,7 +522,7 @@ std::vector<Evaluation> Evaluator::evaluateBatch(const std::vector<Patch>& patch
         }
         e.cases.push_back(r);
       }
-      if (!b.workspace.empty() && !keep_) fs::remove_all(b.workspace);
+      b.dir.reset();
       // Everything but compiling, linking and the timed runs: planning, cache look-ups, preparing
       // inputs, storing, cleaning up.
       e.otherSeconds = p.planSeconds + std::max(0.0, seconds(afterBuild) - runTotal);
@@ -494,6 +533,7 @@ std::vector<Evaluation> Evaluator::evaluateBatch(const std::vector<Patch>& patch
 
     } catch (...) {
       failure = std::current_exception();
+      stop = true;
     }
   }
   for (auto& t : builders) t.join();
@@ -521,7 +561,6 @@ void Evaluator::measureReference(const std::vector<std::string>& caseNames, int 
       db_.storeReferenceRun({c->name, "ok", "", metricsToJson(res.metrics), res.sandbox, res.runSeconds, res.load});
     }
   }
-  if (!keep_) fs::remove_all(b.workspace);
 }
 
 std::vector<PairedRuns> Evaluator::measurePairs(const Patch& patch, const std::vector<std::string>& caseNames,
@@ -532,40 +571,29 @@ std::vector<PairedRuns> Evaluator::measurePairs(const Patch& patch, const std::v
   if (ref.outcome != "ok") throw Error("the unmodified target does not build: " + ref.detail);
   const Built var = build(vv);
   if (var.outcome != "ok") {
-    if (!keep_) fs::remove_all(ref.workspace);
     throw Error("the variant " + vv.hash + " does not build: " + var.detail);
   }
   std::vector<PairedRuns> out;
-  std::exception_ptr failure;
-  try {
-    for (const TestCase* c : cases) {
-      PairedRuns pr;
-      pr.caseName = c->name;
-      for (int i = 0; i < pairs; ++i) {
-        for (int k = 0; k < 2; ++k) {
-          const bool isVariant = (k == 0) == (i % 2 == 1);  // R V, V R, R V, ...
-          const Built& b = isVariant ? var : ref;
-          const CaseResult r = runCase(b, *c, (fs::path(b.workspace) / ("ab-" + c->name)).string());
-          if (r.outcome != "ok") {
-            throw Error(std::string(isVariant ? "the variant " + vv.hash : std::string("the unmodified target")) +
-                        " fails on case '" + c->name + "' in A/B pair " + std::to_string(i + 1) + ": " + r.outcome + " " +
-                        r.detail);
-          }
-          db_.storeAbRun(vv.hash, i, isVariant ? "variant" : "reference",
-                         {c->name, "ok", "", metricsToJson(r.metrics), r.sandbox, r.runSeconds, r.load});
-          (isVariant ? pr.variant : pr.reference).push_back(r.metrics);
+  for (const TestCase* c : cases) {
+    PairedRuns pr;
+    pr.caseName = c->name;
+    for (int i = 0; i < pairs; ++i) {
+      for (int k = 0; k < 2; ++k) {
+        const bool isVariant = (k == 0) == (i % 2 == 1);  // R V, V R, R V, ...
+        const Built& b = isVariant ? var : ref;
+        const CaseResult r = runCase(b, *c, (fs::path(b.workspace) / ("ab-" + c->name)).string());
+        if (r.outcome != "ok") {
+          throw Error(std::string(isVariant ? "the variant " + vv.hash : std::string("the unmodified target")) +
+                      " fails on case '" + c->name + "' in A/B pair " + std::to_string(i + 1) + ": " + r.outcome + " " +
+                      r.detail);
         }
+        db_.storeAbRun(vv.hash, i, isVariant ? "variant" : "reference",
+                       {c->name, "ok", "", metricsToJson(r.metrics), r.sandbox, r.runSeconds, r.load});
+        (isVariant ? pr.variant : pr.reference).push_back(r.metrics);
       }
-      out.push_back(std::move(pr));
     }
-  } catch (...) {
-    failure = std::current_exception();
+    out.push_back(std::move(pr));
   }
-  if (!keep_) {
-    fs::remove_all(ref.workspace);
-    fs::remove_all(var.workspace);
-  }
-  if (failure) std::rethrow_exception(failure);
   return out;
 }
 
@@ -592,12 +620,10 @@ void Evaluator::renderPicture(const Patch& patch, const std::string& caseName, c
     if (match && name > fs::path(found).filename().string()) found = e.path().string();
   }
   if (found.empty()) {
-    if (!keep_) fs::remove_all(b.workspace);
     throw Error("case " + c->name + ": variant " + v.hash + " wrote no image matching '" + pattern + "' (" + r.outcome +
                 (r.detail.empty() ? "" : ": " + r.detail) + ")");
   }
   fs::copy_file(found, outPath, fs::copy_options::overwrite_existing);
-  if (!keep_) fs::remove_all(b.workspace);
 }
 
 CaseMetrics Evaluator::reference(const std::string& caseName) const {

@@ -1,7 +1,8 @@
 #include "kfgi/executor.h"
 
 #include <fcntl.h>
-#include <spawn.h>
+#include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,37 +17,45 @@
 #include "kfgi/error.h"
 #include "kfgi/eval.h"
 
-extern char** environ;
-
 namespace kfgi {
 
 namespace {
 
+// Runs argv with stdout captured. The child gets SIGTERM when the thread that started it ends
+// (this process killed, say), so that a worker, or GNU Parallel with its jobs, never outlives
+// the evaluator that waits for it.
 JobOutput runCapture(const std::vector<std::string>& argv, const std::string& stdinFile = "") {
   JobOutput r;
   int out[2];
-  if (pipe(out) != 0) return r;
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_adddup2(&fa, out[1], 1);
-  posix_spawn_file_actions_addclose(&fa, out[0]);
-  if (!stdinFile.empty()) posix_spawn_file_actions_addopen(&fa, 0, stdinFile.c_str(), O_RDONLY, 0);
+  if (pipe2(out, O_CLOEXEC) != 0) return r;
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
-  pid_t pid = -1;
-  const int rc = posix_spawnp(&pid, args[0], &fa, nullptr, args.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) _exit(127);
+    dup2(out[1], 1);
+    if (!stdinFile.empty()) {
+      const int in = open(stdinFile.c_str(), O_RDONLY);
+      if (in < 0) _exit(127);
+      dup2(in, 0);
+    }
+    execvp(args[0], args.data());
+    _exit(127);
+  }
   close(out[1]);
-  if (rc == 0) {
+  if (pid > 0) {
     char buf[65536];
     for (ssize_t n; (n = read(out[0], buf, sizeof buf)) > 0;) r.out.append(buf, static_cast<std::size_t>(n));
   }
   close(out[0]);
-  if (rc != 0) return r;
+  if (pid < 0) return r;
   int status = 0;
   waitpid(pid, &status, 0);
   r.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  if (r.exitCode == 127 && r.out.empty()) r.exitCode = -1;  // could not be started
   return r;
 }
 
@@ -147,6 +156,11 @@ std::unique_ptr<Executor> makeExecutor(const std::string& kind, int jobs, const 
   if (kind == "local") return std::make_unique<LocalExecutor>(jobs);
   if (kind == "parallel") return std::make_unique<ParallelExecutor>(jobs, sshLoginFile);
   throw Error("unknown executor '" + kind + "' (expected local or parallel)");
+}
+
+void workerEndsWithParent() {
+  prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (getppid() == 1) throw Error("the process that started this worker has ended");
 }
 
 std::vector<Evaluation> evaluateWithWorkers(Executor& executor, const WorkerCommand& w,

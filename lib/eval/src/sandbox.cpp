@@ -6,12 +6,14 @@
 #include <sched.h>
 #include <signal.h>
 #include <sys/mount.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/syscall.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -108,6 +110,23 @@ bool readAll(int fd, void* data, std::size_t n, int timeoutMs) {
   return true;
 }
 
+// The calling process dies with its parent: SIGKILL when the parent goes, and at once when it
+// has already gone (the parent was `expectedParent`; 0 skips that check, as in a new PID
+// namespace where the parent is outside and getppid() says 0).
+void dieWithParent(pid_t expectedParent) {
+  prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (expectedParent != 0 && getppid() != expectedParent) _exit(1);
+}
+
+// The init's own wall-clock limit: when the evaluator cannot enforce its timeout (it was
+// stopped, or is too busy), the init ends everything. With a PID namespace the init's exit
+// kills every process in it; without one, the monitor's process group goes.
+bool g_initHasNamespace = false;
+extern "C" void onInitDeadline(int) {
+  if (!g_initHasNamespace) kill(0, SIGKILL);
+  _exit(0);
+}
+
 }  // namespace
 
 SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::string& workdir,
@@ -129,6 +148,7 @@ SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::stri
     return result;
   }
   const auto start = std::chrono::steady_clock::now();
+  const pid_t evaluator = getpid();
   const pid_t monitor = fork();
   if (monitor < 0) {
     close(pipeFd[0]);
@@ -142,12 +162,23 @@ SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::stri
     // The monitor starts an init in new namespaces; the init runs the variant as its child and
     // reports its status. Killing the init kills everything the variant started. (The variant
     // itself is not PID 1: an init ignores signals such as SIGXFSZ that it has no handler for.)
+    // Nothing of the variant outlives the evaluator: the monitor dies with it, the init with
+    // the monitor, and the init's exit ends the whole PID namespace.
+    dieWithParent(evaluator);
     close(pipeFd[0]);
     close(flagFd[0]);
     setpgid(0, 0);
+    const pid_t monitorPid = getpid();
     const bool namespaces = root && unshare(CLONE_NEWNS | CLONE_NEWNET | CLONE_NEWPID) == 0;
     const pid_t init = fork();
     if (init == 0) {
+      dieWithParent(namespaces ? 0 : monitorPid);
+      g_initHasNamespace = namespaces;
+      struct sigaction deadline {};
+      deadline.sa_handler = onInitDeadline;
+      sigaction(SIGALRM, &deadline, nullptr);
+      // A little after the evaluator's own deadline, which normally comes first.
+      alarm(static_cast<unsigned>(std::ceil(limits.timeoutSeconds)) + 2);
       close(pipeFd[1]);
       char flags = 0;  // bit 0: namespaces, bit 1: read-only fs, bit 2: a user of its own
       if (namespaces) flags |= 1;
@@ -156,6 +187,7 @@ SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::stri
       // says which one through errPipe (closed by a successful execve).
       int errPipe[2] = {-1, -1};
       if (pipe2(errPipe, O_CLOEXEC) != 0) errPipe[0] = errPipe[1] = -1;
+      const pid_t initPid = getpid();
       const pid_t variant = fork();
       if (variant == 0) {
         if (errPipe[0] >= 0) close(errPipe[0]);
@@ -170,6 +202,8 @@ SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::stri
         setLimit(RLIMIT_CORE, 0);
         setLimit(RLIMIT_NPROC, static_cast<rlim_t>(limits.processes));
         if (root && (setgroups(0, nullptr) != 0 || setgid(uid) != 0 || setuid(uid) != 0)) fail("setuid");
+        // (After setuid, which clears the parent-death signal.)
+        dieWithParent(initPid);
         if (chdir(workdir.c_str()) != 0) fail("chdir to the workspace");
         const int in = open("/dev/null", O_RDONLY);
         const int out = open("stdout.txt", O_WRONLY | O_CREAT | O_TRUNC, 0644);

@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -92,7 +93,11 @@ class Evaluator {
   int cacheHits() const { return cacheHits_; }
 
  private:
+  // A workspace folder, removed (unless kept) when the last Built that holds it goes, whether
+  // the evaluation ends normally or by an exception.
+  struct Workspace;
   struct Built {
+    std::shared_ptr<Workspace> dir;
     std::string workspace, binary, outcome, detail;
     double compileSeconds = 0, linkSeconds = 0;
   };
@@ -102,7 +107,9 @@ class Evaluator {
   std::vector<const TestCase*> selectCases(const std::vector<std::string>& names) const;
   void prepare(const TestCase& c) const;
   double timeoutFor(const TestCase& c) const;
-  std::string newWorkspace(const std::string& hash);
+  std::shared_ptr<Workspace> newWorkspace(const std::string& hash);
+  // Removes the workspaces of evaluators that are no longer running (killed, say).
+  void removeAbandonedWorkspaces() const;
 
   const TargetConfig& config_;
   const Index& index_;

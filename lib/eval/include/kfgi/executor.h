@@ -40,6 +40,10 @@ struct WorkerCommand {
 // onePerPatch false: one job for the whole batch (its builds overlap, its timed runs do not);
 // true: one job per patch, so that GNU Parallel can spread them over machines. One Evaluation
 // per patch file, in order; throws when a job fails or returns the wrong number of lines.
+// Called first by a worker: it is killed when the process that started it ends (an executor,
+// GNU Parallel, a shell), and exits at once when that has already happened.
+void workerEndsWithParent();
+
 std::vector<Evaluation> evaluateWithWorkers(Executor& executor, const WorkerCommand& worker,
                                             const std::vector<std::string>& patchFiles, bool onePerPatch);
 
