@@ -139,8 +139,7 @@ int main(int argc, char** argv) {
     if (*random) {
       const Mutator mutator(index);
       Rng rng(seed);
-      Patch p;
-      for (int i = 0; i < edits; ++i) p = mutator.mutate(p, rng);
+      const Patch p = mutator.randomPatch(static_cast<std::size_t>(edits), rng);
       std::cout << printPatch(p, &index);
       return 0;
     }

@@ -107,6 +107,51 @@ TEST(Patch, DiffAppliedWithGitAndPatchGivesTheSameBytes) {
   EXPECT_GT(withSkips, 10);  // the conflict rule was exercised
 }
 
+// The diff is a shortest edit script: with context enough for one hunk, its ' '/'-' lines give
+// `before`, its ' '/'+' lines give `after`, and it changes N + M - 2 LCS lines (a textbook
+// dynamic programme on small random files over a few distinct lines, many repeated).
+TEST(Diff, ShortestEditScriptOnRandomFiles) {
+  Rng rng(11);
+  for (int trial = 0; trial < 400; ++trial) {
+    auto randomLines = [&](std::size_t n) {
+      std::vector<std::string> v;
+      for (std::size_t i = 0; i < n; ++i) {
+        std::string line(1, static_cast<char>('a' + rng.below(trial % 3 == 0 ? 2 : 6)));
+        v.push_back(line + '\n');
+      }
+      return v;
+    };
+    const auto a = randomLines(rng.below(40)), b = randomLines(rng.below(40));
+    std::string before, after;
+    for (const auto& l : a) before += l;
+    for (const auto& l : b) after += l;
+    const std::string diff = unifiedDiff("f", before, after, 1000);
+    std::vector<std::vector<int>> lcs(a.size() + 1, std::vector<int>(b.size() + 1, 0));
+    for (std::size_t i = a.size(); i-- > 0;) {
+      for (std::size_t j = b.size(); j-- > 0;) {
+        lcs[i][j] = a[i] == b[j] ? lcs[i + 1][j + 1] + 1 : std::max(lcs[i + 1][j], lcs[i][j + 1]);
+      }
+    }
+    std::istringstream in(diff);
+    std::string line, gotBefore, gotAfter;
+    std::size_t changed = 0;
+    while (std::getline(in, line)) {
+      if (line.rfind("---", 0) == 0 || line.rfind("+++", 0) == 0 || line.rfind("@@", 0) == 0) continue;
+      const std::string text = line.substr(1) + "\n";
+      if (line[0] != '+') gotBefore += text;
+      if (line[0] != '-') gotAfter += text;
+      changed += line[0] != ' ';
+    }
+    if (before == after) {
+      EXPECT_EQ(diff, "");
+      continue;
+    }
+    ASSERT_EQ(gotBefore, before) << diff;
+    ASSERT_EQ(gotAfter, after) << diff;
+    ASSERT_EQ(changed, a.size() + b.size() - 2 * static_cast<std::size_t>(lcs[0][0])) << diff;
+  }
+}
+
 TEST(Patch, InsertionTakesTheTargetsIndentationAndDeletionItsLine) {
   const Index& s = sample();
   Patch p;
@@ -226,6 +271,16 @@ TEST(Mutation, SeededAndRestorableAndOnlyValidEdits) {
   for (int i = 0; i < 50; ++i) {
     const Edit e = only.randomEdit(r);
     EXPECT_EQ(k.findFunction(k.findStatement(e.target)->functionId)->pipeline, "integration");
+  }
+}
+
+TEST(Mutation, RandomPatchIsRepeatedMutation) {
+  const Mutator mutator(kernels());
+  for (std::uint64_t seed : {1, 2, 3}) {
+    Rng a(seed), b(seed);
+    Patch repeated;
+    for (int i = 0; i < 300; ++i) repeated = mutator.mutate(repeated, a);
+    EXPECT_EQ(printPatch(mutator.randomPatch(300, b)), printPatch(repeated));
   }
 }
 

@@ -1,6 +1,8 @@
-// Unified diffs by Myers' O((N+M)D) algorithm on lines.
+// Unified diffs by Myers' O((N+M)D) algorithm on lines, in linear space.
 #include <algorithm>
 #include <string>
+#include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "kfgi/patch.h"
@@ -9,13 +11,14 @@ namespace kfgi {
 
 namespace {
 
-std::vector<std::string> splitLines(const std::string& text) {
-  std::vector<std::string> lines;
+// Views into `text`, which must outlive them.
+std::vector<std::string_view> splitLines(const std::string& text) {
+  std::vector<std::string_view> lines;
   std::size_t start = 0;
   while (start < text.size()) {
     const std::size_t nl = text.find('\n', start);
     const std::size_t end = nl == std::string::npos ? text.size() : nl + 1;
-    lines.push_back(text.substr(start, end - start));
+    lines.push_back(std::string_view(text).substr(start, end - start));
     start = end;
   }
   return lines;
@@ -23,44 +26,109 @@ std::vector<std::string> splitLines(const std::string& text) {
 
 enum class Op { Equal, Delete, Insert };
 
-// The shortest edit script from a to b, as one op per line.
-std::vector<Op> shortestEditScript(const std::vector<std::string>& a, const std::vector<std::string>& b) {
-  const int n = static_cast<int>(a.size()), m = static_cast<int>(b.size()), max = n + m;
-  std::vector<int> v(2 * max + 2, 0);
-  std::vector<std::vector<int>> trace;
-  int dFound = -1;
-  for (int d = 0; d <= max && dFound < 0; ++d) {
-    trace.push_back(v);
-    for (int k = -d; k <= d; k += 2) {
-      int x = (k == -d || (k != d && v[k - 1 + max] < v[k + 1 + max])) ? v[k + 1 + max] : v[k - 1 + max] + 1;
-      int y = x - k;
-      while (x < n && y < m && a[x] == b[y]) ++x, ++y;
-      v[k + max] = x;
-      if (x >= n && y >= m) {
-        dFound = d;
-        break;
+// A shortest edit script in linear space: Myers' middle snake (the bisection of his 1986 paper,
+// section 4b), divide and conquer, with common prefixes and suffixes stripped at every level.
+// Lines are compared as integers (equal lines, equal ids).
+class EditScript {
+ public:
+  EditScript(std::vector<int> a, std::vector<int> b) : a_(std::move(a)), b_(std::move(b)) {
+    ops_.reserve(a_.size() + b_.size());
+    diff(0, static_cast<int>(a_.size()), 0, static_cast<int>(b_.size()));
+  }
+  std::vector<Op> take() { return std::move(ops_); }
+
+ private:
+  void emit(Op op, int count) { ops_.insert(ops_.end(), static_cast<std::size_t>(count), op); }
+
+  void diff(int aLo, int aHi, int bLo, int bHi) {
+    int prefix = 0, suffix = 0;
+    while (aLo < aHi && bLo < bHi && a_[aLo] == b_[bLo]) ++aLo, ++bLo, ++prefix;
+    while (aLo < aHi && bLo < bHi && a_[aHi - 1] == b_[bHi - 1]) --aHi, --bHi, ++suffix;
+    emit(Op::Equal, prefix);
+    if (aLo == aHi) {
+      emit(Op::Insert, bHi - bLo);
+    } else if (bLo == bHi) {
+      emit(Op::Delete, aHi - aLo);
+    } else {
+      const auto [x, y] = middle(aLo, aHi, bLo, bHi);
+      if ((x == aLo && y == bLo) || (x == aHi && y == bHi)) {  // (cannot happen; never loop)
+        emit(Op::Delete, aHi - aLo);
+        emit(Op::Insert, bHi - bLo);
+      } else {
+        diff(aLo, x, bLo, y);
+        diff(x, aHi, y, bHi);
       }
     }
+    emit(Op::Equal, suffix);
   }
-  std::vector<Op> ops;
-  int x = n, y = m;
-  for (int d = dFound; d > 0; --d) {
-    const std::vector<int>& vd = trace[d];
-    const int k = x - y;
-    const bool down = k == -d || (k != d && vd[k - 1 + max] < vd[k + 1 + max]);
-    const int prevK = down ? k + 1 : k - 1;
-    const int prevX = vd[prevK + max], prevY = prevX - prevK;
-    while (x > prevX && y > prevY) ops.push_back(Op::Equal), --x, --y;
-    ops.push_back(down ? Op::Insert : Op::Delete);
-    x = prevX;
-    y = prevY;
+
+  // A point (x, y) on a shortest path from (aLo, bLo) to (aHi, bHi): where a forward and a
+  // reverse furthest-reaching path first overlap. O(n + m) memory, freed before recursing.
+  std::pair<int, int> middle(int aLo, int aHi, int bLo, int bHi) const {
+    const int n = aHi - aLo, m = bHi - bLo, maxD = (n + m + 1) / 2, offset = maxD + 1;
+    std::vector<int> fwd(2 * static_cast<std::size_t>(maxD) + 3, -1), rev(fwd.size(), -1);
+    fwd[offset + 1] = 0;
+    rev[offset + 1] = 0;
+    const int delta = n - m;
+    const bool oddDelta = delta % 2 != 0;
+    // Diagonals that left the grid are not extended again.
+    int fStart = 0, fEnd = 0, rStart = 0, rEnd = 0;
+    const auto size = static_cast<int>(fwd.size());
+    for (int d = 0; d < maxD + 1; ++d) {
+      for (int k = -d + fStart; k <= d - fEnd; k += 2) {
+        const int i = offset + k;
+        int x = (k == -d || (k != d && fwd[i - 1] < fwd[i + 1])) ? fwd[i + 1] : fwd[i - 1] + 1;
+        int y = x - k;
+        while (x < n && y < m && a_[aLo + x] == b_[bLo + y]) ++x, ++y;
+        fwd[i] = x;
+        if (x > n) {
+          fEnd += 2;
+        } else if (y > m) {
+          fStart += 2;
+        } else if (oddDelta) {
+          const int j = offset + delta - k;
+          if (j >= 0 && j < size && rev[j] != -1 && x >= n - rev[j]) return {aLo + x, bLo + y};
+        }
+      }
+      for (int k = -d + rStart; k <= d - rEnd; k += 2) {
+        const int i = offset + k;
+        int x = (k == -d || (k != d && rev[i - 1] < rev[i + 1])) ? rev[i + 1] : rev[i - 1] + 1;
+        int y = x - k;
+        while (x < n && y < m && a_[aHi - 1 - x] == b_[bHi - 1 - y]) ++x, ++y;
+        rev[i] = x;
+        if (x > n) {
+          rEnd += 2;
+        } else if (y > m) {
+          rStart += 2;
+        } else if (!oddDelta) {
+          const int j = offset + delta - k;
+          if (j >= 0 && j < size && fwd[j] != -1) {
+            const int fx = fwd[j], fy = fx - (j - offset);
+            if (fx >= n - x) return {aLo + fx, bLo + fy};
+          }
+        }
+      }
+    }
+    return {aLo, bLo};  // (no overlap: not reached for a valid input)
   }
-  while (x > 0 && y > 0) ops.push_back(Op::Equal), --x, --y;
-  std::reverse(ops.begin(), ops.end());
-  return ops;
+
+  std::vector<int> a_, b_;
+  std::vector<Op> ops_;
+};
+
+std::vector<Op> shortestEditScript(const std::vector<std::string_view>& a, const std::vector<std::string_view>& b) {
+  std::unordered_map<std::string_view, int> ids;
+  auto intern = [&](const std::vector<std::string_view>& lines) {
+    std::vector<int> out;
+    out.reserve(lines.size());
+    for (const auto& l : lines) out.push_back(ids.emplace(l, static_cast<int>(ids.size())).first->second);
+    return out;
+  };
+  std::vector<int> ia = intern(a), ib = intern(b);
+  return EditScript(std::move(ia), std::move(ib)).take();
 }
 
-void appendLine(std::string& out, char mark, const std::string& line) {
+void appendLine(std::string& out, char mark, std::string_view line) {
   out += mark;
   out += line;
   if (line.empty() || line.back() != '\n') out += "\n\\ No newline at end of file\n";

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <set>
 #include <sstream>
 #include <tuple>
 
@@ -116,6 +117,25 @@ Patch Mutator::mutate(const Patch& parent, Rng& rng) const {
   }
   for (Edit& e : child.edits) e.line = 0;
   return child;
+}
+
+Patch Mutator::randomPatch(std::size_t edits, Rng& rng) const {
+  Patch p;
+  std::set<std::tuple<int, unsigned, std::string>> declared;
+  for (std::size_t i = 0; i < edits; ++i) {
+    for (int attempt = 0;; ++attempt) {
+      const Edit e = randomEdit(rng);
+      const auto mine = declaredInto(index_, e);
+      if (std::none_of(mine.begin(), mine.end(), [&](const auto& d) { return declared.count(d) > 0; })) {
+        declared.insert(mine.begin(), mine.end());
+        p.edits.push_back(e);
+        p.edits.back().line = 0;
+        break;
+      }
+      if (attempt == 10000) throw Error("no random edit fits beside the patch's " + std::to_string(i) + " edits");
+    }
+  }
+  return p;
 }
 
 Patch Mutator::crossover(const Patch& a, const Patch& b) const {

@@ -100,6 +100,9 @@ class Mutator {
   // parent + one random edit that brings no name into a scope where another of parent's edits
   // brings it too (each would fit alone; together they redeclare it).
   Patch mutate(const Patch& parent, Rng& rng) const;
+  // `edits` mutations of the empty patch, in linear time: the patch mutate would give applied
+  // `edits` times, from the same generator state.
+  Patch randomPatch(std::size_t edits, Rng& rng) const;
   // a's edits then b's, less b's edits that would redeclare a name one of the kept edits brings
   // into the same scope.
   Patch crossover(const Patch& a, const Patch& b) const;
