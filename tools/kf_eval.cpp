@@ -43,10 +43,10 @@ int main(int argc, char** argv) {
   app.add_option("--db", dbPath, "mutation database (default: mutation-db/<target>.sqlite)");
   app.add_option("--patch", patchPaths, "patch file to evaluate (repeatable: a batch)");
   app.add_flag("--reference", reference, "measure the unmodified target (evaluation.reference_repeats times)");
-  app.add_option("--repeats", repeats, "reference runs per case (default: the config's)");
+  app.add_option("--repeats", repeats, "reference runs per case (default: the config's)")->check(CLI::Range(1, 100000));
   app.add_option("--case", cases, "only this case (repeatable)");
   app.add_option("--executor", executor, "local or parallel (GNU Parallel)")->check(CLI::IsMember({"local", "parallel"}));
-  app.add_option("--jobs", jobs, "concurrent jobs (default: cores)");
+  app.add_option("--jobs", jobs, "concurrent jobs (default: cores)")->check(CLI::Range(1, 4096));
   app.add_option("--sshloginfile", sshLoginFile, "GNU Parallel's --sshloginfile, for many machines");
   app.add_flag("--keep", keep, "keep the variant's workspace");
   app.add_flag("--worker", worker, "evaluate in this process and print the evaluation JSON (what executors run)");

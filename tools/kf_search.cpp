@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -29,7 +30,12 @@ namespace {
 double parseDuration(const std::string& text) {
   if (text.empty()) return 0;
   std::size_t used = 0;
-  const double v = std::stod(text, &used);
+  double v = -1;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+  }
+  if (!(v > 0) || !std::isfinite(v)) throw Error("--time-limit '" + text + "': use a positive number with s, m or h");
   const std::string unit = text.substr(used);
   if (unit.empty() || unit == "s") return v;
   if (unit == "m") return v * 60;
@@ -120,16 +126,19 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "random seed (default: the config's)");
   app.add_option("--run", runDir, "run folder (default: runs/<method>-<time>)");
   app.add_option("--resume", resumeDir, "continue the run in this folder");
-  app.add_option("--generations", generations, "generations");
-  app.add_option("--population", population, "population size");
-  app.add_option("--budget", budget, "stop after this many evaluations (cache hits excluded)");
+  app.add_option("--generations", generations, "generations")->check(CLI::Range(1, 10000000));
+  app.add_option("--population", population, "population size")->check(CLI::Range(2, 100000));
+  app.add_option("--budget", budget, "stop after this many evaluations (cache hits excluded)")
+      ->check(CLI::Range(1L, 1000000000000L));
   app.add_option("--time-limit", timeLimit, "stop after this long, e.g. 8h, 30m, 90s");
-  app.add_option("--build-slots", buildSlots, "cores that build ahead while one core times the runs");
+  app.add_option("--build-slots", buildSlots, "cores that build ahead while one core times the runs")
+      ->check(CLI::Range(1, 1024));
   app.add_option("--executor", executor,
                  "local: this process builds ahead and times the runs one at a time; parallel: GNU Parallel runs "
                  "one kf-eval worker per variant (--jobs at once, on the machines of --sshloginfile)")
       ->check(CLI::IsMember({"local", "parallel"}));
-  app.add_option("--jobs", jobs, "parallel: workers at once on each machine (default: its cores)");
+  app.add_option("--jobs", jobs, "parallel: workers at once on each machine (default: its cores)")
+      ->check(CLI::Range(1, 4096));
   app.add_option("--sshloginfile", sshLoginFile, "parallel: GNU Parallel's --sshloginfile (the database and the "
                                                  "target's paths must be the same on every machine)");
   try {
@@ -159,12 +168,12 @@ int main(int argc, char** argv) {
       settings = sc.settings;
       targetPath = sc.targetConfig;
       settings.method = novelty ? "novelty" : objective ? "objective" : "random";
-      if (seed) settings.seed = seed;
-      if (generations) settings.generations = generations;
-      if (population) settings.population = population;
-      if (budget) settings.budget = budget;
+      if (app.count("--seed")) settings.seed = seed;
+      if (app.count("--generations")) settings.generations = generations;
+      if (app.count("--population")) settings.population = population;
+      if (app.count("--budget")) settings.budget = budget;
       if (!timeLimit.empty()) settings.timeLimitSeconds = parseDuration(timeLimit);
-      if (buildSlots) settings.buildSlots = buildSlots;
+      if (app.count("--build-slots")) settings.buildSlots = buildSlots;
     }
     const TargetConfig cfg = loadTargetConfig(targetPath);
     if (dbPath.empty()) dbPath = (fs::path(cfg.root) / "mutation-db" / (cfg.name + ".sqlite")).string();
@@ -209,6 +218,10 @@ int main(int argc, char** argv) {
     if (runId) {
       search.resume(runId);
     } else {
+      // Everything that can refuse the run before anything of it exists: its settings, the
+      // folder, the reference (built and timed now if the database has none).
+      checkSettings(settings, cfg, configPath);
+      evaluator.ensureReference(settings.trainCases.empty() ? casesWithRole(cfg, "train") : settings.trainCases);
       if (runDir.empty()) {
         char stamp[32];
         const std::time_t now = std::time(nullptr);
@@ -216,12 +229,21 @@ int main(int argc, char** argv) {
         runDir = (fs::path(cfg.root) / "runs" / (settings.method + "-" + stamp)).string();
       }
       if (fs::exists(runDir) && !fs::is_empty(runDir)) throw Error(runDir + ": run folder exists and is not empty");
+      const bool made = !fs::exists(runDir);
       fs::create_directories(runDir);
-      lockRunFolder(runDir);
-      // run.json first: from here on the run can be resumed, whenever it is killed.
-      runId = search.create(settings, fs::absolute(runDir).string());
-      writeText(fs::path(runDir) / "run.json", json{{"run_id", runId}, {"db", fs::absolute(dbPath).string()},
-                                                    {"target_config", fs::absolute(targetPath).string()}}.dump(2) + "\n");
+      try {
+        lockRunFolder(runDir);
+        // run.json first: from here on the run can be resumed, whenever it is killed.
+        runId = search.create(settings, fs::absolute(runDir).string());
+        writeText(fs::path(runDir) / "run.json", json{{"run_id", runId}, {"db", fs::absolute(dbPath).string()},
+                                                      {"target_config", fs::absolute(targetPath).string()}}.dump(2) + "\n");
+      } catch (...) {
+        // Nothing half-made is left: not the folder, not the run's row.
+        if (runId) db.deleteRun(runId);
+        std::error_code ec;
+        if (made) fs::remove_all(runDir, ec);
+        throw;
+      }
       writeText(fs::path(runDir) / "settings.json", json::parse(settingsToJson(search.settings())).dump(2) + "\n");
       fs::copy_file(targetPath, fs::path(runDir) / "target.yaml", fs::copy_options::overwrite_existing);
       search.resume(runId);

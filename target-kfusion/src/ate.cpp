@@ -32,6 +32,7 @@ std::vector<StampedPose> readTumTrajectory(const std::string& path) {
         std::size_t used = 0;
         v.push_back(std::stod(tok, &used));
         if (used != tok.size() && tok.substr(used) != "\r") throw std::invalid_argument(tok);
+        if (!std::isfinite(v.back())) throw std::invalid_argument(tok);
       } catch (const std::exception&) {
         throw std::runtime_error(path + ":" + std::to_string(lineNo) + ": not a number: '" + tok +
                                  "'");
@@ -47,6 +48,7 @@ std::vector<StampedPose> readTumTrajectory(const std::string& path) {
     if (v.size() == 8) p.q = {v[4], v[5], v[6], v[7]};
     byStamp[p.stamp] = p;
   }
+  if (byStamp.empty()) throw std::runtime_error(path + ": no poses (an empty trajectory file)");
   std::vector<StampedPose> out;
   out.reserve(byStamp.size());
   for (auto& [stamp, pose] : byStamp) out.push_back(pose);

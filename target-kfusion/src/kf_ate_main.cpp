@@ -1,5 +1,6 @@
 // kf-ate: absolute trajectory error of any two TUM-format trajectories, as TUM's evaluate_ate.py.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
@@ -20,9 +21,18 @@ int main(int argc, char** argv) {
   app.add_option("--offset", offset, "time offset added to the estimate's stamps (s)")
       ->capture_default_str();
   app.add_option("--scale", scale, "scaling factor applied to the estimate")->capture_default_str();
+  auto finite = [&](const char* name, double v, bool positive) {
+    if (!std::isfinite(v) || (positive && !(v > 0))) {
+      throw CLI::ValidationError(name, std::to_string(v) + ": must be a finite number" +
+                                           (positive ? std::string(" above 0") : std::string()));
+    }
+  };
   app.add_flag("--json", json, "print the result as one JSON object");
   try {
     app.parse(argc, argv);
+    finite("--max-diff", maxDiff, true);
+    finite("--offset", offset, false);
+    finite("--scale", scale, true);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
@@ -33,6 +43,7 @@ int main(int argc, char** argv) {
     const auto gt = kfusion::readTumTrajectory(gtPath);
     const auto est = kfusion::readTumTrajectory(estPath);
     const auto r = kfusion::absoluteTrajectoryError(gt, est, offset, maxDiff, scale);
+    if (!std::isfinite(r.rmse)) throw std::runtime_error("the error is not finite (degenerate trajectories)");
     if (json) {
       std::printf(
           "{\"compared_pose_pairs\": %zu, \"rmse\": %.9g, \"mean\": %.9g, \"median\": %.9g, "

@@ -33,9 +33,9 @@ std::vector<double> parseList(const std::string& text, const std::string& option
     try {
       std::size_t used = 0;
       v.push_back(std::stod(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
+      if (used != item.size() || !std::isfinite(v.back())) throw std::invalid_argument(item);
     } catch (const std::exception&) {
-      throw CLI::ValidationError(option, "'" + text + "' is not a comma-separated list of numbers");
+      throw CLI::ValidationError(option, "'" + text + "' is not a comma-separated list of finite numbers");
     }
   }
   if (v.size() < minN || v.size() > maxN) {
@@ -194,7 +194,10 @@ int main(int argc, char** argv) {
     if (!o.icp.empty()) cfg.icpThreshold = parseList(o.icp, "-l", 1, 1)[0];
     if (!o.pyramid.empty()) {
       cfg.pyramid.clear();
-      for (double x : parseList(o.pyramid, "-y", 1, 6)) cfg.pyramid.push_back(static_cast<int>(x));
+      for (double x : parseList(o.pyramid, "-y", 1, 6)) {
+        if (x != std::floor(x) || x < 0 || x > 1000) throw CLI::ValidationError("-y", "iterations per level must be whole numbers from 0 to 1000");
+        cfg.pyramid.push_back(static_cast<int>(x));
+      }
     }
     uintOpt(o.integrationRate, "-r", cfg.integrationRate);
     uintOpt(o.trackingRate, "-t", cfg.trackingRate);
@@ -205,6 +208,22 @@ int main(int argc, char** argv) {
     }
     if (!o.renderFrames.empty()) {
       for (double f : parseList(o.renderFrames, "--render-frames", 1, 100000)) renderSet.insert(static_cast<long>(f));
+    }
+    // Values no run can use, whichever of the command line and camera.yaml gave them.
+    auto refuse = [](const std::string& option, const std::string& why) { throw CLI::ValidationError(option, why); };
+    if (!(cfg.volumeSize.x > 0 && cfg.volumeSize.y > 0 && cfg.volumeSize.z > 0)) {
+      refuse("-s (or kfusion.volume_size)", "the volume size must be above 0");
+    }
+    if (!(cfg.mu > 0)) refuse("-m", "mu must be above 0");
+    if (!(cfg.icpThreshold >= 0)) refuse("-l", "the ICP threshold must be 0 or more");
+    bool anyIteration = false;
+    for (int it : cfg.pyramid) {
+      if (it < 0 || it > 1000) refuse("-y", "iterations per level must be whole numbers from 0 to 1000");
+      anyIteration = anyIteration || it > 0;
+    }
+    if (!anyIteration) refuse("-y", "at least one pyramid level needs an iteration (tracking would never run)");
+    if (!(cfg.camera.x > 0) || cfg.camera.y == 0) {
+      refuse("-k (or fx, fy in camera.yaml)", "fx must be above 0 and fy other than 0");
     }
     cfg.inputSize = {seq->width(), seq->height()};
     gtPath = o.groundTruth.empty() ? seq->groundTruthBeside() : o.groundTruth;

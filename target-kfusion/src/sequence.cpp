@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -20,27 +21,51 @@ CameraFile readCameraFile(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(path + ": not valid YAML: " + e.what());
   }
-  auto number = [&](const YAML::Node& n, const char* key) -> std::optional<double> {
-    if (!n || !n[key]) return std::nullopt;
+  if (root && !root.IsNull() && !root.IsMap()) throw std::runtime_error(path + ": must be a mapping of camera settings");
+  if (root.IsMap()) {
+    std::set<std::string> seen;
+    for (const auto& kv : root) {
+      const std::string key = kv.first.as<std::string>();
+      if (!seen.insert(key).second) throw std::runtime_error(path + ": key '" + key + "' is given twice");
+    }
+  }
+  // which: 0 any finite number, 1 above 0, 2 not 0.
+  auto value = [&](const YAML::Node& node, const std::string& key, int which) {
+    double v = 0;
     try {
-      return n[key].as<double>();
+      v = node.as<double>();
     } catch (const YAML::Exception&) {
       throw std::runtime_error(path + ": '" + key + "' must be a number");
     }
+    if (!std::isfinite(v) || (which == 1 && !(v > 0)) || (which == 2 && v == 0)) {
+      throw std::runtime_error(path + ": '" + key + "' is " + node.as<std::string>() + "; it must be a finite number" +
+                               (which == 1 ? " above 0" : which == 2 ? " other than 0" : ""));
+    }
+    return v;
   };
-  c.fx = number(root, "fx");
-  c.fy = number(root, "fy");
+  auto number = [&](const YAML::Node& n, const char* key, int which = 0) -> std::optional<double> {
+    if (!n || !n.IsMap() || !n[key]) return std::nullopt;
+    return value(n[key], key, which);
+  };
+  c.fx = number(root, "fx", 1);
+  c.fy = number(root, "fy", 2);  // real ICL-NUIM: negative
   c.cx = number(root, "cx");
   c.cy = number(root, "cy");
-  c.depthScale = number(root, "depth_scale");
+  c.depthScale = number(root, "depth_scale", 1);
+  for (const char* key : {"width", "height"}) {
+    const auto v = number(root, key, 1);
+    if (v && *v != std::floor(*v)) throw std::runtime_error(path + ": '" + key + "' must be a whole number of pixels");
+  }
   if (root["sequence"]) c.sequence = root["sequence"].as<std::string>();
   if (const YAML::Node k = root["kfusion"]) {
-    c.volumeSize = number(k, "volume_size");
+    c.volumeSize = number(k, "volume_size", 1);
     if (const YAML::Node p = k["initial_pose_factor"]) {
       if (!p.IsSequence() || p.size() != 3) {
         throw std::runtime_error(path + ": 'kfusion.initial_pose_factor' must be a list of 3 numbers");
       }
-      c.initialPoseFactor = std::array<double, 3>{p[0].as<double>(), p[1].as<double>(), p[2].as<double>()};
+      std::array<double, 3> f{};
+      for (std::size_t i = 0; i < 3; ++i) f[i] = value(p[i], "kfusion.initial_pose_factor", 0);
+      c.initialPoseFactor = f;
     }
   }
   return c;

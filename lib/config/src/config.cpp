@@ -16,19 +16,12 @@ namespace {
 
 void onlyKeys(const YAML::Node& node, const std::string& where, const std::set<std::string>& allowed,
               const std::string& file) {
-  if (!node.IsMap()) throw Error(file + ": '" + where + "' must be a mapping");
-  for (const auto& kv : node) {
-    const std::string key = kv.first.as<std::string>();
-    if (!allowed.count(key)) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      throw Error(file + ": unknown key '" + (where.empty() ? "" : where + ".") + key + "' (expected one of: " + list + ")");
-    }
-  }
+  checkKeys(node, where, allowed, file);
 }
 
 std::string str(const YAML::Node& n, const std::string& key, const std::string& file) {
-  if (!n || !n.IsScalar()) throw Error(file + ": '" + key + "' must be a string");
+  if (!n) throw Error(file + ": missing '" + key + "' (a string)");
+  if (!n.IsScalar()) throw Error(file + ": '" + key + "' must be a string");
   return n.as<std::string>();
 }
 
@@ -48,6 +41,22 @@ double number(const YAML::Node& n, const std::string& key, const std::string& fi
 }
 
 }  // namespace
+
+void checkKeys(const YAML::Node& node, const std::string& where, const std::set<std::string>& allowed,
+               const std::string& file) {
+  std::string list;
+  for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+  const std::string what = where.empty() ? std::string("the file") : "'" + where + "'";
+  if (!node || node.IsNull()) throw Error(file + ": " + what + " is empty; expected a mapping with the keys " + list);
+  if (!node.IsMap()) throw Error(file + ": " + what + " must be a mapping (keys: " + list + ")");
+  std::set<std::string> seen;
+  for (const auto& kv : node) {
+    const std::string key = kv.first.as<std::string>();
+    const std::string full = (where.empty() ? "" : where + ".") + key;
+    if (!allowed.count(key)) throw Error(file + ": unknown key '" + full + "' (expected one of: " + list + ")");
+    if (!seen.insert(key).second) throw Error(file + ": key '" + full + "' is given twice");
+  }
+}
 
 std::string expand(const std::string& text, const std::map<std::string, std::string>& vars) {
   std::string out;

@@ -13,11 +13,17 @@ namespace kfgi {
 
 namespace {
 
+// Errors name the database file (as SQLite opened it).
+std::string fileOf(sqlite3* db) {
+  const char* f = sqlite3_db_filename(db, "main");
+  return f && *f ? std::string(f) : std::string("database");
+}
+
 class Stmt {
  public:
   Stmt(sqlite3* db, const char* sql) : db_(db) {
     if (sqlite3_prepare_v2(db, sql, -1, &s_, nullptr) != SQLITE_OK) {
-      throw Error(std::string("database: cannot prepare '") + sql + "': " + sqlite3_errmsg(db));
+      throw Error(fileOf(db) + ": cannot prepare '" + sql + "': " + sqlite3_errmsg(db));
     }
   }
   ~Stmt() { sqlite3_finalize(s_); }
@@ -47,7 +53,7 @@ class Stmt {
     const int rc = sqlite3_step(s_);
     if (rc == SQLITE_ROW) return true;
     if (rc == SQLITE_DONE) return false;
-    throw Error(std::string("database: ") + sqlite3_errmsg(db_));
+    throw Error(fileOf(db_) + ": " + sqlite3_errmsg(db_));
   }
   void run() {
     step();
@@ -121,6 +127,8 @@ MutationDb MutationDb::open(const std::string& path, bool create) {
     if (version == 0 && objects > 0) {
       throw Error(path + ": not a kfgi mutation database (it has tables but no kfgi schema version)");
     }
+    // Only a command that creates databases (kf-index) installs the schema into an empty file.
+    if (version == 0 && !create) throw Error(path + ": an empty file, not a kfgi mutation database (kf-index creates one)");
     if (version > latestSchemaVersion()) {
       throw Error(path + ": schema version " + std::to_string(version) +
                   " is newer than this kfgi (" + std::to_string(latestSchemaVersion()) + ")");
@@ -291,6 +299,14 @@ int MutationDb::createRun(const std::string& method, std::uint64_t seed, const s
   Stmt s(db_, "INSERT INTO runs(method, seed, settings, folder, started_at) VALUES (?, ?, ?, ?, datetime('now'))");
   s.bind(1, method).bind(2, static_cast<long long>(seed)).bind(3, settingsJson).bind(4, folder).run();
   return static_cast<int>(sqlite3_last_insert_rowid(db_));
+}
+
+void MutationDb::deleteRun(int id) {
+  Stmt n(db_, "SELECT count(*) FROM generations WHERE run_id = ?");
+  n.bind(1, id);
+  if (n.step() && n.i64(0) > 0) throw Error(path_ + ": run " + std::to_string(id) + " has generations; it is kept");
+  Stmt s(db_, "DELETE FROM runs WHERE id = ?");
+  s.bind(1, id).run();
 }
 
 MutationDb::RunRecord MutationDb::loadRun(int id) const {

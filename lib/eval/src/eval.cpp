@@ -287,8 +287,12 @@ std::shared_ptr<Evaluator::Workspace> Evaluator::newWorkspace(const std::string&
   auto ws = std::make_shared<Workspace>();
   ws->path = dir.string();
   ws->keep = keep_;
-  fs::permissions(config_.workdir, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
-                                       fs::perms::others_read | fs::perms::others_exec);
+  // As root, variants run as users of their own, who must reach their workspace through the
+  // workdir. Without root they run as this user: the workdir's mode is not ours to change.
+  if (geteuid() == 0) {
+    fs::permissions(config_.workdir, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
+                                         fs::perms::others_read | fs::perms::others_exec);
+  }
   return ws;
 }
 

@@ -74,6 +74,26 @@ std::string printPatch(const Patch& patch, const Index* index) {
   return out.str();
 }
 
+namespace {
+// A word of the patch as an error message shows it: printable ASCII as it is, other bytes as
+// \xNN, and at most 40 of them (a binary file is not echoed to the terminal).
+std::string shown(const std::string& word) {
+  std::string out;
+  for (std::size_t i = 0; i < word.size() && i < 40; ++i) {
+    const auto c = static_cast<unsigned char>(word[i]);
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      static const char* hex = "0123456789abcdef";
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    }
+  }
+  return word.size() > 40 ? out + "..." : out;
+}
+}  // namespace
+
 Patch parsePatch(const std::string& text, const std::string& origin) {
   Patch p;
   std::istringstream in(text);
@@ -104,10 +124,10 @@ Patch parsePatch(const std::string& text, const std::string& origin) {
       e.target = w[1];
       e.ingredient = w[3];
     } else {
-      throw Error(at + "unknown edit '" + w[0] + "' (expected delete, insert or replace)");
+      throw Error(at + "unknown edit '" + shown(w[0]) + "' (expected delete, insert or replace)");
     }
     for (const std::string* id : {&e.target, &e.ingredient}) {
-      if (!id->empty() && !isId(*id)) throw Error(at + "'" + *id + "' is not a statement id");
+      if (!id->empty() && !isId(*id)) throw Error(at + "'" + shown(*id) + "' is not a statement id");
     }
     p.edits.push_back(e);
   }

@@ -131,10 +131,7 @@ int Search::start(const SearchSettings& settings, const std::string& folder) {
 }
 
 int Search::create(const SearchSettings& settings, const std::string& folder) {
-  if (settings.method != "novelty" && settings.method != "objective" && settings.method != "random") {
-    throw Error("unknown search method '" + settings.method + "' (novelty, objective or random)");
-  }
-  if (settings.population < 2) throw Error("the population needs at least 2 individuals");
+  checkSettings(settings, config_, "search settings");
   settings_ = settings;
   if (settings_.trainCases.empty()) settings_.trainCases = casesWithRole(config_, "train");
   if (settings_.trainCases.empty()) throw Error(config_.path + ": no case has role train");

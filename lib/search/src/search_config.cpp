@@ -1,7 +1,9 @@
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <set>
+#include <sstream>
 
 #include "kfgi/error.h"
 #include "kfgi/search.h"
@@ -12,21 +14,56 @@ namespace kfgi {
 
 namespace {
 void onlyKeys(const YAML::Node& n, const std::string& where, const std::set<std::string>& allowed, const std::string& file) {
-  if (!n.IsMap()) throw Error(file + ": '" + where + "' must be a mapping");
-  for (const auto& kv : n) {
-    const auto key = kv.first.as<std::string>();
-    if (!allowed.count(key)) throw Error(file + ": unknown key '" + (where.empty() ? "" : where + ".") + key + "'");
-  }
+  checkKeys(n, where, allowed, file);
 }
 template <class T>
 T get(const YAML::Node& n, const std::string& key, const std::string& file) {
   try {
     return n.as<T>();
   } catch (const YAML::Exception&) {
-    throw Error(file + ": '" + key + "' has the wrong type");
+    throw Error(file + ": '" + key + "' has the wrong type (" + (n.IsScalar() ? "'" + n.as<std::string>() + "'" : std::string("not a single value")) + ")");
   }
 }
 }  // namespace
+
+void checkSettings(const SearchSettings& s, const TargetConfig& target, const std::string& where) {
+  auto refuse = [&](const std::string& what) { throw Error(where + ": " + what); };
+  auto range = [&](const char* name, double v, double lo, double hi) {
+    if (!(v >= lo && v <= hi)) {
+      std::ostringstream m;
+      m << "'" << name << "' is " << v << "; it must be from " << lo << " to " << hi;
+      refuse(m.str());
+    }
+  };
+  if (s.method != "novelty" && s.method != "objective" && s.method != "random") {
+    refuse("unknown search method '" + s.method + "' (novelty, objective or random)");
+  }
+  range("population", s.population, 2, 100000);
+  range("generations", s.generations, 1, 10000000);
+  range("budget", static_cast<double>(s.budget), 0, 1e12);
+  range("time_limit_s", s.timeLimitSeconds, 0, 1e9);
+  range("nearest", s.nearest, 0, 1e9);
+  range("parents", s.parentShare, 1e-9, 1);
+  range("crossover", s.crossoverShare, 0, 1);
+  range("build_slots", s.buildSlots, 1, 1024);
+  range("descriptor.increment", s.descriptor.increment, 1e-9, 1e9);
+  range("descriptor.lower", s.descriptor.lower, -1e9, 1e9);
+  range("descriptor.bins", s.descriptor.bins, 1, 1000);
+  range("weights.delete", s.weights.remove, 0, 1e9);
+  range("weights.insert", s.weights.insert, 0, 1e9);
+  range("weights.replace", s.weights.replace, 0, 1e9);
+  if (s.weights.remove + s.weights.insert + s.weights.replace <= 0) refuse("'weights': delete, insert and replace are all 0");
+  for (const auto& [pipeline, w] : s.weights.pipeline) range(("weights.pipelines." + pipeline).c_str(), w, 0, 1e9);
+  for (const auto& name : s.trainCases) {
+    const bool known = std::any_of(target.cases.begin(), target.cases.end(), [&](const TestCase& c) { return c.name == name; });
+    if (!known) {
+      std::string all;
+      for (const auto& c : target.cases) all += (all.empty() ? "" : ", ") + c.name;
+      refuse("train case '" + name + "' is not a case of " + target.path + " (cases: " + all + ")");
+    }
+  }
+  if (s.trainCases.empty() && casesWithRole(target, "train").empty()) refuse(target.path + ": no case has role train");
+}
 
 SearchConfig loadSearchConfig(const std::string& path) {
   YAML::Node root;

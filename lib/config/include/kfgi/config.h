@@ -4,10 +4,21 @@
 
 #include <cstdint>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
+namespace YAML {
+class Node;
+}
+
 namespace kfgi {
+
+// The one check of a YAML mapping every kfgi config goes through: a mapping (an empty file is
+// named as such), only `allowed` keys, none twice (YAML would silently keep the first).
+// `where` is the dotted path of the node ("" for the file itself).
+void checkKeys(const YAML::Node& node, const std::string& where, const std::set<std::string>& allowed,
+               const std::string& file);
 
 struct FunctionRole {
   std::string kernel;    // the kernel this function is, or belongs to

@@ -81,6 +81,8 @@ class MutationDb {
     double extGain = 0, ateGain = 0, novelty = 0;
   };
   int createRun(const std::string& method, std::uint64_t seed, const std::string& settingsJson, const std::string& folder);
+  // A run that never started (nothing of it stored yet); refuses one with generations.
+  void deleteRun(int id);
   RunRecord loadRun(int id) const;  // throws naming the id when there is none
   // One transaction: the generation and its individuals, or nothing.
   void storeGeneration(int runId, const GenerationRecord& g, const std::vector<IndividualRecord>& individuals);

@@ -69,6 +69,9 @@ struct SearchSettings {
   int buildSlots = 1;
 };
 std::string settingsToJson(const SearchSettings& s);
+// Refuses settings a search cannot run with, naming the setting (as `where` calls it, e.g. the
+// search config's path) and the allowed range; train cases must be cases of `target`.
+void checkSettings(const SearchSettings& s, const TargetConfig& target, const std::string& where);
 
 // configs/search*.yaml: the target config (relative to the search config) and the settings.
 struct SearchConfig {
