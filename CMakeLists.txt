@@ -12,8 +12,24 @@ endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
 option(KFGI_WERROR "Treat warnings as errors (CI)" OFF)
+# make test SANITIZE=1: everything built with AddressSanitizer and UndefinedBehaviorSanitizer
+# (any report fails the test that triggered it).
+option(KFGI_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(KFGI_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -O1)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+# make fuzz: the libFuzzer targets of test/fuzz (clang-19 only).
+option(KFGI_FUZZ "Build the libFuzzer targets (CXX must be clang++-19)" OFF)
+if(KFGI_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_compile_options(-Wall -Wextra)
-if(KFGI_WERROR)
+# (Not in sanitizer or fuzz builds: GCC warns falsely on instrumented code, e.g. -Wnonnull in
+# Clang's headers; the plain build is where warnings are errors.)
+if(KFGI_WERROR AND NOT KFGI_SANITIZE AND NOT KFGI_FUZZ)
   add_compile_options(-Werror)
 endif()
 

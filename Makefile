@@ -3,7 +3,11 @@ BUILD   ?= build
 WERROR  ?= OFF
 JOBS    ?= $(shell nproc)
 
-.PHONY: all deps configure build test demo bench clean
+SANITIZE ?=
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+
+.PHONY: all deps configure build test demo bench fuzz clean
 
 all: build
 
@@ -19,8 +23,27 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)
 
+# SANITIZE=1: the unit tests, built in build-sanitize with AddressSanitizer and UBSan.
+ifeq ($(SANITIZE),1)
+test: deps
+	@if [ ! -f build-sanitize/build.ninja ]; then \
+	  cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=Release -DKFGI_WERROR=$(WERROR) -DKFGI_SANITIZE=ON; \
+	fi
+	@cmake --build build-sanitize -j $(JOBS) --target unit-tests
+	@ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  ctest --test-dir build-sanitize -L unit --output-on-failure -j $(JOBS)
+else
 test: build
 	@ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+endif
+
+# The libFuzzer targets (clang-19), FUZZ_SECONDS each: make fuzz FUZZ_SECONDS=600
+fuzz: deps
+	@if [ ! -f $(FUZZ_BUILD)/build.ninja ]; then \
+	  CXX=clang++-19 cmake -S . -B $(FUZZ_BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DKFGI_FUZZ=ON; \
+	fi
+	@cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz-all
+	@bash scripts/fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
 
 demo: build
 	@bash scripts/demo.sh $(BUILD)
@@ -29,4 +52,4 @@ bench: build
 	@bash bench/run-all.sh $(BUILD)
 
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) build-sanitize $(FUZZ_BUILD)

@@ -2,3 +2,6 @@
 add_subdirectory(unit)
 add_subdirectory(e2e)
 add_subdirectory(tiny-target)
+if(KFGI_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -81,19 +81,26 @@ DepthImage16 readDepthPng(const std::string& path) {
   if (std::fread(sig, 1, 8, f.get()) != 8 || png_sig_cmp(sig, 0, 8) != 0) {
     throw std::runtime_error(path + ": not a PNG file");
   }
-  PngError err;
-  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &err, pngErrorFn, pngWarningFn);
+  // What libpng's longjmp may skip over lives on the heap behind a pointer set before setjmp,
+  // so that the throw after it frees everything (a vector made after setjmp would leak).
+  struct State {
+    PngError err;
+    DepthImage16 image;
+    std::vector<std::uint8_t> row;
+  };
+  const auto st = std::make_unique<State>();
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &st->err, pngErrorFn, pngWarningFn);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info) {
     png_destroy_read_struct(&png, &info, nullptr);
     throw std::runtime_error(path + ": out of memory in libpng");
   }
-  DepthImage16 image;
-  std::string problem;
   if (setjmp(png_jmpbuf(png))) {
     png_destroy_read_struct(&png, &info, nullptr);
-    throw std::runtime_error(path + ": corrupt PNG: " + err.message);
+    throw std::runtime_error(path + ": corrupt PNG: " + st->err.message);
   }
+  // No depth camera makes more than 16384 x 16384 pixels; a header claiming more is corrupt.
+  png_set_user_limits(png, 16384, 16384);
   png_init_io(png, f.get());
   png_set_sig_bytes(png, 8);
   png_read_info(png, info);
@@ -105,20 +112,25 @@ DepthImage16 readDepthPng(const std::string& path) {
                              std::to_string(bitDepth) + "-bit " +
                              (colorType == PNG_COLOR_TYPE_GRAY ? "greyscale" : "colour"));
   }
+  if (png_get_interlace_type(png, info) != PNG_INTERLACE_NONE) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    throw std::runtime_error(path + ": interlaced depth PNGs are not supported");
+  }
+  DepthImage16& image = st->image;
   image.width = png_get_image_width(png, info);
   image.height = png_get_image_height(png, info);
-  std::vector<std::uint8_t> row(image.width * 2);
+  st->row.resize(static_cast<std::size_t>(image.width) * 2);
   image.pixels.resize(static_cast<std::size_t>(image.width) * image.height);
   for (unsigned y = 0; y < image.height; ++y) {
-    png_read_row(png, row.data(), nullptr);
+    png_read_row(png, st->row.data(), nullptr);
     std::uint16_t* out = image.pixels.data() + static_cast<std::size_t>(y) * image.width;
     for (unsigned x = 0; x < image.width; ++x) {
-      out[x] = static_cast<std::uint16_t>((row[2 * x] << 8) | row[2 * x + 1]);
+      out[x] = static_cast<std::uint16_t>((st->row[2 * x] << 8) | st->row[2 * x + 1]);
     }
   }
   png_read_end(png, nullptr);
   png_destroy_read_struct(&png, &info, nullptr);
-  return image;
+  return std::move(image);
 }
 
 RawWriter::RawWriter(const std::string& path) : path_(path) {
@@ -151,24 +163,31 @@ void RawWriter::close() {
 RawReader::RawReader(const std::string& path) : path_(path) {
   file_ = std::fopen(path.c_str(), "rb");
   if (!file_) throw std::runtime_error(path + ": cannot open .raw file: " + std::strerror(errno));
-  std::uint32_t wh[2];
-  if (std::fread(wh, 4, 2, file_) != 2) throw std::runtime_error(path + ": truncated .raw file (no frame header)");
-  width_ = wh[0];
-  height_ = wh[1];
-  if (width_ == 0 || height_ == 0 || width_ > 8192 || height_ > 8192) {
-    throw std::runtime_error(path + ": not a SLAMBench .raw file (frame size " +
-                             std::to_string(width_) + "x" + std::to_string(height_) + ")");
+  try {
+    std::uint32_t wh[2];
+    if (std::fread(wh, 4, 2, file_) != 2) throw std::runtime_error(path + ": truncated .raw file (no frame header)");
+    width_ = wh[0];
+    height_ = wh[1];
+    if (width_ == 0 || height_ == 0 || width_ > 8192 || height_ > 8192) {
+      throw std::runtime_error(path + ": not a SLAMBench .raw file (frame size " +
+                               std::to_string(width_) + "x" + std::to_string(height_) + ")");
+    }
+    std::fseek(file_, 0, SEEK_END);
+    const long size = std::ftell(file_);
+    const std::size_t frameBytes = 16 + 5ull * width_ * height_;
+    if (size < 0 || static_cast<std::size_t>(size) % frameBytes != 0) {
+      throw std::runtime_error(path + ": truncated .raw file (" + std::to_string(size) +
+                               " bytes is not a whole number of " + std::to_string(width_) + "x" +
+                               std::to_string(height_) + " frames of " + std::to_string(frameBytes) +
+                               " bytes)");
+    }
+    frames_ = static_cast<std::size_t>(size) / frameBytes;
+  } catch (...) {
+    // (The destructor does not run for a constructor that throws.)
+    std::fclose(file_);
+    file_ = nullptr;
+    throw;
   }
-  std::fseek(file_, 0, SEEK_END);
-  const long size = std::ftell(file_);
-  const std::size_t frameBytes = 16 + 5ull * width_ * height_;
-  if (size < 0 || static_cast<std::size_t>(size) % frameBytes != 0) {
-    throw std::runtime_error(path + ": truncated .raw file (" + std::to_string(size) +
-                             " bytes is not a whole number of " + std::to_string(width_) + "x" +
-                             std::to_string(height_) + " frames of " + std::to_string(frameBytes) +
-                             " bytes)");
-  }
-  frames_ = static_cast<std::size_t>(size) / frameBytes;
 }
 
 RawReader::~RawReader() {

@@ -13,7 +13,8 @@ namespace fs = std::filesystem;
 
 namespace kfusion {
 
-CameraFile readCameraFile(const std::string& path) {
+namespace {
+CameraFile readCameraFileChecked(const std::string& path) {
   CameraFile c;
   YAML::Node root;
   try {
@@ -69,6 +70,15 @@ CameraFile readCameraFile(const std::string& path) {
     }
   }
   return c;
+}
+}  // namespace
+
+CameraFile readCameraFile(const std::string& path) {
+  try {
+    return readCameraFileChecked(path);
+  } catch (const YAML::Exception& e) {
+    throw std::runtime_error(path + ": " + e.msg);
+  }
 }
 
 namespace {

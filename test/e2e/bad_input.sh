@@ -36,6 +36,9 @@ expect_fail 1 "dup.yaml: key 'target' is given twice" -- "$B/kf-eval" --config d
 grep -v '^target:' tiny.yaml > notarget.yaml
 expect_fail 1 "notarget.yaml: missing 'target'" -- "$B/kf-eval" --config notarget.yaml --db t.sqlite --reference
 expect_fail 2 "jobs: Value 0 not in range 1 to 4096" -- "$B/kf-eval" --config tiny.yaml --db t.sqlite --reference --jobs 0
+# (Found by fuzz_target_config: a key that is a list escaped as a yaml-cpp exception.)
+printf '? [a, b]\n: c\n' > listkey.yaml
+expect_fail 1 "listkey.yaml: the file has a key that is not a plain name" -- "$B/kf-eval" --config listkey.yaml --db t.sqlite --reference
 
 # Databases: read-only commands never write, and every SQLite error names the file.
 : > zero.sqlite

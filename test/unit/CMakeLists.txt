@@ -33,3 +33,4 @@ target_link_libraries(test_stats PRIVATE kfgi_report)
 
 kfgi_unit_test(test_report test_report.cpp)
 target_link_libraries(test_report PRIVATE kfgi_report)
+add_custom_target(unit-tests DEPENDS test_ate test_synth test_kernels test_index test_patch test_search test_stats test_report)

@@ -4,9 +4,22 @@
 #include <limits>
 #include <set>
 
+#include "kfgi/error.h"
 #include "kfgi/search.h"
 
 using namespace kfgi;
+
+// Metrics read back from a target or the database: a count that is no whole number, or JSON of
+// the wrong shape, is an Error (a count of 1e29 used to be converted to long: undefined).
+TEST(MetricsJson, RefusesCountsThatAreNoWholeNumbersAndWrongShapes) {
+  EXPECT_EQ(metricsFromJson(R"({"frames": 60, "tracked": 58, "accuracy": 0.01, "pipelines": {"a": 1.5}})").tracked, 58);
+  for (const char* bad : {R"({"frames": 1e29})", R"({"frames": -1})", R"({"tracked": 2.5})", R"({"frames": "60"})",
+                          R"([1, 2])", R"({"pipelines": {"a": "x"}})", "{", ""}) {
+    EXPECT_THROW(metricsFromJson(bad), Error) << bad;
+  }
+  EXPECT_THROW(evaluationFromJson(R"({"cases": [{"metrics": {"frames": 1e29}}]})"), Error);
+  EXPECT_THROW(evaluationFromJson("[]"), Error);
+}
 
 TEST(Descriptor, BinEdgesAndBeyondBothEnds) {
   const DescriptorSettings s;  // lower -45, increment 10, N 18

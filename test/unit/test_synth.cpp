@@ -225,3 +225,34 @@ TEST(ImageIo, DepthPngRoundTripsAndRefusesOtherKinds) {
   std::fclose(f);
   EXPECT_THROW(readDepthPng("trunc.png"), std::runtime_error);
 }
+
+// Corrupt input is refused with everything freed (the sanitizer build's LeakSanitizer checks):
+// a PNG cut inside its pixel data (libpng's longjmp used to skip the row buffer's destructor)
+// and a .raw whose size is no whole number of frames (the constructor used to keep its FILE).
+TEST(ImageIo, CorruptInputsAreRefusedWithoutLeaks) {
+  DepthImage16 img;
+  img.width = img.height = 128;
+  std::mt19937 gen(3);
+  for (int i = 0; i < 128 * 128; ++i) img.pixels.push_back(static_cast<std::uint16_t>(gen()));
+  writeDepthPng("big.png", img);
+  std::FILE* src = std::fopen("big.png", "rb");
+  std::vector<char> bytes(1 << 16);
+  bytes.resize(std::fread(bytes.data(), 1, bytes.size(), src));
+  std::fclose(src);
+  ASSERT_GT(bytes.size(), 20000u);
+  std::FILE* f = std::fopen("cut.png", "wb");
+  std::fwrite(bytes.data(), 1, bytes.size() * 3 / 4, f);
+  std::fclose(f);
+  try {
+    readDepthPng("cut.png");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cut.png: corrupt PNG"), std::string::npos) << e.what();
+  }
+  f = std::fopen("bad.raw", "wb");
+  const std::uint32_t wh[2] = {4, 4};
+  std::fwrite(wh, 4, 2, f);
+  std::fwrite("xyz", 1, 3, f);
+  std::fclose(f);
+  EXPECT_THROW(RawReader("bad.raw"), std::runtime_error);
+}

@@ -51,6 +51,7 @@ void checkKeys(const YAML::Node& node, const std::string& where, const std::set<
   if (!node.IsMap()) throw Error(file + ": " + what + " must be a mapping (keys: " + list + ")");
   std::set<std::string> seen;
   for (const auto& kv : node) {
+    if (!kv.first.IsScalar()) throw Error(file + ": " + what + " has a key that is not a plain name");
     const std::string key = kv.first.as<std::string>();
     const std::string full = (where.empty() ? "" : where + ".") + key;
     if (!allowed.count(key)) throw Error(file + ": unknown key '" + full + "' (expected one of: " + list + ")");
@@ -77,7 +78,8 @@ std::string expand(const std::string& text, const std::map<std::string, std::str
   return out;
 }
 
-TargetConfig loadTargetConfig(const std::string& path) {
+namespace {
+TargetConfig loadTargetConfigChecked(const std::string& path) {
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
@@ -193,6 +195,16 @@ TargetConfig loadTargetConfig(const std::string& path) {
     if (c.referenceRepeats < 1) throw Error(path + ": 'evaluation.reference_repeats' must be at least 1");
   }
   return c;
+}
+}  // namespace
+
+TargetConfig loadTargetConfig(const std::string& path) {
+  // Any YAML surprise the checks do not name (a key that is a list, say) still names the file.
+  try {
+    return loadTargetConfigChecked(path);
+  } catch (const YAML::Exception& e) {
+    throw Error(path + ": " + e.msg);
+  }
 }
 
 std::vector<std::string> casesWithRole(const TargetConfig& config, const std::string& role) {

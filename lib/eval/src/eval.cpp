@@ -84,6 +84,13 @@ const json* at(const json& j, const std::string& dotted) {
   return cur;
 }
 
+// A count (frames, tracked) from JSON: a whole number from 0 to 1e15, else an Error naming it.
+long countFrom(const json& v, const std::string& name) {
+  const double d = v.is_number() ? v.get<double>() : -1;
+  if (!(d >= 0 && d <= 1e15) || d != std::floor(d)) throw Error(name + " is not a whole number from 0 to 1e15");
+  return static_cast<long>(d);
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
@@ -156,13 +163,18 @@ std::string metricsToJson(const CaseMetrics& m) {
 }
 
 CaseMetrics metricsFromJson(const std::string& text) {
-  const json j = json::parse(text);
-  CaseMetrics m;
-  m.frames = j.value("frames", 0L);
-  m.tracked = j.value("tracked", 0L);
-  m.accuracy = j.value("accuracy", 0.0);
-  if (j.contains("pipelines")) m.pipelines = j["pipelines"].get<std::map<std::string, double>>();
-  return m;
+  try {
+    const json j = json::parse(text);
+    CaseMetrics m;
+    if (!j.is_object()) throw Error("metrics JSON: not an object");
+    m.frames = j.contains("frames") ? countFrom(j["frames"], "frames") : 0;
+    m.tracked = j.contains("tracked") ? countFrom(j["tracked"], "tracked") : 0;
+    m.accuracy = j.value("accuracy", 0.0);
+    if (j.contains("pipelines")) m.pipelines = j["pipelines"].get<std::map<std::string, double>>();
+    return m;
+  } catch (const json::exception& ex) {
+    throw Error(std::string("metrics JSON: ") + ex.what());
+  }
 }
 
 std::string evaluationToJson(const Evaluation& e) {
@@ -178,33 +190,32 @@ std::string evaluationToJson(const Evaluation& e) {
 }
 
 Evaluation evaluationFromJson(const std::string& text) {
-  json j;
   try {
-    j = json::parse(text);
+    const json j = json::parse(text);
+    Evaluation e;
+    e.hash = j.value("variant", "");
+    e.outcome = j.value("outcome", "");
+    e.detail = j.value("detail", "");
+    e.compileSeconds = j.value("compile_s", 0.0);
+    e.linkSeconds = j.value("link_s", 0.0);
+    e.otherSeconds = j.value("other_s", 0.0);
+    e.cached = j.value("cached", false);
+    for (const auto& c : j.value("cases", json::array())) {
+      CaseResult r;
+      r.caseName = c.value("case", "");
+      r.outcome = c.value("outcome", "");
+      r.detail = c.value("detail", "");
+      r.sandbox = c.value("sandbox", "");
+      r.metrics = metricsFromJson(c.value("metrics", json::object()).dump());
+      r.runSeconds = c.value("run_s", 0.0);
+      r.load = c.value("load", 0.0);
+      r.cached = c.value("cached", false);
+      e.cases.push_back(r);
+    }
+    return e;
   } catch (const json::exception& ex) {
     throw Error(std::string("evaluation JSON: ") + ex.what());
   }
-  Evaluation e;
-  e.hash = j.value("variant", "");
-  e.outcome = j.value("outcome", "");
-  e.detail = j.value("detail", "");
-  e.compileSeconds = j.value("compile_s", 0.0);
-  e.linkSeconds = j.value("link_s", 0.0);
-  e.otherSeconds = j.value("other_s", 0.0);
-  e.cached = j.value("cached", false);
-  for (const auto& c : j.value("cases", json::array())) {
-    CaseResult r;
-    r.caseName = c.value("case", "");
-    r.outcome = c.value("outcome", "");
-    r.detail = c.value("detail", "");
-    r.sandbox = c.value("sandbox", "");
-    r.metrics = metricsFromJson(c["metrics"].dump());
-    r.runSeconds = c.value("run_s", 0.0);
-    r.load = c.value("load", 0.0);
-    r.cached = c.value("cached", false);
-    e.cases.push_back(r);
-  }
-  return e;
 }
 
 struct Evaluator::Workspace {
@@ -389,11 +400,13 @@ CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::stri
       throw Error("missing or non-numeric " + config_.metrics.frames + "/" + config_.metrics.tracked + "/" +
                   config_.metrics.accuracy + "/" + config_.metrics.pipelines);
     }
-    r.metrics.frames = frames->get<long>();
-    r.metrics.tracked = tracked->get<long>();
+    r.metrics.frames = countFrom(*frames, config_.metrics.frames);
+    r.metrics.tracked = countFrom(*tracked, config_.metrics.tracked);
     r.metrics.accuracy = accuracy->get<double>();
     for (const auto& [name, v] : pipes->items()) {
-      if (!v.is_number()) throw Error(config_.metrics.pipelines + "." + name + " is not a number");
+      if (!v.is_number() || !std::isfinite(v.get<double>())) {
+        throw Error(config_.metrics.pipelines + "." + name + " is not a finite number");
+      }
       r.metrics.pipelines[name] = v.get<double>();
     }
     if (!std::isfinite(r.metrics.accuracy)) throw Error("accuracy is not finite");

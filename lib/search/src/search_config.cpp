@@ -65,7 +65,8 @@ void checkSettings(const SearchSettings& s, const TargetConfig& target, const st
   if (s.trainCases.empty() && casesWithRole(target, "train").empty()) refuse(target.path + ": no case has role train");
 }
 
-SearchConfig loadSearchConfig(const std::string& path) {
+namespace {
+SearchConfig loadSearchConfigChecked(const std::string& path) {
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
@@ -106,6 +107,16 @@ SearchConfig loadSearchConfig(const std::string& path) {
   if (root["train_cases"]) s.trainCases = get<std::vector<std::string>>(root["train_cases"], "train_cases", path);
   if (root["build_slots"]) s.buildSlots = get<int>(root["build_slots"], "build_slots", path);
   return c;
+}
+}  // namespace
+
+SearchConfig loadSearchConfig(const std::string& path) {
+  // Any YAML surprise the checks do not name (a key that is a list, say) still names the file.
+  try {
+    return loadSearchConfigChecked(path);
+  } catch (const YAML::Exception& e) {
+    throw Error(path + ": " + e.msg);
+  }
 }
 
 }  // namespace kfgi

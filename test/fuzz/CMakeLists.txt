@@ -1,0 +1,15 @@
+# libFuzzer targets (make fuzz): the parsers of everything a user or a variant hands kfgi.
+function(kfgi_fuzz_target name)
+  add_executable(${name} ${name}.cpp)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(${name} PRIVATE ${ARGN})
+endfunction()
+kfgi_fuzz_target(fuzz_patch_parser kfgi_patch)
+kfgi_fuzz_target(fuzz_target_config kfgi_config)
+kfgi_fuzz_target(fuzz_search_config kfgi_search)
+kfgi_fuzz_target(fuzz_metrics_json kfgi_eval)
+kfgi_fuzz_target(fuzz_tum_trajectory kfusion_ate)
+kfgi_fuzz_target(fuzz_depth_readers kfusion_io)
+kfgi_fuzz_target(fuzz_camera_yaml kfusion_core)
+add_custom_target(fuzz-all DEPENDS fuzz_patch_parser fuzz_target_config fuzz_search_config fuzz_metrics_json
+                                   fuzz_tum_trajectory fuzz_depth_readers fuzz_camera_yaml)
