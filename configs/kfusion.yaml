@@ -71,6 +71,9 @@ render: {args: [--render, "{render}"], image: "volume_*.png"}
 metrics: {frames: frames, tracked: tracked, accuracy: ate.rmse, pipelines: pipelines}
 limits: {timeout_factor: 3, timeout_margin_s: 10, first_timeout_s: 600, address_space_mb: 4096, cpu_s: 900,
          file_size_mb: 256, output_kb: 64, processes: 16}
-# The reference is timed again (once per case) every 20 evaluations and gains are taken against
-# the median of its latest 3 runs, so a change in the machine's load moves both sides.
-evaluation: {reference_repeats: 3, reference_every: 20, untracked_limit: 0.4}
+# The search's cost is deterministic (cost: counts): gcov's execution counts of kernels.cpp,
+# each line weighted by the instructions g++ emitted for it, summed per pipeline of
+# index.functions; no load and no machine can move it. Time (the cases' --timer cpu) is what
+# kf-patch confirm and kf-report's A/B pairs measure. The reference is measured once per case
+# (its counts do not vary); its run time only sets the timeouts.
+evaluation: {cost: counts, reference_repeats: 1, untracked_limit: 0.4}

@@ -17,6 +17,6 @@ shrunk_kfusion_config() {
       -e "s|{root}/data/|$KFGI_TMP/data/|g" \
       -e 's|--frames, "60"|--frames, "16", --width, "160", --height, "120"|g' \
       -e 's|args: \[-c, "2", --timer, cpu\]|args: [-c, "1", -v, "64", --timer, cpu]|g' \
-      -e "s|evaluation: {reference_repeats: 3,|evaluation: {workdir: $KFGI_TMP/work, reference_repeats: 1,|" \
+      -e "s|^evaluation: {|evaluation: {workdir: $KFGI_TMP/work, |" \
       "$KFGI_SRC/configs/kfusion.yaml"
 }

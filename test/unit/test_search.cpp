@@ -4,10 +4,69 @@
 #include <limits>
 #include <set>
 
+#include "kfgi/cost.h"
 #include "kfgi/error.h"
 #include "kfgi/search.h"
 
 using namespace kfgi;
+
+// Line weights from objdump -d -l --inlines: header code counts for the mutated line that
+// inlined it, counter updates not at all, a line in two copies weighs the mean of them.
+TEST(Cost, LineWeightsAndPipelineCosts) {
+  const std::string objdump =
+      "0000000000000000 <_Z1fv>:\n"
+      "_Z1fv():\n"
+      "/ws/src/k.cpp:10\n"
+      "       0:\tpush   %r12\n"
+      "       2:\tpxor   %xmm2,%xmm2\n"
+      "       6:\taddq   $0x1,0x0(%rip)        # e <_Z1fv+0xe>\n"
+      "_ZSt5floorf():\n"
+      "/usr/include/c++/12/cmath:261\n"
+      "inlined by /ws/src/k.cpp:11 (_Z1fv)\n"
+      "      20:\tmovss  0x0(%rip),%xmm5\n"
+      "inlined by /ws/src/k.cpp:11 (_Z1fv)\n"
+      "      28:\troundss $0x9,%xmm0,%xmm0\n"
+      "/ws/src/k.cpp:20 (discriminator 3)\n"
+      "      30:\tmov    %rax,%r9\n"
+      "0000000000000040 <_Z1gv>:\n"
+      "/ws/src/k.cpp:20\n"
+      "      40:\tmov    %rax,%r9\n"
+      "      43:\tmov    %rax,%r9\n"
+      "      46:\tmov    %rax,%r9\n"
+      "_Z10voxelIndexv():\n"
+      "/ws/src/k.cpp:29\n"
+      "inlined by /ws/src/k.cpp:21 (_Z1gv)\n"
+      "      50:\tmov    %rax,%r9\n";
+  const LineWeights w = lineWeights(objdump, {"src/k.cpp"});
+  ASSERT_EQ(w.weight.count("src/k.cpp"), 1u);
+  const auto& k = w.weight.at("src/k.cpp");
+  EXPECT_EQ(k.at(10), 2);  // push, pxor; not the counter update
+  EXPECT_EQ(k.at(11), 2);  // floorf's two instructions, inlined at line 11
+  EXPECT_EQ(k.at(20), 2);  // one in f, three in g: the mean of two copies
+  EXPECT_EQ(w.function.at("src/k.cpp").at(11), "_Z1fv");  // the call site's function
+  const std::string gcov = R"J({"files": [
+    {"file": "/usr/include/c++/12/cmath", "functions": [], "lines": [{"line_number": 261, "count": 99}]},
+    {"file": "/ws/src/k.cpp",
+     "functions": [{"name": "_Z1fv", "demangled_name": "ns::(anonymous namespace)::f()"},
+                   {"name": "_Z1gv", "demangled_name": "g(int, float)"}],
+     "lines": [{"line_number": 10, "count": 5, "function_name": "_Z1fv"},
+               {"line_number": 11, "count": 5, "function_name": "_Z1fv"},
+               {"line_number": 12, "count": 7, "function_name": "_Z1fv"},
+               {"line_number": 20, "count": 3, "function_name": "_Z1gv"},
+               {"line_number": 21, "count": 0, "function_name": "_Z1gv"},
+               {"line_number": 29, "count": 6},
+               {"line_number": 30, "count": 4, "function_name": "_Z1hv"}]}]})J";
+  const std::map<std::string, FunctionRole> roles = {
+      {"f", {"f", "tracking"}}, {"g", {"g", "raycasting"}}, {"voxelIndex", {"v", "integration"}}};
+  const auto cost = pipelineCosts(gcov, w, {"src/k.cpp"}, roles);
+  EXPECT_EQ(cost.at("tracking"), 5 * 2 + 5 * 2 + 7 * 1);  // line 12 has no instructions: weight 1
+  EXPECT_EQ(cost.at("raycasting"), 3 * 2);
+  EXPECT_EQ(cost.at("other"), 4);  // a function the config does not name
+  // An inline function never emitted alone: gcov names none, the line table does.
+  EXPECT_EQ(cost.at("integration"), 6);
+  EXPECT_EQ(cost.size(), 4u);  // the header's own lines are not counted
+  EXPECT_THROW(pipelineCosts("{", w, {"src/k.cpp"}, roles), Error);
+}
 
 // Metrics read back from a target or the database: a count that is no whole number, or JSON of
 // the wrong shape, is an Error (a count of 1e29 used to be converted to long: undefined).

@@ -59,6 +59,19 @@ void checkKeys(const YAML::Node& node, const std::string& where, const std::set<
   }
 }
 
+FunctionRole roleOf(const std::map<std::string, FunctionRole>& functions, std::string qualified) {
+  const std::string anon = "(anonymous namespace)::";
+  for (std::size_t p; (p = qualified.find(anon)) != std::string::npos;) qualified.erase(p, anon.size());
+  std::string name = qualified;
+  while (true) {
+    const auto it = functions.find(name);
+    if (it != functions.end()) return it->second;
+    const auto p = name.find("::");
+    if (p == std::string::npos) return {};
+    name = name.substr(p + 2);
+  }
+}
+
 std::string expand(const std::string& text, const std::map<std::string, std::string>& vars) {
   std::string out;
   for (std::size_t i = 0; i < text.size();) {
@@ -187,7 +200,13 @@ TargetConfig loadTargetConfigChecked(const std::string& path) {
     }
   }
   if (const YAML::Node e = root["evaluation"]) {
-    onlyKeys(e, "evaluation", {"workdir", "reference_repeats", "reference_every", "untracked_limit"}, path);
+    onlyKeys(e, "evaluation", {"workdir", "reference_repeats", "reference_every", "untracked_limit", "cost", "gcov"}, path);
+    if (e["cost"]) c.cost = str(e["cost"], "evaluation.cost", path);
+    if (c.cost != "metrics" && c.cost != "counts") {
+      throw Error(path + ": 'evaluation.cost' is '" + c.cost + "'; it must be metrics or counts");
+    }
+    if (e["gcov"]) c.gcov = strings(e["gcov"], "evaluation.gcov", path);
+    if (c.gcov.empty()) throw Error(path + ": 'evaluation.gcov' must name a program");
     if (e["workdir"]) c.workdir = fs::weakly_canonical(fs::path(c.root) / expand(str(e["workdir"], "evaluation.workdir", path), vars)).string();
     if (e["reference_repeats"]) c.referenceRepeats = static_cast<int>(number(e["reference_repeats"], "evaluation.reference_repeats", path));
     if (e["reference_every"]) c.referenceEvery = static_cast<int>(number(e["reference_every"], "evaluation.reference_every", path));

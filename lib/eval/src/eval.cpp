@@ -307,8 +307,9 @@ std::shared_ptr<Evaluator::Workspace> Evaluator::newWorkspace(const std::string&
   return ws;
 }
 
-Evaluator::Built Evaluator::build(const Variant& v) {
+Evaluator::Built Evaluator::build(const Variant& v, bool counted) {
   Built b;
+  b.counted = counted;
   b.dir = newWorkspace(v.hash);
   b.workspace = b.dir->path;
   const fs::path ws(b.workspace);
@@ -326,6 +327,12 @@ Evaluator::Built Evaluator::build(const Variant& v) {
     const std::string object = (ws / ("variant" + std::to_string(k++) + ".o")).string();
     auto argv = commandLine(config_.compile, {{"source", src.string()}, {"object", object}});
     argv[0] = absoluteProgram(argv[0]);
+    if (counted) {
+      // Counters on every arc, updated without atomics (one thread), and the line table.
+      argv.insert(argv.end(), {"--coverage", "-fprofile-update=single", "-g"});
+      b.notes.push_back(object.substr(0, object.size() - 2) + ".gcno");
+      b.mutated.push_back(path);
+    }
     const SandboxResult r = runStarted(argv, b.workspace, limits, "compile");
     if (r.end != SandboxResult::End::Exited || r.exitCode != 0) {
       b.outcome = "build_failed";
@@ -335,11 +342,31 @@ Evaluator::Built Evaluator::build(const Variant& v) {
     }
     objects.push_back(object);
   }
+  if (counted) {
+    // What each line costs: the instructions emitted for it, from the objects' line tables.
+    SandboxLimits dump = limits;
+    dump.keepOutputBytes = 512u << 20;
+    for (const auto& object : objects) {
+      const SandboxResult r = runStarted({absoluteProgram("objdump"), "-d", "-l", "--inlines", "--no-show-raw-insn", object},
+                                         b.workspace, dump, "objdump");
+      if (r.end != SandboxResult::End::Exited || r.exitCode != 0) {
+        throw Error("objdump of " + object + " failed: " + firstError(r.stderrTail));
+      }
+      const LineWeights w = lineWeights(r.stdoutTail, b.mutated);
+      for (const auto& [file, lines] : w.weight) {
+        for (const auto& [line, n] : lines) b.weights.weight[file][line] += n;
+      }
+      for (const auto& [file, lines] : w.function) {
+        for (const auto& [line, f] : lines) b.weights.function[file][line] = f;
+      }
+    }
+  }
   b.compileSeconds = seconds(t0);
   const auto t1 = std::chrono::steady_clock::now();
   b.binary = (ws / "target").string();
   auto argv = commandLine(config_.link, {{"binary", b.binary}}, {{"object", objects}, {"objects", objects}});
   argv[0] = absoluteProgram(argv[0]);
+  if (counted) argv.push_back("--coverage");
   const SandboxResult r = runStarted(argv, b.workspace, limits, "link");
   b.linkSeconds = seconds(t1);
   if (r.end != SandboxResult::End::Exited || r.exitCode != 0 || !fs::exists(b.binary)) {
@@ -351,8 +378,32 @@ Evaluator::Built Evaluator::build(const Variant& v) {
   return b;
 }
 
+std::map<std::string, double> Evaluator::countedCosts(const Built& b, const std::string& runDir) {
+  std::vector<std::string> argv = config_.gcov;
+  argv[0] = absoluteProgram(argv[0]);
+  argv.insert(argv.end(), {"--json-format", "--stdout"});
+  for (const auto& notes : b.notes) {
+    const fs::path name = fs::path(notes).filename();
+    const fs::path counts = fs::path(runDir) / name.stem().concat(".gcda");
+    if (!fs::exists(counts)) throw Error("no execution counts written (" + counts.filename().string() + "): the run did not end normally");
+    fs::copy_file(notes, fs::path(runDir) / name, fs::copy_options::overwrite_existing);
+    argv.push_back(counts.string());
+  }
+  SandboxLimits limits;
+  limits.timeoutSeconds = 120;
+  limits.keepOutputBytes = 512u << 20;
+  const SandboxResult r = runStarted(argv, runDir, limits, "gcov");
+  if (r.end != SandboxResult::End::Exited || r.exitCode != 0) throw Error("gcov failed: " + firstError(r.stderrTail));
+  return pipelineCosts(r.stdoutTail, b.weights, b.mutated, config_.functions);
+}
+
+std::string Evaluator::resultKey(const std::string& hash) const { return counting() ? hash + "+counts" : hash; }
+std::string Evaluator::referenceKey(const std::string& caseName) const {
+  return counting() ? caseName + "+counts" : caseName;
+}
+
 double Evaluator::timeoutFor(const TestCase& c) const {
-  const auto runs = db_.referenceRuns(c.name, config_.referenceRepeats);
+  const auto runs = db_.referenceRuns(referenceKey(c.name), config_.referenceRepeats);
   if (runs.empty()) return config_.limits.firstTimeoutSeconds;
   std::vector<double> t;
   for (const auto& r : runs) t.push_back(r.runSeconds);
@@ -376,6 +427,8 @@ CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::stri
   limits.fileSizeBytes = config_.limits.fileSizeMb << 20;
   limits.processes = config_.limits.processes;
   limits.keepOutputBytes = config_.limits.outputKb << 10;
+  // The counters go to this run's folder (gcov's GCOV_PREFIX; the object's own folder stripped).
+  if (b.counted) limits.env = {"GCOV_PREFIX=" + runDir, "GCOV_PREFIX_STRIP=1000"};
   r.load = loadAverage();
   const SandboxResult s = runStarted(argv, runDir, limits, "case " + c.name);
   r.runSeconds = s.wallSeconds;
@@ -415,6 +468,15 @@ CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::stri
     r.detail = e.what();
     return r;
   }
+  if (b.counted) {
+    try {
+      r.metrics.pipelines = countedCosts(b, runDir);
+    } catch (const Error& e) {
+      r.outcome = "bad_metrics";
+      r.detail = e.what();
+      return r;
+    }
+  }
   if (r.metrics.frames <= 0 || r.metrics.frames - r.metrics.tracked >= config_.untrackedLimit * r.metrics.frames) {
     r.outcome = "too_many_untracked";
     r.detail = std::to_string(r.metrics.frames - r.metrics.tracked) + " of " + std::to_string(r.metrics.frames) +
@@ -453,7 +515,7 @@ std::vector<Evaluation> Evaluator::evaluateBatch(const std::vector<Patch>& patch
     p.build = db_.findBuild(p.variant.hash);
     bool allStored = p.build.has_value();
     for (const TestCase* c : cases) {
-      p.stored.push_back(db_.findCaseResult(p.variant.hash, c->name));
+      p.stored.push_back(db_.findCaseResult(resultKey(p.variant.hash), c->name));
       allStored = allStored && p.stored.back().has_value();
     }
     p.needsBuild = !allStored && !(p.build && p.build->outcome != "ok");
@@ -470,13 +532,24 @@ std::vector<Evaluation> Evaluator::evaluateBatch(const std::vector<Patch>& patch
   std::atomic<bool> stop{false};  // an evaluation failed: build nothing more
   std::vector<std::promise<Built>> promises(patches.size());
   for (std::size_t k : queue) builds[k] = promises[k].get_future();
+  // With a deterministic cost the runs need no quiet core: each thread runs what it built.
+  const bool runBesideBuilds = counting();
+  if (runBesideBuilds) {
+    for (const TestCase* c : cases) prepare(*c);  // once, before threads could race to make an input
+  }
   std::vector<std::thread> builders;
-  for (int w = 0; w < std::max(1, buildSlots); ++w) {
+  for (int w = 0; w < std::max(1, buildSlots) + (runBesideBuilds ? 1 : 0); ++w) {
     builders.emplace_back([&] {
       for (std::size_t q; !stop && (q = nextBuild++) < queue.size();) {
         const std::size_t k = queue[q];
         try {
-          promises[k].set_value(build(plans[k].variant));
+          Built b = build(plans[k].variant, counting());
+          for (std::size_t c = 0; runBesideBuilds && b.outcome == "ok" && c < cases.size() && !stop; ++c) {
+            if (!plans[k].stored[c]) {
+              b.ran[c] = runCase(b, *cases[c], (fs::path(b.workspace) / ("case-" + cases[c]->name)).string());
+            }
+          }
+          promises[k].set_value(std::move(b));
         } catch (...) {
           promises[k].set_exception(std::current_exception());
         }
@@ -528,9 +601,11 @@ std::vector<Evaluation> Evaluator::evaluateBatch(const std::vector<Patch>& patch
           const auto& s = *p.stored[c];
           r = {s.caseName, s.outcome, s.detail, s.sandbox, metricsFromJson(s.metricsJson), s.runSeconds, s.load, true};
         } else {
-          r = runCase(b, *cases[c], (fs::path(b.workspace) / ("case-" + cases[c]->name)).string());
-          runTotal += r.runSeconds;
-          db_.storeCaseResult(e.hash, {r.caseName, r.outcome, r.detail, metricsToJson(r.metrics), r.sandbox,
+          const auto ran = b.ran.find(c);
+          r = ran != b.ran.end() ? ran->second
+                                 : runCase(b, *cases[c], (fs::path(b.workspace) / ("case-" + cases[c]->name)).string());
+          runTotal += ran != b.ran.end() ? 0 : r.runSeconds;
+          db_.storeCaseResult(resultKey(e.hash), {r.caseName, r.outcome, r.detail, metricsToJson(r.metrics), r.sandbox,
                                        r.runSeconds, r.load});
         }
         if (e.outcome == "ok" && r.outcome != "ok") {
@@ -560,14 +635,14 @@ std::vector<Evaluation> Evaluator::evaluateBatch(const std::vector<Patch>& patch
 
 void Evaluator::ensureReference(const std::vector<std::string>& caseNames) {
   for (const TestCase* c : selectCases(caseNames)) {
-    if (db_.referenceRuns(c->name, 1).empty()) measureReference({c->name}, config_.referenceRepeats);
+    if (db_.referenceRuns(referenceKey(c->name), 1).empty()) measureReference({c->name}, config_.referenceRepeats);
   }
 }
 
 void Evaluator::measureReference(const std::vector<std::string>& caseNames, int repeats) {
   const auto cases = selectCases(caseNames);
   const Variant v = applyPatch(Patch{}, index_);
-  const Built b = build(v);
+  const Built b = build(v, counting());
   if (b.outcome != "ok") throw Error("the unmodified target does not build: " + b.detail);
   for (int r = 0; r < repeats; ++r) {
     for (const TestCase* c : cases) {
@@ -575,7 +650,7 @@ void Evaluator::measureReference(const std::vector<std::string>& caseNames, int 
       if (res.outcome != "ok") {
         throw Error("the unmodified target fails on case '" + c->name + "': " + res.outcome + " " + res.detail);
       }
-      db_.storeReferenceRun({c->name, "ok", "", metricsToJson(res.metrics), res.sandbox, res.runSeconds, res.load});
+      db_.storeReferenceRun({referenceKey(c->name), "ok", "", metricsToJson(res.metrics), res.sandbox, res.runSeconds, res.load});
     }
   }
 }
@@ -584,9 +659,9 @@ std::vector<PairedRuns> Evaluator::measurePairs(const Patch& patch, const std::v
                                                 int pairs) {
   const auto cases = selectCases(caseNames);
   const Variant rv = applyPatch(Patch{}, index_), vv = applyPatch(patch, index_);
-  const Built ref = build(rv);
+  const Built ref = build(rv, false);  // A/B pairs measure time
   if (ref.outcome != "ok") throw Error("the unmodified target does not build: " + ref.detail);
-  const Built var = build(vv);
+  const Built var = build(vv, false);
   if (var.outcome != "ok") {
     throw Error("the variant " + vv.hash + " does not build: " + var.detail);
   }
@@ -618,7 +693,7 @@ void Evaluator::renderPicture(const Patch& patch, const std::string& caseName, c
   if (config_.renderArgs.empty()) throw Error(config_.path + ": no 'render' section (args and image) for pictures");
   const TestCase* c = selectCases({caseName}).front();
   const Variant v = applyPatch(patch, index_);
-  const Built b = build(v);
+  const Built b = build(v, false);
   if (b.outcome != "ok") throw Error("variant " + v.hash + " does not build: " + b.detail);
   const fs::path runDir = fs::path(b.workspace) / ("render-" + c->name), renderDir = runDir / "render";
   fs::create_directories(renderDir);
@@ -644,7 +719,7 @@ void Evaluator::renderPicture(const Patch& patch, const std::string& caseName, c
 }
 
 CaseMetrics Evaluator::reference(const std::string& caseName) const {
-  const auto runs = db_.referenceRuns(caseName, config_.referenceRepeats);
+  const auto runs = db_.referenceRuns(referenceKey(caseName), config_.referenceRepeats);
   if (runs.empty()) throw Error("no reference runs of case '" + caseName + "' (kf-eval --reference)");
   std::vector<CaseMetrics> ms;
   for (const auto& r : runs) ms.push_back(metricsFromJson(r.metricsJson));

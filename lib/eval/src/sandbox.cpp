@@ -216,9 +216,11 @@ SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::stri
         for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
         args.push_back(nullptr);
         const std::string home = "HOME=" + workdir, tmp = "TMPDIR=" + workdir;
-        char* env[] = {const_cast<char*>("PATH=/usr/bin:/bin"), const_cast<char*>(home.c_str()),
-                       const_cast<char*>(tmp.c_str()), const_cast<char*>("LANG=C"), nullptr};
-        execve(args[0], args.data(), env);
+        std::vector<char*> env = {const_cast<char*>("PATH=/usr/bin:/bin"), const_cast<char*>(home.c_str()),
+                                  const_cast<char*>(tmp.c_str()), const_cast<char*>("LANG=C")};
+        for (const auto& e : limits.env) env.push_back(const_cast<char*>(e.c_str()));
+        env.push_back(nullptr);
+        execve(args[0], args.data(), env.data());
         fail("execve");
       }
       if (errPipe[1] >= 0) close(errPipe[1]);

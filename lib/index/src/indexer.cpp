@@ -167,18 +167,6 @@ std::string relativeTo(const std::string& root, const std::string& path) {
   return rel.empty() || rel.rfind("..", 0) == 0 ? abs : rel;
 }
 
-FunctionRole roleOf(const std::map<std::string, FunctionRole>& map, std::string qualified) {
-  const std::string anon = "(anonymous namespace)::";
-  for (std::size_t p; (p = qualified.find(anon)) != std::string::npos;) qualified.erase(p, anon.size());
-  std::string name = qualified;
-  while (true) {
-    auto it = map.find(name);
-    if (it != map.end()) return it->second;
-    const auto p = name.find("::");
-    if (p == std::string::npos) return {};
-    name = name.substr(p + 2);
-  }
-}
 
 class FileIndexer {
  public:

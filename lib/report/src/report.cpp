@@ -123,7 +123,10 @@ RunData loadRunData(const MutationDb& db, int runId) {
     for (const auto& i : g) {
       if (i.hash.empty() || !seen.insert(i.hash).second) continue;
       for (const auto& c : r.settings.trainCases) {
-        if (const auto rec = db.findCaseResult(i.hash, c)) r.loads.push_back(rec->load);
+        // (Stored under the hash, or with cost counts under hash+counts: see Evaluator::resultKey.)
+        auto rec = db.findCaseResult(i.hash, c);
+        if (!rec) rec = db.findCaseResult(i.hash + "+counts", c);
+        if (rec) r.loads.push_back(rec->load);
       }
     }
   }
@@ -258,9 +261,11 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
     for (const auto& c : r.evaluation.cases) {
       if (c.outcome != "ok") continue;
       const CaseMetrics ref = evaluator.reference(c.caseName);
+      // Seconds shown as ms; with cost counts, instructions as millions.
+      const double unit = evaluator.config().cost == "counts" ? 1e-6 : 1000;
       for (const auto& [pipe, v] : ref.pipelines) {
-        const double refMs = 1000 * v / std::max(1L, ref.frames);
-        const double varMs = 1000 * (c.metrics.pipelines.count(pipe) ? c.metrics.pipelines.at(pipe) : 0) /
+        const double refMs = unit * v / std::max(1L, ref.frames);
+        const double varMs = unit * (c.metrics.pipelines.count(pipe) ? c.metrics.pipelines.at(pipe) : 0) /
                              std::max(1L, c.metrics.frames);
         pipeData += "\"" + c.caseName + "\\n" + pipe + "\" " + num(refMs, "%.5f") + " " + num(varMs, "%.5f") + "\n";
       }
@@ -281,11 +286,14 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
               "plot 'member-" + name + "-gains.dat' using 2:xtic(1) title 'EXT gain' lc rgb '#1f77b4', \\\n"
               "     '' using 3 title 'ATE gain' lc rgb '#ff7f0e'\n");
     runGnuplot(out.string(), "member-" + name + "-gains.gp");
+    const bool counts = evaluator.config().cost == "counts";
+    const std::string costWords = counts ? "cost per frame" : "time per frame";
+    const std::string costUnit = counts ? "million weighted line executions" : "ms";
     writeText(out / ("member-" + name + "-pipelines.gp"),
               std::string("set terminal pngcairo size 1200,600 font 'sans,10'\n") + "set output 'member-" + name + "-pipelines.png'\n"
-              "set title 'Member " + name + ": time per frame of each pipeline, reference against variant'\n"
+              "set title 'Member " + name + ": " + costWords + " of each pipeline, reference against variant'\n"
               "set style data histograms\nset style histogram clustered gap 1\nset style fill solid 0.8 border -1\n"
-              "set boxwidth 0.9\nset ylabel 'time per frame (ms)'\nset yrange [0:*]\nset grid ytics\nset key top right\n"
+              "set boxwidth 0.9\nset ylabel '" + costWords + " (" + costUnit + ")'\nset yrange [0:*]\nset grid ytics\nset key top right\n"
               "set xtics rotate by -45 nomirror\nset bmargin 7\n"
               "plot 'member-" + name + "-pipelines.dat' using 2:xtic(1) title 'reference (median)' lc rgb '#999999', \\\n"
               "     '' using 3 title 'variant' lc rgb '#d62728'\n");

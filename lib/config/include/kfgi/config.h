@@ -65,6 +65,11 @@ struct TargetConfig {
   int referenceRepeats = 3;
   int referenceEvery = 0;             // re-measure the reference after this many evaluations (0: never)
   double untrackedLimit = 0.4;        // at least this share of frames untracked: too_many_untracked
+  // What a pipeline costs: "metrics", the numbers the target reports (its timers); or "counts",
+  // deterministic: the execution counts the compiler inserts into the mutated files (gcov), each
+  // line weighted by the instructions emitted for it, summed per pipeline of `functions`.
+  std::string cost = "metrics";
+  std::vector<std::string> gcov = {"gcov"};  // the gcov of the compiler in build.compile
   // Optional picture of a run (kf-report): `renderArgs` appended to a case's run write images
   // into the folder {render}; the last file there matching `renderImage` (one * allowed) is shown.
   std::vector<std::string> renderArgs;
@@ -78,6 +83,11 @@ std::string expand(const std::string& text, const std::map<std::string, std::str
 TargetConfig loadTargetConfig(const std::string& path);
 
 // The names of the config's cases of one role (train, test or full), in config order.
+// The role of a function named as the compiler names it ("ns::(anonymous namespace)::f"): the
+// entry of `functions` for its qualified name or, failing that, for ever shorter suffixes
+// ("Volume::init", "init"); empty when none matches.
+FunctionRole roleOf(const std::map<std::string, FunctionRole>& functions, std::string qualified);
+
 std::vector<std::string> casesWithRole(const TargetConfig& config, const std::string& role);
 
 }  // namespace kfgi

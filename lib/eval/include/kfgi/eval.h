@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "kfgi/config.h"
+#include "kfgi/cost.h"
 #include "kfgi/db.h"
 #include "kfgi/index_model.h"
 #include "kfgi/patch.h"
@@ -69,8 +70,9 @@ class Evaluator {
   // The named cases (when empty: all but those of role full). Cached results are returned as they are.
   Evaluation evaluate(const Patch& patch, const std::vector<std::string>& caseNames = {});
   // Many patches: builds run ahead on `buildSlots` threads while the cases are timed one at a
-  // time on this thread (a machine with few cores keeps one core for timing). Patches that give
-  // the same code are built and run once. Results in the order of `patches`.
+  // time on this thread (a machine with few cores keeps one core for timing). With cost counts
+  // nothing is timed, so buildSlots + 1 threads each build a variant and run its cases at once.
+  // Patches that give the same code are built and run once. Results in the order of `patches`.
   std::vector<Evaluation> evaluateBatch(const std::vector<Patch>& patches, const std::vector<std::string>& caseNames,
                                         int buildSlots);
   // Runs the unmodified target `repeats` times per case and stores each run. Batches also
@@ -91,6 +93,11 @@ class Evaluator {
   // Medians of the newest `repeats` reference runs of a case (throws when there are none).
   CaseMetrics reference(const std::string& caseName) const;
   int cacheHits() const { return cacheHits_; }
+  // Results are stored under the variant's hash, and reference runs under the case's name,
+  // each with "+counts" appended when the config's cost is counts: a result of one cost is
+  // never taken for the other.
+  std::string resultKey(const std::string& hash) const;
+  std::string referenceKey(const std::string& caseName) const;
 
  private:
   // A workspace folder, removed (unless kept) when the last Built that holds it goes, whether
@@ -100,8 +107,18 @@ class Evaluator {
     std::shared_ptr<Workspace> dir;
     std::string workspace, binary, outcome, detail;
     double compileSeconds = 0, linkSeconds = 0;
+    // With cost counts: instrumented for coverage; its notes files and line weights.
+    bool counted = false;
+    std::vector<std::string> notes, mutated;
+    LineWeights weights;
+    std::map<std::size_t, CaseResult> ran;  // cases already run beside the build (cost counts)
   };
-  Built build(const Variant& v);
+  // counted: compiled with coverage counters (the config's cost is counts and this build is
+  // not one that times, as A/B pairs and pictures do).
+  Built build(const Variant& v, bool counted);
+  bool counting() const { return config_.cost == "counts"; }
+  // Reads the execution counts a counted run left in runDir into pipeline costs.
+  std::map<std::string, double> countedCosts(const Built& b, const std::string& runDir);
   CaseResult runCase(const Built& b, const TestCase& c, const std::string& runDir,
                      const std::vector<std::string>& extraArgs = {});
   std::vector<const TestCase*> selectCases(const std::vector<std::string>& names) const;

@@ -15,6 +15,7 @@ struct SandboxLimits {
   std::uint64_t addressSpaceBytes = 4ull << 30, cpuSeconds = 600, fileSizeBytes = 256ull << 20;
   int processes = 64;
   std::size_t keepOutputBytes = 4096;  // how much of the end of stdout/stderr to return
+  std::vector<std::string> env;        // KEY=VALUE beside PATH, HOME, TMPDIR and LANG
 };
 
 struct SandboxResult {

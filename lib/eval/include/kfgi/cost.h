@@ -1,0 +1,37 @@
+// The deterministic cost of a run: how often each line of the mutated files executed (counts
+// the compiler inserts, read back with gcov), times what the line costs (the machine
+// instructions the compiler emitted for it, from the object's line table), summed per pipeline.
+// The same variant gets the same cost on any machine and under any load; no edit can remove
+// the counters, since the compiler inserts them.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "kfgi/config.h"
+
+namespace kfgi {
+
+// Instructions per source line of the mutated files, from `objdump -d -l --inlines` of one
+// object: each instruction counts for the innermost inlined frame that lies in a mutated file
+// (code inlined from a header counts for the line that called it), the coverage counter
+// updates themselves not at all; a line emitted in several copies (inlined into several
+// callers) weighs the mean of its copies. Files are named by the paths `mutated` ends with.
+// Also the (mangled) function each line's code belongs to, for lines gcov names no function
+// of (inline functions never emitted out of line).
+struct LineWeights {
+  std::map<std::string, std::map<int, double>> weight;          // file -> line -> instructions
+  std::map<std::string, std::map<int, std::string>> function;   // file -> line -> function
+};
+LineWeights lineWeights(const std::string& objdump, const std::vector<std::string>& mutated);
+
+// gcov's JSON (gcov --json-format --stdout) -> cost per pipeline: for every line of a mutated
+// file, its execution count times its weight (1 when the line table has none), in the pipeline
+// of the function gcov puts it in, or else the line table (`functions`, matched as roleOf does;
+// "other" when none).
+std::map<std::string, double> pipelineCosts(const std::string& gcovJson, const LineWeights& weights,
+                                            const std::vector<std::string>& mutated,
+                                            const std::map<std::string, FunctionRole>& functions);
+
+}  // namespace kfgi

@@ -1,0 +1,170 @@
+#include "kfgi/cost.h"
+
+#include <cxxabi.h>
+
+#include <cstdlib>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "kfgi/error.h"
+
+using nlohmann::json;
+
+namespace kfgi {
+
+namespace {
+
+// The mutated file `path` is (by its ending), or "" when it is none of them.
+std::string mutatedFile(const std::string& path, const std::vector<std::string>& mutated) {
+  for (const auto& m : mutated) {
+    if (path == m || (path.size() > m.size() && path.compare(path.size() - m.size(), m.size(), m) == 0 &&
+                      path[path.size() - m.size() - 1] == '/')) {
+      return m;
+    }
+  }
+  return "";
+}
+
+// "PATH:LINE" (objdump's location lines, possibly followed by " (discriminator N)").
+bool parseLocation(const std::string& text, std::string& path, int& line) {
+  std::string s = text;
+  const std::size_t disc = s.find(" (discriminator");
+  if (disc != std::string::npos) s.erase(disc);
+  const std::size_t colon = s.rfind(':');
+  if (colon == std::string::npos || colon + 1 >= s.size() || s[0] != '/') return false;
+  for (std::size_t i = colon + 1; i < s.size(); ++i) {
+    if (s[i] < '0' || s[i] > '9') return false;
+  }
+  path = s.substr(0, colon);
+  line = std::stoi(s.substr(colon + 1));
+  return true;
+}
+
+// A mangled name demangled ("f" when it is not mangled), without its parameter list.
+std::string plainName(const std::string& mangled) {
+  int status = 0;
+  std::unique_ptr<char, void (*)(void*)> d(abi::__cxa_demangle(mangled.c_str(), nullptr, nullptr, &status), std::free);
+  std::string name = status == 0 && d ? std::string(d.get()) : mangled;
+  const std::string anon = "(anonymous namespace)";
+  std::size_t from = 0;
+  for (std::size_t p; (p = name.find(anon, from)) != std::string::npos;) from = p + anon.size();
+  const std::size_t paren = name.find('(', from);
+  if (paren != std::string::npos) name.erase(paren);
+  return name;
+}
+
+}  // namespace
+
+LineWeights lineWeights(const std::string& objdump, const std::vector<std::string>& mutated) {
+  std::map<std::pair<std::string, int>, double> instructions;
+  std::map<std::pair<std::string, int>, std::set<std::string>> copies;
+  std::map<std::pair<std::string, int>, std::string> functionOf;
+  struct Frame {
+    std::string path;
+    int line;
+    std::string function;
+  };
+  std::vector<Frame> frames;  // innermost first
+  bool chainDone = true;      // the next location line starts a new chain
+  std::string symbol, header;  // the object's symbol; the function of the innermost frame
+  std::istringstream in(objdump);
+  for (std::string l; std::getline(in, l);) {
+    if (l.empty()) continue;
+    if (l.back() == ':' && l.find('<') != std::string::npos && l[0] != ' ') {  // "0000 <symbol>:"
+      symbol = l.substr(l.find('<'));
+      frames.clear();
+      continue;
+    }
+    if (l.size() > 3 && l.compare(l.size() - 3, 3, "():") == 0 && l[0] != ' ' && l[0] != '/') {  // "name():"
+      header = l.substr(0, l.size() - 3);
+      continue;
+    }
+    std::string path;
+    int line = 0;
+    if (l.rfind("inlined by ", 0) == 0) {
+      const std::string rest = l.substr(11);
+      if (chainDone && !frames.empty()) frames.resize(1);  // same innermost, new callers
+      chainDone = false;
+      const std::size_t open = rest.rfind(" (");
+      std::string caller = open == std::string::npos ? "" : rest.substr(open + 2);
+      if (!caller.empty() && caller.back() == ')') caller.pop_back();
+      if (parseLocation(rest.substr(0, open), path, line)) frames.push_back({path, line, caller});
+      continue;
+    }
+    if (parseLocation(l, path, line)) {
+      frames.assign(1, Frame{path, line, header});
+      chainDone = false;
+      continue;
+    }
+    // An instruction: "   1a:\tmov ..." (the address, a colon, a tab).
+    const std::size_t tab = l.find(":\t");
+    if (tab == std::string::npos || l[0] != ' ') continue;
+    chainDone = true;
+    const std::string insn = l.substr(tab + 2);
+    if (insn.rfind("addq   $0x1,0x0(%rip)", 0) == 0) continue;  // a coverage counter update
+    bool weighed = false;
+    for (const auto& f : frames) {
+      const std::string m = mutatedFile(f.path, mutated);
+      if (m.empty()) continue;
+      if (!f.function.empty()) functionOf[{m, f.line}] = f.function;  // every frame says whose line it is
+      if (weighed) continue;
+      instructions[{m, f.line}] += 1;
+      copies[{m, f.line}].insert(symbol);
+      weighed = true;
+    }
+  }
+  LineWeights w;
+  for (const auto& [key, n] : instructions) w.weight[key.first][key.second] = n / static_cast<double>(copies[key].size());
+  for (const auto& [key, f] : functionOf) w.function[key.first][key.second] = f;
+  return w;
+}
+
+std::map<std::string, double> pipelineCosts(const std::string& gcovJson, const LineWeights& weights,
+                                            const std::vector<std::string>& mutated,
+                                            const std::map<std::string, FunctionRole>& functions) {
+  json j;
+  try {
+    j = json::parse(gcovJson);
+  } catch (const json::exception& e) {
+    throw Error(std::string("gcov JSON: ") + e.what());
+  }
+  std::map<std::string, double> cost;
+  try {
+    for (const auto& f : j.at("files")) {
+      const std::string m = mutatedFile(f.at("file").get<std::string>(), mutated);
+      if (m.empty()) continue;
+      // Mangled name -> pipeline, through the demangled name without its parameters.
+      auto pipelineOf = [&](const std::string& mangled) {
+        const FunctionRole role = roleOf(functions, plainName(mangled));
+        return role.pipeline.empty() ? std::string("other") : role.pipeline;
+      };
+      const auto fileWeights = weights.weight.find(m);
+      const auto fileFunctions = weights.function.find(m);
+      for (const auto& line : f.at("lines")) {
+        const double count = line.at("count").get<double>();
+        if (count <= 0) continue;
+        const int n = line.at("line_number").get<int>();
+        double w = 1;
+        if (fileWeights != weights.weight.end()) {
+          const auto it = fileWeights->second.find(n);
+          if (it != fileWeights->second.end()) w = it->second;
+        }
+        std::string fn = line.value("function_name", std::string());
+        // (A line with no code of its own, such as a function's opening line, takes the
+        // function of the next lines that have some.)
+        for (int next = n; fn.empty() && fileFunctions != weights.function.end() && next <= n + 3; ++next) {
+          const auto it = fileFunctions->second.find(next);
+          if (it != fileFunctions->second.end()) fn = it->second;
+        }
+        cost[fn.empty() ? "other" : pipelineOf(fn)] += count * w;
+      }
+    }
+  } catch (const json::exception& e) {
+    throw Error(std::string("gcov JSON: unexpected shape: ") + e.what());
+  }
+  return cost;
+}
+
+}  // namespace kfgi

@@ -1,0 +1,59 @@
+# evaluation.cost: counts on the tiny target: the cost is compiler-inserted execution counts
+# weighted by instructions per line, identical with and without a CPU hog beside it, it sees
+# the planted improvement, and results of one cost are never taken for the other.
+source "$(dirname "$0")/lib.sh"
+I="$KFGI_BIN/kf-index"; E="$KFGI_BIN/kf-eval"
+sed -e "s|^root: ../..|root: $KFGI_SRC\nbuild_dir: $KFGI_BIN/..|" \
+    -e "s|evaluation: {reference_repeats: 3}|evaluation: {reference_repeats: 1, workdir: $KFGI_TMP/work, cost: counts}|" \
+    "$KFGI_SRC/test/tiny-target/tiny.yaml" > counts.yaml
+sed 's/, cost: counts}/}/' counts.yaml > metrics.yaml
+grep -q "cost: counts" counts.yaml && ! grep -q "cost:" metrics.yaml || fail "config rewrite"
+"$I" --config counts.yaml --db t.sqlite 2>/dev/null
+"$I" --db t.sqlite --dump > dump.json
+loop=$(awk '/"id": / { id = $2 } /"text": "for \(std::size_t i = 0; i < data.size\(\); \+\+i\) \{\\n    check/ { gsub(/[",]/, "", id); print id; exit }' dump.json)
+printf 'delete %s\n' "$loop" > planted.patch
+"$E" --config counts.yaml --db t.sqlite --reference > ref.json || fail "reference"
+pipelines() { tr -d ' \n' < "$1" | grep -o '"pipelines":{[^}]*}' | head -1; }
+# The reference's counts: both pipelines of the mutated file, in instructions (not seconds).
+ref=$(pipelines ref.json)
+[[ "$ref" =~ \"prepare\":[0-9]{4,}\.0,\"solve\":[0-9]{4,}\.0 ]] || fail "reference counts: $ref"
+
+"$E" --config counts.yaml --db t.sqlite --patch planted.patch --case small > quiet.json
+grep -q '"outcome": "ok"' quiet.json || fail "planted: $(cat quiet.json)"
+# The planted improvement: prepare costs less, solve the same, accuracy unchanged.
+tr -d ' \n' < quiet.json | grep -qE '"gains":\[\{"accuracy":0\.0,"case":"small","pipelines":\{"prepare":[1-9][0-9]\.[0-9]+,"solve":0\.0\}' ||
+  fail "planted gains under counts: $(grep -A8 '"gains"' quiet.json)"
+
+# The same variant again, measured afresh while two CPU hogs run: the very same cost.
+sqlite3 t.sqlite "DELETE FROM case_results"
+hog() { while :; do :; done; }
+hog & h1=$!; hog & h2=$!
+trap 'kill $h1 $h2 2>/dev/null || true' EXIT
+"$E" --config counts.yaml --db t.sqlite --patch planted.patch --case small > busy.json
+kill $h1 $h2; trap - EXIT
+grep -q '"cached": false' busy.json || fail "the second measurement came from the cache"
+[ "$(pipelines busy.json)" = "$(pipelines quiet.json)" ] ||
+  fail "cost moved under load: $(pipelines quiet.json) quiet, $(pipelines busy.json) busy"
+
+# A batch: with counts every core builds and runs at once; the planted variant costs the same.
+sqlite3 t.sqlite "DELETE FROM case_results"
+other=$(T='"text": "static_cast<void>(check);",' awk '/"id": / { id = $2 } index($0, ENVIRON["T"]) { gsub(/[",]/, "", id); print id; exit }' dump.json)
+printf 'delete %s\n' "$other" > other.patch
+"$E" --config counts.yaml --db t.sqlite --patch other.patch --patch planted.patch --patch other.patch --case small \
+  --jobs 2 > batch.json
+[ "$(tr -d ' \n' < batch.json | grep -o '"pipelines":{[^}]*}' | sed -n 3p)" = "$(pipelines quiet.json)" ] ||
+  fail "the planted variant in a parallel batch: $(cat batch.json)"
+
+# The same database with cost metrics: nothing taken from the counts (a reference of its own,
+# the target's own numbers).
+"$E" --config metrics.yaml --db t.sqlite --patch planted.patch --case small > timed.json
+grep -q '"cached": false' timed.json || fail "a counts result was taken for a metrics one: $(cat timed.json)"
+[ "$(pipelines timed.json)" != "$(pipelines quiet.json)" ] || fail "metrics cost equals the counts: $(pipelines timed.json)"
+grep -q '"prepare": 0.004' timed.json || fail "the target's own cost: $(pipelines timed.json)"
+[ "$(sqlite3 t.sqlite "SELECT count(*) FROM reference_runs WHERE case_name = 'small'")" -ge 1 ] &&
+[ "$(sqlite3 t.sqlite "SELECT count(*) FROM reference_runs WHERE case_name = 'small+counts'")" -ge 1 ] ||
+  fail "each cost needs a reference of its own: $(sqlite3 t.sqlite 'SELECT case_name FROM reference_runs')"
+# A bad cost is refused, naming the key.
+sed 's/cost: counts/cost: cycles/' counts.yaml > bad.yaml
+expect_fail 1 "bad.yaml: 'evaluation.cost' is 'cycles'; it must be metrics or counts" -- "$E" --config bad.yaml --db t.sqlite --reference
+echo ok
