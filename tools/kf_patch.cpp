@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
   minimiseCmd->add_option("--min-ate", minAte, "keep sub-patches with mean ATE gain >= this (default: the confirmed lower bound)");
   apply->add_option("--out", outDir, "output folder")->required();
   apply->add_flag("--force", force, "write into a non-empty folder");
-  random->add_option("--edits", edits, "number of edits")->check(CLI::PositiveNumber)->capture_default_str();
+  random->add_option("--edits", edits, "number of edits")->check(CLI::Range(1, 100000000))->capture_default_str();
   random->add_option("--seed", seed, "random seed")->capture_default_str();
   try {
     app.parse(argc, argv);

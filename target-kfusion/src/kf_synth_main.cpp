@@ -181,12 +181,12 @@ int main(int argc, char** argv) {
   int every = 100;
   app.add_option("--contact-sheet", sheet,
                  "write a PNG of every --every'th frame of each sequence (one row each)");
-  app.add_option("--every", every, "frame step of the contact sheet")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--every", every, "frame step of the contact sheet")->check(CLI::Range(1, 100000000))->capture_default_str();
   app.add_flag("--list", list, "print each sequence with its frame count, length and description");
   app.add_option("--sequence", s.sequence, "lr-kt0, lr-kt1, lr-kt2 or lr-kt3");
   app.add_option("--out", s.out, "output folder");
   app.add_option("--frames", s.frames, "the first N frames (default: the full sequence)")
-      ->check(CLI::PositiveNumber);
+      ->check(CLI::Range(1, 100000000));
   app.add_option("--format", s.format, "icl, raw or both")
       ->check(CLI::IsMember({"icl", "raw", "both"}))
       ->capture_default_str();

@@ -128,7 +128,7 @@ int main(int argc, char** argv) {
   app.add_option("-t,--tracking-rate", o.trackingRate, "track every t-th frame (default 1)");
   app.add_option("-z,--rendering-rate", o.renderingRate, "render every z-th frame (default 4)");
   app.add_option("-k,--camera", o.camera, "fx,fy,cx,cy at input resolution (default 481.2,480,320,240)");
-  app.add_option("--frames", o.frames, "process only the first N frames")->check(CLI::PositiveNumber);
+  app.add_option("--frames", o.frames, "process only the first N frames")->check(CLI::Range(1, 100000000));
   app.add_option("--groundtruth", o.groundTruth, "TUM-format ground truth (default: found beside the input)");
   app.add_option("--log", o.logFile, "per-frame SLAMBench log (default: stdout)");
   app.add_option("--trajectory", o.trajectoryFile, "estimated trajectory, TUM format");
@@ -136,7 +136,7 @@ int main(int argc, char** argv) {
   app.add_option("--timer", o.timer, "wall (CLOCK_MONOTONIC) or cpu (thread CPU time)")
       ->check(CLI::IsMember({"wall", "cpu"}))->capture_default_str();
   app.add_option("--repeat", o.repeat, "run the sequence R times; report per-pipeline medians")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(CLI::Range(1, 1000))->capture_default_str();
   app.add_flag("--kernel-timings", o.kernelTimings, "per-kernel breakdown in the metrics and on stderr");
   app.add_option("--render", o.renderDir, "write the rendered depth, track and volume images here");
   app.add_option("--render-frames", o.renderFrames, "frames to render to --render (default: the last rendered)");

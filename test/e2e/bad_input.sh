@@ -54,6 +54,15 @@ printf '\x1b[31m\x01\x02garbage\n' > garbage.patch
 expect_fail 1 "garbage.patch:1: unknown edit '\\\\x1b\[31m\\\\x01\\\\x02garbage'" -- "$B/kf-patch" --db t.sqlite check garbage.patch
 ! grep -q $'\x1b' err.txt || fail "raw escape bytes echoed to the terminal"
 
+expect_fail 2 "edits: Value 0 not in range 1 to 100000000" -- "$B/kf-patch" --db t.sqlite random --edits 0
+
+# A reference that does not build: a clear error, and no workspace left behind.
+sed 's|compile: \[g++,|compile: [g++, -fno-such-flag,|' tiny.yaml > nobuild.yaml
+grep -q -- "-fno-such-flag" nobuild.yaml || fail "config rewrite (compile)"
+rm -rf work
+expect_fail 1 "the unmodified target does not build: .*fno-such-flag" -- "$B/kf-eval" --config nobuild.yaml --db t.sqlite --reference
+[ -z "$(ls work 2>/dev/null)" ] || fail "a failed reference build left its workspace: $(ls work)"
+
 # kf-ate: no NaN printed as a result, no invalid JSON.
 printf '1 0 0 0 0 0 0 1\n2 nan 0 0 0 0 0 1\n' > nan.txt
 printf '1 0 0 0 0 0 0 1\n2 1 0 0 0 0 0 1\n' > ok.txt
