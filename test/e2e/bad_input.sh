@@ -2,9 +2,7 @@
 # allowed, a non-zero exit, and the database and the user's files left as they were.
 source "$(dirname "$0")/lib.sh"
 B="$KFGI_BIN"
-sed -e "s|^root: ../..|root: $KFGI_SRC\nbuild_dir: $KFGI_BIN/..|" \
-    -e "s|evaluation: {reference_repeats: 3}|evaluation: {reference_repeats: 1, workdir: $KFGI_TMP/work}|" \
-    "$KFGI_SRC/test/tiny-target/tiny.yaml" > tiny.yaml
+tiny_config > tiny.yaml
 "$B/kf-index" --config tiny.yaml --db t.sqlite 2>/dev/null
 printf 'target: tiny.yaml\npopulation: 4\ngenerations: 1\n' > search.yaml
 snapshot() { sqlite3 t.sqlite .dump | md5sum; }

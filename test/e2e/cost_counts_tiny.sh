@@ -3,9 +3,7 @@
 # the planted improvement, and results of one cost are never taken for the other.
 source "$(dirname "$0")/lib.sh"
 I="$KFGI_BIN/kf-index"; E="$KFGI_BIN/kf-eval"
-sed -e "s|^root: ../..|root: $KFGI_SRC\nbuild_dir: $KFGI_BIN/..|" \
-    -e "s|evaluation: {reference_repeats: 3}|evaluation: {reference_repeats: 1, workdir: $KFGI_TMP/work, cost: counts}|" \
-    "$KFGI_SRC/test/tiny-target/tiny.yaml" > counts.yaml
+tiny_config "cost: counts" > counts.yaml
 sed 's/, cost: counts}/}/' counts.yaml > metrics.yaml
 grep -q "cost: counts" counts.yaml && ! grep -q "cost:" metrics.yaml || fail "config rewrite"
 "$I" --config counts.yaml --db t.sqlite 2>/dev/null

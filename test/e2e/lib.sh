@@ -20,3 +20,10 @@ shrunk_kfusion_config() {
       -e "s|^evaluation: {|evaluation: {workdir: $KFGI_TMP/work, |" \
       "$KFGI_SRC/configs/kfusion.yaml"
 }
+# tiny_config [SETTINGS] > tiny.yaml: the tiny target's config with this test's root, build and
+# workspace, one reference run, and SETTINGS (e.g. "cost: counts") added to its evaluation.
+tiny_config() {
+  sed -e "s|^root: ../..|root: $KFGI_SRC\nbuild_dir: $KFGI_BIN/..|" \
+      -e "s|evaluation: {reference_repeats: 3}|evaluation: {reference_repeats: 1, workdir: $KFGI_TMP/work${1:+, $1}}|" \
+      "$KFGI_SRC/test/tiny-target/tiny.yaml"
+}

@@ -2,9 +2,7 @@
 # runs it (killed, timed out, stopped), and what a killed evaluator left is cleaned up.
 source "$(dirname "$0")/lib.sh"
 I="$KFGI_BIN/kf-index"; E="$KFGI_BIN/kf-eval"
-sed -e "s|^root: ../..|root: $KFGI_SRC\nbuild_dir: $KFGI_BIN/..|" \
-    -e "s|evaluation: {reference_repeats: 3}|evaluation: {reference_repeats: 1, workdir: $KFGI_TMP/work}|" \
-    "$KFGI_SRC/test/tiny-target/tiny.yaml" > tiny.yaml
+tiny_config > tiny.yaml
 # The evaluator's own timeout far away: only its death can stop the variant.
 sed 's/timeout_margin_s: 3,/timeout_margin_s: 60,/' tiny.yaml > slow.yaml
 grep -q "timeout_margin_s: 60" slow.yaml || fail "config rewrite"
