@@ -12,6 +12,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -178,7 +179,7 @@ SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::stri
       deadline.sa_handler = onInitDeadline;
       sigaction(SIGALRM, &deadline, nullptr);
       // A little after the evaluator's own deadline, which normally comes first.
-      alarm(static_cast<unsigned>(std::ceil(limits.timeoutSeconds)) + 2);
+      alarm(static_cast<unsigned>(std::ceil(std::min(limits.timeoutSeconds, 1e6))) + 2);
       close(pipeFd[1]);
       char flags = 0;  // bit 0: namespaces, bit 1: read-only fs, bit 2: a user of its own
       if (namespaces) flags |= 1;
