@@ -12,10 +12,12 @@ grep -q "timeout_margin_s: 60" slow.yaml || fail "config rewrite"
 id_of() { T="\"text\": \"$1\"," awk '/"id": / { id = $2 } index($0, ENVIRON["T"]) { gsub(/[",]/, "", id); print id; exit }' dump.json; }
 printf 'insert %s before %s\n' "$(id_of "for (;;) ++g_spin;")" "$(id_of "double sum = 0;")" > spin.patch
 printf 'insert %s before %s\n' "$(id_of "for (;;) fork();")" "$(id_of "double sum = 0;")" > flood.patch
-# Processes of this test's variants (users 0x50000000 + n, command lines naming this folder).
+# Processes of this test's sandboxes (users 0x50000000 + n, command lines naming this folder),
+# and of its variants alone (not their compiler: the linked program is WORKSPACE/target).
 variants() { ps -eo uid=,pid=,args= | awk -v t="$KFGI_TMP/" '$1 >= 1342177280 && index($0, t)' || true; }
+running_variant() { ps -eo uid=,pid=,args= | awk -v t="$KFGI_TMP/" '$1 >= 1342177280 && index($0, t) && / [^ ]*\/target -i /' || true; }
 wait_for_variant() {
-  for _ in $(seq 300); do [ -n "$(variants)" ] && return 0; sleep 0.05; done
+  for _ in $(seq 300); do [ -n "$(running_variant)" ] && return 0; sleep 0.05; done
   fail "the variant did not start"
 }
 none_left() {  # none_left WHAT: no variant process 3 s later
@@ -50,15 +52,19 @@ none_left "timeout 4 kf-eval"
 [ -n "$(ls work)" ] || fail "expected the workspace left by the killed evaluator"
 
 # A stopped evaluator cannot enforce its deadline: the sandbox's init does, a little after it.
+# (The worker is the process that waits on the sandbox: stop it, not the kf-eval above it.)
 "$E" --config tiny.yaml --db t.sqlite --patch spin.patch --case small > stopped.json 2>&1 &
 ev=$!
 wait_for_variant
-kill -STOP $ev
+worker=$(ps -eo pid=,args= | awk -v t="$KFGI_TMP/" '/kf-eval/ && /--worker/ && index($0, t) { print $1; exit }')
+[ -n "$worker" ] || fail "no kf-eval worker found"
+kill -STOP "$worker"
 deadline=$(sqlite3 t.sqlite "SELECT 3 * run_s + 3 FROM reference_runs WHERE case_name = 'small' LIMIT 1")
-sleep "$(awk -v d="$deadline" 'BEGIN { print d + 3 }')"
+# (The init's alarm is the deadline rounded up plus 2 s; a few seconds more for a loaded machine.)
+sleep "$(awk -v d="$deadline" 'BEGIN { print d + 6 }')"
 left=$(variants)
-kill -CONT $ev
-wait $ev || fail "kf-eval after SIGSTOP/SIGCONT: $(cat stopped.json)"
+kill -CONT "$worker"
+wait $ev || fail "kf-eval after SIGSTOP/SIGCONT of its worker: $(cat stopped.json)"
 [ -z "$left" ] || fail "the variant outlived its deadline while the evaluator was stopped: $left"
 grep -q '"outcome": "timeout"' stopped.json || fail "stopped evaluator: $(grep -E '"(outcome|detail)"' stopped.json)"
 
