@@ -14,11 +14,6 @@ namespace kfgi {
 
 namespace {
 
-void onlyKeys(const YAML::Node& node, const std::string& where, const std::set<std::string>& allowed,
-              const std::string& file) {
-  checkKeys(node, where, allowed, file);
-}
-
 std::string str(const YAML::Node& n, const std::string& key, const std::string& file) {
   if (!n) throw Error(file + ": missing '" + key + "' (a string)");
   if (!n.IsScalar()) throw Error(file + ": '" + key + "' must be a string");
@@ -103,7 +98,7 @@ TargetConfig loadTargetConfigChecked(const std::string& path) {
   }
   TargetConfig c;
   c.path = path;
-  onlyKeys(root, "", {"target", "root", "build_dir", "index", "build", "run", "cases", "metrics", "limits", "evaluation", "render"},
+  checkKeys(root, "", {"target", "root", "build_dir", "index", "build", "run", "cases", "metrics", "limits", "evaluation", "render"},
            path);
   c.name = str(root["target"], "target", path);
   const fs::path dir = fs::absolute(path).parent_path();
@@ -119,7 +114,7 @@ TargetConfig loadTargetConfigChecked(const std::string& path) {
   };
   const YAML::Node index = root["index"];
   if (!index) throw Error(path + ": missing 'index'");
-  onlyKeys(index, "index", {"files", "functions"}, path);
+  checkKeys(index, "index", {"files", "functions"}, path);
   if (!index["files"] || !index["files"].IsSequence() || index["files"].size() == 0) {
     throw Error(path + ": 'index.files' must be a non-empty list of paths");
   }
@@ -129,7 +124,7 @@ TargetConfig loadTargetConfigChecked(const std::string& path) {
     for (const auto& kv : fns) {
       const std::string name = kv.first.as<std::string>();
       const std::string where = "index.functions." + name;
-      onlyKeys(kv.second, where, {"kernel", "pipeline"}, path);
+      checkKeys(kv.second, where, {"kernel", "pipeline"}, path);
       FunctionRole role;
       role.kernel = kv.second["kernel"] ? str(kv.second["kernel"], where + ".kernel", path) : name;
       role.pipeline = str(kv.second["pipeline"], where + ".pipeline", path);
@@ -137,7 +132,7 @@ TargetConfig loadTargetConfigChecked(const std::string& path) {
     }
   }
   if (const YAML::Node b = root["build"]) {
-    onlyKeys(b, "build", {"compile", "link", "prebuilt"}, path);
+    checkKeys(b, "build", {"compile", "link", "prebuilt"}, path);
     if (!b["compile"] || !b["link"]) throw Error(path + ": 'build' needs 'compile' and 'link' command lists");
     c.compile = expandAll(strings(b["compile"], "build.compile", path));
     c.link = expandAll(strings(b["link"], "build.link", path));
@@ -148,7 +143,7 @@ TargetConfig loadTargetConfigChecked(const std::string& path) {
   if (const YAML::Node cases = root["cases"]) {
     if (!cases.IsSequence()) throw Error(path + ": 'cases' must be a list");
     for (const auto& n : cases) {
-      onlyKeys(n, "cases[]", {"name", "role", "input", "args", "prepare"}, path);
+      checkKeys(n, "cases[]", {"name", "role", "input", "args", "prepare"}, path);
       TestCase t;
       t.name = str(n["name"], "cases[].name", path);
       t.role = n["role"] ? str(n["role"], "cases[].role", path) : "train";
@@ -169,14 +164,14 @@ TargetConfig loadTargetConfigChecked(const std::string& path) {
     }
   }
   if (const YAML::Node m = root["metrics"]) {
-    onlyKeys(m, "metrics", {"frames", "tracked", "accuracy", "pipelines"}, path);
+    checkKeys(m, "metrics", {"frames", "tracked", "accuracy", "pipelines"}, path);
     if (m["frames"]) c.metrics.frames = str(m["frames"], "metrics.frames", path);
     if (m["tracked"]) c.metrics.tracked = str(m["tracked"], "metrics.tracked", path);
     if (m["accuracy"]) c.metrics.accuracy = str(m["accuracy"], "metrics.accuracy", path);
     if (m["pipelines"]) c.metrics.pipelines = str(m["pipelines"], "metrics.pipelines", path);
   }
   if (const YAML::Node l = root["limits"]) {
-    onlyKeys(l, "limits", {"timeout_factor", "timeout_margin_s", "first_timeout_s", "address_space_mb", "cpu_s",
+    checkKeys(l, "limits", {"timeout_factor", "timeout_margin_s", "first_timeout_s", "address_space_mb", "cpu_s",
                            "file_size_mb", "output_kb", "processes"}, path);
     auto num = [&](const char* key, auto& field) {
       if (l[key]) field = static_cast<std::decay_t<decltype(field)>>(number(l[key], std::string("limits.") + key, path));
@@ -192,7 +187,7 @@ TargetConfig loadTargetConfigChecked(const std::string& path) {
   }
   c.workdir = (fs::path(c.buildDir) / "kfgi-work").string();
   if (const YAML::Node r = root["render"]) {
-    onlyKeys(r, "render", {"args", "image"}, path);
+    checkKeys(r, "render", {"args", "image"}, path);
     c.renderArgs = expandAll(strings(r["args"], "render.args", path));
     c.renderImage = str(r["image"], "render.image", path);
     if (std::count(c.renderImage.begin(), c.renderImage.end(), '*') > 1 || c.renderImage.find('/') != std::string::npos) {
@@ -200,7 +195,7 @@ TargetConfig loadTargetConfigChecked(const std::string& path) {
     }
   }
   if (const YAML::Node e = root["evaluation"]) {
-    onlyKeys(e, "evaluation", {"workdir", "reference_repeats", "reference_every", "untracked_limit", "cost", "gcov"}, path);
+    checkKeys(e, "evaluation", {"workdir", "reference_repeats", "reference_every", "untracked_limit", "cost", "gcov"}, path);
     if (e["cost"]) c.cost = str(e["cost"], "evaluation.cost", path);
     if (c.cost != "metrics" && c.cost != "counts") {
       throw Error(path + ": 'evaluation.cost' is '" + c.cost + "'; it must be metrics or counts");

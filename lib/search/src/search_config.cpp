@@ -13,9 +13,6 @@ namespace fs = std::filesystem;
 namespace kfgi {
 
 namespace {
-void onlyKeys(const YAML::Node& n, const std::string& where, const std::set<std::string>& allowed, const std::string& file) {
-  checkKeys(n, where, allowed, file);
-}
 template <class T>
 T get(const YAML::Node& n, const std::string& key, const std::string& file) {
   try {
@@ -75,7 +72,7 @@ SearchConfig loadSearchConfigChecked(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw Error(path + ": not valid YAML: " + e.what());
   }
-  onlyKeys(root, "", {"target", "method", "population", "generations", "budget", "time_limit_s", "seed", "descriptor",
+  checkKeys(root, "", {"target", "method", "population", "generations", "budget", "time_limit_s", "seed", "descriptor",
                       "nearest", "parents", "crossover", "weights", "train_cases", "build_slots"}, path);
   SearchConfig c;
   SearchSettings& s = c.settings;
@@ -88,7 +85,7 @@ SearchConfig loadSearchConfigChecked(const std::string& path) {
   if (root["time_limit_s"]) s.timeLimitSeconds = get<double>(root["time_limit_s"], "time_limit_s", path);
   if (root["seed"]) s.seed = get<std::uint64_t>(root["seed"], "seed", path);
   if (const auto d = root["descriptor"]) {
-    onlyKeys(d, "descriptor", {"lower", "increment", "bins"}, path);
+    checkKeys(d, "descriptor", {"lower", "increment", "bins"}, path);
     if (d["lower"]) s.descriptor.lower = get<double>(d["lower"], "descriptor.lower", path);
     if (d["increment"]) s.descriptor.increment = get<double>(d["increment"], "descriptor.increment", path);
     if (d["bins"]) s.descriptor.bins = get<int>(d["bins"], "descriptor.bins", path);
@@ -98,7 +95,7 @@ SearchConfig loadSearchConfigChecked(const std::string& path) {
   if (root["parents"]) s.parentShare = get<double>(root["parents"], "parents", path);
   if (root["crossover"]) s.crossoverShare = get<double>(root["crossover"], "crossover", path);
   if (const auto w = root["weights"]) {
-    onlyKeys(w, "weights", {"delete", "insert", "replace", "pipelines"}, path);
+    checkKeys(w, "weights", {"delete", "insert", "replace", "pipelines"}, path);
     if (w["delete"]) s.weights.remove = get<double>(w["delete"], "weights.delete", path);
     if (w["insert"]) s.weights.insert = get<double>(w["insert"], "weights.insert", path);
     if (w["replace"]) s.weights.replace = get<double>(w["replace"], "weights.replace", path);
