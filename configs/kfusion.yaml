@@ -3,7 +3,7 @@
 target: kfusion
 root: ..
 index:
-  # The one translation unit kfgi mutates.
+  # The one translation unit kfgi mutates: the kernels and the per-frame algorithm.
   files: [target-kfusion/src/kernels.cpp]
   # Function -> kernel and pipeline (the pipelines of SLAMBench's log). Helpers carry the
   # pipeline whose kernels call them most.
@@ -28,6 +28,13 @@ index:
     voxelIndex:  {kernel: volume-helpers, pipeline: integration}
     voxelValue:  {kernel: volume-helpers, pipeline: raycasting}
     grey:        {kernel: render-helpers, pipeline: rendering}
+    # The per-frame algorithm (SLAMBench's Kfusion methods), timed from pipeline.cpp.
+    "KFusion::preprocessFrame": {kernel: frame-driver, pipeline: preprocessing}
+    "KFusion::trackFrame":      {kernel: frame-driver, pipeline: tracking}
+    "KFusion::integrateFrame":  {kernel: frame-driver, pipeline: integration}
+    "KFusion::raycastFrame":    {kernel: frame-driver, pipeline: raycasting}
+    "KFusion::renderFrame":     {kernel: frame-driver, pipeline: rendering}
+    scaledCamera: {kernel: frame-driver, pipeline: tracking}
     "Volume::init":                       {kernel: volume-setup, pipeline: integration}
     "Volume::reset":                      {kernel: volume-setup, pipeline: integration}
 

@@ -1,12 +1,14 @@
-// The KinectFusion kernels: the one translation unit that kfgi indexes and mutates.
-// Written from Newcombe et al. 2011 and the SLAMBench 1 papers: each kernel is a plain loop
-// over an image or the volume. No macros around statements, no OpenMP, nothing but
-// kfusion/kernels.h and the C++ standard library.
+// The KinectFusion kernels and the per-frame algorithm that sequences them: the one
+// translation unit that kfgi indexes and mutates. Written from Newcombe et al. 2011 and the
+// SLAMBench 1 papers: each kernel is a plain loop over an image or the volume. No macros
+// around statements, no OpenMP, no clock, no I/O: what measures a run (the pipeline timers in
+// pipeline.cpp, the metrics and the ATE in kfusion_bench_main.cpp and ate.cpp) is out of reach.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 
 #include "kfusion/kernels.h"
+#include "kfusion/pipeline.h"
 
 namespace kfusion {
 
@@ -105,6 +107,11 @@ float3 marchRay(const Volume& volume, float3 origin, float3 direction, float nea
 }
 
 inline uchar4 grey(std::uint8_t v) { return {v, v, v, 0}; }
+
+Matrix4 scaledCamera(float4 k, int level) {
+  const float s = 1.0f / (1 << level);
+  return cameraMatrix(make_float4(k.x * s, k.y * s, k.z * s, k.w * s));
+}
 
 }  // namespace
 
@@ -447,6 +454,99 @@ void renderVolumeKernel(uchar4* out, uint2 depthSize, const Volume& volume, cons
       }
     }
   }
+}
+
+// The per-frame algorithm (SLAMBench's Kfusion methods); pipeline.cpp times each call.
+
+void KFusion::preprocessFrame(const std::uint16_t* depthMm) {
+  timed("mm2meters", [&] { mm2metersKernel(rawDepth_.data(), computeSize_, depthMm, cfg_.inputSize); });
+  timed("bilateralFilter", [&] {
+    bilateralFilterKernel(scaledDepth_[0].data(), rawDepth_.data(), computeSize_, gaussian_.data(),
+                          cfg_.eDelta, cfg_.bilateralRadius);
+  });
+}
+
+bool KFusion::trackFrame(unsigned frame) {
+  if (frame % cfg_.trackingRate != 0) return false;
+  const int levels = static_cast<int>(cfg_.pyramid.size());
+  for (int i = 1; i < levels; ++i) {
+    const uint2 prev{computeSize_.x >> (i - 1), computeSize_.y >> (i - 1)};
+    timed("halfSampleRobustImage", [&] {
+      halfSampleRobustImageKernel(scaledDepth_[i].data(), scaledDepth_[i - 1].data(), prev,
+                                  cfg_.eDelta * 3, 1);
+    });
+  }
+  for (int i = 0; i < levels; ++i) {
+    const uint2 size{computeSize_.x >> i, computeSize_.y >> i};
+    const Matrix4 invK = inverseCameraMatrix(make_float4(k_.x / (1 << i), k_.y / (1 << i),
+                                                         k_.z / (1 << i), k_.w / (1 << i)));
+    timed("depth2vertex", [&] {
+      depth2vertexKernel(inputVertex_[i].data(), scaledDepth_[i].data(), size, invK);
+    });
+    timed("vertex2normal", [&] {
+      vertex2normalKernel(inputNormal_[i].data(), inputVertex_[i].data(), size);
+    });
+  }
+  const Matrix4 oldPose = pose_;
+  const Matrix4 projectReference = scaledCamera(k_, 0) * inverseRigid(raycastPose_);
+  for (int level = levels - 1; level >= 0; --level) {
+    const uint2 size{computeSize_.x >> level, computeSize_.y >> level};
+    for (int i = 0; i < cfg_.pyramid[level]; ++i) {
+      timed("track", [&] {
+        trackKernel(trackingResult_.data(), inputVertex_[level].data(), inputNormal_[level].data(),
+                    size, vertex_.data(), normal_.data(), computeSize_, pose_, projectReference,
+                    cfg_.distThreshold, cfg_.normalThreshold);
+      });
+      timed("reduce", [&] { reduceKernel(reduction_, trackingResult_.data(), computeSize_, size); });
+      bool converged = false;
+      timed("updatePose", [&] { converged = updatePoseKernel(pose_, reduction_, cfg_.icpThreshold); });
+      if (converged) break;
+    }
+  }
+  bool ok = false;
+  timed("checkPose", [&] {
+    ok = checkPoseKernel(pose_, oldPose, reduction_, computeSize_, cfg_.trackThreshold);
+  });
+  return ok;
+}
+
+bool KFusion::integrateFrame(unsigned frame, bool tracked) {
+  // Tracked frames at the integration rate, and always the first four.
+  if ((tracked && frame % cfg_.integrationRate == 0) || frame <= 3) {
+    timed("integrate", [&] {
+      integrateKernel(volume_, scaledDepth_[0].data(), computeSize_, inverseRigid(pose_),
+                      scaledCamera(k_, 0), cfg_.mu, cfg_.maxWeight);
+    });
+    return true;
+  }
+  return false;
+}
+
+void KFusion::raycastFrame(unsigned frame) {
+  // From frame 3 on: the model surface as seen from the current pose, tracking's reference.
+  if (frame > 2) {
+    raycastPose_ = pose_;
+    timed("raycast", [&] {
+      raycastKernel(vertex_.data(), normal_.data(), computeSize_, volume_,
+                    raycastPose_ * inverseCameraMatrix(k_), cfg_.nearPlane, cfg_.farPlane, step_,
+                    0.75f * cfg_.mu);
+    });
+  }
+}
+
+bool KFusion::renderFrame(unsigned frame) {
+  if (frame % cfg_.renderingRate != 0) return false;
+  timed("renderDepth", [&] {
+    renderDepthKernel(depthRender_.data(), scaledDepth_[0].data(), computeSize_, cfg_.nearPlane,
+                      cfg_.farPlane);
+  });
+  timed("renderTrack", [&] { renderTrackKernel(trackRender_.data(), trackingResult_.data(), computeSize_); });
+  timed("renderVolume", [&] {
+    renderVolumeKernel(volumeRender_.data(), computeSize_, volume_, pose_ * inverseCameraMatrix(k_),
+                       cfg_.nearPlane, cfg_.farPlane * 2.0f, step_, 0.75f * cfg_.mu,
+                       make_float3(1, 1, -1), make_float3(0.1f, 0.1f, 0.1f));
+  });
+  return true;
 }
 
 }  // namespace kfusion

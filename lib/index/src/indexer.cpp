@@ -107,14 +107,32 @@ class FactsVisitor : public RecursiveASTVisitor<FactsVisitor> {
  public:
   FactsVisitor(const SourceManager& sm, unsigned begin, unsigned end, FileID file)
       : sm_(sm), begin_(begin), end_(end), file_(file) {}
-  bool TraverseLambdaExpr(LambdaExpr*) { return true; }  // a lambda's body is its own world
+  // A lambda's body is its own world, but what it captures (implicitly too) it uses.
+  bool TraverseLambdaExpr(LambdaExpr* e) {
+    for (const LambdaCapture& c : e->captures()) {
+      if (c.capturesVariable()) {
+        use(c.getCapturedVar());
+      } else if (c.capturesThis()) {
+        for (const DeclContext* dc = e->getLambdaClass()->getDeclContext(); dc; dc = dc->getParent()) {
+          if (const auto* m = dyn_cast<CXXMethodDecl>(dc); m && m->isInstance()) {
+            useThis(m->getThisType());
+            break;
+          }
+        }
+      }
+    }
+    return true;
+  }
   bool VisitDeclRefExpr(DeclRefExpr* e) {
-    const ValueDecl* d = e->getDecl();
-    if (!isa<VarDecl>(d) && !isa<FunctionDecl>(d) && !isa<EnumConstantDecl>(d) && !isa<BindingDecl>(d)) return true;
+    use(e->getDecl());
+    return true;
+  }
+  void use(const ValueDecl* d) {
+    if (!isa<VarDecl>(d) && !isa<FunctionDecl>(d) && !isa<EnumConstantDecl>(d) && !isa<BindingDecl>(d)) return;
     const SourceLocation loc = sm_.getSpellingLoc(d->getLocation());
     const bool inside = sm_.getFileID(loc) == file_ && sm_.getFileOffset(loc) >= begin_ &&
                         sm_.getFileOffset(loc) < end_;
-    if (inside) return true;
+    if (inside) return;
     NameRef r;
     r.name = d->getNameAsString();
     r.type = typeName(d->getType());
@@ -122,12 +140,14 @@ class FactsVisitor : public RecursiveASTVisitor<FactsVisitor> {
     const auto* v = dyn_cast<VarDecl>(d);
     r.isLocal = (v && v->isLocalVarDeclOrParm()) || isa<BindingDecl>(d);
     if (std::find(uses.begin(), uses.end(), r) == uses.end()) uses.push_back(r);
-    return true;
   }
   bool VisitCXXThisExpr(CXXThisExpr* e) {
-    NameRef r{"this", typeName(e->getType()), "this", true};
-    if (std::find(uses.begin(), uses.end(), r) == uses.end()) uses.push_back(r);
+    useThis(e->getType());
     return true;
+  }
+  void useThis(QualType type) {
+    NameRef r{"this", typeName(type), "this", true};
+    if (std::find(uses.begin(), uses.end(), r) == uses.end()) uses.push_back(r);
   }
   bool VisitReturnStmt(ReturnStmt*) {
     hasReturn = true;

@@ -1,6 +1,6 @@
 // The per-frame driver: SLAMBench 1's order of pipelines and its rules (integration rate,
 // rendering rate, the first frames always integrated, raycast from frame 3, pose check and
-// fallback).
+// fallback). processFrame is here; the per-frame algorithm it times is in kernels.cpp.
 #pragma once
 
 #include <array>
@@ -71,12 +71,21 @@ class KFusion {
   void setClock(const Clock& clock) { clock_ = clock; }
 
  private:
-  bool tracking(unsigned frame);
+  // One frame's pipelines, in the mutated translation unit (kernels.cpp, as SLAMBench's
+  // kernels.cpp holds its Kfusion methods): the order of the kernels, the ICP loops, the
+  // integration and rendering rules. processFrame times them from pipeline.cpp.
+  void preprocessFrame(const std::uint16_t* depthMm);
+  bool trackFrame(unsigned frame);                   // the pose check's verdict
+  bool integrateFrame(unsigned frame, bool tracked);  // whether the volume was updated
+  void raycastFrame(unsigned frame);
+  bool renderFrame(unsigned frame);                   // whether the images were rendered
+  // Times one kernel call when a kernel timer is set (not mutated).
   void timed(const char* kernel, const std::function<void()>& call);
 
   KFusionConfig cfg_;
   uint2 computeSize_;
   float4 k_;  // intrinsics at compute size
+  float step_ = 0;  // ray-marching step (one voxel)
   Matrix4 pose_, raycastPose_;
   Volume volume_;
   std::vector<float> rawDepth_, gaussian_;
