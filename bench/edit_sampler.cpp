@@ -1,10 +1,11 @@
 // Benchmark of the index's scope rules: how many single edits drawn with them compile.
 //   kfgi-edit-sampler DB --compile "g++ -std=c++20 -fsyntax-only -Werror=return-type -I..."
-//       [--samples 1000] [--seed 1] [--deletions]
+//       [--samples 1000] [--seed 1] [--deletions | --sites]
 // Draws delete / insert / replace (conditions and for-header slots replaced by their own
 // kind) in equal proportions, splices the byte ranges, compiles each variant with the given
 // command and reports the rate per edit type. --deletions instead tries every statement that
-// the rules allow to delete, one at a time.
+// the rules allow to delete, one at a time; --sites draws literal and operator edits (half each)
+// as the search's Mutator does.
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "kfgi/db.h"
+#include "kfgi/patch.h"
 
 namespace fs = std::filesystem;
 using namespace kfgi;
@@ -37,13 +39,14 @@ int main(int argc, char** argv) {
   std::string command;
   int samples = 1000;
   unsigned seed = 1;
-  bool deletions = false;
+  bool deletions = false, sites = false;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--compile" && i + 1 < argc) command = argv[++i];
     else if (a == "--samples" && i + 1 < argc) samples = std::atoi(argv[++i]);
     else if (a == "--seed" && i + 1 < argc) seed = static_cast<unsigned>(std::atoi(argv[++i]));
     else if (a == "--deletions") deletions = true;
+    else if (a == "--sites") sites = true;
     else { std::cerr << "kfgi-edit-sampler: unknown argument " << a << "\n"; return 2; }
   }
   if (command.empty()) {
@@ -69,6 +72,32 @@ int main(int argc, char** argv) {
         if (!good) std::printf("  does not compile without: line %d: %s\n", s.lineBegin, s.text.substr(0, 60).c_str());
       }
       std::printf("deletions allowed by the rules: %d, compile: %d (%.1f %%)\n", tried, ok, 100.0 * ok / tried);
+      fs::remove_all(dir);
+      return 0;
+    }
+    if (sites) {
+      MutationWeights w;
+      w.remove = w.insert = w.replace = 0;
+      w.literal = w.op = 1;
+      const Mutator mutator(index, w);
+      Rng rng(seed);
+      std::map<std::string, std::pair<int, int>> rate;
+      for (int n = 0; n < samples; ++n) {
+        const Edit e = mutator.randomEdit(rng);
+        const Variant v = applyPatch(Patch{{e}}, index);
+        const bool good = compiles(command, v.files.begin()->second, dir, n % 4);
+        auto& r = rate[editVerb(e.kind)];
+        ++r.first;
+        r.second += good;
+        if (!good) std::printf("  does not compile: %s %s\n", editVerb(e.kind), describeEdit(e, index).c_str());
+      }
+      int tried = 0, ok = 0;
+      for (const auto& [name, r] : rate) {
+        std::printf("%-18s %5d tried %5d compile  %5.1f %%\n", name.c_str(), r.first, r.second, 100.0 * r.second / r.first);
+        tried += r.first;
+        ok += r.second;
+      }
+      std::printf("site edits: %d, compile: %d (%.1f %%)\n", tried, ok, 100.0 * ok / tried);
       fs::remove_all(dir);
       return 0;
     }

@@ -25,8 +25,9 @@ target_include_directories(kfgi_index PUBLIC index/include)
 target_link_libraries(kfgi_index PUBLIC kfgi_db kfgi_config PRIVATE kfgi_clang)
 target_compile_definitions(kfgi_index PRIVATE KFGI_CLANG_RESOURCE_DIR="${KFGI_CLANG_RESOURCE_DIR}")
 
-# patch: edits, AST-exact application by byte-range splicing, unified diffs, mutation.
-add_library(kfgi_patch STATIC patch/src/patch.cpp patch/src/diff.cpp patch/src/mutate.cpp)
+# patch: edits (statements, literals, operators), AST-exact application by byte-range splicing,
+# unified diffs, mutation.
+add_library(kfgi_patch STATIC patch/src/patch.cpp patch/src/diff.cpp patch/src/mutate.cpp patch/src/sites.cpp)
 target_include_directories(kfgi_patch PUBLIC patch/include)
 target_link_libraries(kfgi_patch PUBLIC kfgi_db)
 

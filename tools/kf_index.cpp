@@ -36,6 +36,10 @@ void printStats(const kfgi::Index& index) {
   table("kind", byKind);
   table("kernel", byKernel);
   table("pipeline", byPipeline);
+  std::map<std::string, int> bySite;
+  for (const auto& x : index.sites) bySite[x.kind + " " + x.type]++;
+  std::printf("\nsites: %zu literals and operators\n", index.sites.size());
+  for (const auto& [k, n] : bySite) std::printf("  %-24s %6d\n", k.c_str(), n);
   std::map<std::string, int> skipped;
   for (const auto& k : index.skipped) skipped[k.reason]++;
   std::printf("\nskipped: %zu\n", index.skipped.size());
@@ -66,6 +70,11 @@ nlohmann::ordered_json dump(const kfgi::Index& index) {
                                {"range", {s.begin, s.end}}, {"lines", {s.lineBegin, s.colBegin, s.lineEnd, s.colEnd}},
                                {"text", s.text}, {"parent", s.parentId}, {"nesting", s.nesting},
                                {"loop_depth", s.loopDepth}, {"declares", names(s.declares)}, {"uses", names(s.uses)}});
+  }
+  j["sites"] = ordered_json::array();
+  for (const auto& x : index.sites) {
+    j["sites"].push_back({{"id", x.id}, {"statement", x.statementId}, {"kind", x.kind}, {"type", x.type},
+                          {"range", {x.begin, x.end}}, {"at", {x.line, x.col}}, {"text", x.text}});
   }
   return j;
 }

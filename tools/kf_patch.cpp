@@ -183,11 +183,11 @@ int main(int argc, char** argv) {
                   "it alone", "statement");
       int rank = 0;
       for (const auto& e : a.edits) {
-        const Statement* t = index.findStatement(e.edit.target);
-        const char* verb = e.edit.kind == Edit::Kind::Delete ? "delete" : e.edit.kind == Edit::Kind::Insert ? "insert" : "replace";
         std::printf("%4d %5d %+9.2f%% %+9.2f%%  %-28s %-28s %s %s %s\n", ++rank, e.index + 1, e.extEffect, e.ateEffect,
-                    scoredText(e.without).c_str(), scoredText(e.alone).c_str(), verb, e.edit.target.c_str(),
-                    t ? location(index, *t).c_str() : "?");
+                    scoredText(e.without).c_str(), scoredText(e.alone).c_str(), editVerb(e.edit.kind),
+                    e.edit.target.c_str(), isSiteEdit(e.edit.kind) || !index.findStatement(e.edit.target)
+                                               ? describeEdit(e.edit, index).c_str()
+                                               : location(index, *index.findStatement(e.edit.target)).c_str());
       }
       return 0;
     }
@@ -198,6 +198,10 @@ int main(int argc, char** argv) {
     if (*show) {
       for (std::size_t k = 0; k < p.edits.size(); ++k) {
         const Edit& e = p.edits[k];
+        if (isSiteEdit(e.kind)) {
+          std::cout << k + 1 << ". " << editVerb(e.kind) << " " << e.target << "  " << describeEdit(e, index) << "\n";
+          continue;
+        }
         const Statement& t = *index.findStatement(e.target);
         const char* verb = e.kind == Edit::Kind::Delete ? "delete" : e.kind == Edit::Kind::Insert ? "insert before" : "replace";
         std::cout << k + 1 << ". " << verb << " " << e.target << "  " << location(index, t) << "\n" << indented(t.text) << "\n";

@@ -43,6 +43,31 @@ sed -n 3p ablate.txt | grep -qE "^ +1 +4 +\+40\.00% +\+0\.00% .* delete $loop .*
   || fail "the planted edit is not ranked first: $(sed -n 3p ablate.txt)"
 [ "$(grep -cE '^ +[2-6] +[0-9] +\+0\.00% +\+0\.00%' ablate.txt)" -eq 5 ] || fail "neutral edits with an effect"
 
+# Literal and operator edits go through the same tools: the planted improvement made by an
+# operator edit (the check loop's `i < data.size()` as `i > data.size()` runs it zero times),
+# padded with a neutral literal edit and a neutral deletion in hazards().
+sites() { sqlite3 t.sqlite "SELECT s.id FROM sites s JOIN functions f ON f.id = s.function_id WHERE $1 ORDER BY s.begin_offset"; }
+check_op=$(sites "f.name = 'prepare' AND s.text = '<'" | sed -n 2p)
+shift_lit=$(sites "f.name = 'hazards' AND s.text = '24'")
+[ -n "$check_op" ] && [ -n "$shift_lit" ] || fail "no site ids: op '$check_op' literal '$shift_lit'"
+printf 'literal %s 12\noperator %s >\ndelete %s\n' "$shift_lit" "$check_op" "$(id_of "std::abort();")" > sites.patch
+"$P" --db t.sqlite check sites.patch > /dev/null || fail "site patch does not check"
+"$P" --db t.sqlite diff sites.patch > sites.diff
+grep -q '^+  for (std::size_t i = 0; i > data.size(); ++i) {' sites.diff || fail "operator diff: $(cat sites.diff)"
+grep -q '^+  for (long i = 0; i < (1L << 12); ++i)' sites.diff || fail "literal diff: $(cat sites.diff)"
+mkdir -p applied/test/tiny-target && cp "$KFGI_SRC/test/tiny-target/tiny.cpp" applied/test/tiny-target/
+(cd applied && git apply ../sites.diff) || fail "git apply of the site diff"
+"$P" --config tiny.yaml --db t.sqlite minimise sites.patch --pairs 3 > sites-min.txt || fail "minimise sites: $(cat sites-min.txt)"
+[ "$(grep -cvE '^(#|$)' sites.min.patch)" -eq 1 ] && grep -q "^operator $check_op >" sites.min.patch \
+  || fail "minimal site patch: $(cat sites.min.patch)"
+"$P" --config tiny.yaml --db t.sqlite ablate sites.patch > sites-ablate.txt || fail "ablate sites"
+cat sites-ablate.txt
+sed -n 3p sites-ablate.txt | grep -qE "^ +1 +2 +\+40\.00% +\+0\.00% .* operator $check_op .*< -> > in: i < data.size\(\)" \
+  || fail "the operator edit is not ranked first: $(sed -n 3p sites-ablate.txt)"
+# A value of the wrong type is refused, naming the line.
+printf 'literal %s 1.5\n' "$shift_lit" > bad-literal.patch
+expect_fail 1 "bad-literal.patch:1: literal: '1.5' is not a decimal integer literal" -- "$P" --db t.sqlite check bad-literal.patch
+
 # Errors: minimise with a bound the patch does not reach; no config; a case that does not exist.
 expect_fail 1 "the whole patch does not pass the test itself" -- \
   "$P" --config tiny.yaml --db t.sqlite minimise padded.patch --min-ext 90 --min-ate 0

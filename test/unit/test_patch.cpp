@@ -46,6 +46,22 @@ const Statement& byText(const Index& index, const std::string& text, const std::
   throw std::runtime_error("no statement '" + text + "'");
 }
 
+// Every kind of edit, statement and site, equally likely.
+MutationWeights allKinds() {
+  MutationWeights w;
+  w.literal = w.op = 1;
+  return w;
+}
+
+const Site& siteIn(const Index& index, const std::string& statement, const std::string& text,
+                   const std::string& slot = "cond") {
+  const Statement& st = byText(index, statement, slot);
+  for (const auto& x : index.sites) {
+    if (x.statementId == st.id && x.text == text) return x;
+  }
+  throw std::runtime_error("no site '" + text + "' in '" + statement + "'");
+}
+
 std::string readFile(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::stringstream ss;
@@ -68,7 +84,7 @@ TEST(Patch, EmptyPatchGivesTheOriginalBytes) {
 }
 
 TEST(Patch, PrintParseRoundTripsOnThousandsOfRandomPatches) {
-  const Mutator mutator(kernels());
+  const Mutator mutator(kernels(), allKinds());
   Rng rng(11);
   for (int n = 0; n < 3000; ++n) {
     Patch p;
@@ -80,7 +96,7 @@ TEST(Patch, PrintParseRoundTripsOnThousandsOfRandomPatches) {
 }
 
 TEST(Patch, DiffAppliedWithGitAndPatchGivesTheSameBytes) {
-  const Mutator mutator(kernels());
+  const Mutator mutator(kernels(), allKinds());
   Rng rng(5);
   const fs::path dir = fs::absolute("diff-property");
   fs::remove_all(dir);
@@ -213,7 +229,7 @@ TEST(PatchText, MalformedTextNamesTheLine) {
     }
     return std::string("no error");
   };
-  EXPECT_EQ(message("# c\n\nmove s0123456789ab\n"), "p.patch:3: unknown edit 'move' (expected delete, insert or replace)");
+  EXPECT_EQ(message("# c\n\nmove s0123456789ab\n"), "p.patch:3: unknown edit 'move' (expected delete, insert, replace, literal or operator)");
   EXPECT_EQ(message("delete s0123456789ab\ninsert s0123456789ab before\n"), "p.patch:2: expected 'insert ID before ID'");
   EXPECT_EQ(message("replace s0123456789ab with x12\n"), "p.patch:1: 'x12' is not a statement id");
   EXPECT_EQ(message("delete\n"), "p.patch:1: expected 'delete ID'");
@@ -272,6 +288,167 @@ TEST(Mutation, SeededAndRestorableAndOnlyValidEdits) {
     const Edit e = only.randomEdit(r);
     EXPECT_EQ(k.findFunction(k.findStatement(e.target)->functionId)->pipeline, "integration");
   }
+}
+
+TEST(SiteEdits, LiteralAndOperatorChangeOnlyTheirToken) {
+  const Index& k = kernels();
+  const Site& lit = siteIn(k, "fTT < 0.8f", "0.8f");
+  const Site& op = siteIn(k, "fTT < 0.8f", "<");
+  EXPECT_EQ(lit.kind, "literal");
+  EXPECT_EQ(lit.type, "float");
+  EXPECT_EQ(op.kind, "operator");
+  EXPECT_EQ(op.type, "relational");
+  const std::string& src = k.files[0].content;
+  EXPECT_EQ(src.substr(lit.begin, lit.end - lit.begin), "0.8f");
+  Patch p;
+  p.edits = {{Edit::Kind::Literal, lit.id, "0.4f"}, {Edit::Kind::Operator, op.id, "<="}};
+  const Variant v = applyPatch(p, k);
+  ASSERT_EQ(v.applied.size(), 2u);
+  const std::string& out = v.files.begin()->second;
+  std::string expected = src;
+  expected.replace(lit.begin, lit.end - lit.begin, "0.4f");
+  expected.replace(op.begin, op.end - op.begin, "<=");
+  EXPECT_EQ(out, expected);
+  EXPECT_NE(out.find("if (fTT <= 0.4f) stepSize = step;"), std::string::npos);
+  const std::string text = printPatch(p, &k);
+  EXPECT_NE(text.find("literal " + lit.id + " 0.4f"), std::string::npos) << text;
+  EXPECT_NE(text.find("0.8f -> 0.4f in: fTT < 0.8f"), std::string::npos) << text;
+  EXPECT_EQ(parsePatch(text, "p"), p);
+  EXPECT_TRUE(checkPatch(p, k, "p").empty());
+  // Site ids are stable: indexing the same file again gives the same ids.
+  IndexOptions o;
+  o.paths = {KFGI_SRC "/target-kfusion/src/kernels.cpp"};
+  o.extraArgs = {"-I" KFGI_SRC "/target-kfusion/include"};
+  o.projectRoot = KFGI_SRC;
+  const Index again = indexSources(o).index;
+  ASSERT_EQ(again.sites.size(), k.sites.size());
+  for (std::size_t i = 0; i < k.sites.size(); ++i) EXPECT_EQ(again.sites[i].id, k.sites[i].id);
+  std::set<std::string> ids;
+  for (const auto& x : k.sites) EXPECT_TRUE(ids.insert(x.id).second) << "duplicate site id " << x.id;
+}
+
+TEST(SiteEdits, ConstantContextsAreNotSites) {
+  const Index& k = kernels();
+  // double sums[32]: an array size; short2 empty{32766, 0}: a braced initialiser.
+  for (const auto& x : k.sites) {
+    const Statement& st = *k.findStatement(x.statementId);
+    if (st.text == "double sums[32];") ADD_FAILURE() << "array size indexed as a site";
+    if (st.text.rfind("const short2 empty{", 0) == 0) ADD_FAILURE() << "braced initialiser indexed: " << x.text;
+    EXPECT_EQ(k.files[0].content.substr(x.begin, x.end - x.begin), x.text);
+  }
+}
+
+TEST(SiteEdits, ConflictsAreSkipped) {
+  const Index& k = kernels();
+  const Site& lit = siteIn(k, "fTT < 0.8f", "0.8f");
+  const Statement& holder = byText(k, "if (fTT < 0.8f) stepSize = step;");
+  Patch a;  // the statement deleted, then its literal edited: the literal edit is skipped
+  a.edits = {{Edit::Kind::Delete, holder.id, ""}, {Edit::Kind::Literal, lit.id, "0.4f"}};
+  Variant v = applyPatch(a, k);
+  EXPECT_EQ(v.applied, std::vector<int>{0});
+  ASSERT_EQ(v.skipped.size(), 1u);
+  EXPECT_NE(v.skipped[0].second.find("already removed"), std::string::npos);
+  Patch b;  // the literal edited, then its statement deleted: the deletion is skipped
+  b.edits = {{Edit::Kind::Literal, lit.id, "0.4f"}, {Edit::Kind::Delete, holder.id, ""}};
+  v = applyPatch(b, k);
+  EXPECT_EQ(v.applied, std::vector<int>{0});
+  Patch c;  // one site edited twice: the second is skipped
+  c.edits = {{Edit::Kind::Literal, lit.id, "0.4f"}, {Edit::Kind::Literal, lit.id, "1.6f"}};
+  v = applyPatch(c, k);
+  EXPECT_EQ(v.applied, std::vector<int>{0});
+  EXPECT_NE(v.files.begin()->second.find("fTT < 0.4f"), std::string::npos);
+}
+
+TEST(SiteEdits, CheckRefusesValuesOfAnotherTypeOrClass) {
+  const Index& k = kernels();
+  const Site& lit = siteIn(k, "fTT < 0.8f", "0.8f");
+  const Site& op = siteIn(k, "fTT < 0.8f", "<");
+  const Site* integer = nullptr;
+  for (const auto& x : k.sites) {
+    if (x.kind == "literal" && x.type == "int" && x.text == "1") integer = &x;
+  }
+  ASSERT_NE(integer, nullptr);
+  auto problem = [&](Edit::Kind kind, const std::string& id, const std::string& value) {
+    Patch p;
+    p.edits = {{kind, id, value}};
+    const auto problems = checkPatch(p, k, "p.patch");
+    return problems.empty() ? std::string() : problems[0];
+  };
+  EXPECT_EQ(problem(Edit::Kind::Literal, lit.id, "1.5e-3f"), "");
+  EXPECT_NE(problem(Edit::Kind::Literal, lit.id, "0.4").find("not of type float"), std::string::npos);
+  EXPECT_NE(problem(Edit::Kind::Literal, lit.id, "1f").find("not a floating literal"), std::string::npos);
+  EXPECT_NE(problem(Edit::Kind::Literal, lit.id, "x").find("p.patch:1: literal: 'x' is not a floating literal"),
+            std::string::npos);
+  EXPECT_NE(problem(Edit::Kind::Literal, lit.id, "1e999f").find("out of range"), std::string::npos);
+  EXPECT_EQ(problem(Edit::Kind::Literal, integer->id, "7"), "");
+  EXPECT_NE(problem(Edit::Kind::Literal, integer->id, "-1").find("not a decimal integer"), std::string::npos);
+  EXPECT_NE(problem(Edit::Kind::Literal, integer->id, "010").find("not a decimal integer"), std::string::npos);
+  EXPECT_NE(problem(Edit::Kind::Literal, integer->id, "2147483648").find("does not fit int"), std::string::npos);
+  EXPECT_NE(problem(Edit::Kind::Literal, integer->id, "3u").find("not of type int"), std::string::npos);
+  EXPECT_EQ(problem(Edit::Kind::Operator, op.id, ">="), "");
+  EXPECT_NE(problem(Edit::Kind::Operator, op.id, "+").find("not in the class of < (relational: < <= > >=)"),
+            std::string::npos);
+  EXPECT_NE(problem(Edit::Kind::Operator, lit.id, "<").find("unknown operator site"), std::string::npos);
+  EXPECT_NE(problem(Edit::Kind::Literal, "l000000000000", "1.0f").find("unknown literal site l000000000000"),
+            std::string::npos);
+  // The text form refuses a site id of the wrong kind and a missing value, naming the line.
+  EXPECT_THROW(parsePatch("literal " + op.id + " 0.4f\n", "p"), Error);
+  EXPECT_THROW(parsePatch("operator " + op.id + "\n", "p"), Error);
+  try {
+    parsePatch("\nliteral " + lit.id + "\n", "x.patch");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("x.patch:2: expected 'literal ID LITERAL'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SiteEdits, AlternativesAreScaledOrFromTheSameFunctionAndNeverTheSame) {
+  const Index& k = kernels();
+  const Site& lit = siteIn(k, "fTT < 0.8f", "0.8f");
+  const auto alt = literalAlternatives(lit, k);
+  EXPECT_NE(std::find(alt.begin(), alt.end(), "0.4f"), alt.end());
+  EXPECT_NE(std::find(alt.begin(), alt.end(), "1.6f"), alt.end());
+  EXPECT_NE(std::find(alt.begin(), alt.end(), "1.0f"), alt.end());  // marchRay's 1.0f
+  for (const Site& x : k.sites) {
+    if (x.kind != "literal") continue;
+    for (const auto& value : literalAlternatives(x, k)) {
+      EXPECT_EQ(literalProblem(value, x.type), "") << x.text << " -> " << value;
+      EXPECT_NE(value, x.text);
+    }
+  }
+  const Site* zero = nullptr;
+  for (const auto& x : k.sites) {
+    if (x.kind == "literal" && x.type == "int" && x.text == "0") zero = &x;
+  }
+  ASSERT_NE(zero, nullptr);
+  const auto z = literalAlternatives(*zero, k);
+  EXPECT_NE(std::find(z.begin(), z.end(), "1"), z.end());
+  EXPECT_EQ(std::find(z.begin(), z.end(), "-1"), z.end());
+}
+
+TEST(SiteEdits, MutationDrawsThemByWeightAndThePatchChecks) {
+  const Index& k = kernels();
+  MutationWeights w;
+  w.remove = w.insert = w.replace = 0;
+  w.literal = 1;
+  w.op = 1;
+  const Mutator sitesOnly(k, w);
+  Rng rng(3);
+  int literals = 0, operators = 0;
+  Patch p;
+  for (int i = 0; i < 400; ++i) {
+    const Edit e = sitesOnly.randomEdit(rng);
+    ASSERT_TRUE(isSiteEdit(e.kind));
+    (e.kind == Edit::Kind::Literal ? literals : operators)++;
+    p.edits.push_back(e);
+  }
+  EXPECT_GT(literals, 150);
+  EXPECT_GT(operators, 150);
+  EXPECT_TRUE(checkPatch(p, k, "p").empty());
+  // With the default weights (no site edits) the draws are those of the statement-only search.
+  const Mutator plain(k), zeroSites(k, MutationWeights{});
+  Rng a(9), b(9);
+  for (int i = 0; i < 100; ++i) EXPECT_EQ(plain.randomEdit(a), zeroSites.randomEdit(b));
 }
 
 TEST(Mutation, RandomPatchIsRepeatedMutation) {

@@ -166,7 +166,7 @@ bool MutationDb::hasIndex() const {
 void MutationDb::replaceIndex(const Index& index) {
   exec("BEGIN IMMEDIATE");
   try {
-    exec("DELETE FROM skipped; DELETE FROM uses; DELETE FROM declares; DELETE FROM declarations; DELETE FROM statements;"
+    exec("DELETE FROM sites; DELETE FROM skipped; DELETE FROM uses; DELETE FROM declares; DELETE FROM declarations; DELETE FROM statements;"
          " DELETE FROM functions; DELETE FROM files;");
     Stmt meta(db_, "INSERT OR REPLACE INTO meta(key, value) VALUES (?, ?)");
     meta.bind(1, std::string("target")).bind(2, index.target).run();
@@ -207,6 +207,12 @@ void MutationDb::replaceIndex(const Index& index) {
           .bind(6, s.begin).bind(7, s.end).bind(8, s.text).run();
       for (const auto& u : s.uses) use.bind(1, s.id).bind(2, u.name).bind(3, u.type).bind(4, u.declKey).bind(5, u.isLocal).run();
       for (const auto& d : s.declares) dec.bind(1, s.id).bind(2, d.name).bind(3, d.type).bind(4, d.declKey).run();
+    }
+    Stmt site(db_, "INSERT INTO sites(id, file_id, function_id, statement_id, kind, type, begin_offset,"
+                   " end_offset, line, col, text) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    for (const auto& x : index.sites) {
+      site.bind(1, x.id).bind(2, x.fileId).bind(3, x.functionId).bind(4, x.statementId).bind(5, x.kind)
+          .bind(6, x.type).bind(7, x.begin).bind(8, x.end).bind(9, x.line).bind(10, x.col).bind(11, x.text).run();
     }
     Stmt decl(db_, "INSERT INTO declarations(function_id, statement_id, name, type, decl_key, scope_begin,"
                    " visible_from, visible_to) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
@@ -400,6 +406,25 @@ Index MutationDb::loadIndex() const {
       st.needsLoop = s.i64(17);
       st.hasReturn = s.i64(18);
       index.statements.push_back(std::move(st));
+    }
+  }
+  {
+    Stmt s(db_, "SELECT id, file_id, function_id, statement_id, kind, type, begin_offset, end_offset, line, col,"
+                " text FROM sites ORDER BY file_id, begin_offset");
+    while (s.step()) {
+      Site x;
+      x.id = s.text(0);
+      x.fileId = static_cast<int>(s.i64(1));
+      x.functionId = static_cast<int>(s.i64(2));
+      x.statementId = s.text(3);
+      x.kind = s.text(4);
+      x.type = s.text(5);
+      x.begin = static_cast<unsigned>(s.i64(6));
+      x.end = static_cast<unsigned>(s.i64(7));
+      x.line = static_cast<int>(s.i64(8));
+      x.col = static_cast<int>(s.i64(9));
+      x.text = s.text(10);
+      index.sites.push_back(std::move(x));
     }
   }
   index.buildLookup();

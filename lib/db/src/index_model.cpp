@@ -23,6 +23,13 @@ void Index::buildLookup() {
   for (std::size_t i = 0; i < functions.size(); ++i) functionById_[functions[i].id] = i;
   fileById_.clear();
   for (std::size_t i = 0; i < files.size(); ++i) fileById_[files[i].id] = i;
+  siteById_.clear();
+  for (std::size_t i = 0; i < sites.size(); ++i) siteById_[sites[i].id] = i;
+}
+
+const Site* Index::findSite(const std::string& id) const {
+  auto it = siteById_.find(id);
+  return it == siteById_.end() ? nullptr : &sites[it->second];
 }
 
 const Statement* Index::findStatement(const std::string& id) const {

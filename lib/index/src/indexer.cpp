@@ -14,9 +14,11 @@
 #include <llvm/Support/raw_ostream.h>
 
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -172,6 +174,74 @@ void escapingJumps(const Stmt* s, bool inLoop, bool inSwitch, bool& needs) {
   for (const Stmt* c : s->children()) escapingJumps(c, inLoop || loop, inSwitch || isa<SwitchStmt>(s), needs);
 }
 
+// The literal and operator sites of a function body. Constant contexts are left out: types
+// (array sizes, template arguments) and case labels, where another value may not compile; so
+// are literals that initialise a braced list (narrowing), and anything spelled by a macro.
+class SiteVisitor : public RecursiveASTVisitor<SiteVisitor> {
+ public:
+  explicit SiteVisitor(const SourceManager& sm) : sm_(sm) {}
+  struct Found {
+    SourceLocation loc;
+    unsigned length;
+    std::string kind, type, text;
+  };
+  std::vector<Found> found;
+
+  bool TraverseTypeLoc(TypeLoc) { return true; }
+  bool TraverseTemplateArgumentLoc(const TemplateArgumentLoc&) { return true; }
+  bool TraverseCaseStmt(CaseStmt* c) { return TraverseStmt(c->getSubStmt()); }
+  bool TraverseStaticAssertDecl(StaticAssertDecl*) { return true; }
+  bool VisitInitListExpr(InitListExpr* e) {
+    for (Expr* init : e->inits()) {
+      if (init) braced_.insert(init->IgnoreImplicit());
+    }
+    return true;
+  }
+  bool VisitIntegerLiteral(IntegerLiteral* e) {
+    literal(e, e->getLocation());
+    return true;
+  }
+  bool VisitFloatingLiteral(FloatingLiteral* e) {
+    literal(e, e->getLocation());
+    return true;
+  }
+  bool VisitBinaryOperator(BinaryOperator* e) {
+    if (e->isTypeDependent() || e->isValueDependent()) return true;
+    const std::string cls = operatorClassOf(e);
+    if (cls.empty()) return true;
+    const SourceLocation loc = e->getOperatorLoc();
+    if (!loc.isFileID() || !sm_.isInMainFile(loc)) return true;
+    const std::string op = BinaryOperator::getOpcodeStr(e->getOpcode()).str();
+    found.push_back({loc, static_cast<unsigned>(op.size()), "operator", cls, op});
+    return true;
+  }
+
+ private:
+  static std::string operatorClassOf(const BinaryOperator* e) {
+    const bool pointers = e->getLHS()->getType()->isPointerType() && e->getRHS()->getType()->isPointerType();
+    switch (e->getOpcode()) {
+      case BO_Add: case BO_Sub: return pointers ? "" : "additive";
+      case BO_Mul: case BO_Div: return "multiplicative";
+      case BO_LT: case BO_GT: case BO_LE: case BO_GE: return "relational";
+      case BO_EQ: case BO_NE: return "equality";
+      case BO_LAnd: case BO_LOr: return "logical";
+      case BO_AddAssign: case BO_SubAssign: return "additive-assign";
+      case BO_MulAssign: case BO_DivAssign: return "multiplicative-assign";
+      default: return "";
+    }
+  }
+  void literal(const Expr* e, SourceLocation loc) {
+    if (braced_.count(e) || !loc.isFileID() || !sm_.isInMainFile(loc)) return;
+    const LangOptions opts;
+    const unsigned length = Lexer::MeasureTokenLength(loc, sm_, opts);
+    const std::string text = sm_.getBufferData(sm_.getFileID(loc)).substr(sm_.getFileOffset(loc), length).str();
+    if (text.empty() || !(std::isdigit(static_cast<unsigned char>(text[0])) || text[0] == '.')) return;
+    found.push_back({loc, length, "literal", typeName(e->getType()), text});
+  }
+  const SourceManager& sm_;
+  std::set<const Expr*> braced_;
+};
+
 struct Shared {
   const IndexOptions* options;
   Index* index;
@@ -241,11 +311,38 @@ class FileIndexer {
       shared_.index->declarations.push_back(d);
     }
     compound(body, "", 1, 0, false);
+    sites(body, f);
     shared_.index->functions.push_back(f);
     fn_ = nullptr;
   }
 
  private:
+  // Records the sites of the body (their statements are found once the ids are final).
+  void sites(const CompoundStmt* body, const Function& f) {
+    SiteVisitor v(sm_);
+    v.TraverseStmt(const_cast<CompoundStmt*>(body));
+    std::map<std::string, int> occurrences;
+    for (const auto& x : v.found) {
+      const unsigned b = offset(x.loc), e = b + x.length;
+      Site site;
+      site.fileId = fileId_;
+      site.functionId = f.id;
+      site.kind = x.kind;
+      site.type = x.type;
+      site.begin = b;
+      site.end = e;
+      site.line = static_cast<int>(sm_.getLineNumber(sm_.getMainFileID(), b));
+      site.col = static_cast<int>(sm_.getColumnNumber(sm_.getMainFileID(), b));
+      site.text = x.text;
+      // Stable id: file, function, kind, text, and which occurrence of them in the function.
+      const std::string key = relPath_ + "\n" + signature_ + "\n" + x.kind + "\n" + x.text;
+      const int occurrence = occurrences[key]++;
+      site.id = contentHash(key + "\n" + std::to_string(occurrence)).substr(0, 12);
+      site.id.insert(site.id.begin(), x.kind == "literal" ? 'l' : 'o');
+      shared_.index->sites.push_back(std::move(site));
+    }
+  }
+
   CharSourceRange fileRange(SourceRange r) const {
     return Lexer::makeFileCharRange(CharSourceRange::getTokenRange(r), sm_, ctx_.getLangOpts());
   }
@@ -613,6 +710,29 @@ IndexReport indexSources(const IndexOptions& o) {
   for (auto& s : report.index.statements) {
     const int n = ids[s.id]++;
     if (n > 0) s.id += "-" + std::to_string(n);
+  }
+  // Each site belongs to the innermost statement or slot of its function that holds it; a site
+  // in none (a default argument, say) cannot be edited.
+  std::map<int, std::vector<const Statement*>> byFunction;
+  for (const auto& s : report.index.statements) byFunction[s.functionId].push_back(&s);
+  auto& sites = report.index.sites;
+  for (auto& x : sites) {
+    const Statement* holder = nullptr;
+    for (const Statement* st : byFunction[x.functionId]) {
+      if (st->begin <= x.begin && x.end <= st->end && (!holder || st->end - st->begin < holder->end - holder->begin)) {
+        holder = st;
+      }
+    }
+    x.statementId = holder ? holder->id : "";
+  }
+  std::erase_if(sites, [](const Site& x) { return x.statementId.empty(); });
+  std::sort(sites.begin(), sites.end(), [](const Site& a, const Site& b) {
+    return a.fileId != b.fileId ? a.fileId < b.fileId : a.begin < b.begin;
+  });
+  std::map<std::string, int> siteIds;
+  for (auto& x : sites) {
+    const int n = siteIds[x.id]++;
+    if (n > 0) x.id += "-" + std::to_string(n);
   }
   report.index.buildLookup();
   return report;

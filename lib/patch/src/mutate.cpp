@@ -43,6 +43,46 @@ Mutator::Mutator(const Index& index, MutationWeights weights)
     bySlot_[s.slot].push_back(&s);
   }
   if (index.statements.empty() || total <= 0) throw Error("no statement can be a target (empty index or zero weights)");
+  for (const Site& x : index.sites) {
+    const Function* f = index.findFunction(x.functionId);
+    double w = 1;
+    if (f) {
+      const auto it = weights_.pipeline.find(f->pipeline);
+      if (it != weights_.pipeline.end()) w = it->second;
+    }
+    if (w <= 0) continue;
+    if (x.kind == "literal" && !literalAlternatives(x, index).empty()) {
+      literals_.push_back(&x);
+      literalWeight_.push_back((literalWeight_.empty() ? 0 : literalWeight_.back()) + w);
+    } else if (x.kind == "operator" && operatorClass(x.type).size() > 1) {
+      operators_.push_back(&x);
+      operatorWeight_.push_back((operatorWeight_.empty() ? 0 : operatorWeight_.back()) + w);
+    }
+  }
+}
+
+// A literal or operator edit of a site drawn by pipeline weight; false when there is none.
+bool Mutator::siteEdit(Edit::Kind kind, Rng& rng, Edit& out) const {
+  const bool literal = kind == Edit::Kind::Literal;
+  const auto& pool = literal ? literals_ : operators_;
+  const auto& weight = literal ? literalWeight_ : operatorWeight_;
+  if (pool.empty()) return false;
+  const double r = rng.unit() * weight.back();
+  const std::size_t i = std::min<std::size_t>(std::upper_bound(weight.begin(), weight.end(), r) - weight.begin(),
+                                              pool.size() - 1);
+  const Site& x = *pool[i];
+  std::vector<std::string> values;
+  if (literal) {
+    values = literalAlternatives(x, index_);
+  } else {
+    for (const auto& o : operatorClass(x.type)) {
+      if (o != x.text) values.push_back(o);
+    }
+  }
+  out.kind = kind;
+  out.target = x.id;
+  out.ingredient = values[rng.below(values.size())];
+  return true;
 }
 
 const Statement& Mutator::pickTarget(Rng& rng) const {
@@ -53,10 +93,18 @@ const Statement& Mutator::pickTarget(Rng& rng) const {
 }
 
 Edit Mutator::randomEdit(Rng& rng) const {
-  const double total = weights_.remove + weights_.insert + weights_.replace;
+  // Site kinds without a site weigh nothing (a target with no literal or operator).
+  const double literal = literals_.empty() ? 0 : weights_.literal, op = operators_.empty() ? 0 : weights_.op;
+  const double statements = weights_.remove + weights_.insert + weights_.replace;
+  const double total = statements + literal + op;
   if (total <= 0) throw Error("all edit-type weights are zero");
   for (int attempt = 0; attempt < 100000; ++attempt) {
     const double r = rng.unit() * total;
+    if (r >= statements) {
+      Edit e;
+      if (siteEdit(r < statements + literal ? Edit::Kind::Literal : Edit::Kind::Operator, rng, e)) return e;
+      continue;
+    }
     const Statement& a = pickTarget(rng);
     Edit e;
     e.target = a.id;
@@ -85,7 +133,7 @@ namespace {
 // ingredient declares, in the target's scope. Nothing for a deletion or an unknown id.
 std::vector<std::tuple<int, unsigned, std::string>> declaredInto(const Index& index, const Edit& e) {
   std::vector<std::tuple<int, unsigned, std::string>> out;
-  if (e.kind == Edit::Kind::Delete) return out;
+  if (e.kind == Edit::Kind::Delete || isSiteEdit(e.kind)) return out;
   const Statement* a = index.findStatement(e.target);
   const Statement* b = index.findStatement(e.ingredient);
   if (!a || !b) return out;

@@ -12,17 +12,8 @@ namespace kfgi {
 
 namespace {
 
-const char* kindWord(Edit::Kind k) {
-  switch (k) {
-    case Edit::Kind::Delete: return "delete";
-    case Edit::Kind::Insert: return "insert";
-    case Edit::Kind::Replace: return "replace";
-  }
-  return "?";
-}
-
-bool isId(const std::string& s) {
-  if (s.size() < 13 || s[0] != 's') return false;
+bool isId(const std::string& s, char prefix = 's') {
+  if (s.size() < 13 || s[0] != prefix) return false;
   for (std::size_t i = 1; i < s.size(); ++i) {
     const char c = s[i];
     if (!((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f') || c == '-')) return false;
@@ -51,7 +42,40 @@ std::string where(const Index& index, const Statement& s) {
   return (f ? f->path : "?") + ":" + std::to_string(s.lineBegin);
 }
 
+std::string where(const Index& index, const Site& s) {
+  const SourceFile* f = index.findFile(s.fileId);
+  return (f ? f->path : "?") + ":" + std::to_string(s.line) + ":" + std::to_string(s.col);
+}
+
 }  // namespace
+
+bool isSiteEdit(Edit::Kind k) { return k == Edit::Kind::Literal || k == Edit::Kind::Operator; }
+
+const char* editVerb(Edit::Kind k) {
+  switch (k) {
+    case Edit::Kind::Delete: return "delete";
+    case Edit::Kind::Insert: return "insert";
+    case Edit::Kind::Replace: return "replace";
+    case Edit::Kind::Literal: return "literal";
+    case Edit::Kind::Operator: return "operator";
+  }
+  return "?";
+}
+
+std::string describeEdit(const Edit& e, const Index& index) {
+  if (isSiteEdit(e.kind)) {
+    const Site* x = index.findSite(e.target);
+    if (!x) return std::string(editVerb(e.kind)) + " " + e.target + " (unknown site)";
+    const Statement* st = index.findStatement(x->statementId);
+    return where(index, *x) + " " + x->text + " -> " + e.ingredient + " in: " + (st ? excerpt(st->text, 60) : "?");
+  }
+  const Statement* t = index.findStatement(e.target);
+  const Statement* i = e.ingredient.empty() ? nullptr : index.findStatement(e.ingredient);
+  if (!t) return std::string(editVerb(e.kind)) + " " + e.target + " (unknown statement)";
+  std::string line = where(index, *t) + " " + excerpt(t->text);
+  if (i) line += "  <-  " + where(index, *i) + " " + excerpt(i->text);
+  return line;
+}
 
 std::string printPatch(const Patch& patch, const Index* index) {
   std::ostringstream out;
@@ -61,13 +85,14 @@ std::string printPatch(const Patch& patch, const Index* index) {
       case Edit::Kind::Delete: line = "delete " + e.target; break;
       case Edit::Kind::Insert: line = "insert " + e.ingredient + " before " + e.target; break;
       case Edit::Kind::Replace: line = "replace " + e.target + " with " + e.ingredient; break;
+      case Edit::Kind::Literal: line = "literal " + e.target + " " + e.ingredient; break;
+      case Edit::Kind::Operator: line = "operator " + e.target + " " + e.ingredient; break;
     }
-    const Statement* t = index ? index->findStatement(e.target) : nullptr;
-    const Statement* i = index && !e.ingredient.empty() ? index->findStatement(e.ingredient) : nullptr;
-    if (t) {
+    const bool known = index && (isSiteEdit(e.kind) ? index->findSite(e.target) != nullptr
+                                                    : index->findStatement(e.target) != nullptr);
+    if (known) {
       line.resize(std::max<std::size_t>(line.size(), 44), ' ');
-      line += "  # " + where(*index, *t) + " " + excerpt(t->text);
-      if (i) line += "  <-  " + where(*index, *i) + " " + excerpt(i->text);
+      line += "  # " + describeEdit(e, *index);
     }
     out << line << "\n";
   }
@@ -123,8 +148,19 @@ Patch parsePatch(const std::string& text, const std::string& origin) {
       e.kind = Edit::Kind::Replace;
       e.target = w[1];
       e.ingredient = w[3];
+    } else if (w[0] == "literal" || w[0] == "operator") {
+      const bool literal = w[0] == "literal";
+      if (w.size() != 3) throw Error(at + "expected '" + w[0] + " ID " + (literal ? "LITERAL'" : "OPERATOR'"));
+      e.kind = literal ? Edit::Kind::Literal : Edit::Kind::Operator;
+      e.target = w[1];
+      e.ingredient = w[2];
+      if (!isId(e.target, literal ? 'l' : 'o')) {
+        throw Error(at + "'" + shown(e.target) + "' is not " + (literal ? "a literal" : "an operator") + " site id");
+      }
+      p.edits.push_back(e);
+      continue;
     } else {
-      throw Error(at + "unknown edit '" + shown(w[0]) + "' (expected delete, insert or replace)");
+      throw Error(at + "unknown edit '" + shown(w[0]) + "' (expected delete, insert, replace, literal or operator)");
     }
     for (const std::string* id : {&e.target, &e.ingredient}) {
       if (!id->empty() && !isId(*id)) throw Error(at + "'" + shown(*id) + "' is not a statement id");
@@ -141,7 +177,30 @@ std::vector<std::string> checkPatch(const Patch& patch, const Index& index, cons
   for (std::size_t k = 0; k < patch.edits.size(); ++k) {
     const Edit& e = patch.edits[k];
     const std::string at = origin + ":" + std::to_string(e.line ? e.line : static_cast<int>(k + 1)) + ": " +
-                           kindWord(e.kind) + ": ";
+                           editVerb(e.kind) + ": ";
+    if (isSiteEdit(e.kind)) {
+      const Site* x = index.findSite(e.target);
+      const bool literal = e.kind == Edit::Kind::Literal;
+      if (!x || x->kind != (literal ? "literal" : "operator")) {
+        problems.push_back(at + "unknown " + (literal ? "literal" : "operator") + " site " + e.target +
+                           " (the file changed since the patch was made, or the id is wrong)");
+        continue;
+      }
+      const std::string place = " (" + where(index, *x) + ")";
+      if (literal) {
+        const std::string why = literalProblem(e.ingredient, x->type);
+        if (!why.empty()) problems.push_back(at + why + place);
+      } else {
+        const auto& cls = operatorClass(x->type);
+        if (std::find(cls.begin(), cls.end(), e.ingredient) == cls.end()) {
+          std::string members;
+          for (const auto& o : cls) members += (members.empty() ? "" : " ") + o;
+          problems.push_back(at + "'" + e.ingredient + "' is not in the class of " + x->text + " (" + x->type + ": " +
+                             members + ")" + place);
+        }
+      }
+      continue;
+    }
     bool known = true;
     for (const std::string* id : {&e.target, &e.ingredient}) {
       if (id->empty() || index.findStatement(*id)) continue;
@@ -239,8 +298,28 @@ Variant applyPatch(const Patch& patch, const Index& index) {
   std::map<int, std::vector<Taken>> removed;      // per file: ranges deleted or replaced
   std::map<int, std::vector<unsigned>> insertedAt;  // per file: insertion points
   std::map<int, std::vector<Splice>> splices;
+  std::map<int, std::vector<Taken>> changed;        // per file: literal and operator sites edited
   for (std::size_t k = 0; k < patch.edits.size(); ++k) {
     const Edit& e = patch.edits[k];
+    if (isSiteEdit(e.kind)) {
+      const Site* x = index.findSite(e.target);
+      if (!x) throw Error("edit " + std::to_string(k + 1) + ": unknown site " + e.target + " (run kf-patch check)");
+      std::string why;
+      for (const Taken& r : removed[x->fileId]) {
+        if (x->begin < r.end && r.begin < x->end) why = "its statement was already removed or replaced by an earlier edit";
+      }
+      for (const Taken& r : changed[x->fileId]) {
+        if (x->begin < r.end && r.begin < x->end) why = "an earlier edit already changed this site";
+      }
+      if (!why.empty()) {
+        v.skipped.emplace_back(static_cast<int>(k), why);
+        continue;
+      }
+      splices[x->fileId].push_back({x->begin, x->end, e.ingredient, static_cast<int>(k)});
+      changed[x->fileId].push_back({x->begin, x->end});
+      v.applied.push_back(static_cast<int>(k));
+      continue;
+    }
     const Statement* t = index.findStatement(e.target);
     const Statement* in = e.ingredient.empty() ? nullptr : index.findStatement(e.ingredient);
     if (!t || (!e.ingredient.empty() && !in)) {
@@ -255,6 +334,9 @@ Variant applyPatch(const Patch& patch, const Index& index) {
     if (why.empty() && e.kind != Edit::Kind::Insert) {
       for (unsigned p : insertedAt[file]) {
         if (p > t->begin && p < t->end) why = "an earlier edit inserted into its target";
+      }
+      for (const Taken& r : changed[file]) {
+        if (t->begin < r.end && r.begin < t->end) why = "an earlier edit changed a literal or operator in its target";
       }
     }
     if (!why.empty()) {
@@ -282,6 +364,9 @@ Variant applyPatch(const Patch& patch, const Index& index) {
         insertedAt[file].push_back(t->begin);
         break;
       }
+      case Edit::Kind::Literal:
+      case Edit::Kind::Operator:
+        break;  // handled above
     }
     v.applied.push_back(static_cast<int>(k));
   }

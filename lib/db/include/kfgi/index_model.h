@@ -51,6 +51,22 @@ struct Declaration {
   unsigned scopeBegin = 0, visibleFrom = 0, visibleTo = 0;
 };
 
+// An expression-level mutation point inside an indexed statement:
+//   literal:  a numeric literal (type int, unsigned, long, float, double, ...), its text as
+//             written ("0.8f", "32766"); an edit puts another literal of the same type there;
+//   operator: a built-in binary operator, its spelling ("<="), type the class it may be swapped
+//             within ("relational": < <= > >=; see operatorClass in lib/patch).
+struct Site {
+  std::string id;           // "l..." or "o..." + 12 hex digits, stable like statement ids
+  int fileId = 0, functionId = 0;
+  std::string statementId;  // the innermost indexed statement or slot holding it
+  std::string kind;         // literal | operator
+  std::string type;         // literal: its type; operator: its class
+  unsigned begin = 0, end = 0;
+  int line = 0, col = 0;
+  std::string text;
+};
+
 // Something the indexer saw but could not index, and why.
 struct Skipped {
   std::string file;
@@ -65,15 +81,17 @@ struct Index {
   std::vector<Function> functions;
   std::vector<Statement> statements;  // sorted by (file, begin)
   std::vector<Declaration> declarations;
+  std::vector<Site> sites;  // sorted by (file, begin)
 
   const Statement* findStatement(const std::string& id) const;
+  const Site* findSite(const std::string& id) const;
   const Function* findFunction(int id) const;
   const SourceFile* findFile(int id) const;
   const SourceFile* findFile(const std::string& path) const;
   void buildLookup();  // call after filling or changing the vectors
 
  private:
-  std::unordered_map<std::string, std::size_t> byId_;
+  std::unordered_map<std::string, std::size_t> byId_, siteById_;
   std::unordered_map<int, std::size_t> functionById_, fileById_;
 };
 

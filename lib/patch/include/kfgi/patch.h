@@ -14,10 +14,14 @@
 namespace kfgi {
 
 struct Edit {
-  enum class Kind { Delete, Insert, Replace };
+  // Statement edits (target a statement or slot id) and site edits (target a Site id):
+  // Literal puts another numeric literal of the site's type there, Operator another operator
+  // of the site's class.
+  enum class Kind { Delete, Insert, Replace, Literal, Operator };
   Kind kind = Kind::Delete;
-  std::string target;      // the statement (or slot) edited
-  std::string ingredient;  // Insert: inserted before target; Replace: put in its place
+  std::string target;      // the statement (or slot) or site edited
+  std::string ingredient;  // Insert: inserted before target; Replace: put in its place;
+                           // Literal, Operator: the new literal or operator text
   int line = 0;            // line in the patch text it was read from (0: made in memory)
   bool operator==(const Edit& o) const {
     return kind == o.kind && target == o.target && ingredient == o.ingredient;
@@ -29,10 +33,17 @@ struct Patch {
   bool operator==(const Patch& o) const { return edits == o.edits; }
 };
 
+bool isSiteEdit(Edit::Kind k);
+const char* editVerb(Edit::Kind k);  // delete insert replace literal operator
+// One line a person reads: the edit, where, and the code it changes.
+std::string describeEdit(const Edit& e, const Index& index);
+
 // Text form, one edit per line, a comment with file:line and an excerpt of each statement:
 //   delete s0123456789ab          # target-kfusion/src/kernels.cpp:120  sum += factor;
 //   insert s... before s...       # kernels.cpp:88 -> kernels.cpp:120  ...
 //   replace s... with s...        # ...
+//   literal l0123456789ab 0.4f    # kernels.cpp:97:17 0.8f -> 0.4f in: fTT < 0.8f
+//   operator o0123456789ab <=     # kernels.cpp:97:14 < -> <= in: fTT < 0.8f
 // With an index the comments are written; parse ignores comments and blank lines.
 std::string printPatch(const Patch& patch, const Index* index = nullptr);
 // Throws kfgi::Error "ORIGIN:LINE: ..." on an unknown edit kind, a bad id or a truncated line.
@@ -71,9 +82,19 @@ std::string unifiedDiff(const Index& index, const Variant& variant, int context 
 std::string unifiedDiff(const std::string& path, const std::string& before, const std::string& after,
                         int context = 3);
 
+// Site edits' values. The operators an operator of `cls` may become (itself included; empty
+// for an unknown class), and whether `text` is a literal that may stand where a literal of
+// `type` is (decimal or floating forms of that type; "" when it may, else why not).
+const std::vector<std::string>& operatorClass(const std::string& cls);
+std::string literalProblem(const std::string& text, const std::string& type);
+// The literals a literal site may become: the other values of its type in its function, and
+// its value scaled (x0.5, x2; +-1 for integers), each as a literal of its type; never itself.
+std::vector<std::string> literalAlternatives(const Site& site, const Index& index);
+
 // How random edits are drawn.
 struct MutationWeights {
   double remove = 1, insert = 1, replace = 1;  // per edit type
+  double literal = 0, op = 0;                  // site edits (0: none, as before they existed)
   std::map<std::string, double> pipeline;      // per pipeline of the target; missing = 1
 };
 
@@ -111,11 +132,15 @@ class Mutator {
 
  private:
   const Statement& pickTarget(Rng& rng) const;
+  bool siteEdit(Edit::Kind kind, Rng& rng, Edit& out) const;
   const Index& index_;
   EditRules rules_;
   MutationWeights weights_;
   std::vector<double> cumulativeTargetWeight_;
   std::map<std::string, std::vector<const Statement*>> bySlot_;
+  // Literal and operator sites with their cumulative pipeline weights.
+  std::vector<const Site*> literals_, operators_;
+  std::vector<double> literalWeight_, operatorWeight_;
 };
 
 }  // namespace kfgi
