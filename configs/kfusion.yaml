@@ -40,7 +40,8 @@ index:
 
 # Evaluation of a variant: compile the mutated kernels alone (the flags of the Release build),
 # link with the prebuilt rest of kfusion-bench, run each case. Placeholders: {root} {build}
-# {source} {object} {binary} {input} {metrics} {args}.
+# {source} {object} {binary} {input} {metrics} {untracked_limit} {args}. --max-untracked stops a run
+# as soon as it is invalid (evaluation.untracked_limit of its frames lost), whatever would follow.
 build:
   compile: [g++, -std=c++20, -O3, -DNDEBUG, -Werror=return-type, "-I{root}/target-kfusion/include",
             -c, "{source}", -o, "{object}"]
@@ -49,7 +50,7 @@ build:
          -lyaml-cpp, -lpng, -lz, -o, "{binary}"]
   prebuilt: ["{build}/lib/libkfusion_bench_main.a", "{build}/lib/libkfusion_core.a", "{build}/lib/libkfusion_solve.a",
              "{build}/lib/libkfusion_io.a", "{build}/lib/libkfusion_ate.a"]
-run: ["{binary}", -i, "{input}", -q, --metrics, "{metrics}", "{args}"]
+run: ["{binary}", -i, "{input}", -q, --metrics, "{metrics}", --max-untracked, "{untracked_limit}", "{args}"]
 # The seed's split: lr-kt1 and lr-kt3 train, lr-kt0 and lr-kt2 held out; short generated
 # sequences (60 frames, 640x480, Kinect noise), SLAMBench's ICL settings at -c 2; camera.yaml
 # gives the intrinsics, volume size and initial pose. Timed by thread CPU time: on a shared
@@ -74,8 +75,10 @@ cases:
      prepare: ["{build}/bin/kf-synth", --sequence, lr-kt3, --out, "{input}"]}
 # kf-report's picture of a run: the last rendered volume image (SLAMBench's renderVolume).
 render: {args: [--render, "{render}"], image: "volume_*.png"}
-# kfusion-bench's metrics JSON (schema kfusion-bench-metrics v1, see the README).
-metrics: {frames: frames, tracked: tracked, accuracy: ate.rmse, pipelines: pipelines}
+# kfusion-bench's metrics JSON (schema kfusion-bench-metrics v1, see the README); computation: the
+# pipelines of SLAMBench's computation time, which confirm reports beside the total.
+metrics: {frames: frames, tracked: tracked, accuracy: ate.rmse, pipelines: pipelines,
+          computation: [preprocessing, tracking, integration, raycasting]}
 limits: {timeout_factor: 3, timeout_margin_s: 10, first_timeout_s: 600, address_space_mb: 4096, cpu_s: 900,
          file_size_mb: 256, output_kb: 64, processes: 16}
 # The search's cost is deterministic (cost: counts): gcov's execution counts of kernels.cpp,

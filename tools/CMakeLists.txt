@@ -8,7 +8,7 @@ target_link_libraries(kf-patch PRIVATE kfgi_report kfgi_eval kfgi_patch kfgi_db 
 add_executable(kf-eval kf_eval.cpp)
 target_link_libraries(kf-eval PRIVATE kfgi_eval kfgi_patch kfgi_db kfgi_config CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_executable(kf-search kf_search.cpp)
-target_link_libraries(kf-search PRIVATE kfgi_search kfgi_eval kfgi_patch kfgi_db kfgi_config CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(kf-search PRIVATE kfgi_report kfgi_search kfgi_eval kfgi_patch kfgi_db kfgi_config CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_executable(kf-report kf_report.cpp)
 target_link_libraries(kf-report PRIVATE kfgi_report kfgi_search kfgi_eval kfgi_patch kfgi_db kfgi_config CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_executable(kf-compare kf_compare.cpp)

@@ -1,5 +1,6 @@
 // kf-search: GISMOE with Novelty Search (--novelty), NSGA-II (--objective) or random search
-// (--random) over patches of the target; resumable; writes a run folder.
+// (--random) over patches of the target; resumable; writes a run folder. --confirm RUN A/B-times
+// its front.
 #include <CLI/CLI.hpp>
 #include <fcntl.h>
 #include <unistd.h>
@@ -12,6 +13,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "kfgi/config.h"
@@ -19,6 +21,8 @@
 #include "kfgi/error.h"
 #include "kfgi/eval.h"
 #include "kfgi/executor.h"
+#include "kfgi/results.h"
+#include "kfgi/stats.h"
 #include "kfgi/search.h"
 
 namespace fs = std::filesystem;
@@ -105,6 +109,77 @@ void writeFront(const fs::path& dir, const Search& search, const Index& index) {
   writeText(dir / "pareto.csv", csv);
 }
 
+// The run's front (pareto.csv and pareto/NNN.patch) confirmed by interleaved A/B timing on the
+// training and held-out cases: RUN/confirmed.csv and RUN/confirmed.txt (what is printed).
+void confirmRun(const fs::path& runDir, const std::string& dbOverride, int firstPairs, int pairs, bool withTrain) {
+  const RunFolder r = readRunFolder(runDir.string());
+  lockRunFolder(runDir);
+  const TargetConfig cfg = loadTargetConfig(r.targetConfig);
+  MutationDb db = MutationDb::open(dbOverride.empty() ? r.db : dbOverride, false);
+  const Index index = db.loadIndex();
+  Evaluator evaluator(cfg, index, db);
+  std::vector<std::string> train = casesWithRole(cfg, "train");
+  {
+    std::ifstream in(runDir / "settings.json");
+    if (in) {
+      const json s = json::parse(in);
+      if (s.contains("train_cases") && !s["train_cases"].empty()) train = s["train_cases"].get<std::vector<std::string>>();
+    }
+  }
+  if (!withTrain) train.clear();
+  const std::vector<std::string> heldOut = casesWithRole(cfg, "test");
+  if (train.empty() && heldOut.empty()) throw Error(r.targetConfig + ": no case to confirm on (no role train or test)");
+  std::ifstream csv(runDir / "pareto.csv");
+  if (!csv) throw Error((runDir / "pareto.csv").string() + ": no front to confirm (has the run finished a generation?)");
+  std::vector<FrontMember> front;
+  std::string line;
+  std::getline(csv, line);  // header: member,variant,ext_gain,ate_gain,...
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    if (f.size() < 4) throw Error((runDir / "pareto.csv").string() + ": malformed row '" + line + "'");
+    FrontMember m;
+    m.name = f[0];
+    m.cost = {std::stod(f[2]), std::stod(f[3])};
+    m.patch = loadCheckedPatch((runDir / "pareto" / (f[0] + ".patch")).string(), index, db);
+    front.push_back(std::move(m));
+  }
+  const auto confirmed = confirmFront(evaluator, front, train, heldOut, firstPairs, pairs);
+  writeText(runDir / "confirmed.csv", confirmedCsv(confirmed));
+  std::ostringstream out;
+  const std::string measure = confirmed.empty() ? "total" : confirmed[0].timeMeasure;
+  out << "A/B confirmation of the front of " << runDir.string() << ": members with a positive cost gain, "
+      << firstPairs << " interleaved pairs each, up to " << pairs << " for those not raced out; held-out cases";
+  for (const auto& c : heldOut) out << " " << c;
+  out << "; median gain % [95 % bootstrap interval]\n";
+  char row[512];
+  std::snprintf(row, sizeof row, "%-7s %9s %9s %6s  %-32s %-32s %-32s %s\n", "member", "cost EXT", "cost ATE", "pairs",
+                ("held-out " + measure).c_str(), "held-out total", "held-out ATE", "confirmed");
+  out << row;
+  std::vector<double> cost, time;
+  for (const auto& c : confirmed) {
+    const Confirmation& h = heldOut.empty() ? c.train : c.heldOut;
+    auto cell = [&](const std::string& m) {
+      const GainEstimate& e = h.find("mean", m);
+      char b[64];
+      std::snprintf(b, sizeof b, "%+7.2f [%+7.2f, %+7.2f]", e.median, e.interval.lo, e.interval.hi);
+      return std::string(b);
+    };
+    std::snprintf(row, sizeof row, "%-7s %+8.2f%% %+8.2f%% %6d  %-32s %-32s %-32s %s\n", c.name.c_str(), c.cost.ext,
+                  c.cost.ate, h.pairs, cell(measure).c_str(), cell("total").c_str(), cell("accuracy").c_str(),
+                  c.confirmed ? "yes" : c.raced ? "no (raced out)" : "no");
+    out << row;
+    cost.push_back(c.cost.ext);
+    time.push_back(h.find("mean", measure).median);
+  }
+  const double rho = spearman(cost, time);
+  out << "rank correlation (Spearman) of cost EXT gain and held-out " << measure << " gain over " << cost.size()
+      << " member(s): " << (std::isnan(rho) ? std::string("n/a") : std::to_string(rho)) << "\n";
+  writeText(runDir / "confirmed.txt", out.str());
+  std::cout << out.str();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -126,6 +201,17 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "random seed (default: the config's)");
   app.add_option("--run", runDir, "run folder (default: runs/<method>-<time>)");
   app.add_option("--resume", resumeDir, "continue the run in this folder");
+  std::string confirmDir;
+  int pairs = 10, firstPairs = 3;
+  bool heldOutOnly = false;
+  app.add_option("--confirm", confirmDir, "A/B-time the front of the run in this folder (no search): confirmed.csv");
+  app.add_option("--pairs", pairs, "confirmation: interleaved A/B pairs per member (given with a search: confirm its "
+                                   "front when it ends)")
+      ->check(CLI::Range(2, 10000));
+  app.add_flag("--held-out-only", heldOutOnly, "confirmation: time the held-out cases alone (half the time)");
+  app.add_option("--first-pairs", firstPairs, "confirmation: pairs every member gets before the race drops those "
+                                              "slower beyond doubt")
+      ->check(CLI::Range(2, 10000));
   app.add_option("--generations", generations, "generations")->check(CLI::Range(1, 10000000));
   app.add_option("--population", population, "population size")->check(CLI::Range(2, 100000));
   app.add_option("--budget", budget, "stop after this many evaluations (cache hits excluded)")
@@ -143,7 +229,11 @@ int main(int argc, char** argv) {
                                                  "target's paths must be the same on every machine)");
   try {
     app.parse(argc, argv);
-    if (resumeDir.empty() && novelty + objective + random != 1) {
+    if (!confirmDir.empty() && (novelty || objective || random || !resumeDir.empty())) {
+      throw CLI::ValidationError("--confirm", "confirms a run: give it alone, without a method or --resume");
+    }
+    if (firstPairs > pairs) throw CLI::ValidationError("--first-pairs", "must not exceed --pairs");
+    if (confirmDir.empty() && resumeDir.empty() && novelty + objective + random != 1) {
       throw CLI::ValidationError("method", "give exactly one of --novelty, --objective, --random (or --resume DIR)");
     }
   } catch (const CLI::CallForHelp& e) {
@@ -153,6 +243,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
+    if (!confirmDir.empty()) {
+      confirmRun(confirmDir, dbPath, firstPairs, pairs, !heldOutOnly);
+      return 0;
+    }
     std::string targetPath;
     int runId = 0;
     SearchSettings settings;
@@ -269,6 +363,7 @@ int main(int argc, char** argv) {
     writeFront(runDir, search, index);
     std::fprintf(stderr, "kf-search: run %d, %d generations; Pareto front (%zu members) in %s\n", runId,
                  search.completedGenerations(), search.paretoMembers().size(), (fs::path(runDir) / "pareto.csv").c_str());
+    if (app.count("--pairs")) confirmRun(runDir, dbPath, firstPairs, pairs, !heldOutOnly);
   } catch (const std::exception& e) {
     std::cerr << "kf-search: " << e.what() << "\n";
     return 1;

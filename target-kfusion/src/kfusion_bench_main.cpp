@@ -96,6 +96,7 @@ struct Options {
   std::string ratio, volumeRes, volumeSize, poseFactor, mu, icp, pyramid, integrationRate,
       trackingRate, renderingRate, camera, renderFrames;
   long frames = 0;
+  double maxUntracked = 0;  // 0: never stop early
   int repeat = 1;
   bool kernelTimings = false, quiet = false;
 };
@@ -141,6 +142,10 @@ int main(int argc, char** argv) {
   app.add_option("--render", o.renderDir, "write the rendered depth, track and volume images here");
   app.add_option("--render-frames", o.renderFrames, "frames to render to --render (default: the last rendered)");
   app.add_flag("-q,--quiet", o.quiet, "no log on stdout");
+  app.add_option("--max-untracked", o.maxUntracked,
+                 "stop once this share of the frames is untracked (the run is invalid whatever follows); the "
+                 "metrics then count the frames not processed as untracked, status 'stopped'")
+      ->check(CLI::Range(0.0, 1.0));
 
   KFusionConfig cfg;
   std::unique_ptr<DepthSequence> seq;
@@ -264,13 +269,15 @@ int main(int argc, char** argv) {
 
     std::vector<RunResult> runs;
     std::vector<std::uint16_t> mm, flipped;
-    for (int rep = 0; rep < o.repeat; ++rep) {
+    bool stopped = false;  // --max-untracked reached: no further frame, no further repeat
+    for (int rep = 0; rep < o.repeat && !stopped; ++rep) {
       RunResult run;
       KFusion kf(cfg);
       kf.setClock(clock);
       if (o.kernelTimings) kf.setKernelTimer(clock, &run.kernels);
       long lastRendered = -1;
-      for (std::size_t f = 0; f < frames; ++f) {
+      std::size_t untracked = 0;
+      for (std::size_t f = 0; f < frames && !stopped; ++f) {
         std::array<double, 6> t{};
         const double a0 = clock();
         seq->read(f, mm);
@@ -287,6 +294,12 @@ int main(int argc, char** argv) {
         run.poses.push_back(kf.pose());
         run.tracked.push_back(r.tracked);
         run.integrated.push_back(r.integrated);
+        untracked += !r.tracked;
+        if (o.maxUntracked > 0 && static_cast<double>(untracked) >= o.maxUntracked * static_cast<double>(frames)) {
+          stopped = true;
+          std::fprintf(stderr, "kfusion-bench: stopped after frame %zu: %zu of %zu frames untracked (--max-untracked %g)\n",
+                       f, untracked, frames, o.maxUntracked);
+        }
         if (rep == 0 && r.rendered && !o.renderDir.empty()) {
           lastRendered = static_cast<long>(f);
           if (renderSet.count(lastRendered)) writeRenders(o.renderDir, kf, lastRendered);
@@ -298,13 +311,14 @@ int main(int argc, char** argv) {
       runs.push_back(std::move(run));
     }
     const RunResult& first = runs.front();
+    const std::size_t done = first.perFrame.size();  // frames processed (fewer when stopped)
 
     // The SLAMBench per-frame log (first run).
     std::ostringstream log;
     log << "frame\tacquisition\tpreprocessing\ttracking\tintegration\traycasting\trendering\t"
            "computation\ttotal\tX\tY\tZ\ttracked\tintegrated\n";
     char line[512];
-    for (std::size_t f = 0; f < frames; ++f) {
+    for (std::size_t f = 0; f < done; ++f) {
       const auto& t = first.perFrame[f];
       const double computation = t[1] + t[2] + t[3] + t[4];
       const auto& m = first.poses[f];
@@ -322,7 +336,7 @@ int main(int argc, char** argv) {
     }
 
     std::vector<StampedPose> estimate;
-    for (std::size_t f = 0; f < frames; ++f) estimate.push_back(toStamped(seq->stamp(f), first.poses[f]));
+    for (std::size_t f = 0; f < done; ++f) estimate.push_back(toStamped(seq->stamp(f), first.poses[f]));
     if (!o.trajectoryFile.empty()) writeTumTrajectory(o.trajectoryFile, estimate);
 
     // Metrics: per-pipeline medians over the repeats.
@@ -333,7 +347,7 @@ int main(int argc, char** argv) {
     m["input"] = o.input;
     m["frames"] = frames;
     std::size_t tracked = 0, integrated = 0;
-    for (std::size_t f = 0; f < frames; ++f) {
+    for (std::size_t f = 0; f < done; ++f) {
       tracked += first.tracked[f];
       integrated += first.integrated[f];
     }
@@ -366,7 +380,8 @@ int main(int argc, char** argv) {
       m["slambench_error"] = nullptr;
       m["groundtruth"] = nullptr;
     }
-    m["status"] = "ok";
+    m["status"] = stopped ? "stopped" : "ok";
+    if (stopped) m["frames_processed"] = done;
     m["parameters"] = {
         {"compute_size_ratio", cfg.computeSizeRatio},
         {"volume_resolution", cfg.volumeResolution},

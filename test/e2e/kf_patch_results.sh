@@ -24,6 +24,9 @@ loop=$(awk '/"id": / { id = $2 } /"text": "for \(std::size_t i = 0; i < data.siz
 cat confirm.txt
 grep -qE '^small +prepare +\+50\.00% \[ *\+50\.00%, *\+50\.00%\] +0\.125$' confirm.txt || fail "prepare estimate"
 grep -qE '^mean +total +\+40\.00% \[ *\+40\.00%, *\+40\.00%\] +0\.125$' confirm.txt || fail "mean total estimate"
+# computation (the config's metrics.computation: prepare alone here) beside the total.
+grep -qE '^small +computation +\+50\.00% \[ *\+50\.00%, *\+50\.00%\] +0\.125$' confirm.txt || fail "computation estimate"
+grep -qE '^mean +computation +\+50\.00% \[ *\+50\.00%, *\+50\.00%\] +0\.125$' confirm.txt || fail "mean computation estimate"
 grep -qE '^mean +accuracy +\+0\.00% \[ *\+0\.00%, *\+0\.00%\] +1$' confirm.txt || fail "accuracy estimate"
 [ "$(sqlite3 t.sqlite "SELECT count(*) FROM ab_runs WHERE arm = 'variant'")" -eq 4 ] || fail "A/B runs not stored"
 [ "$(sqlite3 t.sqlite "SELECT count(*) FROM ab_runs WHERE arm = 'reference'")" -eq 4 ] || fail "A/B reference runs not stored"

@@ -21,6 +21,20 @@ for method in novelty objective random; do
 done
 grep -q "^generation 4/4 " run-novelty/log.txt || fail "log lines"
 
+# The front confirmed by A/B timing on the training and held-out cases (the tiny target's
+# "time" is deterministic: the planted improvement's computation, prepare alone, gains 50 %).
+"$S" --confirm run-novelty --pairs 3 --first-pairs 2 > confirm.out 2>confirm.err || fail "confirm: $(cat confirm.err)"
+cat confirm.out
+head -1 run-novelty/confirmed.csv | grep -q '^member,variant,cost_ext_gain,cost_ate_gain,pairs,raced,train.computation.median' \
+  || fail "confirmed.csv header: $(head -1 run-novelty/confirmed.csv)"
+confirmed=$(awk -F, 'NR > 1 && $16 == 50.000 && $17 == 50.000 && $22 >= 0 && $25 == 1 && $5 == 3 { n++ } END { print n + 0 }' \
+  run-novelty/confirmed.csv)
+[ "$confirmed" -ge 1 ] || fail "the planted improvement is not confirmed: $(cat run-novelty/confirmed.csv)"
+grep -q "rank correlation (Spearman) of cost EXT gain and held-out computation gain" run-novelty/confirmed.txt \
+  || fail "confirmed.txt: $(cat run-novelty/confirmed.txt)"
+expect_fail 2 "confirms a run: give it alone" -- "$S" --confirm run-novelty --novelty
+expect_fail 1 "nowhere: not a kf-search run folder" -- "$S" --confirm nowhere
+
 # Resume: an uninterrupted run, and a run killed 20 times at random moments, resumed each time.
 cp base.sqlite whole.sqlite
 "$S" --novelty --config search.yaml --db whole.sqlite --run whole --seed 5 --population 6 --generations 3 2>/dev/null

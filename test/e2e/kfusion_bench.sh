@@ -27,6 +27,18 @@ grep -q '"raycast": ' m.json || fail "kernel timings"
 "$KFGI_BIN/kf-ate" --json kt1/groundtruth.txt traj.txt | grep -q '"compared_pose_pairs": 24' || fail "kf-ate pairs"
 for k in depth track volume; do [ -s render/${k}_0016.png ] || fail "render/${k}_0016.png"; done
 
+# --max-untracked: a run that has lost that share of its frames stops there (tracking every
+# other frame loses half of them: 0.25 of 24 frames is reached at the 6th untracked frame).
+"$B" -i kt1 -v 64 -t 2 --max-untracked 0.25 --metrics stop.json -q 2>stop.err || fail "stopped run: $(cat stop.err)"
+grep -q "stopped after frame .*: 6 of 24 frames untracked (--max-untracked 0.25)" stop.err || fail "stop message: $(cat stop.err)"
+grep -q '"status": "stopped"' stop.json || fail "stopped status"
+grep -q '"frames": 24' stop.json || fail "a stopped run still reports every frame"
+processed=$(grep -oE '"frames_processed": [0-9]+' stop.json | awk '{print $2}')
+[ -n "$processed" ] && [ "$processed" -lt 24 ] || fail "frames processed: $processed"
+"$B" -i kt1 -v 64 -t 2 --metrics nostop.json -q 2>/dev/null
+grep -q '"status": "ok"' nostop.json || fail "without --max-untracked the run goes on"
+expect_fail 2 "max-untracked" -- "$B" -i kt1 --max-untracked 1.5
+
 # The same sequence as .raw (depth in mm) tracks the same.
 "$B" -i kt1/lr-kt1.raw -v 128 -q --metrics raw.json 2>/dev/null
 grep -q "\"tracked\": $tracked" raw.json || fail "raw tracked $(grep tracked raw.json) vs $tracked"

@@ -140,8 +140,14 @@ TEST(Settings, RoundTripThroughJson) {
   s.population = 7;
   s.seed = 99;
   s.weights.pipeline["tracking"] = 2;
+  s.weights.literal = 2.5;
+  s.weights.op = 0.5;
   s.trainCases = {"a", "b"};
   const SearchSettings t = settingsFromJson(settingsToJson(s));
+  // Every setting the search draws with survives (a run reads them back from its folder).
+  EXPECT_EQ(t.weights.literal, 2.5);
+  EXPECT_EQ(t.weights.op, 0.5);
+  EXPECT_EQ(t.weights.remove, s.weights.remove);
   EXPECT_EQ(t.method, "objective");
   EXPECT_EQ(t.population, 7);
   EXPECT_EQ(t.seed, 99u);

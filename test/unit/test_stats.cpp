@@ -79,3 +79,12 @@ TEST(Stats, HypervolumeOfHandMadeFronts) {
   EXPECT_DOUBLE_EQ(hypervolume(front, {-1, -1}), 4 * 2 + 3 * 1 + 2 * 1);
   EXPECT_DOUBLE_EQ(hypervolume({}, {0, 0}), 0);
 }
+
+TEST(Stats, SpearmanRanksWithTiesAndRefusesConstants) {
+  EXPECT_DOUBLE_EQ(spearman({1, 2, 3, 4}, {10, 20, 30, 400}), 1.0);
+  EXPECT_DOUBLE_EQ(spearman({1, 2, 3, 4}, {4, 3, 2, 1}), -1.0);
+  // Ties take their mean rank: x ranks 1, 2.5, 2.5, 4 against 1, 2, 3, 4.
+  EXPECT_NEAR(spearman({1, 2, 2, 3}, {1, 2, 3, 4}), 4.5 / std::sqrt(4.5 * 5), 1e-12);
+  EXPECT_TRUE(std::isnan(spearman({1, 1, 1}, {1, 2, 3})));
+  EXPECT_TRUE(std::isnan(spearman({1}, {2})));
+}

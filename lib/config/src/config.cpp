@@ -164,11 +164,21 @@ TargetConfig loadTargetConfigChecked(const std::string& path) {
     }
   }
   if (const YAML::Node m = root["metrics"]) {
-    checkKeys(m, "metrics", {"frames", "tracked", "accuracy", "pipelines"}, path);
+    checkKeys(m, "metrics", {"frames", "tracked", "accuracy", "pipelines", "computation"}, path);
     if (m["frames"]) c.metrics.frames = str(m["frames"], "metrics.frames", path);
     if (m["tracked"]) c.metrics.tracked = str(m["tracked"], "metrics.tracked", path);
     if (m["accuracy"]) c.metrics.accuracy = str(m["accuracy"], "metrics.accuracy", path);
     if (m["pipelines"]) c.metrics.pipelines = str(m["pipelines"], "metrics.pipelines", path);
+    if (const YAML::Node comp = m["computation"]) {
+      if (!comp.IsSequence()) throw Error(path + ": metrics.computation: expected a list of pipeline names");
+      for (const auto& n : comp) {
+        const std::string name = str(n, "metrics.computation", path);
+        if (std::find(c.metrics.computation.begin(), c.metrics.computation.end(), name) != c.metrics.computation.end()) {
+          throw Error(path + ": metrics.computation: '" + name + "' is listed twice");
+        }
+        c.metrics.computation.push_back(name);
+      }
+    }
   }
   if (const YAML::Node l = root["limits"]) {
     checkKeys(l, "limits", {"timeout_factor", "timeout_margin_s", "first_timeout_s", "address_space_mb", "cpu_s",

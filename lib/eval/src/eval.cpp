@@ -419,7 +419,11 @@ CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::stri
   const std::string metricsPath = (fs::path(runDir) / "metrics.json").string();
   std::vector<std::string> args = c.args;
   args.insert(args.end(), extraArgs.begin(), extraArgs.end());
-  auto argv = commandLine(config_.run, {{"binary", b.binary}, {"input", c.input}, {"metrics", metricsPath}}, {{"args", args}});
+  char limit[32];
+  std::snprintf(limit, sizeof limit, "%g", config_.untrackedLimit);
+  auto argv = commandLine(config_.run, {{"binary", b.binary}, {"input", c.input}, {"metrics", metricsPath},
+                                        {"untracked_limit", limit}},
+                          {{"args", args}});
   SandboxLimits limits;
   limits.timeoutSeconds = timeoutFor(c);
   limits.addressSpaceBytes = config_.limits.addressSpaceMb << 20;

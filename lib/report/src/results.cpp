@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <set>
 
@@ -11,9 +12,17 @@ namespace kfgi {
 
 namespace {
 
-double measureOf(const CaseMetrics& m, const std::string& measure) {
+double measureOf(const CaseMetrics& m, const std::string& measure, const std::vector<std::string>& computation) {
   if (measure == "accuracy") return m.accuracy;
   if (measure == "total") return m.totalCost();
+  if (measure == "computation") {
+    double sum = 0;
+    for (const auto& p : computation) {
+      const auto it = m.pipelines.find(p);
+      if (it != m.pipelines.end()) sum += it->second;
+    }
+    return sum;
+  }
   const auto it = m.pipelines.find(measure);
   return it == m.pipelines.end() ? 0 : it->second;
 }
@@ -46,26 +55,29 @@ const GainEstimate& Confirmation::find(const std::string& caseName, const std::s
 }
 
 Confirmation estimateGains(const std::string& hash, const std::vector<PairedRuns>& runs, double level,
-                           std::uint64_t seed) {
+                           std::uint64_t seed, const std::vector<std::string>& computation) {
   Confirmation c;
   c.hash = hash;
   c.level = level;
   if (runs.empty()) return c;
   c.pairs = static_cast<int>(runs.front().reference.size());
-  std::vector<double> meanTotal(static_cast<std::size_t>(c.pairs), 0), meanAccuracy(static_cast<std::size_t>(c.pairs), 0);
+  std::vector<double> meanTotal(static_cast<std::size_t>(c.pairs), 0), meanAccuracy(static_cast<std::size_t>(c.pairs), 0),
+      meanComputation(static_cast<std::size_t>(c.pairs), 0);
   for (const PairedRuns& r : runs) {
     std::vector<std::string> measures = {"accuracy"};
     for (const auto& [name, v] : r.reference.front().pipelines) measures.push_back(name);
+    if (!computation.empty()) measures.push_back("computation");
     measures.push_back("total");
     for (const auto& m : measures) {
       std::vector<double> g, d;
       for (std::size_t i = 0; i < r.reference.size(); ++i) {
-        const double ref = measureOf(r.reference[i], m), var = measureOf(r.variant[i], m);
+        const double ref = measureOf(r.reference[i], m, computation), var = measureOf(r.variant[i], m, computation);
         g.push_back(gain(ref, var));
         d.push_back(ref - var);
         const double n = static_cast<double>(runs.size());
         if (m == "total") meanTotal[i] += g.back() / n;
         if (m == "accuracy") meanAccuracy[i] += g.back() / n;
+        if (m == "computation") meanComputation[i] += g.back() / n;
       }
       c.estimates.push_back(estimate(r.caseName, m, g, d, level, seed));
     }
@@ -73,6 +85,9 @@ Confirmation estimateGains(const std::string& hash, const std::vector<PairedRuns
   // Over the cases: the search's objectives, pair by pair (Wilcoxon on the mean gains: their
   // sign is that of reference - variant).
   c.estimates.push_back(estimate("mean", "accuracy", meanAccuracy, meanAccuracy, level, seed));
+  if (!computation.empty()) {
+    c.estimates.push_back(estimate("mean", "computation", meanComputation, meanComputation, level, seed));
+  }
   c.estimates.push_back(estimate("mean", "total", meanTotal, meanTotal, level, seed));
   return c;
 }
@@ -81,7 +96,90 @@ Confirmation confirm(Evaluator& evaluator, const Patch& patch, const std::vector
                      double level, std::uint64_t seed) {
   if (pairs < 2) throw Error("confirm needs at least 2 A/B pairs");
   const auto runs = evaluator.measurePairs(patch, cases, pairs);
-  return estimateGains(applyPatch(patch, evaluator.index()).hash, runs, level, seed);
+  return estimateGains(applyPatch(patch, evaluator.index()).hash, runs, level, seed,
+                       evaluator.config().metrics.computation);
+}
+
+namespace {
+// Runs of the same cases, in the same order, one after the other: `more` appended to `runs`.
+void appendPairs(std::vector<PairedRuns>& runs, const std::vector<PairedRuns>& more) {
+  for (std::size_t c = 0; c < runs.size() && c < more.size(); ++c) {
+    runs[c].reference.insert(runs[c].reference.end(), more[c].reference.begin(), more[c].reference.end());
+    runs[c].variant.insert(runs[c].variant.end(), more[c].variant.begin(), more[c].variant.end());
+  }
+}
+}  // namespace
+
+std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator, const std::vector<FrontMember>& front,
+                                          const std::vector<std::string>& trainCases,
+                                          const std::vector<std::string>& heldOutCases, int firstPairs, int pairs) {
+  if (firstPairs < 2 || pairs < firstPairs) throw Error("confirm: need 2 <= first pairs <= pairs");
+  const auto& computation = evaluator.config().metrics.computation;
+  const std::string measure = computation.empty() ? "total" : "computation";
+  std::vector<std::string> cases = trainCases;
+  cases.insert(cases.end(), heldOutCases.begin(), heldOutCases.end());
+  std::vector<ConfirmedMember> out;
+  for (const FrontMember& m : front) {
+    if (m.cost.ext <= 0) continue;
+    ConfirmedMember c;
+    c.name = m.name;
+    c.cost = m.cost;
+    c.timeMeasure = measure;
+    c.hash = applyPatch(m.patch, evaluator.index()).hash;
+    std::vector<PairedRuns> runs = evaluator.measurePairs(m.patch, cases, firstPairs);
+    auto split = [&] {
+      const std::vector<PairedRuns> train(runs.begin(), runs.begin() + static_cast<long>(trainCases.size()));
+      const std::vector<PairedRuns> held(runs.begin() + static_cast<long>(trainCases.size()), runs.end());
+      c.train = estimateGains(c.hash, train, 0.95, 1, computation);
+      c.heldOut = estimateGains(c.hash, held, 0.95, 1, computation);
+    };
+    split();
+    const Confirmation& first = heldOutCases.empty() ? c.train : c.heldOut;
+    if (first.find("mean", measure).interval.hi < 0) {
+      c.raced = true;
+    } else if (pairs > firstPairs) {
+      appendPairs(runs, evaluator.measurePairs(m.patch, cases, pairs - firstPairs));
+      split();
+    }
+    const Confirmation& decisive = heldOutCases.empty() ? c.train : c.heldOut;
+    // Faster beyond noise, and no accuracy loss beyond noise.
+    c.confirmed = decisive.find("mean", measure).interval.lo > 0 && decisive.find("mean", "accuracy").interval.hi >= 0;
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+std::string confirmedCsv(const std::vector<ConfirmedMember>& members) {
+  std::string csv = "member,variant,cost_ext_gain,cost_ate_gain,pairs,raced";
+  const char* sets[] = {"train", "heldout"};
+  const char* measures[] = {"computation", "total", "accuracy"};
+  for (const char* set : sets) {
+    for (const char* m : measures) {
+      for (const char* part : {"median", "lo", "hi"}) csv.append(",").append(set).append(".").append(m).append(".").append(part);
+    }
+  }
+  csv += ",confirmed\n";
+  auto num = [](double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3f", v);
+    return std::string(buf);
+  };
+  for (const auto& c : members) {
+    csv.append(c.name).append(",").append(c.hash).append(",").append(num(c.cost.ext)).append(",").append(num(c.cost.ate));
+    csv.append(",").append(std::to_string(c.heldOut.pairs ? c.heldOut.pairs : c.train.pairs)).append(c.raced ? ",1" : ",0");
+    for (const Confirmation* set : {&c.train, &c.heldOut}) {
+      for (const char* m : measures) {
+        const GainEstimate* e = nullptr;
+        for (const auto& x : set->estimates) {
+          if (x.caseName == "mean" && x.measure == m) e = &x;
+        }
+        if (e) csv.append(",").append(num(e->median)).append(",").append(num(e->interval.lo)).append(",").append(num(e->interval.hi));
+        else csv.append(",,,");
+      }
+    }
+    csv.append(c.confirmed ? ",1\n" : ",0\n");
+  }
+  return csv;
 }
 
 std::vector<Scored> score(Evaluator& evaluator, const std::vector<Patch>& patches, const std::vector<std::string>& cases) {

@@ -93,6 +93,7 @@ std::string settingsToJson(const SearchSettings& s) {
               {"parents", s.parentShare},
               {"crossover", s.crossoverShare},
               {"weights", {{"delete", s.weights.remove}, {"insert", s.weights.insert}, {"replace", s.weights.replace},
+                           {"literal", s.weights.literal}, {"operator", s.weights.op},
                            {"pipelines", s.weights.pipeline}}},
               {"train_cases", s.trainCases},
               {"build_slots", s.buildSlots}}
@@ -115,6 +116,8 @@ SearchSettings settingsFromJson(const std::string& text) {
   s.weights.remove = j["weights"].at("delete");
   s.weights.insert = j["weights"].at("insert");
   s.weights.replace = j["weights"].at("replace");
+  s.weights.literal = j["weights"].value("literal", 0.0);  // runs from before site edits: none
+  s.weights.op = j["weights"].value("operator", 0.0);
   s.weights.pipeline = j["weights"].at("pipelines").get<std::map<std::string, double>>();
   s.trainCases = j.at("train_cases").get<std::vector<std::string>>();
   s.buildSlots = j.at("build_slots");

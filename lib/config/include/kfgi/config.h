@@ -37,6 +37,9 @@ struct TestCase {
 // Where the numbers are in the metrics JSON the target writes (dotted paths).
 struct MetricsContract {
   std::string frames = "frames", tracked = "tracked", accuracy = "ate.rmse", pipelines = "pipelines";
+  // The pipelines whose sum confirm and the report give as "computation" beside the total
+  // (SLAMBench's computation time: everything but acquisition and rendering); [] = none.
+  std::vector<std::string> computation;
 };
 
 struct Limits {

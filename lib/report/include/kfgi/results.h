@@ -26,14 +26,40 @@ struct Confirmation {
   std::string hash;
   int pairs = 0;
   double level = 0.95;
-  std::vector<GainEstimate> estimates;  // per case: accuracy, pipelines, total; then "mean"
+  std::vector<GainEstimate> estimates;  // per case: accuracy, pipelines, [computation,] total; then "mean"
   const GainEstimate& find(const std::string& caseName, const std::string& measure) const;  // throws
 };
 Confirmation confirm(Evaluator& evaluator, const Patch& patch, const std::vector<std::string>& cases, int pairs,
                      double level = 0.95, std::uint64_t seed = 1);
 // The same from runs already made (what confirm computes after measurePairs).
+// `computation`: the pipelines summed as the measure "computation" (none when empty).
 Confirmation estimateGains(const std::string& hash, const std::vector<PairedRuns>& runs, double level,
-                           std::uint64_t seed);
+                           std::uint64_t seed, const std::vector<std::string>& computation = {});
+
+// The front confirmed: each member with a positive cost gain A/B-timed (interleaved pairs) on
+// the training and the held-out cases. A race: every member gets `firstPairs` pairs, and only
+// those whose time interval (computation where the config names it, else total) does not lie
+// below 0 get the rest up to `pairs`. A member is confirmed when, on the held-out cases (the
+// training cases when there are none), that interval lies above 0 and the accuracy interval
+// does not lie below 0.
+struct ConfirmedMember {
+  std::string name, hash;  // name: the member's file name in the run's pareto/ folder
+  Objectives cost;         // what the search saw (deterministic cost gains)
+  Confirmation train, heldOut;
+  bool raced = false;      // dropped after the first pairs
+  std::string timeMeasure;  // computation or total
+  bool confirmed = false;   // faster beyond noise, no accuracy loss beyond noise
+};
+struct FrontMember {
+  std::string name;
+  Patch patch;
+  Objectives cost;
+};
+std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator, const std::vector<FrontMember>& front,
+                                          const std::vector<std::string>& trainCases,
+                                          const std::vector<std::string>& heldOutCases, int firstPairs, int pairs);
+// confirmed.csv: a row per member, the mean gains over the training and the held-out cases.
+std::string confirmedCsv(const std::vector<ConfirmedMember>& members);
 
 // One evaluation of a patch on the cases (cached), as the search sees it.
 struct Scored {

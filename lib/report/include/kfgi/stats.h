@@ -33,6 +33,9 @@ struct MannWhitney {
 // normal approximation with tie and continuity correction otherwise.
 MannWhitney mannWhitneyU(const std::vector<double>& a, const std::vector<double>& b);
 
+// Spearman's rank correlation of paired values (ties get their mean rank); NaN with fewer than
+// two pairs or when either side is constant.
+double spearman(const std::vector<double>& x, const std::vector<double>& y);
 // The area dominated by `front` (both objectives maximised) and bounded below by `reference`;
 // points that do not dominate the reference add nothing.
 double hypervolume(const std::vector<Objectives>& front, const Objectives& reference);
