@@ -154,6 +154,9 @@ TEST(MutationDb, KeepsTheIndexOfOlderFileVersions) {
   v2.files[0].hash = contentHash(v2.files[0].content);
   const std::string oldId = v2.statements[0].id;
   v2.statements[0].id = "s000000000000";
+  for (auto& x : v2.sites) {
+    if (x.statementId == oldId) x.statementId = "s000000000000";
+  }
   v2.buildLookup();
   db.replaceIndex(v2);
   EXPECT_EQ(db.loadIndex().findStatement(oldId), nullptr);
