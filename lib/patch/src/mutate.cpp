@@ -31,25 +31,21 @@ void Rng::restore(const std::string& state) {
 Mutator::Mutator(const Index& index, MutationWeights weights)
     : index_(index), rules_(index), weights_(std::move(weights)) {
   double total = 0;
+  // A statement's or site's weight: its function's pipeline weight (missing = 1).
+  auto pipelineWeight = [&](int functionId) {
+    const Function* f = index.findFunction(functionId);
+    if (!f) return 1.0;
+    const auto it = weights_.pipeline.find(f->pipeline);
+    return it == weights_.pipeline.end() ? 1.0 : it->second;
+  };
   for (const Statement& s : index.statements) {
-    const Function* f = index.findFunction(s.functionId);
-    double w = 1;
-    if (f) {
-      const auto it = weights_.pipeline.find(f->pipeline);
-      if (it != weights_.pipeline.end()) w = it->second;
-    }
-    total += std::max(0.0, w);
+    total += std::max(0.0, pipelineWeight(s.functionId));
     cumulativeTargetWeight_.push_back(total);
     bySlot_[s.slot].push_back(&s);
   }
   if (index.statements.empty() || total <= 0) throw Error("no statement can be a target (empty index or zero weights)");
   for (const Site& x : index.sites) {
-    const Function* f = index.findFunction(x.functionId);
-    double w = 1;
-    if (f) {
-      const auto it = weights_.pipeline.find(f->pipeline);
-      if (it != weights_.pipeline.end()) w = it->second;
-    }
+    const double w = pipelineWeight(x.functionId);
     if (w <= 0) continue;
     if (x.kind == "literal" && !literalAlternatives(x, index).empty()) {
       literals_.push_back(&x);
