@@ -16,7 +16,9 @@ expect_fail 2 "population: Value 1000000000 not in range" -- "$B/kf-search" --no
 expect_fail 1 "time-limit '-5m': use a positive number" -- "$B/kf-search" --novelty --config search.yaml --db t.sqlite --run r1 --time-limit -5m
 for bad in "generations: -1|'generations' is -1; it must be from 1 to" "crossover: 1.5|'crossover' is 1.5; it must be from 0 to 1" \
            "train_cases: [nope]|train case 'nope' is not a case of .*tiny.yaml \(cases: small, held-out\)" \
-           "population: 4|key 'population' is given twice" "weights: {delete: 0, insert: 0, replace: 0}|'weights': delete, insert and replace are all 0"; do
+           "population: 4|key 'population' is given twice" "weights: {delete: 0, insert: 0, replace: 0}|'weights': delete, insert and replace are all 0" \
+           "weights: {hot: 2}|'weights.hot' is 2; it must be from 0 to 1" \
+           "weights: {hot: 0.5}|'weights.hot' aims draws by the reference's line costs, which only cost counts measures"; do
   printf 'target: tiny.yaml\npopulation: 4\n%s\n' "${bad%%|*}" > bad.yaml
   expect_fail 1 "bad.yaml: ${bad#*|}" -- "$B/kf-search" --novelty --config bad.yaml --db t.sqlite --run r1
 done

@@ -408,6 +408,8 @@ TEST(SiteEdits, AlternativesAreScaledOrFromTheSameFunctionAndNeverTheSame) {
   const auto alt = literalAlternatives(lit, k);
   EXPECT_NE(std::find(alt.begin(), alt.end(), "0.4f"), alt.end());
   EXPECT_NE(std::find(alt.begin(), alt.end(), "1.6f"), alt.end());
+  EXPECT_NE(std::find(alt.begin(), alt.end(), "0.6f"), alt.end());  // finer steps: x0.75, x1.5
+  EXPECT_NE(std::find(alt.begin(), alt.end(), "1.2f"), alt.end());
   EXPECT_NE(std::find(alt.begin(), alt.end(), "1.0f"), alt.end());  // marchRay's 1.0f
   for (const Site& x : k.sites) {
     if (x.kind != "literal") continue;
@@ -449,6 +451,64 @@ TEST(SiteEdits, MutationDrawsThemByWeightAndThePatchChecks) {
   const Mutator plain(k), zeroSites(k, MutationWeights{});
   Rng a(9), b(9);
   for (int i = 0; i < 100; ++i) EXPECT_EQ(plain.randomEdit(a), zeroSites.randomEdit(b));
+}
+
+TEST(Mutation, HotDrawsAimAtTheReferencesCostlyLines) {
+  const Index& k = kernels();
+  const Site& hotLiteral = siteIn(k, "fTT < 0.8f", "0.8f");  // in marchRay
+  const std::string file = k.findFile(hotLiteral.fileId)->path;
+  LineHeat heat;
+  heat[file][hotLiteral.line] = 1e6;  // the one line the reference spends its work on
+  // Inclusive heat: the statement on the line, those around it, and every call that reaches
+  // marchRay (raycastKernel's loop, the per-frame call passing 0.75f * mu) are as hot as the line.
+  const auto h = statementHeat(k, heat);
+  auto startingWith = [&](const std::string& prefix) -> const Statement& {
+    for (const auto& st : k.statements) {
+      if (st.slot == "stmt" && st.text.rfind(prefix, 0) == 0) return st;
+    }
+    throw std::runtime_error("no statement starting '" + prefix + "'");
+  };
+  EXPECT_EQ(h.at(byText(k, "if (fTT < 0.8f) stepSize = step;").id), 1e6);
+  EXPECT_EQ(h.at(startingWith("for (; t < tFar; t += stepSize)").id), 1e6);
+  const Statement& call = startingWith("timed(\"raycast\"");
+  const Site* largeStepSite = nullptr;
+  for (const auto& x : k.sites) {
+    if (x.statementId == call.id && x.text == "0.75f") largeStepSite = &x;
+  }
+  ASSERT_NE(largeStepSite, nullptr);
+  const Site& largeStep = *largeStepSite;
+  EXPECT_EQ(h.at(call.id), 1e6);
+  EXPECT_EQ(h.at(byText(k, "if (d == 0) continue;").id), 0);  // integrateKernel's
+  MutationWeights w;
+  w.literal = 1;
+  w.hot = 1;
+  const Mutator hot(k, w, heat);
+  Rng rng(5);
+  int largeStepDrawn = 0;
+  for (int i = 0; i < 600; ++i) {
+    const Edit e = hot.randomEdit(rng);
+    const std::string statement = isSiteEdit(e.kind) ? k.findSite(e.target)->statementId : e.target;
+    EXPECT_GT(h.at(statement), 0) << e.target;
+    largeStepDrawn += e.target == largeStep.id;
+  }
+  EXPECT_GT(largeStepDrawn, 0);
+  // Half the draws by heat, half uniform: the heat's share of literal edits is about half.
+  w.remove = w.insert = w.replace = 0;
+  w.hot = 0.5;
+  const Mutator half(k, w, heat);
+  int aimed = 0;
+  for (int i = 0; i < 400; ++i) aimed += h.at(k.findSite(half.randomEdit(rng).target)->statementId) > 0;
+  EXPECT_GT(aimed, 170);
+  EXPECT_LT(aimed, 300);
+  // weights.hot 0 ignores the heat: the draws of a Mutator without it, bit for bit.
+  MutationWeights cold;
+  cold.literal = 2;
+  cold.op = 1;
+  const Mutator withHeat(k, cold, heat), without(k, cold);
+  Rng a(9), b(9);
+  for (int i = 0; i < 200; ++i) EXPECT_EQ(withHeat.randomEdit(a), without.randomEdit(b));
+  w.hot = 1.5;
+  EXPECT_THROW(Mutator(k, w, heat), Error);
 }
 
 TEST(Mutation, RandomPatchIsRepeatedMutation) {

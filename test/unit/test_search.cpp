@@ -66,6 +66,17 @@ TEST(Cost, LineWeightsAndPipelineCosts) {
   EXPECT_EQ(cost.at("integration"), 6);
   EXPECT_EQ(cost.size(), 4u);  // the header's own lines are not counted
   EXPECT_THROW(pipelineCosts("{", w, {"src/k.cpp"}, roles), Error);
+  // Each line's cost, for the search's hot draws: count times weight, by file and line.
+  LineCosts lines;
+  pipelineCosts(gcov, w, {"src/k.cpp"}, roles, &lines);
+  EXPECT_EQ(lines.at("src/k.cpp").at(10), 5 * 2);
+  EXPECT_EQ(lines.at("src/k.cpp").at(12), 7);
+  EXPECT_EQ(lines.at("src/k.cpp").count(21), 0u);  // never ran
+  EXPECT_EQ(lines.count("/usr/include/c++/12/cmath"), 0u);
+  // They travel in a reference run's metrics JSON.
+  CaseMetrics m;
+  m.lines = lines;
+  EXPECT_EQ(metricsFromJson(metricsToJson(m)).lines, lines);
 }
 
 // Metrics read back from a target or the database: a count that is no whole number, or JSON of
@@ -142,11 +153,13 @@ TEST(Settings, RoundTripThroughJson) {
   s.weights.pipeline["tracking"] = 2;
   s.weights.literal = 2.5;
   s.weights.op = 0.5;
+  s.weights.hot = 0.25;
   s.trainCases = {"a", "b"};
   const SearchSettings t = settingsFromJson(settingsToJson(s));
   // Every setting the search draws with survives (a run reads them back from its folder).
   EXPECT_EQ(t.weights.literal, 2.5);
   EXPECT_EQ(t.weights.op, 0.5);
+  EXPECT_EQ(t.weights.hot, 0.25);
   EXPECT_EQ(t.weights.remove, s.weights.remove);
   EXPECT_EQ(t.method, "objective");
   EXPECT_EQ(t.population, 7);

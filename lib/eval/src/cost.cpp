@@ -123,7 +123,8 @@ LineWeights lineWeights(const std::string& objdump, const std::vector<std::strin
 
 std::map<std::string, double> pipelineCosts(const std::string& gcovJson, const LineWeights& weights,
                                             const std::vector<std::string>& mutated,
-                                            const std::map<std::string, FunctionRole>& functions) {
+                                            const std::map<std::string, FunctionRole>& functions,
+                                            LineCosts* lines) {
   json j;
   try {
     j = json::parse(gcovJson);
@@ -159,6 +160,7 @@ std::map<std::string, double> pipelineCosts(const std::string& gcovJson, const L
           if (it != fileFunctions->second.end()) fn = it->second;
         }
         cost[fn.empty() ? "other" : pipelineOf(fn)] += count * w;
+        if (lines) (*lines)[m][n] += count * w;
       }
     }
   } catch (const json::exception& e) {

@@ -159,6 +159,13 @@ CaseGains gains(const CaseMetrics& ref, const CaseMetrics& var, const std::strin
 
 std::string metricsToJson(const CaseMetrics& m) {
   json j{{"frames", m.frames}, {"tracked", m.tracked}, {"accuracy", m.accuracy}, {"pipelines", m.pipelines}};
+  if (!m.lines.empty()) {
+    json lines = json::object();
+    for (const auto& [file, byLine] : m.lines) {
+      for (const auto& [line, cost] : byLine) lines[file][std::to_string(line)] = cost;
+    }
+    j["lines"] = lines;
+  }
   return j.dump();
 }
 
@@ -171,6 +178,11 @@ CaseMetrics metricsFromJson(const std::string& text) {
     m.tracked = j.contains("tracked") ? countFrom(j["tracked"], "tracked") : 0;
     m.accuracy = j.value("accuracy", 0.0);
     if (j.contains("pipelines")) m.pipelines = j["pipelines"].get<std::map<std::string, double>>();
+    if (j.contains("lines")) {
+      for (const auto& [file, byLine] : j["lines"].items()) {
+        for (const auto& [line, cost] : byLine.items()) m.lines[file][std::stoi(line)] = cost.get<double>();
+      }
+    }
     return m;
   } catch (const json::exception& ex) {
     throw Error(std::string("metrics JSON: ") + ex.what());
@@ -378,7 +390,7 @@ Evaluator::Built Evaluator::build(const Variant& v, bool counted) {
   return b;
 }
 
-std::map<std::string, double> Evaluator::countedCosts(const Built& b, const std::string& runDir) {
+std::map<std::string, double> Evaluator::countedCosts(const Built& b, const std::string& runDir, LineCosts* lines) {
   std::vector<std::string> argv = config_.gcov;
   argv[0] = absoluteProgram(argv[0]);
   argv.insert(argv.end(), {"--json-format", "--stdout"});
@@ -394,7 +406,7 @@ std::map<std::string, double> Evaluator::countedCosts(const Built& b, const std:
   limits.keepOutputBytes = 512u << 20;
   const SandboxResult r = runStarted(argv, runDir, limits, "gcov");
   if (r.end != SandboxResult::End::Exited || r.exitCode != 0) throw Error("gcov failed: " + firstError(r.stderrTail));
-  return pipelineCosts(r.stdoutTail, b.weights, b.mutated, config_.functions);
+  return pipelineCosts(r.stdoutTail, b.weights, b.mutated, config_.functions, lines);
 }
 
 std::string Evaluator::resultKey(const std::string& hash) const { return counting() ? hash + "+counts" : hash; }
@@ -474,7 +486,7 @@ CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::stri
   }
   if (b.counted) {
     try {
-      r.metrics.pipelines = countedCosts(b, runDir);
+      r.metrics.pipelines = countedCosts(b, runDir, &r.metrics.lines);
     } catch (const Error& e) {
       r.outcome = "bad_metrics";
       r.detail = e.what();
@@ -609,6 +621,7 @@ std::vector<Evaluation> Evaluator::evaluateBatch(const std::vector<Patch>& patch
           r = ran != b.ran.end() ? ran->second
                                  : runCase(b, *cases[c], (fs::path(b.workspace) / ("case-" + cases[c]->name)).string());
           runTotal += ran != b.ran.end() ? 0 : r.runSeconds;
+          r.metrics.lines.clear();  // kept for reference runs only
           db_.storeCaseResult(resultKey(e.hash), {r.caseName, r.outcome, r.detail, metricsToJson(r.metrics), r.sandbox,
                                        r.runSeconds, r.load});
         }
@@ -742,6 +755,9 @@ CaseMetrics Evaluator::reference(const std::string& caseName) const {
     std::vector<double> v;
     for (const auto& m : ms) v.push_back(m.pipelines.count(name) ? m.pipelines.at(name) : 0);
     med.pipelines[name] = median(v);
+  }
+  for (const auto& m : ms) {
+    if (med.lines.empty()) med.lines = m.lines;
   }
   return med;
 }

@@ -1,3 +1,4 @@
+#include <cctype>
 #include <algorithm>
 #include <set>
 #include <sstream>
@@ -28,9 +29,135 @@ void Rng::restore(const std::string& state) {
   if (!in) throw Error("cannot restore the random generator from its stored state");
 }
 
-Mutator::Mutator(const Index& index, MutationWeights weights)
-    : index_(index), rules_(index), weights_(std::move(weights)) {
+namespace {
+// Cumulative draw weights: each item's base weight (its pipeline's), mixed with its heat as
+// weights.hot says: (1 - hot) * base / sum(base) + hot * base * heat / sum(base * heat). Without
+// heat, the base weights themselves (the draws of a search without it, bit for bit).
+std::vector<double> cumulative(const std::vector<double>& base, const std::vector<double>& heat, double hot) {
+  double sumBase = 0, sumHeat = 0;
+  for (std::size_t i = 0; i < base.size(); ++i) {
+    sumBase += base[i];
+    sumHeat += base[i] * heat[i];
+  }
+  std::vector<double> out;
   double total = 0;
+  for (std::size_t i = 0; i < base.size(); ++i) {
+    double w = base[i];
+    if (hot > 0 && sumHeat > 0 && sumBase > 0) w = (1 - hot) * base[i] / sumBase + hot * base[i] * heat[i] / sumHeat;
+    out.push_back(total += w);
+  }
+  return out;
+}
+}  // namespace
+
+namespace {
+// The 1-based line of each byte offset of `text`, by binary search over the line starts.
+struct LineTable {
+  std::vector<unsigned> starts{0};
+  explicit LineTable(const std::string& text) {
+    for (unsigned i = 0; i < text.size(); ++i) {
+      if (text[i] == '\n') starts.push_back(i + 1);
+    }
+  }
+  int lineOf(unsigned offset) const {
+    return static_cast<int>(std::upper_bound(starts.begin(), starts.end(), offset) - starts.begin());
+  }
+};
+
+bool identifierChar(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
+
+// Whether `text` calls `name`: the identifier, not part of a longer one, followed by '('.
+bool calls(const std::string& text, const std::string& name) {
+  for (std::size_t p = text.find(name); p != std::string::npos; p = text.find(name, p + 1)) {
+    if (p > 0 && identifierChar(text[p - 1])) continue;
+    std::size_t q = p + name.size();
+    if (q < text.size() && identifierChar(text[q])) continue;
+    while (q < text.size() && std::isspace(static_cast<unsigned char>(text[q]))) ++q;
+    if (q < text.size() && text[q] == '(') return true;
+  }
+  return false;
+}
+}  // namespace
+
+std::map<std::string, double> statementHeat(const Index& index, const LineHeat& lines) {
+  auto rangeCost = [&](int fileId, int from, int to) {
+    const SourceFile* f = index.findFile(fileId);
+    if (!f) return 0.0;
+    const auto file = lines.find(f->path);
+    if (file == lines.end()) return 0.0;
+    double sum = 0;
+    for (auto it = file->second.lower_bound(from); it != file->second.end() && it->first <= to; ++it) {
+      sum += std::max(0.0, it->second);
+    }
+    return sum;
+  };
+  std::map<int, LineTable> tables;
+  auto table = [&](int fileId) -> const LineTable& {
+    auto it = tables.find(fileId);
+    if (it == tables.end()) {
+      const SourceFile* f = index.findFile(fileId);
+      it = tables.emplace(fileId, LineTable(f ? f->content : std::string())).first;
+    }
+    return it->second;
+  };
+  // Each function: its unqualified name, its own cost, the functions its body calls.
+  struct Callee {
+    std::string name;
+    double self = 0;
+    std::vector<std::size_t> calls;
+  };
+  std::vector<Callee> fns;
+  for (const Function& f : index.functions) {
+    const std::size_t colon = f.name.rfind("::");
+    Callee c;
+    c.name = colon == std::string::npos ? f.name : f.name.substr(colon + 2);
+    const LineTable& t = table(f.fileId);
+    c.self = rangeCost(f.fileId, t.lineOf(f.bodyBegin), t.lineOf(f.bodyEnd));
+    fns.push_back(c);
+  }
+  auto calledBy = [&](const std::string& text) {
+    std::vector<std::size_t> out;
+    for (std::size_t i = 0; i < fns.size(); ++i) {
+      if (!fns[i].name.empty() && calls(text, fns[i].name)) out.push_back(i);
+    }
+    return out;
+  };
+  for (std::size_t i = 0; i < fns.size(); ++i) {
+    const Function& f = index.functions[i];
+    const SourceFile* file = index.findFile(f.fileId);
+    if (!file || f.bodyEnd > file->content.size() || f.bodyBegin > f.bodyEnd) continue;
+    for (std::size_t j : calledBy(file->content.substr(f.bodyBegin, f.bodyEnd - f.bodyBegin))) {
+      if (j != i) fns[i].calls.push_back(j);
+    }
+  }
+  // Inclusive cost of a set of callees: every function reachable from them once.
+  auto inclusive = [&](const std::vector<std::size_t>& roots, int own) {
+    std::set<std::size_t> seen;
+    std::vector<std::size_t> stack = roots;
+    double sum = 0;
+    while (!stack.empty()) {
+      const std::size_t i = stack.back();
+      stack.pop_back();
+      if (static_cast<int>(i) == own || !seen.insert(i).second) continue;
+      sum += fns[i].self;
+      stack.insert(stack.end(), fns[i].calls.begin(), fns[i].calls.end());
+    }
+    return sum;
+  };
+  std::map<int, std::size_t> functionIndex;
+  for (std::size_t i = 0; i < index.functions.size(); ++i) functionIndex[index.functions[i].id] = i;
+  std::map<std::string, double> out;
+  for (const Statement& s : index.statements) {
+    const auto own = functionIndex.find(s.functionId);
+    out[s.id] = rangeCost(s.fileId, s.lineBegin, s.lineEnd) +
+                inclusive(calledBy(s.text), own == functionIndex.end() ? -1 : static_cast<int>(own->second));
+  }
+  return out;
+}
+
+Mutator::Mutator(const Index& index, MutationWeights weights, const LineHeat& heat)
+    : index_(index), rules_(index), weights_(std::move(weights)) {
+  if (!(weights_.hot >= 0 && weights_.hot <= 1)) throw Error("weights.hot must lie in [0, 1]");
   // A statement's or site's weight: its function's pipeline weight (missing = 1).
   auto pipelineWeight = [&](int functionId) {
     const Function* f = index.findFunction(functionId);
@@ -38,23 +165,37 @@ Mutator::Mutator(const Index& index, MutationWeights weights)
     const auto it = weights_.pipeline.find(f->pipeline);
     return it == weights_.pipeline.end() ? 1.0 : it->second;
   };
+  const std::map<std::string, double> heatOf = heat.empty() ? std::map<std::string, double>{} : statementHeat(index, heat);
+  auto heatOfStatement = [&](const std::string& id) {
+    const auto it = heatOf.find(id);
+    return it == heatOf.end() ? 0.0 : it->second;
+  };
+  std::vector<double> base, hotness;
   for (const Statement& s : index.statements) {
-    total += std::max(0.0, pipelineWeight(s.functionId));
-    cumulativeTargetWeight_.push_back(total);
+    base.push_back(std::max(0.0, pipelineWeight(s.functionId)));
+    hotness.push_back(heatOfStatement(s.id));
     bySlot_[s.slot].push_back(&s);
   }
-  if (index.statements.empty() || total <= 0) throw Error("no statement can be a target (empty index or zero weights)");
+  cumulativeTargetWeight_ = cumulative(base, hotness, weights_.hot);
+  if (index.statements.empty() || cumulativeTargetWeight_.back() <= 0) {
+    throw Error("no statement can be a target (empty index or zero weights)");
+  }
+  std::vector<double> literalBase, literalHeat, operatorBase, operatorHeat;
   for (const Site& x : index.sites) {
     const double w = pipelineWeight(x.functionId);
     if (w <= 0) continue;
     if (x.kind == "literal" && !literalAlternatives(x, index).empty()) {
       literals_.push_back(&x);
-      literalWeight_.push_back((literalWeight_.empty() ? 0 : literalWeight_.back()) + w);
+      literalBase.push_back(w);
+      literalHeat.push_back(heatOfStatement(x.statementId));
     } else if (x.kind == "operator" && operatorClass(x.type).size() > 1) {
       operators_.push_back(&x);
-      operatorWeight_.push_back((operatorWeight_.empty() ? 0 : operatorWeight_.back()) + w);
+      operatorBase.push_back(w);
+      operatorHeat.push_back(heatOfStatement(x.statementId));
     }
   }
+  literalWeight_ = cumulative(literalBase, literalHeat, weights_.hot);
+  operatorWeight_ = cumulative(operatorBase, operatorHeat, weights_.hot);
 }
 
 // A literal or operator edit of a site drawn by pipeline weight; false when there is none.

@@ -146,7 +146,7 @@ std::vector<std::string> literalAlternatives(const Site& site, const Index& inde
     }
   } else if (v != 0) {
     const long double max = t.family == Family::Float ? std::numeric_limits<float>::max() : std::numeric_limits<double>::max();
-    for (long double w : {v * 0.5L, v * 2}) {
+    for (long double w : {v * 0.5L, v * 0.75L, v * 1.5L, v * 2}) {
       if (w <= max) add(w, spell(w, t));
     }
   }

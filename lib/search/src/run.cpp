@@ -93,7 +93,7 @@ std::string settingsToJson(const SearchSettings& s) {
               {"parents", s.parentShare},
               {"crossover", s.crossoverShare},
               {"weights", {{"delete", s.weights.remove}, {"insert", s.weights.insert}, {"replace", s.weights.replace},
-                           {"literal", s.weights.literal}, {"operator", s.weights.op},
+                           {"literal", s.weights.literal}, {"operator", s.weights.op}, {"hot", s.weights.hot},
                            {"pipelines", s.weights.pipeline}}},
               {"train_cases", s.trainCases},
               {"build_slots", s.buildSlots}}
@@ -118,6 +118,7 @@ SearchSettings settingsFromJson(const std::string& text) {
   s.weights.replace = j["weights"].at("replace");
   s.weights.literal = j["weights"].value("literal", 0.0);  // runs from before site edits: none
   s.weights.op = j["weights"].value("operator", 0.0);
+  s.weights.hot = j["weights"].value("hot", 0.0);
   s.weights.pipeline = j["weights"].at("pipelines").get<std::map<std::string, double>>();
   s.trainCases = j.at("train_cases").get<std::vector<std::string>>();
   s.buildSlots = j.at("build_slots");
@@ -146,12 +147,20 @@ void Search::resume(int runId) {
   const MutationDb::RunRecord run = db_.loadRun(runId);
   runId_ = runId;
   settings_ = settingsFromJson(run.settingsJson);
-  mutator_ = std::make_unique<Mutator>(index_, settings_.weights);
   trainCases_ = settings_.trainCases;
   // The reference every gain of this run is taken against (measured now if there is none).
   reference_.clear();
   evaluator_.ensureReference(trainCases_);
   for (const auto& c : trainCases_) reference_[c] = evaluator_.reference(c);
+  // Hot code, for weights.hot: each line's cost in the reference, summed over the training cases
+  // (cost counts; checkSettings refuses weights.hot with any other cost).
+  LineHeat heat;
+  for (const auto& [c, m] : reference_) {
+    for (const auto& [file, lines] : m.lines) {
+      for (const auto& [line, cost] : lines) heat[file][line] += cost;
+    }
+  }
+  mutator_ = std::make_unique<Mutator>(index_, settings_.weights, heat);
   pipelines_.clear();
   for (const auto& [name, s] : reference_.begin()->second.pipelines) pipelines_.push_back(name);
   archive_ = Archive();

@@ -51,6 +51,11 @@ void checkSettings(const SearchSettings& s, const TargetConfig& target, const st
   range("weights.replace", s.weights.replace, 0, 1e9);
   range("weights.literal", s.weights.literal, 0, 1e9);
   range("weights.operator", s.weights.op, 0, 1e9);
+  range("weights.hot", s.weights.hot, 0, 1);
+  if (s.weights.hot > 0 && target.cost != "counts") {
+    refuse("'weights.hot' aims draws by the reference's line costs, which only cost counts measures (" +
+           target.path + " has cost " + target.cost + ")");
+  }
   if (s.weights.remove + s.weights.insert + s.weights.replace <= 0) refuse("'weights': delete, insert and replace are all 0");
   for (const auto& [pipeline, w] : s.weights.pipeline) range(("weights.pipelines." + pipeline).c_str(), w, 0, 1e9);
   for (const auto& name : s.trainCases) {
@@ -97,12 +102,13 @@ SearchConfig loadSearchConfigChecked(const std::string& path) {
   if (root["parents"]) s.parentShare = get<double>(root["parents"], "parents", path);
   if (root["crossover"]) s.crossoverShare = get<double>(root["crossover"], "crossover", path);
   if (const auto w = root["weights"]) {
-    checkKeys(w, "weights", {"delete", "insert", "replace", "literal", "operator", "pipelines"}, path);
+    checkKeys(w, "weights", {"delete", "insert", "replace", "literal", "operator", "hot", "pipelines"}, path);
     if (w["delete"]) s.weights.remove = get<double>(w["delete"], "weights.delete", path);
     if (w["insert"]) s.weights.insert = get<double>(w["insert"], "weights.insert", path);
     if (w["replace"]) s.weights.replace = get<double>(w["replace"], "weights.replace", path);
     if (w["literal"]) s.weights.literal = get<double>(w["literal"], "weights.literal", path);
     if (w["operator"]) s.weights.op = get<double>(w["operator"], "weights.operator", path);
+    if (w["hot"]) s.weights.hot = get<double>(w["hot"], "weights.hot", path);
     if (w["pipelines"]) s.weights.pipeline = get<std::map<std::string, double>>(w["pipelines"], "weights.pipelines", path);
   }
   if (root["train_cases"]) s.trainCases = get<std::vector<std::string>>(root["train_cases"], "train_cases", path);

@@ -29,9 +29,12 @@ LineWeights lineWeights(const std::string& objdump, const std::vector<std::strin
 // gcov's JSON (gcov --json-format --stdout) -> cost per pipeline: for every line of a mutated
 // file, its execution count times its weight (1 when the line table has none), in the pipeline
 // of the function gcov puts it in, or else the line table (`functions`, matched as roleOf does;
-// "other" when none).
+// "other" when none). With `lines`, also each line's cost (count times weight), by file and line:
+// where the run spent its work, which a search aims its edits at (weights.hot).
+using LineCosts = std::map<std::string, std::map<int, double>>;  // file -> line -> cost
 std::map<std::string, double> pipelineCosts(const std::string& gcovJson, const LineWeights& weights,
                                             const std::vector<std::string>& mutated,
-                                            const std::map<std::string, FunctionRole>& functions);
+                                            const std::map<std::string, FunctionRole>& functions,
+                                            LineCosts* lines = nullptr);
 
 }  // namespace kfgi

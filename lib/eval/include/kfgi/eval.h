@@ -22,6 +22,8 @@ struct CaseMetrics {
   long frames = 0, tracked = 0;
   double accuracy = 0;
   std::map<std::string, double> pipelines;  // seconds (or the target's cost unit)
+  // With cost counts, in reference runs only: each mutated line's cost (where the work went).
+  LineCosts lines;
   double totalCost() const;
 };
 
@@ -90,7 +92,8 @@ class Evaluator {
   // copied to `outPath`. Builds and runs afresh; nothing is stored. Throws when the config has
   // no `render` or the run wrote no matching image.
   void renderPicture(const Patch& patch, const std::string& caseName, const std::string& outPath);
-  // Medians of the newest `repeats` reference runs of a case (throws when there are none).
+  // Medians of the newest `repeats` reference runs of a case (throws when there are none); the
+  // line costs are the newest run's (counts are deterministic).
   CaseMetrics reference(const std::string& caseName) const;
   int cacheHits() const { return cacheHits_; }
   // Results are stored under the variant's hash, and reference runs under the case's name,
@@ -118,7 +121,7 @@ class Evaluator {
   Built build(const Variant& v, bool counted);
   bool counting() const { return config_.cost == "counts"; }
   // Reads the execution counts a counted run left in runDir into pipeline costs.
-  std::map<std::string, double> countedCosts(const Built& b, const std::string& runDir);
+  std::map<std::string, double> countedCosts(const Built& b, const std::string& runDir, LineCosts* lines);
   CaseResult runCase(const Built& b, const TestCase& c, const std::string& runDir,
                      const std::vector<std::string>& extraArgs = {});
   std::vector<const TestCase*> selectCases(const std::vector<std::string>& names) const;

@@ -88,7 +88,8 @@ std::string unifiedDiff(const std::string& path, const std::string& before, cons
 const std::vector<std::string>& operatorClass(const std::string& cls);
 std::string literalProblem(const std::string& text, const std::string& type);
 // The literals a literal site may become: the other values of its type in its function, and
-// its value scaled (x0.5, x2; +-1 for integers), each as a literal of its type; never itself.
+// its value scaled (x0.5, x0.75, x1.5, x2 for floating types; +-1, x2, /2 for integers), each
+// as a literal of its type; never itself.
 std::vector<std::string> literalAlternatives(const Site& site, const Index& index);
 
 // How random edits are drawn.
@@ -96,7 +97,21 @@ struct MutationWeights {
   double remove = 1, insert = 1, replace = 1;  // per edit type
   double literal = 0, op = 0;                  // site edits (0: none, as before they existed)
   std::map<std::string, double> pipeline;      // per pipeline of the target; missing = 1
+  // Share of the draws of targets and sites aimed at hot code, in [0, 1]: drawn in proportion
+  // to the cost of their line in the reference (the Mutator's heat), the rest uniformly (0: no
+  // heat, the draws of a search without it, bit for bit).
+  double hot = 0;
 };
+
+// Where the reference spends its work: file (as the index names it) -> line -> cost.
+using LineHeat = std::map<std::string, std::map<int, double>>;
+
+// Each statement's heat: the work done while it runs, as a profiler's inclusive cost: the cost
+// of its lines (its nested statements included) plus, for every function of the index its text
+// calls (the function's name followed by '('), that function's inclusive cost (its body's lines
+// and its own callees', each function once). A call statement of the per-frame algorithm is as
+// hot as the kernel it calls, a constant passed to that kernel too.
+std::map<std::string, double> statementHeat(const Index& index, const LineHeat& lines);
 
 // A deterministic generator with a portable bounded draw (the standard distributions are
 // implementation-defined, and a search must replay exactly).
@@ -115,7 +130,9 @@ class Rng {
 
 class Mutator {
  public:
-  Mutator(const Index& index, MutationWeights weights = {});
+  // `heat` aims weights.hot of the draws: statements by statementHeat, a site as its
+  // statement (no heat, or weights.hot 0: uniform draws).
+  Mutator(const Index& index, MutationWeights weights = {}, const LineHeat& heat = {});
   // One random edit that the scope rules allow; throws kfgi::Error if none can be found.
   Edit randomEdit(Rng& rng) const;
   // parent + one random edit that brings no name into a scope where another of parent's edits
