@@ -55,11 +55,17 @@ grep -q '"prepare": 0.004' timed.json || fail "the target's own cost: $(pipeline
 # search aimed by it runs and stores the setting.
 sqlite3 t.sqlite "SELECT metrics FROM reference_runs WHERE case_name = 'small+counts'" | grep -q '"lines":{"test/tiny-target/tiny.cpp":{"' ||
   fail "reference line costs: $(sqlite3 t.sqlite "SELECT metrics FROM reference_runs WHERE case_name = 'small+counts'" | head -c 300)"
+# (A reference stored before line costs were kept has none: the search measures a new one.)
+sqlite3 t.sqlite "UPDATE reference_runs SET metrics = json_remove(metrics, '\$.lines')"
+refs=$(sqlite3 t.sqlite "SELECT count(*) FROM reference_runs WHERE case_name = 'small+counts'")
 printf 'target: %s\npopulation: 4\ngenerations: 2\nweights: {delete: 1, insert: 1, replace: 1, hot: 1, pipelines: {none: 0}}\ntrain_cases: [small]\n' \
   "$KFGI_TMP/counts.yaml" > hot.yaml
 "$KFGI_BIN/kf-search" --novelty --config hot.yaml --db t.sqlite --run run-hot --seed 2 2> hot.log || fail "hot search: $(cat hot.log)"
 grep -q '"hot": 1.0' run-hot/settings.json || fail "settings keep weights.hot: $(cat run-hot/settings.json)"
 grep -q "^generation 2/2 " run-hot/log.txt || fail "hot search log: $(cat run-hot/log.txt)"
+[ "$(sqlite3 t.sqlite "SELECT count(*) FROM reference_runs WHERE case_name = 'small+counts' AND metrics LIKE '%\"lines\"%'")" -eq 1 ] &&
+[ "$(sqlite3 t.sqlite "SELECT count(*) FROM reference_runs WHERE case_name = 'small+counts'")" -eq $((refs + 1)) ] ||
+  fail "a reference without line costs was not measured again for weights.hot"
 # A bad cost is refused, naming the key.
 sed 's/cost: counts/cost: cycles/' counts.yaml > bad.yaml
 expect_fail 1 "bad.yaml: 'evaluation.cost' is 'cycles'; it must be metrics or counts" -- "$E" --config bad.yaml --db t.sqlite --reference

@@ -152,6 +152,12 @@ void Search::resume(int runId) {
   reference_.clear();
   evaluator_.ensureReference(trainCases_);
   for (const auto& c : trainCases_) reference_[c] = evaluator_.reference(c);
+  // A reference stored before line costs were kept has none: weights.hot needs them, measure it.
+  if (settings_.weights.hot > 0 &&
+      std::any_of(reference_.begin(), reference_.end(), [](const auto& r) { return r.second.lines.empty(); })) {
+    evaluator_.measureReference(trainCases_, 1);
+    for (const auto& c : trainCases_) reference_[c] = evaluator_.reference(c);
+  }
   // Hot code, for weights.hot: each line's cost in the reference, summed over the training cases
   // (cost counts; checkSettings refuses weights.hot with any other cost).
   LineHeat heat;
