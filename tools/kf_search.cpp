@@ -109,6 +109,43 @@ void writeFront(const fs::path& dir, const Search& search, const Index& index) {
   writeText(dir / "pareto.csv", csv);
 }
 
+// pareto.csv with the confirmation beside the cost gains: the time measure's and the accuracy's
+// held-out median and 95 % interval, and whether the member is confirmed (yes; no; raced, dropped
+// after the first pairs; untimed, no positive cost gain). A second confirmation replaces them.
+const char* const kConfirmedColumns =
+    ",confirmed.measure,confirmed.time.median,confirmed.time.lo,confirmed.time.hi,confirmed.accuracy.median,"
+    "confirmed.accuracy.lo,confirmed.accuracy.hi,confirmed";
+void annotateFront(const fs::path& csvPath, const std::vector<ConfirmedMember>& confirmed, bool heldOut) {
+  std::ifstream in(csvPath);
+  std::string header, out;
+  std::getline(in, header);
+  const std::size_t old = header.find(",confirmed.measure,");
+  const std::string added = kConfirmedColumns;
+  const auto columns = static_cast<std::size_t>(std::count(added.begin(), added.end(), ','));
+  if (old != std::string::npos) header.erase(old);
+  out = header + kConfirmedColumns + "\n";
+  for (std::string line; std::getline(in, line);) {
+    if (old != std::string::npos) {
+      for (std::size_t k = 0; k < columns; ++k) line.erase(line.rfind(','));
+    }
+    const std::string name = line.substr(0, line.find(','));
+    const auto c = std::find_if(confirmed.begin(), confirmed.end(), [&](const ConfirmedMember& m) { return m.name == name; });
+    if (c == confirmed.end()) {
+      out += line + ",,,,,,,,untimed\n";
+      continue;
+    }
+    const Confirmation& h = heldOut ? c->heldOut : c->train;
+    char cells[256];
+    const GainEstimate& t = h.find("mean", c->timeMeasure);
+    const GainEstimate& a = h.find("mean", "accuracy");
+    std::snprintf(cells, sizeof cells, ",%s,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%s", c->timeMeasure.c_str(), t.median,
+                  t.interval.lo, t.interval.hi, a.median, a.interval.lo, a.interval.hi,
+                  c->confirmed ? "yes" : c->raced ? "raced" : "no");
+    out += line + cells + "\n";
+  }
+  writeText(csvPath, out);
+}
+
 // The run's front (pareto.csv and pareto/NNN.patch) confirmed by interleaved A/B timing on the
 // training and held-out cases: RUN/confirmed.csv and RUN/confirmed.txt (what is printed).
 void confirmRun(const fs::path& runDir, const std::string& dbOverride, int firstPairs, int pairs, bool withTrain) {
@@ -147,6 +184,7 @@ void confirmRun(const fs::path& runDir, const std::string& dbOverride, int first
   }
   const auto confirmed = confirmFront(evaluator, front, train, heldOut, firstPairs, pairs);
   writeText(runDir / "confirmed.csv", confirmedCsv(confirmed));
+  annotateFront(runDir / "pareto.csv", confirmed, !heldOut.empty());
   std::ostringstream out;
   const std::string measure = confirmed.empty() ? "total" : confirmed[0].timeMeasure;
   out << "A/B confirmation of the front of " << runDir.string() << ": members with a positive cost gain, "

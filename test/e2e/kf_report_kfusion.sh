@@ -24,6 +24,7 @@ grep -q "lr-kt0 (test) EXT / ATE" run/report/report.md && grep -q "| evaluations
   && grep -qE "^\| load average when timed \| median [0-9.]+, max [0-9.]+ on [0-9]+ cores here" run/report/report.md \
   || fail "report.md: $(head -40 run/report/report.md)"
 [ "$(grep -cE '^\| 00[0-9] \| `[0-9a-f]{16}`' run/report/report.md)" -eq "$members" ] || fail "members in report.md"
+grep -q "Not confirmed yet: \`kf-search --confirm .*/run\`" run/report/report.md || fail "report.md: no word on confirmation"
 # A second report builds and runs nothing new: the held-out results come from the cache.
 before=$(sqlite3 k.sqlite "SELECT count(*) FROM case_results")
 "$R" run --out again 2>/dev/null || fail "second kf-report"

@@ -32,6 +32,19 @@ confirmed=$(awk -F, 'NR > 1 && $16 == 50.000 && $17 == 50.000 && $22 >= 0 && $25
 [ "$confirmed" -ge 1 ] || fail "the planted improvement is not confirmed: $(cat run-novelty/confirmed.csv)"
 grep -q "rank correlation (Spearman) of cost EXT gain and held-out computation gain" run-novelty/confirmed.txt \
   || fail "confirmed.txt: $(cat run-novelty/confirmed.txt)"
+# pareto.csv carries the confirmation beside the cost gains; confirming again replaces it.
+head -1 run-novelty/pareto.csv | grep -q ',edits,confirmed.measure,confirmed.time.median,confirmed.time.lo,confirmed.time.hi,confirmed.accuracy.median,confirmed.accuracy.lo,confirmed.accuracy.hi,confirmed$' \
+  || fail "pareto.csv header: $(head -1 run-novelty/pareto.csv)"
+awk -F, 'NR > 1 && $(NF-7) == "computation" && $(NF-6) == 50.000 && $NF == "yes" { n++ } END { exit n ? 0 : 1 }' run-novelty/pareto.csv \
+  || fail "pareto.csv rows: $(cat run-novelty/pareto.csv)"
+cp run-novelty/pareto.csv pareto.first
+"$S" --confirm run-novelty --pairs 2 --first-pairs 2 > /dev/null 2>confirm.err || fail "confirm again: $(cat confirm.err)"
+[ "$(head -1 run-novelty/pareto.csv)" = "$(head -1 pareto.first)" ] && [ "$(wc -l < run-novelty/pareto.csv)" -eq "$(wc -l < pareto.first)" ] \
+  || fail "a second confirmation changed pareto.csv's shape: $(cat run-novelty/pareto.csv)"
+# kf-report shows it.
+"$KFGI_BIN/kf-report" run-novelty --out report --no-held-out 2> report.err || fail "kf-report: $(cat report.err)"
+grep -q "^## Confirmation (interleaved A/B timing)" report/report.md && grep -q "rank correlation (Spearman)" report/report.md \
+  || fail "report.md has no confirmation: $(cat report/report.md)"
 expect_fail 2 "confirms a run: give it alone" -- "$S" --confirm run-novelty --novelty
 expect_fail 1 "nowhere: not a kf-search run folder" -- "$S" --confirm nowhere
 

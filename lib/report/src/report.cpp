@@ -153,6 +153,25 @@ std::vector<MemberResult> evaluateMembers(Evaluator& evaluator, const std::vecto
   return out;
 }
 
+namespace {
+// The front's confirmation by interleaved A/B timing (kf-search --confirm wrote confirmed.txt in
+// the run folder), or how to make it.
+std::string confirmationSection(const std::string& folder) {
+  std::string md = "## Confirmation (interleaved A/B timing)\n\n";
+  std::ifstream in(fs::path(folder) / "confirmed.txt");
+  if (folder.empty() || !in) {
+    return md + "Not confirmed yet: `kf-search --confirm " + (folder.empty() ? std::string("RUN") : folder) +
+           "` times every member with a positive cost gain against the reference (confirmed.csv; pareto.csv gets the "
+           "medians and intervals beside the cost gains).\n\n";
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  return md + "From `" + folder + "/confirmed.txt` (`kf-search --confirm`; the per-member numbers are in confirmed.csv "
+         "and pareto.csv). A member is confirmed when its held-out time gain's 95 % interval lies above 0 and its "
+         "accuracy gain's does not lie below 0.\n\n```\n" + text.str() + "```\n\n";
+}
+}  // namespace
+
 std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, const ReportOptions& options) {
   const TargetConfig& cfg = evaluator.config();
   const fs::path out = options.out;
@@ -406,7 +425,7 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
         "mutation database like any evaluation. The search's columns are its gains against the reference as it was "
         "then; the per-case columns are against the reference as it is now (the median of its latest runs, re-timed "
         "as evaluations go), so the two differ by the machine's drift. Run-to-run noise is not shown here: "
-        "`kf-patch confirm` measures it.\n\n## Convergence\n\n![convergence](convergence.png)\n\n## Chosen members\n\n" +
+        "`kf-patch confirm` measures it.\n\n" + confirmationSection(run.record.folder) + "## Convergence\n\n![convergence](convergence.png)\n\n## Chosen members\n\n" +
         memberSections;
   writeText(out / "report.md", md);
   files.push_back((out / "report.md").string());
