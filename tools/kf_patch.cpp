@@ -78,6 +78,7 @@ std::string scoredText(const Scored& s) {
 int main(int argc, char** argv) {
   CLI::App app{"kf-patch: show, check, diff, apply and draw patches of statement edits against a mutation database."};
   app.require_subcommand(1);
+  app.fallthrough();  // --db and --config after the subcommand too: kf-patch random --db X
   std::string dbPath, configPath, patchPath, outDir;
   bool force = false;
   int edits = 1;

@@ -29,7 +29,8 @@ expect_fail 1 "busy: folder exists and is not empty" -- "$P" --db s.sqlite apply
 # Random patches: seeded, valid, and the same twice.
 "$P" --db s.sqlite random --edits 5 --seed 9 > r1.patch
 "$P" --db s.sqlite random --edits 5 --seed 9 > r2.patch
-cmp -s r1.patch r2.patch || fail "random is not deterministic"
+"$P" random --edits 5 --seed 9 --db s.sqlite > r3.patch  # options where users put them
+cmp -s r1.patch r2.patch && cmp -s r1.patch r3.patch || fail "random is not deterministic"
 [ "$(grep -c . r1.patch)" -eq 5 ] || fail "random --edits 5"
 "$P" --db s.sqlite check r1.patch >/dev/null || fail "a random patch does not check"
 
