@@ -67,7 +67,7 @@ printf 'delete %s\ndelete %s\n' "$loop" "$loop" > same-code.patch
 for f in p2.json p3.json; do
   grep -q '"compile_s": 0.0,' $f && grep -qE '"cached": true,$' $f || fail "$f was built again: $(cat $f)"
 done
-[ "$(sqlite3 t.sqlite "SELECT count(*) FROM variants WHERE hash = '$(grep -o '"variant": "[0-9a-f]*"' p1.json | cut -d'"' -f4)'")" -eq 1 ] || fail "variant stored twice"
+[ "$(sqlite3 t.sqlite "SELECT count(*) FROM variants WHERE hash LIKE '$(grep -o '"variant": "[0-9a-f]*"' p1.json | cut -d'"' -f4)@%'")" -eq 1 ] || fail "variant stored twice"
 
 # A batch: builds overlap, timed runs do not; the same code twice in one batch runs once.
 printf 'delete %s\n' "$(id_of 'static_cast<void>(check);')" > other.patch

@@ -270,6 +270,16 @@ std::optional<MutationDb::CaseRecord> MutationDb::findCaseResult(const std::stri
                     sqlite3_column_double(s.raw(), 5)};
 }
 
+std::optional<MutationDb::CaseRecord> MutationDb::newestCaseResult(const std::string& hash, const std::string& caseName) const {
+  Stmt s(db_, "SELECT outcome, detail, metrics, sandbox, run_s, load FROM case_results WHERE case_name = ?2 AND"
+              " (variant_hash = ?1 OR substr(variant_hash, 1, length(?1) + 1) IN (?1 || '+', ?1 || '@'))"
+              " ORDER BY created_at DESC, rowid DESC LIMIT 1");
+  s.bind(1, hash).bind(2, caseName);
+  if (!s.step()) return std::nullopt;
+  return CaseRecord{caseName, s.text(0), s.text(1), s.text(2), s.text(3), sqlite3_column_double(s.raw(), 4),
+                    sqlite3_column_double(s.raw(), 5)};
+}
+
 void MutationDb::storeCaseResult(const std::string& hash, const CaseRecord& r) {
   Stmt s(db_, "INSERT OR REPLACE INTO case_results(variant_hash, case_name, outcome, detail, metrics, run_s, load,"
               " sandbox, created_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, datetime('now'))");

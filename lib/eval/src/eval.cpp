@@ -409,9 +409,76 @@ std::map<std::string, double> Evaluator::countedCosts(const Built& b, const std:
   return pipelineCosts(r.stdoutTail, b.weights, b.mutated, config_.functions, lines);
 }
 
-std::string Evaluator::resultKey(const std::string& hash) const { return counting() ? hash + "+counts" : hash; }
+namespace {
+// A file's content hash, or of every regular file under a folder (by relative path, sorted);
+// "missing" when there is nothing.
+std::string contentFingerprint(const std::string& path) {
+  auto fileHash = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    if (!in) throw Error(p.string() + ": cannot read it to fingerprint the settings");
+    return contentHash(bytes.str());
+  };
+  std::error_code ec;
+  if (fs::is_regular_file(path, ec)) return fileHash(path);
+  if (!fs::is_directory(path, ec)) return "missing";
+  std::vector<fs::path> files;
+  for (const auto& e : fs::recursive_directory_iterator(path)) {
+    if (e.is_regular_file()) files.push_back(fs::relative(e.path(), path));
+  }
+  std::sort(files.begin(), files.end());
+  std::string all;
+  for (const auto& f : files) all += f.generic_string() + '\0' + fileHash(fs::path(path) / f) + '\n';
+  return contentHash(all);
+}
+}  // namespace
+
+std::string Evaluator::settingsFingerprint(const std::string& caseName) const {
+  const TestCase* c = caseName.empty() ? nullptr : selectCases({caseName}).front();
+  std::lock_guard<std::mutex> lock(fingerprintMutex_);
+  auto portable = [&](std::string s) {  // the checkout's own paths as placeholders
+    for (const auto& [path, token] : {std::pair{config_.buildDir, std::string("{build}")}, std::pair{config_.root, std::string("{root}")}}) {
+      if (path.empty()) continue;
+      for (std::size_t p; (p = s.find(path)) != std::string::npos;) s.replace(p, path.size(), token);
+    }
+    return s;
+  };
+  auto list = [&](const std::string& name, const std::vector<std::string>& v) {
+    std::string out = name + ":";
+    for (const auto& a : v) out += portable(a) + '\x1f';
+    return out + '\n';
+  };
+  if (buildFingerprint_.empty()) {
+    std::string text = list("compile", config_.compile) + list("link", config_.link) + list("run", config_.run);
+    for (const auto& p : config_.prebuilt) text += "prebuilt:" + portable(p) + "=" + contentFingerprint(p) + '\n';
+    text += "cost:" + config_.cost + '\n';
+    if (counting()) {
+      text += list("gcov", config_.gcov);
+      for (const auto& [name, role] : config_.functions) text += "function:" + name + "=" + role.pipeline + '\n';
+    }
+    const MetricsContract& m = config_.metrics;
+    text += list("metrics", {m.frames, m.tracked, m.accuracy, m.pipelines});
+    std::ostringstream l;
+    l << "limits:" << config_.limits.addressSpaceMb << ' ' << config_.limits.cpuSeconds << ' ' << config_.limits.fileSizeMb
+      << ' ' << config_.limits.outputKb << ' ' << config_.limits.processes << " untracked:" << config_.untrackedLimit << '\n';
+    buildFingerprint_ = contentHash(text + l.str());
+  }
+  if (!c) return buildFingerprint_;
+  auto it = caseFingerprint_.find(c->name);
+  if (it == caseFingerprint_.end()) {
+    prepare(*c);
+    const std::string text = buildFingerprint_ + '\n' + list("args", c->args) + "input:" + contentFingerprint(c->input);
+    it = caseFingerprint_.emplace(c->name, contentHash(text)).first;
+  }
+  return it->second;
+}
+
+std::string Evaluator::resultKey(const std::string& hash, const std::string& caseName) const {
+  return hash + (counting() ? "+counts" : "") + "@" + settingsFingerprint(caseName);
+}
 std::string Evaluator::referenceKey(const std::string& caseName) const {
-  return counting() ? caseName + "+counts" : caseName;
+  return caseName + (counting() ? "+counts" : "") + "@" + settingsFingerprint(caseName);
 }
 
 double Evaluator::timeoutFor(const TestCase& c) const {
@@ -528,10 +595,10 @@ std::vector<Evaluation> Evaluator::evaluateBatch(const std::vector<Patch>& patch
       continue;
     }
     byHash[p.variant.hash] = static_cast<int>(k);
-    p.build = db_.findBuild(p.variant.hash);
+    p.build = db_.findBuild(p.variant.hash + "@" + settingsFingerprint(""));
     bool allStored = p.build.has_value();
     for (const TestCase* c : cases) {
-      p.stored.push_back(db_.findCaseResult(resultKey(p.variant.hash), c->name));
+      p.stored.push_back(db_.findCaseResult(resultKey(p.variant.hash, c->name), c->name));
       allStored = allStored && p.stored.back().has_value();
     }
     p.needsBuild = !allStored && !(p.build && p.build->outcome != "ok");
@@ -599,7 +666,7 @@ std::vector<Evaluation> Evaluator::evaluateBatch(const std::vector<Patch>& patch
         b = builds[k].get();
         e.compileSeconds = b.compileSeconds;
         e.linkSeconds = b.linkSeconds;
-        if (!p.build) db_.storeBuild(e.hash, printPatch(patches[k]), {b.outcome, b.detail, b.compileSeconds, b.linkSeconds});
+        if (!p.build) db_.storeBuild(e.hash + "@" + settingsFingerprint(""), printPatch(patches[k]), {b.outcome, b.detail, b.compileSeconds, b.linkSeconds});
         if (b.outcome != "ok") {
           e.outcome = b.outcome;
           e.detail = b.detail;
@@ -622,7 +689,7 @@ std::vector<Evaluation> Evaluator::evaluateBatch(const std::vector<Patch>& patch
                                  : runCase(b, *cases[c], (fs::path(b.workspace) / ("case-" + cases[c]->name)).string());
           runTotal += ran != b.ran.end() ? 0 : r.runSeconds;
           r.metrics.lines.clear();  // kept for reference runs only
-          db_.storeCaseResult(resultKey(e.hash), {r.caseName, r.outcome, r.detail, metricsToJson(r.metrics), r.sandbox,
+          db_.storeCaseResult(resultKey(e.hash, r.caseName), {r.caseName, r.outcome, r.detail, metricsToJson(r.metrics), r.sandbox,
                                        r.runSeconds, r.load});
         }
         if (e.outcome == "ok" && r.outcome != "ok") {

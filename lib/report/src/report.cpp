@@ -123,10 +123,7 @@ RunData loadRunData(const MutationDb& db, int runId) {
     for (const auto& i : g) {
       if (i.hash.empty() || !seen.insert(i.hash).second) continue;
       for (const auto& c : r.settings.trainCases) {
-        // (Stored under the hash, or with cost counts under hash+counts: see Evaluator::resultKey.)
-        auto rec = db.findCaseResult(i.hash, c);
-        if (!rec) rec = db.findCaseResult(i.hash + "+counts", c);
-        if (rec) r.loads.push_back(rec->load);
+        if (const auto rec = db.newestCaseResult(i.hash, c)) r.loads.push_back(rec->load);
       }
     }
   }

@@ -55,6 +55,9 @@ class MutationDb {
   void storeBuild(const std::string& hash, const std::string& patchText, const BuildRecord& build);
   std::optional<CaseRecord> findCaseResult(const std::string& hash, const std::string& caseName) const;
   void storeCaseResult(const std::string& hash, const CaseRecord& result);
+  // The newest result of a variant on a case under any settings (its key: the hash, then
+  // "+counts" or "@" and a fingerprint; see Evaluator::resultKey).
+  std::optional<CaseRecord> newestCaseResult(const std::string& hash, const std::string& caseName) const;
   void storeReferenceRun(const CaseRecord& run);
   std::vector<CaseRecord> referenceRuns(const std::string& caseName, int newest) const;  // newest last
 

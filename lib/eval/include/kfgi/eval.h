@@ -6,6 +6,7 @@
 #include <atomic>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -96,11 +97,19 @@ class Evaluator {
   // line costs are the newest run's (counts are deterministic).
   CaseMetrics reference(const std::string& caseName) const;
   int cacheHits() const { return cacheHits_; }
-  // Results are stored under the variant's hash, and reference runs under the case's name,
-  // each with "+counts" appended when the config's cost is counts: a result of one cost is
-  // never taken for the other.
-  std::string resultKey(const std::string& hash) const;
+  // Results are stored under the variant's hash, and reference runs under the case's name, each
+  // with "+counts" appended when the config's cost is counts, then "@" and the fingerprint of
+  // everything else that decides a result (settingsFingerprint): a result made under other
+  // settings is never taken for this one, the same settings hit across processes and machines.
+  std::string resultKey(const std::string& hash, const std::string& caseName) const;
   std::string referenceKey(const std::string& caseName) const;
+  // 16 hex digits over: the compile, link and run commands (the project root and build folder
+  // as placeholders, so that another checkout hits), the content of every prebuilt file, the
+  // cost and what it attributes by (gcov, functions), the metrics contract, the limits, and the
+  // case's args and input (the content of the file, or of every file under the folder; the
+  // input is prepared first when missing). Computed once per process and case; caseName ""
+  // gives the case-independent part, which keys builds (variant hash "@" it).
+  std::string settingsFingerprint(const std::string& caseName) const;
 
  private:
   // A workspace folder, removed (unless kept) when the last Built that holds it goes, whether
@@ -138,6 +147,9 @@ class Evaluator {
   int cacheHits_ = 0;
   std::atomic<int> counter_{0};
   int runsSinceReference_ = 0;
+  mutable std::mutex fingerprintMutex_;
+  mutable std::string buildFingerprint_;               // the case-independent part
+  mutable std::map<std::string, std::string> caseFingerprint_;
 };
 
 }  // namespace kfgi
