@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -211,4 +212,16 @@ TEST(Selection, NsgaKeepsOneCopyOfEachVariant) {
   s.population = 3;
   s.method = "objective";
   EXPECT_EQ(selectParents(pop, s).parents, (std::vector<int>{0, 2}));
+}
+
+// The engine's safety flags go by the compiler's name; an unknown compiler gets none.
+TEST(SafetyFlags, ByCompilerName) {
+  auto has = [](const std::vector<std::string>& v, const std::string& f) { return std::find(v.begin(), v.end(), f) != v.end(); };
+  EXPECT_TRUE(has(safetyFlags("g++"), "-Werror=return-type"));
+  EXPECT_TRUE(has(safetyFlags("/usr/bin/g++-12"), "-Werror=aggressive-loop-optimizations"));
+  EXPECT_TRUE(has(safetyFlags("clang++-19"), "-Werror=division-by-zero"));
+  EXPECT_FALSE(has(safetyFlags("clang++-19"), "-Werror=div-by-zero"));
+  EXPECT_TRUE(has(safetyFlags("/usr/bin/c++"), "-Werror=uninitialized"));
+  EXPECT_FALSE(has(safetyFlags("c++"), "-Werror=div-by-zero"));  // g++ or clang: only what both accept
+  EXPECT_TRUE(safetyFlags("nvcc").empty());
 }

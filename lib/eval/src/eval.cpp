@@ -35,6 +35,30 @@ double loadAverage() {
   return getloadavg(l, 1) == 1 ? l[0] : 0;
 }
 
+}  // namespace
+
+std::vector<std::string> safetyFlags(const std::string& compiler) {
+  const std::string name = fs::path(compiler).filename().string();
+  const std::vector<std::string> both = {"-Werror=return-type", "-Werror=uninitialized", "-Werror=shift-count-overflow",
+                                         "-Werror=shift-count-negative"};
+  std::vector<std::string> out = both;
+  if (name.find("clang") != std::string::npos) {
+    out.insert(out.end(), {"-Werror=division-by-zero", "-Werror=sometimes-uninitialized"});
+  } else if (name.find("g++") != std::string::npos || name.find("gcc") != std::string::npos) {
+    out.insert(out.end(), {"-Werror=div-by-zero", "-Werror=aggressive-loop-optimizations", "-Werror=init-self"});
+  } else {
+    auto endsWith = [&](const std::string& tail) {
+      return name.size() >= tail.size() && name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
+    };
+    // The system's c++ or cc (either of the two), else a compiler we do not know (nvcc, icx):
+    // its flags are the config's alone.
+    if (!(name == "c++" || name == "cc" || endsWith("-c++") || endsWith("-cc"))) out.clear();
+  }
+  return out;
+}
+
+namespace {
+
 // Expands placeholders; an argument that is exactly "{args}" or "{objects}" becomes a list.
 std::vector<std::string> commandLine(const std::vector<std::string>& pattern, const std::map<std::string, std::string>& vars,
                                      const std::map<std::string, std::vector<std::string>>& lists = {}) {
@@ -338,6 +362,8 @@ Evaluator::Built Evaluator::build(const Variant& v, bool counted) {
     std::ofstream(src, std::ios::binary) << text;
     const std::string object = (ws / ("variant" + std::to_string(k++) + ".o")).string();
     auto argv = commandLine(config_.compile, {{"source", src.string()}, {"object", object}});
+    const std::vector<std::string> safety = safetyFlags(argv[0]);
+    argv.insert(argv.begin() + 1, safety.begin(), safety.end());
     argv[0] = absoluteProgram(argv[0]);
     if (counted) {
       // Counters on every arc, updated without atomics (one thread), and the line table.
@@ -452,6 +478,7 @@ std::string Evaluator::settingsFingerprint(const std::string& caseName) const {
   if (buildFingerprint_.empty()) {
     std::string text = list("compile", config_.compile) + list("link", config_.link) + list("run", config_.run);
     for (const auto& p : config_.prebuilt) text += "prebuilt:" + portable(p) + "=" + contentFingerprint(p) + '\n';
+    if (!config_.compile.empty()) text += list("safety", safetyFlags(config_.compile[0]));
     text += "cost:" + config_.cost + '\n';
     if (counting()) {
       text += list("gcov", config_.gcov);

@@ -52,6 +52,14 @@ struct CaseGains {
 double gain(double reference, double variant);
 CaseGains gains(const CaseMetrics& reference, const CaseMetrics& variant, const std::string& caseName);
 
+// Flags the engine puts before the config's own in every compile of a variant (so the config can
+// still override them): an edit can turn defined code into undefined behaviour that runs as a
+// crash, a hang or a wrong answer (a non-void function that falls off its end, a variable read
+// before it is set, a shift or division by a constant out of range, a loop whose iteration the
+// compiler proves undefined); these make it a build failure instead. By the compiler's name:
+// g++/gcc, clang, another c++/cc (the flags both accept), anything else none.
+std::vector<std::string> safetyFlags(const std::string& compiler);
+
 std::string metricsToJson(const CaseMetrics& m);
 CaseMetrics metricsFromJson(const std::string& json);
 std::string evaluationToJson(const Evaluation& e);
