@@ -141,11 +141,19 @@ int main(int argc, char** argv) {
       o.functions = cfg.functions;
       o.keepGoing = keepGoing;
       if (buildDir.empty()) {
-        const fs::path def = fs::path(cfg.root) / "build";
-        if (fs::exists(def / "compile_commands.json")) o.buildDir = def.string();
+        // The config's build_dir, else ROOT/build; without compile_commands.json the files are
+        // parsed with the flags after -- alone, which the user should know.
+        const fs::path def = cfg.buildDir.empty() ? fs::path(cfg.root) / "build" : fs::path(cfg.buildDir);
+        if (fs::exists(def / "compile_commands.json")) {
+          o.buildDir = def.string();
+        } else {
+          std::cerr << "kf-index: no compile_commands.json in " << def.string()
+                    << ": parsing with -std=c++20 and the flags after -- only (-p BUILD names a build folder)\n";
+        }
       } else {
         o.buildDir = buildDir;
       }
+      if (!configPath.empty() && fs::exists(dbPath)) kfgi::MutationDb::open(dbPath, false).checkTarget(cfg.name, configPath);
       const auto t0 = std::chrono::steady_clock::now();
       const kfgi::IndexReport report = kfgi::indexSources(o);
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -56,6 +56,15 @@ expect_fail 1 "garbage.patch:1: unknown edit '\\\\x1b\[31m\\\\x01\\\\x02garbage'
 
 expect_fail 2 "edits: Value 0 not in range 1 to 100000000" -- "$B/kf-patch" --db t.sqlite random --edits 0
 
+# One target per database: a config of another target is refused, by kf-index too (no silent
+# re-index), and the database stays as it was.
+sed 's/^target: tiny$/target: other/' tiny.yaml > other.yaml
+grep -q '^target: other$' other.yaml || fail "config rewrite (target)"
+before=$(snapshot)
+expect_fail 1 "t.sqlite: indexes target 'tiny', but other.yaml describes target 'other' \(one target per database" -- "$B/kf-eval" --config other.yaml --db t.sqlite --reference
+expect_fail 1 "t.sqlite: indexes target 'tiny', but other.yaml describes target 'other'" -- "$B/kf-index" --config other.yaml --db t.sqlite
+[ "$(snapshot)" = "$before" ] || fail "a config of another target changed the database"
+
 # A reference that does not build: a clear error, and no workspace left behind.
 sed 's|compile: \[g++,|compile: [g++, -fno-such-flag,|' tiny.yaml > nobuild.yaml
 grep -q -- "-fno-such-flag" nobuild.yaml || fail "config rewrite (compile)"

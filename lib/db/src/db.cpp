@@ -163,6 +163,20 @@ bool MutationDb::hasIndex() const {
   return s.i64(0) > 0;
 }
 
+std::string MutationDb::indexedTarget() const {
+  if (!hasIndex()) return "";
+  Stmt s(db_, "SELECT value FROM meta WHERE key = 'target'");
+  return s.step() ? s.text(0) : std::string();
+}
+
+void MutationDb::checkTarget(const std::string& configTarget, const std::string& configPath) const {
+  const std::string mine = indexedTarget();
+  if (!mine.empty() && mine != configTarget) {
+    throw Error(path_ + ": indexes target '" + mine + "', but " + configPath + " describes target '" + configTarget +
+                "' (one target per database: give --db another file)");
+  }
+}
+
 void MutationDb::replaceIndex(const Index& index) {
   exec("BEGIN IMMEDIATE");
   try {

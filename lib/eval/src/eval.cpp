@@ -267,6 +267,7 @@ Evaluator::Evaluator(const TargetConfig& config, const Index& index, MutationDb&
     : config_(config), index_(index), db_(db) {
   if (!config.hasEvaluation()) throw Error(config.path + ": no 'build' section: this config cannot evaluate variants");
   if (config.cases.empty()) throw Error(config.path + ": no test 'cases'");
+  db.checkTarget(config.name, config.path);
   for (const auto& p : config.prebuilt) {
     if (!fs::exists(p)) throw Error(config.path + ": prebuilt '" + p + "' is missing (build the project first)");
   }

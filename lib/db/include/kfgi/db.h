@@ -31,6 +31,10 @@ class MutationDb {
   void replaceIndex(const Index& index);
   Index loadIndex() const;  // throws when the database holds no index
   bool hasIndex() const;
+  // The target the index was made for ("" when there is no index or it names none). One target
+  // per database: tools refuse a config of another target (checkTarget).
+  std::string indexedTarget() const;
+  void checkTarget(const std::string& configTarget, const std::string& configPath) const;
   // Hashes of every version of `path` ever indexed, oldest first (the current one included).
   std::vector<std::string> fileVersions(const std::string& path) const;
 
