@@ -135,7 +135,8 @@ std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator, const std::vecto
     };
     split();
     const Confirmation& first = heldOutCases.empty() ? c.train : c.heldOut;
-    if (first.find("mean", measure).interval.hi < 0) {
+    // Out of the race once it cannot be confirmed: slower, or less accurate, beyond noise.
+    if (first.find("mean", measure).interval.hi < 0 || first.find("mean", "accuracy").interval.hi < 0) {
       c.raced = true;
     } else if (pairs > firstPairs) {
       appendPairs(runs, evaluator.measurePairs(m.patch, cases, pairs - firstPairs));

@@ -38,8 +38,8 @@ Confirmation estimateGains(const std::string& hash, const std::vector<PairedRuns
 
 // The front confirmed: each member with a positive cost gain A/B-timed (interleaved pairs) on
 // the training and the held-out cases. A race: every member gets `firstPairs` pairs, and only
-// those whose time interval (computation where the config names it, else total) does not lie
-// below 0 get the rest up to `pairs`. A member is confirmed when, on the held-out cases (the
+// those whose time interval (computation where the config names it, else total) and accuracy
+// interval do not lie below 0 (those that could still be confirmed) get the rest up to `pairs`. A member is confirmed when, on the held-out cases (the
 // training cases when there are none), that interval lies above 0 and the accuracy interval
 // does not lie below 0.
 struct ConfirmedMember {
