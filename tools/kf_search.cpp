@@ -111,7 +111,8 @@ void writeFront(const fs::path& dir, const Search& search, const Index& index) {
 
 // pareto.csv with the confirmation beside the cost gains: the time measure's and the accuracy's
 // held-out median and 95 % interval, and whether the member is confirmed (yes; no; raced, dropped
-// after the first pairs; untimed, no positive cost gain). A second confirmation replaces them.
+// after the first pairs; failed on a case; untimed, no positive cost gain). A second
+// confirmation replaces them.
 const char* const kConfirmedColumns =
     ",confirmed.measure,confirmed.time.median,confirmed.time.lo,confirmed.time.hi,confirmed.accuracy.median,"
     "confirmed.accuracy.lo,confirmed.accuracy.hi,confirmed";
@@ -132,6 +133,10 @@ void annotateFront(const fs::path& csvPath, const std::vector<ConfirmedMember>& 
     const auto c = std::find_if(confirmed.begin(), confirmed.end(), [&](const ConfirmedMember& m) { return m.name == name; });
     if (c == confirmed.end()) {
       out += line + ",,,,,,,,untimed\n";
+      continue;
+    }
+    if (!c->failure.empty()) {
+      out += line + "," + c->timeMeasure + ",,,,,,,failed\n";
       continue;
     }
     const Confirmation& h = heldOut ? c->heldOut : c->train;
@@ -197,6 +202,11 @@ void confirmRun(const fs::path& runDir, const std::string& dbOverride, int first
   out << row;
   std::vector<double> cost, time;
   for (const auto& c : confirmed) {
+    if (!c.failure.empty()) {
+      std::snprintf(row, sizeof row, "%-7s %+8.2f%% %+8.2f%% %6s  failed: ", c.name.c_str(), c.cost.ext, c.cost.ate, "-");
+      out << row << c.failure << "\n";
+      continue;
+    }
     const Confirmation& h = heldOut.empty() ? c.train : c.heldOut;
     auto cell = [&](const std::string& m) {
       const GainEstimate& e = h.find("mean", m);

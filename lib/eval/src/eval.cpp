@@ -775,7 +775,7 @@ std::vector<PairedRuns> Evaluator::measurePairs(const Patch& patch, const std::v
   if (ref.outcome != "ok") throw Error("the unmodified target does not build: " + ref.detail);
   const Built var = build(vv, false);
   if (var.outcome != "ok") {
-    throw Error("the variant " + vv.hash + " does not build: " + var.detail);
+    throw VariantFailed("the variant " + vv.hash + " does not build: " + var.detail);
   }
   std::vector<PairedRuns> out;
   for (const TestCase* c : cases) {
@@ -787,9 +787,10 @@ std::vector<PairedRuns> Evaluator::measurePairs(const Patch& patch, const std::v
         const Built& b = isVariant ? var : ref;
         const CaseResult r = runCase(b, *c, (fs::path(b.workspace) / ("ab-" + c->name)).string());
         if (r.outcome != "ok") {
-          throw Error(std::string(isVariant ? "the variant " + vv.hash : std::string("the unmodified target")) +
-                      " fails on case '" + c->name + "' in A/B pair " + std::to_string(i + 1) + ": " + r.outcome + " " +
-                      r.detail);
+          const std::string what = " fails on case '" + c->name + "' in A/B pair " + std::to_string(i + 1) + ": " +
+                                   r.outcome + " " + r.detail;
+          if (isVariant) throw VariantFailed("the variant " + vv.hash + what);
+          throw Error("the unmodified target" + what);
         }
         db_.storeAbRun(vv.hash, i, isVariant ? "variant" : "reference",
                        {c->name, "ok", "", metricsToJson(r.metrics), r.sandbox, r.runSeconds, r.load});

@@ -126,7 +126,14 @@ std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator, const std::vecto
     c.cost = m.cost;
     c.timeMeasure = measure;
     c.hash = applyPatch(m.patch, evaluator.index()).hash;
-    std::vector<PairedRuns> runs = evaluator.measurePairs(m.patch, cases, firstPairs);
+    std::vector<PairedRuns> runs;
+    try {
+      runs = evaluator.measurePairs(m.patch, cases, firstPairs);
+    } catch (const VariantFailed& e) {  // it fails where the search did not run it: not confirmed
+      c.failure = e.what();
+      out.push_back(std::move(c));
+      continue;
+    }
     auto split = [&] {
       const std::vector<PairedRuns> train(runs.begin(), runs.begin() + static_cast<long>(trainCases.size()));
       const std::vector<PairedRuns> held(runs.begin() + static_cast<long>(trainCases.size()), runs.end());
@@ -139,7 +146,13 @@ std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator, const std::vecto
     if (first.find("mean", measure).interval.hi < 0 || first.find("mean", "accuracy").interval.hi < 0) {
       c.raced = true;
     } else if (pairs > firstPairs) {
-      appendPairs(runs, evaluator.measurePairs(m.patch, cases, pairs - firstPairs));
+      try {
+        appendPairs(runs, evaluator.measurePairs(m.patch, cases, pairs - firstPairs));
+      } catch (const VariantFailed& e) {  // (a variant that fails now and then)
+        c.failure = e.what();
+        out.push_back(std::move(c));
+        continue;
+      }
       split();
     }
     const Confirmation& decisive = heldOutCases.empty() ? c.train : c.heldOut;
@@ -159,7 +172,7 @@ std::string confirmedCsv(const std::vector<ConfirmedMember>& members) {
       for (const char* part : {"median", "lo", "hi"}) csv.append(",").append(set).append(".").append(m).append(".").append(part);
     }
   }
-  csv += ",confirmed\n";
+  csv += ",confirmed,failure\n";
   auto num = [](double v) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.3f", v);
@@ -178,7 +191,11 @@ std::string confirmedCsv(const std::vector<ConfirmedMember>& members) {
         else csv.append(",,,");
       }
     }
-    csv.append(c.confirmed ? ",1\n" : ",0\n");
+    std::string failure = c.failure;  // one CSV field
+    for (char& ch : failure) {
+      if (ch == ',' || ch == '\n' || ch == '"') ch = ch == '"' ? '\'' : ch == ',' ? ';' : ' ';
+    }
+    csv.append(c.confirmed ? ",1," : ",0,").append(failure).append("\n");
   }
   return csv;
 }

@@ -13,6 +13,7 @@
 #include "kfgi/config.h"
 #include "kfgi/cost.h"
 #include "kfgi/db.h"
+#include "kfgi/error.h"
 #include "kfgi/index_model.h"
 #include "kfgi/patch.h"
 
@@ -65,6 +66,12 @@ CaseMetrics metricsFromJson(const std::string& json);
 std::string evaluationToJson(const Evaluation& e);
 Evaluation evaluationFromJson(const std::string& json);
 
+// What measurePairs throws when the variant (not the reference) fails to build or on a case.
+class VariantFailed : public Error {
+ public:
+  using Error::Error;
+};
+
 // Interleaved A/B runs of one case: reference[i] and variant[i] ran back to back.
 struct PairedRuns {
   std::string caseName;
@@ -95,7 +102,7 @@ class Evaluator {
   void ensureReference(const std::vector<std::string>& caseNames);
   // Builds the reference and the variant once, then per case `pairs` times runs both back to
   // back (who goes first alternates pair by pair), stores every run (ab_runs) and returns them.
-  // Throws when either fails on a case. Nothing is taken from the cache: this is the re-measure.
+  // Throws when either fails on a case (VariantFailed when it is the variant). Nothing is taken from the cache: this is the re-measure.
   std::vector<PairedRuns> measurePairs(const Patch& patch, const std::vector<std::string>& caseNames, int pairs);
   // The target config's render picture of `patch` (the empty patch: the reference) on one case,
   // copied to `outPath`. Builds and runs afresh; nothing is stored. Throws when the config has

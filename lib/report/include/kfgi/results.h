@@ -41,7 +41,8 @@ Confirmation estimateGains(const std::string& hash, const std::vector<PairedRuns
 // those whose time interval (computation where the config names it, else total) and accuracy
 // interval do not lie below 0 (those that could still be confirmed) get the rest up to `pairs`. A member is confirmed when, on the held-out cases (the
 // training cases when there are none), that interval lies above 0 and the accuracy interval
-// does not lie below 0.
+// does not lie below 0. A member that fails on a case (the held-out ones were never run in the
+// search) is recorded with its failure and not confirmed; the reference failing is an Error.
 struct ConfirmedMember {
   std::string name, hash;  // name: the member's file name in the run's pareto/ folder
   Objectives cost;         // what the search saw (deterministic cost gains)
@@ -49,6 +50,7 @@ struct ConfirmedMember {
   bool raced = false;      // dropped after the first pairs
   std::string timeMeasure;  // computation or total
   bool confirmed = false;   // faster beyond noise, no accuracy loss beyond noise
+  std::string failure;      // not empty: the variant failed on a case (no estimates then)
 };
 struct FrontMember {
   std::string name;
