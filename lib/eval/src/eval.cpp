@@ -465,7 +465,8 @@ std::string Evaluator::settingsFingerprint(const std::string& caseName) const {
   const TestCase* c = caseName.empty() ? nullptr : selectCases({caseName}).front();
   std::lock_guard<std::mutex> lock(fingerprintMutex_);
   auto portable = [&](std::string s) {  // the checkout's own paths as placeholders
-    for (const auto& [path, token] : {std::pair{config_.buildDir, std::string("{build}")}, std::pair{config_.root, std::string("{root}")}}) {
+    const std::pair<std::string, std::string> places[] = {{config_.buildDir, "{build}"}, {config_.root, "{root}"}};
+    for (const auto& [path, token] : places) {
       if (path.empty()) continue;
       for (std::size_t p; (p = s.find(path)) != std::string::npos;) s.replace(p, path.size(), token);
     }
@@ -694,7 +695,10 @@ std::vector<Evaluation> Evaluator::evaluateBatch(const std::vector<Patch>& patch
         b = builds[k].get();
         e.compileSeconds = b.compileSeconds;
         e.linkSeconds = b.linkSeconds;
-        if (!p.build) db_.storeBuild(e.hash + "@" + settingsFingerprint(""), printPatch(patches[k]), {b.outcome, b.detail, b.compileSeconds, b.linkSeconds});
+        if (!p.build) {
+          db_.storeBuild(e.hash + "@" + settingsFingerprint(""), printPatch(patches[k]),
+                         {b.outcome, b.detail, b.compileSeconds, b.linkSeconds});
+        }
         if (b.outcome != "ok") {
           e.outcome = b.outcome;
           e.detail = b.detail;

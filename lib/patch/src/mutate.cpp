@@ -1,5 +1,5 @@
-#include <cctype>
 #include <algorithm>
+#include <cctype>
 #include <set>
 #include <sstream>
 #include <tuple>
@@ -48,9 +48,7 @@ std::vector<double> cumulative(const std::vector<double>& base, const std::vecto
   }
   return out;
 }
-}  // namespace
 
-namespace {
 // The 1-based line of each byte offset of `text`, by binary search over the line starts.
 struct LineTable {
   std::vector<unsigned> starts{0};
