@@ -1,0 +1,14 @@
+# search-computation.yaml with hot draws: half the targets and sites are drawn in proportion to
+# their statement's inclusive cost in the reference's counts (weights.hot; cost counts only), the
+# other half uniformly. Used for results/novelty-kfusion-hot-2026-12-15.
+target: kfusion.yaml
+method: novelty
+population: 20
+generations: 200
+descriptor: {lower: -45, increment: 10, bins: 18}
+nearest: 0          # 0: mean distance to the whole archive
+parents: 0.5        # the best half by novelty are parents
+crossover: 0.5      # half the children by crossover, half by mutation
+weights: {delete: 1, insert: 1, replace: 1, literal: 2, operator: 1, hot: 0.5, pipelines: {rendering: 0}}
+train_cases: []     # []: every case with role train (lr-kt1, lr-kt3)
+build_slots: 1      # with cost counts: build_slots + 1 variants built and run at once
