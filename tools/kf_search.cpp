@@ -127,7 +127,7 @@ void annotateFront(const fs::path& csvPath, const std::vector<ConfirmedMember>& 
   out = header + kConfirmedColumns + "\n";
   for (std::string line; std::getline(in, line);) {
     if (old != std::string::npos) {
-      for (std::size_t k = 0; k < columns; ++k) line.erase(line.rfind(','));
+      for (std::size_t k = 0, p; k < columns && (p = line.rfind(',')) != std::string::npos; ++k) line.erase(p);
     }
     const std::string name = line.substr(0, line.find(','));
     const auto c = std::find_if(confirmed.begin(), confirmed.end(), [&](const ConfirmedMember& m) { return m.name == name; });
