@@ -163,7 +163,9 @@ Mutator::Mutator(const Index& index, MutationWeights weights, const LineHeat& he
     const auto it = weights_.pipeline.find(f->pipeline);
     return it == weights_.pipeline.end() ? 1.0 : it->second;
   };
-  const std::map<std::string, double> heatOf = heat.empty() ? std::map<std::string, double>{} : statementHeat(index, heat);
+  // (No heat is computed when no draw uses it.)
+  const std::map<std::string, double> heatOf =
+      heat.empty() || weights_.hot <= 0 ? std::map<std::string, double>{} : statementHeat(index, heat);
   auto heatOfStatement = [&](const std::string& id) {
     const auto it = heatOf.find(id);
     return it == heatOf.end() ? 0.0 : it->second;
