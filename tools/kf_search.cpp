@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <nlohmann/json.hpp>
@@ -73,9 +74,30 @@ void writeText(const fs::path& p, const std::string& text) {
   if (!out) throw Error(p.string() + ": write failed");
 }
 
-// The run folder's view of the Pareto front: pareto.csv and each member's patch and diff.
+// What the log says of a generation's A/B timing of members entering the front.
+std::string raceNote(const GenerationSummary& g) {
+  if (!g.timed) return "";
+  return "  front: " + std::to_string(g.timed) + " timed, " + std::to_string(g.racedOut) + " raced out";
+}
+
+// A timing's cells: pairs, then the time measure's and the accuracy's median and interval.
+std::string timingCells(const FrontTiming* t) {
+  if (!t) return ",0,,,,,,";
+  if (!t->failure.empty()) return "," + std::to_string(t->pairs) + ",,,,,,";
+  char b[160];
+  std::snprintf(b, sizeof b, ",%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f", t->pairs, t->timeMedian, t->timeLo, t->timeHi,
+                t->accuracyMedian, t->accuracyLo, t->accuracyHi);
+  return b;
+}
+const char* const kTimedColumns =
+    ",timed.pairs,timed.time.median,timed.time.lo,timed.time.hi,timed.accuracy.median,timed.accuracy.lo,timed.accuracy.hi";
+
+// The run folder's view of the Pareto front: pareto.csv and each member's patch and diff. A run
+// that races (race_pairs) adds each member's A/B timing on the training cases to pareto.csv,
+// and lists every timing, raced out or not, in front-timings.csv.
 void writeFront(const fs::path& dir, const Search& search, const Index& index) {
   const auto front = search.paretoMembers();
+  const bool raced = search.settings().racePairs > 0;
   fs::create_directories(dir / "pareto");
   for (const auto& e : fs::directory_iterator(dir / "pareto")) fs::remove(e.path());
   std::string csv = "member,variant,ext_gain,ate_gain";
@@ -89,7 +111,8 @@ void writeFront(const fs::path& dir, const Search& search, const Index& index) {
       for (const auto& p : pipes) csv.append(",").append(g.caseName).append(".").append(p);
     }
   }
-  csv += ",edits\n";
+  csv += std::string(",edits") + (raced ? kTimedColumns : "") + "\n";
+  const auto& timings = search.frontTimings();
   int n = 0;
   for (const auto& m : front) {
     char buf[64];
@@ -103,10 +126,36 @@ void writeFront(const fs::path& dir, const Search& search, const Index& index) {
       csv.append(",").append(std::to_string(g.accuracy));
       for (const auto& p : pipes) csv.append(",").append(std::to_string(g.pipelines.count(p) ? g.pipelines.at(p) : 0.0));
     }
-    csv.append(",").append(std::to_string(m.patch.edits.size())).append("\n");
+    csv.append(",").append(std::to_string(m.patch.edits.size()));
+    if (raced) {
+      const auto t = timings.find(m.hash);
+      csv += timingCells(t == timings.end() ? nullptr : &t->second);
+    }
+    csv += "\n";
     ++n;
   }
   writeText(dir / "pareto.csv", csv);
+  if (!raced) return;
+  // Ordered as timed; the cost gains come from the individuals the run has evaluated.
+  std::map<std::string, const Individual*> byHash;
+  for (const auto& i : search.allValid()) byHash.emplace(i.hash, &i);
+  std::vector<const FrontTiming*> order;
+  for (const auto& [hash, t] : timings) order.push_back(&t);
+  std::sort(order.begin(), order.end(), [](const FrontTiming* a, const FrontTiming* b) {
+    return a->generation != b->generation ? a->generation < b->generation : a->hash < b->hash;
+  });
+  std::string all = std::string("variant,generation,ext_gain,ate_gain,measure") + kTimedColumns + ",raced_out,failure\n";
+  for (const FrontTiming* t : order) {
+    const auto i = byHash.find(t->hash);
+    char b[128];
+    std::snprintf(b, sizeof b, ",%d,%.6f,%.6f,", t->generation, i == byHash.end() ? 0.0 : i->second->objectives.ext,
+                  i == byHash.end() ? 0.0 : i->second->objectives.ate);
+    std::string failure = t->failure;
+    std::replace(failure.begin(), failure.end(), ',', ';');
+    std::replace(failure.begin(), failure.end(), '\n', ' ');
+    all += t->hash + b + t->measure + timingCells(t) + (t->racedOut ? ",1," : ",0,") + failure + "\n";
+  }
+  writeText(dir / "front-timings.csv", all);
 }
 
 // pareto.csv with the confirmation beside the cost gains: the time measure's and the accuracy's
@@ -238,7 +287,7 @@ int main(int argc, char** argv) {
   std::string configPath = "configs/search.yaml", dbPath, runDir, resumeDir, timeLimit, executor = "local", sshLoginFile;
   int jobs = 0;
   std::uint64_t seed = 0;
-  int generations = 0, population = 0, buildSlots = 0;
+  int generations = 0, population = 0, buildSlots = 0, racePairs = 0;
   long budget = 0;
   auto* methods = app.add_option_group("method");
   methods->add_flag("--novelty", novelty, "GISMOE with Novelty Search");
@@ -265,6 +314,9 @@ int main(int argc, char** argv) {
   app.add_option("--budget", budget, "stop after this many evaluations (cache hits excluded)")
       ->check(CLI::Range(1L, 1000000000000L));
   app.add_option("--time-limit", timeLimit, "stop after this long, e.g. 8h, 30m, 90s");
+  app.add_option("--race-pairs", racePairs, "A/B-time members entering the front with this many pairs on the "
+                                           "training cases as they enter; those slower beyond noise leave it (0: none)")
+      ->check(CLI::Range(0, 1000));
   app.add_option("--build-slots", buildSlots, "cores that build ahead while one core times the runs")
       ->check(CLI::Range(1, 1024));
   app.add_option("--executor", executor,
@@ -316,6 +368,7 @@ int main(int argc, char** argv) {
       if (app.count("--budget")) settings.budget = budget;
       if (!timeLimit.empty()) settings.timeLimitSeconds = parseDuration(timeLimit);
       if (app.count("--build-slots")) settings.buildSlots = buildSlots;
+      if (app.count("--race-pairs")) settings.racePairs = racePairs;
     }
     const TargetConfig cfg = loadTargetConfig(targetPath);
     if (dbPath.empty()) dbPath = (fs::path(cfg.root) / "mutation-db" / (cfg.name + ".sqlite")).string();
@@ -323,6 +376,7 @@ int main(int argc, char** argv) {
     const Index index = db.loadIndex();
     Evaluator evaluator(cfg, index, db);
     Search search(cfg, index, db, evaluator);
+    search.setFrontTimer(timeOnCases(evaluator));
     std::unique_ptr<Executor> exec;
     if (executor == "parallel") {
       exec = makeExecutor("parallel", jobs, sshLoginFile);
@@ -399,9 +453,9 @@ int main(int argc, char** argv) {
       char line[256];
       std::snprintf(line, sizeof line,
                     "generation %d/%d  evaluations %ld  cache hits %ld  valid %ld  compile rate %.1f %%  best EXT %+.1f %%  "
-                    "best ATE %+.1f %%  ETA %.0f s",
+                    "best ATE %+.1f %%%s  ETA %.0f s",
                     g.generation + 1, g.generations, g.evaluations, g.cacheHits, g.valid, 100 * g.compileRate, g.bestExt,
-                    g.bestAte, eta);
+                    g.bestAte, raceNote(g).c_str(), eta);
       log << line << "\n" << std::flush;
       if (terminal) std::fprintf(stderr, "\r%s", line);
       else std::fprintf(stderr, "%s\n", line);

@@ -48,6 +48,29 @@ grep -q "^## Confirmation (interleaved A/B timing)" report/report.md && grep -q 
 expect_fail 2 "confirms a run: give it alone" -- "$S" --confirm run-novelty --novelty
 expect_fail 1 "nowhere: not a kf-search run folder" -- "$S" --confirm nowhere
 
+# Members entering the front A/B-timed as they enter (--race-pairs): the planted improvement is
+# timed on the training case (computation +50 %, deterministic here) and stays; the race changes
+# nothing of the search itself (the cost drives it): the same individuals as without it.
+cp base.sqlite race.sqlite
+"$S" --novelty --config search.yaml --db race.sqlite --run run-race --seed 3 --race-pairs 2 2> race.log || fail "race: $(cat race.log)"
+head -1 run-race/pareto.csv | grep -q ',edits,timed.pairs,timed.time.median,timed.time.lo,timed.time.hi,timed.accuracy.median,timed.accuracy.lo,timed.accuracy.hi$' \
+  || fail "raced pareto.csv header: $(head -1 run-race/pareto.csv)"
+awk -F, 'NR > 1 && $6 >= 49.9 && $(NF-6) == 2 && $(NF-5) == 50.000 && $(NF-3) == 50.000 { n++ } END { exit n ? 0 : 1 }' \
+  run-race/pareto.csv || fail "the planted improvement is not timed in pareto.csv: $(cat run-race/pareto.csv)"
+head -1 run-race/front-timings.csv | grep -q '^variant,generation,ext_gain,ate_gain,measure,timed.pairs,.*,raced_out,failure$' \
+  || fail "front-timings.csv header: $(head -1 run-race/front-timings.csv)"
+[ "$(sqlite3 race.sqlite 'SELECT count(*) FROM front_timings')" -eq "$(($(grep -c . run-race/front-timings.csv) - 1))" ] \
+  || fail "front_timings rows: $(sqlite3 race.sqlite 'SELECT * FROM front_timings')"
+[ "$(sqlite3 race.sqlite "SELECT count(DISTINCT variant_hash) FROM ab_runs")" -ge 1 ] || fail "the race stored no A/B run"
+grep -q "front: [0-9]* timed, [0-9]* raced out" run-race/log.txt || fail "the log says nothing of the race: $(cat run-race/log.txt)"
+[ "$(sqlite3 race.sqlite 'SELECT group_concat(variant_hash) FROM individuals ORDER BY generation, slot')" = \
+  "$(sqlite3 novelty.sqlite 'SELECT group_concat(variant_hash) FROM individuals ORDER BY generation, slot')" ] \
+  || fail "the race changed the search's individuals"
+grep -q '"race_pairs": 2' run-race/settings.json || fail "settings.json: $(cat run-race/settings.json)"
+expect_fail 1 "'race_pairs' is 1; it must be 0 \\(no timing during the search\\) or from 2 to 1000" -- \
+  "$S" --novelty --config search.yaml --db base.sqlite --run run-bad-race --race-pairs 1
+[ ! -e run-bad-race ] || fail "a refused run left its folder"
+
 # Resume: an uninterrupted run, and a run killed 20 times at random moments, resumed each time.
 cp base.sqlite whole.sqlite
 "$S" --novelty --config search.yaml --db whole.sqlite --run whole --seed 5 --population 6 --generations 3 2>/dev/null

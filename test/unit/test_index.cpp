@@ -169,3 +169,29 @@ TEST(MutationDb, KeepsTheIndexOfOlderFileVersions) {
   EXPECT_EQ(db.statementHistory(v1.statements[1].id).size(), 2u);
   EXPECT_EQ(db.fileVersions(v1.files[0].path).size(), 2u);
 }
+
+TEST(MutationDb, KeepsARunsFrontTimingsOnePerVariant) {
+  const std::string path = "timings.sqlite";
+  fs::remove(path);
+  MutationDb db = MutationDb::open(path);
+  const int run = db.createRun("novelty", 1, "{}", "runs/x");
+  MutationDb::FrontTiming a{"aaaa", "computation", 0, 3, 12.5, 10, 15, 0, -1, 1, false, ""};
+  MutationDb::FrontTiming b{"bbbb", "computation", 1, 3, -8, -9, -7, 2, 1, 3, true, ""};
+  db.storeFrontTiming(run, a);
+  db.storeFrontTiming(run, b);
+  // Timed again (a resumed run): the newer verdict replaces the older one.
+  a.generation = 2;
+  a.racedOut = true;
+  a.failure = "the variant aaaa does not build";
+  db.storeFrontTiming(run, a);
+  const auto back = db.frontTimings(run);
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[0].hash, "bbbb");
+  EXPECT_TRUE(back[0].racedOut);
+  EXPECT_EQ(back[0].timeHi, -7);
+  EXPECT_EQ(back[0].accuracyMedian, 2);
+  EXPECT_EQ(back[1].hash, "aaaa");
+  EXPECT_EQ(back[1].generation, 2);
+  EXPECT_EQ(back[1].failure, "the variant aaaa does not build");
+  EXPECT_TRUE(db.frontTimings(run + 1).empty());
+}

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <limits>
@@ -156,7 +157,13 @@ TEST(Settings, RoundTripThroughJson) {
   s.weights.op = 0.5;
   s.weights.hot = 0.25;
   s.trainCases = {"a", "b"};
+  s.racePairs = 3;
   const SearchSettings t = settingsFromJson(settingsToJson(s));
+  EXPECT_EQ(t.racePairs, 3);
+  // A run stored before the race has no race_pairs: it did not race.
+  auto old = nlohmann::json::parse(settingsToJson(s));
+  old.erase("race_pairs");
+  EXPECT_EQ(settingsFromJson(old.dump()).racePairs, 0);
   // Every setting the search draws with survives (a run reads them back from its folder).
   EXPECT_EQ(t.weights.literal, 2.5);
   EXPECT_EQ(t.weights.op, 0.5);

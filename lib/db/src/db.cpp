@@ -379,6 +379,28 @@ std::vector<MutationDb::GenerationRecord> MutationDb::generations(int runId) con
   return out;
 }
 
+void MutationDb::storeFrontTiming(int runId, const FrontTiming& t) {
+  Stmt s(db_, "INSERT OR REPLACE INTO front_timings(run_id, variant_hash, generation, measure, pairs, time_median,"
+              " time_lo, time_hi, accuracy_median, accuracy_lo, accuracy_hi, raced_out, failure)"
+              " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  s.bind(1, runId).bind(2, t.hash).bind(3, t.generation).bind(4, t.measure).bind(5, t.pairs).bindReal(6, t.timeMedian);
+  s.bindReal(7, t.timeLo).bindReal(8, t.timeHi).bindReal(9, t.accuracyMedian).bindReal(10, t.accuracyLo);
+  s.bindReal(11, t.accuracyHi).bind(12, t.racedOut ? 1 : 0).bindNullable(13, t.failure).run();
+}
+
+std::vector<MutationDb::FrontTiming> MutationDb::frontTimings(int runId) const {
+  Stmt s(db_, "SELECT variant_hash, measure, generation, pairs, time_median, time_lo, time_hi, accuracy_median,"
+              " accuracy_lo, accuracy_hi, raced_out, failure FROM front_timings WHERE run_id = ? ORDER BY rowid");
+  s.bind(1, runId);
+  std::vector<FrontTiming> out;
+  auto real = [&](int c) { return sqlite3_column_double(s.raw(), c); };
+  while (s.step()) {
+    out.push_back({s.text(0), s.text(1), static_cast<int>(s.i64(2)), static_cast<int>(s.i64(3)), real(4), real(5),
+                   real(6), real(7), real(8), real(9), s.i64(10) != 0, s.text(11)});
+  }
+  return out;
+}
+
 std::vector<int> MutationDb::runIds() const {
   Stmt s(db_, "SELECT id FROM runs ORDER BY id");
   std::vector<int> out;

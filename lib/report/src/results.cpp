@@ -163,6 +163,32 @@ std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator, const std::vecto
   return out;
 }
 
+FrontTimer timeOnCases(Evaluator& evaluator) {
+  return [&evaluator](const Individual& member, const std::vector<std::string>& cases, int pairs) {
+    const auto& computation = evaluator.config().metrics.computation;
+    FrontTiming t;
+    t.measure = computation.empty() ? "total" : "computation";
+    t.pairs = pairs;
+    try {
+      const Confirmation c =
+          estimateGains(member.hash, evaluator.measurePairs(member.patch, cases, pairs), 0.95, 1, computation);
+      const GainEstimate& time = c.find("mean", t.measure);
+      const GainEstimate& accuracy = c.find("mean", "accuracy");
+      t.timeMedian = time.median;
+      t.timeLo = time.interval.lo;
+      t.timeHi = time.interval.hi;
+      t.accuracyMedian = accuracy.median;
+      t.accuracyLo = accuracy.interval.lo;
+      t.accuracyHi = accuracy.interval.hi;
+      t.racedOut = t.timeHi < 0;  // the front keeps its accuracy trade-offs; time is what the race checks
+    } catch (const VariantFailed& e) {
+      t.failure = e.what();
+      t.racedOut = true;
+    }
+    return t;
+  };
+}
+
 std::string confirmedCsv(const std::vector<ConfirmedMember>& members) {
   std::string csv = "member,variant,cost_ext_gain,cost_ate_gain,pairs,raced";
   const char* sets[] = {"train", "heldout"};

@@ -96,7 +96,8 @@ std::string settingsToJson(const SearchSettings& s) {
                            {"literal", s.weights.literal}, {"operator", s.weights.op}, {"hot", s.weights.hot},
                            {"pipelines", s.weights.pipeline}}},
               {"train_cases", s.trainCases},
-              {"build_slots", s.buildSlots}}
+              {"build_slots", s.buildSlots},
+              {"race_pairs", s.racePairs}}
       .dump();
 }
 
@@ -122,6 +123,7 @@ SearchSettings settingsFromJson(const std::string& text) {
   s.weights.pipeline = j["weights"].at("pipelines").get<std::map<std::string, double>>();
   s.trainCases = j.at("train_cases").get<std::vector<std::string>>();
   s.buildSlots = j.at("build_slots");
+  s.racePairs = j.value("race_pairs", 0);  // runs from before the race: none
   return s;
 }
 
@@ -171,6 +173,8 @@ void Search::resume(int runId) {
   for (const auto& [name, s] : reference_.begin()->second.pipelines) pipelines_.push_back(name);
   archive_ = Archive();
   allValid_.clear();
+  timings_.clear();
+  for (auto& t : db_.frontTimings(runId)) timings_[t.hash] = t;
   const auto records = db_.generations(runId);
   if (records.empty()) {
     rng_ = Rng(settings_.seed);
@@ -308,7 +312,31 @@ std::vector<Patch> Search::nextPopulation(std::vector<Individual>& evaluated) {
   return next;
 }
 
+// Each member of the front (on cost) with a positive EXT gain and no timing yet is A/B-timed; one
+// raced out leaves the front, which may let others in: until every member with a gain is timed.
+void Search::timeFront(GenerationSummary& summary) {
+  if (settings_.racePairs <= 0) return;
+  for (bool again = true; again;) {
+    again = false;
+    for (const Individual& m : paretoMembers()) {
+      if (m.objectives.ext <= 0 || timings_.count(m.hash)) continue;
+      FrontTiming t = timer_(m, trainCases_, settings_.racePairs);
+      t.hash = m.hash;
+      t.generation = generation_;
+      db_.storeFrontTiming(runId_, t);
+      timings_[m.hash] = t;
+      ++summary.timed;
+      if (t.racedOut) {
+        ++summary.racedOut;
+        again = true;
+        break;
+      }
+    }
+  }
+}
+
 void Search::run(const std::function<void(const GenerationSummary&)>& progress) {
+  if (settings_.racePairs > 0 && !timer_) throw Error("search settings: race_pairs needs a front timer (kf-search sets one)");
   const auto start = std::chrono::steady_clock::now();
   while (generation_ < settings_.generations) {
     if (settings_.budget > 0 && evaluations_ >= settings_.budget) break;
@@ -353,6 +381,7 @@ void Search::run(const std::function<void(const GenerationSummary&)>& progress) 
     rec.evaluations = evaluations_;
     rec.cacheHits = cacheHits_;
     db_.storeGeneration(runId_, rec, rows);
+    timeFront(summary);
     population_ = std::move(next);
     ++generation_;
     summary.evaluations = evaluations_;
@@ -381,6 +410,14 @@ std::vector<Individual> paretoOf(const std::vector<Individual>& valid) {
   return out;
 }
 
-std::vector<Individual> Search::paretoMembers() const { return paretoOf(allValid_); }
+std::vector<Individual> Search::paretoMembers() const {
+  if (timings_.empty()) return paretoOf(allValid_);
+  std::vector<Individual> kept;
+  for (const auto& i : allValid_) {
+    const auto t = timings_.find(i.hash);
+    if (t == timings_.end() || !t->second.racedOut) kept.push_back(i);
+  }
+  return paretoOf(kept);
+}
 
 }  // namespace kfgi

@@ -43,6 +43,9 @@ void checkSettings(const SearchSettings& s, const TargetConfig& target, const st
   range("parents", s.parentShare, 1e-9, 1);
   range("crossover", s.crossoverShare, 0, 1);
   range("build_slots", s.buildSlots, 1, 1024);
+  if (s.racePairs != 0 && !(s.racePairs >= 2 && s.racePairs <= 1000)) {
+    refuse("'race_pairs' is " + std::to_string(s.racePairs) + "; it must be 0 (no timing during the search) or from 2 to 1000");
+  }
   range("descriptor.increment", s.descriptor.increment, 1e-9, 1e9);
   range("descriptor.lower", s.descriptor.lower, -1e9, 1e9);
   range("descriptor.bins", s.descriptor.bins, 1, 1000);
@@ -80,7 +83,7 @@ SearchConfig loadSearchConfigChecked(const std::string& path) {
     throw Error(path + ": not valid YAML: " + e.what());
   }
   checkKeys(root, "", {"target", "method", "population", "generations", "budget", "time_limit_s", "seed", "descriptor",
-                      "nearest", "parents", "crossover", "weights", "train_cases", "build_slots"}, path);
+                      "nearest", "parents", "crossover", "weights", "train_cases", "build_slots", "race_pairs"}, path);
   SearchConfig c;
   SearchSettings& s = c.settings;
   if (!root["target"]) throw Error(path + ": missing 'target' (the target config, relative to this file)");
@@ -113,6 +116,7 @@ SearchConfig loadSearchConfigChecked(const std::string& path) {
   }
   if (root["train_cases"]) s.trainCases = get<std::vector<std::string>>(root["train_cases"], "train_cases", path);
   if (root["build_slots"]) s.buildSlots = get<int>(root["build_slots"], "build_slots", path);
+  if (root["race_pairs"]) s.racePairs = get<int>(root["race_pairs"], "race_pairs", path);
   return c;
 }
 }  // namespace

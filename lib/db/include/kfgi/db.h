@@ -95,6 +95,17 @@ class MutationDb {
   void storeGeneration(int runId, const GenerationRecord& g, const std::vector<IndividualRecord>& individuals);
   std::vector<GenerationRecord> generations(int runId) const;
   std::vector<int> runIds() const;
+  // A member entering a run's front, A/B-timed on the training cases during the search: gains
+  // (%) of the time measure and the accuracy, mean over the cases, with 95 % intervals.
+  struct FrontTiming {
+    std::string hash, measure;  // measure: computation or total
+    int generation = 0, pairs = 0;
+    double timeMedian = 0, timeLo = 0, timeHi = 0, accuracyMedian = 0, accuracyLo = 0, accuracyHi = 0;
+    bool racedOut = false;  // slower beyond noise, or failed: out of the front
+    std::string failure;    // not empty: the variant failed when timed
+  };
+  void storeFrontTiming(int runId, const FrontTiming& t);  // replaces the run's timing of that variant
+  std::vector<FrontTiming> frontTimings(int runId) const;  // in the order they were stored
 
  private:
   MutationDb(sqlite3* db, std::string path);

@@ -60,6 +60,13 @@ struct FrontMember {
 std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator, const std::vector<FrontMember>& front,
                                           const std::vector<std::string>& trainCases,
                                           const std::vector<std::string>& heldOutCases, int firstPairs, int pairs);
+// The timer kf-search races front members with (race_pairs): interleaved pairs on the cases, the
+// mean gains of the time measure (computation where the config names it, else total) and of the
+// accuracy; out of the front when the time interval lies below 0 (slower beyond noise, whatever
+// the cost said), or when the variant fails. Accuracy decides nothing here: the front keeps its
+// trade-offs, and the cost's accuracy is the same run's.
+FrontTimer timeOnCases(Evaluator& evaluator);
+
 // confirmed.csv: a row per member, the mean gains over the training and the held-out cases.
 std::string confirmedCsv(const std::vector<ConfirmedMember>& members);
 

@@ -67,6 +67,10 @@ struct SearchSettings {
   MutationWeights weights;
   std::vector<std::string> trainCases;  // empty: every case with role train
   int buildSlots = 1;
+  // Members entering the front with a positive cost EXT gain are A/B-timed with this many
+  // interleaved pairs on the training cases as they enter; those slower beyond noise leave the
+  // front (not the population: the cost drives parents). 0: none.
+  int racePairs = 0;
 };
 std::string settingsToJson(const SearchSettings& s);
 // Refuses settings a search cannot run with, naming the setting (as `where` calls it, e.g. the
@@ -117,6 +121,7 @@ std::vector<Individual> individualsFromJson(const std::string& json);
 struct GenerationSummary {
   int generation = 0, generations = 0;
   long evaluations = 0, cacheHits = 0, valid = 0, buildFailed = 0;  // valid, buildFailed: this generation
+  long timed = 0, racedOut = 0;  // front members A/B-timed after this generation, and how many left it
   double compileRate = 1;  // share of all individuals so far whose variant built
   double bestExt = 0, bestAte = 0, seconds = 0;
 };
@@ -125,6 +130,13 @@ struct GenerationSummary {
 // patch, in order. The default is the Evaluator's own batch (builds ahead, timed runs one at a time).
 using BatchEvaluation =
     std::function<std::vector<Evaluation>(const std::vector<Patch>& patches, const std::vector<std::string>& cases)>;
+
+// How a member entering the front is A/B-timed (race_pairs): `pairs` interleaved pairs on the
+// cases; the verdict's hash and generation are the search's to fill. lib/report's timeOnCases
+// is the one kf-search uses.
+using FrontTiming = MutationDb::FrontTiming;
+using FrontTimer =
+    std::function<FrontTiming(const Individual& member, const std::vector<std::string>& cases, int pairs)>;
 
 // A run: everything it does is in the database when each generation completes, so a killed run
 // resumes from the last completed generation and, with the same seed, ends as an uninterrupted one.
@@ -135,10 +147,14 @@ class Search {
   int create(const SearchSettings& settings, const std::string& folder);  // store a new run, nothing else
   void resume(int runId);                                                // continue a stored run
   void setBatchEvaluation(BatchEvaluation f) { batch_ = std::move(f); }
+  void setFrontTimer(FrontTimer f) { timer_ = std::move(f); }  // needed when race_pairs > 0
   // Runs generations until the settings' end; calls `progress` after each.
   void run(const std::function<void(const GenerationSummary&)>& progress);
   const std::vector<Individual>& allValid() const { return allValid_; }
+  // The front on the cost gains, less the members raced out by A/B timing.
   std::vector<Individual> paretoMembers() const;
+  // Every A/B timing of the run so far, by variant hash (race_pairs).
+  const std::map<std::string, FrontTiming>& frontTimings() const { return timings_; }
   const Archive& archive() const { return archive_; }
   const std::vector<Patch>& population() const { return population_; }
   int runId() const { return runId_; }
@@ -148,6 +164,7 @@ class Search {
  private:
   std::vector<Individual> evaluate(const std::vector<Patch>& patches);
   std::vector<Patch> nextPopulation(std::vector<Individual>& evaluated);
+  void timeFront(GenerationSummary& summary);
   Patch randomPatch(int edits);
   const Individual& tournament(const std::vector<const Individual*>& pool, const std::vector<int>& rank,
                                const std::vector<double>& crowd);
@@ -167,6 +184,8 @@ class Search {
   std::vector<std::string> trainCases_, pipelines_;
   std::map<std::string, CaseMetrics> reference_;
   BatchEvaluation batch_;
+  FrontTimer timer_;
+  std::map<std::string, FrontTiming> timings_;
 };
 
 }  // namespace kfgi
