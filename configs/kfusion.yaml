@@ -25,8 +25,6 @@ index:
     interpolate: {kernel: volume-helpers, pipeline: raycasting}
     gradient:    {kernel: volume-helpers, pipeline: raycasting}
     marchRay:    {kernel: volume-helpers, pipeline: raycasting}
-    voxelIndex:  {kernel: volume-helpers, pipeline: integration}
-    voxelValue:  {kernel: volume-helpers, pipeline: raycasting}
     grey:        {kernel: render-helpers, pipeline: rendering}
     # The per-frame algorithm (SLAMBench's Kfusion methods), timed from pipeline.cpp.
     "KFusion::preprocessFrame": {kernel: frame-driver, pipeline: preprocessing}
@@ -46,10 +44,10 @@ build:
   compile: [g++, -std=c++20, -O3, -DNDEBUG, -Werror=return-type, "-I{root}/target-kfusion/include",
             -c, "{source}", -o, "{object}"]
   link: [g++, "{object}", "{build}/lib/libkfusion_bench_main.a", "{build}/lib/libkfusion_core.a",
-         "{build}/lib/libkfusion_solve.a", "{build}/lib/libkfusion_io.a", "{build}/lib/libkfusion_ate.a",
+         "{build}/lib/libkfusion_scene.a", "{build}/lib/libkfusion_solve.a", "{build}/lib/libkfusion_io.a", "{build}/lib/libkfusion_ate.a",
          -lyaml-cpp, -lpng, -lz, -o, "{binary}"]
-  prebuilt: ["{build}/lib/libkfusion_bench_main.a", "{build}/lib/libkfusion_core.a", "{build}/lib/libkfusion_solve.a",
-             "{build}/lib/libkfusion_io.a", "{build}/lib/libkfusion_ate.a"]
+  prebuilt: ["{build}/lib/libkfusion_bench_main.a", "{build}/lib/libkfusion_core.a", "{build}/lib/libkfusion_scene.a",
+             "{build}/lib/libkfusion_solve.a", "{build}/lib/libkfusion_io.a", "{build}/lib/libkfusion_ate.a"]
 run: ["{binary}", -i, "{input}", -q, --metrics, "{metrics}", --max-untracked, "{untracked_limit}", "{args}"]
 # The seed's split: lr-kt1 and lr-kt3 train, lr-kt0 and lr-kt2 held out; short generated
 # sequences (60 frames, 640x480, Kinect noise), SLAMBench's ICL settings at -c 2; camera.yaml

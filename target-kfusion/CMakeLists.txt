@@ -19,10 +19,15 @@ add_library(kfusion_io STATIC src/image_io.cpp)
 target_include_directories(kfusion_io PUBLIC include)
 target_link_libraries(kfusion_io PUBLIC PNG::PNG)
 
-# The synthetic living room: scene, trajectories, noise.
-add_library(kfusion_synth STATIC src/scene.cpp src/synth.cpp)
+# The analytic scene: what kf-synth renders and the true surface the map is measured against.
+add_library(kfusion_scene STATIC src/scene.cpp)
+target_include_directories(kfusion_scene PUBLIC include)
+target_link_libraries(kfusion_scene PRIVATE nlohmann_json::nlohmann_json)
+
+# The synthetic living room: trajectories, camera, noise.
+add_library(kfusion_synth STATIC src/synth.cpp)
 target_include_directories(kfusion_synth PUBLIC include)
-target_link_libraries(kfusion_synth PUBLIC kfusion_io kfusion_ate PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(kfusion_synth PUBLIC kfusion_scene kfusion_io kfusion_ate PRIVATE nlohmann_json::nlohmann_json)
 
 add_executable(kf-synth src/kf_synth_main.cpp)
 target_link_libraries(kf-synth PRIVATE kfusion_synth CLI11::CLI11)
@@ -39,9 +44,9 @@ target_include_directories(kfusion_kernels PUBLIC include)
 target_link_libraries(kfusion_kernels PUBLIC kfusion_solve)
 
 # Everything else of the target that kfgi does not mutate (link it before the kernels).
-add_library(kfusion_core STATIC src/pipeline.cpp src/sequence.cpp)
+add_library(kfusion_core STATIC src/pipeline.cpp src/sequence.cpp src/reconstruction.cpp)
 target_include_directories(kfusion_core PUBLIC include)
-target_link_libraries(kfusion_core PUBLIC kfusion_io kfusion_ate PRIVATE yaml-cpp)
+target_link_libraries(kfusion_core PUBLIC kfusion_scene kfusion_io kfusion_ate PRIVATE yaml-cpp)
 
 # The runner as a library, so that a variant is the mutated kernels object linked with the
 # prebuilt rest (see build.link in configs/kfusion.yaml).

@@ -27,16 +27,9 @@ void Volume::reset() {
 
 namespace {
 
-inline std::size_t voxelIndex(const Volume& v, unsigned x, unsigned y, unsigned z) {
-  return x + static_cast<std::size_t>(v.sizeXY.x) * (y + static_cast<std::size_t>(v.sizeXY.y) * z);
-}
-
-inline float voxelValue(const Volume& v, int x, int y, int z) {
-  return v.data[voxelIndex(v, x, y, z)].x * 0.00003051944088f;
-}
-
-// Trilinear interpolation of the tsdf at a point in metres.
-float interpolate(const Volume& v, float3 pos) {
+// Trilinear interpolation of the tsdf at a point in metres: the eight voxels of the cell around
+// it, weighted by the point's position in the cell, scaled to [-1, 1] once at the end.
+inline float interpolate(const Volume& v, float3 pos) {
   const float sx = pos.x * v.sizeXY.x / v.dim.x - 0.5f;
   const float sy = pos.y * v.sizeXY.y / v.dim.y - 0.5f;
   const float sz = pos.z * v.sizeZ / v.dim.z - 0.5f;
@@ -49,13 +42,17 @@ float interpolate(const Volume& v, float3 pos) {
             mz = static_cast<int>(v.sizeZ) - 1;
   const int x0 = std::clamp(bx, 0, mx), y0 = std::clamp(by, 0, my), z0 = std::clamp(bz, 0, mz);
   const int x1 = std::clamp(bx + 1, 0, mx), y1 = std::clamp(by + 1, 0, my), z1 = std::clamp(bz + 1, 0, mz);
-  const float c00 = voxelValue(v, x0, y0, z0) * (1 - fx) + voxelValue(v, x1, y0, z0) * fx;
-  const float c10 = voxelValue(v, x0, y1, z0) * (1 - fx) + voxelValue(v, x1, y1, z0) * fx;
-  const float c01 = voxelValue(v, x0, y0, z1) * (1 - fx) + voxelValue(v, x1, y0, z1) * fx;
-  const float c11 = voxelValue(v, x0, y1, z1) * (1 - fx) + voxelValue(v, x1, y1, z1) * fx;
+  // The corners' rows and slices (voxels are stored x fastest, then y, then z).
+  const std::size_t row = v.sizeXY.x, slice = row * v.sizeXY.y;
+  const std::size_t r0 = y0 * row, r1 = y1 * row, s0 = z0 * slice, s1 = z1 * slice;
+  const short2* d = v.data.data();
+  const float c00 = d[x0 + r0 + s0].x * (1 - fx) + d[x1 + r0 + s0].x * fx;
+  const float c10 = d[x0 + r1 + s0].x * (1 - fx) + d[x1 + r1 + s0].x * fx;
+  const float c01 = d[x0 + r0 + s1].x * (1 - fx) + d[x1 + r0 + s1].x * fx;
+  const float c11 = d[x0 + r1 + s1].x * (1 - fx) + d[x1 + r1 + s1].x * fx;
   const float c0 = c00 * (1 - fy) + c10 * fy;
   const float c1 = c01 * (1 - fy) + c11 * fy;
-  return c0 * (1 - fz) + c1 * fz;
+  return (c0 * (1 - fz) + c1 * fz) * 0.00003051944088f;
 }
 
 // Gradient of the tsdf by central differences one voxel either side.
@@ -83,8 +80,8 @@ float3 marchRay(const Volume& volume, float3 origin, float3 direction, float nea
   const float3 tMax = fmaxf(tTop, tBottom);
   const float largestTMin = fmaxf3(tMin);
   const float smallestTMax = fminf3(tMax);
-  const float tNear = std::fmax(largestTMin, nearPlane);
-  const float tFar = std::fmin(smallestTMax, farPlane);
+  const float tNear = maxf(largestTMin, nearPlane);
+  const float tFar = minf(smallestTMax, farPlane);
   if (!(tNear < tFar)) return make_float3(0, 0, 0);
   float t = tNear;
   float stepSize = largeStep;
@@ -324,6 +321,8 @@ void integrateKernel(Volume& vol, const float* depth, uint2 depthSize, const Mat
   const float3 cameraDelta = rotate(K, delta);
   const float vx = vol.dim.x / vol.sizeXY.x, vy = vol.dim.y / vol.sizeXY.y,
               vz = vol.dim.z / vol.sizeZ;
+  // Voxels are stored x fastest, then y, then z.
+  const std::size_t row = vol.sizeXY.x, slice = row * vol.sizeXY.y;
   for (unsigned y = 0; y < vol.sizeXY.y; ++y) {
     for (unsigned x = 0; x < vol.sizeXY.x; ++x) {
       float3 pos = invTrack * make_float3((x + 0.5f) * vx, (y + 0.5f) * vy, 0.5f * vz);
@@ -338,13 +337,13 @@ void integrateKernel(Volume& vol, const float* depth, uint2 depthSize, const Mat
         const float ix = pos.x / pos.z, iy = pos.y / pos.z;
         const float diff = (d - cameraX.z) * std::sqrt(1 + ix * ix + iy * iy);
         if (diff > -mu) {
-          const float sdf = std::fmin(1.f, diff / mu);
-          short2& voxel = vol.data[voxelIndex(vol, x, y, z)];
+          const float sdf = minf(1.f, diff / mu);
+          short2& voxel = vol.data[x + row * y + slice * z];
           const float tsdf = voxel.x * 0.00003051944088f;
           const float weight = voxel.y;
           const float updated = clampf((weight * tsdf + sdf) / (weight + 1), -1.f, 1.f);
           voxel.x = static_cast<std::int16_t>(updated * 32766.0f);
-          voxel.y = static_cast<std::int16_t>(std::fmin(weight + 1, maxWeight));
+          voxel.y = static_cast<std::int16_t>(minf(weight + 1, maxWeight));
         }
       }
     }
@@ -418,7 +417,7 @@ void renderTrackKernel(uchar4* out, const TrackData* data, uint2 outSize) {
         case -3: out[pos] = {0, 255, 0, 0}; break;
         case -4: out[pos] = {0, 0, 255, 0}; break;
         case -5: out[pos] = {255, 255, 0, 0}; break;
-        default: out[pos] = grey(255); break;
+        default: out[pos] = {255, 128, 128, 0}; break;
       }
     }
   }
@@ -439,7 +438,7 @@ void renderVolumeKernel(uchar4* out, uint2 depthSize, const Volume& volume, cons
         const float3 surfNorm = gradient(volume, hit);
         if (length(surfNorm) > 0) {
           const float3 diff = normalize(light - hit);
-          const float dir = std::fmax(dot(normalize(surfNorm), diff), 0.f);
+          const float dir = maxf(dot(normalize(surfNorm), diff), 0.f);
           const float3 col = make_float3(clampf(dir + ambient.x, 0.f, 1.f),
                                          clampf(dir + ambient.y, 0.f, 1.f),
                                          clampf(dir + ambient.z, 0.f, 1.f)) *

@@ -9,12 +9,15 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <set>
 #include <sstream>
 
 #include "kfusion/ate.h"
 #include "kfusion/image_io.h"
 #include "kfusion/pipeline.h"
+#include "kfusion/reconstruction.h"
+#include "kfusion/scene.h"
 #include "kfusion/sequence.h"
 
 using namespace kfusion;
@@ -94,7 +97,7 @@ void writeRenders(const std::string& dir, const KFusion& kf, long frame) {
 struct Options {
   std::string input, groundTruth, logFile, trajectoryFile, metricsFile, renderDir, timer = "wall";
   std::string ratio, volumeRes, volumeSize, poseFactor, mu, icp, pyramid, integrationRate,
-      trackingRate, renderingRate, camera, renderFrames;
+      trackingRate, renderingRate, camera, renderFrames, scene;
   long frames = 0;
   double maxUntracked = 0;  // 0: never stop early
   int repeat = 1;
@@ -107,7 +110,39 @@ struct RunResult {
   std::vector<Matrix4> poses;
   std::vector<char> tracked, integrated;
   std::vector<std::pair<std::string, double>> kernels;
+  std::optional<ReconstructionError> map;  // first run only, with a scene and ground truth
 };
+
+// The final volume against the scene: the volume frame is mapped onto the scene's (the ground
+// truth's) by the first frame, T_scene_volume = T_truth(0) * T_estimate(0)^-1.
+std::optional<ReconstructionError> measureMap(const KFusion& kf, const KFusionConfig& cfg, const Scene& scene,
+                                              const std::vector<StampedPose>& groundTruth, double stamp0,
+                                              const Matrix4& estimate0) {
+  const StampedPose* truth = nullptr;
+  for (const auto& g : groundTruth) {
+    if (std::fabs(g.stamp - stamp0) < 0.02 && (!truth || std::fabs(g.stamp - stamp0) < std::fabs(truth->stamp - stamp0))) {
+      truth = &g;
+    }
+  }
+  if (!truth) return std::nullopt;
+  const double x = truth->q[0], y = truth->q[1], z = truth->q[2], w = truth->q[3];
+  const double rt[9] = {1 - 2 * (y * y + z * z), 2 * (x * y - z * w),     2 * (x * z + y * w),
+                        2 * (x * y + z * w),     1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
+                        2 * (x * z - y * w),     2 * (y * z + x * w),     1 - 2 * (x * x + y * y)};
+  const float* e[3] = {&estimate0.data[0].x, &estimate0.data[1].x, &estimate0.data[2].x};
+  double r[9], t[3];
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {  // R = Rt * Re^T
+      r[3 * i + j] = 0;
+      for (int k = 0; k < 3; ++k) r[3 * i + j] += rt[3 * i + k] * e[j][k];
+    }
+  }
+  for (int i = 0; i < 3; ++i) {  // t = tt - R * te
+    t[i] = truth->t[i];
+    for (int k = 0; k < 3; ++k) t[i] -= r[3 * i + k] * e[k][3];
+  }
+  return reconstructionError(kf.volume(), cfg.mu, scene, r, t);
+}
 
 }  // namespace
 
@@ -134,6 +169,8 @@ int main(int argc, char** argv) {
   app.add_option("--log", o.logFile, "per-frame SLAMBench log (default: stdout)");
   app.add_option("--trajectory", o.trajectoryFile, "estimated trajectory, TUM format");
   app.add_option("--metrics", o.metricsFile, "metrics JSON (schema in the README)");
+  app.add_option("--scene", o.scene, "kf-synth scene (JSON) to measure the final map against (default: camera.yaml's "
+                                     "scene, when its file exists)");
   app.add_option("--timer", o.timer, "wall (CLOCK_MONOTONIC) or cpu (thread CPU time)")
       ->check(CLI::IsMember({"wall", "cpu"}))->capture_default_str();
   app.add_option("--repeat", o.repeat, "run the sequence R times; report per-pipeline medians")
@@ -151,6 +188,8 @@ int main(int argc, char** argv) {
   std::unique_ptr<DepthSequence> seq;
   std::string gtPath;
   std::set<long> renderSet;
+  std::optional<Scene> scene;
+  std::string scenePath;
   try {
     app.parse(argc, argv);
     // Defaults: SLAMBench's, then camera.yaml beside the input, then the command line.
@@ -161,7 +200,15 @@ int main(int argc, char** argv) {
       const fs::path yaml = (fs::is_directory(in) ? in : in.parent_path()) / "camera.yaml";
       if (fs::exists(yaml)) cam = readCameraFile(yaml.string());
       if (cam.depthScale) depthScale = *cam.depthScale;
+      // The scene named beside the input may have moved with its checkout: then no map error.
+      if (!cam.scene.empty()) {
+        const fs::path named = fs::path(cam.scene).is_absolute() ? fs::path(cam.scene) : yaml.parent_path() / cam.scene;
+        if (fs::exists(named)) scenePath = named.string();
+        else if (o.scene.empty()) std::fprintf(stderr, "kfusion-bench: %s: scene %s not found; no map error\n", yaml.c_str(), named.c_str());
+      }
     }
+    if (!o.scene.empty()) scenePath = o.scene;
+    if (!scenePath.empty()) scene = Scene::load(scenePath);
     seq = openDepthSequence(o.input, depthScale);
     if (cam.fx && cam.fy && cam.cx && cam.cy) {
       cfg.camera = {static_cast<float>(*cam.fx), static_cast<float>(*cam.fy),
@@ -308,6 +355,9 @@ int main(int argc, char** argv) {
       if (rep == 0 && !o.renderDir.empty() && renderSet.empty() && lastRendered >= 0) {
         writeRenders(o.renderDir, kf, lastRendered);
       }
+      if (rep == 0 && scene && !groundTruth.empty() && !run.poses.empty()) {
+        run.map = measureMap(kf, cfg, *scene, groundTruth, seq->stamp(0), run.poses.front());
+      }
       runs.push_back(std::move(run));
     }
     const RunResult& first = runs.front();
@@ -380,6 +430,12 @@ int main(int argc, char** argv) {
       m["slambench_error"] = nullptr;
       m["groundtruth"] = nullptr;
     }
+    if (first.map) {
+      m["reconstruction"] = {{"points", first.map->points}, {"mean", first.map->mean}, {"median", first.map->median},
+                             {"rms", first.map->rms}, {"p90", first.map->p90}, {"scene", scenePath}};
+    } else {
+      m["reconstruction"] = nullptr;
+    }
     m["status"] = stopped ? "stopped" : "ok";
     if (stopped) m["frames_processed"] = done;
     m["parameters"] = {
@@ -421,6 +477,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "kfusion-bench: %zu frames, %zu tracked, computation %.3f s (%.4f s/frame)",
                  frames, tracked, computation, computation / frames);
     if (!groundTruth.empty()) std::fprintf(stderr, ", ATE RMSE %.4f m", m["ate"]["rmse"].get<double>());
+    if (first.map) std::fprintf(stderr, ", map error median %.4f m over %zu points", first.map->median, first.map->points);
     std::fprintf(stderr, "\n");
   } catch (const std::exception& e) {
     std::cerr << "kfusion-bench: " << e.what() << "\n";

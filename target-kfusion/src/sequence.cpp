@@ -58,6 +58,7 @@ CameraFile readCameraFileChecked(const std::string& path) {
     if (v && *v != std::floor(*v)) throw std::runtime_error(path + ": '" + key + "' must be a whole number of pixels");
   }
   if (root["sequence"]) c.sequence = root["sequence"].as<std::string>();
+  if (root["scene"]) c.scene = root["scene"].as<std::string>();
   if (const YAML::Node k = root["kfusion"]) {
     c.volumeSize = number(k, "volume_size", 1);
     if (const YAML::Node p = k["initial_pose_factor"]) {

@@ -53,6 +53,38 @@ grep -A3 '"volume_size"' s.json | grep -q "4.0" || fail "-s did not override cam
 "$B" -i kt1 -v 64 -q --frames 6 --repeat 3 --timer cpu --metrics r.json 2>/dev/null
 grep -q '"repeat": 3' r.json && grep -q '"timer": "cpu"' r.json || fail "repeat/timer"
 
+# The map against the true surface (camera.yaml names kf-synth's scene): the final volume's zero
+# crossings lie within a voxel of it (128^3 over 5 m: 39 mm voxels); the same with the scene
+# given on the command line, and the same again with the sequence stored bottom-up.
+recon() { awk -v k="$2" '/"reconstruction"/ { r = 1 } r && $0 ~ "\"" k "\"" { gsub(/[",]/, ""); print $2; exit }' "$1"; }
+points=$(recon m.json points); median=$(recon m.json median)
+[ "${points:-0}" -ge 1000 ] || fail "map error points: $(grep -A7 reconstruction m.json)"
+awk -v m="$median" 'BEGIN { exit !(m > 0 && m < 0.039) }' || fail "map error median $median m"
+scene=$(awk '/^scene:/ { print $2 }' kt1/camera.yaml)
+"$B" -i kt1 -v 128 -q --scene "$scene" --metrics scene.json 2>scene.err
+grep -q "map error median" scene.err || fail "the summary line has no map error: $(cat scene.err)"
+[ "$(recon scene.json median)" = "$median" ] || fail "--scene: $(recon scene.json median) vs $median"
+awk -v m="$(recon neg.json median)" -v n="$median" 'BEGIN { exit !(m > 0 && m < 0.039 && m / n < 1.2 && n / m < 1.2) }' \
+  || fail "negative fy map error $(recon neg.json median) vs $median"
+# A kernel broken on purpose (each update's tsdf pulled half the truncation towards the camera):
+# the same trajectory nearly, a map that moved.
+sed 's|const float sdf = minf(1.f, diff / mu);|const float sdf = minf(1.f, diff / mu) - 0.5f;|' \
+  "$KFGI_SRC/target-kfusion/src/kernels.cpp" > broken.cpp
+grep -q 'diff / mu) - 0.5f;' broken.cpp || fail "the integrate kernel changed: update this test's sed"
+L="$KFGI_BIN/../lib"
+g++ -std=c++20 -O2 -I"$KFGI_SRC/target-kfusion/include" -c broken.cpp -o broken.o
+g++ broken.o "$L/libkfusion_bench_main.a" "$L/libkfusion_core.a" "$L/libkfusion_scene.a" "$L/libkfusion_solve.a" \
+  "$L/libkfusion_io.a" "$L/libkfusion_ate.a" -lyaml-cpp -lpng -lz -o broken-bench
+./broken-bench -i kt1 -v 128 -q --metrics broken.json 2>/dev/null || fail "the broken kernels do not run"
+awk -v b="$(recon broken.json median)" -v m="$median" 'BEGIN { exit !(b > 2 * m) }' \
+  || fail "broken integration: map error $(recon broken.json median) m, reference $median m"
+echo "  map error median: reference $median m, broken integration $(recon broken.json median) m"
+# No scene: no map error (null), and a scene that is not there is refused by name.
+sed '/^scene:/d' kt1/camera.yaml > kt1/camera.yaml.new && mv kt1/camera.yaml.new kt1/camera.yaml
+"$B" -i kt1 -v 64 -q --frames 6 --metrics noscene.json 2>/dev/null
+grep -q '"reconstruction": null' noscene.json || fail "no scene: $(grep -A3 reconstruction noscene.json)"
+expect_fail 1 "nowhere.json" -- "$B" -i kt1 -v 64 -q --frames 6 --scene nowhere.json
+
 # Bad input: one clear line naming the file and the problem, non-zero exit.
 expect_fail 1 "nowhere: no such file or folder" -- "$B" -i nowhere
 head -c 1000 kt1/lr-kt1.raw > trunc.raw

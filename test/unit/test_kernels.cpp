@@ -5,6 +5,7 @@
 
 #include "kfusion/kernels.h"
 #include "kfusion/pipeline.h"
+#include "kfusion/reconstruction.h"
 #include "kfusion/synth.h"
 
 using namespace kfusion;
@@ -133,17 +134,32 @@ TEST(Solve, NormalEquationsAndExponentialMap) {
   EXPECT_NEAR(m.data[2].w, 0.3f, 1e-6);
 }
 
-TEST(Kernels, IntegrateThenRaycastAPlane) {
-  // A camera at (1, 1, 0) of a 2 m volume looking at a wall 1.5 m ahead.
-  Volume vol;
-  vol.init(128, make_float3(2, 2, 2));
-  const uint2 size{80, 60};
-  const float4 k{60, 60, 39.5f, 29.5f};
+namespace {
+// A camera at (1, 1, 0) of a 2 m volume (128^3) looking at a wall 1.5 m ahead, integrated 3 times.
+const uint2 kWallImage{80, 60};
+const float4 kWallCamera{60, 60, 39.5f, 29.5f};
+Matrix4 wallPose() {
   Matrix4 pose = identity4();
   pose.data[0].w = 1;
   pose.data[1].w = 1;
-  std::vector<float> depth(80 * 60, 1.5f);
-  for (int i = 0; i < 3; ++i) integrateKernel(vol, depth.data(), size, inverseRigid(pose), cameraMatrix(k), 0.1f, 100);
+  return pose;
+}
+Volume integratedWall() {
+  Volume vol;
+  vol.init(128, make_float3(2, 2, 2));
+  std::vector<float> depth(kWallImage.x * kWallImage.y, 1.5f);
+  for (int i = 0; i < 3; ++i) {
+    integrateKernel(vol, depth.data(), kWallImage, inverseRigid(wallPose()), cameraMatrix(kWallCamera), 0.1f, 100);
+  }
+  return vol;
+}
+}  // namespace
+
+TEST(Kernels, IntegrateThenRaycastAPlane) {
+  const Volume vol = integratedWall();
+  const uint2 size = kWallImage;
+  const float4 k = kWallCamera;
+  const Matrix4 pose = wallPose();
   std::vector<float3> vertex(80 * 60), normal(80 * 60);
   raycastKernel(vertex.data(), normal.data(), size, vol, pose * inverseCameraMatrix(k), 0.4f, 4.0f,
                 2.0f / 128, 0.075f);
@@ -158,6 +174,26 @@ TEST(Kernels, IntegrateThenRaycastAPlane) {
       }
     }
   }
+}
+
+TEST(Reconstruction, ZeroCrossingsOfAnIntegratedWallLieOnIt) {
+  // The wall of IntegrateThenRaycastAPlane: every crossing is a point of the plane z = 1.5
+  // (camera frame = volume frame shifted by (1, 1, 0)), placed to well under a voxel.
+  const auto points = zeroCrossings(integratedWall(), 0.1);
+  ASSERT_GT(points.size(), 1000u);
+  std::size_t onWall = 0;
+  for (const auto& p : points) onWall += std::fabs(p.z - 1.5) < 0.002;
+  EXPECT_GT(onWall, points.size() * 9 / 10);
+  // Nothing integrated, nothing to measure; a sign change no surface can make is a seam.
+  Volume empty;
+  empty.init(16, make_float3(1, 1, 1));
+  EXPECT_TRUE(zeroCrossings(empty, 0.1).empty());
+  empty.data[0] = {32766, 1};
+  empty.data[1] = {-32766, 1};
+  EXPECT_TRUE(zeroCrossings(empty, 0.1).empty());
+  empty.data[1] = {-2000, 1};  // a step of 1.06: within the 1.25 a 1/16 m voxel allows at mu 0.1
+  ASSERT_EQ(zeroCrossings(empty, 0.1).size(), 1u);
+  EXPECT_NEAR(zeroCrossings(empty, 0.1)[0].x, (0.5 + 1 / 1.061) / 16, 1e-3);
 }
 
 TEST(Pipeline, IcpRecoversAKnownSmallMotion) {

@@ -32,14 +32,14 @@ inline float3 cross(float3 a, float3 b) {
 }
 inline float length(float3 a) { return std::sqrt(dot(a, a)); }
 inline float3 normalize(float3 a) { return a * (1.0f / std::sqrt(dot(a, a))); }
-inline float3 fminf(float3 a, float3 b) {
-  return {std::fmin(a.x, b.x), std::fmin(a.y, b.y), std::fmin(a.z, b.z)};
-}
-inline float3 fmaxf(float3 a, float3 b) {
-  return {std::fmax(a.x, b.x), std::fmax(a.y, b.y), std::fmax(a.z, b.z)};
-}
-inline float fminf3(float3 a) { return std::fmin(a.x, std::fmin(a.y, a.z)); }
-inline float fmaxf3(float3 a) { return std::fmax(a.x, std::fmax(a.y, a.z)); }
+// Plain comparisons, as KinectFusion's CUDA helpers define them on the host: std::fmin and
+// std::fmax honour NaN operands, which costs a library call per use without -ffast-math.
+inline float minf(float a, float b) { return a < b ? a : b; }
+inline float maxf(float a, float b) { return a > b ? a : b; }
+inline float3 fminf(float3 a, float3 b) { return {minf(a.x, b.x), minf(a.y, b.y), minf(a.z, b.z)}; }
+inline float3 fmaxf(float3 a, float3 b) { return {maxf(a.x, b.x), maxf(a.y, b.y), maxf(a.z, b.z)}; }
+inline float fminf3(float3 a) { return minf(a.x, minf(a.y, a.z)); }
+inline float fmaxf3(float3 a) { return maxf(a.x, maxf(a.y, a.z)); }
 inline float clampf(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
 
 // Row-major 4x4 rigid or projective transform.

@@ -18,6 +18,7 @@ struct CameraFile {
   std::optional<double> fx, fy, cx, cy, depthScale, volumeSize;
   std::optional<std::array<double, 3>> initialPoseFactor;
   std::string sequence;
+  std::string scene;  // the analytic scene the sequence was rendered from (kf-synth), if any
 };
 // Throws naming the file and key on malformed content.
 CameraFile readCameraFile(const std::string& path);
