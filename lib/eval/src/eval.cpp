@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <atomic>
 #include <future>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -86,12 +87,45 @@ std::string absoluteProgram(const std::string& program) {
 
 std::string firstError(const std::string& text) {
   std::istringstream in(text);
-  std::string line, fallback;
+  std::string line, linkerCause, fallback;
   while (std::getline(in, line)) {
     if (line.find("error") != std::string::npos) return line;
+    // The linker's causes carry no "error": the line that says what is wrong, not its context.
+    if (linkerCause.empty() && (line.find("multiple definition") != std::string::npos ||
+                                line.find("undefined reference") != std::string::npos)) {
+      linkerCause = line;
+    }
     if (fallback.empty() && !line.empty()) fallback = line;
   }
-  return fallback;
+  return linkerCause.empty() ? fallback : linkerCause;
+}
+
+// A file that is only included (by extension): mutated and written, never compiled on its own.
+bool isHeader(const std::string& path) {
+  static const std::set<std::string> kHeaders = {".h", ".hh", ".hpp", ".hxx", ".inl", ".ipp", ".tcc"};
+  return kHeaders.count(fs::path(path).extension().string()) > 0;
+}
+
+// Flags that make a compile see the variant's copies of the indexed files before the originals:
+// each -I folder under the root that holds an indexed file gets its copy in the workspace first,
+// and quoted includes look in the copies' folders, then in the originals' (for the files next
+// to an indexed one that are not indexed themselves).
+std::vector<std::string> overlayFlags(const std::vector<std::string>& argv, const fs::path& root, const fs::path& copies,
+                                      const std::vector<std::string>& paths) {
+  std::vector<std::string> out;
+  for (std::size_t k = 1; k < argv.size(); ++k) {
+    std::string dir;
+    if (argv[k].rfind("-I", 0) == 0) dir = argv[k].size() > 2 ? argv[k].substr(2) : (k + 1 < argv.size() ? argv[k + 1] : "");
+    if (dir.empty()) continue;
+    const fs::path rel = fs::path(dir).lexically_normal().lexically_relative(root);
+    if (rel.empty() || *rel.begin() == "..") continue;
+    if (fs::exists(copies / rel)) out.push_back("-I" + (copies / rel).string());
+  }
+  std::set<std::string> folders;
+  for (const auto& p : paths) folders.insert(fs::path(p).parent_path().string());
+  for (const auto& f : folders) out.insert(out.end(), {"-iquote", (copies / f).string()});
+  for (const auto& f : folders) out.insert(out.end(), {"-iquote", (root / f).string()});
+  return out;
 }
 
 const json* at(const json& j, const std::string& dotted) {
@@ -356,21 +390,31 @@ Evaluator::Built Evaluator::build(const Variant& v, bool counted) {
   limits.addressSpaceBytes = 8ull << 30;
   limits.processes = 256;
   const auto t0 = std::chrono::steady_clock::now();
-  int k = 0;
+  // Every file of the variant is written before anything compiles: a translation unit sees the
+  // variant's headers, never the originals.
+  std::vector<std::string> paths;
   for (const auto& [path, text] : v.files) {
     const fs::path src = ws / "src" / path;
     fs::create_directories(src.parent_path());
     std::ofstream(src, std::ios::binary) << text;
+    paths.push_back(path);
+    if (counted) b.mutated.push_back(path);  // a header's lines are counted in the units that include it
+  }
+  int k = 0;
+  for (const auto& path : paths) {
+    if (isHeader(path)) continue;
+    const fs::path src = ws / "src" / path;
     const std::string object = (ws / ("variant" + std::to_string(k++) + ".o")).string();
     auto argv = commandLine(config_.compile, {{"source", src.string()}, {"object", object}});
     const std::vector<std::string> safety = safetyFlags(argv[0]);
+    const std::vector<std::string> overlay = overlayFlags(argv, config_.root, ws / "src", paths);
+    argv.insert(argv.begin() + 1, overlay.begin(), overlay.end());
     argv.insert(argv.begin() + 1, safety.begin(), safety.end());
     argv[0] = absoluteProgram(argv[0]);
     if (counted) {
       // Counters on every arc, updated without atomics (one thread), and the line table.
       argv.insert(argv.end(), {"--coverage", "-fprofile-update=single", "-g"});
       b.notes.push_back(object.substr(0, object.size() - 2) + ".gcno");
-      b.mutated.push_back(path);
     }
     const SandboxResult r = runStarted(argv, b.workspace, limits, "compile");
     if (r.end != SandboxResult::End::Exited || r.exitCode != 0) {
@@ -381,6 +425,7 @@ Evaluator::Built Evaluator::build(const Variant& v, bool counted) {
     }
     objects.push_back(object);
   }
+  if (objects.empty()) throw Error(config_.path + ": index.files holds headers only; nothing to compile (list a .cpp)");
   if (counted) {
     // What each line costs: the instructions emitted for it, from the objects' line tables.
     SandboxLimits dump = limits;
@@ -481,6 +526,9 @@ std::string Evaluator::settingsFingerprint(const std::string& caseName) const {
     std::string text = list("compile", config_.compile) + list("link", config_.link) + list("run", config_.run);
     for (const auto& p : config_.prebuilt) text += "prebuilt:" + portable(p) + "=" + contentFingerprint(p) + '\n';
     if (!config_.compile.empty()) text += list("safety", safetyFlags(config_.compile[0]));
+    // How a variant is built: every file written first, headers only included, the variant's
+    // copies ahead of the originals on the include path (overlayFlags). Bump when that changes.
+    text += "build scheme: 2\n";
     text += "cost:" + config_.cost + '\n';
     if (counting()) {
       text += list("gcov", config_.gcov);

@@ -643,6 +643,9 @@ IndexReport indexSources(const IndexOptions& o) {
   if (!o.buildDir.empty()) {
     cdb = tooling::CompilationDatabase::loadFromDirectory(o.buildDir, err);
     if (!cdb) throw Error(o.buildDir + ": no compile_commands.json (" + err + ")");
+    // A header has no command of its own: it gets the one of the closest translation unit
+    // (as clangd does), parsed as a C++ header.
+    cdb = tooling::inferMissingCompileCommands(std::move(cdb));
   } else {
     std::vector<std::string> args = {"-std=c++20"};
     args.insert(args.end(), o.extraArgs.begin(), o.extraArgs.end());
