@@ -32,4 +32,10 @@ solve=$(tr -d ' \n' < header.json | grep -oE '"gains":\[\{[^]]*' | grep -oE '"so
 "$KFGI_BIN/kf-patch" --db t.sqlite diff header.patch > header.diff || fail "diff"
 grep -q '^+++ b/test/tiny-target/tiny.h' header.diff || fail "diff: $(cat header.diff)"
 echo "  header edit: prepare gain $prepare %, solve $solve %"
+# Headers alone give nothing to compile: a clear error naming the config.
+sed 's|files: \[test/tiny-target/tiny.cpp, test/tiny-target/tiny.h\]|files: [test/tiny-target/tiny.h]|' tiny.yaml > headers.yaml
+grep -q 'files: \[test/tiny-target/tiny.h\]' headers.yaml || fail "config rewrite (headers only)"
+"$I" --config headers.yaml --db h.sqlite 2> hindex.err || fail "kf-index of a header alone: $(cat hindex.err)"
+expect_fail 1 "headers.yaml: index.files holds headers only; nothing to compile" -- \
+  "$E" --config headers.yaml --db h.sqlite --reference --case small
 echo ok
