@@ -208,12 +208,17 @@ std::array<double, 4> quaternionFromRotation(const std::array<double, 9>& m) {
 }
 
 namespace {
-Eigen::Matrix3d rotationOf(const StampedPose& p) {
+Eigen::Matrix3d rotationMatrix(const StampedPose& p) {
   Eigen::Quaterniond q(p.q[3], p.q[0], p.q[1], p.q[2]);
   if (q.norm() == 0) return Eigen::Matrix3d::Identity();
   return q.normalized().toRotationMatrix();
 }
 }  // namespace
+
+std::array<double, 9> rotationOf(const StampedPose& pose) {
+  const Eigen::Matrix3d r = rotationMatrix(pose);
+  return {r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0), r(2, 1), r(2, 2)};
+}
 
 UnalignedError unalignedError(const std::vector<StampedPose>& groundTruth,
                               const std::vector<StampedPose>& estimate, double maxDifference) {
@@ -222,7 +227,7 @@ UnalignedError unalignedError(const std::vector<StampedPose>& groundTruth,
   if (matches.empty()) return r;
   const auto& g0 = groundTruth[matches.front().first];
   const auto& e0 = estimate[matches.front().second];
-  const Eigen::Matrix3d gR0t = rotationOf(g0).transpose(), eR0t = rotationOf(e0).transpose();
+  const Eigen::Matrix3d gR0t = rotationMatrix(g0).transpose(), eR0t = rotationMatrix(e0).transpose();
   const Eigen::Vector3d gT0(g0.t[0], g0.t[1], g0.t[2]), eT0(e0.t[0], e0.t[1], e0.t[2]);
   double sum = 0;
   for (auto [a, b] : matches) {

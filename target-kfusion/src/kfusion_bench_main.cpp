@@ -118,17 +118,10 @@ struct RunResult {
 std::optional<ReconstructionError> measureMap(const KFusion& kf, const KFusionConfig& cfg, const Scene& scene,
                                               const std::vector<StampedPose>& groundTruth, double stamp0,
                                               const Matrix4& estimate0) {
-  const StampedPose* truth = nullptr;
-  for (const auto& g : groundTruth) {
-    if (std::fabs(g.stamp - stamp0) < 0.02 && (!truth || std::fabs(g.stamp - stamp0) < std::fabs(truth->stamp - stamp0))) {
-      truth = &g;
-    }
-  }
-  if (!truth) return std::nullopt;
-  const double x = truth->q[0], y = truth->q[1], z = truth->q[2], w = truth->q[3];
-  const double rt[9] = {1 - 2 * (y * y + z * z), 2 * (x * y - z * w),     2 * (x * z + y * w),
-                        2 * (x * y + z * w),     1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
-                        2 * (x * z - y * w),     2 * (y * z + x * w),     1 - 2 * (x * x + y * y)};
+  const auto match = associate(groundTruth, {toStamped(stamp0, estimate0)}, 0.0, 0.02);
+  if (match.empty()) return std::nullopt;
+  const StampedPose& truth = groundTruth[match.front().first];
+  const std::array<double, 9> rt = rotationOf(truth);
   const float* e[3] = {&estimate0.data[0].x, &estimate0.data[1].x, &estimate0.data[2].x};
   double r[9], t[3];
   for (int i = 0; i < 3; ++i) {
@@ -138,7 +131,7 @@ std::optional<ReconstructionError> measureMap(const KFusion& kf, const KFusionCo
     }
   }
   for (int i = 0; i < 3; ++i) {  // t = tt - R * te
-    t[i] = truth->t[i];
+    t[i] = truth.t[i];
     for (int k = 0; k < 3; ++k) t[i] -= r[3 * i + k] * e[k][3];
   }
   return reconstructionError(kf.volume(), cfg.mu, scene, r, t);

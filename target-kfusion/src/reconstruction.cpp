@@ -57,9 +57,9 @@ ReconstructionError reconstructionError(const Volume& volume, double mu, const S
   e.mean = sum / d.size();
   e.rms = std::sqrt(squares / d.size());
   std::sort(d.begin(), d.end());
-  const auto at = [&](double q) { return d[std::min(d.size() - 1, static_cast<std::size_t>(q * (d.size() - 1) + 0.5))]; };
-  e.median = d.size() % 2 ? d[d.size() / 2] : (d[d.size() / 2 - 1] + d[d.size() / 2]) / 2;
-  e.p90 = at(0.9);
+  const std::size_t n = d.size();
+  e.median = n % 2 ? d[n / 2] : (d[n / 2 - 1] + d[n / 2]) / 2;
+  e.p90 = d[std::min(n - 1, static_cast<std::size_t>(0.9 * (n - 1) + 0.5))];
   return e;
 }
 

@@ -19,6 +19,8 @@ struct StampedPose {
 
 // Unit quaternion (qx, qy, qz, qw), qw >= 0, of a row-major rotation matrix.
 std::array<double, 4> quaternionFromRotation(const std::array<double, 9>& rotation);
+// The row-major rotation of a pose's quaternion (normalised; identity for a zero quaternion).
+std::array<double, 9> rotationOf(const StampedPose& pose);
 
 // Reads "timestamp tx ty tz [qx qy qz qw]" lines; '#' comments, blank lines, commas and tabs
 // are accepted; lines may be unsorted (the result is sorted by time; a repeated stamp keeps
