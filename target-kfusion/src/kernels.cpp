@@ -124,7 +124,7 @@ void mm2metersKernel(float* out, uint2 outSize, const std::uint16_t* in, uint2 i
 
 void bilateralFilterKernel(float* out, const float* in, uint2 size, const float* gaussian,
                            float eDelta, int radius) {
-  const float e_d_squared_2 = eDelta * eDelta * 2;
+  const float minusInvTwoESq = -1.0f / (eDelta * eDelta * 2);  // the range kernel's exponent
   const int w = static_cast<int>(size.x), h = static_cast<int>(size.y);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
@@ -144,7 +144,7 @@ void bilateralFilterKernel(float* out, const float* in, uint2 size, const float*
           if (curPix > 0) {
             const float mod = (curPix - center) * (curPix - center);
             const float factor =
-                gaussian[i + radius] * gaussian[j + radius] * std::exp(-mod / e_d_squared_2);
+                gaussian[i + radius] * gaussian[j + radius] * std::exp(mod * minusInvTwoESq);
             t += factor * curPix;
             sum += factor;
           }
@@ -280,9 +280,12 @@ void reduceKernel(float* out, const TrackData* J, uint2 Jsize, uint2 size) {
       }
       rowSums[0] += row.error * row.error;
       for (int i = 0; i < 6; ++i) rowSums[1 + i] += row.error * row.J[i];
+      // The upper triangle of J^T J, row by row. Both loops have constant bounds, so the
+      // compiler unrolls them and keeps the row's sums in registers.
       int k = 7;
       for (int i = 0; i < 6; ++i) {
-        for (int j = i; j < 6; ++j) {
+        for (int j = 0; j < 6; ++j) {
+          if (j < i) continue;
           rowSums[k] += row.J[i] * row.J[j];
           ++k;
         }
@@ -461,7 +464,7 @@ void KFusion::preprocessFrame(const std::uint16_t* depthMm) {
   timed("mm2meters", [&] { mm2metersKernel(rawDepth_.data(), computeSize_, depthMm, cfg_.inputSize); });
   timed("bilateralFilter", [&] {
     bilateralFilterKernel(scaledDepth_[0].data(), rawDepth_.data(), computeSize_, gaussian_.data(),
-                          cfg_.eDelta, cfg_.bilateralRadius);
+                          cfg_.eDelta, kBilateralRadius);
   });
 }
 

@@ -26,9 +26,9 @@ KFusion::KFusion(const KFusionConfig& c) : cfg_(c) {
 
   const std::size_t n = static_cast<std::size_t>(computeSize_.x) * computeSize_.y;
   rawDepth_.assign(n, 0);
-  gaussian_.resize(2 * c.bilateralRadius + 1);
+  gaussian_.resize(2 * kBilateralRadius + 1);
   for (int i = 0; i < static_cast<int>(gaussian_.size()); ++i) {
-    const int x = i - c.bilateralRadius;
+    const int x = i - kBilateralRadius;
     gaussian_[i] = std::exp(-(x * x) / (2 * c.bilateralDelta * c.bilateralDelta));
   }
   const std::size_t levels = c.pyramid.size();

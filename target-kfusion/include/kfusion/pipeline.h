@@ -26,8 +26,7 @@ struct KFusionConfig {
   unsigned trackingRate = 1;                 // -t
   unsigned renderingRate = 4;                // -z
   float4 camera{481.2f, 480.f, 320.f, 240.f};  // -k: fx fy cx cy at input resolution, fy > 0
-  // SLAMBench's constants.
-  int bilateralRadius = 2;
+  // SLAMBench's constants (the bilateral filter's radius is kBilateralRadius).
   float bilateralDelta = 4.0f;
   float eDelta = 0.1f;
   float distThreshold = 0.1f;
@@ -39,6 +38,10 @@ struct KFusionConfig {
 };
 
 // The names of the six pipelines, in the order of the SLAMBench log.
+// SLAMBench's bilateral filter radius, a compile-time constant as in SLAMBench: the filter's
+// 5x5 window is then unrolled.
+inline constexpr int kBilateralRadius = 2;
+
 inline const std::array<const char*, 6> kPipelines = {
     "acquisition", "preprocessing", "tracking", "integration", "raycasting", "rendering"};
 enum Pipeline { kAcquisition, kPreprocessing, kTracking, kIntegration, kRaycasting, kRendering };
