@@ -28,15 +28,15 @@ void Volume::reset() {
 namespace {
 
 // Trilinear interpolation of the tsdf at a point in metres: the eight voxels of the cell around
-// it, weighted by the point's position in the cell, scaled to [-1, 1] once at the end.
+// it, weighted by the point's position in the cell, scaled to [-1, 1] once at the end. The
+// position in voxels scales by voxels per metre, which a ray's march computes once.
 inline float interpolate(const Volume& v, float3 pos) {
-  const float sx = pos.x * v.sizeXY.x / v.dim.x - 0.5f;
-  const float sy = pos.y * v.sizeXY.y / v.dim.y - 0.5f;
-  const float sz = pos.z * v.sizeZ / v.dim.z - 0.5f;
-  const int bx = static_cast<int>(std::floor(sx));
-  const int by = static_cast<int>(std::floor(sy));
-  const int bz = static_cast<int>(std::floor(sz));
-  const float fx = sx - bx, fy = sy - by, fz = sz - bz;
+  const float sx = pos.x * (v.sizeXY.x / v.dim.x) - 0.5f;
+  const float sy = pos.y * (v.sizeXY.y / v.dim.y) - 0.5f;
+  const float sz = pos.z * (v.sizeZ / v.dim.z) - 0.5f;
+  const float lx = std::floor(sx), ly = std::floor(sy), lz = std::floor(sz);
+  const int bx = static_cast<int>(lx), by = static_cast<int>(ly), bz = static_cast<int>(lz);
+  const float fx = sx - lx, fy = sy - ly, fz = sz - lz;
   // Clamp both corners into the volume: gradients and refined hits may step just outside.
   const int mx = static_cast<int>(v.sizeXY.x) - 1, my = static_cast<int>(v.sizeXY.y) - 1,
             mz = static_cast<int>(v.sizeZ) - 1;
