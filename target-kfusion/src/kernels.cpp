@@ -326,18 +326,21 @@ void integrateKernel(Volume& vol, const float* depth, uint2 depthSize, const Mat
               vz = vol.dim.z / vol.sizeZ;
   // Voxels are stored x fastest, then y, then z.
   const std::size_t row = vol.sizeXY.x, slice = row * vol.sizeXY.y;
+  const float lastX = depthSize.x - 1.0f, lastY = depthSize.y - 1.0f;  // the image's last pixel
   for (unsigned y = 0; y < vol.sizeXY.y; ++y) {
     for (unsigned x = 0; x < vol.sizeXY.x; ++x) {
       float3 pos = invTrack * make_float3((x + 0.5f) * vx, (y + 0.5f) * vy, 0.5f * vz);
       float3 cameraX = K * pos;
       for (unsigned z = 0; z < vol.sizeZ; ++z, pos += delta, cameraX += cameraDelta) {
         if (pos.z < 0.0001f) continue;
-        const float px = cameraX.x / cameraX.z + 0.5f;
-        const float py = cameraX.y / cameraX.z + 0.5f;
-        if (px < 0 || px > depthSize.x - 1 || py < 0 || py > depthSize.y - 1) continue;
+        const float invZ = 1.0f / cameraX.z;
+        const float px = cameraX.x * invZ + 0.5f;
+        const float py = cameraX.y * invZ + 0.5f;
+        if (px < 0 || px > lastX || py < 0 || py > lastY) continue;
         const float d = depth[static_cast<unsigned>(px) + static_cast<unsigned>(py) * depthSize.x];
         if (d == 0) continue;
-        const float ix = pos.x / pos.z, iy = pos.y / pos.z;
+        const float invPosZ = 1.0f / pos.z;
+        const float ix = pos.x * invPosZ, iy = pos.y * invPosZ;
         const float diff = (d - cameraX.z) * std::sqrt(1 + ix * ix + iy * iy);
         if (diff > -mu) {
           const float sdf = minf(1.f, diff / mu);
