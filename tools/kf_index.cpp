@@ -100,10 +100,12 @@ int main(int argc, char** argv) {
   std::vector<std::string> paths;
   std::string buildDir, dbPath, configPath;
   bool stats = false, dumpJson = false, keepGoing = false;
+  int jobs = 0;
   app.add_option("PATH", paths, "files or folders to index");
   app.add_option("-p", buildDir, "folder with compile_commands.json (default: build/ of the project)");
   app.add_option("--db", dbPath, "mutation database (default: mutation-db/<target>.sqlite)");
   app.add_option("--config", configPath, "target config (default: configs/kfusion.yaml when present)");
+  app.add_option("-j,--jobs", jobs, "files parsed at once (default: one per core)")->check(CLI::Range(1, 256));
   app.add_flag("--keep-going", keepGoing, "skip files that do not parse (reported) instead of failing");
   app.add_flag("--stats", stats, "print counts per kind, kernel and pipeline");
   app.add_flag("--dump", dumpJson, "print the index as JSON (alone: of the existing database)");
@@ -140,6 +142,7 @@ int main(int argc, char** argv) {
       o.targetName = cfg.name;
       o.functions = cfg.functions;
       o.keepGoing = keepGoing;
+      o.jobs = jobs;
       if (buildDir.empty()) {
         // The config's build_dir, else ROOT/build; without compile_commands.json the files are
         // parsed with the flags after -- alone, which the user should know.

@@ -32,6 +32,17 @@ for k in mm2meters bilateralFilter halfSampleRobustImage depth2vertex vertex2nor
   grep -qE "^  $k +[0-9]+" stats.txt || fail "no statements for kernel $k"
 done
 for p in preprocessing tracking integration raycasting rendering; do grep -qE "^  $p +[0-9]+" stats.txt || fail "pipeline $p"; done
+# The whole target's sources, one file at a time or two at once: the same index, byte for byte.
+cd "$KFGI_SRC"
+for j in 1 2; do
+  "$I" target-kfusion/src --config configs/kfusion.yaml -p "$KFGI_BIN/.." --db "$KFGI_TMP/all-$j.sqlite" -j "$j" --dump \
+    > "$KFGI_TMP/all-$j.json" 2>"$KFGI_TMP/err.txt" || fail "index target-kfusion/src -j $j: $(cat "$KFGI_TMP/err.txt")"
+done
+cd "$KFGI_TMP"
+cmp -s all-1.json all-2.json || fail "kf-index -j 1 and -j 2 give different indexes"
+for f in kernels pipeline solve kfusion_bench_main; do
+  grep -q "\"path\": \"target-kfusion/src/$f.cpp\"" all-2.json || fail "target-kfusion/src/$f.cpp not indexed"
+done
 # Re-indexing the unchanged file gives the same ids.
 "$I" --db k.sqlite --dump | grep -o '"id": "s[0-9a-f]*"' > ids1.txt
 (cd "$KFGI_SRC" && "$I" --config configs/kfusion.yaml -p "$KFGI_BIN/.." --db "$KFGI_TMP/k.sqlite" 2>/dev/null)
@@ -52,6 +63,7 @@ cp moved/m.sqlite versions.sqlite
 
 # Errors: named input, non-zero exit, the database untouched.
 cp g.sqlite before.sqlite
+expect_fail 2 "--jobs" -- "$I" sample.cpp --db g.sqlite -j 0
 expect_fail 1 "nope.cpp: no such file or folder" -- "$I" nope.cpp --db g.sqlite
 cmp -s g.sqlite before.sqlite || fail "a failed run changed the database"
 printf 'int f( { return 0; }\n' > broken.cpp

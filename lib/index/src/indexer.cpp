@@ -6,21 +6,26 @@
 #include <clang/Basic/SourceManager.h>
 #include <clang/Frontend/CompilerInstance.h>
 #include <clang/Frontend/FrontendAction.h>
+#include <clang/Frontend/TextDiagnosticPrinter.h>
 #include <clang/Lex/Lexer.h>
 #include <clang/Lex/PPCallbacks.h>
 #include <clang/Lex/Preprocessor.h>
 #include <clang/Tooling/CompilationDatabase.h>
 #include <clang/Tooling/Tooling.h>
+#include <llvm/Support/VirtualFileSystem.h>
 #include <llvm/Support/raw_ostream.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cctype>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "kfgi/error.h"
 
@@ -242,6 +247,8 @@ class SiteVisitor : public RecursiveASTVisitor<SiteVisitor> {
   std::set<const Expr*> braced_;
 };
 
+const char* const kHeaderFunction = "function in a header (only the given files are indexed)";
+
 struct Shared {
   const IndexOptions* options;
   Index* index;
@@ -271,7 +278,7 @@ class FileIndexer {
     const std::string file = relativeTo(shared_.options->projectRoot, sm_.getFilename(loc).str());
     const int line = static_cast<int>(sm_.getExpansionLineNumber(loc));
     if (!shared_.reportedHeaderFunctions->insert(file + ":" + std::to_string(line)).second) return;
-    shared_.skipped->push_back({file, line, "function in a header (only the given files are indexed)"});
+    shared_.skipped->push_back({file, line, kHeaderFunction});
   }
 
   void function(const FunctionDecl* fd) {
@@ -582,8 +589,11 @@ class InactiveBranches : public PPCallbacks {
 
 class Consumer : public ASTConsumer {
  public:
-  explicit Consumer(Shared& shared) : shared_(shared) {}
+  Consumer(Shared& shared, const SourceManager& sm) : shared_(shared), sm_(sm) {}
   std::vector<int> inactiveLines;
+  // The bodies of functions in system headers (the standard library, installed libraries) are
+  // never indexed nor reported: skipping them saves most of a file's parse.
+  bool shouldSkipFunctionBody(Decl* d) override { return sm_.isInSystemHeader(sm_.getExpansionLoc(d->getLocation())); }
   void HandleTranslationUnit(ASTContext& ctx) override {
     const SourceManager& sm = ctx.getSourceManager();
     const auto entry = sm.getFileEntryRefForID(sm.getMainFileID());
@@ -608,13 +618,15 @@ class Consumer : public ASTConsumer {
 
  private:
   Shared& shared_;
+  const SourceManager& sm_;
 };
 
 class Action : public ASTFrontendAction {
  public:
   explicit Action(Shared& shared) : shared_(shared) {}
   std::unique_ptr<ASTConsumer> CreateASTConsumer(CompilerInstance& ci, StringRef) override {
-    auto consumer = std::make_unique<Consumer>(shared_);
+    auto consumer = std::make_unique<Consumer>(shared_, ci.getSourceManager());
+    ci.getFrontendOpts().SkipFunctionBodies = true;  // asks Consumer::shouldSkipFunctionBody
     ci.getPreprocessor().addPPCallbacks(
         std::make_unique<InactiveBranches>(ci.getSourceManager(), consumer->inactiveLines));
     return consumer;
@@ -632,6 +644,97 @@ class Factory : public tooling::FrontendActionFactory {
  private:
   Shared& shared_;
 };
+
+// A file built by several targets (the kernels of a library and of a program, say) has several
+// commands; the index is made from the first (a second parse would only be discarded).
+class FirstCommandOnly : public tooling::CompilationDatabase {
+ public:
+  explicit FirstCommandOnly(const tooling::CompilationDatabase& base) : base_(base) {}
+  std::vector<tooling::CompileCommand> getCompileCommands(StringRef file) const override {
+    std::vector<tooling::CompileCommand> commands = base_.getCompileCommands(file);
+    if (commands.size() > 1) commands.resize(1);
+    return commands;
+  }
+  std::vector<std::string> getAllFiles() const override { return base_.getAllFiles(); }
+
+ private:
+  const tooling::CompilationDatabase& base_;
+};
+
+// One file's index, numbered from 1, and Clang's messages about it.
+struct Part {
+  Index index;
+  std::set<std::string> seen, headerFunctions;
+  int nextFunctionId = 1;
+  std::string diagnostics;
+};
+
+// Parses one file with a ClangTool of its own: its own view of the file system (with its own
+// working directory, where the default one changes the process's), so that several files can be
+// parsed at once, one per thread; Clang's messages are kept to be printed in file order.
+Part parseFile(const tooling::CompilationDatabase& cdb, const std::string& file, const IndexOptions& o) {
+  Part part;
+  const FirstCommandOnly first(cdb);
+  tooling::ClangTool tool(first, {file}, std::make_shared<PCHContainerOperations>(),
+                          llvm::IntrusiveRefCntPtr<llvm::vfs::FileSystem>(llvm::vfs::createPhysicalFileSystem().release()));
+  tool.appendArgumentsAdjuster([](const tooling::CommandLineArguments& args, StringRef) {
+    tooling::CommandLineArguments out;
+    for (const auto& a : args) {
+      // g++-only flags clang rejects.
+      if (a.rfind("-fconcepts-diagnostics-depth", 0) == 0 || a == "-fno-fat-lto-objects") continue;
+      out.push_back(a);
+    }
+    return out;
+  });
+  // -w: the target's warnings are not ours to report; errors still print.
+  std::vector<std::string> extra = {"-resource-dir=" KFGI_CLANG_RESOURCE_DIR, "-Wno-unknown-warning-option", "-w"};
+  if (!o.buildDir.empty()) extra.insert(extra.end(), o.extraArgs.begin(), o.extraArgs.end());
+  tool.appendArgumentsAdjuster(tooling::getInsertArgumentAdjuster(extra, tooling::ArgumentInsertPosition::END));
+  llvm::raw_string_ostream messages(part.diagnostics);
+  TextDiagnosticPrinter printer(messages, new DiagnosticOptions());
+  tool.setDiagnosticConsumer(&printer);
+  Shared shared{&o, &part.index, &part.index.skipped, &part.seen, &part.nextFunctionId, &part.headerFunctions};
+  Factory factory(shared);
+  tool.run(&factory);
+  messages.flush();
+  return part;
+}
+
+// Appends one file's index to the whole, numbering its file and functions after those already
+// there, and reporting a header's function once over all files: the result is the one a single
+// ClangTool over all files in this order gives.
+void append(Index& into, Part& part, std::set<std::string>& seen, std::set<std::string>& headerFunctions) {
+  const int fileBase = static_cast<int>(into.files.size());
+  const int functionBase = static_cast<int>(into.functions.size());
+  seen.insert(part.seen.begin(), part.seen.end());
+  for (auto& k : part.index.skipped) {
+    if (k.reason == kHeaderFunction && !headerFunctions.insert(k.file + ":" + std::to_string(k.line)).second) continue;
+    into.skipped.push_back(std::move(k));
+  }
+  for (auto& f : part.index.files) {
+    f.id += fileBase;
+    into.files.push_back(std::move(f));
+  }
+  for (auto& f : part.index.functions) {
+    f.id += functionBase;
+    f.fileId += fileBase;
+    into.functions.push_back(std::move(f));
+  }
+  for (auto& d : part.index.declarations) {
+    d.functionId += functionBase;
+    into.declarations.push_back(std::move(d));
+  }
+  for (auto& st : part.index.statements) {
+    st.fileId += fileBase;
+    st.functionId += functionBase;
+    into.statements.push_back(std::move(st));
+  }
+  for (auto& x : part.index.sites) {
+    x.fileId += fileBase;
+    x.functionId += functionBase;
+    into.sites.push_back(std::move(x));
+  }
+}
 
 }  // namespace
 
@@ -669,26 +772,31 @@ IndexReport indexSources(const IndexOptions& o) {
   files.erase(std::unique(files.begin(), files.end()), files.end());
   if (files.empty()) throw Error("nothing to index (no source files under the given paths in the compile database)");
 
-  tooling::ClangTool tool(*cdb, files);
-  tool.appendArgumentsAdjuster([](const tooling::CommandLineArguments& args, StringRef) {
-    tooling::CommandLineArguments out;
-    for (const auto& a : args) {
-      // g++-only flags clang rejects.
-      if (a.rfind("-fconcepts-diagnostics-depth", 0) == 0 || a == "-fno-fat-lto-objects") continue;
-      out.push_back(a);
+  // One file per job, `jobs` at once (default: one per core), appended in file order.
+  std::vector<Part> parts(files.size());
+  std::vector<std::exception_ptr> failures(files.size());
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const std::size_t jobs = std::min<std::size_t>(o.jobs > 0 ? static_cast<std::size_t>(o.jobs) : cores, files.size());
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t i; (i = next++) < files.size();) {
+      try {
+        parts[i] = parseFile(*cdb, files[i], o);
+      } catch (...) {
+        failures[i] = std::current_exception();
+      }
     }
-    return out;
-  });
-  // -w: the target's warnings are not ours to report; errors still print.
-  std::vector<std::string> extra = {"-resource-dir=" KFGI_CLANG_RESOURCE_DIR, "-Wno-unknown-warning-option", "-w"};
-  if (!o.buildDir.empty()) extra.insert(extra.end(), o.extraArgs.begin(), o.extraArgs.end());
-  tool.appendArgumentsAdjuster(tooling::getInsertArgumentAdjuster(extra, tooling::ArgumentInsertPosition::END));
-  std::set<std::string> seen;
-  int nextFunctionId = 1;
-  std::set<std::string> headerFunctions;
-  Shared shared{&o, &report.index, &report.index.skipped, &seen, &nextFunctionId, &headerFunctions};
-  Factory factory(shared);
-  tool.run(&factory);
+  };
+  std::vector<std::thread> threads;
+  for (std::size_t t = 1; t < jobs; ++t) threads.emplace_back(work);
+  work();
+  for (auto& t : threads) t.join();
+  std::set<std::string> seen, headerFunctions;
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    if (failures[i]) std::rethrow_exception(failures[i]);
+    llvm::errs() << parts[i].diagnostics;
+    append(report.index, parts[i], seen, headerFunctions);
+  }
   for (const auto& f : files) {
     const std::string rel = fs::path(f).lexically_relative(o.projectRoot).string();
     if (!seen.count(rel) && !seen.count(f)) report.index.skipped.push_back({rel, 0, "could not be parsed; not indexed"});

@@ -19,6 +19,7 @@ struct IndexOptions {
   std::string targetName;
   std::map<std::string, FunctionRole> functions;  // qualified or simple name -> role
   bool keepGoing = false;  // skip files that do not parse instead of failing
+  int jobs = 0;            // files parsed at once; 0 = one per core
 };
 
 struct IndexReport {
