@@ -15,9 +15,9 @@ target_include_directories(kfgi_db PUBLIC db/include PRIVATE ${CMAKE_CURRENT_BIN
 target_link_libraries(kfgi_db PRIVATE SQLite::SQLite3)
 
 # config: target and search configs (YAML), validated.
-add_library(kfgi_config STATIC config/src/config.cpp)
+add_library(kfgi_config STATIC config/src/config.cpp config/src/starter.cpp)
 target_include_directories(kfgi_config PUBLIC config/include)
-target_link_libraries(kfgi_config PUBLIC kfgi_db PRIVATE yaml-cpp)
+target_link_libraries(kfgi_config PUBLIC kfgi_db PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 
 # index: the only library that includes Clang headers.
 add_library(kfgi_index STATIC index/src/indexer.cpp)

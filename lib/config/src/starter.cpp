@@ -1,0 +1,328 @@
+#include "kfgi/starter.h"
+
+#include <cctype>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "kfgi/error.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace kfgi {
+
+std::vector<std::string> splitCommand(const std::string& c) {
+  std::vector<std::string> words;
+  std::string w;
+  bool inWord = false;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const char ch = c[i];
+    if (ch == '\'') {
+      const std::size_t end = c.find('\'', i + 1);
+      if (end == std::string::npos) throw Error("unterminated ' in the command: " + c);
+      w += c.substr(i + 1, end - i - 1);
+      i = end;
+      inWord = true;
+    } else if (ch == '"') {
+      for (++i; i < c.size() && c[i] != '"'; ++i) {
+        if (c[i] == '\\' && i + 1 < c.size() && std::strchr("\"\\$`", c[i + 1])) ++i;
+        w += c[i];
+      }
+      if (i >= c.size()) throw Error("unterminated \" in the command: " + c);
+      inWord = true;
+    } else if (ch == '\\' && i + 1 < c.size()) {
+      w += c[++i];
+      inWord = true;
+    } else if (std::isspace(static_cast<unsigned char>(ch))) {
+      if (inWord) words.push_back(w);
+      w.clear();
+      inWord = false;
+    } else {
+      w += ch;
+      inWord = true;
+    }
+  }
+  if (inWord) words.push_back(w);
+  return words;
+}
+
+namespace {
+
+struct Places {
+  fs::path root, build;
+};
+
+fs::path absoluteIn(const std::string& p, const fs::path& dir) {
+  return fs::weakly_canonical(fs::path(p).is_absolute() ? fs::path(p) : dir / p);
+}
+
+// A path as the config writes it: {build}/... under the build folder, else {root}/... under the
+// root, else absolute (a system folder, say).
+std::string placeholder(const fs::path& abs, const Places& at) {
+  const std::string a = abs.string();
+  for (const auto& [dir, name] : {std::pair{at.build, "{build}"}, std::pair{at.root, "{root}"}}) {
+    const std::string d = dir.string() + "/";
+    if (a.rfind(d, 0) == 0) {
+      std::string r = name;
+      r += '/';
+      r.append(a, d.size());
+      return r;
+    }
+  }
+  return a;
+}
+
+struct Entry {
+  fs::path directory, file, output;
+  std::vector<std::string> args;
+};
+
+std::vector<Entry> readCompileDatabase(const fs::path& build) {
+  const std::string path = (build / "compile_commands.json").string();
+  std::ifstream in(path);
+  if (!in) throw Error(path + ": no compile database (configure with -DCMAKE_EXPORT_COMPILE_COMMANDS=ON, or name the build with -p)");
+  std::vector<Entry> entries;
+  try {
+    const json j = json::parse(in);
+    if (!j.is_array()) throw Error(path + ": not a list of commands");
+    for (const auto& e : j) {
+      Entry x;
+      x.directory = e.at("directory").get<std::string>();
+      x.file = absoluteIn(e.at("file").get<std::string>(), x.directory);
+      if (e.contains("arguments")) {
+        x.args = e["arguments"].get<std::vector<std::string>>();
+      } else {
+        x.args = splitCommand(e.at("command").get<std::string>());
+      }
+      for (std::size_t i = 0; i + 1 < x.args.size(); ++i) {
+        if (x.args[i] == "-o") x.output = absoluteIn(x.args[i + 1], x.directory);
+      }
+      entries.push_back(std::move(x));
+    }
+  } catch (const json::exception& e) {
+    throw Error(path + ": not a compile database: " + e.what());
+  }
+  return entries;
+}
+
+bool isFlag(const std::string& w) { return !w.empty() && w[0] == '-'; }
+
+bool isHeader(const fs::path& p) {
+  static const std::set<std::string> ext = {".h", ".hh", ".hpp", ".hxx", ".inl", ".ipp", ".tcc"};
+  return ext.count(p.extension().string()) > 0;
+}
+
+// The build's own compile command with the placeholders: {source}, {object}, paths under the
+// root or build; dependency-file flags (written relative to the build) and a bare -Werror (an
+// edit that only warns is still a variant) dropped.
+std::vector<std::string> compileCommand(const Entry& e, const Places& at) {
+  std::vector<std::string> out;
+  const auto& a = e.args;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const std::string& w = a[i];
+    const bool hasNext = i + 1 < a.size();
+    if (w == "-MD" || w == "-MMD" || w == "-Werror") continue;
+    if ((w == "-MT" || w == "-MF" || w == "-MQ") && hasNext) {
+      ++i;
+      continue;
+    }
+    if (w == "-o" && hasNext) {
+      out.insert(out.end(), {"-o", "{object}"});
+      ++i;
+    } else if ((w == "-I" || w == "-isystem" || w == "-iquote" || w == "-idirafter" || w == "-include") && hasNext) {
+      out.insert(out.end(), {w, placeholder(absoluteIn(a[++i], e.directory), at)});
+    } else if (w.rfind("-I", 0) == 0 && w.size() > 2) {
+      out.push_back("-I" + placeholder(absoluteIn(w.substr(2), e.directory), at));
+    } else if (i > 0 && !w.empty() && !isFlag(w) && absoluteIn(w, e.directory) == e.file) {
+      out.push_back("{source}");
+    } else {
+      out.push_back(w);
+    }
+  }
+  return out;
+}
+
+std::string runOutput(const std::string& command, int& status) {
+  std::string text;
+  FILE* p = popen(command.c_str(), "r");
+  if (!p) throw Error("cannot run: " + command);
+  char buf[4096];
+  for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) text.append(buf, n);
+  status = pclose(p);
+  return text;
+}
+
+std::string shellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+struct Link {
+  fs::path directory;
+  std::vector<std::string> args;
+};
+
+// The program's link command: given, or the last command ninja runs for the target, or CMake's
+// link.txt of a Makefile build.
+Link findLink(const StarterOptions& o, const Places& at) {
+  if (!o.link.empty()) return {at.build, splitCommand(o.link)};
+  if (o.program.empty()) {
+    throw Error("no program named: the build target that links the program finds its link command (--program NAME, or --link COMMAND)");
+  }
+  if (fs::exists(at.build / "build.ninja")) {
+    int status = 0;
+    const std::string text = runOutput("ninja -C " + shellQuote(at.build.string()) + " -t commands " + shellQuote(o.program) + " 2>&1", status);
+    std::istringstream lines(text);
+    std::string line, last;
+    while (std::getline(lines, line)) {
+      if (!line.empty()) last = line;
+    }
+    if (status != 0 || last.empty()) throw Error(at.build.string() + ": ninja knows no target '" + o.program + "': " + last);
+    return {at.build, splitCommand(last)};
+  }
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(at.build, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+    const fs::path& p = it->path();
+    if (p.filename() == "link.txt" && p.parent_path().filename() == o.program + ".dir") {
+      std::ifstream in(p);
+      std::string line;
+      std::getline(in, line);
+      return {p.parent_path().parent_path().parent_path(), splitCommand(line)};
+    }
+  }
+  throw Error(at.build.string() + ": no link command for '" + o.program + "' (neither build.ninja nor CMakeFiles/" +
+              o.program + ".dir/link.txt; give --link COMMAND)");
+}
+
+std::string quoted(const std::string& s) {
+  std::string q = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') q += '\\';
+    q += c;
+  }
+  return q + "\"";
+}
+
+std::string list(const std::vector<std::string>& v) {
+  std::string s = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + quoted(v[i]);
+  return s + "]";
+}
+
+}  // namespace
+
+std::string starterConfig(const StarterOptions& o) {
+  const Places at{fs::weakly_canonical(o.root), fs::weakly_canonical(o.buildDir)};
+  if (o.files.empty()) throw Error("no file to mutate given");
+  if (o.trainCases.empty()) throw Error("no training case given (the search needs at least one)");
+  const std::vector<Entry> entries = readCompileDatabase(at.build);
+  std::vector<std::string> indexFiles;
+  std::vector<const Entry*> units;
+  for (const auto& f : o.files) {
+    const fs::path abs = absoluteIn(f, at.root);
+    if (!fs::exists(abs)) throw Error(f + ": no such file");
+    indexFiles.push_back(fs::relative(abs, at.root).string());
+    if (isHeader(abs)) continue;
+    const Entry* unit = nullptr;
+    for (const auto& e : entries) {
+      if (e.file == abs) {
+        unit = &e;
+        break;
+      }
+    }
+    if (!unit) throw Error(f + ": " + (at.build / "compile_commands.json").string() + " does not compile it (a file to mutate must be a translation unit of the build, or a header)");
+    units.push_back(unit);
+  }
+  if (units.empty()) throw Error("only headers given: name the translation unit that includes them too");
+
+  const Link link = findLink(o, at);
+  // The link's words: the mutated units' objects become {objects}, the output {binary}, other
+  // files the prebuilt rest; a chain of commands (CMake's `: && cmd && :`) is cut to the link.
+  std::set<fs::path> mutatedObjects;
+  for (const Entry* u : units) mutatedObjects.insert(u->output);
+  std::vector<std::string> linkWords, prebuilt;
+  bool placed = false;
+  std::vector<std::string> segment;
+  std::vector<std::vector<std::string>> segments(1);
+  for (const auto& w : link.args) {
+    if (w == "&&" || w == ";") {
+      segments.emplace_back();
+    } else {
+      segments.back().push_back(w);
+    }
+  }
+  for (const auto& s : segments) {
+    for (const auto& w : s) {
+      if (!w.empty() && !isFlag(w) && mutatedObjects.count(absoluteIn(w, link.directory))) segment = s;
+    }
+  }
+  if (segment.empty()) {
+    throw Error("the link command of '" + (o.program.empty() ? std::string("--link") : o.program) + "' does not use " +
+                units.front()->output.string() + ", the object of " + o.files.front() + " (is the file part of that program?)");
+  }
+  for (std::size_t i = 0; i < segment.size(); ++i) {
+    const std::string& w = segment[i];
+    if (w == "-o" && i + 1 < segment.size()) {
+      linkWords.insert(linkWords.end(), {"-o", "{binary}"});
+      ++i;
+      continue;
+    }
+    if (w.rfind("-L", 0) == 0 && w.size() > 2) {
+      linkWords.push_back("-L" + placeholder(absoluteIn(w.substr(2), link.directory), at));
+      continue;
+    }
+    if (i == 0 || w.empty() || isFlag(w)) {
+      linkWords.push_back(w);
+      continue;
+    }
+    const fs::path abs = absoluteIn(w, link.directory);
+    if (mutatedObjects.count(abs)) {
+      if (!placed) linkWords.push_back("{objects}");
+      placed = true;
+    } else if (fs::is_regular_file(abs)) {
+      linkWords.push_back(placeholder(abs, at));
+      prebuilt.push_back(placeholder(abs, at));
+    } else {
+      linkWords.push_back(w);
+    }
+  }
+
+  const fs::path configDir = fs::weakly_canonical(fs::absolute(o.configPath).parent_path());
+  std::ostringstream y;
+  y << "# kfgi target config of " << o.name << ", written by kf-init from " << (at.build / "compile_commands.json").string()
+    << "\n# and the link command of " << (o.program.empty() ? std::string("--link") : o.program)
+    << ". To check: index.functions (kernels and pipelines), run (the\n# runner's options), cases (inputs and roles). "
+       "README.md, \"Adding a target\", has the contract.\n";
+  y << "target: " << quoted(o.name) << "\n";
+  y << "root: " << quoted(fs::relative(at.root, configDir).string()) << "\n";
+  const std::string buildRel = fs::relative(at.build, at.root).string();
+  y << "build_dir: " << quoted(buildRel.rfind("..", 0) == 0 ? at.build.string() : buildRel) << "\n";
+  y << "index:\n  files: " << list(indexFiles) << "\n";
+  y << "  # function name -> {kernel: K, pipeline: P}; a function not listed counts as pipeline \"other\".\n";
+  y << "  functions: {}\n";
+  y << "build:\n";
+  y << "  # The build's own command for " << fs::relative(units.front()->file, at.root).string()
+    << " (dependency-file flags and a bare -Werror dropped).\n";
+  y << "  compile: " << list(compileCommand(*units.front(), at)) << "\n";
+  y << "  link: " << list(linkWords) << "\n";
+  y << "  prebuilt: " << list(prebuilt) << "\n";
+  y << "run: " << list(splitCommand(o.run)) << "\n";
+  y << "cases:\n";
+  const fs::path here = fs::current_path();
+  for (const auto* cases : {&o.trainCases, &o.testCases}) {
+    for (const auto& [name, input] : *cases) {
+      y << "  - {name: " << quoted(name) << ", role: " << (cases == &o.trainCases ? "train" : "test")
+        << ", input: " << quoted(placeholder(absoluteIn(input, here), at)) << "}\n";
+    }
+  }
+  y << "metrics: {frames: frames, tracked: tracked, accuracy: ate.rmse, pipelines: pipelines}\n";
+  return y.str();
+}
+
+}  // namespace kfgi

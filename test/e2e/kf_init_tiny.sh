@@ -1,0 +1,39 @@
+# kf-init: a starter config for the tiny target from the build's compile database and ninja's
+# link command, which indexes, builds and runs as written; its errors name the input at fault.
+source "$(dirname "$0")/lib.sh"
+INIT="$KFGI_BIN/kf-init"; BUILD="$KFGI_BIN/.."
+cd "$KFGI_SRC"
+"$INIT" --name tiny2 --file test/tiny-target/tiny.cpp --program tiny-bench -p "$BUILD" \
+  --case small=test/tiny-target/input.txt --test-case held=test/tiny-target/input.txt \
+  --out "$KFGI_TMP/tiny2.yaml" 2> "$KFGI_TMP/init.err" || fail "kf-init: $(cat "$KFGI_TMP/init.err")"
+cd "$KFGI_TMP"
+grep -q '^  compile: \[.*"-o", "{object}", "-c", "{source}"\]' tiny2.yaml || fail "compile: $(grep compile: tiny2.yaml)"
+! grep -q -- '"-MD"\|"-MF"\|"-Werror"' tiny2.yaml || fail "dependency-file or -Werror flags kept: $(grep compile: tiny2.yaml)"
+grep -q '^  link: \[.*"{objects}", "-o", "{binary}", "{build}/lib/libkfgi_tiny_main.a"\]' tiny2.yaml || fail "link: $(grep link: tiny2.yaml)"
+grep -q '^  prebuilt: \["{build}/lib/libkfgi_tiny_main.a"\]' tiny2.yaml || fail "prebuilt: $(grep prebuilt: tiny2.yaml)"
+grep -q '{name: "held", role: test, input: "{root}/test/tiny-target/input.txt"}' tiny2.yaml || fail "cases"
+# As written it indexes, and the unmodified program and a variant build and run.
+"$KFGI_BIN/kf-index" --config tiny2.yaml --db t.sqlite 2> index.err || fail "kf-index: $(cat index.err)"
+"$KFGI_BIN/kf-eval" --config tiny2.yaml --db t.sqlite --reference > ref.json 2> ref.err || fail "reference: $(cat ref.err)"
+grep -q '"small": {' ref.json && grep -q '"held": {' ref.json || fail "reference: $(cat ref.json)"
+printf 'delete %s\n' "$(sqlite3 t.sqlite "SELECT id FROM statements WHERE text = 'static_cast<void>(check);'")" > p.patch
+"$KFGI_BIN/kf-eval" --config tiny2.yaml --db t.sqlite --patch p.patch > var.json 2> var.err || fail "variant: $(cat var.err)"
+grep -q '"outcome": "ok"' var.json || fail "variant not ok: $(cat var.json)"
+
+# Errors name the input; nothing is written.
+cd "$KFGI_SRC"
+run_init() { "$INIT" --name t3 -p "$BUILD" --case small=test/tiny-target/input.txt --out "$KFGI_TMP/t3.yaml" "$@"; }
+(cd "$KFGI_TMP" && expect_fail 1 "tiny2.yaml: exists" -- "$INIT" --name tiny2 --file "$KFGI_SRC/test/tiny-target/tiny.cpp" \
+  --program tiny-bench -p "$BUILD" --case small=x --out tiny2.yaml)
+cd "$KFGI_TMP"
+expect_fail 1 "input.txt: .*does not compile it" -- run_init --file "$KFGI_SRC/test/tiny-target/input.txt" --program tiny-bench
+expect_fail 1 "knows no target 'no-such-program'" -- run_init --file "$KFGI_SRC/test/tiny-target/tiny.cpp" --program no-such-program
+expect_fail 1 "does not use .*tiny_main.cpp.o, the object of .*tiny_main.cpp" -- \
+  run_init --file "$KFGI_SRC/test/tiny-target/tiny_main.cpp" --program tiny-bench
+expect_fail 1 "no program named" -- run_init --file "$KFGI_SRC/test/tiny-target/tiny.cpp"
+expect_fail 1 "case 'small': expected NAME=INPUT" -- "$INIT" --name t3 --file "$KFGI_SRC/test/tiny-target/tiny.cpp" \
+  --program tiny-bench -p "$BUILD" --case small --out t3.yaml
+expect_fail 1 "compile_commands.json: no compile database" -- "$INIT" --name t3 --file "$KFGI_SRC/test/tiny-target/tiny.cpp" \
+  --program tiny-bench -p "$KFGI_TMP" --case small=x --out t3.yaml
+[ ! -e t3.yaml ] && [ -z "$(ls | grep 't3.yaml.tmp' || true)" ] || fail "a failed kf-init left a file"
+echo "kf_init_tiny: ok"

@@ -1,0 +1,87 @@
+// kf-init: a starter target config for a program, from its build's compile database and link
+// command (see README, "Adding a target").
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <unistd.h>
+
+#include "kfgi/config.h"
+#include "kfgi/error.h"
+#include "kfgi/starter.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// NAME=INPUT
+std::pair<std::string, std::string> caseOf(const std::string& spec) {
+  const std::size_t eq = spec.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size()) {
+    throw kfgi::Error("case '" + spec + "': expected NAME=INPUT");
+  }
+  return {spec.substr(0, eq), spec.substr(eq + 1)};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "kf-init: write a starter target config for a program: the build's compile command of the files\n"
+      "to mutate (compile_commands.json), the program's link with the rest prebuilt (ninja or CMake's\n"
+      "link.txt), a run command and the cases. Then name kernels and pipelines in index.functions."};
+  kfgi::StarterOptions o;
+  std::string buildDir = "build", out;
+  std::vector<std::string> train, test;
+  bool force = false;
+  o.run = "{binary} -i {input} --metrics {metrics} {args}";
+  app.add_option("--name", o.name, "the target's name")->required();
+  app.add_option("--file", o.files, "a file to mutate (repeat for several)")->required();
+  app.add_option("--program", o.program, "the build target that links the program");
+  app.add_option("-p", buildDir, "the build folder with compile_commands.json")->capture_default_str();
+  app.add_option("--link", o.link, "the link command, run in the build folder (instead of --program)");
+  app.add_option("--run", o.run, "how a case runs (placeholders {binary} {input} {metrics} {args})")->capture_default_str();
+  app.add_option("--case", train, "a training case, NAME=INPUT (repeat)")->required();
+  app.add_option("--test-case", test, "a held-out case, NAME=INPUT (repeat)");
+  app.add_option("--out", out, "the config to write (default configs/NAME.yaml)");
+  app.add_flag("--force", force, "replace an existing config");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "kf-init: " << e.what() << " (see kf-init --help)\n";
+    return 2;
+  }
+  try {
+    if (out.empty()) out = "configs/" + o.name + ".yaml";
+    if (fs::exists(out) && !force) throw kfgi::Error(out + ": exists (--force replaces it)");
+    o.root = fs::current_path().string();
+    o.buildDir = fs::absolute(buildDir).string();
+    o.configPath = out;
+    for (const auto& c : train) o.trainCases.push_back(caseOf(c));
+    for (const auto& c : test) o.testCases.push_back(caseOf(c));
+    const std::string text = kfgi::starterConfig(o);
+    // Written beside its place and loaded as every tool will load it before it takes that place.
+    if (!fs::path(out).parent_path().empty()) fs::create_directories(fs::path(out).parent_path());
+    const std::string tmp = out + ".tmp-" + std::to_string(getpid());
+    {
+      std::ofstream f(tmp);
+      f << text;
+      if (!f.flush()) throw kfgi::Error(tmp + ": cannot write");
+    }
+    try {
+      kfgi::loadTargetConfig(tmp);
+    } catch (const std::exception& e) {
+      fs::remove(tmp);
+      throw kfgi::Error(std::string("the config written does not load (a kf-init defect; please report it): ") + e.what());
+    }
+    fs::rename(tmp, out);
+    std::cerr << "kf-init: wrote " << out << " (" << o.files.size() << " file(s) to mutate); next: kf-index --config " << out
+              << ", then kf-eval --config " << out << " --reference\n";
+  } catch (const std::exception& e) {
+    std::cerr << "kf-init: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
