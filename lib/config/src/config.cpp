@@ -98,7 +98,7 @@ TargetConfig loadTargetConfigChecked(const std::string& path) {
   }
   TargetConfig c;
   c.path = path;
-  checkKeys(root, "", {"target", "root", "build_dir", "index", "build", "run", "cases", "metrics", "limits", "evaluation", "render"},
+  checkKeys(root, "", {"target", "root", "build_dir", "index", "build", "run", "check", "cases", "metrics", "limits", "evaluation", "render"},
            path);
   c.name = str(root["target"], "target", path);
   const fs::path dir = fs::absolute(path).parent_path();
@@ -139,6 +139,10 @@ TargetConfig loadTargetConfigChecked(const std::string& path) {
     if (b["prebuilt"]) c.prebuilt = expandAll(strings(b["prebuilt"], "build.prebuilt", path));
   }
   if (root["run"]) c.run = expandAll(strings(root["run"], "run", path));
+  if (root["check"]) {
+    c.check = expandAll(strings(root["check"], "check", path));
+    if (c.check.empty()) throw Error(path + ": 'check' is an empty command");
+  }
   if (c.hasEvaluation() && c.run.empty()) throw Error(path + ": 'build' is given but no 'run' command");
   if (const YAML::Node cases = root["cases"]) {
     if (!cases.IsSequence()) throw Error(path + ": 'cases' must be a list");
@@ -163,7 +167,10 @@ TargetConfig loadTargetConfigChecked(const std::string& path) {
       c.cases.push_back(t);
     }
   }
-  if (const YAML::Node m = root["metrics"]) {
+  if (const YAML::Node m = root["metrics"]; m && m.IsScalar()) {
+    if (m.as<std::string>() != "none") throw Error(path + ": metrics: expected a map of JSON paths, or none");
+    c.metrics.fromProgram = false;
+  } else if (m) {
     checkKeys(m, "metrics", {"frames", "tracked", "accuracy", "pipelines", "computation"}, path);
     if (m["frames"]) c.metrics.frames = str(m["frames"], "metrics.frames", path);
     if (m["tracked"]) c.metrics.tracked = str(m["tracked"], "metrics.tracked", path);

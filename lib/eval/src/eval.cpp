@@ -215,8 +215,37 @@ CaseGains gains(const CaseMetrics& ref, const CaseMetrics& var, const std::strin
   return g;
 }
 
+namespace {
+
+// Bytes as hex digits (an output need not be UTF-8, which JSON strings must be).
+std::string toHex(const std::string& bytes) {
+  static const char* digits = "0123456789abcdef";
+  std::string h;
+  h.reserve(bytes.size() * 2);
+  for (unsigned char b : bytes) {
+    h += digits[b >> 4];
+    h += digits[b & 15];
+  }
+  return h;
+}
+
+std::string fromHex(const std::string& hex) {
+  auto value = [&](char c) -> int {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    throw Error("metrics JSON: output_hex holds a non-hex character");
+  };
+  if (hex.size() % 2) throw Error("metrics JSON: output_hex has an odd length");
+  std::string bytes(hex.size() / 2, '\0');
+  for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = static_cast<char>(value(hex[2 * i]) * 16 + value(hex[2 * i + 1]));
+  return bytes;
+}
+
+}  // namespace
+
 std::string metricsToJson(const CaseMetrics& m) {
   json j{{"frames", m.frames}, {"tracked", m.tracked}, {"accuracy", m.accuracy}, {"pipelines", m.pipelines}};
+  if (!m.output.empty()) j["output_hex"] = toHex(m.output);
   if (!m.lines.empty()) {
     json lines = json::object();
     for (const auto& [file, byLine] : m.lines) {
@@ -236,6 +265,7 @@ CaseMetrics metricsFromJson(const std::string& text) {
     m.tracked = j.contains("tracked") ? countFrom(j["tracked"], "tracked") : 0;
     m.accuracy = j.value("accuracy", 0.0);
     if (j.contains("pipelines")) m.pipelines = j["pipelines"].get<std::map<std::string, double>>();
+    if (j.contains("output_hex")) m.output = fromHex(j["output_hex"].get<std::string>());
     if (j.contains("lines")) {
       for (const auto& [file, byLine] : j["lines"].items()) {
         for (const auto& [line, cost] : byLine.items()) m.lines[file][std::stoi(line)] = cost.get<double>();
@@ -536,6 +566,9 @@ std::string Evaluator::settingsFingerprint(const std::string& caseName) const {
     }
     const MetricsContract& m = config_.metrics;
     text += list("metrics", {m.frames, m.tracked, m.accuracy, m.pipelines});
+    // (Only when set, so that the keys of configs without them stay what they were.)
+    if (!m.fromProgram) text += "metrics: none\n";
+    if (!config_.check.empty()) text += list("check", config_.check);
     std::ostringstream l;
     l << "limits:" << config_.limits.addressSpaceMb << ' ' << config_.limits.cpuSeconds << ' ' << config_.limits.fileSizeMb
       << ' ' << config_.limits.outputKb << ' ' << config_.limits.processes << " untracked:" << config_.untrackedLimit << '\n';
@@ -566,8 +599,99 @@ double Evaluator::timeoutFor(const TestCase& c) const {
   return config_.limits.timeoutFactor * median(t) + config_.limits.timeoutMarginSeconds;
 }
 
+// Reads the metrics JSON the program wrote into r.metrics; false (r is then bad_metrics) when it
+// is missing or lacks a number the contract names.
+bool Evaluator::readProgramMetrics(const std::string& metricsPath, CaseResult& r) const {
+  std::ifstream in(metricsPath);
+  if (!in) {
+    r.outcome = "bad_metrics";
+    r.detail = "no metrics file written";
+    return false;
+  }
+  try {
+    json j;
+    in >> j;
+    const json* frames = at(j, config_.metrics.frames);
+    const json* tracked = at(j, config_.metrics.tracked);
+    const json* accuracy = at(j, config_.metrics.accuracy);
+    const json* pipes = at(j, config_.metrics.pipelines);
+    if (!frames || !tracked || !accuracy || !pipes || !frames->is_number() || !tracked->is_number() ||
+        !accuracy->is_number() || !pipes->is_object()) {
+      throw Error("missing or non-numeric " + config_.metrics.frames + "/" + config_.metrics.tracked + "/" +
+                  config_.metrics.accuracy + "/" + config_.metrics.pipelines);
+    }
+    r.metrics.frames = countFrom(*frames, config_.metrics.frames);
+    r.metrics.tracked = countFrom(*tracked, config_.metrics.tracked);
+    r.metrics.accuracy = accuracy->get<double>();
+    for (const auto& [name, v] : pipes->items()) {
+      if (!v.is_number() || !std::isfinite(v.get<double>())) {
+        throw Error(config_.metrics.pipelines + "." + name + " is not a finite number");
+      }
+      r.metrics.pipelines[name] = v.get<double>();
+    }
+    if (!std::isfinite(r.metrics.accuracy)) throw Error("accuracy is not finite");
+  } catch (const std::exception& e) {
+    r.outcome = "bad_metrics";
+    r.detail = e.what();
+    return false;
+  }
+  return true;
+}
+
+// A run's standard output, whole: a check compares all of it. Longer than limits.output_kb is
+// an error naming the case (raise the limit, or have the program print less).
+std::string Evaluator::wholeOutput(const std::string& runDir, const TestCase& c) const {
+  const fs::path p = fs::path(runDir) / "stdout.txt";
+  std::error_code ec;
+  const auto size = fs::file_size(p, ec);
+  if (ec) return "";
+  if (size > (config_.limits.outputKb << 10)) {
+    throw Error("case '" + c.name + "': the standard output (" + std::to_string(size) + " bytes) is longer than limits.output_kb");
+  }
+  std::ifstream in(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// Runs the config's check on a variant's output against the unmodified program's (the newest
+// reference run's, stored with it): exit 0 keeps the run ok (its last word, when a number, is
+// the accuracy), anything else makes it wrong_output.
+void Evaluator::checkOutput(CaseResult& r, const TestCase& c, const std::string& runDir) {
+  const auto refs = db_.referenceRuns(referenceKey(c.name), 1);
+  if (refs.empty()) throw Error("case '" + c.name + "': no reference run to check the output against");
+  const fs::path expected = fs::path(runDir) / "expected.txt";
+  {
+    std::ofstream out(expected, std::ios::binary);
+    out << metricsFromJson(refs.back().metricsJson).output;
+  }
+  auto argv = commandLine(config_.check, {{"output", (fs::path(runDir) / "stdout.txt").string()},
+                                          {"expected", expected.string()}});
+  argv[0] = absoluteProgram(argv[0]);
+  SandboxLimits limits;
+  limits.timeoutSeconds = config_.limits.firstTimeoutSeconds;
+  limits.addressSpaceBytes = config_.limits.addressSpaceMb << 20;
+  limits.fileSizeBytes = config_.limits.fileSizeMb << 20;
+  limits.processes = config_.limits.processes;
+  limits.keepOutputBytes = 4096;
+  const fs::path checkDir = fs::path(runDir) / "check";
+  fs::create_directories(checkDir);
+  const SandboxResult s = runStarted(argv, checkDir.string(), limits, "check of case " + c.name);
+  if (s.end != SandboxResult::End::Exited || s.exitCode != 0) {
+    r.outcome = "wrong_output";
+    const std::string why = firstError(s.stdoutTail + s.stderrTail);
+    r.detail = "check: " + (s.end == SandboxResult::End::Exited ? "exit " + std::to_string(s.exitCode) : std::string("did not finish")) +
+               (why.empty() ? "" : ": " + why);
+    return;
+  }
+  std::istringstream words(s.stdoutTail);
+  std::string last;
+  for (std::string w; words >> w;) last = w;
+  char* end = nullptr;
+  const double v = last.empty() ? 0 : std::strtod(last.c_str(), &end);
+  if (!last.empty() && end && *end == '\0' && std::isfinite(v)) r.metrics.accuracy = v;
+}
+
 CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::string& runDir,
-                              const std::vector<std::string>& extraArgs) {
+                              const std::vector<std::string>& extraArgs, bool reference) {
   CaseResult r;
   r.caseName = c.name;
   prepare(c);
@@ -595,38 +719,23 @@ CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::stri
   r.sandbox = s.containment;
   r.outcome = outcomeOfRun(s, r.detail);
   if (r.outcome != "ok") return r;
-  std::ifstream in(metricsPath);
-  if (!in) {
-    r.outcome = "bad_metrics";
-    r.detail = "no metrics file written";
-    return r;
+  if (!config_.metrics.fromProgram) {
+    // No harness: one frame, tracked; the cost the sandbox's CPU time (or the counts below).
+    r.metrics.frames = r.metrics.tracked = 1;
+    r.metrics.pipelines = {{"cpu", s.cpuSeconds}};
   }
-  try {
-    json j;
-    in >> j;
-    const json* frames = at(j, config_.metrics.frames);
-    const json* tracked = at(j, config_.metrics.tracked);
-    const json* accuracy = at(j, config_.metrics.accuracy);
-    const json* pipes = at(j, config_.metrics.pipelines);
-    if (!frames || !tracked || !accuracy || !pipes || !frames->is_number() || !tracked->is_number() ||
-        !accuracy->is_number() || !pipes->is_object()) {
-      throw Error("missing or non-numeric " + config_.metrics.frames + "/" + config_.metrics.tracked + "/" +
-                  config_.metrics.accuracy + "/" + config_.metrics.pipelines);
+  if (config_.metrics.fromProgram && !readProgramMetrics(metricsPath, r)) return r;
+  if (!config_.check.empty() && reference) {
+    try {
+      r.metrics.output = wholeOutput(runDir, c);
+    } catch (const Error& e) {
+      r.outcome = "bad_output";
+      r.detail = e.what();
+      return r;
     }
-    r.metrics.frames = countFrom(*frames, config_.metrics.frames);
-    r.metrics.tracked = countFrom(*tracked, config_.metrics.tracked);
-    r.metrics.accuracy = accuracy->get<double>();
-    for (const auto& [name, v] : pipes->items()) {
-      if (!v.is_number() || !std::isfinite(v.get<double>())) {
-        throw Error(config_.metrics.pipelines + "." + name + " is not a finite number");
-      }
-      r.metrics.pipelines[name] = v.get<double>();
-    }
-    if (!std::isfinite(r.metrics.accuracy)) throw Error("accuracy is not finite");
-  } catch (const std::exception& e) {
-    r.outcome = "bad_metrics";
-    r.detail = e.what();
-    return r;
+  } else if (!config_.check.empty()) {
+    checkOutput(r, c, runDir);  // (a check that cannot start throws: the config's fault, not the variant's)
+    if (r.outcome != "ok") return r;
   }
   if (b.counted) {
     try {
@@ -810,7 +919,7 @@ void Evaluator::measureReference(const std::vector<std::string>& caseNames, int 
   if (b.outcome != "ok") throw Error("the unmodified target does not build: " + b.detail);
   for (int r = 0; r < repeats; ++r) {
     for (const TestCase* c : cases) {
-      const CaseResult res = runCase(b, *c, (fs::path(b.workspace) / ("ref-" + c->name)).string());
+      const CaseResult res = runCase(b, *c, (fs::path(b.workspace) / ("ref-" + c->name)).string(), {}, true);
       if (res.outcome != "ok") {
         throw Error("the unmodified target fails on case '" + c->name + "': " + res.outcome + " " + res.detail);
       }

@@ -244,7 +244,12 @@ SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::stri
         length = static_cast<unsigned char>(std::min<std::size_t>(m.size(), 255));
         std::memcpy(message, m.data(), length);
       }
+      struct rusage usage {};
+      getrusage(RUSAGE_CHILDREN, &usage);
+      const double cpu = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                         (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) * 1e-6;
       writeAll(flagFd[1], &status, sizeof status);
+      writeAll(flagFd[1], &cpu, sizeof cpu);
       writeAll(flagFd[1], &length, 1);
       writeAll(flagFd[1], message, length);
       _exit(0);
@@ -266,9 +271,10 @@ SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::stri
   const int left = timeoutMs - static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(
                                                     std::chrono::steady_clock::now() - start).count());
   const bool finished = started && readAll(flagFd[0], &status, sizeof status, std::max(left, 1));
+  double cpu = 0;
   unsigned char length = 0;
   char message[256] = {};
-  if (finished && readAll(flagFd[0], &length, 1, 1000) && length > 0) {
+  if (finished && readAll(flagFd[0], &cpu, sizeof cpu, 1000) && readAll(flagFd[0], &length, 1, 1000) && length > 0) {
     if (!readAll(flagFd[0], message, length, 1000)) length = 0;
   }
   if (!finished) {
@@ -281,6 +287,7 @@ SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::stri
   waitpid(monitor, &monitorStatus, 0);
   if (!(flags & 1)) kill(-monitor, SIGKILL);  // without a PID namespace: the group, at least
   result.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.cpuSeconds = finished ? cpu : 0;
   std::string c = (flags & 1) ? "namespaces(pid,mount,net)" : "no namespaces";
   c += (flags & 2) ? "+read-only fs" : "";
   c += (flags & 4) ? "+own uid" : "";

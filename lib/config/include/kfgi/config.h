@@ -36,6 +36,10 @@ struct TestCase {
 
 // Where the numbers are in the metrics JSON the target writes (dotted paths).
 struct MetricsContract {
+  // false (`metrics: none`): the program writes no metrics JSON; a run that exits 0 is one
+  // tracked frame, its cost the CPU time the sandbox measured (pipeline "cpu") or its counts,
+  // its accuracy what `check` says (0 without one).
+  bool fromProgram = true;
   std::string frames = "frames", tracked = "tracked", accuracy = "ate.rmse", pipelines = "pipelines";
   // The pipelines whose sum confirm and the report give as "computation" beside the total
   // (SLAMBench's computation time: everything but acquisition and rendering); [] = none.
@@ -61,6 +65,10 @@ struct TargetConfig {
   std::vector<std::string> link;      // {object} -> {binary}
   std::vector<std::string> prebuilt;  // what link needs besides the object (must exist)
   std::vector<std::string> run;       // {binary} {input} {metrics} {args}
+  // Optional: compares a variant's standard output ({output}) with the unmodified program's on
+  // the same case ({expected}); exit 0 is a correct output (its last word, when a number, the
+  // accuracy: lower is better), anything else the outcome wrong_output.
+  std::vector<std::string> check;
   std::vector<TestCase> cases;
   MetricsContract metrics;
   Limits limits;

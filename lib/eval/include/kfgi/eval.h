@@ -26,6 +26,8 @@ struct CaseMetrics {
   std::map<std::string, double> pipelines;  // seconds (or the target's cost unit)
   // With cost counts, in reference runs only: each mutated line's cost (where the work went).
   LineCosts lines;
+  // With a check, in reference runs only: the standard output a variant's is checked against.
+  std::string output;
   double totalCost() const;
 };
 
@@ -146,8 +148,13 @@ class Evaluator {
   bool counting() const { return config_.cost == "counts"; }
   // Reads the execution counts a counted run left in runDir into pipeline costs.
   std::map<std::string, double> countedCosts(const Built& b, const std::string& runDir, LineCosts* lines);
+  // reference: a run of the unmodified program (with a check, its output is kept; a variant's
+  // run is checked against it).
   CaseResult runCase(const Built& b, const TestCase& c, const std::string& runDir,
-                     const std::vector<std::string>& extraArgs = {});
+                     const std::vector<std::string>& extraArgs = {}, bool reference = false);
+  bool readProgramMetrics(const std::string& metricsPath, CaseResult& r) const;
+  std::string wholeOutput(const std::string& runDir, const TestCase& c) const;
+  void checkOutput(CaseResult& r, const TestCase& c, const std::string& runDir);
   std::vector<const TestCase*> selectCases(const std::vector<std::string>& names) const;
   void prepare(const TestCase& c) const;
   double timeoutFor(const TestCase& c) const;

@@ -25,6 +25,7 @@ struct SandboxResult {
   End end = End::StartFailed;
   int exitCode = 0, signal = 0;
   double wallSeconds = 0;
+  double cpuSeconds = 0;  // user + system time of the program and the processes it waited for
   std::string stdoutTail, stderrTail;
   std::string containment;  // what contained it, e.g. "namespaces(pid,mount,net)+read-only fs+own uid+rlimits"
 };

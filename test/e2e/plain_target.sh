@@ -1,0 +1,46 @@
+# A plain program with no harness (test/plain-target): `metrics: none` makes the cost the run's
+# CPU time measured by the sandbox (or its counts), and `check` compares each variant's output
+# with the unmodified program's: a changed output is wrong_output, a checker's number the accuracy.
+source "$(dirname "$0")/lib.sh"
+I="$KFGI_BIN/kf-index"; E="$KFGI_BIN/kf-eval"
+sed "s|^root: ../..|root: $KFGI_SRC\nbuild_dir: $KFGI_TMP|" "$KFGI_SRC/test/plain-target/plain.yaml" > plain.yaml
+"$I" --config plain.yaml --db p.sqlite 2> index.err || fail "kf-index: $(cat index.err)"
+"$E" --config plain.yaml --db p.sqlite --reference > ref.json 2> ref.err || fail "reference: $(cat ref.err)"
+python3 - <<'PY' || fail "reference: $(cat ref.json)"
+import json
+r = json.load(open("ref.json"))["reference"]["small"]
+assert r["frames"] == 1 and r["tracked"] == 1, r
+assert list(r["pipelines"]) == ["cpu"] and r["pipelines"]["cpu"] > 0, r
+PY
+id_of() { sqlite3 p.sqlite "SELECT id FROM statements WHERE text = '$1'"; }
+echo "delete $(id_of '++numbers;')" > same.patch          # only what goes to stderr changes
+echo "delete $(id_of 'if (n % d == 0) return false;')" > wrong.patch
+outcome() { "$E" --config "$1" --db "$2" --patch "$3" | python3 -c 'import json,sys; e=json.load(sys.stdin)["evaluation"]; print(e["outcome"], e["detail"])'; }
+[ "$(outcome plain.yaml p.sqlite same.patch)" = "ok " ] || fail "same output: $(outcome plain.yaml p.sqlite same.patch)"
+outcome plain.yaml p.sqlite wrong.patch | grep -q "^wrong_output small: check: exit 1" || fail "changed output: $(outcome plain.yaml p.sqlite wrong.patch)"
+
+# A checker that prints a number gives the accuracy (here 0.25 for any correct output).
+sed 's|^check: .*|check: [sh, -c, "cmp -s \\"$1\\" \\"$2\\" \&\& echo 0.25", check, "{output}", "{expected}"]|' plain.yaml > scored.yaml
+grep -q 'echo 0.25' scored.yaml || fail "config rewrite"
+"$I" --config scored.yaml --db s.sqlite 2>/dev/null
+"$E" --config scored.yaml --db s.sqlite --reference > /dev/null 2> sref.err || fail "scored reference: $(cat sref.err)"
+"$E" --config scored.yaml --db s.sqlite --patch same.patch > scored.json
+python3 -c 'import json; e=json.load(open("scored.json"))["evaluation"]; c=e["cases"][0]["metrics"]; assert e["outcome"]=="ok" and c["accuracy"]==0.25, e' \
+  || fail "checker's number not the accuracy: $(cat scored.json)"
+
+# The deterministic cost needs no harness either: counts per pipeline of index.functions.
+sed 's|^evaluation: {reference_repeats: 1}|evaluation: {reference_repeats: 1, cost: counts}|' plain.yaml > counts.yaml
+"$I" --config counts.yaml --db c.sqlite 2>/dev/null
+"$E" --config counts.yaml --db c.sqlite --reference > cref.json 2> cref.err || fail "counts reference: $(cat cref.err)"
+python3 -c 'import json; p=json.load(open("cref.json"))["reference"]["small"]["pipelines"]; assert p["primes"] > 1e5 and p["io"] > 0 and "cpu" not in p, p' \
+  || fail "counts: $(cat cref.json)"
+
+# Bad configs name the key.
+sed 's|^metrics: none|metrics: nothing|' plain.yaml > bad1.yaml
+expect_fail 1 "bad1.yaml: metrics: expected a map of JSON paths, or none" -- "$E" --config bad1.yaml --db p.sqlite --reference
+sed 's|^check: .*|check: []|' plain.yaml > bad2.yaml
+expect_fail 1 "bad2.yaml: 'check' is an empty command" -- "$E" --config bad2.yaml --db p.sqlite --reference
+# An output longer than limits.output_kb cannot be checked: the reference says so.
+sed 's|^limits: {|limits: {output_kb: 0, |' plain.yaml > small-output.yaml
+expect_fail 1 "bad_output.*longer than limits.output_kb" -- "$E" --config small-output.yaml --db p.sqlite --reference
+echo "plain_target: ok"
