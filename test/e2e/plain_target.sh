@@ -35,6 +35,22 @@ sed 's|^evaluation: {reference_repeats: 1}|evaluation: {reference_repeats: 1, co
 python3 -c 'import json; p=json.load(open("cref.json"))["reference"]["small"]["pipelines"]; assert p["primes"] > 1e5 and p["io"] > 0 and "cpu" not in p, p' \
   || fail "counts: $(cat cref.json)"
 
+# A search runs on it as on any target: a short novelty run with the counts, its front written.
+cat > search.yaml <<YAML
+target: $KFGI_TMP/counts.yaml
+population: 4
+generations: 2
+descriptor: {lower: -45, increment: 10, bins: 18}
+parents: 0.5
+crossover: 0.5
+weights: {delete: 1, insert: 1, replace: 1}
+train_cases: [small]
+build_slots: 1
+YAML
+"$KFGI_BIN/kf-search" --novelty --config search.yaml --db c.sqlite --run run --seed 2 2> search.err || fail "search: $(cat search.err)"
+grep -q "^generation 2/2 " run/log.txt || fail "search log: $(cat run/log.txt)"
+[ "$(wc -l < run/pareto.csv)" -ge 2 ] || fail "no front: $(cat run/pareto.csv)"
+
 # Bad configs name the key.
 sed 's|^metrics: none|metrics: nothing|' plain.yaml > bad1.yaml
 expect_fail 1 "bad1.yaml: metrics: expected a map of JSON paths, or none" -- "$E" --config bad1.yaml --db p.sqlite --reference
