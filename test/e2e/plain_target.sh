@@ -6,16 +6,16 @@ I="$KFGI_BIN/kf-index"; E="$KFGI_BIN/kf-eval"
 sed "s|^root: ../..|root: $KFGI_SRC\nbuild_dir: $KFGI_TMP|" "$KFGI_SRC/test/plain-target/plain.yaml" > plain.yaml
 "$I" --config plain.yaml --db p.sqlite 2> index.err || fail "kf-index: $(cat index.err)"
 "$E" --config plain.yaml --db p.sqlite --reference > ref.json 2> ref.err || fail "reference: $(cat ref.err)"
-python3 - <<'PY' || fail "reference: $(cat ref.json)"
-import json
-r = json.load(open("ref.json"))["reference"]["small"]
-assert r["frames"] == 1 and r["tracked"] == 1, r
-assert list(r["pipelines"]) == ["cpu"] and r["pipelines"]["cpu"] > 0, r
-PY
+# pipelines NAME FILE: the names and values of the first "pipelines" object, one per line.
+pipelines() { awk '/"pipelines": \{/ { on = 1; next } on && /\}/ { exit } on { gsub(/[",]/, ""); print $1, $2 }' "$1"; }
+grep -q '"frames": 1,' ref.json && grep -q '"tracked": 1$' ref.json || fail "reference frames: $(cat ref.json)"
+pipelines ref.json | awk '$1 == "cpu:" && $2 > 0 { ok = 1 } END { exit !(ok && NR == 1) }' || fail "reference cost: $(cat ref.json)"
 id_of() { sqlite3 p.sqlite "SELECT id FROM statements WHERE text = '$1'"; }
 echo "delete $(id_of '++numbers;')" > same.patch          # only what goes to stderr changes
 echo "delete $(id_of 'if (n % d == 0) return false;')" > wrong.patch
-outcome() { "$E" --config "$1" --db "$2" --patch "$3" | python3 -c 'import json,sys; e=json.load(sys.stdin)["evaluation"]; print(e["outcome"], e["detail"])'; }
+# outcome CONFIG DB PATCH: the evaluation's outcome and detail (the lines indented once).
+outcome() { "$E" --config "$1" --db "$2" --patch "$3" | sed -n 's/^    "\(outcome\|detail\)": "\(.*\)",\{0,1\}$/\1 \2/p' \
+  | awk '$1 == "outcome" { o = $2 } $1 == "detail" { sub(/^detail /, ""); d = $0 } END { print o, d }'; }
 [ "$(outcome plain.yaml p.sqlite same.patch)" = "ok " ] || fail "same output: $(outcome plain.yaml p.sqlite same.patch)"
 outcome plain.yaml p.sqlite wrong.patch | grep -q "^wrong_output small: check: exit 1" || fail "changed output: $(outcome plain.yaml p.sqlite wrong.patch)"
 
@@ -25,14 +25,14 @@ grep -q 'echo 0.25' scored.yaml || fail "config rewrite"
 "$I" --config scored.yaml --db s.sqlite 2>/dev/null
 "$E" --config scored.yaml --db s.sqlite --reference > /dev/null 2> sref.err || fail "scored reference: $(cat sref.err)"
 "$E" --config scored.yaml --db s.sqlite --patch same.patch > scored.json
-python3 -c 'import json; e=json.load(open("scored.json"))["evaluation"]; c=e["cases"][0]["metrics"]; assert e["outcome"]=="ok" and c["accuracy"]==0.25, e' \
+grep -q '^    "outcome": "ok"' scored.json && grep -q '"accuracy": 0.25,' scored.json \
   || fail "checker's number not the accuracy: $(cat scored.json)"
 
 # The deterministic cost needs no harness either: counts per pipeline of index.functions.
 sed 's|^evaluation: {reference_repeats: 1}|evaluation: {reference_repeats: 1, cost: counts}|' plain.yaml > counts.yaml
 "$I" --config counts.yaml --db c.sqlite 2>/dev/null
 "$E" --config counts.yaml --db c.sqlite --reference > cref.json 2> cref.err || fail "counts reference: $(cat cref.err)"
-python3 -c 'import json; p=json.load(open("cref.json"))["reference"]["small"]["pipelines"]; assert p["primes"] > 1e5 and p["io"] > 0 and "cpu" not in p, p' \
+pipelines cref.json | awk '$1 == "primes:" && $2 > 1e5 { p = 1 } $1 == "io:" && $2 > 0 { i = 1 } $1 == "cpu:" { c = 1 } END { exit !(p && i && !c) }' \
   || fail "counts: $(cat cref.json)"
 
 # A search runs on it as on any target: a short novelty run with the counts, its front written.
