@@ -41,6 +41,8 @@ int main(int argc, char** argv) {
   app.add_option("-p", buildDir, "the build folder with compile_commands.json")->capture_default_str();
   app.add_option("--link", o.link, "the link command, run in the build folder (instead of --program)");
   app.add_option("--run", o.run, "how a case runs (placeholders {binary} {input} {metrics} {args})")->capture_default_str();
+  app.add_flag("--no-metrics", o.noMetrics, "the program writes no metrics JSON: metrics: none (the engine measures the cost)");
+  app.add_option("--check", o.check, "compares a variant's output with the unmodified program's ({output} {expected})");
   app.add_option("--case", train, "a training case, NAME=INPUT (repeat)")->required();
   app.add_option("--test-case", test, "a held-out case, NAME=INPUT (repeat)");
   app.add_option("--out", out, "the config to write (default configs/NAME.yaml)");

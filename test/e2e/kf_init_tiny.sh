@@ -20,6 +20,17 @@ printf 'delete %s\n' "$(sqlite3 t.sqlite "SELECT id FROM statements WHERE text =
 "$KFGI_BIN/kf-eval" --config tiny2.yaml --db t.sqlite --patch p.patch > var.json 2> var.err || fail "variant: $(cat var.err)"
 grep -q '"outcome": "ok"' var.json || fail "variant not ok: $(cat var.json)"
 
+# A program without a metrics JSON: metrics none and a check; the engine measures the cost.
+cd "$KFGI_SRC"
+"$INIT" --name tiny3 --file test/tiny-target/tiny.cpp --program tiny-bench -p "$BUILD" --no-metrics \
+  --check 'cmp "{output}" "{expected}"' --case small=test/tiny-target/input.txt --out "$KFGI_TMP/tiny3.yaml" \
+  2> "$KFGI_TMP/init3.err" || fail "kf-init --no-metrics: $(cat "$KFGI_TMP/init3.err")"
+cd "$KFGI_TMP"
+grep -q '^metrics: none$' tiny3.yaml && grep -q '^check: \["cmp", "{output}", "{expected}"\]$' tiny3.yaml || fail "no-metrics config: $(cat tiny3.yaml)"
+"$KFGI_BIN/kf-index" --config tiny3.yaml --db t3.sqlite 2>/dev/null
+"$KFGI_BIN/kf-eval" --config tiny3.yaml --db t3.sqlite --reference > ref3.json 2> ref3.err || fail "reference 3: $(cat ref3.err)"
+grep -q '"cpu": ' ref3.json || fail "no cpu cost: $(cat ref3.json)"
+
 # Errors name the input; nothing is written.
 cd "$KFGI_SRC"
 run_init() { "$INIT" --name t3 -p "$BUILD" --case small=test/tiny-target/input.txt --out "$KFGI_TMP/t3.yaml" "$@"; }

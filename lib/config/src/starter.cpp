@@ -313,6 +313,7 @@ std::string starterConfig(const StarterOptions& o) {
   y << "  link: " << list(linkWords) << "\n";
   y << "  prebuilt: " << list(prebuilt) << "\n";
   y << "run: " << list(splitCommand(o.run)) << "\n";
+  if (!o.check.empty()) y << "check: " << list(splitCommand(o.check)) << "\n";
   y << "cases:\n";
   const fs::path here = fs::current_path();
   for (const auto* cases : {&o.trainCases, &o.testCases}) {
@@ -321,7 +322,12 @@ std::string starterConfig(const StarterOptions& o) {
         << ", input: " << quoted(placeholder(absoluteIn(input, here), at)) << "}\n";
     }
   }
-  y << "metrics: {frames: frames, tracked: tracked, accuracy: ate.rmse, pipelines: pipelines}\n";
+  if (o.noMetrics) {
+    y << "# No metrics JSON: the cost is the run's CPU time (or its counts), the accuracy the check's.\n";
+    y << "metrics: none\n";
+  } else {
+    y << "metrics: {frames: frames, tracked: tracked, accuracy: ate.rmse, pipelines: pipelines}\n";
+  }
   return y.str();
 }
 

@@ -18,6 +18,8 @@ struct StarterOptions {
   std::string program;                // the build-system target that links the program
   std::string link;                   // the link command, when not found from the build (run in buildDir)
   std::string run;                    // the run command, placeholders allowed
+  bool noMetrics = false;             // the program writes no metrics JSON (`metrics: none`)
+  std::string check;                  // a check command comparing {output} with {expected}, or 
   std::vector<std::pair<std::string, std::string>> trainCases, testCases;  // name, input
 };
 
