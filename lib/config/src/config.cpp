@@ -67,6 +67,11 @@ FunctionRole roleOf(const std::map<std::string, FunctionRole>& functions, std::s
   }
 }
 
+bool isHeader(const std::string& path) {
+  static const std::set<std::string> kHeaders = {".h", ".hh", ".hpp", ".hxx", ".inl", ".ipp", ".tcc"};
+  return kHeaders.count(fs::path(path).extension().string()) > 0;
+}
+
 std::string expand(const std::string& text, const std::map<std::string, std::string>& vars) {
   std::string out;
   for (std::size_t i = 0; i < text.size();) {

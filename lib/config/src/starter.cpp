@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 
+#include "kfgi/config.h"
 #include "kfgi/error.h"
 
 namespace fs = std::filesystem;
@@ -111,11 +112,6 @@ std::vector<Entry> readCompileDatabase(const fs::path& build) {
 }
 
 bool isFlag(const std::string& w) { return !w.empty() && w[0] == '-'; }
-
-bool isHeader(const fs::path& p) {
-  static const std::set<std::string> ext = {".h", ".hh", ".hpp", ".hxx", ".inl", ".ipp", ".tcc"};
-  return ext.count(p.extension().string()) > 0;
-}
 
 // The build's own compile command with the placeholders: {source}, {object}, paths under the
 // root or build; dependency-file flags (written relative to the build) and a bare -Werror (an
@@ -228,7 +224,7 @@ std::string starterConfig(const StarterOptions& o) {
     const fs::path abs = absoluteIn(f, at.root);
     if (!fs::exists(abs)) throw Error(f + ": no such file");
     indexFiles.push_back(fs::relative(abs, at.root).string());
-    if (isHeader(abs)) continue;
+    if (isHeader(abs.string())) continue;
     const Entry* unit = nullptr;
     for (const auto& e : entries) {
       if (e.file == abs) {

@@ -100,12 +100,6 @@ std::string firstError(const std::string& text) {
   return linkerCause.empty() ? fallback : linkerCause;
 }
 
-// A file that is only included (by extension): mutated and written, never compiled on its own.
-bool isHeader(const std::string& path) {
-  static const std::set<std::string> kHeaders = {".h", ".hh", ".hpp", ".hxx", ".inl", ".ipp", ".tcc"};
-  return kHeaders.count(fs::path(path).extension().string()) > 0;
-}
-
 // Flags that make a compile see the variant's copies of the indexed files before the originals:
 // each -I folder under the root that holds an indexed file gets its copy in the workspace first,
 // and quoted includes look in the copies' folders, then in the originals' (for the files next
@@ -638,6 +632,19 @@ bool Evaluator::readProgramMetrics(const std::string& metricsPath, CaseResult& r
   return true;
 }
 
+namespace {
+
+// The config's limits on what a program run for a case (or its check) may use.
+SandboxLimits caseLimits(const Limits& l) {
+  SandboxLimits limits;
+  limits.addressSpaceBytes = l.addressSpaceMb << 20;
+  limits.fileSizeBytes = l.fileSizeMb << 20;
+  limits.processes = l.processes;
+  return limits;
+}
+
+}  // namespace
+
 // A run's standard output, whole: a check compares all of it. Longer than limits.output_kb is
 // an error naming the case (raise the limit, or have the program print less).
 std::string Evaluator::wholeOutput(const std::string& runDir, const TestCase& c) const {
@@ -666,11 +673,8 @@ void Evaluator::checkOutput(CaseResult& r, const TestCase& c, const std::string&
   auto argv = commandLine(config_.check, {{"output", (fs::path(runDir) / "stdout.txt").string()},
                                           {"expected", expected.string()}});
   argv[0] = absoluteProgram(argv[0]);
-  SandboxLimits limits;
+  SandboxLimits limits = caseLimits(config_.limits);
   limits.timeoutSeconds = config_.limits.firstTimeoutSeconds;
-  limits.addressSpaceBytes = config_.limits.addressSpaceMb << 20;
-  limits.fileSizeBytes = config_.limits.fileSizeMb << 20;
-  limits.processes = config_.limits.processes;
   limits.keepOutputBytes = 4096;
   const fs::path checkDir = fs::path(runDir) / "check";
   fs::create_directories(checkDir);
@@ -704,12 +708,9 @@ CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::stri
   auto argv = commandLine(config_.run, {{"binary", b.binary}, {"input", c.input}, {"metrics", metricsPath},
                                         {"untracked_limit", limit}},
                           {{"args", args}});
-  SandboxLimits limits;
+  SandboxLimits limits = caseLimits(config_.limits);
   limits.timeoutSeconds = timeoutFor(c);
-  limits.addressSpaceBytes = config_.limits.addressSpaceMb << 20;
   limits.cpuSeconds = config_.limits.cpuSeconds;
-  limits.fileSizeBytes = config_.limits.fileSizeMb << 20;
-  limits.processes = config_.limits.processes;
   limits.keepOutputBytes = config_.limits.outputKb << 10;
   // The counters go to this run's folder (gcov's GCOV_PREFIX; the object's own folder stripped).
   if (b.counted) limits.env = {"GCOV_PREFIX=" + runDir, "GCOV_PREFIX_STRIP=1000"};
@@ -719,12 +720,13 @@ CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::stri
   r.sandbox = s.containment;
   r.outcome = outcomeOfRun(s, r.detail);
   if (r.outcome != "ok") return r;
-  if (!config_.metrics.fromProgram) {
+  if (config_.metrics.fromProgram) {
+    if (!readProgramMetrics(metricsPath, r)) return r;
+  } else {
     // No harness: one frame, tracked; the cost the sandbox's CPU time (or the counts below).
     r.metrics.frames = r.metrics.tracked = 1;
     r.metrics.pipelines = {{"cpu", s.cpuSeconds}};
   }
-  if (config_.metrics.fromProgram && !readProgramMetrics(metricsPath, r)) return r;
   if (!config_.check.empty() && reference) {
     try {
       r.metrics.output = wholeOutput(runDir, c);

@@ -88,6 +88,10 @@ struct TargetConfig {
   bool hasEvaluation() const { return !compile.empty(); }
 };
 
+// A file that is only included (.h .hh .hpp .hxx .inl .ipp .tcc): it may be mutated, never
+// compiled on its own.
+bool isHeader(const std::string& path);
+
 // Expands {root} and {build} (and any other `vars`) in `text`.
 std::string expand(const std::string& text, const std::map<std::string, std::string>& vars);
 
