@@ -47,6 +47,8 @@ include(KfgiClang)   # LLVM/Clang 19.1, pinned to one prefix
 
 # The program being improved: knows nothing of the engine.
 add_subdirectory(target-kfusion)
+# A second target from a public project (nanoflann, a KD-tree library): knows nothing of the engine.
+add_subdirectory(targets/nanoflann)
 # The engine and its front ends.
 add_subdirectory(lib)
 add_subdirectory(tools)

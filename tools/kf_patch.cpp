@@ -1,10 +1,12 @@
 // kf-patch: look at, check, apply and make patches (lists of statement edits).
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <set>
 #include <sstream>
 
 #include "kfgi/config.h"
@@ -115,6 +117,8 @@ int main(int argc, char** argv) {
   apply->add_flag("--force", force, "write into a non-empty folder");
   random->add_option("--edits", edits, "number of edits")->check(CLI::Range(1, 100000000))->capture_default_str();
   random->add_option("--seed", seed, "random seed")->capture_default_str();
+  std::vector<std::string> pipelines;
+  random->add_option("--pipeline", pipelines, "draw only in the functions of this pipeline (repeatable; default: all)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -138,7 +142,19 @@ int main(int argc, char** argv) {
     const MutationDb db = MutationDb::open(dbPath, false);
     const Index index = db.loadIndex();
     if (*random) {
-      const Mutator mutator(index);
+      MutationWeights weights;
+      if (!pipelines.empty()) {
+        std::set<std::string> known;
+        for (const auto& f : index.functions) known.insert(f.pipeline);
+        for (const auto& p : pipelines) {
+          if (!known.count(p)) {
+            std::cerr << "kf-patch: --pipeline " << p << ": no function of " << dbPath << " is in that pipeline\n";
+            return 1;
+          }
+        }
+        for (const auto& p : known) weights.pipeline[p] = std::count(pipelines.begin(), pipelines.end(), p) ? 1 : 0;
+      }
+      const Mutator mutator(index, weights);
       Rng rng(seed);
       const Patch p = mutator.randomPatch(static_cast<std::size_t>(edits), rng);
       std::cout << printPatch(p, &index);

@@ -13,7 +13,8 @@ for src in "$KFGI_SRC"/test/data/index/*.cpp; do
   fi
 done
 "$I" --db golden-constructs/g.sqlite --stats > skipped.txt
-for reason in "template body \(dependent types\) +1" "inactive preprocessor branch +1" \
+# (A template's body is indexed: its statements are in the golden dump.)
+for reason in "inactive preprocessor branch +1" \
               "function in a header \(only the given files are indexed\) +1"; do
   grep -qE "$reason" skipped.txt || fail "skipped /$reason/ not counted: $(cat skipped.txt)"
 done

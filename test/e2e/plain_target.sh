@@ -23,7 +23,9 @@ outcome plain.yaml p.sqlite wrong.patch | grep -q "^wrong_output small: check: e
 sed 's|^check: .*|check: [sh, -c, "cmp -s \\"$1\\" \\"$2\\" \&\& echo 0.25", check, "{output}", "{expected}"]|' plain.yaml > scored.yaml
 grep -q 'echo 0.25' scored.yaml || fail "config rewrite"
 "$I" --config scored.yaml --db s.sqlite 2>/dev/null
-"$E" --config scored.yaml --db s.sqlite --reference > /dev/null 2> sref.err || fail "scored reference: $(cat sref.err)"
+"$E" --config scored.yaml --db s.sqlite --reference > sref.json 2> sref.err || fail "scored reference: $(cat sref.err)"
+# (The reference's own output is checked too: its accuracy is what the checker gives an exact answer.)
+grep -q '"accuracy": 0.25,' sref.json || fail "reference not scored by the checker: $(cat sref.json)"
 "$E" --config scored.yaml --db s.sqlite --patch same.patch > scored.json
 grep -q '^    "outcome": "ok"' scored.json && grep -q '"accuracy": 0.25,' scored.json \
   || fail "checker's number not the accuracy: $(cat scored.json)"
@@ -56,6 +58,9 @@ sed 's|^metrics: none|metrics: nothing|' plain.yaml > bad1.yaml
 expect_fail 1 "bad1.yaml: metrics: expected a map of JSON paths, or none" -- "$E" --config bad1.yaml --db p.sqlite --reference
 sed 's|^check: .*|check: []|' plain.yaml > bad2.yaml
 expect_fail 1 "bad2.yaml: 'check' is an empty command" -- "$E" --config bad2.yaml --db p.sqlite --reference
+# A checker that rejects the unmodified program's own output is a broken config, said at the reference.
+sed 's|^check: .*|check: [sh, -c, "exit 1"]|' plain.yaml > rejects.yaml
+expect_fail 1 "bad_output.*the check rejects the unmodified program's own output" -- "$E" --config rejects.yaml --db p.sqlite --reference
 # An output longer than limits.output_kb cannot be checked: the reference says so.
 sed 's|^limits: {|limits: {output_kb: 0, |' plain.yaml > small-output.yaml
 expect_fail 1 "bad_output.*longer than limits.output_kb" -- "$E" --config small-output.yaml --db p.sqlite --reference

@@ -81,6 +81,36 @@ TEST(Cost, LineWeightsAndPipelineCosts) {
   EXPECT_EQ(metricsFromJson(metricsToJson(m)).lines, lines);
 }
 
+// Templates: gcov names a member template's instantiation with its class's and its own template
+// arguments and its return type; debug information names an inlined function without its scope.
+// Both find the config's entry ("Tree::search"; "Cloud::get" for "get" alone, unless two entries
+// of different pipelines end in it).
+TEST(Cost, TemplateAndUnqualifiedFunctionNames) {
+  const std::string objdump =
+      "0000000000000000 <_ZNK2ns4TreeINS_12_GLOBAL__N_15CloudELi3EE6searchINS_3SetEEEbRT_>:\n"
+      "get():\n"
+      "/ws/t.h:5\n"
+      "inlined by /ws/t.h:12 (_ZNK2ns4TreeINS_12_GLOBAL__N_15CloudELi3EE6searchINS_3SetEEEbRT_)\n"
+      "       0:\tmov    %rax,%r9\n"
+      "init():\n"
+      "/ws/t.h:7\n"
+      "inlined by /ws/t.h:12 (_ZNK2ns4TreeINS_12_GLOBAL__N_15CloudELi3EE6searchINS_3SetEEEbRT_)\n"
+      "       3:\tmov    %rax,%r9\n";
+  const LineWeights w = lineWeights(objdump, {"t.h"});
+  const std::string gcov = R"J({"files": [{"file": "/ws/t.h", "functions": [],
+     "lines": [{"line_number": 12, "count": 2, "function_name": "_ZNK2ns4TreeINS_12_GLOBAL__N_15CloudELi3EE6searchINS_3SetEEEbRT_"},
+               {"line_number": 5, "count": 3}, {"line_number": 7, "count": 5}]}]})J";
+  const std::map<std::string, FunctionRole> roles = {{"Tree::search", {"search", "query"}},
+                                                     {"Cloud::get", {"get", "data"}},
+                                                     {"Set::init", {"i", "query"}},
+                                                     {"Tree::init", {"i", "build"}}};
+  const auto cost = pipelineCosts(gcov, w, {"t.h"}, roles);
+  EXPECT_EQ(cost.at("query"), 2);
+  EXPECT_EQ(cost.at("data"), 3);
+  EXPECT_EQ(cost.at("other"), 5);  // "init": two entries, two pipelines
+  EXPECT_EQ(cost.size(), 3u);
+}
+
 // Metrics read back from a target or the database: a count that is no whole number, or JSON of
 // the wrong shape, is an Error (a count of 1e29 used to be converted to long: undefined).
 TEST(MetricsJson, RefusesCountsThatAreNoWholeNumbersAndWrongShapes) {

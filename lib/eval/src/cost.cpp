@@ -42,17 +42,47 @@ bool parseLocation(const std::string& text, std::string& path, int& line) {
   return true;
 }
 
-// A mangled name demangled ("f" when it is not mangled), without its parameter list.
+// A mangled name demangled ("f" when it is not mangled) as the config names functions: without
+// its parameter list, its template arguments or, for a function template, its return type
+// ("bool ns::Tree<float, 3>::search<Set>(Set&) const" is "ns::Tree::search").
 std::string plainName(const std::string& mangled) {
   int status = 0;
   std::unique_ptr<char, void (*)(void*)> d(abi::__cxa_demangle(mangled.c_str(), nullptr, nullptr, &status), std::free);
-  std::string name = status == 0 && d ? std::string(d.get()) : mangled;
+  const std::string full = status == 0 && d ? std::string(d.get()) : mangled;
   const std::string anon = "(anonymous namespace)";
-  std::size_t from = 0;
-  for (std::size_t p; (p = name.find(anon, from)) != std::string::npos;) from = p + anon.size();
-  const std::size_t paren = name.find('(', from);
-  if (paren != std::string::npos) name.erase(paren);
+  std::string name;
+  int angle = 0;
+  for (std::size_t i = 0; i < full.size(); ++i) {
+    if (full.compare(i, anon.size(), anon) == 0) {
+      if (angle == 0) name += anon;
+      i += anon.size() - 1;
+    } else if (full[i] == '<' && !name.ends_with("operator") && !name.ends_with("operator<")) {
+      ++angle;
+    } else if (full[i] == '>' && angle > 0) {
+      --angle;
+    } else if (angle == 0) {
+      if (full[i] == '(') break;  // the parameter list
+      if (full[i] == ' ' && !name.ends_with("operator")) {
+        name.clear();  // what came before was the return type
+        continue;
+      }
+      name += full[i];
+    }
+  }
   return name;
+}
+
+// Debug information names an inlined function without its scope ("kdtree_get_pt" for
+// "knn::Cloud::kdtree_get_pt"): such a name takes the pipeline of the config's entries whose
+// last part it is, when they all agree; "other" when none does or they disagree.
+std::string unqualifiedPipeline(const std::map<std::string, FunctionRole>& functions, const std::string& name) {
+  std::string pipeline;
+  for (const auto& [key, role] : functions) {
+    if (key.size() <= name.size() + 2 || !key.ends_with("::" + name)) continue;
+    if (!pipeline.empty() && pipeline != role.pipeline) return "other";
+    pipeline = role.pipeline;
+  }
+  return pipeline.empty() ? "other" : pipeline;
 }
 
 }  // namespace
@@ -138,8 +168,10 @@ std::map<std::string, double> pipelineCosts(const std::string& gcovJson, const L
       if (m.empty()) continue;
       // Mangled name -> pipeline, through the demangled name without its parameters.
       auto pipelineOf = [&](const std::string& mangled) {
-        const FunctionRole role = roleOf(functions, plainName(mangled));
-        return role.pipeline.empty() ? std::string("other") : role.pipeline;
+        const std::string name = plainName(mangled);
+        const FunctionRole role = roleOf(functions, name);
+        if (!role.pipeline.empty()) return role.pipeline;
+        return name.find("::") == std::string::npos ? unqualifiedPipeline(functions, name) : std::string("other");
       };
       const auto fileWeights = weights.weight.find(m);
       const auto fileFunctions = weights.function.find(m);

@@ -562,7 +562,12 @@ std::string Evaluator::settingsFingerprint(const std::string& caseName) const {
     text += list("metrics", {m.frames, m.tracked, m.accuracy, m.pipelines});
     // (Only when set, so that the keys of configs without them stay what they were.)
     if (!m.fromProgram) text += "metrics: none\n";
-    if (!config_.check.empty()) text += list("check", config_.check);
+    // (The reference's own output is checked too since "check/2": its accuracy is the checker's.)
+    if (!config_.check.empty()) {
+      text += list("check/2", config_.check);
+      // A checker that is a file of the project (a script) counts by its content, as a prebuilt.
+      if (fs::is_regular_file(config_.check[0])) text += "check program:" + contentFingerprint(config_.check[0]) + '\n';
+    }
     std::ostringstream l;
     l << "limits:" << config_.limits.addressSpaceMb << ' ' << config_.limits.cpuSeconds << ' ' << config_.limits.fileSizeMb
       << ' ' << config_.limits.outputKb << ' ' << config_.limits.processes << " untracked:" << config_.untrackedLimit << '\n';
@@ -659,16 +664,16 @@ std::string Evaluator::wholeOutput(const std::string& runDir, const TestCase& c)
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-// Runs the config's check on a variant's output against the unmodified program's (the newest
-// reference run's, stored with it): exit 0 keeps the run ok (its last word, when a number, is
-// the accuracy), anything else makes it wrong_output.
-void Evaluator::checkOutput(CaseResult& r, const TestCase& c, const std::string& runDir) {
-  const auto refs = db_.referenceRuns(referenceKey(c.name), 1);
-  if (refs.empty()) throw Error("case '" + c.name + "': no reference run to check the output against");
+// Runs the config's check on a run's output against `expectedOutput` (for a variant, the newest
+// reference run's, stored with it; for a reference run, its own, so that the reference has the
+// accuracy the checker gives an exact answer): exit 0 keeps the run ok (its last word, when a
+// number, is the accuracy), anything else makes it wrong_output.
+void Evaluator::checkOutput(CaseResult& r, const TestCase& c, const std::string& runDir,
+                            const std::string& expectedOutput) {
   const fs::path expected = fs::path(runDir) / "expected.txt";
   {
     std::ofstream out(expected, std::ios::binary);
-    out << metricsFromJson(refs.back().metricsJson).output;
+    out << expectedOutput;
   }
   auto argv = commandLine(config_.check, {{"output", (fs::path(runDir) / "stdout.txt").string()},
                                           {"expected", expected.string()}});
@@ -735,8 +740,17 @@ CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::stri
       r.detail = e.what();
       return r;
     }
+    checkOutput(r, c, runDir, r.metrics.output);
+    if (r.outcome != "ok") {
+      r.outcome = "bad_output";
+      r.detail = "the check rejects the unmodified program's own output: " + r.detail;
+      return r;
+    }
   } else if (!config_.check.empty()) {
-    checkOutput(r, c, runDir);  // (a check that cannot start throws: the config's fault, not the variant's)
+    const auto refs = db_.referenceRuns(referenceKey(c.name), 1);
+    if (refs.empty()) throw Error("case '" + c.name + "': no reference run to check the output against");
+    // (A check that cannot start throws: the config's fault, not the variant's.)
+    checkOutput(r, c, runDir, metricsFromJson(refs.back().metricsJson).output);
     if (r.outcome != "ok") return r;
   }
   if (b.counted) {

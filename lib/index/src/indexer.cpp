@@ -112,8 +112,10 @@ std::string declKey(const SourceManager& sm, const Decl* d) {
 // escape it, returns.
 class FactsVisitor : public RecursiveASTVisitor<FactsVisitor> {
  public:
-  FactsVisitor(const SourceManager& sm, unsigned begin, unsigned end, FileID file)
-      : sm_(sm), begin_(begin), end_(end), file_(file) {}
+  // `thisType`: the enclosing method's (null outside one), for the members a template reaches
+  // by names it cannot resolve yet.
+  FactsVisitor(const SourceManager& sm, unsigned begin, unsigned end, FileID file, QualType thisType)
+      : sm_(sm), begin_(begin), end_(end), file_(file), thisType_(thisType) {}
   // A lambda's body is its own world, but what it captures (implicitly too) it uses.
   bool TraverseLambdaExpr(LambdaExpr* e) {
     for (const LambdaCapture& c : e->captures()) {
@@ -156,6 +158,24 @@ class FactsVisitor : public RecursiveASTVisitor<FactsVisitor> {
     NameRef r{"this", typeName(type), "this", true};
     if (std::find(uses.begin(), uses.end(), r) == uses.end()) uses.push_back(r);
   }
+  // In a template, a member of a dependent base (`Base::size_`, `this` implied) or a call among
+  // overloads that may be members is a name resolved only at instantiation: the statement needs
+  // `this`, so that it moves only within the methods of its class.
+  bool VisitCXXDependentScopeMemberExpr(CXXDependentScopeMemberExpr* e) {
+    if (e->isImplicitAccess()) useEnclosingThis();
+    return true;
+  }
+  bool VisitDependentScopeDeclRefExpr(DependentScopeDeclRefExpr*) {
+    useEnclosingThis();
+    return true;
+  }
+  bool VisitUnresolvedMemberExpr(UnresolvedMemberExpr* e) {
+    if (e->isImplicitAccess()) useEnclosingThis();
+    return true;
+  }
+  void useEnclosingThis() {
+    if (!thisType_.isNull()) useThis(thisType_);
+  }
   bool VisitReturnStmt(ReturnStmt*) {
     hasReturn = true;
     return true;
@@ -167,6 +187,7 @@ class FactsVisitor : public RecursiveASTVisitor<FactsVisitor> {
   const SourceManager& sm_;
   unsigned begin_, end_;
   FileID file_;
+  QualType thisType_;
 };
 
 // break/continue in `s` that are not inside a loop (or, for break, a switch) within `s`.
@@ -210,8 +231,9 @@ class SiteVisitor : public RecursiveASTVisitor<SiteVisitor> {
     literal(e, e->getLocation());
     return true;
   }
+  // (In a template an operator may be dependent: swapped within its class, the instantiation
+  // decides whether the variant builds, as for any edit.)
   bool VisitBinaryOperator(BinaryOperator* e) {
-    if (e->isTypeDependent() || e->isValueDependent()) return true;
     const std::string cls = operatorClassOf(e);
     if (cls.empty()) return true;
     const SourceLocation loc = e->getOperatorLoc();
@@ -306,7 +328,9 @@ class FileIndexer {
       if (p->getName().empty()) continue;
       declare(p, "", f.bodyBegin, f.bodyBegin, f.bodyEnd);
     }
+    thisType_ = QualType();
     if (const auto* m = dyn_cast<CXXMethodDecl>(fd); m && m->isInstance()) {
+      thisType_ = m->getThisType();
       Declaration d;
       d.functionId = f.id;
       d.name = "this";
@@ -429,7 +453,7 @@ class FileIndexer {
     st.nesting = nesting;
     st.loopDepth = loopDepth;
     st.inSwitch = inSwitch;
-    FactsVisitor facts(sm_, b, e, sm_.getMainFileID());
+    FactsVisitor facts(sm_, b, e, sm_.getMainFileID(), thisType_);
     facts.TraverseStmt(const_cast<Stmt*>(s));
     st.uses = facts.uses;
     st.hasReturn = facts.hasReturn;
@@ -541,6 +565,7 @@ class FileIndexer {
   int fileId_;
   std::string relPath_;
   Function* fn_ = nullptr;
+  QualType thisType_;  // the function's, when it is an instance method
   std::string signature_;
   std::map<std::string, int> occurrences_;
 };
@@ -553,11 +578,6 @@ class Visitor : public RecursiveASTVisitor<Visitor> {
     const SourceLocation loc = sm_.getExpansionLoc(fd->getLocation());
     if (!sm_.isInMainFile(loc)) {
       if (!sm_.isInSystemHeader(loc) && loc.isValid() && !sm_.getFilename(loc).empty()) fi_.skipInHeader(fd);
-      return true;
-    }
-    if (fd->isDependentContext()) {
-      // A template's body has no types yet: the scope rules could not be checked.
-      fi_.skipFunction(fd, "template body (dependent types)");
       return true;
     }
     fi_.function(fd);
@@ -808,6 +828,10 @@ IndexReport indexSources(const IndexOptions& o) {
   if (!broken.empty() && !o.keepGoing) {
     throw Error(broken + ": does not compile (Clang's errors above); nothing indexed (--keep-going skips such files)");
   }
+  // A header that is itself among the indexed files is not "only included".
+  std::set<std::string> indexed;
+  for (const auto& f : report.index.files) indexed.insert(f.path);
+  std::erase_if(report.index.skipped, [&](const Skipped& s) { return s.reason == kHeaderFunction && indexed.count(s.file); });
   report.filesIndexed = static_cast<int>(report.index.files.size());
   if (report.index.files.empty()) throw Error("no file could be indexed (Clang's errors above)");
   std::sort(report.index.statements.begin(), report.index.statements.end(), [](const Statement& a, const Statement& b) {

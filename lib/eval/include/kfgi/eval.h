@@ -154,7 +154,7 @@ class Evaluator {
                      const std::vector<std::string>& extraArgs = {}, bool reference = false);
   bool readProgramMetrics(const std::string& metricsPath, CaseResult& r) const;
   std::string wholeOutput(const std::string& runDir, const TestCase& c) const;
-  void checkOutput(CaseResult& r, const TestCase& c, const std::string& runDir);
+  void checkOutput(CaseResult& r, const TestCase& c, const std::string& runDir, const std::string& expectedOutput);
   std::vector<const TestCase*> selectCases(const std::vector<std::string>& names) const;
   void prepare(const TestCase& c) const;
   double timeoutFor(const TestCase& c) const;
