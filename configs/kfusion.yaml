@@ -75,8 +75,13 @@ cases:
 render: {args: [--render, "{render}"], image: "volume_*.png"}
 # kfusion-bench's metrics JSON (schema kfusion-bench-metrics v1, see the README); computation: the
 # pipelines of SLAMBench's computation time, which confirm reports beside the total.
-metrics: {frames: frames, tracked: tracked, accuracy: ate.rmse, pipelines: pipelines,
+metrics: {frames: frames, tracked: tracked, pipelines: pipelines,
           computation: [preprocessing, tracking, integration, raycasting]}
+# The search's two objectives, named as the seed names them: EXT, the execution time (here the
+# cost of the pipelines), and ATE, the trajectory's absolute error (kfusion-bench's ate.rmse).
+objectives:
+  - {name: EXT, metric: pipelines, better: lower}
+  - {name: ATE, metric: ate.rmse, better: lower}
 limits: {timeout_factor: 3, timeout_margin_s: 10, first_timeout_s: 600, address_space_mb: 4096, cpu_s: 900,
          file_size_mb: 256, output_kb: 64, processes: 16}
 # The search's cost is deterministic (cost: counts): gcov's execution counts of kernels.cpp,

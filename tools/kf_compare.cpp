@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
   bool heldOut = false;
   app.add_option("RUN", runDirs, "kf-search run folders")->required();
   app.add_option("--out", outDir, "output folder")->capture_default_str();
-  app.add_option("--reference-point", point, "hypervolume reference point EXT,ATE in %")->capture_default_str();
+  app.add_option("--reference-point", point, "hypervolume reference point: cost gain,accuracy gain in % (kfusion: EXT,ATE)")->capture_default_str();
   app.add_flag("--held-out", heldOut, "re-measure each front on the held-out cases (role test) and compare those gains");
   try {
     app.parse(argc, argv);
@@ -39,13 +39,15 @@ int main(int argc, char** argv) {
     double ext = 0, ate = 0;
     char extra = 0;
     if (std::sscanf(point.c_str(), "%lf,%lf%c", &ext, &ate, &extra) != 2) {
-      throw Error("--reference-point '" + point + "': expected EXT,ATE (two numbers, e.g. 0,-10)");
+      throw Error("--reference-point '" + point + "': expected the cost and accuracy gains (two numbers, e.g. 0,-10)");
     }
     options.referencePoint = {ext, ate};
     std::vector<ComparedRun> runs;
     for (const auto& dir : runDirs) {
       const RunFolder r = readRunFolder(dir);
       const TargetConfig cfg = loadTargetConfig(r.targetConfig);
+      options.costName = cfg.costObjective.name;  // (the runs compared are of one target)
+      options.accuracyName = cfg.accuracyObjective.name;
       MutationDb db = MutationDb::open(r.db, false);
       ComparedRun cr{loadRunData(db, r.runId)};
       if (heldOut) {

@@ -24,7 +24,7 @@ json gainsJson(const Evaluator& ev, const Evaluation& e) {
   json out = json::array();
   for (const auto& c : e.cases) {
     if (c.outcome != "ok") continue;
-    const CaseGains g = gains(ev.reference(c.caseName), c.metrics, c.caseName);
+    const CaseGains g = gains(ev.reference(c.caseName), c.metrics, c.caseName, ev.config().accuracyObjective.higherIsBetter);
     out.push_back({{"case", g.caseName}, {"accuracy", g.accuracy}, {"pipelines", g.pipelines}, {"total", g.total}});
   }
   return out;

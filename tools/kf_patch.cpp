@@ -70,9 +70,10 @@ void printConfirmation(const Confirmation& c) {
   }
 }
 
-std::string scoredText(const Scored& s) {
+std::string scoredText(const Scored& s, const TargetConfig& cfg) {
   if (!s.ok) return s.outcome;
-  return "EXT " + fmt("%+.2f", s.gains.ext) + " %, ATE " + fmt("%+.2f", s.gains.ate) + " %";
+  return cfg.costObjective.name + " " + fmt("%+.2f", s.gains.ext) + " %, " + cfg.accuracyObjective.name + " " +
+         fmt("%+.2f", s.gains.ate) + " %";
 }
 
 }  // namespace
@@ -111,8 +112,8 @@ int main(int argc, char** argv) {
     sub->add_option("--pairs", pairs, "A/B pairs per case")->check(CLI::Range(2, 100000))->capture_default_str();
   }
   minimiseCmd->add_option("--out", outPrefix, "write OUT.patch and OUT.diff (default: PATCH without .patch, plus .min)");
-  minimiseCmd->add_option("--min-ext", minExt, "keep sub-patches with mean EXT gain >= this (default: the confirmed lower bound)");
-  minimiseCmd->add_option("--min-ate", minAte, "keep sub-patches with mean ATE gain >= this (default: the confirmed lower bound)");
+  minimiseCmd->add_option("--min-ext", minExt, "keep sub-patches with mean cost gain (kfusion: EXT) >= this (default: the confirmed lower bound)");
+  minimiseCmd->add_option("--min-ate", minAte, "keep sub-patches with mean accuracy gain (kfusion: ATE) >= this (default: the confirmed lower bound)");
   apply->add_option("--out", outDir, "output folder")->required();
   apply->add_flag("--force", force, "write into a non-empty folder");
   random->add_option("--edits", edits, "number of edits")->check(CLI::Range(1, 100000000))->capture_default_str();
@@ -178,8 +179,8 @@ int main(int argc, char** argv) {
           if (std::isnan(minExt)) minExt = c.find("mean", "total").interval.lo;
           if (std::isnan(minAte)) minAte = c.find("mean", "accuracy").interval.lo;
         }
-        std::printf("minimise: keeping sub-patches with mean EXT gain >= %.2f %% and mean ATE gain >= %.2f %%\n", minExt,
-                    minAte);
+        std::printf("minimise: keeping sub-patches with mean %s gain >= %.2f %% and mean %s gain >= %.2f %%\n",
+                    ev.config().costObjective.name.c_str(), minExt, ev.config().accuracyObjective.name.c_str(), minAte);
         const Minimisation m = minimise(ev, p, cases, minExt, minAte);
         if (outPrefix.empty()) {
           outPrefix = patchPath;
@@ -189,19 +190,20 @@ int main(int argc, char** argv) {
         writeFile(outPrefix + ".patch", printPatch(m.minimal, &index));
         writeFile(outPrefix + ".diff", unifiedDiff(index, applyPatch(m.minimal, index)));
         std::printf("minimise: %zu of %zu edit(s) kept after %d tests: %s (whole patch: %s)\n", m.minimal.edits.size(),
-                    p.edits.size(), m.tests, scoredText(m.result).c_str(), scoredText(m.full).c_str());
+                    p.edits.size(), m.tests, scoredText(m.result, ev.config()).c_str(), scoredText(m.full, ev.config()).c_str());
         std::printf("minimise: %s.patch, %s.diff\n", outPrefix.c_str(), outPrefix.c_str());
         return 0;
       }
       const Ablation a = ablate(ev, p, cases);
       std::printf("ablation of %zu edit(s) on %zu case(s); whole patch: %s\n", p.edits.size(), cases.size(),
-                  scoredText(a.full).c_str());
-      std::printf("%4s %5s %10s %10s  %-28s %-28s %s\n", "rank", "edit", "EXT effect", "ATE effect", "without it",
+                  scoredText(a.full, ev.config()).c_str());
+      std::printf("%4s %5s %10s %10s  %-28s %-28s %s\n", "rank", "edit", (ev.config().costObjective.name + " effect").c_str(),
+                  (ev.config().accuracyObjective.name + " effect").c_str(), "without it",
                   "it alone", "statement");
       int rank = 0;
       for (const auto& e : a.edits) {
         std::printf("%4d %5d %+9.2f%% %+9.2f%%  %-28s %-28s %s %s %s\n", ++rank, e.index + 1, e.extEffect, e.ateEffect,
-                    scoredText(e.without).c_str(), scoredText(e.alone).c_str(), editVerb(e.edit.kind),
+                    scoredText(e.without, ev.config()).c_str(), scoredText(e.alone, ev.config()).c_str(), editVerb(e.edit.kind),
                     e.edit.target.c_str(), isSiteEdit(e.edit.kind) || !index.findStatement(e.edit.target)
                                                ? describeEdit(e.edit, index).c_str()
                                                : location(index, *index.findStatement(e.edit.target)).c_str());

@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", outDir, "report folder (default: RUN/report)");
   app.add_option("--case", cases, "show members on this case (repeatable; default: every train and test case of the "
                                   "target config)");
-  app.add_option("--member", members, "front member to show in detail (repeatable; default: best EXT and best ATE)");
+  app.add_option("--member", members, "front member to show in detail (repeatable; default: the best on each objective)");
   app.add_flag("--no-held-out", noHeldOut, "only the training cases (nothing new is run)");
   app.add_flag("--full", full, "also the full-length cases (role full in the target config)");
   try {

@@ -100,7 +100,8 @@ void writeFront(const fs::path& dir, const Search& search, const Index& index) {
   const bool raced = search.settings().racePairs > 0;
   fs::create_directories(dir / "pareto");
   for (const auto& e : fs::directory_iterator(dir / "pareto")) fs::remove(e.path());
-  std::string csv = "member,variant,ext_gain,ate_gain";
+  const TargetConfig& cfg = search.config();
+  std::string csv = "member,variant," + cfg.costObjective.column() + "," + cfg.accuracyObjective.column();
   std::vector<std::string> pipes;
   if (!front.empty() && !front[0].gains.empty()) {
     for (const auto& [name, g] : front[0].gains[0].pipelines) pipes.push_back(name);
@@ -144,7 +145,8 @@ void writeFront(const fs::path& dir, const Search& search, const Index& index) {
   std::sort(order.begin(), order.end(), [](const FrontTiming* a, const FrontTiming* b) {
     return a->generation != b->generation ? a->generation < b->generation : a->hash < b->hash;
   });
-  std::string all = std::string("variant,generation,ext_gain,ate_gain,measure") + kTimedColumns + ",raced_out,failure\n";
+  std::string all = "variant,generation," + cfg.costObjective.column() + "," + cfg.accuracyObjective.column() +
+                    ",measure" + kTimedColumns + ",raced_out,failure\n";
   for (const FrontTiming* t : order) {
     const auto i = byHash.find(t->hash);
     char b[128];
@@ -224,7 +226,7 @@ void confirmRun(const fs::path& runDir, const std::string& dbOverride, int first
   if (!csv) throw Error((runDir / "pareto.csv").string() + ": no front to confirm (has the run finished a generation?)");
   std::vector<FrontMember> front;
   std::string line;
-  std::getline(csv, line);  // header: member,variant,ext_gain,ate_gain,...
+  std::getline(csv, line);  // header: member,variant,<cost>_gain,<accuracy>_gain,...
   while (std::getline(csv, line)) {
     std::vector<std::string> f;
     std::stringstream ss(line);
@@ -237,7 +239,7 @@ void confirmRun(const fs::path& runDir, const std::string& dbOverride, int first
     front.push_back(std::move(m));
   }
   const auto confirmed = confirmFront(evaluator, front, train, heldOut, firstPairs, pairs);
-  writeText(runDir / "confirmed.csv", confirmedCsv(confirmed));
+  writeText(runDir / "confirmed.csv", confirmedCsv(confirmed, cfg));
   annotateFront(runDir / "pareto.csv", confirmed, !heldOut.empty());
   std::ostringstream out;
   const std::string measure = confirmed.empty() ? "total" : confirmed[0].timeMeasure;
@@ -246,8 +248,9 @@ void confirmRun(const fs::path& runDir, const std::string& dbOverride, int first
   for (const auto& c : heldOut) out << " " << c;
   out << "; median gain % [95 % bootstrap interval]\n";
   char row[512];
-  std::snprintf(row, sizeof row, "%-7s %9s %9s %6s  %-32s %-32s %-32s %s\n", "member", "cost EXT", "cost ATE", "pairs",
-                ("held-out " + measure).c_str(), "held-out total", "held-out ATE", "confirmed");
+  std::snprintf(row, sizeof row, "%-7s %9s %9s %6s  %-32s %-32s %-32s %s\n", "member", ("cost " + cfg.costObjective.name).c_str(),
+                ("cost " + cfg.accuracyObjective.name).c_str(), "pairs", ("held-out " + measure).c_str(), "held-out total",
+                ("held-out " + cfg.accuracyObjective.name).c_str(), "confirmed");
   out << row;
   std::vector<double> cost, time;
   for (const auto& c : confirmed) {
@@ -271,7 +274,7 @@ void confirmRun(const fs::path& runDir, const std::string& dbOverride, int first
     time.push_back(h.find("mean", measure).median);
   }
   const double rho = spearman(cost, time);
-  out << "rank correlation (Spearman) of cost EXT gain and held-out " << measure << " gain over " << cost.size()
+  out << "rank correlation (Spearman) of cost " << cfg.costObjective.name << " gain and held-out " << measure << " gain over " << cost.size()
       << " member(s): " << (std::isnan(rho) ? std::string("n/a") : std::to_string(rho)) << "\n";
   writeText(runDir / "confirmed.txt", out.str());
   std::cout << out.str();
@@ -281,7 +284,7 @@ void confirmRun(const fs::path& runDir, const std::string& dbOverride, int first
 
 int main(int argc, char** argv) {
   CLI::App app{"kf-search: search for better variants of the target. --novelty: GISMOE with Novelty Search\n"
-               "(the seed's algorithm); --objective: NSGA-II on (EXT gain, ATE gain); --random: random patches\n"
+               "(the seed's algorithm); --objective: NSGA-II on the two objectives' gains (kfusion: EXT, ATE); --random: random patches\n"
                "of growing length. Everything is stored as it happens; --resume DIR continues a killed run."};
   bool novelty = false, objective = false, random = false;
   std::string configPath = "configs/search.yaml", dbPath, runDir, resumeDir, timeLimit, executor = "local", sshLoginFile;
@@ -452,10 +455,11 @@ int main(int argc, char** argv) {
       const double eta = g.seconds / generationsThisProcess * (g.generations - g.generation - 1);
       char line[256];
       std::snprintf(line, sizeof line,
-                    "generation %d/%d  evaluations %ld  cache hits %ld  valid %ld  compile rate %.1f %%  best EXT %+.1f %%  "
-                    "best ATE %+.1f %%%s  ETA %.0f s",
-                    g.generation + 1, g.generations, g.evaluations, g.cacheHits, g.valid, 100 * g.compileRate, g.bestExt,
-                    g.bestAte, raceNote(g).c_str(), eta);
+                    "generation %d/%d  evaluations %ld  cache hits %ld  valid %ld  compile rate %.1f %%  best %s %+.1f %%  "
+                    "best %s %+.1f %%%s  ETA %.0f s",
+                    g.generation + 1, g.generations, g.evaluations, g.cacheHits, g.valid, 100 * g.compileRate,
+                    cfg.costObjective.name.c_str(), g.bestExt, cfg.accuracyObjective.name.c_str(), g.bestAte,
+                    raceNote(g).c_str(), eta);
       log << line << "\n" << std::flush;
       if (terminal) std::fprintf(stderr, "\r%s", line);
       else std::fprintf(stderr, "%s\n", line);

@@ -51,6 +51,10 @@ run: ["{binary}", "{input}"]
 # The answers' quality: 1 for the exact neighbours, more for worse ones; a malformed answer
 # (or a runner that finds an index out of range or twice, exit 3) is wrong.
 check: ["{root}/targets/nanoflann/check.sh", "{output}", "{expected}"]
+# The objectives: the work the runs count, and the checker's distance ratio (1: exact).
+objectives:
+  - {name: cost, metric: pipelines, better: lower}
+  - {name: distance, metric: check, better: lower}
 cases:
   - {name: small, role: train, input: "{root}/targets/nanoflann/cases/small.txt"}
   - {name: held-out, role: test, input: "{root}/targets/nanoflann/cases/held-out.txt"}

@@ -36,5 +36,5 @@ cmp -s run/report/report.md again/report.md || fail "the two reports differ"
 # Errors.
 expect_fail 1 "nowhere: not a kf-search run folder" -- "$R" nowhere
 expect_fail 1 "member 99: the front has" -- "$R" run --member 99 --out bad
-expect_fail 1 "--reference-point 'x': expected EXT,ATE" -- "$C" run --reference-point x
+expect_fail 1 "--reference-point 'x': expected the cost and accuracy gains" -- "$C" run --reference-point x
 echo ok

@@ -16,6 +16,8 @@ cases:
   - {name: small, role: train, input: "{root}/test/tiny-target/input.txt"}
   - {name: held-out, role: test, input: "{root}/test/tiny-target/input.txt"}
 # computation: what confirm sums as "computation" beside the total (here prepare alone).
-metrics: {frames: frames, tracked: tracked, accuracy: ate.rmse, pipelines: pipelines, computation: [prepare]}
+metrics: {frames: frames, tracked: tracked, pipelines: pipelines, computation: [prepare]}
+# The objectives named as kfusion's are (EXT: the cost; ATE: the runner's error).
+objectives: [{name: EXT, metric: pipelines}, {name: ATE, metric: ate.rmse}]
 limits: {first_timeout_s: 10, timeout_factor: 3, timeout_margin_s: 3, address_space_mb: 1024, file_size_mb: 16, processes: 32}
 evaluation: {reference_repeats: 3}

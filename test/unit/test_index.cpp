@@ -3,6 +3,7 @@
 #include <sqlite3.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "kfgi/db.h"
 #include "kfgi/error.h"
@@ -140,6 +141,45 @@ TEST(MutationDb, RoundTripsTheIndexAndRefusesForeignFiles) {
   EXPECT_THROW(MutationDb::open("future.sqlite"), Error);
   EXPECT_THROW(MutationDb::open("missing.sqlite", false), Error);
   EXPECT_FALSE(fs::exists("missing.sqlite"));
+}
+
+// A database made before the objectives had neutral names (schema 8: individuals.ext_gain and
+// ate_gain) opens with its individuals' gains kept, under cost_gain and accuracy_gain.
+TEST(MutationDb, MigratesTheGainColumnsOfAnOlderDatabase) {
+  const std::string path = "schema8.sqlite";
+  fs::remove(path);
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+  for (int v = 1; v <= 8; ++v) {
+    std::string name;
+    for (const auto& e : fs::directory_iterator(KFGI_SRC "/mutation-db/migrations")) {
+      if (e.path().filename().string().rfind((v < 10 ? "00" : "0") + std::to_string(v) + "_", 0) == 0) name = e.path().string();
+    }
+    ASSERT_FALSE(name.empty()) << "migration " << v;
+    std::ifstream in(name);
+    const std::string sql((std::istreambuf_iterator<char>(in)), {});
+    ASSERT_EQ(sqlite3_exec(raw, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << name;
+  }
+  ASSERT_EQ(sqlite3_exec(raw, "PRAGMA user_version = 8; INSERT INTO individuals(run_id, generation, slot, patch, "
+                              "variant_hash, outcome, ext_gain, ate_gain, novelty) VALUES (1, 0, 0, '', 'h', 'ok', 1.5, -2, 3)",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(raw);
+  {
+    MutationDb db = MutationDb::open(path, false);
+    EXPECT_EQ(db.schemaVersion(), MutationDb::latestSchemaVersion());
+  }
+  ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+  double cost = 0, accuracy = 0;
+  sqlite3_stmt* s = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(raw, "SELECT cost_gain, accuracy_gain FROM individuals", -1, &s, nullptr), SQLITE_OK);
+  ASSERT_EQ(sqlite3_step(s), SQLITE_ROW);
+  cost = sqlite3_column_double(s, 0);
+  accuracy = sqlite3_column_double(s, 1);
+  sqlite3_finalize(s);
+  sqlite3_close(raw);
+  EXPECT_EQ(cost, 1.5);
+  EXPECT_EQ(accuracy, -2);
 }
 
 TEST(MutationDb, KeepsTheIndexOfOlderFileVersions) {

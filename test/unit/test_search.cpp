@@ -111,6 +111,23 @@ TEST(Cost, TemplateAndUnqualifiedFunctionNames) {
   EXPECT_EQ(cost.size(), 3u);
 }
 
+// A gain is positive when the variant is better: lower than the reference for a cost or an
+// error, higher for a score (an accuracy objective with better: higher).
+TEST(Gain, LowerOrHigherIsBetter) {
+  EXPECT_DOUBLE_EQ(gain(2, 1), 50);
+  EXPECT_DOUBLE_EQ(gain(2, 3), -50);
+  EXPECT_DOUBLE_EQ(gain(2, 3, true), 50);
+  EXPECT_DOUBLE_EQ(gain(-2, -1, true), 50);  // closer to zero from below is higher
+  EXPECT_DOUBLE_EQ(gain(0, 0, true), 0);
+  EXPECT_DOUBLE_EQ(gain(0, 1, true), 100);
+  EXPECT_DOUBLE_EQ(gain(0, -1, true), -100);
+  CaseMetrics ref, var;
+  ref.accuracy = 4;
+  var.accuracy = 5;
+  EXPECT_DOUBLE_EQ(gains(ref, var, "c", false).accuracy, -25);
+  EXPECT_DOUBLE_EQ(gains(ref, var, "c", true).accuracy, 25);
+}
+
 // Metrics read back from a target or the database: a count that is no whole number, or JSON of
 // the wrong shape, is an Error (a count of 1e29 used to be converted to long: undefined).
 TEST(MetricsJson, RefusesCountsThatAreNoWholeNumbersAndWrongShapes) {

@@ -103,7 +103,8 @@ TargetConfig loadTargetConfigChecked(const std::string& path) {
   }
   TargetConfig c;
   c.path = path;
-  checkKeys(root, "", {"target", "root", "build_dir", "index", "build", "run", "check", "cases", "metrics", "limits", "evaluation", "render"},
+  checkKeys(root, "", {"target", "root", "build_dir", "index", "build", "run", "check", "cases", "metrics", "objectives", "valid",
+                       "limits", "evaluation", "render"},
            path);
   c.name = str(root["target"], "target", path);
   const fs::path dir = fs::absolute(path).parent_path();
@@ -192,6 +193,63 @@ TargetConfig loadTargetConfigChecked(const std::string& path) {
       }
     }
   }
+  bool accuracyGiven = false;
+  if (const YAML::Node m = root["metrics"]; m && m.IsMap() && m["accuracy"]) accuracyGiven = true;
+  c.accuracyObjective.metric = c.metrics.fromProgram ? c.metrics.accuracy : "check";
+  c.costObjective.metric = c.metrics.fromProgram ? c.metrics.pipelines : "pipelines";
+  if (const YAML::Node o = root["objectives"]) {
+    if (!o.IsSequence() || o.size() != 2) {
+      throw Error(path + ": 'objectives' must list two: the cost (metric: the pipelines) and the accuracy");
+    }
+    Objective* slots[] = {&c.costObjective, &c.accuracyObjective};
+    for (std::size_t i = 0; i < 2; ++i) {
+      const std::string where = "objectives[" + std::to_string(i) + "]";
+      checkKeys(o[i], where, {"name", "metric", "better"}, path);
+      Objective& obj = *slots[i];
+      obj.name = str(o[i]["name"], where + ".name", path);
+      if (obj.name.empty() || obj.name.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-") !=
+                                  std::string::npos) {
+        throw Error(path + ": " + where + ".name '" + obj.name + "': use letters, digits, _ and - only (it names CSV columns)");
+      }
+      obj.metric = str(o[i]["metric"], where + ".metric", path);
+      const std::string better = o[i]["better"] ? str(o[i]["better"], where + ".better", path) : "lower";
+      if (better != "lower" && better != "higher") {
+        throw Error(path + ": " + where + ".better is '" + better + "'; it must be lower or higher");
+      }
+      obj.higherIsBetter = better == "higher";
+    }
+    if (c.costObjective.name == c.accuracyObjective.name) throw Error(path + ": the two objectives are both named '" + c.costObjective.name + "'");
+    if (c.costObjective.higherIsBetter) throw Error(path + ": objectives[0] is the cost: better: lower");
+    if (!c.metrics.fromProgram && c.costObjective.metric != "pipelines") {
+      throw Error(path + ": objectives[0].metric must be pipelines with metrics: none (the engine measures the cost)");
+    }
+    c.metrics.pipelines = c.costObjective.metric;
+    if (c.accuracyObjective.metric == "check") {
+      if (c.check.empty()) throw Error(path + ": objectives[1].metric is check, but there is no 'check' command");
+    } else if (!c.metrics.fromProgram) {
+      throw Error(path + ": objectives[1].metric must be check with metrics: none (there is no metrics JSON)");
+    } else if (accuracyGiven && c.accuracyObjective.metric != c.metrics.accuracy) {
+      throw Error(path + ": the accuracy is named twice: objectives[1].metric '" + c.accuracyObjective.metric +
+                  "' and metrics.accuracy '" + c.metrics.accuracy + "' (keep one)");
+    } else {
+      c.metrics.accuracy = c.accuracyObjective.metric;
+    }
+  }
+  if (const YAML::Node v = root["valid"]) {
+    checkKeys(v, "valid", {"metric", "at_least", "at_most"}, path);
+    if (!c.metrics.fromProgram) throw Error(path + ": 'valid' needs a metrics JSON (metrics: none has none)");
+    const std::string metric = str(v["metric"], "valid.metric", path);
+    const std::size_t slash = metric.find('/');
+    c.valid.numerator = metric.substr(0, slash);
+    if (slash != std::string::npos) c.valid.denominator = metric.substr(slash + 1);
+    if (c.valid.numerator.empty() || (slash != std::string::npos && c.valid.denominator.empty()) ||
+        c.valid.denominator.find('/') != std::string::npos) {
+      throw Error(path + ": valid.metric '" + metric + "': expected a JSON path, or two as A/B");
+    }
+    if (!v["at_least"] == !v["at_most"]) throw Error(path + ": 'valid' needs one of at_least and at_most");
+    c.valid.atLeast = static_cast<bool>(v["at_least"]);
+    c.valid.bound = number(v[c.valid.atLeast ? "at_least" : "at_most"], c.valid.atLeast ? "valid.at_least" : "valid.at_most", path);
+  }
   if (const YAML::Node l = root["limits"]) {
     checkKeys(l, "limits", {"timeout_factor", "timeout_margin_s", "first_timeout_s", "address_space_mb", "cpu_s",
                            "file_size_mb", "output_kb", "processes"}, path);
@@ -241,6 +299,12 @@ TargetConfig loadTargetConfig(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw Error(path + ": " + e.msg);
   }
+}
+
+std::string Objective::column() const {
+  std::string c = name;
+  for (char& ch : c) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return c + "_gain";
 }
 
 std::vector<std::string> casesWithRole(const TargetConfig& config, const std::string& role) {

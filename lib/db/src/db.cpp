@@ -353,7 +353,7 @@ void MutationDb::storeGeneration(int runId, const GenerationRecord& g, const std
                   " cache_hits, completed_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, datetime('now'))");
     gen.bind(1, runId).bind(2, g.generation).bind(3, g.evaluatedJson).bind(4, g.archiveJson).bind(5, g.nextJson)
         .bind(6, g.rngState).bind(7, g.evaluations).bind(8, g.cacheHits).run();
-    Stmt ind(db_, "INSERT INTO individuals(run_id, generation, slot, patch, variant_hash, outcome, ext_gain, ate_gain,"
+    Stmt ind(db_, "INSERT INTO individuals(run_id, generation, slot, patch, variant_hash, outcome, cost_gain, accuracy_gain,"
                   " novelty) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
     for (const auto& i : individuals) {
       ind.bind(1, runId).bind(2, g.generation).bind(3, i.slot).bind(4, i.patch).bind(5, i.hash).bind(6, i.outcome);

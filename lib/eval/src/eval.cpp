@@ -192,15 +192,19 @@ double CaseMetrics::totalCost() const {
   return t;
 }
 
-double gain(double reference, double variant) {
-  if (reference == 0) return variant == 0 ? 0 : -100;
-  return (reference - variant) / reference * 100.0;
+double gain(double reference, double variant, bool higherIsBetter) {
+  if (!higherIsBetter) {
+    if (reference == 0) return variant == 0 ? 0 : -100;
+    return (reference - variant) / reference * 100.0;
+  }
+  if (reference == 0) return variant == 0 ? 0 : (variant > 0 ? 100 : -100);
+  return (variant - reference) / std::fabs(reference) * 100.0;
 }
 
-CaseGains gains(const CaseMetrics& ref, const CaseMetrics& var, const std::string& caseName) {
+CaseGains gains(const CaseMetrics& ref, const CaseMetrics& var, const std::string& caseName, bool accuracyHigherIsBetter) {
   CaseGains g;
   g.caseName = caseName;
-  g.accuracy = gain(ref.accuracy, var.accuracy);
+  g.accuracy = gain(ref.accuracy, var.accuracy, accuracyHigherIsBetter);
   for (const auto& [name, s] : ref.pipelines) {
     const auto it = var.pipelines.find(name);
     g.pipelines[name] = gain(s, it == var.pipelines.end() ? 0 : it->second);
@@ -562,6 +566,10 @@ std::string Evaluator::settingsFingerprint(const std::string& caseName) const {
     text += list("metrics", {m.frames, m.tracked, m.accuracy, m.pipelines});
     // (Only when set, so that the keys of configs without them stay what they were.)
     if (!m.fromProgram) text += "metrics: none\n";
+    if (m.fromProgram && config_.accuracyFromCheck()) text += "accuracy: check\n";
+    if (config_.valid.given()) {
+      text += "valid:" + config_.valid.metric() + (config_.valid.atLeast ? ">=" : "<=") + std::to_string(config_.valid.bound) + '\n';
+    }
     // (The reference's own output is checked too since "check/2": its accuracy is the checker's.)
     if (!config_.check.empty()) {
       text += list("check/2", config_.check);
@@ -610,18 +618,22 @@ bool Evaluator::readProgramMetrics(const std::string& metricsPath, CaseResult& r
   try {
     json j;
     in >> j;
-    const json* frames = at(j, config_.metrics.frames);
-    const json* tracked = at(j, config_.metrics.tracked);
-    const json* accuracy = at(j, config_.metrics.accuracy);
+    auto number = [&](const std::string& key, bool required) -> const json* {
+      const json* v = at(j, key);
+      if (!v && !required) return nullptr;
+      if (!v || !v->is_number()) throw Error("missing or non-numeric " + key);
+      return v;
+    };
+    // With a `valid` rule, frames and tracked are optional (one frame, tracked, when absent).
+    const bool counted = !config_.valid.given();
+    const json* frames = number(config_.metrics.frames, counted);
+    const json* tracked = number(config_.metrics.tracked, counted);
     const json* pipes = at(j, config_.metrics.pipelines);
-    if (!frames || !tracked || !accuracy || !pipes || !frames->is_number() || !tracked->is_number() ||
-        !accuracy->is_number() || !pipes->is_object()) {
-      throw Error("missing or non-numeric " + config_.metrics.frames + "/" + config_.metrics.tracked + "/" +
-                  config_.metrics.accuracy + "/" + config_.metrics.pipelines);
-    }
-    r.metrics.frames = countFrom(*frames, config_.metrics.frames);
-    r.metrics.tracked = countFrom(*tracked, config_.metrics.tracked);
-    r.metrics.accuracy = accuracy->get<double>();
+    if (!pipes || !pipes->is_object()) throw Error("missing " + config_.metrics.pipelines + " (an object: pipeline -> cost)");
+    r.metrics.frames = frames ? countFrom(*frames, config_.metrics.frames) : 1;
+    r.metrics.tracked = tracked ? countFrom(*tracked, config_.metrics.tracked) : 1;
+    // (The check's number, when the accuracy is the check's, comes later.)
+    if (!config_.accuracyFromCheck()) r.metrics.accuracy = number(config_.metrics.accuracy, true)->get<double>();
     for (const auto& [name, v] : pipes->items()) {
       if (!v.is_number() || !std::isfinite(v.get<double>())) {
         throw Error(config_.metrics.pipelines + "." + name + " is not a finite number");
@@ -629,6 +641,19 @@ bool Evaluator::readProgramMetrics(const std::string& metricsPath, CaseResult& r
       r.metrics.pipelines[name] = v.get<double>();
     }
     if (!std::isfinite(r.metrics.accuracy)) throw Error("accuracy is not finite");
+    if (config_.valid.given()) {
+      const Validity& rule = config_.valid;
+      double value = number(rule.numerator, true)->get<double>();
+      if (!rule.denominator.empty()) value /= number(rule.denominator, true)->get<double>();
+      if (!(rule.atLeast ? value >= rule.bound : value <= rule.bound)) {
+        char text[160];
+        std::snprintf(text, sizeof text, "%s is %.6g, %s %.6g", rule.metric().c_str(), value,
+                      rule.atLeast ? "at least" : "at most", rule.bound);
+        r.outcome = "not_valid";
+        r.detail = std::string(text) + " required";
+        return false;
+      }
+    }
   } catch (const std::exception& e) {
     r.outcome = "bad_metrics";
     r.detail = e.what();
@@ -762,7 +787,9 @@ CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::stri
       return r;
     }
   }
-  if (r.metrics.frames <= 0 || r.metrics.frames - r.metrics.tracked >= config_.untrackedLimit * r.metrics.frames) {
+  // (With a `valid` rule, that rule alone decides: readProgramMetrics applied it.)
+  if (!config_.valid.given() &&
+      (r.metrics.frames <= 0 || r.metrics.frames - r.metrics.tracked >= config_.untrackedLimit * r.metrics.frames)) {
     r.outcome = "too_many_untracked";
     r.detail = std::to_string(r.metrics.frames - r.metrics.tracked) + " of " + std::to_string(r.metrics.frames) +
                " frames untracked";

@@ -143,7 +143,7 @@ std::vector<MemberResult> evaluateMembers(Evaluator& evaluator, const std::vecto
   for (std::size_t k = 0; k < members.size(); ++k) {
     MemberResult r{members[k], evaluations[k], {}};
     for (const auto& c : r.evaluation.cases) {
-      if (c.outcome == "ok") r.gains.push_back(gains(evaluator.reference(c.caseName), c.metrics, c.caseName));
+      if (c.outcome == "ok") r.gains.push_back(gains(evaluator.reference(c.caseName), c.metrics, c.caseName, evaluator.config().accuracyObjective.higherIsBetter));
     }
     out.push_back(std::move(r));
   }
@@ -171,6 +171,8 @@ std::string confirmationSection(const std::string& folder) {
 
 std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, const ReportOptions& options) {
   const TargetConfig& cfg = evaluator.config();
+  const std::string& X = cfg.costObjective.name;      // the objectives as the config names them
+  const std::string& A = cfg.accuracyObjective.name;
   const fs::path out = options.out;
   fs::create_directories(out);
   std::vector<std::string> cases = options.cases;
@@ -185,7 +187,7 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
   const std::vector<MemberResult> members = evaluateMembers(evaluator, run.front, cases);
   std::vector<int> chosen = options.chosen;
   if (chosen.empty() && !run.front.empty()) {
-    chosen.push_back(0);  // best EXT (the front is sorted by EXT)
+    chosen.push_back(0);  // best cost gain (the front is sorted by it)
     int bestAte = 0;
     for (int k = 0; k < static_cast<int>(run.front.size()); ++k) {
       if (run.front[k].objectives.ate > run.front[bestAte].objectives.ate) bestAte = k;
@@ -225,7 +227,7 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
                                     "set datafile missing '?'\n"
                                     "set title 'Run " + std::to_string(run.record.id) + " (" + run.record.method +
                                     "): valid individuals on the training cases" + hiddenNote(hidden) + "'\n" + ranges +
-                                    "set xlabel 'mean EXT gain (%)'\nset ylabel 'mean ATE gain (%)'\nset grid\n"
+                                    "set xlabel 'mean " + X + " gain (%)'\nset ylabel 'mean " + A + " gain (%)'\nset grid\n"
                                     "set key outside right\n"
                                     "plot 'front-all.dat' using 1:2 with points pt 7 ps 0.6 lc rgb '#999999' title 'valid individuals', \\\n"
                                     "     'front.dat' using 1:2 with linespoints pt 7 ps 1.2 lw 2 lc rgb '#d62728' title 'Pareto front', \\\n"
@@ -253,8 +255,8 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
                                           "set output 'convergence.png'\nset datafile missing '?'\n"
                                           "set title 'Best gains in the population per generation (training cases)'\n"
                                           "set xlabel 'generation'\nset ylabel 'gain (%)'\nset grid\nset key top left\n"
-                                          "plot 'convergence.dat' using 1:2 with linespoints pt 7 lw 2 title 'best EXT gain', \\\n"
-                                          "     'convergence.dat' using 1:3 with linespoints pt 5 lw 2 title 'best ATE gain'\n");
+                                          "plot 'convergence.dat' using 1:2 with linespoints pt 7 lw 2 title 'best " + X + " gain', \\\n"
+                                          "     'convergence.dat' using 1:3 with linespoints pt 5 lw 2 title 'best " + A + " gain'\n");
     runGnuplot(out.string(), "convergence.gp");
     files.push_back((out / "convergence.png").string());
   }
@@ -295,12 +297,12 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
                         num(meanTestExt / nTest, "%.4f") + " nohead dt 3 lw 2 lc rgb '#2ca02c'\n";
     writeText(out / ("member-" + name + "-gains.gp"),
               std::string(kPng) + "set output 'member-" + name + "-gains.png'\n"
-              "set title 'Member " + name + ": gain per case (dashed: mean EXT gain, training; dotted: held out)'\n"
+              "set title 'Member " + name + ": gain per case (dashed: mean " + X + " gain, training; dotted: held out)'\n"
               "set style data histograms\nset style histogram clustered gap 1\nset style fill solid 0.8 border -1\n"
               "set boxwidth 0.9\nset ylabel 'gain (%)'\nset grid ytics\nset key top right\nset xtics nomirror\n"
               "set xzeroaxis lt -1\nset bmargin 4\n" + lines +
-              "plot 'member-" + name + "-gains.dat' using 2:xtic(1) title 'EXT gain' lc rgb '#1f77b4', \\\n"
-              "     '' using 3 title 'ATE gain' lc rgb '#ff7f0e'\n");
+              "plot 'member-" + name + "-gains.dat' using 2:xtic(1) title '" + X + " gain' lc rgb '#1f77b4', \\\n"
+              "     '' using 3 title '" + A + " gain' lc rgb '#ff7f0e'\n");
     runGnuplot(out.string(), "member-" + name + "-gains.gp");
     const bool counts = evaluator.config().cost == "counts";
     const std::string costWords = counts ? "cost per frame" : "time per frame";
@@ -349,9 +351,9 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
     }
     memberSections += "### Member " + name + " (variant `" + r.member.hash + "`, " +
                       std::to_string(r.member.patch.edits.size()) + " edit(s))\n\n"
-                      "Training: EXT " + signedPct(nTrain ? meanTrainExt / nTrain : NAN) + ", ATE " +
-                      signedPct(nTrain ? meanTrainAte / nTrain : NAN) + "; held out: EXT " +
-                      signedPct(nTest ? meanTestExt / nTest : NAN) + ", ATE " + signedPct(nTest ? meanTestAte / nTest : NAN) +
+                      "Training: " + X + " " + signedPct(nTrain ? meanTrainExt / nTrain : NAN) + ", " + A + " " +
+                      signedPct(nTrain ? meanTrainAte / nTrain : NAN) + "; held out: " + X + " " +
+                      signedPct(nTest ? meanTestExt / nTest : NAN) + ", " + A + " " + signedPct(nTest ? meanTestAte / nTest : NAN) +
                       ". Outcome on the cases shown: " + r.evaluation.outcome +
                       (r.evaluation.outcome == "ok" ? "" : " (" + r.evaluation.detail + ")") + ".\n\n"
                       "Patch: [member-" + name + ".patch](member-" + name + ".patch), diff: [member-" + name +
@@ -394,9 +396,9 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
                                        std::to_string(cores) + " cores here" +
                                        (maxLoad > 1.5 * cores ? " (some runs were timed on a busy machine: confirm gains with kf-patch confirm)" : ""));
   }
-  md += "\n## Pareto front (training cases)\n\n![front](front.png)\n\n| member | variant | edits | EXT (train, search) | ATE (train, search) |";
-  for (const auto& c : cases) md += " " + c + " (" + findCase(cfg, c)->role + ") EXT / ATE |";
-  md += " EXT (held out) | ATE (held out) |\n| --- | --- | --- | --- | --- |";
+  md += "\n## Pareto front (training cases)\n\n![front](front.png)\n\n| member | variant | edits | " + X + " (train, search) | " + A + " (train, search) |";
+  for (const auto& c : cases) md += " " + c + " (" + findCase(cfg, c)->role + ") " + X + " / " + A + " |";
+  md += " " + X + " (held out) | " + A + " (held out) |\n| --- | --- | --- | --- | --- |";
   for (std::size_t c = 0; c < cases.size() + 2; ++c) md += " --- |";
   md += "\n";
   for (std::size_t k = 0; k < members.size(); ++k) {
@@ -440,19 +442,21 @@ double bestHeldOutExt(Evaluator& evaluator, const RunData& run, const std::vecto
 }
 
 std::string writeComparison(const std::vector<ComparedRun>& runs, const CompareOptions& options) {
+  const std::string& X = options.costName;
+  const std::string& A = options.accuracyName;
   const fs::path out = options.out;
   fs::create_directories(out);
   std::map<std::string, std::vector<double>> hvByMethod, bestByMethod;
   std::string md = "# Comparison of " + std::to_string(runs.size()) + " runs\n\nHypervolume of each training front on "
-                   "(mean EXT gain, mean ATE gain) above the reference point (" + num(options.referencePoint.ext) + " %, " +
+                   "(mean " + X + " gain, mean " + A + " gain) above the reference point (" + num(options.referencePoint.ext) + " %, " +
                    num(options.referencePoint.ate) + " %).";
   if (!options.heldOutCases.empty()) {
     md += " Held out: the front's members re-measured on";
     for (const auto& c : options.heldOutCases) md += " " + c;
-    md += "; best held-out EXT gain among members whose held-out ATE gain is at least the reference point's.";
+    md += "; best held-out " + X + " gain among members whose held-out " + A + " gain is at least the reference point's.";
   }
-  md += "\n\n| run | method | seed | generations | evaluations | front | hypervolume | best EXT (train) | best ATE (train) |"
-        " best EXT (held out) |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  md += "\n\n| run | method | seed | generations | evaluations | front | hypervolume | best " + X + " (train) | best " + A + " (train) |"
+        " best " + X + " (held out) |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   std::string frontsData, plot;
   std::vector<Objectives> shown;
   int block = 0;
@@ -484,13 +488,13 @@ std::string writeComparison(const std::vector<ComparedRun>& runs, const CompareO
             " using 1:2 with linespoints pt 7 lw 2 title '" + r.record.method + " seed " + std::to_string(r.record.seed) +
             " (run " + std::to_string(r.record.id) + ")'";
   }
-  md += "\n## Methods\n\n| method | runs | median hypervolume | median best EXT (" +
+  md += "\n## Methods\n\n| method | runs | median hypervolume | median best " + X + " (" +
         std::string(options.heldOutCases.empty() ? "train" : "held out") + ") |\n| --- | --- | --- | --- |\n";
   for (const auto& [m, hv] : hvByMethod) {
     md += "| " + m + " | " + std::to_string(hv.size()) + " | " + num(median(hv), "%.3f") + " | " +
           signedPct(median(bestByMethod[m])) + " |\n";
   }
-  md += "\n## Mann-Whitney U between methods (two-sided)\n\n| methods | U (hypervolume) | p | U (best EXT) | p |\n"
+  md += "\n## Mann-Whitney U between methods (two-sided)\n\n| methods | U (hypervolume) | p | U (best " + X + ") | p |\n"
         "| --- | --- | --- | --- | --- |\n";
   for (auto a = hvByMethod.begin(); a != hvByMethod.end(); ++a) {
     for (auto b = std::next(a); b != hvByMethod.end(); ++b) {
@@ -512,7 +516,7 @@ std::string writeComparison(const std::vector<ComparedRun>& runs, const CompareO
           num(options.referencePoint.ext, "%.4f") + " " + num(options.referencePoint.ate, "%.4f") + "\ne";
   writeText(out / "fronts.gp", std::string(kPng) + "set output 'fronts.png'\nset datafile missing '?'\n" + ranges +
                                "set title 'Pareto fronts of the runs (training cases)" + hiddenNote(hidden) + "'\n"
-                               "set xlabel 'mean EXT gain (%)'\nset ylabel 'mean ATE gain (%)'\nset grid\nset key outside right\n" +
+                               "set xlabel 'mean " + X + " gain (%)'\nset ylabel 'mean " + A + " gain (%)'\nset grid\nset key outside right\n" +
                                plot + "\n");
   runGnuplot(out.string(), "fronts.gp");
   md += "\n![fronts](fronts.png)\n";

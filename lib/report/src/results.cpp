@@ -55,7 +55,7 @@ const GainEstimate& Confirmation::find(const std::string& caseName, const std::s
 }
 
 Confirmation estimateGains(const std::string& hash, const std::vector<PairedRuns>& runs, double level,
-                           std::uint64_t seed, const std::vector<std::string>& computation) {
+                           std::uint64_t seed, const std::vector<std::string>& computation, bool accuracyHigherIsBetter) {
   Confirmation c;
   c.hash = hash;
   c.level = level;
@@ -72,8 +72,9 @@ Confirmation estimateGains(const std::string& hash, const std::vector<PairedRuns
       std::vector<double> g, d;
       for (std::size_t i = 0; i < r.reference.size(); ++i) {
         const double ref = measureOf(r.reference[i], m, computation), var = measureOf(r.variant[i], m, computation);
-        g.push_back(gain(ref, var));
-        d.push_back(ref - var);
+        const bool higher = m == "accuracy" && accuracyHigherIsBetter;
+        g.push_back(gain(ref, var, higher));
+        d.push_back(higher ? var - ref : ref - var);
         const double n = static_cast<double>(runs.size());
         if (m == "total") meanTotal[i] += g.back() / n;
         if (m == "accuracy") meanAccuracy[i] += g.back() / n;
@@ -97,7 +98,8 @@ Confirmation confirm(Evaluator& evaluator, const Patch& patch, const std::vector
   if (pairs < 2) throw Error("confirm needs at least 2 A/B pairs");
   const auto runs = evaluator.measurePairs(patch, cases, pairs);
   return estimateGains(applyPatch(patch, evaluator.index()).hash, runs, level, seed,
-                       evaluator.config().metrics.computation);
+                       evaluator.config().metrics.computation,
+                       evaluator.config().accuracyObjective.higherIsBetter);
 }
 
 namespace {
@@ -115,6 +117,7 @@ std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator, const std::vecto
                                           const std::vector<std::string>& heldOutCases, int firstPairs, int pairs) {
   if (firstPairs < 2 || pairs < firstPairs) throw Error("confirm: need 2 <= first pairs <= pairs");
   const auto& computation = evaluator.config().metrics.computation;
+  const bool higher = evaluator.config().accuracyObjective.higherIsBetter;
   const std::string measure = computation.empty() ? "total" : "computation";
   std::vector<std::string> cases = trainCases;
   cases.insert(cases.end(), heldOutCases.begin(), heldOutCases.end());
@@ -137,8 +140,8 @@ std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator, const std::vecto
     auto split = [&] {
       const std::vector<PairedRuns> train(runs.begin(), runs.begin() + static_cast<long>(trainCases.size()));
       const std::vector<PairedRuns> held(runs.begin() + static_cast<long>(trainCases.size()), runs.end());
-      c.train = estimateGains(c.hash, train, 0.95, 1, computation);
-      c.heldOut = estimateGains(c.hash, held, 0.95, 1, computation);
+      c.train = estimateGains(c.hash, train, 0.95, 1, computation, higher);
+      c.heldOut = estimateGains(c.hash, held, 0.95, 1, computation, higher);
     };
     split();
     const Confirmation& first = heldOutCases.empty() ? c.train : c.heldOut;
@@ -171,7 +174,8 @@ FrontTimer timeOnCases(Evaluator& evaluator) {
     t.pairs = pairs;
     try {
       const Confirmation c =
-          estimateGains(member.hash, evaluator.measurePairs(member.patch, cases, pairs), 0.95, 1, computation);
+          estimateGains(member.hash, evaluator.measurePairs(member.patch, cases, pairs), 0.95, 1, computation,
+                        evaluator.config().accuracyObjective.higherIsBetter);
       const GainEstimate& time = c.find("mean", t.measure);
       const GainEstimate& accuracy = c.find("mean", "accuracy");
       t.timeMedian = time.median;
@@ -189,8 +193,8 @@ FrontTimer timeOnCases(Evaluator& evaluator) {
   };
 }
 
-std::string confirmedCsv(const std::vector<ConfirmedMember>& members) {
-  std::string csv = "member,variant,cost_ext_gain,cost_ate_gain,pairs,raced";
+std::string confirmedCsv(const std::vector<ConfirmedMember>& members, const TargetConfig& config) {
+  std::string csv = "member,variant,cost_" + config.costObjective.column() + ",cost_" + config.accuracyObjective.column() + ",pairs,raced";
   const char* sets[] = {"train", "heldout"};
   const char* measures[] = {"computation", "total", "accuracy"};
   for (const char* set : sets) {
@@ -236,7 +240,7 @@ std::vector<Scored> score(Evaluator& evaluator, const std::vector<Patch>& patche
     s.ok = e.outcome == "ok" && !e.cases.empty();
     if (s.ok) {
       std::vector<CaseGains> g;
-      for (const auto& c : e.cases) g.push_back(gains(evaluator.reference(c.caseName), c.metrics, c.caseName));
+      for (const auto& c : e.cases) g.push_back(gains(evaluator.reference(c.caseName), c.metrics, c.caseName, evaluator.config().accuracyObjective.higherIsBetter));
       s.gains = meanGains(g);
     }
     out.push_back(s);
@@ -251,9 +255,12 @@ Minimisation minimise(Evaluator& evaluator, const Patch& patch, const std::vecto
   m.full = score(evaluator, {patch}, cases).front();
   ++m.tests;
   if (!passes(m.full)) {
-    throw Error("the whole patch does not pass the test itself (outcome " + m.full.outcome + ", EXT gain " +
-                std::to_string(m.full.gains.ext) + " %, ATE gain " + std::to_string(m.full.gains.ate) +
-                " %; needs EXT >= " + std::to_string(minExt) + " and ATE >= " + std::to_string(minAte) + ")");
+    const std::string& costName = evaluator.config().costObjective.name;
+    const std::string& accuracyName = evaluator.config().accuracyObjective.name;
+    throw Error("the whole patch does not pass the test itself (outcome " + m.full.outcome + ", " + costName + " gain " +
+                std::to_string(m.full.gains.ext) + " %, " + accuracyName + " gain " + std::to_string(m.full.gains.ate) +
+                " %; needs " + costName + " >= " + std::to_string(minExt) + " and " + accuracyName +
+                " >= " + std::to_string(minAte) + ")");
   }
   std::vector<int> c(patch.edits.size());
   for (std::size_t k = 0; k < c.size(); ++k) c[k] = static_cast<int>(k);

@@ -222,7 +222,7 @@ std::vector<Individual> Search::evaluate(const std::vector<Patch>& patches) {
     if (e.cached) ++cacheHits_;
     else ++evaluations_;
     if (i.valid) {
-      for (const auto& c : e.cases) i.gains.push_back(gains(reference_.at(c.caseName), c.metrics, c.caseName));
+      for (const auto& c : e.cases) i.gains.push_back(gains(reference_.at(c.caseName), c.metrics, c.caseName, config_.accuracyObjective.higherIsBetter));
       i.objectives = meanGains(i.gains);
       i.descriptor = describe(i.gains, pipelines_, settings_.descriptor);
     }

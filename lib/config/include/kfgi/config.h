@@ -46,6 +46,29 @@ struct MetricsContract {
   std::vector<std::string> computation;
 };
 
+// The search's two objectives, each a gain in % over the reference (positive is better), named as
+// the config says (`objectives:`; kfusion's EXT and ATE; by default cost and accuracy): the cost,
+// the sum of the pipelines' costs, lower is better; and the accuracy, one number of the metrics
+// JSON (a dotted path) or the check's (`check`), lower or higher is better.
+struct Objective {
+  std::string name;
+  std::string metric;
+  bool higherIsBetter = false;
+  // Its CSV column, the name in lower case: "ext_gain".
+  std::string column() const;
+};
+
+// When a run counts (`valid:`): a metric of the JSON, or the ratio of two ("tracked/frames"), at
+// least or at most `bound`; otherwise the outcome not_valid. Not given: the untracked rule
+// (evaluation.untracked_limit) on frames and tracked.
+struct Validity {
+  std::string numerator, denominator;  // denominator "": the metric alone
+  bool atLeast = true;
+  double bound = 0;
+  bool given() const { return !numerator.empty(); }
+  std::string metric() const { return denominator.empty() ? numerator : numerator + "/" + denominator; }
+};
+
 struct Limits {
   double timeoutFactor = 3, timeoutMarginSeconds = 10, firstTimeoutSeconds = 300;
   std::uint64_t addressSpaceMb = 4096, cpuSeconds = 900, fileSizeMb = 256, outputKb = 1024;
@@ -76,6 +99,9 @@ struct TargetConfig {
   int referenceRepeats = 3;
   int referenceEvery = 0;             // re-measure the reference after this many evaluations (0: never)
   double untrackedLimit = 0.4;        // at least this share of frames untracked: too_many_untracked
+  Objective costObjective{"cost", "pipelines"}, accuracyObjective{"accuracy", "ate.rmse"};
+  Validity valid;
+  bool accuracyFromCheck() const { return accuracyObjective.metric == "check"; }
   // What a pipeline costs: "metrics", the numbers the target reports (its timers); or "counts",
   // deterministic: the execution counts the compiler inserts into the mutated files (gcov), each
   // line weighted by the instructions emitted for it, summed per pipeline of `functions`.

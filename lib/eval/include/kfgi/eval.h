@@ -45,15 +45,18 @@ struct Evaluation {
   bool cached = false;  // nothing was built or run
 };
 
-// gain = (reference - variant) / reference * 100, positive when better.
+// gain = (reference - variant) / reference * 100, positive when better (for a metric where higher
+// is better, (variant - reference) / |reference| * 100). The accuracy's direction is the config's
+// (TargetConfig::accuracyObjective); costs are always lower-is-better.
 struct CaseGains {
   std::string caseName;
   double accuracy = 0;
   std::map<std::string, double> pipelines;
   double total = 0;
 };
-double gain(double reference, double variant);
-CaseGains gains(const CaseMetrics& reference, const CaseMetrics& variant, const std::string& caseName);
+double gain(double reference, double variant, bool higherIsBetter = false);
+CaseGains gains(const CaseMetrics& reference, const CaseMetrics& variant, const std::string& caseName,
+                bool accuracyHigherIsBetter);
 
 // Flags the engine puts before the config's own in every compile of a variant (so the config can
 // still override them): an edit can turn defined code into undefined behaviour that runs as a

@@ -48,7 +48,8 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
 
 struct CompareOptions {
   std::string out;
-  Objectives referencePoint{0, -10};  // the hypervolume's lower corner (EXT %, ATE %)
+  Objectives referencePoint{0, -10};  // the hypervolume's lower corner (cost %, accuracy %)
+  std::string costName = "cost", accuracyName = "accuracy";  // the objectives, as the config names them
   std::vector<std::string> heldOutCases;  // named in the page when the runs carry held-out gains
 };
 struct ComparedRun {

@@ -32,9 +32,11 @@ struct Confirmation {
 Confirmation confirm(Evaluator& evaluator, const Patch& patch, const std::vector<std::string>& cases, int pairs,
                      double level = 0.95, std::uint64_t seed = 1);
 // The same from runs already made (what confirm computes after measurePairs).
-// `computation`: the pipelines summed as the measure "computation" (none when empty).
+// `computation`: the pipelines summed as the measure "computation" (none when empty);
+// `accuracyHigherIsBetter`: the accuracy's direction (the config's accuracy objective).
 Confirmation estimateGains(const std::string& hash, const std::vector<PairedRuns>& runs, double level,
-                           std::uint64_t seed, const std::vector<std::string>& computation = {});
+                           std::uint64_t seed, const std::vector<std::string>& computation = {},
+                           bool accuracyHigherIsBetter = false);
 
 // The front confirmed: each member with a positive cost gain A/B-timed (interleaved pairs) on
 // the training and the held-out cases. A race: every member gets `firstPairs` pairs, and only
@@ -68,7 +70,7 @@ std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator, const std::vecto
 FrontTimer timeOnCases(Evaluator& evaluator);
 
 // confirmed.csv: a row per member, the mean gains over the training and the held-out cases.
-std::string confirmedCsv(const std::vector<ConfirmedMember>& members);
+std::string confirmedCsv(const std::vector<ConfirmedMember>& members, const TargetConfig& config);
 
 // One evaluation of a patch on the cases (cached), as the search sees it.
 struct Scored {

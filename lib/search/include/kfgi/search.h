@@ -158,6 +158,7 @@ class Search {
   const Archive& archive() const { return archive_; }
   const std::vector<Patch>& population() const { return population_; }
   int runId() const { return runId_; }
+  const TargetConfig& config() const { return config_; }
   int completedGenerations() const { return generation_; }
   const SearchSettings& settings() const { return settings_; }
 

@@ -1,0 +1,71 @@
+# Objectives and validity from the config: their names in the log, the CSV columns and the
+# report; an accuracy where higher is better turns the gain's sign; a `valid` rule decides which
+# runs count, and frames/tracked become optional; bad settings name the key.
+source "$(dirname "$0")/lib.sh"
+I="$KFGI_BIN/kf-index"; E="$KFGI_BIN/kf-eval"
+tiny_config > tiny.yaml
+grep -q '^objectives: \[{name: EXT, metric: pipelines}, {name: ATE, metric: ate.rmse}\]$' tiny.yaml || fail "tiny.yaml's objectives line"
+"$I" --config tiny.yaml --db t.sqlite 2>/dev/null
+"$I" --db t.sqlite --dump > dump.json
+id_of() { T="\"text\": \"$1\"," awk '/"id": / { id = $2 } index($0, ENVIRON["T"]) { gsub(/[",]/, "", id); print id; exit }' dump.json; }
+with_objectives() {  # with_objectives LINE > FILE: tiny.yaml with another objectives line
+  sed "s|^objectives: .*|$1|" tiny.yaml
+}
+
+# Names from the config, in the search's log, pareto.csv and the report.
+with_objectives "objectives: [{name: work, metric: pipelines}, {name: error, metric: ate.rmse}]" > named.yaml
+sed "s|^target: tiny.yaml|target: $KFGI_TMP/named.yaml|" "$KFGI_SRC/test/tiny-target/search.yaml" > search.yaml
+"$KFGI_BIN/kf-search" --novelty --config search.yaml --db t.sqlite --run run --generations 2 --seed 1 2> search.err \
+  || fail "search: $(cat search.err)"
+grep -q "best work [-+][0-9.]* %  best error [-+][0-9.]* %" run/log.txt || fail "log: $(tail -1 run/log.txt)"
+head -1 run/pareto.csv | grep -q "^member,variant,work_gain,error_gain," || fail "pareto.csv: $(head -1 run/pareto.csv)"
+"$KFGI_BIN/kf-report" run --no-held-out 2> report.err || fail "kf-report: $(cat report.err)"
+grep -q "| work (train, search) | error (train, search) |" run/report/report.md || fail "report: $(grep -m1 member run/report/report.md)"
+grep -q "EXT\|ATE" run/report/report.md && fail "the report still says EXT or ATE: $(grep -m3 'EXT\|ATE' run/report/report.md)"
+
+# The accuracy's direction: the same variant (the estimate left at 0: a larger error) loses
+# accuracy when lower is better and gains it when higher is.
+echo "delete $(id_of "estimate += data[i] / static_cast<double>(data.size());")" > worse.patch
+accuracy_gain() { "$E" --config "$1" --db t.sqlite --patch worse.patch --case small \
+  | awk '/"gains"/ { g = 1 } g && /"accuracy":/ { gsub(/,/, ""); print $2; exit }'; }
+with_objectives "objectives: [{name: EXT, metric: pipelines}, {name: ATE, metric: ate.rmse, better: higher}]" > higher.yaml
+lower=$(accuracy_gain tiny.yaml); higher=$(accuracy_gain higher.yaml)
+awk -v l="$lower" -v h="$higher" 'BEGIN { exit !(l < 0 && h > 0 && l + h < 1e-9 && l + h > -1e-9) }' \
+  || fail "accuracy gains lower $lower, higher $higher: expected opposite signs"
+
+# Validity from the config: the untracked variant fails the rule; the rule alone decides; frames
+# and tracked may be missing from the JSON when a rule is given.
+g_untracked=$(id_of "g_untracked = 1000;"); first=$(id_of "double sum = 0;")
+printf 'insert %s before %s\n' "$g_untracked" "$first" > untracked.patch
+outcome() { "$E" --config "$1" --db t.sqlite --patch "$2" --case small | sed -n 's/^    "detail": "\(.*\)",$/\1/p'; }
+sed 's|^objectives: |valid: {metric: tracked/frames, at_least: 0.6}\nobjectives: |' tiny.yaml > valid.yaml
+"$E" --config valid.yaml --db t.sqlite --reference --case small > /dev/null 2> valid.err || fail "reference: $(cat valid.err)"
+outcome valid.yaml untracked.patch | grep -q "^small: tracked/frames is 0.5, at least 0.6 required$" \
+  || fail "untracked: $(outcome valid.yaml untracked.patch)"
+"$E" --config valid.yaml --db t.sqlite --patch untracked.patch --case small | grep -q '"outcome": "not_valid"' || fail "not not_valid"
+sed -e 's|^objectives: |valid: {metric: checksum, at_least: -1e9}\nobjectives: |' \
+    -e 's|metrics: {frames: frames, tracked: tracked,|metrics: {frames: nframes, tracked: ntracked,|' tiny.yaml > optional.yaml
+"$E" --config optional.yaml --db t.sqlite --reference --case small > optional.json 2> optional.err || fail "optional: $(cat optional.err)"
+grep -q '"frames": 1,' optional.json || fail "frames not optional: $(head -20 optional.json)"
+"$E" --config optional.yaml --db t.sqlite --patch untracked.patch --case small | grep -q '"outcome": "ok"' \
+  || fail "the rule alone should decide"
+
+# Bad settings name the file and the key.
+for bad in "objectives: [{name: EXT, metric: pipelines}]|'objectives' must list two" \
+           "objectives: [{name: EXT, metric: pipelines}, {name: EXT, metric: ate.rmse}]|the two objectives are both named 'EXT'" \
+           "objectives: [{name: 'a b', metric: pipelines}, {name: ATE, metric: ate.rmse}]|objectives\[0\].name 'a b': use letters" \
+           "objectives: [{name: EXT, metric: pipelines}, {name: ATE, metric: ate.rmse, better: sideways}]|objectives\[1\].better is 'sideways'" \
+           "objectives: [{name: EXT, metric: pipelines, better: higher}, {name: ATE, metric: ate.rmse}]|objectives\[0\] is the cost" \
+           "objectives: [{name: EXT, metric: pipelines}, {name: ATE, metric: check}]|objectives\[1\].metric is check, but there is no 'check'" \
+           "objectives: [{name: EXT, metric: pipelines}, {name: ATE, metric: ate.rmse, weight: 2}]|unknown key 'objectives\[1\].weight'"; do
+  with_objectives "${bad%%|*}" > bad.yaml
+  expect_fail 1 "bad.yaml: ${bad#*|}" -- "$E" --config bad.yaml --db t.sqlite --reference
+done
+for bad in "valid: {metric: tracked/frames}|'valid' needs one of at_least and at_most" \
+           "valid: {metric: tracked/, at_least: 1}|valid.metric 'tracked/': expected a JSON path, or two as A/B"; do
+  sed "s|^objectives: |${bad%%|*}\nobjectives: |" tiny.yaml > bad.yaml
+  expect_fail 1 "bad.yaml: ${bad#*|}" -- "$E" --config bad.yaml --db t.sqlite --reference
+done
+sed 's|^metrics: {frames: frames, tracked: tracked,|metrics: {frames: frames, tracked: tracked, accuracy: other,|' tiny.yaml > twice.yaml
+expect_fail 1 "twice.yaml: the accuracy is named twice" -- "$E" --config twice.yaml --db t.sqlite --reference
+echo "objectives_tiny: ok"
