@@ -9,6 +9,7 @@
 #include "kfgi/error.h"
 #include "kfgi/eval.h"
 #include "kfgi/report.h"
+#include "kfgi/run_folder.h"
 #include "kfgi/search.h"
 
 namespace fs = std::filesystem;

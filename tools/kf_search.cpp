@@ -2,7 +2,6 @@
 // (--random) over patches of the target; resumable; writes a run folder. --confirm RUN A/B-times
 // its front.
 #include <CLI/CLI.hpp>
-#include <fcntl.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -24,6 +23,7 @@
 #include "kfgi/executor.h"
 #include "kfgi/results.h"
 #include "kfgi/stats.h"
+#include "kfgi/run_folder.h"
 #include "kfgi/search.h"
 
 namespace fs = std::filesystem;
@@ -48,116 +48,12 @@ double parseDuration(const std::string& text) {
   throw Error("--time-limit '" + text + "': use a number with s, m or h");
 }
 
-// One process per run folder: a POSIX write lock on DIR/lock, held until exit. The kernel drops
-// it when the process dies, however it dies, and (unlike flock) the sandbox's forked children do
-// not inherit it. A second kf-search on the same run fails at once, naming the holder.
-void lockRunFolder(const fs::path& dir) {
-  const fs::path p = dir / "lock";
-  const int fd = open(p.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd < 0) throw Error(p.string() + ": cannot open the run's lock file");
-  struct flock lk = {};
-  lk.l_type = F_WRLCK;
-  lk.l_whence = SEEK_SET;
-  if (fcntl(fd, F_SETLK, &lk) != 0) {
-    struct flock holder = lk;
-    const bool known = fcntl(fd, F_GETLK, &holder) == 0 && holder.l_type != F_UNLCK;
-    throw Error(dir.string() + ": the run is in use by another kf-search (pid " +
-                (known ? std::to_string(holder.l_pid) : std::string("unknown")) +
-                "); wait for it to end or kill it, then --resume");
-  }
-  // fd stays open on purpose: the lock lives as long as this process.
-}
-
-void writeText(const fs::path& p, const std::string& text) {
-  std::ofstream out(p);
-  out << text;
-  if (!out) throw Error(p.string() + ": write failed");
-}
+void writeText(const fs::path& p, const std::string& text) { writeTextFile(p.string(), text); }
 
 // What the log says of a generation's A/B timing of members entering the front.
 std::string raceNote(const GenerationSummary& g) {
   if (!g.timed) return "";
   return "  front: " + std::to_string(g.timed) + " timed, " + std::to_string(g.racedOut) + " raced out";
-}
-
-// A timing's cells: pairs, then the time measure's and the accuracy's median and interval.
-std::string timingCells(const FrontTiming* t) {
-  if (!t) return ",0,,,,,,";
-  if (!t->failure.empty()) return "," + std::to_string(t->pairs) + ",,,,,,";
-  char b[160];
-  std::snprintf(b, sizeof b, ",%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f", t->pairs, t->timeMedian, t->timeLo, t->timeHi,
-                t->accuracyMedian, t->accuracyLo, t->accuracyHi);
-  return b;
-}
-const char* const kTimedColumns =
-    ",timed.pairs,timed.time.median,timed.time.lo,timed.time.hi,timed.accuracy.median,timed.accuracy.lo,timed.accuracy.hi";
-
-// The run folder's view of the Pareto front: pareto.csv and each member's patch and diff. A run
-// that races (race_pairs) adds each member's A/B timing on the training cases to pareto.csv,
-// and lists every timing, raced out or not, in front-timings.csv.
-void writeFront(const fs::path& dir, const Search& search, const Index& index) {
-  const auto front = search.paretoMembers();
-  const bool raced = search.settings().racePairs > 0;
-  fs::create_directories(dir / "pareto");
-  for (const auto& e : fs::directory_iterator(dir / "pareto")) fs::remove(e.path());
-  const TargetConfig& cfg = search.config();
-  std::string csv = "member,variant," + cfg.costObjective.column() + "," + cfg.accuracyObjective.column();
-  std::vector<std::string> pipes;
-  if (!front.empty() && !front[0].gains.empty()) {
-    for (const auto& [name, g] : front[0].gains[0].pipelines) pipes.push_back(name);
-  }
-  if (!front.empty()) {
-    for (const auto& g : front[0].gains) {
-      csv.append(",").append(g.caseName).append(".accuracy");
-      for (const auto& p : pipes) csv.append(",").append(g.caseName).append(".").append(p);
-    }
-  }
-  csv += std::string(",edits") + (raced ? kTimedColumns : "") + "\n";
-  const auto& timings = search.frontTimings();
-  int n = 0;
-  for (const auto& m : front) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%03d", n);
-    const std::string name = buf;
-    writeText(dir / "pareto" / (name + ".patch"), printPatch(m.patch, &index));
-    writeText(dir / "pareto" / (name + ".diff"), unifiedDiff(index, applyPatch(m.patch, index)));
-    csv.append(name).append(",").append(m.hash).append(",").append(std::to_string(m.objectives.ext));
-    csv.append(",").append(std::to_string(m.objectives.ate));
-    for (const auto& g : m.gains) {
-      csv.append(",").append(std::to_string(g.accuracy));
-      for (const auto& p : pipes) csv.append(",").append(std::to_string(g.pipelines.count(p) ? g.pipelines.at(p) : 0.0));
-    }
-    csv.append(",").append(std::to_string(m.patch.edits.size()));
-    if (raced) {
-      const auto t = timings.find(m.hash);
-      csv += timingCells(t == timings.end() ? nullptr : &t->second);
-    }
-    csv += "\n";
-    ++n;
-  }
-  writeText(dir / "pareto.csv", csv);
-  if (!raced) return;
-  // Ordered as timed; the cost gains come from the individuals the run has evaluated.
-  std::map<std::string, const Individual*> byHash;
-  for (const auto& i : search.allValid()) byHash.emplace(i.hash, &i);
-  std::vector<const FrontTiming*> order;
-  for (const auto& [hash, t] : timings) order.push_back(&t);
-  std::sort(order.begin(), order.end(), [](const FrontTiming* a, const FrontTiming* b) {
-    return a->generation != b->generation ? a->generation < b->generation : a->hash < b->hash;
-  });
-  std::string all = "variant,generation," + cfg.costObjective.column() + "," + cfg.accuracyObjective.column() +
-                    ",measure" + kTimedColumns + ",raced_out,failure\n";
-  for (const FrontTiming* t : order) {
-    const auto i = byHash.find(t->hash);
-    char b[128];
-    std::snprintf(b, sizeof b, ",%d,%.6f,%.6f,", t->generation, i == byHash.end() ? 0.0 : i->second->objectives.ext,
-                  i == byHash.end() ? 0.0 : i->second->objectives.ate);
-    std::string failure = t->failure;
-    std::replace(failure.begin(), failure.end(), ',', ';');
-    std::replace(failure.begin(), failure.end(), '\n', ' ');
-    all += t->hash + b + t->measure + timingCells(t) + (t->racedOut ? ",1," : ",0,") + failure + "\n";
-  }
-  writeText(dir / "front-timings.csv", all);
 }
 
 // pareto.csv with the confirmation beside the cost gains: the time measure's and the accuracy's
@@ -206,7 +102,7 @@ void annotateFront(const fs::path& csvPath, const std::vector<ConfirmedMember>& 
 // training and held-out cases: RUN/confirmed.csv and RUN/confirmed.txt (what is printed).
 void confirmRun(const fs::path& runDir, const std::string& dbOverride, int firstPairs, int pairs, bool withTrain) {
   const RunFolder r = readRunFolder(runDir.string());
-  lockRunFolder(runDir);
+  lockRunFolder(runDir.string());
   const TargetConfig cfg = loadTargetConfig(r.targetConfig);
   MutationDb db = MutationDb::open(dbOverride.empty() ? r.db : dbOverride, false);
   const Index index = db.loadIndex();
@@ -434,8 +330,7 @@ int main(int argc, char** argv) {
         lockRunFolder(runDir);
         // run.json first: from here on the run can be resumed, whenever it is killed.
         runId = search.create(settings, fs::absolute(runDir).string());
-        writeText(fs::path(runDir) / "run.json", json{{"run_id", runId}, {"db", fs::absolute(dbPath).string()},
-                                                      {"target_config", fs::absolute(targetPath).string()}}.dump(2) + "\n");
+        writeRunFolder(runDir, {runId, fs::absolute(dbPath).string(), fs::absolute(targetPath).string()});
       } catch (...) {
         // Nothing half-made is left: not the folder, not the run's row.
         if (runId) db.deleteRun(runId);
@@ -443,8 +338,7 @@ int main(int argc, char** argv) {
         if (made) fs::remove_all(runDir, ec);
         throw;
       }
-      writeText(fs::path(runDir) / "settings.json", json::parse(settingsToJson(search.settings())).dump(2) + "\n");
-      fs::copy_file(targetPath, fs::path(runDir) / "target.yaml", fs::copy_options::overwrite_existing);
+      writeRunSettings(runDir, search.settings(), targetPath);
       search.resume(runId);
     }
     std::ofstream log(fs::path(runDir) / "log.txt", std::ios::app);

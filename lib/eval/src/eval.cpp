@@ -625,9 +625,9 @@ bool Evaluator::readProgramMetrics(const std::string& metricsPath, CaseResult& r
       return v;
     };
     // With a `valid` rule, frames and tracked are optional (one frame, tracked, when absent).
-    const bool counted = !config_.valid.given();
-    const json* frames = number(config_.metrics.frames, counted);
-    const json* tracked = number(config_.metrics.tracked, counted);
+    const bool required = !config_.valid.given();
+    const json* frames = number(config_.metrics.frames, required);
+    const json* tracked = number(config_.metrics.tracked, required);
     const json* pipes = at(j, config_.metrics.pipelines);
     if (!pipes || !pipes->is_object()) throw Error("missing " + config_.metrics.pipelines + " (an object: pipeline -> cost)");
     r.metrics.frames = frames ? countFrom(*frames, config_.metrics.frames) : 1;

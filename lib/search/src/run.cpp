@@ -63,18 +63,6 @@ std::vector<Patch> patchesFrom(const json& a) {
 
 }  // namespace
 
-RunFolder readRunFolder(const std::string& dir) {
-  std::ifstream in(std::filesystem::path(dir) / "run.json");
-  if (!in) throw Error(dir + ": not a kf-search run folder (no run.json)");
-  try {
-    json r;
-    in >> r;
-    return {r.at("run_id").get<int>(), r.at("db").get<std::string>(), r.at("target_config").get<std::string>()};
-  } catch (const json::exception& e) {
-    throw Error(dir + "/run.json: " + e.what());
-  }
-}
-
 std::vector<Individual> individualsFromJson(const std::string& text) {
   std::vector<Individual> out;
   for (const auto& j : json::parse(text)) out.push_back(individualFrom(j));

@@ -107,14 +107,6 @@ Selection selectParents(const std::vector<Individual>& evaluated, const SearchSe
 // The non-dominated ones among `valid` on (EXT, ATE), one per variant, best EXT first.
 std::vector<Individual> paretoOf(const std::vector<Individual>& valid);
 
-// A run folder's run.json (written when the run is created): what --resume, kf-report and
-// kf-compare start from. Throws naming the folder when it is not a run folder.
-struct RunFolder {
-  int runId = 0;
-  std::string db, targetConfig;  // absolute paths
-};
-RunFolder readRunFolder(const std::string& dir);
-
 // A generation's individuals as stored (GenerationRecord::evaluatedJson).
 std::vector<Individual> individualsFromJson(const std::string& json);
 

@@ -1,0 +1,38 @@
+// A kf-search run folder, the one place its layout is written and read:
+//   run.json           the run's id, database and target config: what --resume, kf-report and
+//                      kf-compare start from (written first: from then on the run can resume)
+//   lock               one process per run
+//   settings.json      the settings the run was started with, and target.yaml, its target config
+//   pareto.csv         the front on the training cases, with pareto/NNN.patch and NNN.diff
+//   front-timings.csv  a raced run's A/B timings (race_pairs), raced out or not
+#pragma once
+
+#include <string>
+
+#include "kfgi/index_model.h"
+#include "kfgi/search.h"
+
+namespace kfgi {
+
+struct RunFolder {
+  int runId = 0;
+  std::string db, targetConfig;  // absolute paths
+};
+// Throws naming the folder when it is not a run folder.
+RunFolder readRunFolder(const std::string& dir);
+void writeRunFolder(const std::string& dir, const RunFolder& run);
+void writeRunSettings(const std::string& dir, const SearchSettings& settings, const std::string& targetConfig);
+
+// A POSIX write lock on DIR/lock, held until the process exits. The kernel drops it when the
+// process dies, however it dies, and (unlike flock) the sandbox's forked children do not inherit
+// it. A second process on the same run fails at once, naming the holder.
+void lockRunFolder(const std::string& dir);
+
+// pareto.csv and pareto/ (every member's patch and diff), and front-timings.csv for a raced
+// run. The objectives' columns are named as the target config names them.
+void writeFront(const std::string& dir, const Search& search, const Index& index);
+
+// Writes `text` to `path` whole, or throws naming the file.
+void writeTextFile(const std::string& path, const std::string& text);
+
+}  // namespace kfgi
