@@ -43,6 +43,6 @@ target_link_libraries(kfgi_search PUBLIC kfgi_eval kfgi_patch kfgi_db PRIVATE nl
 
 # report: statistics (bootstrap, Wilcoxon, Mann-Whitney, hypervolume), A/B confirmation,
 # minimisation, ablation, held-out re-evaluation, reports with gnuplot figures, run comparison.
-add_library(kfgi_report STATIC report/src/stats.cpp report/src/results.cpp report/src/report.cpp)
+add_library(kfgi_report STATIC report/src/stats.cpp report/src/results.cpp report/src/confirm_run.cpp report/src/report.cpp)
 target_include_directories(kfgi_report PUBLIC report/include)
 target_link_libraries(kfgi_report PUBLIC kfgi_search kfgi_eval kfgi_patch kfgi_db PRIVATE nlohmann_json::nlohmann_json)

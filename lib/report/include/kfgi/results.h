@@ -72,6 +72,14 @@ FrontTimer timeOnCases(Evaluator& evaluator);
 // confirmed.csv: a row per member, the mean gains over the training and the held-out cases.
 std::string confirmedCsv(const std::vector<ConfirmedMember>& members, const TargetConfig& config);
 
+// A run folder's front (pareto.csv, pareto/NNN.patch) confirmed as confirmFront does, on the
+// run's training cases (unless !withTrain) and the target's held-out ones, with `firstPairs` pairs
+// and up to `pairs` for the members not raced out: writes RUN/confirmed.csv, RUN/confirmed.txt
+// and pareto.csv's confirmation columns (a second confirmation replaces them); returns the
+// text of confirmed.txt. `dbOverride`: another database than the run's.
+std::string confirmRunFolder(const std::string& runDir, const std::string& dbOverride, int firstPairs, int pairs,
+                             bool withTrain);
+
 // One evaluation of a patch on the cases (cached), as the search sees it.
 struct Scored {
   std::string hash, outcome;
