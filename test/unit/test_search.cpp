@@ -128,6 +128,21 @@ TEST(Gain, LowerOrHigherIsBetter) {
   EXPECT_DOUBLE_EQ(gains(ref, var, "c", true).accuracy, 25);
 }
 
+// A generation's individuals as stored: the objectives' gains under neutral keys since schema 9,
+// and those of older databases ("ext", "ate") still read.
+TEST(StoredIndividuals, ReadNeutralAndOlderKeys) {
+  const std::string common = R"("patch": "", "hash": "h", "outcome": "ok", "valid": true, "gains": [],
+                                 "descriptor": [], "novelty": 0.5)";
+  const auto now = individualsFromJson("[{" + common + R"(, "cost_gain": 1.5, "accuracy_gain": -2)" + "}]");
+  const auto old = individualsFromJson("[{" + common + R"(, "ext": 3, "ate": 4)" + "}]");
+  ASSERT_EQ(now.size(), 1u);
+  ASSERT_EQ(old.size(), 1u);
+  EXPECT_EQ(now[0].objectives.ext, 1.5);
+  EXPECT_EQ(now[0].objectives.ate, -2);
+  EXPECT_EQ(old[0].objectives.ext, 3);
+  EXPECT_EQ(old[0].objectives.ate, 4);
+}
+
 // Metrics read back from a target or the database: a count that is no whole number, or JSON of
 // the wrong shape, is an Error (a count of 1e29 used to be converted to long: undefined).
 TEST(MetricsJson, RefusesCountsThatAreNoWholeNumbersAndWrongShapes) {

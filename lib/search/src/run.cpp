@@ -32,7 +32,7 @@ json individualJson(const Individual& i) {
   json gains = json::array();
   for (const auto& g : i.gains) gains.push_back(gainsJson(g));
   return {{"patch", printPatch(i.patch)}, {"hash", i.hash}, {"outcome", i.outcome}, {"valid", i.valid},
-          {"gains", gains}, {"ext", i.objectives.ext}, {"ate", i.objectives.ate}, {"descriptor", i.descriptor},
+          {"gains", gains}, {"cost_gain", i.objectives.ext}, {"accuracy_gain", i.objectives.ate}, {"descriptor", i.descriptor},
           {"novelty", i.novelty}};
 }
 
@@ -43,7 +43,9 @@ Individual individualFrom(const json& j) {
   i.outcome = j.at("outcome").get<std::string>();
   i.valid = j.at("valid").get<bool>();
   for (const auto& g : j.at("gains")) i.gains.push_back(gainsFrom(g));
-  i.objectives = {j.at("ext").get<double>(), j.at("ate").get<double>()};
+  // (Stored before schema 9 as "ext" and "ate".)
+  const bool neutral = j.contains("cost_gain");
+  i.objectives = {j.at(neutral ? "cost_gain" : "ext").get<double>(), j.at(neutral ? "accuracy_gain" : "ate").get<double>()};
   i.descriptor = j.at("descriptor").get<BehaviourDescriptor>();
   i.novelty = j.at("novelty").get<double>();
   return i;
