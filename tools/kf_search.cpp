@@ -11,10 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <map>
 #include <memory>
-#include <sstream>
-#include <nlohmann/json.hpp>
 
 #include "kfgi/config.h"
 #include "kfgi/db.h"
@@ -22,12 +19,10 @@
 #include "kfgi/eval.h"
 #include "kfgi/executor.h"
 #include "kfgi/results.h"
-#include "kfgi/stats.h"
 #include "kfgi/run_folder.h"
 #include "kfgi/search.h"
 
 namespace fs = std::filesystem;
-using nlohmann::json;
 using namespace kfgi;
 
 namespace {
@@ -47,8 +42,6 @@ double parseDuration(const std::string& text) {
   if (unit == "h") return v * 3600;
   throw Error("--time-limit '" + text + "': use a number with s, m or h");
 }
-
-void writeText(const fs::path& p, const std::string& text) { writeTextFile(p.string(), text); }
 
 // What the log says of a generation's A/B timing of members entering the front.
 std::string raceNote(const GenerationSummary& g) {
@@ -175,7 +168,7 @@ int main(int argc, char** argv) {
           if (at != hashes.end()) continue;
           hashes.push_back(hash);
           files.push_back((dir / (std::to_string(files.size()) + ".patch")).string());
-          writeText(files.back(), printPatch(patches[k], &index));
+          writeTextFile(files.back(), printPatch(patches[k], &index));
         }
         const WorkerCommand command{kfEval, targetPath, dbPath, cases, 0, false};
         const std::vector<Evaluation> unique = evaluateWithWorkers(*exec, command, files, true);

@@ -162,17 +162,22 @@ std::map<std::string, double> pipelineCosts(const std::string& gcovJson, const L
     throw Error(std::string("gcov JSON: ") + e.what());
   }
   std::map<std::string, double> cost;
+  // Mangled name -> pipeline, through the demangled name without its parameters: found once per
+  // function, not once per line.
+  std::map<std::string, std::string> pipelineByFunction;
+  auto pipelineOf = [&](const std::string& mangled) -> const std::string& {
+    const auto known = pipelineByFunction.find(mangled);
+    if (known != pipelineByFunction.end()) return known->second;
+    const std::string name = plainName(mangled);
+    const FunctionRole role = roleOf(functions, name);
+    std::string pipeline = role.pipeline;
+    if (pipeline.empty()) pipeline = name.find("::") == std::string::npos ? unqualifiedPipeline(functions, name) : "other";
+    return pipelineByFunction[mangled] = pipeline;
+  };
   try {
     for (const auto& f : j.at("files")) {
       const std::string m = mutatedFile(f.at("file").get<std::string>(), mutated);
       if (m.empty()) continue;
-      // Mangled name -> pipeline, through the demangled name without its parameters.
-      auto pipelineOf = [&](const std::string& mangled) {
-        const std::string name = plainName(mangled);
-        const FunctionRole role = roleOf(functions, name);
-        if (!role.pipeline.empty()) return role.pipeline;
-        return name.find("::") == std::string::npos ? unqualifiedPipeline(functions, name) : std::string("other");
-      };
       const auto fileWeights = weights.weight.find(m);
       const auto fileFunctions = weights.function.find(m);
       for (const auto& line : f.at("lines")) {

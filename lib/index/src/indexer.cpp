@@ -744,16 +744,15 @@ void append(Index& into, Part& part, std::set<std::string>& seen, std::set<std::
     d.functionId += functionBase;
     into.declarations.push_back(std::move(d));
   }
-  for (auto& st : part.index.statements) {
-    st.fileId += fileBase;
-    st.functionId += functionBase;
-    into.statements.push_back(std::move(st));
-  }
-  for (auto& x : part.index.sites) {
-    x.fileId += fileBase;
-    x.functionId += functionBase;
-    into.sites.push_back(std::move(x));
-  }
+  auto moveInFile = [&](auto& from, auto& to) {  // statements and sites: in a file and a function
+    for (auto& x : from) {
+      x.fileId += fileBase;
+      x.functionId += functionBase;
+      to.push_back(std::move(x));
+    }
+  };
+  moveInFile(part.index.statements, into.statements);
+  moveInFile(part.index.sites, into.sites);
 }
 
 }  // namespace

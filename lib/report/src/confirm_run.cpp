@@ -23,8 +23,6 @@ namespace kfgi {
 
 namespace {
 
-void writeText(const fs::path& p, const std::string& text) { writeTextFile(p.string(), text); }
-
 // pareto.csv with the confirmation beside the cost gains: the time measure's and the accuracy's
 // held-out median and 95 % interval, and whether the member is confirmed (yes; no; raced, dropped
 // after the first pairs; failed on a case; untimed, no positive cost gain). A second
@@ -64,7 +62,7 @@ void annotateFront(const fs::path& csvPath, const std::vector<ConfirmedMember>& 
                   c->confirmed ? "yes" : c->raced ? "raced" : "no");
     out += line + cells + "\n";
   }
-  writeText(csvPath, out);
+  writeTextFile(csvPath, out);
 }
 
 }  // namespace
@@ -106,7 +104,7 @@ std::string confirmRunFolder(const std::string& folder, const std::string& dbOve
     front.push_back(std::move(m));
   }
   const auto confirmed = confirmFront(evaluator, front, train, heldOut, firstPairs, pairs);
-  writeText(runDir / "confirmed.csv", confirmedCsv(confirmed, cfg));
+  writeTextFile(runDir / "confirmed.csv", confirmedCsv(confirmed, cfg));
   annotateFront(runDir / "pareto.csv", confirmed, !heldOut.empty());
   std::ostringstream out;
   const std::string measure = confirmed.empty() ? "total" : confirmed[0].timeMeasure;
@@ -143,7 +141,7 @@ std::string confirmRunFolder(const std::string& folder, const std::string& dbOve
   const double rho = spearman(cost, time);
   out << "rank correlation (Spearman) of cost " << cfg.costObjective.name << " gain and held-out " << measure << " gain over " << cost.size()
       << " member(s): " << (std::isnan(rho) ? std::string("n/a") : std::to_string(rho)) << "\n";
-  writeText(runDir / "confirmed.txt", out.str());
+  writeTextFile(runDir / "confirmed.txt", out.str());
   return out.str();
 }
 

@@ -14,6 +14,7 @@
 #include "kfgi/error.h"
 #include "kfgi/executor.h"
 #include "kfgi/patch.h"
+#include "kfgi/run_folder.h"
 #include "kfgi/stats.h"
 
 namespace fs = std::filesystem;
@@ -30,12 +31,6 @@ std::string num(double v, const char* f = "%.2f") {
 }
 
 std::string signedPct(double v) { return std::isfinite(v) ? num(v, "%+.2f") + " %" : "n/a"; }
-
-void writeText(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-  if (!out) throw Error(p.string() + ": write failed");
-}
 
 std::string memberName(int k) {
   char buf[16];
@@ -219,10 +214,10 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
     for (int k : chosen) {
       marks += num(run.front[k].objectives.ext, "%.4f") + " " + num(run.front[k].objectives.ate, "%.4f") + " " + memberName(k) + "\n";
     }
-    writeText(out / "front-all.dat", all.empty() ? "? ?\n" : all);
-    writeText(out / "front.dat", front.empty() ? "? ?\n" : front);
-    writeText(out / "front-chosen.dat", marks.empty() ? "? ? none\n" : marks);
-    writeText(out / "front.gp", std::string(kPng) +
+    writeTextFile(out / "front-all.dat", all.empty() ? "? ?\n" : all);
+    writeTextFile(out / "front.dat", front.empty() ? "? ?\n" : front);
+    writeTextFile(out / "front-chosen.dat", marks.empty() ? "? ? none\n" : marks);
+    writeTextFile(out / "front.gp", std::string(kPng) +
                                     "set output 'front.png'\n"
                                     "set datafile missing '?'\n"
                                     "set title 'Run " + std::to_string(run.record.id) + " (" + run.record.method +
@@ -250,8 +245,8 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
       }
       data += std::to_string(g + 1) + " " + num(ext, "%.4f") + " " + num(ate, "%.4f") + "\n";
     }
-    writeText(out / "convergence.dat", data);
-    writeText(out / "convergence.gp", std::string(kPng) +
+    writeTextFile(out / "convergence.dat", data);
+    writeTextFile(out / "convergence.gp", std::string(kPng) +
                                           "set output 'convergence.png'\nset datafile missing '?'\n"
                                           "set title 'Best gains in the population per generation (training cases)'\n"
                                           "set xlabel 'generation'\nset ylabel 'gain (%)'\nset grid\nset key top left\n"
@@ -288,14 +283,14 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
         pipeData += "\"" + c.caseName + "\\n" + pipe + "\" " + num(refMs, "%.5f") + " " + num(varMs, "%.5f") + "\n";
       }
     }
-    writeText(out / ("member-" + name + "-gains.dat"), gainsData.empty() ? "\"none\" 0 0\n" : gainsData);
-    writeText(out / ("member-" + name + "-pipelines.dat"), pipeData.empty() ? "\"none\" 0 0\n" : pipeData);
+    writeTextFile(out / ("member-" + name + "-gains.dat"), gainsData.empty() ? "\"none\" 0 0\n" : gainsData);
+    writeTextFile(out / ("member-" + name + "-pipelines.dat"), pipeData.empty() ? "\"none\" 0 0\n" : pipeData);
     std::string lines;
     if (nTrain) lines += "set arrow from graph 0, first " + num(meanTrainExt / nTrain, "%.4f") + " to graph 1, first " +
                          num(meanTrainExt / nTrain, "%.4f") + " nohead dt 2 lw 2 lc rgb '#1f77b4'\n";
     if (nTest) lines += "set arrow from graph 0, first " + num(meanTestExt / nTest, "%.4f") + " to graph 1, first " +
                         num(meanTestExt / nTest, "%.4f") + " nohead dt 3 lw 2 lc rgb '#2ca02c'\n";
-    writeText(out / ("member-" + name + "-gains.gp"),
+    writeTextFile(out / ("member-" + name + "-gains.gp"),
               std::string(kPng) + "set output 'member-" + name + "-gains.png'\n"
               "set title 'Member " + name + ": gain per case (dashed: mean " + X + " gain, training; dotted: held out)'\n"
               "set style data histograms\nset style histogram clustered gap 1\nset style fill solid 0.8 border -1\n"
@@ -307,7 +302,7 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
     const bool counts = evaluator.config().cost == "counts";
     const std::string costWords = counts ? "cost per frame" : "time per frame";
     const std::string costUnit = counts ? "million weighted line executions" : "ms";
-    writeText(out / ("member-" + name + "-pipelines.gp"),
+    writeTextFile(out / ("member-" + name + "-pipelines.gp"),
               std::string("set terminal pngcairo size 1200,600 font 'sans,10'\n") + "set output 'member-" + name + "-pipelines.png'\n"
               "set title 'Member " + name + ": " + costWords + " of each pipeline, reference against variant'\n"
               "set style data histograms\nset style histogram clustered gap 1\nset style fill solid 0.8 border -1\n"
@@ -319,8 +314,8 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
     files.push_back((out / ("member-" + name + "-gains.png")).string());
     files.push_back((out / ("member-" + name + "-pipelines.png")).string());
     const Variant v = applyPatch(r.member.patch, evaluator.index());
-    writeText(out / ("member-" + name + ".patch"), printPatch(r.member.patch, &evaluator.index()));
-    writeText(out / ("member-" + name + ".diff"), unifiedDiff(evaluator.index(), v));
+    writeTextFile(out / ("member-" + name + ".patch"), printPatch(r.member.patch, &evaluator.index()));
+    writeTextFile(out / ("member-" + name + ".diff"), unifiedDiff(evaluator.index(), v));
     std::string picture;
     if (!cfg.renderArgs.empty()) {
       // The rendered reconstruction of the first held-out case shown (else the first case).
@@ -336,7 +331,7 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
       const std::string varPng = "member-" + name + "-render-variant.png", both = "member-" + name + "-render.png";
       try {
         evaluator.renderPicture(r.member.patch, shownCase, (out / varPng).string());
-        writeText(out / ("member-" + name + "-render.gp"),
+        writeTextFile(out / ("member-" + name + "-render.gp"),
                   "set terminal pngcairo size 1300,560 font 'sans,11'\nset output '" + both + "'\n"
                   "set multiplot layout 1,2 title 'Member " + name + ": rendered reconstruction, case " + shownCase + "'\n"
                   "unset border\nunset tics\nunset key\nset size ratio -1\nset autoscale fix\n"
@@ -426,7 +421,7 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
         "as evaluations go), so the two differ by the machine's drift. Run-to-run noise is not shown here: "
         "`kf-patch confirm` measures it.\n\n" + confirmationSection(run.record.folder) + "## Convergence\n\n![convergence](convergence.png)\n\n## Chosen members\n\n" +
         memberSections;
-  writeText(out / "report.md", md);
+  writeTextFile(out / "report.md", md);
   files.push_back((out / "report.md").string());
   return files;
 }
@@ -508,19 +503,19 @@ std::string writeComparison(const std::vector<ComparedRun>& runs, const CompareO
     }
   }
   if (hvByMethod.size() < 2) md += "| (one method only: nothing to test) | | | | |\n";
-  writeText(out / "fronts.dat", frontsData);
+  writeTextFile(out / "fronts.dat", frontsData);
   int hidden = 0;
   shown.push_back(options.referencePoint);
   const std::string ranges = axisRanges(shown, hidden);
   plot += ", \\\n     '-' using 1:2 with points pt 3 ps 3 lw 3 lc rgb 'black' title 'hypervolume reference point'\n" +
           num(options.referencePoint.ext, "%.4f") + " " + num(options.referencePoint.ate, "%.4f") + "\ne";
-  writeText(out / "fronts.gp", std::string(kPng) + "set output 'fronts.png'\nset datafile missing '?'\n" + ranges +
+  writeTextFile(out / "fronts.gp", std::string(kPng) + "set output 'fronts.png'\nset datafile missing '?'\n" + ranges +
                                "set title 'Pareto fronts of the runs (training cases)" + hiddenNote(hidden) + "'\n"
                                "set xlabel 'mean " + X + " gain (%)'\nset ylabel 'mean " + A + " gain (%)'\nset grid\nset key outside right\n" +
                                plot + "\n");
   runGnuplot(out.string(), "fronts.gp");
   md += "\n![fronts](fronts.png)\n";
-  writeText(out / "compare.md", md);
+  writeTextFile(out / "compare.md", md);
   return md;
 }
 

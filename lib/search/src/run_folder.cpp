@@ -51,12 +51,12 @@ RunFolder readRunFolder(const std::string& dir) {
 }
 
 void writeRunFolder(const std::string& dir, const RunFolder& run) {
-  writeTextFile((fs::path(dir) / "run.json").string(),
+  writeTextFile(fs::path(dir) / "run.json",
                 json{{"run_id", run.runId}, {"db", run.db}, {"target_config", run.targetConfig}}.dump(2) + "\n");
 }
 
 void writeRunSettings(const std::string& dir, const SearchSettings& settings, const std::string& targetConfig) {
-  writeTextFile((fs::path(dir) / "settings.json").string(), json::parse(settingsToJson(settings)).dump(2) + "\n");
+  writeTextFile(fs::path(dir) / "settings.json", json::parse(settingsToJson(settings)).dump(2) + "\n");
   fs::copy_file(targetConfig, fs::path(dir) / "target.yaml", fs::copy_options::overwrite_existing);
 }
 
@@ -77,10 +77,10 @@ void lockRunFolder(const std::string& dir) {
   // fd stays open on purpose: the lock lives as long as this process.
 }
 
-void writeTextFile(const std::string& path, const std::string& text) {
-  std::ofstream out(path);
+void writeTextFile(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
   out << text;
-  if (!out) throw Error(path + ": write failed");
+  if (!out) throw Error(path.string() + ": write failed");
 }
 
 // The run folder's view of the Pareto front: pareto.csv and each member's patch and diff. A run
@@ -111,8 +111,8 @@ void writeFront(const std::string& folder, const Search& search, const Index& in
     char buf[64];
     std::snprintf(buf, sizeof buf, "%03d", n);
     const std::string name = buf;
-    writeTextFile((dir / "pareto" / (name + ".patch")).string(), printPatch(m.patch, &index));
-    writeTextFile((dir / "pareto" / (name + ".diff")).string(), unifiedDiff(index, applyPatch(m.patch, index)));
+    writeTextFile(dir / "pareto" / (name + ".patch"), printPatch(m.patch, &index));
+    writeTextFile(dir / "pareto" / (name + ".diff"), unifiedDiff(index, applyPatch(m.patch, index)));
     csv.append(name).append(",").append(m.hash).append(",").append(std::to_string(m.objectives.ext));
     csv.append(",").append(std::to_string(m.objectives.ate));
     for (const auto& g : m.gains) {
@@ -127,7 +127,7 @@ void writeFront(const std::string& folder, const Search& search, const Index& in
     csv += "\n";
     ++n;
   }
-  writeTextFile((dir / "pareto.csv").string(), csv);
+  writeTextFile(dir / "pareto.csv", csv);
   if (!raced) return;
   // Ordered as timed; the cost gains come from the individuals the run has evaluated.
   std::map<std::string, const Individual*> byHash;
@@ -149,7 +149,7 @@ void writeFront(const std::string& folder, const Search& search, const Index& in
     std::replace(failure.begin(), failure.end(), '\n', ' ');
     all += t->hash + b + t->measure + timingCells(t) + (t->racedOut ? ",1," : ",0,") + failure + "\n";
   }
-  writeTextFile((dir / "front-timings.csv").string(), all);
+  writeTextFile(dir / "front-timings.csv", all);
 }
 
 }  // namespace kfgi

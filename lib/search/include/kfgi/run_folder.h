@@ -7,6 +7,7 @@
 //   front-timings.csv  a raced run's A/B timings (race_pairs), raced out or not
 #pragma once
 
+#include <filesystem>
 #include <string>
 
 #include "kfgi/index_model.h"
@@ -33,6 +34,6 @@ void lockRunFolder(const std::string& dir);
 void writeFront(const std::string& dir, const Search& search, const Index& index);
 
 // Writes `text` to `path` whole, or throws naming the file.
-void writeTextFile(const std::string& path, const std::string& text);
+void writeTextFile(const std::filesystem::path& path, const std::string& text);
 
 }  // namespace kfgi
