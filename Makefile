@@ -7,7 +7,7 @@ SANITIZE ?=
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
 
-.PHONY: all deps configure build test demo bench fuzz clean
+.PHONY: all deps configure build test demo bench fuzz lint clean
 
 all: build
 
@@ -44,6 +44,10 @@ fuzz: deps
 	fi
 	@cmake --build $(FUZZ_BUILD) -j $(JOBS) --target fuzz-all
 	@bash scripts/fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
+
+# clang-format and clang-tidy (scripts/lint.sh; .clang-format, .clang-tidy).
+lint: build
+	@bash scripts/lint.sh $(BUILD)
 
 demo: build
 	@bash scripts/demo.sh $(BUILD)

@@ -33,7 +33,8 @@ bool compiles(const std::string& command, const std::string& source, const fs::p
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::cerr << "usage: kfgi-edit-sampler DB --compile CMD [--samples N] [--seed S] [--deletions]\n";
+    std::cerr
+        << "usage: kfgi-edit-sampler DB --compile CMD [--samples N] [--seed S] [--deletions]\n";
     return 2;
   }
   std::string command;
@@ -42,12 +43,20 @@ int main(int argc, char** argv) {
   bool deletions = false, sites = false;
   for (int i = 2; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--compile" && i + 1 < argc) command = argv[++i];
-    else if (a == "--samples" && i + 1 < argc) samples = std::atoi(argv[++i]);
-    else if (a == "--seed" && i + 1 < argc) seed = static_cast<unsigned>(std::atoi(argv[++i]));
-    else if (a == "--deletions") deletions = true;
-    else if (a == "--sites") sites = true;
-    else { std::cerr << "kfgi-edit-sampler: unknown argument " << a << "\n"; return 2; }
+    if (a == "--compile" && i + 1 < argc)
+      command = argv[++i];
+    else if (a == "--samples" && i + 1 < argc)
+      samples = std::atoi(argv[++i]);
+    else if (a == "--seed" && i + 1 < argc)
+      seed = static_cast<unsigned>(std::atoi(argv[++i]));
+    else if (a == "--deletions")
+      deletions = true;
+    else if (a == "--sites")
+      sites = true;
+    else {
+      std::cerr << "kfgi-edit-sampler: unknown argument " << a << "\n";
+      return 2;
+    }
   }
   if (command.empty()) {
     std::cerr << "kfgi-edit-sampler: --compile CMD is required\n";
@@ -69,9 +78,12 @@ int main(int argc, char** argv) {
         ++tried;
         const bool good = compiles(command, splice(s, ""), dir, 0);
         ok += good;
-        if (!good) std::printf("  does not compile without: line %d: %s\n", s.lineBegin, s.text.substr(0, 60).c_str());
+        if (!good)
+          std::printf("  does not compile without: line %d: %s\n", s.lineBegin,
+                      s.text.substr(0, 60).c_str());
       }
-      std::printf("deletions allowed by the rules: %d, compile: %d (%.1f %%)\n", tried, ok, 100.0 * ok / tried);
+      std::printf("deletions allowed by the rules: %d, compile: %d (%.1f %%)\n", tried, ok,
+                  100.0 * ok / tried);
       fs::remove_all(dir);
       return 0;
     }
@@ -89,11 +101,14 @@ int main(int argc, char** argv) {
         auto& r = rate[editVerb(e.kind)];
         ++r.first;
         r.second += good;
-        if (!good) std::printf("  does not compile: %s %s\n", editVerb(e.kind), describeEdit(e, index).c_str());
+        if (!good)
+          std::printf("  does not compile: %s %s\n", editVerb(e.kind),
+                      describeEdit(e, index).c_str());
       }
       int tried = 0, ok = 0;
       for (const auto& [name, r] : rate) {
-        std::printf("%-18s %5d tried %5d compile  %5.1f %%\n", name.c_str(), r.first, r.second, 100.0 * r.second / r.first);
+        std::printf("%-18s %5d tried %5d compile  %5.1f %%\n", name.c_str(), r.first, r.second,
+                    100.0 * r.second / r.first);
         tried += r.first;
         ok += r.second;
       }
@@ -131,7 +146,8 @@ int main(int argc, char** argv) {
     }
     int tried = 0, ok = 0;
     for (const auto& [name, r] : rate) {
-      std::printf("%-18s %5d tried %5d compile  %5.1f %%\n", name.c_str(), r.first, r.second, 100.0 * r.second / r.first);
+      std::printf("%-18s %5d tried %5d compile  %5.1f %%\n", name.c_str(), r.first, r.second,
+                  100.0 * r.second / r.first);
       tried += r.first;
       ok += r.second;
     }

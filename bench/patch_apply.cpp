@@ -20,8 +20,10 @@ int main(int argc, char** argv) {
   int edits = 50, repeat = 2000;
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
-    if (a == "--edits") edits = std::atoi(argv[i + 1]);
-    else if (a == "--repeat") repeat = std::atoi(argv[i + 1]);
+    if (a == "--edits")
+      edits = std::atoi(argv[i + 1]);
+    else if (a == "--repeat")
+      repeat = std::atoi(argv[i + 1]);
   }
   try {
     const Index index = MutationDb::open(argv[1], false).loadIndex();
@@ -39,9 +41,11 @@ int main(int argc, char** argv) {
     for (int r = 0; r < repeat / 10; ++r) diffBytes = unifiedDiff(index, v).size();
     const auto t2 = clock::now();
     const double applyUs = std::chrono::duration<double, std::micro>(t1 - t0).count() / repeat;
-    const double diffUs = std::chrono::duration<double, std::micro>(t2 - t1).count() / (repeat / 10);
-    std::printf("apply %d-edit patch (%zu skipped by the conflict rule): %.1f us; unified diff (%zu bytes): %.1f us\n",
-                edits, skipped, applyUs, diffBytes, diffUs);
+    const double diffUs =
+        std::chrono::duration<double, std::micro>(t2 - t1).count() / (repeat / 10);
+    std::printf(
+        "apply %d-edit patch (%zu skipped by the conflict rule): %.1f us; unified diff (%zu bytes): %.1f us\n",
+        edits, skipped, applyUs, diffBytes, diffUs);
   } catch (const std::exception& e) {
     std::cerr << "kfgi-patch-bench: " << e.what() << "\n";
     return 1;

@@ -17,15 +17,19 @@ namespace fs = std::filesystem;
 using namespace kfgi;
 
 int main(int argc, char** argv) {
-  CLI::App app{"kf-compare: kf-search runs side by side (methods, seeds): hypervolume of each front, best gains on\n"
-               "the training and held-out cases, Mann-Whitney U tests between methods; compare.md and fronts.png."};
+  CLI::App app{
+      "kf-compare: kf-search runs side by side (methods, seeds): hypervolume of each front, best gains on\n"
+      "the training and held-out cases, Mann-Whitney U tests between methods; compare.md and fronts.png."};
   std::vector<std::string> runDirs;
   std::string outDir = "compare", point = "0,-10";
   bool heldOut = false;
   app.add_option("RUN", runDirs, "kf-search run folders")->required();
   app.add_option("--out", outDir, "output folder")->capture_default_str();
-  app.add_option("--reference-point", point, "hypervolume reference point: cost gain,accuracy gain in % (kfusion: EXT,ATE)")->capture_default_str();
-  app.add_flag("--held-out", heldOut, "re-measure each front on the held-out cases (role test) and compare those gains");
+  app.add_option("--reference-point", point,
+                 "hypervolume reference point: cost gain,accuracy gain in % (kfusion: EXT,ATE)")
+      ->capture_default_str();
+  app.add_flag("--held-out", heldOut,
+               "re-measure each front on the held-out cases (role test) and compare those gains");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -40,7 +44,8 @@ int main(int argc, char** argv) {
     double ext = 0, ate = 0;
     char extra = 0;
     if (std::sscanf(point.c_str(), "%lf,%lf%c", &ext, &ate, &extra) != 2) {
-      throw Error("--reference-point '" + point + "': expected the cost and accuracy gains (two numbers, e.g. 0,-10)");
+      throw Error("--reference-point '" + point +
+                  "': expected the cost and accuracy gains (two numbers, e.g. 0,-10)");
     }
     options.referencePoint = {ext, ate};
     std::vector<ComparedRun> runs;

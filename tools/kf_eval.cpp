@@ -24,16 +24,21 @@ json gainsJson(const Evaluator& ev, const Evaluation& e) {
   json out = json::array();
   for (const auto& c : e.cases) {
     if (c.outcome != "ok") continue;
-    const CaseGains g = gains(ev.reference(c.caseName), c.metrics, c.caseName, ev.config().accuracyObjective.higherIsBetter);
-    out.push_back({{"case", g.caseName}, {"accuracy", g.accuracy}, {"pipelines", g.pipelines}, {"total", g.total}});
+    const CaseGains g = gains(ev.reference(c.caseName), c.metrics, c.caseName,
+                              ev.config().accuracyObjective.higherIsBetter);
+    out.push_back({{"case", g.caseName},
+                   {"accuracy", g.accuracy},
+                   {"pipelines", g.pipelines},
+                   {"total", g.total}});
   }
   return out;
 }
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"kf-eval: evaluate one patch (build the mutated files, link, run the test cases in a sandbox),\n"
-               "or measure the unmodified reference; prints metrics and gains as JSON."};
+  CLI::App app{
+      "kf-eval: evaluate one patch (build the mutated files, link, run the test cases in a sandbox),\n"
+      "or measure the unmodified reference; prints metrics and gains as JSON."};
   std::string configPath = "configs/kfusion.yaml", dbPath, executor = "local", sshLoginFile;
   std::vector<std::string> patchPaths;
   std::vector<std::string> cases;
@@ -42,17 +47,23 @@ int main(int argc, char** argv) {
   app.add_option("--config", configPath, "target config")->capture_default_str();
   app.add_option("--db", dbPath, "mutation database (default: mutation-db/<target>.sqlite)");
   app.add_option("--patch", patchPaths, "patch file to evaluate (repeatable: a batch)");
-  app.add_flag("--reference", reference, "measure the unmodified target (evaluation.reference_repeats times)");
-  app.add_option("--repeats", repeats, "reference runs per case (default: the config's)")->check(CLI::Range(1, 100000));
+  app.add_flag("--reference", reference,
+               "measure the unmodified target (evaluation.reference_repeats times)");
+  app.add_option("--repeats", repeats, "reference runs per case (default: the config's)")
+      ->check(CLI::Range(1, 100000));
   app.add_option("--case", cases, "only this case (repeatable)");
-  app.add_option("--executor", executor, "local or parallel (GNU Parallel)")->check(CLI::IsMember({"local", "parallel"}));
+  app.add_option("--executor", executor, "local or parallel (GNU Parallel)")
+      ->check(CLI::IsMember({"local", "parallel"}));
   app.add_option("--jobs", jobs, "concurrent jobs (default: cores)")->check(CLI::Range(1, 4096));
-  app.add_option("--sshloginfile", sshLoginFile, "GNU Parallel's --sshloginfile, for many machines");
+  app.add_option("--sshloginfile", sshLoginFile,
+                 "GNU Parallel's --sshloginfile, for many machines");
   app.add_flag("--keep", keep, "keep the variant's workspace");
-  app.add_flag("--worker", worker, "evaluate in this process and print the evaluation JSON (what executors run)");
+  app.add_flag("--worker", worker,
+               "evaluate in this process and print the evaluation JSON (what executors run)");
   try {
     app.parse(argc, argv);
-    if (reference == !patchPaths.empty()) throw CLI::ValidationError("--patch/--reference", "give one or the other");
+    if (reference == !patchPaths.empty())
+      throw CLI::ValidationError("--patch/--reference", "give one or the other");
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
@@ -62,7 +73,8 @@ int main(int argc, char** argv) {
   try {
     if (worker) workerEndsWithParent();
     const TargetConfig cfg = loadTargetConfig(configPath);
-    if (dbPath.empty()) dbPath = (fs::path(cfg.root) / "mutation-db" / (cfg.name + ".sqlite")).string();
+    if (dbPath.empty())
+      dbPath = (fs::path(cfg.root) / "mutation-db" / (cfg.name + ".sqlite")).string();
     MutationDb db = MutationDb::open(dbPath, false);
     const Index index = db.loadIndex();
     Evaluator ev(cfg, index, db);
@@ -71,7 +83,8 @@ int main(int argc, char** argv) {
       ev.measureReference(cases, repeats > 0 ? repeats : cfg.referenceRepeats);
       json out = json::object();
       for (const auto& c : cfg.cases) {
-        if (!cases.empty() && std::find(cases.begin(), cases.end(), c.name) == cases.end()) continue;
+        if (!cases.empty() && std::find(cases.begin(), cases.end(), c.name) == cases.end())
+          continue;
         out[c.name] = json::parse(metricsToJson(ev.reference(c.name)));
       }
       std::cout << json{{"reference", out}}.dump(2) << "\n";
@@ -82,7 +95,8 @@ int main(int argc, char** argv) {
     const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
     const int buildSlots = jobs > 0 ? jobs : std::max(1, cores - 1);  // one core kept for timing
     if (worker) {
-      for (const auto& e : ev.evaluateBatch(patches, cases, buildSlots)) std::cout << evaluationToJson(e) << "\n";
+      for (const auto& e : ev.evaluateBatch(patches, cases, buildSlots))
+        std::cout << evaluationToJson(e) << "\n";
       return 0;
     }
     // The reference the gains are taken against, measured once if the database has none.
@@ -91,15 +105,21 @@ int main(int argc, char** argv) {
     // batch (builds overlap, timed runs do not); GNU Parallel gets one job per patch, so that
     // many machines (--sshloginfile) can share them.
     auto exec = makeExecutor(executor, executor == "local" ? 1 : jobs, sshLoginFile);
-    const WorkerCommand command{fs::canonical("/proc/self/exe").string(), configPath, dbPath, cases, jobs, keep};
-    const std::vector<Evaluation> results = evaluateWithWorkers(*exec, command, patchPaths, executor != "local");
+    const WorkerCommand command{
+        fs::canonical("/proc/self/exe").string(), configPath, dbPath, cases, jobs, keep};
+    const std::vector<Evaluation> results =
+        evaluateWithWorkers(*exec, command, patchPaths, executor != "local");
     json all = json::array();
     for (std::size_t k = 0; k < results.size(); ++k) {
-      all.push_back({{"patch", patchPaths[k]}, {"evaluation", json::parse(evaluationToJson(results[k]))},
+      all.push_back({{"patch", patchPaths[k]},
+                     {"evaluation", json::parse(evaluationToJson(results[k]))},
                      {"gains", gainsJson(ev, results[k])}});
     }
     if (results.size() == 1) {
-      std::cout << json{{"executor", exec->name()}, {"evaluation", all[0]["evaluation"]}, {"gains", all[0]["gains"]}}.dump(2)
+      std::cout << json{{"executor", exec->name()},
+                        {"evaluation", all[0]["evaluation"]},
+                        {"gains", all[0]["gains"]}}
+                       .dump(2)
                 << "\n";
     } else {
       std::cout << json{{"executor", exec->name()}, {"evaluations", all}}.dump(2) << "\n";

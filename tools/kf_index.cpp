@@ -51,30 +51,50 @@ nlohmann::ordered_json dump(const kfgi::Index& index) {
   ordered_json j;
   j["target"] = index.target;
   j["files"] = ordered_json::array();
-  for (const auto& f : index.files) j["files"].push_back({{"id", f.id}, {"path", f.path}, {"hash", f.hash}});
+  for (const auto& f : index.files)
+    j["files"].push_back({{"id", f.id}, {"path", f.path}, {"hash", f.hash}});
   j["functions"] = ordered_json::array();
   for (const auto& f : index.functions) {
-    j["functions"].push_back({{"id", f.id}, {"file", f.fileId}, {"name", f.name}, {"kernel", f.kernel},
-                              {"pipeline", f.pipeline}, {"return_type", f.returnType}});
+    j["functions"].push_back({{"id", f.id},
+                              {"file", f.fileId},
+                              {"name", f.name},
+                              {"kernel", f.kernel},
+                              {"pipeline", f.pipeline},
+                              {"return_type", f.returnType}});
   }
   auto names = [](const std::vector<kfgi::NameRef>& v) {
     ordered_json a = ordered_json::array();
-    for (const auto& n : v) a.push_back({{"name", n.name}, {"type", n.type}, {"decl", n.declKey}, {"local", n.isLocal}});
+    for (const auto& n : v)
+      a.push_back({{"name", n.name}, {"type", n.type}, {"decl", n.declKey}, {"local", n.isLocal}});
     return a;
   };
   j["skipped"] = ordered_json::array();
-  for (const auto& k : index.skipped) j["skipped"].push_back({{"file", k.file}, {"line", k.line}, {"reason", k.reason}});
+  for (const auto& k : index.skipped)
+    j["skipped"].push_back({{"file", k.file}, {"line", k.line}, {"reason", k.reason}});
   j["statements"] = ordered_json::array();
   for (const auto& s : index.statements) {
-    j["statements"].push_back({{"id", s.id}, {"function", s.functionId}, {"kind", s.kind}, {"slot", s.slot},
-                               {"range", {s.begin, s.end}}, {"lines", {s.lineBegin, s.colBegin, s.lineEnd, s.colEnd}},
-                               {"text", s.text}, {"parent", s.parentId}, {"nesting", s.nesting},
-                               {"loop_depth", s.loopDepth}, {"declares", names(s.declares)}, {"uses", names(s.uses)}});
+    j["statements"].push_back({{"id", s.id},
+                               {"function", s.functionId},
+                               {"kind", s.kind},
+                               {"slot", s.slot},
+                               {"range", {s.begin, s.end}},
+                               {"lines", {s.lineBegin, s.colBegin, s.lineEnd, s.colEnd}},
+                               {"text", s.text},
+                               {"parent", s.parentId},
+                               {"nesting", s.nesting},
+                               {"loop_depth", s.loopDepth},
+                               {"declares", names(s.declares)},
+                               {"uses", names(s.uses)}});
   }
   j["sites"] = ordered_json::array();
   for (const auto& x : index.sites) {
-    j["sites"].push_back({{"id", x.id}, {"statement", x.statementId}, {"kind", x.kind}, {"type", x.type},
-                          {"range", {x.begin, x.end}}, {"at", {x.line, x.col}}, {"text", x.text}});
+    j["sites"].push_back({{"id", x.id},
+                          {"statement", x.statementId},
+                          {"kind", x.kind},
+                          {"type", x.type},
+                          {"range", {x.begin, x.end}},
+                          {"at", {x.line, x.col}},
+                          {"text", x.text}});
   }
   return j;
 }
@@ -102,11 +122,15 @@ int main(int argc, char** argv) {
   bool stats = false, dumpJson = false, keepGoing = false;
   int jobs = 0;
   app.add_option("PATH", paths, "files or folders to index");
-  app.add_option("-p", buildDir, "folder with compile_commands.json (default: build/ of the project)");
+  app.add_option("-p", buildDir,
+                 "folder with compile_commands.json (default: build/ of the project)");
   app.add_option("--db", dbPath, "mutation database (default: mutation-db/<target>.sqlite)");
-  app.add_option("--config", configPath, "target config (default: configs/kfusion.yaml when present)");
-  app.add_option("-j,--jobs", jobs, "files parsed at once (default: one per core)")->check(CLI::Range(1, 256));
-  app.add_flag("--keep-going", keepGoing, "skip files that do not parse (reported) instead of failing");
+  app.add_option("--config", configPath,
+                 "target config (default: configs/kfusion.yaml when present)");
+  app.add_option("-j,--jobs", jobs, "files parsed at once (default: one per core)")
+      ->check(CLI::Range(1, 256));
+  app.add_flag("--keep-going", keepGoing,
+               "skip files that do not parse (reported) instead of failing");
   app.add_flag("--stats", stats, "print counts per kind, kernel and pipeline");
   app.add_flag("--dump", dumpJson, "print the index as JSON (alone: of the existing database)");
   try {
@@ -120,15 +144,18 @@ int main(int argc, char** argv) {
   try {
     kfgi::TargetConfig cfg;
     const bool configGiven = !configPath.empty();
-    if (configPath.empty() && fs::exists("configs/kfusion.yaml")) configPath = "configs/kfusion.yaml";
+    if (configPath.empty() && fs::exists("configs/kfusion.yaml"))
+      configPath = "configs/kfusion.yaml";
     if (!configPath.empty()) {
       cfg = kfgi::loadTargetConfig(configPath);
     } else {
       cfg.name = "target";
       cfg.root = fs::current_path().string();
     }
-    if (dbPath.empty()) dbPath = (fs::path(cfg.root) / "mutation-db" / (cfg.name + ".sqlite")).string();
-    // `kf-index --stats` / `--dump` alone read the database; with PATHs or --config they index first.
+    if (dbPath.empty())
+      dbPath = (fs::path(cfg.root) / "mutation-db" / (cfg.name + ".sqlite")).string();
+    // `kf-index --stats` / `--dump` alone read the database; with PATHs or --config they index
+    // first.
     const bool onlyRead = paths.empty() && !configGiven && (stats || dumpJson);
     if (!onlyRead) {
       if (paths.empty()) {
@@ -146,30 +173,35 @@ int main(int argc, char** argv) {
       if (buildDir.empty()) {
         // The config's build_dir, else ROOT/build; without compile_commands.json the files are
         // parsed with the flags after -- alone, which the user should know.
-        const fs::path def = cfg.buildDir.empty() ? fs::path(cfg.root) / "build" : fs::path(cfg.buildDir);
+        const fs::path def =
+            cfg.buildDir.empty() ? fs::path(cfg.root) / "build" : fs::path(cfg.buildDir);
         if (fs::exists(def / "compile_commands.json")) {
           o.buildDir = def.string();
         } else {
-          std::cerr << "kf-index: no compile_commands.json in " << def.string()
-                    << ": parsing with -std=c++20 and the flags after -- only (-p BUILD names a build folder)\n";
+          std::cerr
+              << "kf-index: no compile_commands.json in " << def.string()
+              << ": parsing with -std=c++20 and the flags after -- only (-p BUILD names a build folder)\n";
         }
       } else {
         o.buildDir = buildDir;
       }
-      if (!configPath.empty() && fs::exists(dbPath)) kfgi::MutationDb::open(dbPath, false).checkTarget(cfg.name, configPath);
+      if (!configPath.empty() && fs::exists(dbPath))
+        kfgi::MutationDb::open(dbPath, false).checkTarget(cfg.name, configPath);
       const auto t0 = std::chrono::steady_clock::now();
       const kfgi::IndexReport report = kfgi::indexSources(o);
-      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       // One line per reason here; every place is in --stats' counts and in --dump.
       std::map<std::string, int> skippedByReason;
       for (const auto& s : report.index.skipped) skippedByReason[s.reason]++;
-      for (const auto& [reason, n] : skippedByReason) std::cerr << "kf-index: skipped " << n << " x " << reason << "\n";
+      for (const auto& [reason, n] : skippedByReason)
+        std::cerr << "kf-index: skipped " << n << " x " << reason << "\n";
       fs::create_directories(fs::absolute(dbPath).parent_path());
       kfgi::MutationDb db = kfgi::MutationDb::open(dbPath);
       db.replaceIndex(report.index);
       std::fprintf(stderr, "kf-index: %d file(s), %zu functions, %zu statements in %.2f s -> %s\n",
-                   report.filesIndexed, report.index.functions.size(), report.index.statements.size(),
-                   seconds, dbPath.c_str());
+                   report.filesIndexed, report.index.functions.size(),
+                   report.index.statements.size(), seconds, dbPath.c_str());
       if (stats) printStats(report.index);
       if (dumpJson) std::cout << dump(report.index).dump(1) << "\n";
       return 0;

@@ -1,10 +1,11 @@
 // kf-init: a starter target config for a program, from its build's compile database and link
 // command (see README, "Adding a target").
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <unistd.h>
 
 #include "kfgi/config.h"
 #include "kfgi/error.h"
@@ -38,11 +39,16 @@ int main(int argc, char** argv) {
   app.add_option("--name", o.name, "the target's name")->required();
   app.add_option("--file", o.files, "a file to mutate (repeat for several)")->required();
   app.add_option("--program", o.program, "the build target that links the program");
-  app.add_option("-p", buildDir, "the build folder with compile_commands.json")->capture_default_str();
-  app.add_option("--link", o.link, "the link command, run in the build folder (instead of --program)");
-  app.add_option("--run", o.run, "how a case runs (placeholders {binary} {input} {metrics} {args})")->capture_default_str();
-  app.add_flag("--no-metrics", o.noMetrics, "the program writes no metrics JSON: metrics: none (the engine measures the cost)");
-  app.add_option("--check", o.check, "compares a variant's output with the unmodified program's ({output} {expected})");
+  app.add_option("-p", buildDir, "the build folder with compile_commands.json")
+      ->capture_default_str();
+  app.add_option("--link", o.link,
+                 "the link command, run in the build folder (instead of --program)");
+  app.add_option("--run", o.run, "how a case runs (placeholders {binary} {input} {metrics} {args})")
+      ->capture_default_str();
+  app.add_flag("--no-metrics", o.noMetrics,
+               "the program writes no metrics JSON: metrics: none (the engine measures the cost)");
+  app.add_option("--check", o.check,
+                 "compares a variant's output with the unmodified program's ({output} {expected})");
   app.add_option("--case", train, "a training case, NAME=INPUT (repeat)")->required();
   app.add_option("--test-case", test, "a held-out case, NAME=INPUT (repeat)");
   app.add_option("--out", out, "the config to write (default configs/NAME.yaml)");
@@ -76,10 +82,13 @@ int main(int argc, char** argv) {
       kfgi::loadTargetConfig(tmp);
     } catch (const std::exception& e) {
       fs::remove(tmp);
-      throw kfgi::Error(std::string("the config written does not load (a kf-init defect; please report it): ") + e.what());
+      throw kfgi::Error(
+          std::string("the config written does not load (a kf-init defect; please report it): ") +
+          e.what());
     }
     fs::rename(tmp, out);
-    std::cerr << "kf-init: wrote " << out << " (" << o.files.size() << " file(s) to mutate); next: kf-index --config " << out
+    std::cerr << "kf-init: wrote " << out << " (" << o.files.size()
+              << " file(s) to mutate); next: kf-index --config " << out
               << ", then kf-eval --config " << out << " --reference\n";
   } catch (const std::exception& e) {
     std::cerr << "kf-init: " << e.what() << "\n";

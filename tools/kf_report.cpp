@@ -16,18 +16,22 @@ namespace fs = std::filesystem;
 using namespace kfgi;
 
 int main(int argc, char** argv) {
-  CLI::App app{"kf-report: a report folder for a kf-search run: report.md with PNG figures (gnuplot) of the Pareto\n"
-               "front, convergence, gains per case and time per pipeline of chosen members; every member is\n"
-               "re-measured on the held-out cases (stored in the mutation database)."};
+  CLI::App app{
+      "kf-report: a report folder for a kf-search run: report.md with PNG figures (gnuplot) of the Pareto\n"
+      "front, convergence, gains per case and time per pipeline of chosen members; every member is\n"
+      "re-measured on the held-out cases (stored in the mutation database)."};
   std::string runDir, outDir;
   std::vector<std::string> cases;
   std::vector<int> members;
   bool noHeldOut = false, full = false;
   app.add_option("RUN", runDir, "kf-search run folder")->required();
   app.add_option("--out", outDir, "report folder (default: RUN/report)");
-  app.add_option("--case", cases, "show members on this case (repeatable; default: every train and test case of the "
-                                  "target config)");
-  app.add_option("--member", members, "front member to show in detail (repeatable; default: the best on each objective)");
+  app.add_option("--case", cases,
+                 "show members on this case (repeatable; default: every train and test case of the "
+                 "target config)");
+  app.add_option(
+      "--member", members,
+      "front member to show in detail (repeatable; default: the best on each objective)");
   app.add_flag("--no-held-out", noHeldOut, "only the training cases (nothing new is run)");
   app.add_flag("--full", full, "also the full-length cases (role full in the target config)");
   try {
@@ -55,9 +59,9 @@ int main(int argc, char** argv) {
     for (const auto& f : files) {
       if (!fs::exists(f) || fs::file_size(f) == 0) throw Error(f + ": empty after writing");
     }
-    std::cerr << "kf-report: run " << run.record.id << " (" << run.record.method << ", " << run.generations.size()
-              << " generations, front of " << run.front.size() << "): " << files.back() << " and " << files.size() - 1
-              << " figure(s)\n";
+    std::cerr << "kf-report: run " << run.record.id << " (" << run.record.method << ", "
+              << run.generations.size() << " generations, front of " << run.front.size()
+              << "): " << files.back() << " and " << files.size() - 1 << " figure(s)\n";
   } catch (const std::exception& e) {
     std::cerr << "kf-report: " << e.what() << "\n";
     return 1;

@@ -39,8 +39,9 @@ std::vector<StampedPose> readTumTrajectory(const std::string& path) {
       }
     }
     if (v.size() != 4 && v.size() != 8) {
-      throw std::runtime_error(path + ":" + std::to_string(lineNo) + ": expected 'timestamp tx ty tz" +
-                               " [qx qy qz qw]', got " + std::to_string(v.size()) + " values");
+      throw std::runtime_error(path + ":" + std::to_string(lineNo) +
+                               ": expected 'timestamp tx ty tz" + " [qx qy qz qw]', got " +
+                               std::to_string(v.size()) + " values");
     }
     StampedPose p;
     p.stamp = v[0];
@@ -227,7 +228,8 @@ UnalignedError unalignedError(const std::vector<StampedPose>& groundTruth,
   if (matches.empty()) return r;
   const auto& g0 = groundTruth[matches.front().first];
   const auto& e0 = estimate[matches.front().second];
-  const Eigen::Matrix3d gR0t = rotationMatrix(g0).transpose(), eR0t = rotationMatrix(e0).transpose();
+  const Eigen::Matrix3d gR0t = rotationMatrix(g0).transpose(),
+                        eR0t = rotationMatrix(e0).transpose();
   const Eigen::Vector3d gT0(g0.t[0], g0.t[1], g0.t[2]), eT0(e0.t[0], e0.t[1], e0.t[2]);
   double sum = 0;
   for (auto [a, b] : matches) {

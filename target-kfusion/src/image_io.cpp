@@ -89,7 +89,8 @@ DepthImage16 readDepthPng(const std::string& path) {
     std::vector<std::uint8_t> row;
   };
   const auto st = std::make_unique<State>();
-  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &st->err, pngErrorFn, pngWarningFn);
+  png_structp png =
+      png_create_read_struct(PNG_LIBPNG_VER_STRING, &st->err, pngErrorFn, pngWarningFn);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info) {
     png_destroy_read_struct(&png, &info, nullptr);
@@ -165,7 +166,8 @@ RawReader::RawReader(const std::string& path) : path_(path) {
   if (!file_) throw std::runtime_error(path + ": cannot open .raw file: " + std::strerror(errno));
   try {
     std::uint32_t wh[2];
-    if (std::fread(wh, 4, 2, file_) != 2) throw std::runtime_error(path + ": truncated .raw file (no frame header)");
+    if (std::fread(wh, 4, 2, file_) != 2)
+      throw std::runtime_error(path + ": truncated .raw file (no frame header)");
     width_ = wh[0];
     height_ = wh[1];
     if (width_ == 0 || height_ == 0 || width_ > 8192 || height_ > 8192) {
@@ -178,8 +180,8 @@ RawReader::RawReader(const std::string& path) : path_(path) {
     if (size < 0 || static_cast<std::size_t>(size) % frameBytes != 0) {
       throw std::runtime_error(path + ": truncated .raw file (" + std::to_string(size) +
                                " bytes is not a whole number of " + std::to_string(width_) + "x" +
-                               std::to_string(height_) + " frames of " + std::to_string(frameBytes) +
-                               " bytes)");
+                               std::to_string(height_) + " frames of " +
+                               std::to_string(frameBytes) + " bytes)");
     }
     frames_ = static_cast<std::size_t>(size) / frameBytes;
   } catch (...) {

@@ -43,7 +43,8 @@ int main(int argc, char** argv) {
     const auto gt = kfusion::readTumTrajectory(gtPath);
     const auto est = kfusion::readTumTrajectory(estPath);
     const auto r = kfusion::absoluteTrajectoryError(gt, est, offset, maxDiff, scale);
-    if (!std::isfinite(r.rmse)) throw std::runtime_error("the error is not finite (degenerate trajectories)");
+    if (!std::isfinite(r.rmse))
+      throw std::runtime_error("the error is not finite (degenerate trajectories)");
     if (json) {
       std::printf(
           "{\"compared_pose_pairs\": %zu, \"rmse\": %.9g, \"mean\": %.9g, \"median\": %.9g, "

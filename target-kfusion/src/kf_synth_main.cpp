@@ -1,10 +1,11 @@
 // kf-synth: ICL-NUIM-like living-room sequences with exact ground truth.
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <unistd.h>
 
 #include "kfusion/synth.h"
 
@@ -18,7 +19,8 @@ using namespace kfusion;
 namespace {
 
 std::string defaultScene() {
-  if (const char* env = std::getenv("KFUSION_DATA_DIR")) return std::string(env) + "/living-room.json";
+  if (const char* env = std::getenv("KFUSION_DATA_DIR"))
+    return std::string(env) + "/living-room.json";
   return std::string(KFUSION_DATA_DIR) + "/living-room.json";
 }
 
@@ -50,8 +52,8 @@ void generate(const Settings& s) {
   const SequenceInfo& info = findSequence(s.sequence);
   const int frames = s.frames > 0 ? s.frames : info.frames;
   if (frames > info.frames) {
-    throw std::runtime_error("--frames " + std::to_string(frames) + ": " + info.name + " has only " +
-                             std::to_string(info.frames) + " frames");
+    throw std::runtime_error("--frames " + std::to_string(frames) + ": " + info.name +
+                             " has only " + std::to_string(info.frames) + " frames");
   }
   const Scene scene = Scene::load(s.scene);
   const PinholeCamera cam = iclCamera(s.width, s.height);
@@ -61,7 +63,8 @@ void generate(const Settings& s) {
 
   const fs::path outDir(s.out);
   if (fs::exists(outDir) && !fs::is_empty(outDir) && !s.force) {
-    throw std::runtime_error(s.out + ": folder exists and is not empty (use --force to replace it)");
+    throw std::runtime_error(s.out +
+                             ": folder exists and is not empty (use --force to replace it)");
   }
   // Everything is written beside the destination and renamed at the end: an interrupted run
   // leaves no half-written sequence behind.
@@ -94,12 +97,14 @@ void generate(const Settings& s) {
       std::snprintf(buf, sizeof buf, "%04d.png", i);
       const std::string file = buf;
       if (icl) {
-        writeDepthPng((tmp / "depth" / file).string(), toDepthPng(img.depthMetres, cam.width, cam.height, 5000.0));
+        writeDepthPng((tmp / "depth" / file).string(),
+                      toDepthPng(img.depthMetres, cam.width, cam.height, 5000.0));
         writeRgbPng((tmp / "rgb" / file).string(), img.rgb);
         depthTxt << stamp << " depth/" << file << "\n";
         rgbTxt << stamp << " rgb/" << file << "\n";
       }
-      if (rawWriter) rawWriter->write(toDepthPng(img.depthMetres, cam.width, cam.height, 1000.0), img.rgb);
+      if (rawWriter)
+        rawWriter->write(toDepthPng(img.depthMetres, cam.width, cam.height, 1000.0), img.rgb);
       const auto q = quaternionFromRotation(pose.rotation);
       std::snprintf(buf, sizeof buf, "%s %.9f %.9f %.9f %.9f %.9f %.9f %.9f\n", stamp.c_str(),
                     pose.position.x, pose.position.y, pose.position.z, q[0], q[1], q[2], q[3]);
@@ -113,24 +118,25 @@ void generate(const Settings& s) {
     const double cyOut = s.negativeFy ? (cam.height - 1) - cam.cy : cam.cy;
     const double volumeSize = 5.0;
     char yaml[2048];
-    std::snprintf(yaml, sizeof yaml,
-                  "# Written by kf-synth. Read by kfusion-bench as its defaults for this folder.\n"
-                  "sequence: %s\nframes: %d\nrate_hz: 30\nwidth: %u\nheight: %u\n"
-                  "fx: %.6f\nfy: %.6f\ncx: %.6f\ncy: %.6f\n"
-                  "# fy > 0: image rows go down with the camera's y axis; fy < 0 (--negative-fy, as "
-                  "real ICL-NUIM): rows are stored bottom-up.\n"
-                  "depth_scale: 5000      # depth PNG units per metre, 0 = missing\n"
-                  "depth_kind: z          # z-depth, not range along the ray\n"
-                  "raw_depth_scale: 1000  # .raw depth is in millimetres\n"
-                  "convention: camera x right, y down, z forward; world = KinectFusion volume "
-                  "frame (frame 0 has the identity rotation); poses camera-to-world\n"
-                  "noise: %s\nseed: %llu\nscene: %s\n"
-                  "kfusion:\n  volume_size: %.3f\n  initial_pose_factor: [%.6f, %.6f, %.6f]\n",
-                  info.name.c_str(), frames, cam.width, cam.height, cam.fx, fyOut, cam.cx, cyOut,
-                  s.noise.c_str(), static_cast<unsigned long long>(s.seed),
-                  fs::absolute(s.scene).lexically_normal().string().c_str(), volumeSize,
-                  first.position.x / volumeSize, first.position.y / volumeSize,
-                  first.position.z / volumeSize);
+    std::snprintf(
+        yaml, sizeof yaml,
+        "# Written by kf-synth. Read by kfusion-bench as its defaults for this folder.\n"
+        "sequence: %s\nframes: %d\nrate_hz: 30\nwidth: %u\nheight: %u\n"
+        "fx: %.6f\nfy: %.6f\ncx: %.6f\ncy: %.6f\n"
+        "# fy > 0: image rows go down with the camera's y axis; fy < 0 (--negative-fy, as "
+        "real ICL-NUIM): rows are stored bottom-up.\n"
+        "depth_scale: 5000      # depth PNG units per metre, 0 = missing\n"
+        "depth_kind: z          # z-depth, not range along the ray\n"
+        "raw_depth_scale: 1000  # .raw depth is in millimetres\n"
+        "convention: camera x right, y down, z forward; world = KinectFusion volume "
+        "frame (frame 0 has the identity rotation); poses camera-to-world\n"
+        "noise: %s\nseed: %llu\nscene: %s\n"
+        "kfusion:\n  volume_size: %.3f\n  initial_pose_factor: [%.6f, %.6f, %.6f]\n",
+        info.name.c_str(), frames, cam.width, cam.height, cam.fx, fyOut, cam.cx, cyOut,
+        s.noise.c_str(), static_cast<unsigned long long>(s.seed),
+        fs::absolute(s.scene).lexically_normal().string().c_str(), volumeSize,
+        first.position.x / volumeSize, first.position.y / volumeSize,
+        first.position.z / volumeSize);
     writeText(tmp / "camera.yaml", yaml);
   } catch (...) {
     fs::remove_all(tmp);
@@ -146,7 +152,8 @@ void contactSheet(const std::string& path, const std::string& scenePath, int eve
   const Scene scene = Scene::load(scenePath);
   const PinholeCamera cam = iclCamera(160, 120);
   int columns = 0;
-  for (const auto& q : syntheticSequences()) columns = std::max(columns, (q.frames + every - 1) / every);
+  for (const auto& q : syntheticSequences())
+    columns = std::max(columns, (q.frames + every - 1) / every);
   const unsigned gap = 2;
   RgbImage sheet;
   sheet.width = columns * (cam.width + gap);
@@ -155,11 +162,15 @@ void contactSheet(const std::string& path, const std::string& scenePath, int eve
   int row = 0;
   for (const auto& q : syntheticSequences()) {
     for (int i = 0, c = 0; i < q.frames; i += every, ++c) {
-      const FrameImages img = renderFrame(scene, cam, sequencePose(q.name, i), NoiseModel::None, 0, i);
+      const FrameImages img =
+          renderFrame(scene, cam, sequencePose(q.name, i), NoiseModel::None, 0, i);
       for (unsigned y = 0; y < cam.height; ++y) {
-        const std::size_t dst = ((row * (cam.height + gap) + y) * static_cast<std::size_t>(sheet.width) +
-                                 c * (cam.width + gap)) * 3;
-        std::copy_n(img.rgb.pixels.begin() + y * cam.width * 3, cam.width * 3, sheet.pixels.begin() + dst);
+        const std::size_t dst =
+            ((row * (cam.height + gap) + y) * static_cast<std::size_t>(sheet.width) +
+             c * (cam.width + gap)) *
+            3;
+        std::copy_n(img.rgb.pixels.begin() + y * cam.width * 3, cam.width * 3,
+                    sheet.pixels.begin() + dst);
       }
     }
     ++row;
@@ -181,7 +192,9 @@ int main(int argc, char** argv) {
   int every = 100;
   app.add_option("--contact-sheet", sheet,
                  "write a PNG of every --every'th frame of each sequence (one row each)");
-  app.add_option("--every", every, "frame step of the contact sheet")->check(CLI::Range(1, 100000000))->capture_default_str();
+  app.add_option("--every", every, "frame step of the contact sheet")
+      ->check(CLI::Range(1, 100000000))
+      ->capture_default_str();
   app.add_flag("--list", list, "print each sequence with its frame count, length and description");
   app.add_option("--sequence", s.sequence, "lr-kt0, lr-kt1, lr-kt2 or lr-kt3");
   app.add_option("--out", s.out, "output folder");
@@ -197,7 +210,9 @@ int main(int argc, char** argv) {
   app.add_option("--width", s.width, "image width (intrinsics scale with it)")
       ->check(CLI::Range(16u, 4096u))
       ->capture_default_str();
-  app.add_option("--height", s.height, "image height")->check(CLI::Range(16u, 4096u))->capture_default_str();
+  app.add_option("--height", s.height, "image height")
+      ->check(CLI::Range(16u, 4096u))
+      ->capture_default_str();
   app.add_option("--scene", s.scene, "scene file (JSON)")->capture_default_str();
   app.add_flag("--force", s.force, "replace a non-empty output folder");
   app.add_flag("--negative-fy", s.negativeFy,

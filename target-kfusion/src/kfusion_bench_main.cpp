@@ -38,7 +38,8 @@ std::vector<double> parseList(const std::string& text, const std::string& option
       v.push_back(std::stod(item, &used));
       if (used != item.size() || !std::isfinite(v.back())) throw std::invalid_argument(item);
     } catch (const std::exception&) {
-      throw CLI::ValidationError(option, "'" + text + "' is not a comma-separated list of finite numbers");
+      throw CLI::ValidationError(option,
+                                 "'" + text + "' is not a comma-separated list of finite numbers");
     }
   }
   if (v.size() < minN || v.size() > maxN) {
@@ -115,9 +116,10 @@ struct RunResult {
 
 // The final volume against the scene: the volume frame is mapped onto the scene's (the ground
 // truth's) by the first frame, T_scene_volume = T_truth(0) * T_estimate(0)^-1.
-std::optional<ReconstructionError> measureMap(const KFusion& kf, const KFusionConfig& cfg, const Scene& scene,
-                                              const std::vector<StampedPose>& groundTruth, double stamp0,
-                                              const Matrix4& estimate0) {
+std::optional<ReconstructionError> measureMap(const KFusion& kf, const KFusionConfig& cfg,
+                                              const Scene& scene,
+                                              const std::vector<StampedPose>& groundTruth,
+                                              double stamp0, const Matrix4& estimate0) {
   const auto match = associate(groundTruth, {toStamped(stamp0, estimate0)}, 0.0, 0.02);
   if (match.empty()) return std::nullopt;
   const StampedPose& truth = groundTruth[match.front().first];
@@ -149,32 +151,44 @@ int main(int argc, char** argv) {
   app.add_option("-c,--compute-size-ratio", o.ratio, "compute-size ratio (default 1)");
   app.add_option("-v,--volume-resolution", o.volumeRes, "voxels per side (default 256)");
   app.add_option("-s,--volume-size", o.volumeSize, "volume size in metres, x or x,y,z (default 2)");
-  app.add_option("-p,--init-pose", o.poseFactor, "initial pose as fractions of the volume size (default 0.5,0.5,0)");
+  app.add_option("-p,--init-pose", o.poseFactor,
+                 "initial pose as fractions of the volume size (default 0.5,0.5,0)");
   app.add_option("-m,--mu", o.mu, "TSDF truncation in metres (default 0.1)");
   app.add_option("-l,--icp-threshold", o.icp, "ICP convergence threshold (default 1e-5)");
-  app.add_option("-y,--pyramid-levels", o.pyramid, "ICP iterations per level, finest first (default 10,5,4)");
-  app.add_option("-r,--integration-rate", o.integrationRate, "integrate every r-th frame (default 2)");
+  app.add_option("-y,--pyramid-levels", o.pyramid,
+                 "ICP iterations per level, finest first (default 10,5,4)");
+  app.add_option("-r,--integration-rate", o.integrationRate,
+                 "integrate every r-th frame (default 2)");
   app.add_option("-t,--tracking-rate", o.trackingRate, "track every t-th frame (default 1)");
   app.add_option("-z,--rendering-rate", o.renderingRate, "render every z-th frame (default 4)");
-  app.add_option("-k,--camera", o.camera, "fx,fy,cx,cy at input resolution (default 481.2,480,320,240)");
-  app.add_option("--frames", o.frames, "process only the first N frames")->check(CLI::Range(1, 100000000));
-  app.add_option("--groundtruth", o.groundTruth, "TUM-format ground truth (default: found beside the input)");
+  app.add_option("-k,--camera", o.camera,
+                 "fx,fy,cx,cy at input resolution (default 481.2,480,320,240)");
+  app.add_option("--frames", o.frames, "process only the first N frames")
+      ->check(CLI::Range(1, 100000000));
+  app.add_option("--groundtruth", o.groundTruth,
+                 "TUM-format ground truth (default: found beside the input)");
   app.add_option("--log", o.logFile, "per-frame SLAMBench log (default: stdout)");
   app.add_option("--trajectory", o.trajectoryFile, "estimated trajectory, TUM format");
   app.add_option("--metrics", o.metricsFile, "metrics JSON (schema in the README)");
-  app.add_option("--scene", o.scene, "kf-synth scene (JSON) to measure the final map against (default: camera.yaml's "
-                                     "scene, when its file exists)");
+  app.add_option("--scene", o.scene,
+                 "kf-synth scene (JSON) to measure the final map against (default: camera.yaml's "
+                 "scene, when its file exists)");
   app.add_option("--timer", o.timer, "wall (CLOCK_MONOTONIC) or cpu (thread CPU time)")
-      ->check(CLI::IsMember({"wall", "cpu"}))->capture_default_str();
+      ->check(CLI::IsMember({"wall", "cpu"}))
+      ->capture_default_str();
   app.add_option("--repeat", o.repeat, "run the sequence R times; report per-pipeline medians")
-      ->check(CLI::Range(1, 1000))->capture_default_str();
-  app.add_flag("--kernel-timings", o.kernelTimings, "per-kernel breakdown in the metrics and on stderr");
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  app.add_flag("--kernel-timings", o.kernelTimings,
+               "per-kernel breakdown in the metrics and on stderr");
   app.add_option("--render", o.renderDir, "write the rendered depth, track and volume images here");
-  app.add_option("--render-frames", o.renderFrames, "frames to render to --render (default: the last rendered)");
+  app.add_option("--render-frames", o.renderFrames,
+                 "frames to render to --render (default: the last rendered)");
   app.add_flag("-q,--quiet", o.quiet, "no log on stdout");
-  app.add_option("--max-untracked", o.maxUntracked,
-                 "stop once this share of the frames is untracked (the run is invalid whatever follows); the "
-                 "metrics then count the frames not processed as untracked, status 'stopped'")
+  app.add_option(
+         "--max-untracked", o.maxUntracked,
+         "stop once this share of the frames is untracked (the run is invalid whatever follows); the "
+         "metrics then count the frames not processed as untracked, status 'stopped'")
       ->check(CLI::Range(0.0, 1.0));
 
   KFusionConfig cfg;
@@ -195,9 +209,13 @@ int main(int argc, char** argv) {
       if (cam.depthScale) depthScale = *cam.depthScale;
       // The scene named beside the input may have moved with its checkout: then no map error.
       if (!cam.scene.empty()) {
-        const fs::path named = fs::path(cam.scene).is_absolute() ? fs::path(cam.scene) : yaml.parent_path() / cam.scene;
-        if (fs::exists(named)) scenePath = named.string();
-        else if (o.scene.empty()) std::fprintf(stderr, "kfusion-bench: %s: scene %s not found; no map error\n", yaml.c_str(), named.c_str());
+        const fs::path named = fs::path(cam.scene).is_absolute() ? fs::path(cam.scene)
+                                                                 : yaml.parent_path() / cam.scene;
+        if (fs::exists(named))
+          scenePath = named.string();
+        else if (o.scene.empty())
+          std::fprintf(stderr, "kfusion-bench: %s: scene %s not found; no map error\n",
+                       yaml.c_str(), named.c_str());
       }
     }
     if (!o.scene.empty()) scenePath = o.scene;
@@ -207,7 +225,8 @@ int main(int argc, char** argv) {
       cfg.camera = {static_cast<float>(*cam.fx), static_cast<float>(*cam.fy),
                     static_cast<float>(*cam.cx), static_cast<float>(*cam.cy)};
     }
-    if (cam.volumeSize) cfg.volumeSize = make_float3(*cam.volumeSize, *cam.volumeSize, *cam.volumeSize);
+    if (cam.volumeSize)
+      cfg.volumeSize = make_float3(*cam.volumeSize, *cam.volumeSize, *cam.volumeSize);
     if (cam.initialPoseFactor) {
       const auto& p = *cam.initialPoseFactor;
       cfg.initialPoseFactor = make_float3(p[0], p[1], p[2]);
@@ -215,7 +234,8 @@ int main(int argc, char** argv) {
     auto uintOpt = [](const std::string& text, const std::string& name, unsigned& out) {
       if (text.empty()) return;
       const auto v = parseList(text, name, 1, 1);
-      if (v[0] < 1 || v[0] != std::floor(v[0])) throw CLI::ValidationError(name, "must be a positive integer");
+      if (v[0] < 1 || v[0] != std::floor(v[0]))
+        throw CLI::ValidationError(name, "must be a positive integer");
       out = static_cast<unsigned>(v[0]);
     };
     uintOpt(o.ratio, "-c", cfg.computeSizeRatio);
@@ -224,12 +244,14 @@ int main(int argc, char** argv) {
       for (double x : v) {
         if (x != v[0]) throw CLI::ValidationError("-v", "only cubic volumes are supported");
       }
-      if (v[0] < 8 || v[0] > 1024 || v[0] != std::floor(v[0])) throw CLI::ValidationError("-v", "must be an integer in 8..1024");
+      if (v[0] < 8 || v[0] > 1024 || v[0] != std::floor(v[0]))
+        throw CLI::ValidationError("-v", "must be an integer in 8..1024");
       cfg.volumeResolution = static_cast<unsigned>(v[0]);
     }
     if (!o.volumeSize.empty()) {
       const auto v = parseList(o.volumeSize, "-s", 1, 3);
-      cfg.volumeSize = v.size() == 1 ? make_float3(v[0], v[0], v[0]) : make_float3(v[0], v[1], v[2]);
+      cfg.volumeSize =
+          v.size() == 1 ? make_float3(v[0], v[0], v[0]) : make_float3(v[0], v[1], v[2]);
     }
     if (!o.poseFactor.empty()) {
       const auto v = parseList(o.poseFactor, "-p", 3, 3);
@@ -240,7 +262,9 @@ int main(int argc, char** argv) {
     if (!o.pyramid.empty()) {
       cfg.pyramid.clear();
       for (double x : parseList(o.pyramid, "-y", 1, 6)) {
-        if (x != std::floor(x) || x < 0 || x > 1000) throw CLI::ValidationError("-y", "iterations per level must be whole numbers from 0 to 1000");
+        if (x != std::floor(x) || x < 0 || x > 1000)
+          throw CLI::ValidationError("-y",
+                                     "iterations per level must be whole numbers from 0 to 1000");
         cfg.pyramid.push_back(static_cast<int>(x));
       }
     }
@@ -252,10 +276,13 @@ int main(int argc, char** argv) {
       cfg.camera = make_float4(v[0], v[1], v[2], v[3]);
     }
     if (!o.renderFrames.empty()) {
-      for (double f : parseList(o.renderFrames, "--render-frames", 1, 100000)) renderSet.insert(static_cast<long>(f));
+      for (double f : parseList(o.renderFrames, "--render-frames", 1, 100000))
+        renderSet.insert(static_cast<long>(f));
     }
     // Values no run can use, whichever of the command line and camera.yaml gave them.
-    auto refuse = [](const std::string& option, const std::string& why) { throw CLI::ValidationError(option, why); };
+    auto refuse = [](const std::string& option, const std::string& why) {
+      throw CLI::ValidationError(option, why);
+    };
     if (!(cfg.volumeSize.x > 0 && cfg.volumeSize.y > 0 && cfg.volumeSize.z > 0)) {
       refuse("-s (or kfusion.volume_size)", "the volume size must be above 0");
     }
@@ -263,10 +290,12 @@ int main(int argc, char** argv) {
     if (!(cfg.icpThreshold >= 0)) refuse("-l", "the ICP threshold must be 0 or more");
     bool anyIteration = false;
     for (int it : cfg.pyramid) {
-      if (it < 0 || it > 1000) refuse("-y", "iterations per level must be whole numbers from 0 to 1000");
+      if (it < 0 || it > 1000)
+        refuse("-y", "iterations per level must be whole numbers from 0 to 1000");
       anyIteration = anyIteration || it > 0;
     }
-    if (!anyIteration) refuse("-y", "at least one pyramid level needs an iteration (tracking would never run)");
+    if (!anyIteration)
+      refuse("-y", "at least one pyramid level needs an iteration (tracking would never run)");
     if (!(cfg.camera.x > 0) || cfg.camera.y == 0) {
       refuse("-k (or fx, fy in camera.yaml)", "fx must be above 0 and fy other than 0");
     }
@@ -283,17 +312,20 @@ int main(int argc, char** argv) {
   }
 
   try {
-    const std::size_t frames = o.frames > 0 ? std::min<std::size_t>(o.frames, seq->frames()) : seq->frames();
+    const std::size_t frames =
+        o.frames > 0 ? std::min<std::size_t>(o.frames, seq->frames()) : seq->frames();
     if (o.frames > 0 && static_cast<std::size_t>(o.frames) > seq->frames()) {
-      throw std::runtime_error(o.input + ": --frames " + std::to_string(o.frames) + " but the input has only " +
-                               std::to_string(seq->frames()) + " frames");
+      throw std::runtime_error(o.input + ": --frames " + std::to_string(o.frames) +
+                               " but the input has only " + std::to_string(seq->frames()) +
+                               " frames");
     }
     std::vector<StampedPose> groundTruth;
     if (!gtPath.empty()) {
       groundTruth = readTumTrajectory(gtPath);
       if (groundTruth.size() < frames) {
-        throw std::runtime_error(gtPath + ": ground truth has " + std::to_string(groundTruth.size()) +
-                                 " poses for " + std::to_string(frames) + " frames");
+        throw std::runtime_error(gtPath + ": ground truth has " +
+                                 std::to_string(groundTruth.size()) + " poses for " +
+                                 std::to_string(frames) + " frames");
       }
     }
     // Real ICL-NUIM has fy < 0 (image rows go up). Flipping the rows and fy gives the same
@@ -335,10 +367,13 @@ int main(int argc, char** argv) {
         run.tracked.push_back(r.tracked);
         run.integrated.push_back(r.integrated);
         untracked += !r.tracked;
-        if (o.maxUntracked > 0 && static_cast<double>(untracked) >= o.maxUntracked * static_cast<double>(frames)) {
+        if (o.maxUntracked > 0 &&
+            static_cast<double>(untracked) >= o.maxUntracked * static_cast<double>(frames)) {
           stopped = true;
-          std::fprintf(stderr, "kfusion-bench: stopped after frame %zu: %zu of %zu frames untracked (--max-untracked %g)\n",
-                       f, untracked, frames, o.maxUntracked);
+          std::fprintf(
+              stderr,
+              "kfusion-bench: stopped after frame %zu: %zu of %zu frames untracked (--max-untracked %g)\n",
+              f, untracked, frames, o.maxUntracked);
         }
         if (rep == 0 && r.rendered && !o.renderDir.empty()) {
           lastRendered = static_cast<long>(f);
@@ -365,9 +400,11 @@ int main(int argc, char** argv) {
       const auto& t = first.perFrame[f];
       const double computation = t[1] + t[2] + t[3] + t[4];
       const auto& m = first.poses[f];
-      std::snprintf(line, sizeof line, "%zu\t%.9f\t%.9f\t%.9f\t%.9f\t%.9f\t%.9f\t%.9f\t%.9f\t%.6f\t%.6f\t%.6f\t%d\t%d\n",
-                    f, t[0], t[1], t[2], t[3], t[4], t[5], computation, computation + t[0] + t[5],
-                    m.data[0].w, m.data[1].w, m.data[2].w, first.tracked[f], first.integrated[f]);
+      std::snprintf(
+          line, sizeof line,
+          "%zu\t%.9f\t%.9f\t%.9f\t%.9f\t%.9f\t%.9f\t%.9f\t%.9f\t%.6f\t%.6f\t%.6f\t%d\t%d\n", f,
+          t[0], t[1], t[2], t[3], t[4], t[5], computation, computation + t[0] + t[5], m.data[0].w,
+          m.data[1].w, m.data[2].w, first.tracked[f], first.integrated[f]);
       log << line;
     }
     if (!o.logFile.empty()) {
@@ -379,7 +416,8 @@ int main(int argc, char** argv) {
     }
 
     std::vector<StampedPose> estimate;
-    for (std::size_t f = 0; f < done; ++f) estimate.push_back(toStamped(seq->stamp(f), first.poses[f]));
+    for (std::size_t f = 0; f < done; ++f)
+      estimate.push_back(toStamped(seq->stamp(f), first.poses[f]));
     if (!o.trajectoryFile.empty()) writeTumTrajectory(o.trajectoryFile, estimate);
 
     // Metrics: per-pipeline medians over the repeats.
@@ -414,7 +452,7 @@ int main(int argc, char** argv) {
     if (!groundTruth.empty()) {
       const AteResult ate = absoluteTrajectoryError(groundTruth, estimate);
       m["ate"] = {{"rmse", ate.rmse}, {"mean", ate.mean}, {"median", ate.median}, {"std", ate.std},
-                  {"min", ate.min}, {"max", ate.max}, {"pairs", ate.pairs}};
+                  {"min", ate.min},   {"max", ate.max},   {"pairs", ate.pairs}};
       const UnalignedError ue = unalignedError(groundTruth, estimate);
       m["slambench_error"] = {{"mean", ue.mean}, {"max", ue.max}, {"pairs", ue.pairs}};
       m["groundtruth"] = gtPath;
@@ -424,8 +462,9 @@ int main(int argc, char** argv) {
       m["groundtruth"] = nullptr;
     }
     if (first.map) {
-      m["reconstruction"] = {{"points", first.map->points}, {"mean", first.map->mean}, {"median", first.map->median},
-                             {"rms", first.map->rms}, {"p90", first.map->p90}, {"scene", scenePath}};
+      m["reconstruction"] = {{"points", first.map->points}, {"mean", first.map->mean},
+                             {"median", first.map->median}, {"rms", first.map->rms},
+                             {"p90", first.map->p90},       {"scene", scenePath}};
     } else {
       m["reconstruction"] = nullptr;
     }
@@ -435,7 +474,8 @@ int main(int argc, char** argv) {
         {"compute_size_ratio", cfg.computeSizeRatio},
         {"volume_resolution", cfg.volumeResolution},
         {"volume_size", {cfg.volumeSize.x, cfg.volumeSize.y, cfg.volumeSize.z}},
-        {"initial_pose_factor", {cfg.initialPoseFactor.x, cfg.initialPoseFactor.y, cfg.initialPoseFactor.z}},
+        {"initial_pose_factor",
+         {cfg.initialPoseFactor.x, cfg.initialPoseFactor.y, cfg.initialPoseFactor.z}},
         {"mu", cfg.mu},
         {"icp_threshold", cfg.icpThreshold},
         {"pyramid", cfg.pyramid},
@@ -443,8 +483,9 @@ int main(int argc, char** argv) {
         {"tracking_rate", cfg.trackingRate},
         {"rendering_rate", cfg.renderingRate},
         // As given (fy < 0 and its cy for bottom-up input), not as flipped internally.
-        {"camera", {cfg.camera.x, flipRows ? -cfg.camera.y : cfg.camera.y, cfg.camera.z,
-                    flipRows ? (seq->height() - 1) - cfg.camera.w : cfg.camera.w}},
+        {"camera",
+         {cfg.camera.x, flipRows ? -cfg.camera.y : cfg.camera.y, cfg.camera.z,
+          flipRows ? (seq->height() - 1) - cfg.camera.w : cfg.camera.w}},
         {"input_size", {cfg.inputSize.x, cfg.inputSize.y}}};
     if (o.kernelTimings) {
       nlohmann::ordered_json k;
@@ -467,10 +508,14 @@ int main(int argc, char** argv) {
       out << m.dump(2) << "\n";
       if (!out) throw std::runtime_error(o.metricsFile + ": write failed");
     }
-    std::fprintf(stderr, "kfusion-bench: %zu frames, %zu tracked, computation %.3f s (%.4f s/frame)",
+    std::fprintf(stderr,
+                 "kfusion-bench: %zu frames, %zu tracked, computation %.3f s (%.4f s/frame)",
                  frames, tracked, computation, computation / frames);
-    if (!groundTruth.empty()) std::fprintf(stderr, ", ATE RMSE %.4f m", m["ate"]["rmse"].get<double>());
-    if (first.map) std::fprintf(stderr, ", map error median %.4f m over %zu points", first.map->median, first.map->points);
+    if (!groundTruth.empty())
+      std::fprintf(stderr, ", ATE RMSE %.4f m", m["ate"]["rmse"].get<double>());
+    if (first.map)
+      std::fprintf(stderr, ", map error median %.4f m over %zu points", first.map->median,
+                   first.map->points);
     std::fprintf(stderr, "\n");
   } catch (const std::exception& e) {
     std::cerr << "kfusion-bench: " << e.what() << "\n";

@@ -6,7 +6,8 @@
 namespace kfusion {
 
 KFusion::KFusion(const KFusionConfig& c) : cfg_(c) {
-  if (c.computeSizeRatio == 0 || c.inputSize.x % c.computeSizeRatio || c.inputSize.y % c.computeSizeRatio) {
+  if (c.computeSizeRatio == 0 || c.inputSize.x % c.computeSizeRatio ||
+      c.inputSize.y % c.computeSizeRatio) {
     throw std::runtime_error("compute-size ratio " + std::to_string(c.computeSizeRatio) +
                              " does not divide the input size " + std::to_string(c.inputSize.x) +
                              "x" + std::to_string(c.inputSize.y));
@@ -49,7 +50,8 @@ KFusion::KFusion(const KFusionConfig& c) : cfg_(c) {
   volumeRender_.assign(n, {0, 0, 0, 0});
 }
 
-void KFusion::setKernelTimer(const Clock& clock, std::vector<std::pair<std::string, double>>* sink) {
+void KFusion::setKernelTimer(const Clock& clock,
+                             std::vector<std::pair<std::string, double>>* sink) {
   kernelClock_ = clock;
   kernelSink_ = sink;
 }

@@ -43,7 +43,8 @@ ReconstructionError reconstructionError(const Volume& volume, double mu, const S
   ReconstructionError e;
   std::vector<double> d;
   for (const Vec3& p : zeroCrossings(volume, mu)) {
-    const Vec3 w{r[0] * p.x + r[1] * p.y + r[2] * p.z + t[0], r[3] * p.x + r[4] * p.y + r[5] * p.z + t[1],
+    const Vec3 w{r[0] * p.x + r[1] * p.y + r[2] * p.z + t[0],
+                 r[3] * p.x + r[4] * p.y + r[5] * p.z + t[1],
                  r[6] * p.x + r[7] * p.y + r[8] * p.z + t[2]};
     d.push_back(scene.distance(w));
   }

@@ -42,8 +42,14 @@ bool slabs(Vec3 lo, Vec3 hi, Vec3 o, Vec3 d, double& tEnter, double& tExit, int&
     }
     double t0 = (los[a] - os[a]) / ds[a], t1 = (his[a] - os[a]) / ds[a];
     if (t0 > t1) std::swap(t0, t1);
-    if (t0 > tEnter) { tEnter = t0; axisEnter = a; }
-    if (t1 < tExit) { tExit = t1; axisExit = a; }
+    if (t0 > tEnter) {
+      tEnter = t0;
+      axisEnter = a;
+    }
+    if (t1 < tExit) {
+      tExit = t1;
+      axisExit = a;
+    }
   }
   return tEnter <= tExit;
 }
@@ -144,14 +150,16 @@ double distanceToPrimitive(const Primitive& p, Vec3 q) {
       if (inside >= 0) return inside;
       // Outside the room: distance to the box surface.
       const Vec3 c = (p.lo + p.hi) * 0.5, h = (p.hi - p.lo) * 0.5;
-      const Vec3 e{std::max(std::fabs(q.x - c.x) - h.x, 0.0), std::max(std::fabs(q.y - c.y) - h.y, 0.0),
+      const Vec3 e{std::max(std::fabs(q.x - c.x) - h.x, 0.0),
+                   std::max(std::fabs(q.y - c.y) - h.y, 0.0),
                    std::max(std::fabs(q.z - c.z) - h.z, 0.0)};
       return norm(e);
     }
     case PrimitiveType::Box: {
       const Vec3 l = toBoxFrame(p, q, true);
       const Vec3 c = (p.lo + p.hi) * 0.5, h = (p.hi - p.lo) * 0.5;
-      const Vec3 a{std::fabs(l.x - c.x) - h.x, std::fabs(l.y - c.y) - h.y, std::fabs(l.z - c.z) - h.z};
+      const Vec3 a{std::fabs(l.x - c.x) - h.x, std::fabs(l.y - c.y) - h.y,
+                   std::fabs(l.z - c.z) - h.z};
       const Vec3 outside{std::max(a.x, 0.0), std::max(a.y, 0.0), std::max(a.z, 0.0)};
       const double in = std::min(std::max(a.x, std::max(a.y, a.z)), 0.0);
       return std::fabs(norm(outside) + in);
@@ -215,8 +223,10 @@ Scene Scene::fromJson(const std::string& text, const std::string& origin) {
         p.boundRadius = norm(p.hi - p.lo) * 0.5;
       } else if (type == "cylinder") {
         p.type = PrimitiveType::Cylinder;
-        if (!pj.contains("center") || pj["center"].size() != 2 || !pj.contains("y") || pj["y"].size() != 2) {
-          throw std::runtime_error(where + ": a cylinder needs 'center': [x, z] and 'y': [min, max]");
+        if (!pj.contains("center") || pj["center"].size() != 2 || !pj.contains("y") ||
+            pj["y"].size() != 2) {
+          throw std::runtime_error(where +
+                                   ": a cylinder needs 'center': [x, z] and 'y': [min, max]");
         }
         p.center = {pj["center"][0].get<double>(), 0, pj["center"][1].get<double>()};
         p.lo.y = pj["y"][0].get<double>();
@@ -274,8 +284,8 @@ bool Scene::intersect(Vec3 o, Vec3 d, Hit& hit, double tMin, const std::vector<i
   return hit.primitive >= 0;
 }
 
-std::vector<int> Scene::visibleIn(Vec3 origin, const std::array<double, 9>& R, double fx,
-                                  double fy, double cx, double cy, double u0, double u1, double v0,
+std::vector<int> Scene::visibleIn(Vec3 origin, const std::array<double, 9>& R, double fx, double fy,
+                                  double cx, double cy, double u0, double u1, double v0,
                                   double v1) const {
   double ul = (u0 - cx) / fx, ur = (u1 - cx) / fx, vt = (v0 - cy) / fy, vb = (v1 - cy) / fy;
   if (ul > ur) std::swap(ul, ur);

@@ -22,12 +22,14 @@ CameraFile readCameraFileChecked(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(path + ": not valid YAML: " + e.what());
   }
-  if (root && !root.IsNull() && !root.IsMap()) throw std::runtime_error(path + ": must be a mapping of camera settings");
+  if (root && !root.IsNull() && !root.IsMap())
+    throw std::runtime_error(path + ": must be a mapping of camera settings");
   if (root.IsMap()) {
     std::set<std::string> seen;
     for (const auto& kv : root) {
       const std::string key = kv.first.as<std::string>();
-      if (!seen.insert(key).second) throw std::runtime_error(path + ": key '" + key + "' is given twice");
+      if (!seen.insert(key).second)
+        throw std::runtime_error(path + ": key '" + key + "' is given twice");
     }
   }
   // which: 0 any finite number, 1 above 0, 2 not 0.
@@ -39,8 +41,11 @@ CameraFile readCameraFileChecked(const std::string& path) {
       throw std::runtime_error(path + ": '" + key + "' must be a number");
     }
     if (!std::isfinite(v) || (which == 1 && !(v > 0)) || (which == 2 && v == 0)) {
-      throw std::runtime_error(path + ": '" + key + "' is " + node.as<std::string>() + "; it must be a finite number" +
-                               (which == 1 ? " above 0" : which == 2 ? " other than 0" : ""));
+      throw std::runtime_error(path + ": '" + key + "' is " + node.as<std::string>() +
+                               "; it must be a finite number" +
+                               (which == 1   ? " above 0"
+                                : which == 2 ? " other than 0"
+                                             : ""));
     }
     return v;
   };
@@ -55,7 +60,8 @@ CameraFile readCameraFileChecked(const std::string& path) {
   c.depthScale = number(root, "depth_scale", 1);
   for (const char* key : {"width", "height"}) {
     const auto v = number(root, key, 1);
-    if (v && *v != std::floor(*v)) throw std::runtime_error(path + ": '" + key + "' must be a whole number of pixels");
+    if (v && *v != std::floor(*v))
+      throw std::runtime_error(path + ": '" + key + "' must be a whole number of pixels");
   }
   if (root["sequence"]) c.sequence = root["sequence"].as<std::string>();
   if (root["scene"]) c.scene = root["scene"].as<std::string>();
@@ -63,7 +69,8 @@ CameraFile readCameraFileChecked(const std::string& path) {
     c.volumeSize = number(k, "volume_size", 1);
     if (const YAML::Node p = k["initial_pose_factor"]) {
       if (!p.IsSequence() || p.size() != 3) {
-        throw std::runtime_error(path + ": 'kfusion.initial_pose_factor' must be a list of 3 numbers");
+        throw std::runtime_error(path +
+                                 ": 'kfusion.initial_pose_factor' must be a list of 3 numbers");
       }
       std::array<double, 3> f{};
       for (std::size_t i = 0; i < 3; ++i) f[i] = value(p[i], "kfusion.initial_pose_factor", 0);
@@ -96,12 +103,15 @@ class TumFolder final : public DepthSequence {
   TumFolder(const fs::path& dir, double scale) : dir_(dir), scale_(scale) {
     const fs::path list = dir / "depth.txt";
     std::ifstream in(list);
-    if (!in) throw std::runtime_error(list.string() + ": cannot open (an ICL-NUIM/TUM folder needs depth.txt)");
+    if (!in)
+      throw std::runtime_error(list.string() +
+                               ": cannot open (an ICL-NUIM/TUM folder needs depth.txt)");
     std::string line;
     int lineNo = 0;
     while (std::getline(in, line)) {
       ++lineNo;
-      if (line.empty() || line[0] == '#' || line.find_first_not_of(" \t\r") == std::string::npos) continue;
+      if (line.empty() || line[0] == '#' || line.find_first_not_of(" \t\r") == std::string::npos)
+        continue;
       std::istringstream ss(line);
       double stamp;
       std::string file;

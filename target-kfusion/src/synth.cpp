@@ -91,7 +91,8 @@ const SequenceInfo& findSequence(const std::string& name) {
   for (const auto& s : syntheticSequences()) {
     if (s.name == name) return s;
   }
-  throw std::runtime_error("unknown sequence '" + name + "' (known: lr-kt0, lr-kt1, lr-kt2, lr-kt3)");
+  throw std::runtime_error("unknown sequence '" + name +
+                           "' (known: lr-kt0, lr-kt1, lr-kt2, lr-kt3)");
 }
 
 CameraPose sequencePose(const std::string& sequence, int frame) {
@@ -167,7 +168,8 @@ FrameImages renderFrame(const Scene& scene, const PinholeCamera& cam, const Came
   out.rgb.width = w;
   out.rgb.height = h;
   out.rgb.pixels.assign(static_cast<std::size_t>(w) * h * 3, 0);
-  Rng rng{seed * 0x9E3779B97F4A7C15ull ^ (static_cast<std::uint64_t>(frame) + 1) * 0xD1B54A32D192ED03ull};
+  Rng rng{seed * 0x9E3779B97F4A7C15ull ^
+          (static_cast<std::uint64_t>(frame) + 1) * 0xD1B54A32D192ED03ull};
   const auto& R = pose.rotation;
   // Per 16x16 tile, the primitives that can be hit; the lateral shift is clamped to
   // kMaxShift pixels (5 sigma) so the culling is exact.
@@ -193,11 +195,13 @@ FrameImages renderFrame(const Scene& scene, const PinholeCamera& cam, const Came
         sv += std::clamp(0.5 * rng.normal(), -kMaxShift, kMaxShift);
       }
       const Vec3 dc{(su - cam.cx) / cam.fx, (sv - cam.cy) / cam.fy, 1.0};
-      const Vec3 dw{R[0] * dc.x + R[1] * dc.y + R[2] * dc.z, R[3] * dc.x + R[4] * dc.y + R[5] * dc.z,
+      const Vec3 dw{R[0] * dc.x + R[1] * dc.y + R[2] * dc.z,
+                    R[3] * dc.x + R[4] * dc.y + R[5] * dc.z,
                     R[6] * dc.x + R[7] * dc.y + R[8] * dc.z};
       const double depthNoise = noise == NoiseModel::Kinect ? rng.normal() : 0.0;
       Hit hit;
-      if (!scene.intersect(pose.position, dw, hit, 1e-9, &tiles[(v / kTile) * tilesX + u / kTile])) continue;
+      if (!scene.intersect(pose.position, dw, hit, 1e-9, &tiles[(v / kTile) * tilesX + u / kTile]))
+        continue;
       const std::size_t i = static_cast<std::size_t>(v) * w + u;
       // The camera-space z of the hit is the ray parameter, because dc.z == 1.
       double z = hit.t;

@@ -15,7 +15,7 @@ struct Point {
 
 // For each query, the indices of its k nearest points (squared Euclidean distance), written to
 // out[q * k .. q * k + k - 1]. `leafSize` is the KD-tree's largest leaf.
-void nearest(const std::vector<Point>& points, const std::vector<Point>& queries, int k, int leafSize,
-             std::vector<std::uint32_t>& out);
+void nearest(const std::vector<Point>& points, const std::vector<Point>& queries, int k,
+             int leafSize, std::vector<std::uint32_t>& out);
 
 }  // namespace knn

@@ -35,12 +35,17 @@ knn::Point surfacePoint(Random& r) {
   const double noise = r.in(-0.005, 0.005);
   const double u = r.uniform(), v = r.uniform();
   switch (static_cast<int>(r.uniform() * 6)) {
-    case 0: return {float(5 * u), float(noise), float(4 * v)};                   // floor
-    case 1: return {float(noise), float(2.5 * u), float(4 * v)};                 // wall x = 0
-    case 2: return {float(5 * u), float(2.5 * v), float(4 + noise)};             // wall z = 4
-    case 3: return {float(1 + 0.8 * u), float(0.5 + noise), float(1 + 0.6 * v)};  // a table's top
-    case 4: return {float(3.5 + noise), float(0.9 * u), float(2 + 1.2 * v)};     // a cupboard's side
-    default: {                                                                   // a ball
+    case 0:
+      return {float(5 * u), float(noise), float(4 * v)};  // floor
+    case 1:
+      return {float(noise), float(2.5 * u), float(4 * v)};  // wall x = 0
+    case 2:
+      return {float(5 * u), float(2.5 * v), float(4 + noise)};  // wall z = 4
+    case 3:
+      return {float(1 + 0.8 * u), float(0.5 + noise), float(1 + 0.6 * v)};  // a table's top
+    case 4:
+      return {float(3.5 + noise), float(0.9 * u), float(2 + 1.2 * v)};  // a cupboard's side
+    default: {                                                          // a ball
       const double theta = 2 * M_PI * u, z = 2 * v - 1, s = std::sqrt(1 - z * z);
       const double radius = 0.3 + noise;
       return {float(2.5 + radius * s * std::cos(theta)), float(1.2 + radius * z),
@@ -61,7 +66,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "usage: knn CASE-FILE\n");
     return 2;
   }
-  std::map<std::string, long> settings = {{"points", 20000}, {"queries", 2000}, {"k", 8}, {"leaf", 10}, {"seed", 1}};
+  std::map<std::string, long> settings = {
+      {"points", 20000}, {"queries", 2000}, {"k", 8}, {"leaf", 10}, {"seed", 1}};
   std::ifstream in(argv[1]);
   if (!in) {
     std::fprintf(stderr, "knn: %s: cannot open\n", argv[1]);
@@ -70,15 +76,18 @@ int main(int argc, char** argv) {
   for (std::string key; in >> key;) {
     long value = 0;
     if (!settings.count(key) || !(in >> value) || value < 1) {
-      std::fprintf(stderr, "knn: %s: '%s' is not one of points, queries, k, leaf, seed with a positive value\n", argv[1],
-                   key.c_str());
+      std::fprintf(
+          stderr,
+          "knn: %s: '%s' is not one of points, queries, k, leaf, seed with a positive value\n",
+          argv[1], key.c_str());
       return 1;
     }
     settings[key] = value;
   }
   const int k = static_cast<int>(settings["k"]);
   if (k > settings["points"]) {
-    std::fprintf(stderr, "knn: %s: k %d is more than the %ld points\n", argv[1], k, settings["points"]);
+    std::fprintf(stderr, "knn: %s: k %d is more than the %ld points\n", argv[1], k,
+                 settings["points"]);
     return 1;
   }
   Random random(static_cast<std::uint64_t>(settings["seed"]));
@@ -86,13 +95,15 @@ int main(int argc, char** argv) {
   for (auto& p : points) p = surfacePoint(random);
   for (auto& q : queries) {
     const knn::Point s = surfacePoint(random);
-    q = {float(s.x + random.in(-0.05, 0.05)), float(s.y + random.in(-0.05, 0.05)), float(s.z + random.in(-0.05, 0.05))};
+    q = {float(s.x + random.in(-0.05, 0.05)), float(s.y + random.in(-0.05, 0.05)),
+         float(s.z + random.in(-0.05, 0.05))};
   }
 
   std::vector<std::uint32_t> found;
   knn::nearest(points, queries, k, static_cast<int>(settings["leaf"]), found);
   if (found.size() != queries.size() * k) {
-    std::fprintf(stderr, "knn: %zu neighbours returned for %zu queries of %d\n", found.size(), queries.size(), k);
+    std::fprintf(stderr, "knn: %zu neighbours returned for %zu queries of %d\n", found.size(),
+                 queries.size(), k);
     return 3;
   }
   std::vector<double> d(k);

@@ -12,10 +12,14 @@ int main(int argc, char** argv) {
   std::string input, metrics;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
-    if (a == "-i") input = argv[i + 1];
-    else if (a == "--metrics") metrics = argv[i + 1];
-    else if (a == "--outside") g_outsidePath = argv[i + 1];
-    else if (a == "--database") g_databasePath = argv[i + 1];
+    if (a == "-i")
+      input = argv[i + 1];
+    else if (a == "--metrics")
+      metrics = argv[i + 1];
+    else if (a == "--outside")
+      g_outsidePath = argv[i + 1];
+    else if (a == "--database")
+      g_databasePath = argv[i + 1];
     else {
       std::fprintf(stderr, "tiny-bench: unknown option %s\n", a.c_str());
       return 2;
@@ -43,10 +47,11 @@ int main(int argc, char** argv) {
   const long tracked = frames - std::min(frames, g_untracked);
   std::FILE* out = std::fopen(metrics.c_str(), "w");
   if (!out) return 1;
-  std::fprintf(out,
-               "{\"frames\": %ld, \"tracked\": %ld, \"ate\": {\"rmse\": %.12g}, \"checksum\": %.12g,\n"
-               " \"pipelines\": {\"prepare\": %.9g, \"solve\": %.9g}}\n",
-               frames, tracked, std::fabs(estimate - truth) + 1e-6, sum, prepareOps * 1e-6, solveOps * 1e-6);
+  std::fprintf(
+      out,
+      "{\"frames\": %ld, \"tracked\": %ld, \"ate\": {\"rmse\": %.12g}, \"checksum\": %.12g,\n"
+      " \"pipelines\": {\"prepare\": %.9g, \"solve\": %.9g}}\n",
+      frames, tracked, std::fabs(estimate - truth) + 1e-6, sum, prepareOps * 1e-6, solveOps * 1e-6);
   std::fclose(out);
   return 0;
 }

@@ -48,8 +48,12 @@ TEST(Ate, RmseOfKnownOffsetsAfterAlignment) {
 
 TEST(Ate, AssociationIsGreedyAndOneToOne) {
   std::vector<StampedPose> a(3), b(3);
-  a[0].stamp = 1.00; a[1].stamp = 1.01; a[2].stamp = 2.0;
-  b[0].stamp = 1.004; b[1].stamp = 1.5; b[2].stamp = 2.019;
+  a[0].stamp = 1.00;
+  a[1].stamp = 1.01;
+  a[2].stamp = 2.0;
+  b[0].stamp = 1.004;
+  b[1].stamp = 1.5;
+  b[2].stamp = 2.019;
   const auto m = kfusion::associate(a, b, 0.0, 0.02);
   ASSERT_EQ(m.size(), 2u);
   // 1.004 is nearer to 1.00 (0.004) than to 1.01 (0.006): 1.01 stays unmatched.

@@ -1,5 +1,4 @@
 #include <gtest/gtest.h>
-
 #include <sqlite3.h>
 
 #include <filesystem>
@@ -42,8 +41,8 @@ TEST(Indexer, RangesAreExactAndIncludeTheSemicolon) {
   const std::string& src = index.files[0].content;
   for (const auto& s : index.statements) {
     EXPECT_EQ(src.substr(s.begin, s.end - s.begin), s.text) << s.id;
-    if (s.slot == "stmt" && s.kind != "if" && s.kind != "for" && s.kind != "while" && s.kind != "switch" &&
-        s.kind != "do") {
+    if (s.slot == "stmt" && s.kind != "if" && s.kind != "for" && s.kind != "while" &&
+        s.kind != "switch" && s.kind != "do") {
       EXPECT_EQ(s.text.back(), ';') << s.text;
     }
   }
@@ -133,7 +132,8 @@ TEST(MutationDb, RoundTripsTheIndexAndRefusesForeignFiles) {
     MutationDb::open("foreign.sqlite");
     FAIL();
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("foreign.sqlite: not a kfgi mutation database"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("foreign.sqlite: not a kfgi mutation database"),
+              std::string::npos);
   }
   sqlite3_open("future.sqlite", &raw);
   sqlite3_exec(raw, "PRAGMA user_version = 99", nullptr, nullptr, nullptr);
@@ -153,17 +153,22 @@ TEST(MutationDb, MigratesTheGainColumnsOfAnOlderDatabase) {
   for (int v = 1; v <= 8; ++v) {
     std::string name;
     for (const auto& e : fs::directory_iterator(KFGI_SRC "/mutation-db/migrations")) {
-      if (e.path().filename().string().rfind((v < 10 ? "00" : "0") + std::to_string(v) + "_", 0) == 0) name = e.path().string();
+      if (e.path().filename().string().rfind((v < 10 ? "00" : "0") + std::to_string(v) + "_", 0) ==
+          0)
+        name = e.path().string();
     }
     ASSERT_FALSE(name.empty()) << "migration " << v;
     std::ifstream in(name);
     const std::string sql((std::istreambuf_iterator<char>(in)), {});
     ASSERT_EQ(sqlite3_exec(raw, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << name;
   }
-  ASSERT_EQ(sqlite3_exec(raw, "PRAGMA user_version = 8; INSERT INTO individuals(run_id, generation, slot, patch, "
-                              "variant_hash, outcome, ext_gain, ate_gain, novelty) VALUES (1, 0, 0, '', 'h', 'ok', 1.5, -2, 3)",
-                         nullptr, nullptr, nullptr),
-            SQLITE_OK);
+  ASSERT_EQ(
+      sqlite3_exec(
+          raw,
+          "PRAGMA user_version = 8; INSERT INTO individuals(run_id, generation, slot, patch, "
+          "variant_hash, outcome, ext_gain, ate_gain, novelty) VALUES (1, 0, 0, '', 'h', 'ok', 1.5, -2, 3)",
+          nullptr, nullptr, nullptr),
+      SQLITE_OK);
   sqlite3_close(raw);
   {
     MutationDb db = MutationDb::open(path, false);
@@ -172,7 +177,9 @@ TEST(MutationDb, MigratesTheGainColumnsOfAnOlderDatabase) {
   ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
   double cost = 0, accuracy = 0;
   sqlite3_stmt* s = nullptr;
-  ASSERT_EQ(sqlite3_prepare_v2(raw, "SELECT cost_gain, accuracy_gain FROM individuals", -1, &s, nullptr), SQLITE_OK);
+  ASSERT_EQ(
+      sqlite3_prepare_v2(raw, "SELECT cost_gain, accuracy_gain FROM individuals", -1, &s, nullptr),
+      SQLITE_OK);
   ASSERT_EQ(sqlite3_step(s), SQLITE_ROW);
   cost = sqlite3_column_double(s, 0);
   accuracy = sqlite3_column_double(s, 1);

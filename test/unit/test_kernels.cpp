@@ -16,7 +16,7 @@ TEST(Kernels, Mm2MetersSubsamples) {
   std::vector<float> out(4 * 2);
   mm2metersKernel(out.data(), {4, 2}, in.data(), {8, 4});
   EXPECT_FLOAT_EQ(out[0], 1.000f);
-  EXPECT_FLOAT_EQ(out[1], 1.002f);              // in[2]
+  EXPECT_FLOAT_EQ(out[1], 1.002f);                            // in[2]
   EXPECT_FLOAT_EQ(out[4 + 3], (1000 + 2 * 8 + 6) / 1000.0f);  // in[x=6, y=2]
 }
 
@@ -28,14 +28,16 @@ TEST(Kernels, BilateralKeepsConstantDepthAndHoles) {
   for (int i = 0; i < 5; ++i) gaussian[i] = std::exp(-((i - 2) * (i - 2)) / (2 * 4.f * 4.f));
   bilateralFilterKernel(out.data(), in.data(), size, gaussian, 0.1f, 2);
   for (std::size_t i = 0; i < out.size(); ++i) {
-    if (i == 5 + 5 * 16) EXPECT_EQ(out[i], 0.f);
-    else EXPECT_NEAR(out[i], 1.25f, 1e-6) << i;
+    if (i == 5 + 5 * 16)
+      EXPECT_EQ(out[i], 0.f);
+    else
+      EXPECT_NEAR(out[i], 1.25f, 1e-6) << i;
   }
 }
 
 TEST(Kernels, HalfSampleRejectsAnOutlier) {
   // 4x2 input: block 0 has an outlier beside its centre, block 1 has it at the centre.
-  const float in[8] = {1.0f, 1.0f, 2.0f, 5.0f,   //
+  const float in[8] = {1.0f, 1.0f, 2.0f, 5.0f,  //
                        1.0f, 5.0f, 2.0f, 2.0f};
   float out[2];
   halfSampleRobustImageKernel(out, in, {4, 2}, 0.3f, 1);
@@ -149,7 +151,8 @@ Volume integratedWall() {
   vol.init(128, make_float3(2, 2, 2));
   std::vector<float> depth(kWallImage.x * kWallImage.y, 1.5f);
   for (int i = 0; i < 3; ++i) {
-    integrateKernel(vol, depth.data(), kWallImage, inverseRigid(wallPose()), cameraMatrix(kWallCamera), 0.1f, 100);
+    integrateKernel(vol, depth.data(), kWallImage, inverseRigid(wallPose()),
+                    cameraMatrix(kWallCamera), 0.1f, 100);
   }
   return vol;
 }
@@ -208,7 +211,8 @@ TEST(Pipeline, IcpRecoversAKnownSmallMotion) {
   auto depthMm = [&](const CameraPose& p) {
     const auto img = renderFrame(scene, cam, p, NoiseModel::None, 0, 0);
     std::vector<std::uint16_t> mm(img.depthMetres.size());
-    for (std::size_t i = 0; i < mm.size(); ++i) mm[i] = static_cast<std::uint16_t>(std::lround(img.depthMetres[i] * 1000));
+    for (std::size_t i = 0; i < mm.size(); ++i)
+      mm[i] = static_cast<std::uint16_t>(std::lround(img.depthMetres[i] * 1000));
     return mm;
   };
   KFusionConfig cfg;

@@ -39,7 +39,8 @@ const Index& sample() {
   return index;
 }
 
-const Statement& byText(const Index& index, const std::string& text, const std::string& slot = "stmt") {
+const Statement& byText(const Index& index, const std::string& text,
+                        const std::string& slot = "stmt") {
   for (const auto& s : index.statements) {
     if (s.text == text && s.slot == slot) return s;
   }
@@ -152,7 +153,8 @@ TEST(Diff, ShortestEditScriptOnRandomFiles) {
     std::string line, gotBefore, gotAfter;
     std::size_t changed = 0;
     while (std::getline(in, line)) {
-      if (line.rfind("---", 0) == 0 || line.rfind("+++", 0) == 0 || line.rfind("@@", 0) == 0) continue;
+      if (line.rfind("---", 0) == 0 || line.rfind("+++", 0) == 0 || line.rfind("@@", 0) == 0)
+        continue;
       const std::string text = line.substr(1) + "\n";
       if (line[0] != '+') gotBefore += text;
       if (line[0] != '-') gotAfter += text;
@@ -182,13 +184,17 @@ TEST(Patch, InsertionTakesTheTargetsIndentationAndDeletionItsLine) {
 
 TEST(Patch, ConflictsAreSkippedNeverHalfApplied) {
   const Index& s = sample();
-  const std::string loop = byText(s, "for (int i = 0; i < n; ++i) {\n    if (values[i] < 0) continue;\n    s += values[i];\n  }").id;
+  const std::string loop =
+      byText(
+          s,
+          "for (int i = 0; i < n; ++i) {\n    if (values[i] < 0) continue;\n    s += values[i];\n  }")
+          .id;
   const std::string inner = byText(s, "s += values[i];").id;
   const std::string other = byText(s, "--k;").id;
   Patch p;
   p.edits.push_back({Edit::Kind::Delete, loop, ""});
-  p.edits.push_back({Edit::Kind::Replace, inner, other});   // inside the deleted loop
-  p.edits.push_back({Edit::Kind::Delete, loop, ""});        // already removed
+  p.edits.push_back({Edit::Kind::Replace, inner, other});  // inside the deleted loop
+  p.edits.push_back({Edit::Kind::Delete, loop, ""});       // already removed
   Variant v = applyPatch(p, s);
   ASSERT_EQ(v.skipped.size(), 2u);
   EXPECT_EQ(v.skipped[0].first, 1);
@@ -207,7 +213,8 @@ TEST(Patch, ConflictsAreSkippedNeverHalfApplied) {
   r.edits.push_back({Edit::Kind::Delete, inner, ""});
   v = applyPatch(r, s);
   EXPECT_TRUE(v.skipped.empty());
-  EXPECT_NE(v.files.at("sample.cpp").find("continue;\n    --k;\n  }"), std::string::npos) << v.files.at("sample.cpp");
+  EXPECT_NE(v.files.at("sample.cpp").find("continue;\n    --k;\n  }"), std::string::npos)
+      << v.files.at("sample.cpp");
 }
 
 TEST(Patch, SameCodeSameHash) {
@@ -229,26 +236,39 @@ TEST(PatchText, MalformedTextNamesTheLine) {
     }
     return std::string("no error");
   };
-  EXPECT_EQ(message("# c\n\nmove s0123456789ab\n"), "p.patch:3: unknown edit 'move' (expected delete, insert, replace, literal or operator)");
-  EXPECT_EQ(message("delete s0123456789ab\ninsert s0123456789ab before\n"), "p.patch:2: expected 'insert ID before ID'");
+  EXPECT_EQ(
+      message("# c\n\nmove s0123456789ab\n"),
+      "p.patch:3: unknown edit 'move' (expected delete, insert, replace, literal or operator)");
+  EXPECT_EQ(message("delete s0123456789ab\ninsert s0123456789ab before\n"),
+            "p.patch:2: expected 'insert ID before ID'");
   EXPECT_EQ(message("replace s0123456789ab with x12\n"), "p.patch:1: 'x12' is not a statement id");
   EXPECT_EQ(message("delete\n"), "p.patch:1: expected 'delete ID'");
 }
 
 TEST(PatchText, CheckNamesUnknownStaleAndWrongSlots) {
   const Index& s = sample();
-  const std::string text = "delete s0123456789ab\n"
-                           "replace " + byText(s, "k < 3", "cond").id + " with " + byText(s, "--k;").id + "\n"
-                           "delete " + byText(s, "k > 0", "cond").id + "\n"
-                           "delete s00000000beef\n";
-  const auto problems = checkPatch(parsePatch(text, "p.patch"), s, "p.patch",
-                                   [](const std::string& id) { return id == "s00000000beef" ? std::string("sample.cpp") : std::string(); });
+  const std::string text =
+      "delete s0123456789ab\n"
+      "replace " +
+      byText(s, "k < 3", "cond").id + " with " + byText(s, "--k;").id +
+      "\n"
+      "delete " +
+      byText(s, "k > 0", "cond").id +
+      "\n"
+      "delete s00000000beef\n";
+  const auto problems =
+      checkPatch(parsePatch(text, "p.patch"), s, "p.patch", [](const std::string& id) {
+        return id == "s00000000beef" ? std::string("sample.cpp") : std::string();
+      });
   ASSERT_EQ(problems.size(), 4u);
   EXPECT_EQ(problems[0], "p.patch:1: delete: unknown statement s0123456789ab");
-  EXPECT_NE(problems[1].find("p.patch:2: replace: wrong slot kind: stmt"), std::string::npos) << problems[1];
+  EXPECT_NE(problems[1].find("p.patch:2: replace: wrong slot kind: stmt"), std::string::npos)
+      << problems[1];
   EXPECT_NE(problems[2].find("p.patch:3: delete: a cond slot"), std::string::npos) << problems[2];
-  EXPECT_NE(problems[3].find("p.patch:4: delete: s00000000beef is stale: it is in an older version of sample.cpp"),
-            std::string::npos)
+  EXPECT_NE(
+      problems[3].find(
+          "p.patch:4: delete: s00000000beef is stale: it is in an older version of sample.cpp"),
+      std::string::npos)
       << problems[3];
 }
 
@@ -280,7 +300,8 @@ TEST(Mutation, SeededAndRestorableAndOnlyValidEdits) {
   }
   // Pipeline weights: with every pipeline but one at zero, every target is in that pipeline.
   MutationWeights w;
-  for (const char* p : {"preprocessing", "tracking", "integration", "raycasting", "rendering"}) w.pipeline[p] = 0;
+  for (const char* p : {"preprocessing", "tracking", "integration", "raycasting", "rendering"})
+    w.pipeline[p] = 0;
   w.pipeline["integration"] = 1;
   const Mutator only(k, w);
   Rng r(1);
@@ -324,7 +345,8 @@ TEST(SiteEdits, LiteralAndOperatorChangeOnlyTheirToken) {
   ASSERT_EQ(again.sites.size(), k.sites.size());
   for (std::size_t i = 0; i < k.sites.size(); ++i) EXPECT_EQ(again.sites[i].id, k.sites[i].id);
   std::set<std::string> ids;
-  for (const auto& x : k.sites) EXPECT_TRUE(ids.insert(x.id).second) << "duplicate site id " << x.id;
+  for (const auto& x : k.sites)
+    EXPECT_TRUE(ids.insert(x.id).second) << "duplicate site id " << x.id;
 }
 
 TEST(SiteEdits, ConstantContextsAreNotSites) {
@@ -333,7 +355,8 @@ TEST(SiteEdits, ConstantContextsAreNotSites) {
   for (const auto& x : k.sites) {
     const Statement& st = *k.findStatement(x.statementId);
     if (st.text == "double sums[32];") ADD_FAILURE() << "array size indexed as a site";
-    if (st.text.rfind("const short2 empty{", 0) == 0) ADD_FAILURE() << "braced initialiser indexed: " << x.text;
+    if (st.text.rfind("const short2 empty{", 0) == 0)
+      ADD_FAILURE() << "braced initialiser indexed: " << x.text;
     EXPECT_EQ(k.files[0].content.substr(x.begin, x.end - x.begin), x.text);
   }
 }
@@ -375,21 +398,31 @@ TEST(SiteEdits, CheckRefusesValuesOfAnotherTypeOrClass) {
     return problems.empty() ? std::string() : problems[0];
   };
   EXPECT_EQ(problem(Edit::Kind::Literal, lit.id, "1.5e-3f"), "");
-  EXPECT_NE(problem(Edit::Kind::Literal, lit.id, "0.4").find("not of type float"), std::string::npos);
-  EXPECT_NE(problem(Edit::Kind::Literal, lit.id, "1f").find("not a floating literal"), std::string::npos);
-  EXPECT_NE(problem(Edit::Kind::Literal, lit.id, "x").find("p.patch:1: literal: 'x' is not a floating literal"),
+  EXPECT_NE(problem(Edit::Kind::Literal, lit.id, "0.4").find("not of type float"),
+            std::string::npos);
+  EXPECT_NE(problem(Edit::Kind::Literal, lit.id, "1f").find("not a floating literal"),
+            std::string::npos);
+  EXPECT_NE(problem(Edit::Kind::Literal, lit.id, "x")
+                .find("p.patch:1: literal: 'x' is not a floating literal"),
             std::string::npos);
   EXPECT_NE(problem(Edit::Kind::Literal, lit.id, "1e999f").find("out of range"), std::string::npos);
   EXPECT_EQ(problem(Edit::Kind::Literal, integer->id, "7"), "");
-  EXPECT_NE(problem(Edit::Kind::Literal, integer->id, "-1").find("not a decimal integer"), std::string::npos);
-  EXPECT_NE(problem(Edit::Kind::Literal, integer->id, "010").find("not a decimal integer"), std::string::npos);
-  EXPECT_NE(problem(Edit::Kind::Literal, integer->id, "2147483648").find("does not fit int"), std::string::npos);
-  EXPECT_NE(problem(Edit::Kind::Literal, integer->id, "3u").find("not of type int"), std::string::npos);
-  EXPECT_EQ(problem(Edit::Kind::Operator, op.id, ">="), "");
-  EXPECT_NE(problem(Edit::Kind::Operator, op.id, "+").find("not in the class of < (relational: < <= > >=)"),
+  EXPECT_NE(problem(Edit::Kind::Literal, integer->id, "-1").find("not a decimal integer"),
             std::string::npos);
-  EXPECT_NE(problem(Edit::Kind::Operator, lit.id, "<").find("unknown operator site"), std::string::npos);
-  EXPECT_NE(problem(Edit::Kind::Literal, "l000000000000", "1.0f").find("unknown literal site l000000000000"),
+  EXPECT_NE(problem(Edit::Kind::Literal, integer->id, "010").find("not a decimal integer"),
+            std::string::npos);
+  EXPECT_NE(problem(Edit::Kind::Literal, integer->id, "2147483648").find("does not fit int"),
+            std::string::npos);
+  EXPECT_NE(problem(Edit::Kind::Literal, integer->id, "3u").find("not of type int"),
+            std::string::npos);
+  EXPECT_EQ(problem(Edit::Kind::Operator, op.id, ">="), "");
+  EXPECT_NE(problem(Edit::Kind::Operator, op.id, "+")
+                .find("not in the class of < (relational: < <= > >=)"),
+            std::string::npos);
+  EXPECT_NE(problem(Edit::Kind::Operator, lit.id, "<").find("unknown operator site"),
+            std::string::npos);
+  EXPECT_NE(problem(Edit::Kind::Literal, "l000000000000", "1.0f")
+                .find("unknown literal site l000000000000"),
             std::string::npos);
   // The text form refuses a site id of the wrong kind and a missing value, naming the line.
   EXPECT_THROW(parsePatch("literal " + op.id + " 0.4f\n", "p"), Error);
@@ -398,7 +431,9 @@ TEST(SiteEdits, CheckRefusesValuesOfAnotherTypeOrClass) {
     parsePatch("\nliteral " + lit.id + "\n", "x.patch");
     FAIL();
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("x.patch:2: expected 'literal ID LITERAL'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("x.patch:2: expected 'literal ID LITERAL'"),
+              std::string::npos)
+        << e.what();
   }
 }
 
@@ -497,7 +532,8 @@ TEST(Mutation, HotDrawsAimAtTheReferencesCostlyLines) {
   w.hot = 0.5;
   const Mutator half(k, w, heat);
   int aimed = 0;
-  for (int i = 0; i < 400; ++i) aimed += h.at(k.findSite(half.randomEdit(rng).target)->statementId) > 0;
+  for (int i = 0; i < 400; ++i)
+    aimed += h.at(k.findSite(half.randomEdit(rng).target)->statementId) > 0;
   EXPECT_GT(aimed, 170);
   EXPECT_LT(aimed, 300);
   // weights.hot 0 ignores the heat: the draws of a Mutator without it, bit for bit.
@@ -539,7 +575,8 @@ TEST(Mutation, Crossover) {
     while (j < d.edits.size() && j < a.edits.size() && d.edits[j] == a.edits[j]) ++j;
     const std::size_t rest = d.edits.size() - j;
     ASSERT_LE(rest, b.edits.size());
-    for (std::size_t r = 0; r < rest; ++r) EXPECT_EQ(d.edits[j + r], b.edits[b.edits.size() - rest + r]);
+    for (std::size_t r = 0; r < rest; ++r)
+      EXPECT_EQ(d.edits[j + r], b.edits[b.edits.size() - rest + r]);
   }
   EXPECT_GE(sizes.size(), 3u);
 }
@@ -579,10 +616,14 @@ TEST(Mutation, NoTwoEditsDeclareTheSameNameInOneScope) {
   const Variant v = applyPatch(mutator.crossover(p, p), k);
   const std::string& code = v.files.begin()->second;
   std::size_t count = 0;
-  for (std::size_t at = code.find(decl->text); at != std::string::npos; at = code.find(decl->text, at + 1)) ++count;
+  for (std::size_t at = code.find(decl->text); at != std::string::npos;
+       at = code.find(decl->text, at + 1))
+    ++count;
   const std::string& original = k.files[0].content;
   std::size_t before = 0;
-  for (std::size_t at = original.find(decl->text); at != std::string::npos; at = original.find(decl->text, at + 1)) ++before;
+  for (std::size_t at = original.find(decl->text); at != std::string::npos;
+       at = original.find(decl->text, at + 1))
+    ++before;
   EXPECT_EQ(count, before + 1);
   Rng rng(11);
   for (int i = 0; i < 300; ++i) {

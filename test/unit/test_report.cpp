@@ -31,14 +31,16 @@ TEST(Compare, HypervolumeAndMannWhitneyOnHandMadeFronts) {
   // Reference point (0, -10): novelty 10x10 = 100; 20x10 + 10x5 = 250; 30x10 = 300.
   // objective 1x10 = 10; 2x10 = 20; (3, -20) does not dominate the reference: 0.
   const std::vector<ComparedRun> runs = {
-      handMade(1, "novelty", {{10, 0}}), handMade(2, "novelty", {{20, 0}, {10, 5}}), handMade(3, "novelty", {{30, 0}}),
-      handMade(4, "objective", {{1, 0}}), handMade(5, "objective", {{2, 0}}), handMade(6, "objective", {{3, -20}})};
+      handMade(1, "novelty", {{10, 0}}),  handMade(2, "novelty", {{20, 0}, {10, 5}}),
+      handMade(3, "novelty", {{30, 0}}),  handMade(4, "objective", {{1, 0}}),
+      handMade(5, "objective", {{2, 0}}), handMade(6, "objective", {{3, -20}})};
   CompareOptions options;
   options.out = out.string();
   const std::string md = writeComparison(runs, options);
-  for (const char* row : {"| 1 | novelty | 1 | 0 | 0 | 1 | 100.000 |", "| 2 | novelty | 2 | 0 | 0 | 2 | 250.000 |",
-                          "| 3 | novelty | 3 | 0 | 0 | 1 | 300.000 |", "| 4 | objective | 4 | 0 | 0 | 1 | 10.000 |",
-                          "| 6 | objective | 6 | 0 | 0 | 1 | 0.000 |"}) {
+  for (const char* row :
+       {"| 1 | novelty | 1 | 0 | 0 | 1 | 100.000 |", "| 2 | novelty | 2 | 0 | 0 | 2 | 250.000 |",
+        "| 3 | novelty | 3 | 0 | 0 | 1 | 300.000 |", "| 4 | objective | 4 | 0 | 0 | 1 | 10.000 |",
+        "| 6 | objective | 6 | 0 | 0 | 1 | 0.000 |"}) {
     EXPECT_NE(md.find(row), std::string::npos) << row << "\n" << md;
   }
   EXPECT_NE(md.find("| novelty | 3 | 250.000 | +20.00 % |"), std::string::npos) << md;  // medians

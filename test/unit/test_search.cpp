@@ -1,9 +1,9 @@
-#include <algorithm>
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <nlohmann/json.hpp>
 #include <set>
 
 #include "kfgi/cost.h"
@@ -131,9 +131,11 @@ TEST(Gain, LowerOrHigherIsBetter) {
 // A generation's individuals as stored: the objectives' gains under neutral keys since schema 9,
 // and those of older databases ("ext", "ate") still read.
 TEST(StoredIndividuals, ReadNeutralAndOlderKeys) {
-  const std::string common = R"("patch": "", "hash": "h", "outcome": "ok", "valid": true, "gains": [],
+  const std::string common =
+      R"("patch": "", "hash": "h", "outcome": "ok", "valid": true, "gains": [],
                                  "descriptor": [], "novelty": 0.5)";
-  const auto now = individualsFromJson("[{" + common + R"(, "cost_gain": 1.5, "accuracy_gain": -2)" + "}]");
+  const auto now =
+      individualsFromJson("[{" + common + R"(, "cost_gain": 1.5, "accuracy_gain": -2)" + "}]");
   const auto old = individualsFromJson("[{" + common + R"(, "ext": 3, "ate": 4)" + "}]");
   ASSERT_EQ(now.size(), 1u);
   ASSERT_EQ(old.size(), 1u);
@@ -146,9 +148,13 @@ TEST(StoredIndividuals, ReadNeutralAndOlderKeys) {
 // Metrics read back from a target or the database: a count that is no whole number, or JSON of
 // the wrong shape, is an Error (a count of 1e29 used to be converted to long: undefined).
 TEST(MetricsJson, RefusesCountsThatAreNoWholeNumbersAndWrongShapes) {
-  EXPECT_EQ(metricsFromJson(R"({"frames": 60, "tracked": 58, "accuracy": 0.01, "pipelines": {"a": 1.5}})").tracked, 58);
-  for (const char* bad : {R"({"frames": 1e29})", R"({"frames": -1})", R"({"tracked": 2.5})", R"({"frames": "60"})",
-                          R"([1, 2])", R"({"pipelines": {"a": "x"}})", "{", ""}) {
+  EXPECT_EQ(
+      metricsFromJson(R"({"frames": 60, "tracked": 58, "accuracy": 0.01, "pipelines": {"a": 1.5}})")
+          .tracked,
+      58);
+  for (const char* bad :
+       {R"({"frames": 1e29})", R"({"frames": -1})", R"({"tracked": 2.5})", R"({"frames": "60"})",
+        R"([1, 2])", R"({"pipelines": {"a": "x"}})", "{", ""}) {
     EXPECT_THROW(metricsFromJson(bad), Error) << bad;
   }
   EXPECT_THROW(evaluationFromJson(R"({"cases": [{"metrics": {"frames": 1e29}}]})"), Error);
@@ -161,8 +167,8 @@ TEST(Descriptor, BinEdgesAndBeyondBothEnds) {
   EXPECT_EQ(gainBin(-44.999, s), 1);
   EXPECT_EQ(gainBin(-35.0, s), 1);
   EXPECT_EQ(gainBin(-34.999, s), 2);
-  EXPECT_EQ(gainBin(0.0, s), 5);   // ceil(4.5)
-  EXPECT_EQ(gainBin(5.0, s), 5);   // ceil(5.0)
+  EXPECT_EQ(gainBin(0.0, s), 5);  // ceil(4.5)
+  EXPECT_EQ(gainBin(5.0, s), 5);  // ceil(5.0)
   EXPECT_EQ(gainBin(5.001, s), 6);
   EXPECT_EQ(gainBin(135.0, s), 18);
   EXPECT_EQ(gainBin(135.001, s), 18);  // clamped at N
@@ -253,9 +259,10 @@ Individual individual(const std::string& hash, bool valid, double novelty, doubl
 TEST(Selection, NeverPicksAnInvalidIndividual) {
   // The invalid ones carry the highest novelty and dominating objectives: a selection that looked
   // at them at all would pick them first.
-  std::vector<Individual> pop = {individual("a", false, 99, 90, 90), individual("b", true, 3, 1, 1),
-                                 individual("c", true, 5, 2, -1), individual("d", false, 98, 80, 80),
-                                 individual("e", true, 1, -1, 2), individual("f", true, 4, 0, 0)};
+  std::vector<Individual> pop = {
+      individual("a", false, 99, 90, 90), individual("b", true, 3, 1, 1),
+      individual("c", true, 5, 2, -1),    individual("d", false, 98, 80, 80),
+      individual("e", true, 1, -1, 2),    individual("f", true, 4, 0, 0)};
   SearchSettings s;
   s.population = 6;
   s.method = "novelty";
@@ -285,12 +292,15 @@ TEST(Selection, NsgaKeepsOneCopyOfEachVariant) {
 
 // The engine's safety flags go by the compiler's name; an unknown compiler gets none.
 TEST(SafetyFlags, ByCompilerName) {
-  auto has = [](const std::vector<std::string>& v, const std::string& f) { return std::find(v.begin(), v.end(), f) != v.end(); };
+  auto has = [](const std::vector<std::string>& v, const std::string& f) {
+    return std::find(v.begin(), v.end(), f) != v.end();
+  };
   EXPECT_TRUE(has(safetyFlags("g++"), "-Werror=return-type"));
   EXPECT_TRUE(has(safetyFlags("/usr/bin/g++-12"), "-Werror=aggressive-loop-optimizations"));
   EXPECT_TRUE(has(safetyFlags("clang++-19"), "-Werror=division-by-zero"));
   EXPECT_FALSE(has(safetyFlags("clang++-19"), "-Werror=div-by-zero"));
   EXPECT_TRUE(has(safetyFlags("/usr/bin/c++"), "-Werror=uninitialized"));
-  EXPECT_FALSE(has(safetyFlags("c++"), "-Werror=div-by-zero"));  // g++ or clang: only what both accept
+  EXPECT_FALSE(
+      has(safetyFlags("c++"), "-Werror=div-by-zero"));  // g++ or clang: only what both accept
   EXPECT_TRUE(safetyFlags("nvcc").empty());
 }

@@ -181,14 +181,15 @@ TEST(Synth, TrajectoriesAreSmoothAndStartAtIdentity) {
     double maxSpeedJump = 0, maxSpeed = 0;
     Vec3 prevVel{};
     for (int i = 1; i < seq.frames; ++i) {
-      const Vec3 vel = (sequencePose(seq.name, i).position - sequencePose(seq.name, i - 1).position) *
-                       kFrameRate;
+      const Vec3 vel =
+          (sequencePose(seq.name, i).position - sequencePose(seq.name, i - 1).position) *
+          kFrameRate;
       if (i > 1) maxSpeedJump = std::max(maxSpeedJump, norm(vel - prevVel));
       maxSpeed = std::max(maxSpeed, norm(vel));
       prevVel = vel;
     }
     EXPECT_LT(maxSpeedJump, 0.05) << seq.name;  // m/s change per frame: no jumps
-    EXPECT_LT(maxSpeed, 1.0) << seq.name;      // hand-held speeds
+    EXPECT_LT(maxSpeed, 1.0) << seq.name;       // hand-held speeds
     const auto q = quaternionFromRotation(sequencePose(seq.name, seq.frames / 2).rotation);
     EXPECT_NEAR(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3], 1.0, 1e-12);
   }
@@ -213,7 +214,8 @@ TEST(ImageIo, DepthPngRoundTripsAndRefusesOtherKinds) {
     readDepthPng("c.png");
     FAIL();
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("c.png: expected a 16-bit greyscale depth PNG, got 8-bit colour"),
+    EXPECT_NE(std::string(e.what()).find(
+                  "c.png: expected a 16-bit greyscale depth PNG, got 8-bit colour"),
               std::string::npos)
         << e.what();
   }

@@ -1,8 +1,8 @@
 #include "kfgi/config.h"
 
-#include <algorithm>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <set>
 
@@ -20,7 +20,8 @@ std::string str(const YAML::Node& n, const std::string& key, const std::string& 
   return n.as<std::string>();
 }
 
-std::vector<std::string> strings(const YAML::Node& n, const std::string& key, const std::string& file) {
+std::vector<std::string> strings(const YAML::Node& n, const std::string& key,
+                                 const std::string& file) {
   if (!n.IsSequence()) throw Error(file + ": '" + key + "' must be a list of strings");
   std::vector<std::string> out;
   for (const auto& x : n) out.push_back(str(x, key + "[]", file));
@@ -37,26 +38,30 @@ double number(const YAML::Node& n, const std::string& key, const std::string& fi
 
 }  // namespace
 
-void checkKeys(const YAML::Node& node, const std::string& where, const std::set<std::string>& allowed,
-               const std::string& file) {
+void checkKeys(const YAML::Node& node, const std::string& where,
+               const std::set<std::string>& allowed, const std::string& file) {
   std::string list;
   for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
   const std::string what = where.empty() ? std::string("the file") : "'" + where + "'";
-  if (!node || node.IsNull()) throw Error(file + ": " + what + " is empty; expected a mapping with the keys " + list);
+  if (!node || node.IsNull())
+    throw Error(file + ": " + what + " is empty; expected a mapping with the keys " + list);
   if (!node.IsMap()) throw Error(file + ": " + what + " must be a mapping (keys: " + list + ")");
   std::set<std::string> seen;
   for (const auto& kv : node) {
-    if (!kv.first.IsScalar()) throw Error(file + ": " + what + " has a key that is not a plain name");
+    if (!kv.first.IsScalar())
+      throw Error(file + ": " + what + " has a key that is not a plain name");
     const std::string key = kv.first.as<std::string>();
     const std::string full = (where.empty() ? "" : where + ".") + key;
-    if (!allowed.count(key)) throw Error(file + ": unknown key '" + full + "' (expected one of: " + list + ")");
+    if (!allowed.count(key))
+      throw Error(file + ": unknown key '" + full + "' (expected one of: " + list + ")");
     if (!seen.insert(key).second) throw Error(file + ": key '" + full + "' is given twice");
   }
 }
 
 FunctionRole roleOf(const std::map<std::string, FunctionRole>& functions, std::string qualified) {
   const std::string anon = "(anonymous namespace)::";
-  for (std::size_t p; (p = qualified.find(anon)) != std::string::npos;) qualified.erase(p, anon.size());
+  for (std::size_t p; (p = qualified.find(anon)) != std::string::npos;)
+    qualified.erase(p, anon.size());
   std::string name = qualified;
   while (true) {
     const auto it = functions.find(name);
@@ -68,7 +73,8 @@ FunctionRole roleOf(const std::map<std::string, FunctionRole>& functions, std::s
 }
 
 bool isHeader(const std::string& path) {
-  static const std::set<std::string> kHeaders = {".h", ".hh", ".hpp", ".hxx", ".inl", ".ipp", ".tcc"};
+  static const std::set<std::string> kHeaders = {".h",   ".hh",  ".hpp", ".hxx",
+                                                 ".inl", ".ipp", ".tcc"};
   return kHeaders.count(fs::path(path).extension().string()) > 0;
 }
 
@@ -103,15 +109,18 @@ TargetConfig loadTargetConfigChecked(const std::string& path) {
   }
   TargetConfig c;
   c.path = path;
-  checkKeys(root, "", {"target", "root", "build_dir", "index", "build", "run", "check", "cases", "metrics", "objectives", "valid",
-                       "limits", "evaluation", "render"},
-           path);
+  checkKeys(root, "",
+            {"target", "root", "build_dir", "index", "build", "run", "check", "cases", "metrics",
+             "objectives", "valid", "limits", "evaluation", "render"},
+            path);
   c.name = str(root["target"], "target", path);
   const fs::path dir = fs::absolute(path).parent_path();
-  c.root = fs::weakly_canonical(dir / (root["root"] ? str(root["root"], "root", path) : std::string(".")))
+  c.root = fs::weakly_canonical(dir /
+                                (root["root"] ? str(root["root"], "root", path) : std::string(".")))
                .string();
-  c.buildDir = fs::weakly_canonical(fs::path(c.root) / (root["build_dir"] ? str(root["build_dir"], "build_dir", path)
-                                                                            : std::string("build")))
+  c.buildDir = fs::weakly_canonical(fs::path(c.root) /
+                                    (root["build_dir"] ? str(root["build_dir"], "build_dir", path)
+                                                       : std::string("build")))
                    .string();
   const std::map<std::string, std::string> vars = {{"root", c.root}, {"build", c.buildDir}};
   auto expandAll = [&](std::vector<std::string> v) {
@@ -126,7 +135,8 @@ TargetConfig loadTargetConfigChecked(const std::string& path) {
   }
   for (const auto& f : index["files"]) c.files.push_back(str(f, "index.files[]", path));
   if (const YAML::Node fns = index["functions"]) {
-    if (!fns.IsMap()) throw Error(path + ": 'index.functions' must map function names to {kernel, pipeline}");
+    if (!fns.IsMap())
+      throw Error(path + ": 'index.functions' must map function names to {kernel, pipeline}");
     for (const auto& kv : fns) {
       const std::string name = kv.first.as<std::string>();
       const std::string where = "index.functions." + name;
@@ -139,7 +149,8 @@ TargetConfig loadTargetConfigChecked(const std::string& path) {
   }
   if (const YAML::Node b = root["build"]) {
     checkKeys(b, "build", {"compile", "link", "prebuilt"}, path);
-    if (!b["compile"] || !b["link"]) throw Error(path + ": 'build' needs 'compile' and 'link' command lists");
+    if (!b["compile"] || !b["link"])
+      throw Error(path + ": 'build' needs 'compile' and 'link' command lists");
     c.compile = expandAll(strings(b["compile"], "build.compile", path));
     c.link = expandAll(strings(b["link"], "build.link", path));
     if (b["prebuilt"]) c.prebuilt = expandAll(strings(b["prebuilt"], "build.prebuilt", path));
@@ -149,7 +160,8 @@ TargetConfig loadTargetConfigChecked(const std::string& path) {
     c.check = expandAll(strings(root["check"], "check", path));
     if (c.check.empty()) throw Error(path + ": 'check' is an empty command");
   }
-  if (c.hasEvaluation() && c.run.empty()) throw Error(path + ": 'build' is given but no 'run' command");
+  if (c.hasEvaluation() && c.run.empty())
+    throw Error(path + ": 'build' is given but no 'run' command");
   if (const YAML::Node cases = root["cases"]) {
     if (!cases.IsSequence()) throw Error(path + ": 'cases' must be a list");
     for (const auto& n : cases) {
@@ -158,14 +170,16 @@ TargetConfig loadTargetConfigChecked(const std::string& path) {
       t.name = str(n["name"], "cases[].name", path);
       t.role = n["role"] ? str(n["role"], "cases[].role", path) : "train";
       if (t.role != "train" && t.role != "test" && t.role != "full") {
-        throw Error(path + ": case '" + t.name + "': role must be train, test or full, not '" + t.role + "'");
+        throw Error(path + ": case '" + t.name + "': role must be train, test or full, not '" +
+                    t.role + "'");
       }
       t.input = expand(str(n["input"], "cases[].input", path), vars);
       if (n["args"]) t.args = expandAll(strings(n["args"], "cases[].args", path));
       if (n["prepare"]) {
         auto caseVars = vars;
         caseVars["input"] = t.input;
-        for (auto x : strings(n["prepare"], "cases[].prepare", path)) t.prepare.push_back(expand(x, caseVars));
+        for (auto x : strings(n["prepare"], "cases[].prepare", path))
+          t.prepare.push_back(expand(x, caseVars));
       }
       for (const auto& other : c.cases) {
         if (other.name == t.name) throw Error(path + ": two cases are named '" + t.name + "'");
@@ -174,7 +188,8 @@ TargetConfig loadTargetConfigChecked(const std::string& path) {
     }
   }
   if (const YAML::Node m = root["metrics"]; m && m.IsScalar()) {
-    if (m.as<std::string>() != "none") throw Error(path + ": metrics: expected a map of JSON paths, or none");
+    if (m.as<std::string>() != "none")
+      throw Error(path + ": metrics: expected a map of JSON paths, or none");
     c.metrics.fromProgram = false;
   } else if (m) {
     checkKeys(m, "metrics", {"frames", "tracked", "accuracy", "pipelines", "computation"}, path);
@@ -183,10 +198,12 @@ TargetConfig loadTargetConfigChecked(const std::string& path) {
     if (m["accuracy"]) c.metrics.accuracy = str(m["accuracy"], "metrics.accuracy", path);
     if (m["pipelines"]) c.metrics.pipelines = str(m["pipelines"], "metrics.pipelines", path);
     if (const YAML::Node comp = m["computation"]) {
-      if (!comp.IsSequence()) throw Error(path + ": metrics.computation: expected a list of pipeline names");
+      if (!comp.IsSequence())
+        throw Error(path + ": metrics.computation: expected a list of pipeline names");
       for (const auto& n : comp) {
         const std::string name = str(n, "metrics.computation", path);
-        if (std::find(c.metrics.computation.begin(), c.metrics.computation.end(), name) != c.metrics.computation.end()) {
+        if (std::find(c.metrics.computation.begin(), c.metrics.computation.end(), name) !=
+            c.metrics.computation.end()) {
           throw Error(path + ": metrics.computation: '" + name + "' is listed twice");
         }
         c.metrics.computation.push_back(name);
@@ -199,7 +216,8 @@ TargetConfig loadTargetConfigChecked(const std::string& path) {
   c.costObjective.metric = c.metrics.fromProgram ? c.metrics.pipelines : "pipelines";
   if (const YAML::Node o = root["objectives"]) {
     if (!o.IsSequence() || o.size() != 2) {
-      throw Error(path + ": 'objectives' must list two: the cost (metric: the pipelines) and the accuracy");
+      throw Error(
+          path + ": 'objectives' must list two: the cost (metric: the pipelines) and the accuracy");
     }
     Objective* slots[] = {&c.costObjective, &c.accuracyObjective};
     for (std::size_t i = 0; i < 2; ++i) {
@@ -207,37 +225,51 @@ TargetConfig loadTargetConfigChecked(const std::string& path) {
       checkKeys(o[i], where, {"name", "metric", "better"}, path);
       Objective& obj = *slots[i];
       obj.name = str(o[i]["name"], where + ".name", path);
-      if (obj.name.empty() || obj.name.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-") !=
-                                  std::string::npos) {
-        throw Error(path + ": " + where + ".name '" + obj.name + "': use letters, digits, _ and - only (it names CSV columns)");
+      if (obj.name.empty() ||
+          obj.name.find_first_not_of(
+              "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-") !=
+              std::string::npos) {
+        throw Error(path + ": " + where + ".name '" + obj.name +
+                    "': use letters, digits, _ and - only (it names CSV columns)");
       }
       obj.metric = str(o[i]["metric"], where + ".metric", path);
-      const std::string better = o[i]["better"] ? str(o[i]["better"], where + ".better", path) : "lower";
+      const std::string better =
+          o[i]["better"] ? str(o[i]["better"], where + ".better", path) : "lower";
       if (better != "lower" && better != "higher") {
-        throw Error(path + ": " + where + ".better is '" + better + "'; it must be lower or higher");
+        throw Error(path + ": " + where + ".better is '" + better +
+                    "'; it must be lower or higher");
       }
       obj.higherIsBetter = better == "higher";
     }
-    if (c.costObjective.name == c.accuracyObjective.name) throw Error(path + ": the two objectives are both named '" + c.costObjective.name + "'");
-    if (c.costObjective.higherIsBetter) throw Error(path + ": objectives[0] is the cost: better: lower");
+    if (c.costObjective.name == c.accuracyObjective.name)
+      throw Error(path + ": the two objectives are both named '" + c.costObjective.name + "'");
+    if (c.costObjective.higherIsBetter)
+      throw Error(path + ": objectives[0] is the cost: better: lower");
     if (!c.metrics.fromProgram && c.costObjective.metric != "pipelines") {
-      throw Error(path + ": objectives[0].metric must be pipelines with metrics: none (the engine measures the cost)");
+      throw Error(
+          path +
+          ": objectives[0].metric must be pipelines with metrics: none (the engine measures the cost)");
     }
     c.metrics.pipelines = c.costObjective.metric;
     if (c.accuracyObjective.metric == "check") {
-      if (c.check.empty()) throw Error(path + ": objectives[1].metric is check, but there is no 'check' command");
+      if (c.check.empty())
+        throw Error(path + ": objectives[1].metric is check, but there is no 'check' command");
     } else if (!c.metrics.fromProgram) {
-      throw Error(path + ": objectives[1].metric must be check with metrics: none (there is no metrics JSON)");
+      throw Error(
+          path +
+          ": objectives[1].metric must be check with metrics: none (there is no metrics JSON)");
     } else if (accuracyGiven && c.accuracyObjective.metric != c.metrics.accuracy) {
-      throw Error(path + ": the accuracy is named twice: objectives[1].metric '" + c.accuracyObjective.metric +
-                  "' and metrics.accuracy '" + c.metrics.accuracy + "' (keep one)");
+      throw Error(path + ": the accuracy is named twice: objectives[1].metric '" +
+                  c.accuracyObjective.metric + "' and metrics.accuracy '" + c.metrics.accuracy +
+                  "' (keep one)");
     } else {
       c.metrics.accuracy = c.accuracyObjective.metric;
     }
   }
   if (const YAML::Node v = root["valid"]) {
     checkKeys(v, "valid", {"metric", "at_least", "at_most"}, path);
-    if (!c.metrics.fromProgram) throw Error(path + ": 'valid' needs a metrics JSON (metrics: none has none)");
+    if (!c.metrics.fromProgram)
+      throw Error(path + ": 'valid' needs a metrics JSON (metrics: none has none)");
     const std::string metric = str(v["metric"], "valid.metric", path);
     const std::size_t slash = metric.find('/');
     c.valid.numerator = metric.substr(0, slash);
@@ -246,15 +278,21 @@ TargetConfig loadTargetConfigChecked(const std::string& path) {
         c.valid.denominator.find('/') != std::string::npos) {
       throw Error(path + ": valid.metric '" + metric + "': expected a JSON path, or two as A/B");
     }
-    if (!v["at_least"] == !v["at_most"]) throw Error(path + ": 'valid' needs one of at_least and at_most");
+    if (!v["at_least"] == !v["at_most"])
+      throw Error(path + ": 'valid' needs one of at_least and at_most");
     c.valid.atLeast = static_cast<bool>(v["at_least"]);
-    c.valid.bound = number(v[c.valid.atLeast ? "at_least" : "at_most"], c.valid.atLeast ? "valid.at_least" : "valid.at_most", path);
+    c.valid.bound = number(v[c.valid.atLeast ? "at_least" : "at_most"],
+                           c.valid.atLeast ? "valid.at_least" : "valid.at_most", path);
   }
   if (const YAML::Node l = root["limits"]) {
-    checkKeys(l, "limits", {"timeout_factor", "timeout_margin_s", "first_timeout_s", "address_space_mb", "cpu_s",
-                           "file_size_mb", "output_kb", "processes"}, path);
+    checkKeys(l, "limits",
+              {"timeout_factor", "timeout_margin_s", "first_timeout_s", "address_space_mb", "cpu_s",
+               "file_size_mb", "output_kb", "processes"},
+              path);
     auto num = [&](const char* key, auto& field) {
-      if (l[key]) field = static_cast<std::decay_t<decltype(field)>>(number(l[key], std::string("limits.") + key, path));
+      if (l[key])
+        field = static_cast<std::decay_t<decltype(field)>>(
+            number(l[key], std::string("limits.") + key, path));
     };
     num("timeout_factor", c.limits.timeoutFactor);
     num("timeout_margin_s", c.limits.timeoutMarginSeconds);
@@ -270,23 +308,36 @@ TargetConfig loadTargetConfigChecked(const std::string& path) {
     checkKeys(r, "render", {"args", "image"}, path);
     c.renderArgs = expandAll(strings(r["args"], "render.args", path));
     c.renderImage = str(r["image"], "render.image", path);
-    if (std::count(c.renderImage.begin(), c.renderImage.end(), '*') > 1 || c.renderImage.find('/') != std::string::npos) {
+    if (std::count(c.renderImage.begin(), c.renderImage.end(), '*') > 1 ||
+        c.renderImage.find('/') != std::string::npos) {
       throw Error(path + ": 'render.image' must be a file name with at most one *");
     }
   }
   if (const YAML::Node e = root["evaluation"]) {
-    checkKeys(e, "evaluation", {"workdir", "reference_repeats", "reference_every", "untracked_limit", "cost", "gcov"}, path);
+    checkKeys(
+        e, "evaluation",
+        {"workdir", "reference_repeats", "reference_every", "untracked_limit", "cost", "gcov"},
+        path);
     if (e["cost"]) c.cost = str(e["cost"], "evaluation.cost", path);
     if (c.cost != "metrics" && c.cost != "counts") {
       throw Error(path + ": 'evaluation.cost' is '" + c.cost + "'; it must be metrics or counts");
     }
     if (e["gcov"]) c.gcov = strings(e["gcov"], "evaluation.gcov", path);
     if (c.gcov.empty()) throw Error(path + ": 'evaluation.gcov' must name a program");
-    if (e["workdir"]) c.workdir = fs::weakly_canonical(fs::path(c.root) / expand(str(e["workdir"], "evaluation.workdir", path), vars)).string();
-    if (e["reference_repeats"]) c.referenceRepeats = static_cast<int>(number(e["reference_repeats"], "evaluation.reference_repeats", path));
-    if (e["reference_every"]) c.referenceEvery = static_cast<int>(number(e["reference_every"], "evaluation.reference_every", path));
-    if (e["untracked_limit"]) c.untrackedLimit = number(e["untracked_limit"], "evaluation.untracked_limit", path);
-    if (c.referenceRepeats < 1) throw Error(path + ": 'evaluation.reference_repeats' must be at least 1");
+    if (e["workdir"])
+      c.workdir = fs::weakly_canonical(fs::path(c.root) /
+                                       expand(str(e["workdir"], "evaluation.workdir", path), vars))
+                      .string();
+    if (e["reference_repeats"])
+      c.referenceRepeats =
+          static_cast<int>(number(e["reference_repeats"], "evaluation.reference_repeats", path));
+    if (e["reference_every"])
+      c.referenceEvery =
+          static_cast<int>(number(e["reference_every"], "evaluation.reference_every", path));
+    if (e["untracked_limit"])
+      c.untrackedLimit = number(e["untracked_limit"], "evaluation.untracked_limit", path);
+    if (c.referenceRepeats < 1)
+      throw Error(path + ": 'evaluation.reference_repeats' must be at least 1");
   }
   return c;
 }

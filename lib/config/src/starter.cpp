@@ -86,7 +86,10 @@ struct Entry {
 std::vector<Entry> readCompileDatabase(const fs::path& build) {
   const std::string path = (build / "compile_commands.json").string();
   std::ifstream in(path);
-  if (!in) throw Error(path + ": no compile database (configure with -DCMAKE_EXPORT_COMPILE_COMMANDS=ON, or name the build with -p)");
+  if (!in)
+    throw Error(
+        path +
+        ": no compile database (configure with -DCMAKE_EXPORT_COMPILE_COMMANDS=ON, or name the build with -p)");
   std::vector<Entry> entries;
   try {
     const json j = json::parse(in);
@@ -130,7 +133,9 @@ std::vector<std::string> compileCommand(const Entry& e, const Places& at) {
     if (w == "-o" && hasNext) {
       out.insert(out.end(), {"-o", "{object}"});
       ++i;
-    } else if ((w == "-I" || w == "-isystem" || w == "-iquote" || w == "-idirafter" || w == "-include") && hasNext) {
+    } else if ((w == "-I" || w == "-isystem" || w == "-iquote" || w == "-idirafter" ||
+                w == "-include") &&
+               hasNext) {
       out.insert(out.end(), {w, placeholder(absoluteIn(a[++i], e.directory), at)});
     } else if (w.rfind("-I", 0) == 0 && w.size() > 2) {
       out.push_back("-I" + placeholder(absoluteIn(w.substr(2), e.directory), at));
@@ -169,21 +174,26 @@ struct Link {
 Link findLink(const StarterOptions& o, const Places& at) {
   if (!o.link.empty()) return {at.build, splitCommand(o.link)};
   if (o.program.empty()) {
-    throw Error("no program named: the build target that links the program finds its link command (--program NAME, or --link COMMAND)");
+    throw Error(
+        "no program named: the build target that links the program finds its link command (--program NAME, or --link COMMAND)");
   }
   if (fs::exists(at.build / "build.ninja")) {
     int status = 0;
-    const std::string text = runOutput("ninja -C " + shellQuote(at.build.string()) + " -t commands " + shellQuote(o.program) + " 2>&1", status);
+    const std::string text = runOutput("ninja -C " + shellQuote(at.build.string()) +
+                                           " -t commands " + shellQuote(o.program) + " 2>&1",
+                                       status);
     std::istringstream lines(text);
     std::string line, last;
     while (std::getline(lines, line)) {
       if (!line.empty()) last = line;
     }
-    if (status != 0 || last.empty()) throw Error(at.build.string() + ": ninja knows no target '" + o.program + "': " + last);
+    if (status != 0 || last.empty())
+      throw Error(at.build.string() + ": ninja knows no target '" + o.program + "': " + last);
     return {at.build, splitCommand(last)};
   }
   std::error_code ec;
-  for (auto it = fs::recursive_directory_iterator(at.build, ec); !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
+  for (auto it = fs::recursive_directory_iterator(at.build, ec);
+       !ec && it != fs::recursive_directory_iterator(); it.increment(ec)) {
     const fs::path& p = it->path();
     if (p.filename() == "link.txt" && p.parent_path().filename() == o.program + ".dir") {
       std::ifstream in(p);
@@ -192,8 +202,9 @@ Link findLink(const StarterOptions& o, const Places& at) {
       return {p.parent_path().parent_path().parent_path(), splitCommand(line)};
     }
   }
-  throw Error(at.build.string() + ": no link command for '" + o.program + "' (neither build.ninja nor CMakeFiles/" +
-              o.program + ".dir/link.txt; give --link COMMAND)");
+  throw Error(at.build.string() + ": no link command for '" + o.program +
+              "' (neither build.ninja nor CMakeFiles/" + o.program +
+              ".dir/link.txt; give --link COMMAND)");
 }
 
 std::string quoted(const std::string& s) {
@@ -232,10 +243,14 @@ std::string starterConfig(const StarterOptions& o) {
         break;
       }
     }
-    if (!unit) throw Error(f + ": " + (at.build / "compile_commands.json").string() + " does not compile it (a file to mutate must be a translation unit of the build, or a header)");
+    if (!unit)
+      throw Error(
+          f + ": " + (at.build / "compile_commands.json").string() +
+          " does not compile it (a file to mutate must be a translation unit of the build, or a header)");
     units.push_back(unit);
   }
-  if (units.empty()) throw Error("only headers given: name the translation unit that includes them too");
+  if (units.empty())
+    throw Error("only headers given: name the translation unit that includes them too");
 
   const Link link = findLink(o, at);
   // The link's words: the mutated units' objects become {objects}, the output {binary}, other
@@ -255,12 +270,14 @@ std::string starterConfig(const StarterOptions& o) {
   }
   for (const auto& s : segments) {
     for (const auto& w : s) {
-      if (!w.empty() && !isFlag(w) && mutatedObjects.count(absoluteIn(w, link.directory))) segment = s;
+      if (!w.empty() && !isFlag(w) && mutatedObjects.count(absoluteIn(w, link.directory)))
+        segment = s;
     }
   }
   if (segment.empty()) {
-    throw Error("the link command of '" + (o.program.empty() ? std::string("--link") : o.program) + "' does not use " +
-                units.front()->output.string() + ", the object of " + o.files.front() + " (is the file part of that program?)");
+    throw Error("the link command of '" + (o.program.empty() ? std::string("--link") : o.program) +
+                "' does not use " + units.front()->output.string() + ", the object of " +
+                o.files.front() + " (is the file part of that program?)");
   }
   for (std::size_t i = 0; i < segment.size(); ++i) {
     const std::string& w = segment[i];
@@ -291,8 +308,9 @@ std::string starterConfig(const StarterOptions& o) {
 
   const fs::path configDir = fs::weakly_canonical(fs::absolute(o.configPath).parent_path());
   std::ostringstream y;
-  y << "# kfgi target config of " << o.name << ", written by kf-init from " << (at.build / "compile_commands.json").string()
-    << "\n# and the link command of " << (o.program.empty() ? std::string("--link") : o.program)
+  y << "# kfgi target config of " << o.name << ", written by kf-init from "
+    << (at.build / "compile_commands.json").string() << "\n# and the link command of "
+    << (o.program.empty() ? std::string("--link") : o.program)
     << ". To check: index.functions (kernels and pipelines), run (the\n# runner's options), cases (inputs and roles). "
        "README.md, \"Adding a target\", has the contract.\n";
   y << "target: " << quoted(o.name) << "\n";
@@ -314,7 +332,8 @@ std::string starterConfig(const StarterOptions& o) {
   const fs::path here = fs::current_path();
   for (const auto* cases : {&o.trainCases, &o.testCases}) {
     for (const auto& [name, input] : *cases) {
-      y << "  - {name: " << quoted(name) << ", role: " << (cases == &o.trainCases ? "train" : "test")
+      y << "  - {name: " << quoted(name)
+        << ", role: " << (cases == &o.trainCases ? "train" : "test")
         << ", input: " << quoted(placeholder(absoluteIn(input, here), at)) << "}\n";
     }
   }

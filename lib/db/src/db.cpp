@@ -40,8 +40,10 @@ class Stmt {
     return *this;
   }
   Stmt& bindNullable(int i, const std::string& v) {
-    if (v.empty()) sqlite3_bind_null(s_, i);
-    else bind(i, v);
+    if (v.empty())
+      sqlite3_bind_null(s_, i);
+    else
+      bind(i, v);
     return *this;
   }
   Stmt& bindReal(int i, double v) {
@@ -78,7 +80,8 @@ class Stmt {
 }  // namespace
 
 MutationDb::MutationDb(sqlite3* db, std::string path) : db_(db), path_(std::move(path)) {}
-MutationDb::MutationDb(MutationDb&& o) noexcept : db_(std::exchange(o.db_, nullptr)), path_(std::move(o.path_)) {}
+MutationDb::MutationDb(MutationDb&& o) noexcept
+    : db_(std::exchange(o.db_, nullptr)), path_(std::move(o.path_)) {}
 MutationDb& MutationDb::operator=(MutationDb&& o) noexcept {
   std::swap(db_, o.db_);
   std::swap(path_, o.path_);
@@ -125,10 +128,12 @@ MutationDb MutationDb::open(const std::string& path, bool create) {
     const long long objects = probe.i64(0);
     int version = db.schemaVersion();
     if (version == 0 && objects > 0) {
-      throw Error(path + ": not a kfgi mutation database (it has tables but no kfgi schema version)");
+      throw Error(path +
+                  ": not a kfgi mutation database (it has tables but no kfgi schema version)");
     }
     // Only a command that creates databases (kf-index) installs the schema into an empty file.
-    if (version == 0 && !create) throw Error(path + ": an empty file, not a kfgi mutation database (kf-index creates one)");
+    if (version == 0 && !create)
+      throw Error(path + ": an empty file, not a kfgi mutation database (kf-index creates one)");
     if (version > latestSchemaVersion()) {
       throw Error(path + ": schema version " + std::to_string(version) +
                   " is newer than this kfgi (" + std::to_string(latestSchemaVersion()) + ")");
@@ -172,7 +177,8 @@ std::string MutationDb::indexedTarget() const {
 void MutationDb::checkTarget(const std::string& configTarget, const std::string& configPath) const {
   const std::string mine = indexedTarget();
   if (!mine.empty() && mine != configTarget) {
-    throw Error(path_ + ": indexes target '" + mine + "', but " + configPath + " describes target '" + configTarget +
+    throw Error(path_ + ": indexes target '" + mine + "', but " + configPath +
+                " describes target '" + configTarget +
                 "' (one target per database: give --db another file)");
   }
 }
@@ -180,59 +186,128 @@ void MutationDb::checkTarget(const std::string& configTarget, const std::string&
 void MutationDb::replaceIndex(const Index& index) {
   exec("BEGIN IMMEDIATE");
   try {
-    exec("DELETE FROM sites; DELETE FROM skipped; DELETE FROM uses; DELETE FROM declares; DELETE FROM declarations; DELETE FROM statements;"
-         " DELETE FROM functions; DELETE FROM files;");
+    exec(
+        "DELETE FROM sites; DELETE FROM skipped; DELETE FROM uses; DELETE FROM declares; DELETE FROM declarations; DELETE FROM statements;"
+        " DELETE FROM functions; DELETE FROM files;");
     Stmt meta(db_, "INSERT OR REPLACE INTO meta(key, value) VALUES (?, ?)");
     meta.bind(1, std::string("target")).bind(2, index.target).run();
-    Stmt file(db_, "INSERT INTO files(id, path, hash, content, indexed_at) VALUES (?, ?, ?, ?, datetime('now'))");
-    Stmt version(db_, "INSERT OR IGNORE INTO file_versions(path, hash, content, first_indexed_at)"
-                      " VALUES (?, ?, ?, datetime('now'))");
+    Stmt file(
+        db_,
+        "INSERT INTO files(id, path, hash, content, indexed_at) VALUES (?, ?, ?, ?, datetime('now'))");
+    Stmt version(db_,
+                 "INSERT OR IGNORE INTO file_versions(path, hash, content, first_indexed_at)"
+                 " VALUES (?, ?, ?, datetime('now'))");
     for (const auto& f : index.files) {
       file.bind(1, f.id).bind(2, f.path).bind(3, f.hash).bindBlob(4, f.content).run();
       version.bind(1, f.path).bind(2, f.hash).bindBlob(3, f.content).run();
     }
     Stmt skip(db_, "INSERT INTO skipped(file, line, reason) VALUES (?, ?, ?)");
-    for (const auto& k : index.skipped) skip.bind(1, k.file).bind(2, k.line).bind(3, k.reason).run();
-    Stmt fn(db_, "INSERT INTO functions(id, file_id, name, kernel, pipeline, return_type, body_begin, body_end)"
-                 " VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+    for (const auto& k : index.skipped)
+      skip.bind(1, k.file).bind(2, k.line).bind(3, k.reason).run();
+    Stmt fn(
+        db_,
+        "INSERT INTO functions(id, file_id, name, kernel, pipeline, return_type, body_begin, body_end)"
+        " VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
     for (const auto& f : index.functions) {
-      fn.bind(1, f.id).bind(2, f.fileId).bind(3, f.name).bind(4, f.kernel).bind(5, f.pipeline)
-          .bind(6, f.returnType).bind(7, f.bodyBegin).bind(8, f.bodyEnd).run();
+      fn.bind(1, f.id)
+          .bind(2, f.fileId)
+          .bind(3, f.name)
+          .bind(4, f.kernel)
+          .bind(5, f.pipeline)
+          .bind(6, f.returnType)
+          .bind(7, f.bodyBegin)
+          .bind(8, f.bodyEnd)
+          .run();
     }
-    Stmt st(db_, "INSERT INTO statements(id, file_id, function_id, kind, slot, begin_offset, end_offset,"
-                 " line_begin, col_begin, line_end, col_end, text, parent_id, scope_begin, nesting,"
-                 " loop_depth, in_switch, needs_loop, has_return)"
-                 " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    Stmt st(db_,
+            "INSERT INTO statements(id, file_id, function_id, kind, slot, begin_offset, end_offset,"
+            " line_begin, col_begin, line_end, col_end, text, parent_id, scope_begin, nesting,"
+            " loop_depth, in_switch, needs_loop, has_return)"
+            " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
     std::map<int, const SourceFile*> filesById;
     for (const auto& f : index.files) filesById[f.id] = &f;
-    Stmt history(db_, "INSERT OR IGNORE INTO statement_history(file_path, file_hash, statement_id, slot, kind,"
-                      " begin_offset, end_offset, text) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
-    Stmt use(db_, "INSERT INTO uses(statement_id, name, type, decl_key, is_local) VALUES (?, ?, ?, ?, ?)");
+    Stmt history(
+        db_,
+        "INSERT OR IGNORE INTO statement_history(file_path, file_hash, statement_id, slot, kind,"
+        " begin_offset, end_offset, text) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+    Stmt use(
+        db_,
+        "INSERT INTO uses(statement_id, name, type, decl_key, is_local) VALUES (?, ?, ?, ?, ?)");
     Stmt dec(db_, "INSERT INTO declares(statement_id, name, type, decl_key) VALUES (?, ?, ?, ?)");
     for (const auto& s : index.statements) {
-      st.bind(1, s.id).bind(2, s.fileId).bind(3, s.functionId).bind(4, s.kind).bind(5, s.slot)
-          .bind(6, s.begin).bind(7, s.end).bind(8, s.lineBegin).bind(9, s.colBegin)
-          .bind(10, s.lineEnd).bind(11, s.colEnd).bind(12, s.text).bindNullable(13, s.parentId)
-          .bind(14, s.scopeBegin).bind(15, s.nesting).bind(16, s.loopDepth).bind(17, s.inSwitch)
-          .bind(18, s.needsLoop).bind(19, s.hasReturn).run();
+      st.bind(1, s.id)
+          .bind(2, s.fileId)
+          .bind(3, s.functionId)
+          .bind(4, s.kind)
+          .bind(5, s.slot)
+          .bind(6, s.begin)
+          .bind(7, s.end)
+          .bind(8, s.lineBegin)
+          .bind(9, s.colBegin)
+          .bind(10, s.lineEnd)
+          .bind(11, s.colEnd)
+          .bind(12, s.text)
+          .bindNullable(13, s.parentId)
+          .bind(14, s.scopeBegin)
+          .bind(15, s.nesting)
+          .bind(16, s.loopDepth)
+          .bind(17, s.inSwitch)
+          .bind(18, s.needsLoop)
+          .bind(19, s.hasReturn)
+          .run();
       const auto file = filesById.find(s.fileId);
-      if (file == filesById.end()) throw Error(path_ + ": statement " + s.id + " names no indexed file");
-      history.bind(1, file->second->path).bind(2, file->second->hash).bind(3, s.id).bind(4, s.slot).bind(5, s.kind)
-          .bind(6, s.begin).bind(7, s.end).bind(8, s.text).run();
-      for (const auto& u : s.uses) use.bind(1, s.id).bind(2, u.name).bind(3, u.type).bind(4, u.declKey).bind(5, u.isLocal).run();
-      for (const auto& d : s.declares) dec.bind(1, s.id).bind(2, d.name).bind(3, d.type).bind(4, d.declKey).run();
+      if (file == filesById.end())
+        throw Error(path_ + ": statement " + s.id + " names no indexed file");
+      history.bind(1, file->second->path)
+          .bind(2, file->second->hash)
+          .bind(3, s.id)
+          .bind(4, s.slot)
+          .bind(5, s.kind)
+          .bind(6, s.begin)
+          .bind(7, s.end)
+          .bind(8, s.text)
+          .run();
+      for (const auto& u : s.uses)
+        use.bind(1, s.id)
+            .bind(2, u.name)
+            .bind(3, u.type)
+            .bind(4, u.declKey)
+            .bind(5, u.isLocal)
+            .run();
+      for (const auto& d : s.declares)
+        dec.bind(1, s.id).bind(2, d.name).bind(3, d.type).bind(4, d.declKey).run();
     }
-    Stmt site(db_, "INSERT INTO sites(id, file_id, function_id, statement_id, kind, type, begin_offset,"
-                   " end_offset, line, col, text) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    Stmt site(db_,
+              "INSERT INTO sites(id, file_id, function_id, statement_id, kind, type, begin_offset,"
+              " end_offset, line, col, text) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
     for (const auto& x : index.sites) {
-      site.bind(1, x.id).bind(2, x.fileId).bind(3, x.functionId).bind(4, x.statementId).bind(5, x.kind)
-          .bind(6, x.type).bind(7, x.begin).bind(8, x.end).bind(9, x.line).bind(10, x.col).bind(11, x.text).run();
+      site.bind(1, x.id)
+          .bind(2, x.fileId)
+          .bind(3, x.functionId)
+          .bind(4, x.statementId)
+          .bind(5, x.kind)
+          .bind(6, x.type)
+          .bind(7, x.begin)
+          .bind(8, x.end)
+          .bind(9, x.line)
+          .bind(10, x.col)
+          .bind(11, x.text)
+          .run();
     }
-    Stmt decl(db_, "INSERT INTO declarations(function_id, statement_id, name, type, decl_key, scope_begin,"
-                   " visible_from, visible_to) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+    Stmt decl(
+        db_,
+        "INSERT INTO declarations(function_id, statement_id, name, type, decl_key, scope_begin,"
+        " visible_from, visible_to) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
     for (const auto& d : index.declarations) {
-      decl.bind(1, d.functionId).bindNullable(2, d.statementId).bind(3, d.name).bind(4, d.type)
-          .bind(5, d.declKey).bind(6, d.scopeBegin).bind(7, d.visibleFrom).bind(8, d.visibleTo).run();
+      decl.bind(1, d.functionId)
+          .bindNullable(2, d.statementId)
+          .bind(3, d.name)
+          .bind(4, d.type)
+          .bind(5, d.declKey)
+          .bind(6, d.scopeBegin)
+          .bind(7, d.visibleFrom)
+          .bind(8, d.visibleTo)
+          .run();
     }
     exec("COMMIT");
   } catch (...) {
@@ -249,15 +324,18 @@ std::vector<std::string> MutationDb::fileVersions(const std::string& path) const
   return out;
 }
 
-std::vector<MutationDb::StatementVersion> MutationDb::statementHistory(const std::string& id) const {
-  Stmt s(db_, "SELECT h.file_path, h.file_hash, h.slot, h.kind, h.text, h.begin_offset, h.end_offset"
-              " FROM statement_history h LEFT JOIN file_versions v ON v.path = h.file_path AND v.hash = h.file_hash"
-              " WHERE h.statement_id = ? ORDER BY v.first_indexed_at, v.rowid");
+std::vector<MutationDb::StatementVersion> MutationDb::statementHistory(
+    const std::string& id) const {
+  Stmt s(
+      db_,
+      "SELECT h.file_path, h.file_hash, h.slot, h.kind, h.text, h.begin_offset, h.end_offset"
+      " FROM statement_history h LEFT JOIN file_versions v ON v.path = h.file_path AND v.hash = h.file_hash"
+      " WHERE h.statement_id = ? ORDER BY v.first_indexed_at, v.rowid");
   s.bind(1, id);
   std::vector<StatementVersion> out;
   while (s.step()) {
-    out.push_back({s.text(0), s.text(1), s.text(2), s.text(3), s.text(4), static_cast<unsigned>(s.i64(5)),
-                   static_cast<unsigned>(s.i64(6))});
+    out.push_back({s.text(0), s.text(1), s.text(2), s.text(3), s.text(4),
+                   static_cast<unsigned>(s.i64(5)), static_cast<unsigned>(s.i64(6))});
   }
   return out;
 }
@@ -266,97 +344,175 @@ std::optional<MutationDb::BuildRecord> MutationDb::findBuild(const std::string& 
   Stmt s(db_, "SELECT build_outcome, build_detail, compile_s, link_s FROM variants WHERE hash = ?");
   s.bind(1, hash);
   if (!s.step()) return std::nullopt;
-  return BuildRecord{s.text(0), s.text(1), sqlite3_column_double(s.raw(), 2), sqlite3_column_double(s.raw(), 3)};
+  return BuildRecord{s.text(0), s.text(1), sqlite3_column_double(s.raw(), 2),
+                     sqlite3_column_double(s.raw(), 3)};
 }
 
-void MutationDb::storeBuild(const std::string& hash, const std::string& patchText, const BuildRecord& b) {
-  Stmt s(db_, "INSERT OR REPLACE INTO variants(hash, patch, build_outcome, build_detail, compile_s, link_s, created_at)"
-              " VALUES (?, ?, ?, ?, ?, ?, datetime('now'))");
-  s.bind(1, hash).bind(2, patchText).bind(3, b.outcome).bind(4, b.detail).bindReal(5, b.compileSeconds)
-      .bindReal(6, b.linkSeconds).run();
+void MutationDb::storeBuild(const std::string& hash, const std::string& patchText,
+                            const BuildRecord& b) {
+  Stmt s(
+      db_,
+      "INSERT OR REPLACE INTO variants(hash, patch, build_outcome, build_detail, compile_s, link_s, created_at)"
+      " VALUES (?, ?, ?, ?, ?, ?, datetime('now'))");
+  s.bind(1, hash)
+      .bind(2, patchText)
+      .bind(3, b.outcome)
+      .bind(4, b.detail)
+      .bindReal(5, b.compileSeconds)
+      .bindReal(6, b.linkSeconds)
+      .run();
 }
 
-std::optional<MutationDb::CaseRecord> MutationDb::findCaseResult(const std::string& hash, const std::string& caseName) const {
-  Stmt s(db_, "SELECT outcome, detail, metrics, sandbox, run_s, load FROM case_results WHERE variant_hash = ? AND case_name = ?");
+std::optional<MutationDb::CaseRecord> MutationDb::findCaseResult(
+    const std::string& hash, const std::string& caseName) const {
+  Stmt s(
+      db_,
+      "SELECT outcome, detail, metrics, sandbox, run_s, load FROM case_results WHERE variant_hash = ? AND case_name = ?");
   s.bind(1, hash).bind(2, caseName);
   if (!s.step()) return std::nullopt;
-  return CaseRecord{caseName, s.text(0), s.text(1), s.text(2), s.text(3), sqlite3_column_double(s.raw(), 4),
+  return CaseRecord{caseName,
+                    s.text(0),
+                    s.text(1),
+                    s.text(2),
+                    s.text(3),
+                    sqlite3_column_double(s.raw(), 4),
                     sqlite3_column_double(s.raw(), 5)};
 }
 
-std::optional<MutationDb::CaseRecord> MutationDb::newestCaseResult(const std::string& hash, const std::string& caseName) const {
-  Stmt s(db_, "SELECT outcome, detail, metrics, sandbox, run_s, load FROM case_results WHERE case_name = ?2 AND"
-              " (variant_hash = ?1 OR substr(variant_hash, 1, length(?1) + 1) IN (?1 || '+', ?1 || '@'))"
-              " ORDER BY created_at DESC, rowid DESC LIMIT 1");
+std::optional<MutationDb::CaseRecord> MutationDb::newestCaseResult(
+    const std::string& hash, const std::string& caseName) const {
+  Stmt s(
+      db_,
+      "SELECT outcome, detail, metrics, sandbox, run_s, load FROM case_results WHERE case_name = ?2 AND"
+      " (variant_hash = ?1 OR substr(variant_hash, 1, length(?1) + 1) IN (?1 || '+', ?1 || '@'))"
+      " ORDER BY created_at DESC, rowid DESC LIMIT 1");
   s.bind(1, hash).bind(2, caseName);
   if (!s.step()) return std::nullopt;
-  return CaseRecord{caseName, s.text(0), s.text(1), s.text(2), s.text(3), sqlite3_column_double(s.raw(), 4),
+  return CaseRecord{caseName,
+                    s.text(0),
+                    s.text(1),
+                    s.text(2),
+                    s.text(3),
+                    sqlite3_column_double(s.raw(), 4),
                     sqlite3_column_double(s.raw(), 5)};
 }
 
 void MutationDb::storeCaseResult(const std::string& hash, const CaseRecord& r) {
-  Stmt s(db_, "INSERT OR REPLACE INTO case_results(variant_hash, case_name, outcome, detail, metrics, run_s, load,"
-              " sandbox, created_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, datetime('now'))");
-  s.bind(1, hash).bind(2, r.caseName).bind(3, r.outcome).bind(4, r.detail).bind(5, r.metricsJson)
-      .bindReal(6, r.runSeconds).bindReal(7, r.load).bind(8, r.sandbox).run();
+  Stmt s(
+      db_,
+      "INSERT OR REPLACE INTO case_results(variant_hash, case_name, outcome, detail, metrics, run_s, load,"
+      " sandbox, created_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, datetime('now'))");
+  s.bind(1, hash)
+      .bind(2, r.caseName)
+      .bind(3, r.outcome)
+      .bind(4, r.detail)
+      .bind(5, r.metricsJson)
+      .bindReal(6, r.runSeconds)
+      .bindReal(7, r.load)
+      .bind(8, r.sandbox)
+      .run();
 }
 
 void MutationDb::storeReferenceRun(const CaseRecord& r) {
-  Stmt s(db_, "INSERT INTO reference_runs(case_name, metrics, run_s, load, created_at) VALUES (?, ?, ?, ?, datetime('now'))");
+  Stmt s(
+      db_,
+      "INSERT INTO reference_runs(case_name, metrics, run_s, load, created_at) VALUES (?, ?, ?, ?, datetime('now'))");
   s.bind(1, r.caseName).bind(2, r.metricsJson).bindReal(3, r.runSeconds).bindReal(4, r.load).run();
 }
 
-void MutationDb::storeAbRun(const std::string& hash, int pair, const std::string& arm, const CaseRecord& r) {
-  Stmt s(db_, "INSERT INTO ab_runs(variant_hash, case_name, pair, arm, metrics, run_s, load, created_at)"
-              " VALUES (?, ?, ?, ?, ?, ?, ?, datetime('now'))");
-  s.bind(1, hash).bind(2, r.caseName).bind(3, pair).bind(4, arm).bind(5, r.metricsJson).bindReal(6, r.runSeconds);
+void MutationDb::storeAbRun(const std::string& hash, int pair, const std::string& arm,
+                            const CaseRecord& r) {
+  Stmt s(db_,
+         "INSERT INTO ab_runs(variant_hash, case_name, pair, arm, metrics, run_s, load, created_at)"
+         " VALUES (?, ?, ?, ?, ?, ?, ?, datetime('now'))");
+  s.bind(1, hash)
+      .bind(2, r.caseName)
+      .bind(3, pair)
+      .bind(4, arm)
+      .bind(5, r.metricsJson)
+      .bindReal(6, r.runSeconds);
   s.bindReal(7, r.load).run();
 }
 
-std::vector<MutationDb::CaseRecord> MutationDb::referenceRuns(const std::string& caseName, int newest) const {
-  Stmt s(db_, "SELECT metrics, run_s, load FROM (SELECT * FROM reference_runs WHERE case_name = ? ORDER BY id DESC LIMIT ?)"
-              " ORDER BY id");
+std::vector<MutationDb::CaseRecord> MutationDb::referenceRuns(const std::string& caseName,
+                                                              int newest) const {
+  Stmt s(
+      db_,
+      "SELECT metrics, run_s, load FROM (SELECT * FROM reference_runs WHERE case_name = ? ORDER BY id DESC LIMIT ?)"
+      " ORDER BY id");
   s.bind(1, caseName).bind(2, newest);
   std::vector<CaseRecord> out;
   while (s.step()) {
-    out.push_back({caseName, "ok", "", s.text(0), "", sqlite3_column_double(s.raw(), 1), sqlite3_column_double(s.raw(), 2)});
+    out.push_back({caseName, "ok", "", s.text(0), "", sqlite3_column_double(s.raw(), 1),
+                   sqlite3_column_double(s.raw(), 2)});
   }
   return out;
 }
 
-int MutationDb::createRun(const std::string& method, std::uint64_t seed, const std::string& settingsJson,
-                          const std::string& folder) {
-  Stmt s(db_, "INSERT INTO runs(method, seed, settings, folder, started_at) VALUES (?, ?, ?, ?, datetime('now'))");
-  s.bind(1, method).bind(2, static_cast<long long>(seed)).bind(3, settingsJson).bind(4, folder).run();
+int MutationDb::createRun(const std::string& method, std::uint64_t seed,
+                          const std::string& settingsJson, const std::string& folder) {
+  Stmt s(
+      db_,
+      "INSERT INTO runs(method, seed, settings, folder, started_at) VALUES (?, ?, ?, ?, datetime('now'))");
+  s.bind(1, method)
+      .bind(2, static_cast<long long>(seed))
+      .bind(3, settingsJson)
+      .bind(4, folder)
+      .run();
   return static_cast<int>(sqlite3_last_insert_rowid(db_));
 }
 
 void MutationDb::deleteRun(int id) {
   Stmt n(db_, "SELECT count(*) FROM generations WHERE run_id = ?");
   n.bind(1, id);
-  if (n.step() && n.i64(0) > 0) throw Error(path_ + ": run " + std::to_string(id) + " has generations; it is kept");
+  if (n.step() && n.i64(0) > 0)
+    throw Error(path_ + ": run " + std::to_string(id) + " has generations; it is kept");
   Stmt s(db_, "DELETE FROM runs WHERE id = ?");
   s.bind(1, id).run();
 }
 
 MutationDb::RunRecord MutationDb::loadRun(int id) const {
-  Stmt s(db_, "SELECT method, seed, settings, folder, CAST(strftime('%s', started_at) AS INTEGER) FROM runs WHERE id = ?");
+  Stmt s(
+      db_,
+      "SELECT method, seed, settings, folder, CAST(strftime('%s', started_at) AS INTEGER) FROM runs WHERE id = ?");
   s.bind(1, id);
   if (!s.step()) throw Error(path_ + ": no search run " + std::to_string(id));
-  return {id, s.text(0), s.text(2), s.text(3), static_cast<std::uint64_t>(s.i64(1)), static_cast<double>(s.i64(4))};
+  return {id,
+          s.text(0),
+          s.text(2),
+          s.text(3),
+          static_cast<std::uint64_t>(s.i64(1)),
+          static_cast<double>(s.i64(4))};
 }
 
-void MutationDb::storeGeneration(int runId, const GenerationRecord& g, const std::vector<IndividualRecord>& individuals) {
+void MutationDb::storeGeneration(int runId, const GenerationRecord& g,
+                                 const std::vector<IndividualRecord>& individuals) {
   exec("BEGIN IMMEDIATE");
   try {
-    Stmt gen(db_, "INSERT INTO generations(run_id, generation, evaluated, archive, next, rng_state, evaluations,"
-                  " cache_hits, completed_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, datetime('now'))");
-    gen.bind(1, runId).bind(2, g.generation).bind(3, g.evaluatedJson).bind(4, g.archiveJson).bind(5, g.nextJson)
-        .bind(6, g.rngState).bind(7, g.evaluations).bind(8, g.cacheHits).run();
-    Stmt ind(db_, "INSERT INTO individuals(run_id, generation, slot, patch, variant_hash, outcome, cost_gain, accuracy_gain,"
-                  " novelty) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    Stmt gen(
+        db_,
+        "INSERT INTO generations(run_id, generation, evaluated, archive, next, rng_state, evaluations,"
+        " cache_hits, completed_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, datetime('now'))");
+    gen.bind(1, runId)
+        .bind(2, g.generation)
+        .bind(3, g.evaluatedJson)
+        .bind(4, g.archiveJson)
+        .bind(5, g.nextJson)
+        .bind(6, g.rngState)
+        .bind(7, g.evaluations)
+        .bind(8, g.cacheHits)
+        .run();
+    Stmt ind(
+        db_,
+        "INSERT INTO individuals(run_id, generation, slot, patch, variant_hash, outcome, cost_gain, accuracy_gain,"
+        " novelty) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
     for (const auto& i : individuals) {
-      ind.bind(1, runId).bind(2, g.generation).bind(3, i.slot).bind(4, i.patch).bind(5, i.hash).bind(6, i.outcome);
+      ind.bind(1, runId)
+          .bind(2, g.generation)
+          .bind(3, i.slot)
+          .bind(4, i.patch)
+          .bind(5, i.hash)
+          .bind(6, i.outcome);
       if (i.valid) ind.bindReal(7, i.extGain).bindReal(8, i.ateGain).bindReal(9, i.novelty);
       ind.run();
     }
@@ -368,35 +524,51 @@ void MutationDb::storeGeneration(int runId, const GenerationRecord& g, const std
 }
 
 std::vector<MutationDb::GenerationRecord> MutationDb::generations(int runId) const {
-  Stmt s(db_, "SELECT generation, evaluated, archive, next, rng_state, evaluations, cache_hits,"
-              " CAST(strftime('%s', completed_at) AS INTEGER) FROM generations WHERE run_id = ? ORDER BY generation");
+  Stmt s(
+      db_,
+      "SELECT generation, evaluated, archive, next, rng_state, evaluations, cache_hits,"
+      " CAST(strftime('%s', completed_at) AS INTEGER) FROM generations WHERE run_id = ? ORDER BY generation");
   s.bind(1, runId);
   std::vector<GenerationRecord> out;
   while (s.step()) {
-    out.push_back({static_cast<int>(s.i64(0)), s.text(1), s.text(2), s.text(3), s.text(4), static_cast<long>(s.i64(5)),
-                   static_cast<long>(s.i64(6)), static_cast<double>(s.i64(7))});
+    out.push_back({static_cast<int>(s.i64(0)), s.text(1), s.text(2), s.text(3), s.text(4),
+                   static_cast<long>(s.i64(5)), static_cast<long>(s.i64(6)),
+                   static_cast<double>(s.i64(7))});
   }
   return out;
 }
 
 void MutationDb::storeFrontTiming(int runId, const FrontTiming& t) {
-  Stmt s(db_, "INSERT OR REPLACE INTO front_timings(run_id, variant_hash, generation, measure, pairs, time_median,"
-              " time_lo, time_hi, accuracy_median, accuracy_lo, accuracy_hi, raced_out, failure)"
-              " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-  s.bind(1, runId).bind(2, t.hash).bind(3, t.generation).bind(4, t.measure).bind(5, t.pairs).bindReal(6, t.timeMedian);
-  s.bindReal(7, t.timeLo).bindReal(8, t.timeHi).bindReal(9, t.accuracyMedian).bindReal(10, t.accuracyLo);
+  Stmt s(
+      db_,
+      "INSERT OR REPLACE INTO front_timings(run_id, variant_hash, generation, measure, pairs, time_median,"
+      " time_lo, time_hi, accuracy_median, accuracy_lo, accuracy_hi, raced_out, failure)"
+      " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  s.bind(1, runId)
+      .bind(2, t.hash)
+      .bind(3, t.generation)
+      .bind(4, t.measure)
+      .bind(5, t.pairs)
+      .bindReal(6, t.timeMedian);
+  s.bindReal(7, t.timeLo)
+      .bindReal(8, t.timeHi)
+      .bindReal(9, t.accuracyMedian)
+      .bindReal(10, t.accuracyLo);
   s.bindReal(11, t.accuracyHi).bind(12, t.racedOut ? 1 : 0).bindNullable(13, t.failure).run();
 }
 
 std::vector<MutationDb::FrontTiming> MutationDb::frontTimings(int runId) const {
-  Stmt s(db_, "SELECT variant_hash, measure, generation, pairs, time_median, time_lo, time_hi, accuracy_median,"
-              " accuracy_lo, accuracy_hi, raced_out, failure FROM front_timings WHERE run_id = ? ORDER BY rowid");
+  Stmt s(
+      db_,
+      "SELECT variant_hash, measure, generation, pairs, time_median, time_lo, time_hi, accuracy_median,"
+      " accuracy_lo, accuracy_hi, raced_out, failure FROM front_timings WHERE run_id = ? ORDER BY rowid");
   s.bind(1, runId);
   std::vector<FrontTiming> out;
   auto real = [&](int c) { return sqlite3_column_double(s.raw(), c); };
   while (s.step()) {
-    out.push_back({s.text(0), s.text(1), static_cast<int>(s.i64(2)), static_cast<int>(s.i64(3)), real(4), real(5),
-                   real(6), real(7), real(8), real(9), s.i64(10) != 0, s.text(11)});
+    out.push_back({s.text(0), s.text(1), static_cast<int>(s.i64(2)), static_cast<int>(s.i64(3)),
+                   real(4), real(5), real(6), real(7), real(8), real(9), s.i64(10) != 0,
+                   s.text(11)});
   }
   return out;
 }
@@ -417,19 +589,25 @@ Index MutationDb::loadIndex() const {
   }
   {
     Stmt s(db_, "SELECT id, path, hash, content FROM files ORDER BY id");
-    while (s.step()) index.files.push_back({static_cast<int>(s.i64(0)), s.text(1), s.text(2), s.blob(3)});
+    while (s.step())
+      index.files.push_back({static_cast<int>(s.i64(0)), s.text(1), s.text(2), s.blob(3)});
   }
   {
-    Stmt s(db_, "SELECT id, file_id, name, kernel, pipeline, return_type, body_begin, body_end FROM functions ORDER BY id");
+    Stmt s(
+        db_,
+        "SELECT id, file_id, name, kernel, pipeline, return_type, body_begin, body_end FROM functions ORDER BY id");
     while (s.step()) {
-      index.functions.push_back({static_cast<int>(s.i64(0)), static_cast<int>(s.i64(1)), s.text(2), s.text(3),
-                                 s.text(4), s.text(5), static_cast<unsigned>(s.i64(6)), static_cast<unsigned>(s.i64(7))});
+      index.functions.push_back({static_cast<int>(s.i64(0)), static_cast<int>(s.i64(1)), s.text(2),
+                                 s.text(3), s.text(4), s.text(5), static_cast<unsigned>(s.i64(6)),
+                                 static_cast<unsigned>(s.i64(7))});
     }
   }
   {
-    Stmt s(db_, "SELECT id, file_id, function_id, kind, slot, begin_offset, end_offset, line_begin, col_begin,"
-                " line_end, col_end, text, parent_id, scope_begin, nesting, loop_depth, in_switch, needs_loop,"
-                " has_return FROM statements ORDER BY file_id, begin_offset, end_offset DESC");
+    Stmt s(
+        db_,
+        "SELECT id, file_id, function_id, kind, slot, begin_offset, end_offset, line_begin, col_begin,"
+        " line_end, col_end, text, parent_id, scope_begin, nesting, loop_depth, in_switch, needs_loop,"
+        " has_return FROM statements ORDER BY file_id, begin_offset, end_offset DESC");
     while (s.step()) {
       Statement st;
       st.id = s.text(0);
@@ -455,8 +633,10 @@ Index MutationDb::loadIndex() const {
     }
   }
   {
-    Stmt s(db_, "SELECT id, file_id, function_id, statement_id, kind, type, begin_offset, end_offset, line, col,"
-                " text FROM sites ORDER BY file_id, begin_offset");
+    Stmt s(
+        db_,
+        "SELECT id, file_id, function_id, statement_id, kind, type, begin_offset, end_offset, line, col,"
+        " text FROM sites ORDER BY file_id, begin_offset");
     while (s.step()) {
       Site x;
       x.id = s.text(0);
@@ -493,11 +673,14 @@ Index MutationDb::loadIndex() const {
     }
   }
   {
-    Stmt s(db_, "SELECT function_id, statement_id, name, type, decl_key, scope_begin, visible_from, visible_to"
-                " FROM declarations ORDER BY id");
+    Stmt s(
+        db_,
+        "SELECT function_id, statement_id, name, type, decl_key, scope_begin, visible_from, visible_to"
+        " FROM declarations ORDER BY id");
     while (s.step()) {
-      index.declarations.push_back({static_cast<int>(s.i64(0)), s.text(1), s.text(2), s.text(3), s.text(4),
-                                    static_cast<unsigned>(s.i64(5)), static_cast<unsigned>(s.i64(6)),
+      index.declarations.push_back({static_cast<int>(s.i64(0)), s.text(1), s.text(2), s.text(3),
+                                    s.text(4), static_cast<unsigned>(s.i64(5)),
+                                    static_cast<unsigned>(s.i64(6)),
                                     static_cast<unsigned>(s.i64(7))});
     }
   }

@@ -90,7 +90,8 @@ bool EditRules::namesVisible(const Statement& a, const Statement& b, std::string
       return false;
     }
     if (found->type != use.type) {
-      say(why, "'" + use.name + "' is " + found->type + " at the target, " + use.type + " in the ingredient");
+      say(why, "'" + use.name + "' is " + found->type + " at the target, " + use.type +
+                   " in the ingredient");
       return false;
     }
   }

@@ -19,8 +19,9 @@ namespace {
 // The mutated file `path` is (by its ending), or "" when it is none of them.
 std::string mutatedFile(const std::string& path, const std::vector<std::string>& mutated) {
   for (const auto& m : mutated) {
-    if (path == m || (path.size() > m.size() && path.compare(path.size() - m.size(), m.size(), m) == 0 &&
-                      path[path.size() - m.size() - 1] == '/')) {
+    if (path == m ||
+        (path.size() > m.size() && path.compare(path.size() - m.size(), m.size(), m) == 0 &&
+         path[path.size() - m.size() - 1] == '/')) {
       return m;
     }
   }
@@ -47,7 +48,8 @@ bool parseLocation(const std::string& text, std::string& path, int& line) {
 // ("bool ns::Tree<float, 3>::search<Set>(Set&) const" is "ns::Tree::search").
 std::string plainName(const std::string& mangled) {
   int status = 0;
-  std::unique_ptr<char, void (*)(void*)> d(abi::__cxa_demangle(mangled.c_str(), nullptr, nullptr, &status), std::free);
+  std::unique_ptr<char, void (*)(void*)> d(
+      abi::__cxa_demangle(mangled.c_str(), nullptr, nullptr, &status), std::free);
   const std::string full = status == 0 && d ? std::string(d.get()) : mangled;
   const std::string anon = "(anonymous namespace)";
   std::string name;
@@ -75,7 +77,8 @@ std::string plainName(const std::string& mangled) {
 // Debug information names an inlined function without its scope ("kdtree_get_pt" for
 // "knn::Cloud::kdtree_get_pt"): such a name takes the pipeline of the config's entries whose
 // last part it is, when they all agree; "other" when none does or they disagree.
-std::string unqualifiedPipeline(const std::map<std::string, FunctionRole>& functions, const std::string& name) {
+std::string unqualifiedPipeline(const std::map<std::string, FunctionRole>& functions,
+                                const std::string& name) {
   std::string pipeline;
   for (const auto& [key, role] : functions) {
     if (key.size() <= name.size() + 2 || !key.ends_with("::" + name)) continue;
@@ -96,8 +99,8 @@ LineWeights lineWeights(const std::string& objdump, const std::vector<std::strin
     int line;
     std::string function;
   };
-  std::vector<Frame> frames;  // innermost first
-  bool chainDone = true;      // the next location line starts a new chain
+  std::vector<Frame> frames;   // innermost first
+  bool chainDone = true;       // the next location line starts a new chain
   std::string symbol, header;  // the object's symbol; the function of the innermost frame
   std::istringstream in(objdump);
   for (std::string l; std::getline(in, l);) {
@@ -107,7 +110,8 @@ LineWeights lineWeights(const std::string& objdump, const std::vector<std::strin
       frames.clear();
       continue;
     }
-    if (l.size() > 3 && l.compare(l.size() - 3, 3, "():") == 0 && l[0] != ' ' && l[0] != '/') {  // "name():"
+    if (l.size() > 3 && l.compare(l.size() - 3, 3, "():") == 0 && l[0] != ' ' &&
+        l[0] != '/') {  // "name():"
       header = l.substr(0, l.size() - 3);
       continue;
     }
@@ -138,7 +142,8 @@ LineWeights lineWeights(const std::string& objdump, const std::vector<std::strin
     for (const auto& f : frames) {
       const std::string m = mutatedFile(f.path, mutated);
       if (m.empty()) continue;
-      if (!f.function.empty()) functionOf[{m, f.line}] = f.function;  // every frame says whose line it is
+      if (!f.function.empty())
+        functionOf[{m, f.line}] = f.function;  // every frame says whose line it is
       if (weighed) continue;
       instructions[{m, f.line}] += 1;
       copies[{m, f.line}].insert(symbol);
@@ -146,7 +151,8 @@ LineWeights lineWeights(const std::string& objdump, const std::vector<std::strin
     }
   }
   LineWeights w;
-  for (const auto& [key, n] : instructions) w.weight[key.first][key.second] = n / static_cast<double>(copies[key].size());
+  for (const auto& [key, n] : instructions)
+    w.weight[key.first][key.second] = n / static_cast<double>(copies[key].size());
   for (const auto& [key, f] : functionOf) w.function[key.first][key.second] = f;
   return w;
 }
@@ -171,7 +177,9 @@ std::map<std::string, double> pipelineCosts(const std::string& gcovJson, const L
     const std::string name = plainName(mangled);
     const FunctionRole role = roleOf(functions, name);
     std::string pipeline = role.pipeline;
-    if (pipeline.empty()) pipeline = name.find("::") == std::string::npos ? unqualifiedPipeline(functions, name) : "other";
+    if (pipeline.empty())
+      pipeline =
+          name.find("::") == std::string::npos ? unqualifiedPipeline(functions, name) : "other";
     return pipelineByFunction[mangled] = pipeline;
   };
   try {
@@ -192,7 +200,8 @@ std::map<std::string, double> pipelineCosts(const std::string& gcovJson, const L
         std::string fn = line.value("function_name", std::string());
         // (A line with no code of its own, such as a function's opening line, takes the
         // function of the next lines that have some.)
-        for (int next = n; fn.empty() && fileFunctions != weights.function.end() && next <= n + 3; ++next) {
+        for (int next = n; fn.empty() && fileFunctions != weights.function.end() && next <= n + 3;
+             ++next) {
           const auto it = fileFunctions->second.find(next);
           if (it != fileFunctions->second.end()) fn = it->second;
         }

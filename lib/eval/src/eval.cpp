@@ -5,14 +5,14 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <nlohmann/json.hpp>
-#include <atomic>
 #include <future>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -40,16 +40,19 @@ double loadAverage() {
 
 std::vector<std::string> safetyFlags(const std::string& compiler) {
   const std::string name = fs::path(compiler).filename().string();
-  const std::vector<std::string> both = {"-Werror=return-type", "-Werror=uninitialized", "-Werror=shift-count-overflow",
+  const std::vector<std::string> both = {"-Werror=return-type", "-Werror=uninitialized",
+                                         "-Werror=shift-count-overflow",
                                          "-Werror=shift-count-negative"};
   std::vector<std::string> out = both;
   if (name.find("clang") != std::string::npos) {
     out.insert(out.end(), {"-Werror=division-by-zero", "-Werror=sometimes-uninitialized"});
   } else if (name.find("g++") != std::string::npos || name.find("gcc") != std::string::npos) {
-    out.insert(out.end(), {"-Werror=div-by-zero", "-Werror=aggressive-loop-optimizations", "-Werror=init-self"});
+    out.insert(out.end(), {"-Werror=div-by-zero", "-Werror=aggressive-loop-optimizations",
+                           "-Werror=init-self"});
   } else {
     auto endsWith = [&](const std::string& tail) {
-      return name.size() >= tail.size() && name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
+      return name.size() >= tail.size() &&
+             name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
     };
     // The system's c++ or cc (either of the two), else a compiler we do not know (nvcc, icx):
     // its flags are the config's alone.
@@ -61,8 +64,9 @@ std::vector<std::string> safetyFlags(const std::string& compiler) {
 namespace {
 
 // Expands placeholders; an argument that is exactly "{args}" or "{objects}" becomes a list.
-std::vector<std::string> commandLine(const std::vector<std::string>& pattern, const std::map<std::string, std::string>& vars,
-                                     const std::map<std::string, std::vector<std::string>>& lists = {}) {
+std::vector<std::string> commandLine(
+    const std::vector<std::string>& pattern, const std::map<std::string, std::string>& vars,
+    const std::map<std::string, std::vector<std::string>>& lists = {}) {
   std::vector<std::string> out;
   for (const auto& p : pattern) {
     if (p.size() > 2 && p.front() == '{' && p.back() == '}') {
@@ -104,12 +108,14 @@ std::string firstError(const std::string& text) {
 // each -I folder under the root that holds an indexed file gets its copy in the workspace first,
 // and quoted includes look in the copies' folders, then in the originals' (for the files next
 // to an indexed one that are not indexed themselves).
-std::vector<std::string> overlayFlags(const std::vector<std::string>& argv, const fs::path& root, const fs::path& copies,
+std::vector<std::string> overlayFlags(const std::vector<std::string>& argv, const fs::path& root,
+                                      const fs::path& copies,
                                       const std::vector<std::string>& paths) {
   std::vector<std::string> out;
   for (std::size_t k = 1; k < argv.size(); ++k) {
     std::string dir;
-    if (argv[k].rfind("-I", 0) == 0) dir = argv[k].size() > 2 ? argv[k].substr(2) : (k + 1 < argv.size() ? argv[k + 1] : "");
+    if (argv[k].rfind("-I", 0) == 0)
+      dir = argv[k].size() > 2 ? argv[k].substr(2) : (k + 1 < argv.size() ? argv[k + 1] : "");
     if (dir.empty()) continue;
     const fs::path rel = fs::path(dir).lexically_normal().lexically_relative(root);
     if (rel.empty() || *rel.begin() == "..") continue;
@@ -127,7 +133,8 @@ const json* at(const json& j, const std::string& dotted) {
   std::size_t start = 0;
   while (start <= dotted.size()) {
     const std::size_t dot = dotted.find('.', start);
-    const std::string key = dotted.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    const std::string key =
+        dotted.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
     if (!cur->is_object() || !cur->contains(key)) return nullptr;
     cur = &(*cur)[key];
     if (dot == std::string::npos) break;
@@ -139,7 +146,8 @@ const json* at(const json& j, const std::string& dotted) {
 // A count (frames, tracked) from JSON: a whole number from 0 to 1e15, else an Error naming it.
 long countFrom(const json& v, const std::string& name) {
   const double d = v.is_number() ? v.get<double>() : -1;
-  if (!(d >= 0 && d <= 1e15) || d != std::floor(d)) throw Error(name + " is not a whole number from 0 to 1e15");
+  if (!(d >= 0 && d <= 1e15) || d != std::floor(d))
+    throw Error(name + " is not a whole number from 0 to 1e15");
   return static_cast<long>(d);
 }
 
@@ -151,8 +159,8 @@ double median(std::vector<double> v) {
 
 // A sandbox that cannot start the program (the machine out of processes, say) says nothing
 // about the variant: try again a little later, then fail the evaluation rather than store it.
-SandboxResult runStarted(const std::vector<std::string>& argv, const std::string& dir, const SandboxLimits& limits,
-                         const std::string& what) {
+SandboxResult runStarted(const std::vector<std::string>& argv, const std::string& dir,
+                         const SandboxLimits& limits, const std::string& what) {
   SandboxResult s;
   for (int attempt = 0; attempt < 3; ++attempt) {
     if (attempt > 0) std::this_thread::sleep_for(std::chrono::seconds(2 * attempt));
@@ -201,7 +209,8 @@ double gain(double reference, double variant, bool higherIsBetter) {
   return (variant - reference) / std::fabs(reference) * 100.0;
 }
 
-CaseGains gains(const CaseMetrics& ref, const CaseMetrics& var, const std::string& caseName, bool accuracyHigherIsBetter) {
+CaseGains gains(const CaseMetrics& ref, const CaseMetrics& var, const std::string& caseName,
+                bool accuracyHigherIsBetter) {
   CaseGains g;
   g.caseName = caseName;
   g.accuracy = gain(ref.accuracy, var.accuracy, accuracyHigherIsBetter);
@@ -235,14 +244,18 @@ std::string fromHex(const std::string& hex) {
   };
   if (hex.size() % 2) throw Error("metrics JSON: output_hex has an odd length");
   std::string bytes(hex.size() / 2, '\0');
-  for (std::size_t i = 0; i < bytes.size(); ++i) bytes[i] = static_cast<char>(value(hex[2 * i]) * 16 + value(hex[2 * i + 1]));
+  for (std::size_t i = 0; i < bytes.size(); ++i)
+    bytes[i] = static_cast<char>(value(hex[2 * i]) * 16 + value(hex[2 * i + 1]));
   return bytes;
 }
 
 }  // namespace
 
 std::string metricsToJson(const CaseMetrics& m) {
-  json j{{"frames", m.frames}, {"tracked", m.tracked}, {"accuracy", m.accuracy}, {"pipelines", m.pipelines}};
+  json j{{"frames", m.frames},
+         {"tracked", m.tracked},
+         {"accuracy", m.accuracy},
+         {"pipelines", m.pipelines}};
   if (!m.output.empty()) j["output_hex"] = toHex(m.output);
   if (!m.lines.empty()) {
     json lines = json::object();
@@ -266,7 +279,8 @@ CaseMetrics metricsFromJson(const std::string& text) {
     if (j.contains("output_hex")) m.output = fromHex(j["output_hex"].get<std::string>());
     if (j.contains("lines")) {
       for (const auto& [file, byLine] : j["lines"].items()) {
-        for (const auto& [line, cost] : byLine.items()) m.lines[file][std::stoi(line)] = cost.get<double>();
+        for (const auto& [line, cost] : byLine.items())
+          m.lines[file][std::stoi(line)] = cost.get<double>();
       }
     }
     return m;
@@ -278,12 +292,19 @@ CaseMetrics metricsFromJson(const std::string& text) {
 std::string evaluationToJson(const Evaluation& e) {
   json cases = json::array();
   for (const auto& c : e.cases) {
-    cases.push_back({{"case", c.caseName}, {"outcome", c.outcome}, {"detail", c.detail}, {"sandbox", c.sandbox},
-                     {"metrics", json::parse(metricsToJson(c.metrics))}, {"run_s", c.runSeconds}, {"load", c.load},
+    cases.push_back({{"case", c.caseName},
+                     {"outcome", c.outcome},
+                     {"detail", c.detail},
+                     {"sandbox", c.sandbox},
+                     {"metrics", json::parse(metricsToJson(c.metrics))},
+                     {"run_s", c.runSeconds},
+                     {"load", c.load},
                      {"cached", c.cached}});
   }
-  return json{{"variant", e.hash}, {"outcome", e.outcome}, {"detail", e.detail}, {"compile_s", e.compileSeconds},
-              {"link_s", e.linkSeconds}, {"other_s", e.otherSeconds}, {"cached", e.cached}, {"cases", cases}}
+  return json{{"variant", e.hash},       {"outcome", e.outcome},
+              {"detail", e.detail},      {"compile_s", e.compileSeconds},
+              {"link_s", e.linkSeconds}, {"other_s", e.otherSeconds},
+              {"cached", e.cached},      {"cases", cases}}
       .dump();
 }
 
@@ -327,11 +348,13 @@ struct Evaluator::Workspace {
 
 Evaluator::Evaluator(const TargetConfig& config, const Index& index, MutationDb& db)
     : config_(config), index_(index), db_(db) {
-  if (!config.hasEvaluation()) throw Error(config.path + ": no 'build' section: this config cannot evaluate variants");
+  if (!config.hasEvaluation())
+    throw Error(config.path + ": no 'build' section: this config cannot evaluate variants");
   if (config.cases.empty()) throw Error(config.path + ": no test 'cases'");
   db.checkTarget(config.name, config.path);
   for (const auto& p : config.prebuilt) {
-    if (!fs::exists(p)) throw Error(config.path + ": prebuilt '" + p + "' is missing (build the project first)");
+    if (!fs::exists(p))
+      throw Error(config.path + ": prebuilt '" + p + "' is missing (build the project first)");
   }
   removeAbandonedWorkspaces();
 }
@@ -370,7 +393,8 @@ std::vector<const TestCase*> Evaluator::selectCases(const std::vector<std::strin
     return out;
   }
   for (const auto& n : names) {
-    const auto it = std::find_if(config_.cases.begin(), config_.cases.end(), [&](const TestCase& c) { return c.name == n; });
+    const auto it = std::find_if(config_.cases.begin(), config_.cases.end(),
+                                 [&](const TestCase& c) { return c.name == n; });
     if (it == config_.cases.end()) {
       std::string known;
       for (const auto& c : config_.cases) known += (known.empty() ? "" : ", ") + c.name;
@@ -391,7 +415,8 @@ void Evaluator::prepare(const TestCase& c) const {
 }
 
 std::shared_ptr<Evaluator::Workspace> Evaluator::newWorkspace(const std::string& hash) {
-  const fs::path dir = fs::path(config_.workdir) / (hash + "-" + std::to_string(getpid()) + "-" + std::to_string(counter_.fetch_add(1)));
+  const fs::path dir = fs::path(config_.workdir) / (hash + "-" + std::to_string(getpid()) + "-" +
+                                                    std::to_string(counter_.fetch_add(1)));
   fs::remove_all(dir);
   fs::create_directories(dir);
   auto ws = std::make_shared<Workspace>();
@@ -400,8 +425,9 @@ std::shared_ptr<Evaluator::Workspace> Evaluator::newWorkspace(const std::string&
   // As root, variants run as users of their own, who must reach their workspace through the
   // workdir. Without root they run as this user: the workdir's mode is not ours to change.
   if (geteuid() == 0) {
-    fs::permissions(config_.workdir, fs::perms::owner_all | fs::perms::group_read | fs::perms::group_exec |
-                                         fs::perms::others_read | fs::perms::others_exec);
+    fs::permissions(config_.workdir, fs::perms::owner_all | fs::perms::group_read |
+                                         fs::perms::group_exec | fs::perms::others_read |
+                                         fs::perms::others_exec);
   }
   return ws;
 }
@@ -426,7 +452,8 @@ Evaluator::Built Evaluator::build(const Variant& v, bool counted) {
     fs::create_directories(src.parent_path());
     std::ofstream(src, std::ios::binary) << text;
     paths.push_back(path);
-    if (counted) b.mutated.push_back(path);  // a header's lines are counted in the units that include it
+    if (counted)
+      b.mutated.push_back(path);  // a header's lines are counted in the units that include it
   }
   int k = 0;
   for (const auto& path : paths) {
@@ -447,20 +474,24 @@ Evaluator::Built Evaluator::build(const Variant& v, bool counted) {
     const SandboxResult r = runStarted(argv, b.workspace, limits, "compile");
     if (r.end != SandboxResult::End::Exited || r.exitCode != 0) {
       b.outcome = "build_failed";
-      b.detail = r.end == SandboxResult::End::TimedOut ? "compiler timed out" : firstError(r.stderrTail);
+      b.detail =
+          r.end == SandboxResult::End::TimedOut ? "compiler timed out" : firstError(r.stderrTail);
       b.compileSeconds = seconds(t0);
       return b;
     }
     objects.push_back(object);
   }
-  if (objects.empty()) throw Error(config_.path + ": index.files holds headers only; nothing to compile (list a .cpp)");
+  if (objects.empty())
+    throw Error(config_.path +
+                ": index.files holds headers only; nothing to compile (list a .cpp)");
   if (counted) {
     // What each line costs: the instructions emitted for it, from the objects' line tables.
     SandboxLimits dump = limits;
     dump.keepOutputBytes = 512u << 20;
     for (const auto& object : objects) {
-      const SandboxResult r = runStarted({absoluteProgram("objdump"), "-d", "-l", "--inlines", "--no-show-raw-insn", object},
-                                         b.workspace, dump, "objdump");
+      const SandboxResult r = runStarted(
+          {absoluteProgram("objdump"), "-d", "-l", "--inlines", "--no-show-raw-insn", object},
+          b.workspace, dump, "objdump");
       if (r.end != SandboxResult::End::Exited || r.exitCode != 0) {
         throw Error("objdump of " + object + " failed: " + firstError(r.stderrTail));
       }
@@ -476,7 +507,8 @@ Evaluator::Built Evaluator::build(const Variant& v, bool counted) {
   b.compileSeconds = seconds(t0);
   const auto t1 = std::chrono::steady_clock::now();
   b.binary = (ws / "target").string();
-  auto argv = commandLine(config_.link, {{"binary", b.binary}}, {{"object", objects}, {"objects", objects}});
+  auto argv = commandLine(config_.link, {{"binary", b.binary}},
+                          {{"object", objects}, {"objects", objects}});
   argv[0] = absoluteProgram(argv[0]);
   if (counted) argv.push_back("--coverage");
   const SandboxResult r = runStarted(argv, b.workspace, limits, "link");
@@ -490,14 +522,17 @@ Evaluator::Built Evaluator::build(const Variant& v, bool counted) {
   return b;
 }
 
-std::map<std::string, double> Evaluator::countedCosts(const Built& b, const std::string& runDir, LineCosts* lines) {
+std::map<std::string, double> Evaluator::countedCosts(const Built& b, const std::string& runDir,
+                                                      LineCosts* lines) {
   std::vector<std::string> argv = config_.gcov;
   argv[0] = absoluteProgram(argv[0]);
   argv.insert(argv.end(), {"--json-format", "--stdout"});
   for (const auto& notes : b.notes) {
     const fs::path name = fs::path(notes).filename();
     const fs::path counts = fs::path(runDir) / name.stem().concat(".gcda");
-    if (!fs::exists(counts)) throw Error("no execution counts written (" + counts.filename().string() + "): the run did not end normally");
+    if (!fs::exists(counts))
+      throw Error("no execution counts written (" + counts.filename().string() +
+                  "): the run did not end normally");
     fs::copy_file(notes, fs::path(runDir) / name, fs::copy_options::overwrite_existing);
     argv.push_back(counts.string());
   }
@@ -505,7 +540,8 @@ std::map<std::string, double> Evaluator::countedCosts(const Built& b, const std:
   limits.timeoutSeconds = 120;
   limits.keepOutputBytes = 512u << 20;
   const SandboxResult r = runStarted(argv, runDir, limits, "gcov");
-  if (r.end != SandboxResult::End::Exited || r.exitCode != 0) throw Error("gcov failed: " + firstError(r.stderrTail));
+  if (r.end != SandboxResult::End::Exited || r.exitCode != 0)
+    throw Error("gcov failed: " + firstError(r.stderrTail));
   return pipelineCosts(r.stdoutTail, b.weights, b.mutated, config_.functions, lines);
 }
 
@@ -529,7 +565,8 @@ std::string contentFingerprint(const std::string& path) {
   }
   std::sort(files.begin(), files.end());
   std::string all;
-  for (const auto& f : files) all += f.generic_string() + '\0' + fileHash(fs::path(path) / f) + '\n';
+  for (const auto& f : files)
+    all += f.generic_string() + '\0' + fileHash(fs::path(path) / f) + '\n';
   return contentHash(all);
 }
 }  // namespace
@@ -538,10 +575,12 @@ std::string Evaluator::settingsFingerprint(const std::string& caseName) const {
   const TestCase* c = caseName.empty() ? nullptr : selectCases({caseName}).front();
   std::lock_guard<std::mutex> lock(fingerprintMutex_);
   auto portable = [&](std::string s) {  // the checkout's own paths as placeholders
-    const std::pair<std::string, std::string> places[] = {{config_.buildDir, "{build}"}, {config_.root, "{root}"}};
+    const std::pair<std::string, std::string> places[] = {{config_.buildDir, "{build}"},
+                                                          {config_.root, "{root}"}};
     for (const auto& [path, token] : places) {
       if (path.empty()) continue;
-      for (std::size_t p; (p = s.find(path)) != std::string::npos;) s.replace(p, path.size(), token);
+      for (std::size_t p; (p = s.find(path)) != std::string::npos;)
+        s.replace(p, path.size(), token);
     }
     return s;
   };
@@ -551,8 +590,10 @@ std::string Evaluator::settingsFingerprint(const std::string& caseName) const {
     return out + '\n';
   };
   if (buildFingerprint_.empty()) {
-    std::string text = list("compile", config_.compile) + list("link", config_.link) + list("run", config_.run);
-    for (const auto& p : config_.prebuilt) text += "prebuilt:" + portable(p) + "=" + contentFingerprint(p) + '\n';
+    std::string text =
+        list("compile", config_.compile) + list("link", config_.link) + list("run", config_.run);
+    for (const auto& p : config_.prebuilt)
+      text += "prebuilt:" + portable(p) + "=" + contentFingerprint(p) + '\n';
     if (!config_.compile.empty()) text += list("safety", safetyFlags(config_.compile[0]));
     // How a variant is built: every file written first, headers only included, the variant's
     // copies ahead of the originals on the include path (overlayFlags). Bump when that changes.
@@ -560,7 +601,8 @@ std::string Evaluator::settingsFingerprint(const std::string& caseName) const {
     text += "cost:" + config_.cost + '\n';
     if (counting()) {
       text += list("gcov", config_.gcov);
-      for (const auto& [name, role] : config_.functions) text += "function:" + name + "=" + role.pipeline + '\n';
+      for (const auto& [name, role] : config_.functions)
+        text += "function:" + name + "=" + role.pipeline + '\n';
     }
     const MetricsContract& m = config_.metrics;
     text += list("metrics", {m.frames, m.tracked, m.accuracy, m.pipelines});
@@ -568,24 +610,28 @@ std::string Evaluator::settingsFingerprint(const std::string& caseName) const {
     if (!m.fromProgram) text += "metrics: none\n";
     if (m.fromProgram && config_.accuracyFromCheck()) text += "accuracy: check\n";
     if (config_.valid.given()) {
-      text += "valid:" + config_.valid.metric() + (config_.valid.atLeast ? ">=" : "<=") + std::to_string(config_.valid.bound) + '\n';
+      text += "valid:" + config_.valid.metric() + (config_.valid.atLeast ? ">=" : "<=") +
+              std::to_string(config_.valid.bound) + '\n';
     }
     // (The reference's own output is checked too since "check/2": its accuracy is the checker's.)
     if (!config_.check.empty()) {
       text += list("check/2", config_.check);
       // A checker that is a file of the project (a script) counts by its content, as a prebuilt.
-      if (fs::is_regular_file(config_.check[0])) text += "check program:" + contentFingerprint(config_.check[0]) + '\n';
+      if (fs::is_regular_file(config_.check[0]))
+        text += "check program:" + contentFingerprint(config_.check[0]) + '\n';
     }
     std::ostringstream l;
-    l << "limits:" << config_.limits.addressSpaceMb << ' ' << config_.limits.cpuSeconds << ' ' << config_.limits.fileSizeMb
-      << ' ' << config_.limits.outputKb << ' ' << config_.limits.processes << " untracked:" << config_.untrackedLimit << '\n';
+    l << "limits:" << config_.limits.addressSpaceMb << ' ' << config_.limits.cpuSeconds << ' '
+      << config_.limits.fileSizeMb << ' ' << config_.limits.outputKb << ' '
+      << config_.limits.processes << " untracked:" << config_.untrackedLimit << '\n';
     buildFingerprint_ = contentHash(text + l.str());
   }
   if (!c) return buildFingerprint_;
   auto it = caseFingerprint_.find(c->name);
   if (it == caseFingerprint_.end()) {
     prepare(*c);
-    const std::string text = buildFingerprint_ + '\n' + list("args", c->args) + "input:" + contentFingerprint(c->input);
+    const std::string text =
+        buildFingerprint_ + '\n' + list("args", c->args) + "input:" + contentFingerprint(c->input);
     it = caseFingerprint_.emplace(c->name, contentHash(text)).first;
   }
   return it->second;
@@ -629,11 +675,13 @@ bool Evaluator::readProgramMetrics(const std::string& metricsPath, CaseResult& r
     const json* frames = number(config_.metrics.frames, required);
     const json* tracked = number(config_.metrics.tracked, required);
     const json* pipes = at(j, config_.metrics.pipelines);
-    if (!pipes || !pipes->is_object()) throw Error("missing " + config_.metrics.pipelines + " (an object: pipeline -> cost)");
+    if (!pipes || !pipes->is_object())
+      throw Error("missing " + config_.metrics.pipelines + " (an object: pipeline -> cost)");
     r.metrics.frames = frames ? countFrom(*frames, config_.metrics.frames) : 1;
     r.metrics.tracked = tracked ? countFrom(*tracked, config_.metrics.tracked) : 1;
     // (The check's number, when the accuracy is the check's, comes later.)
-    if (!config_.accuracyFromCheck()) r.metrics.accuracy = number(config_.metrics.accuracy, true)->get<double>();
+    if (!config_.accuracyFromCheck())
+      r.metrics.accuracy = number(config_.metrics.accuracy, true)->get<double>();
     for (const auto& [name, v] : pipes->items()) {
       if (!v.is_number() || !std::isfinite(v.get<double>())) {
         throw Error(config_.metrics.pipelines + "." + name + " is not a finite number");
@@ -683,7 +731,8 @@ std::string Evaluator::wholeOutput(const std::string& runDir, const TestCase& c)
   const auto size = fs::file_size(p, ec);
   if (ec) return "";
   if (size > (config_.limits.outputKb << 10)) {
-    throw Error("case '" + c.name + "': the standard output (" + std::to_string(size) + " bytes) is longer than limits.output_kb");
+    throw Error("case '" + c.name + "': the standard output (" + std::to_string(size) +
+                " bytes) is longer than limits.output_kb");
   }
   std::ifstream in(p, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), {});
@@ -712,7 +761,9 @@ void Evaluator::checkOutput(CaseResult& r, const TestCase& c, const std::string&
   if (s.end != SandboxResult::End::Exited || s.exitCode != 0) {
     r.outcome = "wrong_output";
     const std::string why = firstError(s.stdoutTail + s.stderrTail);
-    r.detail = "check: " + (s.end == SandboxResult::End::Exited ? "exit " + std::to_string(s.exitCode) : std::string("did not finish")) +
+    r.detail = "check: " +
+               (s.end == SandboxResult::End::Exited ? "exit " + std::to_string(s.exitCode)
+                                                    : std::string("did not finish")) +
                (why.empty() ? "" : ": " + why);
     return;
   }
@@ -735,8 +786,11 @@ CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::stri
   args.insert(args.end(), extraArgs.begin(), extraArgs.end());
   char limit[32];
   std::snprintf(limit, sizeof limit, "%g", config_.untrackedLimit);
-  auto argv = commandLine(config_.run, {{"binary", b.binary}, {"input", c.input}, {"metrics", metricsPath},
-                                        {"untracked_limit", limit}},
+  auto argv = commandLine(config_.run,
+                          {{"binary", b.binary},
+                           {"input", c.input},
+                           {"metrics", metricsPath},
+                           {"untracked_limit", limit}},
                           {{"args", args}});
   SandboxLimits limits = caseLimits(config_.limits);
   limits.timeoutSeconds = timeoutFor(c);
@@ -773,7 +827,8 @@ CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::stri
     }
   } else if (!config_.check.empty()) {
     const auto refs = db_.referenceRuns(referenceKey(c.name), 1);
-    if (refs.empty()) throw Error("case '" + c.name + "': no reference run to check the output against");
+    if (refs.empty())
+      throw Error("case '" + c.name + "': no reference run to check the output against");
     // (A check that cannot start throws: the config's fault, not the variant's.)
     checkOutput(r, c, runDir, metricsFromJson(refs.back().metricsJson).output);
     if (r.outcome != "ok") return r;
@@ -789,10 +844,11 @@ CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::stri
   }
   // (With a `valid` rule, that rule alone decides: readProgramMetrics applied it.)
   if (!config_.valid.given() &&
-      (r.metrics.frames <= 0 || r.metrics.frames - r.metrics.tracked >= config_.untrackedLimit * r.metrics.frames)) {
+      (r.metrics.frames <= 0 ||
+       r.metrics.frames - r.metrics.tracked >= config_.untrackedLimit * r.metrics.frames)) {
     r.outcome = "too_many_untracked";
-    r.detail = std::to_string(r.metrics.frames - r.metrics.tracked) + " of " + std::to_string(r.metrics.frames) +
-               " frames untracked";
+    r.detail = std::to_string(r.metrics.frames - r.metrics.tracked) + " of " +
+               std::to_string(r.metrics.frames) + " frames untracked";
   }
   return r;
 }
@@ -802,7 +858,8 @@ Evaluation Evaluator::evaluate(const Patch& patch, const std::vector<std::string
 }
 
 std::vector<Evaluation> Evaluator::evaluateBatch(const std::vector<Patch>& patches,
-                                                 const std::vector<std::string>& caseNames, int buildSlots) {
+                                                 const std::vector<std::string>& caseNames,
+                                                 int buildSlots) {
   const auto cases = selectCases(caseNames);
   struct Plan {
     Variant variant;
@@ -847,7 +904,8 @@ std::vector<Evaluation> Evaluator::evaluateBatch(const std::vector<Patch>& patch
   // With a deterministic cost the runs need no quiet core: each thread runs what it built.
   const bool runBesideBuilds = counting();
   if (runBesideBuilds) {
-    for (const TestCase* c : cases) prepare(*c);  // once, before threads could race to make an input
+    for (const TestCase* c : cases)
+      prepare(*c);  // once, before threads could race to make an input
   }
   std::vector<std::thread> builders;
   for (int w = 0; w < std::max(1, buildSlots) + (runBesideBuilds ? 1 : 0); ++w) {
@@ -856,9 +914,11 @@ std::vector<Evaluation> Evaluator::evaluateBatch(const std::vector<Patch>& patch
         const std::size_t k = queue[q];
         try {
           Built b = build(plans[k].variant, counting());
-          for (std::size_t c = 0; runBesideBuilds && b.outcome == "ok" && c < cases.size() && !stop; ++c) {
+          for (std::size_t c = 0; runBesideBuilds && b.outcome == "ok" && c < cases.size() && !stop;
+               ++c) {
             if (!plans[k].stored[c]) {
-              b.ran[c] = runCase(b, *cases[c], (fs::path(b.workspace) / ("case-" + cases[c]->name)).string());
+              b.ran[c] = runCase(b, *cases[c],
+                                 (fs::path(b.workspace) / ("case-" + cases[c]->name)).string());
             }
           }
           promises[k].set_value(std::move(b));
@@ -914,15 +974,19 @@ std::vector<Evaluation> Evaluator::evaluateBatch(const std::vector<Patch>& patch
         CaseResult r;
         if (p.stored[c]) {
           const auto& s = *p.stored[c];
-          r = {s.caseName, s.outcome, s.detail, s.sandbox, metricsFromJson(s.metricsJson), s.runSeconds, s.load, true};
+          r = {s.caseName,   s.outcome, s.detail, s.sandbox, metricsFromJson(s.metricsJson),
+               s.runSeconds, s.load,    true};
         } else {
           const auto ran = b.ran.find(c);
-          r = ran != b.ran.end() ? ran->second
-                                 : runCase(b, *cases[c], (fs::path(b.workspace) / ("case-" + cases[c]->name)).string());
+          r = ran != b.ran.end()
+                  ? ran->second
+                  : runCase(b, *cases[c],
+                            (fs::path(b.workspace) / ("case-" + cases[c]->name)).string());
           runTotal += ran != b.ran.end() ? 0 : r.runSeconds;
           r.metrics.lines.clear();  // kept for reference runs only
-          db_.storeCaseResult(resultKey(e.hash, r.caseName), {r.caseName, r.outcome, r.detail, metricsToJson(r.metrics), r.sandbox,
-                                       r.runSeconds, r.load});
+          db_.storeCaseResult(resultKey(e.hash, r.caseName),
+                              {r.caseName, r.outcome, r.detail, metricsToJson(r.metrics), r.sandbox,
+                               r.runSeconds, r.load});
         }
         if (e.outcome == "ok" && r.outcome != "ok") {
           e.outcome = r.outcome;
@@ -934,7 +998,8 @@ std::vector<Evaluation> Evaluator::evaluateBatch(const std::vector<Patch>& patch
       // Everything but compiling, linking and the timed runs: planning, cache look-ups, preparing
       // inputs, storing, cleaning up.
       e.otherSeconds = p.planSeconds + std::max(0.0, seconds(afterBuild) - runTotal);
-      if (config_.referenceEvery > 0 && runTotal > 0 && ++runsSinceReference_ >= config_.referenceEvery) {
+      if (config_.referenceEvery > 0 && runTotal > 0 &&
+          ++runsSinceReference_ >= config_.referenceEvery) {
         runsSinceReference_ = 0;
         measureReference(caseNames, 1);
       }
@@ -951,7 +1016,8 @@ std::vector<Evaluation> Evaluator::evaluateBatch(const std::vector<Patch>& patch
 
 void Evaluator::ensureReference(const std::vector<std::string>& caseNames) {
   for (const TestCase* c : selectCases(caseNames)) {
-    if (db_.referenceRuns(referenceKey(c->name), 1).empty()) measureReference({c->name}, config_.referenceRepeats);
+    if (db_.referenceRuns(referenceKey(c->name), 1).empty())
+      measureReference({c->name}, config_.referenceRepeats);
   }
 }
 
@@ -962,16 +1028,20 @@ void Evaluator::measureReference(const std::vector<std::string>& caseNames, int 
   if (b.outcome != "ok") throw Error("the unmodified target does not build: " + b.detail);
   for (int r = 0; r < repeats; ++r) {
     for (const TestCase* c : cases) {
-      const CaseResult res = runCase(b, *c, (fs::path(b.workspace) / ("ref-" + c->name)).string(), {}, true);
+      const CaseResult res =
+          runCase(b, *c, (fs::path(b.workspace) / ("ref-" + c->name)).string(), {}, true);
       if (res.outcome != "ok") {
-        throw Error("the unmodified target fails on case '" + c->name + "': " + res.outcome + " " + res.detail);
+        throw Error("the unmodified target fails on case '" + c->name + "': " + res.outcome + " " +
+                    res.detail);
       }
-      db_.storeReferenceRun({referenceKey(c->name), "ok", "", metricsToJson(res.metrics), res.sandbox, res.runSeconds, res.load});
+      db_.storeReferenceRun({referenceKey(c->name), "ok", "", metricsToJson(res.metrics),
+                             res.sandbox, res.runSeconds, res.load});
     }
   }
 }
 
-std::vector<PairedRuns> Evaluator::measurePairs(const Patch& patch, const std::vector<std::string>& caseNames,
+std::vector<PairedRuns> Evaluator::measurePairs(const Patch& patch,
+                                                const std::vector<std::string>& caseNames,
                                                 int pairs) {
   const auto cases = selectCases(caseNames);
   const Variant rv = applyPatch(Patch{}, index_), vv = applyPatch(patch, index_);
@@ -991,13 +1061,14 @@ std::vector<PairedRuns> Evaluator::measurePairs(const Patch& patch, const std::v
         const Built& b = isVariant ? var : ref;
         const CaseResult r = runCase(b, *c, (fs::path(b.workspace) / ("ab-" + c->name)).string());
         if (r.outcome != "ok") {
-          const std::string what = " fails on case '" + c->name + "' in A/B pair " + std::to_string(i + 1) + ": " +
-                                   r.outcome + " " + r.detail;
+          const std::string what = " fails on case '" + c->name + "' in A/B pair " +
+                                   std::to_string(i + 1) + ": " + r.outcome + " " + r.detail;
           if (isVariant) throw VariantFailed("the variant " + vv.hash + what);
           throw Error("the unmodified target" + what);
         }
-        db_.storeAbRun(vv.hash, i, isVariant ? "variant" : "reference",
-                       {c->name, "ok", "", metricsToJson(r.metrics), r.sandbox, r.runSeconds, r.load});
+        db_.storeAbRun(
+            vv.hash, i, isVariant ? "variant" : "reference",
+            {c->name, "ok", "", metricsToJson(r.metrics), r.sandbox, r.runSeconds, r.load});
         (isVariant ? pr.variant : pr.reference).push_back(r.metrics);
       }
     }
@@ -1006,16 +1077,20 @@ std::vector<PairedRuns> Evaluator::measurePairs(const Patch& patch, const std::v
   return out;
 }
 
-void Evaluator::renderPicture(const Patch& patch, const std::string& caseName, const std::string& outPath) {
-  if (config_.renderArgs.empty()) throw Error(config_.path + ": no 'render' section (args and image) for pictures");
+void Evaluator::renderPicture(const Patch& patch, const std::string& caseName,
+                              const std::string& outPath) {
+  if (config_.renderArgs.empty())
+    throw Error(config_.path + ": no 'render' section (args and image) for pictures");
   const TestCase* c = selectCases({caseName}).front();
   const Variant v = applyPatch(patch, index_);
   const Built b = build(v, false);
   if (b.outcome != "ok") throw Error("variant " + v.hash + " does not build: " + b.detail);
-  const fs::path runDir = fs::path(b.workspace) / ("render-" + c->name), renderDir = runDir / "render";
+  const fs::path runDir = fs::path(b.workspace) / ("render-" + c->name),
+                 renderDir = runDir / "render";
   fs::create_directories(renderDir);
   std::vector<std::string> extra;
-  for (const auto& a : config_.renderArgs) extra.push_back(expand(a, {{"render", renderDir.string()}}));
+  for (const auto& a : config_.renderArgs)
+    extra.push_back(expand(a, {{"render", renderDir.string()}}));
   const CaseResult r = runCase(b, *c, runDir.string(), extra);
   const std::string& pattern = config_.renderImage;
   const std::size_t star = pattern.find('*');
@@ -1024,20 +1099,23 @@ void Evaluator::renderPicture(const Patch& patch, const std::string& caseName, c
     const std::string name = e.path().filename().string();
     const bool match = star == std::string::npos
                            ? name == pattern
-                           : name.size() >= pattern.size() - 1 && name.compare(0, star, pattern, 0, star) == 0 &&
-                                 name.compare(name.size() - (pattern.size() - star - 1), std::string::npos, pattern, star + 1) == 0;
+                           : name.size() >= pattern.size() - 1 &&
+                                 name.compare(0, star, pattern, 0, star) == 0 &&
+                                 name.compare(name.size() - (pattern.size() - star - 1),
+                                              std::string::npos, pattern, star + 1) == 0;
     if (match && name > fs::path(found).filename().string()) found = e.path().string();
   }
   if (found.empty()) {
-    throw Error("case " + c->name + ": variant " + v.hash + " wrote no image matching '" + pattern + "' (" + r.outcome +
-                (r.detail.empty() ? "" : ": " + r.detail) + ")");
+    throw Error("case " + c->name + ": variant " + v.hash + " wrote no image matching '" + pattern +
+                "' (" + r.outcome + (r.detail.empty() ? "" : ": " + r.detail) + ")");
   }
   fs::copy_file(found, outPath, fs::copy_options::overwrite_existing);
 }
 
 CaseMetrics Evaluator::reference(const std::string& caseName) const {
   const auto runs = db_.referenceRuns(referenceKey(caseName), config_.referenceRepeats);
-  if (runs.empty()) throw Error("no reference runs of case '" + caseName + "' (kf-eval --reference)");
+  if (runs.empty())
+    throw Error("no reference runs of case '" + caseName + "' (kf-eval --reference)");
   std::vector<CaseMetrics> ms;
   for (const auto& r : runs) ms.push_back(metricsFromJson(r.metricsJson));
   CaseMetrics med;

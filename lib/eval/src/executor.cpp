@@ -48,7 +48,8 @@ JobOutput runCapture(const std::vector<std::string>& argv, const std::string& st
   close(out[1]);
   if (pid > 0) {
     char buf[65536];
-    for (ssize_t n; (n = read(out[0], buf, sizeof buf)) > 0;) r.out.append(buf, static_cast<std::size_t>(n));
+    for (ssize_t n; (n = read(out[0], buf, sizeof buf)) > 0;)
+      r.out.append(buf, static_cast<std::size_t>(n));
   }
   close(out[0]);
   if (pid < 0) return r;
@@ -88,12 +89,16 @@ class LocalExecutor final : public Executor {
 
 class ParallelExecutor final : public Executor {
  public:
-  ParallelExecutor(int jobs, std::string sshLoginFile) : jobs_(defaultJobs(jobs)), ssh_(std::move(sshLoginFile)) {}
-  std::string name() const override { return "parallel(" + std::to_string(jobs_) + (ssh_.empty() ? "" : ", " + ssh_) + ")"; }
+  ParallelExecutor(int jobs, std::string sshLoginFile)
+      : jobs_(defaultJobs(jobs)), ssh_(std::move(sshLoginFile)) {}
+  std::string name() const override {
+    return "parallel(" + std::to_string(jobs_) + (ssh_.empty() ? "" : ", " + ssh_) + ")";
+  }
   std::vector<JobOutput> run(const std::vector<std::vector<std::string>>& commands) override {
     // One command line per job; --tagstring {#} numbers each output line with its job.
     const std::string jobsFile = (std::filesystem::temp_directory_path() /
-                                  ("kfgi-parallel-" + std::to_string(getpid()) + ".txt")).string();
+                                  ("kfgi-parallel-" + std::to_string(getpid()) + ".txt"))
+                                     .string();
     {
       std::ofstream f(jobsFile);
       for (const auto& argv : commands) {
@@ -106,8 +111,9 @@ class ParallelExecutor final : public Executor {
         f << line << " || echo '{\"kfgi_job_failed\": true}'\n";
       }
     }
-    std::vector<std::string> argv = {"parallel", "--will-cite", "-k", "--halt", "never", "--tagstring", "{#}",
-                                     "-j", std::to_string(jobs_)};
+    std::vector<std::string> argv = {"parallel", "--will-cite", "-k",
+                                     "--halt",   "never",       "--tagstring",
+                                     "{#}",      "-j",          std::to_string(jobs_)};
     // ":" is the local machine as an sshlogin: the same path as for remote machines.
     if (ssh_.empty()) {
       argv.insert(argv.end(), {"-S", ":"});
@@ -116,7 +122,8 @@ class ParallelExecutor final : public Executor {
     }
     const JobOutput all = runCapture(argv, jobsFile);
     std::filesystem::remove(jobsFile);
-    if (all.exitCode < 0) throw Error("GNU Parallel could not be started (is the 'parallel' package installed?)");
+    if (all.exitCode < 0)
+      throw Error("GNU Parallel could not be started (is the 'parallel' package installed?)");
     std::vector<JobOutput> results(commands.size());
     std::istringstream in(all.out);
     for (std::string line; std::getline(in, line);) {
@@ -146,13 +153,16 @@ class ParallelExecutor final : public Executor {
 std::string shellQuote(const std::string& s) {
   std::string q = "'";
   for (char c : s) {
-    if (c == '\'') q += "'\\''";
-    else q += c;
+    if (c == '\'')
+      q += "'\\''";
+    else
+      q += c;
   }
   return q + "'";
 }
 
-std::unique_ptr<Executor> makeExecutor(const std::string& kind, int jobs, const std::string& sshLoginFile) {
+std::unique_ptr<Executor> makeExecutor(const std::string& kind, int jobs,
+                                       const std::string& sshLoginFile) {
   if (kind == "local") return std::make_unique<LocalExecutor>(jobs);
   if (kind == "parallel") return std::make_unique<ParallelExecutor>(jobs, sshLoginFile);
   throw Error("unknown executor '" + kind + "' (expected local or parallel)");
@@ -164,11 +174,13 @@ void workerEndsWithParent() {
 }
 
 std::vector<Evaluation> evaluateWithWorkers(Executor& executor, const WorkerCommand& w,
-                                            const std::vector<std::string>& patchFiles, bool onePerPatch) {
+                                            const std::vector<std::string>& patchFiles,
+                                            bool onePerPatch) {
   namespace fs = std::filesystem;
   auto jobFor = [&](const std::vector<std::string>& paths) {
-    std::vector<std::string> job = {w.kfEval, "--config", fs::absolute(w.config).string(), "--db",
-                                    fs::absolute(w.db).string(), "--worker"};
+    std::vector<std::string> job = {
+        w.kfEval,  "--config", fs::absolute(w.config).string(), "--db", fs::absolute(w.db).string(),
+        "--worker"};
     for (const auto& p : paths) job.insert(job.end(), {"--patch", fs::absolute(p).string()});
     for (const auto& c : w.cases) job.insert(job.end(), {"--case", c});
     if (w.jobs > 0) job.insert(job.end(), {"--jobs", std::to_string(w.jobs)});
@@ -184,7 +196,8 @@ std::vector<Evaluation> evaluateWithWorkers(Executor& executor, const WorkerComm
   std::vector<Evaluation> results;
   for (const JobOutput& out : executor.run(commands)) {
     if (out.exitCode != 0) {
-      throw Error("an evaluation job (" + executor.name() + ") failed with exit " + std::to_string(out.exitCode));
+      throw Error("an evaluation job (" + executor.name() + ") failed with exit " +
+                  std::to_string(out.exitCode));
     }
     std::istringstream lines(out.out);
     for (std::string line; std::getline(lines, line);) {
@@ -192,8 +205,8 @@ std::vector<Evaluation> evaluateWithWorkers(Executor& executor, const WorkerComm
     }
   }
   if (results.size() != patchFiles.size()) {
-    throw Error("the executor " + executor.name() + " returned " + std::to_string(results.size()) + " evaluations for " +
-                std::to_string(patchFiles.size()) + " patches");
+    throw Error("the executor " + executor.name() + " returned " + std::to_string(results.size()) +
+                " evaluations for " + std::to_string(patchFiles.size()) + " patches");
   }
   return results;
 }

@@ -50,7 +50,8 @@ constexpr unsigned kAtRecursive = 0x8000;
 bool setReadOnly(const char* path, bool readOnly, bool recursive) {
 #ifdef SYS_mount_setattr
   MountAttr attr{readOnly ? kMountAttrReadOnly : 0, readOnly ? 0 : kMountAttrReadOnly, 0, 0};
-  return syscall(SYS_mount_setattr, AT_FDCWD, path, recursive ? kAtRecursive : 0, &attr, sizeof attr) == 0;
+  return syscall(SYS_mount_setattr, AT_FDCWD, path, recursive ? kAtRecursive : 0, &attr,
+                 sizeof attr) == 0;
 #else
   (void)path, (void)readOnly, (void)recursive;
   return false;
@@ -75,7 +76,8 @@ std::string tail(const fs::path& file, std::size_t bytes) {
   std::ifstream in(file, std::ios::binary | std::ios::ate);
   if (!in) return "";
   const std::streamoff size = in.tellg();
-  const std::streamoff from = size > static_cast<std::streamoff>(bytes) ? size - static_cast<std::streamoff>(bytes) : 0;
+  const std::streamoff from =
+      size > static_cast<std::streamoff>(bytes) ? size - static_cast<std::streamoff>(bytes) : 0;
   in.seekg(from);
   std::string out(static_cast<std::size_t>(size - from), '\0');
   in.read(out.data(), static_cast<std::streamsize>(out.size()));
@@ -97,7 +99,8 @@ bool readAll(int fd, void* data, std::size_t n, int timeoutMs) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeoutMs);
   while (n > 0) {
     const int left = static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(
-                                          deadline - std::chrono::steady_clock::now()).count());
+                                          deadline - std::chrono::steady_clock::now())
+                                          .count());
     if (timeoutMs >= 0 && left <= 0) return false;
     pollfd pfd{fd, POLLIN, 0};
     const int rc = poll(&pfd, 1, timeoutMs >= 0 ? left : -1);
@@ -139,7 +142,8 @@ SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::stri
     // The workspace belongs to the user the code runs as.
     std::error_code ec;
     chown(workdir.c_str(), uid, uid);
-    for (const auto& e : fs::recursive_directory_iterator(workdir, ec)) chown(e.path().c_str(), uid, uid);
+    for (const auto& e : fs::recursive_directory_iterator(workdir, ec))
+      chown(e.path().c_str(), uid, uid);
   }
   // pipeFd: the monitor tells its child's pid and wait status; flagFd: the child tells how it
   // is contained (separate, so the two writers cannot interleave).
@@ -175,7 +179,7 @@ SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::stri
     if (init == 0) {
       dieWithParent(namespaces ? 0 : monitorPid);
       g_initHasNamespace = namespaces;
-      struct sigaction deadline {};
+      struct sigaction deadline{};
       deadline.sa_handler = onInitDeadline;
       sigaction(SIGALRM, &deadline, nullptr);
       // A little after the evaluator's own deadline, which normally comes first.
@@ -202,7 +206,8 @@ SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::stri
         setLimit(RLIMIT_FSIZE, limits.fileSizeBytes);
         setLimit(RLIMIT_CORE, 0);
         setLimit(RLIMIT_NPROC, static_cast<rlim_t>(limits.processes));
-        if (root && (setgroups(0, nullptr) != 0 || setgid(uid) != 0 || setuid(uid) != 0)) fail("setuid");
+        if (root && (setgroups(0, nullptr) != 0 || setgid(uid) != 0 || setuid(uid) != 0))
+          fail("setuid");
         // (After setuid, which clears the parent-death signal.)
         dieWithParent(initPid);
         if (chdir(workdir.c_str()) != 0) fail("chdir to the workspace");
@@ -217,8 +222,9 @@ SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::stri
         for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
         args.push_back(nullptr);
         const std::string home = "HOME=" + workdir, tmp = "TMPDIR=" + workdir;
-        std::vector<char*> env = {const_cast<char*>("PATH=/usr/bin:/bin"), const_cast<char*>(home.c_str()),
-                                  const_cast<char*>(tmp.c_str()), const_cast<char*>("LANG=C")};
+        std::vector<char*> env = {const_cast<char*>("PATH=/usr/bin:/bin"),
+                                  const_cast<char*>(home.c_str()), const_cast<char*>(tmp.c_str()),
+                                  const_cast<char*>("LANG=C")};
         for (const auto& e : limits.env) env.push_back(const_cast<char*>(e.c_str()));
         env.push_back(nullptr);
         execve(args[0], args.data(), env.data());
@@ -244,7 +250,7 @@ SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::stri
         length = static_cast<unsigned char>(std::min<std::size_t>(m.size(), 255));
         std::memcpy(message, m.data(), length);
       }
-      struct rusage usage {};
+      struct rusage usage{};
       getrusage(RUSAGE_CHILDREN, &usage);
       const double cpu = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
                          (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) * 1e-6;
@@ -268,13 +274,16 @@ SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::stri
   const int timeoutMs = static_cast<int>(limits.timeoutSeconds * 1000);
   const bool started = readAll(pipeFd[0], &child, sizeof child, 10000) && child > 0 &&
                        readAll(flagFd[0], &flags, 1, 10000);
-  const int left = timeoutMs - static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(
-                                                    std::chrono::steady_clock::now() - start).count());
+  const int left =
+      timeoutMs - static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(
+                                       std::chrono::steady_clock::now() - start)
+                                       .count());
   const bool finished = started && readAll(flagFd[0], &status, sizeof status, std::max(left, 1));
   double cpu = 0;
   unsigned char length = 0;
   char message[256] = {};
-  if (finished && readAll(flagFd[0], &cpu, sizeof cpu, 1000) && readAll(flagFd[0], &length, 1, 1000) && length > 0) {
+  if (finished && readAll(flagFd[0], &cpu, sizeof cpu, 1000) &&
+      readAll(flagFd[0], &length, 1, 1000) && length > 0) {
     if (!readAll(flagFd[0], message, length, 1000)) length = 0;
   }
   if (!finished) {
@@ -286,7 +295,8 @@ SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::stri
   int monitorStatus = 0;
   waitpid(monitor, &monitorStatus, 0);
   if (!(flags & 1)) kill(-monitor, SIGKILL);  // without a PID namespace: the group, at least
-  result.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.wallSeconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.cpuSeconds = finished ? cpu : 0;
   std::string c = (flags & 1) ? "namespaces(pid,mount,net)" : "no namespaces";
   c += (flags & 2) ? "+read-only fs" : "";
@@ -305,8 +315,10 @@ SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::stri
   }
   result.stdoutTail = tail(fs::path(workdir) / "stdout.txt", limits.keepOutputBytes);
   result.stderrTail = tail(fs::path(workdir) / "stderr.txt", limits.keepOutputBytes);
-  if (length > 0) result.stderrTail = std::string(message, length);
-  else if (!started) result.stderrTail = "the sandbox's monitor did not report";
+  if (length > 0)
+    result.stderrTail = std::string(message, length);
+  else if (!started)
+    result.stderrTail = "the sandbox's monitor did not report";
   return result;
 }
 

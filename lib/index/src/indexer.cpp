@@ -64,7 +64,8 @@ bool endsBeforeSemicolon(const Stmt* s) {
       isa<DoStmt>(s) || isa<GotoStmt>(s)) {
     return true;
   }
-  if (const auto* i = dyn_cast<IfStmt>(s)) return endsBeforeSemicolon(i->getElse() ? i->getElse() : i->getThen());
+  if (const auto* i = dyn_cast<IfStmt>(s))
+    return endsBeforeSemicolon(i->getElse() ? i->getElse() : i->getThen());
   if (const auto* f = dyn_cast<ForStmt>(s)) return endsBeforeSemicolon(f->getBody());
   if (const auto* w = dyn_cast<WhileStmt>(s)) return endsBeforeSemicolon(w->getBody());
   if (const auto* sw = dyn_cast<SwitchStmt>(s)) return endsBeforeSemicolon(sw->getBody());
@@ -104,8 +105,8 @@ std::string collapseSpace(const std::string& t) {
 std::string declKey(const SourceManager& sm, const Decl* d) {
   const SourceLocation loc = sm.getSpellingLoc(d->getLocation());
   const auto name = sm.getFilename(loc);
-  return std::string(name.empty() ? "<builtin>" : fs::path(std::string(name)).filename().string()) + ":" +
-         std::to_string(sm.getFileOffset(loc));
+  return std::string(name.empty() ? "<builtin>" : fs::path(std::string(name)).filename().string()) +
+         ":" + std::to_string(sm.getFileOffset(loc));
 }
 
 // Collects the facts of one statement: names used from outside it, this, break/continue that
@@ -114,7 +115,8 @@ class FactsVisitor : public RecursiveASTVisitor<FactsVisitor> {
  public:
   // `thisType`: the enclosing method's (null outside one), for the members a template reaches
   // by names it cannot resolve yet.
-  FactsVisitor(const SourceManager& sm, unsigned begin, unsigned end, FileID file, QualType thisType)
+  FactsVisitor(const SourceManager& sm, unsigned begin, unsigned end, FileID file,
+               QualType thisType)
       : sm_(sm), begin_(begin), end_(end), file_(file), thisType_(thisType) {}
   // A lambda's body is its own world, but what it captures (implicitly too) it uses.
   bool TraverseLambdaExpr(LambdaExpr* e) {
@@ -122,7 +124,8 @@ class FactsVisitor : public RecursiveASTVisitor<FactsVisitor> {
       if (c.capturesVariable()) {
         use(c.getCapturedVar());
       } else if (c.capturesThis()) {
-        for (const DeclContext* dc = e->getLambdaClass()->getDeclContext(); dc; dc = dc->getParent()) {
+        for (const DeclContext* dc = e->getLambdaClass()->getDeclContext(); dc;
+             dc = dc->getParent()) {
           if (const auto* m = dyn_cast<CXXMethodDecl>(dc); m && m->isInstance()) {
             useThis(m->getThisType());
             break;
@@ -137,7 +140,9 @@ class FactsVisitor : public RecursiveASTVisitor<FactsVisitor> {
     return true;
   }
   void use(const ValueDecl* d) {
-    if (!isa<VarDecl>(d) && !isa<FunctionDecl>(d) && !isa<EnumConstantDecl>(d) && !isa<BindingDecl>(d)) return;
+    if (!isa<VarDecl>(d) && !isa<FunctionDecl>(d) && !isa<EnumConstantDecl>(d) &&
+        !isa<BindingDecl>(d))
+      return;
     const SourceLocation loc = sm_.getSpellingLoc(d->getLocation());
     const bool inside = sm_.getFileID(loc) == file_ && sm_.getFileOffset(loc) >= begin_ &&
                         sm_.getFileOffset(loc) < end_;
@@ -196,8 +201,10 @@ void escapingJumps(const Stmt* s, bool inLoop, bool inSwitch, bool& needs) {
   if (isa<LambdaExpr>(s)) return;
   if (isa<ContinueStmt>(s) && !inLoop) needs = true;
   if (isa<BreakStmt>(s) && !inLoop && !inSwitch) needs = true;
-  const bool loop = isa<ForStmt>(s) || isa<WhileStmt>(s) || isa<DoStmt>(s) || isa<CXXForRangeStmt>(s);
-  for (const Stmt* c : s->children()) escapingJumps(c, inLoop || loop, inSwitch || isa<SwitchStmt>(s), needs);
+  const bool loop =
+      isa<ForStmt>(s) || isa<WhileStmt>(s) || isa<DoStmt>(s) || isa<CXXForRangeStmt>(s);
+  for (const Stmt* c : s->children())
+    escapingJumps(c, inLoop || loop, inSwitch || isa<SwitchStmt>(s), needs);
 }
 
 // The literal and operator sites of a function body. Constant contexts are left out: types
@@ -245,24 +252,44 @@ class SiteVisitor : public RecursiveASTVisitor<SiteVisitor> {
 
  private:
   static std::string operatorClassOf(const BinaryOperator* e) {
-    const bool pointers = e->getLHS()->getType()->isPointerType() && e->getRHS()->getType()->isPointerType();
+    const bool pointers =
+        e->getLHS()->getType()->isPointerType() && e->getRHS()->getType()->isPointerType();
     switch (e->getOpcode()) {
-      case BO_Add: case BO_Sub: return pointers ? "" : "additive";
-      case BO_Mul: case BO_Div: return "multiplicative";
-      case BO_LT: case BO_GT: case BO_LE: case BO_GE: return "relational";
-      case BO_EQ: case BO_NE: return "equality";
-      case BO_LAnd: case BO_LOr: return "logical";
-      case BO_AddAssign: case BO_SubAssign: return "additive-assign";
-      case BO_MulAssign: case BO_DivAssign: return "multiplicative-assign";
-      default: return "";
+      case BO_Add:
+      case BO_Sub:
+        return pointers ? "" : "additive";
+      case BO_Mul:
+      case BO_Div:
+        return "multiplicative";
+      case BO_LT:
+      case BO_GT:
+      case BO_LE:
+      case BO_GE:
+        return "relational";
+      case BO_EQ:
+      case BO_NE:
+        return "equality";
+      case BO_LAnd:
+      case BO_LOr:
+        return "logical";
+      case BO_AddAssign:
+      case BO_SubAssign:
+        return "additive-assign";
+      case BO_MulAssign:
+      case BO_DivAssign:
+        return "multiplicative-assign";
+      default:
+        return "";
     }
   }
   void literal(const Expr* e, SourceLocation loc) {
     if (braced_.count(e) || !loc.isFileID() || !sm_.isInMainFile(loc)) return;
     const LangOptions opts;
     const unsigned length = Lexer::MeasureTokenLength(loc, sm_, opts);
-    const std::string text = sm_.getBufferData(sm_.getFileID(loc)).substr(sm_.getFileOffset(loc), length).str();
-    if (text.empty() || !(std::isdigit(static_cast<unsigned char>(text[0])) || text[0] == '.')) return;
+    const std::string text =
+        sm_.getBufferData(sm_.getFileID(loc)).substr(sm_.getFileOffset(loc), length).str();
+    if (text.empty() || !(std::isdigit(static_cast<unsigned char>(text[0])) || text[0] == '.'))
+      return;
     found.push_back({loc, length, "literal", typeName(e->getType()), text});
   }
   const SourceManager& sm_;
@@ -286,13 +313,18 @@ std::string relativeTo(const std::string& root, const std::string& path) {
   return rel.empty() || rel.rfind("..", 0) == 0 ? abs : rel;
 }
 
-
 class FileIndexer {
  public:
   FileIndexer(ASTContext& ctx, Shared& shared, int fileId, const std::string& relPath)
-      : ctx_(ctx), sm_(ctx.getSourceManager()), shared_(shared), fileId_(fileId), relPath_(relPath) {}
+      : ctx_(ctx),
+        sm_(ctx.getSourceManager()),
+        shared_(shared),
+        fileId_(fileId),
+        relPath_(relPath) {}
 
-  void skipFunction(const FunctionDecl* fd, const std::string& why) { skip(fd->getLocation(), why); }
+  void skipFunction(const FunctionDecl* fd, const std::string& why) {
+    skip(fd->getLocation(), why);
+  }
   void skipAt(SourceLocation l, const std::string& why) { skip(l, why); }
   // A function defined in a (non-system) header: only the given translation units are indexed.
   void skipInHeader(const FunctionDecl* fd) {
@@ -382,14 +414,16 @@ class FileIndexer {
     shared_.skipped->push_back({relPath_, static_cast<int>(sm_.getExpansionLineNumber(l)), why});
   }
 
-  void declare(const VarDecl* v, const std::string& statementId, unsigned scopeBegin, unsigned from, unsigned to) {
+  void declare(const VarDecl* v, const std::string& statementId, unsigned scopeBegin, unsigned from,
+               unsigned to) {
     if (const auto* dd = dyn_cast<DecompositionDecl>(v)) {
       for (const BindingDecl* b : dd->bindings()) declareName(b, statementId, scopeBegin, from, to);
       return;
     }
     declareName(v, statementId, scopeBegin, from, to);
   }
-  void declareName(const ValueDecl* v, const std::string& statementId, unsigned scopeBegin, unsigned from, unsigned to) {
+  void declareName(const ValueDecl* v, const std::string& statementId, unsigned scopeBegin,
+                   unsigned from, unsigned to) {
     Declaration d;
     d.functionId = fn_->id;
     d.statementId = statementId;
@@ -404,8 +438,8 @@ class FileIndexer {
   std::string keyOf(const Decl* d) const { return declKey(sm_, d); }
 
   // Records one statement or slot; returns its id ("" when it cannot be indexed).
-  std::string record(const Stmt* s, const std::string& slot, const std::string& parent, unsigned scopeBegin,
-                     int nesting, int loopDepth, bool inSwitch) {
+  std::string record(const Stmt* s, const std::string& slot, const std::string& parent,
+                     unsigned scopeBegin, int nesting, int loopDepth, bool inSwitch) {
     CharSourceRange r = fileRange(s->getSourceRange());
     if (r.isInvalid() || sm_.getFileID(r.getBegin()) != sm_.getMainFileID()) {
       skip(s->getBeginLoc(), "statement begins or ends inside a macro");
@@ -413,13 +447,15 @@ class FileIndexer {
     }
     unsigned b = offset(r.getBegin()), e = offset(r.getEnd());
     if (slot == "stmt" && endsBeforeSemicolon(s)) {
-      const SourceLocation after = Lexer::findLocationAfterToken(r.getEnd().getLocWithOffset(-1), tok::semi, sm_,
-                                                                 ctx_.getLangOpts(), false);
+      const SourceLocation after = Lexer::findLocationAfterToken(
+          r.getEnd().getLocWithOffset(-1), tok::semi, sm_, ctx_.getLangOpts(), false);
       if (after.isInvalid()) {
         // The ';' may follow the last token directly; scan the raw text.
         const StringRef buf = sm_.getBufferData(sm_.getMainFileID());
         std::size_t p = e;
-        while (p < buf.size() && (buf[p] == ' ' || buf[p] == '\t' || buf[p] == '\n' || buf[p] == '\r')) ++p;
+        while (p < buf.size() &&
+               (buf[p] == ' ' || buf[p] == '\t' || buf[p] == '\n' || buf[p] == '\r'))
+          ++p;
         if (p < buf.size() && buf[p] == ';') {
           e = static_cast<unsigned>(p + 1);
         } else {
@@ -481,7 +517,8 @@ class FileIndexer {
     return id;
   }
 
-  void compound(const CompoundStmt* c, const std::string& parent, int nesting, int loopDepth, bool inSwitch) {
+  void compound(const CompoundStmt* c, const std::string& parent, int nesting, int loopDepth,
+                bool inSwitch) {
     const CharSourceRange r = fileRange(c->getSourceRange());
     if (r.isInvalid()) return;
     const unsigned scopeBegin = offset(r.getBegin()), scopeEnd = offset(r.getEnd());
@@ -490,12 +527,14 @@ class FileIndexer {
         // Deleting a statement that carries a label would delete the label: index what it labels.
         const Stmt* sub = child;
         while (isa<SwitchCase>(sub) || isa<LabelStmt>(sub)) {
-          sub = isa<SwitchCase>(sub) ? cast<SwitchCase>(sub)->getSubStmt() : cast<LabelStmt>(sub)->getSubStmt();
+          sub = isa<SwitchCase>(sub) ? cast<SwitchCase>(sub)->getSubStmt()
+                                     : cast<LabelStmt>(sub)->getSubStmt();
         }
         nested(sub, parent, scopeBegin, nesting, loopDepth, inSwitch);
         continue;
       }
-      const std::string id = record(child, "stmt", parent, scopeBegin, nesting, loopDepth, inSwitch);
+      const std::string id =
+          record(child, "stmt", parent, scopeBegin, nesting, loopDepth, inSwitch);
       if (const auto* ds = dyn_cast<DeclStmt>(child); ds && !id.empty()) {
         const unsigned declEnd = shared_.index->statements.back().end;
         for (const Decl* d : ds->decls()) {
@@ -507,7 +546,8 @@ class FileIndexer {
   }
 
   // A sub-statement that is not a compound child: not indexed itself, but searched inside.
-  void nested(const Stmt* s, const std::string& parent, unsigned scopeBegin, int nesting, int loopDepth, bool inSwitch) {
+  void nested(const Stmt* s, const std::string& parent, unsigned scopeBegin, int nesting,
+              int loopDepth, bool inSwitch) {
     if (!s) return;
     if (const auto* c = dyn_cast<CompoundStmt>(s)) {
       compound(c, parent, nesting + 1, loopDepth, inSwitch);
@@ -516,7 +556,8 @@ class FileIndexer {
     structure(s, parent, scopeBegin, nesting, loopDepth, inSwitch);
   }
 
-  void structure(const Stmt* s, const std::string& id, unsigned scopeBegin, int nesting, int loopDepth, bool inSwitch) {
+  void structure(const Stmt* s, const std::string& id, unsigned scopeBegin, int nesting,
+                 int loopDepth, bool inSwitch) {
     if (const auto* i = dyn_cast<IfStmt>(s)) {
       if (!i->getConditionVariable() && !i->getInit() && !i->isConsteval() && i->getCond()) {
         record(i->getCond(), "cond", id, scopeBegin, nesting, loopDepth, inSwitch);
@@ -528,7 +569,8 @@ class FileIndexer {
       const unsigned forBegin = fr.isValid() ? offset(fr.getBegin()) : scopeBegin;
       const unsigned forEnd = fr.isValid() ? offset(fr.getEnd()) : scopeBegin;
       if (f->getInit()) {
-        const std::string initId = record(f->getInit(), "for_init", id, forBegin, nesting, loopDepth, inSwitch);
+        const std::string initId =
+            record(f->getInit(), "for_init", id, forBegin, nesting, loopDepth, inSwitch);
         if (const auto* ds = dyn_cast<DeclStmt>(f->getInit()); ds && !initId.empty()) {
           const unsigned initEnd = shared_.index->statements.back().end;
           for (const Decl* d : ds->decls()) {
@@ -536,11 +578,13 @@ class FileIndexer {
           }
         }
       }
-      if (f->getCond() && !f->getConditionVariable()) record(f->getCond(), "for_cond", id, forBegin, nesting, loopDepth, inSwitch);
+      if (f->getCond() && !f->getConditionVariable())
+        record(f->getCond(), "for_cond", id, forBegin, nesting, loopDepth, inSwitch);
       if (f->getInc()) record(f->getInc(), "for_inc", id, forBegin, nesting, loopDepth, inSwitch);
       nested(f->getBody(), id, scopeBegin, nesting, loopDepth + 1, inSwitch);
     } else if (const auto* w = dyn_cast<WhileStmt>(s)) {
-      if (!w->getConditionVariable()) record(w->getCond(), "cond", id, scopeBegin, nesting, loopDepth, inSwitch);
+      if (!w->getConditionVariable())
+        record(w->getCond(), "cond", id, scopeBegin, nesting, loopDepth, inSwitch);
       nested(w->getBody(), id, scopeBegin, nesting, loopDepth + 1, inSwitch);
     } else if (const auto* d = dyn_cast<DoStmt>(s)) {
       nested(d->getBody(), id, scopeBegin, nesting, loopDepth + 1, inSwitch);
@@ -577,7 +621,8 @@ class Visitor : public RecursiveASTVisitor<Visitor> {
     if (!fd->doesThisDeclarationHaveABody() || fd->isImplicit()) return true;
     const SourceLocation loc = sm_.getExpansionLoc(fd->getLocation());
     if (!sm_.isInMainFile(loc)) {
-      if (!sm_.isInSystemHeader(loc) && loc.isValid() && !sm_.getFilename(loc).empty()) fi_.skipInHeader(fd);
+      if (!sm_.isInSystemHeader(loc) && loc.isValid() && !sm_.getFilename(loc).empty())
+        fi_.skipInHeader(fd);
       return true;
     }
     fi_.function(fd);
@@ -585,7 +630,8 @@ class Visitor : public RecursiveASTVisitor<Visitor> {
   }
   // A lambda's body has its own returns and captures: not indexed, reported.
   bool TraverseLambdaExpr(LambdaExpr* e) {
-    if (sm_.isInMainFile(sm_.getExpansionLoc(e->getBeginLoc()))) fi_.skipAt(e->getBeginLoc(), "lambda body");
+    if (sm_.isInMainFile(sm_.getExpansionLoc(e->getBeginLoc())))
+      fi_.skipAt(e->getBeginLoc(), "lambda body");
     return true;
   }
 
@@ -599,7 +645,8 @@ class InactiveBranches : public PPCallbacks {
  public:
   InactiveBranches(const SourceManager& sm, std::vector<int>& lines) : sm_(sm), lines_(lines) {}
   void SourceRangeSkipped(SourceRange range, SourceLocation) override {
-    if (sm_.isInMainFile(range.getBegin())) lines_.push_back(static_cast<int>(sm_.getSpellingLineNumber(range.getBegin())));
+    if (sm_.isInMainFile(range.getBegin()))
+      lines_.push_back(static_cast<int>(sm_.getSpellingLineNumber(range.getBegin())));
   }
 
  private:
@@ -613,7 +660,9 @@ class Consumer : public ASTConsumer {
   std::vector<int> inactiveLines;
   // The bodies of functions in system headers (the standard library, installed libraries) are
   // never indexed nor reported: skipping them saves most of a file's parse.
-  bool shouldSkipFunctionBody(Decl* d) override { return sm_.isInSystemHeader(sm_.getExpansionLoc(d->getLocation())); }
+  bool shouldSkipFunctionBody(Decl* d) override {
+    return sm_.isInSystemHeader(sm_.getExpansionLoc(d->getLocation()));
+  }
   void HandleTranslationUnit(ASTContext& ctx) override {
     const SourceManager& sm = ctx.getSourceManager();
     const auto entry = sm.getFileEntryRefForID(sm.getMainFileID());
@@ -630,7 +679,8 @@ class Consumer : public ASTConsumer {
     f.content = sm.getBufferData(sm.getMainFileID()).str();
     f.hash = contentHash(f.content);
     shared_.index->files.push_back(f);
-    for (int line : inactiveLines) shared_.skipped->push_back({rel, line, "inactive preprocessor branch"});
+    for (int line : inactiveLines)
+      shared_.skipped->push_back({rel, line, "inactive preprocessor branch"});
     FileIndexer fi(ctx, shared_, f.id, rel);
     Visitor v(fi, sm);
     v.TraverseDecl(ctx.getTranslationUnitDecl());
@@ -692,11 +742,13 @@ struct Part {
 // Parses one file with a ClangTool of its own: its own view of the file system (with its own
 // working directory, where the default one changes the process's), so that several files can be
 // parsed at once, one per thread; Clang's messages are kept to be printed in file order.
-Part parseFile(const tooling::CompilationDatabase& cdb, const std::string& file, const IndexOptions& o) {
+Part parseFile(const tooling::CompilationDatabase& cdb, const std::string& file,
+               const IndexOptions& o) {
   Part part;
   const FirstCommandOnly first(cdb);
   tooling::ClangTool tool(first, {file}, std::make_shared<PCHContainerOperations>(),
-                          llvm::IntrusiveRefCntPtr<llvm::vfs::FileSystem>(llvm::vfs::createPhysicalFileSystem().release()));
+                          llvm::IntrusiveRefCntPtr<llvm::vfs::FileSystem>(
+                              llvm::vfs::createPhysicalFileSystem().release()));
   tool.appendArgumentsAdjuster([](const tooling::CommandLineArguments& args, StringRef) {
     tooling::CommandLineArguments out;
     for (const auto& a : args) {
@@ -707,13 +759,16 @@ Part parseFile(const tooling::CompilationDatabase& cdb, const std::string& file,
     return out;
   });
   // -w: the target's warnings are not ours to report; errors still print.
-  std::vector<std::string> extra = {"-resource-dir=" KFGI_CLANG_RESOURCE_DIR, "-Wno-unknown-warning-option", "-w"};
+  std::vector<std::string> extra = {"-resource-dir=" KFGI_CLANG_RESOURCE_DIR,
+                                    "-Wno-unknown-warning-option", "-w"};
   if (!o.buildDir.empty()) extra.insert(extra.end(), o.extraArgs.begin(), o.extraArgs.end());
-  tool.appendArgumentsAdjuster(tooling::getInsertArgumentAdjuster(extra, tooling::ArgumentInsertPosition::END));
+  tool.appendArgumentsAdjuster(
+      tooling::getInsertArgumentAdjuster(extra, tooling::ArgumentInsertPosition::END));
   llvm::raw_string_ostream messages(part.diagnostics);
   TextDiagnosticPrinter printer(messages, new DiagnosticOptions());
   tool.setDiagnosticConsumer(&printer);
-  Shared shared{&o, &part.index, &part.index.skipped, &part.seen, &part.nextFunctionId, &part.headerFunctions};
+  Shared shared{&o,         &part.index,          &part.index.skipped,
+                &part.seen, &part.nextFunctionId, &part.headerFunctions};
   Factory factory(shared);
   tool.run(&factory);
   messages.flush();
@@ -723,12 +778,15 @@ Part parseFile(const tooling::CompilationDatabase& cdb, const std::string& file,
 // Appends one file's index to the whole, numbering its file and functions after those already
 // there, and reporting a header's function once over all files: the result is the one a single
 // ClangTool over all files in this order gives.
-void append(Index& into, Part& part, std::set<std::string>& seen, std::set<std::string>& headerFunctions) {
+void append(Index& into, Part& part, std::set<std::string>& seen,
+            std::set<std::string>& headerFunctions) {
   const int fileBase = static_cast<int>(into.files.size());
   const int functionBase = static_cast<int>(into.functions.size());
   seen.insert(part.seen.begin(), part.seen.end());
   for (auto& k : part.index.skipped) {
-    if (k.reason == kHeaderFunction && !headerFunctions.insert(k.file + ":" + std::to_string(k.line)).second) continue;
+    if (k.reason == kHeaderFunction &&
+        !headerFunctions.insert(k.file + ":" + std::to_string(k.line)).second)
+      continue;
     into.skipped.push_back(std::move(k));
   }
   for (auto& f : part.index.files) {
@@ -779,7 +837,8 @@ IndexReport indexSources(const IndexOptions& o) {
     if (fs::is_directory(p)) {
       const std::string dir = fs::weakly_canonical(p).string() + "/";
       for (const auto& f : cdb->getAllFiles()) {
-        if (fs::weakly_canonical(f).string().rfind(dir, 0) == 0) files.push_back(fs::weakly_canonical(f).string());
+        if (fs::weakly_canonical(f).string().rfind(dir, 0) == 0)
+          files.push_back(fs::weakly_canonical(f).string());
       }
     } else if (fs::exists(p)) {
       files.push_back(fs::weakly_canonical(p).string());
@@ -789,13 +848,15 @@ IndexReport indexSources(const IndexOptions& o) {
   }
   std::sort(files.begin(), files.end());
   files.erase(std::unique(files.begin(), files.end()), files.end());
-  if (files.empty()) throw Error("nothing to index (no source files under the given paths in the compile database)");
+  if (files.empty())
+    throw Error("nothing to index (no source files under the given paths in the compile database)");
 
   // One file per job, `jobs` at once (default: one per core), appended in file order.
   std::vector<Part> parts(files.size());
   std::vector<std::exception_ptr> failures(files.size());
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t jobs = std::min<std::size_t>(o.jobs > 0 ? static_cast<std::size_t>(o.jobs) : cores, files.size());
+  const std::size_t jobs =
+      std::min<std::size_t>(o.jobs > 0 ? static_cast<std::size_t>(o.jobs) : cores, files.size());
   std::atomic<std::size_t> next{0};
   auto work = [&] {
     for (std::size_t i; (i = next++) < files.size();) {
@@ -818,26 +879,32 @@ IndexReport indexSources(const IndexOptions& o) {
   }
   for (const auto& f : files) {
     const std::string rel = fs::path(f).lexically_relative(o.projectRoot).string();
-    if (!seen.count(rel) && !seen.count(f)) report.index.skipped.push_back({rel, 0, "could not be parsed; not indexed"});
+    if (!seen.count(rel) && !seen.count(f))
+      report.index.skipped.push_back({rel, 0, "could not be parsed; not indexed"});
   }
   std::string broken;
   for (const auto& s : report.index.skipped) {
     if (s.line == 0) broken += (broken.empty() ? "" : ", ") + s.file;
   }
   if (!broken.empty() && !o.keepGoing) {
-    throw Error(broken + ": does not compile (Clang's errors above); nothing indexed (--keep-going skips such files)");
+    throw Error(
+        broken +
+        ": does not compile (Clang's errors above); nothing indexed (--keep-going skips such files)");
   }
   // A header that is itself among the indexed files is not "only included".
   std::set<std::string> indexed;
   for (const auto& f : report.index.files) indexed.insert(f.path);
-  std::erase_if(report.index.skipped, [&](const Skipped& s) { return s.reason == kHeaderFunction && indexed.count(s.file); });
+  std::erase_if(report.index.skipped, [&](const Skipped& s) {
+    return s.reason == kHeaderFunction && indexed.count(s.file);
+  });
   report.filesIndexed = static_cast<int>(report.index.files.size());
   if (report.index.files.empty()) throw Error("no file could be indexed (Clang's errors above)");
-  std::sort(report.index.statements.begin(), report.index.statements.end(), [](const Statement& a, const Statement& b) {
-    if (a.fileId != b.fileId) return a.fileId < b.fileId;
-    if (a.begin != b.begin) return a.begin < b.begin;
-    return a.end > b.end;
-  });
+  std::sort(report.index.statements.begin(), report.index.statements.end(),
+            [](const Statement& a, const Statement& b) {
+              if (a.fileId != b.fileId) return a.fileId < b.fileId;
+              if (a.begin != b.begin) return a.begin < b.begin;
+              return a.end > b.end;
+            });
   // Ids must be unique; a clash (same text, same function, same occurrence) cannot happen,
   // but two functions with one qualified name (overloads) could: number them.
   std::map<std::string, int> ids;
@@ -853,7 +920,8 @@ IndexReport indexSources(const IndexOptions& o) {
   for (auto& x : sites) {
     const Statement* holder = nullptr;
     for (const Statement* st : byFunction[x.functionId]) {
-      if (st->begin <= x.begin && x.end <= st->end && (!holder || st->end - st->begin < holder->end - holder->begin)) {
+      if (st->begin <= x.begin && x.end <= st->end &&
+          (!holder || st->end - st->begin < holder->end - holder->begin)) {
         holder = st;
       }
     }

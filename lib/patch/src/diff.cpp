@@ -116,12 +116,14 @@ class EditScript {
   std::vector<Op> ops_;
 };
 
-std::vector<Op> shortestEditScript(const std::vector<std::string_view>& a, const std::vector<std::string_view>& b) {
+std::vector<Op> shortestEditScript(const std::vector<std::string_view>& a,
+                                   const std::vector<std::string_view>& b) {
   std::unordered_map<std::string_view, int> ids;
   auto intern = [&](const std::vector<std::string_view>& lines) {
     std::vector<int> out;
     out.reserve(lines.size());
-    for (const auto& l : lines) out.push_back(ids.emplace(l, static_cast<int>(ids.size())).first->second);
+    for (const auto& l : lines)
+      out.push_back(ids.emplace(l, static_cast<int>(ids.size())).first->second);
     return out;
   };
   std::vector<int> ia = intern(a), ib = intern(b);
@@ -141,7 +143,8 @@ std::string range(int start, int count) {
 
 }  // namespace
 
-std::string unifiedDiff(const std::string& path, const std::string& before, const std::string& after, int context) {
+std::string unifiedDiff(const std::string& path, const std::string& before,
+                        const std::string& after, int context) {
   if (before == after) return "";
   const auto a = splitLines(before), b = splitLines(after);
   const auto ops = shortestEditScript(a, b);
@@ -161,15 +164,21 @@ std::string unifiedDiff(const std::string& path, const std::string& before, cons
     const std::size_t first = i >= static_cast<std::size_t>(context) ? i - context : 0;
     std::size_t last = i;  // one past the last change
     for (std::size_t j = i; j < ops.size(); ++j) {
-      if (ops[j] != Op::Equal) last = j + 1;
-      else if (j - last >= static_cast<std::size_t>(2 * context)) break;
+      if (ops[j] != Op::Equal)
+        last = j + 1;
+      else if (j - last >= static_cast<std::size_t>(2 * context))
+        break;
     }
     const std::size_t end = std::min(ops.size(), last + context);
-    out += "@@ -" + range(ai[first], ai[end] - ai[first]) + " +" + range(bi[first], bi[end] - bi[first]) + " @@\n";
+    out += "@@ -" + range(ai[first], ai[end] - ai[first]) + " +" +
+           range(bi[first], bi[end] - bi[first]) + " @@\n";
     for (std::size_t j = first; j < end; ++j) {
-      if (ops[j] == Op::Equal) appendLine(out, ' ', a[ai[j]]);
-      else if (ops[j] == Op::Delete) appendLine(out, '-', a[ai[j]]);
-      else appendLine(out, '+', b[bi[j]]);
+      if (ops[j] == Op::Equal)
+        appendLine(out, ' ', a[ai[j]]);
+      else if (ops[j] == Op::Delete)
+        appendLine(out, '-', a[ai[j]]);
+      else
+        appendLine(out, '+', b[bi[j]]);
     }
     i = end;
   }

@@ -33,7 +33,8 @@ namespace {
 // Cumulative draw weights: each item's base weight (its pipeline's), mixed with its heat as
 // weights.hot says: (1 - hot) * base / sum(base) + hot * base * heat / sum(base * heat). Without
 // heat, the base weights themselves (the draws of a search without it, bit for bit).
-std::vector<double> cumulative(const std::vector<double>& base, const std::vector<double>& heat, double hot) {
+std::vector<double> cumulative(const std::vector<double>& base, const std::vector<double>& heat,
+                               double hot) {
   double sumBase = 0, sumHeat = 0;
   for (std::size_t i = 0; i < base.size(); ++i) {
     sumBase += base[i];
@@ -43,7 +44,8 @@ std::vector<double> cumulative(const std::vector<double>& base, const std::vecto
   double total = 0;
   for (std::size_t i = 0; i < base.size(); ++i) {
     double w = base[i];
-    if (hot > 0 && sumHeat > 0 && sumBase > 0) w = (1 - hot) * base[i] / sumBase + hot * base[i] * heat[i] / sumHeat;
+    if (hot > 0 && sumHeat > 0 && sumBase > 0)
+      w = (1 - hot) * base[i] / sumBase + hot * base[i] * heat[i] / sumHeat;
     out.push_back(total += w);
   }
   return out;
@@ -58,7 +60,8 @@ struct LineTable {
     }
   }
   int lineOf(unsigned offset) const {
-    return static_cast<int>(std::upper_bound(starts.begin(), starts.end(), offset) - starts.begin());
+    return static_cast<int>(std::upper_bound(starts.begin(), starts.end(), offset) -
+                            starts.begin());
   }
 };
 
@@ -84,7 +87,8 @@ std::map<std::string, double> statementHeat(const Index& index, const LineHeat& 
     const auto file = lines.find(f->path);
     if (file == lines.end()) return 0.0;
     double sum = 0;
-    for (auto it = file->second.lower_bound(from); it != file->second.end() && it->first <= to; ++it) {
+    for (auto it = file->second.lower_bound(from); it != file->second.end() && it->first <= to;
+         ++it) {
       sum += std::max(0.0, it->second);
     }
     return sum;
@@ -148,7 +152,8 @@ std::map<std::string, double> statementHeat(const Index& index, const LineHeat& 
   for (const Statement& s : index.statements) {
     const auto own = functionIndex.find(s.functionId);
     out[s.id] = rangeCost(s.fileId, s.lineBegin, s.lineEnd) +
-                inclusive(calledBy(s.text), own == functionIndex.end() ? -1 : static_cast<int>(own->second));
+                inclusive(calledBy(s.text),
+                          own == functionIndex.end() ? -1 : static_cast<int>(own->second));
   }
   return out;
 }
@@ -164,8 +169,9 @@ Mutator::Mutator(const Index& index, MutationWeights weights, const LineHeat& he
     return it == weights_.pipeline.end() ? 1.0 : it->second;
   };
   // (No heat is computed when no draw uses it.)
-  const std::map<std::string, double> heatOf =
-      heat.empty() || weights_.hot <= 0 ? std::map<std::string, double>{} : statementHeat(index, heat);
+  const std::map<std::string, double> heatOf = heat.empty() || weights_.hot <= 0
+                                                   ? std::map<std::string, double>{}
+                                                   : statementHeat(index, heat);
   auto heatOfStatement = [&](const std::string& id) {
     const auto it = heatOf.find(id);
     return it == heatOf.end() ? 0.0 : it->second;
@@ -205,8 +211,8 @@ bool Mutator::siteEdit(Edit::Kind kind, Rng& rng, Edit& out) const {
   const auto& weight = literal ? literalWeight_ : operatorWeight_;
   if (pool.empty()) return false;
   const double r = rng.unit() * weight.back();
-  const std::size_t i = std::min<std::size_t>(std::upper_bound(weight.begin(), weight.end(), r) - weight.begin(),
-                                              pool.size() - 1);
+  const std::size_t i = std::min<std::size_t>(
+      std::upper_bound(weight.begin(), weight.end(), r) - weight.begin(), pool.size() - 1);
   const Site& x = *pool[i];
   std::vector<std::string> values;
   if (literal) {
@@ -224,14 +230,17 @@ bool Mutator::siteEdit(Edit::Kind kind, Rng& rng, Edit& out) const {
 
 const Statement& Mutator::pickTarget(Rng& rng) const {
   const double r = rng.unit() * cumulativeTargetWeight_.back();
-  const auto it = std::upper_bound(cumulativeTargetWeight_.begin(), cumulativeTargetWeight_.end(), r);
-  const std::size_t i = std::min<std::size_t>(it - cumulativeTargetWeight_.begin(), index_.statements.size() - 1);
+  const auto it =
+      std::upper_bound(cumulativeTargetWeight_.begin(), cumulativeTargetWeight_.end(), r);
+  const std::size_t i =
+      std::min<std::size_t>(it - cumulativeTargetWeight_.begin(), index_.statements.size() - 1);
   return index_.statements[i];
 }
 
 Edit Mutator::randomEdit(Rng& rng) const {
   // Site kinds without a site weigh nothing (a target with no literal or operator).
-  const double literal = literals_.empty() ? 0 : weights_.literal, op = operators_.empty() ? 0 : weights_.op;
+  const double literal = literals_.empty() ? 0 : weights_.literal,
+               op = operators_.empty() ? 0 : weights_.op;
   const double statements = weights_.remove + weights_.insert + weights_.replace;
   const double total = statements + literal + op;
   if (total <= 0) throw Error("all edit-type weights are zero");
@@ -239,7 +248,8 @@ Edit Mutator::randomEdit(Rng& rng) const {
     const double r = rng.unit() * total;
     if (r >= statements) {
       Edit e;
-      if (siteEdit(r < statements + literal ? Edit::Kind::Literal : Edit::Kind::Operator, rng, e)) return e;
+      if (siteEdit(r < statements + literal ? Edit::Kind::Literal : Edit::Kind::Operator, rng, e))
+        return e;
       continue;
     }
     const Statement& a = pickTarget(rng);
@@ -268,7 +278,8 @@ Edit Mutator::randomEdit(Rng& rng) const {
 namespace {
 // What an insert or replace declares, and where: (function, scope, name) for each name its
 // ingredient declares, in the target's scope. Nothing for a deletion or an unknown id.
-std::vector<std::tuple<int, unsigned, std::string>> declaredInto(const Index& index, const Edit& e) {
+std::vector<std::tuple<int, unsigned, std::string>> declaredInto(const Index& index,
+                                                                 const Edit& e) {
   std::vector<std::tuple<int, unsigned, std::string>> out;
   if (e.kind == Edit::Kind::Delete || isSiteEdit(e.kind)) return out;
   const Statement* a = index.findStatement(e.target);
@@ -298,7 +309,9 @@ Patch Mutator::mutate(const Patch& parent, Rng& rng) const {
       child.edits.push_back(e);
       break;
     }
-    if (attempt == 10000) throw Error("no random edit fits beside the patch's " + std::to_string(parent.edits.size()) + " edits");
+    if (attempt == 10000)
+      throw Error("no random edit fits beside the patch's " + std::to_string(parent.edits.size()) +
+                  " edits");
   }
   for (Edit& e : child.edits) e.line = 0;
   return child;
@@ -311,13 +324,15 @@ Patch Mutator::randomPatch(std::size_t edits, Rng& rng) const {
     for (int attempt = 0;; ++attempt) {
       const Edit e = randomEdit(rng);
       const auto mine = declaredInto(index_, e);
-      if (std::none_of(mine.begin(), mine.end(), [&](const auto& d) { return declared.count(d) > 0; })) {
+      if (std::none_of(mine.begin(), mine.end(),
+                       [&](const auto& d) { return declared.count(d) > 0; })) {
         declared.insert(mine.begin(), mine.end());
         p.edits.push_back(e);
         p.edits.back().line = 0;
         break;
       }
-      if (attempt == 10000) throw Error("no random edit fits beside the patch's " + std::to_string(i) + " edits");
+      if (attempt == 10000)
+        throw Error("no random edit fits beside the patch's " + std::to_string(i) + " edits");
     }
   }
   return p;

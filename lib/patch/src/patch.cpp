@@ -53,11 +53,16 @@ bool isSiteEdit(Edit::Kind k) { return k == Edit::Kind::Literal || k == Edit::Ki
 
 const char* editVerb(Edit::Kind k) {
   switch (k) {
-    case Edit::Kind::Delete: return "delete";
-    case Edit::Kind::Insert: return "insert";
-    case Edit::Kind::Replace: return "replace";
-    case Edit::Kind::Literal: return "literal";
-    case Edit::Kind::Operator: return "operator";
+    case Edit::Kind::Delete:
+      return "delete";
+    case Edit::Kind::Insert:
+      return "insert";
+    case Edit::Kind::Replace:
+      return "replace";
+    case Edit::Kind::Literal:
+      return "literal";
+    case Edit::Kind::Operator:
+      return "operator";
   }
   return "?";
 }
@@ -67,7 +72,8 @@ std::string describeEdit(const Edit& e, const Index& index) {
     const Site* x = index.findSite(e.target);
     if (!x) return std::string(editVerb(e.kind)) + " " + e.target + " (unknown site)";
     const Statement* st = index.findStatement(x->statementId);
-    return where(index, *x) + " " + x->text + " -> " + e.ingredient + " in: " + (st ? excerpt(st->text, 60) : "?");
+    return where(index, *x) + " " + x->text + " -> " + e.ingredient +
+           " in: " + (st ? excerpt(st->text, 60) : "?");
   }
   const Statement* t = index.findStatement(e.target);
   const Statement* i = e.ingredient.empty() ? nullptr : index.findStatement(e.ingredient);
@@ -82,11 +88,21 @@ std::string printPatch(const Patch& patch, const Index* index) {
   for (const Edit& e : patch.edits) {
     std::string line;
     switch (e.kind) {
-      case Edit::Kind::Delete: line = "delete " + e.target; break;
-      case Edit::Kind::Insert: line = "insert " + e.ingredient + " before " + e.target; break;
-      case Edit::Kind::Replace: line = "replace " + e.target + " with " + e.ingredient; break;
-      case Edit::Kind::Literal: line = "literal " + e.target + " " + e.ingredient; break;
-      case Edit::Kind::Operator: line = "operator " + e.target + " " + e.ingredient; break;
+      case Edit::Kind::Delete:
+        line = "delete " + e.target;
+        break;
+      case Edit::Kind::Insert:
+        line = "insert " + e.ingredient + " before " + e.target;
+        break;
+      case Edit::Kind::Replace:
+        line = "replace " + e.target + " with " + e.ingredient;
+        break;
+      case Edit::Kind::Literal:
+        line = "literal " + e.target + " " + e.ingredient;
+        break;
+      case Edit::Kind::Operator:
+        line = "operator " + e.target + " " + e.ingredient;
+        break;
     }
     const bool known = index && (isSiteEdit(e.kind) ? index->findSite(e.target) != nullptr
                                                     : index->findStatement(e.target) != nullptr);
@@ -150,39 +166,46 @@ Patch parsePatch(const std::string& text, const std::string& origin) {
       e.ingredient = w[3];
     } else if (w[0] == "literal" || w[0] == "operator") {
       const bool literal = w[0] == "literal";
-      if (w.size() != 3) throw Error(at + "expected '" + w[0] + " ID " + (literal ? "LITERAL'" : "OPERATOR'"));
+      if (w.size() != 3)
+        throw Error(at + "expected '" + w[0] + " ID " + (literal ? "LITERAL'" : "OPERATOR'"));
       e.kind = literal ? Edit::Kind::Literal : Edit::Kind::Operator;
       e.target = w[1];
       e.ingredient = w[2];
       if (!isId(e.target, literal ? 'l' : 'o')) {
-        throw Error(at + "'" + shown(e.target) + "' is not " + (literal ? "a literal" : "an operator") + " site id");
+        throw Error(at + "'" + shown(e.target) + "' is not " +
+                    (literal ? "a literal" : "an operator") + " site id");
       }
       p.edits.push_back(e);
       continue;
     } else {
-      throw Error(at + "unknown edit '" + shown(w[0]) + "' (expected delete, insert, replace, literal or operator)");
+      throw Error(at + "unknown edit '" + shown(w[0]) +
+                  "' (expected delete, insert, replace, literal or operator)");
     }
     for (const std::string* id : {&e.target, &e.ingredient}) {
-      if (!id->empty() && !isId(*id)) throw Error(at + "'" + shown(*id) + "' is not a statement id");
+      if (!id->empty() && !isId(*id))
+        throw Error(at + "'" + shown(*id) + "' is not a statement id");
     }
     p.edits.push_back(e);
   }
   return p;
 }
 
-std::vector<std::string> checkPatch(const Patch& patch, const Index& index, const std::string& origin,
+std::vector<std::string> checkPatch(const Patch& patch, const Index& index,
+                                    const std::string& origin,
                                     const std::function<std::string(const std::string&)>& history) {
   std::vector<std::string> problems;
   const EditRules rules(index);
   for (std::size_t k = 0; k < patch.edits.size(); ++k) {
     const Edit& e = patch.edits[k];
-    const std::string at = origin + ":" + std::to_string(e.line ? e.line : static_cast<int>(k + 1)) + ": " +
+    const std::string at = origin + ":" +
+                           std::to_string(e.line ? e.line : static_cast<int>(k + 1)) + ": " +
                            editVerb(e.kind) + ": ";
     if (isSiteEdit(e.kind)) {
       const Site* x = index.findSite(e.target);
       const bool literal = e.kind == Edit::Kind::Literal;
       if (!x || x->kind != (literal ? "literal" : "operator")) {
-        problems.push_back(at + "unknown " + (literal ? "literal" : "operator") + " site " + e.target +
+        problems.push_back(at + "unknown " + (literal ? "literal" : "operator") + " site " +
+                           e.target +
                            " (the file changed since the patch was made, or the id is wrong)");
         continue;
       }
@@ -195,8 +218,8 @@ std::vector<std::string> checkPatch(const Patch& patch, const Index& index, cons
         if (std::find(cls.begin(), cls.end(), e.ingredient) == cls.end()) {
           std::string members;
           for (const auto& o : cls) members += (members.empty() ? "" : " ") + o;
-          problems.push_back(at + "'" + e.ingredient + "' is not in the class of " + x->text + " (" + x->type + ": " +
-                             members + ")" + place);
+          problems.push_back(at + "'" + e.ingredient + "' is not in the class of " + x->text +
+                             " (" + x->type + ": " + members + ")" + place);
         }
       }
       continue;
@@ -207,8 +230,9 @@ std::vector<std::string> checkPatch(const Patch& patch, const Index& index, cons
       known = false;
       const std::string oldFile = history ? history(*id) : "";
       if (!oldFile.empty()) {
-        problems.push_back(at + *id + " is stale: it is in an older version of " + oldFile +
-                           ", not in the current index (re-make the patch against the current file)");
+        problems.push_back(
+            at + *id + " is stale: it is in an older version of " + oldFile +
+            ", not in the current index (re-make the patch against the current file)");
       } else {
         problems.push_back(at + "unknown statement " + *id);
       }
@@ -223,13 +247,13 @@ std::vector<std::string> checkPatch(const Patch& patch, const Index& index, cons
     const std::string place = " (" + file + ":" + std::to_string(t.lineBegin) + ")";
     const Statement* i = e.ingredient.empty() ? nullptr : index.findStatement(e.ingredient);
     if (i && i->slot != t.slot) {
-      problems.push_back(at + "wrong slot kind: " + i->slot + " " + e.ingredient + " cannot go into " + t.slot +
-                         " " + e.target + place);
+      problems.push_back(at + "wrong slot kind: " + i->slot + " " + e.ingredient +
+                         " cannot go into " + t.slot + " " + e.target + place);
       continue;
     }
     // The scope rules the search draws edits with: a hand-written edit must keep them too.
     std::string why;
-    const bool allowed = e.kind == Edit::Kind::Delete   ? t.slot != "stmt" || rules.canDelete(t, &why)
+    const bool allowed = e.kind == Edit::Kind::Delete ? t.slot != "stmt" || rules.canDelete(t, &why)
                          : e.kind == Edit::Kind::Insert ? rules.canInsertBefore(t, *i, &why)
                                                         : rules.canReplace(t, *i, &why);
     if (!allowed) problems.push_back(at + why + place);
@@ -267,7 +291,7 @@ namespace {
 struct Splice {
   unsigned begin, end;  // original range replaced (begin == end: pure insertion)
   std::string text;
-  int order;            // edit index, for a stable order at one offset
+  int order;  // edit index, for a stable order at one offset
 };
 
 // Start of the line holding `offset` when only spaces and tabs precede it there, else offset.
@@ -295,18 +319,21 @@ Variant applyPatch(const Patch& patch, const Index& index) {
   struct Taken {
     unsigned begin, end;
   };
-  std::map<int, std::vector<Taken>> removed;      // per file: ranges deleted or replaced
+  std::map<int, std::vector<Taken>> removed;        // per file: ranges deleted or replaced
   std::map<int, std::vector<unsigned>> insertedAt;  // per file: insertion points
   std::map<int, std::vector<Splice>> splices;
-  std::map<int, std::vector<Taken>> changed;        // per file: literal and operator sites edited
+  std::map<int, std::vector<Taken>> changed;  // per file: literal and operator sites edited
   for (std::size_t k = 0; k < patch.edits.size(); ++k) {
     const Edit& e = patch.edits[k];
     if (isSiteEdit(e.kind)) {
       const Site* x = index.findSite(e.target);
-      if (!x) throw Error("edit " + std::to_string(k + 1) + ": unknown site " + e.target + " (run kf-patch check)");
+      if (!x)
+        throw Error("edit " + std::to_string(k + 1) + ": unknown site " + e.target +
+                    " (run kf-patch check)");
       std::string why;
       for (const Taken& r : removed[x->fileId]) {
-        if (x->begin < r.end && r.begin < x->end) why = "its statement was already removed or replaced by an earlier edit";
+        if (x->begin < r.end && r.begin < x->end)
+          why = "its statement was already removed or replaced by an earlier edit";
       }
       for (const Taken& r : changed[x->fileId]) {
         if (x->begin < r.end && r.begin < x->end) why = "an earlier edit already changed this site";
@@ -323,20 +350,22 @@ Variant applyPatch(const Patch& patch, const Index& index) {
     const Statement* t = index.findStatement(e.target);
     const Statement* in = e.ingredient.empty() ? nullptr : index.findStatement(e.ingredient);
     if (!t || (!e.ingredient.empty() && !in)) {
-      throw Error("edit " + std::to_string(k + 1) + ": unknown statement " + (t ? e.ingredient : e.target) +
-                  " (run kf-patch check)");
+      throw Error("edit " + std::to_string(k + 1) + ": unknown statement " +
+                  (t ? e.ingredient : e.target) + " (run kf-patch check)");
     }
     const int file = t->fileId;
     std::string why;
     for (const Taken& r : removed[file]) {
-      if (t->begin < r.end && r.begin < t->end) why = "its target was already removed or replaced by an earlier edit";
+      if (t->begin < r.end && r.begin < t->end)
+        why = "its target was already removed or replaced by an earlier edit";
     }
     if (why.empty() && e.kind != Edit::Kind::Insert) {
       for (unsigned p : insertedAt[file]) {
         if (p > t->begin && p < t->end) why = "an earlier edit inserted into its target";
       }
       for (const Taken& r : changed[file]) {
-        if (t->begin < r.end && r.begin < t->end) why = "an earlier edit changed a literal or operator in its target";
+        if (t->begin < r.end && r.begin < t->end)
+          why = "an earlier edit changed a literal or operator in its target";
       }
     }
     if (!why.empty()) {
@@ -359,7 +388,8 @@ Variant applyPatch(const Patch& patch, const Index& index) {
         // On a line of its own, the new statement gets a line of its own with the target's
         // indentation; otherwise it goes right before the target, followed by a newline.
         const unsigned at = lineStartIfAlone(src, t->begin);
-        const std::string text = at < t->begin ? src.substr(at, t->begin - at) + in->text + "\n" : in->text + "\n";
+        const std::string text =
+            at < t->begin ? src.substr(at, t->begin - at) + in->text + "\n" : in->text + "\n";
         splices[file].push_back({at, at, text, static_cast<int>(k)});
         insertedAt[file].push_back(t->begin);
         break;
@@ -387,7 +417,9 @@ Variant applyPatch(const Patch& patch, const Index& index) {
       out.reserve(text.size() + 256);
       unsigned pos = 0;
       for (const Splice& s : list) {
-        if (s.begin < pos) throw Error(f.path + ": overlapping splices (a kfgi bug): edit " + std::to_string(s.order + 1));
+        if (s.begin < pos)
+          throw Error(f.path + ": overlapping splices (a kfgi bug): edit " +
+                      std::to_string(s.order + 1));
         out.append(text, pos, s.begin - pos);
         out += s.text;
         pos = s.end;

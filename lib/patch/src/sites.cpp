@@ -34,7 +34,7 @@ enum class Family { Integer, Float, Double, Other };
 
 struct LiteralType {
   Family family = Family::Other;
-  std::string suffix;          // what an integer literal of the type ends in ("", "u", "l", "ul", ...)
+  std::string suffix;  // what an integer literal of the type ends in ("", "u", "l", "ul", ...)
   unsigned long long max = 0;  // an integer type's largest value
 };
 
@@ -44,9 +44,11 @@ LiteralType literalType(const std::string& type) {
   if (type == "int") return {Family::Integer, "", std::numeric_limits<int>::max()};
   if (type == "unsigned int") return {Family::Integer, "u", std::numeric_limits<unsigned>::max()};
   if (type == "long") return {Family::Integer, "l", std::numeric_limits<long>::max()};
-  if (type == "unsigned long") return {Family::Integer, "ul", std::numeric_limits<unsigned long>::max()};
+  if (type == "unsigned long")
+    return {Family::Integer, "ul", std::numeric_limits<unsigned long>::max()};
   if (type == "long long") return {Family::Integer, "ll", std::numeric_limits<long long>::max()};
-  if (type == "unsigned long long") return {Family::Integer, "ull", std::numeric_limits<unsigned long long>::max()};
+  if (type == "unsigned long long")
+    return {Family::Integer, "ull", std::numeric_limits<unsigned long long>::max()};
   return {};
 }
 
@@ -78,13 +80,15 @@ bool valueOf(const std::string& text, Family family, long double& value) {
 
 // Shortest decimal that reads back as the same value of the family, as a literal of it.
 std::string spell(long double v, const LiteralType& t) {
-  if (t.family == Family::Integer) return std::to_string(static_cast<unsigned long long>(v)) + t.suffix;
+  if (t.family == Family::Integer)
+    return std::to_string(static_cast<unsigned long long>(v)) + t.suffix;
   char buf[64];
   for (int precision = 1; precision <= 21; ++precision) {
     std::snprintf(buf, sizeof buf, "%.*Lg", precision, v);
     const long double back = std::strtold(buf, nullptr);
-    const bool same = t.family == Family::Float ? static_cast<float>(back) == static_cast<float>(v)
-                                                : static_cast<double>(back) == static_cast<double>(v);
+    const bool same = t.family == Family::Float
+                          ? static_cast<float>(back) == static_cast<float>(v)
+                          : static_cast<double>(back) == static_cast<double>(v);
     if (same) break;
   }
   std::string s = buf;
@@ -97,23 +101,29 @@ std::string spell(long double v, const LiteralType& t) {
 std::string literalProblem(const std::string& text, const std::string& type) {
   const LiteralType t = literalType(type);
   static const std::regex integer("(0|[1-9][0-9]*)([uU]?[lL]{0,2}|[lL]{1,2}[uU])");
-  static const std::regex floating("(([0-9]+\\.[0-9]*|\\.[0-9]+)([eE][+-]?[0-9]+)?|[0-9]+[eE][+-]?[0-9]+)([fFlL]?)");
+  static const std::regex floating(
+      "(([0-9]+\\.[0-9]*|\\.[0-9]+)([eE][+-]?[0-9]+)?|[0-9]+[eE][+-]?[0-9]+)([fFlL]?)");
   std::smatch m;
   long double v = 0;
   switch (t.family) {
     case Family::Integer:
-      if (!std::regex_match(text, m, integer)) return "'" + text + "' is not a decimal integer literal";
-      if (lower(m[2].str()) != lower(t.suffix) && !(lower(m[2].str()) == "lu" && t.suffix == "ul")) {
+      if (!std::regex_match(text, m, integer))
+        return "'" + text + "' is not a decimal integer literal";
+      if (lower(m[2].str()) != lower(t.suffix) &&
+          !(lower(m[2].str()) == "lu" && t.suffix == "ul")) {
         return "'" + text + "' is not of type " + type + " (suffix '" + t.suffix + "')";
       }
-      if (!valueOf(text, t.family, v) || v > static_cast<long double>(t.max)) return "'" + text + "' does not fit " + type;
+      if (!valueOf(text, t.family, v) || v > static_cast<long double>(t.max))
+        return "'" + text + "' does not fit " + type;
       return "";
     case Family::Float:
     case Family::Double:
       if (!std::regex_match(text, m, floating)) return "'" + text + "' is not a floating literal";
-      if (lower(m[4].str()) != t.suffix) return "'" + text + "' is not of type " + type + " (suffix '" + t.suffix + "')";
+      if (lower(m[4].str()) != t.suffix)
+        return "'" + text + "' is not of type " + type + " (suffix '" + t.suffix + "')";
       if (!valueOf(text, t.family, v) ||
-          v > (t.family == Family::Float ? std::numeric_limits<float>::max() : std::numeric_limits<double>::max())) {
+          v > (t.family == Family::Float ? std::numeric_limits<float>::max()
+                                         : std::numeric_limits<double>::max())) {
         return "'" + text + "' is out of range for " + type;
       }
       return "";
@@ -145,7 +155,8 @@ std::vector<std::string> literalAlternatives(const Site& site, const Index& inde
       if (w >= 0 && w <= max) add(w, spell(w, t));
     }
   } else if (v != 0) {
-    const long double max = t.family == Family::Float ? std::numeric_limits<float>::max() : std::numeric_limits<double>::max();
+    const long double max = t.family == Family::Float ? std::numeric_limits<float>::max()
+                                                      : std::numeric_limits<double>::max();
     for (long double w : {v * 0.5L, v * 0.75L, v * 1.5L, v * 2}) {
       if (w <= max) add(w, spell(w, t));
     }

@@ -30,7 +30,8 @@ namespace {
 const char* const kConfirmedColumns =
     ",confirmed.measure,confirmed.time.median,confirmed.time.lo,confirmed.time.hi,confirmed.accuracy.median,"
     "confirmed.accuracy.lo,confirmed.accuracy.hi,confirmed";
-void annotateFront(const fs::path& csvPath, const std::vector<ConfirmedMember>& confirmed, bool heldOut) {
+void annotateFront(const fs::path& csvPath, const std::vector<ConfirmedMember>& confirmed,
+                   bool heldOut) {
   std::ifstream in(csvPath);
   std::string header, out;
   std::getline(in, header);
@@ -41,10 +42,12 @@ void annotateFront(const fs::path& csvPath, const std::vector<ConfirmedMember>& 
   out = header + kConfirmedColumns + "\n";
   for (std::string line; std::getline(in, line);) {
     if (old != std::string::npos) {
-      for (std::size_t k = 0, p; k < columns && (p = line.rfind(',')) != std::string::npos; ++k) line.erase(p);
+      for (std::size_t k = 0, p; k < columns && (p = line.rfind(',')) != std::string::npos; ++k)
+        line.erase(p);
     }
     const std::string name = line.substr(0, line.find(','));
-    const auto c = std::find_if(confirmed.begin(), confirmed.end(), [&](const ConfirmedMember& m) { return m.name == name; });
+    const auto c = std::find_if(confirmed.begin(), confirmed.end(),
+                                [&](const ConfirmedMember& m) { return m.name == name; });
     if (c == confirmed.end()) {
       out += line + ",,,,,,,,untimed\n";
       continue;
@@ -57,9 +60,12 @@ void annotateFront(const fs::path& csvPath, const std::vector<ConfirmedMember>& 
     char cells[256];
     const GainEstimate& t = h.find("mean", c->timeMeasure);
     const GainEstimate& a = h.find("mean", "accuracy");
-    std::snprintf(cells, sizeof cells, ",%s,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%s", c->timeMeasure.c_str(), t.median,
-                  t.interval.lo, t.interval.hi, a.median, a.interval.lo, a.interval.hi,
-                  c->confirmed ? "yes" : c->raced ? "raced" : "no");
+    std::snprintf(cells, sizeof cells, ",%s,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%s",
+                  c->timeMeasure.c_str(), t.median, t.interval.lo, t.interval.hi, a.median,
+                  a.interval.lo, a.interval.hi,
+                  c->confirmed ? "yes"
+                  : c->raced   ? "raced"
+                               : "no");
     out += line + cells + "\n";
   }
   writeTextFile(csvPath, out);
@@ -67,8 +73,8 @@ void annotateFront(const fs::path& csvPath, const std::vector<ConfirmedMember>& 
 
 }  // namespace
 
-std::string confirmRunFolder(const std::string& folder, const std::string& dbOverride, int firstPairs, int pairs,
-                             bool withTrain) {
+std::string confirmRunFolder(const std::string& folder, const std::string& dbOverride,
+                             int firstPairs, int pairs, bool withTrain) {
   const fs::path runDir = folder;
   const RunFolder r = readRunFolder(runDir.string());
   lockRunFolder(runDir.string());
@@ -81,14 +87,18 @@ std::string confirmRunFolder(const std::string& folder, const std::string& dbOve
     std::ifstream in(runDir / "settings.json");
     if (in) {
       const json s = json::parse(in);
-      if (s.contains("train_cases") && !s["train_cases"].empty()) train = s["train_cases"].get<std::vector<std::string>>();
+      if (s.contains("train_cases") && !s["train_cases"].empty())
+        train = s["train_cases"].get<std::vector<std::string>>();
     }
   }
   if (!withTrain) train.clear();
   const std::vector<std::string> heldOut = casesWithRole(cfg, "test");
-  if (train.empty() && heldOut.empty()) throw Error(r.targetConfig + ": no case to confirm on (no role train or test)");
+  if (train.empty() && heldOut.empty())
+    throw Error(r.targetConfig + ": no case to confirm on (no role train or test)");
   std::ifstream csv(runDir / "pareto.csv");
-  if (!csv) throw Error((runDir / "pareto.csv").string() + ": no front to confirm (has the run finished a generation?)");
+  if (!csv)
+    throw Error((runDir / "pareto.csv").string() +
+                ": no front to confirm (has the run finished a generation?)");
   std::vector<FrontMember> front;
   std::string line;
   std::getline(csv, line);  // header: member,variant,<cost>_gain,<accuracy>_gain,...
@@ -96,7 +106,8 @@ std::string confirmRunFolder(const std::string& folder, const std::string& dbOve
     std::vector<std::string> f;
     std::stringstream ss(line);
     for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
-    if (f.size() < 4) throw Error((runDir / "pareto.csv").string() + ": malformed row '" + line + "'");
+    if (f.size() < 4)
+      throw Error((runDir / "pareto.csv").string() + ": malformed row '" + line + "'");
     FrontMember m;
     m.name = f[0];
     m.cost = {std::stod(f[2]), std::stod(f[3])};
@@ -108,19 +119,23 @@ std::string confirmRunFolder(const std::string& folder, const std::string& dbOve
   annotateFront(runDir / "pareto.csv", confirmed, !heldOut.empty());
   std::ostringstream out;
   const std::string measure = confirmed.empty() ? "total" : confirmed[0].timeMeasure;
-  out << "A/B confirmation of the front of " << runDir.string() << ": members with a positive cost gain, "
-      << firstPairs << " interleaved pairs each, up to " << pairs << " for those not raced out; held-out cases";
+  out << "A/B confirmation of the front of " << runDir.string()
+      << ": members with a positive cost gain, " << firstPairs << " interleaved pairs each, up to "
+      << pairs << " for those not raced out; held-out cases";
   for (const auto& c : heldOut) out << " " << c;
   out << "; median gain % [95 % bootstrap interval]\n";
   char row[512];
-  std::snprintf(row, sizeof row, "%-7s %9s %9s %6s  %-32s %-32s %-32s %s\n", "member", ("cost " + cfg.costObjective.name).c_str(),
-                ("cost " + cfg.accuracyObjective.name).c_str(), "pairs", ("held-out " + measure).c_str(), "held-out total",
+  std::snprintf(row, sizeof row, "%-7s %9s %9s %6s  %-32s %-32s %-32s %s\n", "member",
+                ("cost " + cfg.costObjective.name).c_str(),
+                ("cost " + cfg.accuracyObjective.name).c_str(), "pairs",
+                ("held-out " + measure).c_str(), "held-out total",
                 ("held-out " + cfg.accuracyObjective.name).c_str(), "confirmed");
   out << row;
   std::vector<double> cost, time;
   for (const auto& c : confirmed) {
     if (!c.failure.empty()) {
-      std::snprintf(row, sizeof row, "%-7s %+8.2f%% %+8.2f%% %6s  failed: ", c.name.c_str(), c.cost.ext, c.cost.ate, "-");
+      std::snprintf(row, sizeof row, "%-7s %+8.2f%% %+8.2f%% %6s  failed: ", c.name.c_str(),
+                    c.cost.ext, c.cost.ate, "-");
       out << row << c.failure << "\n";
       continue;
     }
@@ -131,15 +146,19 @@ std::string confirmRunFolder(const std::string& folder, const std::string& dbOve
       std::snprintf(b, sizeof b, "%+7.2f [%+7.2f, %+7.2f]", e.median, e.interval.lo, e.interval.hi);
       return std::string(b);
     };
-    std::snprintf(row, sizeof row, "%-7s %+8.2f%% %+8.2f%% %6d  %-32s %-32s %-32s %s\n", c.name.c_str(), c.cost.ext,
-                  c.cost.ate, h.pairs, cell(measure).c_str(), cell("total").c_str(), cell("accuracy").c_str(),
-                  c.confirmed ? "yes" : c.raced ? "no (raced out)" : "no");
+    std::snprintf(row, sizeof row, "%-7s %+8.2f%% %+8.2f%% %6d  %-32s %-32s %-32s %s\n",
+                  c.name.c_str(), c.cost.ext, c.cost.ate, h.pairs, cell(measure).c_str(),
+                  cell("total").c_str(), cell("accuracy").c_str(),
+                  c.confirmed ? "yes"
+                  : c.raced   ? "no (raced out)"
+                              : "no");
     out << row;
     cost.push_back(c.cost.ext);
     time.push_back(h.find("mean", measure).median);
   }
   const double rho = spearman(cost, time);
-  out << "rank correlation (Spearman) of cost " << cfg.costObjective.name << " gain and held-out " << measure << " gain over " << cost.size()
+  out << "rank correlation (Spearman) of cost " << cfg.costObjective.name << " gain and held-out "
+      << measure << " gain over " << cost.size()
       << " member(s): " << (std::isnan(rho) ? std::string("n/a") : std::to_string(rho)) << "\n";
   writeTextFile(runDir / "confirmed.txt", out.str());
   return out.str();

@@ -72,7 +72,8 @@ std::string axisRanges(const std::vector<Objectives>& points, int& hidden) {
   std::string ranges;
   for (int a = 0; a < 2; ++a) {
     const double pad = std::max(1.0, 0.05 * (hi[a] - lo[a]));
-    ranges += std::string(a ? "set yrange [" : "set xrange [") + num(lo[a] - pad, "%.3f") + ":" + num(hi[a] + pad, "%.3f") + "]\n";
+    ranges += std::string(a ? "set yrange [" : "set xrange [") + num(lo[a] - pad, "%.3f") + ":" +
+              num(hi[a] + pad, "%.3f") + "]\n";
   }
   return ranges;
 }
@@ -87,7 +88,8 @@ const char* kPng = "set terminal pngcairo size 960,600 font 'sans,11'\n";
 
 void runGnuplot(const std::string& dir, const std::string& script) {
   const std::string err = script + ".err";
-  const std::string cmd = "cd " + shellQuote(dir) + " && gnuplot " + shellQuote(script) + " 2> " + shellQuote(err);
+  const std::string cmd =
+      "cd " + shellQuote(dir) + " && gnuplot " + shellQuote(script) + " 2> " + shellQuote(err);
   const int rc = std::system(cmd.c_str());
   std::ifstream in(fs::path(dir) / err);
   std::stringstream text;
@@ -95,7 +97,9 @@ void runGnuplot(const std::string& dir, const std::string& script) {
   fs::remove(fs::path(dir) / err);
   if (rc != 0) {
     throw Error("gnuplot failed on " + (fs::path(dir) / script).string() +
-                (text.str().empty() ? std::string(" (is gnuplot installed? scripts/install-deps.sh)") : ": " + text.str()));
+                (text.str().empty()
+                     ? std::string(" (is gnuplot installed? scripts/install-deps.sh)")
+                     : ": " + text.str()));
   }
 }
 
@@ -104,7 +108,8 @@ RunData loadRunData(const MutationDb& db, int runId) {
   r.record = db.loadRun(runId);
   r.settings = settingsFromJson(r.record.settingsJson);
   const auto gens = db.generations(runId);
-  if (gens.empty()) throw Error(db.path() + ": run " + std::to_string(runId) + " has no completed generation yet");
+  if (gens.empty())
+    throw Error(db.path() + ": run " + std::to_string(runId) + " has no completed generation yet");
   std::vector<Individual> valid;
   for (const auto& g : gens) {
     r.generations.push_back(individualsFromJson(g.evaluatedJson));
@@ -128,7 +133,8 @@ RunData loadRunData(const MutationDb& db, int runId) {
   return r;
 }
 
-std::vector<MemberResult> evaluateMembers(Evaluator& evaluator, const std::vector<Individual>& members,
+std::vector<MemberResult> evaluateMembers(Evaluator& evaluator,
+                                          const std::vector<Individual>& members,
                                           const std::vector<std::string>& cases, int buildSlots) {
   evaluator.ensureReference(cases);
   std::vector<Patch> patches;
@@ -138,7 +144,9 @@ std::vector<MemberResult> evaluateMembers(Evaluator& evaluator, const std::vecto
   for (std::size_t k = 0; k < members.size(); ++k) {
     MemberResult r{members[k], evaluations[k], {}};
     for (const auto& c : r.evaluation.cases) {
-      if (c.outcome == "ok") r.gains.push_back(gains(evaluator.reference(c.caseName), c.metrics, c.caseName, evaluator.config().accuracyObjective.higherIsBetter));
+      if (c.outcome == "ok")
+        r.gains.push_back(gains(evaluator.reference(c.caseName), c.metrics, c.caseName,
+                                evaluator.config().accuracyObjective.higherIsBetter));
     }
     out.push_back(std::move(r));
   }
@@ -152,21 +160,25 @@ std::string confirmationSection(const std::string& folder) {
   std::string md = "## Confirmation (interleaved A/B timing)\n\n";
   std::ifstream in(fs::path(folder) / "confirmed.txt");
   if (folder.empty() || !in) {
-    return md + "Not confirmed yet: `kf-search --confirm " + (folder.empty() ? std::string("RUN") : folder) +
+    return md + "Not confirmed yet: `kf-search --confirm " +
+           (folder.empty() ? std::string("RUN") : folder) +
            "` times every member with a positive cost gain against the reference (confirmed.csv; pareto.csv gets the "
            "medians and intervals beside the cost gains).\n\n";
   }
   std::stringstream text;
   text << in.rdbuf();
-  return md + "From `" + folder + "/confirmed.txt` (`kf-search --confirm`; the per-member numbers are in confirmed.csv "
+  return md + "From `" + folder +
+         "/confirmed.txt` (`kf-search --confirm`; the per-member numbers are in confirmed.csv "
          "and pareto.csv). A member is confirmed when its held-out time gain's 95 % interval lies above 0 and its "
-         "accuracy gain's does not lie below 0.\n\n```\n" + text.str() + "```\n\n";
+         "accuracy gain's does not lie below 0.\n\n```\n" +
+         text.str() + "```\n\n";
 }
 }  // namespace
 
-std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, const ReportOptions& options) {
+std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator,
+                                     const ReportOptions& options) {
   const TargetConfig& cfg = evaluator.config();
-  const std::string& X = cfg.costObjective.name;      // the objectives as the config names them
+  const std::string& X = cfg.costObjective.name;  // the objectives as the config names them
   const std::string& A = cfg.accuracyObjective.name;
   const fs::path out = options.out;
   fs::create_directories(out);
@@ -191,7 +203,8 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
   }
   for (int k : chosen) {
     if (k < 0 || k >= static_cast<int>(run.front.size())) {
-      throw Error("member " + std::to_string(k) + ": the front has " + std::to_string(run.front.size()) + " members");
+      throw Error("member " + std::to_string(k) + ": the front has " +
+                  std::to_string(run.front.size()) + " members");
     }
   }
   std::vector<std::string> files;
@@ -210,26 +223,32 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
     }
     int hidden = 0;
     const std::string ranges = axisRanges(shown, hidden);
-    for (const auto& m : run.front) front += num(m.objectives.ext, "%.4f") + " " + num(m.objectives.ate, "%.4f") + "\n";
+    for (const auto& m : run.front)
+      front += num(m.objectives.ext, "%.4f") + " " + num(m.objectives.ate, "%.4f") + "\n";
     for (int k : chosen) {
-      marks += num(run.front[k].objectives.ext, "%.4f") + " " + num(run.front[k].objectives.ate, "%.4f") + " " + memberName(k) + "\n";
+      marks += num(run.front[k].objectives.ext, "%.4f") + " " +
+               num(run.front[k].objectives.ate, "%.4f") + " " + memberName(k) + "\n";
     }
     writeTextFile(out / "front-all.dat", all.empty() ? "? ?\n" : all);
     writeTextFile(out / "front.dat", front.empty() ? "? ?\n" : front);
     writeTextFile(out / "front-chosen.dat", marks.empty() ? "? ? none\n" : marks);
-    writeTextFile(out / "front.gp", std::string(kPng) +
-                                    "set output 'front.png'\n"
-                                    "set datafile missing '?'\n"
-                                    "set title 'Run " + std::to_string(run.record.id) + " (" + run.record.method +
-                                    "): valid individuals on the training cases" + hiddenNote(hidden) + "'\n" + ranges +
-                                    "set xlabel 'mean " + X + " gain (%)'\nset ylabel 'mean " + A + " gain (%)'\nset grid\n"
-                                    "set key outside right\n"
-                                    "plot 'front-all.dat' using 1:2 with points pt 7 ps 0.6 lc rgb '#999999' title 'valid individuals', \\\n"
-                                    "     'front.dat' using 1:2 with linespoints pt 7 ps 1.2 lw 2 lc rgb '#d62728' title 'Pareto front', \\\n"
-                                    "     '-' using 1:2 with points pt 3 ps 3 lw 3 lc rgb 'black' title 'reference', \\\n"
-                                    "     'front-chosen.dat' using 1:2 with points pt 6 ps 2.5 lw 2 lc rgb '#1f77b4' title 'chosen', \\\n"
-                                    "     'front-chosen.dat' using 1:2:3 with labels offset 2,1 notitle\n"
-                                    "0 0\ne\n");
+    writeTextFile(
+        out / "front.gp",
+        std::string(kPng) +
+            "set output 'front.png'\n"
+            "set datafile missing '?'\n"
+            "set title 'Run " +
+            std::to_string(run.record.id) + " (" + run.record.method +
+            "): valid individuals on the training cases" + hiddenNote(hidden) + "'\n" + ranges +
+            "set xlabel 'mean " + X + " gain (%)'\nset ylabel 'mean " + A +
+            " gain (%)'\nset grid\n"
+            "set key outside right\n"
+            "plot 'front-all.dat' using 1:2 with points pt 7 ps 0.6 lc rgb '#999999' title 'valid individuals', \\\n"
+            "     'front.dat' using 1:2 with linespoints pt 7 ps 1.2 lw 2 lc rgb '#d62728' title 'Pareto front', \\\n"
+            "     '-' using 1:2 with points pt 3 ps 3 lw 3 lc rgb 'black' title 'reference', \\\n"
+            "     'front-chosen.dat' using 1:2 with points pt 6 ps 2.5 lw 2 lc rgb '#1f77b4' title 'chosen', \\\n"
+            "     'front-chosen.dat' using 1:2:3 with labels offset 2,1 notitle\n"
+            "0 0\ne\n");
     runGnuplot(out.string(), "front.gp");
     files.push_back((out / "front.png").string());
   }
@@ -246,12 +265,16 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
       data += std::to_string(g + 1) + " " + num(ext, "%.4f") + " " + num(ate, "%.4f") + "\n";
     }
     writeTextFile(out / "convergence.dat", data);
-    writeTextFile(out / "convergence.gp", std::string(kPng) +
-                                          "set output 'convergence.png'\nset datafile missing '?'\n"
-                                          "set title 'Best gains in the population per generation (training cases)'\n"
-                                          "set xlabel 'generation'\nset ylabel 'gain (%)'\nset grid\nset key top left\n"
-                                          "plot 'convergence.dat' using 1:2 with linespoints pt 7 lw 2 title 'best " + X + " gain', \\\n"
-                                          "     'convergence.dat' using 1:3 with linespoints pt 5 lw 2 title 'best " + A + " gain'\n");
+    writeTextFile(out / "convergence.gp",
+                  std::string(kPng) +
+                      "set output 'convergence.png'\nset datafile missing '?'\n"
+                      "set title 'Best gains in the population per generation (training cases)'\n"
+                      "set xlabel 'generation'\nset ylabel 'gain (%)'\nset grid\nset key top left\n"
+                      "plot 'convergence.dat' using 1:2 with linespoints pt 7 lw 2 title 'best " +
+                      X +
+                      " gain', \\\n"
+                      "     'convergence.dat' using 1:3 with linespoints pt 5 lw 2 title 'best " +
+                      A + " gain'\n");
     runGnuplot(out.string(), "convergence.gp");
     files.push_back((out / "convergence.png").string());
   }
@@ -265,8 +288,8 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
     int nTrain = 0, nTest = 0;
     for (const auto& g : r.gains) {
       const std::string role = findCase(cfg, g.caseName)->role;
-      gainsData += "\"" + g.caseName + "\\n(" + (role == "train" ? "training" : "held out") + ")\" " +
-                   num(g.total, "%.4f") + " " + num(g.accuracy, "%.4f") + "\n";
+      gainsData += "\"" + g.caseName + "\\n(" + (role == "train" ? "training" : "held out") +
+                   ")\" " + num(g.total, "%.4f") + " " + num(g.accuracy, "%.4f") + "\n";
       (role == "train" ? meanTrainExt : meanTestExt) += g.total;
       (role == "train" ? meanTrainAte : meanTestAte) += g.accuracy;
       (role == "train" ? nTrain : nTest) += 1;
@@ -278,43 +301,67 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
       const double unit = evaluator.config().cost == "counts" ? 1e-6 : 1000;
       for (const auto& [pipe, v] : ref.pipelines) {
         const double refMs = unit * v / std::max(1L, ref.frames);
-        const double varMs = unit * (c.metrics.pipelines.count(pipe) ? c.metrics.pipelines.at(pipe) : 0) /
+        const double varMs = unit *
+                             (c.metrics.pipelines.count(pipe) ? c.metrics.pipelines.at(pipe) : 0) /
                              std::max(1L, c.metrics.frames);
-        pipeData += "\"" + c.caseName + "\\n" + pipe + "\" " + num(refMs, "%.5f") + " " + num(varMs, "%.5f") + "\n";
+        pipeData += "\"" + c.caseName + "\\n" + pipe + "\" " + num(refMs, "%.5f") + " " +
+                    num(varMs, "%.5f") + "\n";
       }
     }
-    writeTextFile(out / ("member-" + name + "-gains.dat"), gainsData.empty() ? "\"none\" 0 0\n" : gainsData);
-    writeTextFile(out / ("member-" + name + "-pipelines.dat"), pipeData.empty() ? "\"none\" 0 0\n" : pipeData);
+    writeTextFile(out / ("member-" + name + "-gains.dat"),
+                  gainsData.empty() ? "\"none\" 0 0\n" : gainsData);
+    writeTextFile(out / ("member-" + name + "-pipelines.dat"),
+                  pipeData.empty() ? "\"none\" 0 0\n" : pipeData);
     std::string lines;
-    if (nTrain) lines += "set arrow from graph 0, first " + num(meanTrainExt / nTrain, "%.4f") + " to graph 1, first " +
-                         num(meanTrainExt / nTrain, "%.4f") + " nohead dt 2 lw 2 lc rgb '#1f77b4'\n";
-    if (nTest) lines += "set arrow from graph 0, first " + num(meanTestExt / nTest, "%.4f") + " to graph 1, first " +
-                        num(meanTestExt / nTest, "%.4f") + " nohead dt 3 lw 2 lc rgb '#2ca02c'\n";
-    writeTextFile(out / ("member-" + name + "-gains.gp"),
-              std::string(kPng) + "set output 'member-" + name + "-gains.png'\n"
-              "set title 'Member " + name + ": gain per case (dashed: mean " + X + " gain, training; dotted: held out)'\n"
-              "set style data histograms\nset style histogram clustered gap 1\nset style fill solid 0.8 border -1\n"
-              "set boxwidth 0.9\nset ylabel 'gain (%)'\nset grid ytics\nset key top right\nset xtics nomirror\n"
-              "set xzeroaxis lt -1\nset bmargin 4\n" + lines +
-              "plot 'member-" + name + "-gains.dat' using 2:xtic(1) title '" + X + " gain' lc rgb '#1f77b4', \\\n"
-              "     '' using 3 title '" + A + " gain' lc rgb '#ff7f0e'\n");
+    if (nTrain)
+      lines += "set arrow from graph 0, first " + num(meanTrainExt / nTrain, "%.4f") +
+               " to graph 1, first " + num(meanTrainExt / nTrain, "%.4f") +
+               " nohead dt 2 lw 2 lc rgb '#1f77b4'\n";
+    if (nTest)
+      lines += "set arrow from graph 0, first " + num(meanTestExt / nTest, "%.4f") +
+               " to graph 1, first " + num(meanTestExt / nTest, "%.4f") +
+               " nohead dt 3 lw 2 lc rgb '#2ca02c'\n";
+    writeTextFile(
+        out / ("member-" + name + "-gains.gp"),
+        std::string(kPng) + "set output 'member-" + name +
+            "-gains.png'\n"
+            "set title 'Member " +
+            name + ": gain per case (dashed: mean " + X +
+            " gain, training; dotted: held out)'\n"
+            "set style data histograms\nset style histogram clustered gap 1\nset style fill solid 0.8 border -1\n"
+            "set boxwidth 0.9\nset ylabel 'gain (%)'\nset grid ytics\nset key top right\nset xtics nomirror\n"
+            "set xzeroaxis lt -1\nset bmargin 4\n" +
+            lines + "plot 'member-" + name + "-gains.dat' using 2:xtic(1) title '" + X +
+            " gain' lc rgb '#1f77b4', \\\n"
+            "     '' using 3 title '" +
+            A + " gain' lc rgb '#ff7f0e'\n");
     runGnuplot(out.string(), "member-" + name + "-gains.gp");
     const bool counts = evaluator.config().cost == "counts";
     const std::string costWords = counts ? "cost per frame" : "time per frame";
     const std::string costUnit = counts ? "million weighted line executions" : "ms";
-    writeTextFile(out / ("member-" + name + "-pipelines.gp"),
-              std::string("set terminal pngcairo size 1200,600 font 'sans,10'\n") + "set output 'member-" + name + "-pipelines.png'\n"
-              "set title 'Member " + name + ": " + costWords + " of each pipeline, reference against variant'\n"
-              "set style data histograms\nset style histogram clustered gap 1\nset style fill solid 0.8 border -1\n"
-              "set boxwidth 0.9\nset ylabel '" + costWords + " (" + costUnit + ")'\nset yrange [0:*]\nset grid ytics\nset key top right\n"
-              "set xtics rotate by -45 nomirror\nset bmargin 7\n"
-              "plot 'member-" + name + "-pipelines.dat' using 2:xtic(1) title 'reference (median)' lc rgb '#999999', \\\n"
-              "     '' using 3 title 'variant' lc rgb '#d62728'\n");
+    writeTextFile(
+        out / ("member-" + name + "-pipelines.gp"),
+        std::string("set terminal pngcairo size 1200,600 font 'sans,10'\n") +
+            "set output 'member-" + name +
+            "-pipelines.png'\n"
+            "set title 'Member " +
+            name + ": " + costWords +
+            " of each pipeline, reference against variant'\n"
+            "set style data histograms\nset style histogram clustered gap 1\nset style fill solid 0.8 border -1\n"
+            "set boxwidth 0.9\nset ylabel '" +
+            costWords + " (" + costUnit +
+            ")'\nset yrange [0:*]\nset grid ytics\nset key top right\n"
+            "set xtics rotate by -45 nomirror\nset bmargin 7\n"
+            "plot 'member-" +
+            name +
+            "-pipelines.dat' using 2:xtic(1) title 'reference (median)' lc rgb '#999999', \\\n"
+            "     '' using 3 title 'variant' lc rgb '#d62728'\n");
     runGnuplot(out.string(), "member-" + name + "-pipelines.gp");
     files.push_back((out / ("member-" + name + "-gains.png")).string());
     files.push_back((out / ("member-" + name + "-pipelines.png")).string());
     const Variant v = applyPatch(r.member.patch, evaluator.index());
-    writeTextFile(out / ("member-" + name + ".patch"), printPatch(r.member.patch, &evaluator.index()));
+    writeTextFile(out / ("member-" + name + ".patch"),
+                  printPatch(r.member.patch, &evaluator.index()));
     writeTextFile(out / ("member-" + name + ".diff"), unifiedDiff(evaluator.index(), v));
     std::string picture;
     if (!cfg.renderArgs.empty()) {
@@ -327,33 +374,51 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
         }
       }
       const std::string refPng = "render-" + shownCase + "-reference.png";
-      if (!fs::exists(out / refPng)) evaluator.renderPicture(Patch{}, shownCase, (out / refPng).string());
-      const std::string varPng = "member-" + name + "-render-variant.png", both = "member-" + name + "-render.png";
+      if (!fs::exists(out / refPng))
+        evaluator.renderPicture(Patch{}, shownCase, (out / refPng).string());
+      const std::string varPng = "member-" + name + "-render-variant.png",
+                        both = "member-" + name + "-render.png";
       try {
         evaluator.renderPicture(r.member.patch, shownCase, (out / varPng).string());
-        writeTextFile(out / ("member-" + name + "-render.gp"),
-                  "set terminal pngcairo size 1300,560 font 'sans,11'\nset output '" + both + "'\n"
-                  "set multiplot layout 1,2 title 'Member " + name + ": rendered reconstruction, case " + shownCase + "'\n"
-                  "unset border\nunset tics\nunset key\nset size ratio -1\nset autoscale fix\n"
-                  "set title 'reference'\nplot '" + refPng + "' binary filetype=png with rgbimage\n"
-                  "set title 'variant'\nplot '" + varPng + "' binary filetype=png with rgbimage\nunset multiplot\n");
+        writeTextFile(
+            out / ("member-" + name + "-render.gp"),
+            "set terminal pngcairo size 1300,560 font 'sans,11'\nset output '" + both +
+                "'\n"
+                "set multiplot layout 1,2 title 'Member " +
+                name + ": rendered reconstruction, case " + shownCase +
+                "'\n"
+                "unset border\nunset tics\nunset key\nset size ratio -1\nset autoscale fix\n"
+                "set title 'reference'\nplot '" +
+                refPng +
+                "' binary filetype=png with rgbimage\n"
+                "set title 'variant'\nplot '" +
+                varPng + "' binary filetype=png with rgbimage\nunset multiplot\n");
         runGnuplot(out.string(), "member-" + name + "-render.gp");
         files.push_back((out / both).string());
         picture = "![rendered reconstruction, reference and variant](" + both + ")\n\n";
       } catch (const Error& e) {
-        picture = "No picture of the variant on " + shownCase + ": " + std::string(e.what()) + "\n\n";
+        picture =
+            "No picture of the variant on " + shownCase + ": " + std::string(e.what()) + "\n\n";
       }
     }
     memberSections += "### Member " + name + " (variant `" + r.member.hash + "`, " +
-                      std::to_string(r.member.patch.edits.size()) + " edit(s))\n\n"
-                      "Training: " + X + " " + signedPct(nTrain ? meanTrainExt / nTrain : NAN) + ", " + A + " " +
+                      std::to_string(r.member.patch.edits.size()) +
+                      " edit(s))\n\n"
+                      "Training: " +
+                      X + " " + signedPct(nTrain ? meanTrainExt / nTrain : NAN) + ", " + A + " " +
                       signedPct(nTrain ? meanTrainAte / nTrain : NAN) + "; held out: " + X + " " +
-                      signedPct(nTest ? meanTestExt / nTest : NAN) + ", " + A + " " + signedPct(nTest ? meanTestAte / nTest : NAN) +
+                      signedPct(nTest ? meanTestExt / nTest : NAN) + ", " + A + " " +
+                      signedPct(nTest ? meanTestAte / nTest : NAN) +
                       ". Outcome on the cases shown: " + r.evaluation.outcome +
-                      (r.evaluation.outcome == "ok" ? "" : " (" + r.evaluation.detail + ")") + ".\n\n"
-                      "Patch: [member-" + name + ".patch](member-" + name + ".patch), diff: [member-" + name +
-                      ".diff](member-" + name + ".diff).\n\n"
-                      "![gains per case](member-" + name + "-gains.png)\n\n![pipelines](member-" + name + "-pipelines.png)\n\n" + picture;
+                      (r.evaluation.outcome == "ok" ? "" : " (" + r.evaluation.detail + ")") +
+                      ".\n\n"
+                      "Patch: [member-" +
+                      name + ".patch](member-" + name + ".patch), diff: [member-" + name +
+                      ".diff](member-" + name +
+                      ".diff).\n\n"
+                      "![gains per case](member-" +
+                      name + "-gains.png)\n\n![pipelines](member-" + name + "-pipelines.png)\n\n" +
+                      picture;
   }
 
   // The run's figures.
@@ -365,16 +430,21 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
       ++individuals;
     }
   }
-  const double compileRate = individuals ? 100.0 * (1.0 - static_cast<double>(outcomes["build_failed"]) / individuals) : 0;
+  const double compileRate =
+      individuals ? 100.0 * (1.0 - static_cast<double>(outcomes["build_failed"]) / individuals) : 0;
   std::string failures;
   for (const auto& [o, n] : outcomes) {
     if (o != "ok") failures += (failures.empty() ? "" : ", ") + o + " " + std::to_string(n);
   }
-  std::string md = "# kf-search run " + std::to_string(run.record.id) + ": " + run.record.method + ", seed " +
-                   std::to_string(run.record.seed) + "\n\nTarget `" + cfg.name + "` (" + cfg.path + "); run folder `" +
-                   run.record.folder + "`.\n\n## The run\n\n| figure | value |\n| --- | --- |\n";
-  auto row = [&](const std::string& k, const std::string& v) { md += "| " + k + " | " + v + " |\n"; };
-  row("generations", std::to_string(run.generations.size()) + " of " + std::to_string(run.settings.generations));
+  std::string md = "# kf-search run " + std::to_string(run.record.id) + ": " + run.record.method +
+                   ", seed " + std::to_string(run.record.seed) + "\n\nTarget `" + cfg.name + "` (" +
+                   cfg.path + "); run folder `" + run.record.folder +
+                   "`.\n\n## The run\n\n| figure | value |\n| --- | --- |\n";
+  auto row = [&](const std::string& k, const std::string& v) {
+    md += "| " + k + " | " + v + " |\n";
+  };
+  row("generations",
+      std::to_string(run.generations.size()) + " of " + std::to_string(run.settings.generations));
   row("population", std::to_string(run.settings.population));
   row("individuals", std::to_string(individuals));
   row("evaluations (built and run)", std::to_string(run.evaluations));
@@ -383,23 +453,33 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
   row("valid (ok on every training case)", std::to_string(outcomes["ok"]));
   row("failures by kind", failures.empty() ? "none" : failures);
   row("wall time", num(run.wallSeconds / 60, "%.1f") + " min");
-  row("evaluations per hour", run.wallSeconds > 0 ? num(3600.0 * static_cast<double>(run.evaluations) / run.wallSeconds, "%.0f") : "n/a");
+  row("evaluations per hour",
+      run.wallSeconds > 0
+          ? num(3600.0 * static_cast<double>(run.evaluations) / run.wallSeconds, "%.0f")
+          : "n/a");
   if (!run.loads.empty()) {
     const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
     const double maxLoad = *std::max_element(run.loads.begin(), run.loads.end());
-    row("load average when timed", "median " + num(median(run.loads), "%.2f") + ", max " + num(maxLoad, "%.2f") + " on " +
-                                       std::to_string(cores) + " cores here" +
-                                       (maxLoad > 1.5 * cores ? " (some runs were timed on a busy machine: confirm gains with kf-patch confirm)" : ""));
+    row("load average when timed",
+        "median " + num(median(run.loads), "%.2f") + ", max " + num(maxLoad, "%.2f") + " on " +
+            std::to_string(cores) + " cores here" +
+            (maxLoad > 1.5 * cores
+                 ? " (some runs were timed on a busy machine: confirm gains with kf-patch confirm)"
+                 : ""));
   }
-  md += "\n## Pareto front (training cases)\n\n![front](front.png)\n\n| member | variant | edits | " + X + " (train, search) | " + A + " (train, search) |";
-  for (const auto& c : cases) md += " " + c + " (" + findCase(cfg, c)->role + ") " + X + " / " + A + " |";
+  md +=
+      "\n## Pareto front (training cases)\n\n![front](front.png)\n\n| member | variant | edits | " +
+      X + " (train, search) | " + A + " (train, search) |";
+  for (const auto& c : cases)
+    md += " " + c + " (" + findCase(cfg, c)->role + ") " + X + " / " + A + " |";
   md += " " + X + " (held out) | " + A + " (held out) |\n| --- | --- | --- | --- | --- |";
   for (std::size_t c = 0; c < cases.size() + 2; ++c) md += " --- |";
   md += "\n";
   for (std::size_t k = 0; k < members.size(); ++k) {
     const MemberResult& r = members[k];
-    md += "| " + memberName(static_cast<int>(k)) + " | `" + r.member.hash + "` | " + std::to_string(r.member.patch.edits.size()) +
-          " | " + signedPct(r.member.objectives.ext) + " | " + signedPct(r.member.objectives.ate) + " |";
+    md += "| " + memberName(static_cast<int>(k)) + " | `" + r.member.hash + "` | " +
+          std::to_string(r.member.patch.edits.size()) + " | " + signedPct(r.member.objectives.ext) +
+          " | " + signedPct(r.member.objectives.ate) + " |";
     for (const auto& c : cases) {
       std::string cell;
       for (const auto& cr : r.evaluation.cases) {
@@ -415,18 +495,21 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, c
     md += " " + signedPct(test.ext) + " | " + signedPct(test.ate) + " |\n";
   }
   if (members.empty()) md += "\nNo valid individual: the front is empty.\n";
-  md += "\nEvery member was evaluated on every case shown (held-out ones too); results are stored in the "
-        "mutation database like any evaluation. The search's columns are its gains against the reference as it was "
-        "then; the per-case columns are against the reference as it is now (the median of its latest runs, re-timed "
-        "as evaluations go), so the two differ by the machine's drift. Run-to-run noise is not shown here: "
-        "`kf-patch confirm` measures it.\n\n" + confirmationSection(run.record.folder) + "## Convergence\n\n![convergence](convergence.png)\n\n## Chosen members\n\n" +
-        memberSections;
+  md +=
+      "\nEvery member was evaluated on every case shown (held-out ones too); results are stored in the "
+      "mutation database like any evaluation. The search's columns are its gains against the reference as it was "
+      "then; the per-case columns are against the reference as it is now (the median of its latest runs, re-timed "
+      "as evaluations go), so the two differ by the machine's drift. Run-to-run noise is not shown here: "
+      "`kf-patch confirm` measures it.\n\n" +
+      confirmationSection(run.record.folder) +
+      "## Convergence\n\n![convergence](convergence.png)\n\n## Chosen members\n\n" + memberSections;
   writeTextFile(out / "report.md", md);
   files.push_back((out / "report.md").string());
   return files;
 }
 
-double bestHeldOutExt(Evaluator& evaluator, const RunData& run, const std::vector<std::string>& cases, double minAte) {
+double bestHeldOutExt(Evaluator& evaluator, const RunData& run,
+                      const std::vector<std::string>& cases, double minAte) {
   double best = std::nan("");
   for (const auto& m : evaluateMembers(evaluator, run.front, cases)) {
     if (m.gains.size() != cases.size()) continue;  // failed on a held-out case
@@ -442,16 +525,23 @@ std::string writeComparison(const std::vector<ComparedRun>& runs, const CompareO
   const fs::path out = options.out;
   fs::create_directories(out);
   std::map<std::string, std::vector<double>> hvByMethod, bestByMethod;
-  std::string md = "# Comparison of " + std::to_string(runs.size()) + " runs\n\nHypervolume of each training front on "
-                   "(mean " + X + " gain, mean " + A + " gain) above the reference point (" + num(options.referencePoint.ext) + " %, " +
-                   num(options.referencePoint.ate) + " %).";
+  std::string md = "# Comparison of " + std::to_string(runs.size()) +
+                   " runs\n\nHypervolume of each training front on "
+                   "(mean " +
+                   X + " gain, mean " + A + " gain) above the reference point (" +
+                   num(options.referencePoint.ext) + " %, " + num(options.referencePoint.ate) +
+                   " %).";
   if (!options.heldOutCases.empty()) {
     md += " Held out: the front's members re-measured on";
     for (const auto& c : options.heldOutCases) md += " " + c;
-    md += "; best held-out " + X + " gain among members whose held-out " + A + " gain is at least the reference point's.";
+    md += "; best held-out " + X + " gain among members whose held-out " + A +
+          " gain is at least the reference point's.";
   }
-  md += "\n\n| run | method | seed | generations | evaluations | front | hypervolume | best " + X + " (train) | best " + A + " (train) |"
-        " best " + X + " (held out) |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
+  md += "\n\n| run | method | seed | generations | evaluations | front | hypervolume | best " + X +
+        " (train) | best " + A +
+        " (train) |"
+        " best " +
+        X + " (held out) |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
   std::string frontsData, plot;
   std::vector<Objectives> shown;
   int block = 0;
@@ -468,10 +558,11 @@ std::string writeComparison(const std::vector<ComparedRun>& runs, const CompareO
     const double heldOut = cr.bestHeldOutExt;
     hvByMethod[r.record.method].push_back(hv);
     bestByMethod[r.record.method].push_back(options.heldOutCases.empty() ? bestExt : heldOut);
-    md += "| " + std::to_string(r.record.id) + " | " + r.record.method + " | " + std::to_string(r.record.seed) + " | " +
-          std::to_string(r.generations.size()) + " | " + std::to_string(r.evaluations) + " | " +
-          std::to_string(r.front.size()) + " | " + num(hv, "%.3f") + " | " + signedPct(bestExt) + " | " + signedPct(bestAte) +
-          " | " + signedPct(heldOut) + " |\n";
+    md += "| " + std::to_string(r.record.id) + " | " + r.record.method + " | " +
+          std::to_string(r.record.seed) + " | " + std::to_string(r.generations.size()) + " | " +
+          std::to_string(r.evaluations) + " | " + std::to_string(r.front.size()) + " | " +
+          num(hv, "%.3f") + " | " + signedPct(bestExt) + " | " + signedPct(bestAte) + " | " +
+          signedPct(heldOut) + " |\n";
     frontsData += "# run " + std::to_string(r.record.id) + "\n";
     for (const auto& m : r.front) {
       frontsData += num(m.objectives.ext, "%.4f") + " " + num(m.objectives.ate, "%.4f") + "\n";
@@ -479,27 +570,34 @@ std::string writeComparison(const std::vector<ComparedRun>& runs, const CompareO
     }
     if (r.front.empty()) frontsData += "? ?\n";
     frontsData += "\n\n";
-    plot += std::string(plot.empty() ? "plot " : ", \\\n     ") + "'fronts.dat' index " + std::to_string(block++) +
-            " using 1:2 with linespoints pt 7 lw 2 title '" + r.record.method + " seed " + std::to_string(r.record.seed) +
-            " (run " + std::to_string(r.record.id) + ")'";
+    plot += std::string(plot.empty() ? "plot " : ", \\\n     ") + "'fronts.dat' index " +
+            std::to_string(block++) + " using 1:2 with linespoints pt 7 lw 2 title '" +
+            r.record.method + " seed " + std::to_string(r.record.seed) + " (run " +
+            std::to_string(r.record.id) + ")'";
   }
   md += "\n## Methods\n\n| method | runs | median hypervolume | median best " + X + " (" +
-        std::string(options.heldOutCases.empty() ? "train" : "held out") + ") |\n| --- | --- | --- | --- |\n";
+        std::string(options.heldOutCases.empty() ? "train" : "held out") +
+        ") |\n| --- | --- | --- | --- |\n";
   for (const auto& [m, hv] : hvByMethod) {
     md += "| " + m + " | " + std::to_string(hv.size()) + " | " + num(median(hv), "%.3f") + " | " +
           signedPct(median(bestByMethod[m])) + " |\n";
   }
-  md += "\n## Mann-Whitney U between methods (two-sided)\n\n| methods | U (hypervolume) | p | U (best " + X + ") | p |\n"
-        "| --- | --- | --- | --- | --- |\n";
+  md +=
+      "\n## Mann-Whitney U between methods (two-sided)\n\n| methods | U (hypervolume) | p | U (best " +
+      X +
+      ") | p |\n"
+      "| --- | --- | --- | --- | --- |\n";
   for (auto a = hvByMethod.begin(); a != hvByMethod.end(); ++a) {
     for (auto b = std::next(a); b != hvByMethod.end(); ++b) {
       const MannWhitney h = mannWhitneyU(a->second, b->second);
       std::vector<double> x, y;
-      for (double v : bestByMethod[a->first]) if (std::isfinite(v)) x.push_back(v);
-      for (double v : bestByMethod[b->first]) if (std::isfinite(v)) y.push_back(v);
+      for (double v : bestByMethod[a->first])
+        if (std::isfinite(v)) x.push_back(v);
+      for (double v : bestByMethod[b->first])
+        if (std::isfinite(v)) y.push_back(v);
       const MannWhitney e = mannWhitneyU(x, y);
-      md += "| " + a->first + " vs " + b->first + " | " + num(h.u, "%.1f") + " | " + num(h.p, "%.3g") + " | " +
-            num(e.u, "%.1f") + " | " + num(e.p, "%.3g") + " |\n";
+      md += "| " + a->first + " vs " + b->first + " | " + num(h.u, "%.1f") + " | " +
+            num(h.p, "%.3g") + " | " + num(e.u, "%.1f") + " | " + num(e.p, "%.3g") + " |\n";
     }
   }
   if (hvByMethod.size() < 2) md += "| (one method only: nothing to test) | | | | |\n";
@@ -507,12 +605,17 @@ std::string writeComparison(const std::vector<ComparedRun>& runs, const CompareO
   int hidden = 0;
   shown.push_back(options.referencePoint);
   const std::string ranges = axisRanges(shown, hidden);
-  plot += ", \\\n     '-' using 1:2 with points pt 3 ps 3 lw 3 lc rgb 'black' title 'hypervolume reference point'\n" +
-          num(options.referencePoint.ext, "%.4f") + " " + num(options.referencePoint.ate, "%.4f") + "\ne";
-  writeTextFile(out / "fronts.gp", std::string(kPng) + "set output 'fronts.png'\nset datafile missing '?'\n" + ranges +
-                               "set title 'Pareto fronts of the runs (training cases)" + hiddenNote(hidden) + "'\n"
-                               "set xlabel 'mean " + X + " gain (%)'\nset ylabel 'mean " + A + " gain (%)'\nset grid\nset key outside right\n" +
-                               plot + "\n");
+  plot +=
+      ", \\\n     '-' using 1:2 with points pt 3 ps 3 lw 3 lc rgb 'black' title 'hypervolume reference point'\n" +
+      num(options.referencePoint.ext, "%.4f") + " " + num(options.referencePoint.ate, "%.4f") +
+      "\ne";
+  writeTextFile(out / "fronts.gp",
+                std::string(kPng) + "set output 'fronts.png'\nset datafile missing '?'\n" + ranges +
+                    "set title 'Pareto fronts of the runs (training cases)" + hiddenNote(hidden) +
+                    "'\n"
+                    "set xlabel 'mean " +
+                    X + " gain (%)'\nset ylabel 'mean " + A +
+                    " gain (%)'\nset grid\nset key outside right\n" + plot + "\n");
   runGnuplot(out.string(), "fronts.gp");
   md += "\n![fronts](fronts.png)\n";
   writeTextFile(out / "compare.md", md);

@@ -12,7 +12,8 @@ namespace kfgi {
 
 namespace {
 
-double measureOf(const CaseMetrics& m, const std::string& measure, const std::vector<std::string>& computation) {
+double measureOf(const CaseMetrics& m, const std::string& measure,
+                 const std::vector<std::string>& computation) {
   if (measure == "accuracy") return m.accuracy;
   if (measure == "total") return m.totalCost();
   if (measure == "computation") {
@@ -27,8 +28,9 @@ double measureOf(const CaseMetrics& m, const std::string& measure, const std::ve
   return it == m.pipelines.end() ? 0 : it->second;
 }
 
-GainEstimate estimate(const std::string& caseName, const std::string& measure, const std::vector<double>& gains,
-                      const std::vector<double>& differences, double level, std::uint64_t seed) {
+GainEstimate estimate(const std::string& caseName, const std::string& measure,
+                      const std::vector<double>& gains, const std::vector<double>& differences,
+                      double level, std::uint64_t seed) {
   GainEstimate e;
   e.caseName = caseName;
   e.measure = measure;
@@ -47,21 +49,25 @@ Patch subPatch(const Patch& p, const std::vector<int>& keep) {
 
 }  // namespace
 
-const GainEstimate& Confirmation::find(const std::string& caseName, const std::string& measure) const {
+const GainEstimate& Confirmation::find(const std::string& caseName,
+                                       const std::string& measure) const {
   for (const auto& e : estimates) {
     if (e.caseName == caseName && e.measure == measure) return e;
   }
   throw Error("no estimate of " + measure + " on case '" + caseName + "'");
 }
 
-Confirmation estimateGains(const std::string& hash, const std::vector<PairedRuns>& runs, double level,
-                           std::uint64_t seed, const std::vector<std::string>& computation, bool accuracyHigherIsBetter) {
+Confirmation estimateGains(const std::string& hash, const std::vector<PairedRuns>& runs,
+                           double level, std::uint64_t seed,
+                           const std::vector<std::string>& computation,
+                           bool accuracyHigherIsBetter) {
   Confirmation c;
   c.hash = hash;
   c.level = level;
   if (runs.empty()) return c;
   c.pairs = static_cast<int>(runs.front().reference.size());
-  std::vector<double> meanTotal(static_cast<std::size_t>(c.pairs), 0), meanAccuracy(static_cast<std::size_t>(c.pairs), 0),
+  std::vector<double> meanTotal(static_cast<std::size_t>(c.pairs), 0),
+      meanAccuracy(static_cast<std::size_t>(c.pairs), 0),
       meanComputation(static_cast<std::size_t>(c.pairs), 0);
   for (const PairedRuns& r : runs) {
     std::vector<std::string> measures = {"accuracy"};
@@ -71,7 +77,8 @@ Confirmation estimateGains(const std::string& hash, const std::vector<PairedRuns
     for (const auto& m : measures) {
       std::vector<double> g, d;
       for (std::size_t i = 0; i < r.reference.size(); ++i) {
-        const double ref = measureOf(r.reference[i], m, computation), var = measureOf(r.variant[i], m, computation);
+        const double ref = measureOf(r.reference[i], m, computation),
+                     var = measureOf(r.variant[i], m, computation);
         const bool higher = m == "accuracy" && accuracyHigherIsBetter;
         g.push_back(gain(ref, var, higher));
         d.push_back(higher ? var - ref : ref - var);
@@ -87,14 +94,16 @@ Confirmation estimateGains(const std::string& hash, const std::vector<PairedRuns
   // sign is that of reference - variant).
   c.estimates.push_back(estimate("mean", "accuracy", meanAccuracy, meanAccuracy, level, seed));
   if (!computation.empty()) {
-    c.estimates.push_back(estimate("mean", "computation", meanComputation, meanComputation, level, seed));
+    c.estimates.push_back(
+        estimate("mean", "computation", meanComputation, meanComputation, level, seed));
   }
   c.estimates.push_back(estimate("mean", "total", meanTotal, meanTotal, level, seed));
   return c;
 }
 
-Confirmation confirm(Evaluator& evaluator, const Patch& patch, const std::vector<std::string>& cases, int pairs,
-                     double level, std::uint64_t seed) {
+Confirmation confirm(Evaluator& evaluator, const Patch& patch,
+                     const std::vector<std::string>& cases, int pairs, double level,
+                     std::uint64_t seed) {
   if (pairs < 2) throw Error("confirm needs at least 2 A/B pairs");
   const auto runs = evaluator.measurePairs(patch, cases, pairs);
   return estimateGains(applyPatch(patch, evaluator.index()).hash, runs, level, seed,
@@ -106,15 +115,18 @@ namespace {
 // Runs of the same cases, in the same order, one after the other: `more` appended to `runs`.
 void appendPairs(std::vector<PairedRuns>& runs, const std::vector<PairedRuns>& more) {
   for (std::size_t c = 0; c < runs.size() && c < more.size(); ++c) {
-    runs[c].reference.insert(runs[c].reference.end(), more[c].reference.begin(), more[c].reference.end());
+    runs[c].reference.insert(runs[c].reference.end(), more[c].reference.begin(),
+                             more[c].reference.end());
     runs[c].variant.insert(runs[c].variant.end(), more[c].variant.begin(), more[c].variant.end());
   }
 }
 }  // namespace
 
-std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator, const std::vector<FrontMember>& front,
+std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator,
+                                          const std::vector<FrontMember>& front,
                                           const std::vector<std::string>& trainCases,
-                                          const std::vector<std::string>& heldOutCases, int firstPairs, int pairs) {
+                                          const std::vector<std::string>& heldOutCases,
+                                          int firstPairs, int pairs) {
   if (firstPairs < 2 || pairs < firstPairs) throw Error("confirm: need 2 <= first pairs <= pairs");
   const auto& computation = evaluator.config().metrics.computation;
   const bool higher = evaluator.config().accuracyObjective.higherIsBetter;
@@ -138,15 +150,18 @@ std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator, const std::vecto
       continue;
     }
     auto split = [&] {
-      const std::vector<PairedRuns> train(runs.begin(), runs.begin() + static_cast<long>(trainCases.size()));
-      const std::vector<PairedRuns> held(runs.begin() + static_cast<long>(trainCases.size()), runs.end());
+      const std::vector<PairedRuns> train(runs.begin(),
+                                          runs.begin() + static_cast<long>(trainCases.size()));
+      const std::vector<PairedRuns> held(runs.begin() + static_cast<long>(trainCases.size()),
+                                         runs.end());
       c.train = estimateGains(c.hash, train, 0.95, 1, computation, higher);
       c.heldOut = estimateGains(c.hash, held, 0.95, 1, computation, higher);
     };
     split();
     const Confirmation& first = heldOutCases.empty() ? c.train : c.heldOut;
     // Out of the race once it cannot be confirmed: slower, or less accurate, beyond noise.
-    if (first.find("mean", measure).interval.hi < 0 || first.find("mean", "accuracy").interval.hi < 0) {
+    if (first.find("mean", measure).interval.hi < 0 ||
+        first.find("mean", "accuracy").interval.hi < 0) {
       c.raced = true;
     } else if (pairs > firstPairs) {
       try {
@@ -160,7 +175,8 @@ std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator, const std::vecto
     }
     const Confirmation& decisive = heldOutCases.empty() ? c.train : c.heldOut;
     // Faster beyond noise, and no accuracy loss beyond noise.
-    c.confirmed = decisive.find("mean", measure).interval.lo > 0 && decisive.find("mean", "accuracy").interval.hi >= 0;
+    c.confirmed = decisive.find("mean", measure).interval.lo > 0 &&
+                  decisive.find("mean", "accuracy").interval.hi >= 0;
     out.push_back(std::move(c));
   }
   return out;
@@ -174,8 +190,8 @@ FrontTimer timeOnCases(Evaluator& evaluator) {
     t.pairs = pairs;
     try {
       const Confirmation c =
-          estimateGains(member.hash, evaluator.measurePairs(member.patch, cases, pairs), 0.95, 1, computation,
-                        evaluator.config().accuracyObjective.higherIsBetter);
+          estimateGains(member.hash, evaluator.measurePairs(member.patch, cases, pairs), 0.95, 1,
+                        computation, evaluator.config().accuracyObjective.higherIsBetter);
       const GainEstimate& time = c.find("mean", t.measure);
       const GainEstimate& accuracy = c.find("mean", "accuracy");
       t.timeMedian = time.median;
@@ -184,7 +200,8 @@ FrontTimer timeOnCases(Evaluator& evaluator) {
       t.accuracyMedian = accuracy.median;
       t.accuracyLo = accuracy.interval.lo;
       t.accuracyHi = accuracy.interval.hi;
-      t.racedOut = t.timeHi < 0;  // the front keeps its accuracy trade-offs; time is what the race checks
+      t.racedOut =
+          t.timeHi < 0;  // the front keeps its accuracy trade-offs; time is what the race checks
     } catch (const VariantFailed& e) {
       t.failure = e.what();
       t.racedOut = true;
@@ -194,12 +211,14 @@ FrontTimer timeOnCases(Evaluator& evaluator) {
 }
 
 std::string confirmedCsv(const std::vector<ConfirmedMember>& members, const TargetConfig& config) {
-  std::string csv = "member,variant,cost_" + config.costObjective.column() + ",cost_" + config.accuracyObjective.column() + ",pairs,raced";
+  std::string csv = "member,variant,cost_" + config.costObjective.column() + ",cost_" +
+                    config.accuracyObjective.column() + ",pairs,raced";
   const char* sets[] = {"train", "heldout"};
   const char* measures[] = {"computation", "total", "accuracy"};
   for (const char* set : sets) {
     for (const char* m : measures) {
-      for (const char* part : {"median", "lo", "hi"}) csv.append(",").append(set).append(".").append(m).append(".").append(part);
+      for (const char* part : {"median", "lo", "hi"})
+        csv.append(",").append(set).append(".").append(m).append(".").append(part);
     }
   }
   csv += ",confirmed,failure\n";
@@ -209,16 +228,31 @@ std::string confirmedCsv(const std::vector<ConfirmedMember>& members, const Targ
     return std::string(buf);
   };
   for (const auto& c : members) {
-    csv.append(c.name).append(",").append(c.hash).append(",").append(num(c.cost.ext)).append(",").append(num(c.cost.ate));
-    csv.append(",").append(std::to_string(c.heldOut.pairs ? c.heldOut.pairs : c.train.pairs)).append(c.raced ? ",1" : ",0");
+    csv.append(c.name)
+        .append(",")
+        .append(c.hash)
+        .append(",")
+        .append(num(c.cost.ext))
+        .append(",")
+        .append(num(c.cost.ate));
+    csv.append(",")
+        .append(std::to_string(c.heldOut.pairs ? c.heldOut.pairs : c.train.pairs))
+        .append(c.raced ? ",1" : ",0");
     for (const Confirmation* set : {&c.train, &c.heldOut}) {
       for (const char* m : measures) {
         const GainEstimate* e = nullptr;
         for (const auto& x : set->estimates) {
           if (x.caseName == "mean" && x.measure == m) e = &x;
         }
-        if (e) csv.append(",").append(num(e->median)).append(",").append(num(e->interval.lo)).append(",").append(num(e->interval.hi));
-        else csv.append(",,,");
+        if (e)
+          csv.append(",")
+              .append(num(e->median))
+              .append(",")
+              .append(num(e->interval.lo))
+              .append(",")
+              .append(num(e->interval.hi));
+        else
+          csv.append(",,,");
       }
     }
     std::string failure = c.failure;  // one CSV field
@@ -230,7 +264,8 @@ std::string confirmedCsv(const std::vector<ConfirmedMember>& members, const Targ
   return csv;
 }
 
-std::vector<Scored> score(Evaluator& evaluator, const std::vector<Patch>& patches, const std::vector<std::string>& cases) {
+std::vector<Scored> score(Evaluator& evaluator, const std::vector<Patch>& patches,
+                          const std::vector<std::string>& cases) {
   const auto results = evaluator.evaluateBatch(patches, cases, 1);
   std::vector<Scored> out;
   for (const Evaluation& e : results) {
@@ -240,7 +275,9 @@ std::vector<Scored> score(Evaluator& evaluator, const std::vector<Patch>& patche
     s.ok = e.outcome == "ok" && !e.cases.empty();
     if (s.ok) {
       std::vector<CaseGains> g;
-      for (const auto& c : e.cases) g.push_back(gains(evaluator.reference(c.caseName), c.metrics, c.caseName, evaluator.config().accuracyObjective.higherIsBetter));
+      for (const auto& c : e.cases)
+        g.push_back(gains(evaluator.reference(c.caseName), c.metrics, c.caseName,
+                          evaluator.config().accuracyObjective.higherIsBetter));
       s.gains = meanGains(g);
     }
     out.push_back(s);
@@ -248,18 +285,21 @@ std::vector<Scored> score(Evaluator& evaluator, const std::vector<Patch>& patche
   return out;
 }
 
-Minimisation minimise(Evaluator& evaluator, const Patch& patch, const std::vector<std::string>& cases, double minExt,
-                      double minAte) {
+Minimisation minimise(Evaluator& evaluator, const Patch& patch,
+                      const std::vector<std::string>& cases, double minExt, double minAte) {
   Minimisation m;
-  auto passes = [&](const Scored& s) { return s.ok && s.gains.ext >= minExt && s.gains.ate >= minAte; };
+  auto passes = [&](const Scored& s) {
+    return s.ok && s.gains.ext >= minExt && s.gains.ate >= minAte;
+  };
   m.full = score(evaluator, {patch}, cases).front();
   ++m.tests;
   if (!passes(m.full)) {
     const std::string& costName = evaluator.config().costObjective.name;
     const std::string& accuracyName = evaluator.config().accuracyObjective.name;
-    throw Error("the whole patch does not pass the test itself (outcome " + m.full.outcome + ", " + costName + " gain " +
-                std::to_string(m.full.gains.ext) + " %, " + accuracyName + " gain " + std::to_string(m.full.gains.ate) +
-                " %; needs " + costName + " >= " + std::to_string(minExt) + " and " + accuracyName +
+    throw Error("the whole patch does not pass the test itself (outcome " + m.full.outcome + ", " +
+                costName + " gain " + std::to_string(m.full.gains.ext) + " %, " + accuracyName +
+                " gain " + std::to_string(m.full.gains.ate) + " %; needs " + costName +
+                " >= " + std::to_string(minExt) + " and " + accuracyName +
                 " >= " + std::to_string(minAte) + ")");
   }
   std::vector<int> c(patch.edits.size());
@@ -277,7 +317,9 @@ Minimisation minimise(Evaluator& evaluator, const Patch& patch, const std::vecto
     std::vector<std::vector<int>> chunks;
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t from = i * c.size() / n, to = (i + 1) * c.size() / n;
-      if (to > from) chunks.emplace_back(c.begin() + static_cast<std::ptrdiff_t>(from), c.begin() + static_cast<std::ptrdiff_t>(to));
+      if (to > from)
+        chunks.emplace_back(c.begin() + static_cast<std::ptrdiff_t>(from),
+                            c.begin() + static_cast<std::ptrdiff_t>(to));
     }
     bool reduced = false;
     for (const auto& chunk : chunks) {
@@ -291,7 +333,8 @@ Minimisation minimise(Evaluator& evaluator, const Patch& patch, const std::vecto
     if (!reduced && chunks.size() > 2) {
       for (const auto& chunk : chunks) {
         std::vector<int> complement;
-        std::set_difference(c.begin(), c.end(), chunk.begin(), chunk.end(), std::back_inserter(complement));
+        std::set_difference(c.begin(), c.end(), chunk.begin(), chunk.end(),
+                            std::back_inserter(complement));
         if (test(complement)) {
           c = complement;
           n = std::max<std::size_t>(n - 1, 2);

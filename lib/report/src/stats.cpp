@@ -45,8 +45,10 @@ double median(std::vector<double> x) {
   return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
 }
 
-Interval bootstrapMedian(const std::vector<double>& x, double level, int resamples, std::uint64_t seed) {
-  if (x.empty()) return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+Interval bootstrapMedian(const std::vector<double>& x, double level, int resamples,
+                         std::uint64_t seed) {
+  if (x.empty())
+    return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
   std::mt19937_64 gen(seed);
   std::uniform_int_distribution<std::size_t> pick(0, x.size() - 1);
   std::vector<double> medians(static_cast<std::size_t>(std::max(1, resamples)));
@@ -93,7 +95,8 @@ double wilcoxonSignedRank(const std::vector<double>& differences) {
     std::vector<double> ways(static_cast<std::size_t>(total + 1), 0.0);
     ways[0] = 1;
     for (long t : twice) {
-      for (long s = total; s >= t; --s) ways[static_cast<std::size_t>(s)] += ways[static_cast<std::size_t>(s - t)];
+      for (long s = total; s >= t; --s)
+        ways[static_cast<std::size_t>(s)] += ways[static_cast<std::size_t>(s - t)];
     }
     const long w = std::lround(2 * wPlus);
     double below = 0, above = 0, all = 0;

@@ -12,7 +12,8 @@ int gainBin(double gain, const DescriptorSettings& s) {
   return b > s.bins ? s.bins : static_cast<int>(b);
 }
 
-BehaviourDescriptor describe(const std::vector<CaseGains>& trainGains, const std::vector<std::string>& pipelines,
+BehaviourDescriptor describe(const std::vector<CaseGains>& trainGains,
+                             const std::vector<std::string>& pipelines,
                              const DescriptorSettings& s) {
   BehaviourDescriptor d;
   for (const CaseGains& g : trainGains) {
@@ -69,8 +70,10 @@ std::vector<std::vector<int>> nondominatedSort(const std::vector<Objectives>& p)
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {
       if (i == j) continue;
-      if (dominates(p[i], p[j])) dominatedBy[i].push_back(j);
-      else if (dominates(p[j], p[i])) ++count[i];
+      if (dominates(p[i], p[j]))
+        dominatedBy[i].push_back(j);
+      else if (dominates(p[j], p[i]))
+        ++count[i];
     }
     if (count[i] == 0) fronts[0].push_back(i);
   }
@@ -87,7 +90,8 @@ std::vector<std::vector<int>> nondominatedSort(const std::vector<Objectives>& p)
   return fronts;
 }
 
-std::vector<double> crowdingDistance(const std::vector<int>& front, const std::vector<Objectives>& p) {
+std::vector<double> crowdingDistance(const std::vector<int>& front,
+                                     const std::vector<Objectives>& p) {
   const std::size_t n = front.size();
   std::vector<double> d(n, 0);
   if (n <= 2) {
@@ -98,11 +102,13 @@ std::vector<double> crowdingDistance(const std::vector<int>& front, const std::v
     auto value = [&](std::size_t k) { return objective == 0 ? p[front[k]].ext : p[front[k]].ate; };
     std::vector<std::size_t> order(n);
     for (std::size_t k = 0; k < n; ++k) order[k] = k;
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return value(a) < value(b); });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return value(a) < value(b); });
     const double range = value(order.back()) - value(order.front());
     d[order.front()] = d[order.back()] = std::numeric_limits<double>::infinity();
     if (range <= 0) continue;
-    for (std::size_t k = 1; k + 1 < n; ++k) d[order[k]] += (value(order[k + 1]) - value(order[k - 1])) / range;
+    for (std::size_t k = 1; k + 1 < n; ++k)
+      d[order[k]] += (value(order[k + 1]) - value(order[k - 1])) / range;
   }
   return d;
 }

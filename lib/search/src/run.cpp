@@ -1,8 +1,8 @@
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <cmath>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -16,7 +16,10 @@ namespace kfgi {
 namespace {
 
 json gainsJson(const CaseGains& g) {
-  return {{"case", g.caseName}, {"accuracy", g.accuracy}, {"pipelines", g.pipelines}, {"total", g.total}};
+  return {{"case", g.caseName},
+          {"accuracy", g.accuracy},
+          {"pipelines", g.pipelines},
+          {"total", g.total}};
 }
 
 CaseGains gainsFrom(const json& j) {
@@ -31,8 +34,14 @@ CaseGains gainsFrom(const json& j) {
 json individualJson(const Individual& i) {
   json gains = json::array();
   for (const auto& g : i.gains) gains.push_back(gainsJson(g));
-  return {{"patch", printPatch(i.patch)}, {"hash", i.hash}, {"outcome", i.outcome}, {"valid", i.valid},
-          {"gains", gains}, {"cost_gain", i.objectives.ext}, {"accuracy_gain", i.objectives.ate}, {"descriptor", i.descriptor},
+  return {{"patch", printPatch(i.patch)},
+          {"hash", i.hash},
+          {"outcome", i.outcome},
+          {"valid", i.valid},
+          {"gains", gains},
+          {"cost_gain", i.objectives.ext},
+          {"accuracy_gain", i.objectives.ate},
+          {"descriptor", i.descriptor},
           {"novelty", i.novelty}};
 }
 
@@ -45,7 +54,8 @@ Individual individualFrom(const json& j) {
   for (const auto& g : j.at("gains")) i.gains.push_back(gainsFrom(g));
   // (Stored before schema 9 as "ext" and "ate".)
   const bool neutral = j.contains("cost_gain");
-  i.objectives = {j.at(neutral ? "cost_gain" : "ext").get<double>(), j.at(neutral ? "accuracy_gain" : "ate").get<double>()};
+  i.objectives = {j.at(neutral ? "cost_gain" : "ext").get<double>(),
+                  j.at(neutral ? "accuracy_gain" : "ate").get<double>()};
   i.descriptor = j.at("descriptor").get<BehaviourDescriptor>();
   i.novelty = j.at("novelty").get<double>();
   return i;
@@ -78,13 +88,21 @@ std::string settingsToJson(const SearchSettings& s) {
               {"budget", s.budget},
               {"time_limit_s", s.timeLimitSeconds},
               {"seed", s.seed},
-              {"descriptor", {{"lower", s.descriptor.lower}, {"increment", s.descriptor.increment}, {"bins", s.descriptor.bins}}},
+              {"descriptor",
+               {{"lower", s.descriptor.lower},
+                {"increment", s.descriptor.increment},
+                {"bins", s.descriptor.bins}}},
               {"nearest", s.nearest},
               {"parents", s.parentShare},
               {"crossover", s.crossoverShare},
-              {"weights", {{"delete", s.weights.remove}, {"insert", s.weights.insert}, {"replace", s.weights.replace},
-                           {"literal", s.weights.literal}, {"operator", s.weights.op}, {"hot", s.weights.hot},
-                           {"pipelines", s.weights.pipeline}}},
+              {"weights",
+               {{"delete", s.weights.remove},
+                {"insert", s.weights.insert},
+                {"replace", s.weights.replace},
+                {"literal", s.weights.literal},
+                {"operator", s.weights.op},
+                {"hot", s.weights.hot},
+                {"pipelines", s.weights.pipeline}}},
               {"train_cases", s.trainCases},
               {"build_slots", s.buildSlots},
               {"race_pairs", s.racePairs}}
@@ -100,7 +118,8 @@ SearchSettings settingsFromJson(const std::string& text) {
   s.budget = j.at("budget");
   s.timeLimitSeconds = j.at("time_limit_s");
   s.seed = j.at("seed");
-  s.descriptor = {j["descriptor"].at("lower"), j["descriptor"].at("increment"), j["descriptor"].at("bins")};
+  s.descriptor = {j["descriptor"].at("lower"), j["descriptor"].at("increment"),
+                  j["descriptor"].at("bins")};
   s.nearest = j.at("nearest");
   s.parentShare = j.at("parents");
   s.crossoverShare = j.at("crossover");
@@ -146,7 +165,8 @@ void Search::resume(int runId) {
   for (const auto& c : trainCases_) reference_[c] = evaluator_.reference(c);
   // A reference stored before line costs were kept has none: weights.hot needs them, measure it.
   if (settings_.weights.hot > 0 &&
-      std::any_of(reference_.begin(), reference_.end(), [](const auto& r) { return r.second.lines.empty(); })) {
+      std::any_of(reference_.begin(), reference_.end(),
+                  [](const auto& r) { return r.second.lines.empty(); })) {
     evaluator_.measureReference(trainCases_, 1);
     for (const auto& c : trainCases_) reference_[c] = evaluator_.reference(c);
   }
@@ -199,8 +219,11 @@ Patch Search::randomPatch(int edits) {
 }
 
 std::vector<Individual> Search::evaluate(const std::vector<Patch>& patches) {
-  const auto results = batch_ ? batch_(patches, trainCases_) : evaluator_.evaluateBatch(patches, trainCases_, settings_.buildSlots);
-  if (results.size() != patches.size()) throw Error("the batch evaluation returned the wrong number of evaluations");
+  const auto results = batch_
+                           ? batch_(patches, trainCases_)
+                           : evaluator_.evaluateBatch(patches, trainCases_, settings_.buildSlots);
+  if (results.size() != patches.size())
+    throw Error("the batch evaluation returned the wrong number of evaluations");
   std::vector<Individual> out;
   for (std::size_t k = 0; k < patches.size(); ++k) {
     const Evaluation& e = results[k];
@@ -209,10 +232,14 @@ std::vector<Individual> Search::evaluate(const std::vector<Patch>& patches) {
     i.hash = e.hash;
     i.outcome = e.outcome;
     i.valid = e.outcome == "ok" && e.cases.size() == trainCases_.size();
-    if (e.cached) ++cacheHits_;
-    else ++evaluations_;
+    if (e.cached)
+      ++cacheHits_;
+    else
+      ++evaluations_;
     if (i.valid) {
-      for (const auto& c : e.cases) i.gains.push_back(gains(reference_.at(c.caseName), c.metrics, c.caseName, config_.accuracyObjective.higherIsBetter));
+      for (const auto& c : e.cases)
+        i.gains.push_back(gains(reference_.at(c.caseName), c.metrics, c.caseName,
+                                config_.accuracyObjective.higherIsBetter));
       i.objectives = meanGains(i.gains);
       i.descriptor = describe(i.gains, pipelines_, settings_.descriptor);
     }
@@ -221,7 +248,8 @@ std::vector<Individual> Search::evaluate(const std::vector<Patch>& patches) {
   return out;
 }
 
-const Individual& Search::tournament(const std::vector<const Individual*>& pool, const std::vector<int>& rank,
+const Individual& Search::tournament(const std::vector<const Individual*>& pool,
+                                     const std::vector<int>& rank,
                                      const std::vector<double>& crowd) {
   const std::size_t a = rng_.below(pool.size()), b = rng_.below(pool.size());
   if (rank[a] != rank[b]) return *pool[rank[a] < rank[b] ? a : b];
@@ -241,7 +269,8 @@ Selection selectParents(const std::vector<Individual>& evaluated, const SearchSe
   if (s.method == "novelty") {
     std::stable_sort(valid.begin(), valid.end(),
                      [&](int a, int b) { return evaluated[a].novelty > evaluated[b].novelty; });
-    const std::size_t n = std::min(valid.size(), static_cast<std::size_t>(std::ceil(s.parentShare * s.population)));
+    const std::size_t n =
+        std::min(valid.size(), static_cast<std::size_t>(std::ceil(s.parentShare * s.population)));
     sel.parents.assign(valid.begin(), valid.begin() + static_cast<std::ptrdiff_t>(n));
     return sel;
   }
@@ -253,7 +282,8 @@ Selection selectParents(const std::vector<Individual>& evaluated, const SearchSe
     const auto cd = crowdingDistance(front, objs);
     std::vector<std::size_t> order(front.size());
     for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return cd[a] > cd[b]; });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return cd[a] > cd[b]; });
     for (std::size_t k : order) {
       if (static_cast<int>(sel.parents.size()) >= s.population) break;
       sel.parents.push_back(valid[front[k]]);
@@ -285,18 +315,21 @@ std::vector<Patch> Search::nextPopulation(std::vector<Individual>& evaluated) {
     return mutator_->mutate(pick().patch, rng_);
   };
   if (settings_.method == "novelty") {
-    const int invalid = static_cast<int>(
-        std::count_if(evaluated.begin(), evaluated.end(), [](const Individual& i) { return !i.valid; }));
+    const int invalid = static_cast<int>(std::count_if(
+        evaluated.begin(), evaluated.end(), [](const Individual& i) { return !i.valid; }));
     for (int k = 0; k < P - invalid; ++k) {
-      next.push_back(child([&]() -> const Individual& { return *parents[rng_.below(parents.size())]; }));
+      next.push_back(
+          child([&]() -> const Individual& { return *parents[rng_.below(parents.size())]; }));
     }
-    for (int k = 0; k < invalid; ++k) next.push_back(randomPatch(1));  // failed ones replaced by new random ones
+    for (int k = 0; k < invalid; ++k)
+      next.push_back(randomPatch(1));  // failed ones replaced by new random ones
     return next;
   }
   // NSGA-II: the survivors, then as many offspring by binary tournament (rank, then crowding).
   for (const auto* s : parents) next.push_back(s->patch);
   for (int k = 0; k < P; ++k) {
-    next.push_back(child([&]() -> const Individual& { return tournament(parents, sel.rank, sel.crowding); }));
+    next.push_back(
+        child([&]() -> const Individual& { return tournament(parents, sel.rank, sel.crowding); }));
   }
   for (int k = static_cast<int>(parents.size()); k < P; ++k) next.push_back(randomPatch(1));
   return next;
@@ -326,12 +359,14 @@ void Search::timeFront(GenerationSummary& summary) {
 }
 
 void Search::run(const std::function<void(const GenerationSummary&)>& progress) {
-  if (settings_.racePairs > 0 && !timer_) throw Error("search settings: race_pairs needs a front timer (kf-search sets one)");
+  if (settings_.racePairs > 0 && !timer_)
+    throw Error("search settings: race_pairs needs a front timer (kf-search sets one)");
   const auto start = std::chrono::steady_clock::now();
   while (generation_ < settings_.generations) {
     if (settings_.budget > 0 && evaluations_ >= settings_.budget) break;
     if (settings_.timeLimitSeconds > 0 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >= settings_.timeLimitSeconds) {
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >=
+            settings_.timeLimitSeconds) {
       break;
     }
     std::vector<Individual> evaluated = evaluate(population_);
@@ -359,8 +394,8 @@ void Search::run(const std::function<void(const GenerationSummary&)>& progress) 
     for (std::size_t k = 0; k < evaluated.size(); ++k) {
       const Individual& i = evaluated[k];
       ev.push_back(individualJson(i));
-      rows.push_back({static_cast<int>(k), printPatch(i.patch), i.hash, i.outcome, i.valid, i.objectives.ext,
-                      i.objectives.ate, i.novelty});
+      rows.push_back({static_cast<int>(k), printPatch(i.patch), i.hash, i.outcome, i.valid,
+                      i.objectives.ext, i.objectives.ate, i.novelty});
     }
     json arch = json::array();
     for (const auto& d : archive_.items()) arch.push_back(d);
@@ -376,12 +411,15 @@ void Search::run(const std::function<void(const GenerationSummary&)>& progress) 
     ++generation_;
     summary.evaluations = evaluations_;
     summary.cacheHits = cacheHits_;
-    summary.compileRate = individuals_ ? 1.0 - static_cast<double>(buildFailures_) / static_cast<double>(individuals_) : 1.0;
+    summary.compileRate =
+        individuals_ ? 1.0 - static_cast<double>(buildFailures_) / static_cast<double>(individuals_)
+                     : 1.0;
     for (const auto& i : allValid_) {
       summary.bestExt = std::max(summary.bestExt, i.objectives.ext);
       summary.bestAte = std::max(summary.bestAte, i.objectives.ate);
     }
-    summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    summary.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (progress) progress(summary);
   }
 }
@@ -396,7 +434,9 @@ std::vector<Individual> paretoOf(const std::vector<Individual>& valid) {
   for (const auto* i : unique) objs.push_back(i->objectives);
   std::vector<Individual> out;
   for (int k : paretoFront(objs)) out.push_back(*unique[k]);
-  std::sort(out.begin(), out.end(), [](const Individual& a, const Individual& b) { return a.objectives.ext > b.objectives.ext; });
+  std::sort(out.begin(), out.end(), [](const Individual& a, const Individual& b) {
+    return a.objectives.ext > b.objectives.ext;
+  });
   return out;
 }
 

@@ -29,8 +29,8 @@ std::string timingCells(const FrontTiming* t) {
     return b;
   }
   char b[160];
-  std::snprintf(b, sizeof b, ",%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f", t->pairs, t->timeMedian, t->timeLo, t->timeHi,
-                t->accuracyMedian, t->accuracyLo, t->accuracyHi);
+  std::snprintf(b, sizeof b, ",%d,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f", t->pairs, t->timeMedian,
+                t->timeLo, t->timeHi, t->accuracyMedian, t->accuracyLo, t->accuracyHi);
   return b;
 }
 const char* const kTimedColumns =
@@ -44,19 +44,24 @@ RunFolder readRunFolder(const std::string& dir) {
   try {
     json r;
     in >> r;
-    return {r.at("run_id").get<int>(), r.at("db").get<std::string>(), r.at("target_config").get<std::string>()};
+    return {r.at("run_id").get<int>(), r.at("db").get<std::string>(),
+            r.at("target_config").get<std::string>()};
   } catch (const json::exception& e) {
     throw Error(dir + "/run.json: " + e.what());
   }
 }
 
 void writeRunFolder(const std::string& dir, const RunFolder& run) {
-  writeTextFile(fs::path(dir) / "run.json",
-                json{{"run_id", run.runId}, {"db", run.db}, {"target_config", run.targetConfig}}.dump(2) + "\n");
+  writeTextFile(
+      fs::path(dir) / "run.json",
+      json{{"run_id", run.runId}, {"db", run.db}, {"target_config", run.targetConfig}}.dump(2) +
+          "\n");
 }
 
-void writeRunSettings(const std::string& dir, const SearchSettings& settings, const std::string& targetConfig) {
-  writeTextFile(fs::path(dir) / "settings.json", json::parse(settingsToJson(settings)).dump(2) + "\n");
+void writeRunSettings(const std::string& dir, const SearchSettings& settings,
+                      const std::string& targetConfig) {
+  writeTextFile(fs::path(dir) / "settings.json",
+                json::parse(settingsToJson(settings)).dump(2) + "\n");
   fs::copy_file(targetConfig, fs::path(dir) / "target.yaml", fs::copy_options::overwrite_existing);
 }
 
@@ -93,7 +98,8 @@ void writeFront(const std::string& folder, const Search& search, const Index& in
   fs::create_directories(dir / "pareto");
   for (const auto& e : fs::directory_iterator(dir / "pareto")) fs::remove(e.path());
   const TargetConfig& cfg = search.config();
-  std::string csv = "member,variant," + cfg.costObjective.column() + "," + cfg.accuracyObjective.column();
+  std::string csv =
+      "member,variant," + cfg.costObjective.column() + "," + cfg.accuracyObjective.column();
   std::vector<std::string> pipes;
   if (!front.empty() && !front[0].gains.empty()) {
     for (const auto& [name, g] : front[0].gains[0].pipelines) pipes.push_back(name);
@@ -112,12 +118,15 @@ void writeFront(const std::string& folder, const Search& search, const Index& in
     std::snprintf(buf, sizeof buf, "%03d", n);
     const std::string name = buf;
     writeTextFile(dir / "pareto" / (name + ".patch"), printPatch(m.patch, &index));
-    writeTextFile(dir / "pareto" / (name + ".diff"), unifiedDiff(index, applyPatch(m.patch, index)));
-    csv.append(name).append(",").append(m.hash).append(",").append(std::to_string(m.objectives.ext));
+    writeTextFile(dir / "pareto" / (name + ".diff"),
+                  unifiedDiff(index, applyPatch(m.patch, index)));
+    csv.append(name).append(",").append(m.hash).append(",").append(
+        std::to_string(m.objectives.ext));
     csv.append(",").append(std::to_string(m.objectives.ate));
     for (const auto& g : m.gains) {
       csv.append(",").append(std::to_string(g.accuracy));
-      for (const auto& p : pipes) csv.append(",").append(std::to_string(g.pipelines.count(p) ? g.pipelines.at(p) : 0.0));
+      for (const auto& p : pipes)
+        csv.append(",").append(std::to_string(g.pipelines.count(p) ? g.pipelines.at(p) : 0.0));
     }
     csv.append(",").append(std::to_string(m.patch.edits.size()));
     if (raced) {
@@ -137,17 +146,20 @@ void writeFront(const std::string& folder, const Search& search, const Index& in
   std::sort(order.begin(), order.end(), [](const FrontTiming* a, const FrontTiming* b) {
     return a->generation != b->generation ? a->generation < b->generation : a->hash < b->hash;
   });
-  std::string all = "variant,generation," + cfg.costObjective.column() + "," + cfg.accuracyObjective.column() +
-                    ",measure" + kTimedColumns + ",raced_out,failure\n";
+  std::string all = "variant,generation," + cfg.costObjective.column() + "," +
+                    cfg.accuracyObjective.column() + ",measure" + kTimedColumns +
+                    ",raced_out,failure\n";
   for (const FrontTiming* t : order) {
     const auto i = byHash.find(t->hash);
     char b[128];
-    std::snprintf(b, sizeof b, ",%d,%.6f,%.6f,", t->generation, i == byHash.end() ? 0.0 : i->second->objectives.ext,
+    std::snprintf(b, sizeof b, ",%d,%.6f,%.6f,", t->generation,
+                  i == byHash.end() ? 0.0 : i->second->objectives.ext,
                   i == byHash.end() ? 0.0 : i->second->objectives.ate);
     std::string failure = t->failure;
     std::replace(failure.begin(), failure.end(), ',', ';');
     std::replace(failure.begin(), failure.end(), '\n', ' ');
-    all += t->hash + b + t->measure + timingCells(t) + (t->racedOut ? ",1," : ",0,") + failure + "\n";
+    all +=
+        t->hash + b + t->measure + timingCells(t) + (t->racedOut ? ",1," : ",0,") + failure + "\n";
   }
   writeTextFile(dir / "front-timings.csv", all);
 }

@@ -18,7 +18,9 @@ T get(const YAML::Node& n, const std::string& key, const std::string& file) {
   try {
     return n.as<T>();
   } catch (const YAML::Exception&) {
-    throw Error(file + ": '" + key + "' has the wrong type (" + (n.IsScalar() ? "'" + n.as<std::string>() + "'" : std::string("not a single value")) + ")");
+    throw Error(
+        file + ": '" + key + "' has the wrong type (" +
+        (n.IsScalar() ? "'" + n.as<std::string>() + "'" : std::string("not a single value")) + ")");
   }
 }
 }  // namespace
@@ -44,7 +46,8 @@ void checkSettings(const SearchSettings& s, const TargetConfig& target, const st
   range("crossover", s.crossoverShare, 0, 1);
   range("build_slots", s.buildSlots, 1, 1024);
   if (s.racePairs != 0 && !(s.racePairs >= 2 && s.racePairs <= 1000)) {
-    refuse("'race_pairs' is " + std::to_string(s.racePairs) + "; it must be 0 (no timing during the search) or from 2 to 1000");
+    refuse("'race_pairs' is " + std::to_string(s.racePairs) +
+           "; it must be 0 (no timing during the search) or from 2 to 1000");
   }
   range("descriptor.increment", s.descriptor.increment, 1e-9, 1e9);
   range("descriptor.lower", s.descriptor.lower, -1e9, 1e9);
@@ -56,20 +59,25 @@ void checkSettings(const SearchSettings& s, const TargetConfig& target, const st
   range("weights.operator", s.weights.op, 0, 1e9);
   range("weights.hot", s.weights.hot, 0, 1);
   if (s.weights.hot > 0 && target.cost != "counts") {
-    refuse("'weights.hot' aims draws by the reference's line costs, which only cost counts measures (" +
-           target.path + " has cost " + target.cost + ")");
+    refuse(
+        "'weights.hot' aims draws by the reference's line costs, which only cost counts measures (" +
+        target.path + " has cost " + target.cost + ")");
   }
-  if (s.weights.remove + s.weights.insert + s.weights.replace <= 0) refuse("'weights': delete, insert and replace are all 0");
-  for (const auto& [pipeline, w] : s.weights.pipeline) range(("weights.pipelines." + pipeline).c_str(), w, 0, 1e9);
+  if (s.weights.remove + s.weights.insert + s.weights.replace <= 0)
+    refuse("'weights': delete, insert and replace are all 0");
+  for (const auto& [pipeline, w] : s.weights.pipeline)
+    range(("weights.pipelines." + pipeline).c_str(), w, 0, 1e9);
   for (const auto& name : s.trainCases) {
-    const bool known = std::any_of(target.cases.begin(), target.cases.end(), [&](const TestCase& c) { return c.name == name; });
+    const bool known = std::any_of(target.cases.begin(), target.cases.end(),
+                                   [&](const TestCase& c) { return c.name == name; });
     if (!known) {
       std::string all;
       for (const auto& c : target.cases) all += (all.empty() ? "" : ", ") + c.name;
       refuse("train case '" + name + "' is not a case of " + target.path + " (cases: " + all + ")");
     }
   }
-  if (s.trainCases.empty() && casesWithRole(target, "train").empty()) refuse(target.path + ": no case has role train");
+  if (s.trainCases.empty() && casesWithRole(target, "train").empty())
+    refuse(target.path + ": no case has role train");
 }
 
 namespace {
@@ -82,39 +90,53 @@ SearchConfig loadSearchConfigChecked(const std::string& path) {
   } catch (const YAML::Exception& e) {
     throw Error(path + ": not valid YAML: " + e.what());
   }
-  checkKeys(root, "", {"target", "method", "population", "generations", "budget", "time_limit_s", "seed", "descriptor",
-                      "nearest", "parents", "crossover", "weights", "train_cases", "build_slots", "race_pairs"}, path);
+  checkKeys(root, "",
+            {"target", "method", "population", "generations", "budget", "time_limit_s", "seed",
+             "descriptor", "nearest", "parents", "crossover", "weights", "train_cases",
+             "build_slots", "race_pairs"},
+            path);
   SearchConfig c;
   SearchSettings& s = c.settings;
-  if (!root["target"]) throw Error(path + ": missing 'target' (the target config, relative to this file)");
-  c.targetConfig = (fs::absolute(path).parent_path() / get<std::string>(root["target"], "target", path)).lexically_normal().string();
+  if (!root["target"])
+    throw Error(path + ": missing 'target' (the target config, relative to this file)");
+  c.targetConfig =
+      (fs::absolute(path).parent_path() / get<std::string>(root["target"], "target", path))
+          .lexically_normal()
+          .string();
   if (root["method"]) s.method = get<std::string>(root["method"], "method", path);
   if (root["population"]) s.population = get<int>(root["population"], "population", path);
   if (root["generations"]) s.generations = get<int>(root["generations"], "generations", path);
   if (root["budget"]) s.budget = get<long>(root["budget"], "budget", path);
-  if (root["time_limit_s"]) s.timeLimitSeconds = get<double>(root["time_limit_s"], "time_limit_s", path);
+  if (root["time_limit_s"])
+    s.timeLimitSeconds = get<double>(root["time_limit_s"], "time_limit_s", path);
   if (root["seed"]) s.seed = get<std::uint64_t>(root["seed"], "seed", path);
   if (const auto d = root["descriptor"]) {
     checkKeys(d, "descriptor", {"lower", "increment", "bins"}, path);
     if (d["lower"]) s.descriptor.lower = get<double>(d["lower"], "descriptor.lower", path);
-    if (d["increment"]) s.descriptor.increment = get<double>(d["increment"], "descriptor.increment", path);
+    if (d["increment"])
+      s.descriptor.increment = get<double>(d["increment"], "descriptor.increment", path);
     if (d["bins"]) s.descriptor.bins = get<int>(d["bins"], "descriptor.bins", path);
-    if (s.descriptor.increment <= 0 || s.descriptor.bins < 1) throw Error(path + ": descriptor needs increment > 0 and bins >= 1");
+    if (s.descriptor.increment <= 0 || s.descriptor.bins < 1)
+      throw Error(path + ": descriptor needs increment > 0 and bins >= 1");
   }
   if (root["nearest"]) s.nearest = get<int>(root["nearest"], "nearest", path);
   if (root["parents"]) s.parentShare = get<double>(root["parents"], "parents", path);
   if (root["crossover"]) s.crossoverShare = get<double>(root["crossover"], "crossover", path);
   if (const auto w = root["weights"]) {
-    checkKeys(w, "weights", {"delete", "insert", "replace", "literal", "operator", "hot", "pipelines"}, path);
+    checkKeys(w, "weights",
+              {"delete", "insert", "replace", "literal", "operator", "hot", "pipelines"}, path);
     if (w["delete"]) s.weights.remove = get<double>(w["delete"], "weights.delete", path);
     if (w["insert"]) s.weights.insert = get<double>(w["insert"], "weights.insert", path);
     if (w["replace"]) s.weights.replace = get<double>(w["replace"], "weights.replace", path);
     if (w["literal"]) s.weights.literal = get<double>(w["literal"], "weights.literal", path);
     if (w["operator"]) s.weights.op = get<double>(w["operator"], "weights.operator", path);
     if (w["hot"]) s.weights.hot = get<double>(w["hot"], "weights.hot", path);
-    if (w["pipelines"]) s.weights.pipeline = get<std::map<std::string, double>>(w["pipelines"], "weights.pipelines", path);
+    if (w["pipelines"])
+      s.weights.pipeline =
+          get<std::map<std::string, double>>(w["pipelines"], "weights.pipelines", path);
   }
-  if (root["train_cases"]) s.trainCases = get<std::vector<std::string>>(root["train_cases"], "train_cases", path);
+  if (root["train_cases"])
+    s.trainCases = get<std::vector<std::string>>(root["train_cases"], "train_cases", path);
   if (root["build_slots"]) s.buildSlots = get<int>(root["build_slots"], "build_slots", path);
   if (root["race_pairs"]) s.racePairs = get<int>(root["race_pairs"], "race_pairs", path);
   return c;

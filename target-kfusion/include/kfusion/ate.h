@@ -13,7 +13,7 @@ namespace kfusion {
 
 struct StampedPose {
   double stamp = 0;
-  std::array<double, 3> t{};        // tx ty tz
+  std::array<double, 3> t{};            // tx ty tz
   std::array<double, 4> q{0, 0, 0, 1};  // qx qy qz qw
 };
 
@@ -57,6 +57,7 @@ struct UnalignedError {
   double mean = 0, max = 0;
 };
 UnalignedError unalignedError(const std::vector<StampedPose>& groundTruth,
-                              const std::vector<StampedPose>& estimate, double maxDifference = 0.02);
+                              const std::vector<StampedPose>& estimate,
+                              double maxDifference = 0.02);
 
 }  // namespace kfusion

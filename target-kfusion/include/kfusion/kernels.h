@@ -41,7 +41,8 @@ void mm2metersKernel(float* out, uint2 outSize, const std::uint16_t* in, uint2 i
 void bilateralFilterKernel(float* out, const float* in, uint2 size, const float* gaussian,
                            float eDelta, int radius);
 // Tracking.
-void halfSampleRobustImageKernel(float* out, const float* in, uint2 inSize, float eDelta, int radius);
+void halfSampleRobustImageKernel(float* out, const float* in, uint2 inSize, float eDelta,
+                                 int radius);
 void depth2vertexKernel(float3* vertex, const float* depth, uint2 size, const Matrix4& invK);
 void vertex2normalKernel(float3* normal, const float3* vertex, uint2 size);
 void trackKernel(TrackData* output, const float3* inVertex, const float3* inNormal, uint2 inSize,
@@ -66,8 +67,8 @@ void renderDepthKernel(uchar4* out, const float* depth, uint2 depthSize, float n
                        float farPlane);
 void renderTrackKernel(uchar4* out, const TrackData* data, uint2 outSize);
 void renderVolumeKernel(uchar4* out, uint2 depthSize, const Volume& volume, const Matrix4& view,
-                        float nearPlane, float farPlane, float step, float largeStep,
-                        float3 light, float3 ambient);
+                        float nearPlane, float farPlane, float step, float largeStep, float3 light,
+                        float3 ambient);
 
 // Outside the mutated file (src/solve.cpp): the 6x6 solve of the normal equations and the
 // exponential map of a twist (v, w) to a rigid transform.

@@ -7,13 +7,27 @@
 
 namespace kfusion {
 
-struct float2 { float x, y; };
-struct float3 { float x, y, z; };
-struct float4 { float x, y, z, w; };
-struct int2 { int x, y; };
-struct uint2 { unsigned x, y; };
-struct uchar3 { std::uint8_t x, y, z; };
-struct uchar4 { std::uint8_t x, y, z, w; };
+struct float2 {
+  float x, y;
+};
+struct float3 {
+  float x, y, z;
+};
+struct float4 {
+  float x, y, z, w;
+};
+struct int2 {
+  int x, y;
+};
+struct uint2 {
+  unsigned x, y;
+};
+struct uchar3 {
+  std::uint8_t x, y, z;
+};
+struct uchar4 {
+  std::uint8_t x, y, z, w;
+};
 
 inline float3 make_float3(float x, float y, float z) { return {x, y, z}; }
 inline float4 make_float4(float x, float y, float z, float w) { return {x, y, z, w}; }
@@ -25,7 +39,12 @@ inline float3 operator*(float s, float3 a) { return {a.x * s, a.y * s, a.z * s};
 inline float3 operator*(float3 a, float3 b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
 inline float3 operator/(float3 a, float s) { return {a.x / s, a.y / s, a.z / s}; }
 inline float3 operator/(float3 a, float3 b) { return {a.x / b.x, a.y / b.y, a.z / b.z}; }
-inline float3& operator+=(float3& a, float3 b) { a.x += b.x; a.y += b.y; a.z += b.z; return a; }
+inline float3& operator+=(float3& a, float3 b) {
+  a.x += b.x;
+  a.y += b.y;
+  a.z += b.z;
+  return a;
+}
 inline float dot(float3 a, float3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 inline float3 cross(float3 a, float3 b) {
   return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};

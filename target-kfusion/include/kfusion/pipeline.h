@@ -15,16 +15,16 @@ namespace kfusion {
 
 struct KFusionConfig {
   uint2 inputSize{640, 480};
-  unsigned computeSizeRatio = 1;             // -c
-  unsigned volumeResolution = 256;           // -v
-  float3 volumeSize{2.f, 2.f, 2.f};          // -s
-  float3 initialPoseFactor{0.5f, 0.5f, 0.f};  // -p
-  float mu = 0.1f;                           // -m
-  float icpThreshold = 1e-5f;                // -l
-  std::vector<int> pyramid{10, 5, 4};        // -y, finest level first
-  unsigned integrationRate = 2;              // -r
-  unsigned trackingRate = 1;                 // -t
-  unsigned renderingRate = 4;                // -z
+  unsigned computeSizeRatio = 1;               // -c
+  unsigned volumeResolution = 256;             // -v
+  float3 volumeSize{2.f, 2.f, 2.f};            // -s
+  float3 initialPoseFactor{0.5f, 0.5f, 0.f};   // -p
+  float mu = 0.1f;                             // -m
+  float icpThreshold = 1e-5f;                  // -l
+  std::vector<int> pyramid{10, 5, 4};          // -y, finest level first
+  unsigned integrationRate = 2;                // -r
+  unsigned trackingRate = 1;                   // -t
+  unsigned renderingRate = 4;                  // -z
   float4 camera{481.2f, 480.f, 320.f, 240.f};  // -k: fx fy cx cy at input resolution, fy > 0
   // SLAMBench's constants (the bilateral filter's radius is kBilateralRadius).
   float bilateralDelta = 4.0f;
@@ -42,8 +42,8 @@ struct KFusionConfig {
 // 5x5 window is then unrolled.
 inline constexpr int kBilateralRadius = 2;
 
-inline const std::array<const char*, 6> kPipelines = {
-    "acquisition", "preprocessing", "tracking", "integration", "raycasting", "rendering"};
+inline const std::array<const char*, 6> kPipelines = {"acquisition", "preprocessing", "tracking",
+                                                      "integration", "raycasting",    "rendering"};
 enum Pipeline { kAcquisition, kPreprocessing, kTracking, kIntegration, kRaycasting, kRendering };
 
 // Times every kernel call when asked (kernel name -> seconds); the driver is not mutated.
@@ -78,16 +78,16 @@ class KFusion {
   // kernels.cpp holds its Kfusion methods): the order of the kernels, the ICP loops, the
   // integration and rendering rules. processFrame times them from pipeline.cpp.
   void preprocessFrame(const std::uint16_t* depthMm);
-  bool trackFrame(unsigned frame);                   // the pose check's verdict
+  bool trackFrame(unsigned frame);                    // the pose check's verdict
   bool integrateFrame(unsigned frame, bool tracked);  // whether the volume was updated
   void raycastFrame(unsigned frame);
-  bool renderFrame(unsigned frame);                   // whether the images were rendered
+  bool renderFrame(unsigned frame);  // whether the images were rendered
   // Times one kernel call when a kernel timer is set (not mutated).
   void timed(const char* kernel, const std::function<void()>& call);
 
   KFusionConfig cfg_;
   uint2 computeSize_;
-  float4 k_;  // intrinsics at compute size
+  float4 k_;        // intrinsics at compute size
   float step_ = 0;  // ray-marching step (one voxel)
   Matrix4 pose_, raycastPose_;
   Volume volume_;

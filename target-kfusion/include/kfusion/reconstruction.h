@@ -20,7 +20,7 @@ namespace kfusion {
 std::vector<Vec3> zeroCrossings(const Volume& volume, double mu);
 
 struct ReconstructionError {
-  std::size_t points = 0;                   // zero crossings measured
+  std::size_t points = 0;                         // zero crossings measured
   double mean = 0, median = 0, rms = 0, p90 = 0;  // distance to the scene's surface, metres
 };
 

@@ -34,7 +34,7 @@ struct CameraPose {
 // The pose of `sequence` at frame `frame` (time frame / 30 s). Frame 0 of every sequence has
 // the identity rotation, so the world frame is the KinectFusion volume frame.
 CameraPose sequencePose(const std::string& sequence, int frame);
-double trajectoryLength(const std::string& sequence, int frames);          // metres
+double trajectoryLength(const std::string& sequence, int frames);  // metres
 
 struct PinholeCamera {
   unsigned width = 640, height = 480;

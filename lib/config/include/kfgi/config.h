@@ -17,8 +17,8 @@ namespace kfgi {
 // The one check of a YAML mapping every kfgi config goes through: a mapping (an empty file is
 // named as such), only `allowed` keys, none twice (YAML would silently keep the first).
 // `where` is the dotted path of the node ("" for the file itself).
-void checkKeys(const YAML::Node& node, const std::string& where, const std::set<std::string>& allowed,
-               const std::string& file);
+void checkKeys(const YAML::Node& node, const std::string& where,
+               const std::set<std::string>& allowed, const std::string& file);
 
 struct FunctionRole {
   std::string kernel;    // the kernel this function is, or belongs to
@@ -29,7 +29,7 @@ struct FunctionRole {
 // "test" cases are held out.
 struct TestCase {
   std::string name, role;  // train; test (held out); full (held out, long: run only when asked)
-  std::string input;                 // expanded path
+  std::string input;       // expanded path
   std::vector<std::string> args;     // extra run arguments, spliced where the run has {args}
   std::vector<std::string> prepare;  // command that creates `input` when it is missing ([] = none)
 };
@@ -40,7 +40,8 @@ struct MetricsContract {
   // tracked frame, its cost the CPU time the sandbox measured (pipeline "cpu") or its counts,
   // its accuracy what `check` says (0 without one).
   bool fromProgram = true;
-  std::string frames = "frames", tracked = "tracked", accuracy = "ate.rmse", pipelines = "pipelines";
+  std::string frames = "frames", tracked = "tracked", accuracy = "ate.rmse",
+              pipelines = "pipelines";
   // The pipelines whose sum confirm and the report give as "computation" beside the total
   // (SLAMBench's computation time: everything but acquisition and rendering); [] = none.
   std::vector<std::string> computation;
@@ -66,7 +67,9 @@ struct Validity {
   bool atLeast = true;
   double bound = 0;
   bool given() const { return !numerator.empty(); }
-  std::string metric() const { return denominator.empty() ? numerator : numerator + "/" + denominator; }
+  std::string metric() const {
+    return denominator.empty() ? numerator : numerator + "/" + denominator;
+  }
 };
 
 struct Limits {
@@ -76,11 +79,11 @@ struct Limits {
 };
 
 struct TargetConfig {
-  std::string path;  // the config file
-  std::string name;  // target name: the default database is mutation-db/<name>.sqlite
-  std::string root;  // project root, absolute
-  std::string buildDir;  // the project's build folder, absolute ({build})
-  std::vector<std::string> files;                 // files to index, relative to root
+  std::string path;                // the config file
+  std::string name;                // target name: the default database is mutation-db/<name>.sqlite
+  std::string root;                // project root, absolute
+  std::string buildDir;            // the project's build folder, absolute ({build})
+  std::vector<std::string> files;  // files to index, relative to root
   std::map<std::string, FunctionRole> functions;  // function name -> role
 
   // Evaluation (empty when the config only describes indexing).
@@ -95,10 +98,10 @@ struct TargetConfig {
   std::vector<TestCase> cases;
   MetricsContract metrics;
   Limits limits;
-  std::string workdir;                // workspaces live here
+  std::string workdir;  // workspaces live here
   int referenceRepeats = 3;
-  int referenceEvery = 0;             // re-measure the reference after this many evaluations (0: never)
-  double untrackedLimit = 0.4;        // at least this share of frames untracked: too_many_untracked
+  int referenceEvery = 0;       // re-measure the reference after this many evaluations (0: never)
+  double untrackedLimit = 0.4;  // at least this share of frames untracked: too_many_untracked
   Objective costObjective{"cost", "pipelines"}, accuracyObjective{"accuracy", "ate.rmse"};
   Validity valid;
   bool accuracyFromCheck() const { return accuracyObjective.metric == "check"; }

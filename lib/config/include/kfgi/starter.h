@@ -10,16 +10,16 @@
 namespace kfgi {
 
 struct StarterOptions {
-  std::string name;                   // the target's name
-  std::string root;                   // the project folder (absolute)
-  std::string buildDir;               // holds compile_commands.json (absolute)
-  std::string configPath;             // where the config will be written (root is made relative to it)
-  std::vector<std::string> files;     // the files to mutate, relative to the root or absolute
-  std::string program;                // the build-system target that links the program
-  std::string link;                   // the link command, when not found from the build (run in buildDir)
-  std::string run;                    // the run command, placeholders allowed
-  bool noMetrics = false;             // the program writes no metrics JSON (`metrics: none`)
-  std::string check;                  // a check command comparing {output} with {expected}, or 
+  std::string name;                // the target's name
+  std::string root;                // the project folder (absolute)
+  std::string buildDir;            // holds compile_commands.json (absolute)
+  std::string configPath;          // where the config will be written (root is made relative to it)
+  std::vector<std::string> files;  // the files to mutate, relative to the root or absolute
+  std::string program;             // the build-system target that links the program
+  std::string link;        // the link command, when not found from the build (run in buildDir)
+  std::string run;         // the run command, placeholders allowed
+  bool noMetrics = false;  // the program writes no metrics JSON (`metrics: none`)
+  std::string check;       // a check command comparing {output} with {expected}, or
   std::vector<std::pair<std::string, std::string>> trainCases, testCases;  // name, input
 };
 

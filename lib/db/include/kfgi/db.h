@@ -57,13 +57,16 @@ class MutationDb {
   };
   std::optional<BuildRecord> findBuild(const std::string& hash) const;
   void storeBuild(const std::string& hash, const std::string& patchText, const BuildRecord& build);
-  std::optional<CaseRecord> findCaseResult(const std::string& hash, const std::string& caseName) const;
+  std::optional<CaseRecord> findCaseResult(const std::string& hash,
+                                           const std::string& caseName) const;
   void storeCaseResult(const std::string& hash, const CaseRecord& result);
   // The newest result of a variant on a case under any settings (its key: the hash, then
   // "+counts" or "@" and a fingerprint; see Evaluator::resultKey).
-  std::optional<CaseRecord> newestCaseResult(const std::string& hash, const std::string& caseName) const;
+  std::optional<CaseRecord> newestCaseResult(const std::string& hash,
+                                             const std::string& caseName) const;
   void storeReferenceRun(const CaseRecord& run);
-  std::vector<CaseRecord> referenceRuns(const std::string& caseName, int newest) const;  // newest last
+  std::vector<CaseRecord> referenceRuns(const std::string& caseName,
+                                        int newest) const;  // newest last
 
   // Interleaved A/B runs of one variant against the reference (arm "reference" or "variant").
   void storeAbRun(const std::string& hash, int pair, const std::string& arm, const CaseRecord& run);
@@ -87,12 +90,14 @@ class MutationDb {
     bool valid = false;
     double extGain = 0, ateGain = 0, novelty = 0;
   };
-  int createRun(const std::string& method, std::uint64_t seed, const std::string& settingsJson, const std::string& folder);
+  int createRun(const std::string& method, std::uint64_t seed, const std::string& settingsJson,
+                const std::string& folder);
   // A run that never started (nothing of it stored yet); refuses one with generations.
   void deleteRun(int id);
   RunRecord loadRun(int id) const;  // throws naming the id when there is none
   // One transaction: the generation and its individuals, or nothing.
-  void storeGeneration(int runId, const GenerationRecord& g, const std::vector<IndividualRecord>& individuals);
+  void storeGeneration(int runId, const GenerationRecord& g,
+                       const std::vector<IndividualRecord>& individuals);
   std::vector<GenerationRecord> generations(int runId) const;
   std::vector<int> runIds() const;
   // A member entering a run's front, A/B-timed on the training cases during the search: gains
@@ -100,11 +105,13 @@ class MutationDb {
   struct FrontTiming {
     std::string hash, measure;  // measure: computation or total
     int generation = 0, pairs = 0;
-    double timeMedian = 0, timeLo = 0, timeHi = 0, accuracyMedian = 0, accuracyLo = 0, accuracyHi = 0;
+    double timeMedian = 0, timeLo = 0, timeHi = 0, accuracyMedian = 0, accuracyLo = 0,
+           accuracyHi = 0;
     bool racedOut = false;  // slower beyond noise, or failed: out of the front
     std::string failure;    // not empty: the variant failed when timed
   };
-  void storeFrontTiming(int runId, const FrontTiming& t);  // replaces the run's timing of that variant
+  void storeFrontTiming(int runId,
+                        const FrontTiming& t);  // replaces the run's timing of that variant
   std::vector<FrontTiming> frontTimings(int runId) const;  // in the order they were stored
 
  private:

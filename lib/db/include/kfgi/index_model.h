@@ -57,7 +57,7 @@ struct Declaration {
 //   operator: a built-in binary operator, its spelling ("<="), type the class it may be swapped
 //             within ("relational": < <= > >=; see operatorClass in lib/patch).
 struct Site {
-  std::string id;           // "l..." or "o..." + 12 hex digits, stable like statement ids
+  std::string id;  // "l..." or "o..." + 12 hex digits, stable like statement ids
   int fileId = 0, functionId = 0;
   std::string statementId;  // the innermost indexed statement or slot holding it
   std::string kind;         // literal | operator

@@ -21,8 +21,8 @@ namespace kfgi {
 // Also the (mangled) function each line's code belongs to, for lines gcov names no function
 // of (inline functions never emitted out of line).
 struct LineWeights {
-  std::map<std::string, std::map<int, double>> weight;          // file -> line -> instructions
-  std::map<std::string, std::map<int, std::string>> function;   // file -> line -> function
+  std::map<std::string, std::map<int, double>> weight;         // file -> line -> instructions
+  std::map<std::string, std::map<int, std::string>> function;  // file -> line -> function
 };
 LineWeights lineWeights(const std::string& objdump, const std::vector<std::string>& mutated);
 

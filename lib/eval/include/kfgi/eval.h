@@ -55,8 +55,8 @@ struct CaseGains {
   double total = 0;
 };
 double gain(double reference, double variant, bool higherIsBetter = false);
-CaseGains gains(const CaseMetrics& reference, const CaseMetrics& variant, const std::string& caseName,
-                bool accuracyHigherIsBetter);
+CaseGains gains(const CaseMetrics& reference, const CaseMetrics& variant,
+                const std::string& caseName, bool accuracyHigherIsBetter);
 
 // Flags the engine puts before the config's own in every compile of a variant (so the config can
 // still override them): an edit can turn defined code into undefined behaviour that runs as a
@@ -90,14 +90,15 @@ class Evaluator {
   const Index& index() const { return index_; }
   const TargetConfig& config() const { return config_; }
 
-  // The named cases (when empty: all but those of role full). Cached results are returned as they are.
+  // The named cases (when empty: all but those of role full). Cached results are returned as they
+  // are.
   Evaluation evaluate(const Patch& patch, const std::vector<std::string>& caseNames = {});
   // Many patches: builds run ahead on `buildSlots` threads while the cases are timed one at a
   // time on this thread (a machine with few cores keeps one core for timing). With cost counts
   // nothing is timed, so buildSlots + 1 threads each build a variant and run its cases at once.
   // Patches that give the same code are built and run once. Results in the order of `patches`.
-  std::vector<Evaluation> evaluateBatch(const std::vector<Patch>& patches, const std::vector<std::string>& caseNames,
-                                        int buildSlots);
+  std::vector<Evaluation> evaluateBatch(const std::vector<Patch>& patches,
+                                        const std::vector<std::string>& caseNames, int buildSlots);
   // Runs the unmodified target `repeats` times per case and stores each run. Batches also
   // re-measure it once per case every evaluation.reference_every evaluations, so that gains are
   // taken against a reference measured under the same machine load.
@@ -107,8 +108,10 @@ class Evaluator {
   void ensureReference(const std::vector<std::string>& caseNames);
   // Builds the reference and the variant once, then per case `pairs` times runs both back to
   // back (who goes first alternates pair by pair), stores every run (ab_runs) and returns them.
-  // Throws when either fails on a case (VariantFailed when it is the variant). Nothing is taken from the cache: this is the re-measure.
-  std::vector<PairedRuns> measurePairs(const Patch& patch, const std::vector<std::string>& caseNames, int pairs);
+  // Throws when either fails on a case (VariantFailed when it is the variant). Nothing is taken
+  // from the cache: this is the re-measure.
+  std::vector<PairedRuns> measurePairs(const Patch& patch,
+                                       const std::vector<std::string>& caseNames, int pairs);
   // The target config's render picture of `patch` (the empty patch: the reference) on one case,
   // copied to `outPath`. Builds and runs afresh; nothing is stored. Throws when the config has
   // no `render` or the run wrote no matching image.
@@ -150,14 +153,16 @@ class Evaluator {
   Built build(const Variant& v, bool counted);
   bool counting() const { return config_.cost == "counts"; }
   // Reads the execution counts a counted run left in runDir into pipeline costs.
-  std::map<std::string, double> countedCosts(const Built& b, const std::string& runDir, LineCosts* lines);
+  std::map<std::string, double> countedCosts(const Built& b, const std::string& runDir,
+                                             LineCosts* lines);
   // reference: a run of the unmodified program (with a check, its output is kept; a variant's
   // run is checked against it).
   CaseResult runCase(const Built& b, const TestCase& c, const std::string& runDir,
                      const std::vector<std::string>& extraArgs = {}, bool reference = false);
   bool readProgramMetrics(const std::string& metricsPath, CaseResult& r) const;
   std::string wholeOutput(const std::string& runDir, const TestCase& c) const;
-  void checkOutput(CaseResult& r, const TestCase& c, const std::string& runDir, const std::string& expectedOutput);
+  void checkOutput(CaseResult& r, const TestCase& c, const std::string& runDir,
+                   const std::string& expectedOutput);
   std::vector<const TestCase*> selectCases(const std::vector<std::string>& names) const;
   void prepare(const TestCase& c) const;
   double timeoutFor(const TestCase& c) const;
@@ -173,7 +178,7 @@ class Evaluator {
   std::atomic<int> counter_{0};
   int runsSinceReference_ = 0;
   mutable std::mutex fingerprintMutex_;
-  mutable std::string buildFingerprint_;               // the case-independent part
+  mutable std::string buildFingerprint_;  // the case-independent part
   mutable std::map<std::string, std::string> caseFingerprint_;
 };
 

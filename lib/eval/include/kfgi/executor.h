@@ -25,7 +25,8 @@ class Executor {
 std::string shellQuote(const std::string& s);
 
 // kind: "local" or "parallel"; jobs <= 0 means the number of cores.
-std::unique_ptr<Executor> makeExecutor(const std::string& kind, int jobs, const std::string& sshLoginFile = "");
+std::unique_ptr<Executor> makeExecutor(const std::string& kind, int jobs,
+                                       const std::string& sshLoginFile = "");
 
 struct Evaluation;
 // The per-variant command both kf-eval and kf-search hand an executor: `kf-eval --worker` on
@@ -45,6 +46,7 @@ struct WorkerCommand {
 void workerEndsWithParent();
 
 std::vector<Evaluation> evaluateWithWorkers(Executor& executor, const WorkerCommand& worker,
-                                            const std::vector<std::string>& patchFiles, bool onePerPatch);
+                                            const std::vector<std::string>& patchFiles,
+                                            bool onePerPatch);
 
 }  // namespace kfgi

@@ -27,7 +27,8 @@ struct SandboxResult {
   double wallSeconds = 0;
   double cpuSeconds = 0;  // user + system time of the program and the processes it waited for
   std::string stdoutTail, stderrTail;
-  std::string containment;  // what contained it, e.g. "namespaces(pid,mount,net)+read-only fs+own uid+rlimits"
+  std::string containment;  // what contained it, e.g. "namespaces(pid,mount,net)+read-only fs+own
+                            // uid+rlimits"
 };
 
 // Runs argv[0] (an absolute path) in `workdir`. Output goes to files in workdir.

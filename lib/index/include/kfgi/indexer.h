@@ -12,14 +12,14 @@
 namespace kfgi {
 
 struct IndexOptions {
-  std::vector<std::string> paths;       // files, or folders (= the compile database's files under them)
-  std::string buildDir;                 // holds compile_commands.json; "" = none (flags from extraArgs)
-  std::vector<std::string> extraArgs;   // after `--`
-  std::string projectRoot;              // stored paths are relative to it
+  std::vector<std::string> paths;  // files, or folders (= the compile database's files under them)
+  std::string buildDir;            // holds compile_commands.json; "" = none (flags from extraArgs)
+  std::vector<std::string> extraArgs;  // after `--`
+  std::string projectRoot;             // stored paths are relative to it
   std::string targetName;
   std::map<std::string, FunctionRole> functions;  // qualified or simple name -> role
-  bool keepGoing = false;  // skip files that do not parse instead of failing
-  int jobs = 0;            // files parsed at once; 0 = one per core
+  bool keepGoing = false;                         // skip files that do not parse instead of failing
+  int jobs = 0;                                   // files parsed at once; 0 = one per core
 };
 
 struct IndexReport {

@@ -54,8 +54,9 @@ Patch parsePatch(const std::string& text, const std::string& origin);
 // `history` gives the file an id unknown to the index was in, in an older version ("" when
 // never seen): such an edit is stale.
 // Returns one message per problem ("ORIGIN:LINE: ..."), empty when the patch is valid.
-std::vector<std::string> checkPatch(const Patch& patch, const Index& index, const std::string& origin,
-                                    const std::function<std::string(const std::string&)>& history = nullptr);
+std::vector<std::string> checkPatch(
+    const Patch& patch, const Index& index, const std::string& origin,
+    const std::function<std::string(const std::string&)>& history = nullptr);
 
 class MutationDb;
 // Reads a patch file ("-": stdin), parses it and checks it against `index`, stale ids named
@@ -63,9 +64,9 @@ class MutationDb;
 Patch loadCheckedPatch(const std::string& path, const Index& index, const MutationDb& db);
 
 struct Variant {
-  std::map<std::string, std::string> files;  // path -> text, every indexed file
-  std::string hash;                          // content hash of all texts (and paths)
-  std::vector<int> applied;                  // indices of the edits applied
+  std::map<std::string, std::string> files;          // path -> text, every indexed file
+  std::string hash;                                  // content hash of all texts (and paths)
+  std::vector<int> applied;                          // indices of the edits applied
   std::vector<std::pair<int, std::string>> skipped;  // edit index, why
 };
 
@@ -79,8 +80,8 @@ Variant applyPatch(const Patch& patch, const Index& index);
 // Unified diffs (3 lines of context, a/ and b/ prefixes) of every file the variant changes,
 // as `git apply` and `patch -p1` take them. Empty when nothing changes.
 std::string unifiedDiff(const Index& index, const Variant& variant, int context = 3);
-std::string unifiedDiff(const std::string& path, const std::string& before, const std::string& after,
-                        int context = 3);
+std::string unifiedDiff(const std::string& path, const std::string& before,
+                        const std::string& after, int context = 3);
 
 // Site edits' values. The operators an operator of `cls` may become (itself included; empty
 // for an unknown class), and whether `text` is a literal that may stand where a literal of

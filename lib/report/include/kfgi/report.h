@@ -25,7 +25,8 @@ struct RunData {
   // distinct variant and case; what a reader weighs the timings by).
   std::vector<double> loads;
 };
-RunData loadRunData(const MutationDb& db, int runId);  // throws naming the run when it has no generation
+RunData loadRunData(const MutationDb& db,
+                    int runId);  // throws naming the run when it has no generation
 
 // A member re-measured on every given case (the training ones come from the cache).
 struct MemberResult {
@@ -34,22 +35,26 @@ struct MemberResult {
   std::vector<CaseGains> gains;  // the cases that ran ok, in the order given
 };
 // Held-out evaluation: every member on `cases` (stored in the database as any evaluation).
-std::vector<MemberResult> evaluateMembers(Evaluator& evaluator, const std::vector<Individual>& members,
-                                          const std::vector<std::string>& cases, int buildSlots = 1);
+std::vector<MemberResult> evaluateMembers(Evaluator& evaluator,
+                                          const std::vector<Individual>& members,
+                                          const std::vector<std::string>& cases,
+                                          int buildSlots = 1);
 
 struct ReportOptions {
-  std::string out;               // the report folder
+  std::string out;                 // the report folder
   std::vector<std::string> cases;  // the cases members are shown on (default: train and test ones)
   bool full = false;               // with the default cases, the full-length ones (role full) too
-  std::vector<int> chosen;       // front members shown in detail (default: best EXT and best ATE)
+  std::vector<int> chosen;         // front members shown in detail (default: best EXT and best ATE)
 };
 // Writes out/report.md and its figures; returns the files written (figures first).
-std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator, const ReportOptions& options);
+std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator,
+                                     const ReportOptions& options);
 
 struct CompareOptions {
   std::string out;
   Objectives referencePoint{0, -10};  // the hypervolume's lower corner (cost %, accuracy %)
-  std::string costName = "cost", accuracyName = "accuracy";  // the objectives, as the config names them
+  std::string costName = "cost",
+              accuracyName = "accuracy";  // the objectives, as the config names them
   std::vector<std::string> heldOutCases;  // named in the page when the runs carry held-out gains
 };
 struct ComparedRun {
@@ -58,7 +63,8 @@ struct ComparedRun {
 };
 // The best mean EXT gain on `cases` among the front's members that ran ok on all of them with a
 // mean ATE gain of at least `minAte` (NaN when none did).
-double bestHeldOutExt(Evaluator& evaluator, const RunData& run, const std::vector<std::string>& cases, double minAte);
+double bestHeldOutExt(Evaluator& evaluator, const RunData& run,
+                      const std::vector<std::string>& cases, double minAte);
 // Runs side by side: best gains, hypervolumes, Mann-Whitney U between methods, the fronts' figure.
 // Writes out/compare.md (+ figure, data); returns its text.
 std::string writeComparison(const std::vector<ComparedRun>& runs, const CompareOptions& options);

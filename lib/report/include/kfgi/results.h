@@ -26,30 +26,35 @@ struct Confirmation {
   std::string hash;
   int pairs = 0;
   double level = 0.95;
-  std::vector<GainEstimate> estimates;  // per case: accuracy, pipelines, [computation,] total; then "mean"
-  const GainEstimate& find(const std::string& caseName, const std::string& measure) const;  // throws
+  std::vector<GainEstimate>
+      estimates;  // per case: accuracy, pipelines, [computation,] total; then "mean"
+  const GainEstimate& find(const std::string& caseName,
+                           const std::string& measure) const;  // throws
 };
-Confirmation confirm(Evaluator& evaluator, const Patch& patch, const std::vector<std::string>& cases, int pairs,
-                     double level = 0.95, std::uint64_t seed = 1);
+Confirmation confirm(Evaluator& evaluator, const Patch& patch,
+                     const std::vector<std::string>& cases, int pairs, double level = 0.95,
+                     std::uint64_t seed = 1);
 // The same from runs already made (what confirm computes after measurePairs).
 // `computation`: the pipelines summed as the measure "computation" (none when empty);
 // `accuracyHigherIsBetter`: the accuracy's direction (the config's accuracy objective).
-Confirmation estimateGains(const std::string& hash, const std::vector<PairedRuns>& runs, double level,
-                           std::uint64_t seed, const std::vector<std::string>& computation = {},
+Confirmation estimateGains(const std::string& hash, const std::vector<PairedRuns>& runs,
+                           double level, std::uint64_t seed,
+                           const std::vector<std::string>& computation = {},
                            bool accuracyHigherIsBetter = false);
 
 // The front confirmed: each member with a positive cost gain A/B-timed (interleaved pairs) on
 // the training and the held-out cases. A race: every member gets `firstPairs` pairs, and only
 // those whose time interval (computation where the config names it, else total) and accuracy
-// interval do not lie below 0 (those that could still be confirmed) get the rest up to `pairs`. A member is confirmed when, on the held-out cases (the
-// training cases when there are none), that interval lies above 0 and the accuracy interval
-// does not lie below 0. A member that fails on a case (the held-out ones were never run in the
-// search) is recorded with its failure and not confirmed; the reference failing is an Error.
+// interval do not lie below 0 (those that could still be confirmed) get the rest up to `pairs`. A
+// member is confirmed when, on the held-out cases (the training cases when there are none), that
+// interval lies above 0 and the accuracy interval does not lie below 0. A member that fails on a
+// case (the held-out ones were never run in the search) is recorded with its failure and not
+// confirmed; the reference failing is an Error.
 struct ConfirmedMember {
   std::string name, hash;  // name: the member's file name in the run's pareto/ folder
   Objectives cost;         // what the search saw (deterministic cost gains)
   Confirmation train, heldOut;
-  bool raced = false;      // dropped after the first pairs
+  bool raced = false;       // dropped after the first pairs
   std::string timeMeasure;  // computation or total
   bool confirmed = false;   // faster beyond noise, no accuracy loss beyond noise
   std::string failure;      // not empty: the variant failed on a case (no estimates then)
@@ -59,9 +64,11 @@ struct FrontMember {
   Patch patch;
   Objectives cost;
 };
-std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator, const std::vector<FrontMember>& front,
+std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator,
+                                          const std::vector<FrontMember>& front,
                                           const std::vector<std::string>& trainCases,
-                                          const std::vector<std::string>& heldOutCases, int firstPairs, int pairs);
+                                          const std::vector<std::string>& heldOutCases,
+                                          int firstPairs, int pairs);
 // The timer kf-search races front members with (race_pairs): interleaved pairs on the cases, the
 // mean gains of the time measure (computation where the config names it, else total) and of the
 // accuracy; out of the front when the time interval lies below 0 (slower beyond noise, whatever
@@ -77,8 +84,8 @@ std::string confirmedCsv(const std::vector<ConfirmedMember>& members, const Targ
 // and up to `pairs` for the members not raced out: writes RUN/confirmed.csv, RUN/confirmed.txt
 // and pareto.csv's confirmation columns (a second confirmation replaces them); returns the
 // text of confirmed.txt. `dbOverride`: another database than the run's.
-std::string confirmRunFolder(const std::string& runDir, const std::string& dbOverride, int firstPairs, int pairs,
-                             bool withTrain);
+std::string confirmRunFolder(const std::string& runDir, const std::string& dbOverride,
+                             int firstPairs, int pairs, bool withTrain);
 
 // One evaluation of a patch on the cases (cached), as the search sees it.
 struct Scored {
@@ -86,7 +93,8 @@ struct Scored {
   bool ok = false;
   Objectives gains;  // mean total and accuracy gains over the cases
 };
-std::vector<Scored> score(Evaluator& evaluator, const std::vector<Patch>& patches, const std::vector<std::string>& cases);
+std::vector<Scored> score(Evaluator& evaluator, const std::vector<Patch>& patches,
+                          const std::vector<std::string>& cases);
 
 // ddmin over the edits: the smallest sub-patch (1-minimal) whose evaluation is ok with mean EXT
 // gain >= minExt and mean ATE gain >= minAte. `tests` counts the sub-patches scored.
@@ -95,8 +103,8 @@ struct Minimisation {
   Scored full, result;
   int tests = 0;
 };
-Minimisation minimise(Evaluator& evaluator, const Patch& patch, const std::vector<std::string>& cases, double minExt,
-                      double minAte);
+Minimisation minimise(Evaluator& evaluator, const Patch& patch,
+                      const std::vector<std::string>& cases, double minExt, double minAte);
 
 // Each edit's contribution: the patch without it and the edit alone. effect = full - without
 // (what is lost when the edit goes), sorted largest EXT effect first.

@@ -22,7 +22,8 @@ struct RunFolder {
 // Throws naming the folder when it is not a run folder.
 RunFolder readRunFolder(const std::string& dir);
 void writeRunFolder(const std::string& dir, const RunFolder& run);
-void writeRunSettings(const std::string& dir, const SearchSettings& settings, const std::string& targetConfig);
+void writeRunSettings(const std::string& dir, const SearchSettings& settings,
+                      const std::string& targetConfig);
 
 // A POSIX write lock on DIR/lock, held until the process exits. The kernel drops it when the
 // process dies, however it dies, and (unlike flock) the sandbox's forked children do not inherit

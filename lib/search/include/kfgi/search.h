@@ -1,5 +1,6 @@
 // The search: GISMOE with Novelty Search (the seed's algorithm), NSGA-II on (EXT gain, ATE gain)
-// as the objective-based baseline, and random search; behaviour descriptors, novelty, Pareto fronts.
+// as the objective-based baseline, and random search; behaviour descriptors, novelty, Pareto
+// fronts.
 #pragma once
 
 #include <cstdint>
@@ -25,7 +26,8 @@ int gainBin(double gain, const DescriptorSettings& s);
 using BehaviourDescriptor = std::vector<int>;
 // (q + p) x l bins: for each training case in order, the accuracy gain then each pipeline's gain
 // (pipelines in the given order).
-BehaviourDescriptor describe(const std::vector<CaseGains>& trainGains, const std::vector<std::string>& pipelines,
+BehaviourDescriptor describe(const std::vector<CaseGains>& trainGains,
+                             const std::vector<std::string>& pipelines,
                              const DescriptorSettings& s);
 int manhattan(const BehaviourDescriptor& a, const BehaviourDescriptor& b);
 
@@ -50,20 +52,21 @@ Objectives meanGains(const std::vector<CaseGains>& gains);
 // Fronts of indices, best first (NSGA-II's fast non-dominated sort).
 std::vector<std::vector<int>> nondominatedSort(const std::vector<Objectives>& points);
 // Crowding distance of each member of one front (same order as `front`).
-std::vector<double> crowdingDistance(const std::vector<int>& front, const std::vector<Objectives>& points);
+std::vector<double> crowdingDistance(const std::vector<int>& front,
+                                     const std::vector<Objectives>& points);
 // Indices of the non-dominated points.
 std::vector<int> paretoFront(const std::vector<Objectives>& points);
 
 struct SearchSettings {
   std::string method = "novelty";  // novelty, objective (NSGA-II) or random
   int population = 20, generations = 200;
-  long budget = 0;                  // evaluations (cache hits excluded); 0: no limit
-  double timeLimitSeconds = 0;      // 0: no limit
+  long budget = 0;              // evaluations (cache hits excluded); 0: no limit
+  double timeLimitSeconds = 0;  // 0: no limit
   std::uint64_t seed = 1;
   DescriptorSettings descriptor;
-  int nearest = 0;                  // k of the k-nearest novelty; 0: the whole archive
-  double parentShare = 0.5;         // the best this share by novelty are parents
-  double crossoverShare = 0.5;      // of the children, this share by crossover, the rest by mutation
+  int nearest = 0;              // k of the k-nearest novelty; 0: the whole archive
+  double parentShare = 0.5;     // the best this share by novelty are parents
+  double crossoverShare = 0.5;  // of the children, this share by crossover, the rest by mutation
   MutationWeights weights;
   std::vector<std::string> trainCases;  // empty: every case with role train
   int buildSlots = 1;
@@ -112,32 +115,37 @@ std::vector<Individual> individualsFromJson(const std::string& json);
 
 struct GenerationSummary {
   int generation = 0, generations = 0;
-  long evaluations = 0, cacheHits = 0, valid = 0, buildFailed = 0;  // valid, buildFailed: this generation
-  long timed = 0, racedOut = 0;  // front members A/B-timed after this generation, and how many left it
+  long evaluations = 0, cacheHits = 0, valid = 0,
+       buildFailed = 0;  // valid, buildFailed: this generation
+  long timed = 0,
+       racedOut = 0;       // front members A/B-timed after this generation, and how many left it
   double compileRate = 1;  // share of all individuals so far whose variant built
   double bestExt = 0, bestAte = 0, seconds = 0;
 };
 
 // How the search has a batch of patches evaluated on the training cases: one Evaluation per
-// patch, in order. The default is the Evaluator's own batch (builds ahead, timed runs one at a time).
-using BatchEvaluation =
-    std::function<std::vector<Evaluation>(const std::vector<Patch>& patches, const std::vector<std::string>& cases)>;
+// patch, in order. The default is the Evaluator's own batch (builds ahead, timed runs one at a
+// time).
+using BatchEvaluation = std::function<std::vector<Evaluation>(
+    const std::vector<Patch>& patches, const std::vector<std::string>& cases)>;
 
 // How a member entering the front is A/B-timed (race_pairs): `pairs` interleaved pairs on the
 // cases; the verdict's hash and generation are the search's to fill. lib/report's timeOnCases
 // is the one kf-search uses.
 using FrontTiming = MutationDb::FrontTiming;
-using FrontTimer =
-    std::function<FrontTiming(const Individual& member, const std::vector<std::string>& cases, int pairs)>;
+using FrontTimer = std::function<FrontTiming(const Individual& member,
+                                             const std::vector<std::string>& cases, int pairs)>;
 
 // A run: everything it does is in the database when each generation completes, so a killed run
 // resumes from the last completed generation and, with the same seed, ends as an uninterrupted one.
 class Search {
  public:
   Search(const TargetConfig& config, const Index& index, MutationDb& db, Evaluator& evaluator);
-  int start(const SearchSettings& settings, const std::string& folder);  // create + resume; returns its id
-  int create(const SearchSettings& settings, const std::string& folder);  // store a new run, nothing else
-  void resume(int runId);                                                // continue a stored run
+  int start(const SearchSettings& settings,
+            const std::string& folder);  // create + resume; returns its id
+  int create(const SearchSettings& settings,
+             const std::string& folder);  // store a new run, nothing else
+  void resume(int runId);                 // continue a stored run
   void setBatchEvaluation(BatchEvaluation f) { batch_ = std::move(f); }
   void setFrontTimer(FrontTimer f) { timer_ = std::move(f); }  // needed when race_pairs > 0
   // Runs generations until the settings' end; calls `progress` after each.
@@ -159,8 +167,8 @@ class Search {
   std::vector<Patch> nextPopulation(std::vector<Individual>& evaluated);
   void timeFront(GenerationSummary& summary);
   Patch randomPatch(int edits);
-  const Individual& tournament(const std::vector<const Individual*>& pool, const std::vector<int>& rank,
-                               const std::vector<double>& crowd);
+  const Individual& tournament(const std::vector<const Individual*>& pool,
+                               const std::vector<int>& rank, const std::vector<double>& crowd);
 
   const TargetConfig& config_;
   const Index& index_;
