@@ -1,10 +1,10 @@
 // kf-compare: runs of different methods and seeds side by side: hypervolume of each front, best
 // training and held-out gains, Mann-Whitney U between methods, a figure of the fronts.
-#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 
+#include "common/cli.h"
 #include "kfgi/config.h"
 #include "kfgi/db.h"
 #include "kfgi/error.h"
@@ -16,7 +16,7 @@
 namespace fs = std::filesystem;
 using namespace kfgi;
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) try {
   CLI::App app{
       "kf-compare: kf-search runs side by side (methods, seeds): hypervolume of each front, best gains on\n"
       "the training and held-out cases, Mann-Whitney U tests between methods; compare.md and fronts.png."};
@@ -30,48 +30,38 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_flag("--held-out", heldOut,
                "re-measure each front on the held-out cases (role test) and compare those gains");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "kf-compare: " << e.what() << " (see kf-compare --help)\n";
-    return 2;
+  if (auto stop = cli::parse(app, "kf-compare", argc, argv)) return *stop;
+  CompareOptions options;
+  options.out = outDir;
+  double ext = 0, ate = 0;
+  char extra = 0;
+  if (std::sscanf(point.c_str(), "%lf,%lf%c", &ext, &ate, &extra) != 2) {
+    throw Error("--reference-point '" + point +
+                "': expected the cost and accuracy gains (two numbers, e.g. 0,-10)");
   }
-  try {
-    CompareOptions options;
-    options.out = outDir;
-    double ext = 0, ate = 0;
-    char extra = 0;
-    if (std::sscanf(point.c_str(), "%lf,%lf%c", &ext, &ate, &extra) != 2) {
-      throw Error("--reference-point '" + point +
-                  "': expected the cost and accuracy gains (two numbers, e.g. 0,-10)");
+  options.referencePoint = {ext, ate};
+  std::vector<ComparedRun> runs;
+  for (const auto& dir : runDirs) {
+    const RunFolder r = readRunFolder(dir);
+    const TargetConfig cfg = loadTargetConfig(r.targetConfig);
+    options.costName = cfg.costObjective.name;  // (the runs compared are of one target)
+    options.accuracyName = cfg.accuracyObjective.name;
+    MutationDb db = MutationDb::open(r.db, false);
+    ComparedRun cr{loadRunData(db, r.runId)};
+    if (heldOut) {
+      const std::vector<std::string> cases = casesWithRole(cfg, "test");
+      if (cases.empty()) throw Error(cfg.path + ": no case has role test (needed by --held-out)");
+      if (options.heldOutCases.empty()) options.heldOutCases = cases;
+      const Index index = db.loadIndex();
+      Evaluator evaluator(cfg, index, db);
+      cr.bestHeldOutExt = bestHeldOutExt(evaluator, cr.run, cases, options.referencePoint.ate);
     }
-    options.referencePoint = {ext, ate};
-    std::vector<ComparedRun> runs;
-    for (const auto& dir : runDirs) {
-      const RunFolder r = readRunFolder(dir);
-      const TargetConfig cfg = loadTargetConfig(r.targetConfig);
-      options.costName = cfg.costObjective.name;  // (the runs compared are of one target)
-      options.accuracyName = cfg.accuracyObjective.name;
-      MutationDb db = MutationDb::open(r.db, false);
-      ComparedRun cr{loadRunData(db, r.runId)};
-      if (heldOut) {
-        const std::vector<std::string> cases = casesWithRole(cfg, "test");
-        if (cases.empty()) throw Error(cfg.path + ": no case has role test (needed by --held-out)");
-        if (options.heldOutCases.empty()) options.heldOutCases = cases;
-        const Index index = db.loadIndex();
-        Evaluator evaluator(cfg, index, db);
-        cr.bestHeldOutExt = bestHeldOutExt(evaluator, cr.run, cases, options.referencePoint.ate);
-      }
-      runs.push_back(std::move(cr));
-    }
-    std::cout << writeComparison(runs, options);
-    std::cerr << "kf-compare: " << (fs::path(outDir) / "compare.md").string() << ", "
-              << (fs::path(outDir) / "fronts.png").string() << "\n";
-  } catch (const std::exception& e) {
-    std::cerr << "kf-compare: " << e.what() << "\n";
-    return 1;
+    runs.push_back(std::move(cr));
   }
+  std::cout << writeComparison(runs, options);
+  std::cerr << "kf-compare: " << (fs::path(outDir) / "compare.md").string() << ", "
+            << (fs::path(outDir) / "fronts.png").string() << "\n";
   return 0;
+} catch (const std::exception& e) {
+  return cli::fail("kf-compare", e);
 }

@@ -1,6 +1,5 @@
 // kf-eval: build and run one patch's variant on the target's test cases (or measure the
 // reference), and print its metrics and gains as JSON.
-#include <CLI/CLI.hpp>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -8,6 +7,7 @@
 #include <sstream>
 #include <thread>
 
+#include "common/cli.h"
 #include "kfgi/config.h"
 #include "kfgi/db.h"
 #include "kfgi/error.h"
@@ -35,7 +35,7 @@ json gainsJson(const Evaluator& ev, const Evaluation& e) {
 }
 }  // namespace
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) try {
   CLI::App app{
       "kf-eval: evaluate one patch (build the mutated files, link, run the test cases in a sandbox),\n"
       "or measure the unmodified reference; prints metrics and gains as JSON."};
@@ -60,73 +60,63 @@ int main(int argc, char** argv) {
   app.add_flag("--keep", keep, "keep the variant's workspace");
   app.add_flag("--worker", worker,
                "evaluate in this process and print the evaluation JSON (what executors run)");
-  try {
-    app.parse(argc, argv);
+  const auto validate = [&] {
     if (reference == !patchPaths.empty())
       throw CLI::ValidationError("--patch/--reference", "give one or the other");
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "kf-eval: " << e.what() << " (see kf-eval --help)\n";
-    return 2;
+  };
+  if (auto stop = cli::parse(app, "kf-eval", argc, argv, validate)) return *stop;
+  if (worker) workerEndsWithParent();
+  const TargetConfig cfg = loadTargetConfig(configPath);
+  if (dbPath.empty()) dbPath = cli::defaultDatabase(cfg);
+  MutationDb db = MutationDb::open(dbPath, false);
+  const Index index = db.loadIndex();
+  Evaluator ev(cfg, index, db);
+  ev.keepWorkspaces(keep);
+  if (reference) {
+    ev.measureReference(cases, repeats > 0 ? repeats : cfg.referenceRepeats);
+    json out = json::object();
+    for (const auto& c : cfg.cases) {
+      if (!cases.empty() && std::find(cases.begin(), cases.end(), c.name) == cases.end()) continue;
+      out[c.name] = json::parse(metricsToJson(ev.reference(c.name)));
+    }
+    std::cout << json{{"reference", out}}.dump(2) << "\n";
+    return 0;
   }
-  try {
-    if (worker) workerEndsWithParent();
-    const TargetConfig cfg = loadTargetConfig(configPath);
-    if (dbPath.empty())
-      dbPath = (fs::path(cfg.root) / "mutation-db" / (cfg.name + ".sqlite")).string();
-    MutationDb db = MutationDb::open(dbPath, false);
-    const Index index = db.loadIndex();
-    Evaluator ev(cfg, index, db);
-    ev.keepWorkspaces(keep);
-    if (reference) {
-      ev.measureReference(cases, repeats > 0 ? repeats : cfg.referenceRepeats);
-      json out = json::object();
-      for (const auto& c : cfg.cases) {
-        if (!cases.empty() && std::find(cases.begin(), cases.end(), c.name) == cases.end())
-          continue;
-        out[c.name] = json::parse(metricsToJson(ev.reference(c.name)));
-      }
-      std::cout << json{{"reference", out}}.dump(2) << "\n";
-      return 0;
-    }
-    std::vector<Patch> patches;
-    for (const auto& path : patchPaths) patches.push_back(loadCheckedPatch(path, index, db));
-    const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    const int buildSlots = jobs > 0 ? jobs : std::max(1, cores - 1);  // one core kept for timing
-    if (worker) {
-      for (const auto& e : ev.evaluateBatch(patches, cases, buildSlots))
-        std::cout << evaluationToJson(e) << "\n";
-      return 0;
-    }
-    // The reference the gains are taken against, measured once if the database has none.
-    ev.ensureReference(cases);
-    // The same per-variant command for both executors. Locally one job evaluates the whole
-    // batch (builds overlap, timed runs do not); GNU Parallel gets one job per patch, so that
-    // many machines (--sshloginfile) can share them.
-    auto exec = makeExecutor(executor, executor == "local" ? 1 : jobs, sshLoginFile);
-    const WorkerCommand command{
-        fs::canonical("/proc/self/exe").string(), configPath, dbPath, cases, jobs, keep};
-    const std::vector<Evaluation> results =
-        evaluateWithWorkers(*exec, command, patchPaths, executor != "local");
-    json all = json::array();
-    for (std::size_t k = 0; k < results.size(); ++k) {
-      all.push_back({{"patch", patchPaths[k]},
-                     {"evaluation", json::parse(evaluationToJson(results[k]))},
-                     {"gains", gainsJson(ev, results[k])}});
-    }
-    if (results.size() == 1) {
-      std::cout << json{{"executor", exec->name()},
-                        {"evaluation", all[0]["evaluation"]},
-                        {"gains", all[0]["gains"]}}
-                       .dump(2)
-                << "\n";
-    } else {
-      std::cout << json{{"executor", exec->name()}, {"evaluations", all}}.dump(2) << "\n";
-    }
-  } catch (const std::exception& e) {
-    std::cerr << "kf-eval: " << e.what() << "\n";
-    return 1;
+  std::vector<Patch> patches;
+  for (const auto& path : patchPaths) patches.push_back(loadCheckedPatch(path, index, db));
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int buildSlots = jobs > 0 ? jobs : std::max(1, cores - 1);  // one core kept for timing
+  if (worker) {
+    for (const auto& e : ev.evaluateBatch(patches, cases, buildSlots))
+      std::cout << evaluationToJson(e) << "\n";
+    return 0;
+  }
+  // The reference the gains are taken against, measured once if the database has none.
+  ev.ensureReference(cases);
+  // The same per-variant command for both executors. Locally one job evaluates the whole
+  // batch (builds overlap, timed runs do not); GNU Parallel gets one job per patch, so that
+  // many machines (--sshloginfile) can share them.
+  auto exec = makeExecutor(executor, executor == "local" ? 1 : jobs, sshLoginFile);
+  const WorkerCommand command{
+      fs::canonical("/proc/self/exe").string(), configPath, dbPath, cases, jobs, keep};
+  const std::vector<Evaluation> results =
+      evaluateWithWorkers(*exec, command, patchPaths, executor != "local");
+  json all = json::array();
+  for (std::size_t k = 0; k < results.size(); ++k) {
+    all.push_back({{"patch", patchPaths[k]},
+                   {"evaluation", json::parse(evaluationToJson(results[k]))},
+                   {"gains", gainsJson(ev, results[k])}});
+  }
+  if (results.size() == 1) {
+    std::cout << json{{"executor", exec->name()},
+                      {"evaluation", all[0]["evaluation"]},
+                      {"gains", all[0]["gains"]}}
+                     .dump(2)
+              << "\n";
+  } else {
+    std::cout << json{{"executor", exec->name()}, {"evaluations", all}}.dump(2) << "\n";
   }
   return 0;
+} catch (const std::exception& e) {
+  return cli::fail("kf-eval", e);
 }

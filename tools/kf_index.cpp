@@ -1,6 +1,5 @@
 // kf-index: index the statements of a target into its mutation database (clang-tidy's shape:
 // kf-index PATH... [-p BUILD_DIR] [-- EXTRA FLAGS]).
-#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -8,6 +7,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "common/cli.h"
 #include "kfgi/config.h"
 #include "kfgi/db.h"
 #include "kfgi/error.h"
@@ -101,7 +101,7 @@ nlohmann::ordered_json dump(const kfgi::Index& index) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) try {
   // Everything after `--` goes to the compiler, as with clang-tidy.
   std::vector<std::string> extra;
   int ownArgc = argc;
@@ -133,86 +133,74 @@ int main(int argc, char** argv) {
                "skip files that do not parse (reported) instead of failing");
   app.add_flag("--stats", stats, "print counts per kind, kernel and pipeline");
   app.add_flag("--dump", dumpJson, "print the index as JSON (alone: of the existing database)");
-  try {
-    app.parse(ownArgc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "kf-index: " << e.what() << " (see kf-index --help)\n";
-    return 2;
+  if (auto stop = kfgi::cli::parse(app, "kf-index", ownArgc, argv)) return *stop;
+  kfgi::TargetConfig cfg;
+  const bool configGiven = !configPath.empty();
+  if (configPath.empty() && fs::exists("configs/kfusion.yaml")) configPath = "configs/kfusion.yaml";
+  if (!configPath.empty()) {
+    cfg = kfgi::loadTargetConfig(configPath);
+  } else {
+    cfg.name = "target";
+    cfg.root = fs::current_path().string();
   }
-  try {
-    kfgi::TargetConfig cfg;
-    const bool configGiven = !configPath.empty();
-    if (configPath.empty() && fs::exists("configs/kfusion.yaml"))
-      configPath = "configs/kfusion.yaml";
-    if (!configPath.empty()) {
-      cfg = kfgi::loadTargetConfig(configPath);
-    } else {
-      cfg.name = "target";
-      cfg.root = fs::current_path().string();
+  if (dbPath.empty()) dbPath = kfgi::cli::defaultDatabase(cfg);
+  // `kf-index --stats` / `--dump` alone read the database; with PATHs or --config they index
+  // first.
+  const bool onlyRead = paths.empty() && !configGiven && (stats || dumpJson);
+  if (!onlyRead) {
+    if (paths.empty()) {
+      if (cfg.files.empty()) throw kfgi::Error("no PATH given and no config with index.files");
+      for (const auto& f : cfg.files) paths.push_back((fs::path(cfg.root) / f).string());
     }
-    if (dbPath.empty())
-      dbPath = (fs::path(cfg.root) / "mutation-db" / (cfg.name + ".sqlite")).string();
-    // `kf-index --stats` / `--dump` alone read the database; with PATHs or --config they index
-    // first.
-    const bool onlyRead = paths.empty() && !configGiven && (stats || dumpJson);
-    if (!onlyRead) {
-      if (paths.empty()) {
-        if (cfg.files.empty()) throw kfgi::Error("no PATH given and no config with index.files");
-        for (const auto& f : cfg.files) paths.push_back((fs::path(cfg.root) / f).string());
-      }
-      kfgi::IndexOptions o;
-      o.paths = paths;
-      o.extraArgs = extra;
-      o.projectRoot = cfg.root;
-      o.targetName = cfg.name;
-      o.functions = cfg.functions;
-      o.keepGoing = keepGoing;
-      o.jobs = jobs;
-      if (buildDir.empty()) {
-        // The config's build_dir, else ROOT/build; without compile_commands.json the files are
-        // parsed with the flags after -- alone, which the user should know.
-        const fs::path def =
-            cfg.buildDir.empty() ? fs::path(cfg.root) / "build" : fs::path(cfg.buildDir);
-        if (fs::exists(def / "compile_commands.json")) {
-          o.buildDir = def.string();
-        } else {
-          std::cerr
-              << "kf-index: no compile_commands.json in " << def.string()
-              << ": parsing with -std=c++20 and the flags after -- only (-p BUILD names a build folder)\n";
-        }
+    kfgi::IndexOptions o;
+    o.paths = paths;
+    o.extraArgs = extra;
+    o.projectRoot = cfg.root;
+    o.targetName = cfg.name;
+    o.functions = cfg.functions;
+    o.keepGoing = keepGoing;
+    o.jobs = jobs;
+    if (buildDir.empty()) {
+      // The config's build_dir, else ROOT/build; without compile_commands.json the files are
+      // parsed with the flags after -- alone, which the user should know.
+      const fs::path def =
+          cfg.buildDir.empty() ? fs::path(cfg.root) / "build" : fs::path(cfg.buildDir);
+      if (fs::exists(def / "compile_commands.json")) {
+        o.buildDir = def.string();
       } else {
-        o.buildDir = buildDir;
+        std::cerr
+            << "kf-index: no compile_commands.json in " << def.string()
+            << ": parsing with -std=c++20 and the flags after -- only (-p BUILD names a build folder)\n";
       }
-      if (!configPath.empty() && fs::exists(dbPath))
-        kfgi::MutationDb::open(dbPath, false).checkTarget(cfg.name, configPath);
-      const auto t0 = std::chrono::steady_clock::now();
-      const kfgi::IndexReport report = kfgi::indexSources(o);
-      const double seconds =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      // One line per reason here; every place is in --stats' counts and in --dump.
-      std::map<std::string, int> skippedByReason;
-      for (const auto& s : report.index.skipped) skippedByReason[s.reason]++;
-      for (const auto& [reason, n] : skippedByReason)
-        std::cerr << "kf-index: skipped " << n << " x " << reason << "\n";
-      fs::create_directories(fs::absolute(dbPath).parent_path());
-      kfgi::MutationDb db = kfgi::MutationDb::open(dbPath);
-      db.replaceIndex(report.index);
-      std::fprintf(stderr, "kf-index: %d file(s), %zu functions, %zu statements in %.2f s -> %s\n",
-                   report.filesIndexed, report.index.functions.size(),
-                   report.index.statements.size(), seconds, dbPath.c_str());
-      if (stats) printStats(report.index);
-      if (dumpJson) std::cout << dump(report.index).dump(1) << "\n";
-      return 0;
+    } else {
+      o.buildDir = buildDir;
     }
-    kfgi::MutationDb db = kfgi::MutationDb::open(dbPath, false);
-    const kfgi::Index index = db.loadIndex();
-    if (stats) printStats(index);
-    if (dumpJson) std::cout << dump(index).dump(1) << "\n";
-  } catch (const std::exception& e) {
-    std::cerr << "kf-index: " << e.what() << "\n";
-    return 1;
+    if (!configPath.empty() && fs::exists(dbPath))
+      kfgi::MutationDb::open(dbPath, false).checkTarget(cfg.name, configPath);
+    const auto t0 = std::chrono::steady_clock::now();
+    const kfgi::IndexReport report = kfgi::indexSources(o);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    // One line per reason here; every place is in --stats' counts and in --dump.
+    std::map<std::string, int> skippedByReason;
+    for (const auto& s : report.index.skipped) skippedByReason[s.reason]++;
+    for (const auto& [reason, n] : skippedByReason)
+      std::cerr << "kf-index: skipped " << n << " x " << reason << "\n";
+    fs::create_directories(fs::absolute(dbPath).parent_path());
+    kfgi::MutationDb db = kfgi::MutationDb::open(dbPath);
+    db.replaceIndex(report.index);
+    std::fprintf(stderr, "kf-index: %d file(s), %zu functions, %zu statements in %.2f s -> %s\n",
+                 report.filesIndexed, report.index.functions.size(), report.index.statements.size(),
+                 seconds, dbPath.c_str());
+    if (stats) printStats(report.index);
+    if (dumpJson) std::cout << dump(report.index).dump(1) << "\n";
+    return 0;
   }
+  kfgi::MutationDb db = kfgi::MutationDb::open(dbPath, false);
+  const kfgi::Index index = db.loadIndex();
+  if (stats) printStats(index);
+  if (dumpJson) std::cout << dump(index).dump(1) << "\n";
   return 0;
+} catch (const std::exception& e) {
+  return kfgi::cli::fail("kf-index", e);
 }

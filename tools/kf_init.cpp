@@ -2,11 +2,11 @@
 // command (see README, "Adding a target").
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 
+#include "common/cli.h"
 #include "kfgi/config.h"
 #include "kfgi/error.h"
 #include "kfgi/starter.h"
@@ -26,7 +26,7 @@ std::pair<std::string, std::string> caseOf(const std::string& spec) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) try {
   CLI::App app{
       "kf-init: write a starter target config for a program: the build's compile command of the files\n"
       "to mutate (compile_commands.json), the program's link with the rest prebuilt (ninja or CMake's\n"
@@ -53,46 +53,36 @@ int main(int argc, char** argv) {
   app.add_option("--test-case", test, "a held-out case, NAME=INPUT (repeat)");
   app.add_option("--out", out, "the config to write (default configs/NAME.yaml)");
   app.add_flag("--force", force, "replace an existing config");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "kf-init: " << e.what() << " (see kf-init --help)\n";
-    return 2;
+  if (auto stop = kfgi::cli::parse(app, "kf-init", argc, argv)) return *stop;
+  if (out.empty()) out = "configs/" + o.name + ".yaml";
+  if (fs::exists(out) && !force) throw kfgi::Error(out + ": exists (--force replaces it)");
+  o.root = fs::current_path().string();
+  o.buildDir = fs::absolute(buildDir).string();
+  o.configPath = out;
+  for (const auto& c : train) o.trainCases.push_back(caseOf(c));
+  for (const auto& c : test) o.testCases.push_back(caseOf(c));
+  const std::string text = kfgi::starterConfig(o);
+  // Written beside its place and loaded as every tool will load it before it takes that place.
+  if (!fs::path(out).parent_path().empty()) fs::create_directories(fs::path(out).parent_path());
+  const std::string tmp = out + ".tmp-" + std::to_string(getpid());
+  {
+    std::ofstream f(tmp);
+    f << text;
+    if (!f.flush()) throw kfgi::Error(tmp + ": cannot write");
   }
   try {
-    if (out.empty()) out = "configs/" + o.name + ".yaml";
-    if (fs::exists(out) && !force) throw kfgi::Error(out + ": exists (--force replaces it)");
-    o.root = fs::current_path().string();
-    o.buildDir = fs::absolute(buildDir).string();
-    o.configPath = out;
-    for (const auto& c : train) o.trainCases.push_back(caseOf(c));
-    for (const auto& c : test) o.testCases.push_back(caseOf(c));
-    const std::string text = kfgi::starterConfig(o);
-    // Written beside its place and loaded as every tool will load it before it takes that place.
-    if (!fs::path(out).parent_path().empty()) fs::create_directories(fs::path(out).parent_path());
-    const std::string tmp = out + ".tmp-" + std::to_string(getpid());
-    {
-      std::ofstream f(tmp);
-      f << text;
-      if (!f.flush()) throw kfgi::Error(tmp + ": cannot write");
-    }
-    try {
-      kfgi::loadTargetConfig(tmp);
-    } catch (const std::exception& e) {
-      fs::remove(tmp);
-      throw kfgi::Error(
-          std::string("the config written does not load (a kf-init defect; please report it): ") +
-          e.what());
-    }
-    fs::rename(tmp, out);
-    std::cerr << "kf-init: wrote " << out << " (" << o.files.size()
-              << " file(s) to mutate); next: kf-index --config " << out
-              << ", then kf-eval --config " << out << " --reference\n";
+    kfgi::loadTargetConfig(tmp);
   } catch (const std::exception& e) {
-    std::cerr << "kf-init: " << e.what() << "\n";
-    return 1;
+    fs::remove(tmp);
+    throw kfgi::Error(
+        std::string("the config written does not load (a kf-init defect; please report it): ") +
+        e.what());
   }
+  fs::rename(tmp, out);
+  std::cerr << "kf-init: wrote " << out << " (" << o.files.size()
+            << " file(s) to mutate); next: kf-index --config " << out << ", then kf-eval --config "
+            << out << " --reference\n";
   return 0;
+} catch (const std::exception& e) {
+  return kfgi::cli::fail("kf-init", e);
 }

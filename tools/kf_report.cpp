@@ -1,9 +1,9 @@
 // kf-report: a self-contained report of a kf-search run (report.md and gnuplot figures), with
 // every Pareto member re-measured on the held-out cases.
-#include <CLI/CLI.hpp>
 #include <filesystem>
 #include <iostream>
 
+#include "common/cli.h"
 #include "kfgi/config.h"
 #include "kfgi/db.h"
 #include "kfgi/error.h"
@@ -15,7 +15,7 @@
 namespace fs = std::filesystem;
 using namespace kfgi;
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) try {
   CLI::App app{
       "kf-report: a report folder for a kf-search run: report.md with PNG figures (gnuplot) of the Pareto\n"
       "front, convergence, gains per case and time per pipeline of chosen members; every member is\n"
@@ -34,37 +34,27 @@ int main(int argc, char** argv) {
       "front member to show in detail (repeatable; default: the best on each objective)");
   app.add_flag("--no-held-out", noHeldOut, "only the training cases (nothing new is run)");
   app.add_flag("--full", full, "also the full-length cases (role full in the target config)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "kf-report: " << e.what() << " (see kf-report --help)\n";
-    return 2;
+  if (auto stop = cli::parse(app, "kf-report", argc, argv)) return *stop;
+  const RunFolder r = readRunFolder(runDir);
+  const TargetConfig cfg = loadTargetConfig(r.targetConfig);
+  MutationDb db = MutationDb::open(r.db, false);
+  const Index index = db.loadIndex();
+  Evaluator evaluator(cfg, index, db);
+  const RunData run = loadRunData(db, r.runId);
+  if (noHeldOut && cases.empty()) cases = run.settings.trainCases;
+  ReportOptions options;
+  options.out = outDir.empty() ? (fs::path(runDir) / "report").string() : outDir;
+  options.cases = cases;
+  options.chosen = members;
+  options.full = full;
+  const auto files = writeReport(run, evaluator, options);
+  for (const auto& f : files) {
+    if (!fs::exists(f) || fs::file_size(f) == 0) throw Error(f + ": empty after writing");
   }
-  try {
-    const RunFolder r = readRunFolder(runDir);
-    const TargetConfig cfg = loadTargetConfig(r.targetConfig);
-    MutationDb db = MutationDb::open(r.db, false);
-    const Index index = db.loadIndex();
-    Evaluator evaluator(cfg, index, db);
-    const RunData run = loadRunData(db, r.runId);
-    if (noHeldOut && cases.empty()) cases = run.settings.trainCases;
-    ReportOptions options;
-    options.out = outDir.empty() ? (fs::path(runDir) / "report").string() : outDir;
-    options.cases = cases;
-    options.chosen = members;
-    options.full = full;
-    const auto files = writeReport(run, evaluator, options);
-    for (const auto& f : files) {
-      if (!fs::exists(f) || fs::file_size(f) == 0) throw Error(f + ": empty after writing");
-    }
-    std::cerr << "kf-report: run " << run.record.id << " (" << run.record.method << ", "
-              << run.generations.size() << " generations, front of " << run.front.size()
-              << "): " << files.back() << " and " << files.size() - 1 << " figure(s)\n";
-  } catch (const std::exception& e) {
-    std::cerr << "kf-report: " << e.what() << "\n";
-    return 1;
-  }
+  std::cerr << "kf-report: run " << run.record.id << " (" << run.record.method << ", "
+            << run.generations.size() << " generations, front of " << run.front.size()
+            << "): " << files.back() << " and " << files.size() - 1 << " figure(s)\n";
   return 0;
+} catch (const std::exception& e) {
+  return cli::fail("kf-report", e);
 }

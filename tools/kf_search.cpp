@@ -3,7 +3,6 @@
 // its front.
 #include <unistd.h>
 
-#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +12,7 @@
 #include <iostream>
 #include <memory>
 
+#include "common/cli.h"
 #include "kfgi/config.h"
 #include "kfgi/db.h"
 #include "kfgi/error.h"
@@ -30,13 +30,14 @@ namespace {
 double parseDuration(const std::string& text) {
   if (text.empty()) return 0;
   std::size_t used = 0;
+  const Error notPositive("--time-limit '" + text + "': use a positive number with s, m or h");
   double v = -1;
   try {
     v = std::stod(text, &used);
   } catch (const std::exception&) {
+    throw notPositive;  // not a number at all
   }
-  if (!(v > 0) || !std::isfinite(v))
-    throw Error("--time-limit '" + text + "': use a positive number with s, m or h");
+  if (!(v > 0) || !std::isfinite(v)) throw notPositive;
   const std::string unit = text.substr(used);
   if (unit.empty() || unit == "s") return v;
   if (unit == "m") return v * 60;
@@ -53,7 +54,7 @@ std::string raceNote(const GenerationSummary& g) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) try {
   CLI::App app{
       "kf-search: search for better variants of the target. --novelty: GISMOE with Novelty Search\n"
       "(the seed's algorithm); --objective: NSGA-II on the two objectives' gains (kfusion: EXT, ATE); --random: random patches\n"
@@ -111,8 +112,7 @@ int main(int argc, char** argv) {
   app.add_option("--sshloginfile", sshLoginFile,
                  "parallel: GNU Parallel's --sshloginfile (the database and the "
                  "target's paths must be the same on every machine)");
-  try {
-    app.parse(argc, argv);
+  const auto validate = [&] {
     if (!confirmDir.empty() && (novelty || objective || random || !resumeDir.empty())) {
       throw CLI::ValidationError("--confirm",
                                  "confirms a run: give it alone, without a method or --resume");
@@ -122,151 +122,141 @@ int main(int argc, char** argv) {
       throw CLI::ValidationError(
           "method", "give exactly one of --novelty, --objective, --random (or --resume DIR)");
     }
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "kf-search: " << e.what() << " (see kf-search --help)\n";
-    return 2;
+  };
+  if (auto stop = cli::parse(app, "kf-search", argc, argv, validate)) return *stop;
+  if (!confirmDir.empty()) {
+    std::cout << confirmRunFolder(confirmDir, dbPath, firstPairs, pairs, !heldOutOnly);
+    return 0;
   }
-  try {
-    if (!confirmDir.empty()) {
-      std::cout << confirmRunFolder(confirmDir, dbPath, firstPairs, pairs, !heldOutOnly);
-      return 0;
+  std::string targetPath;
+  int runId = 0;
+  SearchSettings settings;
+  if (!resumeDir.empty()) {
+    const RunFolder r = readRunFolder(resumeDir);
+    runId = r.runId;
+    targetPath = r.targetConfig;
+    if (dbPath.empty()) dbPath = r.db;
+    runDir = resumeDir;
+    lockRunFolder(runDir);
+  } else {
+    const SearchConfig sc = loadSearchConfig(configPath);
+    settings = sc.settings;
+    targetPath = sc.targetConfig;
+    settings.method = novelty ? "novelty" : objective ? "objective" : "random";
+    if (app.count("--seed")) settings.seed = seed;
+    if (app.count("--generations")) settings.generations = generations;
+    if (app.count("--population")) settings.population = population;
+    if (app.count("--budget")) settings.budget = budget;
+    if (!timeLimit.empty()) settings.timeLimitSeconds = parseDuration(timeLimit);
+    if (app.count("--build-slots")) settings.buildSlots = buildSlots;
+    if (app.count("--race-pairs")) settings.racePairs = racePairs;
+  }
+  const TargetConfig cfg = loadTargetConfig(targetPath);
+  if (dbPath.empty()) dbPath = cli::defaultDatabase(cfg);
+  MutationDb db = MutationDb::open(dbPath, false);
+  const Index index = db.loadIndex();
+  Evaluator evaluator(cfg, index, db);
+  Search search(cfg, index, db, evaluator);
+  search.setFrontTimer(timeOnCases(evaluator));
+  std::unique_ptr<Executor> exec;
+  if (executor == "parallel") {
+    exec = makeExecutor("parallel", jobs, sshLoginFile);
+    const std::string kfEval = (fs::canonical("/proc/self/exe").parent_path() / "kf-eval").string();
+    if (!fs::exists(kfEval))
+      throw Error(kfEval + ": kf-eval not found beside kf-search (the parallel executor runs it)");
+    search.setBatchEvaluation(
+        [&, kfEval](const std::vector<Patch>& patches, const std::vector<std::string>& cases) {
+          // One worker per distinct variant; duplicates within the batch share its evaluation.
+          const fs::path dir = fs::path(runDir) / "batch";
+          fs::remove_all(dir);
+          fs::create_directories(dir);
+          std::vector<std::string> files, hashes;
+          std::vector<std::size_t> slot(patches.size());
+          for (std::size_t k = 0; k < patches.size(); ++k) {
+            const std::string hash = applyPatch(patches[k], index).hash;
+            const auto at = std::find(hashes.begin(), hashes.end(), hash);
+            slot[k] = static_cast<std::size_t>(at - hashes.begin());
+            if (at != hashes.end()) continue;
+            hashes.push_back(hash);
+            files.push_back((dir / (std::to_string(files.size()) + ".patch")).string());
+            writeTextFile(files.back(), printPatch(patches[k], &index));
+          }
+          const WorkerCommand command{kfEval, targetPath, dbPath, cases, 0, false};
+          const std::vector<Evaluation> unique = evaluateWithWorkers(*exec, command, files, true);
+          std::vector<Evaluation> out;
+          std::vector<bool> used(unique.size(), false);
+          for (std::size_t k = 0; k < patches.size(); ++k) {
+            out.push_back(unique[slot[k]]);
+            if (used[slot[k]]) out.back().cached = true;
+            used[slot[k]] = true;
+          }
+          fs::remove_all(dir);
+          return out;
+        });
+  }
+  if (runId) {
+    search.resume(runId);
+  } else {
+    // Everything that can refuse the run before anything of it exists: its settings, the
+    // folder, the reference (built and timed now if the database has none).
+    checkSettings(settings, cfg, configPath);
+    evaluator.ensureReference(settings.trainCases.empty() ? casesWithRole(cfg, "train")
+                                                          : settings.trainCases);
+    if (runDir.empty()) {
+      char stamp[32];
+      const std::time_t now = std::time(nullptr);
+      std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
+      runDir = (fs::path(cfg.root) / "runs" / (settings.method + "-" + stamp)).string();
     }
-    std::string targetPath;
-    int runId = 0;
-    SearchSettings settings;
-    if (!resumeDir.empty()) {
-      const RunFolder r = readRunFolder(resumeDir);
-      runId = r.runId;
-      targetPath = r.targetConfig;
-      if (dbPath.empty()) dbPath = r.db;
-      runDir = resumeDir;
+    if (fs::exists(runDir) && !fs::is_empty(runDir))
+      throw Error(runDir + ": run folder exists and is not empty");
+    const bool made = !fs::exists(runDir);
+    fs::create_directories(runDir);
+    try {
       lockRunFolder(runDir);
-    } else {
-      const SearchConfig sc = loadSearchConfig(configPath);
-      settings = sc.settings;
-      targetPath = sc.targetConfig;
-      settings.method = novelty ? "novelty" : objective ? "objective" : "random";
-      if (app.count("--seed")) settings.seed = seed;
-      if (app.count("--generations")) settings.generations = generations;
-      if (app.count("--population")) settings.population = population;
-      if (app.count("--budget")) settings.budget = budget;
-      if (!timeLimit.empty()) settings.timeLimitSeconds = parseDuration(timeLimit);
-      if (app.count("--build-slots")) settings.buildSlots = buildSlots;
-      if (app.count("--race-pairs")) settings.racePairs = racePairs;
+      // run.json first: from here on the run can be resumed, whenever it is killed.
+      runId = search.create(settings, fs::absolute(runDir).string());
+      writeRunFolder(runDir,
+                     {runId, fs::absolute(dbPath).string(), fs::absolute(targetPath).string()});
+    } catch (...) {
+      // Nothing half-made is left: not the folder, not the run's row.
+      if (runId) db.deleteRun(runId);
+      std::error_code ec;
+      if (made) fs::remove_all(runDir, ec);
+      throw;
     }
-    const TargetConfig cfg = loadTargetConfig(targetPath);
-    if (dbPath.empty())
-      dbPath = (fs::path(cfg.root) / "mutation-db" / (cfg.name + ".sqlite")).string();
-    MutationDb db = MutationDb::open(dbPath, false);
-    const Index index = db.loadIndex();
-    Evaluator evaluator(cfg, index, db);
-    Search search(cfg, index, db, evaluator);
-    search.setFrontTimer(timeOnCases(evaluator));
-    std::unique_ptr<Executor> exec;
-    if (executor == "parallel") {
-      exec = makeExecutor("parallel", jobs, sshLoginFile);
-      const std::string kfEval =
-          (fs::canonical("/proc/self/exe").parent_path() / "kf-eval").string();
-      if (!fs::exists(kfEval))
-        throw Error(kfEval +
-                    ": kf-eval not found beside kf-search (the parallel executor runs it)");
-      search.setBatchEvaluation(
-          [&, kfEval](const std::vector<Patch>& patches, const std::vector<std::string>& cases) {
-            // One worker per distinct variant; duplicates within the batch share its evaluation.
-            const fs::path dir = fs::path(runDir) / "batch";
-            fs::remove_all(dir);
-            fs::create_directories(dir);
-            std::vector<std::string> files, hashes;
-            std::vector<std::size_t> slot(patches.size());
-            for (std::size_t k = 0; k < patches.size(); ++k) {
-              const std::string hash = applyPatch(patches[k], index).hash;
-              const auto at = std::find(hashes.begin(), hashes.end(), hash);
-              slot[k] = static_cast<std::size_t>(at - hashes.begin());
-              if (at != hashes.end()) continue;
-              hashes.push_back(hash);
-              files.push_back((dir / (std::to_string(files.size()) + ".patch")).string());
-              writeTextFile(files.back(), printPatch(patches[k], &index));
-            }
-            const WorkerCommand command{kfEval, targetPath, dbPath, cases, 0, false};
-            const std::vector<Evaluation> unique = evaluateWithWorkers(*exec, command, files, true);
-            std::vector<Evaluation> out;
-            std::vector<bool> used(unique.size(), false);
-            for (std::size_t k = 0; k < patches.size(); ++k) {
-              out.push_back(unique[slot[k]]);
-              if (used[slot[k]]) out.back().cached = true;
-              used[slot[k]] = true;
-            }
-            fs::remove_all(dir);
-            return out;
-          });
-    }
-    if (runId) {
-      search.resume(runId);
-    } else {
-      // Everything that can refuse the run before anything of it exists: its settings, the
-      // folder, the reference (built and timed now if the database has none).
-      checkSettings(settings, cfg, configPath);
-      evaluator.ensureReference(settings.trainCases.empty() ? casesWithRole(cfg, "train")
-                                                            : settings.trainCases);
-      if (runDir.empty()) {
-        char stamp[32];
-        const std::time_t now = std::time(nullptr);
-        std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
-        runDir = (fs::path(cfg.root) / "runs" / (settings.method + "-" + stamp)).string();
-      }
-      if (fs::exists(runDir) && !fs::is_empty(runDir))
-        throw Error(runDir + ": run folder exists and is not empty");
-      const bool made = !fs::exists(runDir);
-      fs::create_directories(runDir);
-      try {
-        lockRunFolder(runDir);
-        // run.json first: from here on the run can be resumed, whenever it is killed.
-        runId = search.create(settings, fs::absolute(runDir).string());
-        writeRunFolder(runDir,
-                       {runId, fs::absolute(dbPath).string(), fs::absolute(targetPath).string()});
-      } catch (...) {
-        // Nothing half-made is left: not the folder, not the run's row.
-        if (runId) db.deleteRun(runId);
-        std::error_code ec;
-        if (made) fs::remove_all(runDir, ec);
-        throw;
-      }
-      writeRunSettings(runDir, search.settings(), targetPath);
-      search.resume(runId);
-    }
-    std::ofstream log(fs::path(runDir) / "log.txt", std::ios::app);
-    const bool terminal = isatty(2);
-    int generationsThisProcess = 0;
-    search.run([&](const GenerationSummary& g) {
-      ++generationsThisProcess;
-      const double eta = g.seconds / generationsThisProcess * (g.generations - g.generation - 1);
-      char line[256];
-      std::snprintf(
-          line, sizeof line,
-          "generation %d/%d  evaluations %ld  cache hits %ld  valid %ld  compile rate %.1f %%  best %s %+.1f %%  "
-          "best %s %+.1f %%%s  ETA %.0f s",
-          g.generation + 1, g.generations, g.evaluations, g.cacheHits, g.valid, 100 * g.compileRate,
-          cfg.costObjective.name.c_str(), g.bestExt, cfg.accuracyObjective.name.c_str(), g.bestAte,
-          raceNote(g).c_str(), eta);
-      log << line << "\n" << std::flush;
-      if (terminal)
-        std::fprintf(stderr, "\r%s", line);
-      else
-        std::fprintf(stderr, "%s\n", line);
-      writeFront(runDir, search, index);
-    });
-    if (terminal) std::fprintf(stderr, "\n");
-    writeFront(runDir, search, index);
-    std::fprintf(stderr, "kf-search: run %d, %d generations; Pareto front (%zu members) in %s\n",
-                 runId, search.completedGenerations(), search.paretoMembers().size(),
-                 (fs::path(runDir) / "pareto.csv").c_str());
-    if (app.count("--pairs"))
-      std::cout << confirmRunFolder(runDir, dbPath, firstPairs, pairs, !heldOutOnly);
-  } catch (const std::exception& e) {
-    std::cerr << "kf-search: " << e.what() << "\n";
-    return 1;
+    writeRunSettings(runDir, search.settings(), targetPath);
+    search.resume(runId);
   }
+  std::ofstream log(fs::path(runDir) / "log.txt", std::ios::app);
+  const bool terminal = isatty(2);
+  int generationsThisProcess = 0;
+  search.run([&](const GenerationSummary& g) {
+    ++generationsThisProcess;
+    const double eta = g.seconds / generationsThisProcess * (g.generations - g.generation - 1);
+    char line[256];
+    std::snprintf(
+        line, sizeof line,
+        "generation %d/%d  evaluations %ld  cache hits %ld  valid %ld  compile rate %.1f %%  best %s %+.1f %%  "
+        "best %s %+.1f %%%s  ETA %.0f s",
+        g.generation + 1, g.generations, g.evaluations, g.cacheHits, g.valid, 100 * g.compileRate,
+        cfg.costObjective.name.c_str(), g.bestExt, cfg.accuracyObjective.name.c_str(), g.bestAte,
+        raceNote(g).c_str(), eta);
+    log << line << "\n" << std::flush;
+    if (terminal)
+      std::fprintf(stderr, "\r%s", line);
+    else
+      std::fprintf(stderr, "%s\n", line);
+    writeFront(runDir, search, index);
+  });
+  if (terminal) std::fprintf(stderr, "\n");
+  writeFront(runDir, search, index);
+  std::fprintf(stderr, "kf-search: run %d, %d generations; Pareto front (%zu members) in %s\n",
+               runId, search.completedGenerations(), search.paretoMembers().size(),
+               (fs::path(runDir) / "pareto.csv").c_str());
+  if (app.count("--pairs"))
+    std::cout << confirmRunFolder(runDir, dbPath, firstPairs, pairs, !heldOutOnly);
   return 0;
+} catch (const std::exception& e) {
+  return cli::fail("kf-search", e);
 }

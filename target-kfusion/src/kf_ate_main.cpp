@@ -6,7 +6,7 @@
 
 #include "kfusion/ate.h"
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) try {
   CLI::App app{
       "kf-ate: absolute trajectory error between a ground truth and an estimated trajectory\n"
       "(TUM format 'timestamp tx ty tz qx qy qz qw'), with the semantics of TUM's evaluate_ate.py:\n"
@@ -39,29 +39,27 @@ int main(int argc, char** argv) {
     std::cerr << "kf-ate: " << e.what() << " (see kf-ate --help)\n";
     return 2;
   }
-  try {
-    const auto gt = kfusion::readTumTrajectory(gtPath);
-    const auto est = kfusion::readTumTrajectory(estPath);
-    const auto r = kfusion::absoluteTrajectoryError(gt, est, offset, maxDiff, scale);
-    if (!std::isfinite(r.rmse))
-      throw std::runtime_error("the error is not finite (degenerate trajectories)");
-    if (json) {
-      std::printf(
-          "{\"compared_pose_pairs\": %zu, \"rmse\": %.9g, \"mean\": %.9g, \"median\": %.9g, "
-          "\"std\": %.9g, \"min\": %.9g, \"max\": %.9g}\n",
-          r.pairs, r.rmse, r.mean, r.median, r.std, r.min, r.max);
-    } else {
-      std::printf("compared_pose_pairs %zu pairs\n", r.pairs);
-      std::printf("absolute_translational_error.rmse %f m\n", r.rmse);
-      std::printf("absolute_translational_error.mean %f m\n", r.mean);
-      std::printf("absolute_translational_error.median %f m\n", r.median);
-      std::printf("absolute_translational_error.std %f m\n", r.std);
-      std::printf("absolute_translational_error.min %f m\n", r.min);
-      std::printf("absolute_translational_error.max %f m\n", r.max);
-    }
-  } catch (const std::exception& e) {
-    std::cerr << "kf-ate: " << e.what() << "\n";
-    return 1;
+  const auto gt = kfusion::readTumTrajectory(gtPath);
+  const auto est = kfusion::readTumTrajectory(estPath);
+  const auto r = kfusion::absoluteTrajectoryError(gt, est, offset, maxDiff, scale);
+  if (!std::isfinite(r.rmse))
+    throw std::runtime_error("the error is not finite (degenerate trajectories)");
+  if (json) {
+    std::printf(
+        "{\"compared_pose_pairs\": %zu, \"rmse\": %.9g, \"mean\": %.9g, \"median\": %.9g, "
+        "\"std\": %.9g, \"min\": %.9g, \"max\": %.9g}\n",
+        r.pairs, r.rmse, r.mean, r.median, r.std, r.min, r.max);
+  } else {
+    std::printf("compared_pose_pairs %zu pairs\n", r.pairs);
+    std::printf("absolute_translational_error.rmse %f m\n", r.rmse);
+    std::printf("absolute_translational_error.mean %f m\n", r.mean);
+    std::printf("absolute_translational_error.median %f m\n", r.median);
+    std::printf("absolute_translational_error.std %f m\n", r.std);
+    std::printf("absolute_translational_error.min %f m\n", r.min);
+    std::printf("absolute_translational_error.max %f m\n", r.max);
   }
   return 0;
+} catch (const std::exception& e) {
+  std::cerr << "kf-ate: " << e.what() << "\n";
+  return 1;
 }

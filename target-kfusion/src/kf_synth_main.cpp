@@ -180,7 +180,7 @@ void contactSheet(const std::string& path, const std::string& scenePath, int eve
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) try {
   CLI::App app{
       "kf-synth: ICL-NUIM-like living-room RGB-D sequences with exact ground truth.\n"
       "Writes the TUM-compatible ICL-NUIM layout (depth/NNNN.png 16-bit at 5000 per metre, rgb/,\n"
@@ -225,29 +225,27 @@ int main(int argc, char** argv) {
     std::cerr << "kf-synth: " << e.what() << " (see kf-synth --help)\n";
     return 2;
   }
-  try {
-    if (list) {
-      std::printf("%-8s %7s %9s  %s\n", "sequence", "frames", "length", "description");
-      for (const auto& q : syntheticSequences()) {
-        std::printf("%-8s %7d %7.2f m  %s\n", q.name.c_str(), q.frames,
-                    trajectoryLength(q.name, q.frames), q.description.c_str());
-      }
-      return 0;
+  if (list) {
+    std::printf("%-8s %7s %9s  %s\n", "sequence", "frames", "length", "description");
+    for (const auto& q : syntheticSequences()) {
+      std::printf("%-8s %7d %7.2f m  %s\n", q.name.c_str(), q.frames,
+                  trajectoryLength(q.name, q.frames), q.description.c_str());
     }
-    if (!sheet.empty()) {
-      contactSheet(sheet, s.scene, every);
-      std::printf("kf-synth: wrote %s\n", sheet.c_str());
-      return 0;
-    }
-    if (s.sequence.empty() || s.out.empty()) {
-      std::cerr << "kf-synth: --sequence and --out are required (or --list)\n";
-      return 2;
-    }
-    generate(s);
-    std::printf("kf-synth: wrote %s to %s\n", s.sequence.c_str(), s.out.c_str());
-  } catch (const std::exception& e) {
-    std::cerr << "kf-synth: " << e.what() << "\n";
-    return 1;
+    return 0;
   }
+  if (!sheet.empty()) {
+    contactSheet(sheet, s.scene, every);
+    std::printf("kf-synth: wrote %s\n", sheet.c_str());
+    return 0;
+  }
+  if (s.sequence.empty() || s.out.empty()) {
+    std::cerr << "kf-synth: --sequence and --out are required (or --list)\n";
+    return 2;
+  }
+  generate(s);
+  std::printf("kf-synth: wrote %s to %s\n", s.sequence.c_str(), s.out.c_str());
   return 0;
+} catch (const std::exception& e) {
+  std::cerr << "kf-synth: " << e.what() << "\n";
+  return 1;
 }

@@ -141,7 +141,7 @@ std::optional<ReconstructionError> measureMap(const KFusion& kf, const KFusionCo
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) try {
   CLI::App app{
       "kfusion-bench: our sequential KinectFusion run SLAMBench-style over an ICL-NUIM/TUM folder\n"
       "(depth.txt + 16-bit depth PNGs) or a SLAMBench .raw file. Options keep SLAMBench's letters;\n"
@@ -311,215 +311,209 @@ int main(int argc, char** argv) {
     return 1;
   }
 
-  try {
-    const std::size_t frames =
-        o.frames > 0 ? std::min<std::size_t>(o.frames, seq->frames()) : seq->frames();
-    if (o.frames > 0 && static_cast<std::size_t>(o.frames) > seq->frames()) {
-      throw std::runtime_error(o.input + ": --frames " + std::to_string(o.frames) +
-                               " but the input has only " + std::to_string(seq->frames()) +
-                               " frames");
-    }
-    std::vector<StampedPose> groundTruth;
-    if (!gtPath.empty()) {
-      groundTruth = readTumTrajectory(gtPath);
-      if (groundTruth.size() < frames) {
-        throw std::runtime_error(gtPath + ": ground truth has " +
-                                 std::to_string(groundTruth.size()) + " poses for " +
-                                 std::to_string(frames) + " frames");
-      }
-    }
-    // Real ICL-NUIM has fy < 0 (image rows go up). Flipping the rows and fy gives the same
-    // 3-D points, with the image orientation the kernels' normal convention expects.
-    const bool flipRows = cfg.camera.y < 0;
-    if (flipRows) {
-      cfg.camera.y = -cfg.camera.y;
-      cfg.camera.w = (seq->height() - 1) - cfg.camera.w;
-    }
-    const clockid_t clockId = o.timer == "cpu" ? CLOCK_THREAD_CPUTIME_ID : CLOCK_MONOTONIC;
-    const Clock clock = [clockId] { return nowSeconds(clockId); };
-    if (!o.renderDir.empty()) fs::create_directories(o.renderDir);
-
-    std::vector<RunResult> runs;
-    std::vector<std::uint16_t> mm, flipped;
-    bool stopped = false;  // --max-untracked reached: no further frame, no further repeat
-    for (int rep = 0; rep < o.repeat && !stopped; ++rep) {
-      RunResult run;
-      KFusion kf(cfg);
-      kf.setClock(clock);
-      if (o.kernelTimings) kf.setKernelTimer(clock, &run.kernels);
-      long lastRendered = -1;
-      std::size_t untracked = 0;
-      for (std::size_t f = 0; f < frames && !stopped; ++f) {
-        std::array<double, 6> t{};
-        const double a0 = clock();
-        seq->read(f, mm);
-        if (flipRows) {
-          flipped.resize(mm.size());
-          const unsigned w = seq->width(), h = seq->height();
-          for (unsigned y = 0; y < h; ++y) std::copy_n(&mm[(h - 1 - y) * w], w, &flipped[y * w]);
-          mm.swap(flipped);
-        }
-        t[kAcquisition] = clock() - a0;
-        const auto r = kf.processFrame(mm.data(), static_cast<unsigned>(f), t);
-        for (int p = 0; p < 6; ++p) run.pipelines[p] += t[p];
-        run.perFrame.push_back(t);
-        run.poses.push_back(kf.pose());
-        run.tracked.push_back(r.tracked);
-        run.integrated.push_back(r.integrated);
-        untracked += !r.tracked;
-        if (o.maxUntracked > 0 &&
-            static_cast<double>(untracked) >= o.maxUntracked * static_cast<double>(frames)) {
-          stopped = true;
-          std::fprintf(
-              stderr,
-              "kfusion-bench: stopped after frame %zu: %zu of %zu frames untracked (--max-untracked %g)\n",
-              f, untracked, frames, o.maxUntracked);
-        }
-        if (rep == 0 && r.rendered && !o.renderDir.empty()) {
-          lastRendered = static_cast<long>(f);
-          if (renderSet.count(lastRendered)) writeRenders(o.renderDir, kf, lastRendered);
-        }
-      }
-      if (rep == 0 && !o.renderDir.empty() && renderSet.empty() && lastRendered >= 0) {
-        writeRenders(o.renderDir, kf, lastRendered);
-      }
-      if (rep == 0 && scene && !groundTruth.empty() && !run.poses.empty()) {
-        run.map = measureMap(kf, cfg, *scene, groundTruth, seq->stamp(0), run.poses.front());
-      }
-      runs.push_back(std::move(run));
-    }
-    const RunResult& first = runs.front();
-    const std::size_t done = first.perFrame.size();  // frames processed (fewer when stopped)
-
-    // The SLAMBench per-frame log (first run).
-    std::ostringstream log;
-    log << "frame\tacquisition\tpreprocessing\ttracking\tintegration\traycasting\trendering\t"
-           "computation\ttotal\tX\tY\tZ\ttracked\tintegrated\n";
-    char line[512];
-    for (std::size_t f = 0; f < done; ++f) {
-      const auto& t = first.perFrame[f];
-      const double computation = t[1] + t[2] + t[3] + t[4];
-      const auto& m = first.poses[f];
-      std::snprintf(
-          line, sizeof line,
-          "%zu\t%.9f\t%.9f\t%.9f\t%.9f\t%.9f\t%.9f\t%.9f\t%.9f\t%.6f\t%.6f\t%.6f\t%d\t%d\n", f,
-          t[0], t[1], t[2], t[3], t[4], t[5], computation, computation + t[0] + t[5], m.data[0].w,
-          m.data[1].w, m.data[2].w, first.tracked[f], first.integrated[f]);
-      log << line;
-    }
-    if (!o.logFile.empty()) {
-      std::ofstream out(o.logFile);
-      out << log.str();
-      if (!out) throw std::runtime_error(o.logFile + ": write failed");
-    } else if (!o.quiet) {
-      std::cout << log.str();
-    }
-
-    std::vector<StampedPose> estimate;
-    for (std::size_t f = 0; f < done; ++f)
-      estimate.push_back(toStamped(seq->stamp(f), first.poses[f]));
-    if (!o.trajectoryFile.empty()) writeTumTrajectory(o.trajectoryFile, estimate);
-
-    // Metrics: per-pipeline medians over the repeats.
-    nlohmann::ordered_json m;
-    m["schema"] = "kfusion-bench-metrics";
-    m["version"] = kMetricsVersion;
-    m["sequence"] = seq->name();
-    m["input"] = o.input;
-    m["frames"] = frames;
-    std::size_t tracked = 0, integrated = 0;
-    for (std::size_t f = 0; f < done; ++f) {
-      tracked += first.tracked[f];
-      integrated += first.integrated[f];
-    }
-    m["tracked"] = tracked;
-    m["integrated"] = integrated;
-    m["timer"] = o.timer;
-    m["repeat"] = o.repeat;
-    nlohmann::ordered_json pipes;
-    double computation = 0, total = 0;
-    for (int p = 0; p < 6; ++p) {
-      std::vector<double> v;
-      for (const auto& r : runs) v.push_back(r.pipelines[p]);
-      const double med = median(v);
-      pipes[kPipelines[p]] = med;
-      if (p >= 1 && p <= 4) computation += med;
-      total += med;
-    }
-    m["pipelines"] = pipes;
-    m["computation"] = computation;
-    m["total"] = total;
-    if (!groundTruth.empty()) {
-      const AteResult ate = absoluteTrajectoryError(groundTruth, estimate);
-      m["ate"] = {{"rmse", ate.rmse}, {"mean", ate.mean}, {"median", ate.median}, {"std", ate.std},
-                  {"min", ate.min},   {"max", ate.max},   {"pairs", ate.pairs}};
-      const UnalignedError ue = unalignedError(groundTruth, estimate);
-      m["slambench_error"] = {{"mean", ue.mean}, {"max", ue.max}, {"pairs", ue.pairs}};
-      m["groundtruth"] = gtPath;
-    } else {
-      m["ate"] = nullptr;
-      m["slambench_error"] = nullptr;
-      m["groundtruth"] = nullptr;
-    }
-    if (first.map) {
-      m["reconstruction"] = {{"points", first.map->points}, {"mean", first.map->mean},
-                             {"median", first.map->median}, {"rms", first.map->rms},
-                             {"p90", first.map->p90},       {"scene", scenePath}};
-    } else {
-      m["reconstruction"] = nullptr;
-    }
-    m["status"] = stopped ? "stopped" : "ok";
-    if (stopped) m["frames_processed"] = done;
-    m["parameters"] = {
-        {"compute_size_ratio", cfg.computeSizeRatio},
-        {"volume_resolution", cfg.volumeResolution},
-        {"volume_size", {cfg.volumeSize.x, cfg.volumeSize.y, cfg.volumeSize.z}},
-        {"initial_pose_factor",
-         {cfg.initialPoseFactor.x, cfg.initialPoseFactor.y, cfg.initialPoseFactor.z}},
-        {"mu", cfg.mu},
-        {"icp_threshold", cfg.icpThreshold},
-        {"pyramid", cfg.pyramid},
-        {"integration_rate", cfg.integrationRate},
-        {"tracking_rate", cfg.trackingRate},
-        {"rendering_rate", cfg.renderingRate},
-        // As given (fy < 0 and its cy for bottom-up input), not as flipped internally.
-        {"camera",
-         {cfg.camera.x, flipRows ? -cfg.camera.y : cfg.camera.y, cfg.camera.z,
-          flipRows ? (seq->height() - 1) - cfg.camera.w : cfg.camera.w}},
-        {"input_size", {cfg.inputSize.x, cfg.inputSize.y}}};
-    if (o.kernelTimings) {
-      nlohmann::ordered_json k;
-      for (const auto& [name, seconds] : first.kernels) {
-        std::vector<double> v;
-        for (const auto& r : runs) {
-          for (const auto& [n2, s2] : r.kernels) {
-            if (n2 == name) v.push_back(s2);
-          }
-        }
-        k[name] = median(v);
-      }
-      m["kernels"] = k;
-      for (const auto& [name, seconds] : k.items()) {
-        std::fprintf(stderr, "kernel %-22s %10.6f s\n", name.c_str(), seconds.get<double>());
-      }
-    }
-    if (!o.metricsFile.empty()) {
-      std::ofstream out(o.metricsFile);
-      out << m.dump(2) << "\n";
-      if (!out) throw std::runtime_error(o.metricsFile + ": write failed");
-    }
-    std::fprintf(stderr,
-                 "kfusion-bench: %zu frames, %zu tracked, computation %.3f s (%.4f s/frame)",
-                 frames, tracked, computation, computation / frames);
-    if (!groundTruth.empty())
-      std::fprintf(stderr, ", ATE RMSE %.4f m", m["ate"]["rmse"].get<double>());
-    if (first.map)
-      std::fprintf(stderr, ", map error median %.4f m over %zu points", first.map->median,
-                   first.map->points);
-    std::fprintf(stderr, "\n");
-  } catch (const std::exception& e) {
-    std::cerr << "kfusion-bench: " << e.what() << "\n";
-    return 1;
+  const std::size_t frames =
+      o.frames > 0 ? std::min<std::size_t>(o.frames, seq->frames()) : seq->frames();
+  if (o.frames > 0 && static_cast<std::size_t>(o.frames) > seq->frames()) {
+    throw std::runtime_error(o.input + ": --frames " + std::to_string(o.frames) +
+                             " but the input has only " + std::to_string(seq->frames()) +
+                             " frames");
   }
+  std::vector<StampedPose> groundTruth;
+  if (!gtPath.empty()) {
+    groundTruth = readTumTrajectory(gtPath);
+    if (groundTruth.size() < frames) {
+      throw std::runtime_error(gtPath + ": ground truth has " + std::to_string(groundTruth.size()) +
+                               " poses for " + std::to_string(frames) + " frames");
+    }
+  }
+  // Real ICL-NUIM has fy < 0 (image rows go up). Flipping the rows and fy gives the same
+  // 3-D points, with the image orientation the kernels' normal convention expects.
+  const bool flipRows = cfg.camera.y < 0;
+  if (flipRows) {
+    cfg.camera.y = -cfg.camera.y;
+    cfg.camera.w = (seq->height() - 1) - cfg.camera.w;
+  }
+  const clockid_t clockId = o.timer == "cpu" ? CLOCK_THREAD_CPUTIME_ID : CLOCK_MONOTONIC;
+  const Clock clock = [clockId] { return nowSeconds(clockId); };
+  if (!o.renderDir.empty()) fs::create_directories(o.renderDir);
+
+  std::vector<RunResult> runs;
+  std::vector<std::uint16_t> mm, flipped;
+  bool stopped = false;  // --max-untracked reached: no further frame, no further repeat
+  for (int rep = 0; rep < o.repeat && !stopped; ++rep) {
+    RunResult run;
+    KFusion kf(cfg);
+    kf.setClock(clock);
+    if (o.kernelTimings) kf.setKernelTimer(clock, &run.kernels);
+    long lastRendered = -1;
+    std::size_t untracked = 0;
+    for (std::size_t f = 0; f < frames && !stopped; ++f) {
+      std::array<double, 6> t{};
+      const double a0 = clock();
+      seq->read(f, mm);
+      if (flipRows) {
+        flipped.resize(mm.size());
+        const unsigned w = seq->width(), h = seq->height();
+        for (unsigned y = 0; y < h; ++y) std::copy_n(&mm[(h - 1 - y) * w], w, &flipped[y * w]);
+        mm.swap(flipped);
+      }
+      t[kAcquisition] = clock() - a0;
+      const auto r = kf.processFrame(mm.data(), static_cast<unsigned>(f), t);
+      for (int p = 0; p < 6; ++p) run.pipelines[p] += t[p];
+      run.perFrame.push_back(t);
+      run.poses.push_back(kf.pose());
+      run.tracked.push_back(r.tracked);
+      run.integrated.push_back(r.integrated);
+      untracked += !r.tracked;
+      if (o.maxUntracked > 0 &&
+          static_cast<double>(untracked) >= o.maxUntracked * static_cast<double>(frames)) {
+        stopped = true;
+        std::fprintf(
+            stderr,
+            "kfusion-bench: stopped after frame %zu: %zu of %zu frames untracked (--max-untracked %g)\n",
+            f, untracked, frames, o.maxUntracked);
+      }
+      if (rep == 0 && r.rendered && !o.renderDir.empty()) {
+        lastRendered = static_cast<long>(f);
+        if (renderSet.count(lastRendered)) writeRenders(o.renderDir, kf, lastRendered);
+      }
+    }
+    if (rep == 0 && !o.renderDir.empty() && renderSet.empty() && lastRendered >= 0) {
+      writeRenders(o.renderDir, kf, lastRendered);
+    }
+    if (rep == 0 && scene && !groundTruth.empty() && !run.poses.empty()) {
+      run.map = measureMap(kf, cfg, *scene, groundTruth, seq->stamp(0), run.poses.front());
+    }
+    runs.push_back(std::move(run));
+  }
+  const RunResult& first = runs.front();
+  const std::size_t done = first.perFrame.size();  // frames processed (fewer when stopped)
+
+  // The SLAMBench per-frame log (first run).
+  std::ostringstream log;
+  log << "frame\tacquisition\tpreprocessing\ttracking\tintegration\traycasting\trendering\t"
+         "computation\ttotal\tX\tY\tZ\ttracked\tintegrated\n";
+  char line[512];
+  for (std::size_t f = 0; f < done; ++f) {
+    const auto& t = first.perFrame[f];
+    const double computation = t[1] + t[2] + t[3] + t[4];
+    const auto& m = first.poses[f];
+    std::snprintf(line, sizeof line,
+                  "%zu\t%.9f\t%.9f\t%.9f\t%.9f\t%.9f\t%.9f\t%.9f\t%.9f\t%.6f\t%.6f\t%.6f\t%d\t%d\n",
+                  f, t[0], t[1], t[2], t[3], t[4], t[5], computation, computation + t[0] + t[5],
+                  m.data[0].w, m.data[1].w, m.data[2].w, first.tracked[f], first.integrated[f]);
+    log << line;
+  }
+  if (!o.logFile.empty()) {
+    std::ofstream out(o.logFile);
+    out << log.str();
+    if (!out) throw std::runtime_error(o.logFile + ": write failed");
+  } else if (!o.quiet) {
+    std::cout << log.str();
+  }
+
+  std::vector<StampedPose> estimate;
+  for (std::size_t f = 0; f < done; ++f)
+    estimate.push_back(toStamped(seq->stamp(f), first.poses[f]));
+  if (!o.trajectoryFile.empty()) writeTumTrajectory(o.trajectoryFile, estimate);
+
+  // Metrics: per-pipeline medians over the repeats.
+  nlohmann::ordered_json m;
+  m["schema"] = "kfusion-bench-metrics";
+  m["version"] = kMetricsVersion;
+  m["sequence"] = seq->name();
+  m["input"] = o.input;
+  m["frames"] = frames;
+  std::size_t tracked = 0, integrated = 0;
+  for (std::size_t f = 0; f < done; ++f) {
+    tracked += first.tracked[f];
+    integrated += first.integrated[f];
+  }
+  m["tracked"] = tracked;
+  m["integrated"] = integrated;
+  m["timer"] = o.timer;
+  m["repeat"] = o.repeat;
+  nlohmann::ordered_json pipes;
+  double computation = 0, total = 0;
+  for (int p = 0; p < 6; ++p) {
+    std::vector<double> v;
+    for (const auto& r : runs) v.push_back(r.pipelines[p]);
+    const double med = median(v);
+    pipes[kPipelines[p]] = med;
+    if (p >= 1 && p <= 4) computation += med;
+    total += med;
+  }
+  m["pipelines"] = pipes;
+  m["computation"] = computation;
+  m["total"] = total;
+  if (!groundTruth.empty()) {
+    const AteResult ate = absoluteTrajectoryError(groundTruth, estimate);
+    m["ate"] = {{"rmse", ate.rmse}, {"mean", ate.mean}, {"median", ate.median}, {"std", ate.std},
+                {"min", ate.min},   {"max", ate.max},   {"pairs", ate.pairs}};
+    const UnalignedError ue = unalignedError(groundTruth, estimate);
+    m["slambench_error"] = {{"mean", ue.mean}, {"max", ue.max}, {"pairs", ue.pairs}};
+    m["groundtruth"] = gtPath;
+  } else {
+    m["ate"] = nullptr;
+    m["slambench_error"] = nullptr;
+    m["groundtruth"] = nullptr;
+  }
+  if (first.map) {
+    m["reconstruction"] = {{"points", first.map->points}, {"mean", first.map->mean},
+                           {"median", first.map->median}, {"rms", first.map->rms},
+                           {"p90", first.map->p90},       {"scene", scenePath}};
+  } else {
+    m["reconstruction"] = nullptr;
+  }
+  m["status"] = stopped ? "stopped" : "ok";
+  if (stopped) m["frames_processed"] = done;
+  m["parameters"] = {{"compute_size_ratio", cfg.computeSizeRatio},
+                     {"volume_resolution", cfg.volumeResolution},
+                     {"volume_size", {cfg.volumeSize.x, cfg.volumeSize.y, cfg.volumeSize.z}},
+                     {"initial_pose_factor",
+                      {cfg.initialPoseFactor.x, cfg.initialPoseFactor.y, cfg.initialPoseFactor.z}},
+                     {"mu", cfg.mu},
+                     {"icp_threshold", cfg.icpThreshold},
+                     {"pyramid", cfg.pyramid},
+                     {"integration_rate", cfg.integrationRate},
+                     {"tracking_rate", cfg.trackingRate},
+                     {"rendering_rate", cfg.renderingRate},
+                     // As given (fy < 0 and its cy for bottom-up input), not as flipped internally.
+                     {"camera",
+                      {cfg.camera.x, flipRows ? -cfg.camera.y : cfg.camera.y, cfg.camera.z,
+                       flipRows ? (seq->height() - 1) - cfg.camera.w : cfg.camera.w}},
+                     {"input_size", {cfg.inputSize.x, cfg.inputSize.y}}};
+  if (o.kernelTimings) {
+    nlohmann::ordered_json k;
+    for (const auto& [name, seconds] : first.kernels) {
+      std::vector<double> v;
+      for (const auto& r : runs) {
+        for (const auto& [n2, s2] : r.kernels) {
+          if (n2 == name) v.push_back(s2);
+        }
+      }
+      k[name] = median(v);
+    }
+    m["kernels"] = k;
+    for (const auto& [name, seconds] : k.items()) {
+      std::fprintf(stderr, "kernel %-22s %10.6f s\n", name.c_str(), seconds.get<double>());
+    }
+  }
+  if (!o.metricsFile.empty()) {
+    std::ofstream out(o.metricsFile);
+    out << m.dump(2) << "\n";
+    if (!out) throw std::runtime_error(o.metricsFile + ": write failed");
+  }
+  std::fprintf(stderr, "kfusion-bench: %zu frames, %zu tracked, computation %.3f s (%.4f s/frame)",
+               frames, tracked, computation, computation / frames);
+  if (!groundTruth.empty())
+    std::fprintf(stderr, ", ATE RMSE %.4f m", m["ate"]["rmse"].get<double>());
+  if (first.map)
+    std::fprintf(stderr, ", map error median %.4f m over %zu points", first.map->median,
+                 first.map->points);
+  std::fprintf(stderr, "\n");
   return 0;
+} catch (const std::exception& e) {
+  std::cerr << "kfusion-bench: " << e.what() << "\n";
+  return 1;
 }

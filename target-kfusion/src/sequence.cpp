@@ -170,7 +170,7 @@ class RawFile final : public DepthSequence {
   }
   std::string groundTruthBeside() const override {
     const fs::path dir = path_.parent_path().empty() ? fs::path(".") : path_.parent_path();
-    const std::string own = path_.string() + ".gt.txt";
+    std::string own = path_.string() + ".gt.txt";
     if (fs::exists(own)) return own;
     return besideIfExists(dir, {"groundtruth.txt"});
   }

@@ -178,7 +178,7 @@ TargetConfig loadTargetConfigChecked(const std::string& path) {
       if (n["prepare"]) {
         auto caseVars = vars;
         caseVars["input"] = t.input;
-        for (auto x : strings(n["prepare"], "cases[].prepare", path))
+        for (const auto& x : strings(n["prepare"], "cases[].prepare", path))
           t.prepare.push_back(expand(x, caseVars));
       }
       for (const auto& other : c.cases) {

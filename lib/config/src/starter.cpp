@@ -65,7 +65,7 @@ fs::path absoluteIn(const std::string& p, const fs::path& dir) {
 // A path as the config writes it: {build}/... under the build folder, else {root}/... under the
 // root, else absolute (a system folder, say).
 std::string placeholder(const fs::path& abs, const Places& at) {
-  const std::string a = abs.string();
+  std::string a = abs.string();
   for (const auto& [dir, name] : {std::pair{at.build, "{build}"}, std::pair{at.root, "{root}"}}) {
     const std::string d = dir.string() + "/";
     if (a.rfind(d, 0) == 0) {

@@ -166,7 +166,7 @@ std::string unifiedDiff(const std::string& path, const std::string& before,
     for (std::size_t j = i; j < ops.size(); ++j) {
       if (ops[j] != Op::Equal)
         last = j + 1;
-      else if (j - last >= static_cast<std::size_t>(2 * context))
+      else if (j - last >= 2 * static_cast<std::size_t>(context))
         break;
     }
     const std::size_t end = std::min(ops.size(), last + context);

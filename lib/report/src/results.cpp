@@ -371,8 +371,8 @@ Ablation ablate(Evaluator& evaluator, const Patch& patch, const std::vector<std:
     EditEffect e;
     e.index = k;
     e.edit = patch.edits[static_cast<std::size_t>(k)];
-    e.without = scored[static_cast<std::size_t>(1 + 2 * k)];
-    e.alone = scored[static_cast<std::size_t>(2 + 2 * k)];
+    e.without = scored[1 + 2 * static_cast<std::size_t>(k)];
+    e.alone = scored[2 + 2 * static_cast<std::size_t>(k)];
     // A patch that fails without the edit: the edit is needed (its effect is all of the gain).
     const Objectives without = e.without.ok ? e.without.gains : Objectives{};
     e.extEffect = a.full.gains.ext - without.ext;

@@ -1,0 +1,31 @@
+#include "cli.h"
+
+#include <filesystem>
+#include <iostream>
+
+namespace kfgi::cli {
+
+std::optional<int> parse(CLI::App& app, const std::string& tool, int argc, char** argv,
+                         const std::function<void()>& validate) {
+  try {
+    app.parse(argc, argv);
+    if (validate) validate();
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << tool << ": " << e.what() << " (see " << tool << " --help)\n";
+    return 2;
+  }
+  return std::nullopt;
+}
+
+int fail(const std::string& tool, const std::exception& e) {
+  std::cerr << tool << ": " << e.what() << "\n";
+  return 1;
+}
+
+std::string defaultDatabase(const TargetConfig& cfg) {
+  return (std::filesystem::path(cfg.root) / "mutation-db" / (cfg.name + ".sqlite")).string();
+}
+
+}  // namespace kfgi::cli
