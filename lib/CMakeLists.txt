@@ -3,6 +3,16 @@ find_package(SQLite3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
+# core: the shared vocabulary, a leaf: errors, the statement model (files, functions, statements,
+# declarations, sites), objectives, whole-file writes.
+add_library(kfgi_core STATIC core/src/index_model.cpp core/src/text_file.cpp)
+target_include_directories(kfgi_core PUBLIC core/include)
+
+# stats: bootstrap intervals, Wilcoxon, Mann-Whitney, hypervolume; a leaf over core.
+add_library(kfgi_stats STATIC stats/src/stats.cpp)
+target_include_directories(kfgi_stats PUBLIC stats/include)
+target_link_libraries(kfgi_stats PUBLIC kfgi_core)
+
 # db: the only library that includes SQLite. Migrations are embedded at build time.
 file(GLOB KFGI_MIGRATIONS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/mutation-db/migrations/*.sql)
 set(KFGI_MIGRATIONS_H ${CMAKE_CURRENT_BINARY_DIR}/generated/migrations.h)
@@ -10,14 +20,14 @@ add_custom_command(OUTPUT ${KFGI_MIGRATIONS_H}
   COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR}/mutation-db/migrations -DOUT=${KFGI_MIGRATIONS_H}
           -P ${CMAKE_SOURCE_DIR}/cmake/EmbedMigrations.cmake
   DEPENDS ${KFGI_MIGRATIONS} ${CMAKE_SOURCE_DIR}/cmake/EmbedMigrations.cmake)
-add_library(kfgi_db STATIC db/src/db.cpp db/src/index_model.cpp ${KFGI_MIGRATIONS_H})
+add_library(kfgi_db STATIC db/src/db.cpp ${KFGI_MIGRATIONS_H})
 target_include_directories(kfgi_db PUBLIC db/include PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(kfgi_db PRIVATE SQLite::SQLite3)
+target_link_libraries(kfgi_db PUBLIC kfgi_core PRIVATE SQLite::SQLite3)
 
 # config: target and search configs (YAML), validated.
 add_library(kfgi_config STATIC config/src/config.cpp config/src/starter.cpp)
 target_include_directories(kfgi_config PUBLIC config/include)
-target_link_libraries(kfgi_config PUBLIC kfgi_db PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
+target_link_libraries(kfgi_config PUBLIC kfgi_core PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 
 # index: the only library that includes Clang headers.
 add_library(kfgi_index STATIC index/src/indexer.cpp)
@@ -27,7 +37,7 @@ target_compile_definitions(kfgi_index PRIVATE KFGI_CLANG_RESOURCE_DIR="${KFGI_CL
 
 # patch: edits (statements, literals, operators), AST-exact application by byte-range splicing,
 # unified diffs, mutation.
-add_library(kfgi_patch STATIC patch/src/patch.cpp patch/src/diff.cpp patch/src/mutate.cpp patch/src/sites.cpp)
+add_library(kfgi_patch STATIC patch/src/edit_rules.cpp patch/src/patch.cpp patch/src/diff.cpp patch/src/mutate.cpp patch/src/sites.cpp)
 target_include_directories(kfgi_patch PUBLIC patch/include)
 target_link_libraries(kfgi_patch PUBLIC kfgi_db)
 
@@ -41,8 +51,8 @@ add_library(kfgi_search STATIC search/src/front.cpp search/src/run.cpp search/sr
 target_include_directories(kfgi_search PUBLIC search/include)
 target_link_libraries(kfgi_search PUBLIC kfgi_eval kfgi_patch kfgi_db PRIVATE nlohmann_json::nlohmann_json yaml-cpp)
 
-# report: statistics (bootstrap, Wilcoxon, Mann-Whitney, hypervolume), A/B confirmation,
+# report: A/B confirmation,
 # minimisation, ablation, held-out re-evaluation, reports with gnuplot figures, run comparison.
-add_library(kfgi_report STATIC report/src/stats.cpp report/src/results.cpp report/src/confirm_run.cpp report/src/report.cpp)
+add_library(kfgi_report STATIC report/src/results.cpp report/src/confirm_run.cpp report/src/report.cpp)
 target_include_directories(kfgi_report PUBLIC report/include)
-target_link_libraries(kfgi_report PUBLIC kfgi_search kfgi_eval kfgi_patch kfgi_db PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(kfgi_report PUBLIC kfgi_stats kfgi_search kfgi_eval kfgi_patch kfgi_db PRIVATE nlohmann_json::nlohmann_json)

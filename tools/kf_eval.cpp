@@ -5,7 +5,6 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <thread>
 
 #include "common/cli.h"
 #include "kfgi/config.h"
@@ -36,13 +35,19 @@ json gainsJson(const Evaluator& ev, const Evaluation& e) {
 }  // namespace
 
 int main(int argc, char** argv) try {
+  // The executors' protocol (lib/eval/executor.h): kf-eval --worker ARGS.
+  if (argc > 1 && std::string(argv[1]) == "--worker") {
+    workerEndsWithParent();
+    runWorker(workerJobFromArgs({argv + 2, argv + argc}), std::cout);
+    return 0;
+  }
   CLI::App app{
       "kf-eval: evaluate one patch (build the mutated files, link, run the test cases in a sandbox),\n"
       "or measure the unmodified reference; prints metrics and gains as JSON."};
   std::string configPath = "configs/kfusion.yaml", dbPath, executor = "local", sshLoginFile;
   std::vector<std::string> patchPaths;
   std::vector<std::string> cases;
-  bool reference = false, worker = false, keep = false;
+  bool reference = false, keep = false;
   int repeats = 0, jobs = 0;
   app.add_option("--config", configPath, "target config")->capture_default_str();
   app.add_option("--db", dbPath, "mutation database (default: mutation-db/<target>.sqlite)");
@@ -58,14 +63,11 @@ int main(int argc, char** argv) try {
   app.add_option("--sshloginfile", sshLoginFile,
                  "GNU Parallel's --sshloginfile, for many machines");
   app.add_flag("--keep", keep, "keep the variant's workspace");
-  app.add_flag("--worker", worker,
-               "evaluate in this process and print the evaluation JSON (what executors run)");
   const auto validate = [&] {
     if (reference == !patchPaths.empty())
       throw CLI::ValidationError("--patch/--reference", "give one or the other");
   };
   if (auto stop = cli::parse(app, "kf-eval", argc, argv, validate)) return *stop;
-  if (worker) workerEndsWithParent();
   const TargetConfig cfg = loadTargetConfig(configPath);
   if (dbPath.empty()) dbPath = cli::defaultDatabase(cfg);
   MutationDb db = MutationDb::open(dbPath, false);
@@ -82,15 +84,8 @@ int main(int argc, char** argv) try {
     std::cout << json{{"reference", out}}.dump(2) << "\n";
     return 0;
   }
-  std::vector<Patch> patches;
-  for (const auto& path : patchPaths) patches.push_back(loadCheckedPatch(path, index, db));
-  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const int buildSlots = jobs > 0 ? jobs : std::max(1, cores - 1);  // one core kept for timing
-  if (worker) {
-    for (const auto& e : ev.evaluateBatch(patches, cases, buildSlots))
-      std::cout << evaluationToJson(e) << "\n";
-    return 0;
-  }
+  // A bad patch is refused here, naming its file, before any worker starts.
+  for (const auto& path : patchPaths) (void)loadCheckedPatch(path, index, db);
   // The reference the gains are taken against, measured once if the database has none.
   ev.ensureReference(cases);
   // The same per-variant command for both executors. Locally one job evaluates the whole

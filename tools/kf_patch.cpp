@@ -15,6 +15,7 @@
 #include "kfgi/eval.h"
 #include "kfgi/patch.h"
 #include "kfgi/results.h"
+#include "kfgi/text_file.h"
 
 namespace fs = std::filesystem;
 using namespace kfgi;
@@ -48,12 +49,6 @@ void reportSkipped(const Variant& v, const Patch& p) {
   }
 }
 
-void writeFile(const std::string& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  if (!out) throw Error(path + ": write failed");
-}
-
 std::string fmt(const char* f, double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, f, v);
@@ -78,211 +73,243 @@ std::string scoredText(const Scored& s, const TargetConfig& cfg) {
          cfg.accuracyObjective.name + " " + fmt("%+.2f", s.gains.ate) + " %";
 }
 
+// The command line: the options of every subcommand, and the subcommands themselves.
+struct Options {
+  std::string dbPath, configPath, patchPath, outDir, outPrefix;
+  bool force = false;
+  int edits = 1, pairs = 10;
+  std::uint64_t seed = 1;
+  std::vector<std::string> cases, pipelines;
+  double minExt = std::nan(""), minAte = std::nan("");
+};
+struct Commands {
+  CLI::App *show, *diff, *apply, *check, *random, *confirm, *minimise, *ablate;
+  bool measures() const { return *confirm || *minimise || *ablate; }
+};
+
+Commands describe(CLI::App& app, Options& o) {
+  app.require_subcommand(1);
+  app.fallthrough();  // --db and --config after the subcommand too: kf-patch random --db X
+  app.add_option("--db", o.dbPath,
+                 "mutation database (default: mutation-db/<target>.sqlite of the config)");
+  app.add_option("--config", o.configPath,
+                 "target config (default: configs/kfusion.yaml when present)");
+  Commands c{};
+  c.show = app.add_subcommand("show", "each edit with its statements' texts and locations");
+  c.diff =
+      app.add_subcommand("diff", "the unified diff of the patch on stdout (git apply / patch -p1)");
+  c.apply = app.add_subcommand("apply", "write the variant's sources to --out DIR");
+  c.check = app.add_subcommand("check", "report unknown or stale ids and wrong slot kinds");
+  c.random = app.add_subcommand("random", "print a random valid patch");
+  c.confirm =
+      app.add_subcommand("confirm",
+                         "interleaved A/B runs against the reference: median gain, bootstrap "
+                         "interval and Wilcoxon p per pipeline and in total");
+  c.minimise = app.add_subcommand("minimise",
+                                  "delta debugging down to the smallest sub-patch whose gains stay "
+                                  "within the confirmed interval; writes it and its diff");
+  c.ablate =
+      app.add_subcommand("ablate", "each edit's contribution: the patch without it, and it alone");
+  for (auto* sub : {c.show, c.diff, c.apply, c.check, c.confirm, c.minimise, c.ablate}) {
+    sub->add_option("PATCH", o.patchPath, "patch file, or - for stdin")->required();
+  }
+  for (auto* sub : {c.confirm, c.minimise, c.ablate}) {
+    sub->add_option("--case", o.cases,
+                    "case to measure on (repeatable; default: the training cases)");
+  }
+  for (auto* sub : {c.confirm, c.minimise}) {
+    sub->add_option("--pairs", o.pairs, "A/B pairs per case")
+        ->check(CLI::Range(2, 100000))
+        ->capture_default_str();
+  }
+  c.minimise->add_option("--out", o.outPrefix,
+                         "write OUT.patch and OUT.diff (default: PATCH without .patch, plus .min)");
+  c.minimise->add_option(
+      "--min-ext", o.minExt,
+      "keep sub-patches with mean cost gain (kfusion: EXT) >= this (default: the confirmed lower bound)");
+  c.minimise->add_option(
+      "--min-ate", o.minAte,
+      "keep sub-patches with mean accuracy gain (kfusion: ATE) >= this (default: the confirmed lower bound)");
+  c.apply->add_option("--out", o.outDir, "output folder")->required();
+  c.apply->add_flag("--force", o.force, "write into a non-empty folder");
+  c.random->add_option("--edits", o.edits, "number of edits")
+      ->check(CLI::Range(1, 100000000))
+      ->capture_default_str();
+  c.random->add_option("--seed", o.seed, "random seed")->capture_default_str();
+  c.random->add_option("--pipeline", o.pipelines,
+                       "draw only in the functions of this pipeline (repeatable; default: all)");
+  return c;
+}
+
+// kf-patch random: a patch drawn as the search draws them (in the pipelines asked for).
+void drawRandom(const Index& index, const Options& o) {
+  MutationWeights weights;
+  if (!o.pipelines.empty()) {
+    std::set<std::string> known;
+    for (const auto& f : index.functions) known.insert(f.pipeline);
+    for (const auto& p : o.pipelines) {
+      if (!known.count(p))
+        throw Error("--pipeline " + p + ": no function of " + o.dbPath + " is in that pipeline");
+    }
+    for (const auto& p : known)
+      weights.pipeline[p] = std::count(o.pipelines.begin(), o.pipelines.end(), p) ? 1 : 0;
+  }
+  const Mutator mutator(index, weights);
+  Rng rng(o.seed);
+  std::cout << printPatch(mutator.randomPatch(static_cast<std::size_t>(o.edits), rng), &index);
+}
+
+// kf-patch show: each edit with the texts and places of its statements.
+void showEdits(const Patch& p, const Index& index) {
+  for (std::size_t k = 0; k < p.edits.size(); ++k) {
+    const Edit& e = p.edits[k];
+    if (isSiteEdit(e.kind)) {
+      std::cout << k + 1 << ". " << editVerb(e.kind) << " " << e.target << "  "
+                << describeEdit(e, index) << "\n";
+      continue;
+    }
+    const Statement& t = *index.findStatement(e.target);
+    const char* verb = e.kind == Edit::Kind::Delete   ? "delete"
+                       : e.kind == Edit::Kind::Insert ? "insert before"
+                                                      : "replace";
+    std::cout << k + 1 << ". " << verb << " " << e.target << "  " << location(index, t) << "\n"
+              << indented(t.text) << "\n";
+    if (!e.ingredient.empty()) {
+      const Statement& i = *index.findStatement(e.ingredient);
+      std::cout << "   " << (e.kind == Edit::Kind::Insert ? "the statement" : "with") << " "
+                << e.ingredient << "  " << location(index, i) << "\n"
+                << indented(i.text) << "\n";
+    }
+  }
+}
+
+// kf-patch minimise: the smallest sub-patch that keeps the gains, written as OUT.patch/OUT.diff.
+void minimiseCommand(Evaluator& ev, const Patch& p, Options& o) {
+  if (std::isnan(o.minExt) || std::isnan(o.minAte)) {
+    const Confirmation c = confirm(ev, p, o.cases, o.pairs);
+    printConfirmation(c);
+    if (std::isnan(o.minExt)) o.minExt = c.find("mean", "total").interval.lo;
+    if (std::isnan(o.minAte)) o.minAte = c.find("mean", "accuracy").interval.lo;
+  }
+  std::printf(
+      "minimise: keeping sub-patches with mean %s gain >= %.2f %% and mean %s gain >= %.2f %%\n",
+      ev.config().costObjective.name.c_str(), o.minExt, ev.config().accuracyObjective.name.c_str(),
+      o.minAte);
+  const Minimisation m = minimise(ev, p, o.cases, o.minExt, o.minAte);
+  std::string prefix = o.outPrefix;
+  if (prefix.empty()) {
+    prefix = o.patchPath;
+    if (prefix.size() > 6 && prefix.substr(prefix.size() - 6) == ".patch")
+      prefix.resize(prefix.size() - 6);
+    prefix += ".min";
+  }
+  const Index& index = ev.index();
+  writeTextFile(prefix + ".patch", printPatch(m.minimal, &index));
+  writeTextFile(prefix + ".diff", unifiedDiff(index, applyPatch(m.minimal, index)));
+  std::printf("minimise: %zu of %zu edit(s) kept after %d tests: %s (whole patch: %s)\n",
+              m.minimal.edits.size(), p.edits.size(), m.tests,
+              scoredText(m.result, ev.config()).c_str(), scoredText(m.full, ev.config()).c_str());
+  std::printf("minimise: %s.patch, %s.diff\n", prefix.c_str(), prefix.c_str());
+}
+
+// kf-patch ablate: each edit's effect, the patch without it and it alone, ranked.
+void ablateCommand(Evaluator& ev, const Patch& p, const Options& o) {
+  const Index& index = ev.index();
+  const Ablation a = ablate(ev, p, o.cases);
+  std::printf("ablation of %zu edit(s) on %zu case(s); whole patch: %s\n", p.edits.size(),
+              o.cases.size(), scoredText(a.full, ev.config()).c_str());
+  std::printf("%4s %5s %10s %10s  %-28s %-28s %s\n", "rank", "edit",
+              (ev.config().costObjective.name + " effect").c_str(),
+              (ev.config().accuracyObjective.name + " effect").c_str(), "without it", "it alone",
+              "statement");
+  int rank = 0;
+  for (const auto& e : a.edits) {
+    std::printf("%4d %5d %+9.2f%% %+9.2f%%  %-28s %-28s %s %s %s\n", ++rank, e.index + 1,
+                e.extEffect, e.ateEffect, scoredText(e.without, ev.config()).c_str(),
+                scoredText(e.alone, ev.config()).c_str(), editVerb(e.edit.kind),
+                e.edit.target.c_str(),
+                isSiteEdit(e.edit.kind) || !index.findStatement(e.edit.target)
+                    ? describeEdit(e.edit, index).c_str()
+                    : location(index, *index.findStatement(e.edit.target)).c_str());
+  }
+}
+
+// confirm, minimise and ablate: they build and time the patch against the reference.
+void measure(const Commands& c, Options& o, const Index& index, const Patch& p) {
+  const TargetConfig cfg = loadTargetConfig(o.configPath);
+  MutationDb wdb = MutationDb::open(o.dbPath, false);
+  Evaluator ev(cfg, index, wdb);
+  if (o.cases.empty()) o.cases = casesWithRole(cfg, "train");
+  ev.ensureReference(o.cases);
+  if (*c.confirm)
+    printConfirmation(confirm(ev, p, o.cases, o.pairs));
+  else if (*c.minimise)
+    minimiseCommand(ev, p, o);
+  else
+    ablateCommand(ev, p, o);
+}
+
+// kf-patch apply: the variant's sources under --out.
+void writeVariant(const Variant& v, const Options& o) {
+  if (fs::exists(o.outDir) && !fs::is_empty(o.outDir) && !o.force) {
+    throw Error(o.outDir + ": folder exists and is not empty (use --force to write into it)");
+  }
+  for (const auto& [path, text] : v.files) {
+    const fs::path file = fs::path(o.outDir) / path;
+    fs::create_directories(file.parent_path());
+    writeTextFile(file.string(), text);
+  }
+  std::cerr << "kf-patch: " << v.applied.size() << " edit(s) applied, " << v.skipped.size()
+            << " skipped; variant " << v.hash << " in " << o.outDir << "\n";
+}
+
+// The config and database the subcommand works on: --db, else the config's (confirm, minimise
+// and ablate need a config), where configs/kfusion.yaml is the default config.
+void findTarget(const Commands& c, Options& o) {
+  if (c.measures() && o.configPath.empty()) {
+    if (!fs::exists("configs/kfusion.yaml"))
+      throw Error("confirm, minimise and ablate need --config (the target config)");
+    o.configPath = "configs/kfusion.yaml";
+  }
+  if (o.dbPath.empty()) {
+    if (o.configPath.empty() && fs::exists("configs/kfusion.yaml"))
+      o.configPath = "configs/kfusion.yaml";
+    if (o.configPath.empty()) throw Error("no --db given and no configs/kfusion.yaml here");
+    o.dbPath = cli::defaultDatabase(loadTargetConfig(o.configPath));
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) try {
   CLI::App app{
       "kf-patch: show, check, diff, apply and draw patches of statement edits against a mutation database."};
-  app.require_subcommand(1);
-  app.fallthrough();  // --db and --config after the subcommand too: kf-patch random --db X
-  std::string dbPath, configPath, patchPath, outDir;
-  bool force = false;
-  int edits = 1;
-  std::uint64_t seed = 1;
-  app.add_option("--db", dbPath,
-                 "mutation database (default: mutation-db/<target>.sqlite of the config)");
-  app.add_option("--config", configPath,
-                 "target config (default: configs/kfusion.yaml when present)");
-  auto* show = app.add_subcommand("show", "each edit with its statements' texts and locations");
-  auto* diff =
-      app.add_subcommand("diff", "the unified diff of the patch on stdout (git apply / patch -p1)");
-  auto* apply = app.add_subcommand("apply", "write the variant's sources to --out DIR");
-  auto* check = app.add_subcommand("check", "report unknown or stale ids and wrong slot kinds");
-  auto* random = app.add_subcommand("random", "print a random valid patch");
-  auto* confirmCmd =
-      app.add_subcommand("confirm",
-                         "interleaved A/B runs against the reference: median gain, bootstrap "
-                         "interval and Wilcoxon p per pipeline and in total");
-  auto* minimiseCmd =
-      app.add_subcommand("minimise",
-                         "delta debugging down to the smallest sub-patch whose gains stay "
-                         "within the confirmed interval; writes it and its diff");
-  auto* ablateCmd =
-      app.add_subcommand("ablate", "each edit's contribution: the patch without it, and it alone");
-  int pairs = 10;
-  std::vector<std::string> cases;
-  std::string outPrefix;
-  double minExt = std::nan(""), minAte = std::nan("");
-  for (auto* sub : {show, diff, apply, check, confirmCmd, minimiseCmd, ablateCmd}) {
-    sub->add_option("PATCH", patchPath, "patch file, or - for stdin")->required();
-  }
-  for (auto* sub : {confirmCmd, minimiseCmd, ablateCmd}) {
-    sub->add_option("--case", cases,
-                    "case to measure on (repeatable; default: the training cases)");
-  }
-  for (auto* sub : {confirmCmd, minimiseCmd}) {
-    sub->add_option("--pairs", pairs, "A/B pairs per case")
-        ->check(CLI::Range(2, 100000))
-        ->capture_default_str();
-  }
-  minimiseCmd->add_option(
-      "--out", outPrefix,
-      "write OUT.patch and OUT.diff (default: PATCH without .patch, plus .min)");
-  minimiseCmd->add_option(
-      "--min-ext", minExt,
-      "keep sub-patches with mean cost gain (kfusion: EXT) >= this (default: the confirmed lower bound)");
-  minimiseCmd->add_option(
-      "--min-ate", minAte,
-      "keep sub-patches with mean accuracy gain (kfusion: ATE) >= this (default: the confirmed lower bound)");
-  apply->add_option("--out", outDir, "output folder")->required();
-  apply->add_flag("--force", force, "write into a non-empty folder");
-  random->add_option("--edits", edits, "number of edits")
-      ->check(CLI::Range(1, 100000000))
-      ->capture_default_str();
-  random->add_option("--seed", seed, "random seed")->capture_default_str();
-  std::vector<std::string> pipelines;
-  random->add_option("--pipeline", pipelines,
-                     "draw only in the functions of this pipeline (repeatable; default: all)");
+  Options o;
+  const Commands c = describe(app, o);
   if (auto stop = cli::parse(app, "kf-patch", argc, argv)) return *stop;
-  const bool measures = *confirmCmd || *minimiseCmd || *ablateCmd;
-  if (measures && configPath.empty()) {
-    if (!fs::exists("configs/kfusion.yaml"))
-      throw Error("confirm, minimise and ablate need --config (the target config)");
-    configPath = "configs/kfusion.yaml";
-  }
-  if (dbPath.empty()) {
-    if (configPath.empty() && fs::exists("configs/kfusion.yaml"))
-      configPath = "configs/kfusion.yaml";
-    if (configPath.empty()) throw Error("no --db given and no configs/kfusion.yaml here");
-    const TargetConfig cfg = loadTargetConfig(configPath);
-    dbPath = cli::defaultDatabase(cfg);
-  }
-  const MutationDb db = MutationDb::open(dbPath, false);
+  findTarget(c, o);
+  const MutationDb db = MutationDb::open(o.dbPath, false);
   const Index index = db.loadIndex();
-  if (*random) {
-    MutationWeights weights;
-    if (!pipelines.empty()) {
-      std::set<std::string> known;
-      for (const auto& f : index.functions) known.insert(f.pipeline);
-      for (const auto& p : pipelines) {
-        if (!known.count(p)) {
-          std::cerr << "kf-patch: --pipeline " << p << ": no function of " << dbPath
-                    << " is in that pipeline\n";
-          return 1;
-        }
-      }
-      for (const auto& p : known)
-        weights.pipeline[p] = std::count(pipelines.begin(), pipelines.end(), p) ? 1 : 0;
-    }
-    const Mutator mutator(index, weights);
-    Rng rng(seed);
-    const Patch p = mutator.randomPatch(static_cast<std::size_t>(edits), rng);
-    std::cout << printPatch(p, &index);
+  if (*c.random) {
+    drawRandom(index, o);
     return 0;
   }
-  const Patch p = loadCheckedPatch(patchPath, index, db);
-  if (measures) {
-    const TargetConfig cfg = loadTargetConfig(configPath);
-    MutationDb wdb = MutationDb::open(dbPath, false);
-    Evaluator ev(cfg, index, wdb);
-    if (cases.empty()) cases = casesWithRole(cfg, "train");
-    ev.ensureReference(cases);
-    if (*confirmCmd) {
-      printConfirmation(confirm(ev, p, cases, pairs));
-      return 0;
-    }
-    if (*minimiseCmd) {
-      if (std::isnan(minExt) || std::isnan(minAte)) {
-        const Confirmation c = confirm(ev, p, cases, pairs);
-        printConfirmation(c);
-        if (std::isnan(minExt)) minExt = c.find("mean", "total").interval.lo;
-        if (std::isnan(minAte)) minAte = c.find("mean", "accuracy").interval.lo;
-      }
-      std::printf(
-          "minimise: keeping sub-patches with mean %s gain >= %.2f %% and mean %s gain >= %.2f %%\n",
-          ev.config().costObjective.name.c_str(), minExt,
-          ev.config().accuracyObjective.name.c_str(), minAte);
-      const Minimisation m = minimise(ev, p, cases, minExt, minAte);
-      if (outPrefix.empty()) {
-        outPrefix = patchPath;
-        if (outPrefix.size() > 6 && outPrefix.substr(outPrefix.size() - 6) == ".patch")
-          outPrefix.resize(outPrefix.size() - 6);
-        outPrefix += ".min";
-      }
-      writeFile(outPrefix + ".patch", printPatch(m.minimal, &index));
-      writeFile(outPrefix + ".diff", unifiedDiff(index, applyPatch(m.minimal, index)));
-      std::printf("minimise: %zu of %zu edit(s) kept after %d tests: %s (whole patch: %s)\n",
-                  m.minimal.edits.size(), p.edits.size(), m.tests,
-                  scoredText(m.result, ev.config()).c_str(),
-                  scoredText(m.full, ev.config()).c_str());
-      std::printf("minimise: %s.patch, %s.diff\n", outPrefix.c_str(), outPrefix.c_str());
-      return 0;
-    }
-    const Ablation a = ablate(ev, p, cases);
-    std::printf("ablation of %zu edit(s) on %zu case(s); whole patch: %s\n", p.edits.size(),
-                cases.size(), scoredText(a.full, ev.config()).c_str());
-    std::printf("%4s %5s %10s %10s  %-28s %-28s %s\n", "rank", "edit",
-                (ev.config().costObjective.name + " effect").c_str(),
-                (ev.config().accuracyObjective.name + " effect").c_str(), "without it", "it alone",
-                "statement");
-    int rank = 0;
-    for (const auto& e : a.edits) {
-      std::printf("%4d %5d %+9.2f%% %+9.2f%%  %-28s %-28s %s %s %s\n", ++rank, e.index + 1,
-                  e.extEffect, e.ateEffect, scoredText(e.without, ev.config()).c_str(),
-                  scoredText(e.alone, ev.config()).c_str(), editVerb(e.edit.kind),
-                  e.edit.target.c_str(),
-                  isSiteEdit(e.edit.kind) || !index.findStatement(e.edit.target)
-                      ? describeEdit(e.edit, index).c_str()
-                      : location(index, *index.findStatement(e.edit.target)).c_str());
-    }
-    return 0;
+  const Patch p = loadCheckedPatch(o.patchPath, index, db);
+  if (c.measures()) {
+    measure(c, o, index, p);
+  } else if (*c.check) {
+    std::cout << o.patchPath << ": ok, " << p.edits.size() << " edit(s) against " << o.dbPath
+              << "\n";
+  } else if (*c.show) {
+    showEdits(p, index);
+  } else {
+    const Variant v = applyPatch(p, index);
+    reportSkipped(v, p);
+    if (*c.diff)
+      std::cout << unifiedDiff(index, v);
+    else
+      writeVariant(v, o);
   }
-  if (*check) {
-    std::cout << patchPath << ": ok, " << p.edits.size() << " edit(s) against " << dbPath << "\n";
-    return 0;
-  }
-  if (*show) {
-    for (std::size_t k = 0; k < p.edits.size(); ++k) {
-      const Edit& e = p.edits[k];
-      if (isSiteEdit(e.kind)) {
-        std::cout << k + 1 << ". " << editVerb(e.kind) << " " << e.target << "  "
-                  << describeEdit(e, index) << "\n";
-        continue;
-      }
-      const Statement& t = *index.findStatement(e.target);
-      const char* verb = e.kind == Edit::Kind::Delete   ? "delete"
-                         : e.kind == Edit::Kind::Insert ? "insert before"
-                                                        : "replace";
-      std::cout << k + 1 << ". " << verb << " " << e.target << "  " << location(index, t) << "\n"
-                << indented(t.text) << "\n";
-      if (!e.ingredient.empty()) {
-        const Statement& i = *index.findStatement(e.ingredient);
-        std::cout << "   " << (e.kind == Edit::Kind::Insert ? "the statement" : "with") << " "
-                  << e.ingredient << "  " << location(index, i) << "\n"
-                  << indented(i.text) << "\n";
-      }
-    }
-    return 0;
-  }
-  const Variant v = applyPatch(p, index);
-  reportSkipped(v, p);
-  if (*diff) {
-    std::cout << unifiedDiff(index, v);
-    return 0;
-  }
-  // apply
-  if (fs::exists(outDir) && !fs::is_empty(outDir) && !force) {
-    throw Error(outDir + ": folder exists and is not empty (use --force to write into it)");
-  }
-  for (const auto& [path, text] : v.files) {
-    const fs::path file = fs::path(outDir) / path;
-    fs::create_directories(file.parent_path());
-    std::ofstream out(file, std::ios::binary);
-    out << text;
-    if (!out) throw Error(file.string() + ": write failed");
-  }
-  std::cerr << "kf-patch: " << v.applied.size() << " edit(s) applied, " << v.skipped.size()
-            << " skipped; variant " << v.hash << " in " << outDir << "\n";
   return 0;
 } catch (const std::exception& e) {
   return cli::fail("kf-patch", e);

@@ -21,6 +21,7 @@
 #include "kfgi/results.h"
 #include "kfgi/run_folder.h"
 #include "kfgi/search.h"
+#include "kfgi/text_file.h"
 
 namespace fs = std::filesystem;
 using namespace kfgi;
@@ -166,32 +167,9 @@ int main(int argc, char** argv) try {
       throw Error(kfEval + ": kf-eval not found beside kf-search (the parallel executor runs it)");
     search.setBatchEvaluation(
         [&, kfEval](const std::vector<Patch>& patches, const std::vector<std::string>& cases) {
-          // One worker per distinct variant; duplicates within the batch share its evaluation.
-          const fs::path dir = fs::path(runDir) / "batch";
-          fs::remove_all(dir);
-          fs::create_directories(dir);
-          std::vector<std::string> files, hashes;
-          std::vector<std::size_t> slot(patches.size());
-          for (std::size_t k = 0; k < patches.size(); ++k) {
-            const std::string hash = applyPatch(patches[k], index).hash;
-            const auto at = std::find(hashes.begin(), hashes.end(), hash);
-            slot[k] = static_cast<std::size_t>(at - hashes.begin());
-            if (at != hashes.end()) continue;
-            hashes.push_back(hash);
-            files.push_back((dir / (std::to_string(files.size()) + ".patch")).string());
-            writeTextFile(files.back(), printPatch(patches[k], &index));
-          }
-          const WorkerCommand command{kfEval, targetPath, dbPath, cases, 0, false};
-          const std::vector<Evaluation> unique = evaluateWithWorkers(*exec, command, files, true);
-          std::vector<Evaluation> out;
-          std::vector<bool> used(unique.size(), false);
-          for (std::size_t k = 0; k < patches.size(); ++k) {
-            out.push_back(unique[slot[k]]);
-            if (used[slot[k]]) out.back().cached = true;
-            used[slot[k]] = true;
-          }
-          fs::remove_all(dir);
-          return out;
+          const WorkerCommand worker{kfEval, targetPath, dbPath, cases, 0, false};
+          return evaluatePatchesWithWorkers(*exec, worker, patches, index,
+                                            (fs::path(runDir) / "batch").string());
         });
   }
   if (runId) {

@@ -18,7 +18,7 @@ target_compile_definitions(test_kernels PRIVATE KFUSION_DATA_DIR="${CMAKE_SOURCE
 
 find_package(SQLite3 REQUIRED)
 kfgi_unit_test(test_index test_index.cpp)
-target_link_libraries(test_index PRIVATE kfgi_index kfgi_db SQLite::SQLite3)
+target_link_libraries(test_index PRIVATE kfgi_index kfgi_patch kfgi_db SQLite::SQLite3)
 target_compile_definitions(test_index PRIVATE KFGI_SRC="${CMAKE_SOURCE_DIR}")
 
 kfgi_unit_test(test_patch test_patch.cpp)
@@ -29,7 +29,7 @@ kfgi_unit_test(test_search test_search.cpp)
 target_link_libraries(test_search PRIVATE kfgi_search)
 
 kfgi_unit_test(test_stats test_stats.cpp)
-target_link_libraries(test_stats PRIVATE kfgi_report)
+target_link_libraries(test_stats PRIVATE kfgi_stats)
 
 kfgi_unit_test(test_report test_report.cpp)
 target_link_libraries(test_report PRIVATE kfgi_report)

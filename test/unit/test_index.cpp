@@ -6,6 +6,7 @@
 
 #include "kfgi/db.h"
 #include "kfgi/error.h"
+#include "kfgi/edit_rules.h"
 #include "kfgi/indexer.h"
 
 namespace fs = std::filesystem;

@@ -8,12 +8,43 @@
 
 #include "kfgi/cost.h"
 #include "kfgi/error.h"
+#include "kfgi/executor.h"
 #include "kfgi/search.h"
 
 using namespace kfgi;
 
 // Line weights from objdump -d -l --inlines: header code counts for the mutated line that
 // inlined it, counter updates not at all, a line in two copies weighs the mean of them.
+// The worker protocol is written and read in one place: what an executor runs is what a worker
+// reads back, and a wrong command line is refused naming the argument.
+TEST(WorkerCommand, ArgumentsReadBackAndBadOnesRefused) {
+  const kfgi::WorkerCommand w{"/bin/kf-eval", "/t/target.yaml", "/t/db.sqlite", {"a", "b"}, 3,
+                              true};
+  const std::vector<std::string> args = w.toArgs({"/t/1.patch", "/t/2.patch"});
+  ASSERT_GE(args.size(), 2u);
+  EXPECT_EQ(args[0], "/bin/kf-eval");
+  EXPECT_EQ(args[1], "--worker");
+  const kfgi::WorkerJob job = kfgi::workerJobFromArgs({args.begin() + 2, args.end()});
+  EXPECT_EQ(job.command.config, w.config);
+  EXPECT_EQ(job.command.db, w.db);
+  EXPECT_EQ(job.command.cases, w.cases);
+  EXPECT_EQ(job.command.jobs, 3);
+  EXPECT_TRUE(job.command.keep);
+  EXPECT_EQ(job.patchFiles, (std::vector<std::string>{"/t/1.patch", "/t/2.patch"}));
+  const auto refused = [](const std::vector<std::string>& a, const std::string& says) {
+    try {
+      kfgi::workerJobFromArgs(a);
+      ADD_FAILURE() << "accepted: " << says;
+    } catch (const kfgi::Error& e) {
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+    }
+  };
+  refused({"--config", "c", "--db", "d", "--bogus"}, "unknown argument '--bogus'");
+  refused({"--config", "c", "--db"}, "--db needs a value");
+  refused({"--config", "c", "--db", "d", "--jobs", "x"}, "--jobs 'x': not a count");
+  refused({"--config", "c"}, "needs --config and --db");
+}
+
 TEST(Cost, LineWeightsAndPipelineCosts) {
   const std::string objdump =
       "0000000000000000 <_Z1fv>:\n"

@@ -857,30 +857,35 @@ Evaluation Evaluator::evaluate(const Patch& patch, const std::vector<std::string
   return evaluateBatch({patch}, caseNames, 1).front();
 }
 
-std::vector<Evaluation> Evaluator::evaluateBatch(const std::vector<Patch>& patches,
-                                                 const std::vector<std::string>& caseNames,
-                                                 int buildSlots) {
-  const auto cases = selectCases(caseNames);
-  struct Plan {
-    Variant variant;
-    std::optional<MutationDb::BuildRecord> build;
-    std::vector<std::optional<MutationDb::CaseRecord>> stored;
-    bool needsBuild = false;
-    int firstWithHash = -1;  // an earlier patch of this batch with the same code
-    double planSeconds = 0;  // applying the patch, cache look-ups
-  };
-  std::vector<Plan> plans(patches.size());
-  std::map<std::string, int> byHash;
+// A variant of a batch as planned before anything is built: its code, what the cache holds.
+struct Evaluator::Planned {
+  Variant variant;
+  std::optional<MutationDb::BuildRecord> build;
+  std::vector<std::optional<MutationDb::CaseRecord>> stored;
+  bool needsBuild = false;
+  int firstWithHash = -1;  // an earlier patch of this batch with the same code
+  double planSeconds = 0;  // applying the patch, cache look-ups
+};
+
+std::vector<Evaluator::Planned> Evaluator::planBatch(const std::vector<Patch>& patches,
+                                                     const std::vector<const TestCase*>& cases) {
+  std::vector<Planned> plans(patches.size());
+  std::vector<std::string> hashes;
   for (std::size_t k = 0; k < patches.size(); ++k) {
-    Plan& p = plans[k];
     const auto planStart = std::chrono::steady_clock::now();
-    p.variant = applyPatch(patches[k], index_);
-    const auto seen = byHash.find(p.variant.hash);
-    if (seen != byHash.end()) {
-      p.firstWithHash = seen->second;
+    plans[k].variant = applyPatch(patches[k], index_);
+    plans[k].planSeconds = seconds(planStart);
+    hashes.push_back(plans[k].variant.hash);
+  }
+  const std::vector<int> first = firstWithSameHash(hashes);
+  for (std::size_t k = 0; k < plans.size(); ++k) {
+    Planned& p = plans[k];
+    p.firstWithHash = first[k];
+    if (p.firstWithHash >= 0) {
+      p.planSeconds = 0;
       continue;
     }
-    byHash[p.variant.hash] = static_cast<int>(k);
+    const auto lookStart = std::chrono::steady_clock::now();
     p.build = db_.findBuild(p.variant.hash + "@" + settingsFingerprint(""));
     bool allStored = p.build.has_value();
     for (const TestCase* c : cases) {
@@ -888,54 +893,151 @@ std::vector<Evaluation> Evaluator::evaluateBatch(const std::vector<Patch>& patch
       allStored = allStored && p.stored.back().has_value();
     }
     p.needsBuild = !allStored && !(p.build && p.build->outcome != "ok");
-    p.planSeconds = seconds(planStart);
+    p.planSeconds += seconds(lookStart);
   }
-  // Builds run ahead on `buildSlots` threads while the cases of earlier variants are timed here,
-  // one at a time, so that no two timed runs disturb each other.
-  std::vector<std::future<Built>> builds(patches.size());
-  std::vector<std::size_t> queue;
-  for (std::size_t k = 0; k < plans.size(); ++k) {
-    if (plans[k].needsBuild) queue.push_back(k);
+  return plans;
+}
+
+// Builds run ahead on `buildSlots` threads while the cases of earlier variants are timed on the
+// caller's thread, one at a time, so that no two timed runs disturb each other. With a
+// deterministic cost the runs need no quiet core: each thread also runs what it built.
+class Evaluator::BuildAhead {
+ public:
+  BuildAhead(Evaluator& ev, std::vector<Planned>& plans, const std::vector<const TestCase*>& cases,
+             int buildSlots)
+      : ev_(ev), plans_(plans), cases_(cases), promises_(plans.size()), builds_(plans.size()) {
+    for (std::size_t k = 0; k < plans.size(); ++k) {
+      if (!plans[k].needsBuild) continue;
+      queue_.push_back(k);
+      builds_[k] = promises_[k].get_future();
+    }
+    runBeside_ = ev.counting();
+    if (runBeside_) {
+      for (const TestCase* c : cases) ev.prepare(*c);  // once, before threads could race to make it
+    }
+    for (int w = 0; w < std::max(1, buildSlots) + (runBeside_ ? 1 : 0); ++w)
+      threads_.emplace_back([this] { work(); });
   }
-  std::atomic<std::size_t> nextBuild{0};
-  std::atomic<bool> stop{false};  // an evaluation failed: build nothing more
-  std::vector<std::promise<Built>> promises(patches.size());
-  for (std::size_t k : queue) builds[k] = promises[k].get_future();
-  // With a deterministic cost the runs need no quiet core: each thread runs what it built.
-  const bool runBesideBuilds = counting();
-  if (runBesideBuilds) {
-    for (const TestCase* c : cases)
-      prepare(*c);  // once, before threads could race to make an input
+  ~BuildAhead() { stopAndJoin(); }
+  Built get(std::size_t k) { return builds_[k].get(); }
+  // An evaluation failed: nothing more is built; waits for the builds under way.
+  void stopAndJoin() {
+    stop_ = true;
+    for (auto& t : threads_) {
+      if (t.joinable()) t.join();
+    }
   }
-  std::vector<std::thread> builders;
-  for (int w = 0; w < std::max(1, buildSlots) + (runBesideBuilds ? 1 : 0); ++w) {
-    builders.emplace_back([&] {
-      for (std::size_t q; !stop && (q = nextBuild++) < queue.size();) {
-        const std::size_t k = queue[q];
-        try {
-          Built b = build(plans[k].variant, counting());
-          for (std::size_t c = 0; runBesideBuilds && b.outcome == "ok" && c < cases.size() && !stop;
-               ++c) {
-            if (!plans[k].stored[c]) {
-              b.ran[c] = runCase(b, *cases[c],
-                                 (fs::path(b.workspace) / ("case-" + cases[c]->name)).string());
-            }
+
+ private:
+  void work() {
+    for (std::size_t q; !stop_ && (q = next_++) < queue_.size();) {
+      const std::size_t k = queue_[q];
+      try {
+        Built b = ev_.build(plans_[k].variant, ev_.counting());
+        for (std::size_t c = 0; runBeside_ && b.outcome == "ok" && c < cases_.size() && !stop_;
+             ++c) {
+          if (!plans_[k].stored[c]) {
+            b.ran[c] = ev_.runCase(b, *cases_[c],
+                                   (fs::path(b.workspace) / ("case-" + cases_[c]->name)).string());
           }
-          promises[k].set_value(std::move(b));
-        } catch (...) {
-          promises[k].set_exception(std::current_exception());
         }
+        promises_[k].set_value(std::move(b));
+      } catch (...) {
+        promises_[k].set_exception(std::current_exception());
       }
-    });
+    }
   }
+
+  Evaluator& ev_;
+  std::vector<Planned>& plans_;
+  const std::vector<const TestCase*>& cases_;
+  std::vector<std::size_t> queue_;
+  std::vector<std::promise<Built>> promises_;
+  std::vector<std::future<Built>> builds_;
+  std::atomic<std::size_t> next_{0};
+  std::atomic<bool> stop_{false};
+  bool runBeside_ = false;
+  std::vector<std::thread> threads_;
+};
+
+void Evaluator::finishPlanned(Planned& p, const Patch& patch, std::size_t k, BuildAhead& ahead,
+                              const std::vector<const TestCase*>& cases,
+                              const std::vector<std::string>& caseNames, Evaluation& e) {
+  if (p.build && p.build->outcome != "ok") {
+    e.outcome = p.build->outcome;
+    e.detail = p.build->detail;
+    e.cached = true;
+    ++cacheHits_;
+    return;
+  }
+  Built b;
+  if (p.needsBuild) {
+    b = ahead.get(k);
+    e.compileSeconds = b.compileSeconds;
+    e.linkSeconds = b.linkSeconds;
+    if (!p.build) {
+      db_.storeBuild(e.hash + "@" + settingsFingerprint(""), printPatch(patch),
+                     {b.outcome, b.detail, b.compileSeconds, b.linkSeconds});
+    }
+    if (b.outcome != "ok") {
+      e.outcome = b.outcome;
+      e.detail = b.detail;
+      return;
+    }
+  } else {
+    e.cached = true;
+    ++cacheHits_;
+  }
+  const auto afterBuild = std::chrono::steady_clock::now();
+  double runTotal = 0;
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    CaseResult r;
+    if (p.stored[c]) {
+      const auto& s = *p.stored[c];
+      r = {s.caseName,   s.outcome, s.detail, s.sandbox, metricsFromJson(s.metricsJson),
+           s.runSeconds, s.load,    true};
+    } else {
+      const auto ran = b.ran.find(c);
+      r = ran != b.ran.end()
+              ? ran->second
+              : runCase(b, *cases[c],
+                        (fs::path(b.workspace) / ("case-" + cases[c]->name)).string());
+      runTotal += ran != b.ran.end() ? 0 : r.runSeconds;
+      r.metrics.lines.clear();  // kept for reference runs only
+      db_.storeCaseResult(resultKey(e.hash, r.caseName),
+                          {r.caseName, r.outcome, r.detail, metricsToJson(r.metrics), r.sandbox,
+                           r.runSeconds, r.load});
+    }
+    if (e.outcome == "ok" && r.outcome != "ok") {
+      e.outcome = r.outcome;
+      e.detail = r.caseName + ": " + r.detail;
+    }
+    e.cases.push_back(r);
+  }
+  b.dir.reset();
+  // Everything but compiling, linking and the timed runs: planning, cache look-ups, preparing
+  // inputs, storing, cleaning up.
+  e.otherSeconds = p.planSeconds + std::max(0.0, seconds(afterBuild) - runTotal);
+  if (config_.referenceEvery > 0 && runTotal > 0 &&
+      ++runsSinceReference_ >= config_.referenceEvery) {
+    runsSinceReference_ = 0;
+    measureReference(caseNames, 1);
+  }
+}
+
+std::vector<Evaluation> Evaluator::evaluateBatch(const std::vector<Patch>& patches,
+                                                 const std::vector<std::string>& caseNames,
+                                                 int buildSlots) {
+  const auto cases = selectCases(caseNames);
+  std::vector<Planned> plans = planBatch(patches, cases);
+  BuildAhead ahead(*this, plans, cases, buildSlots);
   std::vector<Evaluation> out(patches.size());
   std::exception_ptr failure;
   for (std::size_t k = 0; k < plans.size() && !failure; ++k) {
-    Plan& p = plans[k];
     Evaluation& e = out[k];
-    e.hash = p.variant.hash;
-    if (p.firstWithHash >= 0) {
-      e = out[p.firstWithHash];
+    e.hash = plans[k].variant.hash;
+    if (plans[k].firstWithHash >= 0) {
+      e = out[static_cast<std::size_t>(plans[k].firstWithHash)];
       e.cached = true;
       e.compileSeconds = e.linkSeconds = e.otherSeconds = 0;
       for (auto& c : e.cases) c.cached = true;
@@ -943,73 +1045,12 @@ std::vector<Evaluation> Evaluator::evaluateBatch(const std::vector<Patch>& patch
       continue;
     }
     try {
-      if (p.build && p.build->outcome != "ok") {
-        e.outcome = p.build->outcome;
-        e.detail = p.build->detail;
-        e.cached = true;
-        ++cacheHits_;
-        continue;
-      }
-      Built b;
-      if (p.needsBuild) {
-        b = builds[k].get();
-        e.compileSeconds = b.compileSeconds;
-        e.linkSeconds = b.linkSeconds;
-        if (!p.build) {
-          db_.storeBuild(e.hash + "@" + settingsFingerprint(""), printPatch(patches[k]),
-                         {b.outcome, b.detail, b.compileSeconds, b.linkSeconds});
-        }
-        if (b.outcome != "ok") {
-          e.outcome = b.outcome;
-          e.detail = b.detail;
-          continue;
-        }
-      } else {
-        e.cached = true;
-        ++cacheHits_;
-      }
-      const auto afterBuild = std::chrono::steady_clock::now();
-      double runTotal = 0;
-      for (std::size_t c = 0; c < cases.size(); ++c) {
-        CaseResult r;
-        if (p.stored[c]) {
-          const auto& s = *p.stored[c];
-          r = {s.caseName,   s.outcome, s.detail, s.sandbox, metricsFromJson(s.metricsJson),
-               s.runSeconds, s.load,    true};
-        } else {
-          const auto ran = b.ran.find(c);
-          r = ran != b.ran.end()
-                  ? ran->second
-                  : runCase(b, *cases[c],
-                            (fs::path(b.workspace) / ("case-" + cases[c]->name)).string());
-          runTotal += ran != b.ran.end() ? 0 : r.runSeconds;
-          r.metrics.lines.clear();  // kept for reference runs only
-          db_.storeCaseResult(resultKey(e.hash, r.caseName),
-                              {r.caseName, r.outcome, r.detail, metricsToJson(r.metrics), r.sandbox,
-                               r.runSeconds, r.load});
-        }
-        if (e.outcome == "ok" && r.outcome != "ok") {
-          e.outcome = r.outcome;
-          e.detail = r.caseName + ": " + r.detail;
-        }
-        e.cases.push_back(r);
-      }
-      b.dir.reset();
-      // Everything but compiling, linking and the timed runs: planning, cache look-ups, preparing
-      // inputs, storing, cleaning up.
-      e.otherSeconds = p.planSeconds + std::max(0.0, seconds(afterBuild) - runTotal);
-      if (config_.referenceEvery > 0 && runTotal > 0 &&
-          ++runsSinceReference_ >= config_.referenceEvery) {
-        runsSinceReference_ = 0;
-        measureReference(caseNames, 1);
-      }
-
+      finishPlanned(plans[k], patches[k], k, ahead, cases, caseNames, e);
     } catch (...) {
       failure = std::current_exception();
-      stop = true;
     }
   }
-  for (auto& t : builders) t.join();
+  ahead.stopAndJoin();
   if (failure) std::rethrow_exception(failure);
   return out;
 }

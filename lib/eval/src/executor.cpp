@@ -14,8 +14,12 @@
 #include <sstream>
 #include <thread>
 
+#include "kfgi/config.h"
+#include "kfgi/db.h"
 #include "kfgi/error.h"
 #include "kfgi/eval.h"
+#include "kfgi/patch.h"
+#include "kfgi/text_file.h"
 
 namespace kfgi {
 
@@ -173,25 +177,73 @@ void workerEndsWithParent() {
   if (getppid() == 1) throw Error("the process that started this worker has ended");
 }
 
+std::vector<std::string> WorkerCommand::toArgs(const std::vector<std::string>& patchFiles) const {
+  namespace fs = std::filesystem;
+  std::vector<std::string> job = {kfEval,     "--worker",
+                                  "--config", fs::absolute(config).string(),
+                                  "--db",     fs::absolute(db).string()};
+  for (const auto& c : cases) job.insert(job.end(), {"--case", c});
+  if (jobs > 0) job.insert(job.end(), {"--jobs", std::to_string(jobs)});
+  if (keep) job.push_back("--keep");
+  for (const auto& p : patchFiles) job.insert(job.end(), {"--patch", fs::absolute(p).string()});
+  return job;
+}
+
+WorkerJob workerJobFromArgs(const std::vector<std::string>& args) {
+  WorkerJob job;
+  WorkerCommand& w = job.command;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--keep") {
+      w.keep = true;
+      continue;
+    }
+    if (a != "--config" && a != "--db" && a != "--case" && a != "--jobs" && a != "--patch")
+      throw Error("--worker: unknown argument '" + a + "'");
+    if (i + 1 == args.size()) throw Error("--worker: " + a + " needs a value");
+    const std::string& v = args[++i];
+    if (a == "--config") w.config = v;
+    if (a == "--db") w.db = v;
+    if (a == "--case") w.cases.push_back(v);
+    if (a == "--patch") job.patchFiles.push_back(v);
+    if (a == "--jobs") {
+      std::size_t used = 0;
+      try {
+        w.jobs = std::stoi(v, &used);
+      } catch (const std::exception&) {
+        used = 0;  // not a number: refused below
+      }
+      if (used != v.size() || w.jobs < 1) throw Error("--worker: --jobs '" + v + "': not a count");
+    }
+  }
+  if (w.config.empty() || w.db.empty()) throw Error("--worker: needs --config and --db");
+  return job;
+}
+
+void runWorker(const WorkerJob& job, std::ostream& out) {
+  const WorkerCommand& w = job.command;
+  const TargetConfig cfg = loadTargetConfig(w.config);
+  MutationDb db = MutationDb::open(w.db, false);
+  const Index index = db.loadIndex();
+  Evaluator ev(cfg, index, db);
+  ev.keepWorkspaces(w.keep);
+  std::vector<Patch> patches;
+  for (const auto& path : job.patchFiles) patches.push_back(loadCheckedPatch(path, index, db));
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int buildSlots = w.jobs > 0 ? w.jobs : std::max(1, cores - 1);  // one core kept for timing
+  for (const auto& e : ev.evaluateBatch(patches, w.cases, buildSlots))
+    out << evaluationToJson(e) << "\n";
+  out.flush();
+}
+
 std::vector<Evaluation> evaluateWithWorkers(Executor& executor, const WorkerCommand& w,
                                             const std::vector<std::string>& patchFiles,
                                             bool onePerPatch) {
-  namespace fs = std::filesystem;
-  auto jobFor = [&](const std::vector<std::string>& paths) {
-    std::vector<std::string> job = {
-        w.kfEval,  "--config", fs::absolute(w.config).string(), "--db", fs::absolute(w.db).string(),
-        "--worker"};
-    for (const auto& p : paths) job.insert(job.end(), {"--patch", fs::absolute(p).string()});
-    for (const auto& c : w.cases) job.insert(job.end(), {"--case", c});
-    if (w.jobs > 0) job.insert(job.end(), {"--jobs", std::to_string(w.jobs)});
-    if (w.keep) job.push_back("--keep");
-    return job;
-  };
   std::vector<std::vector<std::string>> commands;
   if (onePerPatch) {
-    for (const auto& p : patchFiles) commands.push_back(jobFor({p}));
+    for (const auto& p : patchFiles) commands.push_back(w.toArgs({p}));
   } else if (!patchFiles.empty()) {
-    commands.push_back(jobFor(patchFiles));
+    commands.push_back(w.toArgs(patchFiles));
   }
   std::vector<Evaluation> results;
   for (const JobOutput& out : executor.run(commands)) {
@@ -209,6 +261,36 @@ std::vector<Evaluation> evaluateWithWorkers(Executor& executor, const WorkerComm
                 " evaluations for " + std::to_string(patchFiles.size()) + " patches");
   }
   return results;
+}
+
+std::vector<Evaluation> evaluatePatchesWithWorkers(Executor& executor, const WorkerCommand& worker,
+                                                   const std::vector<Patch>& patches,
+                                                   const Index& index, const std::string& dir) {
+  namespace fs = std::filesystem;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::vector<std::string> hashes;
+  for (const auto& p : patches) hashes.push_back(applyPatch(p, index).hash);
+  const std::vector<int> first = firstWithSameHash(hashes);
+  std::vector<std::string> files;
+  std::vector<std::size_t> slot(patches.size());  // patch k's job
+  for (std::size_t k = 0; k < patches.size(); ++k) {
+    if (first[k] >= 0) {
+      slot[k] = slot[static_cast<std::size_t>(first[k])];
+      continue;
+    }
+    slot[k] = files.size();
+    files.push_back((fs::path(dir) / (std::to_string(files.size()) + ".patch")).string());
+    writeTextFile(files.back(), printPatch(patches[k], &index));
+  }
+  const std::vector<Evaluation> distinct = evaluateWithWorkers(executor, worker, files, true);
+  std::vector<Evaluation> out;
+  for (std::size_t k = 0; k < patches.size(); ++k) {
+    out.push_back(distinct[slot[k]]);
+    if (first[k] >= 0) out.back().cached = true;
+  }
+  fs::remove_all(dir);
+  return out;
 }
 
 }  // namespace kfgi

@@ -314,6 +314,16 @@ std::pair<unsigned, unsigned> wholeLines(const std::string& src, unsigned b, uns
 
 }  // namespace
 
+std::vector<int> firstWithSameHash(const std::vector<std::string>& hashes) {
+  std::map<std::string, int> first;
+  std::vector<int> out;
+  for (std::size_t k = 0; k < hashes.size(); ++k) {
+    const auto [at, isNew] = first.emplace(hashes[k], static_cast<int>(k));
+    out.push_back(isNew ? -1 : at->second);
+  }
+  return out;
+}
+
 Variant applyPatch(const Patch& patch, const Index& index) {
   Variant v;
   struct Taken {

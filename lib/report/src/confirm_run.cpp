@@ -15,6 +15,7 @@
 #include "kfgi/results.h"
 #include "kfgi/run_folder.h"
 #include "kfgi/stats.h"
+#include "kfgi/text_file.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;

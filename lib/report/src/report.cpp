@@ -16,6 +16,7 @@
 #include "kfgi/patch.h"
 #include "kfgi/run_folder.h"
 #include "kfgi/stats.h"
+#include "kfgi/text_file.h"
 
 namespace fs = std::filesystem;
 
@@ -175,46 +176,92 @@ std::string confirmationSection(const std::string& folder) {
 }
 }  // namespace
 
-std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator,
-                                     const ReportOptions& options) {
-  const TargetConfig& cfg = evaluator.config();
-  const std::string& X = cfg.costObjective.name;  // the objectives as the config names them
-  const std::string& A = cfg.accuracyObjective.name;
-  const fs::path out = options.out;
-  fs::create_directories(out);
-  std::vector<std::string> cases = options.cases;
-  if (cases.empty()) {
-    for (const auto& c : cfg.cases) {
-      if (c.role != "full" || options.full) cases.push_back(c.name);
+namespace {
+
+// One report being written: what every figure and section of it needs.
+class ReportWriter {
+ public:
+  ReportWriter(const RunData& run, Evaluator& evaluator, const ReportOptions& options)
+      : run_(run),
+        ev_(evaluator),
+        cfg_(evaluator.config()),
+        X_(cfg_.costObjective.name),
+        A_(cfg_.accuracyObjective.name),
+        out_(options.out),
+        cases_(shownCases(options)),
+        chosen_(chosenMembers(options)) {}
+
+  std::vector<std::string> write() {
+    fs::create_directories(out_);
+    members_ = evaluateMembers(ev_, run_.front, cases_);
+    frontFigure();
+    convergenceFigure();
+    std::string memberSections;
+    for (int k : chosen_) memberSections += memberSection(k);
+    const std::string md =
+        heading() + runTable() + frontTable() +
+        "\nEvery member was evaluated on every case shown (held-out ones too); results are stored in the "
+        "mutation database like any evaluation. The search's columns are its gains against the reference as it was "
+        "then; the per-case columns are against the reference as it is now (the median of its latest runs, re-timed "
+        "as evaluations go), so the two differ by the machine's drift. Run-to-run noise is not shown here: "
+        "`kf-patch confirm` measures it.\n\n" +
+        confirmationSection(run_.record.folder) +
+        "## Convergence\n\n![convergence](convergence.png)\n\n## Chosen members\n\n" +
+        memberSections;
+    writeTextFile(out_ / "report.md", md);
+    files_.push_back((out_ / "report.md").string());
+    return files_;
+  }
+
+ private:
+  // The cases members are shown on: those asked for, else every train and test case (and the
+  // full-length ones when asked).
+  std::vector<std::string> shownCases(const ReportOptions& options) const {
+    std::vector<std::string> cases = options.cases;
+    if (cases.empty()) {
+      for (const auto& c : cfg_.cases) {
+        if (c.role != "full" || options.full) cases.push_back(c.name);
+      }
     }
-  }
-  for (const auto& c : cases) {
-    if (!findCase(cfg, c)) throw Error(cfg.path + ": no case named '" + c + "'");
-  }
-  const std::vector<MemberResult> members = evaluateMembers(evaluator, run.front, cases);
-  std::vector<int> chosen = options.chosen;
-  if (chosen.empty() && !run.front.empty()) {
-    chosen.push_back(0);  // best cost gain (the front is sorted by it)
-    int bestAte = 0;
-    for (int k = 0; k < static_cast<int>(run.front.size()); ++k) {
-      if (run.front[k].objectives.ate > run.front[bestAte].objectives.ate) bestAte = k;
+    for (const auto& c : cases) {
+      if (!findCase(cfg_, c)) throw Error(cfg_.path + ": no case named '" + c + "'");
     }
-    if (bestAte != 0) chosen.push_back(bestAte);
+    return cases;
   }
-  for (int k : chosen) {
-    if (k < 0 || k >= static_cast<int>(run.front.size())) {
-      throw Error("member " + std::to_string(k) + ": the front has " +
-                  std::to_string(run.front.size()) + " members");
+
+  // The members shown in detail: those asked for, else the best on each objective.
+  std::vector<int> chosenMembers(const ReportOptions& options) const {
+    std::vector<int> chosen = options.chosen;
+    if (chosen.empty() && !run_.front.empty()) {
+      chosen.push_back(0);  // best cost gain (the front is sorted by it)
+      int bestAte = 0;
+      for (int k = 0; k < static_cast<int>(run_.front.size()); ++k) {
+        if (run_.front[k].objectives.ate > run_.front[bestAte].objectives.ate) bestAte = k;
+      }
+      if (bestAte != 0) chosen.push_back(bestAte);
     }
+    for (int k : chosen) {
+      if (k < 0 || k >= static_cast<int>(run_.front.size())) {
+        throw Error("member " + std::to_string(k) + ": the front has " +
+                    std::to_string(run_.front.size()) + " members");
+      }
+    }
+    return chosen;
   }
-  std::vector<std::string> files;
+
+  // Writes a gnuplot script, runs it, and keeps the picture it makes among the files written.
+  void plot(const std::string& script, const std::string& text, const std::string& png) {
+    writeTextFile(out_ / script, text);
+    runGnuplot(out_.string(), script);
+    files_.push_back((out_ / png).string());
+  }
 
   // Figure 1: every valid individual, the front, the reference, the chosen members.
-  {
+  void frontFigure() {
     std::string all, front, marks;
     std::set<std::string> seen;
     std::vector<Objectives> shown;
-    for (const auto& g : run.generations) {
+    for (const auto& g : run_.generations) {
       for (const auto& i : g) {
         if (!i.valid || !seen.insert(i.hash).second) continue;
         all += num(i.objectives.ext, "%.4f") + " " + num(i.objectives.ate, "%.4f") + "\n";
@@ -223,24 +270,24 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator,
     }
     int hidden = 0;
     const std::string ranges = axisRanges(shown, hidden);
-    for (const auto& m : run.front)
+    for (const auto& m : run_.front)
       front += num(m.objectives.ext, "%.4f") + " " + num(m.objectives.ate, "%.4f") + "\n";
-    for (int k : chosen) {
-      marks += num(run.front[k].objectives.ext, "%.4f") + " " +
-               num(run.front[k].objectives.ate, "%.4f") + " " + memberName(k) + "\n";
+    for (int k : chosen_) {
+      marks += num(run_.front[k].objectives.ext, "%.4f") + " " +
+               num(run_.front[k].objectives.ate, "%.4f") + " " + memberName(k) + "\n";
     }
-    writeTextFile(out / "front-all.dat", all.empty() ? "? ?\n" : all);
-    writeTextFile(out / "front.dat", front.empty() ? "? ?\n" : front);
-    writeTextFile(out / "front-chosen.dat", marks.empty() ? "? ? none\n" : marks);
-    writeTextFile(
-        out / "front.gp",
+    writeTextFile(out_ / "front-all.dat", all.empty() ? "? ?\n" : all);
+    writeTextFile(out_ / "front.dat", front.empty() ? "? ?\n" : front);
+    writeTextFile(out_ / "front-chosen.dat", marks.empty() ? "? ? none\n" : marks);
+    plot(
+        "front.gp",
         std::string(kPng) +
             "set output 'front.png'\n"
             "set datafile missing '?'\n"
             "set title 'Run " +
-            std::to_string(run.record.id) + " (" + run.record.method +
+            std::to_string(run_.record.id) + " (" + run_.record.method +
             "): valid individuals on the training cases" + hiddenNote(hidden) + "'\n" + ranges +
-            "set xlabel 'mean " + X + " gain (%)'\nset ylabel 'mean " + A +
+            "set xlabel 'mean " + X_ + " gain (%)'\nset ylabel 'mean " + A_ +
             " gain (%)'\nset grid\n"
             "set key outside right\n"
             "plot 'front-all.dat' using 1:2 with points pt 7 ps 0.6 lc rgb '#999999' title 'valid individuals', \\\n"
@@ -248,99 +295,105 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator,
             "     '-' using 1:2 with points pt 3 ps 3 lw 3 lc rgb 'black' title 'reference', \\\n"
             "     'front-chosen.dat' using 1:2 with points pt 6 ps 2.5 lw 2 lc rgb '#1f77b4' title 'chosen', \\\n"
             "     'front-chosen.dat' using 1:2:3 with labels offset 2,1 notitle\n"
-            "0 0\ne\n");
-    runGnuplot(out.string(), "front.gp");
-    files.push_back((out / "front.png").string());
+            "0 0\ne\n",
+        "front.png");
   }
-  // Figure 2: convergence, the best EXT and ATE gains in each generation's population.
-  {
+
+  // Figure 2: convergence, the best gains on both objectives in each generation's population.
+  void convergenceFigure() {
     std::string data;
-    for (std::size_t g = 0; g < run.generations.size(); ++g) {
+    for (std::size_t g = 0; g < run_.generations.size(); ++g) {
       double ext = -INFINITY, ate = -INFINITY;
-      for (const auto& i : run.generations[g]) {
+      for (const auto& i : run_.generations[g]) {
         if (!i.valid) continue;
         ext = std::max(ext, i.objectives.ext);
         ate = std::max(ate, i.objectives.ate);
       }
       data += std::to_string(g + 1) + " " + num(ext, "%.4f") + " " + num(ate, "%.4f") + "\n";
     }
-    writeTextFile(out / "convergence.dat", data);
-    writeTextFile(out / "convergence.gp",
-                  std::string(kPng) +
-                      "set output 'convergence.png'\nset datafile missing '?'\n"
-                      "set title 'Best gains in the population per generation (training cases)'\n"
-                      "set xlabel 'generation'\nset ylabel 'gain (%)'\nset grid\nset key top left\n"
-                      "plot 'convergence.dat' using 1:2 with linespoints pt 7 lw 2 title 'best " +
-                      X +
-                      " gain', \\\n"
-                      "     'convergence.dat' using 1:3 with linespoints pt 5 lw 2 title 'best " +
-                      A + " gain'\n");
-    runGnuplot(out.string(), "convergence.gp");
-    files.push_back((out / "convergence.png").string());
+    writeTextFile(out_ / "convergence.dat", data);
+    plot("convergence.gp",
+         std::string(kPng) +
+             "set output 'convergence.png'\nset datafile missing '?'\n"
+             "set title 'Best gains in the population per generation (training cases)'\n"
+             "set xlabel 'generation'\nset ylabel 'gain (%)'\nset grid\nset key top left\n"
+             "plot 'convergence.dat' using 1:2 with linespoints pt 7 lw 2 title 'best " +
+             X_ +
+             " gain', \\\n"
+             "     'convergence.dat' using 1:3 with linespoints pt 5 lw 2 title 'best " +
+             A_ + " gain'\n",
+         "convergence.png");
   }
-  // Figures 3 and 4 for each chosen member: gains per case; time per frame of each pipeline.
-  std::string memberSections;
-  for (int k : chosen) {
-    const MemberResult& r = members[static_cast<std::size_t>(k)];
-    const std::string name = memberName(k);
-    std::string gainsData, pipeData;
-    double meanTrainExt = 0, meanTrainAte = 0, meanTestExt = 0, meanTestAte = 0;
+
+  // A member's mean gains on the training and on the held-out cases.
+  struct MemberMeans {
+    double trainExt = 0, trainAte = 0, testExt = 0, testAte = 0;
     int nTrain = 0, nTest = 0;
+  };
+
+  // Figure 3 of a member: its gains on each case, with the means as lines.
+  MemberMeans memberGainsFigure(const MemberResult& r, const std::string& name) {
+    MemberMeans m;
+    std::string data;
     for (const auto& g : r.gains) {
-      const std::string role = findCase(cfg, g.caseName)->role;
-      gainsData += "\"" + g.caseName + "\\n(" + (role == "train" ? "training" : "held out") +
-                   ")\" " + num(g.total, "%.4f") + " " + num(g.accuracy, "%.4f") + "\n";
-      (role == "train" ? meanTrainExt : meanTestExt) += g.total;
-      (role == "train" ? meanTrainAte : meanTestAte) += g.accuracy;
-      (role == "train" ? nTrain : nTest) += 1;
+      const bool train = findCase(cfg_, g.caseName)->role == "train";
+      data += "\"" + g.caseName + "\\n(" + (train ? "training" : "held out") + ")\" " +
+              num(g.total, "%.4f") + " " + num(g.accuracy, "%.4f") + "\n";
+      (train ? m.trainExt : m.testExt) += g.total;
+      (train ? m.trainAte : m.testAte) += g.accuracy;
+      (train ? m.nTrain : m.nTest) += 1;
     }
+    writeTextFile(out_ / ("member-" + name + "-gains.dat"), data.empty() ? "\"none\" 0 0\n" : data);
+    std::string lines;
+    if (m.nTrain)
+      lines += "set arrow from graph 0, first " + num(m.trainExt / m.nTrain, "%.4f") +
+               " to graph 1, first " + num(m.trainExt / m.nTrain, "%.4f") +
+               " nohead dt 2 lw 2 lc rgb '#1f77b4'\n";
+    if (m.nTest)
+      lines += "set arrow from graph 0, first " + num(m.testExt / m.nTest, "%.4f") +
+               " to graph 1, first " + num(m.testExt / m.nTest, "%.4f") +
+               " nohead dt 3 lw 2 lc rgb '#2ca02c'\n";
+    plot(
+        "member-" + name + "-gains.gp",
+        std::string(kPng) + "set output 'member-" + name +
+            "-gains.png'\n"
+            "set title 'Member " +
+            name + ": gain per case (dashed: mean " + X_ +
+            " gain, training; dotted: held out)'\n"
+            "set style data histograms\nset style histogram clustered gap 1\nset style fill solid 0.8 border -1\n"
+            "set boxwidth 0.9\nset ylabel 'gain (%)'\nset grid ytics\nset key top right\nset xtics nomirror\n"
+            "set xzeroaxis lt -1\nset bmargin 4\n" +
+            lines + "plot 'member-" + name + "-gains.dat' using 2:xtic(1) title '" + X_ +
+            " gain' lc rgb '#1f77b4', \\\n"
+            "     '' using 3 title '" +
+            A_ + " gain' lc rgb '#ff7f0e'\n",
+        "member-" + name + "-gains.png");
+    return m;
+  }
+
+  // Figure 4 of a member: the cost per frame of each pipeline, reference against variant.
+  void memberPipelinesFigure(const MemberResult& r, const std::string& name) {
+    const bool counts = cfg_.cost == "counts";
+    const double unit = counts ? 1e-6 : 1000;  // seconds as ms; instruction counts as millions
+    std::string data;
     for (const auto& c : r.evaluation.cases) {
       if (c.outcome != "ok") continue;
-      const CaseMetrics ref = evaluator.reference(c.caseName);
-      // Seconds shown as ms; with cost counts, instructions as millions.
-      const double unit = evaluator.config().cost == "counts" ? 1e-6 : 1000;
+      const CaseMetrics ref = ev_.reference(c.caseName);
       for (const auto& [pipe, v] : ref.pipelines) {
         const double refMs = unit * v / std::max(1L, ref.frames);
         const double varMs = unit *
                              (c.metrics.pipelines.count(pipe) ? c.metrics.pipelines.at(pipe) : 0) /
                              std::max(1L, c.metrics.frames);
-        pipeData += "\"" + c.caseName + "\\n" + pipe + "\" " + num(refMs, "%.5f") + " " +
-                    num(varMs, "%.5f") + "\n";
+        data += "\"" + c.caseName + "\\n" + pipe + "\" " + num(refMs, "%.5f") + " " +
+                num(varMs, "%.5f") + "\n";
       }
     }
-    writeTextFile(out / ("member-" + name + "-gains.dat"),
-                  gainsData.empty() ? "\"none\" 0 0\n" : gainsData);
-    writeTextFile(out / ("member-" + name + "-pipelines.dat"),
-                  pipeData.empty() ? "\"none\" 0 0\n" : pipeData);
-    std::string lines;
-    if (nTrain)
-      lines += "set arrow from graph 0, first " + num(meanTrainExt / nTrain, "%.4f") +
-               " to graph 1, first " + num(meanTrainExt / nTrain, "%.4f") +
-               " nohead dt 2 lw 2 lc rgb '#1f77b4'\n";
-    if (nTest)
-      lines += "set arrow from graph 0, first " + num(meanTestExt / nTest, "%.4f") +
-               " to graph 1, first " + num(meanTestExt / nTest, "%.4f") +
-               " nohead dt 3 lw 2 lc rgb '#2ca02c'\n";
-    writeTextFile(
-        out / ("member-" + name + "-gains.gp"),
-        std::string(kPng) + "set output 'member-" + name +
-            "-gains.png'\n"
-            "set title 'Member " +
-            name + ": gain per case (dashed: mean " + X +
-            " gain, training; dotted: held out)'\n"
-            "set style data histograms\nset style histogram clustered gap 1\nset style fill solid 0.8 border -1\n"
-            "set boxwidth 0.9\nset ylabel 'gain (%)'\nset grid ytics\nset key top right\nset xtics nomirror\n"
-            "set xzeroaxis lt -1\nset bmargin 4\n" +
-            lines + "plot 'member-" + name + "-gains.dat' using 2:xtic(1) title '" + X +
-            " gain' lc rgb '#1f77b4', \\\n"
-            "     '' using 3 title '" +
-            A + " gain' lc rgb '#ff7f0e'\n");
-    runGnuplot(out.string(), "member-" + name + "-gains.gp");
-    const bool counts = evaluator.config().cost == "counts";
+    writeTextFile(out_ / ("member-" + name + "-pipelines.dat"),
+                  data.empty() ? "\"none\" 0 0\n" : data);
     const std::string costWords = counts ? "cost per frame" : "time per frame";
     const std::string costUnit = counts ? "million weighted line executions" : "ms";
-    writeTextFile(
-        out / ("member-" + name + "-pipelines.gp"),
+    plot(
+        "member-" + name + "-pipelines.gp",
         std::string("set terminal pngcairo size 1200,600 font 'sans,10'\n") +
             "set output 'member-" + name +
             "-pipelines.png'\n"
@@ -355,157 +408,181 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator,
             "plot 'member-" +
             name +
             "-pipelines.dat' using 2:xtic(1) title 'reference (median)' lc rgb '#999999', \\\n"
-            "     '' using 3 title 'variant' lc rgb '#d62728'\n");
-    runGnuplot(out.string(), "member-" + name + "-pipelines.gp");
-    files.push_back((out / ("member-" + name + "-gains.png")).string());
-    files.push_back((out / ("member-" + name + "-pipelines.png")).string());
-    const Variant v = applyPatch(r.member.patch, evaluator.index());
-    writeTextFile(out / ("member-" + name + ".patch"),
-                  printPatch(r.member.patch, &evaluator.index()));
-    writeTextFile(out / ("member-" + name + ".diff"), unifiedDiff(evaluator.index(), v));
-    std::string picture;
-    if (!cfg.renderArgs.empty()) {
-      // The rendered reconstruction of the first held-out case shown (else the first case).
-      std::string shownCase = cases.front();
-      for (const auto& c : cases) {
-        if (findCase(cfg, c)->role != "train") {
-          shownCase = c;
-          break;
-        }
-      }
-      const std::string refPng = "render-" + shownCase + "-reference.png";
-      if (!fs::exists(out / refPng))
-        evaluator.renderPicture(Patch{}, shownCase, (out / refPng).string());
-      const std::string varPng = "member-" + name + "-render-variant.png",
-                        both = "member-" + name + "-render.png";
-      try {
-        evaluator.renderPicture(r.member.patch, shownCase, (out / varPng).string());
-        writeTextFile(
-            out / ("member-" + name + "-render.gp"),
-            "set terminal pngcairo size 1300,560 font 'sans,11'\nset output '" + both +
-                "'\n"
-                "set multiplot layout 1,2 title 'Member " +
-                name + ": rendered reconstruction, case " + shownCase +
-                "'\n"
-                "unset border\nunset tics\nunset key\nset size ratio -1\nset autoscale fix\n"
-                "set title 'reference'\nplot '" +
-                refPng +
-                "' binary filetype=png with rgbimage\n"
-                "set title 'variant'\nplot '" +
-                varPng + "' binary filetype=png with rgbimage\nunset multiplot\n");
-        runGnuplot(out.string(), "member-" + name + "-render.gp");
-        files.push_back((out / both).string());
-        picture = "![rendered reconstruction, reference and variant](" + both + ")\n\n";
-      } catch (const Error& e) {
-        picture =
-            "No picture of the variant on " + shownCase + ": " + std::string(e.what()) + "\n\n";
-      }
-    }
-    memberSections += "### Member " + name + " (variant `" + r.member.hash + "`, " +
-                      std::to_string(r.member.patch.edits.size()) +
-                      " edit(s))\n\n"
-                      "Training: " +
-                      X + " " + signedPct(nTrain ? meanTrainExt / nTrain : NAN) + ", " + A + " " +
-                      signedPct(nTrain ? meanTrainAte / nTrain : NAN) + "; held out: " + X + " " +
-                      signedPct(nTest ? meanTestExt / nTest : NAN) + ", " + A + " " +
-                      signedPct(nTest ? meanTestAte / nTest : NAN) +
-                      ". Outcome on the cases shown: " + r.evaluation.outcome +
-                      (r.evaluation.outcome == "ok" ? "" : " (" + r.evaluation.detail + ")") +
-                      ".\n\n"
-                      "Patch: [member-" +
-                      name + ".patch](member-" + name + ".patch), diff: [member-" + name +
-                      ".diff](member-" + name +
-                      ".diff).\n\n"
-                      "![gains per case](member-" +
-                      name + "-gains.png)\n\n![pipelines](member-" + name + "-pipelines.png)\n\n" +
-                      picture;
+            "     '' using 3 title 'variant' lc rgb '#d62728'\n",
+        "member-" + name + "-pipelines.png");
   }
 
-  // The run's figures.
-  std::map<std::string, long> outcomes;
-  long individuals = 0;
-  for (const auto& g : run.generations) {
-    for (const auto& i : g) {
-      ++outcomes[i.outcome];
-      ++individuals;
+  // Figure 5 of a member (targets that render): the reconstruction of the first held-out case
+  // shown (else the first case), reference beside variant. Returns its markdown.
+  std::string memberRender(const MemberResult& r, const std::string& name) {
+    if (cfg_.renderArgs.empty()) return "";
+    std::string shownCase = cases_.front();
+    for (const auto& c : cases_) {
+      if (findCase(cfg_, c)->role != "train") {
+        shownCase = c;
+        break;
+      }
+    }
+    const std::string refPng = "render-" + shownCase + "-reference.png";
+    if (!fs::exists(out_ / refPng)) ev_.renderPicture(Patch{}, shownCase, (out_ / refPng).string());
+    const std::string varPng = "member-" + name + "-render-variant.png",
+                      both = "member-" + name + "-render.png";
+    try {
+      ev_.renderPicture(r.member.patch, shownCase, (out_ / varPng).string());
+      plot("member-" + name + "-render.gp",
+           "set terminal pngcairo size 1300,560 font 'sans,11'\nset output '" + both +
+               "'\n"
+               "set multiplot layout 1,2 title 'Member " +
+               name + ": rendered reconstruction, case " + shownCase +
+               "'\n"
+               "unset border\nunset tics\nunset key\nset size ratio -1\nset autoscale fix\n"
+               "set title 'reference'\nplot '" +
+               refPng +
+               "' binary filetype=png with rgbimage\n"
+               "set title 'variant'\nplot '" +
+               varPng + "' binary filetype=png with rgbimage\nunset multiplot\n",
+           both);
+      return "![rendered reconstruction, reference and variant](" + both + ")\n\n";
+    } catch (const Error& e) {
+      return "No picture of the variant on " + shownCase + ": " + std::string(e.what()) + "\n\n";
     }
   }
-  const double compileRate =
-      individuals ? 100.0 * (1.0 - static_cast<double>(outcomes["build_failed"]) / individuals) : 0;
-  std::string failures;
-  for (const auto& [o, n] : outcomes) {
-    if (o != "ok") failures += (failures.empty() ? "" : ", ") + o + " " + std::to_string(n);
+
+  // A chosen member's section: its figures, patch and diff.
+  std::string memberSection(int k) {
+    const MemberResult& r = members_[static_cast<std::size_t>(k)];
+    const std::string name = memberName(k);
+    const MemberMeans m = memberGainsFigure(r, name);
+    memberPipelinesFigure(r, name);
+    const Variant v = applyPatch(r.member.patch, ev_.index());
+    writeTextFile(out_ / ("member-" + name + ".patch"), printPatch(r.member.patch, &ev_.index()));
+    writeTextFile(out_ / ("member-" + name + ".diff"), unifiedDiff(ev_.index(), v));
+    const std::string picture = memberRender(r, name);
+    return "### Member " + name + " (variant `" + r.member.hash + "`, " +
+           std::to_string(r.member.patch.edits.size()) +
+           " edit(s))\n\n"
+           "Training: " +
+           X_ + " " + signedPct(m.nTrain ? m.trainExt / m.nTrain : NAN) + ", " + A_ + " " +
+           signedPct(m.nTrain ? m.trainAte / m.nTrain : NAN) + "; held out: " + X_ + " " +
+           signedPct(m.nTest ? m.testExt / m.nTest : NAN) + ", " + A_ + " " +
+           signedPct(m.nTest ? m.testAte / m.nTest : NAN) +
+           ". Outcome on the cases shown: " + r.evaluation.outcome +
+           (r.evaluation.outcome == "ok" ? "" : " (" + r.evaluation.detail + ")") +
+           ".\n\n"
+           "Patch: [member-" +
+           name + ".patch](member-" + name + ".patch), diff: [member-" + name + ".diff](member-" +
+           name +
+           ".diff).\n\n"
+           "![gains per case](member-" +
+           name + "-gains.png)\n\n![pipelines](member-" + name + "-pipelines.png)\n\n" + picture;
   }
-  std::string md = "# kf-search run " + std::to_string(run.record.id) + ": " + run.record.method +
-                   ", seed " + std::to_string(run.record.seed) + "\n\nTarget `" + cfg.name + "` (" +
-                   cfg.path + "); run folder `" + run.record.folder +
-                   "`.\n\n## The run\n\n| figure | value |\n| --- | --- |\n";
-  auto row = [&](const std::string& k, const std::string& v) {
-    md += "| " + k + " | " + v + " |\n";
-  };
-  row("generations",
-      std::to_string(run.generations.size()) + " of " + std::to_string(run.settings.generations));
-  row("population", std::to_string(run.settings.population));
-  row("individuals", std::to_string(individuals));
-  row("evaluations (built and run)", std::to_string(run.evaluations));
-  row("cache hits", std::to_string(run.cacheHits));
-  row("compile rate", num(compileRate, "%.1f") + " %");
-  row("valid (ok on every training case)", std::to_string(outcomes["ok"]));
-  row("failures by kind", failures.empty() ? "none" : failures);
-  row("wall time", num(run.wallSeconds / 60, "%.1f") + " min");
-  row("evaluations per hour",
-      run.wallSeconds > 0
-          ? num(3600.0 * static_cast<double>(run.evaluations) / run.wallSeconds, "%.0f")
-          : "n/a");
-  if (!run.loads.empty()) {
-    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-    const double maxLoad = *std::max_element(run.loads.begin(), run.loads.end());
-    row("load average when timed",
-        "median " + num(median(run.loads), "%.2f") + ", max " + num(maxLoad, "%.2f") + " on " +
-            std::to_string(cores) + " cores here" +
-            (maxLoad > 1.5 * cores
-                 ? " (some runs were timed on a busy machine: confirm gains with kf-patch confirm)"
-                 : ""));
+
+  std::string heading() const {
+    return "# kf-search run " + std::to_string(run_.record.id) + ": " + run_.record.method +
+           ", seed " + std::to_string(run_.record.seed) + "\n\nTarget `" + cfg_.name + "` (" +
+           cfg_.path + "); run folder `" + run_.record.folder + "`.\n\n";
   }
-  md +=
-      "\n## Pareto front (training cases)\n\n![front](front.png)\n\n| member | variant | edits | " +
-      X + " (train, search) | " + A + " (train, search) |";
-  for (const auto& c : cases)
-    md += " " + c + " (" + findCase(cfg, c)->role + ") " + X + " / " + A + " |";
-  md += " " + X + " (held out) | " + A + " (held out) |\n| --- | --- | --- | --- | --- |";
-  for (std::size_t c = 0; c < cases.size() + 2; ++c) md += " --- |";
-  md += "\n";
-  for (std::size_t k = 0; k < members.size(); ++k) {
-    const MemberResult& r = members[k];
-    md += "| " + memberName(static_cast<int>(k)) + " | `" + r.member.hash + "` | " +
-          std::to_string(r.member.patch.edits.size()) + " | " + signedPct(r.member.objectives.ext) +
-          " | " + signedPct(r.member.objectives.ate) + " |";
-    for (const auto& c : cases) {
-      std::string cell;
-      for (const auto& cr : r.evaluation.cases) {
-        if (cr.caseName != c) continue;
-        if (cr.outcome != "ok") cell = cr.outcome;
+
+  // The run's figures: its size, compile rate, failures, time and load.
+  std::string runTable() const {
+    std::map<std::string, long> outcomes;
+    long individuals = 0;
+    for (const auto& g : run_.generations) {
+      for (const auto& i : g) {
+        ++outcomes[i.outcome];
+        ++individuals;
       }
-      for (const auto& g : r.gains) {
-        if (g.caseName == c) cell = signedPct(g.total) + " / " + signedPct(g.accuracy);
-      }
-      md.append(" ").append(cell.empty() ? "n/a" : cell).append(" |");
     }
-    const Objectives test = meanHeldOut(r, cfg);
-    md += " " + signedPct(test.ext) + " | " + signedPct(test.ate) + " |\n";
+    const double compileRate =
+        individuals ? 100.0 * (1.0 - static_cast<double>(outcomes["build_failed"]) / individuals)
+                    : 0;
+    std::string failures;
+    for (const auto& [o, n] : outcomes) {
+      if (o != "ok") failures += (failures.empty() ? "" : ", ") + o + " " + std::to_string(n);
+    }
+    std::string md = "## The run\n\n| figure | value |\n| --- | --- |\n";
+    auto row = [&](const std::string& k, const std::string& v) {
+      md += "| " + k + " | " + v + " |\n";
+    };
+    row("generations", std::to_string(run_.generations.size()) + " of " +
+                           std::to_string(run_.settings.generations));
+    row("population", std::to_string(run_.settings.population));
+    row("individuals", std::to_string(individuals));
+    row("evaluations (built and run)", std::to_string(run_.evaluations));
+    row("cache hits", std::to_string(run_.cacheHits));
+    row("compile rate", num(compileRate, "%.1f") + " %");
+    row("valid (ok on every training case)", std::to_string(outcomes["ok"]));
+    row("failures by kind", failures.empty() ? "none" : failures);
+    row("wall time", num(run_.wallSeconds / 60, "%.1f") + " min");
+    row("evaluations per hour",
+        run_.wallSeconds > 0
+            ? num(3600.0 * static_cast<double>(run_.evaluations) / run_.wallSeconds, "%.0f")
+            : "n/a");
+    if (!run_.loads.empty()) {
+      const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+      const double maxLoad = *std::max_element(run_.loads.begin(), run_.loads.end());
+      row("load average when timed",
+          "median " + num(median(run_.loads), "%.2f") + ", max " + num(maxLoad, "%.2f") + " on " +
+              std::to_string(cores) + " cores here" +
+              (maxLoad > 1.5 * cores
+                   ? " (some runs were timed on a busy machine: confirm gains with kf-patch confirm)"
+                   : ""));
+    }
+    return md;
   }
-  if (members.empty()) md += "\nNo valid individual: the front is empty.\n";
-  md +=
-      "\nEvery member was evaluated on every case shown (held-out ones too); results are stored in the "
-      "mutation database like any evaluation. The search's columns are its gains against the reference as it was "
-      "then; the per-case columns are against the reference as it is now (the median of its latest runs, re-timed "
-      "as evaluations go), so the two differ by the machine's drift. Run-to-run noise is not shown here: "
-      "`kf-patch confirm` measures it.\n\n" +
-      confirmationSection(run.record.folder) +
-      "## Convergence\n\n![convergence](convergence.png)\n\n## Chosen members\n\n" + memberSections;
-  writeTextFile(out / "report.md", md);
-  files.push_back((out / "report.md").string());
-  return files;
+
+  // The front: each member's gains in the search and on each case shown.
+  std::string frontTable() const {
+    std::string md =
+        "\n## Pareto front (training cases)\n\n![front](front.png)\n\n| member | variant | edits | " +
+        X_ + " (train, search) | " + A_ + " (train, search) |";
+    for (const auto& c : cases_)
+      md += " " + c + " (" + findCase(cfg_, c)->role + ") " + X_ + " / " + A_ + " |";
+    md += " " + X_ + " (held out) | " + A_ + " (held out) |\n| --- | --- | --- | --- | --- |";
+    for (std::size_t c = 0; c < cases_.size() + 2; ++c) md += " --- |";
+    md += "\n";
+    for (std::size_t k = 0; k < members_.size(); ++k) {
+      const MemberResult& r = members_[k];
+      md += "| " + memberName(static_cast<int>(k)) + " | `" + r.member.hash + "` | " +
+            std::to_string(r.member.patch.edits.size()) + " | " +
+            signedPct(r.member.objectives.ext) + " | " + signedPct(r.member.objectives.ate) + " |";
+      for (const auto& c : cases_) md.append(" ").append(caseCell(r, c)).append(" |");
+      const Objectives test = meanHeldOut(r, cfg_);
+      md.append(" ").append(signedPct(test.ext)).append(" | ").append(signedPct(test.ate));
+      md += " |\n";  // (appended piece by piece: GCC 12 warns falsely on a + chain here)
+    }
+    if (members_.empty()) md += "\nNo valid individual: the front is empty.\n";
+    return md;
+  }
+
+  // A member's gains on one case, or the outcome when it failed there.
+  static std::string caseCell(const MemberResult& r, const std::string& c) {
+    std::string cell;
+    for (const auto& cr : r.evaluation.cases) {
+      if (cr.caseName == c && cr.outcome != "ok") cell = cr.outcome;
+    }
+    for (const auto& g : r.gains) {
+      if (g.caseName == c) cell = signedPct(g.total) + " / " + signedPct(g.accuracy);
+    }
+    return cell.empty() ? "n/a" : cell;
+  }
+
+  const RunData& run_;
+  Evaluator& ev_;
+  const TargetConfig& cfg_;
+  const std::string X_, A_;  // the objectives as the config names them
+  const fs::path out_;
+  const std::vector<std::string> cases_;
+  const std::vector<int> chosen_;
+  std::vector<MemberResult> members_;
+  std::vector<std::string> files_;
+};
+
+}  // namespace
+
+std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator,
+                                     const ReportOptions& options) {
+  return ReportWriter(run, evaluator, options).write();
 }
 
 double bestHeldOutExt(Evaluator& evaluator, const RunData& run,

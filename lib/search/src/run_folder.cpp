@@ -12,6 +12,7 @@
 
 #include "kfgi/error.h"
 #include "kfgi/patch.h"
+#include "kfgi/text_file.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -80,12 +81,6 @@ void lockRunFolder(const std::string& dir) {
                 "); wait for it to end or kill it, then --resume");
   }
   // fd stays open on purpose: the lock lives as long as this process.
-}
-
-void writeTextFile(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-  if (!out) throw Error(path.string() + ": write failed");
 }
 
 // The run folder's view of the Pareto front: pareto.csv and each member's patch and diff. A run

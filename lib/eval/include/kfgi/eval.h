@@ -148,6 +148,15 @@ class Evaluator {
     LineWeights weights;
     std::map<std::size_t, CaseResult> ran;  // cases already run beside the build (cost counts)
   };
+  // evaluateBatch's parts: the plan of each variant (its code, what the cache holds), the builds
+  // that run ahead, and each variant's evaluation from its plan and build.
+  struct Planned;
+  class BuildAhead;
+  std::vector<Planned> planBatch(const std::vector<Patch>& patches,
+                                 const std::vector<const TestCase*>& cases);
+  void finishPlanned(Planned& p, const Patch& patch, std::size_t k, BuildAhead& ahead,
+                     const std::vector<const TestCase*>& cases,
+                     const std::vector<std::string>& caseNames, Evaluation& e);
   // counted: compiled with coverage counters (the config's cost is counts and this build is
   // not one that times, as A/B pairs and pictures do).
   Built build(const Variant& v, bool counted);

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "kfgi/edit_rules.h"
 #include "kfgi/index_model.h"
 
 namespace kfgi {
@@ -76,6 +77,10 @@ struct Variant {
 // target's indentation; a deleted statement alone on its lines takes its lines with it.
 // Throws kfgi::Error when an edit names an id the index does not have.
 Variant applyPatch(const Patch& patch, const Index& index);
+
+// For each variant of a batch (by its hash), the first earlier one with the same code, or -1:
+// a batch builds and runs each distinct variant once.
+std::vector<int> firstWithSameHash(const std::vector<std::string>& hashes);
 
 // Unified diffs (3 lines of context, a/ and b/ prefixes) of every file the variant changes,
 // as `git apply` and `patch -p1` take them. Empty when nothing changes.

@@ -34,7 +34,4 @@ void lockRunFolder(const std::string& dir);
 // run. The objectives' columns are named as the target config names them.
 void writeFront(const std::string& dir, const Search& search, const Index& index);
 
-// Writes `text` to `path` whole, or throws naming the file.
-void writeTextFile(const std::filesystem::path& path, const std::string& text);
-
 }  // namespace kfgi

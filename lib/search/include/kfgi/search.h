@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "kfgi/eval.h"
+#include "kfgi/objectives.h"
 #include "kfgi/patch.h"
 
 namespace kfgi {
@@ -43,9 +44,6 @@ class Archive {
   std::vector<BehaviourDescriptor> items_;
 };
 
-struct Objectives {
-  double ext = 0, ate = 0;  // mean gains over the training cases; larger is better
-};
 bool dominates(const Objectives& a, const Objectives& b);
 // The search's objectives: mean total (EXT) gain and mean accuracy (ATE) gain over the cases.
 Objectives meanGains(const std::vector<CaseGains>& gains);

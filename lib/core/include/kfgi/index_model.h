@@ -98,22 +98,4 @@ struct Index {
 // FNV-1a 64-bit of the bytes, as 16 hex digits: the content hash of files and variants.
 std::string contentHash(const std::string& bytes);
 
-// May an edit be made? Each answer comes with the reason when it is no.
-class EditRules {
- public:
-  explicit EditRules(const Index& index);
-  bool canDelete(const Statement& a, std::string* why = nullptr) const;
-  bool canInsertBefore(const Statement& a, const Statement& b, std::string* why = nullptr) const;
-  bool canReplace(const Statement& a, const Statement& b, std::string* why = nullptr) const;
-
- private:
-  bool isFinalReturn(const Statement& a) const;
-  bool namesVisible(const Statement& a, const Statement& b, std::string* why) const;
-  bool contextFits(const Statement& a, const Statement& b, std::string* why) const;
-  bool declarationsStillNeeded(const Statement& a, const Statement* keeps, std::string* why) const;
-  const Index& index_;
-  std::unordered_map<int, std::vector<const Declaration*>> declsByFunction_;
-  std::unordered_map<int, std::vector<const Statement*>> statementsByFunction_;
-};
-
 }  // namespace kfgi

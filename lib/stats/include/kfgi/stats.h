@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "kfgi/search.h"
+#include "kfgi/objectives.h"
 
 namespace kfgi {
 
