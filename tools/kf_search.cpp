@@ -53,159 +53,147 @@ std::string raceNote(const GenerationSummary& g) {
          " raced out";
 }
 
-}  // namespace
-
-int main(int argc, char** argv) try {
-  CLI::App app{
-      "kf-search: search for better variants of the target. --novelty: GISMOE with Novelty Search\n"
-      "(the seed's algorithm); --objective: NSGA-II on the two objectives' gains (kfusion: EXT, ATE); --random: random patches\n"
-      "of growing length. Everything is stored as it happens; --resume DIR continues a killed run."};
-  bool novelty = false, objective = false, random = false;
+// The command line.
+struct Options {
+  bool novelty = false, objective = false, random = false, heldOutOnly = false;
   std::string configPath = "configs/search.yaml", dbPath, runDir, resumeDir, timeLimit,
-              executor = "local", sshLoginFile;
-  int jobs = 0;
+              executor = "local", sshLoginFile, confirmDir;
+  int jobs = 0, pairs = 10, firstPairs = 3;
   std::uint64_t seed = 0;
   int generations = 0, population = 0, buildSlots = 0, racePairs = 0;
   long budget = 0;
+};
+
+void describe(CLI::App& app, Options& o) {
   auto* methods = app.add_option_group("method");
-  methods->add_flag("--novelty", novelty, "GISMOE with Novelty Search");
-  methods->add_flag("--objective", objective, "NSGA-II");
-  methods->add_flag("--random", random, "random search");
-  app.add_option("--config", configPath, "search config")->capture_default_str();
-  app.add_option("--db", dbPath, "mutation database (default: the target's)");
-  app.add_option("--seed", seed, "random seed (default: the config's)");
-  app.add_option("--run", runDir, "run folder (default: runs/<method>-<time>)");
-  app.add_option("--resume", resumeDir, "continue the run in this folder");
-  std::string confirmDir;
-  int pairs = 10, firstPairs = 3;
-  bool heldOutOnly = false;
-  app.add_option("--confirm", confirmDir,
+  methods->add_flag("--novelty", o.novelty, "GISMOE with Novelty Search");
+  methods->add_flag("--objective", o.objective, "NSGA-II");
+  methods->add_flag("--random", o.random, "random search");
+  app.add_option("--config", o.configPath, "search config")->capture_default_str();
+  app.add_option("--db", o.dbPath, "mutation database (default: the target's)");
+  app.add_option("--seed", o.seed, "random seed (default: the config's)");
+  app.add_option("--run", o.runDir, "run folder (default: runs/<method>-<time>)");
+  app.add_option("--resume", o.resumeDir, "continue the run in this folder");
+  app.add_option("--confirm", o.confirmDir,
                  "A/B-time the front of the run in this folder (no search): confirmed.csv");
-  app.add_option("--pairs", pairs,
+  app.add_option("--pairs", o.pairs,
                  "confirmation: interleaved A/B pairs per member (given with a search: confirm its "
                  "front when it ends)")
       ->check(CLI::Range(2, 10000));
-  app.add_flag("--held-out-only", heldOutOnly,
+  app.add_flag("--held-out-only", o.heldOutOnly,
                "confirmation: time the held-out cases alone (half the time)");
-  app.add_option("--first-pairs", firstPairs,
+  app.add_option("--first-pairs", o.firstPairs,
                  "confirmation: pairs every member gets before the race drops those "
                  "slower beyond doubt")
       ->check(CLI::Range(2, 10000));
-  app.add_option("--generations", generations, "generations")->check(CLI::Range(1, 10000000));
-  app.add_option("--population", population, "population size")->check(CLI::Range(2, 100000));
-  app.add_option("--budget", budget, "stop after this many evaluations (cache hits excluded)")
+  app.add_option("--generations", o.generations, "generations")->check(CLI::Range(1, 10000000));
+  app.add_option("--population", o.population, "population size")->check(CLI::Range(2, 100000));
+  app.add_option("--budget", o.budget, "stop after this many evaluations (cache hits excluded)")
       ->check(CLI::Range(1L, 1000000000000L));
-  app.add_option("--time-limit", timeLimit, "stop after this long, e.g. 8h, 30m, 90s");
-  app.add_option("--race-pairs", racePairs,
+  app.add_option("--time-limit", o.timeLimit, "stop after this long, e.g. 8h, 30m, 90s");
+  app.add_option("--race-pairs", o.racePairs,
                  "A/B-time members entering the front with this many pairs on the "
                  "training cases as they enter; those slower beyond noise leave it (0: none)")
       ->check(CLI::Range(0, 1000));
-  app.add_option("--build-slots", buildSlots,
+  app.add_option("--build-slots", o.buildSlots,
                  "cores that build ahead while one core times the runs")
       ->check(CLI::Range(1, 1024));
   app.add_option(
-         "--executor", executor,
+         "--executor", o.executor,
          "local: this process builds ahead and times the runs one at a time; parallel: GNU Parallel runs "
          "one kf-eval worker per variant (--jobs at once, on the machines of --sshloginfile)")
       ->check(CLI::IsMember({"local", "parallel"}));
-  app.add_option("--jobs", jobs, "parallel: workers at once on each machine (default: its cores)")
+  app.add_option("--jobs", o.jobs, "parallel: workers at once on each machine (default: its cores)")
       ->check(CLI::Range(1, 4096));
-  app.add_option("--sshloginfile", sshLoginFile,
+  app.add_option("--sshloginfile", o.sshLoginFile,
                  "parallel: GNU Parallel's --sshloginfile (the database and the "
                  "target's paths must be the same on every machine)");
-  const auto validate = [&] {
-    if (!confirmDir.empty() && (novelty || objective || random || !resumeDir.empty())) {
-      throw CLI::ValidationError("--confirm",
-                                 "confirms a run: give it alone, without a method or --resume");
-    }
-    if (firstPairs > pairs) throw CLI::ValidationError("--first-pairs", "must not exceed --pairs");
-    if (confirmDir.empty() && resumeDir.empty() && novelty + objective + random != 1) {
-      throw CLI::ValidationError(
-          "method", "give exactly one of --novelty, --objective, --random (or --resume DIR)");
-    }
-  };
-  if (auto stop = cli::parse(app, "kf-search", argc, argv, validate)) return *stop;
-  if (!confirmDir.empty()) {
-    std::cout << confirmRunFolder(confirmDir, dbPath, firstPairs, pairs, !heldOutOnly);
-    return 0;
+}
+
+void validate(const Options& o) {
+  if (!o.confirmDir.empty() && (o.novelty || o.objective || o.random || !o.resumeDir.empty())) {
+    throw CLI::ValidationError("--confirm",
+                               "confirms a run: give it alone, without a method or --resume");
   }
-  std::string targetPath;
+  if (o.firstPairs > o.pairs)
+    throw CLI::ValidationError("--first-pairs", "must not exceed --pairs");
+  if (o.confirmDir.empty() && o.resumeDir.empty() && o.novelty + o.objective + o.random != 1) {
+    throw CLI::ValidationError(
+        "method", "give exactly one of --novelty, --objective, --random (or --resume DIR)");
+  }
+}
+
+// A new run's settings: the search config's, then what the command line overrides.
+SearchSettings newRunSettings(const CLI::App& app, const Options& o, const SearchConfig& sc) {
+  SearchSettings settings = sc.settings;
+  settings.method = o.novelty ? "novelty" : o.objective ? "objective" : "random";
+  if (app.count("--seed")) settings.seed = o.seed;
+  if (app.count("--generations")) settings.generations = o.generations;
+  if (app.count("--population")) settings.population = o.population;
+  if (app.count("--budget")) settings.budget = o.budget;
+  if (!o.timeLimit.empty()) settings.timeLimitSeconds = parseDuration(o.timeLimit);
+  if (app.count("--build-slots")) settings.buildSlots = o.buildSlots;
+  if (app.count("--race-pairs")) settings.racePairs = o.racePairs;
+  return settings;
+}
+
+// --executor parallel: each batch goes to GNU Parallel, one kf-eval worker per distinct variant.
+void evaluateOnWorkers(Search& search, const Options& o, const std::string& targetPath,
+                       const Index& index, std::unique_ptr<Executor>& exec) {
+  exec = makeExecutor("parallel", o.jobs, o.sshLoginFile);
+  const std::string kfEval = (fs::canonical("/proc/self/exe").parent_path() / "kf-eval").string();
+  if (!fs::exists(kfEval))
+    throw Error(kfEval + ": kf-eval not found beside kf-search (the parallel executor runs it)");
+  Executor& ex = *exec;
+  search.setBatchEvaluation(
+      [&ex, &o, &index, kfEval, targetPath](const std::vector<Patch>& patches,
+                                            const std::vector<std::string>& cases) {
+        const WorkerCommand worker{kfEval, targetPath, o.dbPath, cases, 0, false};
+        return evaluatePatchesWithWorkers(ex, worker, patches, index,
+                                          (fs::path(o.runDir) / "batch").string());
+      });
+}
+
+// A new run: everything that can refuse it before anything of it exists (its settings, the
+// folder, the reference, built and timed now if the database has none), then its row and its
+// folder, or neither.
+int createRun(Search& search, MutationDb& db, Evaluator& evaluator, Options& o,
+              const SearchSettings& settings, const std::string& targetPath) {
+  const TargetConfig& cfg = evaluator.config();
+  checkSettings(settings, cfg, o.configPath);
+  evaluator.ensureReference(settings.trainCases.empty() ? casesWithRole(cfg, "train")
+                                                        : settings.trainCases);
+  if (o.runDir.empty()) {
+    char stamp[32];
+    const std::time_t now = std::time(nullptr);
+    std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
+    o.runDir = (fs::path(cfg.root) / "runs" / (settings.method + "-" + stamp)).string();
+  }
+  if (fs::exists(o.runDir) && !fs::is_empty(o.runDir))
+    throw Error(o.runDir + ": run folder exists and is not empty");
+  const bool made = !fs::exists(o.runDir);
+  fs::create_directories(o.runDir);
   int runId = 0;
-  SearchSettings settings;
-  if (!resumeDir.empty()) {
-    const RunFolder r = readRunFolder(resumeDir);
-    runId = r.runId;
-    targetPath = r.targetConfig;
-    if (dbPath.empty()) dbPath = r.db;
-    runDir = resumeDir;
-    lockRunFolder(runDir);
-  } else {
-    const SearchConfig sc = loadSearchConfig(configPath);
-    settings = sc.settings;
-    targetPath = sc.targetConfig;
-    settings.method = novelty ? "novelty" : objective ? "objective" : "random";
-    if (app.count("--seed")) settings.seed = seed;
-    if (app.count("--generations")) settings.generations = generations;
-    if (app.count("--population")) settings.population = population;
-    if (app.count("--budget")) settings.budget = budget;
-    if (!timeLimit.empty()) settings.timeLimitSeconds = parseDuration(timeLimit);
-    if (app.count("--build-slots")) settings.buildSlots = buildSlots;
-    if (app.count("--race-pairs")) settings.racePairs = racePairs;
+  try {
+    lockRunFolder(o.runDir);
+    // run.json first: from here on the run can be resumed, whenever it is killed.
+    runId = search.create(settings, fs::absolute(o.runDir).string());
+    writeRunFolder(o.runDir,
+                   {runId, fs::absolute(o.dbPath).string(), fs::absolute(targetPath).string()});
+  } catch (...) {
+    // Nothing half-made is left: not the folder, not the run's row.
+    if (runId) db.deleteRun(runId);
+    std::error_code ec;
+    if (made) fs::remove_all(o.runDir, ec);
+    throw;
   }
-  const TargetConfig cfg = loadTargetConfig(targetPath);
-  if (dbPath.empty()) dbPath = cli::defaultDatabase(cfg);
-  MutationDb db = MutationDb::open(dbPath, false);
-  const Index index = db.loadIndex();
-  Evaluator evaluator(cfg, index, db);
-  Search search(cfg, index, db, evaluator);
-  search.setFrontTimer(timeOnCases(evaluator));
-  std::unique_ptr<Executor> exec;
-  if (executor == "parallel") {
-    exec = makeExecutor("parallel", jobs, sshLoginFile);
-    const std::string kfEval = (fs::canonical("/proc/self/exe").parent_path() / "kf-eval").string();
-    if (!fs::exists(kfEval))
-      throw Error(kfEval + ": kf-eval not found beside kf-search (the parallel executor runs it)");
-    search.setBatchEvaluation(
-        [&, kfEval](const std::vector<Patch>& patches, const std::vector<std::string>& cases) {
-          const WorkerCommand worker{kfEval, targetPath, dbPath, cases, 0, false};
-          return evaluatePatchesWithWorkers(*exec, worker, patches, index,
-                                            (fs::path(runDir) / "batch").string());
-        });
-  }
-  if (runId) {
-    search.resume(runId);
-  } else {
-    // Everything that can refuse the run before anything of it exists: its settings, the
-    // folder, the reference (built and timed now if the database has none).
-    checkSettings(settings, cfg, configPath);
-    evaluator.ensureReference(settings.trainCases.empty() ? casesWithRole(cfg, "train")
-                                                          : settings.trainCases);
-    if (runDir.empty()) {
-      char stamp[32];
-      const std::time_t now = std::time(nullptr);
-      std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", std::localtime(&now));
-      runDir = (fs::path(cfg.root) / "runs" / (settings.method + "-" + stamp)).string();
-    }
-    if (fs::exists(runDir) && !fs::is_empty(runDir))
-      throw Error(runDir + ": run folder exists and is not empty");
-    const bool made = !fs::exists(runDir);
-    fs::create_directories(runDir);
-    try {
-      lockRunFolder(runDir);
-      // run.json first: from here on the run can be resumed, whenever it is killed.
-      runId = search.create(settings, fs::absolute(runDir).string());
-      writeRunFolder(runDir,
-                     {runId, fs::absolute(dbPath).string(), fs::absolute(targetPath).string()});
-    } catch (...) {
-      // Nothing half-made is left: not the folder, not the run's row.
-      if (runId) db.deleteRun(runId);
-      std::error_code ec;
-      if (made) fs::remove_all(runDir, ec);
-      throw;
-    }
-    writeRunSettings(runDir, search.settings(), targetPath);
-    search.resume(runId);
-  }
+  writeRunSettings(o.runDir, search.settings(), targetPath);
+  return runId;
+}
+
+// Runs the search, one line per generation in log.txt and on stderr, the front written as it goes.
+void runAndLog(Search& search, const TargetConfig& cfg, const Index& index,
+               const std::string& runDir) {
   std::ofstream log(fs::path(runDir) / "log.txt", std::ios::app);
   const bool terminal = isatty(2);
   int generationsThisProcess = 0;
@@ -229,11 +217,54 @@ int main(int argc, char** argv) try {
   });
   if (terminal) std::fprintf(stderr, "\n");
   writeFront(runDir, search, index);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  CLI::App app{
+      "kf-search: search for better variants of the target. --novelty: GISMOE with Novelty Search\n"
+      "(the seed's algorithm); --objective: NSGA-II on the two objectives' gains (kfusion: EXT, ATE); --random: random patches\n"
+      "of growing length. Everything is stored as it happens; --resume DIR continues a killed run."};
+  Options o;
+  describe(app, o);
+  if (auto stop = cli::parse(app, "kf-search", argc, argv, [&] { validate(o); })) return *stop;
+  if (!o.confirmDir.empty()) {
+    std::cout << confirmRunFolder(o.confirmDir, o.dbPath, o.firstPairs, o.pairs, !o.heldOutOnly);
+    return 0;
+  }
+  std::string targetPath;
+  int runId = 0;
+  SearchSettings settings;
+  if (!o.resumeDir.empty()) {
+    const RunFolder r = readRunFolder(o.resumeDir);
+    runId = r.runId;
+    targetPath = r.targetConfig;
+    if (o.dbPath.empty()) o.dbPath = r.db;
+    o.runDir = o.resumeDir;
+    lockRunFolder(o.runDir);
+  } else {
+    const SearchConfig sc = loadSearchConfig(o.configPath);
+    settings = newRunSettings(app, o, sc);
+    targetPath = sc.targetConfig;
+  }
+  const TargetConfig cfg = loadTargetConfig(targetPath);
+  if (o.dbPath.empty()) o.dbPath = cli::defaultDatabase(cfg);
+  MutationDb db = MutationDb::open(o.dbPath, false);
+  const Index index = db.loadIndex();
+  Evaluator evaluator(cfg, index, db);
+  Search search(cfg, index, db, evaluator);
+  search.setFrontTimer(timeOnCases(evaluator));
+  std::unique_ptr<Executor> exec;
+  if (o.executor == "parallel") evaluateOnWorkers(search, o, targetPath, index, exec);
+  if (!runId) runId = createRun(search, db, evaluator, o, settings, targetPath);
+  search.resume(runId);
+  runAndLog(search, cfg, index, o.runDir);
   std::fprintf(stderr, "kf-search: run %d, %d generations; Pareto front (%zu members) in %s\n",
                runId, search.completedGenerations(), search.paretoMembers().size(),
-               (fs::path(runDir) / "pareto.csv").c_str());
+               (fs::path(o.runDir) / "pareto.csv").c_str());
   if (app.count("--pairs"))
-    std::cout << confirmRunFolder(runDir, dbPath, firstPairs, pairs, !heldOutOnly);
+    std::cout << confirmRunFolder(o.runDir, o.dbPath, o.firstPairs, o.pairs, !o.heldOutOnly);
   return 0;
 } catch (const std::exception& e) {
   return cli::fail("kf-search", e);

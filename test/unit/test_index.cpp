@@ -5,8 +5,8 @@
 #include <fstream>
 
 #include "kfgi/db.h"
-#include "kfgi/error.h"
 #include "kfgi/edit_rules.h"
+#include "kfgi/error.h"
 #include "kfgi/indexer.h"
 
 namespace fs = std::filesystem;

@@ -18,8 +18,8 @@ using namespace kfgi;
 // The worker protocol is written and read in one place: what an executor runs is what a worker
 // reads back, and a wrong command line is refused naming the argument.
 TEST(WorkerCommand, ArgumentsReadBackAndBadOnesRefused) {
-  const kfgi::WorkerCommand w{"/bin/kf-eval", "/t/target.yaml", "/t/db.sqlite", {"a", "b"}, 3,
-                              true};
+  const kfgi::WorkerCommand w{
+      "/bin/kf-eval", "/t/target.yaml", "/t/db.sqlite", {"a", "b"}, 3, true};
   const std::vector<std::string> args = w.toArgs({"/t/1.patch", "/t/2.patch"});
   ASSERT_GE(args.size(), 2u);
   EXPECT_EQ(args[0], "/bin/kf-eval");

@@ -98,248 +98,316 @@ std::string expand(const std::string& text, const std::map<std::string, std::str
 }
 
 namespace {
-TargetConfig loadTargetConfigChecked(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw Error(path + ": cannot open config");
-  } catch (const YAML::Exception& e) {
-    throw Error(path + ": not valid YAML: " + e.what());
+// Reads a target config section by section; every message names the file and the key.
+class TargetConfigReader {
+ public:
+  explicit TargetConfigReader(std::string file) : path(std::move(file)) {}
+  TargetConfig read() {
+    load();
+    readIndex();
+    readBuild();
+    readCases();
+    readMetrics();
+    readObjectives();
+    readValid();
+    readLimits();
+    readRender();
+    readEvaluation();
+    return c;
   }
-  TargetConfig c;
-  c.path = path;
-  checkKeys(root, "",
-            {"target", "root", "build_dir", "index", "build", "run", "check", "cases", "metrics",
-             "objectives", "valid", "limits", "evaluation", "render"},
-            path);
-  c.name = str(root["target"], "target", path);
-  const fs::path dir = fs::absolute(path).parent_path();
-  c.root = fs::weakly_canonical(dir /
-                                (root["root"] ? str(root["root"], "root", path) : std::string(".")))
-               .string();
-  c.buildDir = fs::weakly_canonical(fs::path(c.root) /
-                                    (root["build_dir"] ? str(root["build_dir"], "build_dir", path)
-                                                       : std::string("build")))
-                   .string();
-  const std::map<std::string, std::string> vars = {{"root", c.root}, {"build", c.buildDir}};
-  auto expandAll = [&](std::vector<std::string> v) {
+
+ private:
+  std::vector<std::string> expandAll(std::vector<std::string> v) const {
     for (auto& x : v) x = expand(x, vars);
     return v;
-  };
-  const YAML::Node index = root["index"];
-  if (!index) throw Error(path + ": missing 'index'");
-  checkKeys(index, "index", {"files", "functions"}, path);
-  if (!index["files"] || !index["files"].IsSequence() || index["files"].size() == 0) {
-    throw Error(path + ": 'index.files' must be a non-empty list of paths");
   }
-  for (const auto& f : index["files"]) c.files.push_back(str(f, "index.files[]", path));
-  if (const YAML::Node fns = index["functions"]) {
-    if (!fns.IsMap())
-      throw Error(path + ": 'index.functions' must map function names to {kernel, pipeline}");
-    for (const auto& kv : fns) {
-      const std::string name = kv.first.as<std::string>();
-      const std::string where = "index.functions." + name;
-      checkKeys(kv.second, where, {"kernel", "pipeline"}, path);
-      FunctionRole role;
-      role.kernel = kv.second["kernel"] ? str(kv.second["kernel"], where + ".kernel", path) : name;
-      role.pipeline = str(kv.second["pipeline"], where + ".pipeline", path);
-      c.functions[name] = role;
+
+  // the file, target, root and build folder
+  void load() {
+    try {
+      root = YAML::LoadFile(path);
+    } catch (const YAML::BadFile&) {
+      throw Error(path + ": cannot open config");
+    } catch (const YAML::Exception& e) {
+      throw Error(path + ": not valid YAML: " + e.what());
     }
-  }
-  if (const YAML::Node b = root["build"]) {
-    checkKeys(b, "build", {"compile", "link", "prebuilt"}, path);
-    if (!b["compile"] || !b["link"])
-      throw Error(path + ": 'build' needs 'compile' and 'link' command lists");
-    c.compile = expandAll(strings(b["compile"], "build.compile", path));
-    c.link = expandAll(strings(b["link"], "build.link", path));
-    if (b["prebuilt"]) c.prebuilt = expandAll(strings(b["prebuilt"], "build.prebuilt", path));
-  }
-  if (root["run"]) c.run = expandAll(strings(root["run"], "run", path));
-  if (root["check"]) {
-    c.check = expandAll(strings(root["check"], "check", path));
-    if (c.check.empty()) throw Error(path + ": 'check' is an empty command");
-  }
-  if (c.hasEvaluation() && c.run.empty())
-    throw Error(path + ": 'build' is given but no 'run' command");
-  if (const YAML::Node cases = root["cases"]) {
-    if (!cases.IsSequence()) throw Error(path + ": 'cases' must be a list");
-    for (const auto& n : cases) {
-      checkKeys(n, "cases[]", {"name", "role", "input", "args", "prepare"}, path);
-      TestCase t;
-      t.name = str(n["name"], "cases[].name", path);
-      t.role = n["role"] ? str(n["role"], "cases[].role", path) : "train";
-      if (t.role != "train" && t.role != "test" && t.role != "full") {
-        throw Error(path + ": case '" + t.name + "': role must be train, test or full, not '" +
-                    t.role + "'");
-      }
-      t.input = expand(str(n["input"], "cases[].input", path), vars);
-      if (n["args"]) t.args = expandAll(strings(n["args"], "cases[].args", path));
-      if (n["prepare"]) {
-        auto caseVars = vars;
-        caseVars["input"] = t.input;
-        for (const auto& x : strings(n["prepare"], "cases[].prepare", path))
-          t.prepare.push_back(expand(x, caseVars));
-      }
-      for (const auto& other : c.cases) {
-        if (other.name == t.name) throw Error(path + ": two cases are named '" + t.name + "'");
-      }
-      c.cases.push_back(t);
-    }
-  }
-  if (const YAML::Node m = root["metrics"]; m && m.IsScalar()) {
-    if (m.as<std::string>() != "none")
-      throw Error(path + ": metrics: expected a map of JSON paths, or none");
-    c.metrics.fromProgram = false;
-  } else if (m) {
-    checkKeys(m, "metrics", {"frames", "tracked", "accuracy", "pipelines", "computation"}, path);
-    if (m["frames"]) c.metrics.frames = str(m["frames"], "metrics.frames", path);
-    if (m["tracked"]) c.metrics.tracked = str(m["tracked"], "metrics.tracked", path);
-    if (m["accuracy"]) c.metrics.accuracy = str(m["accuracy"], "metrics.accuracy", path);
-    if (m["pipelines"]) c.metrics.pipelines = str(m["pipelines"], "metrics.pipelines", path);
-    if (const YAML::Node comp = m["computation"]) {
-      if (!comp.IsSequence())
-        throw Error(path + ": metrics.computation: expected a list of pipeline names");
-      for (const auto& n : comp) {
-        const std::string name = str(n, "metrics.computation", path);
-        if (std::find(c.metrics.computation.begin(), c.metrics.computation.end(), name) !=
-            c.metrics.computation.end()) {
-          throw Error(path + ": metrics.computation: '" + name + "' is listed twice");
-        }
-        c.metrics.computation.push_back(name);
-      }
-    }
-  }
-  bool accuracyGiven = false;
-  if (const YAML::Node m = root["metrics"]; m && m.IsMap() && m["accuracy"]) accuracyGiven = true;
-  c.accuracyObjective.metric = c.metrics.fromProgram ? c.metrics.accuracy : "check";
-  c.costObjective.metric = c.metrics.fromProgram ? c.metrics.pipelines : "pipelines";
-  if (const YAML::Node o = root["objectives"]) {
-    if (!o.IsSequence() || o.size() != 2) {
-      throw Error(
-          path + ": 'objectives' must list two: the cost (metric: the pipelines) and the accuracy");
-    }
-    Objective* slots[] = {&c.costObjective, &c.accuracyObjective};
-    for (std::size_t i = 0; i < 2; ++i) {
-      const std::string where = "objectives[" + std::to_string(i) + "]";
-      checkKeys(o[i], where, {"name", "metric", "better"}, path);
-      Objective& obj = *slots[i];
-      obj.name = str(o[i]["name"], where + ".name", path);
-      if (obj.name.empty() ||
-          obj.name.find_first_not_of(
-              "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-") !=
-              std::string::npos) {
-        throw Error(path + ": " + where + ".name '" + obj.name +
-                    "': use letters, digits, _ and - only (it names CSV columns)");
-      }
-      obj.metric = str(o[i]["metric"], where + ".metric", path);
-      const std::string better =
-          o[i]["better"] ? str(o[i]["better"], where + ".better", path) : "lower";
-      if (better != "lower" && better != "higher") {
-        throw Error(path + ": " + where + ".better is '" + better +
-                    "'; it must be lower or higher");
-      }
-      obj.higherIsBetter = better == "higher";
-    }
-    if (c.costObjective.name == c.accuracyObjective.name)
-      throw Error(path + ": the two objectives are both named '" + c.costObjective.name + "'");
-    if (c.costObjective.higherIsBetter)
-      throw Error(path + ": objectives[0] is the cost: better: lower");
-    if (!c.metrics.fromProgram && c.costObjective.metric != "pipelines") {
-      throw Error(
-          path +
-          ": objectives[0].metric must be pipelines with metrics: none (the engine measures the cost)");
-    }
-    c.metrics.pipelines = c.costObjective.metric;
-    if (c.accuracyObjective.metric == "check") {
-      if (c.check.empty())
-        throw Error(path + ": objectives[1].metric is check, but there is no 'check' command");
-    } else if (!c.metrics.fromProgram) {
-      throw Error(
-          path +
-          ": objectives[1].metric must be check with metrics: none (there is no metrics JSON)");
-    } else if (accuracyGiven && c.accuracyObjective.metric != c.metrics.accuracy) {
-      throw Error(path + ": the accuracy is named twice: objectives[1].metric '" +
-                  c.accuracyObjective.metric + "' and metrics.accuracy '" + c.metrics.accuracy +
-                  "' (keep one)");
-    } else {
-      c.metrics.accuracy = c.accuracyObjective.metric;
-    }
-  }
-  if (const YAML::Node v = root["valid"]) {
-    checkKeys(v, "valid", {"metric", "at_least", "at_most"}, path);
-    if (!c.metrics.fromProgram)
-      throw Error(path + ": 'valid' needs a metrics JSON (metrics: none has none)");
-    const std::string metric = str(v["metric"], "valid.metric", path);
-    const std::size_t slash = metric.find('/');
-    c.valid.numerator = metric.substr(0, slash);
-    if (slash != std::string::npos) c.valid.denominator = metric.substr(slash + 1);
-    if (c.valid.numerator.empty() || (slash != std::string::npos && c.valid.denominator.empty()) ||
-        c.valid.denominator.find('/') != std::string::npos) {
-      throw Error(path + ": valid.metric '" + metric + "': expected a JSON path, or two as A/B");
-    }
-    if (!v["at_least"] == !v["at_most"])
-      throw Error(path + ": 'valid' needs one of at_least and at_most");
-    c.valid.atLeast = static_cast<bool>(v["at_least"]);
-    c.valid.bound = number(v[c.valid.atLeast ? "at_least" : "at_most"],
-                           c.valid.atLeast ? "valid.at_least" : "valid.at_most", path);
-  }
-  if (const YAML::Node l = root["limits"]) {
-    checkKeys(l, "limits",
-              {"timeout_factor", "timeout_margin_s", "first_timeout_s", "address_space_mb", "cpu_s",
-               "file_size_mb", "output_kb", "processes"},
+    c.path = path;
+    checkKeys(root, "",
+              {"target", "root", "build_dir", "index", "build", "run", "check", "cases", "metrics",
+               "objectives", "valid", "limits", "evaluation", "render"},
               path);
-    auto num = [&](const char* key, auto& field) {
-      if (l[key])
-        field = static_cast<std::decay_t<decltype(field)>>(
-            number(l[key], std::string("limits.") + key, path));
-    };
-    num("timeout_factor", c.limits.timeoutFactor);
-    num("timeout_margin_s", c.limits.timeoutMarginSeconds);
-    num("first_timeout_s", c.limits.firstTimeoutSeconds);
-    num("address_space_mb", c.limits.addressSpaceMb);
-    num("cpu_s", c.limits.cpuSeconds);
-    num("file_size_mb", c.limits.fileSizeMb);
-    num("output_kb", c.limits.outputKb);
-    num("processes", c.limits.processes);
+    c.name = str(root["target"], "target", path);
+    const fs::path dir = fs::absolute(path).parent_path();
+    c.root = fs::weakly_canonical(
+                 dir / (root["root"] ? str(root["root"], "root", path) : std::string(".")))
+                 .string();
+    c.buildDir = fs::weakly_canonical(fs::path(c.root) /
+                                      (root["build_dir"] ? str(root["build_dir"], "build_dir", path)
+                                                         : std::string("build")))
+                     .string();
+    vars = {{"root", c.root}, {"build", c.buildDir}};
   }
-  c.workdir = (fs::path(c.buildDir) / "kfgi-work").string();
-  if (const YAML::Node r = root["render"]) {
-    checkKeys(r, "render", {"args", "image"}, path);
-    c.renderArgs = expandAll(strings(r["args"], "render.args", path));
-    c.renderImage = str(r["image"], "render.image", path);
-    if (std::count(c.renderImage.begin(), c.renderImage.end(), '*') > 1 ||
-        c.renderImage.find('/') != std::string::npos) {
-      throw Error(path + ": 'render.image' must be a file name with at most one *");
+
+  // index: the files to mutate and the functions' kernels and pipelines
+  void readIndex() {
+    const YAML::Node index = root["index"];
+    if (!index) throw Error(path + ": missing 'index'");
+    checkKeys(index, "index", {"files", "functions"}, path);
+    if (!index["files"] || !index["files"].IsSequence() || index["files"].size() == 0) {
+      throw Error(path + ": 'index.files' must be a non-empty list of paths");
+    }
+    for (const auto& f : index["files"]) c.files.push_back(str(f, "index.files[]", path));
+    if (const YAML::Node fns = index["functions"]) {
+      if (!fns.IsMap())
+        throw Error(path + ": 'index.functions' must map function names to {kernel, pipeline}");
+      for (const auto& kv : fns) {
+        const std::string name = kv.first.as<std::string>();
+        const std::string where = "index.functions." + name;
+        checkKeys(kv.second, where, {"kernel", "pipeline"}, path);
+        FunctionRole role;
+        role.kernel =
+            kv.second["kernel"] ? str(kv.second["kernel"], where + ".kernel", path) : name;
+        role.pipeline = str(kv.second["pipeline"], where + ".pipeline", path);
+        c.functions[name] = role;
+      }
     }
   }
-  if (const YAML::Node e = root["evaluation"]) {
-    checkKeys(
-        e, "evaluation",
-        {"workdir", "reference_repeats", "reference_every", "untracked_limit", "cost", "gcov"},
-        path);
-    if (e["cost"]) c.cost = str(e["cost"], "evaluation.cost", path);
-    if (c.cost != "metrics" && c.cost != "counts") {
-      throw Error(path + ": 'evaluation.cost' is '" + c.cost + "'; it must be metrics or counts");
+
+  // build, run and check: the commands
+  void readBuild() {
+    if (const YAML::Node b = root["build"]) {
+      checkKeys(b, "build", {"compile", "link", "prebuilt"}, path);
+      if (!b["compile"] || !b["link"])
+        throw Error(path + ": 'build' needs 'compile' and 'link' command lists");
+      c.compile = expandAll(strings(b["compile"], "build.compile", path));
+      c.link = expandAll(strings(b["link"], "build.link", path));
+      if (b["prebuilt"]) c.prebuilt = expandAll(strings(b["prebuilt"], "build.prebuilt", path));
     }
-    if (e["gcov"]) c.gcov = strings(e["gcov"], "evaluation.gcov", path);
-    if (c.gcov.empty()) throw Error(path + ": 'evaluation.gcov' must name a program");
-    if (e["workdir"])
-      c.workdir = fs::weakly_canonical(fs::path(c.root) /
-                                       expand(str(e["workdir"], "evaluation.workdir", path), vars))
-                      .string();
-    if (e["reference_repeats"])
-      c.referenceRepeats =
-          static_cast<int>(number(e["reference_repeats"], "evaluation.reference_repeats", path));
-    if (e["reference_every"])
-      c.referenceEvery =
-          static_cast<int>(number(e["reference_every"], "evaluation.reference_every", path));
-    if (e["untracked_limit"])
-      c.untrackedLimit = number(e["untracked_limit"], "evaluation.untracked_limit", path);
-    if (c.referenceRepeats < 1)
-      throw Error(path + ": 'evaluation.reference_repeats' must be at least 1");
+    if (root["run"]) c.run = expandAll(strings(root["run"], "run", path));
+    if (root["check"]) {
+      c.check = expandAll(strings(root["check"], "check", path));
+      if (c.check.empty()) throw Error(path + ": 'check' is an empty command");
+    }
+    if (c.hasEvaluation() && c.run.empty())
+      throw Error(path + ": 'build' is given but no 'run' command");
   }
-  return c;
+
+  // cases: name, role, input, args, prepare
+  void readCases() {
+    if (const YAML::Node cases = root["cases"]) {
+      if (!cases.IsSequence()) throw Error(path + ": 'cases' must be a list");
+      for (const auto& n : cases) {
+        checkKeys(n, "cases[]", {"name", "role", "input", "args", "prepare"}, path);
+        TestCase t;
+        t.name = str(n["name"], "cases[].name", path);
+        t.role = n["role"] ? str(n["role"], "cases[].role", path) : "train";
+        if (t.role != "train" && t.role != "test" && t.role != "full") {
+          throw Error(path + ": case '" + t.name + "': role must be train, test or full, not '" +
+                      t.role + "'");
+        }
+        t.input = expand(str(n["input"], "cases[].input", path), vars);
+        if (n["args"]) t.args = expandAll(strings(n["args"], "cases[].args", path));
+        if (n["prepare"]) {
+          auto caseVars = vars;
+          caseVars["input"] = t.input;
+          for (const auto& x : strings(n["prepare"], "cases[].prepare", path))
+            t.prepare.push_back(expand(x, caseVars));
+        }
+        for (const auto& other : c.cases) {
+          if (other.name == t.name) throw Error(path + ": two cases are named '" + t.name + "'");
+        }
+        c.cases.push_back(t);
+      }
+    }
+  }
+
+  // metrics: where the program's metrics JSON keeps each figure, or none
+  void readMetrics() {
+    if (const YAML::Node m = root["metrics"]; m && m.IsScalar()) {
+      if (m.as<std::string>() != "none")
+        throw Error(path + ": metrics: expected a map of JSON paths, or none");
+      c.metrics.fromProgram = false;
+    } else if (m) {
+      checkKeys(m, "metrics", {"frames", "tracked", "accuracy", "pipelines", "computation"}, path);
+      if (m["frames"]) c.metrics.frames = str(m["frames"], "metrics.frames", path);
+      if (m["tracked"]) c.metrics.tracked = str(m["tracked"], "metrics.tracked", path);
+      if (m["accuracy"]) c.metrics.accuracy = str(m["accuracy"], "metrics.accuracy", path);
+      if (m["pipelines"]) c.metrics.pipelines = str(m["pipelines"], "metrics.pipelines", path);
+      if (const YAML::Node comp = m["computation"]) {
+        if (!comp.IsSequence())
+          throw Error(path + ": metrics.computation: expected a list of pipeline names");
+        for (const auto& n : comp) {
+          const std::string name = str(n, "metrics.computation", path);
+          if (std::find(c.metrics.computation.begin(), c.metrics.computation.end(), name) !=
+              c.metrics.computation.end()) {
+            throw Error(path + ": metrics.computation: '" + name + "' is listed twice");
+          }
+          c.metrics.computation.push_back(name);
+        }
+      }
+    }
+  }
+
+  // objectives: the cost and the accuracy, their names and directions
+  void readObjectives() {
+    bool accuracyGiven = false;
+    if (const YAML::Node m = root["metrics"]; m && m.IsMap() && m["accuracy"]) accuracyGiven = true;
+    c.accuracyObjective.metric = c.metrics.fromProgram ? c.metrics.accuracy : "check";
+    c.costObjective.metric = c.metrics.fromProgram ? c.metrics.pipelines : "pipelines";
+    if (const YAML::Node o = root["objectives"]) {
+      if (!o.IsSequence() || o.size() != 2) {
+        throw Error(
+            path +
+            ": 'objectives' must list two: the cost (metric: the pipelines) and the accuracy");
+      }
+      Objective* slots[] = {&c.costObjective, &c.accuracyObjective};
+      for (std::size_t i = 0; i < 2; ++i) {
+        const std::string where = "objectives[" + std::to_string(i) + "]";
+        checkKeys(o[i], where, {"name", "metric", "better"}, path);
+        Objective& obj = *slots[i];
+        obj.name = str(o[i]["name"], where + ".name", path);
+        if (obj.name.empty() ||
+            obj.name.find_first_not_of(
+                "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-") !=
+                std::string::npos) {
+          throw Error(path + ": " + where + ".name '" + obj.name +
+                      "': use letters, digits, _ and - only (it names CSV columns)");
+        }
+        obj.metric = str(o[i]["metric"], where + ".metric", path);
+        const std::string better =
+            o[i]["better"] ? str(o[i]["better"], where + ".better", path) : "lower";
+        if (better != "lower" && better != "higher") {
+          throw Error(path + ": " + where + ".better is '" + better +
+                      "'; it must be lower or higher");
+        }
+        obj.higherIsBetter = better == "higher";
+      }
+      if (c.costObjective.name == c.accuracyObjective.name)
+        throw Error(path + ": the two objectives are both named '" + c.costObjective.name + "'");
+      if (c.costObjective.higherIsBetter)
+        throw Error(path + ": objectives[0] is the cost: better: lower");
+      if (!c.metrics.fromProgram && c.costObjective.metric != "pipelines") {
+        throw Error(
+            path +
+            ": objectives[0].metric must be pipelines with metrics: none (the engine measures the cost)");
+      }
+      c.metrics.pipelines = c.costObjective.metric;
+      if (c.accuracyObjective.metric == "check") {
+        if (c.check.empty())
+          throw Error(path + ": objectives[1].metric is check, but there is no 'check' command");
+      } else if (!c.metrics.fromProgram) {
+        throw Error(
+            path +
+            ": objectives[1].metric must be check with metrics: none (there is no metrics JSON)");
+      } else if (accuracyGiven && c.accuracyObjective.metric != c.metrics.accuracy) {
+        throw Error(path + ": the accuracy is named twice: objectives[1].metric '" +
+                    c.accuracyObjective.metric + "' and metrics.accuracy '" + c.metrics.accuracy +
+                    "' (keep one)");
+      } else {
+        c.metrics.accuracy = c.accuracyObjective.metric;
+      }
+    }
+  }
+
+  // valid: the bound a run must keep to count
+  void readValid() {
+    if (const YAML::Node v = root["valid"]) {
+      checkKeys(v, "valid", {"metric", "at_least", "at_most"}, path);
+      if (!c.metrics.fromProgram)
+        throw Error(path + ": 'valid' needs a metrics JSON (metrics: none has none)");
+      const std::string metric = str(v["metric"], "valid.metric", path);
+      const std::size_t slash = metric.find('/');
+      c.valid.numerator = metric.substr(0, slash);
+      if (slash != std::string::npos) c.valid.denominator = metric.substr(slash + 1);
+      if (c.valid.numerator.empty() ||
+          (slash != std::string::npos && c.valid.denominator.empty()) ||
+          c.valid.denominator.find('/') != std::string::npos) {
+        throw Error(path + ": valid.metric '" + metric + "': expected a JSON path, or two as A/B");
+      }
+      if (!v["at_least"] == !v["at_most"])
+        throw Error(path + ": 'valid' needs one of at_least and at_most");
+      c.valid.atLeast = static_cast<bool>(v["at_least"]);
+      c.valid.bound = number(v[c.valid.atLeast ? "at_least" : "at_most"],
+                             c.valid.atLeast ? "valid.at_least" : "valid.at_most", path);
+    }
+  }
+
+  // limits: the sandbox's
+  void readLimits() {
+    if (const YAML::Node l = root["limits"]) {
+      checkKeys(l, "limits",
+                {"timeout_factor", "timeout_margin_s", "first_timeout_s", "address_space_mb",
+                 "cpu_s", "file_size_mb", "output_kb", "processes"},
+                path);
+      auto num = [&](const char* key, auto& field) {
+        if (l[key])
+          field = static_cast<std::decay_t<decltype(field)>>(
+              number(l[key], std::string("limits.") + key, path));
+      };
+      num("timeout_factor", c.limits.timeoutFactor);
+      num("timeout_margin_s", c.limits.timeoutMarginSeconds);
+      num("first_timeout_s", c.limits.firstTimeoutSeconds);
+      num("address_space_mb", c.limits.addressSpaceMb);
+      num("cpu_s", c.limits.cpuSeconds);
+      num("file_size_mb", c.limits.fileSizeMb);
+      num("output_kb", c.limits.outputKb);
+      num("processes", c.limits.processes);
+    }
+  }
+
+  // the work folder's default, and render: the picture of a run
+  void readRender() {
+    c.workdir = (fs::path(c.buildDir) / "kfgi-work").string();
+    if (const YAML::Node r = root["render"]) {
+      checkKeys(r, "render", {"args", "image"}, path);
+      c.renderArgs = expandAll(strings(r["args"], "render.args", path));
+      c.renderImage = str(r["image"], "render.image", path);
+      if (std::count(c.renderImage.begin(), c.renderImage.end(), '*') > 1 ||
+          c.renderImage.find('/') != std::string::npos) {
+        throw Error(path + ": 'render.image' must be a file name with at most one *");
+      }
+    }
+  }
+
+  // evaluation: the cost, reference runs, work folder
+  void readEvaluation() {
+    if (const YAML::Node e = root["evaluation"]) {
+      checkKeys(
+          e, "evaluation",
+          {"workdir", "reference_repeats", "reference_every", "untracked_limit", "cost", "gcov"},
+          path);
+      if (e["cost"]) c.cost = str(e["cost"], "evaluation.cost", path);
+      if (c.cost != "metrics" && c.cost != "counts") {
+        throw Error(path + ": 'evaluation.cost' is '" + c.cost + "'; it must be metrics or counts");
+      }
+      if (e["gcov"]) c.gcov = strings(e["gcov"], "evaluation.gcov", path);
+      if (c.gcov.empty()) throw Error(path + ": 'evaluation.gcov' must name a program");
+      if (e["workdir"])
+        c.workdir =
+            fs::weakly_canonical(fs::path(c.root) /
+                                 expand(str(e["workdir"], "evaluation.workdir", path), vars))
+                .string();
+      if (e["reference_repeats"])
+        c.referenceRepeats =
+            static_cast<int>(number(e["reference_repeats"], "evaluation.reference_repeats", path));
+      if (e["reference_every"])
+        c.referenceEvery =
+            static_cast<int>(number(e["reference_every"], "evaluation.reference_every", path));
+      if (e["untracked_limit"])
+        c.untrackedLimit = number(e["untracked_limit"], "evaluation.untracked_limit", path);
+      if (c.referenceRepeats < 1)
+        throw Error(path + ": 'evaluation.reference_repeats' must be at least 1");
+    }
+  }
+
+  const std::string path;
+  YAML::Node root;
+  TargetConfig c;
+  std::map<std::string, std::string> vars;  // {root} and {build}
+};
+
+TargetConfig loadTargetConfigChecked(const std::string& path) {
+  return TargetConfigReader(path).read();
 }
 }  // namespace
 

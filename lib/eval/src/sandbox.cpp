@@ -131,147 +131,145 @@ extern "C" void onInitDeadline(int) {
   _exit(0);
 }
 
-}  // namespace
+// What a sandboxed run is: the command, its workspace, its limits, and whom it runs as.
+struct Job {
+  const std::vector<std::string>& argv;
+  const std::string& workdir;
+  const SandboxLimits& limits;
+  bool root;  // the evaluator runs as root: namespaces, and the variant as a user of its own
+  uid_t uid;
+};
 
-SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::string& workdir,
-                           const SandboxLimits& limits) {
-  SandboxResult result;
-  const bool root = geteuid() == 0;
-  const uid_t uid = root ? runUid() : getuid();
-  if (root) {
-    // The workspace belongs to the user the code runs as.
-    std::error_code ec;
-    chown(workdir.c_str(), uid, uid);
-    for (const auto& e : fs::recursive_directory_iterator(workdir, ec))
-      chown(e.path().c_str(), uid, uid);
+// The variant's process: limits, its own user, the workspace as its folder, stdin from
+// /dev/null, stdout and stderr to files, a small environment, then execve. A step that fails
+// says which on errPipe and exits 127.
+[[noreturn]] void execVariant(const Job& job, int errPipe[2], pid_t initPid) {
+  if (errPipe[0] >= 0) close(errPipe[0]);
+  auto fail = [&](const char* step) {
+    const std::string m = std::string(step) + ": " + std::strerror(errno);
+    if (errPipe[1] >= 0) writeAll(errPipe[1], m.data(), std::min<std::size_t>(m.size(), 255));
+    _exit(127);
+  };
+  setLimit(RLIMIT_AS, job.limits.addressSpaceBytes);
+  setLimit(RLIMIT_CPU, job.limits.cpuSeconds);
+  setLimit(RLIMIT_FSIZE, job.limits.fileSizeBytes);
+  setLimit(RLIMIT_CORE, 0);
+  setLimit(RLIMIT_NPROC, static_cast<rlim_t>(job.limits.processes));
+  if (job.root && (setgroups(0, nullptr) != 0 || setgid(job.uid) != 0 || setuid(job.uid) != 0))
+    fail("setuid");
+  // (After setuid, which clears the parent-death signal.)
+  dieWithParent(initPid);
+  if (chdir(job.workdir.c_str()) != 0) fail("chdir to the workspace");
+  const int in = open("/dev/null", O_RDONLY);
+  const int out = open("stdout.txt", O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  const int err = open("stderr.txt", O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (in < 0 || out < 0 || err < 0) fail("opening stdin/stdout/stderr");
+  dup2(in, 0);
+  dup2(out, 1);
+  dup2(err, 2);
+  std::vector<char*> args;
+  for (const auto& a : job.argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const std::string home = "HOME=" + job.workdir, tmp = "TMPDIR=" + job.workdir;
+  std::vector<char*> env = {const_cast<char*>("PATH=/usr/bin:/bin"),
+                            const_cast<char*>(home.c_str()), const_cast<char*>(tmp.c_str()),
+                            const_cast<char*>("LANG=C")};
+  for (const auto& e : job.limits.env) env.push_back(const_cast<char*>(e.c_str()));
+  env.push_back(nullptr);
+  execve(args[0], args.data(), env.data());
+  fail("execve");
+  _exit(127);  // (fail exits; said again for the compiler)
+}
+
+// The init (in new namespaces when it could make them): runs the variant as its child, reaps
+// everything, and tells the evaluator on flagFd how it was contained and how the variant ended.
+[[noreturn]] void runInit(const Job& job, bool namespaces, pid_t monitorPid, int pipeOut,
+                          int flagOut) {
+  dieWithParent(namespaces ? 0 : monitorPid);
+  g_initHasNamespace = namespaces;
+  struct sigaction deadline{};
+  deadline.sa_handler = onInitDeadline;
+  sigaction(SIGALRM, &deadline, nullptr);
+  // A little after the evaluator's own deadline, which normally comes first.
+  alarm(static_cast<unsigned>(std::ceil(std::min(job.limits.timeoutSeconds, 1e6))) + 2);
+  close(pipeOut);
+  char flags = 0;  // bit 0: namespaces, bit 1: read-only fs, bit 2: a user of its own
+  if (namespaces) flags |= 1;
+  if (namespaces && isolateFileSystem(job.workdir)) flags |= 2;
+  // A step before execve that fails is the sandbox's failure, not the variant's: the child
+  // says which one through errPipe (closed by a successful execve).
+  int errPipe[2] = {-1, -1};
+  if (pipe2(errPipe, O_CLOEXEC) != 0) errPipe[0] = errPipe[1] = -1;
+  const pid_t initPid = getpid();
+  const pid_t variant = fork();
+  if (variant == 0) {
+    execVariant(job, errPipe, initPid);
   }
-  // pipeFd: the monitor tells its child's pid and wait status; flagFd: the child tells how it
-  // is contained (separate, so the two writers cannot interleave).
-  int pipeFd[2], flagFd[2];
-  if (pipe2(pipeFd, O_CLOEXEC) != 0 || pipe2(flagFd, O_CLOEXEC) != 0) {
-    result.stderrTail = std::string("pipe: ") + std::strerror(errno);
-    return result;
-  }
-  const auto start = std::chrono::steady_clock::now();
-  const pid_t evaluator = getpid();
-  const pid_t monitor = fork();
-  if (monitor < 0) {
-    close(pipeFd[0]);
-    close(pipeFd[1]);
-    close(flagFd[0]);
-    close(flagFd[1]);
-    result.stderrTail = std::string("fork: ") + std::strerror(errno);
-    return result;
-  }
-  if (monitor == 0) {
-    // The monitor starts an init in new namespaces; the init runs the variant as its child and
-    // reports its status. Killing the init kills everything the variant started. (The variant
-    // itself is not PID 1: an init ignores signals such as SIGXFSZ that it has no handler for.)
-    // Nothing of the variant outlives the evaluator: the monitor dies with it, the init with
-    // the monitor, and the init's exit ends the whole PID namespace.
-    dieWithParent(evaluator);
-    close(pipeFd[0]);
-    close(flagFd[0]);
-    setpgid(0, 0);
-    const pid_t monitorPid = getpid();
-    const bool namespaces = root && unshare(CLONE_NEWNS | CLONE_NEWNET | CLONE_NEWPID) == 0;
-    const pid_t init = fork();
-    if (init == 0) {
-      dieWithParent(namespaces ? 0 : monitorPid);
-      g_initHasNamespace = namespaces;
-      struct sigaction deadline{};
-      deadline.sa_handler = onInitDeadline;
-      sigaction(SIGALRM, &deadline, nullptr);
-      // A little after the evaluator's own deadline, which normally comes first.
-      alarm(static_cast<unsigned>(std::ceil(std::min(limits.timeoutSeconds, 1e6))) + 2);
-      close(pipeFd[1]);
-      char flags = 0;  // bit 0: namespaces, bit 1: read-only fs, bit 2: a user of its own
-      if (namespaces) flags |= 1;
-      if (namespaces && isolateFileSystem(workdir)) flags |= 2;
-      // A step before execve that fails is the sandbox's failure, not the variant's: the child
-      // says which one through errPipe (closed by a successful execve).
-      int errPipe[2] = {-1, -1};
-      if (pipe2(errPipe, O_CLOEXEC) != 0) errPipe[0] = errPipe[1] = -1;
-      const pid_t initPid = getpid();
-      const pid_t variant = fork();
-      if (variant == 0) {
-        if (errPipe[0] >= 0) close(errPipe[0]);
-        auto fail = [&](const char* step) {
-          const std::string m = std::string(step) + ": " + std::strerror(errno);
-          if (errPipe[1] >= 0) writeAll(errPipe[1], m.data(), std::min<std::size_t>(m.size(), 255));
-          _exit(127);
-        };
-        setLimit(RLIMIT_AS, limits.addressSpaceBytes);
-        setLimit(RLIMIT_CPU, limits.cpuSeconds);
-        setLimit(RLIMIT_FSIZE, limits.fileSizeBytes);
-        setLimit(RLIMIT_CORE, 0);
-        setLimit(RLIMIT_NPROC, static_cast<rlim_t>(limits.processes));
-        if (root && (setgroups(0, nullptr) != 0 || setgid(uid) != 0 || setuid(uid) != 0))
-          fail("setuid");
-        // (After setuid, which clears the parent-death signal.)
-        dieWithParent(initPid);
-        if (chdir(workdir.c_str()) != 0) fail("chdir to the workspace");
-        const int in = open("/dev/null", O_RDONLY);
-        const int out = open("stdout.txt", O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        const int err = open("stderr.txt", O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        if (in < 0 || out < 0 || err < 0) fail("opening stdin/stdout/stderr");
-        dup2(in, 0);
-        dup2(out, 1);
-        dup2(err, 2);
-        std::vector<char*> args;
-        for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-        args.push_back(nullptr);
-        const std::string home = "HOME=" + workdir, tmp = "TMPDIR=" + workdir;
-        std::vector<char*> env = {const_cast<char*>("PATH=/usr/bin:/bin"),
-                                  const_cast<char*>(home.c_str()), const_cast<char*>(tmp.c_str()),
-                                  const_cast<char*>("LANG=C")};
-        for (const auto& e : limits.env) env.push_back(const_cast<char*>(e.c_str()));
-        env.push_back(nullptr);
-        execve(args[0], args.data(), env.data());
-        fail("execve");
-      }
-      if (errPipe[1] >= 0) close(errPipe[1]);
-      if (root) flags |= 4;
-      writeAll(flagFd[1], &flags, 1);
-      int status = 0;
-      if (variant > 0) {
-        // Reap everything; the variant's own status is the one reported.
-        for (pid_t p; (p = wait(&status)) != variant && p > 0;) {
-        }
-      }
-      char message[256] = {};
-      unsigned char length = 0;
-      if (errPipe[0] >= 0) {
-        const ssize_t n = read(errPipe[0], message, 255);
-        length = n > 0 ? static_cast<unsigned char>(n) : 0;
-      }
-      if (variant < 0) {
-        const std::string m = std::string("fork: ") + std::strerror(errno);
-        length = static_cast<unsigned char>(std::min<std::size_t>(m.size(), 255));
-        std::memcpy(message, m.data(), length);
-      }
-      struct rusage usage{};
-      getrusage(RUSAGE_CHILDREN, &usage);
-      const double cpu = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
-                         (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) * 1e-6;
-      writeAll(flagFd[1], &status, sizeof status);
-      writeAll(flagFd[1], &cpu, sizeof cpu);
-      writeAll(flagFd[1], &length, 1);
-      writeAll(flagFd[1], message, length);
-      _exit(0);
+  if (errPipe[1] >= 0) close(errPipe[1]);
+  if (job.root) flags |= 4;
+  writeAll(flagOut, &flags, 1);
+  int status = 0;
+  if (variant > 0) {
+    // Reap everything; the variant's own status is the one reported.
+    for (pid_t p; (p = wait(&status)) != variant && p > 0;) {
     }
-    close(flagFd[1]);
-    writeAll(pipeFd[1], &init, sizeof init);
-    if (init > 0) waitpid(init, nullptr, 0);
-    _exit(0);
   }
+  char message[256] = {};
+  unsigned char length = 0;
+  if (errPipe[0] >= 0) {
+    const ssize_t n = read(errPipe[0], message, 255);
+    length = n > 0 ? static_cast<unsigned char>(n) : 0;
+  }
+  if (variant < 0) {
+    const std::string m = std::string("fork: ") + std::strerror(errno);
+    length = static_cast<unsigned char>(std::min<std::size_t>(m.size(), 255));
+    std::memcpy(message, m.data(), length);
+  }
+  struct rusage usage{};
+  getrusage(RUSAGE_CHILDREN, &usage);
+  const double cpu = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                     (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) * 1e-6;
+  writeAll(flagOut, &status, sizeof status);
+  writeAll(flagOut, &cpu, sizeof cpu);
+  writeAll(flagOut, &length, 1);
+  writeAll(flagOut, message, length);
+  _exit(0);
+}
+
+// The monitor starts an init in new namespaces; the init runs the variant as its child and
+// reports its status. Killing the init kills everything the variant started. (The variant
+// itself is not PID 1: an init ignores signals such as SIGXFSZ that it has no handler for.)
+// Nothing of the variant outlives the evaluator: the monitor dies with it, the init with the
+// monitor, and the init's exit ends the whole PID namespace.
+[[noreturn]] void runMonitor(const Job& job, pid_t evaluator, int pipeFd[2], int flagFd[2]) {
+  dieWithParent(evaluator);
+  close(pipeFd[0]);
+  close(flagFd[0]);
+  setpgid(0, 0);
+  const pid_t monitorPid = getpid();
+  const bool namespaces = job.root && unshare(CLONE_NEWNS | CLONE_NEWNET | CLONE_NEWPID) == 0;
+  const pid_t init = fork();
+  if (init == 0) {
+    runInit(job, namespaces, monitorPid, pipeFd[1], flagFd[1]);
+  }
+  close(flagFd[1]);
+  writeAll(pipeFd[1], &init, sizeof init);
+  if (init > 0) waitpid(init, nullptr, 0);
+  _exit(0);
+}
+
+// The evaluator's side: waits for the run (to its timeout), kills what is left, and reads how
+// it ended.
+SandboxResult awaitMonitor(const Job& job, pid_t monitor, int pipeFd[2], int flagFd[2],
+                           std::chrono::steady_clock::time_point start) {
+  SandboxResult result;
   close(pipeFd[1]);
   close(flagFd[1]);
   setpgid(monitor, monitor);
   pid_t child = -1;
   char flags = 0;
   int status = 0;
-  const int timeoutMs = static_cast<int>(limits.timeoutSeconds * 1000);
+  const int timeoutMs = static_cast<int>(job.limits.timeoutSeconds * 1000);
   const bool started = readAll(pipeFd[0], &child, sizeof child, 10000) && child > 0 &&
                        readAll(flagFd[0], &flags, 1, 10000);
   const int left =
@@ -313,13 +311,50 @@ SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::stri
     result.end = SandboxResult::End::Exited;
     result.exitCode = WEXITSTATUS(status);
   }
-  result.stdoutTail = tail(fs::path(workdir) / "stdout.txt", limits.keepOutputBytes);
-  result.stderrTail = tail(fs::path(workdir) / "stderr.txt", limits.keepOutputBytes);
+  result.stdoutTail = tail(fs::path(job.workdir) / "stdout.txt", job.limits.keepOutputBytes);
+  result.stderrTail = tail(fs::path(job.workdir) / "stderr.txt", job.limits.keepOutputBytes);
   if (length > 0)
     result.stderrTail = std::string(message, length);
   else if (!started)
     result.stderrTail = "the sandbox's monitor did not report";
   return result;
+}
+
+}  // namespace
+
+SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::string& workdir,
+                           const SandboxLimits& limits) {
+  SandboxResult result;
+  const bool root = geteuid() == 0;
+  const uid_t uid = root ? runUid() : getuid();
+  if (root) {
+    // The workspace belongs to the user the code runs as.
+    std::error_code ec;
+    chown(workdir.c_str(), uid, uid);
+    for (const auto& e : fs::recursive_directory_iterator(workdir, ec))
+      chown(e.path().c_str(), uid, uid);
+  }
+  // pipeFd: the monitor tells its child's pid and wait status; flagFd: the child tells how it
+  // is contained (separate, so the two writers cannot interleave).
+  int pipeFd[2], flagFd[2];
+  if (pipe2(pipeFd, O_CLOEXEC) != 0 || pipe2(flagFd, O_CLOEXEC) != 0) {
+    result.stderrTail = std::string("pipe: ") + std::strerror(errno);
+    return result;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const pid_t evaluator = getpid();
+  const pid_t monitor = fork();
+  if (monitor < 0) {
+    close(pipeFd[0]);
+    close(pipeFd[1]);
+    close(flagFd[0]);
+    close(flagFd[1]);
+    result.stderrTail = std::string("fork: ") + std::strerror(errno);
+    return result;
+  }
+  const Job job{argv, workdir, limits, root, uid};
+  if (monitor == 0) runMonitor(job, evaluator, pipeFd, flagFd);
+  return awaitMonitor(job, monitor, pipeFd, flagFd, start);
 }
 
 }  // namespace kfgi
