@@ -99,6 +99,58 @@ nlohmann::ordered_json dump(const kfgi::Index& index) {
   return j;
 }
 
+// What to index and how: the paths, the flags after --, the config's target and functions,
+// and the compile database's folder.
+kfgi::IndexOptions indexOptions(const kfgi::TargetConfig& cfg,
+                                const std::vector<std::string>& paths,
+                                const std::vector<std::string>& extra, const std::string& buildDir,
+                                bool keepGoing, int jobs) {
+  kfgi::IndexOptions o;
+  o.paths = paths;
+  o.extraArgs = extra;
+  o.projectRoot = cfg.root;
+  o.targetName = cfg.name;
+  o.functions = cfg.functions;
+  o.keepGoing = keepGoing;
+  o.jobs = jobs;
+  if (buildDir.empty()) {
+    // The config's build_dir, else ROOT/build; without compile_commands.json the files are
+    // parsed with the flags after -- alone, which the user should know.
+    const fs::path def =
+        cfg.buildDir.empty() ? fs::path(cfg.root) / "build" : fs::path(cfg.buildDir);
+    if (fs::exists(def / "compile_commands.json")) {
+      o.buildDir = def.string();
+    } else {
+      std::cerr
+          << "kf-index: no compile_commands.json in " << def.string()
+          << ": parsing with -std=c++20 and the flags after -- only (-p BUILD names a build folder)\n";
+    }
+  } else {
+    o.buildDir = buildDir;
+  }
+  return o;
+}
+
+// Indexes and replaces the database's index with the new one; says what it skipped and did.
+kfgi::IndexReport indexInto(const kfgi::IndexOptions& o, const std::string& dbPath) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const kfgi::IndexReport report = kfgi::indexSources(o);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  // One line per reason here; every place is in --stats' counts and in --dump.
+  std::map<std::string, int> skippedByReason;
+  for (const auto& s : report.index.skipped) skippedByReason[s.reason]++;
+  for (const auto& [reason, n] : skippedByReason)
+    std::cerr << "kf-index: skipped " << n << " x " << reason << "\n";
+  fs::create_directories(fs::absolute(dbPath).parent_path());
+  kfgi::MutationDb db = kfgi::MutationDb::open(dbPath);
+  db.replaceIndex(report.index);
+  std::fprintf(stderr, "kf-index: %d file(s), %zu functions, %zu statements in %.2f s -> %s\n",
+               report.filesIndexed, report.index.functions.size(), report.index.statements.size(),
+               seconds, dbPath.c_str());
+  return report;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) try {
@@ -152,46 +204,10 @@ int main(int argc, char** argv) try {
       if (cfg.files.empty()) throw kfgi::Error("no PATH given and no config with index.files");
       for (const auto& f : cfg.files) paths.push_back((fs::path(cfg.root) / f).string());
     }
-    kfgi::IndexOptions o;
-    o.paths = paths;
-    o.extraArgs = extra;
-    o.projectRoot = cfg.root;
-    o.targetName = cfg.name;
-    o.functions = cfg.functions;
-    o.keepGoing = keepGoing;
-    o.jobs = jobs;
-    if (buildDir.empty()) {
-      // The config's build_dir, else ROOT/build; without compile_commands.json the files are
-      // parsed with the flags after -- alone, which the user should know.
-      const fs::path def =
-          cfg.buildDir.empty() ? fs::path(cfg.root) / "build" : fs::path(cfg.buildDir);
-      if (fs::exists(def / "compile_commands.json")) {
-        o.buildDir = def.string();
-      } else {
-        std::cerr
-            << "kf-index: no compile_commands.json in " << def.string()
-            << ": parsing with -std=c++20 and the flags after -- only (-p BUILD names a build folder)\n";
-      }
-    } else {
-      o.buildDir = buildDir;
-    }
+    const kfgi::IndexOptions o = indexOptions(cfg, paths, extra, buildDir, keepGoing, jobs);
     if (!configPath.empty() && fs::exists(dbPath))
       kfgi::MutationDb::open(dbPath, false).checkTarget(cfg.name, configPath);
-    const auto t0 = std::chrono::steady_clock::now();
-    const kfgi::IndexReport report = kfgi::indexSources(o);
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    // One line per reason here; every place is in --stats' counts and in --dump.
-    std::map<std::string, int> skippedByReason;
-    for (const auto& s : report.index.skipped) skippedByReason[s.reason]++;
-    for (const auto& [reason, n] : skippedByReason)
-      std::cerr << "kf-index: skipped " << n << " x " << reason << "\n";
-    fs::create_directories(fs::absolute(dbPath).parent_path());
-    kfgi::MutationDb db = kfgi::MutationDb::open(dbPath);
-    db.replaceIndex(report.index);
-    std::fprintf(stderr, "kf-index: %d file(s), %zu functions, %zu statements in %.2f s -> %s\n",
-                 report.filesIndexed, report.index.functions.size(), report.index.statements.size(),
-                 seconds, dbPath.c_str());
+    const kfgi::IndexReport report = indexInto(o, dbPath);
     if (stats) printStats(report.index);
     if (dumpJson) std::cout << dump(report.index).dump(1) << "\n";
     return 0;

@@ -224,17 +224,19 @@ std::string list(const std::vector<std::string>& v) {
 
 }  // namespace
 
-std::string starterConfig(const StarterOptions& o) {
-  const Places at{fs::weakly_canonical(o.root), fs::weakly_canonical(o.buildDir)};
-  if (o.files.empty()) throw Error("no file to mutate given");
-  if (o.trainCases.empty()) throw Error("no training case given (the search needs at least one)");
-  const std::vector<Entry> entries = readCompileDatabase(at.build);
+namespace {
+
+// The files to mutate as the index names them, and the build's translation units among them.
+struct Units {
   std::vector<std::string> indexFiles;
   std::vector<const Entry*> units;
+};
+Units mutatedUnits(const StarterOptions& o, const Places& at, const std::vector<Entry>& entries) {
+  Units u;
   for (const auto& f : o.files) {
     const fs::path abs = absoluteIn(f, at.root);
     if (!fs::exists(abs)) throw Error(f + ": no such file");
-    indexFiles.push_back(fs::relative(abs, at.root).string());
+    u.indexFiles.push_back(fs::relative(abs, at.root).string());
     if (isHeader(abs.string())) continue;
     const Entry* unit = nullptr;
     for (const auto& e : entries) {
@@ -247,17 +249,24 @@ std::string starterConfig(const StarterOptions& o) {
       throw Error(
           f + ": " + (at.build / "compile_commands.json").string() +
           " does not compile it (a file to mutate must be a translation unit of the build, or a header)");
-    units.push_back(unit);
+    u.units.push_back(unit);
   }
-  if (units.empty())
+  if (u.units.empty())
     throw Error("only headers given: name the translation unit that includes them too");
+  return u;
+}
 
+// The link's words: the mutated units' objects become {objects}, the output {binary}, other
+// files the prebuilt rest; a chain of commands (CMake's `: && cmd && :`) is cut to the link.
+struct LinkTemplate {
+  std::vector<std::string> words, prebuilt;
+};
+LinkTemplate linkTemplate(const StarterOptions& o, const Places& at,
+                          const std::vector<const Entry*>& units) {
   const Link link = findLink(o, at);
-  // The link's words: the mutated units' objects become {objects}, the output {binary}, other
-  // files the prebuilt rest; a chain of commands (CMake's `: && cmd && :`) is cut to the link.
   std::set<fs::path> mutatedObjects;
   for (const Entry* u : units) mutatedObjects.insert(u->output);
-  std::vector<std::string> linkWords, prebuilt;
+  LinkTemplate t;
   bool placed = false;
   std::vector<std::string> segment;
   std::vector<std::vector<std::string>> segments(1);
@@ -282,30 +291,41 @@ std::string starterConfig(const StarterOptions& o) {
   for (std::size_t i = 0; i < segment.size(); ++i) {
     const std::string& w = segment[i];
     if (w == "-o" && i + 1 < segment.size()) {
-      linkWords.insert(linkWords.end(), {"-o", "{binary}"});
+      t.words.insert(t.words.end(), {"-o", "{binary}"});
       ++i;
       continue;
     }
     if (w.rfind("-L", 0) == 0 && w.size() > 2) {
-      linkWords.push_back("-L" + placeholder(absoluteIn(w.substr(2), link.directory), at));
+      t.words.push_back("-L" + placeholder(absoluteIn(w.substr(2), link.directory), at));
       continue;
     }
     if (i == 0 || w.empty() || isFlag(w)) {
-      linkWords.push_back(w);
+      t.words.push_back(w);
       continue;
     }
     const fs::path abs = absoluteIn(w, link.directory);
     if (mutatedObjects.count(abs)) {
-      if (!placed) linkWords.push_back("{objects}");
+      if (!placed) t.words.push_back("{objects}");
       placed = true;
     } else if (fs::is_regular_file(abs)) {
-      linkWords.push_back(placeholder(abs, at));
-      prebuilt.push_back(placeholder(abs, at));
+      t.words.push_back(placeholder(abs, at));
+      t.prebuilt.push_back(placeholder(abs, at));
     } else {
-      linkWords.push_back(w);
+      t.words.push_back(w);
     }
   }
+  return t;
+}
 
+}  // namespace
+
+std::string starterConfig(const StarterOptions& o) {
+  const Places at{fs::weakly_canonical(o.root), fs::weakly_canonical(o.buildDir)};
+  if (o.files.empty()) throw Error("no file to mutate given");
+  if (o.trainCases.empty()) throw Error("no training case given (the search needs at least one)");
+  const std::vector<Entry> entries = readCompileDatabase(at.build);
+  const auto [indexFiles, units] = mutatedUnits(o, at, entries);
+  const auto [linkWords, prebuilt] = linkTemplate(o, at, units);
   const fs::path configDir = fs::weakly_canonical(fs::absolute(o.configPath).parent_path());
   std::ostringstream y;
   y << "# kfgi target config of " << o.name << ", written by kf-init from "

@@ -580,6 +580,51 @@ std::vector<int> MutationDb::runIds() const {
   return out;
 }
 
+namespace {
+// A row of loadIndex's statements query.
+Statement statementFrom(Stmt& s) {
+  Statement st;
+  st.id = s.text(0);
+  st.fileId = static_cast<int>(s.i64(1));
+  st.functionId = static_cast<int>(s.i64(2));
+  st.kind = s.text(3);
+  st.slot = s.text(4);
+  st.begin = static_cast<unsigned>(s.i64(5));
+  st.end = static_cast<unsigned>(s.i64(6));
+  st.lineBegin = static_cast<int>(s.i64(7));
+  st.colBegin = static_cast<int>(s.i64(8));
+  st.lineEnd = static_cast<int>(s.i64(9));
+  st.colEnd = static_cast<int>(s.i64(10));
+  st.text = s.text(11);
+  st.parentId = s.text(12);
+  st.scopeBegin = static_cast<unsigned>(s.i64(13));
+  st.nesting = static_cast<int>(s.i64(14));
+  st.loopDepth = static_cast<int>(s.i64(15));
+  st.inSwitch = s.i64(16);
+  st.needsLoop = s.i64(17);
+  st.hasReturn = s.i64(18);
+  return st;
+}
+
+// A row of loadIndex's sites query.
+Site siteFrom(Stmt& s) {
+  Site x;
+  x.id = s.text(0);
+  x.fileId = static_cast<int>(s.i64(1));
+  x.functionId = static_cast<int>(s.i64(2));
+  x.statementId = s.text(3);
+  x.kind = s.text(4);
+  x.type = s.text(5);
+  x.begin = static_cast<unsigned>(s.i64(6));
+  x.end = static_cast<unsigned>(s.i64(7));
+  x.line = static_cast<int>(s.i64(8));
+  x.col = static_cast<int>(s.i64(9));
+  x.text = s.text(10);
+  return x;
+}
+
+}  // namespace
+
 Index MutationDb::loadIndex() const {
   if (!hasIndex()) throw Error(path_ + ": holds no index yet (run kf-index first)");
   Index index;
@@ -609,27 +654,7 @@ Index MutationDb::loadIndex() const {
         " line_end, col_end, text, parent_id, scope_begin, nesting, loop_depth, in_switch, needs_loop,"
         " has_return FROM statements ORDER BY file_id, begin_offset, end_offset DESC");
     while (s.step()) {
-      Statement st;
-      st.id = s.text(0);
-      st.fileId = static_cast<int>(s.i64(1));
-      st.functionId = static_cast<int>(s.i64(2));
-      st.kind = s.text(3);
-      st.slot = s.text(4);
-      st.begin = static_cast<unsigned>(s.i64(5));
-      st.end = static_cast<unsigned>(s.i64(6));
-      st.lineBegin = static_cast<int>(s.i64(7));
-      st.colBegin = static_cast<int>(s.i64(8));
-      st.lineEnd = static_cast<int>(s.i64(9));
-      st.colEnd = static_cast<int>(s.i64(10));
-      st.text = s.text(11);
-      st.parentId = s.text(12);
-      st.scopeBegin = static_cast<unsigned>(s.i64(13));
-      st.nesting = static_cast<int>(s.i64(14));
-      st.loopDepth = static_cast<int>(s.i64(15));
-      st.inSwitch = s.i64(16);
-      st.needsLoop = s.i64(17);
-      st.hasReturn = s.i64(18);
-      index.statements.push_back(std::move(st));
+      index.statements.push_back(statementFrom(s));
     }
   }
   {
@@ -638,19 +663,7 @@ Index MutationDb::loadIndex() const {
         "SELECT id, file_id, function_id, statement_id, kind, type, begin_offset, end_offset, line, col,"
         " text FROM sites ORDER BY file_id, begin_offset");
     while (s.step()) {
-      Site x;
-      x.id = s.text(0);
-      x.fileId = static_cast<int>(s.i64(1));
-      x.functionId = static_cast<int>(s.i64(2));
-      x.statementId = s.text(3);
-      x.kind = s.text(4);
-      x.type = s.text(5);
-      x.begin = static_cast<unsigned>(s.i64(6));
-      x.end = static_cast<unsigned>(s.i64(7));
-      x.line = static_cast<int>(s.i64(8));
-      x.col = static_cast<int>(s.i64(9));
-      x.text = s.text(10);
-      index.sites.push_back(std::move(x));
+      index.sites.push_back(siteFrom(s));
     }
   }
   index.buildLookup();

@@ -813,11 +813,8 @@ void append(Index& into, Part& part, std::set<std::string>& seen,
   moveInFile(part.index.sites, into.sites);
 }
 
-}  // namespace
-
-IndexReport indexSources(const IndexOptions& o) {
-  IndexReport report;
-  report.index.target = o.targetName;
+// The compile database: the build folder's, or the flags after -- alone.
+std::unique_ptr<tooling::CompilationDatabase> compileDatabase(const IndexOptions& o) {
   std::unique_ptr<tooling::CompilationDatabase> cdb;
   std::string err;
   if (!o.buildDir.empty()) {
@@ -831,12 +828,18 @@ IndexReport indexSources(const IndexOptions& o) {
     args.insert(args.end(), o.extraArgs.begin(), o.extraArgs.end());
     cdb = std::make_unique<tooling::FixedCompilationDatabase>(".", args);
   }
+  return cdb;
+}
+
+// The files to index, sorted and once each.
+std::vector<std::string> filesToIndex(const IndexOptions& o,
+                                      const tooling::CompilationDatabase& cdb) {
   // Folders mean the files of the compile database under them.
   std::vector<std::string> files;
   for (const auto& p : o.paths) {
     if (fs::is_directory(p)) {
       const std::string dir = fs::weakly_canonical(p).string() + "/";
-      for (const auto& f : cdb->getAllFiles()) {
+      for (const auto& f : cdb.getAllFiles()) {
         if (fs::weakly_canonical(f).string().rfind(dir, 0) == 0)
           files.push_back(fs::weakly_canonical(f).string());
       }
@@ -851,6 +854,12 @@ IndexReport indexSources(const IndexOptions& o) {
   if (files.empty())
     throw Error("nothing to index (no source files under the given paths in the compile database)");
 
+  return files;
+}
+
+// Parses every file; the first failure, in file order, is thrown.
+std::vector<Part> parseAll(const tooling::CompilationDatabase& cdb,
+                           const std::vector<std::string>& files, const IndexOptions& o) {
   // One file per job, `jobs` at once (default: one per core), appended in file order.
   std::vector<Part> parts(files.size());
   std::vector<std::exception_ptr> failures(files.size());
@@ -861,7 +870,7 @@ IndexReport indexSources(const IndexOptions& o) {
   auto work = [&] {
     for (std::size_t i; (i = next++) < files.size();) {
       try {
-        parts[i] = parseFile(*cdb, files[i], o);
+        parts[i] = parseFile(cdb, files[i], o);
       } catch (...) {
         failures[i] = std::current_exception();
       }
@@ -871,9 +880,65 @@ IndexReport indexSources(const IndexOptions& o) {
   for (std::size_t t = 1; t < jobs; ++t) threads.emplace_back(work);
   work();
   for (auto& t : threads) t.join();
+  for (const auto& f : failures) {
+    if (f) std::rethrow_exception(f);
+  }
+  return parts;
+}
+
+// Makes ids unique: the second item with an id gets "-1" appended, the third "-2".
+template <class T>
+void numberRepeatedIds(std::vector<T>& items) {
+  std::map<std::string, int> seen;
+  for (auto& x : items) {
+    const int n = seen[x.id]++;
+    if (n > 0) x.id.append("-").append(std::to_string(n));
+  }
+}
+
+// Statements in file order with unique ids; each site under the statement that holds it.
+void numberAndPlace(Index& index) {
+  std::sort(index.statements.begin(), index.statements.end(),
+            [](const Statement& a, const Statement& b) {
+              if (a.fileId != b.fileId) return a.fileId < b.fileId;
+              if (a.begin != b.begin) return a.begin < b.begin;
+              return a.end > b.end;
+            });
+  // Ids must be unique; a clash (same text, same function, same occurrence) cannot happen,
+  // but two functions with one qualified name (overloads) could: number them.
+  numberRepeatedIds(index.statements);
+  // Each site belongs to the innermost statement or slot of its function that holds it; a site
+  // in none (a default argument, say) cannot be edited.
+  std::map<int, std::vector<const Statement*>> byFunction;
+  for (const auto& s : index.statements) byFunction[s.functionId].push_back(&s);
+  auto& sites = index.sites;
+  for (auto& x : sites) {
+    const Statement* holder = nullptr;
+    for (const Statement* st : byFunction[x.functionId]) {
+      if (st->begin <= x.begin && x.end <= st->end &&
+          (!holder || st->end - st->begin < holder->end - holder->begin)) {
+        holder = st;
+      }
+    }
+    x.statementId = holder ? holder->id : "";
+  }
+  std::erase_if(sites, [](const Site& x) { return x.statementId.empty(); });
+  std::sort(sites.begin(), sites.end(), [](const Site& a, const Site& b) {
+    return a.fileId != b.fileId ? a.fileId < b.fileId : a.begin < b.begin;
+  });
+  numberRepeatedIds(sites);
+}
+
+}  // namespace
+
+IndexReport indexSources(const IndexOptions& o) {
+  IndexReport report;
+  report.index.target = o.targetName;
+  const std::unique_ptr<tooling::CompilationDatabase> cdb = compileDatabase(o);
+  const std::vector<std::string> files = filesToIndex(o, *cdb);
+  std::vector<Part> parts = parseAll(*cdb, files, o);
   std::set<std::string> seen, headerFunctions;
   for (std::size_t i = 0; i < files.size(); ++i) {
-    if (failures[i]) std::rethrow_exception(failures[i]);
     llvm::errs() << parts[i].diagnostics;
     append(report.index, parts[i], seen, headerFunctions);
   }
@@ -899,43 +964,7 @@ IndexReport indexSources(const IndexOptions& o) {
   });
   report.filesIndexed = static_cast<int>(report.index.files.size());
   if (report.index.files.empty()) throw Error("no file could be indexed (Clang's errors above)");
-  std::sort(report.index.statements.begin(), report.index.statements.end(),
-            [](const Statement& a, const Statement& b) {
-              if (a.fileId != b.fileId) return a.fileId < b.fileId;
-              if (a.begin != b.begin) return a.begin < b.begin;
-              return a.end > b.end;
-            });
-  // Ids must be unique; a clash (same text, same function, same occurrence) cannot happen,
-  // but two functions with one qualified name (overloads) could: number them.
-  std::map<std::string, int> ids;
-  for (auto& s : report.index.statements) {
-    const int n = ids[s.id]++;
-    if (n > 0) s.id += "-" + std::to_string(n);
-  }
-  // Each site belongs to the innermost statement or slot of its function that holds it; a site
-  // in none (a default argument, say) cannot be edited.
-  std::map<int, std::vector<const Statement*>> byFunction;
-  for (const auto& s : report.index.statements) byFunction[s.functionId].push_back(&s);
-  auto& sites = report.index.sites;
-  for (auto& x : sites) {
-    const Statement* holder = nullptr;
-    for (const Statement* st : byFunction[x.functionId]) {
-      if (st->begin <= x.begin && x.end <= st->end &&
-          (!holder || st->end - st->begin < holder->end - holder->begin)) {
-        holder = st;
-      }
-    }
-    x.statementId = holder ? holder->id : "";
-  }
-  std::erase_if(sites, [](const Site& x) { return x.statementId.empty(); });
-  std::sort(sites.begin(), sites.end(), [](const Site& a, const Site& b) {
-    return a.fileId != b.fileId ? a.fileId < b.fileId : a.begin < b.begin;
-  });
-  std::map<std::string, int> siteIds;
-  for (auto& x : sites) {
-    const int n = siteIds[x.id]++;
-    if (n > 0) x.id += "-" + std::to_string(n);
-  }
+  numberAndPlace(report.index);
   report.index.buildLookup();
   return report;
 }

@@ -324,119 +324,146 @@ std::vector<int> firstWithSameHash(const std::vector<std::string>& hashes) {
   return out;
 }
 
-Variant applyPatch(const Patch& patch, const Index& index) {
-  Variant v;
+namespace {
+
+// The splices of a patch being applied, and what earlier edits took: GISMOE's conflict rule.
+class Splicer {
+ public:
+  // Why a site edit cannot be made after the earlier edits ("" when it can).
+  std::string siteConflict(const Site& x) {
+    std::string why;
+    for (const Taken& r : removed_[x.fileId]) {
+      if (x.begin < r.end && r.begin < x.end)
+        why = "its statement was already removed or replaced by an earlier edit";
+    }
+    for (const Taken& r : changed_[x.fileId]) {
+      if (x.begin < r.end && r.begin < x.end) why = "an earlier edit already changed this site";
+    }
+    return why;
+  }
+  void site(const Site& x, const std::string& text, int k) {
+    splices_[x.fileId].push_back({x.begin, x.end, text, k});
+    changed_[x.fileId].push_back({x.begin, x.end});
+  }
+  // Why a statement edit cannot be made after the earlier edits ("" when it can).
+  std::string statementConflict(const Statement& t, Edit::Kind kind) {
+    std::string why;
+    for (const Taken& r : removed_[t.fileId]) {
+      if (t.begin < r.end && r.begin < t.end)
+        why = "its target was already removed or replaced by an earlier edit";
+    }
+    if (why.empty() && kind != Edit::Kind::Insert) {
+      for (unsigned p : insertedAt_[t.fileId]) {
+        if (p > t.begin && p < t.end) why = "an earlier edit inserted into its target";
+      }
+      for (const Taken& r : changed_[t.fileId]) {
+        if (t.begin < r.end && r.begin < t.end)
+          why = "an earlier edit changed a literal or operator in its target";
+      }
+    }
+    return why;
+  }
+  void statement(const Edit& e, const Statement& t, const Statement* in, const std::string& src,
+                 int k) {
+    const int file = t.fileId;
+    switch (e.kind) {
+      case Edit::Kind::Delete: {
+        const auto [b, end] = wholeLines(src, t.begin, t.end);
+        splices_[file].push_back({b, end, "", k});
+        removed_[file].push_back({t.begin, t.end});
+        break;
+      }
+      case Edit::Kind::Replace:
+        splices_[file].push_back({t.begin, t.end, in->text, k});
+        removed_[file].push_back({t.begin, t.end});
+        break;
+      case Edit::Kind::Insert: {
+        // On a line of its own, the new statement gets a line of its own with the target's
+        // indentation; otherwise it goes right before the target, followed by a newline.
+        const unsigned at = lineStartIfAlone(src, t.begin);
+        const std::string text =
+            at < t.begin ? src.substr(at, t.begin - at) + in->text + "\n" : in->text + "\n";
+        splices_[file].push_back({at, at, text, k});
+        insertedAt_[file].push_back(t.begin);
+        break;
+      }
+      case Edit::Kind::Literal:
+      case Edit::Kind::Operator:
+        break;  // site edits: site()
+    }
+  }
+  // The file's text with its splices made.
+  std::string apply(const SourceFile& f) {
+    auto it = splices_.find(f.id);
+    if (it == splices_.end()) return f.content;
+    auto& list = it->second;
+    // Pure insertions at an offset come before a removal starting there; edits in order.
+    std::stable_sort(list.begin(), list.end(), [](const Splice& a, const Splice& b) {
+      if (a.begin != b.begin) return a.begin < b.begin;
+      const bool ai = a.begin == a.end, bi = b.begin == b.end;
+      if (ai != bi) return ai;
+      return a.order < b.order;
+    });
+    const std::string& text = f.content;
+    std::string out;
+    out.reserve(text.size() + 256);
+    unsigned pos = 0;
+    for (const Splice& s : list) {
+      if (s.begin < pos)
+        throw Error(f.path + ": overlapping splices (a kfgi bug): edit " +
+                    std::to_string(s.order + 1));
+      out.append(text, pos, s.begin - pos);
+      out += s.text;
+      pos = s.end;
+    }
+    out.append(text, pos, std::string::npos);
+    return out;
+  }
+
+ private:
   struct Taken {
     unsigned begin, end;
   };
-  std::map<int, std::vector<Taken>> removed;        // per file: ranges deleted or replaced
-  std::map<int, std::vector<unsigned>> insertedAt;  // per file: insertion points
-  std::map<int, std::vector<Splice>> splices;
-  std::map<int, std::vector<Taken>> changed;  // per file: literal and operator sites edited
+  std::map<int, std::vector<Taken>> removed_;        // per file: ranges deleted or replaced
+  std::map<int, std::vector<unsigned>> insertedAt_;  // per file: insertion points
+  std::map<int, std::vector<Splice>> splices_;
+  std::map<int, std::vector<Taken>> changed_;  // per file: literal and operator sites edited
+};
+
+}  // namespace
+
+Variant applyPatch(const Patch& patch, const Index& index) {
+  Variant v;
+  Splicer splicer;
   for (std::size_t k = 0; k < patch.edits.size(); ++k) {
     const Edit& e = patch.edits[k];
+    const int order = static_cast<int>(k);
+    std::string why;
     if (isSiteEdit(e.kind)) {
       const Site* x = index.findSite(e.target);
       if (!x)
         throw Error("edit " + std::to_string(k + 1) + ": unknown site " + e.target +
                     " (run kf-patch check)");
-      std::string why;
-      for (const Taken& r : removed[x->fileId]) {
-        if (x->begin < r.end && r.begin < x->end)
-          why = "its statement was already removed or replaced by an earlier edit";
+      why = splicer.siteConflict(*x);
+      if (why.empty()) splicer.site(*x, e.ingredient, order);
+    } else {
+      const Statement* t = index.findStatement(e.target);
+      const Statement* in = e.ingredient.empty() ? nullptr : index.findStatement(e.ingredient);
+      if (!t || (!e.ingredient.empty() && !in)) {
+        throw Error("edit " + std::to_string(k + 1) + ": unknown statement " +
+                    (t ? e.ingredient : e.target) + " (run kf-patch check)");
       }
-      for (const Taken& r : changed[x->fileId]) {
-        if (x->begin < r.end && r.begin < x->end) why = "an earlier edit already changed this site";
-      }
-      if (!why.empty()) {
-        v.skipped.emplace_back(static_cast<int>(k), why);
-        continue;
-      }
-      splices[x->fileId].push_back({x->begin, x->end, e.ingredient, static_cast<int>(k)});
-      changed[x->fileId].push_back({x->begin, x->end});
-      v.applied.push_back(static_cast<int>(k));
-      continue;
+      why = splicer.statementConflict(*t, e.kind);
+      if (why.empty()) splicer.statement(e, *t, in, index.findFile(t->fileId)->content, order);
     }
-    const Statement* t = index.findStatement(e.target);
-    const Statement* in = e.ingredient.empty() ? nullptr : index.findStatement(e.ingredient);
-    if (!t || (!e.ingredient.empty() && !in)) {
-      throw Error("edit " + std::to_string(k + 1) + ": unknown statement " +
-                  (t ? e.ingredient : e.target) + " (run kf-patch check)");
-    }
-    const int file = t->fileId;
-    std::string why;
-    for (const Taken& r : removed[file]) {
-      if (t->begin < r.end && r.begin < t->end)
-        why = "its target was already removed or replaced by an earlier edit";
-    }
-    if (why.empty() && e.kind != Edit::Kind::Insert) {
-      for (unsigned p : insertedAt[file]) {
-        if (p > t->begin && p < t->end) why = "an earlier edit inserted into its target";
-      }
-      for (const Taken& r : changed[file]) {
-        if (t->begin < r.end && r.begin < t->end)
-          why = "an earlier edit changed a literal or operator in its target";
-      }
-    }
-    if (!why.empty()) {
-      v.skipped.emplace_back(static_cast<int>(k), why);
-      continue;
-    }
-    const std::string& src = index.findFile(file)->content;
-    switch (e.kind) {
-      case Edit::Kind::Delete: {
-        const auto [b, end] = wholeLines(src, t->begin, t->end);
-        splices[file].push_back({b, end, "", static_cast<int>(k)});
-        removed[file].push_back({t->begin, t->end});
-        break;
-      }
-      case Edit::Kind::Replace:
-        splices[file].push_back({t->begin, t->end, in->text, static_cast<int>(k)});
-        removed[file].push_back({t->begin, t->end});
-        break;
-      case Edit::Kind::Insert: {
-        // On a line of its own, the new statement gets a line of its own with the target's
-        // indentation; otherwise it goes right before the target, followed by a newline.
-        const unsigned at = lineStartIfAlone(src, t->begin);
-        const std::string text =
-            at < t->begin ? src.substr(at, t->begin - at) + in->text + "\n" : in->text + "\n";
-        splices[file].push_back({at, at, text, static_cast<int>(k)});
-        insertedAt[file].push_back(t->begin);
-        break;
-      }
-      case Edit::Kind::Literal:
-      case Edit::Kind::Operator:
-        break;  // handled above
-    }
-    v.applied.push_back(static_cast<int>(k));
+    if (why.empty())
+      v.applied.push_back(order);
+    else
+      v.skipped.emplace_back(order, why);
   }
   std::string all;
   for (const SourceFile& f : index.files) {
-    std::string text = f.content;
-    auto it = splices.find(f.id);
-    if (it != splices.end()) {
-      auto& list = it->second;
-      // Pure insertions at an offset come before a removal starting there; edits in order.
-      std::stable_sort(list.begin(), list.end(), [](const Splice& a, const Splice& b) {
-        if (a.begin != b.begin) return a.begin < b.begin;
-        const bool ai = a.begin == a.end, bi = b.begin == b.end;
-        if (ai != bi) return ai;
-        return a.order < b.order;
-      });
-      std::string out;
-      out.reserve(text.size() + 256);
-      unsigned pos = 0;
-      for (const Splice& s : list) {
-        if (s.begin < pos)
-          throw Error(f.path + ": overlapping splices (a kfgi bug): edit " +
-                      std::to_string(s.order + 1));
-        out.append(text, pos, s.begin - pos);
-        out += s.text;
-        pos = s.end;
-      }
-      out.append(text, pos, std::string::npos);
-      text = std::move(out);
-    }
+    std::string text = splicer.apply(f);
     all += f.path;
     all += '\0';
     all += text;
