@@ -55,3 +55,6 @@ target_link_libraries(kfusion_bench_main PUBLIC kfusion_core PRIVATE CLI11::CLI1
 add_executable(kfusion-bench src/kernels.cpp)
 target_include_directories(kfusion-bench PRIVATE include)
 target_link_libraries(kfusion-bench PRIVATE kfusion_bench_main kfusion_core kfusion_solve)
+
+# Its unit tests, beside it.
+add_subdirectory(test)

@@ -76,7 +76,7 @@ std::string scoredText(const Scored& s, const TargetConfig& cfg) {
 // The command line: the options of every subcommand, and the subcommands themselves.
 struct Options {
   std::string dbPath, configPath, patchPath, outDir, outPrefix;
-  bool force = false;
+  bool force = false, sites = false;
   int edits = 1, pairs = 10;
   std::uint64_t seed = 1;
   std::vector<std::string> cases, pipelines;
@@ -136,6 +136,8 @@ Commands describe(CLI::App& app, Options& o) {
       ->check(CLI::Range(1, 100000000))
       ->capture_default_str();
   c.random->add_option("--seed", o.seed, "random seed")->capture_default_str();
+  c.random->add_flag("--sites", o.sites,
+                     "also literal and operator edits (weighted as statement edits)");
   c.random->add_option("--pipeline", o.pipelines,
                        "draw only in the functions of this pipeline (repeatable; default: all)");
   return c;
@@ -144,6 +146,7 @@ Commands describe(CLI::App& app, Options& o) {
 // kf-patch random: a patch drawn as the search draws them (in the pipelines asked for).
 void drawRandom(const Index& index, const Options& o) {
   MutationWeights weights;
+  if (o.sites) weights.literal = weights.op = 1;
   if (!o.pipelines.empty()) {
     std::set<std::string> known;
     for (const auto& f : index.functions) known.insert(f.pipeline);

@@ -48,6 +48,36 @@ struct Settings {
   bool negativeFy = false;
 };
 
+// camera.yaml: the intrinsics, depth units and conventions of the sequence, and the volume
+// settings kfusion-bench takes as its defaults for it.
+std::string cameraYaml(const Settings& s, const SequenceInfo& info, int frames,
+                       const PinholeCamera& cam) {
+  const CameraPose first = sequencePose(info.name, 0);
+  const double fyOut = s.negativeFy ? -cam.fy : cam.fy;
+  const double cyOut = s.negativeFy ? (cam.height - 1) - cam.cy : cam.cy;
+  const double volumeSize = 5.0;
+  char yaml[2048];
+  std::snprintf(yaml, sizeof yaml,
+                "# Written by kf-synth. Read by kfusion-bench as its defaults for this folder.\n"
+                "sequence: %s\nframes: %d\nrate_hz: 30\nwidth: %u\nheight: %u\n"
+                "fx: %.6f\nfy: %.6f\ncx: %.6f\ncy: %.6f\n"
+                "# fy > 0: image rows go down with the camera's y axis; fy < 0 (--negative-fy, as "
+                "real ICL-NUIM): rows are stored bottom-up.\n"
+                "depth_scale: 5000      # depth PNG units per metre, 0 = missing\n"
+                "depth_kind: z          # z-depth, not range along the ray\n"
+                "raw_depth_scale: 1000  # .raw depth is in millimetres\n"
+                "convention: camera x right, y down, z forward; world = KinectFusion volume "
+                "frame (frame 0 has the identity rotation); poses camera-to-world\n"
+                "noise: %s\nseed: %llu\nscene: %s\n"
+                "kfusion:\n  volume_size: %.3f\n  initial_pose_factor: [%.6f, %.6f, %.6f]\n",
+                info.name.c_str(), frames, cam.width, cam.height, cam.fx, fyOut, cam.cx, cyOut,
+                s.noise.c_str(), static_cast<unsigned long long>(s.seed),
+                fs::absolute(s.scene).lexically_normal().string().c_str(), volumeSize,
+                first.position.x / volumeSize, first.position.y / volumeSize,
+                first.position.z / volumeSize);
+  return yaml;
+}
+
 void generate(const Settings& s) {
   const SequenceInfo& info = findSequence(s.sequence);
   const int frames = s.frames > 0 ? s.frames : info.frames;
@@ -113,31 +143,7 @@ void generate(const Settings& s) {
     if (rawWriter) rawWriter->close();
     if (!gt || (icl && (!depthTxt || !rgbTxt))) throw std::runtime_error(s.out + ": write failed");
 
-    const CameraPose first = sequencePose(info.name, 0);
-    const double fyOut = s.negativeFy ? -cam.fy : cam.fy;
-    const double cyOut = s.negativeFy ? (cam.height - 1) - cam.cy : cam.cy;
-    const double volumeSize = 5.0;
-    char yaml[2048];
-    std::snprintf(
-        yaml, sizeof yaml,
-        "# Written by kf-synth. Read by kfusion-bench as its defaults for this folder.\n"
-        "sequence: %s\nframes: %d\nrate_hz: 30\nwidth: %u\nheight: %u\n"
-        "fx: %.6f\nfy: %.6f\ncx: %.6f\ncy: %.6f\n"
-        "# fy > 0: image rows go down with the camera's y axis; fy < 0 (--negative-fy, as "
-        "real ICL-NUIM): rows are stored bottom-up.\n"
-        "depth_scale: 5000      # depth PNG units per metre, 0 = missing\n"
-        "depth_kind: z          # z-depth, not range along the ray\n"
-        "raw_depth_scale: 1000  # .raw depth is in millimetres\n"
-        "convention: camera x right, y down, z forward; world = KinectFusion volume "
-        "frame (frame 0 has the identity rotation); poses camera-to-world\n"
-        "noise: %s\nseed: %llu\nscene: %s\n"
-        "kfusion:\n  volume_size: %.3f\n  initial_pose_factor: [%.6f, %.6f, %.6f]\n",
-        info.name.c_str(), frames, cam.width, cam.height, cam.fx, fyOut, cam.cx, cyOut,
-        s.noise.c_str(), static_cast<unsigned long long>(s.seed),
-        fs::absolute(s.scene).lexically_normal().string().c_str(), volumeSize,
-        first.position.x / volumeSize, first.position.y / volumeSize,
-        first.position.z / volumeSize);
-    writeText(tmp / "camera.yaml", yaml);
+    writeText(tmp / "camera.yaml", cameraYaml(s, info, frames, cam));
   } catch (...) {
     fs::remove_all(tmp);
     throw;

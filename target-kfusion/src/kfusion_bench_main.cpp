@@ -139,14 +139,24 @@ std::optional<ReconstructionError> measureMap(const KFusion& kf, const KFusionCo
   return reconstructionError(kf.volume(), cfg.mu, scene, r, t);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) try {
-  CLI::App app{
-      "kfusion-bench: our sequential KinectFusion run SLAMBench-style over an ICL-NUIM/TUM folder\n"
-      "(depth.txt + 16-bit depth PNGs) or a SLAMBench .raw file. Options keep SLAMBench's letters;\n"
-      "a camera.yaml beside the input supplies the intrinsics and volume settings by default."};
+// Everything a run of the benchmark works with, once the command line and camera.yaml are read.
+struct Bench {
   Options o;
+  KFusionConfig cfg;
+  std::unique_ptr<DepthSequence> seq;
+  std::string gtPath, scenePath;
+  std::set<long> renderSet;
+  std::optional<Scene> scene;
+  std::size_t frames = 0;
+  std::vector<StampedPose> groundTruth;
+  bool flipRows = false;  // bottom-up input (fy < 0), flipped to top-down
+  Clock clock;
+  std::vector<RunResult> runs;
+  bool stopped = false;
+};
+
+// The command line: SLAMBench's letters, and ours.
+void describe(CLI::App& app, Options& o) {
   app.add_option("-i,--input-file", o.input, "ICL-NUIM/TUM folder or .raw file")->required();
   app.add_option("-c,--compute-size-ratio", o.ratio, "compute-size ratio (default 1)");
   app.add_option("-v,--volume-resolution", o.volumeRes, "voxels per side (default 256)");
@@ -190,156 +200,173 @@ int main(int argc, char** argv) try {
          "stop once this share of the frames is untracked (the run is invalid whatever follows); the "
          "metrics then count the frames not processed as untracked, status 'stopped'")
       ->check(CLI::Range(0.0, 1.0));
+}
 
-  KFusionConfig cfg;
-  std::unique_ptr<DepthSequence> seq;
-  std::string gtPath;
-  std::set<long> renderSet;
-  std::optional<Scene> scene;
-  std::string scenePath;
-  try {
-    app.parse(argc, argv);
-    // Defaults: SLAMBench's, then camera.yaml beside the input, then the command line.
-    double depthScale = 5000;
-    CameraFile cam;
-    {
-      const fs::path in(o.input);
-      const fs::path yaml = (fs::is_directory(in) ? in : in.parent_path()) / "camera.yaml";
-      if (fs::exists(yaml)) cam = readCameraFile(yaml.string());
-      if (cam.depthScale) depthScale = *cam.depthScale;
-      // The scene named beside the input may have moved with its checkout: then no map error.
-      if (!cam.scene.empty()) {
-        const fs::path named = fs::path(cam.scene).is_absolute() ? fs::path(cam.scene)
-                                                                 : yaml.parent_path() / cam.scene;
-        if (fs::exists(named))
-          scenePath = named.string();
-        else if (o.scene.empty())
-          std::fprintf(stderr, "kfusion-bench: %s: scene %s not found; no map error\n",
-                       yaml.c_str(), named.c_str());
-      }
+// The defaults camera.yaml beside the input gives, the scene it names, and the sequence.
+void readCameraYaml(Bench& b) {
+  const Options& o = b.o;
+  KFusionConfig& cfg = b.cfg;
+  std::string& scenePath = b.scenePath;
+  std::optional<Scene>& scene = b.scene;
+  std::unique_ptr<DepthSequence>& seq = b.seq;
+  // Defaults: SLAMBench's, then camera.yaml beside the input, then the command line.
+  double depthScale = 5000;
+  CameraFile cam;
+  {
+    const fs::path in(o.input);
+    const fs::path yaml = (fs::is_directory(in) ? in : in.parent_path()) / "camera.yaml";
+    if (fs::exists(yaml)) cam = readCameraFile(yaml.string());
+    if (cam.depthScale) depthScale = *cam.depthScale;
+    // The scene named beside the input may have moved with its checkout: then no map error.
+    if (!cam.scene.empty()) {
+      const fs::path named =
+          fs::path(cam.scene).is_absolute() ? fs::path(cam.scene) : yaml.parent_path() / cam.scene;
+      if (fs::exists(named))
+        scenePath = named.string();
+      else if (o.scene.empty())
+        std::fprintf(stderr, "kfusion-bench: %s: scene %s not found; no map error\n", yaml.c_str(),
+                     named.c_str());
     }
-    if (!o.scene.empty()) scenePath = o.scene;
-    if (!scenePath.empty()) scene = Scene::load(scenePath);
-    seq = openDepthSequence(o.input, depthScale);
-    if (cam.fx && cam.fy && cam.cx && cam.cy) {
-      cfg.camera = {static_cast<float>(*cam.fx), static_cast<float>(*cam.fy),
-                    static_cast<float>(*cam.cx), static_cast<float>(*cam.cy)};
-    }
-    if (cam.volumeSize)
-      cfg.volumeSize = make_float3(*cam.volumeSize, *cam.volumeSize, *cam.volumeSize);
-    if (cam.initialPoseFactor) {
-      const auto& p = *cam.initialPoseFactor;
-      cfg.initialPoseFactor = make_float3(p[0], p[1], p[2]);
-    }
-    auto uintOpt = [](const std::string& text, const std::string& name, unsigned& out) {
-      if (text.empty()) return;
-      const auto v = parseList(text, name, 1, 1);
-      if (v[0] < 1 || v[0] != std::floor(v[0]))
-        throw CLI::ValidationError(name, "must be a positive integer");
-      out = static_cast<unsigned>(v[0]);
-    };
-    uintOpt(o.ratio, "-c", cfg.computeSizeRatio);
-    if (!o.volumeRes.empty()) {
-      const auto v = parseList(o.volumeRes, "-v", 1, 3);
-      for (double x : v) {
-        if (x != v[0]) throw CLI::ValidationError("-v", "only cubic volumes are supported");
-      }
-      if (v[0] < 8 || v[0] > 1024 || v[0] != std::floor(v[0]))
-        throw CLI::ValidationError("-v", "must be an integer in 8..1024");
-      cfg.volumeResolution = static_cast<unsigned>(v[0]);
-    }
-    if (!o.volumeSize.empty()) {
-      const auto v = parseList(o.volumeSize, "-s", 1, 3);
-      cfg.volumeSize =
-          v.size() == 1 ? make_float3(v[0], v[0], v[0]) : make_float3(v[0], v[1], v[2]);
-    }
-    if (!o.poseFactor.empty()) {
-      const auto v = parseList(o.poseFactor, "-p", 3, 3);
-      cfg.initialPoseFactor = make_float3(v[0], v[1], v[2]);
-    }
-    if (!o.mu.empty()) cfg.mu = parseList(o.mu, "-m", 1, 1)[0];
-    if (!o.icp.empty()) cfg.icpThreshold = parseList(o.icp, "-l", 1, 1)[0];
-    if (!o.pyramid.empty()) {
-      cfg.pyramid.clear();
-      for (double x : parseList(o.pyramid, "-y", 1, 6)) {
-        if (x != std::floor(x) || x < 0 || x > 1000)
-          throw CLI::ValidationError("-y",
-                                     "iterations per level must be whole numbers from 0 to 1000");
-        cfg.pyramid.push_back(static_cast<int>(x));
-      }
-    }
-    uintOpt(o.integrationRate, "-r", cfg.integrationRate);
-    uintOpt(o.trackingRate, "-t", cfg.trackingRate);
-    uintOpt(o.renderingRate, "-z", cfg.renderingRate);
-    if (!o.camera.empty()) {
-      const auto v = parseList(o.camera, "-k", 4, 4);
-      cfg.camera = make_float4(v[0], v[1], v[2], v[3]);
-    }
-    if (!o.renderFrames.empty()) {
-      for (double f : parseList(o.renderFrames, "--render-frames", 1, 100000))
-        renderSet.insert(static_cast<long>(f));
-    }
-    // Values no run can use, whichever of the command line and camera.yaml gave them.
-    auto refuse = [](const std::string& option, const std::string& why) {
-      throw CLI::ValidationError(option, why);
-    };
-    if (!(cfg.volumeSize.x > 0 && cfg.volumeSize.y > 0 && cfg.volumeSize.z > 0)) {
-      refuse("-s (or kfusion.volume_size)", "the volume size must be above 0");
-    }
-    if (!(cfg.mu > 0)) refuse("-m", "mu must be above 0");
-    if (!(cfg.icpThreshold >= 0)) refuse("-l", "the ICP threshold must be 0 or more");
-    bool anyIteration = false;
-    for (int it : cfg.pyramid) {
-      if (it < 0 || it > 1000)
-        refuse("-y", "iterations per level must be whole numbers from 0 to 1000");
-      anyIteration = anyIteration || it > 0;
-    }
-    if (!anyIteration)
-      refuse("-y", "at least one pyramid level needs an iteration (tracking would never run)");
-    if (!(cfg.camera.x > 0) || cfg.camera.y == 0) {
-      refuse("-k (or fx, fy in camera.yaml)", "fx must be above 0 and fy other than 0");
-    }
-    cfg.inputSize = {seq->width(), seq->height()};
-    gtPath = o.groundTruth.empty() ? seq->groundTruthBeside() : o.groundTruth;
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "kfusion-bench: " << e.what() << " (see kfusion-bench --help)\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "kfusion-bench: " << e.what() << "\n";
-    return 1;
   }
+  if (!o.scene.empty()) scenePath = o.scene;
+  if (!scenePath.empty()) scene = Scene::load(scenePath);
+  seq = openDepthSequence(o.input, depthScale);
+  if (cam.fx && cam.fy && cam.cx && cam.cy) {
+    cfg.camera = {static_cast<float>(*cam.fx), static_cast<float>(*cam.fy),
+                  static_cast<float>(*cam.cx), static_cast<float>(*cam.cy)};
+  }
+  if (cam.volumeSize)
+    cfg.volumeSize = make_float3(*cam.volumeSize, *cam.volumeSize, *cam.volumeSize);
+  if (cam.initialPoseFactor) {
+    const auto& p = *cam.initialPoseFactor;
+    cfg.initialPoseFactor = make_float3(p[0], p[1], p[2]);
+  }
+}
 
-  const std::size_t frames =
-      o.frames > 0 ? std::min<std::size_t>(o.frames, seq->frames()) : seq->frames();
+// The command line's settings over those defaults.
+void applyOptions(Bench& b) {
+  const Options& o = b.o;
+  KFusionConfig& cfg = b.cfg;
+  std::set<long>& renderSet = b.renderSet;
+  auto uintOpt = [](const std::string& text, const std::string& name, unsigned& out) {
+    if (text.empty()) return;
+    const auto v = parseList(text, name, 1, 1);
+    if (v[0] < 1 || v[0] != std::floor(v[0]))
+      throw CLI::ValidationError(name, "must be a positive integer");
+    out = static_cast<unsigned>(v[0]);
+  };
+  uintOpt(o.ratio, "-c", cfg.computeSizeRatio);
+  if (!o.volumeRes.empty()) {
+    const auto v = parseList(o.volumeRes, "-v", 1, 3);
+    for (double x : v) {
+      if (x != v[0]) throw CLI::ValidationError("-v", "only cubic volumes are supported");
+    }
+    if (v[0] < 8 || v[0] > 1024 || v[0] != std::floor(v[0]))
+      throw CLI::ValidationError("-v", "must be an integer in 8..1024");
+    cfg.volumeResolution = static_cast<unsigned>(v[0]);
+  }
+  if (!o.volumeSize.empty()) {
+    const auto v = parseList(o.volumeSize, "-s", 1, 3);
+    cfg.volumeSize = v.size() == 1 ? make_float3(v[0], v[0], v[0]) : make_float3(v[0], v[1], v[2]);
+  }
+  if (!o.poseFactor.empty()) {
+    const auto v = parseList(o.poseFactor, "-p", 3, 3);
+    cfg.initialPoseFactor = make_float3(v[0], v[1], v[2]);
+  }
+  if (!o.mu.empty()) cfg.mu = parseList(o.mu, "-m", 1, 1)[0];
+  if (!o.icp.empty()) cfg.icpThreshold = parseList(o.icp, "-l", 1, 1)[0];
+  if (!o.pyramid.empty()) {
+    cfg.pyramid.clear();
+    for (double x : parseList(o.pyramid, "-y", 1, 6)) {
+      if (x != std::floor(x) || x < 0 || x > 1000)
+        throw CLI::ValidationError("-y",
+                                   "iterations per level must be whole numbers from 0 to 1000");
+      cfg.pyramid.push_back(static_cast<int>(x));
+    }
+  }
+  uintOpt(o.integrationRate, "-r", cfg.integrationRate);
+  uintOpt(o.trackingRate, "-t", cfg.trackingRate);
+  uintOpt(o.renderingRate, "-z", cfg.renderingRate);
+  if (!o.camera.empty()) {
+    const auto v = parseList(o.camera, "-k", 4, 4);
+    cfg.camera = make_float4(v[0], v[1], v[2], v[3]);
+  }
+  if (!o.renderFrames.empty()) {
+    for (double f : parseList(o.renderFrames, "--render-frames", 1, 100000))
+      renderSet.insert(static_cast<long>(f));
+  }
+}
+
+// Values no run can use, whichever of the command line and camera.yaml gave them.
+void refuseUnusable(const KFusionConfig& cfg) {
+  auto refuse = [](const std::string& option, const std::string& why) {
+    throw CLI::ValidationError(option, why);
+  };
+  if (!(cfg.volumeSize.x > 0 && cfg.volumeSize.y > 0 && cfg.volumeSize.z > 0)) {
+    refuse("-s (or kfusion.volume_size)", "the volume size must be above 0");
+  }
+  if (!(cfg.mu > 0)) refuse("-m", "mu must be above 0");
+  if (!(cfg.icpThreshold >= 0)) refuse("-l", "the ICP threshold must be 0 or more");
+  bool anyIteration = false;
+  for (int it : cfg.pyramid) {
+    if (it < 0 || it > 1000)
+      refuse("-y", "iterations per level must be whole numbers from 0 to 1000");
+    anyIteration = anyIteration || it > 0;
+  }
+  if (!anyIteration)
+    refuse("-y", "at least one pyramid level needs an iteration (tracking would never run)");
+  if (!(cfg.camera.x > 0) || cfg.camera.y == 0) {
+    refuse("-k (or fx, fy in camera.yaml)", "fx must be above 0 and fy other than 0");
+  }
+}
+
+// The frames to run, the ground truth, the row order, the clock.
+void prepare(Bench& b) {
+  const Options& o = b.o;
+  KFusionConfig& cfg = b.cfg;
+  const auto& seq = b.seq;
+  const std::string& gtPath = b.gtPath;
+  b.frames = o.frames > 0 ? std::min<std::size_t>(o.frames, seq->frames()) : seq->frames();
   if (o.frames > 0 && static_cast<std::size_t>(o.frames) > seq->frames()) {
     throw std::runtime_error(o.input + ": --frames " + std::to_string(o.frames) +
                              " but the input has only " + std::to_string(seq->frames()) +
                              " frames");
   }
-  std::vector<StampedPose> groundTruth;
   if (!gtPath.empty()) {
-    groundTruth = readTumTrajectory(gtPath);
-    if (groundTruth.size() < frames) {
-      throw std::runtime_error(gtPath + ": ground truth has " + std::to_string(groundTruth.size()) +
-                               " poses for " + std::to_string(frames) + " frames");
+    b.groundTruth = readTumTrajectory(gtPath);
+    if (b.groundTruth.size() < b.frames) {
+      throw std::runtime_error(gtPath + ": ground truth has " +
+                               std::to_string(b.groundTruth.size()) + " poses for " +
+                               std::to_string(b.frames) + " frames");
     }
   }
   // Real ICL-NUIM has fy < 0 (image rows go up). Flipping the rows and fy gives the same
   // 3-D points, with the image orientation the kernels' normal convention expects.
-  const bool flipRows = cfg.camera.y < 0;
-  if (flipRows) {
+  b.flipRows = cfg.camera.y < 0;
+  if (b.flipRows) {
     cfg.camera.y = -cfg.camera.y;
     cfg.camera.w = (seq->height() - 1) - cfg.camera.w;
   }
   const clockid_t clockId = o.timer == "cpu" ? CLOCK_THREAD_CPUTIME_ID : CLOCK_MONOTONIC;
-  const Clock clock = [clockId] { return nowSeconds(clockId); };
+  b.clock = [clockId] { return nowSeconds(clockId); };
   if (!o.renderDir.empty()) fs::create_directories(o.renderDir);
+}
 
-  std::vector<RunResult> runs;
+// The sequence, --repeat times (the first run also renders and measures the map).
+void runAll(Bench& b) {
+  const Options& o = b.o;
+  KFusionConfig& cfg = b.cfg;
+  const auto& seq = b.seq;
+  const std::size_t frames = b.frames;
+  const bool flipRows = b.flipRows;
+  const Clock& clock = b.clock;
+  std::vector<RunResult>& runs = b.runs;
+  bool& stopped = b.stopped;
+  const std::set<long>& renderSet = b.renderSet;
+  const std::optional<Scene>& scene = b.scene;
+  const std::vector<StampedPose>& groundTruth = b.groundTruth;
   std::vector<std::uint16_t> mm, flipped;
-  bool stopped = false;  // --max-untracked reached: no further frame, no further repeat
+  // stopped: --max-untracked reached: no further frame, no further repeat
   for (int rep = 0; rep < o.repeat && !stopped; ++rep) {
     RunResult run;
     KFusion kf(cfg);
@@ -386,10 +413,13 @@ int main(int argc, char** argv) try {
     }
     runs.push_back(std::move(run));
   }
-  const RunResult& first = runs.front();
-  const std::size_t done = first.perFrame.size();  // frames processed (fewer when stopped)
+}
 
-  // The SLAMBench per-frame log (first run).
+// The SLAMBench per-frame log of the first run, to --log or stdout.
+void writeLog(const Bench& b) {
+  const Options& o = b.o;
+  const RunResult& first = b.runs.front();
+  const std::size_t done = first.perFrame.size();
   std::ostringstream log;
   log << "frame\tacquisition\tpreprocessing\ttracking\tintegration\traycasting\trendering\t"
          "computation\ttotal\tX\tY\tZ\ttracked\tintegrated\n";
@@ -411,13 +441,63 @@ int main(int argc, char** argv) try {
   } else if (!o.quiet) {
     std::cout << log.str();
   }
+}
 
-  std::vector<StampedPose> estimate;
-  for (std::size_t f = 0; f < done; ++f)
-    estimate.push_back(toStamped(seq->stamp(f), first.poses[f]));
-  if (!o.trajectoryFile.empty()) writeTumTrajectory(o.trajectoryFile, estimate);
+// The settings the run used.
+nlohmann::ordered_json parametersJson(const Bench& b) {
+  const KFusionConfig& cfg = b.cfg;
+  const bool flipRows = b.flipRows;
+  const auto& seq = b.seq;
+  return {{"compute_size_ratio", cfg.computeSizeRatio},
+          {"volume_resolution", cfg.volumeResolution},
+          {"volume_size", {cfg.volumeSize.x, cfg.volumeSize.y, cfg.volumeSize.z}},
+          {"initial_pose_factor",
+           {cfg.initialPoseFactor.x, cfg.initialPoseFactor.y, cfg.initialPoseFactor.z}},
+          {"mu", cfg.mu},
+          {"icp_threshold", cfg.icpThreshold},
+          {"pyramid", cfg.pyramid},
+          {"integration_rate", cfg.integrationRate},
+          {"tracking_rate", cfg.trackingRate},
+          {"rendering_rate", cfg.renderingRate},
+          // As given (fy < 0 and its cy for bottom-up input), not as flipped internally.
+          {"camera",
+           {cfg.camera.x, flipRows ? -cfg.camera.y : cfg.camera.y, cfg.camera.z,
+            flipRows ? (seq->height() - 1) - cfg.camera.w : cfg.camera.w}},
+          {"input_size", {cfg.inputSize.x, cfg.inputSize.y}}};
+}
 
-  // Metrics: per-pipeline medians over the repeats.
+// --kernel-timings: each kernel's median over the repeats, also on stderr.
+nlohmann::ordered_json kernelsJson(const Bench& b) {
+  const RunResult& first = b.runs.front();
+  const auto& runs = b.runs;
+  nlohmann::ordered_json k;
+  for (const auto& [name, seconds] : first.kernels) {
+    std::vector<double> v;
+    for (const auto& r : runs) {
+      for (const auto& [n2, s2] : r.kernels) {
+        if (n2 == name) v.push_back(s2);
+      }
+    }
+    k[name] = median(v);
+  }
+  for (const auto& [name, seconds] : k.items()) {
+    std::fprintf(stderr, "kernel %-22s %10.6f s\n", name.c_str(), seconds.get<double>());
+  }
+  return k;
+}
+
+// The metrics JSON: per-pipeline medians over the repeats, ATE, the map error, the settings.
+nlohmann::ordered_json metricsJson(const Bench& b, const std::vector<StampedPose>& estimate) {
+  const Options& o = b.o;
+  const auto& seq = b.seq;
+  const std::size_t frames = b.frames;
+  const RunResult& first = b.runs.front();
+  const auto& runs = b.runs;
+  const std::size_t done = first.perFrame.size();
+  const auto& groundTruth = b.groundTruth;
+  const std::string& gtPath = b.gtPath;
+  const std::string& scenePath = b.scenePath;
+  const bool stopped = b.stopped;
   nlohmann::ordered_json m;
   m["schema"] = "kfusion-bench-metrics";
   m["version"] = kMetricsVersion;
@@ -467,38 +547,51 @@ int main(int argc, char** argv) try {
   }
   m["status"] = stopped ? "stopped" : "ok";
   if (stopped) m["frames_processed"] = done;
-  m["parameters"] = {{"compute_size_ratio", cfg.computeSizeRatio},
-                     {"volume_resolution", cfg.volumeResolution},
-                     {"volume_size", {cfg.volumeSize.x, cfg.volumeSize.y, cfg.volumeSize.z}},
-                     {"initial_pose_factor",
-                      {cfg.initialPoseFactor.x, cfg.initialPoseFactor.y, cfg.initialPoseFactor.z}},
-                     {"mu", cfg.mu},
-                     {"icp_threshold", cfg.icpThreshold},
-                     {"pyramid", cfg.pyramid},
-                     {"integration_rate", cfg.integrationRate},
-                     {"tracking_rate", cfg.trackingRate},
-                     {"rendering_rate", cfg.renderingRate},
-                     // As given (fy < 0 and its cy for bottom-up input), not as flipped internally.
-                     {"camera",
-                      {cfg.camera.x, flipRows ? -cfg.camera.y : cfg.camera.y, cfg.camera.z,
-                       flipRows ? (seq->height() - 1) - cfg.camera.w : cfg.camera.w}},
-                     {"input_size", {cfg.inputSize.x, cfg.inputSize.y}}};
-  if (o.kernelTimings) {
-    nlohmann::ordered_json k;
-    for (const auto& [name, seconds] : first.kernels) {
-      std::vector<double> v;
-      for (const auto& r : runs) {
-        for (const auto& [n2, s2] : r.kernels) {
-          if (n2 == name) v.push_back(s2);
-        }
-      }
-      k[name] = median(v);
-    }
-    m["kernels"] = k;
-    for (const auto& [name, seconds] : k.items()) {
-      std::fprintf(stderr, "kernel %-22s %10.6f s\n", name.c_str(), seconds.get<double>());
-    }
+  m["parameters"] = parametersJson(b);
+  if (o.kernelTimings) m["kernels"] = kernelsJson(b);
+  return m;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  CLI::App app{
+      "kfusion-bench: our sequential KinectFusion run SLAMBench-style over an ICL-NUIM/TUM folder\n"
+      "(depth.txt + 16-bit depth PNGs) or a SLAMBench .raw file. Options keep SLAMBench's letters;\n"
+      "a camera.yaml beside the input supplies the intrinsics and volume settings by default."};
+  Bench b;
+  const Options& o = b.o;
+  describe(app, b.o);
+  try {
+    app.parse(argc, argv);
+    readCameraYaml(b);
+    applyOptions(b);
+    refuseUnusable(b.cfg);
+    b.cfg.inputSize = {b.seq->width(), b.seq->height()};
+    b.gtPath = o.groundTruth.empty() ? b.seq->groundTruthBeside() : o.groundTruth;
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "kfusion-bench: " << e.what() << " (see kfusion-bench --help)\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "kfusion-bench: " << e.what() << "\n";
+    return 1;
   }
+
+  prepare(b);
+  runAll(b);
+  writeLog(b);
+  const RunResult& first = b.runs.front();
+  const std::size_t done = first.perFrame.size();  // frames processed (fewer when stopped)
+  std::vector<StampedPose> estimate;
+  for (std::size_t f = 0; f < done; ++f)
+    estimate.push_back(toStamped(b.seq->stamp(f), first.poses[f]));
+  if (!o.trajectoryFile.empty()) writeTumTrajectory(o.trajectoryFile, estimate);
+  const nlohmann::ordered_json m = metricsJson(b, estimate);
+  const std::size_t frames = b.frames, tracked = m["tracked"];
+  const double computation = m["computation"];
+  const auto& groundTruth = b.groundTruth;
   if (!o.metricsFile.empty()) {
     std::ofstream out(o.metricsFile);
     out << m.dump(2) << "\n";

@@ -5,17 +5,7 @@ function(kfgi_unit_test name)
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 30)
 endfunction()
 
-kfgi_unit_test(test_ate test_ate.cpp)
-target_link_libraries(test_ate PRIVATE kfusion_ate)
-
-kfgi_unit_test(test_synth test_synth.cpp)
-target_link_libraries(test_synth PRIVATE kfusion_synth)
-target_compile_definitions(test_synth PRIVATE KFUSION_DATA_DIR="${CMAKE_SOURCE_DIR}/target-kfusion/data")
-
-kfgi_unit_test(test_kernels test_kernels.cpp)
-target_link_libraries(test_kernels PRIVATE kfusion_core kfusion_kernels kfusion_synth)
-target_compile_definitions(test_kernels PRIVATE KFUSION_DATA_DIR="${CMAKE_SOURCE_DIR}/target-kfusion/data")
-
+# (The target's own tests, test_ate, test_synth and test_kernels, are in target-kfusion/test.)
 find_package(SQLite3 REQUIRED)
 kfgi_unit_test(test_index test_index.cpp)
 target_link_libraries(test_index PRIVATE kfgi_index kfgi_patch kfgi_db SQLite::SQLite3)

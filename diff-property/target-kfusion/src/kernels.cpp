@@ -3,11 +3,12 @@
 // SLAMBench 1 papers: each kernel is a plain loop over an image or the volume. No macros
 // around statements, no OpenMP, no clock, no I/O: what measures a run (the pipeline timers in
 // pipeline.cpp, the metrics and the ATE in kfusion_bench_main.cpp and ate.cpp) is out of reach.
+#include "kfusion/kernels.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 
-#include "kfusion/kernels.h"
 #include "kfusion/pipeline.h"
 
 namespace kfusion {
@@ -41,7 +42,8 @@ inline float interpolate(const Volume& v, float3 pos) {
   const int mx = static_cast<int>(v.sizeXY.x) - 1, my = static_cast<int>(v.sizeXY.y) - 1,
             mz = static_cast<int>(v.sizeZ) - 1;
   const int x0 = std::clamp(bx, 0, mx), y0 = std::clamp(by, 0, my), z0 = std::clamp(bz, 0, mz);
-  const int x1 = std::clamp(bx + 1, 0, mx), y1 = std::clamp(by + 1, 0, my), z1 = std::clamp(bz + 1, 0, mz);
+  const int x1 = std::clamp(bx + 1, 0, mx), y1 = std::clamp(by + 1, 0, my),
+            z1 = std::clamp(bz + 1, 0, mz);
   // The corners' rows and slices (voxels are stored x fastest, then y, then z).
   const std::size_t row = v.sizeXY.x, slice = row * v.sizeXY.y;
   const std::size_t r0 = y0 * row, r1 = y1 * row, s0 = z0 * slice, s1 = z1 * slice;
@@ -404,10 +406,14 @@ void renderDepthKernel(uchar4* out, const float* depth, uint2 depthSize, float n
       const float f = h - sector;
       const std::uint8_t up = static_cast<std::uint8_t>(255 * f);
       const std::uint8_t down = static_cast<std::uint8_t>(255 * (1 - f));
-      if (sector == 0) out[pos] = {255, up, 0, 0};
-      else if (sector == 1) out[pos] = {down, 255, 0, 0};
-      else if (sector == 2) out[pos] = {0, 255, up, 0};
-      else out[pos] = {0, down, 255, 0};
+      if (sector == 0)
+        out[pos] = {255, up, 0, 0};
+      else if (sector == 1)
+        out[pos] = {down, 255, 0, 0};
+      else if (sector == 2)
+        out[pos] = {0, 255, up, 0};
+      else
+        out[pos] = {0, down, 255, 0};
     }
   }
 }
@@ -417,21 +423,35 @@ void renderTrackKernel(uchar4* out, const TrackData* data, uint2 outSize) {
     for (unsigned x = 0; x < outSize.x; ++x) {
       const unsigned pos = x + outSize.x * y;
       switch (data[pos].result) {
-        case 1: out[pos] = grey(128); break;
-        case -1: out[pos] = grey(0); break;
-        case -2: out[pos] = {255, 0, 0, 0}; break;
-        case -3: out[pos] = {0, 255, 0, 0}; break;
-        case -4: out[pos] = {0, 0, 255, 0}; break;
-        case -5: out[pos] = {255, 255, 0, 0}; break;
-        default: out[pos] = {255, 128, 128, 0}; break;
+        case 1:
+          out[pos] = grey(128);
+          break;
+        case -1:
+          out[pos] = grey(0);
+          break;
+        case -2:
+          out[pos] = {255, 0, 0, 0};
+          break;
+        case -3:
+          out[pos] = {0, 255, 0, 0};
+          break;
+        case -4:
+          out[pos] = {0, 0, 255, 0};
+          break;
+        case -5:
+          out[pos] = {255, 255, 0, 0};
+          break;
+        default:
+          out[pos] = {255, 128, 128, 0};
+          break;
       }
     }
   }
 }
 
 void renderVolumeKernel(uchar4* out, uint2 depthSize, const Volume& volume, const Matrix4& view,
-                        float nearPlane, float farPlane, float step, float largeStep,
-                        float3 light, float3 ambient) {
+                        float nearPlane, float farPlane, float step, float largeStep, float3 light,
+                        float3 ambient) {
   const float3 origin = translation(view);
   for (unsigned y = 0; y < depthSize.y; ++y) {
     for (unsigned x = 0; x < depthSize.x; ++x) {
@@ -445,10 +465,10 @@ void renderVolumeKernel(uchar4* out, uint2 depthSize, const Volume& volume, cons
         if (length(surfNorm) > 0) {
           const float3 diff = normalize(light - hit);
           const float dir = maxf(dot(normalize(surfNorm), diff), 0.f);
-          const float3 col = make_float3(clampf(dir + ambient.x, 0.f, 1.f),
-                                         clampf(dir + ambient.y, 0.f, 1.f),
-                                         clampf(dir + ambient.z, 0.f, 1.f)) *
-                             255.0f;
+          const float3 col =
+              make_float3(clampf(dir + ambient.x, 0.f, 1.f), clampf(dir + ambient.y, 0.f, 1.f),
+                          clampf(dir + ambient.z, 0.f, 1.f)) *
+              255.0f;
           out[pos] = {static_cast<std::uint8_t>(col.x), static_cast<std::uint8_t>(col.y),
                       static_cast<std::uint8_t>(col.z), 0};
         } else {
@@ -464,7 +484,8 @@ void renderVolumeKernel(uchar4* out, uint2 depthSize, const Volume& volume, cons
 // The per-frame algorithm (SLAMBench's Kfusion methods); pipeline.cpp times each call.
 
 void KFusion::preprocessFrame(const std::uint16_t* depthMm) {
-  timed("mm2meters", [&] { mm2metersKernel(rawDepth_.data(), computeSize_, depthMm, cfg_.inputSize); });
+  timed("mm2meters",
+        [&] { mm2metersKernel(rawDepth_.data(), computeSize_, depthMm, cfg_.inputSize); });
   timed("bilateralFilter", [&] {
     bilateralFilterKernel(scaledDepth_[0].data(), rawDepth_.data(), computeSize_, gaussian_.data(),
                           cfg_.eDelta, kBilateralRadius);
@@ -483,14 +504,12 @@ bool KFusion::trackFrame(unsigned frame) {
   }
   for (int i = 0; i < levels; ++i) {
     const uint2 size{computeSize_.x >> i, computeSize_.y >> i};
-    const Matrix4 invK = inverseCameraMatrix(make_float4(k_.x / (1 << i), k_.y / (1 << i),
-                                                         k_.z / (1 << i), k_.w / (1 << i)));
-    timed("depth2vertex", [&] {
-      depth2vertexKernel(inputVertex_[i].data(), scaledDepth_[i].data(), size, invK);
-    });
-    timed("vertex2normal", [&] {
-      vertex2normalKernel(inputNormal_[i].data(), inputVertex_[i].data(), size);
-    });
+    const Matrix4 invK = inverseCameraMatrix(
+        make_float4(k_.x / (1 << i), k_.y / (1 << i), k_.z / (1 << i), k_.w / (1 << i)));
+    timed("depth2vertex",
+          [&] { depth2vertexKernel(inputVertex_[i].data(), scaledDepth_[i].data(), size, invK); });
+    timed("vertex2normal",
+          [&] { vertex2normalKernel(inputNormal_[i].data(), inputVertex_[i].data(), size); });
   }
   const Matrix4 oldPose = pose_;
   const Matrix4 projectReference = scaledCamera(k_, 0) * inverseRigid(raycastPose_);
@@ -502,9 +521,11 @@ bool KFusion::trackFrame(unsigned frame) {
                     size, vertex_.data(), normal_.data(), computeSize_, pose_, projectReference,
                     cfg_.distThreshold, cfg_.normalThreshold);
       });
-      timed("reduce", [&] { reduceKernel(reduction_, trackingResult_.data(), computeSize_, size); });
+      timed("reduce",
+            [&] { reduceKernel(reduction_, trackingResult_.data(), computeSize_, size); });
       bool converged = false;
-      timed("updatePose", [&] { converged = updatePoseKernel(pose_, reduction_, cfg_.icpThreshold); });
+      timed("updatePose",
+            [&] { converged = updatePoseKernel(pose_, reduction_, cfg_.icpThreshold); });
       if (converged) break;
     }
   }
@@ -545,7 +566,8 @@ bool KFusion::renderFrame(unsigned frame) {
     renderDepthKernel(depthRender_.data(), scaledDepth_[0].data(), computeSize_, cfg_.nearPlane,
                       cfg_.farPlane);
   });
-  timed("renderTrack", [&] { renderTrackKernel(trackRender_.data(), trackingResult_.data(), computeSize_); });
+  timed("renderTrack",
+        [&] { renderTrackKernel(trackRender_.data(), trackingResult_.data(), computeSize_); });
   timed("renderVolume", [&] {
     renderVolumeKernel(volumeRender_.data(), computeSize_, volume_, pose_ * inverseCameraMatrix(k_),
                        cfg_.nearPlane, cfg_.farPlane * 2.0f, step_, 0.75f * cfg_.mu,

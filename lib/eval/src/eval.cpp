@@ -432,6 +432,33 @@ std::shared_ptr<Evaluator::Workspace> Evaluator::newWorkspace(const std::string&
   return ws;
 }
 
+namespace {
+// What each line of the mutated files costs: the instructions emitted for it, from the objects'
+// line tables (objdump -l).
+LineWeights lineWeightsOf(const std::vector<std::string>& objects, const std::string& workspace,
+                          const std::vector<std::string>& mutated, const SandboxLimits& limits) {
+  LineWeights all;
+  SandboxLimits dump = limits;
+  dump.keepOutputBytes = 512u << 20;
+  for (const auto& object : objects) {
+    const SandboxResult r = runStarted(
+        {absoluteProgram("objdump"), "-d", "-l", "--inlines", "--no-show-raw-insn", object},
+        workspace, dump, "objdump");
+    if (r.end != SandboxResult::End::Exited || r.exitCode != 0) {
+      throw Error("objdump of " + object + " failed: " + firstError(r.stderrTail));
+    }
+    const LineWeights w = lineWeights(r.stdoutTail, mutated);
+    for (const auto& [file, lines] : w.weight) {
+      for (const auto& [line, n] : lines) all.weight[file][line] += n;
+    }
+    for (const auto& [file, lines] : w.function) {
+      for (const auto& [line, f] : lines) all.function[file][line] = f;
+    }
+  }
+  return all;
+}
+}  // namespace
+
 Evaluator::Built Evaluator::build(const Variant& v, bool counted) {
   Built b;
   b.counted = counted;
@@ -484,26 +511,7 @@ Evaluator::Built Evaluator::build(const Variant& v, bool counted) {
   if (objects.empty())
     throw Error(config_.path +
                 ": index.files holds headers only; nothing to compile (list a .cpp)");
-  if (counted) {
-    // What each line costs: the instructions emitted for it, from the objects' line tables.
-    SandboxLimits dump = limits;
-    dump.keepOutputBytes = 512u << 20;
-    for (const auto& object : objects) {
-      const SandboxResult r = runStarted(
-          {absoluteProgram("objdump"), "-d", "-l", "--inlines", "--no-show-raw-insn", object},
-          b.workspace, dump, "objdump");
-      if (r.end != SandboxResult::End::Exited || r.exitCode != 0) {
-        throw Error("objdump of " + object + " failed: " + firstError(r.stderrTail));
-      }
-      const LineWeights w = lineWeights(r.stdoutTail, b.mutated);
-      for (const auto& [file, lines] : w.weight) {
-        for (const auto& [line, n] : lines) b.weights.weight[file][line] += n;
-      }
-      for (const auto& [file, lines] : w.function) {
-        for (const auto& [line, f] : lines) b.weights.function[file][line] = f;
-      }
-    }
-  }
+  if (counted) b.weights = lineWeightsOf(objects, b.workspace, b.mutated, limits);
   b.compileSeconds = seconds(t0);
   const auto t1 = std::chrono::steady_clock::now();
   b.binary = (ws / "target").string();

@@ -596,6 +596,34 @@ double bestHeldOutExt(Evaluator& evaluator, const RunData& run,
   return best;
 }
 
+namespace {
+// Each pair of methods compared by Mann-Whitney U on the runs' hypervolumes and best cost gains.
+std::string mannWhitneyTable(const std::map<std::string, std::vector<double>>& hvByMethod,
+                             std::map<std::string, std::vector<double>>& bestByMethod,
+                             const std::string& X) {
+  std::string md =
+      "\n## Mann-Whitney U between methods (two-sided)\n\n| methods | U (hypervolume) | p | U (best " +
+      X +
+      ") | p |\n"
+      "| --- | --- | --- | --- | --- |\n";
+  for (auto a = hvByMethod.begin(); a != hvByMethod.end(); ++a) {
+    for (auto b = std::next(a); b != hvByMethod.end(); ++b) {
+      const MannWhitney h = mannWhitneyU(a->second, b->second);
+      std::vector<double> x, y;
+      for (double v : bestByMethod[a->first])
+        if (std::isfinite(v)) x.push_back(v);
+      for (double v : bestByMethod[b->first])
+        if (std::isfinite(v)) y.push_back(v);
+      const MannWhitney e = mannWhitneyU(x, y);
+      md += "| " + a->first + " vs " + b->first + " | " + num(h.u, "%.1f") + " | " +
+            num(h.p, "%.3g") + " | " + num(e.u, "%.1f") + " | " + num(e.p, "%.3g") + " |\n";
+    }
+  }
+  if (hvByMethod.size() < 2) md += "| (one method only: nothing to test) | | | | |\n";
+  return md;
+}
+}  // namespace
+
 std::string writeComparison(const std::vector<ComparedRun>& runs, const CompareOptions& options) {
   const std::string& X = options.costName;
   const std::string& A = options.accuracyName;
@@ -659,25 +687,7 @@ std::string writeComparison(const std::vector<ComparedRun>& runs, const CompareO
     md += "| " + m + " | " + std::to_string(hv.size()) + " | " + num(median(hv), "%.3f") + " | " +
           signedPct(median(bestByMethod[m])) + " |\n";
   }
-  md +=
-      "\n## Mann-Whitney U between methods (two-sided)\n\n| methods | U (hypervolume) | p | U (best " +
-      X +
-      ") | p |\n"
-      "| --- | --- | --- | --- | --- |\n";
-  for (auto a = hvByMethod.begin(); a != hvByMethod.end(); ++a) {
-    for (auto b = std::next(a); b != hvByMethod.end(); ++b) {
-      const MannWhitney h = mannWhitneyU(a->second, b->second);
-      std::vector<double> x, y;
-      for (double v : bestByMethod[a->first])
-        if (std::isfinite(v)) x.push_back(v);
-      for (double v : bestByMethod[b->first])
-        if (std::isfinite(v)) y.push_back(v);
-      const MannWhitney e = mannWhitneyU(x, y);
-      md += "| " + a->first + " vs " + b->first + " | " + num(h.u, "%.1f") + " | " +
-            num(h.p, "%.3g") + " | " + num(e.u, "%.1f") + " | " + num(e.p, "%.3g") + " |\n";
-    }
-  }
-  if (hvByMethod.size() < 2) md += "| (one method only: nothing to test) | | | | |\n";
+  md += mannWhitneyTable(hvByMethod, bestByMethod, X);
   writeTextFile(out / "fronts.dat", frontsData);
   int hidden = 0;
   shown.push_back(options.referencePoint);
