@@ -183,132 +183,141 @@ void MutationDb::checkTarget(const std::string& configTarget, const std::string&
   }
 }
 
+namespace {
+// replaceIndex's rows: the target, files (and their versions), skipped places, functions.
+void insertFilesAndFunctions(sqlite3* db_, const Index& index) {
+  Stmt meta(db_, "INSERT OR REPLACE INTO meta(key, value) VALUES (?, ?)");
+  meta.bind(1, std::string("target")).bind(2, index.target).run();
+  Stmt file(
+      db_,
+      "INSERT INTO files(id, path, hash, content, indexed_at) VALUES (?, ?, ?, ?, datetime('now'))");
+  Stmt version(db_,
+               "INSERT OR IGNORE INTO file_versions(path, hash, content, first_indexed_at)"
+               " VALUES (?, ?, ?, datetime('now'))");
+  for (const auto& f : index.files) {
+    file.bind(1, f.id).bind(2, f.path).bind(3, f.hash).bindBlob(4, f.content).run();
+    version.bind(1, f.path).bind(2, f.hash).bindBlob(3, f.content).run();
+  }
+  Stmt skip(db_, "INSERT INTO skipped(file, line, reason) VALUES (?, ?, ?)");
+  for (const auto& k : index.skipped) skip.bind(1, k.file).bind(2, k.line).bind(3, k.reason).run();
+  Stmt fn(
+      db_,
+      "INSERT INTO functions(id, file_id, name, kernel, pipeline, return_type, body_begin, body_end)"
+      " VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+  for (const auto& f : index.functions) {
+    fn.bind(1, f.id)
+        .bind(2, f.fileId)
+        .bind(3, f.name)
+        .bind(4, f.kernel)
+        .bind(5, f.pipeline)
+        .bind(6, f.returnType)
+        .bind(7, f.bodyBegin)
+        .bind(8, f.bodyEnd)
+        .run();
+  }
+}
+
+// replaceIndex's rows: statements with their history, uses and declared names.
+void insertStatements(sqlite3* db_, const Index& index, const std::string& path_) {
+  Stmt st(db_,
+          "INSERT INTO statements(id, file_id, function_id, kind, slot, begin_offset, end_offset,"
+          " line_begin, col_begin, line_end, col_end, text, parent_id, scope_begin, nesting,"
+          " loop_depth, in_switch, needs_loop, has_return)"
+          " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  std::map<int, const SourceFile*> filesById;
+  for (const auto& f : index.files) filesById[f.id] = &f;
+  Stmt history(
+      db_,
+      "INSERT OR IGNORE INTO statement_history(file_path, file_hash, statement_id, slot, kind,"
+      " begin_offset, end_offset, text) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+  Stmt use(db_,
+           "INSERT INTO uses(statement_id, name, type, decl_key, is_local) VALUES (?, ?, ?, ?, ?)");
+  Stmt dec(db_, "INSERT INTO declares(statement_id, name, type, decl_key) VALUES (?, ?, ?, ?)");
+  for (const auto& s : index.statements) {
+    st.bind(1, s.id)
+        .bind(2, s.fileId)
+        .bind(3, s.functionId)
+        .bind(4, s.kind)
+        .bind(5, s.slot)
+        .bind(6, s.begin)
+        .bind(7, s.end)
+        .bind(8, s.lineBegin)
+        .bind(9, s.colBegin)
+        .bind(10, s.lineEnd)
+        .bind(11, s.colEnd)
+        .bind(12, s.text)
+        .bindNullable(13, s.parentId)
+        .bind(14, s.scopeBegin)
+        .bind(15, s.nesting)
+        .bind(16, s.loopDepth)
+        .bind(17, s.inSwitch)
+        .bind(18, s.needsLoop)
+        .bind(19, s.hasReturn)
+        .run();
+    const auto file = filesById.find(s.fileId);
+    if (file == filesById.end())
+      throw Error(path_ + ": statement " + s.id + " names no indexed file");
+    history.bind(1, file->second->path)
+        .bind(2, file->second->hash)
+        .bind(3, s.id)
+        .bind(4, s.slot)
+        .bind(5, s.kind)
+        .bind(6, s.begin)
+        .bind(7, s.end)
+        .bind(8, s.text)
+        .run();
+    for (const auto& u : s.uses)
+      use.bind(1, s.id).bind(2, u.name).bind(3, u.type).bind(4, u.declKey).bind(5, u.isLocal).run();
+    for (const auto& d : s.declares)
+      dec.bind(1, s.id).bind(2, d.name).bind(3, d.type).bind(4, d.declKey).run();
+  }
+}
+
+// replaceIndex's rows: literal and operator sites, and declarations with their scopes.
+void insertSitesAndDeclarations(sqlite3* db_, const Index& index) {
+  Stmt site(db_,
+            "INSERT INTO sites(id, file_id, function_id, statement_id, kind, type, begin_offset,"
+            " end_offset, line, col, text) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  for (const auto& x : index.sites) {
+    site.bind(1, x.id)
+        .bind(2, x.fileId)
+        .bind(3, x.functionId)
+        .bind(4, x.statementId)
+        .bind(5, x.kind)
+        .bind(6, x.type)
+        .bind(7, x.begin)
+        .bind(8, x.end)
+        .bind(9, x.line)
+        .bind(10, x.col)
+        .bind(11, x.text)
+        .run();
+  }
+  Stmt decl(db_,
+            "INSERT INTO declarations(function_id, statement_id, name, type, decl_key, scope_begin,"
+            " visible_from, visible_to) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+  for (const auto& d : index.declarations) {
+    decl.bind(1, d.functionId)
+        .bindNullable(2, d.statementId)
+        .bind(3, d.name)
+        .bind(4, d.type)
+        .bind(5, d.declKey)
+        .bind(6, d.scopeBegin)
+        .bind(7, d.visibleFrom)
+        .bind(8, d.visibleTo)
+        .run();
+  }
+}
+}  // namespace
+
 void MutationDb::replaceIndex(const Index& index) {
   exec("BEGIN IMMEDIATE");
   try {
     exec(
         "DELETE FROM sites; DELETE FROM skipped; DELETE FROM uses; DELETE FROM declares; DELETE FROM declarations; DELETE FROM statements;"
         " DELETE FROM functions; DELETE FROM files;");
-    Stmt meta(db_, "INSERT OR REPLACE INTO meta(key, value) VALUES (?, ?)");
-    meta.bind(1, std::string("target")).bind(2, index.target).run();
-    Stmt file(
-        db_,
-        "INSERT INTO files(id, path, hash, content, indexed_at) VALUES (?, ?, ?, ?, datetime('now'))");
-    Stmt version(db_,
-                 "INSERT OR IGNORE INTO file_versions(path, hash, content, first_indexed_at)"
-                 " VALUES (?, ?, ?, datetime('now'))");
-    for (const auto& f : index.files) {
-      file.bind(1, f.id).bind(2, f.path).bind(3, f.hash).bindBlob(4, f.content).run();
-      version.bind(1, f.path).bind(2, f.hash).bindBlob(3, f.content).run();
-    }
-    Stmt skip(db_, "INSERT INTO skipped(file, line, reason) VALUES (?, ?, ?)");
-    for (const auto& k : index.skipped)
-      skip.bind(1, k.file).bind(2, k.line).bind(3, k.reason).run();
-    Stmt fn(
-        db_,
-        "INSERT INTO functions(id, file_id, name, kernel, pipeline, return_type, body_begin, body_end)"
-        " VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
-    for (const auto& f : index.functions) {
-      fn.bind(1, f.id)
-          .bind(2, f.fileId)
-          .bind(3, f.name)
-          .bind(4, f.kernel)
-          .bind(5, f.pipeline)
-          .bind(6, f.returnType)
-          .bind(7, f.bodyBegin)
-          .bind(8, f.bodyEnd)
-          .run();
-    }
-    Stmt st(db_,
-            "INSERT INTO statements(id, file_id, function_id, kind, slot, begin_offset, end_offset,"
-            " line_begin, col_begin, line_end, col_end, text, parent_id, scope_begin, nesting,"
-            " loop_depth, in_switch, needs_loop, has_return)"
-            " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-    std::map<int, const SourceFile*> filesById;
-    for (const auto& f : index.files) filesById[f.id] = &f;
-    Stmt history(
-        db_,
-        "INSERT OR IGNORE INTO statement_history(file_path, file_hash, statement_id, slot, kind,"
-        " begin_offset, end_offset, text) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
-    Stmt use(
-        db_,
-        "INSERT INTO uses(statement_id, name, type, decl_key, is_local) VALUES (?, ?, ?, ?, ?)");
-    Stmt dec(db_, "INSERT INTO declares(statement_id, name, type, decl_key) VALUES (?, ?, ?, ?)");
-    for (const auto& s : index.statements) {
-      st.bind(1, s.id)
-          .bind(2, s.fileId)
-          .bind(3, s.functionId)
-          .bind(4, s.kind)
-          .bind(5, s.slot)
-          .bind(6, s.begin)
-          .bind(7, s.end)
-          .bind(8, s.lineBegin)
-          .bind(9, s.colBegin)
-          .bind(10, s.lineEnd)
-          .bind(11, s.colEnd)
-          .bind(12, s.text)
-          .bindNullable(13, s.parentId)
-          .bind(14, s.scopeBegin)
-          .bind(15, s.nesting)
-          .bind(16, s.loopDepth)
-          .bind(17, s.inSwitch)
-          .bind(18, s.needsLoop)
-          .bind(19, s.hasReturn)
-          .run();
-      const auto file = filesById.find(s.fileId);
-      if (file == filesById.end())
-        throw Error(path_ + ": statement " + s.id + " names no indexed file");
-      history.bind(1, file->second->path)
-          .bind(2, file->second->hash)
-          .bind(3, s.id)
-          .bind(4, s.slot)
-          .bind(5, s.kind)
-          .bind(6, s.begin)
-          .bind(7, s.end)
-          .bind(8, s.text)
-          .run();
-      for (const auto& u : s.uses)
-        use.bind(1, s.id)
-            .bind(2, u.name)
-            .bind(3, u.type)
-            .bind(4, u.declKey)
-            .bind(5, u.isLocal)
-            .run();
-      for (const auto& d : s.declares)
-        dec.bind(1, s.id).bind(2, d.name).bind(3, d.type).bind(4, d.declKey).run();
-    }
-    Stmt site(db_,
-              "INSERT INTO sites(id, file_id, function_id, statement_id, kind, type, begin_offset,"
-              " end_offset, line, col, text) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-    for (const auto& x : index.sites) {
-      site.bind(1, x.id)
-          .bind(2, x.fileId)
-          .bind(3, x.functionId)
-          .bind(4, x.statementId)
-          .bind(5, x.kind)
-          .bind(6, x.type)
-          .bind(7, x.begin)
-          .bind(8, x.end)
-          .bind(9, x.line)
-          .bind(10, x.col)
-          .bind(11, x.text)
-          .run();
-    }
-    Stmt decl(
-        db_,
-        "INSERT INTO declarations(function_id, statement_id, name, type, decl_key, scope_begin,"
-        " visible_from, visible_to) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
-    for (const auto& d : index.declarations) {
-      decl.bind(1, d.functionId)
-          .bindNullable(2, d.statementId)
-          .bind(3, d.name)
-          .bind(4, d.type)
-          .bind(5, d.declKey)
-          .bind(6, d.scopeBegin)
-          .bind(7, d.visibleFrom)
-          .bind(8, d.visibleTo)
-          .run();
-    }
+    insertFilesAndFunctions(db_, index);
+    insertStatements(db_, index, path_);
+    insertSitesAndDeclarations(db_, index);
     exec("COMMIT");
   } catch (...) {
     exec("ROLLBACK");

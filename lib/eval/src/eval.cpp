@@ -1000,8 +1000,8 @@ void Evaluator::finishPlanned(Planned& p, const Patch& patch, std::size_t k, Bui
   double runTotal = 0;
   for (std::size_t c = 0; c < cases.size(); ++c) {
     CaseResult r;
-    if (p.stored[c]) {
-      const auto& s = *p.stored[c];
+    if (const auto& stored = p.stored[c]) {
+      const auto& s = *stored;
       r = {s.caseName,   s.outcome, s.detail, s.sandbox, metricsFromJson(s.metricsJson),
            s.runSeconds, s.load,    true};
     } else {

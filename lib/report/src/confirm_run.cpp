@@ -74,28 +74,10 @@ void annotateFront(const fs::path& csvPath, const std::vector<ConfirmedMember>& 
 
 }  // namespace
 
-std::string confirmRunFolder(const std::string& folder, const std::string& dbOverride,
-                             int firstPairs, int pairs, bool withTrain) {
-  const fs::path runDir = folder;
-  const RunFolder r = readRunFolder(runDir.string());
-  lockRunFolder(runDir.string());
-  const TargetConfig cfg = loadTargetConfig(r.targetConfig);
-  MutationDb db = MutationDb::open(dbOverride.empty() ? r.db : dbOverride, false);
-  const Index index = db.loadIndex();
-  Evaluator evaluator(cfg, index, db);
-  std::vector<std::string> train = casesWithRole(cfg, "train");
-  {
-    std::ifstream in(runDir / "settings.json");
-    if (in) {
-      const json s = json::parse(in);
-      if (s.contains("train_cases") && !s["train_cases"].empty())
-        train = s["train_cases"].get<std::vector<std::string>>();
-    }
-  }
-  if (!withTrain) train.clear();
-  const std::vector<std::string> heldOut = casesWithRole(cfg, "test");
-  if (train.empty() && heldOut.empty())
-    throw Error(r.targetConfig + ": no case to confirm on (no role train or test)");
+namespace {
+// The run folder's front: pareto.csv's members with their patches (checked against the index).
+std::vector<FrontMember> readFront(const fs::path& runDir, const Index& index,
+                                   const MutationDb& db) {
   std::ifstream csv(runDir / "pareto.csv");
   if (!csv)
     throw Error((runDir / "pareto.csv").string() +
@@ -115,9 +97,14 @@ std::string confirmRunFolder(const std::string& folder, const std::string& dbOve
     m.patch = loadCheckedPatch((runDir / "pareto" / (f[0] + ".patch")).string(), index, db);
     front.push_back(std::move(m));
   }
-  const auto confirmed = confirmFront(evaluator, front, train, heldOut, firstPairs, pairs);
-  writeTextFile(runDir / "confirmed.csv", confirmedCsv(confirmed, cfg));
-  annotateFront(runDir / "pareto.csv", confirmed, !heldOut.empty());
+  return front;
+}
+
+// confirmed.txt: each member's training gains, pairs and held-out intervals, and the rank
+// correlation of the search's cost gains with the timed ones.
+std::string confirmedText(const fs::path& runDir, const TargetConfig& cfg,
+                          const std::vector<ConfirmedMember>& confirmed,
+                          const std::vector<std::string>& heldOut, int firstPairs, int pairs) {
   std::ostringstream out;
   const std::string measure = confirmed.empty() ? "total" : confirmed[0].timeMeasure;
   out << "A/B confirmation of the front of " << runDir.string()
@@ -161,8 +148,39 @@ std::string confirmRunFolder(const std::string& folder, const std::string& dbOve
   out << "rank correlation (Spearman) of cost " << cfg.costObjective.name << " gain and held-out "
       << measure << " gain over " << cost.size()
       << " member(s): " << (std::isnan(rho) ? std::string("n/a") : std::to_string(rho)) << "\n";
-  writeTextFile(runDir / "confirmed.txt", out.str());
   return out.str();
+}
+}  // namespace
+
+std::string confirmRunFolder(const std::string& folder, const std::string& dbOverride,
+                             int firstPairs, int pairs, bool withTrain) {
+  const fs::path runDir = folder;
+  const RunFolder r = readRunFolder(runDir.string());
+  lockRunFolder(runDir.string());
+  const TargetConfig cfg = loadTargetConfig(r.targetConfig);
+  MutationDb db = MutationDb::open(dbOverride.empty() ? r.db : dbOverride, false);
+  const Index index = db.loadIndex();
+  Evaluator evaluator(cfg, index, db);
+  std::vector<std::string> train = casesWithRole(cfg, "train");
+  {
+    std::ifstream in(runDir / "settings.json");
+    if (in) {
+      const json s = json::parse(in);
+      if (s.contains("train_cases") && !s["train_cases"].empty())
+        train = s["train_cases"].get<std::vector<std::string>>();
+    }
+  }
+  if (!withTrain) train.clear();
+  const std::vector<std::string> heldOut = casesWithRole(cfg, "test");
+  if (train.empty() && heldOut.empty())
+    throw Error(r.targetConfig + ": no case to confirm on (no role train or test)");
+  const std::vector<FrontMember> front = readFront(runDir, index, db);
+  const auto confirmed = confirmFront(evaluator, front, train, heldOut, firstPairs, pairs);
+  writeTextFile(runDir / "confirmed.csv", confirmedCsv(confirmed, cfg));
+  annotateFront(runDir / "pareto.csv", confirmed, !heldOut.empty());
+  const std::string out = confirmedText(runDir, cfg, confirmed, heldOut, firstPairs, pairs);
+  writeTextFile(runDir / "confirmed.txt", out);
+  return out;
 }
 
 }  // namespace kfgi

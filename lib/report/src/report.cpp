@@ -624,6 +624,31 @@ std::string mannWhitneyTable(const std::map<std::string, std::vector<double>>& h
 }
 }  // namespace
 
+namespace {
+// fronts.png: every run's training front, and the hypervolume's reference point.
+void frontsFigure(const fs::path& out, const std::string& frontsData, std::string plot,
+                  std::vector<Objectives> shown, const CompareOptions& options) {
+  const std::string& X = options.costName;
+  const std::string& A = options.accuracyName;
+  writeTextFile(out / "fronts.dat", frontsData);
+  int hidden = 0;
+  shown.push_back(options.referencePoint);
+  const std::string ranges = axisRanges(shown, hidden);
+  plot +=
+      ", \\\n     '-' using 1:2 with points pt 3 ps 3 lw 3 lc rgb 'black' title 'hypervolume reference point'\n" +
+      num(options.referencePoint.ext, "%.4f") + " " + num(options.referencePoint.ate, "%.4f") +
+      "\ne";
+  writeTextFile(out / "fronts.gp",
+                std::string(kPng) + "set output 'fronts.png'\nset datafile missing '?'\n" + ranges +
+                    "set title 'Pareto fronts of the runs (training cases)" + hiddenNote(hidden) +
+                    "'\n"
+                    "set xlabel 'mean " +
+                    X + " gain (%)'\nset ylabel 'mean " + A +
+                    " gain (%)'\nset grid\nset key outside right\n" + plot + "\n");
+  runGnuplot(out.string(), "fronts.gp");
+}
+}  // namespace
+
 std::string writeComparison(const std::vector<ComparedRun>& runs, const CompareOptions& options) {
   const std::string& X = options.costName;
   const std::string& A = options.accuracyName;
@@ -688,22 +713,7 @@ std::string writeComparison(const std::vector<ComparedRun>& runs, const CompareO
           signedPct(median(bestByMethod[m])) + " |\n";
   }
   md += mannWhitneyTable(hvByMethod, bestByMethod, X);
-  writeTextFile(out / "fronts.dat", frontsData);
-  int hidden = 0;
-  shown.push_back(options.referencePoint);
-  const std::string ranges = axisRanges(shown, hidden);
-  plot +=
-      ", \\\n     '-' using 1:2 with points pt 3 ps 3 lw 3 lc rgb 'black' title 'hypervolume reference point'\n" +
-      num(options.referencePoint.ext, "%.4f") + " " + num(options.referencePoint.ate, "%.4f") +
-      "\ne";
-  writeTextFile(out / "fronts.gp",
-                std::string(kPng) + "set output 'fronts.png'\nset datafile missing '?'\n" + ranges +
-                    "set title 'Pareto fronts of the runs (training cases)" + hiddenNote(hidden) +
-                    "'\n"
-                    "set xlabel 'mean " +
-                    X + " gain (%)'\nset ylabel 'mean " + A +
-                    " gain (%)'\nset grid\nset key outside right\n" + plot + "\n");
-  runGnuplot(out.string(), "fronts.gp");
+  frontsFigure(out, frontsData, plot, shown, options);
   md += "\n![fronts](fronts.png)\n";
   writeTextFile(out / "compare.md", md);
   return md;

@@ -8,6 +8,7 @@
 
 #include "kfgi/error.h"
 #include "kfgi/search.h"
+#include "method.h"
 
 using nlohmann::json;
 
@@ -248,91 +249,14 @@ std::vector<Individual> Search::evaluate(const std::vector<Patch>& patches) {
   return out;
 }
 
-const Individual& Search::tournament(const std::vector<const Individual*>& pool,
-                                     const std::vector<int>& rank,
-                                     const std::vector<double>& crowd) {
-  const std::size_t a = rng_.below(pool.size()), b = rng_.below(pool.size());
-  if (rank[a] != rank[b]) return *pool[rank[a] < rank[b] ? a : b];
-  return *pool[crowd[a] >= crowd[b] ? a : b];
-}
-
 Selection selectParents(const std::vector<Individual>& evaluated, const SearchSettings& s) {
-  Selection sel;
-  std::vector<int> valid;
-  std::set<std::string> seen;
-  for (std::size_t k = 0; k < evaluated.size(); ++k) {
-    if (!evaluated[k].valid) continue;
-    // NSGA-II keeps one copy of each variant; novelty ranks every individual on its own.
-    if (s.method == "objective" && !seen.insert(evaluated[k].hash).second) continue;
-    valid.push_back(static_cast<int>(k));
-  }
-  if (s.method == "novelty") {
-    std::stable_sort(valid.begin(), valid.end(),
-                     [&](int a, int b) { return evaluated[a].novelty > evaluated[b].novelty; });
-    const std::size_t n =
-        std::min(valid.size(), static_cast<std::size_t>(std::ceil(s.parentShare * s.population)));
-    sel.parents.assign(valid.begin(), valid.begin() + static_cast<std::ptrdiff_t>(n));
-    return sel;
-  }
-  // NSGA-II: survivors by fronts and crowding among the valid.
-  std::vector<Objectives> objs;
-  for (int k : valid) objs.push_back(evaluated[k].objectives);
-  int r = 0;
-  for (const auto& front : nondominatedSort(objs)) {
-    const auto cd = crowdingDistance(front, objs);
-    std::vector<std::size_t> order(front.size());
-    for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-    std::stable_sort(order.begin(), order.end(),
-                     [&](std::size_t a, std::size_t b) { return cd[a] > cd[b]; });
-    for (std::size_t k : order) {
-      if (static_cast<int>(sel.parents.size()) >= s.population) break;
-      sel.parents.push_back(valid[front[k]]);
-      sel.rank.push_back(r);
-      sel.crowding.push_back(cd[k]);
-    }
-    ++r;
-  }
-  return sel;
+  return makeMethod(s.method)->select(evaluated, s);
 }
 
 std::vector<Patch> Search::nextPopulation(std::vector<Individual>& evaluated) {
-  const int P = settings_.population;
-  std::vector<Patch> next;
-  if (settings_.method == "random") {
-    for (int i = 0; i < P; ++i) next.push_back(randomPatch(generation_ + 2));  // growing length
-    return next;
-  }
-  const Selection sel = selectParents(evaluated, settings_);
-  std::vector<const Individual*> parents;
-  for (int k : sel.parents) parents.push_back(&evaluated[k]);
-  auto child = [&](const std::function<const Individual&()>& pick) {
-    if (parents.empty()) return randomPatch(1);
-    if (parents.size() >= 2 && rng_.unit() < settings_.crossoverShare) {
-      const Individual& a = pick();
-      const Individual& b = pick();
-      return mutator_->crossover(a.patch, b.patch);
-    }
-    return mutator_->mutate(pick().patch, rng_);
-  };
-  if (settings_.method == "novelty") {
-    const int invalid = static_cast<int>(std::count_if(
-        evaluated.begin(), evaluated.end(), [](const Individual& i) { return !i.valid; }));
-    for (int k = 0; k < P - invalid; ++k) {
-      next.push_back(
-          child([&]() -> const Individual& { return *parents[rng_.below(parents.size())]; }));
-    }
-    for (int k = 0; k < invalid; ++k)
-      next.push_back(randomPatch(1));  // failed ones replaced by new random ones
-    return next;
-  }
-  // NSGA-II: the survivors, then as many offspring by binary tournament (rank, then crowding).
-  for (const auto* s : parents) next.push_back(s->patch);
-  for (int k = 0; k < P; ++k) {
-    next.push_back(
-        child([&]() -> const Individual& { return tournament(parents, sel.rank, sel.crowding); }));
-  }
-  for (int k = static_cast<int>(parents.size()); k < P; ++k) next.push_back(randomPatch(1));
-  return next;
+  Breeding breeding{rng_, *mutator_, settings_.crossoverShare,
+                    [this](int edits) { return randomPatch(edits); }, generation_};
+  return makeMethod(settings_.method)->next(evaluated, settings_, breeding);
 }
 
 // Each member of the front (on cost) with a positive EXT gain and no timing yet is A/B-timed; one

@@ -165,8 +165,6 @@ class Search {
   std::vector<Patch> nextPopulation(std::vector<Individual>& evaluated);
   void timeFront(GenerationSummary& summary);
   Patch randomPatch(int edits);
-  const Individual& tournament(const std::vector<const Individual*>& pool,
-                               const std::vector<int>& rank, const std::vector<double>& crowd);
 
   const TargetConfig& config_;
   const Index& index_;
