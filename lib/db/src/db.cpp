@@ -46,6 +46,18 @@ class Stmt {
       bind(i, v);
     return *this;
   }
+  // A text bound as NULL when empty.
+  struct Nullable {
+    const std::string& text;
+  };
+  Stmt& bind(int i, Nullable v) { return bindNullable(i, v.text); }
+  // Binds the values to parameters 1, 2, ... in order.
+  template <class... T>
+  Stmt& row(const T&... v) {
+    int i = 0;
+    (bind(++i, v), ...);
+    return *this;
+  }
   Stmt& bindReal(int i, double v) {
     sqlite3_bind_double(s_, i, v);
     return *this;
@@ -205,14 +217,7 @@ void insertFilesAndFunctions(sqlite3* db_, const Index& index) {
       "INSERT INTO functions(id, file_id, name, kernel, pipeline, return_type, body_begin, body_end)"
       " VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
   for (const auto& f : index.functions) {
-    fn.bind(1, f.id)
-        .bind(2, f.fileId)
-        .bind(3, f.name)
-        .bind(4, f.kernel)
-        .bind(5, f.pipeline)
-        .bind(6, f.returnType)
-        .bind(7, f.bodyBegin)
-        .bind(8, f.bodyEnd)
+    fn.row(f.id, f.fileId, f.name, f.kernel, f.pipeline, f.returnType, f.bodyBegin, f.bodyEnd)
         .run();
   }
 }
@@ -234,37 +239,15 @@ void insertStatements(sqlite3* db_, const Index& index, const std::string& path_
            "INSERT INTO uses(statement_id, name, type, decl_key, is_local) VALUES (?, ?, ?, ?, ?)");
   Stmt dec(db_, "INSERT INTO declares(statement_id, name, type, decl_key) VALUES (?, ?, ?, ?)");
   for (const auto& s : index.statements) {
-    st.bind(1, s.id)
-        .bind(2, s.fileId)
-        .bind(3, s.functionId)
-        .bind(4, s.kind)
-        .bind(5, s.slot)
-        .bind(6, s.begin)
-        .bind(7, s.end)
-        .bind(8, s.lineBegin)
-        .bind(9, s.colBegin)
-        .bind(10, s.lineEnd)
-        .bind(11, s.colEnd)
-        .bind(12, s.text)
-        .bindNullable(13, s.parentId)
-        .bind(14, s.scopeBegin)
-        .bind(15, s.nesting)
-        .bind(16, s.loopDepth)
-        .bind(17, s.inSwitch)
-        .bind(18, s.needsLoop)
-        .bind(19, s.hasReturn)
+    st.row(s.id, s.fileId, s.functionId, s.kind, s.slot, s.begin, s.end, s.lineBegin, s.colBegin,
+           s.lineEnd, s.colEnd, s.text, Stmt::Nullable{s.parentId}, s.scopeBegin, s.nesting,
+           s.loopDepth, s.inSwitch, s.needsLoop, s.hasReturn)
         .run();
     const auto file = filesById.find(s.fileId);
     if (file == filesById.end())
       throw Error(path_ + ": statement " + s.id + " names no indexed file");
-    history.bind(1, file->second->path)
-        .bind(2, file->second->hash)
-        .bind(3, s.id)
-        .bind(4, s.slot)
-        .bind(5, s.kind)
-        .bind(6, s.begin)
-        .bind(7, s.end)
-        .bind(8, s.text)
+    history
+        .row(file->second->path, file->second->hash, s.id, s.slot, s.kind, s.begin, s.end, s.text)
         .run();
     for (const auto& u : s.uses)
       use.bind(1, s.id).bind(2, u.name).bind(3, u.type).bind(4, u.declKey).bind(5, u.isLocal).run();
@@ -279,31 +262,16 @@ void insertSitesAndDeclarations(sqlite3* db_, const Index& index) {
             "INSERT INTO sites(id, file_id, function_id, statement_id, kind, type, begin_offset,"
             " end_offset, line, col, text) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   for (const auto& x : index.sites) {
-    site.bind(1, x.id)
-        .bind(2, x.fileId)
-        .bind(3, x.functionId)
-        .bind(4, x.statementId)
-        .bind(5, x.kind)
-        .bind(6, x.type)
-        .bind(7, x.begin)
-        .bind(8, x.end)
-        .bind(9, x.line)
-        .bind(10, x.col)
-        .bind(11, x.text)
+    site.row(x.id, x.fileId, x.functionId, x.statementId, x.kind, x.type, x.begin, x.end, x.line,
+             x.col, x.text)
         .run();
   }
   Stmt decl(db_,
             "INSERT INTO declarations(function_id, statement_id, name, type, decl_key, scope_begin,"
             " visible_from, visible_to) VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
   for (const auto& d : index.declarations) {
-    decl.bind(1, d.functionId)
-        .bindNullable(2, d.statementId)
-        .bind(3, d.name)
-        .bind(4, d.type)
-        .bind(5, d.declKey)
-        .bind(6, d.scopeBegin)
-        .bind(7, d.visibleFrom)
-        .bind(8, d.visibleTo)
+    decl.row(d.functionId, Stmt::Nullable{d.statementId}, d.name, d.type, d.declKey, d.scopeBegin,
+             d.visibleFrom, d.visibleTo)
         .run();
   }
 }

@@ -15,6 +15,13 @@ Patch Breeding::child(const std::vector<const Individual*>& parents,
   return mutator.mutate(pick().patch, rng);
 }
 
+std::vector<const Individual*> individualsAt(const std::vector<int>& indices,
+                                             const std::vector<Individual>& evaluated) {
+  std::vector<const Individual*> out;
+  for (int k : indices) out.push_back(&evaluated[static_cast<std::size_t>(k)]);
+  return out;
+}
+
 std::unique_ptr<Method> makeMethod(const std::string& name) {
   if (name == "novelty") return noveltyMethod();
   if (name == "objective") return nsga2Method();

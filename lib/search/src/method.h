@@ -34,9 +34,13 @@ class Method {
   virtual Selection select(const std::vector<Individual>& evaluated,
                            const SearchSettings& s) const = 0;
   // The next population, settings.population patches and more.
-  virtual std::vector<Patch> next(const std::vector<Individual>& evaluated,
-                                  const SearchSettings& s, Breeding& b) const = 0;
+  virtual std::vector<Patch> next(const std::vector<Individual>& evaluated, const SearchSettings& s,
+                                  Breeding& b) const = 0;
 };
+
+// The individuals at these indices of evaluated (a selection's parents).
+std::vector<const Individual*> individualsAt(const std::vector<int>& indices,
+                                             const std::vector<Individual>& evaluated);
 
 std::unique_ptr<Method> noveltyMethod();
 std::unique_ptr<Method> nsga2Method();

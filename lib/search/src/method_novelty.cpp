@@ -29,8 +29,7 @@ class Novelty final : public Method {
   std::vector<Patch> next(const std::vector<Individual>& evaluated, const SearchSettings& s,
                           Breeding& b) const override {
     const Selection sel = select(evaluated, s);
-    std::vector<const Individual*> parents;
-    for (int k : sel.parents) parents.push_back(&evaluated[k]);
+    const std::vector<const Individual*> parents = individualsAt(sel.parents, evaluated);
     const int invalid = static_cast<int>(std::count_if(
         evaluated.begin(), evaluated.end(), [](const Individual& i) { return !i.valid; }));
     std::vector<Patch> next;

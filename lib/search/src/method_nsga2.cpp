@@ -44,8 +44,7 @@ class Nsga2 final : public Method {
   std::vector<Patch> next(const std::vector<Individual>& evaluated, const SearchSettings& s,
                           Breeding& b) const override {
     const Selection sel = select(evaluated, s);
-    std::vector<const Individual*> parents;
-    for (int k : sel.parents) parents.push_back(&evaluated[k]);
+    const std::vector<const Individual*> parents = individualsAt(sel.parents, evaluated);
     auto tournament = [&]() -> const Individual& {
       const std::size_t x = b.rng.below(parents.size()), y = b.rng.below(parents.size());
       if (sel.rank[x] != sel.rank[y]) return *parents[sel.rank[x] < sel.rank[y] ? x : y];
