@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -99,7 +100,9 @@ TEST(Patch, PrintParseRoundTripsOnThousandsOfRandomPatches) {
 TEST(Patch, DiffAppliedWithGitAndPatchGivesTheSameBytes) {
   const Mutator mutator(kernels(), allKinds());
   Rng rng(5);
-  const fs::path dir = fs::absolute("diff-property");
+  // A scratch folder of its own (this test may run from any folder, the source tree too).
+  const fs::path dir =
+      fs::temp_directory_path() / ("kfgi-diff-property-" + std::to_string(getpid()));
   fs::remove_all(dir);
   const std::string path = kernels().files[0].path;
   int checked = 0, withSkips = 0;
@@ -120,6 +123,7 @@ TEST(Patch, DiffAppliedWithGitAndPatchGivesTheSameBytes) {
     ASSERT_EQ(readFile(dir / path), v.files.at(path)) << printPatch(p) << diff;
     ++checked;
   }
+  fs::remove_all(dir);
   EXPECT_GT(checked, 1800);
   EXPECT_GT(withSkips, 10);  // the conflict rule was exercised
 }
