@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <map>
+#include <type_traits>
 #include <utility>
 
 #include "kfgi/error.h"
@@ -50,17 +51,25 @@ class Stmt {
   struct Nullable {
     const std::string& text;
   };
-  Stmt& bind(int i, Nullable v) { return bindNullable(i, v.text); }
-  // Binds the values to parameters 1, 2, ... in order.
+  // Binds the values to parameters 1, 2, ... in order: text, whole numbers, reals, Nullable.
   template <class... T>
   Stmt& row(const T&... v) {
     int i = 0;
-    (bind(++i, v), ...);
+    (put(++i, v), ...);
     return *this;
   }
   Stmt& bindReal(int i, double v) {
     sqlite3_bind_double(s_, i, v);
     return *this;
+  }
+  template <class T>
+  void put(int i, const T& v) {
+    if constexpr (std::is_floating_point_v<T>)
+      bindReal(i, v);
+    else if constexpr (std::is_same_v<T, Nullable>)
+      bindNullable(i, v.text);
+    else
+      bind(i, v);
   }
   sqlite3_stmt* raw() const { return s_; }
   bool step() {
@@ -331,13 +340,7 @@ void MutationDb::storeBuild(const std::string& hash, const std::string& patchTex
       db_,
       "INSERT OR REPLACE INTO variants(hash, patch, build_outcome, build_detail, compile_s, link_s, created_at)"
       " VALUES (?, ?, ?, ?, ?, ?, datetime('now'))");
-  s.bind(1, hash)
-      .bind(2, patchText)
-      .bind(3, b.outcome)
-      .bind(4, b.detail)
-      .bindReal(5, b.compileSeconds)
-      .bindReal(6, b.linkSeconds)
-      .run();
+  s.row(hash, patchText, b.outcome, b.detail, b.compileSeconds, b.linkSeconds).run();
 }
 
 std::optional<MutationDb::CaseRecord> MutationDb::findCaseResult(
@@ -379,14 +382,7 @@ void MutationDb::storeCaseResult(const std::string& hash, const CaseRecord& r) {
       db_,
       "INSERT OR REPLACE INTO case_results(variant_hash, case_name, outcome, detail, metrics, run_s, load,"
       " sandbox, created_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, datetime('now'))");
-  s.bind(1, hash)
-      .bind(2, r.caseName)
-      .bind(3, r.outcome)
-      .bind(4, r.detail)
-      .bind(5, r.metricsJson)
-      .bindReal(6, r.runSeconds)
-      .bindReal(7, r.load)
-      .bind(8, r.sandbox)
+  s.row(hash, r.caseName, r.outcome, r.detail, r.metricsJson, r.runSeconds, r.load, r.sandbox)
       .run();
 }
 
@@ -431,11 +427,7 @@ int MutationDb::createRun(const std::string& method, std::uint64_t seed,
   Stmt s(
       db_,
       "INSERT INTO runs(method, seed, settings, folder, started_at) VALUES (?, ?, ?, ?, datetime('now'))");
-  s.bind(1, method)
-      .bind(2, static_cast<long long>(seed))
-      .bind(3, settingsJson)
-      .bind(4, folder)
-      .run();
+  s.row(method, static_cast<long long>(seed), settingsJson, folder).run();
   return static_cast<int>(sqlite3_last_insert_rowid(db_));
 }
 
@@ -470,14 +462,8 @@ void MutationDb::storeGeneration(int runId, const GenerationRecord& g,
         db_,
         "INSERT INTO generations(run_id, generation, evaluated, archive, next, rng_state, evaluations,"
         " cache_hits, completed_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, datetime('now'))");
-    gen.bind(1, runId)
-        .bind(2, g.generation)
-        .bind(3, g.evaluatedJson)
-        .bind(4, g.archiveJson)
-        .bind(5, g.nextJson)
-        .bind(6, g.rngState)
-        .bind(7, g.evaluations)
-        .bind(8, g.cacheHits)
+    gen.row(runId, g.generation, g.evaluatedJson, g.archiveJson, g.nextJson, g.rngState,
+            g.evaluations, g.cacheHits)
         .run();
     Stmt ind(
         db_,
