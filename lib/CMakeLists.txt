@@ -51,8 +51,14 @@ add_library(kfgi_search STATIC search/src/novelty.cpp search/src/pareto.cpp sear
 target_include_directories(kfgi_search PUBLIC search/include)
 target_link_libraries(kfgi_search PUBLIC kfgi_eval kfgi_patch kfgi_db PRIVATE nlohmann_json::nlohmann_json yaml-cpp)
 
-# report: A/B confirmation,
-# minimisation, ablation, held-out re-evaluation, reports with gnuplot figures, run comparison.
-add_library(kfgi_report STATIC report/src/results.cpp report/src/confirm_run.cpp report/src/report.cpp)
+# confirm: which variants survive confirmation: interleaved A/B timing of a patch or a run's front
+# (the race), minimisation (delta debugging), ablation edit by edit.
+add_library(kfgi_confirm STATIC confirm/src/confirm.cpp confirm/src/confirm_run.cpp)
+target_include_directories(kfgi_confirm PUBLIC confirm/include)
+target_link_libraries(kfgi_confirm PUBLIC kfgi_stats kfgi_search kfgi_eval kfgi_patch kfgi_db PRIVATE nlohmann_json::nlohmann_json)
+
+# report: what a reviewer reads: held-out re-evaluation of a run's front, reports with gnuplot
+# figures, the comparison of runs.
+add_library(kfgi_report STATIC report/src/report.cpp)
 target_include_directories(kfgi_report PUBLIC report/include)
 target_link_libraries(kfgi_report PUBLIC kfgi_stats kfgi_search kfgi_eval kfgi_patch kfgi_db PRIVATE nlohmann_json::nlohmann_json)

@@ -10,11 +10,11 @@
 
 #include "common/cli.h"
 #include "kfgi/config.h"
+#include "kfgi/confirm.h"
 #include "kfgi/db.h"
 #include "kfgi/error.h"
 #include "kfgi/eval.h"
 #include "kfgi/patch.h"
-#include "kfgi/results.h"
 #include "kfgi/text_file.h"
 
 namespace fs = std::filesystem;

@@ -14,11 +14,11 @@
 
 #include "common/cli.h"
 #include "kfgi/config.h"
+#include "kfgi/confirm.h"
 #include "kfgi/db.h"
 #include "kfgi/error.h"
 #include "kfgi/eval.h"
 #include "kfgi/executor.h"
-#include "kfgi/results.h"
 #include "kfgi/run_folder.h"
 #include "kfgi/search.h"
 #include "kfgi/text_file.h"

@@ -1,11 +1,15 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "kfgi/config.h"
 #include "kfgi/cost.h"
 #include "kfgi/error.h"
 #include "kfgi/executor.h"
@@ -15,6 +19,39 @@ using namespace kfgi;
 
 // Line weights from objdump -d -l --inlines: header code counts for the mutated line that
 // inlined it, counter updates not at all, a line in two copies weighs the mean of them.
+// Both configs read their values with the same readers: a wrong value is refused naming the
+// file and the key, in the same words.
+TEST(SearchConfig, WrongValuesAreNamedAsInTheTargetConfig) {
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("kfgi-search-" + std::to_string(::getpid()) + ".yaml"))
+                               .string();
+  const auto refused = [&](const std::string& yaml, const std::string& says) {
+    std::ofstream(path) << yaml;
+    try {
+      kfgi::loadSearchConfig(path);
+      ADD_FAILURE() << "accepted: " << yaml;
+    } catch (const kfgi::Error& e) {
+      EXPECT_NE(std::string(e.what()).find(path + ": " + says), std::string::npos) << e.what();
+    }
+  };
+  refused("target: t.yaml\npopulation: many\n", "'population' must be a whole number");
+  refused("target: t.yaml\npopulation: 4294967298\n", "'population' is 4294967298, out of range");
+  refused("target: t.yaml\nparents: half\n", "'parents' must be a number");
+  refused("target: [t.yaml]\n", "'target' must be a string");
+  refused("target: t.yaml\ntrain_cases: small\n", "'train_cases' must be a list of strings");
+  refused("target: t.yaml\nweights: {pipelines: {tracking: fast}}\n",
+          "'weights.pipelines.tracking' must be a number");
+  refused("target: t.yaml\nseed: -1\n", "'seed' must be a whole number of 0 or more");
+  refused("target: t.yaml\npopulation: [\n", "not valid YAML");
+  std::filesystem::remove(path);
+  try {
+    kfgi::loadSearchConfig(path);
+    ADD_FAILURE() << "a missing file was accepted";
+  } catch (const kfgi::Error& e) {
+    EXPECT_EQ(std::string(e.what()), path + ": cannot open search config");
+  }
+}
+
 // The worker protocol is written and read in one place: what an executor runs is what a worker
 // reads back, and a wrong command line is refused naming the argument.
 TEST(WorkerCommand, ArgumentsReadBackAndBadOnesRefused) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <limits>
 #include <set>
 
 #include "kfgi/error.h"
@@ -12,23 +13,31 @@ namespace fs = std::filesystem;
 
 namespace kfgi {
 
-namespace {
+YAML::Node loadYamlFile(const std::string& path, const std::string& what) {
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw Error(path + ": cannot open " + what);
+  } catch (const YAML::Exception& e) {
+    throw Error(path + ": not valid YAML: " + e.what());
+  }
+}
 
-std::string str(const YAML::Node& n, const std::string& key, const std::string& file) {
+std::string yamlString(const YAML::Node& n, const std::string& key, const std::string& file) {
   if (!n) throw Error(file + ": missing '" + key + "' (a string)");
   if (!n.IsScalar()) throw Error(file + ": '" + key + "' must be a string");
   return n.as<std::string>();
 }
 
-std::vector<std::string> strings(const YAML::Node& n, const std::string& key,
-                                 const std::string& file) {
+std::vector<std::string> yamlStrings(const YAML::Node& n, const std::string& key,
+                                     const std::string& file) {
   if (!n.IsSequence()) throw Error(file + ": '" + key + "' must be a list of strings");
   std::vector<std::string> out;
-  for (const auto& x : n) out.push_back(str(x, key + "[]", file));
+  for (const auto& x : n) out.push_back(yamlString(x, key + "[]", file));
   return out;
 }
 
-double number(const YAML::Node& n, const std::string& key, const std::string& file) {
+double yamlNumber(const YAML::Node& n, const std::string& key, const std::string& file) {
   try {
     return n.as<double>();
   } catch (const YAML::Exception&) {
@@ -36,7 +45,39 @@ double number(const YAML::Node& n, const std::string& key, const std::string& fi
   }
 }
 
-}  // namespace
+long long yamlInteger(const YAML::Node& n, const std::string& key, const std::string& file) {
+  try {
+    return n.as<long long>();
+  } catch (const YAML::Exception&) {
+    throw Error(file + ": '" + key + "' must be a whole number");
+  }
+}
+
+int yamlInt(const YAML::Node& n, const std::string& key, const std::string& file) {
+  const long long v = yamlInteger(n, key, file);
+  if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
+    throw Error(file + ": '" + key + "' is " + std::to_string(v) + ", out of range");
+  return static_cast<int>(v);
+}
+
+std::uint64_t yamlUnsigned(const YAML::Node& n, const std::string& key, const std::string& file) {
+  try {
+    return n.as<std::uint64_t>();
+  } catch (const YAML::Exception&) {
+    throw Error(file + ": '" + key + "' must be a whole number of 0 or more");
+  }
+}
+
+std::map<std::string, double> yamlNumbers(const YAML::Node& n, const std::string& key,
+                                          const std::string& file) {
+  if (!n.IsMap()) throw Error(file + ": '" + key + "' must map names to numbers");
+  std::map<std::string, double> out;
+  for (const auto& kv : n) {
+    const std::string name = yamlString(kv.first, key + " (a name)", file);
+    out[name] = yamlNumber(kv.second, key + "." + name, file);
+  }
+  return out;
+}
 
 void checkKeys(const YAML::Node& node, const std::string& where,
                const std::set<std::string>& allowed, const std::string& file) {
@@ -124,27 +165,22 @@ class TargetConfigReader {
 
   // the file, target, root and build folder
   void load() {
-    try {
-      root = YAML::LoadFile(path);
-    } catch (const YAML::BadFile&) {
-      throw Error(path + ": cannot open config");
-    } catch (const YAML::Exception& e) {
-      throw Error(path + ": not valid YAML: " + e.what());
-    }
+    root = loadYamlFile(path, "config");
     c.path = path;
     checkKeys(root, "",
               {"target", "root", "build_dir", "index", "build", "run", "check", "cases", "metrics",
                "objectives", "valid", "limits", "evaluation", "render"},
               path);
-    c.name = str(root["target"], "target", path);
+    c.name = yamlString(root["target"], "target", path);
     const fs::path dir = fs::absolute(path).parent_path();
     c.root = fs::weakly_canonical(
-                 dir / (root["root"] ? str(root["root"], "root", path) : std::string(".")))
+                 dir / (root["root"] ? yamlString(root["root"], "root", path) : std::string(".")))
                  .string();
-    c.buildDir = fs::weakly_canonical(fs::path(c.root) /
-                                      (root["build_dir"] ? str(root["build_dir"], "build_dir", path)
-                                                         : std::string("build")))
-                     .string();
+    c.buildDir =
+        fs::weakly_canonical(fs::path(c.root) /
+                             (root["build_dir"] ? yamlString(root["build_dir"], "build_dir", path)
+                                                : std::string("build")))
+            .string();
     vars = {{"root", c.root}, {"build", c.buildDir}};
   }
 
@@ -156,7 +192,7 @@ class TargetConfigReader {
     if (!index["files"] || !index["files"].IsSequence() || index["files"].size() == 0) {
       throw Error(path + ": 'index.files' must be a non-empty list of paths");
     }
-    for (const auto& f : index["files"]) c.files.push_back(str(f, "index.files[]", path));
+    for (const auto& f : index["files"]) c.files.push_back(yamlString(f, "index.files[]", path));
     if (const YAML::Node fns = index["functions"]) {
       if (!fns.IsMap())
         throw Error(path + ": 'index.functions' must map function names to {kernel, pipeline}");
@@ -166,8 +202,8 @@ class TargetConfigReader {
         checkKeys(kv.second, where, {"kernel", "pipeline"}, path);
         FunctionRole role;
         role.kernel =
-            kv.second["kernel"] ? str(kv.second["kernel"], where + ".kernel", path) : name;
-        role.pipeline = str(kv.second["pipeline"], where + ".pipeline", path);
+            kv.second["kernel"] ? yamlString(kv.second["kernel"], where + ".kernel", path) : name;
+        role.pipeline = yamlString(kv.second["pipeline"], where + ".pipeline", path);
         c.functions[name] = role;
       }
     }
@@ -179,13 +215,13 @@ class TargetConfigReader {
       checkKeys(b, "build", {"compile", "link", "prebuilt"}, path);
       if (!b["compile"] || !b["link"])
         throw Error(path + ": 'build' needs 'compile' and 'link' command lists");
-      c.compile = expandAll(strings(b["compile"], "build.compile", path));
-      c.link = expandAll(strings(b["link"], "build.link", path));
-      if (b["prebuilt"]) c.prebuilt = expandAll(strings(b["prebuilt"], "build.prebuilt", path));
+      c.compile = expandAll(yamlStrings(b["compile"], "build.compile", path));
+      c.link = expandAll(yamlStrings(b["link"], "build.link", path));
+      if (b["prebuilt"]) c.prebuilt = expandAll(yamlStrings(b["prebuilt"], "build.prebuilt", path));
     }
-    if (root["run"]) c.run = expandAll(strings(root["run"], "run", path));
+    if (root["run"]) c.run = expandAll(yamlStrings(root["run"], "run", path));
     if (root["check"]) {
-      c.check = expandAll(strings(root["check"], "check", path));
+      c.check = expandAll(yamlStrings(root["check"], "check", path));
       if (c.check.empty()) throw Error(path + ": 'check' is an empty command");
     }
     if (c.hasEvaluation() && c.run.empty())
@@ -199,18 +235,18 @@ class TargetConfigReader {
       for (const auto& n : cases) {
         checkKeys(n, "cases[]", {"name", "role", "input", "args", "prepare"}, path);
         TestCase t;
-        t.name = str(n["name"], "cases[].name", path);
-        t.role = n["role"] ? str(n["role"], "cases[].role", path) : "train";
+        t.name = yamlString(n["name"], "cases[].name", path);
+        t.role = n["role"] ? yamlString(n["role"], "cases[].role", path) : "train";
         if (t.role != "train" && t.role != "test" && t.role != "full") {
           throw Error(path + ": case '" + t.name + "': role must be train, test or full, not '" +
                       t.role + "'");
         }
-        t.input = expand(str(n["input"], "cases[].input", path), vars);
-        if (n["args"]) t.args = expandAll(strings(n["args"], "cases[].args", path));
+        t.input = expand(yamlString(n["input"], "cases[].input", path), vars);
+        if (n["args"]) t.args = expandAll(yamlStrings(n["args"], "cases[].args", path));
         if (n["prepare"]) {
           auto caseVars = vars;
           caseVars["input"] = t.input;
-          for (const auto& x : strings(n["prepare"], "cases[].prepare", path))
+          for (const auto& x : yamlStrings(n["prepare"], "cases[].prepare", path))
             t.prepare.push_back(expand(x, caseVars));
         }
         for (const auto& other : c.cases) {
@@ -229,15 +265,16 @@ class TargetConfigReader {
       c.metrics.fromProgram = false;
     } else if (m) {
       checkKeys(m, "metrics", {"frames", "tracked", "accuracy", "pipelines", "computation"}, path);
-      if (m["frames"]) c.metrics.frames = str(m["frames"], "metrics.frames", path);
-      if (m["tracked"]) c.metrics.tracked = str(m["tracked"], "metrics.tracked", path);
-      if (m["accuracy"]) c.metrics.accuracy = str(m["accuracy"], "metrics.accuracy", path);
-      if (m["pipelines"]) c.metrics.pipelines = str(m["pipelines"], "metrics.pipelines", path);
+      if (m["frames"]) c.metrics.frames = yamlString(m["frames"], "metrics.frames", path);
+      if (m["tracked"]) c.metrics.tracked = yamlString(m["tracked"], "metrics.tracked", path);
+      if (m["accuracy"]) c.metrics.accuracy = yamlString(m["accuracy"], "metrics.accuracy", path);
+      if (m["pipelines"])
+        c.metrics.pipelines = yamlString(m["pipelines"], "metrics.pipelines", path);
       if (const YAML::Node comp = m["computation"]) {
         if (!comp.IsSequence())
           throw Error(path + ": metrics.computation: expected a list of pipeline names");
         for (const auto& n : comp) {
-          const std::string name = str(n, "metrics.computation", path);
+          const std::string name = yamlString(n, "metrics.computation", path);
           if (std::find(c.metrics.computation.begin(), c.metrics.computation.end(), name) !=
               c.metrics.computation.end()) {
             throw Error(path + ": metrics.computation: '" + name + "' is listed twice");
@@ -265,7 +302,7 @@ class TargetConfigReader {
         const std::string where = "objectives[" + std::to_string(i) + "]";
         checkKeys(o[i], where, {"name", "metric", "better"}, path);
         Objective& obj = *slots[i];
-        obj.name = str(o[i]["name"], where + ".name", path);
+        obj.name = yamlString(o[i]["name"], where + ".name", path);
         if (obj.name.empty() ||
             obj.name.find_first_not_of(
                 "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_-") !=
@@ -273,9 +310,9 @@ class TargetConfigReader {
           throw Error(path + ": " + where + ".name '" + obj.name +
                       "': use letters, digits, _ and - only (it names CSV columns)");
         }
-        obj.metric = str(o[i]["metric"], where + ".metric", path);
+        obj.metric = yamlString(o[i]["metric"], where + ".metric", path);
         const std::string better =
-            o[i]["better"] ? str(o[i]["better"], where + ".better", path) : "lower";
+            o[i]["better"] ? yamlString(o[i]["better"], where + ".better", path) : "lower";
         if (better != "lower" && better != "higher") {
           throw Error(path + ": " + where + ".better is '" + better +
                       "'; it must be lower or higher");
@@ -315,7 +352,7 @@ class TargetConfigReader {
       checkKeys(v, "valid", {"metric", "at_least", "at_most"}, path);
       if (!c.metrics.fromProgram)
         throw Error(path + ": 'valid' needs a metrics JSON (metrics: none has none)");
-      const std::string metric = str(v["metric"], "valid.metric", path);
+      const std::string metric = yamlString(v["metric"], "valid.metric", path);
       const std::size_t slash = metric.find('/');
       c.valid.numerator = metric.substr(0, slash);
       if (slash != std::string::npos) c.valid.denominator = metric.substr(slash + 1);
@@ -327,8 +364,8 @@ class TargetConfigReader {
       if (!v["at_least"] == !v["at_most"])
         throw Error(path + ": 'valid' needs one of at_least and at_most");
       c.valid.atLeast = static_cast<bool>(v["at_least"]);
-      c.valid.bound = number(v[c.valid.atLeast ? "at_least" : "at_most"],
-                             c.valid.atLeast ? "valid.at_least" : "valid.at_most", path);
+      c.valid.bound = yamlNumber(v[c.valid.atLeast ? "at_least" : "at_most"],
+                                 c.valid.atLeast ? "valid.at_least" : "valid.at_most", path);
     }
   }
 
@@ -342,7 +379,7 @@ class TargetConfigReader {
       auto num = [&](const char* key, auto& field) {
         if (l[key])
           field = static_cast<std::decay_t<decltype(field)>>(
-              number(l[key], std::string("limits.") + key, path));
+              yamlNumber(l[key], std::string("limits.") + key, path));
       };
       num("timeout_factor", c.limits.timeoutFactor);
       num("timeout_margin_s", c.limits.timeoutMarginSeconds);
@@ -360,8 +397,8 @@ class TargetConfigReader {
     c.workdir = (fs::path(c.buildDir) / "kfgi-work").string();
     if (const YAML::Node r = root["render"]) {
       checkKeys(r, "render", {"args", "image"}, path);
-      c.renderArgs = expandAll(strings(r["args"], "render.args", path));
-      c.renderImage = str(r["image"], "render.image", path);
+      c.renderArgs = expandAll(yamlStrings(r["args"], "render.args", path));
+      c.renderImage = yamlString(r["image"], "render.image", path);
       if (std::count(c.renderImage.begin(), c.renderImage.end(), '*') > 1 ||
           c.renderImage.find('/') != std::string::npos) {
         throw Error(path + ": 'render.image' must be a file name with at most one *");
@@ -376,25 +413,25 @@ class TargetConfigReader {
           e, "evaluation",
           {"workdir", "reference_repeats", "reference_every", "untracked_limit", "cost", "gcov"},
           path);
-      if (e["cost"]) c.cost = str(e["cost"], "evaluation.cost", path);
+      if (e["cost"]) c.cost = yamlString(e["cost"], "evaluation.cost", path);
       if (c.cost != "metrics" && c.cost != "counts") {
         throw Error(path + ": 'evaluation.cost' is '" + c.cost + "'; it must be metrics or counts");
       }
-      if (e["gcov"]) c.gcov = strings(e["gcov"], "evaluation.gcov", path);
+      if (e["gcov"]) c.gcov = yamlStrings(e["gcov"], "evaluation.gcov", path);
       if (c.gcov.empty()) throw Error(path + ": 'evaluation.gcov' must name a program");
       if (e["workdir"])
         c.workdir =
             fs::weakly_canonical(fs::path(c.root) /
-                                 expand(str(e["workdir"], "evaluation.workdir", path), vars))
+                                 expand(yamlString(e["workdir"], "evaluation.workdir", path), vars))
                 .string();
       if (e["reference_repeats"])
-        c.referenceRepeats =
-            static_cast<int>(number(e["reference_repeats"], "evaluation.reference_repeats", path));
+        c.referenceRepeats = static_cast<int>(
+            yamlNumber(e["reference_repeats"], "evaluation.reference_repeats", path));
       if (e["reference_every"])
         c.referenceEvery =
-            static_cast<int>(number(e["reference_every"], "evaluation.reference_every", path));
+            static_cast<int>(yamlNumber(e["reference_every"], "evaluation.reference_every", path));
       if (e["untracked_limit"])
-        c.untrackedLimit = number(e["untracked_limit"], "evaluation.untracked_limit", path);
+        c.untrackedLimit = yamlNumber(e["untracked_limit"], "evaluation.untracked_limit", path);
       if (c.referenceRepeats < 1)
         throw Error(path + ": 'evaluation.reference_repeats' must be at least 1");
     }

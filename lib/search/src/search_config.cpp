@@ -5,25 +5,13 @@
 #include <set>
 #include <sstream>
 
+#include "kfgi/config.h"
 #include "kfgi/error.h"
 #include "kfgi/search.h"
 
 namespace fs = std::filesystem;
 
 namespace kfgi {
-
-namespace {
-template <class T>
-T get(const YAML::Node& n, const std::string& key, const std::string& file) {
-  try {
-    return n.as<T>();
-  } catch (const YAML::Exception&) {
-    throw Error(
-        file + ": '" + key + "' has the wrong type (" +
-        (n.IsScalar() ? "'" + n.as<std::string>() + "'" : std::string("not a single value")) + ")");
-  }
-}
-}  // namespace
 
 void checkSettings(const SearchSettings& s, const TargetConfig& target, const std::string& where) {
   auto refuse = [&](const std::string& what) { throw Error(where + ": " + what); };
@@ -82,14 +70,7 @@ void checkSettings(const SearchSettings& s, const TargetConfig& target, const st
 
 namespace {
 SearchConfig loadSearchConfigChecked(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw Error(path + ": cannot open search config");
-  } catch (const YAML::Exception& e) {
-    throw Error(path + ": not valid YAML: " + e.what());
-  }
+  const YAML::Node root = loadYamlFile(path, "search config");
   checkKeys(root, "",
             {"target", "method", "population", "generations", "budget", "time_limit_s", "seed",
              "descriptor", "nearest", "parents", "crossover", "weights", "train_cases",
@@ -99,46 +80,42 @@ SearchConfig loadSearchConfigChecked(const std::string& path) {
   SearchSettings& s = c.settings;
   if (!root["target"])
     throw Error(path + ": missing 'target' (the target config, relative to this file)");
-  c.targetConfig =
-      (fs::absolute(path).parent_path() / get<std::string>(root["target"], "target", path))
-          .lexically_normal()
-          .string();
-  if (root["method"]) s.method = get<std::string>(root["method"], "method", path);
-  if (root["population"]) s.population = get<int>(root["population"], "population", path);
-  if (root["generations"]) s.generations = get<int>(root["generations"], "generations", path);
-  if (root["budget"]) s.budget = get<long>(root["budget"], "budget", path);
+  c.targetConfig = (fs::absolute(path).parent_path() / yamlString(root["target"], "target", path))
+                       .lexically_normal()
+                       .string();
+  if (root["method"]) s.method = yamlString(root["method"], "method", path);
+  if (root["population"]) s.population = yamlInt(root["population"], "population", path);
+  if (root["generations"]) s.generations = yamlInt(root["generations"], "generations", path);
+  if (root["budget"]) s.budget = yamlInteger(root["budget"], "budget", path);
   if (root["time_limit_s"])
-    s.timeLimitSeconds = get<double>(root["time_limit_s"], "time_limit_s", path);
-  if (root["seed"]) s.seed = get<std::uint64_t>(root["seed"], "seed", path);
+    s.timeLimitSeconds = yamlNumber(root["time_limit_s"], "time_limit_s", path);
+  if (root["seed"]) s.seed = yamlUnsigned(root["seed"], "seed", path);
   if (const auto d = root["descriptor"]) {
     checkKeys(d, "descriptor", {"lower", "increment", "bins"}, path);
-    if (d["lower"]) s.descriptor.lower = get<double>(d["lower"], "descriptor.lower", path);
+    if (d["lower"]) s.descriptor.lower = yamlNumber(d["lower"], "descriptor.lower", path);
     if (d["increment"])
-      s.descriptor.increment = get<double>(d["increment"], "descriptor.increment", path);
-    if (d["bins"]) s.descriptor.bins = get<int>(d["bins"], "descriptor.bins", path);
+      s.descriptor.increment = yamlNumber(d["increment"], "descriptor.increment", path);
+    if (d["bins"]) s.descriptor.bins = yamlInt(d["bins"], "descriptor.bins", path);
     if (s.descriptor.increment <= 0 || s.descriptor.bins < 1)
       throw Error(path + ": descriptor needs increment > 0 and bins >= 1");
   }
-  if (root["nearest"]) s.nearest = get<int>(root["nearest"], "nearest", path);
-  if (root["parents"]) s.parentShare = get<double>(root["parents"], "parents", path);
-  if (root["crossover"]) s.crossoverShare = get<double>(root["crossover"], "crossover", path);
+  if (root["nearest"]) s.nearest = yamlInt(root["nearest"], "nearest", path);
+  if (root["parents"]) s.parentShare = yamlNumber(root["parents"], "parents", path);
+  if (root["crossover"]) s.crossoverShare = yamlNumber(root["crossover"], "crossover", path);
   if (const auto w = root["weights"]) {
     checkKeys(w, "weights",
               {"delete", "insert", "replace", "literal", "operator", "hot", "pipelines"}, path);
-    if (w["delete"]) s.weights.remove = get<double>(w["delete"], "weights.delete", path);
-    if (w["insert"]) s.weights.insert = get<double>(w["insert"], "weights.insert", path);
-    if (w["replace"]) s.weights.replace = get<double>(w["replace"], "weights.replace", path);
-    if (w["literal"]) s.weights.literal = get<double>(w["literal"], "weights.literal", path);
-    if (w["operator"]) s.weights.op = get<double>(w["operator"], "weights.operator", path);
-    if (w["hot"]) s.weights.hot = get<double>(w["hot"], "weights.hot", path);
-    if (w["pipelines"])
-      s.weights.pipeline =
-          get<std::map<std::string, double>>(w["pipelines"], "weights.pipelines", path);
+    if (w["delete"]) s.weights.remove = yamlNumber(w["delete"], "weights.delete", path);
+    if (w["insert"]) s.weights.insert = yamlNumber(w["insert"], "weights.insert", path);
+    if (w["replace"]) s.weights.replace = yamlNumber(w["replace"], "weights.replace", path);
+    if (w["literal"]) s.weights.literal = yamlNumber(w["literal"], "weights.literal", path);
+    if (w["operator"]) s.weights.op = yamlNumber(w["operator"], "weights.operator", path);
+    if (w["hot"]) s.weights.hot = yamlNumber(w["hot"], "weights.hot", path);
+    if (w["pipelines"]) s.weights.pipeline = yamlNumbers(w["pipelines"], "weights.pipelines", path);
   }
-  if (root["train_cases"])
-    s.trainCases = get<std::vector<std::string>>(root["train_cases"], "train_cases", path);
-  if (root["build_slots"]) s.buildSlots = get<int>(root["build_slots"], "build_slots", path);
-  if (root["race_pairs"]) s.racePairs = get<int>(root["race_pairs"], "race_pairs", path);
+  if (root["train_cases"]) s.trainCases = yamlStrings(root["train_cases"], "train_cases", path);
+  if (root["build_slots"]) s.buildSlots = yamlInt(root["build_slots"], "build_slots", path);
+  if (root["race_pairs"]) s.racePairs = yamlInt(root["race_pairs"], "race_pairs", path);
   return c;
 }
 }  // namespace

@@ -19,6 +19,19 @@ namespace kfgi {
 // `where` is the dotted path of the node ("" for the file itself).
 void checkKeys(const YAML::Node& node, const std::string& where,
                const std::set<std::string>& allowed, const std::string& file);
+// The readers of YAML values every kfgi config uses, each error naming the file and the key:
+// the file (what: "config", "search config"), a string, a list of strings, a number, a whole
+// number, a map of names to numbers.
+YAML::Node loadYamlFile(const std::string& path, const std::string& what);
+std::string yamlString(const YAML::Node& n, const std::string& key, const std::string& file);
+std::vector<std::string> yamlStrings(const YAML::Node& n, const std::string& key,
+                                     const std::string& file);
+double yamlNumber(const YAML::Node& n, const std::string& key, const std::string& file);
+long long yamlInteger(const YAML::Node& n, const std::string& key, const std::string& file);
+int yamlInt(const YAML::Node& n, const std::string& key, const std::string& file);
+std::uint64_t yamlUnsigned(const YAML::Node& n, const std::string& key, const std::string& file);
+std::map<std::string, double> yamlNumbers(const YAML::Node& n, const std::string& key,
+                                          const std::string& file);
 
 struct FunctionRole {
   std::string kernel;    // the kernel this function is, or belongs to

@@ -1,4 +1,4 @@
-#include "kfgi/results.h"
+#include "kfgi/confirm.h"
 
 #include <algorithm>
 #include <cmath>

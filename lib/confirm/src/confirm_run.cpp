@@ -9,10 +9,10 @@
 #include <sstream>
 
 #include "kfgi/config.h"
+#include "kfgi/confirm.h"
 #include "kfgi/db.h"
 #include "kfgi/error.h"
 #include "kfgi/eval.h"
-#include "kfgi/results.h"
 #include "kfgi/run_folder.h"
 #include "kfgi/stats.h"
 #include "kfgi/text_file.h"
