@@ -134,7 +134,7 @@ int main(int argc, char** argv) {
             name = "insert";
             source = splice(a, b.text + "\n" + a.text);
           } else if (type == 2 && rules.canReplace(a, b)) {
-            name = a.slot == "stmt" ? "replace" : "replace-" + a.slot;
+            name = a.slot == Slot::Stmt ? "replace" : "replace-" + toString(a.slot);
             source = splice(a, b.text);
           }
         }

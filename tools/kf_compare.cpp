@@ -49,7 +49,7 @@ int main(int argc, char** argv) try {
     MutationDb db = MutationDb::open(r.db, false);
     ComparedRun cr{loadRunData(db, r.runId)};
     if (heldOut) {
-      const std::vector<std::string> cases = casesWithRole(cfg, "test");
+      const std::vector<std::string> cases = casesWithRole(cfg, CaseRole::Test);
       if (cases.empty()) throw Error(cfg.path + ": no case has role test (needed by --held-out)");
       if (options.heldOutCases.empty()) options.heldOutCases = cases;
       const Index index = db.loadIndex();

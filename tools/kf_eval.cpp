@@ -22,7 +22,7 @@ namespace {
 json gainsJson(const Evaluator& ev, const Evaluation& e) {
   json out = json::array();
   for (const auto& c : e.cases) {
-    if (c.outcome != "ok") continue;
+    if (c.outcome != Outcome::Ok) continue;
     const CaseGains g = gains(ev.reference(c.caseName), c.metrics, c.caseName,
                               ev.config().accuracyObjective.higherIsBetter);
     out.push_back({{"case", g.caseName},

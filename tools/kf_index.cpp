@@ -22,7 +22,7 @@ void printStats(const kfgi::Index& index) {
   std::map<int, const kfgi::Function*> fns;
   for (const auto& f : index.functions) fns[f.id] = &f;
   for (const auto& s : index.statements) {
-    byKind[s.slot == "stmt" ? s.kind : s.slot]++;
+    byKind[s.slot == kfgi::Slot::Stmt ? s.kind : kfgi::toString(s.slot)]++;
     const kfgi::Function* f = fns[s.functionId];
     byKernel[f && !f->kernel.empty() ? f->kernel : "(none)"]++;
     byPipeline[f && !f->pipeline.empty() ? f->pipeline : "(none)"]++;
@@ -76,7 +76,7 @@ nlohmann::ordered_json dump(const kfgi::Index& index) {
     j["statements"].push_back({{"id", s.id},
                                {"function", s.functionId},
                                {"kind", s.kind},
-                               {"slot", s.slot},
+                               {"slot", kfgi::toString(s.slot)},
                                {"range", {s.begin, s.end}},
                                {"lines", {s.lineBegin, s.colBegin, s.lineEnd, s.colEnd}},
                                {"text", s.text},

@@ -27,7 +27,7 @@ std::string location(const Index& index, const Statement& s) {
   const Function* fn = index.findFunction(s.functionId);
   std::string where = (f ? f->path : "?") + ":" + std::to_string(s.lineBegin);
   if (s.lineEnd != s.lineBegin) where += "-" + std::to_string(s.lineEnd);
-  where += " [" + s.slot + " " + s.kind;
+  where += " [" + toString(s.slot) + " " + s.kind;
   if (fn && !fn->kernel.empty()) where += ", " + fn->kernel + "/" + fn->pipeline;
   return where + "]";
 }
@@ -68,7 +68,7 @@ void printConfirmation(const Confirmation& c) {
 }
 
 std::string scoredText(const Scored& s, const TargetConfig& cfg) {
-  if (!s.ok) return s.outcome;
+  if (!s.ok) return toString(s.outcome);
   return cfg.costObjective.name + " " + fmt("%+.2f", s.gains.ext) + " %, " +
          cfg.accuracyObjective.name + " " + fmt("%+.2f", s.gains.ate) + " %";
 }
@@ -242,7 +242,7 @@ void measure(const Commands& c, Options& o, const Index& index, const Patch& p) 
   const TargetConfig cfg = loadTargetConfig(o.configPath);
   MutationDb wdb = MutationDb::open(o.dbPath, false);
   Evaluator ev(cfg, index, wdb);
-  if (o.cases.empty()) o.cases = casesWithRole(cfg, "train");
+  if (o.cases.empty()) o.cases = casesWithRole(cfg, CaseRole::Train);
   ev.ensureReference(o.cases);
   if (*c.confirm)
     printConfirmation(confirm(ev, p, o.cases, o.pairs));

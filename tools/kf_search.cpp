@@ -161,7 +161,7 @@ int createRun(Search& search, MutationDb& db, Evaluator& evaluator, Options& o,
               const SearchSettings& settings, const std::string& targetPath) {
   const TargetConfig& cfg = evaluator.config();
   checkSettings(settings, cfg, o.configPath);
-  evaluator.ensureReference(settings.trainCases.empty() ? casesWithRole(cfg, "train")
+  evaluator.ensureReference(settings.trainCases.empty() ? casesWithRole(cfg, CaseRole::Train)
                                                         : settings.trainCases);
   if (o.runDir.empty()) {
     char stamp[32];

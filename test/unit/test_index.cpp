@@ -29,7 +29,7 @@ const Index& sampleIndex() {
 
 const Statement& byText(const std::string& text, const std::string& slot = "stmt") {
   for (const auto& s : sampleIndex().statements) {
-    if (s.text == text && s.slot == slot) return s;
+    if (s.text == text && toString(s.slot) == slot) return s;
   }
   throw std::runtime_error("no statement '" + text + "'");
 }
@@ -42,7 +42,7 @@ TEST(Indexer, RangesAreExactAndIncludeTheSemicolon) {
   const std::string& src = index.files[0].content;
   for (const auto& s : index.statements) {
     EXPECT_EQ(src.substr(s.begin, s.end - s.begin), s.text) << s.id;
-    if (s.slot == "stmt" && s.kind != "if" && s.kind != "for" && s.kind != "while" &&
+    if (s.slot == Slot::Stmt && s.kind != "if" && s.kind != "for" && s.kind != "while" &&
         s.kind != "switch" && s.kind != "do") {
       EXPECT_EQ(s.text.back(), ';') << s.text;
     }
@@ -188,6 +188,66 @@ TEST(MutationDb, MigratesTheGainColumnsOfAnOlderDatabase) {
   sqlite3_close(raw);
   EXPECT_EQ(cost, 1.5);
   EXPECT_EQ(accuracy, -2);
+}
+
+// Outcomes and slots are enums in the code and words in the database: a stored row reads back as
+// the enum it was, the word is the documented one, and a word no enum has is refused by name.
+TEST(MutationDb, StoresOutcomesAndSlotsAsWordsAndRefusesUnknownOnes) {
+  const std::string path = "words.sqlite";
+  fs::remove(path);
+  {
+    MutationDb db = MutationDb::open(path);
+    db.replaceIndex(sampleIndex());
+    db.storeBuild("v1", "", {Outcome::BuildFailed, "error: x", 1, 2});
+    db.storeCaseResult("v1", {"c", Outcome::TooManyUntracked, "7 of 8", "{}", "", 3, 0});
+    EXPECT_EQ(db.findBuild("v1")->outcome, Outcome::BuildFailed);
+    EXPECT_EQ(db.findCaseResult("v1", "c")->outcome, Outcome::TooManyUntracked);
+    const Index back = db.loadIndex();
+    ASSERT_EQ(back.statements.size(), sampleIndex().statements.size());
+    for (std::size_t k = 0; k < back.statements.size(); ++k)
+      EXPECT_EQ(back.statements[k].slot, sampleIndex().statements[k].slot) << k;
+  }
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+  auto one = [&](const char* sql) {
+    sqlite3_stmt* s = nullptr;
+    EXPECT_EQ(sqlite3_prepare_v2(raw, sql, -1, &s, nullptr), SQLITE_OK) << sql;
+    std::string out;
+    if (sqlite3_step(s) == SQLITE_ROW)
+      out = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
+    sqlite3_finalize(s);
+    return out;
+  };
+  EXPECT_EQ(one("SELECT build_outcome FROM variants WHERE hash = 'v1'"), "build_failed");
+  EXPECT_EQ(one("SELECT outcome FROM case_results WHERE variant_hash = 'v1'"),
+            "too_many_untracked");
+  EXPECT_EQ(one("SELECT count(*) FROM statements WHERE slot NOT IN"
+                " ('stmt', 'cond', 'for_init', 'for_cond', 'for_inc')"),
+            "0");
+  ASSERT_EQ(sqlite3_exec(raw,
+                         "UPDATE case_results SET outcome = 'exploded';"
+                         " UPDATE statements SET slot = 'elsewhere' WHERE slot = 'cond'",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(raw);
+  MutationDb db = MutationDb::open(path, false);
+  try {
+    db.findCaseResult("v1", "c");
+    ADD_FAILURE() << "an unknown outcome was read";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("column outcome: unknown outcome 'exploded'"),
+              std::string::npos)
+        << e.what();
+  }
+  try {
+    db.loadIndex();
+    ADD_FAILURE() << "an unknown slot was read";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown slot 'elsewhere'"), std::string::npos)
+        << e.what();
+  }
+  fs::remove(path);
 }
 
 TEST(MutationDb, KeepsTheIndexOfOlderFileVersions) {

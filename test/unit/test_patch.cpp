@@ -43,7 +43,7 @@ const Index& sample() {
 const Statement& byText(const Index& index, const std::string& text,
                         const std::string& slot = "stmt") {
   for (const auto& s : index.statements) {
-    if (s.text == text && s.slot == slot) return s;
+    if (s.text == text && toString(s.slot) == slot) return s;
   }
   throw std::runtime_error("no statement '" + text + "'");
 }
@@ -503,7 +503,7 @@ TEST(Mutation, HotDrawsAimAtTheReferencesCostlyLines) {
   const auto h = statementHeat(k, heat);
   auto startingWith = [&](const std::string& prefix) -> const Statement& {
     for (const auto& st : k.statements) {
-      if (st.slot == "stmt" && st.text.rfind(prefix, 0) == 0) return st;
+      if (st.slot == Slot::Stmt && st.text.rfind(prefix, 0) == 0) return st;
     }
     throw std::runtime_error("no statement starting '" + prefix + "'");
   };
@@ -595,7 +595,7 @@ TEST(Mutation, NoTwoEditsDeclareTheSameNameInOneScope) {
   const Statement* decl = nullptr;
   const Statement* target = nullptr;
   for (const Statement& d : k.statements) {
-    if (d.declares.empty() || d.slot != "stmt") continue;
+    if (d.declares.empty() || d.slot != Slot::Stmt) continue;
     for (const Statement& t : k.statements) {
       if (rules.canInsertBefore(t, d)) {
         decl = &d;

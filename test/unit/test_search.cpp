@@ -17,8 +17,6 @@
 
 using namespace kfgi;
 
-// Line weights from objdump -d -l --inlines: header code counts for the mutated line that
-// inlined it, counter updates not at all, a line in two copies weighs the mean of them.
 // Both configs read their values with the same readers: a wrong value is refused naming the
 // file and the key, in the same words.
 TEST(SearchConfig, WrongValuesAreNamedAsInTheTargetConfig) {
@@ -52,6 +50,39 @@ TEST(SearchConfig, WrongValuesAreNamedAsInTheTargetConfig) {
   }
 }
 
+// A case's role is read from its word, and a word that is none of them is refused naming the
+// file, the case and the words allowed.
+TEST(TargetConfig, CaseRolesReadAndAnUnknownOneRefused) {
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("kfgi-target-" + std::to_string(::getpid()) + ".yaml"))
+                               .string();
+  const auto config = [&](const std::string& role) {
+    std::ofstream(path) << "target: t\nroot: .\nindex: {files: [t.cpp]}\n"
+                           "build: {compile: [c++, -c, '{source}', -o, '{object}'],"
+                           " link: [c++, '{object}', -o, '{binary}']}\n"
+                           "run: ['{binary}']\ncases:\n"
+                           "  - {name: a, input: in.txt}\n"
+                           "  - {name: b, role: "
+                        << role << ", input: in.txt}\n  - {name: c, role: full, input: in.txt}\n";
+  };
+  config("test");
+  const kfgi::TargetConfig c = kfgi::loadTargetConfig(path);
+  ASSERT_EQ(c.cases.size(), 3u);
+  EXPECT_EQ(c.cases[0].role, kfgi::CaseRole::Train);  // the default
+  EXPECT_EQ(c.cases[1].role, kfgi::CaseRole::Test);
+  EXPECT_EQ(c.cases[2].role, kfgi::CaseRole::Full);
+  EXPECT_EQ(kfgi::casesWithRole(c, kfgi::CaseRole::Test), std::vector<std::string>{"b"});
+  config("held_out");
+  try {
+    kfgi::loadTargetConfig(path);
+    ADD_FAILURE() << "an unknown role was accepted";
+  } catch (const kfgi::Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              path + ": case 'b': role must be train, test or full, not 'held_out'");
+  }
+  std::filesystem::remove(path);
+}
+
 // The worker protocol is written and read in one place: what an executor runs is what a worker
 // reads back, and a wrong command line is refused naming the argument.
 TEST(WorkerCommand, ArgumentsReadBackAndBadOnesRefused) {
@@ -82,6 +113,8 @@ TEST(WorkerCommand, ArgumentsReadBackAndBadOnesRefused) {
   refused({"--config", "c"}, "needs --config and --db");
 }
 
+// Line weights from objdump -d -l --inlines: header code counts for the mutated line that
+// inlined it, counter updates not at all, a line in two copies weighs the mean of them.
 TEST(Cost, LineWeightsAndPipelineCosts) {
   const std::string objdump =
       "0000000000000000 <_Z1fv>:\n"
@@ -225,8 +258,46 @@ TEST(MetricsJson, RefusesCountsThatAreNoWholeNumbersAndWrongShapes) {
         R"([1, 2])", R"({"pipelines": {"a": "x"}})", "{", ""}) {
     EXPECT_THROW(metricsFromJson(bad), Error) << bad;
   }
-  EXPECT_THROW(evaluationFromJson(R"({"cases": [{"metrics": {"frames": 1e29}}]})"), Error);
+  EXPECT_THROW(
+      evaluationFromJson(
+          R"({"outcome": "ok", "cases": [{"outcome": "ok", "metrics": {"frames": 1e29}}]})"),
+      Error);
   EXPECT_THROW(evaluationFromJson("[]"), Error);
+}
+
+// An evaluation's outcomes travel between kf-eval workers and kf-search, and into the run folder,
+// as their words: each one reads back as itself, and a word that names no outcome is refused.
+TEST(EvaluationJson, OutcomesTravelAsTheirWords) {
+  std::set<std::string> words;
+  for (int k = 0; k <= static_cast<int>(Outcome::BadOutput); ++k) {
+    const auto o = static_cast<Outcome>(k);
+    words.insert(toString(o));
+    EXPECT_EQ(outcomeNamed(toString(o)), o) << toString(o);
+  }
+  EXPECT_EQ(words.size(), 10u);
+  EXPECT_EQ(toString(Outcome::BuildFailed), "build_failed");
+  EXPECT_EQ(toString(Outcome::TooManyUntracked), "too_many_untracked");
+  EXPECT_FALSE(outcomeNamed("OK"));
+  Evaluation e;
+  e.hash = "abc";
+  e.outcome = Outcome::WrongOutput;
+  e.cases.push_back({"c1", Outcome::Ok, "", "", {}, 1, 0, false});
+  e.cases.push_back({"c2", Outcome::WrongOutput, "differs", "", {}, 1, 0, false});
+  const std::string text = evaluationToJson(e);
+  EXPECT_NE(text.find(R"("outcome":"wrong_output")"), std::string::npos) << text;
+  const Evaluation back = evaluationFromJson(text);
+  EXPECT_EQ(back.outcome, Outcome::WrongOutput);
+  ASSERT_EQ(back.cases.size(), 2u);
+  EXPECT_EQ(back.cases[0].outcome, Outcome::Ok);
+  EXPECT_EQ(back.cases[1].outcome, Outcome::WrongOutput);
+  try {
+    evaluationFromJson(R"({"variant": "abc", "outcome": "meh"})");
+    ADD_FAILURE() << "an unknown outcome was read";
+  } catch (const Error& x) {
+    EXPECT_NE(std::string(x.what()).find("evaluation JSON of abc: unknown outcome 'meh'"),
+              std::string::npos)
+        << x.what();
+  }
 }
 
 TEST(Descriptor, BinEdgesAndBeyondBothEnds) {
@@ -317,7 +388,7 @@ Individual individual(const std::string& hash, bool valid, double novelty, doubl
   Individual i;
   i.hash = hash;
   i.valid = valid;
-  i.outcome = valid ? "ok" : "build_failed";
+  i.outcome = valid ? Outcome::Ok : Outcome::BuildFailed;
   i.novelty = novelty;
   i.objectives = {ext, ate};
   return i;

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "kfgi/error.h"
+#include "kfgi/names.h"
 
 namespace fs = std::filesystem;
 
@@ -139,6 +140,12 @@ std::string expand(const std::string& text, const std::map<std::string, std::str
 }
 
 namespace {
+
+const std::array<std::string, 3>& roleWords() {
+  static const std::array<std::string, 3> words = {"train", "test", "full"};
+  return words;
+}
+
 // Reads a target config section by section; every message names the file and the key.
 class TargetConfigReader {
  public:
@@ -236,10 +243,14 @@ class TargetConfigReader {
         checkKeys(n, "cases[]", {"name", "role", "input", "args", "prepare"}, path);
         TestCase t;
         t.name = yamlString(n["name"], "cases[].name", path);
-        t.role = n["role"] ? yamlString(n["role"], "cases[].role", path) : "train";
-        if (t.role != "train" && t.role != "test" && t.role != "full") {
-          throw Error(path + ": case '" + t.name + "': role must be train, test or full, not '" +
-                      t.role + "'");
+        if (n["role"]) {
+          const std::string word = yamlString(n["role"], "cases[].role", path);
+          const auto role = enumOf<CaseRole>(roleWords(), word);
+          if (!role) {
+            throw Error(path + ": case '" + t.name + "': role must be " + wordList(roleWords()) +
+                        ", not '" + word + "'");
+          }
+          t.role = *role;
         }
         t.input = expand(yamlString(n["input"], "cases[].input", path), vars);
         if (n["args"]) t.args = expandAll(yamlStrings(n["args"], "cases[].args", path));
@@ -463,7 +474,9 @@ std::string Objective::column() const {
   return c + "_gain";
 }
 
-std::vector<std::string> casesWithRole(const TargetConfig& config, const std::string& role) {
+const std::string& toString(CaseRole role) { return wordOf(roleWords(), role); }
+
+std::vector<std::string> casesWithRole(const TargetConfig& config, CaseRole role) {
   std::vector<std::string> out;
   for (const auto& c : config.cases) {
     if (c.role == role) out.push_back(c.name);

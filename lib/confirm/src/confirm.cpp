@@ -272,7 +272,7 @@ std::vector<Scored> score(Evaluator& evaluator, const std::vector<Patch>& patche
     Scored s;
     s.hash = e.hash;
     s.outcome = e.outcome;
-    s.ok = e.outcome == "ok" && !e.cases.empty();
+    s.ok = e.outcome == Outcome::Ok && !e.cases.empty();
     if (s.ok) {
       std::vector<CaseGains> g;
       for (const auto& c : e.cases)
@@ -296,9 +296,10 @@ Minimisation minimise(Evaluator& evaluator, const Patch& patch,
   if (!passes(m.full)) {
     const std::string& costName = evaluator.config().costObjective.name;
     const std::string& accuracyName = evaluator.config().accuracyObjective.name;
-    throw Error("the whole patch does not pass the test itself (outcome " + m.full.outcome + ", " +
-                costName + " gain " + std::to_string(m.full.gains.ext) + " %, " + accuracyName +
-                " gain " + std::to_string(m.full.gains.ate) + " %; needs " + costName +
+    throw Error("the whole patch does not pass the test itself (outcome " +
+                toString(m.full.outcome) + ", " + costName + " gain " +
+                std::to_string(m.full.gains.ext) + " %, " + accuracyName + " gain " +
+                std::to_string(m.full.gains.ate) + " %; needs " + costName +
                 " >= " + std::to_string(minExt) + " and " + accuracyName +
                 " >= " + std::to_string(minAte) + ")");
   }

@@ -161,7 +161,7 @@ std::string confirmRunFolder(const std::string& folder, const std::string& dbOve
   MutationDb db = MutationDb::open(dbOverride.empty() ? r.db : dbOverride, false);
   const Index index = db.loadIndex();
   Evaluator evaluator(cfg, index, db);
-  std::vector<std::string> train = casesWithRole(cfg, "train");
+  std::vector<std::string> train = casesWithRole(cfg, CaseRole::Train);
   {
     std::ifstream in(runDir / "settings.json");
     if (in) {
@@ -171,7 +171,7 @@ std::string confirmRunFolder(const std::string& folder, const std::string& dbOve
     }
   }
   if (!withTrain) train.clear();
-  const std::vector<std::string> heldOut = casesWithRole(cfg, "test");
+  const std::vector<std::string> heldOut = casesWithRole(cfg, CaseRole::Test);
   if (train.empty() && heldOut.empty())
     throw Error(r.targetConfig + ": no case to confirm on (no role train or test)");
   const std::vector<FrontMember> front = readFront(runDir, index, db);

@@ -3,7 +3,23 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "kfgi/names.h"
+
 namespace kfgi {
+
+namespace {
+
+const std::array<std::string, 5>& slotWords() {
+  static const std::array<std::string, 5> words = {"stmt", "cond", "for_init", "for_cond",
+                                                   "for_inc"};
+  return words;
+}
+
+}  // namespace
+
+const std::string& toString(Slot slot) { return wordOf(slotWords(), slot); }
+
+std::optional<Slot> slotNamed(std::string_view word) { return enumOf<Slot>(slotWords(), word); }
 
 std::string contentHash(const std::string& bytes) {
   std::uint64_t h = 1469598103934665603ull;

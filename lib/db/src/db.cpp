@@ -36,6 +36,9 @@ class Stmt {
     sqlite3_bind_text(s_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
     return *this;
   }
+  // The enums are stored as their words.
+  Stmt& bind(int i, Outcome v) { return bind(i, toString(v)); }
+  Stmt& bind(int i, Slot v) { return bind(i, toString(v)); }
   Stmt& bindBlob(int i, const std::string& v) {
     sqlite3_bind_blob(s_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
     return *this;
@@ -88,12 +91,19 @@ class Stmt {
     const auto* p = reinterpret_cast<const char*>(sqlite3_column_text(s_, c));
     return p ? std::string(p, sqlite3_column_bytes(s_, c)) : std::string();
   }
+  Outcome outcome(int c) const { return outcomeFrom(text(c), where(c)); }
+  Slot slot(int c) const {
+    const std::string word = text(c);
+    if (auto s = slotNamed(word)) return *s;
+    throw Error(where(c) + ": unknown slot '" + word + "'");
+  }
   std::string blob(int c) const {
     const auto* p = static_cast<const char*>(sqlite3_column_blob(s_, c));
     return p ? std::string(p, sqlite3_column_bytes(s_, c)) : std::string();
   }
 
  private:
+  std::string where(int c) const { return fileOf(db_) + ", column " + sqlite3_column_name(s_, c); }
   sqlite3* db_;
   sqlite3_stmt* s_ = nullptr;
 };
@@ -320,7 +330,7 @@ std::vector<MutationDb::StatementVersion> MutationDb::statementHistory(
   s.bind(1, id);
   std::vector<StatementVersion> out;
   while (s.step()) {
-    out.push_back({s.text(0), s.text(1), s.text(2), s.text(3), s.text(4),
+    out.push_back({s.text(0), s.text(1), s.slot(2), s.text(3), s.text(4),
                    static_cast<unsigned>(s.i64(5)), static_cast<unsigned>(s.i64(6))});
   }
   return out;
@@ -330,7 +340,7 @@ std::optional<MutationDb::BuildRecord> MutationDb::findBuild(const std::string& 
   Stmt s(db_, "SELECT build_outcome, build_detail, compile_s, link_s FROM variants WHERE hash = ?");
   s.bind(1, hash);
   if (!s.step()) return std::nullopt;
-  return BuildRecord{s.text(0), s.text(1), sqlite3_column_double(s.raw(), 2),
+  return BuildRecord{s.outcome(0), s.text(1), sqlite3_column_double(s.raw(), 2),
                      sqlite3_column_double(s.raw(), 3)};
 }
 
@@ -351,7 +361,7 @@ std::optional<MutationDb::CaseRecord> MutationDb::findCaseResult(
   s.bind(1, hash).bind(2, caseName);
   if (!s.step()) return std::nullopt;
   return CaseRecord{caseName,
-                    s.text(0),
+                    s.outcome(0),
                     s.text(1),
                     s.text(2),
                     s.text(3),
@@ -369,7 +379,7 @@ std::optional<MutationDb::CaseRecord> MutationDb::newestCaseResult(
   s.bind(1, hash).bind(2, caseName);
   if (!s.step()) return std::nullopt;
   return CaseRecord{caseName,
-                    s.text(0),
+                    s.outcome(0),
                     s.text(1),
                     s.text(2),
                     s.text(3),
@@ -416,7 +426,7 @@ std::vector<MutationDb::CaseRecord> MutationDb::referenceRuns(const std::string&
   s.bind(1, caseName).bind(2, newest);
   std::vector<CaseRecord> out;
   while (s.step()) {
-    out.push_back({caseName, "ok", "", s.text(0), "", sqlite3_column_double(s.raw(), 1),
+    out.push_back({caseName, Outcome::Ok, "", s.text(0), "", sqlite3_column_double(s.raw(), 1),
                    sqlite3_column_double(s.raw(), 2)});
   }
   return out;
@@ -551,7 +561,7 @@ Statement statementFrom(Stmt& s) {
   st.fileId = static_cast<int>(s.i64(1));
   st.functionId = static_cast<int>(s.i64(2));
   st.kind = s.text(3);
-  st.slot = s.text(4);
+  st.slot = s.slot(4);
   st.begin = static_cast<unsigned>(s.i64(5));
   st.end = static_cast<unsigned>(s.i64(6));
   st.lineBegin = static_cast<int>(s.i64(7));

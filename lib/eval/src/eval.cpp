@@ -171,25 +171,25 @@ SandboxResult runStarted(const std::vector<std::string>& argv, const std::string
               ") in three tries; nothing stored for this variant");
 }
 
-std::string outcomeOfRun(const SandboxResult& r, std::string& detail) {
+Outcome outcomeOfRun(const SandboxResult& r, std::string& detail) {
   switch (r.end) {
     case SandboxResult::End::StartFailed:  // runStarted throws these
       detail = "could not start: " + r.stderrTail;
-      return "bad_exit";
+      return Outcome::BadExit;
     case SandboxResult::End::TimedOut:
       detail = "killed after " + std::to_string(static_cast<int>(r.wallSeconds)) + " s";
-      return "timeout";
+      return Outcome::Timeout;
     case SandboxResult::End::Signaled:
       detail = std::string("signal ") + std::to_string(r.signal) + " (" + strsignal(r.signal) + ")";
-      return "crashed";
+      return Outcome::Crashed;
     case SandboxResult::End::Exited:
       if (r.exitCode != 0) {
         detail = "exit " + std::to_string(r.exitCode) + ": " + firstError(r.stderrTail);
-        return "bad_exit";
+        return Outcome::BadExit;
       }
-      return "ok";
+      return Outcome::Ok;
   }
-  return "bad_exit";
+  return Outcome::BadExit;
 }
 
 }  // namespace
@@ -293,7 +293,7 @@ std::string evaluationToJson(const Evaluation& e) {
   json cases = json::array();
   for (const auto& c : e.cases) {
     cases.push_back({{"case", c.caseName},
-                     {"outcome", c.outcome},
+                     {"outcome", toString(c.outcome)},
                      {"detail", c.detail},
                      {"sandbox", c.sandbox},
                      {"metrics", json::parse(metricsToJson(c.metrics))},
@@ -301,7 +301,7 @@ std::string evaluationToJson(const Evaluation& e) {
                      {"load", c.load},
                      {"cached", c.cached}});
   }
-  return json{{"variant", e.hash},       {"outcome", e.outcome},
+  return json{{"variant", e.hash},       {"outcome", toString(e.outcome)},
               {"detail", e.detail},      {"compile_s", e.compileSeconds},
               {"link_s", e.linkSeconds}, {"other_s", e.otherSeconds},
               {"cached", e.cached},      {"cases", cases}}
@@ -313,7 +313,7 @@ Evaluation evaluationFromJson(const std::string& text) {
     const json j = json::parse(text);
     Evaluation e;
     e.hash = j.value("variant", "");
-    e.outcome = j.value("outcome", "");
+    e.outcome = outcomeFrom(j.value("outcome", ""), "evaluation JSON of " + e.hash);
     e.detail = j.value("detail", "");
     e.compileSeconds = j.value("compile_s", 0.0);
     e.linkSeconds = j.value("link_s", 0.0);
@@ -322,7 +322,8 @@ Evaluation evaluationFromJson(const std::string& text) {
     for (const auto& c : j.value("cases", json::array())) {
       CaseResult r;
       r.caseName = c.value("case", "");
-      r.outcome = c.value("outcome", "");
+      r.outcome = outcomeFrom(c.value("outcome", ""),
+                              "evaluation JSON of " + e.hash + ", case " + r.caseName);
       r.detail = c.value("detail", "");
       r.sandbox = c.value("sandbox", "");
       r.metrics = metricsFromJson(c.value("metrics", json::object()).dump());
@@ -388,7 +389,7 @@ std::vector<const TestCase*> Evaluator::selectCases(const std::vector<std::strin
   std::vector<const TestCase*> out;
   if (names.empty()) {  // every case but the full-length ones, which run only when named
     for (const auto& c : config_.cases) {
-      if (c.role != "full") out.push_back(&c);
+      if (c.role != CaseRole::Full) out.push_back(&c);
     }
     return out;
   }
@@ -500,7 +501,7 @@ Evaluator::Built Evaluator::build(const Variant& v, bool counted) {
     }
     const SandboxResult r = runStarted(argv, b.workspace, limits, "compile");
     if (r.end != SandboxResult::End::Exited || r.exitCode != 0) {
-      b.outcome = "build_failed";
+      b.outcome = Outcome::BuildFailed;
       b.detail =
           r.end == SandboxResult::End::TimedOut ? "compiler timed out" : firstError(r.stderrTail);
       b.compileSeconds = seconds(t0);
@@ -522,11 +523,11 @@ Evaluator::Built Evaluator::build(const Variant& v, bool counted) {
   const SandboxResult r = runStarted(argv, b.workspace, limits, "link");
   b.linkSeconds = seconds(t1);
   if (r.end != SandboxResult::End::Exited || r.exitCode != 0 || !fs::exists(b.binary)) {
-    b.outcome = "build_failed";
+    b.outcome = Outcome::BuildFailed;
     b.detail = "link: " + firstError(r.stderrTail);
     return b;
   }
-  b.outcome = "ok";
+  b.outcome = Outcome::Ok;
   return b;
 }
 
@@ -665,7 +666,7 @@ double Evaluator::timeoutFor(const TestCase& c) const {
 bool Evaluator::readProgramMetrics(const std::string& metricsPath, CaseResult& r) const {
   std::ifstream in(metricsPath);
   if (!in) {
-    r.outcome = "bad_metrics";
+    r.outcome = Outcome::BadMetrics;
     r.detail = "no metrics file written";
     return false;
   }
@@ -705,13 +706,13 @@ bool Evaluator::readProgramMetrics(const std::string& metricsPath, CaseResult& r
         char text[160];
         std::snprintf(text, sizeof text, "%s is %.6g, %s %.6g", rule.metric().c_str(), value,
                       rule.atLeast ? "at least" : "at most", rule.bound);
-        r.outcome = "not_valid";
+        r.outcome = Outcome::NotValid;
         r.detail = std::string(text) + " required";
         return false;
       }
     }
   } catch (const std::exception& e) {
-    r.outcome = "bad_metrics";
+    r.outcome = Outcome::BadMetrics;
     r.detail = e.what();
     return false;
   }
@@ -767,7 +768,7 @@ void Evaluator::checkOutput(CaseResult& r, const TestCase& c, const std::string&
   fs::create_directories(checkDir);
   const SandboxResult s = runStarted(argv, checkDir.string(), limits, "check of case " + c.name);
   if (s.end != SandboxResult::End::Exited || s.exitCode != 0) {
-    r.outcome = "wrong_output";
+    r.outcome = Outcome::WrongOutput;
     const std::string why = firstError(s.stdoutTail + s.stderrTail);
     r.detail = "check: " +
                (s.end == SandboxResult::End::Exited ? "exit " + std::to_string(s.exitCode)
@@ -811,7 +812,7 @@ CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::stri
   r.runSeconds = s.wallSeconds;
   r.sandbox = s.containment;
   r.outcome = outcomeOfRun(s, r.detail);
-  if (r.outcome != "ok") return r;
+  if (r.outcome != Outcome::Ok) return r;
   if (config_.metrics.fromProgram) {
     if (!readProgramMetrics(metricsPath, r)) return r;
   } else {
@@ -823,13 +824,13 @@ CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::stri
     try {
       r.metrics.output = wholeOutput(runDir, c);
     } catch (const Error& e) {
-      r.outcome = "bad_output";
+      r.outcome = Outcome::BadOutput;
       r.detail = e.what();
       return r;
     }
     checkOutput(r, c, runDir, r.metrics.output);
-    if (r.outcome != "ok") {
-      r.outcome = "bad_output";
+    if (r.outcome != Outcome::Ok) {
+      r.outcome = Outcome::BadOutput;
       r.detail = "the check rejects the unmodified program's own output: " + r.detail;
       return r;
     }
@@ -839,13 +840,13 @@ CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::stri
       throw Error("case '" + c.name + "': no reference run to check the output against");
     // (A check that cannot start throws: the config's fault, not the variant's.)
     checkOutput(r, c, runDir, metricsFromJson(refs.back().metricsJson).output);
-    if (r.outcome != "ok") return r;
+    if (r.outcome != Outcome::Ok) return r;
   }
   if (b.counted) {
     try {
       r.metrics.pipelines = countedCosts(b, runDir, &r.metrics.lines);
     } catch (const Error& e) {
-      r.outcome = "bad_metrics";
+      r.outcome = Outcome::BadMetrics;
       r.detail = e.what();
       return r;
     }
@@ -854,7 +855,7 @@ CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::stri
   if (!config_.valid.given() &&
       (r.metrics.frames <= 0 ||
        r.metrics.frames - r.metrics.tracked >= config_.untrackedLimit * r.metrics.frames)) {
-    r.outcome = "too_many_untracked";
+    r.outcome = Outcome::TooManyUntracked;
     r.detail = std::to_string(r.metrics.frames - r.metrics.tracked) + " of " +
                std::to_string(r.metrics.frames) + " frames untracked";
   }
@@ -900,7 +901,7 @@ std::vector<Evaluator::Planned> Evaluator::planBatch(const std::vector<Patch>& p
       p.stored.push_back(db_.findCaseResult(resultKey(p.variant.hash, c->name), c->name));
       allStored = allStored && p.stored.back().has_value();
     }
-    p.needsBuild = !allStored && !(p.build && p.build->outcome != "ok");
+    p.needsBuild = !allStored && !(p.build && p.build->outcome != Outcome::Ok);
     p.planSeconds += seconds(lookStart);
   }
   return plans;
@@ -942,8 +943,8 @@ class Evaluator::BuildAhead {
       const std::size_t k = queue_[q];
       try {
         Built b = ev_.build(plans_[k].variant, ev_.counting());
-        for (std::size_t c = 0; runBeside_ && b.outcome == "ok" && c < cases_.size() && !stop_;
-             ++c) {
+        for (std::size_t c = 0;
+             runBeside_ && b.outcome == Outcome::Ok && c < cases_.size() && !stop_; ++c) {
           if (!plans_[k].stored[c]) {
             b.ran[c] = ev_.runCase(b, *cases_[c],
                                    (fs::path(b.workspace) / ("case-" + cases_[c]->name)).string());
@@ -971,7 +972,7 @@ class Evaluator::BuildAhead {
 void Evaluator::finishPlanned(Planned& p, const Patch& patch, std::size_t k, BuildAhead& ahead,
                               const std::vector<const TestCase*>& cases,
                               const std::vector<std::string>& caseNames, Evaluation& e) {
-  if (p.build && p.build->outcome != "ok") {
+  if (p.build && p.build->outcome != Outcome::Ok) {
     e.outcome = p.build->outcome;
     e.detail = p.build->detail;
     e.cached = true;
@@ -987,7 +988,7 @@ void Evaluator::finishPlanned(Planned& p, const Patch& patch, std::size_t k, Bui
       db_.storeBuild(e.hash + "@" + settingsFingerprint(""), printPatch(patch),
                      {b.outcome, b.detail, b.compileSeconds, b.linkSeconds});
     }
-    if (b.outcome != "ok") {
+    if (b.outcome != Outcome::Ok) {
       e.outcome = b.outcome;
       e.detail = b.detail;
       return;
@@ -1016,7 +1017,7 @@ void Evaluator::finishPlanned(Planned& p, const Patch& patch, std::size_t k, Bui
                           {r.caseName, r.outcome, r.detail, metricsToJson(r.metrics), r.sandbox,
                            r.runSeconds, r.load});
     }
-    if (e.outcome == "ok" && r.outcome != "ok") {
+    if (e.outcome == Outcome::Ok && r.outcome != Outcome::Ok) {
       e.outcome = r.outcome;
       e.detail = r.caseName + ": " + r.detail;
     }
@@ -1074,16 +1075,16 @@ void Evaluator::measureReference(const std::vector<std::string>& caseNames, int 
   const auto cases = selectCases(caseNames);
   const Variant v = applyPatch(Patch{}, index_);
   const Built b = build(v, counting());
-  if (b.outcome != "ok") throw Error("the unmodified target does not build: " + b.detail);
+  if (b.outcome != Outcome::Ok) throw Error("the unmodified target does not build: " + b.detail);
   for (int r = 0; r < repeats; ++r) {
     for (const TestCase* c : cases) {
       const CaseResult res =
           runCase(b, *c, (fs::path(b.workspace) / ("ref-" + c->name)).string(), {}, true);
-      if (res.outcome != "ok") {
-        throw Error("the unmodified target fails on case '" + c->name + "': " + res.outcome + " " +
-                    res.detail);
+      if (res.outcome != Outcome::Ok) {
+        throw Error("the unmodified target fails on case '" + c->name +
+                    "': " + toString(res.outcome) + " " + res.detail);
       }
-      db_.storeReferenceRun({referenceKey(c->name), "ok", "", metricsToJson(res.metrics),
+      db_.storeReferenceRun({referenceKey(c->name), Outcome::Ok, "", metricsToJson(res.metrics),
                              res.sandbox, res.runSeconds, res.load});
     }
   }
@@ -1095,9 +1096,10 @@ std::vector<PairedRuns> Evaluator::measurePairs(const Patch& patch,
   const auto cases = selectCases(caseNames);
   const Variant rv = applyPatch(Patch{}, index_), vv = applyPatch(patch, index_);
   const Built ref = build(rv, false);  // A/B pairs measure time
-  if (ref.outcome != "ok") throw Error("the unmodified target does not build: " + ref.detail);
+  if (ref.outcome != Outcome::Ok)
+    throw Error("the unmodified target does not build: " + ref.detail);
   const Built var = build(vv, false);
-  if (var.outcome != "ok") {
+  if (var.outcome != Outcome::Ok) {
     throw VariantFailed("the variant " + vv.hash + " does not build: " + var.detail);
   }
   std::vector<PairedRuns> out;
@@ -1109,15 +1111,16 @@ std::vector<PairedRuns> Evaluator::measurePairs(const Patch& patch,
         const bool isVariant = (k == 0) == (i % 2 == 1);  // R V, V R, R V, ...
         const Built& b = isVariant ? var : ref;
         const CaseResult r = runCase(b, *c, (fs::path(b.workspace) / ("ab-" + c->name)).string());
-        if (r.outcome != "ok") {
+        if (r.outcome != Outcome::Ok) {
           const std::string what = " fails on case '" + c->name + "' in A/B pair " +
-                                   std::to_string(i + 1) + ": " + r.outcome + " " + r.detail;
+                                   std::to_string(i + 1) + ": " + toString(r.outcome) + " " +
+                                   r.detail;
           if (isVariant) throw VariantFailed("the variant " + vv.hash + what);
           throw Error("the unmodified target" + what);
         }
         db_.storeAbRun(
             vv.hash, i, isVariant ? "variant" : "reference",
-            {c->name, "ok", "", metricsToJson(r.metrics), r.sandbox, r.runSeconds, r.load});
+            {c->name, Outcome::Ok, "", metricsToJson(r.metrics), r.sandbox, r.runSeconds, r.load});
         (isVariant ? pr.variant : pr.reference).push_back(r.metrics);
       }
     }
@@ -1133,7 +1136,7 @@ void Evaluator::renderPicture(const Patch& patch, const std::string& caseName,
   const TestCase* c = selectCases({caseName}).front();
   const Variant v = applyPatch(patch, index_);
   const Built b = build(v, false);
-  if (b.outcome != "ok") throw Error("variant " + v.hash + " does not build: " + b.detail);
+  if (b.outcome != Outcome::Ok) throw Error("variant " + v.hash + " does not build: " + b.detail);
   const fs::path runDir = fs::path(b.workspace) / ("render-" + c->name),
                  renderDir = runDir / "render";
   fs::create_directories(renderDir);
@@ -1156,7 +1159,7 @@ void Evaluator::renderPicture(const Patch& patch, const std::string& caseName,
   }
   if (found.empty()) {
     throw Error("case " + c->name + ": variant " + v.hash + " wrote no image matching '" + pattern +
-                "' (" + r.outcome + (r.detail.empty() ? "" : ": " + r.detail) + ")");
+                "' (" + toString(r.outcome) + (r.detail.empty() ? "" : ": " + r.detail) + ")");
   }
   fs::copy_file(found, outPath, fs::copy_options::overwrite_existing);
 }

@@ -438,15 +438,15 @@ class FileIndexer {
   std::string keyOf(const Decl* d) const { return declKey(sm_, d); }
 
   // Records one statement or slot; returns its id ("" when it cannot be indexed).
-  std::string record(const Stmt* s, const std::string& slot, const std::string& parent,
-                     unsigned scopeBegin, int nesting, int loopDepth, bool inSwitch) {
+  std::string record(const Stmt* s, Slot slot, const std::string& parent, unsigned scopeBegin,
+                     int nesting, int loopDepth, bool inSwitch) {
     CharSourceRange r = fileRange(s->getSourceRange());
     if (r.isInvalid() || sm_.getFileID(r.getBegin()) != sm_.getMainFileID()) {
       skip(s->getBeginLoc(), "statement begins or ends inside a macro");
       return "";
     }
     unsigned b = offset(r.getBegin()), e = offset(r.getEnd());
-    if (slot == "stmt" && endsBeforeSemicolon(s)) {
+    if (slot == Slot::Stmt && endsBeforeSemicolon(s)) {
       const SourceLocation after = Lexer::findLocationAfterToken(
           r.getEnd().getLocWithOffset(-1), tok::semi, sm_, ctx_.getLangOpts(), false);
       if (after.isInvalid()) {
@@ -468,7 +468,7 @@ class FileIndexer {
     }
     const StringRef buf = sm_.getBufferData(sm_.getMainFileID());
     std::string text = buf.substr(b, e - b).str();
-    if (slot == "for_init" && !text.empty() && text.back() == ';') {
+    if (slot == Slot::ForInit && !text.empty() && text.back() == ';') {
       text.pop_back();
       --e;
     }
@@ -509,7 +509,7 @@ class FileIndexer {
     }
     // Stable id: file, function, slot, text, and which occurrence of that text in the function.
     const std::string norm = collapseSpace(text);
-    const std::string key = relPath_ + "\n" + signature_ + "\n" + slot + "\n" + norm;
+    const std::string key = relPath_ + "\n" + signature_ + "\n" + toString(slot) + "\n" + norm;
     const int occurrence = occurrences_[key]++;
     std::string id = "s" + contentHash(key + "\n" + std::to_string(occurrence)).substr(0, 12);
     st.id = id;
@@ -534,7 +534,7 @@ class FileIndexer {
         continue;
       }
       const std::string id =
-          record(child, "stmt", parent, scopeBegin, nesting, loopDepth, inSwitch);
+          record(child, Slot::Stmt, parent, scopeBegin, nesting, loopDepth, inSwitch);
       if (const auto* ds = dyn_cast<DeclStmt>(child); ds && !id.empty()) {
         const unsigned declEnd = shared_.index->statements.back().end;
         for (const Decl* d : ds->decls()) {
@@ -560,7 +560,7 @@ class FileIndexer {
                  int loopDepth, bool inSwitch) {
     if (const auto* i = dyn_cast<IfStmt>(s)) {
       if (!i->getConditionVariable() && !i->getInit() && !i->isConsteval() && i->getCond()) {
-        record(i->getCond(), "cond", id, scopeBegin, nesting, loopDepth, inSwitch);
+        record(i->getCond(), Slot::Cond, id, scopeBegin, nesting, loopDepth, inSwitch);
       }
       nested(i->getThen(), id, scopeBegin, nesting, loopDepth, inSwitch);
       nested(i->getElse(), id, scopeBegin, nesting, loopDepth, inSwitch);
@@ -570,7 +570,7 @@ class FileIndexer {
       const unsigned forEnd = fr.isValid() ? offset(fr.getEnd()) : scopeBegin;
       if (f->getInit()) {
         const std::string initId =
-            record(f->getInit(), "for_init", id, forBegin, nesting, loopDepth, inSwitch);
+            record(f->getInit(), Slot::ForInit, id, forBegin, nesting, loopDepth, inSwitch);
         if (const auto* ds = dyn_cast<DeclStmt>(f->getInit()); ds && !initId.empty()) {
           const unsigned initEnd = shared_.index->statements.back().end;
           for (const Decl* d : ds->decls()) {
@@ -579,16 +579,17 @@ class FileIndexer {
         }
       }
       if (f->getCond() && !f->getConditionVariable())
-        record(f->getCond(), "for_cond", id, forBegin, nesting, loopDepth, inSwitch);
-      if (f->getInc()) record(f->getInc(), "for_inc", id, forBegin, nesting, loopDepth, inSwitch);
+        record(f->getCond(), Slot::ForCond, id, forBegin, nesting, loopDepth, inSwitch);
+      if (f->getInc())
+        record(f->getInc(), Slot::ForInc, id, forBegin, nesting, loopDepth, inSwitch);
       nested(f->getBody(), id, scopeBegin, nesting, loopDepth + 1, inSwitch);
     } else if (const auto* w = dyn_cast<WhileStmt>(s)) {
       if (!w->getConditionVariable())
-        record(w->getCond(), "cond", id, scopeBegin, nesting, loopDepth, inSwitch);
+        record(w->getCond(), Slot::Cond, id, scopeBegin, nesting, loopDepth, inSwitch);
       nested(w->getBody(), id, scopeBegin, nesting, loopDepth + 1, inSwitch);
     } else if (const auto* d = dyn_cast<DoStmt>(s)) {
       nested(d->getBody(), id, scopeBegin, nesting, loopDepth + 1, inSwitch);
-      record(d->getCond(), "cond", id, scopeBegin, nesting, loopDepth, inSwitch);
+      record(d->getCond(), Slot::Cond, id, scopeBegin, nesting, loopDepth, inSwitch);
     } else if (const auto* sw = dyn_cast<SwitchStmt>(s)) {
       nested(sw->getBody(), id, scopeBegin, nesting, loopDepth, true);
     } else if (const auto* c = dyn_cast<CompoundStmt>(s)) {

@@ -50,7 +50,7 @@ bool EditRules::namesVisible(const Statement& a, const Statement& b, std::string
 
 bool EditRules::contextFits(const Statement& a, const Statement& b, std::string* why) const {
   if (a.slot != b.slot) {
-    say(why, "slot " + b.slot + " cannot go into slot " + a.slot);
+    say(why, "slot " + toString(b.slot) + " cannot go into slot " + toString(a.slot));
     return false;
   }
   if (b.needsLoop && a.loopDepth == 0 && !(b.kind == "break" && a.inSwitch)) {
@@ -117,8 +117,8 @@ bool EditRules::isFinalReturn(const Statement& a) const {
 }
 
 bool EditRules::canDelete(const Statement& a, std::string* why) const {
-  if (a.slot != "stmt") {
-    say(why, "a " + a.slot + " slot can be replaced, not deleted");
+  if (a.slot != Slot::Stmt) {
+    say(why, "a " + toString(a.slot) + " slot can be replaced, not deleted");
     return false;
   }
   if (isFinalReturn(a)) {
@@ -129,7 +129,7 @@ bool EditRules::canDelete(const Statement& a, std::string* why) const {
 }
 
 bool EditRules::canInsertBefore(const Statement& a, const Statement& b, std::string* why) const {
-  if (a.slot != "stmt" || b.slot != "stmt") {
+  if (a.slot != Slot::Stmt || b.slot != Slot::Stmt) {
     say(why, "only statements can be inserted");
     return false;
   }

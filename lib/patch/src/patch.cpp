@@ -240,20 +240,21 @@ std::vector<std::string> checkPatch(const Patch& patch, const Index& index,
     if (!known) continue;
     const Statement& t = *index.findStatement(e.target);
     const std::string file = index.findFile(t.fileId) ? index.findFile(t.fileId)->path : "?";
-    if (e.kind == Edit::Kind::Delete && t.slot != "stmt") {
-      problems.push_back(at + "a " + t.slot + " slot (" + file + ":" + std::to_string(t.lineBegin) +
-                         ") can be replaced, not deleted");
+    if (e.kind == Edit::Kind::Delete && t.slot != Slot::Stmt) {
+      problems.push_back(at + "a " + toString(t.slot) + " slot (" + file + ":" +
+                         std::to_string(t.lineBegin) + ") can be replaced, not deleted");
     }
     const std::string place = " (" + file + ":" + std::to_string(t.lineBegin) + ")";
     const Statement* i = e.ingredient.empty() ? nullptr : index.findStatement(e.ingredient);
     if (i && i->slot != t.slot) {
-      problems.push_back(at + "wrong slot kind: " + i->slot + " " + e.ingredient +
-                         " cannot go into " + t.slot + " " + e.target + place);
+      problems.push_back(at + "wrong slot kind: " + toString(i->slot) + " " + e.ingredient +
+                         " cannot go into " + toString(t.slot) + " " + e.target + place);
       continue;
     }
     // The scope rules the search draws edits with: a hand-written edit must keep them too.
     std::string why;
-    const bool allowed = e.kind == Edit::Kind::Delete ? t.slot != "stmt" || rules.canDelete(t, &why)
+    const bool allowed = e.kind == Edit::Kind::Delete
+                             ? t.slot != Slot::Stmt || rules.canDelete(t, &why)
                          : e.kind == Edit::Kind::Insert ? rules.canInsertBefore(t, *i, &why)
                                                         : rules.canReplace(t, *i, &why);
     if (!allowed) problems.push_back(at + why + place);

@@ -51,7 +51,7 @@ Objectives meanHeldOut(const MemberResult& r, const TargetConfig& cfg) {
   std::vector<CaseGains> g;
   for (const auto& x : r.gains) {
     const TestCase* c = findCase(cfg, x.caseName);
-    if (c && c->role != "train") g.push_back(x);
+    if (c && c->role != CaseRole::Train) g.push_back(x);
   }
   if (g.empty()) return {std::nan(""), std::nan("")};
   return meanGains(g);
@@ -145,7 +145,7 @@ std::vector<MemberResult> evaluateMembers(Evaluator& evaluator,
   for (std::size_t k = 0; k < members.size(); ++k) {
     MemberResult r{members[k], evaluations[k], {}};
     for (const auto& c : r.evaluation.cases) {
-      if (c.outcome == "ok")
+      if (c.outcome == Outcome::Ok)
         r.gains.push_back(gains(evaluator.reference(c.caseName), c.metrics, c.caseName,
                                 evaluator.config().accuracyObjective.higherIsBetter));
     }
@@ -220,7 +220,7 @@ class ReportWriter {
     std::vector<std::string> cases = options.cases;
     if (cases.empty()) {
       for (const auto& c : cfg_.cases) {
-        if (c.role != "full" || options.full) cases.push_back(c.name);
+        if (c.role != CaseRole::Full || options.full) cases.push_back(c.name);
       }
     }
     for (const auto& c : cases) {
@@ -336,7 +336,7 @@ class ReportWriter {
     MemberMeans m;
     std::string data;
     for (const auto& g : r.gains) {
-      const bool train = findCase(cfg_, g.caseName)->role == "train";
+      const bool train = findCase(cfg_, g.caseName)->role == CaseRole::Train;
       data += "\"" + g.caseName + "\\n(" + (train ? "training" : "held out") + ")\" " +
               num(g.total, "%.4f") + " " + num(g.accuracy, "%.4f") + "\n";
       (train ? m.trainExt : m.testExt) += g.total;
@@ -377,7 +377,7 @@ class ReportWriter {
     const double unit = counts ? 1e-6 : 1000;  // seconds as ms; instruction counts as millions
     std::string data;
     for (const auto& c : r.evaluation.cases) {
-      if (c.outcome != "ok") continue;
+      if (c.outcome != Outcome::Ok) continue;
       const CaseMetrics ref = ev_.reference(c.caseName);
       for (const auto& [pipe, v] : ref.pipelines) {
         const double refMs = unit * v / std::max(1L, ref.frames);
@@ -418,7 +418,7 @@ class ReportWriter {
     if (cfg_.renderArgs.empty()) return "";
     std::string shownCase = cases_.front();
     for (const auto& c : cases_) {
-      if (findCase(cfg_, c)->role != "train") {
+      if (findCase(cfg_, c)->role != CaseRole::Train) {
         shownCase = c;
         break;
       }
@@ -466,8 +466,8 @@ class ReportWriter {
            signedPct(m.nTrain ? m.trainAte / m.nTrain : NAN) + "; held out: " + X_ + " " +
            signedPct(m.nTest ? m.testExt / m.nTest : NAN) + ", " + A_ + " " +
            signedPct(m.nTest ? m.testAte / m.nTest : NAN) +
-           ". Outcome on the cases shown: " + r.evaluation.outcome +
-           (r.evaluation.outcome == "ok" ? "" : " (" + r.evaluation.detail + ")") +
+           ". Outcome on the cases shown: " + toString(r.evaluation.outcome) +
+           (r.evaluation.outcome == Outcome::Ok ? "" : " (" + r.evaluation.detail + ")") +
            ".\n\n"
            "Patch: [member-" +
            name + ".patch](member-" + name + ".patch), diff: [member-" + name + ".diff](member-" +
@@ -485,11 +485,11 @@ class ReportWriter {
 
   // The run's figures: its size, compile rate, failures, time and load.
   std::string runTable() const {
-    std::map<std::string, long> outcomes;
+    std::map<std::string, long> outcomes;  // by word, so the table lists them alphabetically
     long individuals = 0;
     for (const auto& g : run_.generations) {
       for (const auto& i : g) {
-        ++outcomes[i.outcome];
+        ++outcomes[toString(i.outcome)];
         ++individuals;
       }
     }
@@ -537,7 +537,7 @@ class ReportWriter {
         "\n## Pareto front (training cases)\n\n![front](front.png)\n\n| member | variant | edits | " +
         X_ + " (train, search) | " + A_ + " (train, search) |";
     for (const auto& c : cases_)
-      md += " " + c + " (" + findCase(cfg_, c)->role + ") " + X_ + " / " + A_ + " |";
+      md += " " + c + " (" + toString(findCase(cfg_, c)->role) + ") " + X_ + " / " + A_ + " |";
     md += " " + X_ + " (held out) | " + A_ + " (held out) |\n| --- | --- | --- | --- | --- |";
     for (std::size_t c = 0; c < cases_.size() + 2; ++c) md += " --- |";
     md += "\n";
@@ -559,7 +559,7 @@ class ReportWriter {
   static std::string caseCell(const MemberResult& r, const std::string& c) {
     std::string cell;
     for (const auto& cr : r.evaluation.cases) {
-      if (cr.caseName == c && cr.outcome != "ok") cell = cr.outcome;
+      if (cr.caseName == c && cr.outcome != Outcome::Ok) cell = toString(cr.outcome);
     }
     for (const auto& g : r.gains) {
       if (g.caseName == c) cell = signedPct(g.total) + " / " + signedPct(g.accuracy);

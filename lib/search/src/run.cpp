@@ -37,7 +37,7 @@ json individualJson(const Individual& i) {
   for (const auto& g : i.gains) gains.push_back(gainsJson(g));
   return {{"patch", printPatch(i.patch)},
           {"hash", i.hash},
-          {"outcome", i.outcome},
+          {"outcome", toString(i.outcome)},
           {"valid", i.valid},
           {"gains", gains},
           {"cost_gain", i.objectives.ext},
@@ -50,7 +50,7 @@ Individual individualFrom(const json& j) {
   Individual i;
   i.patch = parsePatch(j.at("patch").get<std::string>(), "stored individual");
   i.hash = j.at("hash").get<std::string>();
-  i.outcome = j.at("outcome").get<std::string>();
+  i.outcome = outcomeFrom(j.at("outcome").get<std::string>(), "stored individual " + i.hash);
   i.valid = j.at("valid").get<bool>();
   for (const auto& g : j.at("gains")) i.gains.push_back(gainsFrom(g));
   // (Stored before schema 9 as "ext" and "ate".)
@@ -149,7 +149,7 @@ int Search::start(const SearchSettings& settings, const std::string& folder) {
 int Search::create(const SearchSettings& settings, const std::string& folder) {
   checkSettings(settings, config_, "search settings");
   settings_ = settings;
-  if (settings_.trainCases.empty()) settings_.trainCases = casesWithRole(config_, "train");
+  if (settings_.trainCases.empty()) settings_.trainCases = casesWithRole(config_, CaseRole::Train);
   if (settings_.trainCases.empty()) throw Error(config_.path + ": no case has role train");
   runId_ = db_.createRun(settings_.method, settings_.seed, settingsToJson(settings_), folder);
   return runId_;
@@ -200,7 +200,7 @@ void Search::resume(int runId) {
     for (const auto& j : json::parse(r.evaluatedJson)) {
       Individual i = individualFrom(j);
       ++individuals_;
-      buildFailures_ += i.outcome == "build_failed";
+      buildFailures_ += i.outcome == Outcome::BuildFailed;
       if (i.valid) allValid_.push_back(std::move(i));
     }
   }
@@ -232,7 +232,7 @@ std::vector<Individual> Search::evaluate(const std::vector<Patch>& patches) {
     i.patch = patches[k];
     i.hash = e.hash;
     i.outcome = e.outcome;
-    i.valid = e.outcome == "ok" && e.cases.size() == trainCases_.size();
+    i.valid = e.outcome == Outcome::Ok && e.cases.size() == trainCases_.size();
     if (e.cached)
       ++cacheHits_;
     else
@@ -303,7 +303,7 @@ void Search::run(const std::function<void(const GenerationSummary&)>& progress) 
     for (auto& i : evaluated) {
       if (i.valid) i.novelty = archive_.novelty(i.descriptor, settings_.nearest);
       summary.valid += i.valid;
-      summary.buildFailed += i.outcome == "build_failed";
+      summary.buildFailed += i.outcome == Outcome::BuildFailed;
     }
     individuals_ += static_cast<long>(evaluated.size());
     buildFailures_ += summary.buildFailed;

@@ -64,7 +64,7 @@ void checkSettings(const SearchSettings& s, const TargetConfig& target, const st
       refuse("train case '" + name + "' is not a case of " + target.path + " (cases: " + all + ")");
     }
   }
-  if (s.trainCases.empty() && casesWithRole(target, "train").empty())
+  if (s.trainCases.empty() && casesWithRole(target, CaseRole::Train).empty())
     refuse(target.path + ": no case has role train");
 }
 

@@ -38,11 +38,16 @@ struct FunctionRole {
   std::string pipeline;  // the pipeline it is timed in
 };
 
-// One test case: a command line run on one input. Role "train" cases guide the search,
-// "test" cases are held out.
+// What a case is for: train cases guide the search, test cases are held out, full cases are held
+// out and long (run only when asked). Written train, test and full in configs and reports.
+enum class CaseRole { Train, Test, Full };
+const std::string& toString(CaseRole role);
+
+// One test case: a command line run on one input.
 struct TestCase {
-  std::string name, role;  // train; test (held out); full (held out, long: run only when asked)
-  std::string input;       // expanded path
+  std::string name;
+  CaseRole role = CaseRole::Train;
+  std::string input;                 // expanded path
   std::vector<std::string> args;     // extra run arguments, spliced where the run has {args}
   std::vector<std::string> prepare;  // command that creates `input` when it is missing ([] = none)
 };
@@ -145,6 +150,6 @@ TargetConfig loadTargetConfig(const std::string& path);
 // ("Volume::init", "init"); empty when none matches.
 FunctionRole roleOf(const std::map<std::string, FunctionRole>& functions, std::string qualified);
 
-std::vector<std::string> casesWithRole(const TargetConfig& config, const std::string& role);
+std::vector<std::string> casesWithRole(const TargetConfig& config, CaseRole role);
 
 }  // namespace kfgi

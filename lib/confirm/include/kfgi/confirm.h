@@ -89,7 +89,8 @@ std::string confirmRunFolder(const std::string& runDir, const std::string& dbOve
 
 // One evaluation of a patch on the cases (cached), as the search sees it.
 struct Scored {
-  std::string hash, outcome;
+  std::string hash;
+  Outcome outcome = Outcome::Ok;
   bool ok = false;
   Objectives gains;  // mean total and accuracy gains over the cases
 };

@@ -3,7 +3,9 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <unordered_map>
 #include <vector>
 
@@ -29,11 +31,19 @@ struct NameRef {
   bool operator==(const NameRef&) const = default;
 };
 
+// Where a statement stands in its parent: a statement of a block, or one of the parts of an if,
+// for, while or do that only an expression or declaration of the same slot may replace. Stored
+// and shown by its word (stmt, cond, for_init, for_cond, for_inc), which is also part of the
+// statement's id.
+enum class Slot { Stmt, Cond, ForInit, ForCond, ForInc };
+const std::string& toString(Slot slot);
+std::optional<Slot> slotNamed(std::string_view word);
+
 struct Statement {
   std::string id;
   int fileId = 0, functionId = 0;
   std::string kind;  // expr decl return break continue if for while do switch compound null other
-  std::string slot;  // stmt cond for_init for_cond for_inc
+  Slot slot = Slot::Stmt;
   unsigned begin = 0, end = 0;
   int lineBegin = 0, colBegin = 0, lineEnd = 0, colEnd = 0;
   std::string text;

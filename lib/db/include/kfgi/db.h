@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "kfgi/index_model.h"
+#include "kfgi/outcome.h"
 
 struct sqlite3;
 
@@ -41,18 +42,23 @@ class MutationDb {
   // Where statement `id` was in each indexed file version that had it (oldest first): a patch
   // naming an id that is here but not in the current index is stale.
   struct StatementVersion {
-    std::string filePath, fileHash, slot, kind, text;
+    std::string filePath, fileHash;
+    Slot slot = Slot::Stmt;
+    std::string kind, text;
     unsigned begin = 0, end = 0;
   };
   std::vector<StatementVersion> statementHistory(const std::string& id) const;
 
   // Evaluations, keyed by the variant's content hash.
   struct BuildRecord {
-    std::string outcome, detail;  // "ok" or "build_failed"; first compiler error
+    Outcome outcome = Outcome::Ok;  // ok or build_failed
+    std::string detail;             // the first compiler error
     double compileSeconds = 0, linkSeconds = 0;
   };
   struct CaseRecord {
-    std::string caseName, outcome, detail, metricsJson, sandbox;
+    std::string caseName;
+    Outcome outcome = Outcome::Ok;
+    std::string detail, metricsJson, sandbox;
     double runSeconds = 0, load = 0;
   };
   std::optional<BuildRecord> findBuild(const std::string& hash) const;
@@ -86,7 +92,8 @@ class MutationDb {
   };
   struct IndividualRecord {
     int slot = 0;
-    std::string patch, hash, outcome;
+    std::string patch, hash;
+    Outcome outcome = Outcome::Ok;
     bool valid = false;
     double extGain = 0, ateGain = 0, novelty = 0;
   };

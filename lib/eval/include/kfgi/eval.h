@@ -15,6 +15,7 @@
 #include "kfgi/db.h"
 #include "kfgi/error.h"
 #include "kfgi/index_model.h"
+#include "kfgi/outcome.h"
 #include "kfgi/patch.h"
 
 namespace kfgi {
@@ -32,14 +33,18 @@ struct CaseMetrics {
 };
 
 struct CaseResult {
-  std::string caseName, outcome, detail, sandbox;
+  std::string caseName;
+  Outcome outcome = Outcome::Ok;
+  std::string detail, sandbox;
   CaseMetrics metrics;
   double runSeconds = 0, load = 0;
   bool cached = false;
 };
 
 struct Evaluation {
-  std::string hash, outcome = "ok", detail;
+  std::string hash;
+  Outcome outcome = Outcome::Ok;
+  std::string detail;
   std::vector<CaseResult> cases;
   double compileSeconds = 0, linkSeconds = 0, otherSeconds = 0;
   bool cached = false;  // nothing was built or run
@@ -140,7 +145,9 @@ class Evaluator {
   struct Workspace;
   struct Built {
     std::shared_ptr<Workspace> dir;
-    std::string workspace, binary, outcome, detail;
+    std::string workspace, binary;
+    Outcome outcome = Outcome::Ok;
+    std::string detail;
     double compileSeconds = 0, linkSeconds = 0;
     // With cost counts: instrumented for coverage; its notes files and line weights.
     bool counted = false;

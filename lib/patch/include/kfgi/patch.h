@@ -160,7 +160,7 @@ class Mutator {
   EditRules rules_;
   MutationWeights weights_;
   std::vector<double> cumulativeTargetWeight_;
-  std::map<std::string, std::vector<const Statement*>> bySlot_;
+  std::map<Slot, std::vector<const Statement*>> bySlot_;
   // Literal and operator sites with their cumulative pipeline weights.
   std::vector<const Site*> literals_, operators_;
   std::vector<double> literalWeight_, operatorWeight_;

@@ -88,7 +88,8 @@ SearchSettings settingsFromJson(const std::string& json);
 
 struct Individual {
   Patch patch;
-  std::string hash, outcome;
+  std::string hash;
+  Outcome outcome = Outcome::Ok;
   bool valid = false;  // evaluated ok on every training case: it has a descriptor
   std::vector<CaseGains> gains;
   Objectives objectives;
