@@ -50,6 +50,28 @@ TEST(SearchConfig, WrongValuesAreNamedAsInTheTargetConfig) {
   }
 }
 
+// A run names its method by word; one the engine does not have is refused, listing those it has.
+TEST(SearchSettings, AnUnknownMethodIsRefusedListingTheKnownOnes) {
+  kfgi::SearchSettings s;
+  const kfgi::TargetConfig target;
+  for (const char* known : {"novelty", "objective", "random"}) {
+    s.method = known;
+    try {
+      kfgi::checkSettings(s, target, "search.yaml");
+    } catch (const kfgi::Error& e) {
+      EXPECT_EQ(std::string(e.what()).find("unknown search method"), std::string::npos) << e.what();
+    }
+  }
+  s.method = "annealing";
+  try {
+    kfgi::checkSettings(s, target, "search.yaml");
+    ADD_FAILURE() << "an unknown method was accepted";
+  } catch (const kfgi::Error& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "search.yaml: unknown search method 'annealing' (novelty, objective or random)");
+  }
+}
+
 // A case's role is read from its word, and a word that is none of them is refused naming the
 // file, the case and the words allowed.
 TEST(TargetConfig, CaseRolesReadAndAnUnknownOneRefused) {

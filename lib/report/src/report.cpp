@@ -494,11 +494,13 @@ class ReportWriter {
       }
     }
     const double compileRate =
-        individuals ? 100.0 * (1.0 - static_cast<double>(outcomes["build_failed"]) / individuals)
+        individuals ? 100.0 * (1.0 - static_cast<double>(outcomes[toString(Outcome::BuildFailed)]) /
+                                         individuals)
                     : 0;
     std::string failures;
     for (const auto& [o, n] : outcomes) {
-      if (o != "ok") failures += (failures.empty() ? "" : ", ") + o + " " + std::to_string(n);
+      if (o != toString(Outcome::Ok))
+        failures += (failures.empty() ? "" : ", ") + o + " " + std::to_string(n);
     }
     std::string md = "## The run\n\n| figure | value |\n| --- | --- |\n";
     auto row = [&](const std::string& k, const std::string& v) {
@@ -511,7 +513,7 @@ class ReportWriter {
     row("evaluations (built and run)", std::to_string(run_.evaluations));
     row("cache hits", std::to_string(run_.cacheHits));
     row("compile rate", num(compileRate, "%.1f") + " %");
-    row("valid (ok on every training case)", std::to_string(outcomes["ok"]));
+    row("valid (ok on every training case)", std::to_string(outcomes[toString(Outcome::Ok)]));
     row("failures by kind", failures.empty() ? "none" : failures);
     row("wall time", num(run_.wallSeconds / 60, "%.1f") + " min");
     row("evaluations per hour",

@@ -1,5 +1,8 @@
 #include "method.h"
 
+#include <algorithm>
+#include <iterator>
+
 #include "kfgi/error.h"
 
 namespace kfgi {
@@ -22,11 +25,36 @@ std::vector<const Individual*> individualsAt(const std::vector<int>& indices,
   return out;
 }
 
+namespace {
+
+struct Known {
+  const char* name;
+  std::unique_ptr<Method> (*make)();
+};
+// The methods a run's settings may name (the one place a new method is added).
+constexpr Known kMethods[] = {
+    {"novelty", noveltyMethod}, {"objective", nsga2Method}, {"random", randomMethod}};
+
+}  // namespace
+
+bool isMethod(const std::string& name) {
+  return std::any_of(std::begin(kMethods), std::end(kMethods),
+                     [&](const Known& k) { return name == k.name; });
+}
+
+std::string methodNames() {
+  std::string out;
+  const std::size_t n = std::size(kMethods);
+  for (std::size_t i = 0; i < n; ++i)
+    out.append(i == 0 ? "" : i + 1 == n ? " or " : ", ").append(kMethods[i].name);
+  return out;
+}
+
 std::unique_ptr<Method> makeMethod(const std::string& name) {
-  if (name == "novelty") return noveltyMethod();
-  if (name == "objective") return nsga2Method();
-  if (name == "random") return randomMethod();
-  throw Error("unknown search method '" + name + "' (novelty, objective or random)");
+  for (const Known& k : kMethods) {
+    if (name == k.name) return k.make();
+  }
+  throw Error("unknown search method '" + name + "' (" + methodNames() + ")");
 }
 
 }  // namespace kfgi

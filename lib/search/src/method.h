@@ -47,5 +47,8 @@ std::unique_ptr<Method> nsga2Method();
 std::unique_ptr<Method> randomMethod();
 // The method a run's settings name; throws Error for an unknown one.
 std::unique_ptr<Method> makeMethod(const std::string& name);
+// Whether a method has that name; the names for a message ("novelty, objective or random").
+bool isMethod(const std::string& name);
+std::string methodNames();
 
 }  // namespace kfgi

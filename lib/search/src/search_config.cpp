@@ -8,6 +8,7 @@
 #include "kfgi/config.h"
 #include "kfgi/error.h"
 #include "kfgi/search.h"
+#include "method.h"
 
 namespace fs = std::filesystem;
 
@@ -22,9 +23,8 @@ void checkSettings(const SearchSettings& s, const TargetConfig& target, const st
       refuse(m.str());
     }
   };
-  if (s.method != "novelty" && s.method != "objective" && s.method != "random") {
-    refuse("unknown search method '" + s.method + "' (novelty, objective or random)");
-  }
+  if (!isMethod(s.method))
+    refuse("unknown search method '" + s.method + "' (" + methodNames() + ")");
   range("population", s.population, 2, 100000);
   range("generations", s.generations, 1, 10000000);
   range("budget", static_cast<double>(s.budget), 0, 1e12);
