@@ -33,13 +33,13 @@ int main(int argc, char** argv) try {
   if (auto stop = cli::parse(app, "kf-compare", argc, argv)) return *stop;
   CompareOptions options;
   options.out = outDir;
-  double ext = 0, ate = 0;
+  double cost = 0, accuracy = 0;
   char extra = 0;
-  if (std::sscanf(point.c_str(), "%lf,%lf%c", &ext, &ate, &extra) != 2) {
+  if (std::sscanf(point.c_str(), "%lf,%lf%c", &cost, &accuracy, &extra) != 2) {
     throw Error("--reference-point '" + point +
                 "': expected the cost and accuracy gains (two numbers, e.g. 0,-10)");
   }
-  options.referencePoint = {ext, ate};
+  options.referencePoint = {cost, accuracy};
   std::vector<ComparedRun> runs;
   for (const auto& dir : runDirs) {
     const RunFolder r = readRunFolder(dir);
@@ -54,7 +54,7 @@ int main(int argc, char** argv) try {
       if (options.heldOutCases.empty()) options.heldOutCases = cases;
       const Index index = db.loadIndex();
       Evaluator evaluator(cfg, index, db);
-      cr.bestHeldOutExt = bestHeldOutExt(evaluator, cr.run, cases, options.referencePoint.ate);
+      cr.bestHeldOutExt = bestHeldOutExt(evaluator, cr.run, cases, options.referencePoint.accuracy);
     }
     runs.push_back(std::move(cr));
   }

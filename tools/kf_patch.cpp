@@ -69,8 +69,8 @@ void printConfirmation(const Confirmation& c) {
 
 std::string scoredText(const Scored& s, const TargetConfig& cfg) {
   if (!s.ok) return toString(s.outcome);
-  return cfg.costObjective.name + " " + fmt("%+.2f", s.gains.ext) + " %, " +
-         cfg.accuracyObjective.name + " " + fmt("%+.2f", s.gains.ate) + " %";
+  return cfg.costObjective.name + " " + fmt("%+.2f", s.gains.cost) + " %, " +
+         cfg.accuracyObjective.name + " " + fmt("%+.2f", s.gains.accuracy) + " %";
 }
 
 // The command line: the options of every subcommand, and the subcommands themselves.
@@ -80,7 +80,7 @@ struct Options {
   int edits = 1, pairs = 10;
   std::uint64_t seed = 1;
   std::vector<std::string> cases, pipelines;
-  double minExt = std::nan(""), minAte = std::nan("");
+  double minCost = std::nan(""), minAccuracy = std::nan("");
 };
 struct Commands {
   CLI::App *show, *diff, *apply, *check, *random, *confirm, *minimise, *ablate;
@@ -125,10 +125,10 @@ Commands describe(CLI::App& app, Options& o) {
   c.minimise->add_option("--out", o.outPrefix,
                          "write OUT.patch and OUT.diff (default: PATCH without .patch, plus .min)");
   c.minimise->add_option(
-      "--min-ext", o.minExt,
+      "--min-cost,--min-ext", o.minCost,
       "keep sub-patches with mean cost gain (kfusion: EXT) >= this (default: the confirmed lower bound)");
   c.minimise->add_option(
-      "--min-ate", o.minAte,
+      "--min-accuracy,--min-ate", o.minAccuracy,
       "keep sub-patches with mean accuracy gain (kfusion: ATE) >= this (default: the confirmed lower bound)");
   c.apply->add_option("--out", o.outDir, "output folder")->required();
   c.apply->add_flag("--force", o.force, "write into a non-empty folder");
@@ -188,17 +188,17 @@ void showEdits(const Patch& p, const Index& index) {
 
 // kf-patch minimise: the smallest sub-patch that keeps the gains, written as OUT.patch/OUT.diff.
 void minimiseCommand(Evaluator& ev, const Patch& p, Options& o) {
-  if (std::isnan(o.minExt) || std::isnan(o.minAte)) {
+  if (std::isnan(o.minCost) || std::isnan(o.minAccuracy)) {
     const Confirmation c = confirm(ev, p, o.cases, o.pairs);
     printConfirmation(c);
-    if (std::isnan(o.minExt)) o.minExt = c.find("mean", "total").interval.lo;
-    if (std::isnan(o.minAte)) o.minAte = c.find("mean", "accuracy").interval.lo;
+    if (std::isnan(o.minCost)) o.minCost = c.find("mean", "total").interval.lo;
+    if (std::isnan(o.minAccuracy)) o.minAccuracy = c.find("mean", "accuracy").interval.lo;
   }
   std::printf(
       "minimise: keeping sub-patches with mean %s gain >= %.2f %% and mean %s gain >= %.2f %%\n",
-      ev.config().costObjective.name.c_str(), o.minExt, ev.config().accuracyObjective.name.c_str(),
-      o.minAte);
-  const Minimisation m = minimise(ev, p, o.cases, o.minExt, o.minAte);
+      ev.config().costObjective.name.c_str(), o.minCost, ev.config().accuracyObjective.name.c_str(),
+      o.minAccuracy);
+  const Minimisation m = minimise(ev, p, o.cases, o.minCost, o.minAccuracy);
   std::string prefix = o.outPrefix;
   if (prefix.empty()) {
     prefix = o.patchPath;
@@ -228,7 +228,7 @@ void ablateCommand(Evaluator& ev, const Patch& p, const Options& o) {
   int rank = 0;
   for (const auto& e : a.edits) {
     std::printf("%4d %5d %+9.2f%% %+9.2f%%  %-28s %-28s %s %s %s\n", ++rank, e.index + 1,
-                e.extEffect, e.ateEffect, scoredText(e.without, ev.config()).c_str(),
+                e.costEffect, e.accuracyEffect, scoredText(e.without, ev.config()).c_str(),
                 scoredText(e.alone, ev.config()).c_str(), editVerb(e.edit.kind),
                 e.edit.target.c_str(),
                 isSiteEdit(e.edit.kind) || !index.findStatement(e.edit.target)

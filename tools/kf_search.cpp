@@ -206,8 +206,8 @@ void runAndLog(Search& search, const TargetConfig& cfg, const Index& index,
         "generation %d/%d  evaluations %ld  cache hits %ld  valid %ld  compile rate %.1f %%  best %s %+.1f %%  "
         "best %s %+.1f %%%s  ETA %.0f s",
         g.generation + 1, g.generations, g.evaluations, g.cacheHits, g.valid, 100 * g.compileRate,
-        cfg.costObjective.name.c_str(), g.bestExt, cfg.accuracyObjective.name.c_str(), g.bestAte,
-        raceNote(g).c_str(), eta);
+        cfg.costObjective.name.c_str(), g.bestCost, cfg.accuracyObjective.name.c_str(),
+        g.bestAccuracy, raceNote(g).c_str(), eta);
     log << line << "\n" << std::flush;
     if (terminal)
       std::fprintf(stderr, "\r%s", line);

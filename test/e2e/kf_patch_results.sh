@@ -73,6 +73,9 @@ expect_fail 1 "bad-literal.patch:1: literal: '1.5' is not a decimal integer lite
 
 # Errors: minimise with a bound the patch does not reach; no config; a case that does not exist.
 expect_fail 1 "the whole patch does not pass the test itself" -- \
+  "$P" --config tiny.yaml --db t.sqlite minimise padded.patch --min-cost 90 --min-accuracy 0
+# (The older spelling, which results/ commands use, still works.)
+expect_fail 1 "needs EXT >= 90.000000" -- \
   "$P" --config tiny.yaml --db t.sqlite minimise padded.patch --min-ext 90 --min-ate 0
 expect_fail 1 "no case named 'nope'" -- "$P" --config tiny.yaml --db t.sqlite ablate padded.patch --case nope
 expect_fail 2 "pairs" -- "$P" --config tiny.yaml --db t.sqlite confirm padded.patch --pairs 1

@@ -262,10 +262,10 @@ TEST(StoredIndividuals, ReadNeutralAndOlderKeys) {
   const auto old = individualsFromJson("[{" + common + R"(, "ext": 3, "ate": 4)" + "}]");
   ASSERT_EQ(now.size(), 1u);
   ASSERT_EQ(old.size(), 1u);
-  EXPECT_EQ(now[0].objectives.ext, 1.5);
-  EXPECT_EQ(now[0].objectives.ate, -2);
-  EXPECT_EQ(old[0].objectives.ext, 3);
-  EXPECT_EQ(old[0].objectives.ate, 4);
+  EXPECT_EQ(now[0].objectives.cost, 1.5);
+  EXPECT_EQ(now[0].objectives.accuracy, -2);
+  EXPECT_EQ(old[0].objectives.cost, 3);
+  EXPECT_EQ(old[0].objectives.accuracy, 4);
 }
 
 // Metrics read back from a target or the database: a count that is no whole number, or JSON of
@@ -406,13 +406,14 @@ TEST(Settings, RoundTripThroughJson) {
 }
 
 namespace {
-Individual individual(const std::string& hash, bool valid, double novelty, double ext, double ate) {
+Individual individual(const std::string& hash, bool valid, double novelty, double cost,
+                      double accuracy) {
   Individual i;
   i.hash = hash;
   i.valid = valid;
   i.outcome = valid ? Outcome::Ok : Outcome::BuildFailed;
   i.novelty = novelty;
-  i.objectives = {ext, ate};
+  i.objectives = {cost, accuracy};
   return i;
 }
 }  // namespace

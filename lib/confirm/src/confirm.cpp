@@ -135,10 +135,10 @@ std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator,
   cases.insert(cases.end(), heldOutCases.begin(), heldOutCases.end());
   std::vector<ConfirmedMember> out;
   for (const FrontMember& m : front) {
-    if (m.cost.ext <= 0) continue;
+    if (m.searched.cost <= 0) continue;
     ConfirmedMember c;
     c.name = m.name;
-    c.cost = m.cost;
+    c.searched = m.searched;
     c.timeMeasure = measure;
     c.hash = applyPatch(m.patch, evaluator.index()).hash;
     std::vector<PairedRuns> runs;
@@ -232,9 +232,9 @@ std::string confirmedCsv(const std::vector<ConfirmedMember>& members, const Targ
         .append(",")
         .append(c.hash)
         .append(",")
-        .append(num(c.cost.ext))
+        .append(num(c.searched.cost))
         .append(",")
-        .append(num(c.cost.ate));
+        .append(num(c.searched.accuracy));
     csv.append(",")
         .append(std::to_string(c.heldOut.pairs ? c.heldOut.pairs : c.train.pairs))
         .append(c.raced ? ",1" : ",0");
@@ -286,10 +286,10 @@ std::vector<Scored> score(Evaluator& evaluator, const std::vector<Patch>& patche
 }
 
 Minimisation minimise(Evaluator& evaluator, const Patch& patch,
-                      const std::vector<std::string>& cases, double minExt, double minAte) {
+                      const std::vector<std::string>& cases, double minCost, double minAccuracy) {
   Minimisation m;
   auto passes = [&](const Scored& s) {
-    return s.ok && s.gains.ext >= minExt && s.gains.ate >= minAte;
+    return s.ok && s.gains.cost >= minCost && s.gains.accuracy >= minAccuracy;
   };
   m.full = score(evaluator, {patch}, cases).front();
   ++m.tests;
@@ -298,10 +298,10 @@ Minimisation minimise(Evaluator& evaluator, const Patch& patch,
     const std::string& accuracyName = evaluator.config().accuracyObjective.name;
     throw Error("the whole patch does not pass the test itself (outcome " +
                 toString(m.full.outcome) + ", " + costName + " gain " +
-                std::to_string(m.full.gains.ext) + " %, " + accuracyName + " gain " +
-                std::to_string(m.full.gains.ate) + " %; needs " + costName +
-                " >= " + std::to_string(minExt) + " and " + accuracyName +
-                " >= " + std::to_string(minAte) + ")");
+                std::to_string(m.full.gains.cost) + " %, " + accuracyName + " gain " +
+                std::to_string(m.full.gains.accuracy) + " %; needs " + costName +
+                " >= " + std::to_string(minCost) + " and " + accuracyName +
+                " >= " + std::to_string(minAccuracy) + ")");
   }
   std::vector<int> c(patch.edits.size());
   for (std::size_t k = 0; k < c.size(); ++k) c[k] = static_cast<int>(k);
@@ -376,12 +376,13 @@ Ablation ablate(Evaluator& evaluator, const Patch& patch, const std::vector<std:
     e.alone = scored[2 + 2 * static_cast<std::size_t>(k)];
     // A patch that fails without the edit: the edit is needed (its effect is all of the gain).
     const Objectives without = e.without.ok ? e.without.gains : Objectives{};
-    e.extEffect = a.full.gains.ext - without.ext;
-    e.ateEffect = a.full.gains.ate - without.ate;
+    e.costEffect = a.full.gains.cost - without.cost;
+    e.accuracyEffect = a.full.gains.accuracy - without.accuracy;
     a.edits.push_back(e);
   }
   std::stable_sort(a.edits.begin(), a.edits.end(), [](const EditEffect& x, const EditEffect& y) {
-    return x.extEffect != y.extEffect ? x.extEffect > y.extEffect : x.ateEffect > y.ateEffect;
+    return x.costEffect != y.costEffect ? x.costEffect > y.costEffect
+                                        : x.accuracyEffect > y.accuracyEffect;
   });
   return a;
 }

@@ -93,7 +93,7 @@ std::vector<FrontMember> readFront(const fs::path& runDir, const Index& index,
       throw Error((runDir / "pareto.csv").string() + ": malformed row '" + line + "'");
     FrontMember m;
     m.name = f[0];
-    m.cost = {std::stod(f[2]), std::stod(f[3])};
+    m.searched = {std::stod(f[2]), std::stod(f[3])};
     m.patch = loadCheckedPatch((runDir / "pareto" / (f[0] + ".patch")).string(), index, db);
     front.push_back(std::move(m));
   }
@@ -123,7 +123,7 @@ std::string confirmedText(const fs::path& runDir, const TargetConfig& cfg,
   for (const auto& c : confirmed) {
     if (!c.failure.empty()) {
       std::snprintf(row, sizeof row, "%-7s %+8.2f%% %+8.2f%% %6s  failed: ", c.name.c_str(),
-                    c.cost.ext, c.cost.ate, "-");
+                    c.searched.cost, c.searched.accuracy, "-");
       out << row << c.failure << "\n";
       continue;
     }
@@ -135,13 +135,13 @@ std::string confirmedText(const fs::path& runDir, const TargetConfig& cfg,
       return std::string(b);
     };
     std::snprintf(row, sizeof row, "%-7s %+8.2f%% %+8.2f%% %6d  %-32s %-32s %-32s %s\n",
-                  c.name.c_str(), c.cost.ext, c.cost.ate, h.pairs, cell(measure).c_str(),
-                  cell("total").c_str(), cell("accuracy").c_str(),
+                  c.name.c_str(), c.searched.cost, c.searched.accuracy, h.pairs,
+                  cell(measure).c_str(), cell("total").c_str(), cell("accuracy").c_str(),
                   c.confirmed ? "yes"
                   : c.raced   ? "no (raced out)"
                               : "no");
     out << row;
-    cost.push_back(c.cost.ext);
+    cost.push_back(c.searched.cost);
     time.push_back(h.find("mean", measure).median);
   }
   const double rho = spearman(cost, time);

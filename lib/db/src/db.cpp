@@ -486,7 +486,7 @@ void MutationDb::storeGeneration(int runId, const GenerationRecord& g,
           .bind(4, i.patch)
           .bind(5, i.hash)
           .bind(6, i.outcome);
-      if (i.valid) ind.bindReal(7, i.extGain).bindReal(8, i.ateGain).bindReal(9, i.novelty);
+      if (i.valid) ind.bindReal(7, i.costGain).bindReal(8, i.accuracyGain).bindReal(9, i.novelty);
       ind.run();
     }
     exec("COMMIT");

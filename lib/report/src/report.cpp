@@ -57,13 +57,14 @@ Objectives meanHeldOut(const MemberResult& r, const TargetConfig& cfg) {
   return meanGains(g);
 }
 
-// gnuplot ranges for points on (EXT, ATE), never below -100 %: a variant that ruins accuracy (a
-// gain of -1e8 %) would squash everything else into a line. `hidden` counts those left out.
+// gnuplot ranges for points on (cost gain, accuracy gain), never below -100 %: a variant that ruins
+// accuracy (a gain of -1e8 %) would squash everything else into a line. `hidden` counts those left
+// out.
 std::string axisRanges(const std::vector<Objectives>& points, int& hidden) {
   double lo[2] = {0, 0}, hi[2] = {0, 0};
   hidden = 0;
   for (const auto& o : points) {
-    const double v[2] = {o.ext, o.ate};
+    const double v[2] = {o.cost, o.accuracy};
     hidden += v[0] < -100 || v[1] < -100;
     for (int a = 0; a < 2; ++a) {
       lo[a] = std::min(lo[a], std::max(v[a], -100.0));
@@ -234,11 +235,12 @@ class ReportWriter {
     std::vector<int> chosen = options.chosen;
     if (chosen.empty() && !run_.front.empty()) {
       chosen.push_back(0);  // best cost gain (the front is sorted by it)
-      int bestAte = 0;
+      int bestAccuracy = 0;
       for (int k = 0; k < static_cast<int>(run_.front.size()); ++k) {
-        if (run_.front[k].objectives.ate > run_.front[bestAte].objectives.ate) bestAte = k;
+        if (run_.front[k].objectives.accuracy > run_.front[bestAccuracy].objectives.accuracy)
+          bestAccuracy = k;
       }
-      if (bestAte != 0) chosen.push_back(bestAte);
+      if (bestAccuracy != 0) chosen.push_back(bestAccuracy);
     }
     for (int k : chosen) {
       if (k < 0 || k >= static_cast<int>(run_.front.size())) {
@@ -264,17 +266,17 @@ class ReportWriter {
     for (const auto& g : run_.generations) {
       for (const auto& i : g) {
         if (!i.valid || !seen.insert(i.hash).second) continue;
-        all += num(i.objectives.ext, "%.4f") + " " + num(i.objectives.ate, "%.4f") + "\n";
+        all += num(i.objectives.cost, "%.4f") + " " + num(i.objectives.accuracy, "%.4f") + "\n";
         shown.push_back(i.objectives);
       }
     }
     int hidden = 0;
     const std::string ranges = axisRanges(shown, hidden);
     for (const auto& m : run_.front)
-      front += num(m.objectives.ext, "%.4f") + " " + num(m.objectives.ate, "%.4f") + "\n";
+      front += num(m.objectives.cost, "%.4f") + " " + num(m.objectives.accuracy, "%.4f") + "\n";
     for (int k : chosen_) {
-      marks += num(run_.front[k].objectives.ext, "%.4f") + " " +
-               num(run_.front[k].objectives.ate, "%.4f") + " " + memberName(k) + "\n";
+      marks += num(run_.front[k].objectives.cost, "%.4f") + " " +
+               num(run_.front[k].objectives.accuracy, "%.4f") + " " + memberName(k) + "\n";
     }
     writeTextFile(out_ / "front-all.dat", all.empty() ? "? ?\n" : all);
     writeTextFile(out_ / "front.dat", front.empty() ? "? ?\n" : front);
@@ -303,13 +305,13 @@ class ReportWriter {
   void convergenceFigure() {
     std::string data;
     for (std::size_t g = 0; g < run_.generations.size(); ++g) {
-      double ext = -INFINITY, ate = -INFINITY;
+      double cost = -INFINITY, accuracy = -INFINITY;
       for (const auto& i : run_.generations[g]) {
         if (!i.valid) continue;
-        ext = std::max(ext, i.objectives.ext);
-        ate = std::max(ate, i.objectives.ate);
+        cost = std::max(cost, i.objectives.cost);
+        accuracy = std::max(accuracy, i.objectives.accuracy);
       }
-      data += std::to_string(g + 1) + " " + num(ext, "%.4f") + " " + num(ate, "%.4f") + "\n";
+      data += std::to_string(g + 1) + " " + num(cost, "%.4f") + " " + num(accuracy, "%.4f") + "\n";
     }
     writeTextFile(out_ / "convergence.dat", data);
     plot("convergence.gp",
@@ -547,10 +549,11 @@ class ReportWriter {
       const MemberResult& r = members_[k];
       md += "| " + memberName(static_cast<int>(k)) + " | `" + r.member.hash + "` | " +
             std::to_string(r.member.patch.edits.size()) + " | " +
-            signedPct(r.member.objectives.ext) + " | " + signedPct(r.member.objectives.ate) + " |";
+            signedPct(r.member.objectives.cost) + " | " + signedPct(r.member.objectives.accuracy) +
+            " |";
       for (const auto& c : cases_) md.append(" ").append(caseCell(r, c)).append(" |");
       const Objectives test = meanHeldOut(r, cfg_);
-      md.append(" ").append(signedPct(test.ext)).append(" | ").append(signedPct(test.ate));
+      md.append(" ").append(signedPct(test.cost)).append(" | ").append(signedPct(test.accuracy));
       md += " |\n";  // (appended piece by piece: GCC 12 warns falsely on a + chain here)
     }
     if (members_.empty()) md += "\nNo valid individual: the front is empty.\n";
@@ -588,12 +591,12 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator,
 }
 
 double bestHeldOutExt(Evaluator& evaluator, const RunData& run,
-                      const std::vector<std::string>& cases, double minAte) {
+                      const std::vector<std::string>& cases, double minAccuracy) {
   double best = std::nan("");
   for (const auto& m : evaluateMembers(evaluator, run.front, cases)) {
     if (m.gains.size() != cases.size()) continue;  // failed on a held-out case
     const Objectives o = meanGains(m.gains);
-    if (o.ate >= minAte) best = std::isnan(best) ? o.ext : std::max(best, o.ext);
+    if (o.accuracy >= minAccuracy) best = std::isnan(best) ? o.cost : std::max(best, o.cost);
   }
   return best;
 }
@@ -638,8 +641,8 @@ void frontsFigure(const fs::path& out, const std::string& frontsData, std::strin
   const std::string ranges = axisRanges(shown, hidden);
   plot +=
       ", \\\n     '-' using 1:2 with points pt 3 ps 3 lw 3 lc rgb 'black' title 'hypervolume reference point'\n" +
-      num(options.referencePoint.ext, "%.4f") + " " + num(options.referencePoint.ate, "%.4f") +
-      "\ne";
+      num(options.referencePoint.cost, "%.4f") + " " +
+      num(options.referencePoint.accuracy, "%.4f") + "\ne";
   writeTextFile(out / "fronts.gp",
                 std::string(kPng) + "set output 'fronts.png'\nset datafile missing '?'\n" + ranges +
                     "set title 'Pareto fronts of the runs (training cases)" + hiddenNote(hidden) +
@@ -661,8 +664,8 @@ std::string writeComparison(const std::vector<ComparedRun>& runs, const CompareO
                    " runs\n\nHypervolume of each training front on "
                    "(mean " +
                    X + " gain, mean " + A + " gain) above the reference point (" +
-                   num(options.referencePoint.ext) + " %, " + num(options.referencePoint.ate) +
-                   " %).";
+                   num(options.referencePoint.cost) + " %, " +
+                   num(options.referencePoint.accuracy) + " %).";
   if (!options.heldOutCases.empty()) {
     md += " Held out: the front's members re-measured on";
     for (const auto& c : options.heldOutCases) md += " " + c;
@@ -680,24 +683,26 @@ std::string writeComparison(const std::vector<ComparedRun>& runs, const CompareO
   for (const auto& cr : runs) {
     const RunData& r = cr.run;
     std::vector<Objectives> objs;
-    double bestExt = NAN, bestAte = NAN;
+    double bestCost = NAN, bestAccuracy = NAN;
     for (const auto& m : r.front) {
       objs.push_back(m.objectives);
-      bestExt = std::isnan(bestExt) ? m.objectives.ext : std::max(bestExt, m.objectives.ext);
-      bestAte = std::isnan(bestAte) ? m.objectives.ate : std::max(bestAte, m.objectives.ate);
+      bestCost = std::isnan(bestCost) ? m.objectives.cost : std::max(bestCost, m.objectives.cost);
+      bestAccuracy = std::isnan(bestAccuracy) ? m.objectives.accuracy
+                                              : std::max(bestAccuracy, m.objectives.accuracy);
     }
     const double hv = hypervolume(objs, options.referencePoint);
     const double heldOut = cr.bestHeldOutExt;
     hvByMethod[r.record.method].push_back(hv);
-    bestByMethod[r.record.method].push_back(options.heldOutCases.empty() ? bestExt : heldOut);
+    bestByMethod[r.record.method].push_back(options.heldOutCases.empty() ? bestCost : heldOut);
     md += "| " + std::to_string(r.record.id) + " | " + r.record.method + " | " +
           std::to_string(r.record.seed) + " | " + std::to_string(r.generations.size()) + " | " +
           std::to_string(r.evaluations) + " | " + std::to_string(r.front.size()) + " | " +
-          num(hv, "%.3f") + " | " + signedPct(bestExt) + " | " + signedPct(bestAte) + " | " +
+          num(hv, "%.3f") + " | " + signedPct(bestCost) + " | " + signedPct(bestAccuracy) + " | " +
           signedPct(heldOut) + " |\n";
     frontsData += "# run " + std::to_string(r.record.id) + "\n";
     for (const auto& m : r.front) {
-      frontsData += num(m.objectives.ext, "%.4f") + " " + num(m.objectives.ate, "%.4f") + "\n";
+      frontsData +=
+          num(m.objectives.cost, "%.4f") + " " + num(m.objectives.accuracy, "%.4f") + "\n";
       shown.push_back(m.objectives);
     }
     if (r.front.empty()) frontsData += "? ?\n";

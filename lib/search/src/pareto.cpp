@@ -11,14 +11,15 @@ namespace kfgi {
 Objectives meanGains(const std::vector<CaseGains>& gains) {
   Objectives o;
   for (const auto& g : gains) {
-    o.ext += g.total / static_cast<double>(gains.size());
-    o.ate += g.accuracy / static_cast<double>(gains.size());
+    o.cost += g.total / static_cast<double>(gains.size());
+    o.accuracy += g.accuracy / static_cast<double>(gains.size());
   }
   return o;
 }
 
 bool dominates(const Objectives& a, const Objectives& b) {
-  return a.ext >= b.ext && a.ate >= b.ate && (a.ext > b.ext || a.ate > b.ate);
+  return a.cost >= b.cost && a.accuracy >= b.accuracy &&
+         (a.cost > b.cost || a.accuracy > b.accuracy);
 }
 
 std::vector<std::vector<int>> nondominatedSort(const std::vector<Objectives>& p) {
@@ -58,7 +59,9 @@ std::vector<double> crowdingDistance(const std::vector<int>& front,
     return d;
   }
   for (int objective = 0; objective < 2; ++objective) {
-    auto value = [&](std::size_t k) { return objective == 0 ? p[front[k]].ext : p[front[k]].ate; };
+    auto value = [&](std::size_t k) {
+      return objective == 0 ? p[front[k]].cost : p[front[k]].accuracy;
+    };
     std::vector<std::size_t> order(n);
     for (std::size_t k = 0; k < n; ++k) order[k] = k;
     std::stable_sort(order.begin(), order.end(),

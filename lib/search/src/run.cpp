@@ -40,8 +40,8 @@ json individualJson(const Individual& i) {
           {"outcome", toString(i.outcome)},
           {"valid", i.valid},
           {"gains", gains},
-          {"cost_gain", i.objectives.ext},
-          {"accuracy_gain", i.objectives.ate},
+          {"cost_gain", i.objectives.cost},
+          {"accuracy_gain", i.objectives.accuracy},
           {"descriptor", i.descriptor},
           {"novelty", i.novelty}};
 }
@@ -259,14 +259,14 @@ std::vector<Patch> Search::nextPopulation(std::vector<Individual>& evaluated) {
   return makeMethod(settings_.method)->next(evaluated, settings_, breeding);
 }
 
-// Each member of the front (on cost) with a positive EXT gain and no timing yet is A/B-timed; one
+// Each member of the front (on cost) with a positive cost gain and no timing yet is A/B-timed; one
 // raced out leaves the front, which may let others in: until every member with a gain is timed.
 void Search::timeFront(GenerationSummary& summary) {
   if (settings_.racePairs <= 0) return;
   for (bool again = true; again;) {
     again = false;
     for (const Individual& m : paretoMembers()) {
-      if (m.objectives.ext <= 0 || timings_.count(m.hash)) continue;
+      if (m.objectives.cost <= 0 || timings_.count(m.hash)) continue;
       FrontTiming t = timer_(m, trainCases_, settings_.racePairs);
       t.hash = m.hash;
       t.generation = generation_;
@@ -319,7 +319,7 @@ void Search::run(const std::function<void(const GenerationSummary&)>& progress) 
       const Individual& i = evaluated[k];
       ev.push_back(individualJson(i));
       rows.push_back({static_cast<int>(k), printPatch(i.patch), i.hash, i.outcome, i.valid,
-                      i.objectives.ext, i.objectives.ate, i.novelty});
+                      i.objectives.cost, i.objectives.accuracy, i.novelty});
     }
     json arch = json::array();
     for (const auto& d : archive_.items()) arch.push_back(d);
@@ -339,8 +339,8 @@ void Search::run(const std::function<void(const GenerationSummary&)>& progress) 
         individuals_ ? 1.0 - static_cast<double>(buildFailures_) / static_cast<double>(individuals_)
                      : 1.0;
     for (const auto& i : allValid_) {
-      summary.bestExt = std::max(summary.bestExt, i.objectives.ext);
-      summary.bestAte = std::max(summary.bestAte, i.objectives.ate);
+      summary.bestCost = std::max(summary.bestCost, i.objectives.cost);
+      summary.bestAccuracy = std::max(summary.bestAccuracy, i.objectives.accuracy);
     }
     summary.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -359,7 +359,7 @@ std::vector<Individual> paretoOf(const std::vector<Individual>& valid) {
   std::vector<Individual> out;
   for (int k : paretoFront(objs)) out.push_back(*unique[k]);
   std::sort(out.begin(), out.end(), [](const Individual& a, const Individual& b) {
-    return a.objectives.ext > b.objectives.ext;
+    return a.objectives.cost > b.objectives.cost;
   });
   return out;
 }

@@ -116,8 +116,8 @@ void writeFront(const std::string& folder, const Search& search, const Index& in
     writeTextFile(dir / "pareto" / (name + ".diff"),
                   unifiedDiff(index, applyPatch(m.patch, index)));
     csv.append(name).append(",").append(m.hash).append(",").append(
-        std::to_string(m.objectives.ext));
-    csv.append(",").append(std::to_string(m.objectives.ate));
+        std::to_string(m.objectives.cost));
+    csv.append(",").append(std::to_string(m.objectives.accuracy));
     for (const auto& g : m.gains) {
       csv.append(",").append(std::to_string(g.accuracy));
       for (const auto& p : pipes)
@@ -148,8 +148,8 @@ void writeFront(const std::string& folder, const Search& search, const Index& in
     const auto i = byHash.find(t->hash);
     char b[128];
     std::snprintf(b, sizeof b, ",%d,%.6f,%.6f,", t->generation,
-                  i == byHash.end() ? 0.0 : i->second->objectives.ext,
-                  i == byHash.end() ? 0.0 : i->second->objectives.ate);
+                  i == byHash.end() ? 0.0 : i->second->objectives.cost,
+                  i == byHash.end() ? 0.0 : i->second->objectives.accuracy);
     std::string failure = t->failure;
     std::replace(failure.begin(), failure.end(), ',', ';');
     std::replace(failure.begin(), failure.end(), '\n', ' ');

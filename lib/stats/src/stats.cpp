@@ -167,16 +167,16 @@ MannWhitney mannWhitneyU(const std::vector<double>& a, const std::vector<double>
 double hypervolume(const std::vector<Objectives>& front, const Objectives& reference) {
   std::vector<Objectives> p;
   for (const auto& o : front) {
-    if (o.ext > reference.ext && o.ate > reference.ate) p.push_back(o);
+    if (o.cost > reference.cost && o.accuracy > reference.accuracy) p.push_back(o);
   }
   std::sort(p.begin(), p.end(), [](const Objectives& x, const Objectives& y) {
-    return x.ext != y.ext ? x.ext > y.ext : x.ate > y.ate;
+    return x.cost != y.cost ? x.cost > y.cost : x.accuracy > y.accuracy;
   });
-  double area = 0, top = reference.ate;
+  double area = 0, top = reference.accuracy;
   for (const auto& o : p) {
-    if (o.ate > top) {
-      area += (o.ext - reference.ext) * (o.ate - top);
-      top = o.ate;
+    if (o.accuracy > top) {
+      area += (o.cost - reference.cost) * (o.accuracy - top);
+      top = o.accuracy;
     }
   }
   return area;

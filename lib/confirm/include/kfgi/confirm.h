@@ -52,7 +52,7 @@ Confirmation estimateGains(const std::string& hash, const std::vector<PairedRuns
 // confirmed; the reference failing is an Error.
 struct ConfirmedMember {
   std::string name, hash;  // name: the member's file name in the run's pareto/ folder
-  Objectives cost;         // what the search saw (deterministic cost gains)
+  Objectives searched;     // what the search saw (deterministic cost gains)
   Confirmation train, heldOut;
   bool raced = false;       // dropped after the first pairs
   std::string timeMeasure;  // computation or total
@@ -62,7 +62,7 @@ struct ConfirmedMember {
 struct FrontMember {
   std::string name;
   Patch patch;
-  Objectives cost;
+  Objectives searched;
 };
 std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator,
                                           const std::vector<FrontMember>& front,
@@ -97,23 +97,23 @@ struct Scored {
 std::vector<Scored> score(Evaluator& evaluator, const std::vector<Patch>& patches,
                           const std::vector<std::string>& cases);
 
-// ddmin over the edits: the smallest sub-patch (1-minimal) whose evaluation is ok with mean EXT
-// gain >= minExt and mean ATE gain >= minAte. `tests` counts the sub-patches scored.
+// ddmin over the edits: the smallest sub-patch (1-minimal) whose evaluation is ok with mean cost
+// gain >= minCost and mean accuracy gain >= minAccuracy. `tests` counts the sub-patches scored.
 struct Minimisation {
   Patch minimal;
   Scored full, result;
   int tests = 0;
 };
 Minimisation minimise(Evaluator& evaluator, const Patch& patch,
-                      const std::vector<std::string>& cases, double minExt, double minAte);
+                      const std::vector<std::string>& cases, double minCost, double minAccuracy);
 
 // Each edit's contribution: the patch without it and the edit alone. effect = full - without
-// (what is lost when the edit goes), sorted largest EXT effect first.
+// (what is lost when the edit goes), sorted largest cost effect first.
 struct EditEffect {
   int index = 0;  // position in the patch, from 0
   Edit edit;
   Scored without, alone;
-  double extEffect = 0, ateEffect = 0;
+  double costEffect = 0, accuracyEffect = 0;
 };
 struct Ablation {
   Scored full;

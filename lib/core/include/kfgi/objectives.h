@@ -5,7 +5,7 @@
 namespace kfgi {
 
 struct Objectives {
-  double ext = 0, ate = 0;  // mean cost gain and mean accuracy gain
+  double cost = 0, accuracy = 0;  // mean cost gain and mean accuracy gain
 };
 
 }  // namespace kfgi

@@ -95,7 +95,7 @@ class MutationDb {
     std::string patch, hash;
     Outcome outcome = Outcome::Ok;
     bool valid = false;
-    double extGain = 0, ateGain = 0, novelty = 0;
+    double costGain = 0, accuracyGain = 0, novelty = 0;
   };
   int createRun(const std::string& method, std::uint64_t seed, const std::string& settingsJson,
                 const std::string& folder);

@@ -18,7 +18,7 @@ struct RunData {
   MutationDb::RunRecord record;
   SearchSettings settings;
   std::vector<std::vector<Individual>> generations;
-  std::vector<Individual> front;  // Pareto members on the training cases, best EXT first
+  std::vector<Individual> front;  // Pareto members on the training cases, best cost gain first
   long evaluations = 0, cacheHits = 0;
   double wallSeconds = 0;  // from the run's start to its last completed generation
   // 1-minute load average when each training-case run of the run's variants was timed (one per
@@ -44,7 +44,7 @@ struct ReportOptions {
   std::string out;                 // the report folder
   std::vector<std::string> cases;  // the cases members are shown on (default: train and test ones)
   bool full = false;               // with the default cases, the full-length ones (role full) too
-  std::vector<int> chosen;         // front members shown in detail (default: best EXT and best ATE)
+  std::vector<int> chosen;  // front members shown in detail (default: best cost and best accuracy)
 };
 // Writes out/report.md and its figures; returns the files written (figures first).
 std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator,
@@ -61,10 +61,10 @@ struct ComparedRun {
   RunData run;
   double bestHeldOutExt = std::nan("");  // NaN: not measured
 };
-// The best mean EXT gain on `cases` among the front's members that ran ok on all of them with a
-// mean ATE gain of at least `minAte` (NaN when none did).
+// The best mean cost gain on `cases` among the front's members that ran ok on all of them with a
+// mean accuracy gain of at least `minAccuracy` (NaN when none did).
 double bestHeldOutExt(Evaluator& evaluator, const RunData& run,
-                      const std::vector<std::string>& cases, double minAte);
+                      const std::vector<std::string>& cases, double minAccuracy);
 // Runs side by side: best gains, hypervolumes, Mann-Whitney U between methods, the fronts' figure.
 // Writes out/compare.md (+ figure, data); returns its text.
 std::string writeComparison(const std::vector<ComparedRun>& runs, const CompareOptions& options);

@@ -1,5 +1,5 @@
-// The search: GISMOE with Novelty Search (the seed's algorithm), NSGA-II on (EXT gain, ATE gain)
-// as the objective-based baseline, and random search; behaviour descriptors, novelty, Pareto
+// The search: GISMOE with Novelty Search (the seed's algorithm), NSGA-II on (cost gain, accuracy
+// gain) as the objective-based baseline, and random search; behaviour descriptors, novelty, Pareto
 // fronts.
 #pragma once
 
@@ -45,7 +45,8 @@ class Archive {
 };
 
 bool dominates(const Objectives& a, const Objectives& b);
-// The search's objectives: mean total (EXT) gain and mean accuracy (ATE) gain over the cases.
+// The search's objectives: mean total cost gain (kfusion: EXT) and mean accuracy gain (kfusion:
+// ATE) over the cases.
 Objectives meanGains(const std::vector<CaseGains>& gains);
 // Fronts of indices, best first (NSGA-II's fast non-dominated sort).
 std::vector<std::vector<int>> nondominatedSort(const std::vector<Objectives>& points);
@@ -68,7 +69,7 @@ struct SearchSettings {
   MutationWeights weights;
   std::vector<std::string> trainCases;  // empty: every case with role train
   int buildSlots = 1;
-  // Members entering the front with a positive cost EXT gain are A/B-timed with this many
+  // Members entering the front with a positive cost gain are A/B-timed with this many
   // interleaved pairs on the training cases as they enter; those slower beyond noise leave the
   // front (not the population: the cost drives parents). 0: none.
   int racePairs = 0;
@@ -106,7 +107,7 @@ struct Selection {
 };
 Selection selectParents(const std::vector<Individual>& evaluated, const SearchSettings& settings);
 
-// The non-dominated ones among `valid` on (EXT, ATE), one per variant, best EXT first.
+// The non-dominated ones among `valid` on (cost, accuracy), one per variant, best cost first.
 std::vector<Individual> paretoOf(const std::vector<Individual>& valid);
 
 // A generation's individuals as stored (GenerationRecord::evaluatedJson).
@@ -119,7 +120,7 @@ struct GenerationSummary {
   long timed = 0,
        racedOut = 0;       // front members A/B-timed after this generation, and how many left it
   double compileRate = 1;  // share of all individuals so far whose variant built
-  double bestExt = 0, bestAte = 0, seconds = 0;
+  double bestCost = 0, bestAccuracy = 0, seconds = 0;
 };
 
 // How the search has a batch of patches evaluated on the training cases: one Evaluation per
