@@ -100,6 +100,40 @@ TEST(EditRules, ContextRules) {
   EXPECT_FALSE(rules.canInsertBefore(byText("int sq;"), byText("total += v;")));
 }
 
+// A declaration moved where its name is visible would hide that name from the statements after
+// it: a local of an enclosing scope, a parameter, or a global used later. Refused, with the
+// reason; one that hides nothing is allowed.
+TEST(EditRules, DeclarationsMayNotHideAVisibleName) {
+  static const Index index = [] {
+    IndexOptions o;
+    o.paths = {KFGI_SRC "/test/data/rules/shadow.cpp"};
+    o.projectRoot = KFGI_SRC;
+    o.targetName = "shadow";
+    o.functions["hide"] = {"hide", "compute"};
+    return indexSources(o).index;
+  }();
+  const auto at = [&](const std::string& text) -> const Statement& {
+    for (const auto& s : index.statements) {
+      if (s.text == text) return s;
+    }
+    throw std::runtime_error("no statement '" + text + "'");
+  };
+  EditRules rules(index);
+  std::string why;
+  EXPECT_FALSE(rules.canInsertBefore(at("total += i;"), at("int total = 0;"), &why));
+  EXPECT_NE(why.find("'total' would hide the one declared at line 5"), std::string::npos) << why;
+  EXPECT_FALSE(rules.canInsertBefore(at("total += i;"), at("int n = 2;"), &why));
+  EXPECT_NE(why.find("'n' would hide the parameter"), std::string::npos) << why;
+  EXPECT_FALSE(rules.canInsertBefore(at("total += level;"), at("int level = 1;"), &why));
+  EXPECT_NE(why.find("'level' would hide the global that line 17 uses"), std::string::npos) << why;
+  EXPECT_FALSE(rules.canReplace(at("total += i;"), at("int total = 0;")));
+  // Nothing after `return total;` uses the global level, and no local of that name is visible.
+  EXPECT_TRUE(rules.canInsertBefore(at("return total;"), at("int level = 1;"), &why)) << why;
+  // Where the block's own declarations already stood it is still a redeclaration.
+  EXPECT_FALSE(rules.canInsertBefore(at("total -= n;"), at("int n = 2;"), &why));
+  EXPECT_NE(why.find("already declared in that scope"), std::string::npos) << why;
+}
+
 TEST(MutationDb, RoundTripsTheIndexAndRefusesForeignFiles) {
   const std::string path = "roundtrip.sqlite";
   fs::remove(path);

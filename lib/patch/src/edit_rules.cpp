@@ -65,16 +65,42 @@ bool EditRules::contextFits(const Statement& a, const Statement& b, std::string*
       return false;
     }
   }
-  // A declaration inserted into a scope must not redeclare a name of that scope.
-  if (!b.declares.empty()) {
-    const auto it = declsByFunction_.find(a.functionId);
-    if (it != declsByFunction_.end()) {
-      for (const NameRef& n : b.declares) {
-        for (const Declaration* d : it->second) {
-          if (d->scopeBegin == a.scopeBegin && d->name == n.name && d->statementId != a.id) {
-            say(why, "'" + n.name + "' is already declared in that scope");
-            return false;
-          }
+  for (const NameRef& n : b.declares) {
+    if (!declarationFits(a, n, why)) return false;
+  }
+  return true;
+}
+
+// A declaration put at A must not redeclare a name of A's scope (it would not compile), nor hide
+// a name visible there: the statements after it would use the new variable instead, often
+// before it holds a value (undefined behaviour the compiler need not report).
+bool EditRules::declarationFits(const Statement& a, const NameRef& n, std::string* why) const {
+  static const std::vector<const Declaration*> none;
+  const auto it = declsByFunction_.find(a.functionId);
+  const auto& decls = it == declsByFunction_.end() ? none : it->second;
+  for (const Declaration* d : decls) {
+    if (d->name == n.name && d->statementId != a.id && d->scopeBegin == a.scopeBegin) {
+      say(why, "'" + n.name + "' is already declared in that scope");
+      return false;
+    }
+  }
+  for (const Declaration* d : decls) {
+    if (d->name == n.name && d->statementId != a.id && a.begin >= d->visibleFrom &&
+        a.begin < d->visibleTo) {
+      const Statement* at = d->statementId.empty() ? nullptr : index_.findStatement(d->statementId);
+      say(why, "'" + n.name + "' would hide the " +
+                   (at ? "one declared at line " + std::to_string(at->lineBegin) : "parameter"));
+      return false;
+    }
+  }
+  if (const auto it = statementsByFunction_.find(a.functionId); it != statementsByFunction_.end()) {
+    for (const Statement* s : it->second) {
+      if (s->begin < a.begin) continue;
+      for (const NameRef& u : s->uses) {
+        if (!u.isLocal && u.name == n.name) {
+          say(why, "'" + n.name + "' would hide the global that line " +
+                       std::to_string(s->lineBegin) + " uses");
+          return false;
         }
       }
     }
