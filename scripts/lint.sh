@@ -7,10 +7,31 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 # The mutated sources keep their bytes: the index's byte ranges, the golden dumps and diffs, and the
-# patches under results/ all refer to them as written.
-KEEP_BYTES='^(target-kfusion/src/kernels\.cpp|targets/nanoflann/knn_search\.cpp|test/tiny-target/tiny\.(cpp|h)|test/plain-target/.*|test/data/.*)$'
+# patches under results/ all refer to them as written. They are the files every target config in
+# the tree names under index.files (read from the configs, so a new target's are kept without an
+# edit here), the test data, and tiny.h (test/e2e/header_edits_tiny.sh mutates it).
+KEEP_ALSO='^(test/data/.*|test/tiny-target/tiny\.h)$'
 
-cxx_files() { git ls-files '*.cpp' '*.h' | grep -Ev "$KEEP_BYTES"; }
+mutated_files() {
+  local config listed
+  for config in $(git ls-files '*.yaml'); do
+    grep -q '^index:' "$config" || continue
+    listed=$(awk '/^index:/ { on = 1; next } /^[^ #]/ { on = 0 }
+      on && /^  files: *\[/ { sub(/^  files: *\[/, ""); sub(/\].*/, "")
+        n = split($0, f, ","); for (i = 1; i <= n; i++) { gsub(/[" \047]/, "", f[i]); print f[i] } }' "$config")
+    if [ -z "$listed" ]; then
+      echo "lint: $config: no index.files list found (write it as files: [a.cpp, b.h])" >&2
+      return 1
+    fi
+    echo "$listed"
+  done
+}
+
+cxx_files() {
+  local keep
+  keep=$(mutated_files) || exit 2
+  git ls-files '*.cpp' '*.h' | grep -Fxv -e "$keep" | grep -Ev "$KEEP_ALSO"
+}
 
 if [ "${1:-}" = "--fix-format" ]; then
   cxx_files | xargs clang-format-19 -i

@@ -88,9 +88,14 @@ void describe(CLI::App& app, Options& o) {
       ->check(CLI::Range(2, 10000));
   app.add_option("--generations", o.generations, "generations")->check(CLI::Range(1, 10000000));
   app.add_option("--population", o.population, "population size")->check(CLI::Range(2, 100000));
-  app.add_option("--budget", o.budget, "stop after this many evaluations (cache hits excluded)")
+  app.add_option(
+         "--budget", o.budget,
+         "start no generation once this many evaluations are done (cache hits excluded; the "
+         "last generation runs whole, so a run may pass it by up to a population)")
       ->check(CLI::Range(1L, 1000000000000L));
-  app.add_option("--time-limit", o.timeLimit, "stop after this long, e.g. 8h, 30m, 90s");
+  app.add_option(
+      "--time-limit", o.timeLimit,
+      "start no generation after this long, e.g. 8h, 30m, 90s (the last one runs whole)");
   app.add_option("--race-pairs", o.racePairs,
                  "A/B-time members entering the front with this many pairs on the "
                  "training cases as they enter; those slower beyond noise leave it (0: none)")

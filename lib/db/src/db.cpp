@@ -50,11 +50,15 @@ class Stmt {
       bind(i, v);
     return *this;
   }
-  // A text bound as NULL when empty.
+  // A text bound as NULL when empty; bytes bound as a blob.
   struct Nullable {
     const std::string& text;
   };
-  // Binds the values to parameters 1, 2, ... in order: text, whole numbers, reals, Nullable.
+  struct Blob {
+    const std::string& bytes;
+  };
+  // Binds the values to parameters 1, 2, ... in order: text, whole numbers, reals, enums (their
+  // words), Nullable, Blob.
   template <class... T>
   Stmt& row(const T&... v) {
     int i = 0;
@@ -71,6 +75,8 @@ class Stmt {
       bindReal(i, v);
     else if constexpr (std::is_same_v<T, Nullable>)
       bindNullable(i, v.text);
+    else if constexpr (std::is_same_v<T, Blob>)
+      bindBlob(i, v.bytes);
     else
       bind(i, v);
   }
@@ -218,7 +224,7 @@ namespace {
 // replaceIndex's rows: the target, files (and their versions), skipped places, functions.
 void insertFilesAndFunctions(sqlite3* db_, const Index& index) {
   Stmt meta(db_, "INSERT OR REPLACE INTO meta(key, value) VALUES (?, ?)");
-  meta.bind(1, std::string("target")).bind(2, index.target).run();
+  meta.row(std::string("target"), index.target).run();
   Stmt file(
       db_,
       "INSERT INTO files(id, path, hash, content, indexed_at) VALUES (?, ?, ?, ?, datetime('now'))");
@@ -226,11 +232,11 @@ void insertFilesAndFunctions(sqlite3* db_, const Index& index) {
                "INSERT OR IGNORE INTO file_versions(path, hash, content, first_indexed_at)"
                " VALUES (?, ?, ?, datetime('now'))");
   for (const auto& f : index.files) {
-    file.bind(1, f.id).bind(2, f.path).bind(3, f.hash).bindBlob(4, f.content).run();
-    version.bind(1, f.path).bind(2, f.hash).bindBlob(3, f.content).run();
+    file.row(f.id, f.path, f.hash, Stmt::Blob{f.content}).run();
+    version.row(f.path, f.hash, Stmt::Blob{f.content}).run();
   }
   Stmt skip(db_, "INSERT INTO skipped(file, line, reason) VALUES (?, ?, ?)");
-  for (const auto& k : index.skipped) skip.bind(1, k.file).bind(2, k.line).bind(3, k.reason).run();
+  for (const auto& k : index.skipped) skip.row(k.file, k.line, k.reason).run();
   Stmt fn(
       db_,
       "INSERT INTO functions(id, file_id, name, kernel, pipeline, return_type, body_begin, body_end)"
@@ -268,10 +274,8 @@ void insertStatements(sqlite3* db_, const Index& index, const std::string& path_
     history
         .row(file->second->path, file->second->hash, s.id, s.slot, s.kind, s.begin, s.end, s.text)
         .run();
-    for (const auto& u : s.uses)
-      use.bind(1, s.id).bind(2, u.name).bind(3, u.type).bind(4, u.declKey).bind(5, u.isLocal).run();
-    for (const auto& d : s.declares)
-      dec.bind(1, s.id).bind(2, d.name).bind(3, d.type).bind(4, d.declKey).run();
+    for (const auto& u : s.uses) use.row(s.id, u.name, u.type, u.declKey, u.isLocal).run();
+    for (const auto& d : s.declares) dec.row(s.id, d.name, d.type, d.declKey).run();
   }
 }
 
@@ -358,7 +362,7 @@ std::optional<MutationDb::CaseRecord> MutationDb::findCaseResult(
   Stmt s(
       db_,
       "SELECT outcome, detail, metrics, sandbox, run_s, load FROM case_results WHERE variant_hash = ? AND case_name = ?");
-  s.bind(1, hash).bind(2, caseName);
+  s.row(hash, caseName);
   if (!s.step()) return std::nullopt;
   return CaseRecord{caseName,
                     s.outcome(0),
@@ -376,7 +380,7 @@ std::optional<MutationDb::CaseRecord> MutationDb::newestCaseResult(
       "SELECT outcome, detail, metrics, sandbox, run_s, load FROM case_results WHERE case_name = ?2 AND"
       " (variant_hash = ?1 OR substr(variant_hash, 1, length(?1) + 1) IN (?1 || '+', ?1 || '@'))"
       " ORDER BY created_at DESC, rowid DESC LIMIT 1");
-  s.bind(1, hash).bind(2, caseName);
+  s.row(hash, caseName);
   if (!s.step()) return std::nullopt;
   return CaseRecord{caseName,
                     s.outcome(0),
@@ -400,7 +404,7 @@ void MutationDb::storeReferenceRun(const CaseRecord& r) {
   Stmt s(
       db_,
       "INSERT INTO reference_runs(case_name, metrics, run_s, load, created_at) VALUES (?, ?, ?, ?, datetime('now'))");
-  s.bind(1, r.caseName).bind(2, r.metricsJson).bindReal(3, r.runSeconds).bindReal(4, r.load).run();
+  s.row(r.caseName, r.metricsJson, r.runSeconds, r.load).run();
 }
 
 void MutationDb::storeAbRun(const std::string& hash, int pair, const std::string& arm,
@@ -408,13 +412,7 @@ void MutationDb::storeAbRun(const std::string& hash, int pair, const std::string
   Stmt s(db_,
          "INSERT INTO ab_runs(variant_hash, case_name, pair, arm, metrics, run_s, load, created_at)"
          " VALUES (?, ?, ?, ?, ?, ?, ?, datetime('now'))");
-  s.bind(1, hash)
-      .bind(2, r.caseName)
-      .bind(3, pair)
-      .bind(4, arm)
-      .bind(5, r.metricsJson)
-      .bindReal(6, r.runSeconds);
-  s.bindReal(7, r.load).run();
+  s.row(hash, r.caseName, pair, arm, r.metricsJson, r.runSeconds, r.load).run();
 }
 
 std::vector<MutationDb::CaseRecord> MutationDb::referenceRuns(const std::string& caseName,
@@ -423,7 +421,7 @@ std::vector<MutationDb::CaseRecord> MutationDb::referenceRuns(const std::string&
       db_,
       "SELECT metrics, run_s, load FROM (SELECT * FROM reference_runs WHERE case_name = ? ORDER BY id DESC LIMIT ?)"
       " ORDER BY id");
-  s.bind(1, caseName).bind(2, newest);
+  s.row(caseName, newest);
   std::vector<CaseRecord> out;
   while (s.step()) {
     out.push_back({caseName, Outcome::Ok, "", s.text(0), "", sqlite3_column_double(s.raw(), 1),
@@ -480,12 +478,7 @@ void MutationDb::storeGeneration(int runId, const GenerationRecord& g,
         "INSERT INTO individuals(run_id, generation, slot, patch, variant_hash, outcome, cost_gain, accuracy_gain,"
         " novelty) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
     for (const auto& i : individuals) {
-      ind.bind(1, runId)
-          .bind(2, g.generation)
-          .bind(3, i.slot)
-          .bind(4, i.patch)
-          .bind(5, i.hash)
-          .bind(6, i.outcome);
+      ind.row(runId, g.generation, i.slot, i.patch, i.hash, i.outcome);  // gains: NULL unless valid
       if (i.valid) ind.bindReal(7, i.costGain).bindReal(8, i.accuracyGain).bindReal(9, i.novelty);
       ind.run();
     }
@@ -517,17 +510,9 @@ void MutationDb::storeFrontTiming(int runId, const FrontTiming& t) {
       "INSERT OR REPLACE INTO front_timings(run_id, variant_hash, generation, measure, pairs, time_median,"
       " time_lo, time_hi, accuracy_median, accuracy_lo, accuracy_hi, raced_out, failure)"
       " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
-  s.bind(1, runId)
-      .bind(2, t.hash)
-      .bind(3, t.generation)
-      .bind(4, t.measure)
-      .bind(5, t.pairs)
-      .bindReal(6, t.timeMedian);
-  s.bindReal(7, t.timeLo)
-      .bindReal(8, t.timeHi)
-      .bindReal(9, t.accuracyMedian)
-      .bindReal(10, t.accuracyLo);
-  s.bindReal(11, t.accuracyHi).bind(12, t.racedOut ? 1 : 0).bindNullable(13, t.failure).run();
+  s.row(runId, t.hash, t.generation, t.measure, t.pairs, t.timeMedian, t.timeLo, t.timeHi,
+        t.accuracyMedian, t.accuracyLo, t.accuracyHi, t.racedOut, Stmt::Nullable{t.failure})
+      .run();
 }
 
 std::vector<MutationDb::FrontTiming> MutationDb::frontTimings(int runId) const {
