@@ -134,6 +134,31 @@ TEST(EditRules, DeclarationsMayNotHideAVisibleName) {
   EXPECT_NE(why.find("already declared in that scope"), std::string::npos) << why;
 }
 
+// A template's type parameter is its own type: T of one template is not U of another, though
+// Clang spells both by position ("type-parameter-0-0"). Within one template they still match.
+TEST(EditRules, TypeParametersOfDifferentTemplatesDiffer) {
+  static const Index index = [] {
+    IndexOptions o;
+    o.paths = {KFGI_SRC "/test/data/rules/templates.cpp"};
+    o.projectRoot = KFGI_SRC;
+    o.targetName = "templates";
+    return indexSources(o).index;
+  }();
+  const auto at = [&](const std::string& text) -> const Statement& {
+    for (const auto& s : index.statements) {
+      if (s.text == text) return s;
+    }
+    throw std::runtime_error("no statement '" + text + "'");
+  };
+  EditRules rules(index);
+  std::string why;
+  EXPECT_FALSE(rules.canReplace(at("r -= a;"), at("r += a;"), &why));
+  EXPECT_NE(why.find("'r' is second::U at the target, first::T in the ingredient"),
+            std::string::npos)
+      << why;
+  EXPECT_TRUE(rules.canInsertBefore(at("return r;"), at("r += a;"), &why)) << why;
+}
+
 TEST(MutationDb, RoundTripsTheIndexAndRefusesForeignFiles) {
   const std::string path = "roundtrip.sqlite";
   fs::remove(path);

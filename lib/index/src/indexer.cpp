@@ -74,7 +74,31 @@ bool endsBeforeSemicolon(const Stmt* s) {
 
 // Canonical type spelling, with the folder dropped from "(lambda at /abs/dir/file.cpp:3:4)" so
 // that the index does not depend on where the checkout lives.
-std::string typeName(QualType t) {
+// The template parameter lists around `owner` (itself included), by depth: [0] the outermost.
+std::vector<std::pair<std::string, const TemplateParameterList*>> templateLists(const Decl* owner) {
+  std::vector<std::pair<std::string, const TemplateParameterList*>> lists;
+  const auto* c = dyn_cast<DeclContext>(owner);
+  for (c = c ? c : owner->getDeclContext(); c; c = c->getParent()) {
+    if (const auto* fd = dyn_cast<FunctionDecl>(c)) {
+      if (const auto* ft = fd->getDescribedFunctionTemplate())
+        lists.emplace_back(fd->getQualifiedNameAsString(), ft->getTemplateParameters());
+    } else if (const auto* ps = dyn_cast<ClassTemplatePartialSpecializationDecl>(c)) {
+      lists.emplace_back(ps->getQualifiedNameAsString(), ps->getTemplateParameters());
+    } else if (const auto* rd = dyn_cast<CXXRecordDecl>(c)) {
+      if (const auto* ct = rd->getDescribedClassTemplate())
+        lists.emplace_back(rd->getQualifiedNameAsString(), ct->getTemplateParameters());
+    }
+  }
+  std::reverse(lists.begin(), lists.end());
+  return lists;
+}
+
+// Canonical type spelling, with the folder dropped from "(lambda at /abs/dir/file.cpp:3:4)" so
+// that the index does not depend on where the checkout lives. With `owner` (the declaration whose
+// type it is), a template's type parameter, which Clang spells by position alone
+// ("type-parameter-0-0", the same in every template), is named by its template and its name
+// ("ns::Tree::Distance"): a type of one template then never matches another template's.
+std::string typeName(QualType t, const Decl* owner = nullptr) {
   std::string s = t.getCanonicalType().getAsString();
   const std::string marker = "(lambda at ";
   for (std::size_t p = s.find(marker); p != std::string::npos; p = s.find(marker, p + 1)) {
@@ -83,7 +107,28 @@ std::string typeName(QualType t) {
     const std::size_t slash = s.rfind('/', close);
     if (slash != std::string::npos && slash >= start) s.erase(start, slash + 1 - start);
   }
-  return s;
+  const std::string parameter = "type-parameter-";
+  if (!owner || s.find(parameter) == std::string::npos) return s;
+  const auto lists = templateLists(owner);
+  std::string out;
+  std::size_t from = 0;
+  for (std::size_t p = s.find(parameter); p != std::string::npos; p = s.find(parameter, from)) {
+    unsigned depth = 0, index = 0;
+    int used = 0;
+    out.append(s, from, p - from);
+    from = p + parameter.size();
+    if (std::sscanf(s.c_str() + from, "%u-%u%n", &depth, &index, &used) == 2 &&
+        depth < lists.size() && index < lists[depth].second->size() &&
+        !lists[depth].second->getParam(index)->getName().empty()) {
+      out.append(lists[depth].first)
+          .append("::")
+          .append(lists[depth].second->getParam(index)->getName().str());
+      from += static_cast<std::size_t>(used);
+    } else {
+      out.append(parameter);
+    }
+  }
+  return out.append(s, from, std::string::npos);
 }
 
 std::string collapseSpace(const std::string& t) {
@@ -114,10 +159,10 @@ std::string declKey(const SourceManager& sm, const Decl* d) {
 class FactsVisitor : public RecursiveASTVisitor<FactsVisitor> {
  public:
   // `thisType`: the enclosing method's (null outside one), for the members a template reaches
-  // by names it cannot resolve yet.
+  // by names it cannot resolve yet; `function`: the function the statement is in.
   FactsVisitor(const SourceManager& sm, unsigned begin, unsigned end, FileID file,
-               QualType thisType)
-      : sm_(sm), begin_(begin), end_(end), file_(file), thisType_(thisType) {}
+               QualType thisType, const Decl* function)
+      : sm_(sm), begin_(begin), end_(end), file_(file), thisType_(thisType), function_(function) {}
   // A lambda's body is its own world, but what it captures (implicitly too) it uses.
   bool TraverseLambdaExpr(LambdaExpr* e) {
     for (const LambdaCapture& c : e->captures()) {
@@ -149,7 +194,7 @@ class FactsVisitor : public RecursiveASTVisitor<FactsVisitor> {
     if (inside) return;
     NameRef r;
     r.name = d->getNameAsString();
-    r.type = typeName(d->getType());
+    r.type = typeName(d->getType(), d);
     r.declKey = declKey(sm_, d);
     const auto* v = dyn_cast<VarDecl>(d);
     r.isLocal = (v && v->isLocalVarDeclOrParm()) || isa<BindingDecl>(d);
@@ -160,7 +205,7 @@ class FactsVisitor : public RecursiveASTVisitor<FactsVisitor> {
     return true;
   }
   void useThis(QualType type) {
-    NameRef r{"this", typeName(type), "this", true};
+    NameRef r{"this", typeName(type, function_), "this", true};
     if (std::find(uses.begin(), uses.end(), r) == uses.end()) uses.push_back(r);
   }
   // In a template, a member of a dependent base (`Base::size_`, `this` implied) or a call among
@@ -193,6 +238,7 @@ class FactsVisitor : public RecursiveASTVisitor<FactsVisitor> {
   unsigned begin_, end_;
   FileID file_;
   QualType thisType_;
+  const Decl* function_;
 };
 
 // break/continue in `s` that are not inside a loop (or, for break, a switch) within `s`.
@@ -350,7 +396,7 @@ class FileIndexer {
     const FunctionRole role = roleOf(shared_.options->functions, f.name);
     f.kernel = role.kernel;
     f.pipeline = role.pipeline;
-    f.returnType = typeName(fd->getReturnType());
+    f.returnType = typeName(fd->getReturnType(), fd);
     f.bodyBegin = offset(bodyRange.getBegin());
     f.bodyEnd = offset(bodyRange.getEnd());
     fn_ = &f;
@@ -361,12 +407,13 @@ class FileIndexer {
       declare(p, "", f.bodyBegin, f.bodyBegin, f.bodyEnd);
     }
     thisType_ = QualType();
+    function_ = fd;
     if (const auto* m = dyn_cast<CXXMethodDecl>(fd); m && m->isInstance()) {
       thisType_ = m->getThisType();
       Declaration d;
       d.functionId = f.id;
       d.name = "this";
-      d.type = typeName(m->getThisType());
+      d.type = typeName(m->getThisType(), m);
       d.declKey = "this";
       d.scopeBegin = f.bodyBegin;
       d.visibleFrom = f.bodyBegin;
@@ -428,7 +475,7 @@ class FileIndexer {
     d.functionId = fn_->id;
     d.statementId = statementId;
     d.name = v->getNameAsString();
-    d.type = typeName(v->getType());
+    d.type = typeName(v->getType(), v);
     d.declKey = keyOf(v);
     d.scopeBegin = scopeBegin;
     d.visibleFrom = from;
@@ -489,7 +536,7 @@ class FileIndexer {
     st.nesting = nesting;
     st.loopDepth = loopDepth;
     st.inSwitch = inSwitch;
-    FactsVisitor facts(sm_, b, e, sm_.getMainFileID(), thisType_);
+    FactsVisitor facts(sm_, b, e, sm_.getMainFileID(), thisType_, function_);
     facts.TraverseStmt(const_cast<Stmt*>(s));
     st.uses = facts.uses;
     st.hasReturn = facts.hasReturn;
@@ -500,10 +547,11 @@ class FileIndexer {
       for (const Decl* d : ds->decls()) {
         if (const auto* dd = dyn_cast<DecompositionDecl>(d)) {
           for (const BindingDecl* b : dd->bindings()) {
-            st.declares.push_back({b->getNameAsString(), typeName(b->getType()), keyOf(b), true});
+            st.declares.push_back(
+                {b->getNameAsString(), typeName(b->getType(), b), keyOf(b), true});
           }
         } else if (const auto* v = dyn_cast<VarDecl>(d)) {
-          st.declares.push_back({v->getNameAsString(), typeName(v->getType()), keyOf(v), true});
+          st.declares.push_back({v->getNameAsString(), typeName(v->getType(), v), keyOf(v), true});
         }
       }
     }
@@ -611,6 +659,7 @@ class FileIndexer {
   std::string relPath_;
   Function* fn_ = nullptr;
   QualType thisType_;  // the function's, when it is an instance method
+  const FunctionDecl* function_ = nullptr;
   std::string signature_;
   std::map<std::string, int> occurrences_;
 };
