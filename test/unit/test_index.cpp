@@ -129,9 +129,14 @@ TEST(EditRules, DeclarationsMayNotHideAVisibleName) {
   EXPECT_FALSE(rules.canReplace(at("total += i;"), at("int total = 0;")));
   // Nothing after `return total;` uses the global level, and no local of that name is visible.
   EXPECT_TRUE(rules.canInsertBefore(at("return total;"), at("int level = 1;"), &why)) << why;
-  // Where the block's own declarations already stood it is still a redeclaration.
+  // Where the block's own declarations already stood it is still a redeclaration, also right
+  // before the declaration itself (which stays), but not in its place.
   EXPECT_FALSE(rules.canInsertBefore(at("total -= n;"), at("int n = 2;"), &why));
   EXPECT_NE(why.find("already declared in that scope"), std::string::npos) << why;
+  EXPECT_FALSE(rules.canInsertBefore(at("int total = 0;"), at("int total = 0;"), &why));
+  EXPECT_NE(why.find("already declared in that scope"), std::string::npos) << why;
+  EXPECT_FALSE(rules.canReplace(at("int n = 2;"), at("int total = 0;"), &why));
+  EXPECT_NE(why.find("'total' would hide the one declared at line 5"), std::string::npos) << why;
 }
 
 // A template's type parameter is its own type: T of one template is not U of another, though

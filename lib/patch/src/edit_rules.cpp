@@ -48,7 +48,8 @@ bool EditRules::namesVisible(const Statement& a, const Statement& b, std::string
   return true;
 }
 
-bool EditRules::contextFits(const Statement& a, const Statement& b, std::string* why) const {
+bool EditRules::contextFits(const Statement& a, const Statement& b, bool replacing,
+                            std::string* why) const {
   if (a.slot != b.slot) {
     say(why, "slot " + toString(b.slot) + " cannot go into slot " + toString(a.slot));
     return false;
@@ -66,7 +67,7 @@ bool EditRules::contextFits(const Statement& a, const Statement& b, std::string*
     }
   }
   for (const NameRef& n : b.declares) {
-    if (!declarationFits(a, n, why)) return false;
+    if (!declarationFits(a, n, replacing, why)) return false;
   }
   return true;
 }
@@ -74,19 +75,21 @@ bool EditRules::contextFits(const Statement& a, const Statement& b, std::string*
 // A declaration put at A must not redeclare a name of A's scope (it would not compile), nor hide
 // a name visible there: the statements after it would use the new variable instead, often
 // before it holds a value (undefined behaviour the compiler need not report).
-bool EditRules::declarationFits(const Statement& a, const NameRef& n, std::string* why) const {
+bool EditRules::declarationFits(const Statement& a, const NameRef& n, bool replacing,
+                                std::string* why) const {
   static const std::vector<const Declaration*> none;
   const auto it = declsByFunction_.find(a.functionId);
   const auto& decls = it == declsByFunction_.end() ? none : it->second;
+  // What A declares counts unless A is replaced.
+  const auto gone = [&](const Declaration* d) { return replacing && d->statementId == a.id; };
   for (const Declaration* d : decls) {
-    if (d->name == n.name && d->statementId != a.id && d->scopeBegin == a.scopeBegin) {
+    if (d->name == n.name && !gone(d) && d->scopeBegin == a.scopeBegin) {
       say(why, "'" + n.name + "' is already declared in that scope");
       return false;
     }
   }
   for (const Declaration* d : decls) {
-    if (d->name == n.name && d->statementId != a.id && a.begin >= d->visibleFrom &&
-        a.begin < d->visibleTo) {
+    if (d->name == n.name && !gone(d) && a.begin >= d->visibleFrom && a.begin < d->visibleTo) {
       const Statement* at = d->statementId.empty() ? nullptr : index_.findStatement(d->statementId);
       say(why, "'" + n.name + "' would hide the " +
                    (at ? "one declared at line " + std::to_string(at->lineBegin) : "parameter"));
@@ -159,7 +162,7 @@ bool EditRules::canInsertBefore(const Statement& a, const Statement& b, std::str
     say(why, "only statements can be inserted");
     return false;
   }
-  return contextFits(a, b, why) && namesVisible(a, b, why);
+  return contextFits(a, b, false, why) && namesVisible(a, b, why);
 }
 
 bool EditRules::canReplace(const Statement& a, const Statement& b, std::string* why) const {
@@ -167,7 +170,7 @@ bool EditRules::canReplace(const Statement& a, const Statement& b, std::string* 
     say(why, "a statement replaced by itself");
     return false;
   }
-  if (!contextFits(a, b, why) || !namesVisible(a, b, why)) return false;
+  if (!contextFits(a, b, true, why) || !namesVisible(a, b, why)) return false;
   if (isFinalReturn(a) && b.kind != "return") {
     say(why, "the function would fall off its end without this return");
     return false;

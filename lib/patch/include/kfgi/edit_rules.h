@@ -21,8 +21,10 @@ class EditRules {
  private:
   bool isFinalReturn(const Statement& a) const;
   bool namesVisible(const Statement& a, const Statement& b, std::string* why) const;
-  bool contextFits(const Statement& a, const Statement& b, std::string* why) const;
-  bool declarationFits(const Statement& a, const NameRef& declared, std::string* why) const;
+  // replacing: A goes (its own declarations no longer count), else B goes before it.
+  bool contextFits(const Statement& a, const Statement& b, bool replacing, std::string* why) const;
+  bool declarationFits(const Statement& a, const NameRef& declared, bool replacing,
+                       std::string* why) const;
   bool declarationsStillNeeded(const Statement& a, const Statement* keeps, std::string* why) const;
   const Index& index_;
   std::unordered_map<int, std::vector<const Declaration*>> declsByFunction_;
