@@ -72,8 +72,6 @@ bool endsBeforeSemicolon(const Stmt* s) {
   return false;
 }
 
-// Canonical type spelling, with the folder dropped from "(lambda at /abs/dir/file.cpp:3:4)" so
-// that the index does not depend on where the checkout lives.
 // The template parameter lists around `owner` (itself included), by depth: [0] the outermost.
 std::vector<std::pair<std::string, const TemplateParameterList*>> templateLists(const Decl* owner) {
   std::vector<std::pair<std::string, const TemplateParameterList*>> lists;
