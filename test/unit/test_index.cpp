@@ -27,11 +27,25 @@ const Index& sampleIndex() {
   return index;
 }
 
-const Statement& byText(const std::string& text, const std::string& slot = "stmt") {
-  for (const auto& s : sampleIndex().statements) {
+const Statement& byText(const Index& index, const std::string& text,
+                        const std::string& slot = "stmt") {
+  for (const auto& s : index.statements) {
     if (s.text == text && toString(s.slot) == slot) return s;
   }
   throw std::runtime_error("no statement '" + text + "'");
+}
+
+const Statement& byText(const std::string& text, const std::string& slot = "stmt") {
+  return byText(sampleIndex(), text, slot);
+}
+
+// The index of one of the edit rules' inputs, test/data/rules/NAME.cpp.
+Index rulesInput(const std::string& name) {
+  IndexOptions o;
+  o.paths = {KFGI_SRC "/test/data/rules/" + name + ".cpp"};
+  o.projectRoot = KFGI_SRC;
+  o.targetName = name;
+  return indexSources(o).index;
 }
 
 }  // namespace
@@ -104,20 +118,8 @@ TEST(EditRules, ContextRules) {
 // it: a local of an enclosing scope, a parameter, or a global used later. Refused, with the
 // reason; one that hides nothing is allowed.
 TEST(EditRules, DeclarationsMayNotHideAVisibleName) {
-  static const Index index = [] {
-    IndexOptions o;
-    o.paths = {KFGI_SRC "/test/data/rules/shadow.cpp"};
-    o.projectRoot = KFGI_SRC;
-    o.targetName = "shadow";
-    o.functions["hide"] = {"hide", "compute"};
-    return indexSources(o).index;
-  }();
-  const auto at = [&](const std::string& text) -> const Statement& {
-    for (const auto& s : index.statements) {
-      if (s.text == text) return s;
-    }
-    throw std::runtime_error("no statement '" + text + "'");
-  };
+  static const Index index = rulesInput("shadow");
+  const auto at = [&](const std::string& text) -> const Statement& { return byText(index, text); };
   EditRules rules(index);
   std::string why;
   EXPECT_FALSE(rules.canInsertBefore(at("total += i;"), at("int total = 0;"), &why));
@@ -142,19 +144,8 @@ TEST(EditRules, DeclarationsMayNotHideAVisibleName) {
 // A template's type parameter is its own type: T of one template is not U of another, though
 // Clang spells both by position ("type-parameter-0-0"). Within one template they still match.
 TEST(EditRules, TypeParametersOfDifferentTemplatesDiffer) {
-  static const Index index = [] {
-    IndexOptions o;
-    o.paths = {KFGI_SRC "/test/data/rules/templates.cpp"};
-    o.projectRoot = KFGI_SRC;
-    o.targetName = "templates";
-    return indexSources(o).index;
-  }();
-  const auto at = [&](const std::string& text) -> const Statement& {
-    for (const auto& s : index.statements) {
-      if (s.text == text) return s;
-    }
-    throw std::runtime_error("no statement '" + text + "'");
-  };
+  static const Index index = rulesInput("templates");
+  const auto at = [&](const std::string& text) -> const Statement& { return byText(index, text); };
   EditRules rules(index);
   std::string why;
   EXPECT_FALSE(rules.canReplace(at("r -= a;"), at("r += a;"), &why));
