@@ -306,6 +306,13 @@ int main(int argc, char** argv) try {
   } else if (*c.show) {
     showEdits(p, index);
   } else {
+    // The variant is the database's copy with the edits: with the target's config at hand, a
+    // source edited since kf-index is refused rather than silently replaced by the old copy.
+    if (!o.configPath.empty()) {
+      const TargetConfig cfg = loadTargetConfig(o.configPath);
+      db.checkTarget(cfg.name, cfg.path);
+      checkSourcesCurrent(cfg, index, o.dbPath);
+    }
     const Variant v = applyPatch(p, index);
     reportSkipped(v, p);
     if (*c.diff)

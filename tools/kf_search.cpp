@@ -55,7 +55,8 @@ std::string raceNote(const GenerationSummary& g) {
 
 // The command line.
 struct Options {
-  bool novelty = false, objective = false, random = false, heldOutOnly = false;
+  bool novelty = false, objective = false, random = false, heldOutOnly = false,
+       acceptConfigChange = false;
   std::string configPath = "configs/search.yaml", dbPath, runDir, resumeDir, timeLimit,
               executor = "local", sshLoginFile, confirmDir;
   int jobs = 0, pairs = 10, firstPairs = 3;
@@ -74,6 +75,8 @@ void describe(CLI::App& app, Options& o) {
   app.add_option("--seed", o.seed, "random seed (default: the config's)");
   app.add_option("--run", o.runDir, "run folder (default: runs/<method>-<time>)");
   app.add_option("--resume", o.resumeDir, "continue the run in this folder");
+  app.add_flag("--accept-config-change", o.acceptConfigChange,
+               "--resume: go on although the target config changed since the run started");
   app.add_option("--confirm", o.confirmDir,
                  "A/B-time the front of the run in this folder (no search): confirmed.csv");
   app.add_option("--pairs", o.pairs,
@@ -185,6 +188,7 @@ int createRun(Search& search, MutationDb& db, Evaluator& evaluator, Options& o,
     runId = search.create(settings, fs::absolute(o.runDir).string());
     writeRunFolder(o.runDir,
                    {runId, fs::absolute(o.dbPath).string(), fs::absolute(targetPath).string()});
+    writeRunSettings(o.runDir, search.settings(), targetPath);
   } catch (...) {
     // Nothing half-made is left: not the folder, not the run's row.
     if (runId) db.deleteRun(runId);
@@ -192,7 +196,6 @@ int createRun(Search& search, MutationDb& db, Evaluator& evaluator, Options& o,
     if (made) fs::remove_all(o.runDir, ec);
     throw;
   }
-  writeRunSettings(o.runDir, search.settings(), targetPath);
   return runId;
 }
 
@@ -238,22 +241,28 @@ int main(int argc, char** argv) try {
     std::cout << confirmRunFolder(o.confirmDir, o.dbPath, o.firstPairs, o.pairs, !o.heldOutOnly);
     return 0;
   }
-  std::string targetPath;
+  std::string targetPath, placedAt;
   int runId = 0;
   SearchSettings settings;
   if (!o.resumeDir.empty()) {
     const RunFolder r = readRunFolder(o.resumeDir);
     runId = r.runId;
-    targetPath = r.targetConfig;
     if (o.dbPath.empty()) o.dbPath = r.db;
     o.runDir = o.resumeDir;
     lockRunFolder(o.runDir);
+    const ResumedConfig rc = resumedTargetConfig(o.runDir, r, o.acceptConfigChange);
+    targetPath = rc.path;
+    placedAt = rc.placedAt;
+    if (!rc.note.empty()) {
+      std::fprintf(stderr, "kf-search: %s\n", rc.note.c_str());
+      std::ofstream(fs::path(o.runDir) / "log.txt", std::ios::app) << "resume: " << rc.note << "\n";
+    }
   } else {
     const SearchConfig sc = loadSearchConfig(o.configPath);
     settings = newRunSettings(app, o, sc);
     targetPath = sc.targetConfig;
   }
-  const TargetConfig cfg = loadTargetConfig(targetPath);
+  const TargetConfig cfg = loadTargetConfig(targetPath, placedAt);
   if (o.dbPath.empty()) o.dbPath = cli::defaultDatabase(cfg);
   MutationDb db = MutationDb::open(o.dbPath, false);
   const Index index = db.loadIndex();
@@ -261,9 +270,15 @@ int main(int argc, char** argv) try {
   Search search(cfg, index, db, evaluator);
   search.setFrontTimer(timeOnCases(evaluator));
   std::unique_ptr<Executor> exec;
-  if (o.executor == "parallel") evaluateOnWorkers(search, o, targetPath, index, exec);
+  if (o.executor == "parallel") {
+    if (!placedAt.empty())
+      throw Error(placedAt + " is gone and the parallel executor's workers read it: restore it from " +
+                  targetPath);
+    evaluateOnWorkers(search, o, targetPath, index, exec);
+  }
   if (!runId) runId = createRun(search, db, evaluator, o, settings, targetPath);
   search.resume(runId);
+  repairRunSettings(o.runDir, search.settings());
   runAndLog(search, cfg, index, o.runDir);
   std::fprintf(stderr, "kf-search: run %d, %d generations; Pareto front (%zu members) in %s\n",
                runId, search.completedGenerations(), search.paretoMembers().size(),

@@ -48,23 +48,23 @@ printf 'delete %s\n' "$other" > other.patch
 grep -q '"cached": false' timed.json || fail "a counts result was taken for a metrics one: $(cat timed.json)"
 [ "$(pipelines timed.json)" != "$(pipelines quiet.json)" ] || fail "metrics cost equals the counts: $(pipelines timed.json)"
 grep -q '"prepare": 0.004' timed.json || fail "the target's own cost: $(pipelines timed.json)"
-[ "$(sqlite3 t.sqlite "SELECT count(*) FROM reference_runs WHERE case_name LIKE 'small@%'")" -ge 1 ] &&
-[ "$(sqlite3 t.sqlite "SELECT count(*) FROM reference_runs WHERE case_name LIKE 'small+counts@%'")" -ge 1 ] ||
+[ "$(sqlite3 t.sqlite "SELECT count(*) FROM reference_runs WHERE case_name LIKE 'small#%'")" -ge 1 ] &&
+[ "$(sqlite3 t.sqlite "SELECT count(*) FROM reference_runs WHERE case_name LIKE 'small+counts#%'")" -ge 1 ] ||
   fail "each cost needs a reference of its own: $(sqlite3 t.sqlite 'SELECT case_name FROM reference_runs')"
 # The reference keeps each mutated line's cost (where the work goes), for weights.hot; a
 # search aimed by it runs and stores the setting.
-sqlite3 t.sqlite "SELECT metrics FROM reference_runs WHERE case_name LIKE 'small+counts@%'" | grep -q '"lines":{"test/tiny-target/tiny.cpp":{"' ||
-  fail "reference line costs: $(sqlite3 t.sqlite "SELECT metrics FROM reference_runs WHERE case_name LIKE 'small+counts@%'" | head -c 300)"
+sqlite3 t.sqlite "SELECT metrics FROM reference_runs WHERE case_name LIKE 'small+counts#%'" | grep -q '"lines":{"test/tiny-target/tiny.cpp":{"' ||
+  fail "reference line costs: $(sqlite3 t.sqlite "SELECT metrics FROM reference_runs WHERE case_name LIKE 'small+counts#%'" | head -c 300)"
 # (A reference stored before line costs were kept has none: the search measures a new one.)
 sqlite3 t.sqlite "UPDATE reference_runs SET metrics = json_remove(metrics, '\$.lines')"
-refs=$(sqlite3 t.sqlite "SELECT count(*) FROM reference_runs WHERE case_name LIKE 'small+counts@%'")
+refs=$(sqlite3 t.sqlite "SELECT count(*) FROM reference_runs WHERE case_name LIKE 'small+counts#%'")
 printf 'target: %s\npopulation: 4\ngenerations: 2\nweights: {delete: 1, insert: 1, replace: 1, hot: 1, pipelines: {none: 0}}\ntrain_cases: [small]\n' \
   "$KFGI_TMP/counts.yaml" > hot.yaml
 "$KFGI_BIN/kf-search" --novelty --config hot.yaml --db t.sqlite --run run-hot --seed 2 2> hot.log || fail "hot search: $(cat hot.log)"
 grep -q '"hot": 1.0' run-hot/settings.json || fail "settings keep weights.hot: $(cat run-hot/settings.json)"
 grep -q "^generation 2/2 " run-hot/log.txt || fail "hot search log: $(cat run-hot/log.txt)"
-[ "$(sqlite3 t.sqlite "SELECT count(*) FROM reference_runs WHERE case_name LIKE 'small+counts@%' AND metrics LIKE '%\"lines\"%'")" -eq 1 ] &&
-[ "$(sqlite3 t.sqlite "SELECT count(*) FROM reference_runs WHERE case_name LIKE 'small+counts@%'")" -eq $((refs + 1)) ] ||
+[ "$(sqlite3 t.sqlite "SELECT count(*) FROM reference_runs WHERE case_name LIKE 'small+counts#%' AND metrics LIKE '%\"lines\"%'")" -eq 1 ] &&
+[ "$(sqlite3 t.sqlite "SELECT count(*) FROM reference_runs WHERE case_name LIKE 'small+counts#%'")" -eq $((refs + 1)) ] ||
   fail "a reference without line costs was not measured again for weights.hot"
 # A bad cost is refused, naming the key.
 sed 's/cost: counts/cost: cycles/' counts.yaml > bad.yaml

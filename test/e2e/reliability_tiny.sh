@@ -59,7 +59,7 @@ wait_for_variant
 worker=$(ps -eo pid=,args= | awk -v t="$KFGI_TMP/" '/kf-eval/ && /--worker/ && index($0, t) { print $1; exit }')
 [ -n "$worker" ] || fail "no kf-eval worker found"
 kill -STOP "$worker"
-deadline=$(sqlite3 t.sqlite "SELECT 3 * run_s + 3 FROM reference_runs WHERE case_name LIKE 'small@%' LIMIT 1")
+deadline=$(sqlite3 t.sqlite "SELECT 3 * run_s + 3 FROM reference_runs WHERE case_name LIKE 'small#%' LIMIT 1")
 # (The init's alarm is the deadline rounded up plus 2 s; a few seconds more for a loaded machine.)
 sleep "$(awk -v d="$deadline" 'BEGIN { print d + 6 }')"
 left=$(variants)

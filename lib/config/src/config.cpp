@@ -149,7 +149,8 @@ const std::array<std::string, 3>& roleWords() {
 // Reads a target config section by section; every message names the file and the key.
 class TargetConfigReader {
  public:
-  explicit TargetConfigReader(std::string file) : path(std::move(file)) {}
+  explicit TargetConfigReader(std::string file, std::string placedAt = "")
+      : path(std::move(file)), placed(placedAt.empty() ? path : std::move(placedAt)) {}
   TargetConfig read() {
     load();
     readIndex();
@@ -179,7 +180,7 @@ class TargetConfigReader {
                "objectives", "valid", "limits", "evaluation", "render"},
               path);
     c.name = yamlString(root["target"], "target", path);
-    const fs::path dir = fs::absolute(path).parent_path();
+    const fs::path dir = fs::absolute(placed).parent_path();
     c.root = fs::weakly_canonical(
                  dir / (root["root"] ? yamlString(root["root"], "root", path) : std::string(".")))
                  .string();
@@ -448,21 +449,21 @@ class TargetConfigReader {
     }
   }
 
-  const std::string path;
+  const std::string path, placed;
   YAML::Node root;
   TargetConfig c;
   std::map<std::string, std::string> vars;  // {root} and {build}
 };
 
-TargetConfig loadTargetConfigChecked(const std::string& path) {
-  return TargetConfigReader(path).read();
+TargetConfig loadTargetConfigChecked(const std::string& path, const std::string& placedAt) {
+  return TargetConfigReader(path, placedAt).read();
 }
 }  // namespace
 
-TargetConfig loadTargetConfig(const std::string& path) {
+TargetConfig loadTargetConfig(const std::string& path, const std::string& placedAt) {
   // Any YAML surprise the checks do not name (a key that is a list, say) still names the file.
   try {
-    return loadTargetConfigChecked(path);
+    return loadTargetConfigChecked(path, placedAt);
   } catch (const YAML::Exception& e) {
     throw Error(path + ": " + e.msg);
   }

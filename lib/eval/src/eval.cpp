@@ -1,12 +1,14 @@
 #include "kfgi/eval.h"
 
 #include <signal.h>
+#include <sys/statvfs.h>
 #include <stdlib.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -19,6 +21,7 @@
 
 #include "kfgi/error.h"
 #include "kfgi/sandbox.h"
+#include "kfgi/text_file.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -81,27 +84,62 @@ std::vector<std::string> commandLine(
   return out;
 }
 
+// A program named without a folder, looked up as a shell would: on this process's PATH (the
+// sandbox runs it by its path, with an environment of its own), then the system's folders.
 std::string absoluteProgram(const std::string& program) {
-  if (program.find('/') != std::string::npos) return program;
-  for (const char* dir : {"/usr/bin/", "/bin/", "/usr/local/bin/"}) {
-    if (fs::exists(std::string(dir) + program)) return dir + program;
+  if (program.empty() || program.find('/') != std::string::npos) return program;
+  std::vector<std::string> dirs;
+  if (const char* path = std::getenv("PATH")) {
+    std::istringstream in(path);
+    for (std::string d; std::getline(in, d, ':');) dirs.push_back(d.empty() ? "." : d);
+  }
+  dirs.insert(dirs.end(), {"/usr/local/bin", "/usr/bin", "/bin"});
+  for (const auto& d : dirs) {
+    const fs::path p = fs::path(d) / program;
+    std::error_code ec;
+    if (fs::is_regular_file(p, ec) && access(p.c_str(), X_OK) == 0)
+      return fs::absolute(p, ec).string();
   }
   return program;
 }
 
+// The line of a tool's messages that says what went wrong, fit to store and show (valid UTF-8).
+// The linker's causes carry no "error" and come before the driver's summary ("collect2: error:
+// ld returned 1 exit status"), which says nothing of the cause: the cause wins.
 std::string firstError(const std::string& text) {
   std::istringstream in(text);
-  std::string line, linkerCause, fallback;
+  std::string line, error, linkerCause, fallback;
   while (std::getline(in, line)) {
-    if (line.find("error") != std::string::npos) return line;
-    // The linker's causes carry no "error": the line that says what is wrong, not its context.
     if (linkerCause.empty() && (line.find("multiple definition") != std::string::npos ||
                                 line.find("undefined reference") != std::string::npos)) {
       linkerCause = line;
     }
+    if (error.empty() && line.find("error") != std::string::npos) error = line;
     if (fallback.empty() && !line.empty()) fallback = line;
   }
-  return linkerCause.empty() ? fallback : linkerCause;
+  const bool summary = error.find("ld returned") != std::string::npos;
+  return printableUtf8(!linkerCause.empty() && (error.empty() || summary) ? linkerCause
+                       : !error.empty()                                   ? error
+                                                                          : fallback);
+}
+
+// Whether a failure (its message) was the machine's lack of space, not the variant's doing:
+// the message says so, or the filesystem of `dir` has (nearly) nothing left.
+bool outOfSpace(const std::string& message, const std::string& dir) {
+  if (message.find("No space left on device") != std::string::npos ||
+      message.find("Disk quota exceeded") != std::string::npos)
+    return true;
+  struct statvfs v {};
+  if (statvfs(dir.c_str(), &v) != 0) return false;
+  return static_cast<unsigned long long>(v.f_bavail) * v.f_frsize < (1ull << 20);
+}
+
+// Refuses to store a failure that the machine, not the variant, caused.
+void failIfOutOfSpace(const std::string& what, const std::string& message, const std::string& dir) {
+  if (outOfSpace(message, dir)) {
+    throw InfrastructureError(what + ": no space left under " + dir + (message.empty() ? "" : " (" + message + ")") +
+                              "; nothing stored for this variant: free space and run again");
+  }
 }
 
 // Flags that make a compile see the variant's copies of the indexed files before the originals:
@@ -167,8 +205,9 @@ SandboxResult runStarted(const std::vector<std::string>& argv, const std::string
     s = runSandboxed(argv, dir, limits);
     if (s.end != SandboxResult::End::StartFailed) return s;
   }
-  throw Error(what + ": the sandbox could not start " + argv[0] + " (" + s.stderrTail +
-              ") in three tries; nothing stored for this variant");
+  throw InfrastructureError(what + ": the sandbox could not start " + argv[0] + " (" +
+                            printableUtf8(s.stderrTail) +
+                            ") in three tries; nothing stored for this variant");
 }
 
 Outcome outcomeOfRun(const SandboxResult& r, std::string& detail) {
@@ -294,7 +333,7 @@ std::string evaluationToJson(const Evaluation& e) {
   for (const auto& c : e.cases) {
     cases.push_back({{"case", c.caseName},
                      {"outcome", toString(c.outcome)},
-                     {"detail", c.detail},
+                     {"detail", printableUtf8(c.detail)},
                      {"sandbox", c.sandbox},
                      {"metrics", json::parse(metricsToJson(c.metrics))},
                      {"run_s", c.runSeconds},
@@ -302,7 +341,7 @@ std::string evaluationToJson(const Evaluation& e) {
                      {"cached", c.cached}});
   }
   return json{{"variant", e.hash},       {"outcome", toString(e.outcome)},
-              {"detail", e.detail},      {"compile_s", e.compileSeconds},
+              {"detail", printableUtf8(e.detail)}, {"compile_s", e.compileSeconds},
               {"link_s", e.linkSeconds}, {"other_s", e.otherSeconds},
               {"cached", e.cached},      {"cases", cases}}
       .dump();
@@ -357,7 +396,28 @@ Evaluator::Evaluator(const TargetConfig& config, const Index& index, MutationDb&
     if (!fs::exists(p))
       throw Error(config.path + ": prebuilt '" + p + "' is missing (build the project first)");
   }
+  checkSourcesCurrent(config, index, db.path());
+  referenceHash_ = applyPatch(Patch{}, index).hash;
   removeAbandonedWorkspaces();
+}
+
+void checkSourcesCurrent(const TargetConfig& config, const Index& index,
+                         const std::string& dbPath) {
+  for (const auto& f : index.files) {
+    const fs::path onDisk = fs::path(config.root) / f.path;
+    std::ifstream in(onDisk, std::ios::binary);
+    if (!in) {
+      throw Error(onDisk.string() + ": indexed file not found under the config's root " +
+                  config.root + " (" + config.path + ": is 'root' right?)");
+    }
+    const std::string bytes(std::istreambuf_iterator<char>(in), {});
+    if (contentHash(bytes) != f.hash || bytes != f.content) {
+      throw Error(f.path + ": differs on disk from its indexed copy in " + dbPath +
+                  " (edited after kf-index?); a variant would be built from the old copy. Index "
+                  "it again: kf-index --config " +
+                  config.path + " --db " + dbPath);
+    }
+  }
 }
 
 namespace {
@@ -415,7 +475,7 @@ void Evaluator::prepare(const TestCase& c) const {
   }
 }
 
-std::shared_ptr<Evaluator::Workspace> Evaluator::newWorkspace(const std::string& hash) {
+std::shared_ptr<Evaluator::Workspace> Evaluator::newWorkspace(const std::string& hash) const {
   const fs::path dir = fs::path(config_.workdir) / (hash + "-" + std::to_string(getpid()) + "-" +
                                                     std::to_string(counter_.fetch_add(1)));
   fs::remove_all(dir);
@@ -475,13 +535,25 @@ Evaluator::Built Evaluator::build(const Variant& v, bool counted) {
   // Every file of the variant is written before anything compiles: a translation unit sees the
   // variant's headers, never the originals.
   std::vector<std::string> paths;
-  for (const auto& [path, text] : v.files) {
-    const fs::path src = ws / "src" / path;
-    fs::create_directories(src.parent_path());
-    std::ofstream(src, std::ios::binary) << text;
-    paths.push_back(path);
-    if (counted)
-      b.mutated.push_back(path);  // a header's lines are counted in the units that include it
+  try {
+    for (const auto& [path, text] : v.files) {
+      const fs::path src = ws / "src" / path;
+      fs::create_directories(src.parent_path());
+      writeTextFile(src, text);
+      paths.push_back(path);
+      if (counted)
+        b.mutated.push_back(path);  // a header's lines are counted in the units that include it
+    }
+    settingsFingerprint("");  // finds the dependencies once
+    for (const auto& h : dependencies_->ownHeaders) {
+      if (v.files.count(h)) continue;
+      fs::create_directories((ws / "src" / h).parent_path());
+      fs::copy_file(fs::path(config_.root) / h, ws / "src" / h,
+                    fs::copy_options::overwrite_existing);
+    }
+  } catch (const std::exception& e) {
+    throw InfrastructureError("writing the variant " + v.hash + " into " + b.workspace + ": " +
+                              e.what() + "; nothing stored for this variant");
   }
   int k = 0;
   for (const auto& path : paths) {
@@ -500,7 +572,13 @@ Evaluator::Built Evaluator::build(const Variant& v, bool counted) {
       b.notes.push_back(object.substr(0, object.size() - 2) + ".gcno");
     }
     const SandboxResult r = runStarted(argv, b.workspace, limits, "compile");
+    if (r.end == SandboxResult::End::Signaled) {
+      throw InfrastructureError("compile of " + path + ": the compiler was killed by signal " +
+                                std::to_string(r.signal) + " (" + strsignal(r.signal) +
+                                "); nothing stored for this variant");
+    }
     if (r.end != SandboxResult::End::Exited || r.exitCode != 0) {
+      failIfOutOfSpace("compile of " + path, firstError(r.stderrTail), b.workspace);
       b.outcome = Outcome::BuildFailed;
       b.detail =
           r.end == SandboxResult::End::TimedOut ? "compiler timed out" : firstError(r.stderrTail);
@@ -522,7 +600,12 @@ Evaluator::Built Evaluator::build(const Variant& v, bool counted) {
   if (counted) argv.push_back("--coverage");
   const SandboxResult r = runStarted(argv, b.workspace, limits, "link");
   b.linkSeconds = seconds(t1);
+  if (r.end == SandboxResult::End::Signaled) {
+    throw InfrastructureError("link: the linker was killed by signal " + std::to_string(r.signal) +
+                              " (" + strsignal(r.signal) + "); nothing stored for this variant");
+  }
   if (r.end != SandboxResult::End::Exited || r.exitCode != 0 || !fs::exists(b.binary)) {
+    failIfOutOfSpace("link", firstError(r.stderrTail), b.workspace);
     b.outcome = Outcome::BuildFailed;
     b.detail = "link: " + firstError(r.stderrTail);
     return b;
@@ -549,8 +632,17 @@ std::map<std::string, double> Evaluator::countedCosts(const Built& b, const std:
   limits.timeoutSeconds = 120;
   limits.keepOutputBytes = 512u << 20;
   const SandboxResult r = runStarted(argv, runDir, limits, "gcov");
-  if (r.end != SandboxResult::End::Exited || r.exitCode != 0)
-    throw Error("gcov failed: " + firstError(r.stderrTail));
+  if (r.end != SandboxResult::End::Exited || r.exitCode != 0) {
+    std::string why = firstError(r.stderrTail + "\n" + r.stdoutTail.substr(0, 4096));
+    if (why.empty()) {
+      why = r.end == SandboxResult::End::Exited ? "exit " + std::to_string(r.exitCode) + ", no message"
+            : r.end == SandboxResult::End::TimedOut ? "timed out after 120 s"
+                                                   : "killed by signal " + std::to_string(r.signal);
+    }
+    failIfOutOfSpace("gcov", why, runDir);
+    throw Error("gcov failed (" + argv[0] + " on " + std::to_string(b.notes.size()) +
+                " counts file(s) in " + runDir + "): " + why);
+  }
   return pipelineCosts(r.stdoutTail, b.weights, b.mutated, config_.functions, lines);
 }
 
@@ -579,6 +671,86 @@ std::string contentFingerprint(const std::string& path) {
   return contentHash(all);
 }
 }  // namespace
+
+namespace {
+// The files a make rule (the compiler's -M output) names after its target's colon.
+std::vector<std::string> ruleDependencies(const std::string& rule) {
+  std::vector<std::string> out;
+  std::string cur;
+  bool afterColon = false;
+  for (std::size_t i = 0; i < rule.size(); ++i) {
+    char ch = rule[i];
+    if (ch == '\\' && i + 1 < rule.size()) {
+      const char next = rule[i + 1];
+      if (next == '\n' || next == '\r') {  // a continued line
+        ch = ' ';
+        ++i;
+        if (next == '\r' && i + 1 < rule.size() && rule[i + 1] == '\n') ++i;
+      } else if (next == ' ' || next == '#') {  // an escaped space or hash in a name
+        cur += next;
+        ++i;
+        continue;
+      }
+    }
+    if (!afterColon) {
+      afterColon = ch == ':' && (i + 1 == rule.size() || std::isspace(static_cast<unsigned char>(rule[i + 1])));
+      continue;
+    }
+    if (std::isspace(static_cast<unsigned char>(ch))) {
+      if (!cur.empty()) out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += ch;
+    }
+  }
+  if (!cur.empty()) out.push_back(cur);
+  return out;
+}
+}  // namespace
+
+const Evaluator::Dependencies& Evaluator::dependencies() const {
+  if (dependencies_) return *dependencies_;
+  const fs::path root = fs::path(config_.root).lexically_normal();
+  std::set<std::string> indexed, seen;
+  for (const auto& f : index_.files) indexed.insert((root / f.path).lexically_normal().string());
+  const auto ws = newWorkspace("deps");
+  SandboxLimits limits;
+  limits.timeoutSeconds = 300;
+  limits.addressSpaceBytes = 8ull << 30;
+  limits.processes = 256;
+  Dependencies d;
+  int k = 0;
+  for (const auto& f : index_.files) {
+    if (isHeader(f.path)) continue;
+    const std::string depFile = ws->path + "/unit" + std::to_string(k++) + ".d";
+    auto argv = commandLine(config_.compile, {{"source", (root / f.path).string()},
+                                              {"object", ws->path + "/unit.o"}});
+    argv[0] = absoluteProgram(argv[0]);
+    argv.insert(argv.end(), {"-M", "-MF", depFile});
+    const SandboxResult r = runStarted(argv, ws->path, limits, "listing what " + f.path + " includes");
+    std::ifstream in(depFile, std::ios::binary);
+    if (r.end != SandboxResult::End::Exited || r.exitCode != 0 || !in) {
+      failIfOutOfSpace("listing what " + f.path + " includes", firstError(r.stderrTail), ws->path);
+      throw Error(config_.path + ": " + f.path +
+                  " does not compile as it is (its compile command with -M, which lists the files "
+                  "it includes for the cache's key): " +
+                  firstError(r.stderrTail));
+    }
+    const std::string rule(std::istreambuf_iterator<char>(in), {});
+    for (const auto& dep : ruleDependencies(rule)) {
+      fs::path p = fs::path(dep).is_absolute() ? fs::path(dep) : fs::path(ws->path) / dep;
+      p = p.lexically_normal();
+      if (indexed.count(p.string()) || !seen.insert(p.string()).second) continue;
+      d.files.emplace_back(p.string(), contentFingerprint(p.string()));
+      const fs::path rel = p.lexically_relative(root);
+      if (!rel.empty() && *rel.begin() != ".." && isHeader(rel.string()))
+        d.ownHeaders.push_back(rel.generic_string());
+    }
+  }
+  std::sort(d.files.begin(), d.files.end());
+  dependencies_ = std::move(d);
+  return *dependencies_;
+}
 
 std::string Evaluator::settingsFingerprint(const std::string& caseName) const {
   const TestCase* c = caseName.empty() ? nullptr : selectCases({caseName}).front();
@@ -629,6 +801,9 @@ std::string Evaluator::settingsFingerprint(const std::string& caseName) const {
       if (fs::is_regular_file(config_.check[0]))
         text += "check program:" + contentFingerprint(config_.check[0]) + '\n';
     }
+    // Every file the units include that is not indexed (an indexed one is in the variant's hash).
+    for (const auto& [path, hash] : dependencies().files)
+      text += "includes:" + portable(path) + "=" + hash + '\n';
     std::ostringstream l;
     l << "limits:" << config_.limits.addressSpaceMb << ' ' << config_.limits.cpuSeconds << ' '
       << config_.limits.fileSizeMb << ' ' << config_.limits.outputKb << ' '
@@ -650,7 +825,8 @@ std::string Evaluator::resultKey(const std::string& hash, const std::string& cas
   return hash + (counting() ? "+counts" : "") + "@" + settingsFingerprint(caseName);
 }
 std::string Evaluator::referenceKey(const std::string& caseName) const {
-  return caseName + (counting() ? "+counts" : "") + "@" + settingsFingerprint(caseName);
+  return caseName + (counting() ? "+counts" : "") + "#" + referenceHash_ + "@" +
+         settingsFingerprint(caseName);
 }
 
 double Evaluator::timeoutFor(const TestCase& c) const {
@@ -801,6 +977,7 @@ CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::stri
                            {"metrics", metricsPath},
                            {"untracked_limit", limit}},
                           {{"args", args}});
+  argv[0] = absoluteProgram(argv[0]);
   SandboxLimits limits = caseLimits(config_.limits);
   limits.timeoutSeconds = timeoutFor(c);
   limits.cpuSeconds = config_.limits.cpuSeconds;
@@ -845,6 +1022,8 @@ CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::stri
   if (b.counted) {
     try {
       r.metrics.pipelines = countedCosts(b, runDir, &r.metrics.lines);
+    } catch (const InfrastructureError&) {
+      throw;
     } catch (const Error& e) {
       r.outcome = Outcome::BadMetrics;
       r.detail = e.what();
@@ -1012,6 +1191,8 @@ void Evaluator::finishPlanned(Planned& p, const Patch& patch, std::size_t k, Bui
               : runCase(b, *cases[c],
                         (fs::path(b.workspace) / ("case-" + cases[c]->name)).string());
       runTotal += ran != b.ran.end() ? 0 : r.runSeconds;
+      if (r.outcome != Outcome::Ok)
+        failIfOutOfSpace("case " + r.caseName + " of " + e.hash, r.detail, b.workspace);
       r.metrics.lines.clear();  // kept for reference runs only
       db_.storeCaseResult(resultKey(e.hash, r.caseName),
                           {r.caseName, r.outcome, r.detail, metricsToJson(r.metrics), r.sandbox,

@@ -66,6 +66,47 @@ void writeRunSettings(const std::string& dir, const SearchSettings& settings,
   fs::copy_file(targetConfig, fs::path(dir) / "target.yaml", fs::copy_options::overwrite_existing);
 }
 
+namespace {
+std::string fileBytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return in ? std::string(std::istreambuf_iterator<char>(in), {}) : std::string();
+}
+}  // namespace
+
+ResumedConfig resumedTargetConfig(const std::string& dir, const RunFolder& run, bool acceptChange) {
+  const fs::path copy = fs::path(dir) / "target.yaml";
+  const std::string kept = fileBytes(copy);
+  std::error_code ec;
+  const bool originalThere = fs::is_regular_file(run.targetConfig, ec);
+  if (kept.empty()) {  // the run's creation was cut short before its copy was written
+    if (!originalThere)
+      throw Error(dir + ": the run keeps no target.yaml and its target config " + run.targetConfig +
+                  " is gone: nothing to resume with");
+    fs::copy_file(run.targetConfig, copy, fs::copy_options::overwrite_existing);
+    return {run.targetConfig, "", "target.yaml was missing: copied from " + run.targetConfig};
+  }
+  if (!originalThere)
+    return {copy.string(), run.targetConfig,
+            run.targetConfig + " is gone: resuming with the run's copy " + copy.string()};
+  if (fileBytes(run.targetConfig) == kept) return {run.targetConfig, "", ""};
+  if (!acceptChange) {
+    throw Error(run.targetConfig + ": the target config changed since the run started (its copy: " +
+                copy.string() +
+                "); a resumed run goes on as it began: restore it (cp " + copy.string() + " " +
+                run.targetConfig + "), or give --accept-config-change to go on with the new one");
+  }
+  fs::copy_file(run.targetConfig, copy, fs::copy_options::overwrite_existing);
+  return {run.targetConfig, "",
+          "the target config " + run.targetConfig +
+              " changed since the run started; going on with it (--accept-config-change)"};
+}
+
+void repairRunSettings(const std::string& dir, const SearchSettings& settings) {
+  const fs::path p = fs::path(dir) / "settings.json";
+  if (!fileBytes(p).empty()) return;
+  writeTextFile(p, json::parse(settingsToJson(settings)).dump(2) + "\n");
+}
+
 void lockRunFolder(const std::string& dir) {
   const fs::path p = fs::path(dir) / "lock";
   const int fd = open(p.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);

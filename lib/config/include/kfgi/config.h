@@ -142,7 +142,9 @@ bool isHeader(const std::string& path);
 // Expands {root} and {build} (and any other `vars`) in `text`.
 std::string expand(const std::string& text, const std::map<std::string, std::string>& vars);
 
-TargetConfig loadTargetConfig(const std::string& path);
+// placedAt: read `path` (a run folder's copy, say) as if it stood there: its relative root and
+// build folder are taken from that place.
+TargetConfig loadTargetConfig(const std::string& path, const std::string& placedAt = "");
 
 // The names of the config's cases of one role (train, test or full), in config order.
 // The role of a function named as the compiler names it ("ns::(anonymous namespace)::f"): the

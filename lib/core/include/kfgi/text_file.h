@@ -1,4 +1,5 @@
-// Files written whole: a run folder's, a report's, a worker's patch files.
+// Files written whole (a run folder's, a report's, a worker's patch files, a variant's sources)
+// and text from programs made fit to show and to store as JSON.
 #pragma once
 
 #include <filesystem>
@@ -6,7 +7,13 @@
 
 namespace kfgi {
 
-// Writes `text` to `path` whole, or throws Error naming the file.
+// Writes `text` to `path` whole (flushed and closed), or throws Error naming the file and the
+// system's reason (No space left on device, say).
 void writeTextFile(const std::filesystem::path& path, const std::string& text);
+
+// `bytes` as valid UTF-8: every byte that is not part of a well-formed UTF-8 sequence written as
+// \xNN (and a backslash as it was). A program's or checker's message may hold any bytes; JSON and
+// terminals take only UTF-8.
+std::string printableUtf8(const std::string& bytes);
 
 }  // namespace kfgi

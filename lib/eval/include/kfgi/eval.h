@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -76,6 +77,20 @@ CaseMetrics metricsFromJson(const std::string& json);
 std::string evaluationToJson(const Evaluation& e);
 Evaluation evaluationFromJson(const std::string& json);
 
+// A variant is the database's copy of the indexed files with its edits: an indexed file whose
+// bytes on disk differ from that copy (edited after kf-index) would be answered for code that is
+// no longer the program. Throws naming the file, the database and kf-index as the fix. Every
+// tool that builds or writes a variant calls it (the Evaluator on construction).
+void checkSourcesCurrent(const TargetConfig& config, const Index& index, const std::string& dbPath);
+
+// An evaluation that failed for a cause outside the variant (no space left, a compiler killed
+// from outside, a sandbox that cannot start, output that cannot be stored): nothing of it is
+// stored, and a search stops (resumably) rather than score a good variant as a failure.
+class InfrastructureError : public Error {
+ public:
+  using Error::Error;
+};
+
 // What measurePairs throws when the variant (not the reference) fails to build or on a case.
 class VariantFailed : public Error {
  public:
@@ -130,10 +145,14 @@ class Evaluator {
   // everything else that decides a result (settingsFingerprint): a result made under other
   // settings is never taken for this one, the same settings hit across processes and machines.
   std::string resultKey(const std::string& hash, const std::string& caseName) const;
+  // (Also keyed by the indexed files' content: a re-index of edited sources measures the
+  // reference afresh.)
   std::string referenceKey(const std::string& caseName) const;
   // 16 hex digits over: the compile, link and run commands (the project root and build folder
   // as placeholders, so that another checkout hits), the content of every prebuilt file, the
-  // cost and what it attributes by (gcov, functions), the metrics contract, the limits, and the
+  // cost and what it attributes by (gcov, functions), the metrics contract, the limits, the
+  // content of every file the mutated units include that is not indexed (the compiler's
+  // dependency list of the original units: the target's own headers and the system's), and the
   // case's args and input (the content of the file, or of every file under the folder; the
   // input is prepared first when missing). Computed once per process and case; caseName ""
   // gives the case-independent part, which keys builds (variant hash "@" it).
@@ -182,7 +201,16 @@ class Evaluator {
   std::vector<const TestCase*> selectCases(const std::vector<std::string>& names) const;
   void prepare(const TestCase& c) const;
   double timeoutFor(const TestCase& c) const;
-  std::shared_ptr<Workspace> newWorkspace(const std::string& hash);
+  std::shared_ptr<Workspace> newWorkspace(const std::string& hash) const;
+  // The files the original units include, found once by the compiler (-M): the fingerprint of
+  // those not indexed, and the target's own headers among them (under the root, relative to it),
+  // which every build copies beside the variant's files so that a header the variant includes
+  // through one of them resolves to the variant's copy, never to the original.
+  struct Dependencies {
+    std::vector<std::pair<std::string, std::string>> files;  // absolute path, content hash
+    std::vector<std::string> ownHeaders;
+  };
+  const Dependencies& dependencies() const;  // call with fingerprintMutex_ held
   // Removes the workspaces of evaluators that are no longer running (killed, say).
   void removeAbandonedWorkspaces() const;
 
@@ -191,7 +219,9 @@ class Evaluator {
   MutationDb& db_;
   bool keep_ = false;
   int cacheHits_ = 0;
-  std::atomic<int> counter_{0};
+  mutable std::atomic<int> counter_{0};
+  std::string referenceHash_;  // the unmodified variant's content hash
+  mutable std::optional<Dependencies> dependencies_;
   int runsSinceReference_ = 0;
   mutable std::mutex fingerprintMutex_;
   mutable std::string buildFingerprint_;  // the case-independent part

@@ -25,6 +25,19 @@ void writeRunFolder(const std::string& dir, const RunFolder& run);
 void writeRunSettings(const std::string& dir, const SearchSettings& settings,
                       const std::string& targetConfig);
 
+// The target config a resumed run goes on with: the one it started with. The original (the
+// path run.json names) when it still holds the bytes of the folder's copy (target.yaml); the copy,
+// read as if it stood at the original's place, when the original is gone; an original edited
+// since is refused naming both, unless acceptChange (then it is used and becomes the copy, and
+// the log says so). A folder whose creation was cut short (no or an empty target.yaml) gets the
+// original's copy. `note` says what was done, when anything was.
+struct ResumedConfig {
+  std::string path, placedAt, note;
+};
+ResumedConfig resumedTargetConfig(const std::string& dir, const RunFolder& run, bool acceptChange);
+// settings.json rewritten from the stored settings when it is missing or empty.
+void repairRunSettings(const std::string& dir, const SearchSettings& settings);
+
 // A POSIX write lock on DIR/lock, held until the process exits. The kernel drops it when the
 // process dies, however it dies, and (unlike flock) the sandbox's forked children do not inherit
 // it. A second process on the same run fails at once, naming the holder.

@@ -1,0 +1,57 @@
+# A result is the variant's, or it is not stored: a full workdir fails the evaluation loudly and
+# caches nothing (after space is freed the same command evaluates afresh); a checker that prints
+# bytes that are not UTF-8 is stored and shown escaped; run and check programs are found on PATH.
+source "$(dirname "$0")/lib.sh"
+I="$KFGI_BIN/kf-index"; E="$KFGI_BIN/kf-eval"
+tiny_config > tiny.yaml
+"$I" --config tiny.yaml --db t.sqlite 2>/dev/null
+id_of() { sqlite3 t.sqlite "SELECT id FROM statements WHERE text = '$1' LIMIT 1"; }
+printf 'delete %s\n' "$(id_of 'static_cast<void>(check);')" > p.patch
+grep -qE '^delete s[0-9a-f]+$' p.patch || fail "no statement to delete"
+stored() { sqlite3 t.sqlite "SELECT (SELECT count(*) FROM variants) || ' ' || (SELECT count(*) FROM case_results)"; }
+
+# 1. A full workdir (a small tmpfs, filled): exit non-zero naming the cause, nothing stored.
+if [ "$(id -u)" -eq 0 ] && mkdir -p full && mount -t tmpfs -o size=2m tmpfs full 2>/dev/null; then
+  trap 'umount "$KFGI_TMP/full" 2>/dev/null || true' EXIT
+  sed "s|workdir: $KFGI_TMP/work|workdir: $KFGI_TMP/full/work|" tiny.yaml > full.yaml
+  grep -q "workdir: $KFGI_TMP/full/work" full.yaml || fail "config rewrite"
+  "$E" --config full.yaml --db t.sqlite --reference --case small > /dev/null 2> ref.err || fail "reference: $(cat ref.err)"
+  before=$(stored)
+  dd if=/dev/zero of=full/filler bs=64k 2>/dev/null || true
+  expect_fail 1 "no space left|No space left on device" -- \
+    "$E" --config full.yaml --db t.sqlite --patch p.patch --case small
+  grep -q "nothing stored for this variant" err.txt || fail "the cause does not say nothing was stored: $(cat err.txt)"
+  [ "$(stored)" = "$before" ] || fail "a failure of the machine was stored as the variant's: $before -> $(stored)"
+  rm -f full/filler
+  "$E" --config full.yaml --db t.sqlite --patch p.patch --case small > freed.json 2> freed.err || fail "after freeing space: $(cat freed.err)"
+  grep -q '^    "outcome": "ok"' freed.json || fail "after freeing space: $(cat freed.json)"
+  grep -qE '^    "cached": false,$' freed.json || fail "after freeing space the answer came from the cache"
+  umount full; trap - EXIT
+else
+  echo "  (skipped the full-workdir check: needs root and a tmpfs mount)"
+fi
+
+# 2. A checker that prints bytes that are not UTF-8 on a rejected output: stored, shown escaped,
+# and the cached answer reads back the same.
+sed "s|^root: ../..|root: $KFGI_SRC\nbuild_dir: $KFGI_TMP|" "$KFGI_SRC/test/plain-target/plain.yaml" > plain.yaml
+printf '#!/bin/sh\ncmp -s "$1" "$2" && exit 0\nprintf "differs \\377\\376 here\\n"\nexit 1\n' > mycheck
+chmod +x mycheck && mkdir -p bin && mv mycheck bin/
+sed -i 's|^check: .*|check: [mycheck, "{output}", "{expected}"]|' plain.yaml
+"$I" --config plain.yaml --db p.sqlite 2>/dev/null
+pid_of() { sqlite3 p.sqlite "SELECT id FROM statements WHERE text = '$1'"; }
+echo "delete $(pid_of 'if (n % d == 0) return false;')" > wrong.patch
+for k in 1 2; do
+  PATH="$KFGI_TMP/bin:$PATH" "$E" --config plain.yaml --db p.sqlite --patch wrong.patch > bytes$k.json 2> bytes$k.err \
+    || fail "non-UTF-8 checker output (run $k): $(cat bytes$k.err)"
+  grep -qF 'check: exit 1: differs \\xFF\\xFE here' bytes$k.json || fail "checker bytes not shown escaped (run $k): $(cat bytes$k.json)"
+done
+grep -qE '^    "cached": true,$' bytes2.json || fail "the second answer was not the stored one"
+
+# 3. A run program named without a folder is found on PATH (a wrapper that runs the binary).
+printf '#!/bin/sh\nexec "$@"\n' > bin/runwrap && chmod +x bin/runwrap
+sed -i 's|^run: \["{binary}", "{input}"\]|run: [runwrap, "{binary}", "{input}"]|' plain.yaml
+grep -q '^run: \[runwrap' plain.yaml || fail "config rewrite (run)"
+"$I" --config plain.yaml --db r.sqlite 2>/dev/null
+PATH="$KFGI_TMP/bin:$PATH" "$E" --config plain.yaml --db r.sqlite --reference > wrapped.json 2> wrapped.err \
+  || fail "a run program on PATH: $(cat wrapped.err)"
+echo ok
