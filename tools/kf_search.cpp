@@ -58,7 +58,7 @@ struct Options {
   bool novelty = false, objective = false, random = false, heldOutOnly = false,
        acceptConfigChange = false;
   std::string configPath = "configs/search.yaml", dbPath, runDir, resumeDir, timeLimit,
-              executor = "local", sshLoginFile, confirmDir;
+              executor = "local", sshLoginFile, confirmDir, fromPath;
   int jobs = 0, pairs = 10, firstPairs = 3;
   std::uint64_t seed = 0;
   int generations = 0, population = 0, buildSlots = 0, racePairs = 0;
@@ -75,6 +75,10 @@ void describe(CLI::App& app, Options& o) {
   app.add_option("--seed", o.seed, "random seed (default: the config's)");
   app.add_option("--run", o.runDir, "run folder (default: runs/<method>-<time>)");
   app.add_option("--resume", o.resumeDir, "continue the run in this folder");
+  app.add_option("--from", o.fromPath,
+                 "start from this patch (a confirmed, minimised member, say): it is applied first "
+                 "to every member, gains are taken against its variant, the front's patches hold "
+                 "its edits and the new ones");
   app.add_flag("--accept-config-change", o.acceptConfigChange,
                "--resume: go on although the target config changed since the run started");
   app.add_option("--confirm", o.confirmDir,
@@ -123,6 +127,8 @@ void validate(const Options& o) {
     throw CLI::ValidationError("--confirm",
                                "confirms a run: give it alone, without a method or --resume");
   }
+  if (!o.fromPath.empty() && !o.resumeDir.empty())
+    throw CLI::ValidationError("--from", "starts a new run: a resumed run keeps its own base");
   if (o.firstPairs > o.pairs)
     throw CLI::ValidationError("--first-pairs", "must not exceed --pairs");
   if (o.confirmDir.empty() && o.resumeDir.empty() && o.novelty + o.objective + o.random != 1) {
@@ -267,6 +273,7 @@ int main(int argc, char** argv) try {
   MutationDb db = MutationDb::open(o.dbPath, false);
   const Index index = db.loadIndex();
   Evaluator evaluator(cfg, index, db);
+  if (!o.fromPath.empty()) settings.base = printPatch(loadCheckedPatch(o.fromPath, index, db));
   Search search(cfg, index, db, evaluator);
   search.setFrontTimer(timeOnCases(evaluator));
   std::unique_ptr<Executor> exec;

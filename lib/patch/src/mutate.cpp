@@ -301,11 +301,23 @@ bool Mutator::redeclares(const Patch& p, const Edit& e) const {
   return false;
 }
 
-Patch Mutator::mutate(const Patch& parent, Rng& rng) const {
+bool Mutator::sameChange(const Patch& p, const Edit& e) {
+  return std::any_of(p.edits.begin(), p.edits.end(), [&](const Edit& f) {
+    return f == e ||
+           (e.kind != Edit::Kind::Insert && f.kind != Edit::Kind::Insert && f.target == e.target);
+  });
+}
+
+Patch Mutator::mutate(const Patch& original, Rng& rng) const {
+  Patch parent = original;
+  if (maxEdits_ > 0 && parent.edits.size() >= kept_ + maxEdits_ && parent.edits.size() > kept_) {
+    const std::size_t drop = kept_ + rng.below(parent.edits.size() - kept_);
+    parent.edits.erase(parent.edits.begin() + static_cast<std::ptrdiff_t>(drop));
+  }
   Patch child = parent;
   for (int attempt = 0;; ++attempt) {
     const Edit e = randomEdit(rng);
-    if (!redeclares(parent, e)) {
+    if (!redeclares(parent, e) && !sameChange(parent, e)) {
       child.edits.push_back(e);
       break;
     }
@@ -341,8 +353,9 @@ Patch Mutator::randomPatch(std::size_t edits, Rng& rng) const {
 Patch Mutator::crossover(const Patch& a, const Patch& b) const {
   Patch child = a;
   for (const Edit& e : b.edits) {
-    if (!redeclares(child, e)) child.edits.push_back(e);
+    if (!redeclares(child, e) && !sameChange(child, e)) child.edits.push_back(e);
   }
+  if (maxEdits_ > 0 && child.edits.size() > kept_ + maxEdits_) child.edits.resize(kept_ + maxEdits_);
   for (Edit& e : child.edits) e.line = 0;
   return child;
 }

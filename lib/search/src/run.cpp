@@ -106,7 +106,9 @@ std::string settingsToJson(const SearchSettings& s) {
                 {"pipelines", s.weights.pipeline}}},
               {"train_cases", s.trainCases},
               {"build_slots", s.buildSlots},
-              {"race_pairs", s.racePairs}}
+              {"race_pairs", s.racePairs},
+              {"max_edits", s.maxEdits},
+              {"base", s.base}}
       .dump();
 }
 
@@ -134,6 +136,8 @@ SearchSettings settingsFromJson(const std::string& text) {
   s.trainCases = j.at("train_cases").get<std::vector<std::string>>();
   s.buildSlots = j.at("build_slots");
   s.racePairs = j.value("race_pairs", 0);  // runs from before the race: none
+  s.maxEdits = j.value("max_edits", 0);    // runs from before the bound: none
+  s.base = j.value("base", "");
   return s;
 }
 
@@ -164,6 +168,17 @@ void Search::resume(int runId) {
   reference_.clear();
   evaluator_.ensureReference(trainCases_);
   for (const auto& c : trainCases_) reference_[c] = evaluator_.reference(c);
+  base_ = Patch{};
+  if (!settings_.base.empty()) {
+    // A base whose ids the index no longer has is refused like any stale patch.
+    base_ = parsePatch(settings_.base, "the run's base patch");
+    const auto problems = checkPatch(base_, index_, "the run's base patch");
+    if (!problems.empty()) {
+      std::string all;
+      for (const auto& p : problems) all += "\n  " + p;
+      throw Error("the run's base patch (--from) no longer fits the index:" + all);
+    }
+  }
   // A reference stored before line costs were kept has none: weights.hot needs them, measure it.
   if (settings_.weights.hot > 0 &&
       std::any_of(reference_.begin(), reference_.end(),
@@ -180,6 +195,8 @@ void Search::resume(int runId) {
     }
   }
   mutator_ = std::make_unique<Mutator>(index_, settings_.weights, heat);
+  mutator_->setLengthBound(base_.edits.size(), static_cast<std::size_t>(settings_.maxEdits));
+  if (!base_.edits.empty()) measureBase();
   pipelines_.clear();
   for (const auto& [name, s] : reference_.begin()->second.pipelines) pipelines_.push_back(name);
   archive_ = Archive();
@@ -213,8 +230,19 @@ void Search::resume(int runId) {
   cacheHits_ = last.cacheHits;
 }
 
+void Search::measureBase() {
+  const auto results = batch_ ? batch_({base_}, trainCases_)
+                              : evaluator_.evaluateBatch({base_}, trainCases_, settings_.buildSlots);
+  if (results.size() != 1 || results[0].outcome != Outcome::Ok) {
+    throw Error("the run's base patch (--from) does not evaluate ok on the training cases" +
+                (results.empty() ? std::string()
+                                 : ": " + toString(results[0].outcome) + " " + results[0].detail));
+  }
+  for (const auto& c : results[0].cases) reference_[c.caseName] = c.metrics;
+}
+
 Patch Search::randomPatch(int edits) {
-  Patch p;
+  Patch p = base_;
   for (int k = 0; k < edits; ++k) p = mutator_->mutate(p, rng_);
   return p;
 }

@@ -33,6 +33,7 @@ void checkSettings(const SearchSettings& s, const TargetConfig& target, const st
   range("parents", s.parentShare, 1e-9, 1);
   range("crossover", s.crossoverShare, 0, 1);
   range("build_slots", s.buildSlots, 1, 1024);
+  range("max_edits", s.maxEdits, 0, 100000);
   if (s.racePairs != 0 && !(s.racePairs >= 2 && s.racePairs <= 1000)) {
     refuse("'race_pairs' is " + std::to_string(s.racePairs) +
            "; it must be 0 (no timing during the search) or from 2 to 1000");
@@ -74,7 +75,7 @@ SearchConfig loadSearchConfigChecked(const std::string& path) {
   checkKeys(root, "",
             {"target", "method", "population", "generations", "budget", "time_limit_s", "seed",
              "descriptor", "nearest", "parents", "crossover", "weights", "train_cases",
-             "build_slots", "race_pairs"},
+             "build_slots", "race_pairs", "max_edits"},
             path);
   SearchConfig c;
   SearchSettings& s = c.settings;
@@ -116,6 +117,7 @@ SearchConfig loadSearchConfigChecked(const std::string& path) {
   if (root["train_cases"]) s.trainCases = yamlStrings(root["train_cases"], "train_cases", path);
   if (root["build_slots"]) s.buildSlots = yamlInt(root["build_slots"], "build_slots", path);
   if (root["race_pairs"]) s.racePairs = yamlInt(root["race_pairs"], "race_pairs", path);
+  if (root["max_edits"]) s.maxEdits = yamlInt(root["max_edits"], "max_edits", path);
   return c;
 }
 }  // namespace

@@ -148,8 +148,20 @@ class Mutator {
   // `edits` times, from the same generator state.
   Patch randomPatch(std::size_t edits, Rng& rng) const;
   // a's edits then b's, less b's edits that would redeclare a name one of the kept edits brings
-  // into the same scope.
+  // into the same scope, and less those that make a change the child already makes
+  // (sameChange); then cut to the length bound (setLengthBound).
   Patch crossover(const Patch& a, const Patch& b) const;
+  // Bounds the patches mutate and crossover make to `kept` + `maxEdits` edits (0: no bound),
+  // whose first `kept` (a base patch's) are never dropped: a mutation of a patch at the bound
+  // drops one of its other edits at random before it adds one.
+  void setLengthBound(std::size_t kept, std::size_t maxEdits) {
+    kept_ = kept;
+    maxEdits_ = maxEdits;
+  }
+  // Whether `e` makes a change an edit of `p` already makes: the same edit, or an edit of a
+  // statement or site that one of p's already deletes, replaces or rewrites (only the first of
+  // those can apply; the splicer skips the rest).
+  static bool sameChange(const Patch& p, const Edit& e);
   bool redeclares(const Patch& p, const Edit& e) const;  // the clash mutate and crossover avoid
   static Patch onePointCrossover(const Patch& a, const Patch& b, Rng& rng);
 
@@ -157,6 +169,7 @@ class Mutator {
   const Statement& pickTarget(Rng& rng) const;
   bool siteEdit(Edit::Kind kind, Rng& rng, Edit& out) const;
   const Index& index_;
+  std::size_t kept_ = 0, maxEdits_ = 0;
   EditRules rules_;
   MutationWeights weights_;
   std::vector<double> cumulativeTargetWeight_;

@@ -73,6 +73,13 @@ struct SearchSettings {
   // interleaved pairs on the training cases as they enter; those slower beyond noise leave the
   // front (not the population: the cost drives parents). 0: none.
   int racePairs = 0;
+  // The bound on a patch's own edits (those beyond the base's); 0: none. The seed's first
+  // individual held 48 edits.
+  int maxEdits = 48;
+  // A patch (its text) the run starts from (kf-search --from): applied first to every member,
+  // its variant the reference the run's gains are taken against; the members are whole patches,
+  // the base's edits first. Empty: the unmodified program.
+  std::string base;
 };
 std::string settingsToJson(const SearchSettings& s);
 // Refuses settings a search cannot run with, naming the setting (as `where` calls it, e.g. the
@@ -167,6 +174,8 @@ class Search {
   std::vector<Patch> nextPopulation(std::vector<Individual>& evaluated);
   void timeFront(GenerationSummary& summary);
   Patch randomPatch(int edits);
+  // The base patch's metrics on the training cases: the reference of a run --from it.
+  void measureBase();
 
   const TargetConfig& config_;
   const Index& index_;
@@ -177,6 +186,7 @@ class Search {
   Rng rng_{1};
   int runId_ = 0, generation_ = 0;  // completed generations
   std::vector<Patch> population_;   // to be evaluated next
+  Patch base_;                      // settings_.base, parsed and checked
   Archive archive_;
   std::vector<Individual> allValid_;
   long evaluations_ = 0, cacheHits_ = 0, individuals_ = 0, buildFailures_ = 0;
