@@ -279,7 +279,8 @@ int main(int argc, char** argv) try {
   std::unique_ptr<Executor> exec;
   if (o.executor == "parallel") {
     if (!placedAt.empty())
-      throw Error(placedAt + " is gone and the parallel executor's workers read it: restore it from " +
+      throw Error(placedAt +
+                  " is gone and the parallel executor's workers read it: restore it from " +
                   targetPath);
     evaluateOnWorkers(search, o, targetPath, index, exec);
   }

@@ -1,14 +1,14 @@
 #include "kfgi/eval.h"
 
 #include <signal.h>
-#include <sys/statvfs.h>
 #include <stdlib.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <cctype>
+#include <chrono>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -129,7 +129,7 @@ bool outOfSpace(const std::string& message, const std::string& dir) {
   if (message.find("No space left on device") != std::string::npos ||
       message.find("Disk quota exceeded") != std::string::npos)
     return true;
-  struct statvfs v {};
+  struct statvfs v{};
   if (statvfs(dir.c_str(), &v) != 0) return false;
   return static_cast<unsigned long long>(v.f_bavail) * v.f_frsize < (1ull << 20);
 }
@@ -137,7 +137,8 @@ bool outOfSpace(const std::string& message, const std::string& dir) {
 // Refuses to store a failure that the machine, not the variant, caused.
 void failIfOutOfSpace(const std::string& what, const std::string& message, const std::string& dir) {
   if (outOfSpace(message, dir)) {
-    throw InfrastructureError(what + ": no space left under " + dir + (message.empty() ? "" : " (" + message + ")") +
+    throw InfrastructureError(what + ": no space left under " + dir +
+                              (message.empty() ? "" : " (" + message + ")") +
                               "; nothing stored for this variant: free space and run again");
   }
 }
@@ -340,10 +341,14 @@ std::string evaluationToJson(const Evaluation& e) {
                      {"load", c.load},
                      {"cached", c.cached}});
   }
-  return json{{"variant", e.hash},       {"outcome", toString(e.outcome)},
-              {"detail", printableUtf8(e.detail)}, {"compile_s", e.compileSeconds},
-              {"link_s", e.linkSeconds}, {"other_s", e.otherSeconds},
-              {"cached", e.cached},      {"cases", cases}}
+  return json{{"variant", e.hash},
+              {"outcome", toString(e.outcome)},
+              {"detail", printableUtf8(e.detail)},
+              {"compile_s", e.compileSeconds},
+              {"link_s", e.linkSeconds},
+              {"other_s", e.otherSeconds},
+              {"cached", e.cached},
+              {"cases", cases}}
       .dump();
 }
 
@@ -520,20 +525,10 @@ LineWeights lineWeightsOf(const std::vector<std::string>& objects, const std::st
 }
 }  // namespace
 
-Evaluator::Built Evaluator::build(const Variant& v, bool counted) {
-  Built b;
-  b.counted = counted;
-  b.dir = newWorkspace(v.hash);
-  b.workspace = b.dir->path;
+// Every file of the variant is written before anything compiles, and the target's own unindexed
+// headers beside them: a translation unit sees the variant's headers, never the originals.
+std::vector<std::string> Evaluator::writeSources(const Variant& v, Built& b) const {
   const fs::path ws(b.workspace);
-  std::vector<std::string> objects;
-  SandboxLimits limits;
-  limits.timeoutSeconds = 300;
-  limits.addressSpaceBytes = 8ull << 30;
-  limits.processes = 256;
-  const auto t0 = std::chrono::steady_clock::now();
-  // Every file of the variant is written before anything compiles: a translation unit sees the
-  // variant's headers, never the originals.
   std::vector<std::string> paths;
   try {
     for (const auto& [path, text] : v.files) {
@@ -541,7 +536,7 @@ Evaluator::Built Evaluator::build(const Variant& v, bool counted) {
       fs::create_directories(src.parent_path());
       writeTextFile(src, text);
       paths.push_back(path);
-      if (counted)
+      if (b.counted)
         b.mutated.push_back(path);  // a header's lines are counted in the units that include it
     }
     settingsFingerprint("");  // finds the dependencies once
@@ -555,6 +550,22 @@ Evaluator::Built Evaluator::build(const Variant& v, bool counted) {
     throw InfrastructureError("writing the variant " + v.hash + " into " + b.workspace + ": " +
                               e.what() + "; nothing stored for this variant");
   }
+  return paths;
+}
+
+Evaluator::Built Evaluator::build(const Variant& v, bool counted) {
+  Built b;
+  b.counted = counted;
+  b.dir = newWorkspace(v.hash);
+  b.workspace = b.dir->path;
+  const fs::path ws(b.workspace);
+  std::vector<std::string> objects;
+  SandboxLimits limits;
+  limits.timeoutSeconds = 300;
+  limits.addressSpaceBytes = 8ull << 30;
+  limits.processes = 256;
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::vector<std::string> paths = writeSources(v, b);
   int k = 0;
   for (const auto& path : paths) {
     if (isHeader(path)) continue;
@@ -635,9 +646,11 @@ std::map<std::string, double> Evaluator::countedCosts(const Built& b, const std:
   if (r.end != SandboxResult::End::Exited || r.exitCode != 0) {
     std::string why = firstError(r.stderrTail + "\n" + r.stdoutTail.substr(0, 4096));
     if (why.empty()) {
-      why = r.end == SandboxResult::End::Exited ? "exit " + std::to_string(r.exitCode) + ", no message"
-            : r.end == SandboxResult::End::TimedOut ? "timed out after 120 s"
-                                                   : "killed by signal " + std::to_string(r.signal);
+      why = r.end == SandboxResult::End::Exited
+                ? "exit " + std::to_string(r.exitCode) + ", no message"
+            : r.end == SandboxResult::End::TimedOut
+                ? "timed out after 120 s"
+                : "killed by signal " + std::to_string(r.signal);
     }
     failIfOutOfSpace("gcov", why, runDir);
     throw Error("gcov failed (" + argv[0] + " on " + std::to_string(b.notes.size()) +
@@ -693,7 +706,8 @@ std::vector<std::string> ruleDependencies(const std::string& rule) {
       }
     }
     if (!afterColon) {
-      afterColon = ch == ':' && (i + 1 == rule.size() || std::isspace(static_cast<unsigned char>(rule[i + 1])));
+      afterColon = ch == ':' &&
+                   (i + 1 == rule.size() || std::isspace(static_cast<unsigned char>(rule[i + 1])));
       continue;
     }
     if (std::isspace(static_cast<unsigned char>(ch))) {
@@ -723,11 +737,12 @@ const Evaluator::Dependencies& Evaluator::dependencies() const {
   for (const auto& f : index_.files) {
     if (isHeader(f.path)) continue;
     const std::string depFile = ws->path + "/unit" + std::to_string(k++) + ".d";
-    auto argv = commandLine(config_.compile, {{"source", (root / f.path).string()},
-                                              {"object", ws->path + "/unit.o"}});
+    auto argv = commandLine(
+        config_.compile, {{"source", (root / f.path).string()}, {"object", ws->path + "/unit.o"}});
     argv[0] = absoluteProgram(argv[0]);
     argv.insert(argv.end(), {"-M", "-MF", depFile});
-    const SandboxResult r = runStarted(argv, ws->path, limits, "listing what " + f.path + " includes");
+    const SandboxResult r =
+        runStarted(argv, ws->path, limits, "listing what " + f.path + " includes");
     std::ifstream in(depFile, std::ios::binary);
     if (r.end != SandboxResult::End::Exited || r.exitCode != 0 || !in) {
       failIfOutOfSpace("listing what " + f.path + " includes", firstError(r.stderrTail), ws->path);

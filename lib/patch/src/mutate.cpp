@@ -355,7 +355,8 @@ Patch Mutator::crossover(const Patch& a, const Patch& b) const {
   for (const Edit& e : b.edits) {
     if (!redeclares(child, e) && !sameChange(child, e)) child.edits.push_back(e);
   }
-  if (maxEdits_ > 0 && child.edits.size() > kept_ + maxEdits_) child.edits.resize(kept_ + maxEdits_);
+  if (maxEdits_ > 0 && child.edits.size() > kept_ + maxEdits_)
+    child.edits.resize(kept_ + maxEdits_);
   for (Edit& e : child.edits) e.line = 0;
   return child;
 }

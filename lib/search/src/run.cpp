@@ -231,8 +231,9 @@ void Search::resume(int runId) {
 }
 
 void Search::measureBase() {
-  const auto results = batch_ ? batch_({base_}, trainCases_)
-                              : evaluator_.evaluateBatch({base_}, trainCases_, settings_.buildSlots);
+  const auto results = batch_
+                           ? batch_({base_}, trainCases_)
+                           : evaluator_.evaluateBatch({base_}, trainCases_, settings_.buildSlots);
   if (results.size() != 1 || results[0].outcome != Outcome::Ok) {
     throw Error("the run's base patch (--from) does not evaluate ok on the training cases" +
                 (results.empty() ? std::string()

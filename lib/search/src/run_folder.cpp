@@ -90,8 +90,8 @@ ResumedConfig resumedTargetConfig(const std::string& dir, const RunFolder& run, 
             run.targetConfig + " is gone: resuming with the run's copy " + copy.string()};
   if (fileBytes(run.targetConfig) == kept) return {run.targetConfig, "", ""};
   if (!acceptChange) {
-    throw Error(run.targetConfig + ": the target config changed since the run started (its copy: " +
-                copy.string() +
+    throw Error(run.targetConfig +
+                ": the target config changed since the run started (its copy: " + copy.string() +
                 "); a resumed run goes on as it began: restore it (cp " + copy.string() + " " +
                 run.targetConfig + "), or give --accept-config-change to go on with the new one");
   }

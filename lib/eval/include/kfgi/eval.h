@@ -186,6 +186,9 @@ class Evaluator {
   // counted: compiled with coverage counters (the config's cost is counts and this build is
   // not one that times, as A/B pairs and pictures do).
   Built build(const Variant& v, bool counted);
+  // The variant's files and the target's own unindexed headers into b's workspace; the paths
+  // of the variant's files.
+  std::vector<std::string> writeSources(const Variant& v, Built& b) const;
   bool counting() const { return config_.cost == "counts"; }
   // Reads the execution counts a counted run left in runDir into pipeline costs.
   std::map<std::string, double> countedCosts(const Built& b, const std::string& runDir,
