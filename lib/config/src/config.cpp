@@ -149,8 +149,8 @@ const std::array<std::string, 3>& roleWords() {
 // Reads a target config section by section; every message names the file and the key.
 class TargetConfigReader {
  public:
-  explicit TargetConfigReader(std::string file, std::string placedAt = "")
-      : path(std::move(file)), placed(placedAt.empty() ? path : std::move(placedAt)) {}
+  explicit TargetConfigReader(std::string file, const std::string& placedAt = "")
+      : path(std::move(file)), placed(placedAt.empty() ? path : placedAt) {}
   TargetConfig read() {
     load();
     readIndex();

@@ -539,8 +539,12 @@ std::vector<std::string> Evaluator::writeSources(const Variant& v, Built& b) con
       if (b.counted)
         b.mutated.push_back(path);  // a header's lines are counted in the units that include it
     }
-    settingsFingerprint("");  // finds the dependencies once
-    for (const auto& h : dependencies_->ownHeaders) {
+    std::vector<std::string> own;
+    {
+      std::lock_guard<std::mutex> lock(fingerprintMutex_);
+      own = dependencies().ownHeaders;
+    }
+    for (const auto& h : own) {
       if (v.files.count(h)) continue;
       fs::create_directories((ws / "src" / h).parent_path());
       fs::copy_file(fs::path(config_.root) / h, ws / "src" / h,
