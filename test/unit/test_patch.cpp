@@ -612,10 +612,29 @@ TEST(Mutation, NoTwoEditsDeclareTheSameNameInOneScope) {
   const Patch twice = mutator.crossover(p, p);
   ASSERT_EQ(twice.edits.size(), 1u);
   EXPECT_EQ(twice.edits[0], p.edits[0]);
-  // A deletion twice declares nothing: both stay (the patch applier reports the second).
+  // A deletion twice declares nothing, but makes the same change: the child holds it once, and
+  // a replacement of the deleted statement (which the splicer would skip) is not added either;
+  // an insertion before it is.
   Patch del;
   del.edits = {{Edit::Kind::Delete, target->id, ""}};
-  EXPECT_EQ(mutator.crossover(del, del).edits.size(), 2u);
+  EXPECT_EQ(mutator.crossover(del, del).edits.size(), 1u);
+  Patch other;
+  other.edits = {{Edit::Kind::Replace, target->id, decl->id},
+                 {Edit::Kind::Insert, target->id, decl->id}};
+  EXPECT_TRUE(Mutator::sameChange(del, other.edits[0]));
+  EXPECT_FALSE(Mutator::sameChange(del, other.edits[1]));
+  EXPECT_EQ(mutator.crossover(del, other).edits.size(), 2u);
+  // The length bound: the base's edits (the first `kept`) and at most maxEdits more.
+  Mutator bounded(k);
+  bounded.setLengthBound(1, 1);
+  Rng boundRng(7);
+  Patch grown = bounded.mutate(del, boundRng);
+  ASSERT_EQ(grown.edits.size(), 2u);
+  for (int i = 0; i < 5; ++i) {
+    grown = bounded.mutate(grown, boundRng);
+    ASSERT_EQ(grown.edits.size(), 2u);
+    EXPECT_EQ(grown.edits[0], del.edits[0]);  // the base's edit is never dropped
+  }
   // The applied variant of the crossover has the declaration once.
   const Variant v = applyPatch(mutator.crossover(p, p), k);
   const std::string& code = v.files.begin()->second;

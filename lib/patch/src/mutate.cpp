@@ -337,7 +337,8 @@ Patch Mutator::randomPatch(std::size_t edits, Rng& rng) const {
       const Edit e = randomEdit(rng);
       const auto mine = declaredInto(index_, e);
       if (std::none_of(mine.begin(), mine.end(),
-                       [&](const auto& d) { return declared.count(d) > 0; })) {
+                       [&](const auto& d) { return declared.count(d) > 0; }) &&
+          !sameChange(p, e)) {
         declared.insert(mine.begin(), mine.end());
         p.edits.push_back(e);
         p.edits.back().line = 0;
