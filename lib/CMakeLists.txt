@@ -47,7 +47,7 @@ target_include_directories(kfgi_eval PUBLIC eval/include)
 target_link_libraries(kfgi_eval PUBLIC kfgi_patch kfgi_config kfgi_db PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 
 # search: GISMOE + Novelty Search, NSGA-II, random; descriptors, archive, fronts; resumable runs.
-add_library(kfgi_search STATIC search/src/novelty.cpp search/src/pareto.cpp search/src/method.cpp search/src/method_novelty.cpp search/src/method_nsga2.cpp search/src/method_random.cpp search/src/run.cpp search/src/run_folder.cpp search/src/search_config.cpp)
+add_library(kfgi_search STATIC search/src/novelty.cpp search/src/pareto.cpp search/src/method.cpp search/src/method_novelty.cpp search/src/method_nsga2.cpp search/src/method_random.cpp search/src/method_local.cpp search/src/method_sweep.cpp search/src/method_map_elites.cpp search/src/run.cpp search/src/run_folder.cpp search/src/search_config.cpp)
 target_include_directories(kfgi_search PUBLIC search/include)
 target_link_libraries(kfgi_search PUBLIC kfgi_eval kfgi_patch kfgi_db PRIVATE nlohmann_json::nlohmann_json yaml-cpp)
 

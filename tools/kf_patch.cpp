@@ -80,7 +80,7 @@ struct Options {
   int edits = 1, pairs = 10;
   std::uint64_t seed = 1;
   std::vector<std::string> cases, pipelines;
-  double minCost = std::nan(""), minAccuracy = std::nan("");
+  double minCost = std::nan(""), minAccuracy = std::nan(""), keepShare = 0;
 };
 struct Commands {
   CLI::App *show, *diff, *apply, *check, *random, *confirm, *minimise, *ablate;
@@ -130,6 +130,12 @@ Commands describe(CLI::App& app, Options& o) {
   c.minimise->add_option(
       "--min-accuracy,--min-ate", o.minAccuracy,
       "keep sub-patches with mean accuracy gain (kfusion: ATE) >= this (default: the confirmed lower bound)");
+  c.minimise
+      ->add_option("--keep-share", o.keepShare,
+                   "keep sub-patches with at least this share of the whole patch's own cost gain "
+                   "(its accuracy gain, or 0 when higher, the accuracy bound unless given)")
+      ->check(CLI::Range(0.01, 1.0))
+      ->excludes("--min-cost");
   c.apply->add_option("--out", o.outDir, "output folder")->required();
   c.apply->add_flag("--force", o.force, "write into a non-empty folder");
   c.random->add_option("--edits", o.edits, "number of edits")
@@ -188,6 +194,14 @@ void showEdits(const Patch& p, const Index& index) {
 
 // kf-patch minimise: the smallest sub-patch that keeps the gains, written as OUT.patch/OUT.diff.
 void minimiseCommand(Evaluator& ev, const Patch& p, Options& o) {
+  if (o.keepShare > 0) {  // thresholds from the whole patch's own (counted) gains
+    const Scored full = score(ev, {p}, o.cases).front();
+    if (!full.ok)
+      throw Error(o.patchPath +
+                  ": the whole patch does not evaluate ok: " + toString(full.outcome));
+    o.minCost = o.keepShare * full.gains.cost;
+    if (std::isnan(o.minAccuracy)) o.minAccuracy = std::min(0.0, full.gains.accuracy);
+  }
   if (std::isnan(o.minCost) || std::isnan(o.minAccuracy)) {
     const Confirmation c = confirm(ev, p, o.cases, o.pairs);
     printConfirmation(c);

@@ -55,8 +55,8 @@ std::string raceNote(const GenerationSummary& g) {
 
 // The command line.
 struct Options {
-  bool novelty = false, objective = false, random = false, heldOutOnly = false,
-       acceptConfigChange = false;
+  bool novelty = false, objective = false, random = false, local = false, sweep = false,
+       mapElites = false, heldOutOnly = false, acceptConfigChange = false;
   std::string configPath = "configs/search.yaml", dbPath, runDir, resumeDir, timeLimit,
               executor = "local", sshLoginFile, confirmDir, fromPath;
   int jobs = 0, pairs = 10, firstPairs = 3;
@@ -70,6 +70,13 @@ void describe(CLI::App& app, Options& o) {
   methods->add_flag("--novelty", o.novelty, "GISMOE with Novelty Search");
   methods->add_flag("--objective", o.objective, "NSGA-II");
   methods->add_flag("--random", o.random, "random search");
+  methods->add_flag("--local", o.local,
+                    "first-improvement local search over single edits (MAGPIE's default)");
+  methods->add_flag("--sweep", o.sweep,
+                    "every literal site at fixed scales, hottest first, then the good ones "
+                    "combined greedily (the parameter-tuning baseline)");
+  methods->add_flag("--map-elites", o.mapElites,
+                    "MAP-Elites over the behaviour descriptor (an elite per cell)");
   app.add_option("--config", o.configPath, "search config")->capture_default_str();
   app.add_option("--db", o.dbPath, "mutation database (default: the target's)");
   app.add_option("--seed", o.seed, "random seed (default: the config's)");
@@ -123,7 +130,8 @@ void describe(CLI::App& app, Options& o) {
 }
 
 void validate(const Options& o) {
-  if (!o.confirmDir.empty() && (o.novelty || o.objective || o.random || !o.resumeDir.empty())) {
+  const int methods = o.novelty + o.objective + o.random + o.local + o.sweep + o.mapElites;
+  if (!o.confirmDir.empty() && (methods > 0 || !o.resumeDir.empty())) {
     throw CLI::ValidationError("--confirm",
                                "confirms a run: give it alone, without a method or --resume");
   }
@@ -131,16 +139,22 @@ void validate(const Options& o) {
     throw CLI::ValidationError("--from", "starts a new run: a resumed run keeps its own base");
   if (o.firstPairs > o.pairs)
     throw CLI::ValidationError("--first-pairs", "must not exceed --pairs");
-  if (o.confirmDir.empty() && o.resumeDir.empty() && o.novelty + o.objective + o.random != 1) {
-    throw CLI::ValidationError(
-        "method", "give exactly one of --novelty, --objective, --random (or --resume DIR)");
+  if (o.confirmDir.empty() && o.resumeDir.empty() && methods != 1) {
+    throw CLI::ValidationError("method",
+                               "give exactly one of --novelty, --objective, --random, --local, "
+                               "--sweep, --map-elites (or --resume DIR)");
   }
 }
 
 // A new run's settings: the search config's, then what the command line overrides.
 SearchSettings newRunSettings(const CLI::App& app, const Options& o, const SearchConfig& sc) {
   SearchSettings settings = sc.settings;
-  settings.method = o.novelty ? "novelty" : o.objective ? "objective" : "random";
+  settings.method = o.novelty     ? "novelty"
+                    : o.objective ? "objective"
+                    : o.local     ? "local"
+                    : o.sweep     ? "sweep"
+                    : o.mapElites ? "map-elites"
+                                  : "random";
   if (app.count("--seed")) settings.seed = o.seed;
   if (app.count("--generations")) settings.generations = o.generations;
   if (app.count("--population")) settings.population = o.population;

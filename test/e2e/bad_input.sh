@@ -69,7 +69,7 @@ expect_fail 1 "t.sqlite: indexes target 'tiny', but other.yaml describes target 
 sed 's|compile: \[g++,|compile: [g++, -fno-such-flag,|' tiny.yaml > nobuild.yaml
 grep -q -- "-fno-such-flag" nobuild.yaml || fail "config rewrite (compile)"
 rm -rf work
-expect_fail 1 "the unmodified target does not build: .*fno-such-flag" -- "$B/kf-eval" --config nobuild.yaml --db t.sqlite --reference
+expect_fail 1 "nobuild.yaml: test/tiny-target/tiny.cpp does not compile as it is.*fno-such-flag" -- "$B/kf-eval" --config nobuild.yaml --db t.sqlite --reference
 [ -z "$(ls work 2>/dev/null)" ] || fail "a failed reference build left its workspace: $(ls work)"
 
 # kf-ate: no NaN printed as a result, no invalid JSON.

@@ -529,7 +529,13 @@ LineWeights lineWeightsOf(const std::vector<std::string>& objects, const std::st
 // headers beside them: a translation unit sees the variant's headers, never the originals.
 std::vector<std::string> Evaluator::writeSources(const Variant& v, Built& b) const {
   const fs::path ws(b.workspace);
-  std::vector<std::string> paths;
+  std::vector<std::string> paths, own;
+  {
+    // (Outside the write's try: a compile command that cannot list the includes is the config's
+    // fault, named as such, not the machine's.)
+    std::lock_guard<std::mutex> lock(fingerprintMutex_);
+    own = dependencies().ownHeaders;
+  }
   try {
     for (const auto& [path, text] : v.files) {
       const fs::path src = ws / "src" / path;
@@ -538,11 +544,6 @@ std::vector<std::string> Evaluator::writeSources(const Variant& v, Built& b) con
       paths.push_back(path);
       if (b.counted)
         b.mutated.push_back(path);  // a header's lines are counted in the units that include it
-    }
-    std::vector<std::string> own;
-    {
-      std::lock_guard<std::mutex> lock(fingerprintMutex_);
-      own = dependencies().ownHeaders;
     }
     for (const auto& h : own) {
       if (v.files.count(h)) continue;

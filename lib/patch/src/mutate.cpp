@@ -159,7 +159,7 @@ std::map<std::string, double> statementHeat(const Index& index, const LineHeat& 
 }
 
 Mutator::Mutator(const Index& index, MutationWeights weights, const LineHeat& heat)
-    : index_(index), rules_(index), weights_(std::move(weights)) {
+    : index_(index), heat_(heat), rules_(index), weights_(std::move(weights)) {
   if (!(weights_.hot >= 0 && weights_.hot <= 1)) throw Error("weights.hot must lie in [0, 1]");
   // A statement's or site's weight: its function's pipeline weight (missing = 1).
   auto pipelineWeight = [&](int functionId) {
@@ -360,6 +360,34 @@ Patch Mutator::crossover(const Patch& a, const Patch& b) const {
     child.edits.resize(kept_ + maxEdits_);
   for (Edit& e : child.edits) e.line = 0;
   return child;
+}
+
+Patch Mutator::withoutOne(const Patch& p, Rng& rng) const {
+  if (p.edits.size() <= kept_) return p;
+  Patch out = p;
+  const std::size_t drop = kept_ + rng.below(p.edits.size() - kept_);
+  out.edits.erase(out.edits.begin() + static_cast<std::ptrdiff_t>(drop));
+  return out;
+}
+
+std::vector<Edit> Mutator::sweepEdits() const {
+  const std::map<std::string, double> heat =
+      heat_.empty() ? std::map<std::string, double>{} : statementHeat(index_, heat_);
+  std::vector<std::pair<double, const Site*>> sites;
+  for (const Site& x : index_.sites) {
+    const Function* f = index_.findFunction(x.functionId);
+    const auto w = f ? weights_.pipeline.find(f->pipeline) : weights_.pipeline.end();
+    if (x.kind != "literal" || (w != weights_.pipeline.end() && w->second <= 0)) continue;
+    const auto h = heat.find(x.statementId);
+    sites.emplace_back(h == heat.end() ? 0.0 : h->second, &x);
+  }
+  std::stable_sort(sites.begin(), sites.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::vector<Edit> out;
+  for (const auto& [h, x] : sites) {
+    for (const auto& v : sweepValues(*x)) out.push_back({Edit::Kind::Literal, x->id, v, 0});
+  }
+  return out;
 }
 
 Patch Mutator::onePointCrossover(const Patch& a, const Patch& b, Rng& rng) {

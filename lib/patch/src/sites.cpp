@@ -133,6 +133,28 @@ std::string literalProblem(const std::string& text, const std::string& type) {
   return "literals of type " + type + " cannot be edited";
 }
 
+std::vector<std::string> sweepValues(const Site& site) {
+  const LiteralType t = literalType(site.type);
+  std::vector<std::string> out;
+  long double v = 0;
+  if (t.family == Family::Other || !valueOf(site.text, t.family, v)) return out;
+  std::set<long double> seen{v};
+  auto add = [&](long double w) {
+    if (seen.insert(w).second) out.push_back(spell(w, t));
+  };
+  if (t.family == Family::Integer) {
+    if (v + 1 <= static_cast<long double>(t.max)) add(v + 1);
+    if (v >= 1) add(v - 1);
+  } else if (v != 0) {
+    const long double max = t.family == Family::Float ? std::numeric_limits<float>::max()
+                                                      : std::numeric_limits<double>::max();
+    for (long double scale : {0.5L, 0.75L, 0.9L, 1.1L, 1.25L, 1.5L, 2.0L}) {
+      if (v * scale <= max) add(v * scale);
+    }
+  }
+  return out;
+}
+
 std::vector<std::string> literalAlternatives(const Site& site, const Index& index) {
   const LiteralType t = literalType(site.type);
   std::vector<std::string> out;

@@ -18,6 +18,16 @@ Patch Breeding::child(const std::vector<const Individual*>& parents,
   return mutator.mutate(pick().patch, rng);
 }
 
+std::vector<Patch> Method::first(const SearchSettings& s, Breeding& b) const {
+  std::vector<Patch> out;
+  for (int i = 0; i < s.population; ++i) out.push_back(b.randomPatch(1));
+  return out;
+}
+
+bool improvesOn(const Objectives& a, const Objectives& b) {
+  return a.cost > b.cost && a.accuracy >= b.accuracy;
+}
+
 std::vector<const Individual*> individualsAt(const std::vector<int>& indices,
                                              const std::vector<Individual>& evaluated) {
   std::vector<const Individual*> out;
@@ -32,8 +42,9 @@ struct Known {
   std::unique_ptr<Method> (*make)();
 };
 // The methods a run's settings may name (the one place a new method is added).
-constexpr Known kMethods[] = {
-    {"novelty", noveltyMethod}, {"objective", nsga2Method}, {"random", randomMethod}};
+constexpr Known kMethods[] = {{"novelty", noveltyMethod}, {"objective", nsga2Method},
+                              {"random", randomMethod},   {"local", localMethod},
+                              {"sweep", sweepMethod},     {"map-elites", mapElitesMethod}};
 
 }  // namespace
 

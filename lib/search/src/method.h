@@ -21,6 +21,9 @@ struct Breeding {
   double crossoverShare;
   std::function<Patch(int)> randomPatch;  // a random patch of that many edits
   int generation;                         // the generation just evaluated (0 first)
+  // Every valid individual of the run so far, this generation's included (the methods that
+  // keep an archive of their own, as MAP-Elites and the sweep do, rebuild it from this).
+  const std::vector<Individual>& history;
   // A child of parents chosen by pick: with probability crossoverShare (and two parents or
   // more) the crossover of two, else a mutation of one; a random edit when there are none.
   Patch child(const std::vector<const Individual*>& parents,
@@ -36,7 +39,14 @@ class Method {
   // The next population, settings.population patches and more.
   virtual std::vector<Patch> next(const std::vector<Individual>& evaluated, const SearchSettings& s,
                                   Breeding& b) const = 0;
+  // The first population (b.generation is -1): settings.population random single edits (on the
+  // base), unless the method starts otherwise.
+  virtual std::vector<Patch> first(const SearchSettings& s, Breeding& b) const;
 };
+
+// Whether `a` improves on `b` as local search and the sweep accept it: a higher cost gain at an
+// accuracy gain no lower.
+bool improvesOn(const Objectives& a, const Objectives& b);
 
 // The individuals at these indices of evaluated (a selection's parents).
 std::vector<const Individual*> individualsAt(const std::vector<int>& indices,
@@ -45,6 +55,9 @@ std::vector<const Individual*> individualsAt(const std::vector<int>& indices,
 std::unique_ptr<Method> noveltyMethod();
 std::unique_ptr<Method> nsga2Method();
 std::unique_ptr<Method> randomMethod();
+std::unique_ptr<Method> localMethod();
+std::unique_ptr<Method> sweepMethod();
+std::unique_ptr<Method> mapElitesMethod();
 // The method a run's settings name; throws Error for an unknown one.
 std::unique_ptr<Method> makeMethod(const std::string& name);
 // Whether a method has that name; the names for a message ("novelty, objective or random").

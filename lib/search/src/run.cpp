@@ -206,8 +206,10 @@ void Search::resume(int runId) {
   const auto records = db_.generations(runId);
   if (records.empty()) {
     rng_ = Rng(settings_.seed);
-    population_.clear();
-    for (int i = 0; i < settings_.population; ++i) population_.push_back(randomPatch(1));
+    Breeding breeding{
+        rng_, *mutator_, settings_.crossoverShare, [this](int edits) { return randomPatch(edits); },
+        -1,   allValid_};
+    population_ = makeMethod(settings_.method)->first(settings_, breeding);
     generation_ = 0;
     evaluations_ = cacheHits_ = individuals_ = buildFailures_ = 0;
     return;
@@ -283,8 +285,12 @@ Selection selectParents(const std::vector<Individual>& evaluated, const SearchSe
 }
 
 std::vector<Patch> Search::nextPopulation(std::vector<Individual>& evaluated) {
-  Breeding breeding{rng_, *mutator_, settings_.crossoverShare,
-                    [this](int edits) { return randomPatch(edits); }, generation_};
+  Breeding breeding{rng_,
+                    *mutator_,
+                    settings_.crossoverShare,
+                    [this](int edits) { return randomPatch(edits); },
+                    generation_,
+                    allValid_};
   return makeMethod(settings_.method)->next(evaluated, settings_, breeding);
 }
 
@@ -390,6 +396,18 @@ std::vector<Individual> paretoOf(const std::vector<Individual>& valid) {
   std::sort(out.begin(), out.end(), [](const Individual& a, const Individual& b) {
     return a.objectives.cost > b.objectives.cost;
   });
+  return out;
+}
+
+std::vector<Individual> elitesOf(const std::vector<Individual>& valid) {
+  std::map<BehaviourDescriptor, const Individual*> cells;
+  for (const auto& i : valid) {
+    if (!i.valid) continue;
+    const Individual*& e = cells[i.descriptor];
+    if (!e || i.objectives.cost > e->objectives.cost) e = &i;
+  }
+  std::vector<Individual> out;
+  for (const auto& [d, e] : cells) out.push_back(*e);
   return out;
 }
 

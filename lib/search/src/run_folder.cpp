@@ -124,6 +124,36 @@ void lockRunFolder(const std::string& dir) {
   // fd stays open on purpose: the lock lives as long as this process.
 }
 
+namespace {
+// MAP-Elites' map: elites.csv, one filled cell a line (its descriptor's bins joined by '-'), and
+// elites.txt, the filled cells and the QD score (the sum of the elites' cost gains).
+void writeElites(const fs::path& dir, const Search& search) {
+  const TargetConfig& cfg = search.config();
+  const auto elites = elitesOf(search.allValid());
+  std::string csv = "cell,variant," + cfg.costObjective.column() + "," +
+                    cfg.accuracyObjective.column() + ",edits\n";
+  double qd = 0;
+  for (const auto& e : elites) {
+    std::string cell;
+    for (int bin : e.descriptor) {
+      if (!cell.empty()) cell += '-';
+      cell += std::to_string(bin);
+    }
+    char b[96];
+    std::snprintf(b, sizeof b, ",%.6f,%.6f,%zu\n", e.objectives.cost, e.objectives.accuracy,
+                  e.patch.edits.size());
+    csv += cell + "," + e.hash + b;
+    qd += e.objectives.cost;
+  }
+  writeTextFile(dir / "elites.csv", csv);
+  char line[160];
+  std::snprintf(line, sizeof line,
+                "filled cells %zu\nQD score %.6f (sum of the elites' %s gains)\n", elites.size(),
+                qd, cfg.costObjective.name.c_str());
+  writeTextFile(dir / "elites.txt", line);
+}
+}  // namespace
+
 // The run folder's view of the Pareto front: pareto.csv and each member's patch and diff. A run
 // that races (race_pairs) adds each member's A/B timing on the training cases to pareto.csv,
 // and lists every timing, raced out or not, in front-timings.csv.
@@ -173,6 +203,7 @@ void writeFront(const std::string& folder, const Search& search, const Index& in
     ++n;
   }
   writeTextFile(dir / "pareto.csv", csv);
+  if (search.settings().method == "map-elites") writeElites(dir, search);
   if (!raced) return;
   // Ordered as timed; the cost gains come from the individuals the run has evaluated.
   std::map<std::string, const Individual*> byHash;

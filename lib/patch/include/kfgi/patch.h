@@ -97,6 +97,9 @@ std::string literalProblem(const std::string& text, const std::string& type);
 // its value scaled (x0.5, x0.75, x1.5, x2 for floating types; +-1, x2, /2 for integers), each
 // as a literal of its type; never itself.
 std::vector<std::string> literalAlternatives(const Site& site, const Index& index);
+// The parameter-tuning baseline's values of a literal site: a floating literal at x0.5, x0.75,
+// x0.9, x1.1, x1.25, x1.5 and x2; an integer literal +1 and -1 (never below 0).
+std::vector<std::string> sweepValues(const Site& site);
 
 // How random edits are drawn.
 struct MutationWeights {
@@ -164,11 +167,18 @@ class Mutator {
   static bool sameChange(const Patch& p, const Edit& e);
   bool redeclares(const Patch& p, const Edit& e) const;  // the clash mutate and crossover avoid
   static Patch onePointCrossover(const Patch& a, const Patch& b, Rng& rng);
+  // p less one of its own edits (not the first `kept`), drawn at random; p when it has none.
+  Patch withoutOne(const Patch& p, Rng& rng) const;
+  // The sweep's single edits: every literal site of a pipeline of positive weight at each of its
+  // sweepValues, the hottest sites first (their statement's inclusive cost in the heat the
+  // Mutator was given), then in index order.
+  std::vector<Edit> sweepEdits() const;
 
  private:
   const Statement& pickTarget(Rng& rng) const;
   bool siteEdit(Edit::Kind kind, Rng& rng, Edit& out) const;
   const Index& index_;
+  LineHeat heat_;
   std::size_t kept_ = 0, maxEdits_ = 0;
   EditRules rules_;
   MutationWeights weights_;

@@ -117,6 +117,11 @@ Selection selectParents(const std::vector<Individual>& evaluated, const SearchSe
 // The non-dominated ones among `valid` on (cost, accuracy), one per variant, best cost first.
 std::vector<Individual> paretoOf(const std::vector<Individual>& valid);
 
+// MAP-Elites' archive: for each behaviour descriptor (cell) among `valid`, the individual with
+// the highest cost gain (the first of equals), in the order of the cells. Its QD score is the
+// sum of their cost gains.
+std::vector<Individual> elitesOf(const std::vector<Individual>& valid);
+
 // A generation's individuals as stored (GenerationRecord::evaluatedJson).
 std::vector<Individual> individualsFromJson(const std::string& json);
 

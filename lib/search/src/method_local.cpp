@@ -1,0 +1,67 @@
+// First-improvement local search over single edits (MAGPIE's default; in Blot and Petke's study
+// of 18 methods the strongest on runtime): the incumbent starts as the base (the unmodified
+// program, or --from's patch); each generation evaluates population - 1 neighbours of it (one
+// edit added or, a third of the time when it has edits of its own, one removed), and the first
+// neighbour in order that improves on it (a lower cost, an accuracy no worse) becomes the
+// incumbent. The incumbent rides along as the first member of the next population, where it is
+// a cache hit: that is how the method keeps its state across generations and resumes.
+#include "method.h"
+
+namespace kfgi {
+
+namespace {
+
+// The slot of the accepted individual: the first that improves on the incumbent (slot 0 when
+// hasIncumbent, else the base with gains 0), the incumbent itself when none does, -1 (the base)
+// when there is neither.
+int accepted(const std::vector<Individual>& evaluated, bool hasIncumbent) {
+  const Objectives current = hasIncumbent ? evaluated[0].objectives : Objectives{};
+  for (std::size_t k = hasIncumbent ? 1 : 0; k < evaluated.size(); ++k) {
+    if (evaluated[k].valid && improvesOn(evaluated[k].objectives, current))
+      return static_cast<int>(k);
+  }
+  return hasIncumbent ? 0 : -1;
+}
+
+class LocalSearch final : public Method {
+ public:
+  // (As after the first generation: evaluated[0] is the incumbent when it is valid.)
+  Selection select(const std::vector<Individual>& evaluated, const SearchSettings&) const override {
+    Selection sel;
+    const int k = accepted(evaluated, !evaluated.empty() && evaluated[0].valid);
+    if (k >= 0) sel.parents.push_back(k);
+    return sel;
+  }
+
+  std::vector<Patch> next(const std::vector<Individual>& evaluated, const SearchSettings& s,
+                          Breeding& b) const override {
+    // From the second generation on, next() put the incumbent first.
+    const bool hasIncumbent = b.generation > 0 && !evaluated.empty() && evaluated[0].valid;
+    const int k = accepted(evaluated, hasIncumbent);
+    const Patch incumbent =
+        k < 0 ? b.randomPatch(0) : evaluated[static_cast<std::size_t>(k)].patch;
+    std::vector<Patch> next{incumbent};
+    while (static_cast<int>(next.size()) < s.population) next.push_back(neighbour(incumbent, b));
+    return next;
+  }
+
+  std::vector<Patch> first(const SearchSettings& s, Breeding& b) const override {
+    const Patch base = b.randomPatch(0);
+    std::vector<Patch> out;
+    for (int i = 0; i < s.population; ++i) out.push_back(b.mutator.mutate(base, b.rng));
+    return out;
+  }
+
+ private:
+  static Patch neighbour(const Patch& incumbent, Breeding& b) {
+    const Patch shrunk = b.mutator.withoutOne(incumbent, b.rng);
+    if (shrunk.edits.size() < incumbent.edits.size() && b.rng.below(3) == 0) return shrunk;
+    return b.mutator.mutate(incumbent, b.rng);
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Method> localMethod() { return std::make_unique<LocalSearch>(); }
+
+}  // namespace kfgi
