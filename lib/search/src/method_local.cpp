@@ -38,8 +38,7 @@ class LocalSearch final : public Method {
     // From the second generation on, next() put the incumbent first.
     const bool hasIncumbent = b.generation > 0 && !evaluated.empty() && evaluated[0].valid;
     const int k = accepted(evaluated, hasIncumbent);
-    const Patch incumbent =
-        k < 0 ? b.randomPatch(0) : evaluated[static_cast<std::size_t>(k)].patch;
+    const Patch incumbent = k < 0 ? b.randomPatch(0) : evaluated[static_cast<std::size_t>(k)].patch;
     std::vector<Patch> next{incumbent};
     while (static_cast<int>(next.size()) < s.population) next.push_back(neighbour(incumbent, b));
     return next;
@@ -54,7 +53,7 @@ class LocalSearch final : public Method {
 
  private:
   static Patch neighbour(const Patch& incumbent, Breeding& b) {
-    const Patch shrunk = b.mutator.withoutOne(incumbent, b.rng);
+    Patch shrunk = b.mutator.withoutOne(incumbent, b.rng);
     if (shrunk.edits.size() < incumbent.edits.size() && b.rng.below(3) == 0) return shrunk;
     return b.mutator.mutate(incumbent, b.rng);
   }

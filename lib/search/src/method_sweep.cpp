@@ -24,7 +24,7 @@ class Sweep final : public Method {
 
   std::vector<Patch> next(const std::vector<Individual>&, const SearchSettings& s,
                           Breeding& b) const override {
-    return slice(static_cast<std::size_t>(b.generation + 1), s, b);
+    return slice(static_cast<std::size_t>(b.generation) + 1, s, b);
   }
 
  private:
