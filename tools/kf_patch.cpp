@@ -194,6 +194,7 @@ void showEdits(const Patch& p, const Index& index) {
 
 // kf-patch minimise: the smallest sub-patch that keeps the gains, written as OUT.patch/OUT.diff.
 void minimiseCommand(Evaluator& ev, const Patch& p, Options& o) {
+  if (p.edits.empty()) throw Error(o.patchPath + ": no edits: nothing to minimise");
   if (o.keepShare > 0) {  // thresholds from the whole patch's own (counted) gains
     const Scored full = score(ev, {p}, o.cases).front();
     if (!full.ok)

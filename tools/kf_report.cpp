@@ -20,12 +20,13 @@ int main(int argc, char** argv) try {
       "kf-report: a report folder for a kf-search run: report.md with PNG figures (gnuplot) of the Pareto\n"
       "front, convergence, gains per case and time per pipeline of chosen members; every member is\n"
       "re-measured on the held-out cases (stored in the mutation database)."};
-  std::string runDir, outDir;
+  std::string runDir, outDir, dbPath;
   std::vector<std::string> cases;
   std::vector<int> members;
   bool noHeldOut = false, full = false;
   app.add_option("RUN", runDir, "kf-search run folder")->required();
   app.add_option("--out", outDir, "report folder (default: RUN/report)");
+  app.add_option("--db", dbPath, "mutation database (default: the run's, as run.json names it)");
   app.add_option("--case", cases,
                  "show members on this case (repeatable; default: every train and test case of the "
                  "target config)");
@@ -37,7 +38,7 @@ int main(int argc, char** argv) try {
   if (auto stop = cli::parse(app, "kf-report", argc, argv)) return *stop;
   const RunFolder r = readRunFolder(runDir);
   const TargetConfig cfg = loadTargetConfig(r.targetConfig);
-  MutationDb db = MutationDb::open(r.db, false);
+  MutationDb db = MutationDb::open(dbPath.empty() ? r.db : dbPath, false);
   const Index index = db.loadIndex();
   Evaluator evaluator(cfg, index, db);
   const RunData run = loadRunData(db, r.runId);

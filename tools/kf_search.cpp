@@ -129,7 +129,7 @@ void describe(CLI::App& app, Options& o) {
                  "target's paths must be the same on every machine)");
 }
 
-void validate(const Options& o) {
+void validate(const CLI::App& app, Options& o) {
   const int methods = o.novelty + o.objective + o.random + o.local + o.sweep + o.mapElites;
   if (!o.confirmDir.empty() && (methods > 0 || !o.resumeDir.empty())) {
     throw CLI::ValidationError("--confirm",
@@ -137,8 +137,11 @@ void validate(const Options& o) {
   }
   if (!o.fromPath.empty() && !o.resumeDir.empty())
     throw CLI::ValidationError("--from", "starts a new run: a resumed run keeps its own base");
-  if (o.firstPairs > o.pairs)
-    throw CLI::ValidationError("--first-pairs", "must not exceed --pairs");
+  if (o.firstPairs > o.pairs) {
+    if (app.count("--first-pairs"))
+      throw CLI::ValidationError("--first-pairs", "must not exceed --pairs");
+    o.firstPairs = o.pairs;  // (the default, 3, above a --pairs of 2)
+  }
   if (o.confirmDir.empty() && o.resumeDir.empty() && methods != 1) {
     throw CLI::ValidationError("method",
                                "give exactly one of --novelty, --objective, --random, --local, "
@@ -227,7 +230,10 @@ void runAndLog(Search& search, const TargetConfig& cfg, const Index& index,
   int generationsThisProcess = 0;
   search.run([&](const GenerationSummary& g) {
     ++generationsThisProcess;
-    const double eta = g.seconds / generationsThisProcess * (g.generations - g.generation - 1);
+    double eta = g.seconds / generationsThisProcess * (g.generations - g.generation - 1);
+    // (A time limit starts no generation after it: the run ends by then, give or take one.)
+    if (search.settings().timeLimitSeconds > 0)
+      eta = std::min(eta, std::max(0.0, search.settings().timeLimitSeconds - g.seconds));
     char line[256];
     std::snprintf(
         line, sizeof line,
@@ -256,7 +262,7 @@ int main(int argc, char** argv) try {
       "of growing length. Everything is stored as it happens; --resume DIR continues a killed run."};
   Options o;
   describe(app, o);
-  if (auto stop = cli::parse(app, "kf-search", argc, argv, [&] { validate(o); })) return *stop;
+  if (auto stop = cli::parse(app, "kf-search", argc, argv, [&] { validate(app, o); })) return *stop;
   if (!o.confirmDir.empty()) {
     std::cout << confirmRunFolder(o.confirmDir, o.dbPath, o.firstPairs, o.pairs, !o.heldOutOnly);
     return 0;

@@ -38,6 +38,12 @@ cat minimise.txt
   || fail "minimal patch: $(cat padded.min.patch)"
 grep -q '^-  for (std::size_t i = 0; i < data.size(); ++i) {' padded.min.diff || fail "minimal diff: $(cat padded.min.diff)"
 [ "$(grep -c '^-[^-]' padded.min.diff)" -eq 3 ] || fail "minimal diff deletes more than the loop: $(cat padded.min.diff)"
+# --keep-share: thresholds from the whole patch's own counted gain (here the planted edit's).
+"$P" --config tiny.yaml --db t.sqlite minimise padded.patch --keep-share 0.9 --out share > share.txt || fail "minimise --keep-share: $(cat share.txt)"
+[ "$(grep -c '^delete ' share.patch)" -eq 1 ] && grep -q "^delete $loop" share.patch || fail "--keep-share: $(cat share.patch)"
+# An empty patch has nothing to minimise.
+: > empty.patch
+expect_fail 1 "empty.patch: no edits: nothing to minimise" -- "$P" --config tiny.yaml --db t.sqlite minimise empty.patch --min-cost 1 --min-accuracy 0
 
 # ablate: the planted edit ranks first with the whole gain; the neutral ones add nothing.
 "$P" --config tiny.yaml --db t.sqlite ablate padded.patch > ablate.txt || fail "ablate"

@@ -34,4 +34,7 @@ mv tiny.yaml tiny.gone
 "$S" --resume b 2> gone.err || fail "resume with the original deleted: $(cat gone.err)"
 grep -q "tiny.yaml is gone: resuming with the run's copy" gone.err || fail "no note of the copy: $(cat gone.err)"
 grep -q '^generation 8/8 ' b/log.txt || fail "the resume from the copy did not finish: $(tail -2 b/log.txt)"
+# --pairs 2 alone is not refused over a --first-pairs (default 3) nobody gave.
+expect_fail 1 "nowhere: not a kf-search run folder" -- "$S" --confirm nowhere --pairs 2
+expect_fail 2 "--first-pairs: must not exceed --pairs" -- "$S" --confirm nowhere --pairs 2 --first-pairs 3
 echo ok

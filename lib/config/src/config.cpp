@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <limits>
 #include <set>
@@ -373,11 +374,15 @@ class TargetConfigReader {
           c.valid.denominator.find('/') != std::string::npos) {
         throw Error(path + ": valid.metric '" + metric + "': expected a JSON path, or two as A/B");
       }
-      if (!v["at_least"] == !v["at_most"])
+      if (v["at_least"] && v["at_most"])
+        throw Error(path + ": 'valid' takes one of at_least and at_most, not both");
+      if (!v["at_least"] && !v["at_most"])
         throw Error(path + ": 'valid' needs one of at_least and at_most");
       c.valid.atLeast = static_cast<bool>(v["at_least"]);
-      c.valid.bound = yamlNumber(v[c.valid.atLeast ? "at_least" : "at_most"],
-                                 c.valid.atLeast ? "valid.at_least" : "valid.at_most", path);
+      const char* key = c.valid.atLeast ? "valid.at_least" : "valid.at_most";
+      c.valid.bound = yamlNumber(v[c.valid.atLeast ? "at_least" : "at_most"], key, path);
+      if (!std::isfinite(c.valid.bound))
+        throw Error(path + ": '" + key + "' must be a finite number");
     }
   }
 
