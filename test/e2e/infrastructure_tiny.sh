@@ -54,4 +54,22 @@ grep -q '^run: \[runwrap' plain.yaml || fail "config rewrite (run)"
 "$I" --config plain.yaml --db r.sqlite 2>/dev/null
 PATH="$KFGI_TMP/bin:$PATH" "$E" --config plain.yaml --db r.sqlite --reference > wrapped.json 2> wrapped.err \
   || fail "a run program on PATH: $(cat wrapped.err)"
+
+# 4. output: a program that writes its result to a file (here through sh, on PATH): the check
+# compares that file; a variant that writes another result is wrong_output.
+sed "s|^root: ../..|root: $KFGI_SRC\nbuild_dir: $KFGI_TMP|" "$KFGI_SRC/test/plain-target/plain.yaml" > file.yaml
+sed -i -e 's|^run: \["{binary}", "{input}"\]|run: [sh, -c, "\\"$0\\" \\"$1\\" > result.txt", "{binary}", "{input}"]\noutput: result.txt|' file.yaml
+grep -q '^output: result.txt' file.yaml || fail "config rewrite (output): $(cat file.yaml)"
+"$I" --config file.yaml --db f.sqlite 2>/dev/null
+"$E" --config file.yaml --db f.sqlite --reference > fref.json 2> fref.err || fail "reference writing a file: $(cat fref.err)"
+fid_of() { sqlite3 f.sqlite "SELECT id FROM statements WHERE text = '$1'"; }
+echo "delete $(fid_of 'if (n % d == 0) return false;')" > fwrong.patch
+"$E" --config file.yaml --db f.sqlite --patch fwrong.patch > fwrong.json 2> fwrong.err || fail "variant writing a file: $(cat fwrong.err)"
+grep -q '^    "outcome": "wrong_output"' fwrong.json || fail "a changed output file was not caught: $(cat fwrong.json)"
+echo "delete $(fid_of '++numbers;')" > fsame.patch
+"$E" --config file.yaml --db f.sqlite --patch fsame.patch > fsame.json 2> fsame.err || fail "same output file: $(cat fsame.err)"
+grep -q '^    "outcome": "ok"' fsame.json || fail "the same output file: $(cat fsame.json)"
+sed 's|^output: result.txt|output: ../outside.txt|' file.yaml > badout.yaml
+expect_fail 1 "badout.yaml: 'output' '../outside.txt': a file the program writes, relative to the folder it runs in" -- \
+  "$E" --config badout.yaml --db f.sqlite --reference
 echo ok

@@ -177,8 +177,8 @@ class TargetConfigReader {
     root = loadYamlFile(path, "config");
     c.path = path;
     checkKeys(root, "",
-              {"target", "root", "build_dir", "index", "build", "run", "check", "cases", "metrics",
-               "objectives", "valid", "limits", "evaluation", "render"},
+              {"target", "root", "build_dir", "index", "build", "run", "check", "output", "cases",
+               "metrics", "objectives", "valid", "limits", "evaluation", "render"},
               path);
     c.name = yamlString(root["target"], "target", path);
     const fs::path dir = fs::absolute(placed).parent_path();
@@ -232,6 +232,15 @@ class TargetConfigReader {
     if (root["check"]) {
       c.check = expandAll(yamlStrings(root["check"], "check", path));
       if (c.check.empty()) throw Error(path + ": 'check' is an empty command");
+    }
+    if (root["output"]) {
+      c.output = yamlString(root["output"], "output", path);
+      const fs::path o(c.output);
+      if (c.output.empty() || o.is_absolute() || o.lexically_normal().string().rfind("..", 0) == 0)
+        throw Error(path + ": 'output' '" + c.output +
+                    "': a file the program writes, relative to the folder it runs in");
+      if (c.check.empty())
+        throw Error(path + ": 'output' names what the check compares: give a 'check' too");
     }
     if (c.hasEvaluation() && c.run.empty())
       throw Error(path + ": 'build' is given but no 'run' command");

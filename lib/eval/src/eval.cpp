@@ -817,6 +817,7 @@ std::string Evaluator::settingsFingerprint(const std::string& caseName) const {
     // (The reference's own output is checked too since "check/2": its accuracy is the checker's.)
     if (!config_.check.empty()) {
       text += list("check/2", config_.check);
+      if (!config_.output.empty()) text += "output:" + config_.output + '\n';
       // A checker that is a file of the project (a script) counts by its content, as a prebuilt.
       if (fs::is_regular_file(config_.check[0]))
         text += "check program:" + contentFingerprint(config_.check[0]) + '\n';
@@ -847,6 +848,10 @@ std::string Evaluator::resultKey(const std::string& hash, const std::string& cas
 std::string Evaluator::referenceKey(const std::string& caseName) const {
   return caseName + (counting() ? "+counts" : "") + "#" + referenceHash_ + "@" +
          settingsFingerprint(caseName);
+}
+
+std::string Evaluator::outputPath(const std::string& runDir) const {
+  return (fs::path(runDir) / (config_.output.empty() ? "stdout.txt" : config_.output)).string();
 }
 
 double Evaluator::timeoutFor(const TestCase& c) const {
@@ -931,13 +936,18 @@ SandboxLimits caseLimits(const Limits& l) {
 // A run's standard output, whole: a check compares all of it. Longer than limits.output_kb is
 // an error naming the case (raise the limit, or have the program print less).
 std::string Evaluator::wholeOutput(const std::string& runDir, const TestCase& c) const {
-  const fs::path p = fs::path(runDir) / "stdout.txt";
+  const fs::path p = outputPath(runDir);
   std::error_code ec;
   const auto size = fs::file_size(p, ec);
-  if (ec) return "";
+  if (ec) {
+    if (config_.output.empty()) return "";
+    throw Error("case '" + c.name + "': the unmodified program wrote no " + config_.output +
+                " (the config's output)");
+  }
   if (size > (config_.limits.outputKb << 10)) {
-    throw Error("case '" + c.name + "': the standard output (" + std::to_string(size) +
-                " bytes) is longer than limits.output_kb");
+    throw Error("case '" + c.name + "': the " +
+                (config_.output.empty() ? std::string("standard output") : config_.output) + " (" +
+                std::to_string(size) + " bytes) is longer than limits.output_kb");
   }
   std::ifstream in(p, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), {});
@@ -954,8 +964,8 @@ void Evaluator::checkOutput(CaseResult& r, const TestCase& c, const std::string&
     std::ofstream out(expected, std::ios::binary);
     out << expectedOutput;
   }
-  auto argv = commandLine(config_.check, {{"output", (fs::path(runDir) / "stdout.txt").string()},
-                                          {"expected", expected.string()}});
+  auto argv =
+      commandLine(config_.check, {{"output", outputPath(runDir)}, {"expected", expected.string()}});
   argv[0] = absoluteProgram(argv[0]);
   SandboxLimits limits = caseLimits(config_.limits);
   limits.timeoutSeconds = config_.limits.firstTimeoutSeconds;

@@ -113,6 +113,9 @@ struct TargetConfig {
   // the same case ({expected}); exit 0 is a correct output (its last word, when a number, the
   // accuracy: lower is better), anything else the outcome wrong_output.
   std::vector<std::string> check;
+  // Optional, with a check: the file the program writes its result to (relative to the folder it
+  // runs in, or absolute with {run}), which the check compares instead of the standard output.
+  std::string output;
   std::vector<TestCase> cases;
   MetricsContract metrics;
   Limits limits;

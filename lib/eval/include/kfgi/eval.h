@@ -199,6 +199,9 @@ class Evaluator {
                      const std::vector<std::string>& extraArgs = {}, bool reference = false);
   bool readProgramMetrics(const std::string& metricsPath, CaseResult& r) const;
   std::string wholeOutput(const std::string& runDir, const TestCase& c) const;
+  // What the check compares: the config's output file in the run's folder, else the standard
+  // output.
+  std::string outputPath(const std::string& runDir) const;
   void checkOutput(CaseResult& r, const TestCase& c, const std::string& runDir,
                    const std::string& expectedOutput);
   std::vector<const TestCase*> selectCases(const std::vector<std::string>& names) const;
