@@ -27,6 +27,19 @@ if [ "$(id -u)" -eq 0 ] && mkdir -p full && mount -t tmpfs -o size=2m tmpfs full
   grep -q '^    "outcome": "ok"' freed.json || fail "after freeing space: $(cat freed.json)"
   grep -qE '^    "cached": false,$' freed.json || fail "after freeing space the answer came from the cache"
   umount full; trap - EXIT
+  # A full disk under the database: the cause (SQLite's "disk is full"), not "cannot rollback",
+  # and the database as it was.
+  mkdir -p dbfull && mount -t tmpfs -o size=1m tmpfs dbfull
+  trap 'umount "$KFGI_TMP/dbfull" 2>/dev/null || true' EXIT
+  cp t.sqlite dbfull/t.sqlite
+  before=$(sqlite3 dbfull/t.sqlite "SELECT count(*) FROM statements")
+  dd if=/dev/zero of=dbfull/filler bs=4k 2>/dev/null || true
+  expect_fail 1 "disk is full|No space left" -- "$I" --config tiny.yaml --db dbfull/t.sqlite
+  ! grep -q "cannot rollback" err.txt || fail "the cause hidden by the rollback: $(cat err.txt)"
+  rm -f dbfull/filler
+  [ "$(sqlite3 dbfull/t.sqlite "PRAGMA integrity_check")" = ok ] || fail "the database is damaged"
+  [ "$(sqlite3 dbfull/t.sqlite "SELECT count(*) FROM statements")" = "$before" ] || fail "the index changed"
+  umount dbfull; trap - EXIT
 else
   echo "  (skipped the full-workdir check: needs root and a tmpfs mount)"
 fi

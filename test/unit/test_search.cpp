@@ -54,7 +54,7 @@ TEST(SearchConfig, WrongValuesAreNamedAsInTheTargetConfig) {
 TEST(SearchSettings, AnUnknownMethodIsRefusedListingTheKnownOnes) {
   kfgi::SearchSettings s;
   const kfgi::TargetConfig target;
-  for (const char* known : {"novelty", "objective", "random"}) {
+  for (const char* known : {"novelty", "objective", "random", "local", "sweep", "map-elites"}) {
     s.method = known;
     try {
       kfgi::checkSettings(s, target, "search.yaml");
@@ -68,7 +68,8 @@ TEST(SearchSettings, AnUnknownMethodIsRefusedListingTheKnownOnes) {
     ADD_FAILURE() << "an unknown method was accepted";
   } catch (const kfgi::Error& e) {
     EXPECT_EQ(std::string(e.what()),
-              "search.yaml: unknown search method 'annealing' (novelty, objective or random)");
+              "search.yaml: unknown search method 'annealing' (novelty, objective, random, "
+              "local, sweep or map-elites)");
   }
 }
 

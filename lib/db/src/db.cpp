@@ -128,6 +128,13 @@ MutationDb::~MutationDb() {
   if (db_) sqlite3_close(db_);
 }
 
+// After a failed statement inside a transaction: SQLite has already rolled back on some errors
+// (a full disk, say), so a ROLLBACK would fail ("no transaction is active") and its error hide
+// the cause; the caller rethrows the cause.
+void MutationDb::rollback() const noexcept {
+  if (!sqlite3_get_autocommit(db_)) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+}
+
 void MutationDb::exec(const std::string& sql) const {
   char* err = nullptr;
   if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
@@ -182,7 +189,7 @@ MutationDb MutationDb::open(const std::string& path, bool create) {
         db.exec("PRAGMA user_version = " + std::to_string(version + 1));
         db.exec("COMMIT");
       } catch (...) {
-        db.exec("ROLLBACK");
+        db.rollback();
         throw;
       }
     }
@@ -311,7 +318,7 @@ void MutationDb::replaceIndex(const Index& index) {
     insertSitesAndDeclarations(db_, index);
     exec("COMMIT");
   } catch (...) {
-    exec("ROLLBACK");
+    rollback();
     throw;
   }
 }
@@ -484,7 +491,7 @@ void MutationDb::storeGeneration(int runId, const GenerationRecord& g,
     }
     exec("COMMIT");
   } catch (...) {
-    exec("ROLLBACK");
+    rollback();
     throw;
   }
 }

@@ -124,6 +124,7 @@ class MutationDb {
  private:
   MutationDb(sqlite3* db, std::string path);
   void exec(const std::string& sql) const;
+  void rollback() const noexcept;
   sqlite3* db_ = nullptr;
   std::string path_;
 };
