@@ -134,6 +134,23 @@ bool outOfSpace(const std::string& message, const std::string& dir) {
   return static_cast<unsigned long long>(v.f_bavail) * v.f_frsize < (1ull << 20);
 }
 
+// A compiler or linker killed by a signal was killed from outside (the sandbox's own limits end
+// it by time, or make it fail with a message): the machine's doing, not the variant's.
+void failIfKilled(const std::string& what, const SandboxResult& r) {
+  if (r.end != SandboxResult::End::Signaled) return;
+  throw InfrastructureError(what + " killed by signal " + std::to_string(r.signal) + " (" +
+                            strsignal(r.signal) + "); nothing stored for this variant");
+}
+
+// What a compile, link or include listing may use.
+SandboxLimits buildLimits() {
+  SandboxLimits limits;
+  limits.timeoutSeconds = 300;
+  limits.addressSpaceBytes = 8ull << 30;
+  limits.processes = 256;
+  return limits;
+}
+
 // Refuses to store a failure that the machine, not the variant, caused.
 void failIfOutOfSpace(const std::string& what, const std::string& message, const std::string& dir) {
   if (outOfSpace(message, dir)) {
@@ -416,7 +433,7 @@ void checkSourcesCurrent(const TargetConfig& config, const Index& index,
                   config.root + " (" + config.path + ": is 'root' right?)");
     }
     const std::string bytes(std::istreambuf_iterator<char>(in), {});
-    if (contentHash(bytes) != f.hash || bytes != f.content) {
+    if (bytes != f.content) {
       throw Error(f.path + ": differs on disk from its indexed copy in " + dbPath +
                   " (edited after kf-index?); a variant would be built from the old copy. Index "
                   "it again: kf-index --config " +
@@ -565,10 +582,7 @@ Evaluator::Built Evaluator::build(const Variant& v, bool counted) {
   b.workspace = b.dir->path;
   const fs::path ws(b.workspace);
   std::vector<std::string> objects;
-  SandboxLimits limits;
-  limits.timeoutSeconds = 300;
-  limits.addressSpaceBytes = 8ull << 30;
-  limits.processes = 256;
+  const SandboxLimits limits = buildLimits();
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<std::string> paths = writeSources(v, b);
   int k = 0;
@@ -588,11 +602,7 @@ Evaluator::Built Evaluator::build(const Variant& v, bool counted) {
       b.notes.push_back(object.substr(0, object.size() - 2) + ".gcno");
     }
     const SandboxResult r = runStarted(argv, b.workspace, limits, "compile");
-    if (r.end == SandboxResult::End::Signaled) {
-      throw InfrastructureError("compile of " + path + ": the compiler was killed by signal " +
-                                std::to_string(r.signal) + " (" + strsignal(r.signal) +
-                                "); nothing stored for this variant");
-    }
+    failIfKilled("compile of " + path + ": the compiler was", r);
     if (r.end != SandboxResult::End::Exited || r.exitCode != 0) {
       failIfOutOfSpace("compile of " + path, firstError(r.stderrTail), b.workspace);
       b.outcome = Outcome::BuildFailed;
@@ -616,10 +626,7 @@ Evaluator::Built Evaluator::build(const Variant& v, bool counted) {
   if (counted) argv.push_back("--coverage");
   const SandboxResult r = runStarted(argv, b.workspace, limits, "link");
   b.linkSeconds = seconds(t1);
-  if (r.end == SandboxResult::End::Signaled) {
-    throw InfrastructureError("link: the linker was killed by signal " + std::to_string(r.signal) +
-                              " (" + strsignal(r.signal) + "); nothing stored for this variant");
-  }
+  failIfKilled("link: the linker was", r);
   if (r.end != SandboxResult::End::Exited || r.exitCode != 0 || !fs::exists(b.binary)) {
     failIfOutOfSpace("link", firstError(r.stderrTail), b.workspace);
     b.outcome = Outcome::BuildFailed;
@@ -733,10 +740,7 @@ const Evaluator::Dependencies& Evaluator::dependencies() const {
   std::set<std::string> indexed, seen;
   for (const auto& f : index_.files) indexed.insert((root / f.path).lexically_normal().string());
   const auto ws = newWorkspace("deps");
-  SandboxLimits limits;
-  limits.timeoutSeconds = 300;
-  limits.addressSpaceBytes = 8ull << 30;
-  limits.processes = 256;
+  const SandboxLimits limits = buildLimits();
   Dependencies d;
   int k = 0;
   for (const auto& f : index_.files) {
@@ -933,8 +937,9 @@ SandboxLimits caseLimits(const Limits& l) {
 
 }  // namespace
 
-// A run's standard output, whole: a check compares all of it. Longer than limits.output_kb is
-// an error naming the case (raise the limit, or have the program print less).
+// What a run's check compares (its standard output, or the config's output file), whole. Longer
+// than limits.output_kb is an error naming the case (raise the limit, or have the program print
+// less).
 std::string Evaluator::wholeOutput(const std::string& runDir, const TestCase& c) const {
   const fs::path p = outputPath(runDir);
   std::error_code ec;

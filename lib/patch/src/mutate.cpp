@@ -309,11 +309,8 @@ bool Mutator::sameChange(const Patch& p, const Edit& e) {
 }
 
 Patch Mutator::mutate(const Patch& original, Rng& rng) const {
-  Patch parent = original;
-  if (maxEdits_ > 0 && parent.edits.size() >= kept_ + maxEdits_ && parent.edits.size() > kept_) {
-    const std::size_t drop = kept_ + rng.below(parent.edits.size() - kept_);
-    parent.edits.erase(parent.edits.begin() + static_cast<std::ptrdiff_t>(drop));
-  }
+  const bool atBound = maxEdits_ > 0 && original.edits.size() >= kept_ + maxEdits_;
+  const Patch parent = atBound ? withoutOne(original, rng) : original;
   Patch child = parent;
   for (int attempt = 0;; ++attempt) {
     const Edit e = randomEdit(rng);

@@ -206,10 +206,8 @@ void Search::resume(int runId) {
   const auto records = db_.generations(runId);
   if (records.empty()) {
     rng_ = Rng(settings_.seed);
-    Breeding breeding{
-        rng_, *mutator_, settings_.crossoverShare, [this](int edits) { return randomPatch(edits); },
-        -1,   allValid_};
-    population_ = makeMethod(settings_.method)->first(settings_, breeding);
+    Breeding b = breeding(-1);
+    population_ = makeMethod(settings_.method)->first(settings_, b);
     generation_ = 0;
     evaluations_ = cacheHits_ = individuals_ = buildFailures_ = 0;
     return;
@@ -284,14 +282,18 @@ Selection selectParents(const std::vector<Individual>& evaluated, const SearchSe
   return makeMethod(s.method)->select(evaluated, s);
 }
 
+Breeding Search::breeding(int generation) {
+  return {rng_,
+          *mutator_,
+          settings_.crossoverShare,
+          [this](int edits) { return randomPatch(edits); },
+          generation,
+          allValid_};
+}
+
 std::vector<Patch> Search::nextPopulation(std::vector<Individual>& evaluated) {
-  Breeding breeding{rng_,
-                    *mutator_,
-                    settings_.crossoverShare,
-                    [this](int edits) { return randomPatch(edits); },
-                    generation_,
-                    allValid_};
-  return makeMethod(settings_.method)->next(evaluated, settings_, breeding);
+  Breeding b = breeding(generation_);
+  return makeMethod(settings_.method)->next(evaluated, settings_, b);
 }
 
 // Each member of the front (on cost) with a positive cost gain and no timing yet is A/B-timed; one

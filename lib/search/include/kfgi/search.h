@@ -148,6 +148,8 @@ using FrontTiming = MutationDb::FrontTiming;
 using FrontTimer = std::function<FrontTiming(const Individual& member,
                                              const std::vector<std::string>& cases, int pairs)>;
 
+struct Breeding;  // lib/search/src/method.h
+
 // A run: everything it does is in the database when each generation completes, so a killed run
 // resumes from the last completed generation and, with the same seed, ends as an uninterrupted one.
 class Search {
@@ -177,6 +179,8 @@ class Search {
  private:
   std::vector<Individual> evaluate(const std::vector<Patch>& patches);
   std::vector<Patch> nextPopulation(std::vector<Individual>& evaluated);
+  // What the methods make children with, after `generation` (-1: before the first).
+  Breeding breeding(int generation);
   void timeFront(GenerationSummary& summary);
   Patch randomPatch(int edits);
   // The base patch's metrics on the training cases: the reference of a run --from it.
