@@ -46,10 +46,13 @@ double parseDuration(const std::string& text) {
   throw Error("--time-limit '" + text + "': use a number with s, m or h");
 }
 
-// What the log says of a generation's A/B timing of members entering the front.
-std::string raceNote(const GenerationSummary& g) {
-  if (!g.timed) return "";
-  return "  front: " + std::to_string(g.timed) + " timed, " + std::to_string(g.racedOut) +
+// What the log adds for a generation: variants the screen cases rejected, the A/B timing of
+// members entering the front.
+std::string generationNote(const GenerationSummary& g) {
+  std::string note;
+  if (g.screenedOut) note = "  screened out " + std::to_string(g.screenedOut);
+  if (!g.timed) return note;
+  return note + "  front: " + std::to_string(g.timed) + " timed, " + std::to_string(g.racedOut) +
          " raced out";
 }
 
@@ -241,7 +244,7 @@ void runAndLog(Search& search, const TargetConfig& cfg, const Index& index,
         "best %s %+.1f %%%s  ETA %.0f s",
         g.generation + 1, g.generations, g.evaluations, g.cacheHits, g.valid, 100 * g.compileRate,
         cfg.costObjective.name.c_str(), g.bestCost, cfg.accuracyObjective.name.c_str(),
-        g.bestAccuracy, raceNote(g).c_str(), eta);
+        g.bestAccuracy, generationNote(g).c_str(), eta);
     log << line << "\n" << std::flush;
     if (terminal)
       std::fprintf(stderr, "\r%s", line);

@@ -101,7 +101,7 @@ TEST(TargetConfig, CaseRolesReadAndAnUnknownOneRefused) {
     ADD_FAILURE() << "an unknown role was accepted";
   } catch (const kfgi::Error& e) {
     EXPECT_EQ(std::string(e.what()),
-              path + ": case 'b': role must be train, test or full, not 'held_out'");
+              path + ": case 'b': role must be train, test, full or screen, not 'held_out'");
   }
   std::filesystem::remove(path);
 }

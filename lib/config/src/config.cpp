@@ -142,8 +142,8 @@ std::string expand(const std::string& text, const std::map<std::string, std::str
 
 namespace {
 
-const std::array<std::string, 3>& roleWords() {
-  static const std::array<std::string, 3> words = {"train", "test", "full"};
+const std::array<std::string, 4>& roleWords() {
+  static const std::array<std::string, 4> words = {"train", "test", "full", "screen"};
   return words;
 }
 

@@ -346,27 +346,54 @@ CaseMetrics metricsFromJson(const std::string& text) {
   }
 }
 
-std::string evaluationToJson(const Evaluation& e) {
-  json cases = json::array();
-  for (const auto& c : e.cases) {
-    cases.push_back({{"case", c.caseName},
-                     {"outcome", toString(c.outcome)},
-                     {"detail", printableUtf8(c.detail)},
-                     {"sandbox", c.sandbox},
-                     {"metrics", json::parse(metricsToJson(c.metrics))},
-                     {"run_s", c.runSeconds},
-                     {"load", c.load},
-                     {"cached", c.cached}});
+namespace {
+
+json caseResultsToJson(const std::vector<CaseResult>& results) {
+  json out = json::array();
+  for (const auto& c : results) {
+    out.push_back({{"case", c.caseName},
+                   {"outcome", toString(c.outcome)},
+                   {"detail", printableUtf8(c.detail)},
+                   {"sandbox", c.sandbox},
+                   {"metrics", json::parse(metricsToJson(c.metrics))},
+                   {"run_s", c.runSeconds},
+                   {"load", c.load},
+                   {"cached", c.cached}});
   }
-  return json{{"variant", e.hash},
-              {"outcome", toString(e.outcome)},
-              {"detail", printableUtf8(e.detail)},
-              {"compile_s", e.compileSeconds},
-              {"link_s", e.linkSeconds},
-              {"other_s", e.otherSeconds},
-              {"cached", e.cached},
-              {"cases", cases}}
-      .dump();
+  return out;
+}
+
+std::vector<CaseResult> caseResultsFromJson(const json& results, const std::string& hash) {
+  std::vector<CaseResult> out;
+  for (const auto& c : results) {
+    CaseResult r;
+    r.caseName = c.value("case", "");
+    r.outcome =
+        outcomeFrom(c.value("outcome", ""), "evaluation JSON of " + hash + ", case " + r.caseName);
+    r.detail = c.value("detail", "");
+    r.sandbox = c.value("sandbox", "");
+    r.metrics = metricsFromJson(c.value("metrics", json::object()).dump());
+    r.runSeconds = c.value("run_s", 0.0);
+    r.load = c.value("load", 0.0);
+    r.cached = c.value("cached", false);
+    out.push_back(r);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string evaluationToJson(const Evaluation& e) {
+  json j{{"variant", e.hash},
+         {"outcome", toString(e.outcome)},
+         {"detail", printableUtf8(e.detail)},
+         {"compile_s", e.compileSeconds},
+         {"link_s", e.linkSeconds},
+         {"other_s", e.otherSeconds},
+         {"cached", e.cached},
+         {"cases", caseResultsToJson(e.cases)}};
+  if (!e.screen.empty()) j["screen"] = caseResultsToJson(e.screen);
+  return j.dump();
 }
 
 Evaluation evaluationFromJson(const std::string& text) {
@@ -380,19 +407,8 @@ Evaluation evaluationFromJson(const std::string& text) {
     e.linkSeconds = j.value("link_s", 0.0);
     e.otherSeconds = j.value("other_s", 0.0);
     e.cached = j.value("cached", false);
-    for (const auto& c : j.value("cases", json::array())) {
-      CaseResult r;
-      r.caseName = c.value("case", "");
-      r.outcome = outcomeFrom(c.value("outcome", ""),
-                              "evaluation JSON of " + e.hash + ", case " + r.caseName);
-      r.detail = c.value("detail", "");
-      r.sandbox = c.value("sandbox", "");
-      r.metrics = metricsFromJson(c.value("metrics", json::object()).dump());
-      r.runSeconds = c.value("run_s", 0.0);
-      r.load = c.value("load", 0.0);
-      r.cached = c.value("cached", false);
-      e.cases.push_back(r);
-    }
+    e.cases = caseResultsFromJson(j.value("cases", json::array()), e.hash);
+    e.screen = caseResultsFromJson(j.value("screen", json::array()), e.hash);
     return e;
   } catch (const json::exception& ex) {
     throw Error(std::string("evaluation JSON: ") + ex.what());
@@ -469,9 +485,10 @@ void Evaluator::removeAbandonedWorkspaces() const {
 
 std::vector<const TestCase*> Evaluator::selectCases(const std::vector<std::string>& names) const {
   std::vector<const TestCase*> out;
-  if (names.empty()) {  // every case but the full-length ones, which run only when named
+  if (names.empty()) {  // every case but the full-length ones, which run only when named, and
+                        // the screen cases, which run before train cases
     for (const auto& c : config_.cases) {
-      if (c.role != CaseRole::Full) out.push_back(&c);
+      if (c.role != CaseRole::Full && c.role != CaseRole::Screen) out.push_back(&c);
     }
     return out;
   }
@@ -484,6 +501,18 @@ std::vector<const TestCase*> Evaluator::selectCases(const std::vector<std::strin
       throw Error(config_.path + ": no case named '" + n + "' (cases: " + known + ")");
     }
     out.push_back(&*it);
+  }
+  return out;
+}
+
+std::vector<const TestCase*> Evaluator::screenFor(const std::vector<const TestCase*>& cases) const {
+  std::vector<const TestCase*> out;
+  if (std::none_of(cases.begin(), cases.end(),
+                   [](const TestCase* c) { return c->role == CaseRole::Train; }))
+    return out;
+  for (const auto& c : config_.cases) {
+    if (c.role == CaseRole::Screen && std::find(cases.begin(), cases.end(), &c) == cases.end())
+      out.push_back(&c);
   }
   return out;
 }
@@ -1110,10 +1139,14 @@ std::vector<Evaluator::Planned> Evaluator::planBatch(const std::vector<Patch>& p
     }
     const auto lookStart = std::chrono::steady_clock::now();
     p.build = db_.findBuild(p.variant.hash + "@" + settingsFingerprint(""));
-    bool allStored = p.build.has_value();
+    bool allStored = p.build.has_value(), screenedOut = false;
     for (const TestCase* c : cases) {
       p.stored.push_back(db_.findCaseResult(resultKey(p.variant.hash, c->name), c->name));
-      allStored = allStored && p.stored.back().has_value();
+      const auto& stored = p.stored.back();
+      if (!screenedOut) allStored = allStored && stored.has_value();
+      // A screen case it failed: the cases after it are never run.
+      screenedOut =
+          screenedOut || (c->role == CaseRole::Screen && stored && stored->outcome != Outcome::Ok);
     }
     p.needsBuild = !allStored && !(p.build && p.build->outcome != Outcome::Ok);
     p.planSeconds += seconds(lookStart);
@@ -1159,10 +1192,13 @@ class Evaluator::BuildAhead {
         Built b = ev_.build(plans_[k].variant, ev_.counting());
         for (std::size_t c = 0;
              runBeside_ && b.outcome == Outcome::Ok && c < cases_.size() && !stop_; ++c) {
-          if (!plans_[k].stored[c]) {
+          const auto& stored = plans_[k].stored[c];
+          if (!stored) {
             b.ran[c] = ev_.runCase(b, *cases_[c],
                                    (fs::path(b.workspace) / ("case-" + cases_[c]->name)).string());
           }
+          const Outcome o = stored ? stored->outcome : b.ran[c].outcome;
+          if (cases_[c]->role == CaseRole::Screen && o != Outcome::Ok) break;  // screened out
         }
         promises_[k].set_value(std::move(b));
       } catch (...) {
@@ -1233,11 +1269,14 @@ void Evaluator::finishPlanned(Planned& p, const Patch& patch, std::size_t k, Bui
                           {r.caseName, r.outcome, r.detail, metricsToJson(r.metrics), r.sandbox,
                            r.runSeconds, r.load});
     }
+    const bool screen = cases[c]->role == CaseRole::Screen;
     if (e.outcome == Outcome::Ok && r.outcome != Outcome::Ok) {
       e.outcome = r.outcome;
       e.detail = r.caseName + ": " + r.detail;
+      if (screen) e.detail.insert(0, "screen ");
     }
-    e.cases.push_back(r);
+    (screen ? e.screen : e.cases).push_back(r);
+    if (screen && r.outcome != Outcome::Ok) break;  // the cascade: the other cases are not run
   }
   b.dir.reset();
   // Everything but compiling, linking and the timed runs: planning, cache look-ups, preparing
@@ -1253,7 +1292,8 @@ void Evaluator::finishPlanned(Planned& p, const Patch& patch, std::size_t k, Bui
 std::vector<Evaluation> Evaluator::evaluateBatch(const std::vector<Patch>& patches,
                                                  const std::vector<std::string>& caseNames,
                                                  int buildSlots) {
-  const auto cases = selectCases(caseNames);
+  auto cases = screenFor(selectCases(caseNames));  // the cascade's screen cases first
+  for (const TestCase* c : selectCases(caseNames)) cases.push_back(c);
   std::vector<Planned> plans = planBatch(patches, cases);
   BuildAhead ahead(*this, plans, cases, buildSlots);
   std::vector<Evaluation> out(patches.size());
@@ -1281,7 +1321,9 @@ std::vector<Evaluation> Evaluator::evaluateBatch(const std::vector<Patch>& patch
 }
 
 void Evaluator::ensureReference(const std::vector<std::string>& caseNames) {
-  for (const TestCase* c : selectCases(caseNames)) {
+  auto cases = screenFor(selectCases(caseNames));  // screen cases need theirs for a timeout
+  for (const TestCase* c : selectCases(caseNames)) cases.push_back(c);
+  for (const TestCase* c : cases) {
     if (db_.referenceRuns(referenceKey(c->name), 1).empty())
       measureReference({c->name}, config_.referenceRepeats);
   }

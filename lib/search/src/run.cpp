@@ -255,6 +255,7 @@ std::vector<Individual> Search::evaluate(const std::vector<Patch>& patches) {
   if (results.size() != patches.size())
     throw Error("the batch evaluation returned the wrong number of evaluations");
   std::vector<Individual> out;
+  screenedOut_ = 0;
   for (std::size_t k = 0; k < patches.size(); ++k) {
     const Evaluation& e = results[k];
     Individual i;
@@ -266,6 +267,7 @@ std::vector<Individual> Search::evaluate(const std::vector<Patch>& patches) {
       ++cacheHits_;
     else
       ++evaluations_;
+    screenedOut_ += !e.cached && !e.screen.empty() && e.cases.empty();
     if (i.valid) {
       for (const auto& c : e.cases)
         i.gains.push_back(gains(reference_.at(c.caseName), c.metrics, c.caseName,
@@ -334,6 +336,7 @@ void Search::run(const std::function<void(const GenerationSummary&)>& progress) 
     GenerationSummary summary;
     summary.generation = generation_;
     summary.generations = settings_.generations;
+    summary.screenedOut = screenedOut_;
     for (auto& i : evaluated) {
       if (i.valid) archive_.add(i.descriptor);  // the current population is in the archive
     }

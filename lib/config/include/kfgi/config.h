@@ -39,8 +39,11 @@ struct FunctionRole {
 };
 
 // What a case is for: train cases guide the search, test cases are held out, full cases are held
-// out and long (run only when asked). Written train, test and full in configs and reports.
-enum class CaseRole { Train, Test, Full };
+// out and long (run only when asked), screen cases are the evaluation cascade's first step (a
+// short run, a prefix of a train case say, run before the train cases: a variant that fails it
+// is given that failure without the train cases being run; no gain is taken from it). Written
+// train, test, full and screen in configs and reports.
+enum class CaseRole { Train, Test, Full, Screen };
 const std::string& toString(CaseRole role);
 
 // One test case: a command line run on one input.

@@ -47,6 +47,9 @@ struct Evaluation {
   Outcome outcome = Outcome::Ok;
   std::string detail;
   std::vector<CaseResult> cases;
+  // The screen cases run first (the config's cases of role screen, when train cases were asked
+  // for): one that failed is the evaluation's outcome, and `cases` is then empty.
+  std::vector<CaseResult> screen;
   double compileSeconds = 0, linkSeconds = 0, otherSeconds = 0;
   bool cached = false;  // nothing was built or run
 };
@@ -110,8 +113,9 @@ class Evaluator {
   const Index& index() const { return index_; }
   const TargetConfig& config() const { return config_; }
 
-  // The named cases (when empty: all but those of role full). Cached results are returned as they
-  // are.
+  // The named cases (when empty: all but those of roles full and screen). Cached results are
+  // returned as they are. When they include a train case, the config's screen cases run first
+  // (the evaluation cascade): a variant that fails one is not run on the others.
   Evaluation evaluate(const Patch& patch, const std::vector<std::string>& caseNames = {});
   // Many patches: builds run ahead on `buildSlots` threads while the cases are timed one at a
   // time on this thread (a machine with few cores keeps one core for timing). With cost counts
@@ -180,6 +184,8 @@ class Evaluator {
   class BuildAhead;
   std::vector<Planned> planBatch(const std::vector<Patch>& patches,
                                  const std::vector<const TestCase*>& cases);
+  // The config's screen cases to run before `cases` (none unless one of them is a train case).
+  std::vector<const TestCase*> screenFor(const std::vector<const TestCase*>& cases) const;
   void finishPlanned(Planned& p, const Patch& patch, std::size_t k, BuildAhead& ahead,
                      const std::vector<const TestCase*>& cases,
                      const std::vector<std::string>& caseNames, Evaluation& e);

@@ -131,6 +131,7 @@ struct GenerationSummary {
        buildFailed = 0;  // valid, buildFailed: this generation
   long timed = 0,
        racedOut = 0;       // front members A/B-timed after this generation, and how many left it
+  long screenedOut = 0;    // this generation: variants a screen case rejected (train cases not run)
   double compileRate = 1;  // share of all individuals so far whose variant built
   double bestCost = 0, bestAccuracy = 0, seconds = 0;
 };
@@ -200,6 +201,7 @@ class Search {
   std::vector<Individual> allValid_;
   long evaluations_ = 0, cacheHits_ = 0, individuals_ = 0, buildFailures_ = 0;
   std::vector<std::string> trainCases_, pipelines_;
+  long screenedOut_ = 0;  // in the last evaluated batch (not counting cache hits)
   std::map<std::string, CaseMetrics> reference_;
   BatchEvaluation batch_;
   FrontTimer timer_;
