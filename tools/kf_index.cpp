@@ -205,8 +205,12 @@ int main(int argc, char** argv) try {
       for (const auto& f : cfg.files) paths.push_back((fs::path(cfg.root) / f).string());
     }
     const kfgi::IndexOptions o = indexOptions(cfg, paths, extra, buildDir, keepGoing, jobs);
-    if (!configPath.empty() && fs::exists(dbPath))
-      kfgi::MutationDb::open(dbPath, false).checkTarget(cfg.name, configPath);
+    // An existing database: this config's target, and sound before anything is written into it.
+    if (fs::exists(dbPath) && fs::file_size(dbPath) > 0) {
+      const kfgi::MutationDb existing = kfgi::MutationDb::open(dbPath, false);
+      existing.checkIntegrity();
+      if (!configPath.empty()) existing.checkTarget(cfg.name, configPath);
+    }
     const kfgi::IndexReport report = indexInto(o, dbPath);
     if (stats) printStats(report.index);
     if (dumpJson) std::cout << dump(report.index).dump(1) << "\n";

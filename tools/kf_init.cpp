@@ -15,11 +15,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// NAME=INPUT
+// NAME=INPUT, or NAME alone for a program that reads no input.
 std::pair<std::string, std::string> caseOf(const std::string& spec) {
   const std::size_t eq = spec.find('=');
-  if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size()) {
-    throw kfgi::Error("case '" + spec + "': expected NAME=INPUT");
+  if (eq == std::string::npos && !spec.empty()) return {spec, ""};
+  if (eq == 0 || eq + 1 == spec.size()) {
+    throw kfgi::Error("case '" + spec + "': expected NAME=INPUT (or NAME, without input)");
   }
   return {spec.substr(0, eq), spec.substr(eq + 1)};
 }
@@ -49,8 +50,9 @@ int main(int argc, char** argv) try {
                "the program writes no metrics JSON: metrics: none (the engine measures the cost)");
   app.add_option("--check", o.check,
                  "compares a variant's output with the unmodified program's ({output} {expected})");
-  app.add_option("--case", train, "a training case, NAME=INPUT (repeat)")->required();
-  app.add_option("--test-case", test, "a held-out case, NAME=INPUT (repeat)");
+  app.add_option("--case", train, "a training case, NAME=INPUT, or NAME for no input (repeat)")
+      ->required();
+  app.add_option("--test-case", test, "a held-out case, NAME=INPUT or NAME (repeat)");
   app.add_option("--out", out, "the config to write (default configs/NAME.yaml)");
   app.add_flag("--force", force, "replace an existing config");
   if (auto stop = kfgi::cli::parse(app, "kf-init", argc, argv)) return *stop;
@@ -74,9 +76,9 @@ int main(int argc, char** argv) try {
     kfgi::loadTargetConfig(tmp);
   } catch (const std::exception& e) {
     fs::remove(tmp);
-    throw kfgi::Error(
-        std::string("the config written does not load (a kf-init defect; please report it): ") +
-        e.what());
+    throw kfgi::Error(std::string("the config as written does not load (check --run, --check "
+                                  "and the cases); nothing written: ") +
+                      e.what());
   }
   fs::rename(tmp, out);
   std::cerr << "kf-init: wrote " << out << " (" << o.files.size()

@@ -39,6 +39,30 @@ expect_fail 2 "jobs: Value 0 not in range 1 to 4096" -- "$B/kf-eval" --config ti
 # (Found by fuzz_target_config: a key that is a list escaped as a yaml-cpp exception.)
 printf '? [a, b]\n: c\n' > listkey.yaml
 expect_fail 1 "listkey.yaml: the file has a key that is not a plain name" -- "$B/kf-eval" --config listkey.yaml --db t.sqlite --reference
+# Config mistakes that would otherwise pass silently: a misspelt placeholder, an empty metric,
+# a case without the input its run passes, a case input that does not exist, a misspelt
+# function in index.functions (kf-index refuses it, the database as it was).
+cfgbad() {  # cfgbad SED_EXPRESSION > FILE: the tiny config with one change
+  tiny_config | sed -e "$1"
+}
+cfgbad 's|"{metrics}"|"{metricz}"|' > ph.yaml
+expect_fail 1 "ph.yaml: 'run': unknown placeholder \{metricz\} \(known here: \{args\}, \{binary\}, \{input\}, \{metrics\}" -- "$B/kf-eval" --config ph.yaml --db t.sqlite --reference
+cfgbad 's|{name: ATE, metric: ate.rmse}|{name: ATE, metric: ""}|' > metric.yaml
+expect_fail 1 "metric.yaml: objectives\[1\].metric is empty" -- "$B/kf-eval" --config metric.yaml --db t.sqlite --reference
+cfgbad 's|{name: small, role: train, input: "{root}/test/tiny-target/input.txt"}|{name: small, role: train}|' > noinput.yaml
+expect_fail 1 "noinput.yaml: case 'small' has no 'input', but 'run' passes \{input\}" -- "$B/kf-eval" --config noinput.yaml --db t.sqlite --reference
+cfgbad 's|{name: small, role: train, input: "{root}/test/tiny-target/input.txt"}|{name: small, role: train, input: /nonexistent/in.txt}|' > missing.yaml
+expect_fail 1 "missing.yaml: case 'small': its input /nonexistent/in.txt does not exist \(and the case has no 'prepare'" -- "$B/kf-eval" --config missing.yaml --db t.sqlite --reference
+cfgbad 's|    solve:   {kernel: solve, pipeline: solve}|    slove:   {kernel: solve, pipeline: solve}|' > misspelt.yaml
+cp t.sqlite t-before.sqlite
+expect_fail 1 "index.functions names slove, which no indexed file defines \(misspelt\? functions found: .*solve" -- "$B/kf-index" --config misspelt.yaml --db t.sqlite
+cmp -s t.sqlite t-before.sqlite || fail "a refused kf-index changed the database"
+# A database whose pages are damaged (page 1 intact, so it opens): kf-index refuses to write.
+cp t.sqlite damaged.sqlite
+dd if=/dev/urandom of=damaged.sqlite bs=4096 seek=3 count=2 conv=notrunc 2>/dev/null
+cp damaged.sqlite damaged-before.sqlite
+expect_fail 1 "damaged.sqlite: fails SQLite's integrity check" -- "$B/kf-index" --config tiny.yaml --db damaged.sqlite
+cmp -s damaged.sqlite damaged-before.sqlite || fail "kf-index wrote into a damaged database"
 
 # Databases: read-only commands never write, and every SQLite error names the file.
 : > zero.sqlite
@@ -52,6 +76,10 @@ expect_fail 1 "cut.sqlite: .*malformed" -- "$B/kf-patch" --db cut.sqlite check a
 # A binary patch: its bytes are shown escaped, never echoed raw.
 printf '\x1b[31m\x01\x02garbage\n' > garbage.patch
 expect_fail 1 "garbage.patch:1: unknown edit '\\\\x1b\[31m\\\\x01\\\\x02garbage'" -- "$B/kf-patch" --db t.sqlite check garbage.patch
+# A 10 MB id is named by its first characters and its length, not echoed whole.
+printf 'delete s%s\n' "$(head -c 10000000 /dev/zero | tr '\0' a)" > long.patch
+expect_fail 1 "long.patch:1: 'saaaaaaaaa.*\\.\\.\\.' is 10000001 bytes long: not an id" -- "$B/kf-patch" --db t.sqlite check long.patch
+[ "$(wc -c < err.txt)" -lt 1000 ] || fail "the long id echoed: $(wc -c < err.txt) bytes"
 ! grep -q $'\x1b' err.txt || fail "raw escape bytes echoed to the terminal"
 
 expect_fail 2 "edits: Value 0 not in range 1 to 100000000" -- "$B/kf-patch" --db t.sqlite random --edits 0

@@ -31,9 +31,20 @@ grep -q '^metrics: none$' tiny3.yaml && grep -q '^check: \["cmp", "{output}", "{
 "$KFGI_BIN/kf-eval" --config tiny3.yaml --db t3.sqlite --reference > ref3.json 2> ref3.err || fail "reference 3: $(cat ref3.err)"
 grep -q '"cpu": ' ref3.json || fail "no cpu cost: $(cat ref3.json)"
 
+# A program that reads no input: cases without one; a relative program made {root}-relative.
+cd "$KFGI_SRC"
+"$INIT" --name tiny4 --file test/tiny-target/tiny.cpp --program tiny-bench -p "$BUILD" \
+  --run "{binary} -i $KFGI_SRC/test/tiny-target/input.txt --metrics {metrics}" --case small \
+  --no-metrics --check './test/e2e/no-such-checker.sh {output} {expected}' \
+  --out "$KFGI_TMP/tiny4.yaml" 2> "$KFGI_TMP/init4.err" || fail "kf-init without input: $(cat "$KFGI_TMP/init4.err")"
+cd "$KFGI_TMP"
+grep -q '^  - {name: "small", role: train}$' tiny4.yaml || fail "case without input: $(grep name: tiny4.yaml)"
+grep -q '^check: \["{root}/test/e2e/no-such-checker.sh", "{output}", "{expected}"\]$' tiny4.yaml || fail "relative program: $(grep check: tiny4.yaml)"
+"$KFGI_BIN/kf-index" --config tiny4.yaml --db t4.sqlite 2> index4.err || fail "kf-index tiny4: $(cat index4.err)"
+
 # Errors name the input; nothing is written.
 cd "$KFGI_SRC"
-run_init() { "$INIT" --name t3 -p "$BUILD" --case small=test/tiny-target/input.txt --out "$KFGI_TMP/t3.yaml" "$@"; }
+run_init() { "$INIT" --name t3 -p "$BUILD" --case small=$KFGI_SRC/test/tiny-target/input.txt --out "$KFGI_TMP/t3.yaml" "$@"; }
 (cd "$KFGI_TMP" && expect_fail 1 "tiny2.yaml: exists" -- "$INIT" --name tiny2 --file "$KFGI_SRC/test/tiny-target/tiny.cpp" \
   --program tiny-bench -p "$BUILD" --case small=x --out tiny2.yaml)
 cd "$KFGI_TMP"
@@ -42,9 +53,16 @@ expect_fail 1 "knows no target 'no-such-program'" -- run_init --file "$KFGI_SRC/
 expect_fail 1 "does not use .*tiny_main.cpp.o, the object of .*tiny_main.cpp" -- \
   run_init --file "$KFGI_SRC/test/tiny-target/tiny_main.cpp" --program tiny-bench
 expect_fail 1 "no program named" -- run_init --file "$KFGI_SRC/test/tiny-target/tiny.cpp"
-expect_fail 1 "case 'small': expected NAME=INPUT" -- "$INIT" --name t3 --file "$KFGI_SRC/test/tiny-target/tiny.cpp" \
+expect_fail 1 "case '=x': expected NAME=INPUT \(or NAME, without input\)" -- "$INIT" --name t3 --file "$KFGI_SRC/test/tiny-target/tiny.cpp" \
+  --program tiny-bench -p "$BUILD" --case =x --out t3.yaml
+expect_fail 1 "case 'small' has no input, but the run command passes \{input\}" -- "$INIT" --name t3 --file "$KFGI_SRC/test/tiny-target/tiny.cpp" \
   --program tiny-bench -p "$BUILD" --case small --out t3.yaml
+expect_fail 1 "case 'small' is given twice" -- run_init --file "$KFGI_SRC/test/tiny-target/tiny.cpp" --program tiny-bench --case small=$KFGI_SRC/test/tiny-target/input.txt
+expect_fail 1 "case 'big': input /nonexistent: no such file or folder" -- run_init --file "$KFGI_SRC/test/tiny-target/tiny.cpp" --program tiny-bench --case big=/nonexistent
+expect_fail 1 "--name 'a b/../x': use letters, digits" -- "$INIT" --name "a b/../x" --file "$KFGI_SRC/test/tiny-target/tiny.cpp" \
+  --program tiny-bench -p "$BUILD" --case small=$KFGI_SRC/test/tiny-target/input.txt --out t3.yaml
+expect_fail 1 "'run': unknown placeholder \{nosuch\}" -- run_init --file "$KFGI_SRC/test/tiny-target/tiny.cpp" --program tiny-bench --run "{binary} {nosuch}"
 expect_fail 1 "compile_commands.json: no compile database" -- "$INIT" --name t3 --file "$KFGI_SRC/test/tiny-target/tiny.cpp" \
-  --program tiny-bench -p "$KFGI_TMP" --case small=x --out t3.yaml
+  --program tiny-bench -p "$KFGI_TMP" --case small=$KFGI_SRC/test/tiny-target/input.txt --out t3.yaml
 [ ! -e t3.yaml ] && [ -z "$(ls | grep 't3.yaml.tmp' || true)" ] || fail "a failed kf-init left a file"
 echo "kf_init_tiny: ok"

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -147,6 +148,28 @@ const std::array<std::string, 4>& roleWords() {
   return words;
 }
 
+// The {name} placeholders left in a command once root and build are expanded must be ones the
+// command is given: a misspelt one would reach the program as it is.
+void checkPlaceholders(const std::vector<std::string>& words, const std::set<std::string>& known,
+                       const std::string& key, const std::string& path) {
+  for (const auto& w : words) {
+    for (std::size_t open = w.find('{'); open != std::string::npos; open = w.find('{', open + 1)) {
+      const std::size_t close = w.find('}', open);
+      if (close == std::string::npos) break;
+      const std::string name = w.substr(open + 1, close - open - 1);
+      const bool word = !name.empty() && std::all_of(name.begin(), name.end(), [](char ch) {
+        return std::islower(static_cast<unsigned char>(ch)) || ch == '_';
+      });
+      if (word && !known.count(name)) {
+        std::string all;
+        for (const auto& k : known) all += (all.empty() ? "{" : ", {") + k + "}";
+        throw Error(path + ": '" + key + "': unknown placeholder {" + name +
+                    "} (known here: " + all + ", {root}, {build})");
+      }
+    }
+  }
+}
+
 // Reads a target config section by section; every message names the file and the key.
 class TargetConfigReader {
  public:
@@ -244,6 +267,11 @@ class TargetConfigReader {
     }
     if (c.hasEvaluation() && c.run.empty())
       throw Error(path + ": 'build' is given but no 'run' command");
+    checkPlaceholders(c.compile, {"source", "object"}, "build.compile", path);
+    checkPlaceholders(c.link, {"object", "objects", "binary"}, "build.link", path);
+    checkPlaceholders(c.run, {"binary", "input", "metrics", "untracked_limit", "args"}, "run",
+                      path);
+    checkPlaceholders(c.check, {"output", "expected"}, "check", path);
   }
 
   // cases: name, role, input, args, prepare
@@ -263,9 +291,20 @@ class TargetConfigReader {
           }
           t.role = *role;
         }
-        t.input = expand(yamlString(n["input"], "cases[].input", path), vars);
+        // (No input: a program that reads none; then the run must not ask for {input}.)
+        if (n["input"]) {
+          t.input = expand(yamlString(n["input"], "cases[].input", path), vars);
+          if (t.input.empty()) throw Error(path + ": case '" + t.name + "': 'input' is empty");
+        } else if (std::any_of(c.run.begin(), c.run.end(), [](const std::string& w) {
+                     return w.find("{input}") != std::string::npos;
+                   })) {
+          throw Error(path + ": case '" + t.name +
+                      "' has no 'input', but 'run' passes {input} (give one, or drop {input})");
+        }
         if (n["args"]) t.args = expandAll(yamlStrings(n["args"], "cases[].args", path));
         if (n["prepare"]) {
+          if (t.input.empty())
+            throw Error(path + ": case '" + t.name + "': 'prepare' makes the input: give 'input'");
           auto caseVars = vars;
           caseVars["input"] = t.input;
           for (const auto& x : yamlStrings(n["prepare"], "cases[].prepare", path))
@@ -292,6 +331,10 @@ class TargetConfigReader {
       if (m["accuracy"]) c.metrics.accuracy = yamlString(m["accuracy"], "metrics.accuracy", path);
       if (m["pipelines"])
         c.metrics.pipelines = yamlString(m["pipelines"], "metrics.pipelines", path);
+      for (const char* key : {"frames", "tracked", "accuracy", "pipelines"}) {
+        if (m[key] && m[key].as<std::string>().empty())
+          throw Error(path + ": metrics." + key + " is empty (a dotted path in the metrics JSON)");
+      }
       if (const YAML::Node comp = m["computation"]) {
         if (!comp.IsSequence())
           throw Error(path + ": metrics.computation: expected a list of pipeline names");
@@ -333,6 +376,8 @@ class TargetConfigReader {
                       "': use letters, digits, _ and - only (it names CSV columns)");
         }
         obj.metric = yamlString(o[i]["metric"], where + ".metric", path);
+        if (obj.metric.empty())
+          throw Error(path + ": " + where + ".metric is empty (a dotted path in the metrics JSON)");
         const std::string better =
             o[i]["better"] ? yamlString(o[i]["better"], where + ".better", path) : "lower";
         if (better != "lower" && better != "higher") {

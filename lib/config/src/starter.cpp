@@ -1,5 +1,6 @@
 #include "kfgi/starter.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cstdio>
 #include <cstring>
@@ -319,10 +320,51 @@ LinkTemplate linkTemplate(const StarterOptions& o, const Places& at,
 
 }  // namespace
 
-std::string starterConfig(const StarterOptions& o) {
-  const Places at{fs::weakly_canonical(o.root), fs::weakly_canonical(o.buildDir)};
+namespace {
+
+// A command's program named by a relative path (./run.sh, tools/check) is written as the path
+// it names from here, under {root} or {build}: the engine runs it from the variant's folder.
+std::vector<std::string> programPlaced(std::vector<std::string> words, const Places& at) {
+  if (!words.empty() && words[0].find('/') != std::string::npos &&
+      !fs::path(words[0]).is_absolute() && words[0].find('{') == std::string::npos)
+    words[0] = placeholder(absoluteIn(words[0], fs::current_path()), at);
+  return words;
+}
+
+// What kf-init is told about the target itself: its name (a file name: configs/NAME.yaml and the
+// database are named after it) and the cases (distinct names, inputs that exist, an input for
+// each case when the run passes one).
+void checkStarterOptions(const StarterOptions& o) {
+  const bool nameOk =
+      !o.name.empty() && o.name.find("..") == std::string::npos &&
+      std::all_of(o.name.begin(), o.name.end(), [](char ch) {
+        return std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_' || ch == '.';
+      });
+  if (!nameOk)
+    throw Error("--name '" + o.name +
+                "': use letters, digits, '-', '_' and '.' (it names the config and the database)");
   if (o.files.empty()) throw Error("no file to mutate given");
   if (o.trainCases.empty()) throw Error("no training case given (the search needs at least one)");
+  std::set<std::string> names;
+  const bool runTakesInput = o.run.find("{input}") != std::string::npos;
+  for (const auto* cases : {&o.trainCases, &o.testCases}) {
+    for (const auto& [name, input] : *cases) {
+      if (!names.insert(name).second) throw Error("case '" + name + "' is given twice");
+      if (input.empty() && runTakesInput)
+        throw Error("case '" + name +
+                    "' has no input, but the run command passes {input} (give NAME=INPUT, or a "
+                    "--run without {input})");
+      if (!input.empty() && !fs::exists(input))
+        throw Error("case '" + name + "': input " + input + ": no such file or folder");
+    }
+  }
+}
+
+}  // namespace
+
+std::string starterConfig(const StarterOptions& o) {
+  const Places at{fs::weakly_canonical(o.root), fs::weakly_canonical(o.buildDir)};
+  checkStarterOptions(o);
   const std::vector<Entry> entries = readCompileDatabase(at.build);
   const auto [indexFiles, units] = mutatedUnits(o, at, entries);
   const auto [linkWords, prebuilt] = linkTemplate(o, at, units);
@@ -346,15 +388,16 @@ std::string starterConfig(const StarterOptions& o) {
   y << "  compile: " << list(compileCommand(*units.front(), at)) << "\n";
   y << "  link: " << list(linkWords) << "\n";
   y << "  prebuilt: " << list(prebuilt) << "\n";
-  y << "run: " << list(splitCommand(o.run)) << "\n";
-  if (!o.check.empty()) y << "check: " << list(splitCommand(o.check)) << "\n";
+  y << "run: " << list(programPlaced(splitCommand(o.run), at)) << "\n";
+  if (!o.check.empty()) y << "check: " << list(programPlaced(splitCommand(o.check), at)) << "\n";
   y << "cases:\n";
   const fs::path here = fs::current_path();
   for (const auto* cases : {&o.trainCases, &o.testCases}) {
     for (const auto& [name, input] : *cases) {
       y << "  - {name: " << quoted(name)
-        << ", role: " << (cases == &o.trainCases ? "train" : "test")
-        << ", input: " << quoted(placeholder(absoluteIn(input, here), at)) << "}\n";
+        << ", role: " << (cases == &o.trainCases ? "train" : "test");
+      if (!input.empty()) y << ", input: " << quoted(placeholder(absoluteIn(input, here), at));
+      y << "}\n";
     }
   }
   if (o.noMetrics) {

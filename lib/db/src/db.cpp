@@ -218,6 +218,23 @@ std::string MutationDb::indexedTarget() const {
   return s.step() ? s.text(0) : std::string();
 }
 
+void MutationDb::checkIntegrity() const {
+  std::string problems;
+  try {
+    Stmt s(db_, "PRAGMA quick_check(5)");
+    while (s.step()) {
+      const std::string row = s.text(0);
+      if (row != "ok") problems += (problems.empty() ? "" : "; ") + row;
+    }
+  } catch (const std::exception& e) {
+    problems = e.what();
+  }
+  if (!problems.empty()) {
+    throw Error(path_ + ": fails SQLite's integrity check (" + problems +
+                "): restore it from a copy, or index into a new database");
+  }
+}
+
 void MutationDb::checkTarget(const std::string& configTarget, const std::string& configPath) const {
   const std::string mine = indexedTarget();
   if (!mine.empty() && mine != configTarget) {

@@ -518,7 +518,11 @@ std::vector<const TestCase*> Evaluator::screenFor(const std::vector<const TestCa
 }
 
 void Evaluator::prepare(const TestCase& c) const {
-  if (c.prepare.empty() || fs::exists(c.input)) return;
+  if (c.input.empty() || fs::exists(c.input)) return;
+  if (c.prepare.empty()) {
+    throw Error(config_.path + ": case '" + c.name + "': its input " + c.input +
+                " does not exist (and the case has no 'prepare' to make it)");
+  }
   std::string cmd;
   for (const auto& a : c.prepare) cmd += "'" + a + "' ";
   if (std::system((cmd + ">/dev/null").c_str()) != 0 || !fs::exists(c.input)) {

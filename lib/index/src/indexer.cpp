@@ -979,6 +979,37 @@ void numberAndPlace(Index& index) {
 
 }  // namespace
 
+namespace {
+
+// Every function the config names in index.functions is one the files define (as roleOf matches
+// names): a misspelt name would leave its kernel's cost in pipeline "other", silently.
+void checkFunctionsNamed(const IndexOptions& o, const Index& index) {
+  std::string unmatched;
+  for (const auto& [name, role] : o.functions) {
+    const std::map<std::string, FunctionRole> one{{name, {"\x01", "\x01"}}};
+    const bool found =
+        std::any_of(index.functions.begin(), index.functions.end(),
+                    [&](const Function& f) { return roleOf(one, f.name).kernel == "\x01"; });
+    if (!found) unmatched += (unmatched.empty() ? "" : ", ") + name;
+  }
+  if (!unmatched.empty()) {
+    std::string defined;
+    int shown = 0;
+    for (const auto& f : index.functions) {
+      if (shown++ == 12) {
+        defined += ", ...";
+        break;
+      }
+      defined += (defined.empty() ? "" : ", ") + f.name;
+    }
+    throw Error("index.functions names " + unmatched +
+                ", which no indexed file defines (misspelt? functions found: " + defined +
+                "); nothing indexed");
+  }
+}
+
+}  // namespace
+
 IndexReport indexSources(const IndexOptions& o) {
   IndexReport report;
   report.index.target = o.targetName;
@@ -1012,6 +1043,7 @@ IndexReport indexSources(const IndexOptions& o) {
   });
   report.filesIndexed = static_cast<int>(report.index.files.size());
   if (report.index.files.empty()) throw Error("no file could be indexed (Clang's errors above)");
+  checkFunctionsNamed(o, report.index);
   numberAndPlace(report.index);
   report.index.buildLookup();
   return report;

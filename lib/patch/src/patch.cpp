@@ -135,6 +135,8 @@ std::string shown(const std::string& word) {
 }
 }  // namespace
 
+constexpr std::size_t kLongestWord = 256;
+
 Patch parsePatch(const std::string& text, const std::string& origin) {
   Patch p;
   std::istringstream in(text);
@@ -148,6 +150,13 @@ Patch parsePatch(const std::string& text, const std::string& origin) {
     for (std::string x; words >> x;) w.push_back(x);
     if (w.empty()) continue;
     const std::string at = origin + ":" + std::to_string(lineNo) + ": ";
+    // (Ids are 13 to about 20 characters, literals and operators shorter than this.)
+    for (const auto& x : w) {
+      if (x.size() > kLongestWord) {
+        throw Error(at + "'" + shown(x) + "' is " + std::to_string(x.size()) +
+                    " bytes long: not an id, a literal or an operator");
+      }
+    }
     Edit e;
     e.line = lineNo;
     if (w[0] == "delete") {

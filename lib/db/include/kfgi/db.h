@@ -36,6 +36,9 @@ class MutationDb {
   // per database: tools refuse a config of another target (checkTarget).
   std::string indexedTarget() const;
   void checkTarget(const std::string& configTarget, const std::string& configPath) const;
+  // SQLite's quick_check: throws naming the database and the first problems when it fails (a
+  // tool about to write into it, kf-index, refuses a damaged file rather than build on it).
+  void checkIntegrity() const;
   // Hashes of every version of `path` ever indexed, oldest first (the current one included).
   std::vector<std::string> fileVersions(const std::string& path) const;
 
