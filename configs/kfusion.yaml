@@ -5,8 +5,8 @@ root: ..
 index:
   # The one translation unit kfgi mutates: the kernels and the per-frame algorithm.
   files: [target-kfusion/src/kernels.cpp]
-  # Function -> kernel and pipeline (the pipelines of SLAMBench's log). Helpers carry the
-  # pipeline whose kernels call them most.
+  # Function -> kernel and pipeline (the pipelines of SLAMBench's log). The ray-marching helpers,
+  # which raycasting and rendering both call, are paid for by their callers (pipeline: callers).
   functions:
     mm2metersKernel:             {kernel: mm2meters, pipeline: preprocessing}
     bilateralFilterKernel:       {kernel: bilateralFilter, pipeline: preprocessing}
@@ -22,9 +22,9 @@ index:
     renderDepthKernel:           {kernel: renderDepth, pipeline: rendering}
     renderTrackKernel:           {kernel: renderTrack, pipeline: rendering}
     renderVolumeKernel:          {kernel: renderVolume, pipeline: rendering}
-    interpolate: {kernel: volume-helpers, pipeline: raycasting}
-    gradient:    {kernel: volume-helpers, pipeline: raycasting}
-    marchRay:    {kernel: volume-helpers, pipeline: raycasting}
+    interpolate: {kernel: volume-helpers, pipeline: callers}
+    gradient:    {kernel: volume-helpers, pipeline: callers}
+    marchRay:    {kernel: volume-helpers, pipeline: callers}
     grey:        {kernel: render-helpers, pipeline: rendering}
     # The per-frame algorithm (SLAMBench's Kfusion methods), timed from pipeline.cpp.
     "KFusion::preprocessFrame": {kernel: frame-driver, pipeline: preprocessing}

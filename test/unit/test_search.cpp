@@ -205,6 +205,58 @@ TEST(Cost, LineWeightsAndPipelineCosts) {
   EXPECT_EQ(metricsFromJson(metricsToJson(m)).lines, lines);
 }
 
+// A helper that several pipelines call (pipeline: callers) is paid for by its callers, in
+// proportion to how often each call site ran: inlined into f (the line table's chain) and
+// called out of line from g (a direct call; a relocation's "<sym+0x48>" is no call site).
+TEST(Cost, HelpersAreChargedToTheirCallersPipelines) {
+  const std::string objdump =
+      "0000000000000000 <_Z1fv>:\n"
+      "_Z1fv():\n"
+      "/ws/k.cpp:10\n"
+      "       0:\tmov    %rax,%r9\n"
+      "_Z1hv():\n"
+      "/ws/k.cpp:30\n"
+      "inlined by /ws/k.cpp:11 (_Z1fv)\n"
+      "       3:\tmov    %rax,%r9\n"
+      "0000000000000010 <_Z1gv>:\n"
+      "_Z1gv():\n"
+      "/ws/k.cpp:20\n"
+      "      10:\tmov    %rax,%r9\n"
+      "/ws/k.cpp:21\n"
+      "      13:\tcall   40 <_Z1hv>\n"
+      "      18:\tcall   58 <_Z1gv+0x48>\n"
+      "0000000000000040 <_Z1hv>:\n"
+      "_Z1hv():\n"
+      "/ws/k.cpp:30\n"
+      "      40:\tmov    %rax,%r9\n"
+      "0000000000000050 <_Z1uv>:\n"
+      "_Z1uv():\n"
+      "/ws/k.cpp:40\n"
+      "      50:\tmov    %rax,%r9\n";
+  const LineWeights w = lineWeights(objdump, {"k.cpp"});
+  EXPECT_EQ(w.calls.at("k.cpp").at(11), std::set<std::string>{"_Z1hv"});
+  EXPECT_EQ(w.calls.at("k.cpp").at(21), std::set<std::string>{"_Z1hv"});
+  const std::string gcov = R"J({"files": [{"file": "/ws/k.cpp", "functions": [],
+     "lines": [{"line_number": 10, "count": 1, "function_name": "_Z1fv"},
+               {"line_number": 11, "count": 3, "function_name": "_Z1fv"},
+               {"line_number": 20, "count": 1, "function_name": "_Z1gv"},
+               {"line_number": 21, "count": 1, "function_name": "_Z1gv"},
+               {"line_number": 30, "count": 4, "function_name": "_Z1hv"},
+               {"line_number": 40, "count": 2, "function_name": "_Z1uv"}]}]})J";
+  const std::map<std::string, FunctionRole> roles = {{"f", {"f", "tracking"}},
+                                                     {"g", {"g", "raycasting"}},
+                                                     {"h", {"helpers", kCallersPipeline}},
+                                                     {"u", {"helpers", kCallersPipeline}}};
+  const auto cost = pipelineCosts(gcov, w, {"k.cpp"}, roles);
+  // f: 1 + 3 of its own, 3 of h's 4 calls; g: 1 + 1 x 2 instructions, 1 of h's calls; h's
+  // line weighs the mean of its two copies (1). u is called from nowhere that ran: other.
+  EXPECT_EQ(cost.at("tracking"), 1 + 3 + 3);
+  EXPECT_EQ(cost.at("raycasting"), 1 + 2 + 1);
+  EXPECT_EQ(cost.at("other"), 2);
+  EXPECT_EQ(cost.count(kCallersPipeline), 0u);
+  EXPECT_EQ(cost.size(), 3u);
+}
+
 // Templates: gcov names a member template's instantiation with its class's and its own template
 // arguments and its return type; debug information names an inlined function without its scope.
 // Both find the config's entry ("Tree::search"; "Cloud::get" for "get" alone, unless two entries

@@ -2,7 +2,9 @@
 
 #include <cxxabi.h>
 
+#include <algorithm>
 #include <cstdlib>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -88,9 +90,48 @@ std::string unqualifiedPipeline(const std::map<std::string, FunctionRole>& funct
   return pipeline.empty() ? "other" : pipeline;
 }
 
+// The call sites an instruction shows: each frame of its inline chain called the frame inside it
+// from its line; a direct call ("call 1630 <sym>", not a relocation's "<sym+0x46>") calls sym
+// from the innermost line of a mutated file.
+template <typename Frames>
+void recordCalls(const Frames& frames, const std::string& insn,
+                 const std::vector<std::string>& mutated,
+                 std::map<std::string, std::map<int, std::set<std::string>>>& calls) {
+  for (std::size_t k = 0; k + 1 < frames.size(); ++k) {
+    const std::string m = mutatedFile(frames[k + 1].path, mutated);
+    if (!m.empty() && !frames[k].function.empty())
+      calls[m][frames[k + 1].line].insert(frames[k].function);
+  }
+  if (insn.rfind("call", 0) != 0) return;
+  const std::size_t open = insn.find('<'), close = insn.rfind('>');
+  if (open == std::string::npos || close == std::string::npos || close < open) return;
+  const std::string callee = insn.substr(open + 1, close - open - 1);
+  if (callee.empty() || callee.find('+') != std::string::npos) return;
+  for (const auto& f : frames) {
+    const std::string m = mutatedFile(f.path, mutated);
+    if (m.empty()) continue;
+    calls[m][f.line].insert(callee);
+    return;
+  }
+}
+
+// The same function, as gcov, the symbol table and the line table name it (mangled or not,
+// with its scope or without).
+bool sameFunction(const std::string& a, const std::string& b) {
+  auto plain = [](const std::string& n) {
+    std::string s = plainName(n);
+    const std::string anon = "(anonymous namespace)::";
+    for (std::size_t p; (p = s.find(anon)) != std::string::npos;) s.erase(p, anon.size());
+    return s;
+  };
+  const std::string x = plain(a), y = plain(b);
+  return x == y || x.ends_with("::" + y) || y.ends_with("::" + x);
+}
+
 }  // namespace
 
 LineWeights lineWeights(const std::string& objdump, const std::vector<std::string>& mutated) {
+  LineWeights w;
   std::map<std::pair<std::string, int>, double> instructions;
   std::map<std::pair<std::string, int>, std::set<std::string>> copies;
   std::map<std::pair<std::string, int>, std::string> functionOf;
@@ -138,6 +179,7 @@ LineWeights lineWeights(const std::string& objdump, const std::vector<std::strin
     chainDone = true;
     const std::string insn = l.substr(tab + 2);
     if (insn.rfind("addq   $0x1,0x0(%rip)", 0) == 0) continue;  // a coverage counter update
+    recordCalls(frames, insn, mutated, w.calls);
     bool weighed = false;
     for (const auto& f : frames) {
       const std::string m = mutatedFile(f.path, mutated);
@@ -150,7 +192,6 @@ LineWeights lineWeights(const std::string& objdump, const std::vector<std::strin
       weighed = true;
     }
   }
-  LineWeights w;
   for (const auto& [key, n] : instructions)
     w.weight[key.first][key.second] = n / static_cast<double>(copies[key].size());
   for (const auto& [key, f] : functionOf) w.function[key.first][key.second] = f;
@@ -167,7 +208,6 @@ std::map<std::string, double> pipelineCosts(const std::string& gcovJson, const L
   } catch (const json::exception& e) {
     throw Error(std::string("gcov JSON: ") + e.what());
   }
-  std::map<std::string, double> cost;
   // Mangled name -> pipeline, through the demangled name without its parameters: found once per
   // function, not once per line.
   std::map<std::string, std::string> pipelineByFunction;
@@ -182,6 +222,8 @@ std::map<std::string, double> pipelineCosts(const std::string& gcovJson, const L
           name.find("::") == std::string::npos ? unqualifiedPipeline(functions, name) : "other";
     return pipelineByFunction[mangled] = pipeline;
   };
+  std::map<std::string, double> costOf;  // by function (gcov's or the line table's name)
+  std::map<std::pair<std::string, int>, std::pair<double, std::string>> ran;  // count, function
   try {
     for (const auto& f : j.at("files")) {
       const std::string m = mutatedFile(f.at("file").get<std::string>(), mutated);
@@ -205,12 +247,45 @@ std::map<std::string, double> pipelineCosts(const std::string& gcovJson, const L
           const auto it = fileFunctions->second.find(next);
           if (it != fileFunctions->second.end()) fn = it->second;
         }
-        cost[fn.empty() ? "other" : pipelineOf(fn)] += count * w;
+        costOf[fn] += count * w;
+        ran[{m, n}] = {count, fn};
         if (lines) (*lines)[m][n] += count * w;
       }
     }
   } catch (const json::exception& e) {
     throw Error(std::string("gcov JSON: unexpected shape: ") + e.what());
+  }
+  // Each function's share of pipelines: its own, or for a `callers` helper its call sites'.
+  std::map<std::string, std::map<std::string, double>> shares;
+  std::set<std::string> resolving;
+  std::function<std::map<std::string, double>(const std::string&)> shareOf =
+      [&](const std::string& fn) -> std::map<std::string, double> {
+    const std::string& own = fn.empty() ? std::string("other") : pipelineOf(fn);
+    if (own != kCallersPipeline) return {{own, 1.0}};
+    if (const auto known = shares.find(fn); known != shares.end()) return known->second;
+    if (!resolving.insert(fn).second) return {{"other", 1.0}};  // a cycle of helpers
+    std::map<std::string, double> acc;
+    double total = 0;
+    for (const auto& [file, sites] : weights.calls) {
+      for (const auto& [line, callees] : sites) {
+        const auto site = ran.find({file, line});
+        if (site == ran.end() || site->second.second == fn ||
+            std::none_of(callees.begin(), callees.end(),
+                         [&](const std::string& c) { return sameFunction(c, fn); }))
+          continue;
+        const auto& [count, caller] = site->second;
+        for (const auto& [p, s] : shareOf(caller)) acc[p] += count * s;
+        total += count;
+      }
+    }
+    resolving.erase(fn);
+    if (total <= 0) return shares[fn] = {{"other", 1.0}};
+    for (auto& [p, s] : acc) s /= total;
+    return shares[fn] = acc;
+  };
+  std::map<std::string, double> cost;
+  for (const auto& [fn, c] : costOf) {
+    for (const auto& [p, s] : shareOf(fn)) cost[p] += c * s;
   }
   return cost;
 }

@@ -570,6 +570,10 @@ LineWeights lineWeightsOf(const std::vector<std::string>& objects, const std::st
     for (const auto& [file, lines] : w.function) {
       for (const auto& [line, f] : lines) all.function[file][line] = f;
     }
+    for (const auto& [file, lines] : w.calls) {
+      for (const auto& [line, callees] : lines)
+        all.calls[file][line].insert(callees.begin(), callees.end());
+    }
   }
   return all;
 }

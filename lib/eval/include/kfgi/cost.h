@@ -6,6 +6,7 @@
 #pragma once
 
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -20,18 +21,26 @@ namespace kfgi {
 // callers) weighs the mean of its copies. Files are named by the paths `mutated` ends with.
 // Also the (mangled) function each line's code belongs to, for lines gcov names no function
 // of (inline functions never emitted out of line).
+// And the call sites: the functions each line calls, inlined there (the line table's inline
+// chain) or called out of line (a direct call instruction), as the object names them.
 struct LineWeights {
   std::map<std::string, std::map<int, double>> weight;         // file -> line -> instructions
   std::map<std::string, std::map<int, std::string>> function;  // file -> line -> function
+  std::map<std::string, std::map<int, std::set<std::string>>> calls;  // file -> line -> callees
 };
 LineWeights lineWeights(const std::string& objdump, const std::vector<std::string>& mutated);
 
 // gcov's JSON (gcov --json-format --stdout) -> cost per pipeline: for every line of a mutated
 // file, its execution count times its weight (1 when the line table has none), in the pipeline
 // of the function gcov puts it in, or else the line table (`functions`, matched as roleOf does;
-// "other" when none). With `lines`, also each line's cost (count times weight), by file and line:
-// where the run spent its work, which a search aims its edits at (weights.hot).
+// "other" when none). A function whose config entry has pipeline `callers` (a helper that
+// several pipelines call: kCallersPipeline) has its cost shared among the pipelines of the
+// functions that call it, in proportion to how often each call site ran (transitively, when a
+// caller is itself such a helper; "other" when no call site ran). With `lines`, also each line's
+// cost (count times weight), by file and line: where the run spent its work, which a search aims
+// its edits at (weights.hot).
 using LineCosts = std::map<std::string, std::map<int, double>>;  // file -> line -> cost
+inline constexpr const char* kCallersPipeline = "callers";
 std::map<std::string, double> pipelineCosts(const std::string& gcovJson, const LineWeights& weights,
                                             const std::vector<std::string>& mutated,
                                             const std::map<std::string, FunctionRole>& functions,
