@@ -13,4 +13,6 @@ crossover: 0.5      # half the children by crossover, half by mutation
 # comparisons the kernels and the per-frame algorithm hard-code (GI and parameter tuning in one).
 weights: {delete: 1, insert: 1, replace: 1, literal: 2, operator: 1, pipelines: {rendering: 0}}
 train_cases: []     # []: every case with role train (lr-kt1, lr-kt3)
+# The cost objective: SLAMBench's computation (what confirmation claims), rendering left out.
+cost_pipelines: [preprocessing, tracking, integration, raycasting]
 build_slots: 1      # builds run ahead on this many cores while one core times the runs

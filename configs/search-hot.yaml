@@ -11,4 +11,6 @@ parents: 0.5        # the best half by novelty are parents
 crossover: 0.5      # half the children by crossover, half by mutation
 weights: {delete: 1, insert: 1, replace: 1, literal: 2, operator: 1, hot: 0.5, pipelines: {rendering: 0}}
 train_cases: []     # []: every case with role train (lr-kt1, lr-kt3)
+# The cost objective: SLAMBench's computation (what confirmation claims), rendering left out.
+cost_pipelines: [preprocessing, tracking, integration, raycasting]
 build_slots: 1      # with cost counts: build_slots + 1 variants built and run at once

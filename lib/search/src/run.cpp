@@ -108,6 +108,7 @@ std::string settingsToJson(const SearchSettings& s) {
               {"build_slots", s.buildSlots},
               {"race_pairs", s.racePairs},
               {"max_edits", s.maxEdits},
+              {"cost_pipelines", s.costPipelines},
               {"base", s.base}}
       .dump();
 }
@@ -137,9 +138,22 @@ SearchSettings settingsFromJson(const std::string& text) {
   s.buildSlots = j.at("build_slots");
   s.racePairs = j.value("race_pairs", 0);  // runs from before the race: none
   s.maxEdits = j.value("max_edits", 0);    // runs from before the bound: none
+  s.costPipelines = j.value("cost_pipelines", std::vector<std::string>{});
   s.base = j.value("base", "");
   return s;
 }
+
+namespace {
+// The summed cost of the named pipelines (cost_pipelines).
+double costOf(const CaseMetrics& m, const std::vector<std::string>& pipelines) {
+  double sum = 0;
+  for (const auto& p : pipelines) {
+    const auto it = m.pipelines.find(p);
+    if (it != m.pipelines.end()) sum += it->second;
+  }
+  return sum;
+}
+}  // namespace
 
 Search::Search(const TargetConfig& config, const Index& index, MutationDb& db, Evaluator& evaluator)
     : config_(config), index_(index), db_(db), evaluator_(evaluator) {}
@@ -199,6 +213,14 @@ void Search::resume(int runId) {
   if (!base_.edits.empty()) measureBase();
   pipelines_.clear();
   for (const auto& [name, s] : reference_.begin()->second.pipelines) pipelines_.push_back(name);
+  for (const auto& p : settings_.costPipelines) {
+    if (std::find(pipelines_.begin(), pipelines_.end(), p) == pipelines_.end()) {
+      std::string all;
+      for (const auto& q : pipelines_) all += (all.empty() ? "" : ", ") + q;
+      throw Error("search settings: cost_pipelines names '" + p +
+                  "', which the reference's cost does not have (pipelines: " + all + ")");
+    }
+  }
   archive_ = Archive();
   allValid_.clear();
   timings_.clear();
@@ -269,9 +291,13 @@ std::vector<Individual> Search::evaluate(const std::vector<Patch>& patches) {
       ++evaluations_;
     screenedOut_ += !e.cached && !e.screen.empty() && e.cases.empty();
     if (i.valid) {
-      for (const auto& c : e.cases)
+      for (const auto& c : e.cases) {
         i.gains.push_back(gains(reference_.at(c.caseName), c.metrics, c.caseName,
                                 config_.accuracyObjective.higherIsBetter));
+        if (!settings_.costPipelines.empty())
+          i.gains.back().total = gain(costOf(reference_.at(c.caseName), settings_.costPipelines),
+                                      costOf(c.metrics, settings_.costPipelines));
+      }
       i.objectives = meanGains(i.gains);
       i.descriptor = describe(i.gains, pipelines_, settings_.descriptor);
     }

@@ -75,7 +75,7 @@ SearchConfig loadSearchConfigChecked(const std::string& path) {
   checkKeys(root, "",
             {"target", "method", "population", "generations", "budget", "time_limit_s", "seed",
              "descriptor", "nearest", "parents", "crossover", "weights", "train_cases",
-             "build_slots", "race_pairs", "max_edits"},
+             "build_slots", "race_pairs", "max_edits", "cost_pipelines"},
             path);
   SearchConfig c;
   SearchSettings& s = c.settings;
@@ -118,6 +118,8 @@ SearchConfig loadSearchConfigChecked(const std::string& path) {
   if (root["build_slots"]) s.buildSlots = yamlInt(root["build_slots"], "build_slots", path);
   if (root["race_pairs"]) s.racePairs = yamlInt(root["race_pairs"], "race_pairs", path);
   if (root["max_edits"]) s.maxEdits = yamlInt(root["max_edits"], "max_edits", path);
+  if (root["cost_pipelines"])
+    s.costPipelines = yamlStrings(root["cost_pipelines"], "cost_pipelines", path);
   return c;
 }
 }  // namespace

@@ -76,6 +76,10 @@ struct SearchSettings {
   // The bound on a patch's own edits (those beyond the base's); 0: none. The seed's first
   // individual held 48 edits.
   int maxEdits = 48;
+  // The pipelines whose summed cost is the cost objective (the gain of their sum); empty: all of
+  // them. kfusion's search configs name SLAMBench's computation (rendering left out), which is
+  // what confirmation claims.
+  std::vector<std::string> costPipelines;
   // A patch (its text) the run starts from (kf-search --from): applied first to every member,
   // its variant the reference the run's gains are taken against; the members are whole patches,
   // the base's edits first. Empty: the unmodified program.

@@ -1,0 +1,30 @@
+# cost_pipelines: the search's cost objective is the gain of the named pipelines' summed cost
+# (kfusion's computation, rendering left out), checked against the stored metrics of every
+# individual; a pipeline the reference's cost does not have is refused, naming those it has.
+source "$(dirname "$0")/lib.sh"
+tiny_config "cost: counts" > tiny.yaml
+"$KFGI_BIN/kf-index" --config tiny.yaml --db t.sqlite 2>/dev/null
+sed -e "s|^target: tiny.yaml|target: $KFGI_TMP/tiny.yaml|" -e 's|^generations: 4|generations: 2|' \
+  "$KFGI_SRC/test/tiny-target/search.yaml" > search.yaml
+printf 'cost_pipelines: [solve]\n' >> search.yaml
+"$KFGI_BIN/kf-search" --random --config search.yaml --db t.sqlite --run run --seed 2 2> err.txt || fail "search: $(cat err.txt)"
+python3 -c 'import json, sys; assert json.load(open(sys.argv[1]))["cost_pipelines"] == ["solve"]' run/settings.json || fail "settings: $(cat run/settings.json)"
+python3 - t.sqlite <<'PY' || fail "cost gains are not the solve pipeline's"
+import json, sqlite3, sys
+db = sqlite3.connect(sys.argv[1])
+ref = json.loads(db.execute("SELECT metrics FROM reference_runs WHERE case_name LIKE 'small+counts#%' ORDER BY id DESC").fetchone()[0])["pipelines"]
+checked = differs = 0
+for h, cost in db.execute("SELECT variant_hash, cost_gain FROM individuals WHERE outcome = 'ok'"):
+    m = json.loads(db.execute("SELECT metrics FROM case_results WHERE variant_hash LIKE ? AND case_name = 'small'", (h + "%",)).fetchone()[0])["pipelines"]
+    want = (ref["solve"] - m["solve"]) / ref["solve"] * 100
+    whole = (sum(ref.values()) - sum(m.values())) / sum(ref.values()) * 100
+    assert abs(cost - want) < 1e-6, (h, cost, want)
+    checked += 1
+    differs += abs(want - whole) > 1e-6
+assert checked > 0, "no ok individual"
+print(f"  {checked} individuals: cost gain = solve's gain ({differs} differ from the whole cost's)")
+PY
+printf 'target: %s/tiny.yaml\npopulation: 4\ngenerations: 1\ncost_pipelines: [nope]\n' "$KFGI_TMP" > bad.yaml
+expect_fail 1 "cost_pipelines names 'nope', which the reference's cost does not have \(pipelines: prepare, solve\)" -- \
+  "$KFGI_BIN/kf-search" --random --config bad.yaml --db t.sqlite --run bad
+echo ok
