@@ -75,7 +75,7 @@ std::string scoredText(const Scored& s, const TargetConfig& cfg) {
 
 // The command line: the options of every subcommand, and the subcommands themselves.
 struct Options {
-  std::string dbPath, configPath, patchPath, outDir, outPrefix;
+  std::string dbPath, configPath, patchPath, outDir, outPrefix, againstPath;
   bool force = false, sites = false;
   int edits = 1, pairs = 10;
   std::uint64_t seed = 1;
@@ -136,6 +136,9 @@ Commands describe(CLI::App& app, Options& o) {
                    "(its accuracy gain, or 0 when higher, the accuracy bound unless given)")
       ->check(CLI::Range(0.01, 1.0))
       ->excludes("--min-cost");
+  c.confirm->add_option("--against", o.againstPath,
+                        "time against this patch's variant (a staged search's base: what PATCH "
+                        "adds to it) instead of the unmodified program");
   c.apply->add_option("--out", o.outDir, "output folder")->required();
   c.apply->add_flag("--force", o.force, "write into a non-empty folder");
   c.random->add_option("--edits", o.edits, "number of edits")
@@ -259,9 +262,15 @@ void measure(const Commands& c, Options& o, const Index& index, const Patch& p) 
   Evaluator ev(cfg, index, wdb);
   if (o.cases.empty()) o.cases = casesWithRole(cfg, CaseRole::Train);
   ev.ensureReference(o.cases);
-  if (*c.confirm)
-    printConfirmation(confirm(ev, p, o.cases, o.pairs));
-  else if (*c.minimise)
+  if (*c.confirm) {
+    Patch against;
+    if (!o.againstPath.empty()) {
+      against = loadCheckedPatch(o.againstPath, index, wdb);
+      std::printf("against %s (variant %s), not the unmodified program\n", o.againstPath.c_str(),
+                  applyPatch(against, index).hash.c_str());
+    }
+    printConfirmation(confirm(ev, p, o.cases, o.pairs, 0.95, 1, against));
+  } else if (*c.minimise)
     minimiseCommand(ev, p, o);
   else
     ablateCommand(ev, p, o);

@@ -30,6 +30,13 @@ grep -qE '^mean +computation +\+50\.00% \[ *\+50\.00%, *\+50\.00%\] +0\.125$' co
 grep -qE '^mean +accuracy +\+0\.00% \[ *\+0\.00%, *\+0\.00%\] +1$' confirm.txt || fail "accuracy estimate"
 [ "$(sqlite3 t.sqlite "SELECT count(*) FROM ab_runs WHERE arm = 'variant'")" -eq 4 ] || fail "A/B runs not stored"
 [ "$(sqlite3 t.sqlite "SELECT count(*) FROM ab_runs WHERE arm = 'reference'")" -eq 4 ] || fail "A/B reference runs not stored"
+# --against BASE: what the patch adds to its base. The padded patch against the planted edit
+# alone adds nothing (all gains 0: not faster beyond noise); the base's runs are stored as such.
+printf 'delete %s\n' "$loop" > base.patch
+"$P" --config tiny.yaml --db t.sqlite confirm padded.patch --against base.patch --pairs 2 > against.txt || fail "confirm --against: $(cat against.txt)"
+grep -q '^against base.patch (variant [0-9a-f]*), not the unmodified program$' against.txt || fail "against: $(cat against.txt)"
+grep -qE '^mean +total +\+0\.00% \[ *\+0\.00%, *\+0\.00%\]' against.txt || fail "gain over the base: $(cat against.txt)"
+[ "$(sqlite3 t.sqlite "SELECT count(*) FROM ab_runs WHERE arm = 'base'")" -eq 2 ] || fail "base runs not stored as base"
 
 # minimise: down to the planted edit alone, written with its diff.
 "$P" --config tiny.yaml --db t.sqlite minimise padded.patch --pairs 3 > minimise.txt || fail "minimise: $(cat minimise.txt)"

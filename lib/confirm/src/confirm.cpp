@@ -103,9 +103,9 @@ Confirmation estimateGains(const std::string& hash, const std::vector<PairedRuns
 
 Confirmation confirm(Evaluator& evaluator, const Patch& patch,
                      const std::vector<std::string>& cases, int pairs, double level,
-                     std::uint64_t seed) {
+                     std::uint64_t seed, const Patch& against) {
   if (pairs < 2) throw Error("confirm needs at least 2 A/B pairs");
-  const auto runs = evaluator.measurePairs(patch, cases, pairs);
+  const auto runs = evaluator.measurePairs(patch, cases, pairs, against);
   return estimateGains(applyPatch(patch, evaluator.index()).hash, runs, level, seed,
                        evaluator.config().metrics.computation,
                        evaluator.config().accuracyObjective.higherIsBetter);

@@ -1358,12 +1358,13 @@ void Evaluator::measureReference(const std::vector<std::string>& caseNames, int 
 
 std::vector<PairedRuns> Evaluator::measurePairs(const Patch& patch,
                                                 const std::vector<std::string>& caseNames,
-                                                int pairs) {
+                                                int pairs, const Patch& against) {
   const auto cases = selectCases(caseNames);
-  const Variant rv = applyPatch(Patch{}, index_), vv = applyPatch(patch, index_);
+  const Variant rv = applyPatch(against, index_), vv = applyPatch(patch, index_);
+  const bool base = !against.edits.empty();
+  const std::string refName = base ? "the base " + rv.hash : std::string("the unmodified target");
   const Built ref = build(rv, false);  // A/B pairs measure time
-  if (ref.outcome != Outcome::Ok)
-    throw Error("the unmodified target does not build: " + ref.detail);
+  if (ref.outcome != Outcome::Ok) throw Error(refName + " does not build: " + ref.detail);
   const Built var = build(vv, false);
   if (var.outcome != Outcome::Ok) {
     throw VariantFailed("the variant " + vv.hash + " does not build: " + var.detail);
@@ -1382,10 +1383,10 @@ std::vector<PairedRuns> Evaluator::measurePairs(const Patch& patch,
                                    std::to_string(i + 1) + ": " + toString(r.outcome) + " " +
                                    r.detail;
           if (isVariant) throw VariantFailed("the variant " + vv.hash + what);
-          throw Error("the unmodified target" + what);
+          throw Error(refName + what);
         }
         db_.storeAbRun(
-            vv.hash, i, isVariant ? "variant" : "reference",
+            vv.hash, i, isVariant ? "variant" : (base ? "base" : "reference"),
             {c->name, Outcome::Ok, "", metricsToJson(r.metrics), r.sandbox, r.runSeconds, r.load});
         (isVariant ? pr.variant : pr.reference).push_back(r.metrics);
       }

@@ -31,9 +31,10 @@ struct Confirmation {
   const GainEstimate& find(const std::string& caseName,
                            const std::string& measure) const;  // throws
 };
+// `against`: gains over that patch's variant instead of the unmodified program.
 Confirmation confirm(Evaluator& evaluator, const Patch& patch,
                      const std::vector<std::string>& cases, int pairs, double level = 0.95,
-                     std::uint64_t seed = 1);
+                     std::uint64_t seed = 1, const Patch& against = Patch{});
 // The same from runs already made (what confirm computes after measurePairs).
 // `computation`: the pipelines summed as the measure "computation" (none when empty);
 // `accuracyHigherIsBetter`: the accuracy's direction (the config's accuracy objective).

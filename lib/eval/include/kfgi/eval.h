@@ -134,8 +134,11 @@ class Evaluator {
   // back (who goes first alternates pair by pair), stores every run (ab_runs) and returns them.
   // Throws when either fails on a case (VariantFailed when it is the variant). Nothing is taken
   // from the cache: this is the re-measure.
+  // `against`: the A side is that patch's variant instead of the unmodified program (a staged
+  // search's base, say: what the patch adds to it); its runs are stored as arm "base".
   std::vector<PairedRuns> measurePairs(const Patch& patch,
-                                       const std::vector<std::string>& caseNames, int pairs);
+                                       const std::vector<std::string>& caseNames, int pairs,
+                                       const Patch& against = Patch{});
   // The target config's render picture of `patch` (the empty patch: the reference) on one case,
   // copied to `outPath`. Builds and runs afresh; nothing is stored. Throws when the config has
   // no `render` or the run wrote no matching image.
