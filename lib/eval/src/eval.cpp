@@ -517,6 +517,13 @@ std::vector<const TestCase*> Evaluator::screenFor(const std::vector<const TestCa
   return out;
 }
 
+std::vector<const TestCase*> Evaluator::withScreens(const std::vector<std::string>& names) const {
+  const auto selected = selectCases(names);
+  auto out = screenFor(selected);
+  out.insert(out.end(), selected.begin(), selected.end());
+  return out;
+}
+
 void Evaluator::prepare(const TestCase& c) const {
   if (c.input.empty() || fs::exists(c.input)) return;
   if (c.prepare.empty()) {
@@ -1300,8 +1307,7 @@ void Evaluator::finishPlanned(Planned& p, const Patch& patch, std::size_t k, Bui
 std::vector<Evaluation> Evaluator::evaluateBatch(const std::vector<Patch>& patches,
                                                  const std::vector<std::string>& caseNames,
                                                  int buildSlots) {
-  auto cases = screenFor(selectCases(caseNames));  // the cascade's screen cases first
-  for (const TestCase* c : selectCases(caseNames)) cases.push_back(c);
+  const auto cases = withScreens(caseNames);
   std::vector<Planned> plans = planBatch(patches, cases);
   BuildAhead ahead(*this, plans, cases, buildSlots);
   std::vector<Evaluation> out(patches.size());
@@ -1329,9 +1335,7 @@ std::vector<Evaluation> Evaluator::evaluateBatch(const std::vector<Patch>& patch
 }
 
 void Evaluator::ensureReference(const std::vector<std::string>& caseNames) {
-  auto cases = screenFor(selectCases(caseNames));  // screen cases need theirs for a timeout
-  for (const TestCase* c : selectCases(caseNames)) cases.push_back(c);
-  for (const TestCase* c : cases) {
+  for (const TestCase* c : withScreens(caseNames)) {  // screen cases need theirs for a timeout
     if (db_.referenceRuns(referenceKey(c->name), 1).empty())
       measureReference({c->name}, config_.referenceRepeats);
   }

@@ -189,6 +189,8 @@ class Evaluator {
                                  const std::vector<const TestCase*>& cases);
   // The config's screen cases to run before `cases` (none unless one of them is a train case).
   std::vector<const TestCase*> screenFor(const std::vector<const TestCase*>& cases) const;
+  // The named cases (selectCases) after the screen cases they call for: what a batch runs.
+  std::vector<const TestCase*> withScreens(const std::vector<std::string>& names) const;
   void finishPlanned(Planned& p, const Patch& patch, std::size_t k, BuildAhead& ahead,
                      const std::vector<const TestCase*>& cases,
                      const std::vector<std::string>& caseNames, Evaluation& e);
