@@ -200,11 +200,13 @@ int main(int argc, char** argv) try {
   // first.
   const bool onlyRead = paths.empty() && !configGiven && (stats || dumpJson);
   if (!onlyRead) {
+    const bool wholeConfig = paths.empty();
     if (paths.empty()) {
       if (cfg.files.empty()) throw kfgi::Error("no PATH given and no config with index.files");
       for (const auto& f : cfg.files) paths.push_back((fs::path(cfg.root) / f).string());
     }
-    const kfgi::IndexOptions o = indexOptions(cfg, paths, extra, buildDir, keepGoing, jobs);
+    kfgi::IndexOptions o = indexOptions(cfg, paths, extra, buildDir, keepGoing, jobs);
+    o.allFunctionsDefined = wholeConfig && configGiven;
     // An existing database: this config's target, and sound before anything is written into it.
     if (fs::exists(dbPath) && fs::file_size(dbPath) > 0) {
       const kfgi::MutationDb existing = kfgi::MutationDb::open(dbPath, false);

@@ -304,7 +304,8 @@ TEST(Mutation, SeededAndRestorableAndOnlyValidEdits) {
   }
   // Pipeline weights: with every pipeline but one at zero, every target is in that pipeline.
   MutationWeights w;
-  for (const char* p : {"preprocessing", "tracking", "integration", "raycasting", "rendering"})
+  for (const char* p :
+       {"preprocessing", "tracking", "integration", "raycasting", "rendering", "callers"})
     w.pipeline[p] = 0;
   w.pipeline["integration"] = 1;
   const Mutator only(k, w);

@@ -1043,7 +1043,7 @@ IndexReport indexSources(const IndexOptions& o) {
   });
   report.filesIndexed = static_cast<int>(report.index.files.size());
   if (report.index.files.empty()) throw Error("no file could be indexed (Clang's errors above)");
-  checkFunctionsNamed(o, report.index);
+  if (o.allFunctionsDefined) checkFunctionsNamed(o, report.index);
   numberAndPlace(report.index);
   report.index.buildLookup();
   return report;

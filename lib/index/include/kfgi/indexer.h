@@ -18,8 +18,11 @@ struct IndexOptions {
   std::string projectRoot;             // stored paths are relative to it
   std::string targetName;
   std::map<std::string, FunctionRole> functions;  // qualified or simple name -> role
-  bool keepGoing = false;                         // skip files that do not parse instead of failing
-  int jobs = 0;                                   // files parsed at once; 0 = one per core
+  // Every name of `functions` must be a function the paths define (a misspelt name is an
+  // error): true when the paths are the config's whole index.files, not a part of them.
+  bool allFunctionsDefined = false;
+  bool keepGoing = false;  // skip files that do not parse instead of failing
+  int jobs = 0;            // files parsed at once; 0 = one per core
 };
 
 struct IndexReport {
