@@ -37,7 +37,7 @@ sed 's|files: \[test/tiny-target/tiny.cpp, test/tiny-target/tiny.h\]|files: [tes
 grep -q 'files: \[test/tiny-target/tiny.h\]' headers.yaml || fail "config rewrite (headers only)"
 # (Its index.functions names functions of tiny.cpp, which it no longer indexes: refused.)
 expect_fail 1 "index.functions names hazards, prepare, solve, which no indexed file defines" -- "$I" --config headers.yaml --db h.sqlite
-sed -i -e 's|^  functions:$|  functions: {}|' -e '/^    \(prepare\|solve\|hazards\): /d' headers.yaml
+sed -i -e '/^    \(prepare\|solve\|hazards\): /d' headers.yaml
 "$I" --config headers.yaml --db h.sqlite 2> hindex.err || fail "kf-index of a header alone: $(cat hindex.err)"
 expect_fail 1 "headers.yaml: index.files holds headers only; nothing to compile" -- \
   "$E" --config headers.yaml --db h.sqlite --reference --case small
