@@ -27,4 +27,5 @@ PY
 printf 'target: %s/tiny.yaml\npopulation: 4\ngenerations: 1\ncost_pipelines: [nope]\n' "$KFGI_TMP" > bad.yaml
 expect_fail 1 "cost_pipelines names 'nope', which the reference's cost does not have \(pipelines: prepare, solve\)" -- \
   "$KFGI_BIN/kf-search" --random --config bad.yaml --db t.sqlite --run bad
+[ ! -e bad ] && [ "$(sqlite3 t.sqlite 'SELECT count(*) FROM runs')" -eq 1 ] || fail "a refused search left its run"
 echo ok

@@ -153,6 +153,17 @@ double costOf(const CaseMetrics& m, const std::vector<std::string>& pipelines) {
   }
   return sum;
 }
+
+// cost_pipelines names only pipelines the reference's cost has.
+void checkCostPipelines(const std::vector<std::string>& named, const CaseMetrics& reference) {
+  for (const auto& p : named) {
+    if (reference.pipelines.count(p)) continue;
+    std::string all;
+    for (const auto& [q, cost] : reference.pipelines) all += (all.empty() ? "" : ", ") + q;
+    throw Error("search settings: cost_pipelines names '" + p +
+                "', which the reference's cost does not have (pipelines: " + all + ")");
+  }
+}
 }  // namespace
 
 Search::Search(const TargetConfig& config, const Index& index, MutationDb& db, Evaluator& evaluator)
@@ -169,6 +180,10 @@ int Search::create(const SearchSettings& settings, const std::string& folder) {
   settings_ = settings;
   if (settings_.trainCases.empty()) settings_.trainCases = casesWithRole(config_, CaseRole::Train);
   if (settings_.trainCases.empty()) throw Error(config_.path + ": no case has role train");
+  if (!settings_.costPipelines.empty()) {  // refused before the run exists
+    evaluator_.ensureReference(settings_.trainCases);
+    checkCostPipelines(settings_.costPipelines, evaluator_.reference(settings_.trainCases.front()));
+  }
   runId_ = db_.createRun(settings_.method, settings_.seed, settingsToJson(settings_), folder);
   return runId_;
 }
@@ -213,14 +228,7 @@ void Search::resume(int runId) {
   if (!base_.edits.empty()) measureBase();
   pipelines_.clear();
   for (const auto& [name, s] : reference_.begin()->second.pipelines) pipelines_.push_back(name);
-  for (const auto& p : settings_.costPipelines) {
-    if (std::find(pipelines_.begin(), pipelines_.end(), p) == pipelines_.end()) {
-      std::string all;
-      for (const auto& q : pipelines_) all += (all.empty() ? "" : ", ") + q;
-      throw Error("search settings: cost_pipelines names '" + p +
-                  "', which the reference's cost does not have (pipelines: " + all + ")");
-    }
-  }
+  checkCostPipelines(settings_.costPipelines, reference_.begin()->second);
   archive_ = Archive();
   allValid_.clear();
   timings_.clear();
