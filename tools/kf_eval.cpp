@@ -102,15 +102,14 @@ int main(int argc, char** argv) try {
                    {"evaluation", json::parse(evaluationToJson(results[k]))},
                    {"gains", gainsJson(ev, results[k])}});
   }
+  // One shape for one patch and for a batch: "evaluations" always holds every patch's result;
+  // with one patch, its "evaluation" and "gains" are also at the top, as before the batch.
+  json out{{"executor", exec->name()}, {"evaluations", all}};
   if (results.size() == 1) {
-    std::cout << json{{"executor", exec->name()},
-                      {"evaluation", all[0]["evaluation"]},
-                      {"gains", all[0]["gains"]}}
-                     .dump(2)
-              << "\n";
-  } else {
-    std::cout << json{{"executor", exec->name()}, {"evaluations", all}}.dump(2) << "\n";
+    out["evaluation"] = all[0]["evaluation"];
+    out["gains"] = all[0]["gains"];
   }
+  std::cout << out.dump(2) << "\n";
   return 0;
 } catch (const std::exception& e) {
   return cli::fail("kf-eval", e);

@@ -60,6 +60,14 @@ printf 'delete %s\n' "$loop" > planted.patch
 grep -q '"outcome": "ok"' p1.json || fail "planted: $(cat p1.json)"
 grep -q '"prepare": 50.0' p1.json || fail "planted gain: $(cat p1.json)"
 grep -q '"cached": false' p1.json || fail "first evaluation claims a cache hit"
+# One shape for one patch and a batch: "evaluations" holds each patch's result, and with one patch
+# the top-level "evaluation" and "gains" are that one's.
+python3 - p1.json <<'PY' || fail "one patch's JSON is not a batch of one: $(cat p1.json)"
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert len(j["evaluations"]) == 1 and j["evaluations"][0]["patch"] == "planted.patch", j
+assert j["evaluations"][0]["evaluation"] == j["evaluation"] and j["evaluations"][0]["gains"] == j["gains"], j
+PY
 # The cache: the same patch again, and another patch that gives the same code, build nothing.
 "$E" --config tiny.yaml --db t.sqlite --patch planted.patch > p2.json
 printf 'delete %s\ndelete %s\n' "$loop" "$loop" > same-code.patch
@@ -67,7 +75,7 @@ printf 'delete %s\ndelete %s\n' "$loop" "$loop" > same-code.patch
 for f in p2.json p3.json; do
   grep -q '"compile_s": 0.0,' $f && grep -qE '"cached": true,$' $f || fail "$f was built again: $(cat $f)"
 done
-[ "$(sqlite3 t.sqlite "SELECT count(*) FROM variants WHERE hash LIKE '$(grep -o '"variant": "[0-9a-f]*"' p1.json | cut -d'"' -f4)@%'")" -eq 1 ] || fail "variant stored twice"
+[ "$(sqlite3 t.sqlite "SELECT count(*) FROM variants WHERE hash LIKE '$(grep -o '"variant": "[0-9a-f]*"' p1.json | head -1 | cut -d'"' -f4)@%'")" -eq 1 ] || fail "variant stored twice"
 
 # A batch: builds overlap, timed runs do not; the same code twice in one batch runs once.
 printf 'delete %s\n' "$(id_of 'static_cast<void>(check);')" > other.patch

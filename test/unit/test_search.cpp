@@ -33,6 +33,8 @@ TEST(SearchConfig, WrongValuesAreNamedAsInTheTargetConfig) {
     }
   };
   refused("target: t.yaml\npopulation: many\n", "'population' must be a whole number");
+  refused("target: t.yaml\nlocal_accept: greedy\n",
+          "'local_accept' is 'greedy'; it must be first or best");
   refused("target: t.yaml\npopulation: 4294967298\n", "'population' is 4294967298, out of range");
   refused("target: t.yaml\nparents: half\n", "'parents' must be a number");
   refused("target: [t.yaml]\n", "'target' must be a string");
@@ -494,6 +496,31 @@ TEST(Selection, NeverPicksAnInvalidIndividual) {
     s.method = m;
     EXPECT_TRUE(selectParents(pop, s).parents.empty()) << m;
   }
+}
+
+// Local search's acceptance: slot 0 is the incumbent; first improvement takes the first
+// neighbour with a higher cost gain at an accuracy no lower, `best` the highest such gain, and a
+// minimum gain refuses the neighbours that gain less than it over the incumbent.
+TEST(Selection, LocalSearchAcceptsFirstBestOrAMinimumGain) {
+  const std::vector<Individual> pop = {
+      individual("inc", true, 0, 10, 5),     individual("worse", true, 0, 9, 9),
+      individual("drift", true, 0, 10.1, 5), individual("lostAcc", true, 0, 30, 4),
+      individual("big", true, 0, 14, 5),     individual("invalid", false, 0, 50, 50),
+      individual("bigger", true, 0, 16, 6)};
+  SearchSettings s;
+  s.method = "local";
+  s.population = 7;
+  const auto pick = [&] {
+    return pop[static_cast<std::size_t>(selectParents(pop, s).parents.at(0))].hash;
+  };
+  EXPECT_EQ(pick(), "drift");
+  s.localBest = true;
+  EXPECT_EQ(pick(), "bigger");
+  s.localBest = false;
+  s.localMinGain = 2;
+  EXPECT_EQ(pick(), "big");
+  s.localMinGain = 10;  // none gains 10 points: the incumbent stays
+  EXPECT_EQ(pick(), "inc");
 }
 
 TEST(Selection, NsgaKeepsOneCopyOfEachVariant) {

@@ -109,6 +109,8 @@ std::string settingsToJson(const SearchSettings& s) {
               {"race_pairs", s.racePairs},
               {"max_edits", s.maxEdits},
               {"cost_pipelines", s.costPipelines},
+              {"local_accept", s.localBest ? "best" : "first"},
+              {"local_min_gain", s.localMinGain},
               {"base", s.base}}
       .dump();
 }
@@ -140,6 +142,8 @@ SearchSettings settingsFromJson(const std::string& text) {
   s.maxEdits = j.value("max_edits", 0);    // runs from before the bound: none
   s.costPipelines = j.value("cost_pipelines", std::vector<std::string>{});
   s.base = j.value("base", "");
+  s.localBest = j.value("local_accept", "first") == "best";  // runs from before: first
+  s.localMinGain = j.value("local_min_gain", 0.0);
   return s;
 }
 

@@ -34,6 +34,7 @@ void checkSettings(const SearchSettings& s, const TargetConfig& target, const st
   range("crossover", s.crossoverShare, 0, 1);
   range("build_slots", s.buildSlots, 1, 1024);
   range("max_edits", s.maxEdits, 0, 100000);
+  range("local_min_gain", s.localMinGain, 0, 1e9);
   if (s.racePairs != 0 && !(s.racePairs >= 2 && s.racePairs <= 1000)) {
     refuse("'race_pairs' is " + std::to_string(s.racePairs) +
            "; it must be 0 (no timing during the search) or from 2 to 1000");
@@ -72,11 +73,12 @@ void checkSettings(const SearchSettings& s, const TargetConfig& target, const st
 namespace {
 SearchConfig loadSearchConfigChecked(const std::string& path) {
   const YAML::Node root = loadYamlFile(path, "search config");
-  checkKeys(root, "",
-            {"target", "method", "population", "generations", "budget", "time_limit_s", "seed",
-             "descriptor", "nearest", "parents", "crossover", "weights", "train_cases",
-             "build_slots", "race_pairs", "max_edits", "cost_pipelines"},
-            path);
+  checkKeys(
+      root, "",
+      {"target", "method", "population", "generations", "budget", "time_limit_s", "seed",
+       "descriptor", "nearest", "parents", "crossover", "weights", "train_cases", "build_slots",
+       "race_pairs", "max_edits", "cost_pipelines", "local_accept", "local_min_gain"},
+      path);
   SearchConfig c;
   SearchSettings& s = c.settings;
   if (!root["target"])
@@ -120,6 +122,14 @@ SearchConfig loadSearchConfigChecked(const std::string& path) {
   if (root["max_edits"]) s.maxEdits = yamlInt(root["max_edits"], "max_edits", path);
   if (root["cost_pipelines"])
     s.costPipelines = yamlStrings(root["cost_pipelines"], "cost_pipelines", path);
+  if (root["local_accept"]) {
+    const std::string a = yamlString(root["local_accept"], "local_accept", path);
+    if (a != "first" && a != "best")
+      throw Error(path + ": 'local_accept' is '" + a + "'; it must be first or best");
+    s.localBest = a == "best";
+  }
+  if (root["local_min_gain"])
+    s.localMinGain = yamlNumber(root["local_min_gain"], "local_min_gain", path);
   return c;
 }
 }  // namespace

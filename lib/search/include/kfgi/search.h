@@ -80,6 +80,11 @@ struct SearchSettings {
   // them. kfusion's search configs name SLAMBench's computation (rendering left out), which is
   // what confirmation claims.
   std::vector<std::string> costPipelines;
+  // Local search (--local): accept the best improving neighbour of a generation instead of the
+  // first (local_accept: best), and only one that gains at least this many percentage points of
+  // cost over the incumbent (local_min_gain).
+  bool localBest = false;
+  double localMinGain = 0;
   // A patch (its text) the run starts from (kf-search --from): applied first to every member,
   // its variant the reference the run's gains are taken against; the members are whole patches,
   // the base's edits first. Empty: the unmodified program.
