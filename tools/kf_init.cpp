@@ -50,6 +50,9 @@ int main(int argc, char** argv) try {
                "the program writes no metrics JSON: metrics: none (the engine measures the cost)");
   app.add_option("--check", o.check,
                  "compares a variant's output with the unmodified program's ({output} {expected})");
+  app.add_option("--output", o.output,
+                 "the file the program writes its result to, relative to the folder it runs in "
+                 "(default: its standard output)");
   app.add_option("--case", train, "a training case, NAME=INPUT, or NAME for no input (repeat)")
       ->required();
   app.add_option("--test-case", test, "a held-out case, NAME=INPUT or NAME (repeat)");
@@ -83,7 +86,7 @@ int main(int argc, char** argv) try {
   fs::rename(tmp, out);
   std::cerr << "kf-init: wrote " << out << " (" << o.files.size()
             << " file(s) to mutate); next: kf-index --config " << out << ", then kf-eval --config "
-            << out << " --reference\n";
+            << out << " --reference, then kf-search --novelty --config " << out << "\n";
   return 0;
 } catch (const std::exception& e) {
   return kfgi::cli::fail("kf-init", e);

@@ -30,6 +30,17 @@ grep -q '^metrics: none$' tiny3.yaml && grep -q '^check: \["cmp", "{output}", "{
 "$KFGI_BIN/kf-index" --config tiny3.yaml --db t3.sqlite 2>/dev/null
 "$KFGI_BIN/kf-eval" --config tiny3.yaml --db t3.sqlite --reference > ref3.json 2> ref3.err || fail "reference 3: $(cat ref3.err)"
 grep -q '"cpu": ' ref3.json || fail "no cpu cost: $(cat ref3.json)"
+# The target config itself stands for a search config with the default settings.
+"$KFGI_BIN/kf-search" --novelty --config tiny3.yaml --db t3.sqlite --run run3 --generations 1 --population 3 \
+  > search3.out 2>&1 || fail "kf-search on the target config: $(cat search3.out)"
+[ -s run3/pareto.csv ] || fail "no front from the target config's search: $(cat search3.out)"
+# A program that writes its result to a file: output and a limit that holds an image.
+cd "$KFGI_SRC"
+"$INIT" --name tiny5 --file test/tiny-target/tiny.cpp --program tiny-bench -p "$BUILD" --no-metrics \
+  --output result.ppm --check "cmp {output} {expected}" --case small=test/tiny-target/input.txt --out "$KFGI_TMP/tiny5.yaml" \
+  2> "$KFGI_TMP/init5.err" || fail "kf-init --output: $(cat "$KFGI_TMP/init5.err")"
+cd "$KFGI_TMP"
+grep -q '^output: "result.ppm"$' tiny5.yaml && grep -q '^limits: {output_kb: 16384}$' tiny5.yaml || fail "--output: $(cat tiny5.yaml)"
 
 # A program that reads no input: cases without one; a relative program made {root}-relative.
 cd "$KFGI_SRC"

@@ -63,5 +63,5 @@ sed 's|^check: .*|check: [sh, -c, "exit 1"]|' plain.yaml > rejects.yaml
 expect_fail 1 "bad_output.*the check rejects the unmodified program's own output" -- "$E" --config rejects.yaml --db p.sqlite --reference
 # An output longer than limits.output_kb cannot be checked: the reference says so.
 sed 's|^limits: {|limits: {output_kb: 0, |' plain.yaml > small-output.yaml
-expect_fail 1 "bad_output.*longer than limits.output_kb" -- "$E" --config small-output.yaml --db p.sqlite --reference
+expect_fail 1 "bad_output.*longer than limits.output_kb \\(0; raise it in .*small-output.yaml\\)" -- "$E" --config small-output.yaml --db p.sqlite --reference
 echo "plain_target: ok"

@@ -390,6 +390,13 @@ std::string starterConfig(const StarterOptions& o) {
   y << "  prebuilt: " << list(prebuilt) << "\n";
   y << "run: " << list(programPlaced(splitCommand(o.run), at)) << "\n";
   if (!o.check.empty()) y << "check: " << list(programPlaced(splitCommand(o.check), at)) << "\n";
+  if (!o.output.empty()) {
+    y << "# The file the program writes its result to (relative to the folder it runs in), kept\n"
+         "# with the reference as its standard output would be; an image's megabytes need the\n"
+         "# limit raised from its 1 MB default.\n";
+    y << "output: " << quoted(o.output) << "\n";
+    y << "limits: {output_kb: 16384}\n";
+  }
   y << "cases:\n";
   const fs::path here = fs::current_path();
   for (const auto* cases : {&o.trainCases, &o.testCases}) {

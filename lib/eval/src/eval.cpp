@@ -996,7 +996,8 @@ std::string Evaluator::wholeOutput(const std::string& runDir, const TestCase& c)
   if (size > (config_.limits.outputKb << 10)) {
     throw Error("case '" + c.name + "': the " +
                 (config_.output.empty() ? std::string("standard output") : config_.output) + " (" +
-                std::to_string(size) + " bytes) is longer than limits.output_kb");
+                std::to_string(size) + " bytes) is longer than limits.output_kb (" +
+                std::to_string(config_.limits.outputKb) + "; raise it in " + config_.path + ")");
   }
   std::ifstream in(p, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), {});

@@ -73,6 +73,13 @@ void checkSettings(const SearchSettings& s, const TargetConfig& target, const st
 namespace {
 SearchConfig loadSearchConfigChecked(const std::string& path) {
   const YAML::Node root = loadYamlFile(path, "search config");
+  // A target config given where a search config is asked for (it has a run command and cases):
+  // the search's default settings on that target, so a first search needs no second file.
+  if (root["run"] && root["cases"]) {
+    SearchConfig c;
+    c.targetConfig = fs::absolute(path).lexically_normal().string();
+    return c;
+  }
   checkKeys(
       root, "",
       {"target", "method", "population", "generations", "budget", "time_limit_s", "seed",

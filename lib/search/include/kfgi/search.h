@@ -100,6 +100,8 @@ struct SearchConfig {
   std::string targetConfig;
   SearchSettings settings;
 };
+// A search config; a target config (one with `run` and `cases`) stands for the default settings
+// on that target.
 SearchConfig loadSearchConfig(const std::string& path);
 SearchSettings settingsFromJson(const std::string& json);
 
