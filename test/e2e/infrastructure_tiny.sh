@@ -85,4 +85,18 @@ grep -q '^    "outcome": "ok"' fsame.json || fail "the same output file: $(cat f
 sed 's|^output: result.txt|output: ../outside.txt|' file.yaml > badout.yaml
 expect_fail 1 "badout.yaml: 'output' '../outside.txt': a file the program writes, relative to the folder it runs in" -- \
   "$E" --config badout.yaml --db f.sqlite --reference
+
+# 5. An output that is an image (a binary PPM, here the program's first six bytes as two pixels):
+# kf-report shows it, reference beside variant, with no render section.
+sed -e 's|^output: result.txt|output: result.ppm|' \
+  -e 's|> result.txt|> r.txt; { printf \x27P6\\\\n2 1\\\\n255\\\\n\x27; head -c 6 r.txt; } > result.ppm|' file.yaml > ppm.yaml
+grep -q 'result.ppm' ppm.yaml || fail "config rewrite (ppm): $(cat ppm.yaml)"
+"$I" --config ppm.yaml --db ppm.sqlite 2>/dev/null
+"$KFGI_BIN/kf-search" --novelty --config ppm.yaml --db ppm.sqlite --run ppm-run --generations 1 --population 3 \
+  > ppm-search.out 2>&1 || fail "search with a PPM output: $(cat ppm-search.out)"
+"$KFGI_BIN/kf-report" ppm-run --db ppm.sqlite --out ppm-report > ppm-report.out 2>&1 || fail "report: $(cat ppm-report.out)"
+head -c 2 ppm-report/render-small-reference.ppm | grep -q P6 || fail "no reference picture: $(ls ppm-report)"
+grep -q '!\[output image, reference and variant\](member-000-render.png)' ppm-report/report.md \
+  || fail "no output image in the report: $(grep -n -i 'picture\|image' ppm-report/report.md)"
+[ -s ppm-report/member-000-render.png ] || fail "the picture was not drawn: $(cat ppm-report.out)"
 echo ok

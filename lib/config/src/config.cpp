@@ -544,4 +544,16 @@ std::vector<std::string> casesWithRole(const TargetConfig& config, CaseRole role
   return out;
 }
 
+std::string TargetConfig::pictureExtension() const {
+  const auto extOf = [](const std::string& name) {
+    std::string e = fs::path(name).extension().string();
+    std::transform(e.begin(), e.end(), e.begin(),
+                   [](unsigned char ch) { return std::tolower(ch); });
+    return e;
+  };
+  if (!renderArgs.empty()) return extOf(renderImage);
+  const std::string e = extOf(output);
+  return e == ".png" || e == ".ppm" ? e : "";
+}
+
 }  // namespace kfgi

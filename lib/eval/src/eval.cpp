@@ -1403,8 +1403,11 @@ std::vector<PairedRuns> Evaluator::measurePairs(const Patch& patch,
 
 void Evaluator::renderPicture(const Patch& patch, const std::string& caseName,
                               const std::string& outPath) {
-  if (config_.renderArgs.empty())
-    throw Error(config_.path + ": no 'render' section (args and image) for pictures");
+  if (config_.pictureExtension().empty()) {
+    throw Error(config_.path +
+                ": no 'render' section (args and image) and no image 'output' (.png, .ppm) for "
+                "pictures");
+  }
   const TestCase* c = selectCases({caseName}).front();
   const Variant v = applyPatch(patch, index_);
   const Built b = build(v, false);
@@ -1412,6 +1415,16 @@ void Evaluator::renderPicture(const Patch& patch, const std::string& caseName,
   const fs::path runDir = fs::path(b.workspace) / ("render-" + c->name),
                  renderDir = runDir / "render";
   fs::create_directories(renderDir);
+  if (config_.renderArgs.empty()) {  // the image the program writes as its output
+    const CaseResult r = runCase(b, *c, runDir.string(), {});
+    const std::string written = outputPath(runDir.string());
+    if (!fs::exists(written)) {
+      throw Error("case " + c->name + ": variant " + v.hash + " wrote no " + config_.output + " (" +
+                  toString(r.outcome) + (r.detail.empty() ? "" : ": " + r.detail) + ")");
+    }
+    fs::copy_file(written, outPath, fs::copy_options::overwrite_existing);
+    return;
+  }
   std::vector<std::string> extra;
   for (const auto& a : config_.renderArgs)
     extra.push_back(expand(a, {{"render", renderDir.string()}}));

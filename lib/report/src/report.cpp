@@ -1,6 +1,7 @@
 #include "kfgi/report.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -178,6 +179,51 @@ std::string confirmationSection(const std::string& folder) {
 }  // namespace
 
 namespace {
+
+// A gnuplot plot clause for a picture file: a PNG as gnuplot reads it; a binary PPM (P6, 8-bit)
+// as its raw rows after the header, top row first. Throws Error for anything else.
+std::string imagePlot(const fs::path& file) {
+  const std::string name = file.filename().string();
+  if (file.extension() != ".ppm") return "'" + name + "' binary filetype=png with rgbimage";
+  std::ifstream in(file, std::ios::binary);
+  std::string magic;
+  long w = 0, h = 0, maxval = 0;
+  // The header: magic, width, height and maxval, separated by whitespace (comments: '#' lines).
+  const auto word = [&](std::string& s) {
+    s.clear();
+    char ch = 0;
+    while (in.get(ch)) {
+      if (ch == '#') {
+        std::string rest;
+        std::getline(in, rest);
+        continue;
+      }
+      if (std::isspace(static_cast<unsigned char>(ch))) {
+        if (s.empty()) continue;
+        return true;
+      }
+      s += ch;
+    }
+    return !s.empty();
+  };
+  std::string ws, hs, ms;
+  if (!word(magic) || magic != "P6" || !word(ws) || !word(hs) || !word(ms))
+    throw Error(file.string() + ": not a binary PPM (P6)");
+  try {
+    w = std::stol(ws), h = std::stol(hs), maxval = std::stol(ms);
+  } catch (const std::exception&) {
+    throw Error(file.string() + ": the PPM header's size is not a number");
+  }
+  if (w <= 0 || h <= 0 || maxval != 255)
+    throw Error(file.string() + ": a PPM of " + ws + "x" + hs + " and maxval " + ms +
+                " (only 8-bit P6 is shown)");
+  const auto skip = static_cast<long>(in.tellg());
+  std::error_code ec;
+  if (static_cast<long>(fs::file_size(file, ec)) < skip + w * h * 3)
+    throw Error(file.string() + ": shorter than its header says");
+  return "'" + name + "' binary array=(" + std::to_string(w) + "," + std::to_string(h) +
+         ") skip=" + std::to_string(skip) + " format='%uchar%uchar%uchar' flipy with rgbimage";
+}
 
 // One report being written: what every figure and section of it needs.
 class ReportWriter {
@@ -414,10 +460,13 @@ class ReportWriter {
         "member-" + name + "-pipelines.png");
   }
 
-  // Figure 5 of a member (targets that render): the reconstruction of the first held-out case
-  // shown (else the first case), reference beside variant. Returns its markdown.
+  // Figure 5 of a member (targets that render, or whose output is an image): the picture of the
+  // first held-out case shown (else the first case), reference beside variant. Returns its
+  // markdown.
   std::string memberRender(const MemberResult& r, const std::string& name) {
-    if (cfg_.renderArgs.empty()) return "";
+    const std::string ext = cfg_.pictureExtension();
+    if (ext.empty()) return "";
+    const std::string what = cfg_.renderArgs.empty() ? "output image" : "rendered reconstruction";
     std::string shownCase = cases_.front();
     for (const auto& c : cases_) {
       if (findCase(cfg_, c)->role != CaseRole::Train) {
@@ -425,26 +474,27 @@ class ReportWriter {
         break;
       }
     }
-    const std::string refPng = "render-" + shownCase + "-reference.png";
-    if (!fs::exists(out_ / refPng)) ev_.renderPicture(Patch{}, shownCase, (out_ / refPng).string());
-    const std::string varPng = "member-" + name + "-render-variant.png",
+    const std::string refPic = "render-" + shownCase + "-reference" + ext;
+    const std::string varPic = "member-" + name + "-render-variant" + ext,
                       both = "member-" + name + "-render.png";
     try {
-      ev_.renderPicture(r.member.patch, shownCase, (out_ / varPng).string());
+      if (!fs::exists(out_ / refPic))
+        ev_.renderPicture(Patch{}, shownCase, (out_ / refPic).string());
+      ev_.renderPicture(r.member.patch, shownCase, (out_ / varPic).string());
       plot("member-" + name + "-render.gp",
            "set terminal pngcairo size 1300,560 font 'sans,11'\nset output '" + both +
                "'\n"
                "set multiplot layout 1,2 title 'Member " +
-               name + ": rendered reconstruction, case " + shownCase +
+               name + ": " + what + ", case " + shownCase +
                "'\n"
                "unset border\nunset tics\nunset key\nset size ratio -1\nset autoscale fix\n"
-               "set title 'reference'\nplot '" +
-               refPng +
-               "' binary filetype=png with rgbimage\n"
-               "set title 'variant'\nplot '" +
-               varPng + "' binary filetype=png with rgbimage\nunset multiplot\n",
+               "set title 'reference'\nplot " +
+               imagePlot(out_ / refPic) +
+               "\n"
+               "set title 'variant'\nplot " +
+               imagePlot(out_ / varPic) + "\nunset multiplot\n",
            both);
-      return "![rendered reconstruction, reference and variant](" + both + ")\n\n";
+      return "![" + what + ", reference and variant](" + both + ")\n\n";
     } catch (const Error& e) {
       return "No picture of the variant on " + shownCase + ": " + std::string(e.what()) + "\n\n";
     }

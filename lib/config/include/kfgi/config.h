@@ -138,6 +138,9 @@ struct TargetConfig {
   // into the folder {render}; the last file there matching `renderImage` (one * allowed) is shown.
   std::vector<std::string> renderArgs;
   std::string renderImage;
+  // The picture kf-report shows of a run: the render image, or else an `output` that is an image
+  // (.png, or binary .ppm): its extension; empty when there is none.
+  std::string pictureExtension() const;
   bool hasEvaluation() const { return !compile.empty(); }
 };
 

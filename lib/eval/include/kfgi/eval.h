@@ -140,8 +140,9 @@ class Evaluator {
                                        const std::vector<std::string>& caseNames, int pairs,
                                        const Patch& against = Patch{});
   // The target config's render picture of `patch` (the empty patch: the reference) on one case,
-  // copied to `outPath`. Builds and runs afresh; nothing is stored. Throws when the config has
-  // no `render` or the run wrote no matching image.
+  // copied to `outPath`: the render image, or the image the program writes as its `output`.
+  // Builds and runs afresh; nothing is stored. Throws when the config has neither or the run
+  // wrote no image.
   void renderPicture(const Patch& patch, const std::string& caseName, const std::string& outPath);
   // Medians of the newest `repeats` reference runs of a case (throws when there are none); the
   // line costs are the newest run's (counts are deterministic).
