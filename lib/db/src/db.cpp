@@ -555,13 +555,6 @@ std::vector<MutationDb::FrontTiming> MutationDb::frontTimings(int runId) const {
   return out;
 }
 
-std::vector<int> MutationDb::runIds() const {
-  Stmt s(db_, "SELECT id FROM runs ORDER BY id");
-  std::vector<int> out;
-  while (s.step()) out.push_back(static_cast<int>(s.i64(0)));
-  return out;
-}
-
 namespace {
 // A row of loadIndex's statements query.
 Statement statementFrom(Stmt& s) {

@@ -155,12 +155,12 @@ std::string expand(const std::string& text, const std::map<std::string, std::str
 // build folder are taken from that place.
 TargetConfig loadTargetConfig(const std::string& path, const std::string& placedAt = "");
 
-// The names of the config's cases of one role (train, test or full), in config order.
 // The role of a function named as the compiler names it ("ns::(anonymous namespace)::f"): the
 // entry of `functions` for its qualified name or, failing that, for ever shorter suffixes
 // ("Volume::init", "init"); empty when none matches.
 FunctionRole roleOf(const std::map<std::string, FunctionRole>& functions, std::string qualified);
 
+// The names of the config's cases of one role (train, test or full), in config order.
 std::vector<std::string> casesWithRole(const TargetConfig& config, CaseRole role);
 
 }  // namespace kfgi

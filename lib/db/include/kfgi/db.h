@@ -109,7 +109,6 @@ class MutationDb {
   void storeGeneration(int runId, const GenerationRecord& g,
                        const std::vector<IndividualRecord>& individuals);
   std::vector<GenerationRecord> generations(int runId) const;
-  std::vector<int> runIds() const;
   // A member entering a run's front, A/B-timed on the training cases during the search: gains
   // (%) of the time measure and the accuracy, mean over the cases, with 95 % intervals.
   struct FrontTiming {
