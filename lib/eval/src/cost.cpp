@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cstdlib>
-#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -198,32 +197,18 @@ LineWeights lineWeights(const std::string& objdump, const std::vector<std::strin
   return w;
 }
 
-std::map<std::string, double> pipelineCosts(const std::string& gcovJson, const LineWeights& weights,
-                                            const std::vector<std::string>& mutated,
-                                            const std::map<std::string, FunctionRole>& functions,
-                                            LineCosts* lines) {
-  json j;
-  try {
-    j = json::parse(gcovJson);
-  } catch (const json::exception& e) {
-    throw Error(std::string("gcov JSON: ") + e.what());
-  }
-  // Mangled name -> pipeline, through the demangled name without its parameters: found once per
-  // function, not once per line.
-  std::map<std::string, std::string> pipelineByFunction;
-  auto pipelineOf = [&](const std::string& mangled) -> const std::string& {
-    const auto known = pipelineByFunction.find(mangled);
-    if (known != pipelineByFunction.end()) return known->second;
-    const std::string name = plainName(mangled);
-    const FunctionRole role = roleOf(functions, name);
-    std::string pipeline = role.pipeline;
-    if (pipeline.empty())
-      pipeline =
-          name.find("::") == std::string::npos ? unqualifiedPipeline(functions, name) : "other";
-    return pipelineByFunction[mangled] = pipeline;
-  };
+namespace {
+
+// gcov's lines of the mutated files that ran: each function's weighted cost, and each line's
+// count and function.
+struct RanLines {
   std::map<std::string, double> costOf;  // by function (gcov's or the line table's name)
   std::map<std::pair<std::string, int>, std::pair<double, std::string>> ran;  // count, function
+};
+
+RanLines ranLines(const json& j, const LineWeights& weights,
+                  const std::vector<std::string>& mutated, LineCosts* lines) {
+  RanLines out;
   try {
     for (const auto& f : j.at("files")) {
       const std::string m = mutatedFile(f.at("file").get<std::string>(), mutated);
@@ -247,45 +232,90 @@ std::map<std::string, double> pipelineCosts(const std::string& gcovJson, const L
           const auto it = fileFunctions->second.find(next);
           if (it != fileFunctions->second.end()) fn = it->second;
         }
-        costOf[fn] += count * w;
-        ran[{m, n}] = {count, fn};
+        out.costOf[fn] += count * w;
+        out.ran[{m, n}] = {count, fn};
         if (lines) (*lines)[m][n] += count * w;
       }
     }
   } catch (const json::exception& e) {
     throw Error(std::string("gcov JSON: unexpected shape: ") + e.what());
   }
-  // Each function's share of pipelines: its own, or for a `callers` helper its call sites'.
-  std::map<std::string, std::map<std::string, double>> shares;
-  std::set<std::string> resolving;
-  std::function<std::map<std::string, double>(const std::string&)> shareOf =
-      [&](const std::string& fn) -> std::map<std::string, double> {
+  return out;
+}
+
+// Each function's share of pipelines: its own, or for a `callers` helper its call sites'
+// (transitively, in proportion to how often each site ran).
+class PipelineShares {
+ public:
+  PipelineShares(const LineWeights& weights, const RanLines& ran,
+                 const std::map<std::string, FunctionRole>& functions)
+      : weights_(weights), ran_(ran.ran), functions_(functions) {}
+
+  std::map<std::string, double> of(const std::string& fn) {
     const std::string& own = fn.empty() ? std::string("other") : pipelineOf(fn);
     if (own != kCallersPipeline) return {{own, 1.0}};
-    if (const auto known = shares.find(fn); known != shares.end()) return known->second;
-    if (!resolving.insert(fn).second) return {{"other", 1.0}};  // a cycle of helpers
+    if (const auto known = shares_.find(fn); known != shares_.end()) return known->second;
+    if (!resolving_.insert(fn).second) return {{"other", 1.0}};  // a cycle of helpers
     std::map<std::string, double> acc;
     double total = 0;
-    for (const auto& [file, sites] : weights.calls) {
+    for (const auto& [file, sites] : weights_.calls) {
       for (const auto& [line, callees] : sites) {
-        const auto site = ran.find({file, line});
-        if (site == ran.end() || site->second.second == fn ||
+        const auto site = ran_.find({file, line});
+        if (site == ran_.end() || site->second.second == fn ||
             std::none_of(callees.begin(), callees.end(),
                          [&](const std::string& c) { return sameFunction(c, fn); }))
           continue;
         const auto& [count, caller] = site->second;
-        for (const auto& [p, s] : shareOf(caller)) acc[p] += count * s;
+        for (const auto& [p, s] : of(caller)) acc[p] += count * s;
         total += count;
       }
     }
-    resolving.erase(fn);
-    if (total <= 0) return shares[fn] = {{"other", 1.0}};
+    resolving_.erase(fn);
+    if (total <= 0) return shares_[fn] = {{"other", 1.0}};
     for (auto& [p, s] : acc) s /= total;
-    return shares[fn] = acc;
-  };
+    return shares_[fn] = acc;
+  }
+
+ private:
+  // Mangled name -> pipeline, through the demangled name without its parameters: found once per
+  // function, not once per line.
+  const std::string& pipelineOf(const std::string& mangled) {
+    const auto known = pipelineByFunction_.find(mangled);
+    if (known != pipelineByFunction_.end()) return known->second;
+    const std::string name = plainName(mangled);
+    const FunctionRole role = roleOf(functions_, name);
+    std::string pipeline = role.pipeline;
+    if (pipeline.empty())
+      pipeline =
+          name.find("::") == std::string::npos ? unqualifiedPipeline(functions_, name) : "other";
+    return pipelineByFunction_[mangled] = pipeline;
+  }
+
+  const LineWeights& weights_;
+  const std::map<std::pair<std::string, int>, std::pair<double, std::string>>& ran_;
+  const std::map<std::string, FunctionRole>& functions_;
+  std::map<std::string, std::string> pipelineByFunction_;
+  std::map<std::string, std::map<std::string, double>> shares_;
+  std::set<std::string> resolving_;
+};
+
+}  // namespace
+
+std::map<std::string, double> pipelineCosts(const std::string& gcovJson, const LineWeights& weights,
+                                            const std::vector<std::string>& mutated,
+                                            const std::map<std::string, FunctionRole>& functions,
+                                            LineCosts* lines) {
+  json j;
+  try {
+    j = json::parse(gcovJson);
+  } catch (const json::exception& e) {
+    throw Error(std::string("gcov JSON: ") + e.what());
+  }
+  const RanLines ran = ranLines(j, weights, mutated, lines);
+  PipelineShares shares(weights, ran, functions);
   std::map<std::string, double> cost;
-  for (const auto& [fn, c] : costOf) {
-    for (const auto& [p, s] : shareOf(fn)) cost[p] += c * s;
+  for (const auto& [fn, c] : ran.costOf) {
+    for (const auto& [p, s] : shares.of(fn)) cost[p] += c * s;
   }
   return cost;
 }
