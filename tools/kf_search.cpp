@@ -51,6 +51,7 @@ double parseDuration(const std::string& text) {
 std::string generationNote(const GenerationSummary& g) {
   std::string note;
   if (g.screenedOut) note = "  screened out " + std::to_string(g.screenedOut);
+  if (g.shared) note += "  " + std::to_string(g.shared) + " answered by other runs' results";
   if (!g.timed) return note;
   return note + "  front: " + std::to_string(g.timed) + " timed, " + std::to_string(g.racedOut) +
          " raced out";
@@ -107,8 +108,9 @@ void describe(CLI::App& app, Options& o) {
   app.add_option("--population", o.population, "population size")->check(CLI::Range(2, 100000));
   app.add_option(
          "--budget", o.budget,
-         "start no generation once this many evaluations are done (cache hits excluded; the "
-         "last generation runs whole, so a run may pass it by up to a population)")
+         "start no generation once this many evaluations are done (variants new to the run, "
+         "computed or answered by another run's stored results; repeats within the run excluded; "
+         "the last generation runs whole, so a run may pass it by up to a population)")
       ->check(CLI::Range(1L, 1000000000000L));
   app.add_option(
       "--time-limit", o.timeLimit,

@@ -64,6 +64,23 @@ TEST(Stats, MannWhitneyUExactByHand) {
   EXPECT_DOUBLE_EQ(r.u, 3);
   EXPECT_GT(r.p, 0.3);
   EXPECT_LE(r.p, 1);
+  // Vargha-Delaney A12: U over the pairs; 1 when every a beats every b, 0.5 for ties only.
+  EXPECT_DOUBLE_EQ(r.a12, 3.0 / 9);
+  EXPECT_DOUBLE_EQ(mannWhitneyU({5, 6, 7, 8}, {1, 2, 3, 4}).a12, 1.0);
+  EXPECT_DOUBLE_EQ(mannWhitneyU({2, 2}, {2, 2, 2}).a12, 0.5);
+  EXPECT_DOUBLE_EQ(mannWhitneyU({1, 3, 5}, {2, 4, 6}).a12, 1.0 / 3);
+}
+
+// Quartiles as R's type 7: linear between order statistics, the median at 0.5.
+TEST(Stats, QuantilesInterpolateBetweenOrderStatistics) {
+  const std::vector<double> x = {7, 1, 3, 5};  // sorted 1 3 5 7
+  EXPECT_DOUBLE_EQ(quantile(x, 0), 1);
+  EXPECT_DOUBLE_EQ(quantile(x, 0.25), 2.5);
+  EXPECT_DOUBLE_EQ(quantile(x, 0.5), median(x));
+  EXPECT_DOUBLE_EQ(quantile(x, 0.75), 5.5);
+  EXPECT_DOUBLE_EQ(quantile(x, 1), 7);
+  EXPECT_DOUBLE_EQ(quantile({4}, 0.25), 4);
+  EXPECT_TRUE(std::isnan(quantile({}, 0.5)));
 }
 
 TEST(Stats, HypervolumeOfHandMadeFronts) {

@@ -116,6 +116,7 @@ RunData loadRunData(const MutationDb& db, int runId) {
   std::vector<Individual> valid;
   for (const auto& g : gens) {
     r.generations.push_back(individualsFromJson(g.evaluatedJson));
+    r.evaluationsAfter.push_back(g.evaluations);
     for (const auto& i : r.generations.back()) {
       if (i.valid) valid.push_back(i);
     }
@@ -652,15 +653,17 @@ double bestHeldOutExt(Evaluator& evaluator, const RunData& run,
 }
 
 namespace {
-// Each pair of methods compared by Mann-Whitney U on the runs' hypervolumes and best cost gains.
+// Each pair of methods compared by Mann-Whitney U on the runs' hypervolumes and best cost gains,
+// with Vargha and Delaney's A12 (the chance that a run of the first beats one of the second).
 std::string mannWhitneyTable(const std::map<std::string, std::vector<double>>& hvByMethod,
                              std::map<std::string, std::vector<double>>& bestByMethod,
                              const std::string& X) {
   std::string md =
-      "\n## Mann-Whitney U between methods (two-sided)\n\n| methods | U (hypervolume) | p | U (best " +
+      "\n## Mann-Whitney U between methods (two-sided), with Vargha-Delaney A12\n\n"
+      "| methods | U (hypervolume) | p | A12 | U (best " +
       X +
-      ") | p |\n"
-      "| --- | --- | --- | --- | --- |\n";
+      ") | p | A12 |\n"
+      "| --- | --- | --- | --- | --- | --- | --- |\n";
   for (auto a = hvByMethod.begin(); a != hvByMethod.end(); ++a) {
     for (auto b = std::next(a); b != hvByMethod.end(); ++b) {
       const MannWhitney h = mannWhitneyU(a->second, b->second);
@@ -671,15 +674,99 @@ std::string mannWhitneyTable(const std::map<std::string, std::vector<double>>& h
         if (std::isfinite(v)) y.push_back(v);
       const MannWhitney e = mannWhitneyU(x, y);
       md += "| " + a->first + " vs " + b->first + " | " + num(h.u, "%.1f") + " | " +
-            num(h.p, "%.3g") + " | " + num(e.u, "%.1f") + " | " + num(e.p, "%.3g") + " |\n";
+            num(h.p, "%.3g") + " | " + num(h.a12, "%.2f") + " | " + num(e.u, "%.1f") + " | " +
+            num(e.p, "%.3g") + " | " + num(e.a12, "%.2f") + " |\n";
     }
   }
-  if (hvByMethod.size() < 2) md += "| (one method only: nothing to test) | | | | |\n";
+  if (hvByMethod.size() < 2) md += "| (one method only: nothing to test) | | | | | | |\n";
+  md +=
+      "\nA12 above 0.5: the first method's runs tend to be higher (0.56, 0.64 and 0.71 are "
+      "Vargha and Delaney's small, medium and large effects).\n";
   return md;
+}
+
+// "median [Q1, Q3]" of the values.
+std::string medianIqr(const std::vector<double>& v, const char* format, bool pct) {
+  std::vector<double> x;
+  for (double d : v)
+    if (std::isfinite(d)) x.push_back(d);
+  if (x.empty()) return "-";
+  const auto f = [&](double d) { return pct ? signedPct(d) : num(d, format); };
+  return f(median(x)) + " [" + f(quantile(x, 0.25)) + ", " + f(quantile(x, 0.75)) + "]";
+}
+
+// The behaviour cells a run reached: distinct descriptors of its valid individuals.
+double cellsReached(const RunData& r) {
+  std::set<BehaviourDescriptor> cells;
+  for (const auto& g : r.generations) {
+    for (const auto& i : g)
+      if (i.valid) cells.insert(i.descriptor);
+  }
+  return static_cast<double>(cells.size());
+}
+
+// A run's convergence: after each generation, the evaluations so far and the best cost gain so
+// far among valid individuals with no accuracy loss (0, the base, until one has a gain).
+std::vector<std::pair<double, double>> convergenceOf(const RunData& r) {
+  const std::vector<long>& evaluations = r.evaluationsAfter;
+  std::vector<std::pair<double, double>> out;
+  double best = 0;
+  for (std::size_t g = 0; g < r.generations.size(); ++g) {
+    for (const auto& i : r.generations[g])
+      if (i.valid && i.objectives.accuracy >= 0) best = std::max(best, i.objectives.cost);
+    out.emplace_back(static_cast<double>(g < evaluations.size() ? evaluations[g] : 0), best);
+  }
+  return out;
 }
 }  // namespace
 
 namespace {
+using Convergence =
+    std::vector<std::pair<double, double>>;  // (evaluations, best gain) per generation
+
+// convergence.png: per method, the median over its runs of the best cost gain at no accuracy
+// loss against evaluations, with the interquartile band.
+void convergenceFigure(const fs::path& out,
+                       const std::map<std::string, std::vector<Convergence>>& byMethod,
+                       const std::string& X) {
+  std::string data, plot;
+  int block = 0;
+  for (const auto& [method, runs] : byMethod) {
+    std::set<double> grid;
+    for (const auto& run : runs)
+      for (const auto& point : run) grid.insert(point.first);
+    data += "# " + method + ": evaluations, median, first and third quartile\n";
+    for (double e : grid) {
+      std::vector<double> at;
+      for (const auto& run : runs) {
+        double v = 0;  // before its first generation: the base
+        for (const auto& [re, best] : run)
+          if (re <= e) v = best;
+        at.push_back(v);
+      }
+      data += num(e, "%.0f") + " " + num(median(at), "%.4f") + " " +
+              num(quantile(at, 0.25), "%.4f") + " " + num(quantile(at, 0.75), "%.4f") + "\n";
+    }
+    data += "\n\n";
+    const std::string k = std::to_string(block), lc = " lc " + std::to_string(block + 1);
+    plot += std::string(plot.empty() ? "plot " : ", \\\n     ") + "'convergence.dat' index " + k +
+            " using 1:3:4 with filledcurves" + lc + " notitle, \\\n     'convergence.dat' index " +
+            k + " using 1:2 with lines lw 2" + lc + " title '" + method + " (median of " +
+            std::to_string(runs.size()) + ")'";
+    ++block;
+  }
+  writeTextFile(out / "convergence.dat", data);
+  writeTextFile(out / "convergence.gp",
+                std::string(kPng) +
+                    "set output 'convergence.png'\nset style fill transparent solid 0.2 noborder\n"
+                    "set title 'Best " +
+                    X +
+                    " gain at no accuracy loss (training cases): median and interquartile band'\n"
+                    "set xlabel 'evaluations'\nset ylabel 'best " +
+                    X + " gain (%)'\nset grid\nset key outside right\n" + plot + "\n");
+  runGnuplot(out.string(), "convergence.gp");
+}
+
 // fronts.png: every run's training front, and the hypervolume's reference point.
 void frontsFigure(const fs::path& out, const std::string& frontsData, std::string plot,
                   std::vector<Objectives> shown, const CompareOptions& options) {
@@ -704,33 +791,72 @@ void frontsFigure(const fs::path& out, const std::string& frontsData, std::strin
 }
 }  // namespace
 
-std::string writeComparison(const std::vector<ComparedRun>& runs, const CompareOptions& options) {
-  const std::string& X = options.costName;
-  const std::string& A = options.accuracyName;
-  const fs::path out = options.out;
-  fs::create_directories(out);
-  std::map<std::string, std::vector<double>> hvByMethod, bestByMethod;
-  std::string md = "# Comparison of " + std::to_string(runs.size()) +
-                   " runs\n\nHypervolume of each training front on "
-                   "(mean " +
-                   X + " gain, mean " + A + " gain) above the reference point (" +
-                   num(options.referencePoint.cost) + " %, " +
-                   num(options.referencePoint.accuracy) + " %).";
-  if (!options.heldOutCases.empty()) {
-    md += " Held out: the front's members re-measured on";
-    for (const auto& c : options.heldOutCases) md += " " + c;
-    md += "; best held-out " + X + " gain among members whose held-out " + A +
-          " gain is at least the reference point's.";
+namespace {
+
+// One comparison being written: the runs' table row by row, then the methods' and the figures.
+class ComparisonWriter {
+ public:
+  ComparisonWriter(const std::vector<ComparedRun>& runs, const CompareOptions& options)
+      : runs_(runs), o_(options), X_(options.costName), A_(options.accuracyName) {
+    // The variants each run shares with the compared runs started before it (a lower run id):
+    // in one database those were cache hits, evaluations the sharing saved.
+    for (const auto& cr : runs) {
+      for (const auto& g : cr.run.generations)
+        for (const auto& i : g)
+          if (!i.hash.empty()) variantsOf_[cr.run.record.id].insert(i.hash);
+    }
   }
-  md += "\n\n| run | method | seed | generations | evaluations | front | hypervolume | best " + X +
-        " (train) | best " + A +
-        " (train) |"
-        " best " +
-        X + " (held out) |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |\n";
-  std::string frontsData, plot;
-  std::vector<Objectives> shown;
-  int block = 0;
-  for (const auto& cr : runs) {
+
+  std::string write() {
+    const fs::path out = o_.out;
+    fs::create_directories(out);
+    header();
+    for (const auto& cr : runs_) runRow(cr);
+    md_ +=
+        "\nShared: the run's distinct variants that a run started before it had evaluated (in "
+        "one database, cache hits: " +
+        std::to_string(sharedInAll_) +
+        " evaluations saved in all). Cells: distinct behaviour descriptors of its valid "
+        "individuals.\n";
+    methodsTable();
+    md_ += mannWhitneyTable(hvByMethod_, bestByMethod_, X_);
+    frontsFigure(out, frontsData_, plot_, shown_, o_);
+    convergenceFigure(out, convergenceByMethod_, X_);
+    md_ += "\n![fronts](fronts.png)\n\n![convergence](convergence.png)\n";
+    writeTextFile(out / "compare.md", md_);
+    return md_;
+  }
+
+ private:
+  void header() {
+    md_ = "# Comparison of " + std::to_string(runs_.size()) +
+          " runs\n\nHypervolume of each training front on (mean " + X_ + " gain, mean " + A_ +
+          " gain) above the reference point (" + num(o_.referencePoint.cost) + " %, " +
+          num(o_.referencePoint.accuracy) + " %).";
+    if (!o_.heldOutCases.empty()) {
+      md_ += " Held out: the front's members re-measured on";
+      for (const auto& c : o_.heldOutCases) md_ += " " + c;
+      md_ += "; best held-out " + X_ + " gain among members whose held-out " + A_ +
+             " gain is at least the reference point's.";
+    }
+    md_ +=
+        "\n\n| run | method | seed | generations | evaluations | cache hits | shared | cells | "
+        "front | hypervolume | best " +
+        X_ + " (train) | best " + A_ + " (train) | best " + X_ +
+        " (held out) |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- "
+        "| --- |\n";
+  }
+
+  long sharedWithEarlier(int id) {
+    long shared = 0;
+    for (const auto& h : variantsOf_[id]) {
+      shared += std::any_of(variantsOf_.begin(), variantsOf_.find(id),
+                            [&](const auto& earlier) { return earlier.second.count(h) > 0; });
+    }
+    return shared;
+  }
+
+  void runRow(const ComparedRun& cr) {
     const RunData& r = cr.run;
     std::vector<Objectives> objs;
     double bestCost = NAN, bestAccuracy = NAN;
@@ -740,40 +866,65 @@ std::string writeComparison(const std::vector<ComparedRun>& runs, const CompareO
       bestAccuracy = std::isnan(bestAccuracy) ? m.objectives.accuracy
                                               : std::max(bestAccuracy, m.objectives.accuracy);
     }
-    const double hv = hypervolume(objs, options.referencePoint);
+    const double hv = hypervolume(objs, o_.referencePoint);
     const double heldOut = cr.bestHeldOutExt;
-    hvByMethod[r.record.method].push_back(hv);
-    bestByMethod[r.record.method].push_back(options.heldOutCases.empty() ? bestCost : heldOut);
-    md += "| " + std::to_string(r.record.id) + " | " + r.record.method + " | " +
-          std::to_string(r.record.seed) + " | " + std::to_string(r.generations.size()) + " | " +
-          std::to_string(r.evaluations) + " | " + std::to_string(r.front.size()) + " | " +
-          num(hv, "%.3f") + " | " + signedPct(bestCost) + " | " + signedPct(bestAccuracy) + " | " +
-          signedPct(heldOut) + " |\n";
-    frontsData += "# run " + std::to_string(r.record.id) + "\n";
+    const std::string& method = r.record.method;
+    hvByMethod_[method].push_back(hv);
+    bestByMethod_[method].push_back(o_.heldOutCases.empty() ? bestCost : heldOut);
+    const long shared = sharedWithEarlier(r.record.id);
+    sharedInAll_ += shared;
+    const double cells = cellsReached(r);
+    cellsByMethod_[method].push_back(cells);
+    convergenceByMethod_[method].push_back(convergenceOf(r));
+    md_ += "| " + std::to_string(r.record.id) + " | " + method + " | " +
+           std::to_string(r.record.seed) + " | " + std::to_string(r.generations.size()) + " | " +
+           std::to_string(r.evaluations) + " | " + std::to_string(r.cacheHits) + " | " +
+           std::to_string(shared) + " | " + num(cells, "%.0f") + " | " +
+           std::to_string(r.front.size()) + " | " + num(hv, "%.3f") + " | " + signedPct(bestCost) +
+           " | " + signedPct(bestAccuracy) + " | " + signedPct(heldOut) + " |\n";
+    frontsData_ += "# run " + std::to_string(r.record.id) + "\n";
     for (const auto& m : r.front) {
-      frontsData +=
+      frontsData_ +=
           num(m.objectives.cost, "%.4f") + " " + num(m.objectives.accuracy, "%.4f") + "\n";
-      shown.push_back(m.objectives);
+      shown_.push_back(m.objectives);
     }
-    if (r.front.empty()) frontsData += "? ?\n";
-    frontsData += "\n\n";
-    plot += std::string(plot.empty() ? "plot " : ", \\\n     ") + "'fronts.dat' index " +
-            std::to_string(block++) + " using 1:2 with linespoints pt 7 lw 2 title '" +
-            r.record.method + " seed " + std::to_string(r.record.seed) + " (run " +
-            std::to_string(r.record.id) + ")'";
+    if (r.front.empty()) frontsData_ += "? ?\n";
+    frontsData_ += "\n\n";
+    plot_ += std::string(plot_.empty() ? "plot " : ", \\\n     ") + "'fronts.dat' index " +
+             std::to_string(block_++) + " using 1:2 with linespoints pt 7 lw 2 title '" + method +
+             " seed " + std::to_string(r.record.seed) + " (run " + std::to_string(r.record.id) +
+             ")'";
   }
-  md += "\n## Methods\n\n| method | runs | median hypervolume | median best " + X + " (" +
-        std::string(options.heldOutCases.empty() ? "train" : "held out") +
-        ") |\n| --- | --- | --- | --- |\n";
-  for (const auto& [m, hv] : hvByMethod) {
-    md += "| " + m + " | " + std::to_string(hv.size()) + " | " + num(median(hv), "%.3f") + " | " +
-          signedPct(median(bestByMethod[m])) + " |\n";
+
+  void methodsTable() {
+    md_ +=
+        "\n## Methods\n\nMedian [first quartile, third quartile] over each method's runs.\n\n"
+        "| method | runs | hypervolume | best " +
+        X_ + " (" + std::string(o_.heldOutCases.empty() ? "train" : "held out") +
+        ") | behaviour cells reached |\n| --- | --- | --- | --- | --- |\n";
+    for (const auto& [m, hv] : hvByMethod_) {
+      md_ += "| " + m + " | " + std::to_string(hv.size()) + " | " + medianIqr(hv, "%.3f", false) +
+             " | " + medianIqr(bestByMethod_[m], "", true) + " | " +
+             medianIqr(cellsByMethod_[m], "%.1f", false) + " |\n";
+    }
   }
-  md += mannWhitneyTable(hvByMethod, bestByMethod, X);
-  frontsFigure(out, frontsData, plot, shown, options);
-  md += "\n![fronts](fronts.png)\n";
-  writeTextFile(out / "compare.md", md);
-  return md;
+
+  const std::vector<ComparedRun>& runs_;
+  const CompareOptions& o_;
+  const std::string &X_, &A_;
+  std::string md_, frontsData_, plot_;
+  std::vector<Objectives> shown_;
+  int block_ = 0;
+  long sharedInAll_ = 0;
+  std::map<int, std::set<std::string>> variantsOf_;
+  std::map<std::string, std::vector<double>> hvByMethod_, bestByMethod_, cellsByMethod_;
+  std::map<std::string, std::vector<Convergence>> convergenceByMethod_;
+};
+
+}  // namespace
+
+std::string writeComparison(const std::vector<ComparedRun>& runs, const CompareOptions& options) {
+  return ComparisonWriter(runs, options).write();
 }
 
 }  // namespace kfgi

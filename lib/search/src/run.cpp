@@ -244,12 +244,15 @@ void Search::resume(int runId) {
     population_ = makeMethod(settings_.method)->first(settings_, b);
     generation_ = 0;
     evaluations_ = cacheHits_ = individuals_ = buildFailures_ = 0;
+    seen_.clear();
     return;
   }
   individuals_ = buildFailures_ = 0;
+  seen_.clear();
   for (const auto& r : records) {
     for (const auto& j : json::parse(r.evaluatedJson)) {
       Individual i = individualFrom(j);
+      seen_.insert(i.hash);
       ++individuals_;
       buildFailures_ += i.outcome == Outcome::BuildFailed;
       if (i.valid) allValid_.push_back(std::move(i));
@@ -289,7 +292,7 @@ std::vector<Individual> Search::evaluate(const std::vector<Patch>& patches) {
   if (results.size() != patches.size())
     throw Error("the batch evaluation returned the wrong number of evaluations");
   std::vector<Individual> out;
-  screenedOut_ = 0;
+  screenedOut_ = shared_ = 0;
   for (std::size_t k = 0; k < patches.size(); ++k) {
     const Evaluation& e = results[k];
     Individual i;
@@ -297,10 +300,12 @@ std::vector<Individual> Search::evaluate(const std::vector<Patch>& patches) {
     i.hash = e.hash;
     i.outcome = e.outcome;
     i.valid = e.outcome == Outcome::Ok && e.cases.size() == trainCases_.size();
-    if (e.cached)
+    if (!seen_.insert(e.hash).second) {
       ++cacheHits_;
-    else
+    } else {
       ++evaluations_;
+      shared_ += e.cached;
+    }
     screenedOut_ += !e.cached && !e.screen.empty() && e.cases.empty();
     if (i.valid) {
       for (const auto& c : e.cases) {
@@ -375,6 +380,7 @@ void Search::run(const std::function<void(const GenerationSummary&)>& progress) 
     summary.generation = generation_;
     summary.generations = settings_.generations;
     summary.screenedOut = screenedOut_;
+    summary.shared = shared_;
     for (auto& i : evaluated) {
       if (i.valid) archive_.add(i.descriptor);  // the current population is in the archive
     }

@@ -45,6 +45,15 @@ double median(std::vector<double> x) {
   return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
 }
 
+double quantile(std::vector<double> x, double q) {
+  if (x.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(x.begin(), x.end());
+  const double at = std::clamp(q, 0.0, 1.0) * static_cast<double>(x.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(at));
+  const std::size_t hi = std::min(lo + 1, x.size() - 1);
+  return x[lo] + (at - static_cast<double>(lo)) * (x[hi] - x[lo]);
+}
+
 Interval bootstrapMedian(const std::vector<double>& x, double level, int resamples,
                          std::uint64_t seed) {
   if (x.empty())
@@ -122,6 +131,7 @@ MannWhitney mannWhitneyU(const std::vector<double>& a, const std::vector<double>
   for (double x : a) {
     for (double y : b) out.u += x > y ? 1.0 : x == y ? 0.5 : 0.0;
   }
+  out.a12 = out.u / (static_cast<double>(m) * static_cast<double>(n));
   std::vector<double> all(a);
   all.insert(all.end(), b.begin(), b.end());
   std::vector<int> ties;

@@ -20,7 +20,8 @@ struct RunData {
   std::vector<std::vector<Individual>> generations;
   std::vector<Individual> front;  // Pareto members on the training cases, best cost gain first
   long evaluations = 0, cacheHits = 0;
-  double wallSeconds = 0;  // from the run's start to its last completed generation
+  std::vector<long> evaluationsAfter;  // evaluations so far after each generation
+  double wallSeconds = 0;              // from the run's start to its last completed generation
   // 1-minute load average when each training-case run of the run's variants was timed (one per
   // distinct variant and case; what a reader weighs the timings by).
   std::vector<double> loads;

@@ -7,6 +7,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -59,7 +60,7 @@ std::vector<int> paretoFront(const std::vector<Objectives>& points);
 struct SearchSettings {
   std::string method = "novelty";  // novelty, objective (NSGA-II) or random
   int population = 20, generations = 200;
-  long budget = 0;              // evaluations (cache hits excluded); 0: no limit
+  long budget = 0;              // evaluations (variants new to the run); 0: no limit
   double timeLimitSeconds = 0;  // 0: no limit
   std::uint64_t seed = 1;
   DescriptorSettings descriptor;
@@ -143,6 +144,7 @@ struct GenerationSummary {
   long timed = 0,
        racedOut = 0;       // front members A/B-timed after this generation, and how many left it
   long screenedOut = 0;    // this generation: variants a screen case rejected (train cases not run)
+  long shared = 0;         // this generation: evaluations answered by results another run stored
   double compileRate = 1;  // share of all individuals so far whose variant built
   double bestCost = 0, bestAccuracy = 0, seconds = 0;
 };
@@ -213,6 +215,11 @@ class Search {
   long evaluations_ = 0, cacheHits_ = 0, individuals_ = 0, buildFailures_ = 0;
   std::vector<std::string> trainCases_, pipelines_;
   long screenedOut_ = 0;  // in the last evaluated batch (not counting cache hits)
+  // The variants this run has evaluated: a variant new to the run counts as an evaluation (of the
+  // budget) even when another run's stored result answers it, so a run's course does not depend
+  // on what else the database holds; a repeat within the run is a cache hit.
+  std::set<std::string> seen_;
+  long shared_ = 0;  // in the last evaluated batch: evaluations that another run's results answered
   std::map<std::string, CaseMetrics> reference_;
   BatchEvaluation batch_;
   FrontTimer timer_;

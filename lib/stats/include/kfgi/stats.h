@@ -11,6 +11,9 @@
 namespace kfgi {
 
 double median(std::vector<double> x);  // NaN when empty
+// The q-quantile (0 <= q <= 1) with linear interpolation between order statistics (R's type 7,
+// so quantile(x, 0.5) is the median); NaN when empty.
+double quantile(std::vector<double> x, double q);
 
 struct Interval {
   double lo = 0, hi = 0;
@@ -28,6 +31,9 @@ double wilcoxonSignedRank(const std::vector<double>& differences);
 struct MannWhitney {
   double u = 0;  // U of the first sample: the pairs (a, b) with a > b, ties counting one half
   double p = 1;  // two-sided
+  // Vargha and Delaney's A12 effect size: the probability that a value of the first sample is
+  // larger than one of the second, ties counting one half (U / (m n)); 0.5 is no effect.
+  double a12 = 0.5;
 };
 // Exact null distribution when there are no ties and both samples have at most 20 values; the
 // normal approximation with tie and continuity correction otherwise.

@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# A campaign: a declared grid of searches (methods x seeds at one budget of evaluations) on one
+# database, so a variant one run evaluated is a cache hit for every other (counted costs are
+# deterministic). Interrupted at any point, the same command goes on: a finished run is skipped,
+# an unfinished one resumed, so the grid can be completed piece by piece over days. Each finished
+# run's small files (pareto.csv, log, settings, target config, front patches and diffs) are
+# copied to RESULTS/<method>-<seed>/ as it completes; then kf-compare over every finished run
+# writes RESULTS/compare/ (hypervolume, best gains, behaviour cells, Mann-Whitney U with A12,
+# the convergence figure).
+#
+#   bench/campaign.sh OUT
+#     METHODS="novelty objective local map-elites random" SEEDS="1 2 3 4 5" BUDGET=150
+#     SEARCH=configs/search-campaign.yaml DB=mutation-db/kfusion.sqlite BUILD=build
+#     RESULTS=OUT/results  HELD_OUT=1 (kf-compare --held-out)  REFERENCE_POINT=0,-10
+# OUT/runs/<method>-<seed>/ are the run folders (OUT/runs/*/done marks a finished one);
+# OUT/campaign.log says what each call did.
+set -euo pipefail
+SRC="$(cd "$(dirname "$0")/.." && pwd)"
+OUT=${1:?usage: bench/campaign.sh OUT (METHODS, SEEDS, BUDGET, SEARCH, DB, RESULTS in the environment)}
+METHODS=${METHODS:-novelty objective local map-elites random}
+SEEDS=${SEEDS:-1 2 3 4 5}
+BUDGET=${BUDGET:-150}
+SEARCH=${SEARCH:-$SRC/configs/search-campaign.yaml}
+BUILD=${BUILD:-$SRC/build}
+DB=${DB:-$SRC/mutation-db/kfusion.sqlite}
+RESULTS=${RESULTS:-$OUT/results}
+HELD_OUT=${HELD_OUT:-1}
+REFERENCE_POINT=${REFERENCE_POINT:-0,-10}
+BIN="$BUILD/bin"
+say() { echo "campaign: $*" | tee -a "$OUT/campaign.log" >&2; }
+for tool in kf-search kf-compare; do
+  [ -x "$BIN/$tool" ] || { echo "campaign: $BIN/$tool is missing (make build, or BUILD=...)" >&2; exit 1; }
+done
+[ -f "$SEARCH" ] || { echo "campaign: the search config $SEARCH does not exist" >&2; exit 1; }
+[ -f "$DB" ] || { echo "campaign: the database $DB does not exist (kf-index first)" >&2; exit 1; }
+case $BUDGET in ''|*[!0-9]*|0) echo "campaign: BUDGET '$BUDGET' is not a positive whole number" >&2; exit 1 ;; esac
+mkdir -p "$OUT/runs" "$RESULTS"
+done_runs=()
+for method in $METHODS; do
+  for seed in $SEEDS; do
+    run="$OUT/runs/$method-$seed"
+    if [ -f "$run/done" ]; then
+      say "$method seed $seed: done before, skipped"
+    else
+      if [ -f "$run/run.json" ]; then
+        say "$method seed $seed: resumed"
+        nice "$BIN/kf-search" --resume "$run" --db "$DB" 2>> "$OUT/search.log"
+      else
+        say "$method seed $seed: started (budget $BUDGET evaluations)"
+        nice "$BIN/kf-search" "--$method" --config "$SEARCH" --db "$DB" --run "$run" --seed "$seed" \
+          --budget "$BUDGET" 2>> "$OUT/search.log"
+      fi
+      touch "$run/done"
+      say "$method seed $seed: finished, $(tail -1 "$run/log.txt")"
+    fi
+    # The run's small files, for results/ (copied again on every call: cheap, and never stale).
+    keep="$RESULTS/$method-$seed"
+    mkdir -p "$keep/pareto"
+    for f in pareto.csv log.txt settings.json target.yaml; do
+      [ -f "$run/$f" ] && cp "$run/$f" "$keep/"
+    done
+    for f in "$run"/pareto/*.patch "$run"/pareto/*.diff; do
+      [ -f "$f" ] && cp "$f" "$keep/pareto/"
+    done
+    done_runs+=("$run")
+  done
+done
+held=(); [ "$HELD_OUT" = 1 ] && held=(--held-out)
+"$BIN/kf-compare" "${held[@]}" --reference-point "$REFERENCE_POINT" --out "$RESULTS/compare" "${done_runs[@]}" \
+  > /dev/null 2>> "$OUT/search.log"
+say "compared ${#done_runs[@]} run(s): $RESULTS/compare/compare.md"
