@@ -12,7 +12,7 @@ measured, so an interrupted measurement goes on where it stopped) and OUT/fdr.md
 
   bench/fdr.py --config configs/kfusion.yaml --db mutation-db/kfusion.sqlite --out OUT
       [--nulls 40] [--effects 20] [--pairs N] [--case NAME]... [--effect-pipeline P]...
-      [--bin build/bin]
+      [--bin build/bin] [--summary-only]
 """
 import argparse
 import csv
@@ -84,6 +84,18 @@ def make_controls(db, out, nulls, effects, pipelines):
     for sid, *_ in loops[:effects]:
         controls.append(("effect-loop-twice-" + sid, "effect: a loop run twice",
                          "insert %s before %s\n" % (sid, sid)))
+    # Kinds interleaved, in the order measured (the names say it), so that a measurement cut
+    # short has some of every kind.
+    by_kind = {}
+    for c in controls:
+        by_kind.setdefault(c[1], []).append(c)
+    queues = [by_kind[k] for k in sorted(by_kind)]
+    ordered = []
+    while any(queues):
+        for q in queues:
+            if q:
+                ordered.append(q.pop(0))
+    controls = [("%03d-%s" % (k + 1, name), kind, text) for k, (name, kind, text) in enumerate(ordered)]
     os.makedirs(os.path.join(out, "controls"), exist_ok=True)
     for name, kind, text in controls:
         with open(os.path.join(out, "controls", name + ".patch"), "w") as f:
@@ -154,7 +166,7 @@ def summary(args, rows):
     plo, phi = wilson(found, len(effects))
     pairs = args.pairs or "the default"
     cases = " ".join(args.case) or "the training cases"
-    md = ["# How often confirmation lies: %d planted controls" % len(rows), "",
+    md = ["# How often confirmation lies: %d planted controls measured" % len(rows), "",
           "`kf-patch confirm` with %s pairs on %s (config %s). A null control changes nothing the "
           "machine executes differently; a known effect runs one loop twice. A null confirmed "
           "faster (interval above 0) is a false discovery; a known effect whose interval lies "
@@ -197,6 +209,8 @@ def main():
     ap.add_argument("--effect-pipeline", action="append", default=[],
                     help="known effects only in functions of these pipelines (default: any)")
     ap.add_argument("--bin", default=os.path.join(os.path.dirname(__file__), "..", "build", "bin"))
+    ap.add_argument("--summary-only", action="store_true",
+                    help="write fdr.md from the rows of fdr.csv measured so far, measuring nothing")
     args = ap.parse_args()
     if not os.path.exists(args.db):
         sys.exit("fdr: %s: no such database (kf-index first)" % args.db)
@@ -220,7 +234,7 @@ def main():
         if new_file:
             w.writeheader()
         for name, kind, text in controls:
-            if name in done:
+            if name in done or args.summary_only:
                 continue
             r = confirm(args, os.path.join(args.out, "controls", name + ".patch"))
             row = {k: "" for k in FIELDS}

@@ -73,7 +73,7 @@ cases:
      prepare: ["{build}/bin/kf-synth", --sequence, lr-kt3, --out, "{input}"]}
 # kf-report's picture of a run: the last rendered volume image (SLAMBench's renderVolume).
 render: {args: [--render, "{render}"], image: "volume_*.png"}
-# kfusion-bench's metrics JSON (schema kfusion-bench-metrics v1, see the README); computation: the
+# kfusion-bench's metrics JSON (schema kfusion-bench-metrics v1, see target-kfusion/README.md); computation: the
 # pipelines of SLAMBench's computation time, which confirm reports beside the total.
 metrics: {frames: frames, tracked: tracked, pipelines: pipelines,
           computation: [preprocessing, tracking, integration, raycasting]}

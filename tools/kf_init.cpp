@@ -1,5 +1,5 @@
 // kf-init: a starter target config for a program, from its build's compile database and link
-// command (see README, "Adding a target").
+// command (see docs/targets.md).
 #include <unistd.h>
 
 #include <filesystem>

@@ -51,7 +51,8 @@ double parseDuration(const std::string& text) {
 std::string generationNote(const GenerationSummary& g) {
   std::string note;
   if (g.screenedOut) note = "  screened out " + std::to_string(g.screenedOut);
-  if (g.shared) note += "  " + std::to_string(g.shared) + " answered by other runs' results";
+  if (g.shared)
+    note += "  " + std::to_string(g.shared) + " answered by results stored before the run";
   if (!g.timed) return note;
   return note + "  front: " + std::to_string(g.timed) + " timed, " + std::to_string(g.racedOut) +
          " raced out";
@@ -109,7 +110,7 @@ void describe(CLI::App& app, Options& o) {
   app.add_option(
          "--budget", o.budget,
          "start no generation once this many evaluations are done (variants new to the run, "
-         "computed or answered by another run's stored results; repeats within the run excluded; "
+         "computed or answered by results stored before the run; repeats within the run excluded; "
          "the last generation runs whole, so a run may pass it by up to a population)")
       ->check(CLI::Range(1L, 1000000000000L));
   app.add_option(

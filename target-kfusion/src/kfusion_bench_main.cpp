@@ -179,7 +179,7 @@ void describe(CLI::App& app, Options& o) {
                  "TUM-format ground truth (default: found beside the input)");
   app.add_option("--log", o.logFile, "per-frame SLAMBench log (default: stdout)");
   app.add_option("--trajectory", o.trajectoryFile, "estimated trajectory, TUM format");
-  app.add_option("--metrics", o.metricsFile, "metrics JSON (schema in the README)");
+  app.add_option("--metrics", o.metricsFile, "metrics JSON (schema in target-kfusion/README.md)");
   app.add_option("--scene", o.scene,
                  "kf-synth scene (JSON) to measure the final map against (default: camera.yaml's "
                  "scene, when its file exists)");

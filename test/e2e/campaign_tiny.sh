@@ -28,7 +28,7 @@ shared=$(awk -F'|' '$3 ~ /objective/ && $4 ~ / 1 / { gsub(/ /, "", $8); print $8
 [ -n "$shared" ] && [ "$shared" -gt 0 ] || fail "objective seed 1 shared nothing with novelty seed 1: $(grep '^| [0-9]' $md)"
 # ... and count in its budget as evaluations (answered by the other run's results, not computed),
 # so every run of the grid gets the same number of generations from the same budget.
-grep -q "^generation 1/4  evaluations 8  cache hits 0 .* 8 answered by other runs' results" camp/runs/objective-1/log.txt \
+grep -q "^generation 1/4  evaluations 8  cache hits 0 .* 8 answered by results stored before the run" camp/runs/objective-1/log.txt \
   || fail "objective seed 1's first generation: $(head -1 camp/runs/objective-1/log.txt)"
 [ "$(wc -l < camp/runs/objective-1/log.txt)" -eq "$(wc -l < camp/runs/novelty-1/log.txt)" ] \
   || fail "the shared cache gave objective seed 1 more generations: $(tail -1 camp/runs/*-1/log.txt)"

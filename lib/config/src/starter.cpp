@@ -374,7 +374,7 @@ std::string starterConfig(const StarterOptions& o) {
     << (at.build / "compile_commands.json").string() << "\n# and the link command of "
     << (o.program.empty() ? std::string("--link") : o.program)
     << ". To check: index.functions (kernels and pipelines), run (the\n# runner's options), cases (inputs and roles). "
-       "README.md, \"Adding a target\", has the contract.\n";
+       "docs/targets.md has the contract.\n";
   y << "target: " << quoted(o.name) << "\n";
   y << "root: " << quoted(fs::relative(at.root, configDir).string()) << "\n";
   const std::string buildRel = fs::relative(at.build, at.root).string();

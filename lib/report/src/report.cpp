@@ -215,7 +215,7 @@ std::string imagePlot(const fs::path& file) {
   } catch (const std::exception&) {
     throw Error(file.string() + ": the PPM header's size is not a number");
   }
-  if (w <= 0 || h <= 0 || maxval != 255)
+  if (w <= 0 || h <= 0 || w > 100000 || h > 100000 || maxval != 255)
     throw Error(file.string() + ": a PPM of " + ws + "x" + hs + " and maxval " + ms +
                 " (only 8-bit P6 is shown)");
   const auto skip = static_cast<long>(in.tellg());

@@ -144,7 +144,7 @@ struct GenerationSummary {
   long timed = 0,
        racedOut = 0;       // front members A/B-timed after this generation, and how many left it
   long screenedOut = 0;    // this generation: variants a screen case rejected (train cases not run)
-  long shared = 0;         // this generation: evaluations answered by results another run stored
+  long shared = 0;         // this generation: evaluations answered by results stored before the run
   double compileRate = 1;  // share of all individuals so far whose variant built
   double bestCost = 0, bestAccuracy = 0, seconds = 0;
 };
@@ -216,10 +216,10 @@ class Search {
   std::vector<std::string> trainCases_, pipelines_;
   long screenedOut_ = 0;  // in the last evaluated batch (not counting cache hits)
   // The variants this run has evaluated: a variant new to the run counts as an evaluation (of the
-  // budget) even when another run's stored result answers it, so a run's course does not depend
-  // on what else the database holds; a repeat within the run is a cache hit.
+  // budget) even when a result stored before the run (another run's, say) answers it, so a run's
+  // course does not depend on what else the database holds; a repeat within the run is a cache hit.
   std::set<std::string> seen_;
-  long shared_ = 0;  // in the last evaluated batch: evaluations that another run's results answered
+  long shared_ = 0;  // in the last evaluated batch: evaluations that stored results answered
   std::map<std::string, CaseMetrics> reference_;
   BatchEvaluation batch_;
   FrontTimer timer_;

@@ -67,7 +67,7 @@ cases:
      prepare: ["{build}/bin/kf-synth", --sequence, lr-kt3, --out, "{input}"]}
 # kf-report's picture of a run: the last rendered volume image (SLAMBench's renderVolume).
 render: {args: [--render, "{render}"], image: "volume_*.png"}
-# kfusion-bench's metrics JSON (schema kfusion-bench-metrics v1, see the README).
+# kfusion-bench's metrics JSON (schema kfusion-bench-metrics v1, see target-kfusion/README.md).
 metrics: {frames: frames, tracked: tracked, accuracy: ate.rmse, pipelines: pipelines}
 limits: {timeout_factor: 3, timeout_margin_s: 10, first_timeout_s: 600, address_space_mb: 4096, cpu_s: 900,
          file_size_mb: 256, output_kb: 64, processes: 16}
