@@ -725,12 +725,24 @@ using Convergence =
     std::vector<std::pair<double, double>>;  // (evaluations, best gain) per generation
 
 // convergence.png: per method, the median over its runs of the best cost gain at no accuracy
-// loss against evaluations, with the interquartile band.
-void convergenceFigure(const fs::path& out,
+// loss against evaluations, with the interquartile band. False (no figure) when no run has a
+// generation.
+bool convergenceFigure(const fs::path& out,
                        const std::map<std::string, std::vector<Convergence>>& byMethod,
                        const std::string& X) {
   std::string data, plot;
   int block = 0;
+  double last = 0;
+  bool any = false;
+  for (const auto& [method, runs] : byMethod) {
+    for (const auto& run : runs) {
+      for (const auto& point : run) {
+        any = true;
+        last = std::max(last, point.first);
+      }
+    }
+  }
+  if (!any) return false;
   for (const auto& [method, runs] : byMethod) {
     std::set<double> grid;
     for (const auto& run : runs)
@@ -762,9 +774,11 @@ void convergenceFigure(const fs::path& out,
                     "set title 'Best " +
                     X +
                     " gain at no accuracy loss (training cases): median and interquartile band'\n"
-                    "set xlabel 'evaluations'\nset ylabel 'best " +
-                    X + " gain (%)'\nset grid\nset key outside right\n" + plot + "\n");
+                    "set xlabel 'evaluations'\nset xrange [0:" +
+                    num(std::max(1.0, last), "%.0f") + "]\nset ylabel 'best " + X +
+                    " gain (%)'\nset grid\nset key outside right\n" + plot + "\n");
   runGnuplot(out.string(), "convergence.gp");
+  return true;
 }
 
 // fronts.png: every run's training front, and the hypervolume's reference point.
@@ -821,8 +835,9 @@ class ComparisonWriter {
     methodsTable();
     md_ += mannWhitneyTable(hvByMethod_, bestByMethod_, X_);
     frontsFigure(out, frontsData_, plot_, shown_, o_);
-    convergenceFigure(out, convergenceByMethod_, X_);
-    md_ += "\n![fronts](fronts.png)\n\n![convergence](convergence.png)\n";
+    const bool converged = convergenceFigure(out, convergenceByMethod_, X_);
+    md_ += "\n![fronts](fronts.png)\n";
+    if (converged) md_ += "\n![convergence](convergence.png)\n";
     writeTextFile(out / "compare.md", md_);
     return md_;
   }
