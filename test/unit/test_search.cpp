@@ -35,6 +35,8 @@ TEST(SearchConfig, WrongValuesAreNamedAsInTheTargetConfig) {
   refused("target: t.yaml\npopulation: many\n", "'population' must be a whole number");
   refused("target: t.yaml\nlocal_accept: greedy\n",
           "'local_accept' is 'greedy'; it must be first or best");
+  refused("target: t.yaml\nlocal_accuracy: mean\n",
+          "'local_accuracy' is 'mean'; it must be incumbent or each_case");
   refused("target: t.yaml\npopulation: 4294967298\n", "'population' is 4294967298, out of range");
   refused("target: t.yaml\nparents: half\n", "'parents' must be a number");
   refused("target: [t.yaml]\n", "'target' must be a string");
@@ -521,6 +523,30 @@ TEST(Selection, LocalSearchAcceptsFirstBestOrAMinimumGain) {
   EXPECT_EQ(pick(), "big");
   s.localMinGain = 10;  // none gains 10 points: the incumbent stays
   EXPECT_EQ(pick(), "inc");
+}
+
+// local_accuracy: each_case: a neighbour whose mean accuracy is better but that loses accuracy on
+// one training case against the base is refused; one that spends accuracy the incumbent bought,
+// staying no worse than the base on every case, is taken.
+TEST(Selection, LocalSearchEachCaseAccuracyBound) {
+  const auto withCases = [](Individual i, double a, double b) {
+    i.gains = {CaseGains{"one", a, {}, 0}, CaseGains{"two", b, {}, 0}};
+    return i;
+  };
+  const std::vector<Individual> pop = {
+      withCases(individual("inc", true, 0, 10, 5), 6, 4),
+      withCases(individual("overfit", true, 0, 20, 9), 23, -4),
+      withCases(individual("spends", true, 0, 15, 1), 1, 1)};
+  SearchSettings s;
+  s.method = "local";
+  s.population = 3;
+  s.localBest = true;
+  const auto pick = [&] {
+    return pop[static_cast<std::size_t>(selectParents(pop, s).parents.at(0))].hash;
+  };
+  EXPECT_EQ(pick(), "overfit");  // the mean: 9 >= 5 at the higher cost gain
+  s.localEachCase = true;
+  EXPECT_EQ(pick(), "spends");
 }
 
 TEST(Selection, NsgaKeepsOneCopyOfEachVariant) {

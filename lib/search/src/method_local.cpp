@@ -7,13 +7,26 @@
 // improve becomes it instead (the batch is evaluated whole either way, so best improvement costs
 // no more evaluations), and `local_min_gain` asks an improvement to gain at least that many
 // percentage points of cost over the incumbent, so edits that change next to nothing (drift) are
-// not taken. The incumbent rides along as the first member of the next population, where it is
-// a cache hit: that is how the method keeps its state across generations and resumes.
+// not taken; `local_accuracy: each_case` asks every training case's accuracy to stay no worse
+// than the base's instead of the mean's to stay no worse than the incumbent's. The incumbent
+// rides along as the first member of the next population, where it is a cache hit: that is how
+// the method keeps its state across generations and resumes.
 #include "method.h"
 
 namespace kfgi {
 
 namespace {
+
+// Whether `i` improves on the incumbent's objectives `current` (its cost already raised by the
+// minimum gain): a higher cost gain and, by `local_accuracy`, a mean accuracy gain no lower than
+// the incumbent's, or each training case's accuracy gain no lower than the base's (0).
+bool improves(const Individual& i, const Objectives& current, const SearchSettings& s) {
+  if (!s.localEachCase) return improvesOn(i.objectives, current);
+  if (!(i.objectives.cost > current.cost)) return false;
+  for (const CaseGains& g : i.gains)
+    if (g.accuracy < 0) return false;
+  return true;
+}
 
 // The slot of the accepted individual: the first (or with `best`, the highest-gaining) that
 // improves on the incumbent (slot 0 when hasIncumbent, else the base with gains 0) by at least
@@ -24,7 +37,7 @@ int accepted(const std::vector<Individual>& evaluated, bool hasIncumbent, const 
   int chosen = -1;
   for (std::size_t k = hasIncumbent ? 1 : 0; k < evaluated.size(); ++k) {
     const Individual& i = evaluated[k];
-    if (!i.valid || !improvesOn(i.objectives, current)) continue;
+    if (!i.valid || !improves(i, current, s)) continue;
     if (!s.localBest) return static_cast<int>(k);
     if (chosen < 0 ||
         i.objectives.cost > evaluated[static_cast<std::size_t>(chosen)].objectives.cost)

@@ -111,6 +111,7 @@ std::string settingsToJson(const SearchSettings& s) {
               {"cost_pipelines", s.costPipelines},
               {"local_accept", s.localBest ? "best" : "first"},
               {"local_min_gain", s.localMinGain},
+              {"local_accuracy", s.localEachCase ? "each_case" : "incumbent"},
               {"base", s.base}}
       .dump();
 }
@@ -144,6 +145,7 @@ SearchSettings settingsFromJson(const std::string& text) {
   s.base = j.value("base", "");
   s.localBest = j.value("local_accept", "first") == "best";  // runs from before: first
   s.localMinGain = j.value("local_min_gain", 0.0);
+  s.localEachCase = j.value("local_accuracy", "incumbent") == "each_case";
   return s;
 }
 

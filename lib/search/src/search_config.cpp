@@ -84,7 +84,8 @@ SearchConfig loadSearchConfigChecked(const std::string& path) {
       root, "",
       {"target", "method", "population", "generations", "budget", "time_limit_s", "seed",
        "descriptor", "nearest", "parents", "crossover", "weights", "train_cases", "build_slots",
-       "race_pairs", "max_edits", "cost_pipelines", "local_accept", "local_min_gain"},
+       "race_pairs", "max_edits", "cost_pipelines", "local_accept", "local_min_gain",
+       "local_accuracy"},
       path);
   SearchConfig c;
   SearchSettings& s = c.settings;
@@ -137,6 +138,12 @@ SearchConfig loadSearchConfigChecked(const std::string& path) {
   }
   if (root["local_min_gain"])
     s.localMinGain = yamlNumber(root["local_min_gain"], "local_min_gain", path);
+  if (root["local_accuracy"]) {
+    const std::string a = yamlString(root["local_accuracy"], "local_accuracy", path);
+    if (a != "incumbent" && a != "each_case")
+      throw Error(path + ": 'local_accuracy' is '" + a + "'; it must be incumbent or each_case");
+    s.localEachCase = a == "each_case";
+  }
   return c;
 }
 }  // namespace

@@ -86,6 +86,11 @@ struct SearchSettings {
   // cost over the incumbent (local_min_gain).
   bool localBest = false;
   double localMinGain = 0;
+  // Local search's accuracy bound: false, the mean accuracy gain no lower than the incumbent's
+  // (local_accuracy: incumbent); true, every training case's accuracy no worse than the base's
+  // (local_accuracy: each_case), so an edit that buys accuracy on one case cannot pay for a loss
+  // on another, and accuracy an earlier edit bought may be spent again.
+  bool localEachCase = false;
   // A patch (its text) the run starts from (kf-search --from): applied first to every member,
   // its variant the reference the run's gains are taken against; the members are whole patches,
   // the base's edits first. Empty: the unmodified program.
