@@ -38,8 +38,8 @@ index:
 
 # Evaluation of a variant: compile the mutated kernels alone (the flags of the Release build),
 # link with the prebuilt rest of kfusion-bench, run each case. Placeholders: {root} {build}
-# {source} {object} {binary} {input} {metrics} {untracked_limit} {args}. --max-untracked stops a run
-# as soon as it is invalid (evaluation.untracked_limit of its frames lost), whatever would follow.
+# {source} {object} {binary} {input} {metrics} {valid_limit} {args}. --min-tracked stops a run as
+# soon as it is invalid (the `valid` rule below out of reach), whatever would follow.
 build:
   compile: [g++, -std=c++20, -O3, -DNDEBUG, -Werror=return-type, "-I{root}/target-kfusion/include",
             -c, "{source}", -o, "{object}"]
@@ -48,7 +48,7 @@ build:
          -lyaml-cpp, -lpng, -lz, -o, "{binary}"]
   prebuilt: ["{build}/lib/libkfusion_bench_main.a", "{build}/lib/libkfusion_core.a", "{build}/lib/libkfusion_scene.a",
              "{build}/lib/libkfusion_solve.a", "{build}/lib/libkfusion_io.a", "{build}/lib/libkfusion_ate.a"]
-run: ["{binary}", -i, "{input}", -q, --metrics, "{metrics}", --max-untracked, "{untracked_limit}", "{args}"]
+run: ["{binary}", -i, "{input}", -q, --metrics, "{metrics}", --min-tracked, "{valid_limit}", "{args}"]
 # The seed's split: lr-kt1 and lr-kt3 train, lr-kt0 and lr-kt2 held out; short generated
 # sequences (60 frames, 640x480, Kinect noise), SLAMBench's ICL settings at -c 2; camera.yaml
 # gives the intrinsics, volume size and initial pose. Timed by thread CPU time: on a shared
@@ -72,11 +72,13 @@ cases:
   - {name: lr-kt3-full, role: full, input: "{root}/data/lr-kt3", args: [-c, "2", --timer, cpu],
      prepare: ["{build}/bin/kf-synth", --sequence, lr-kt3, --out, "{input}"]}
 # kf-report's picture of a run: the last rendered volume image (SLAMBench's renderVolume).
-render: {args: [--render, "{render}"], image: "volume_*.png"}
+render: {args: [--render, "{render}"], image: "volume_*.png", title: "rendered reconstruction"}
 # kfusion-bench's metrics JSON (schema kfusion-bench-metrics v1, see target-kfusion/README.md); computation: the
 # pipelines of SLAMBench's computation time, which confirm reports beside the total.
-metrics: {frames: frames, tracked: tracked, pipelines: pipelines,
-          computation: [preprocessing, tracking, integration, raycasting]}
+metrics: {pipelines: pipelines, computation: [preprocessing, tracking, integration, raycasting]}
+# A run counts when it tracked at least 60 % of its frames (kfgi's rule before it knew no frames:
+# 40 % untracked made a run invalid).
+valid: {metric: tracked/frames, at_least: 0.6}
 # The search's two objectives, named as the seed names them: EXT, the execution time (here the
 # cost of the pipelines), and ATE, the trajectory's absolute error (kfusion-bench's ate.rmse).
 objectives:
@@ -89,4 +91,4 @@ limits: {timeout_factor: 3, timeout_margin_s: 10, first_timeout_s: 600, address_
 # index.functions; no load and no machine can move it. Time (the cases' --timer cpu) is what
 # kf-patch confirm and kf-report's A/B pairs measure. The reference is measured once per case
 # (its counts do not vary); its run time only sets the timeouts.
-evaluation: {cost: counts, reference_repeats: 1, untracked_limit: 0.4}
+evaluation: {cost: counts, reference_repeats: 1}

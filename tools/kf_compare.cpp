@@ -25,8 +25,9 @@ int main(int argc, char** argv) try {
   bool heldOut = false;
   app.add_option("RUN", runDirs, "kf-search run folders")->required();
   app.add_option("--out", outDir, "output folder")->capture_default_str();
-  app.add_option("--reference-point", point,
-                 "hypervolume reference point: cost gain,accuracy gain in % (kfusion: EXT,ATE)")
+  app.add_option(
+         "--reference-point", point,
+         "hypervolume reference point: cost gain,accuracy gain in % (the objectives' names in the CSVs)")
       ->capture_default_str();
   app.add_flag("--held-out", heldOut,
                "re-measure each front on the held-out cases (role test) and compare those gains");

@@ -44,12 +44,12 @@ int main(int argc, char** argv) try {
   CLI::App app{
       "kf-eval: evaluate one patch (build the mutated files, link, run the test cases in a sandbox),\n"
       "or measure the unmodified reference; prints metrics and gains as JSON."};
-  std::string configPath = "configs/kfusion.yaml", dbPath, executor = "local", sshLoginFile;
+  std::string configPath, dbPath, executor = "local", sshLoginFile;
   std::vector<std::string> patchPaths;
   std::vector<std::string> cases;
   bool reference = false, keep = false;
   int repeats = 0, jobs = 0;
-  app.add_option("--config", configPath, "target config")->capture_default_str();
+  app.add_option("--config", configPath, "target config")->required();
   app.add_option("--db", dbPath, "mutation database (default: mutation-db/<target>.sqlite)");
   app.add_option("--patch", patchPaths, "patch file to evaluate (repeatable: a batch)");
   app.add_flag("--reference", reference,

@@ -178,7 +178,7 @@ int main(int argc, char** argv) try {
                  "folder with compile_commands.json (default: build/ of the project)");
   app.add_option("--db", dbPath, "mutation database (default: mutation-db/<target>.sqlite)");
   app.add_option("--config", configPath,
-                 "target config (default: configs/kfusion.yaml when present)");
+                 "target config (the files it indexes, the database it names)");
   app.add_option("-j,--jobs", jobs, "files parsed at once (default: one per core)")
       ->check(CLI::Range(1, 256));
   app.add_flag("--keep-going", keepGoing,
@@ -188,7 +188,6 @@ int main(int argc, char** argv) try {
   if (auto stop = kfgi::cli::parse(app, "kf-index", ownArgc, argv)) return *stop;
   kfgi::TargetConfig cfg;
   const bool configGiven = !configPath.empty();
-  if (configPath.empty() && fs::exists("configs/kfusion.yaml")) configPath = "configs/kfusion.yaml";
   if (!configPath.empty()) {
     cfg = kfgi::loadTargetConfig(configPath);
   } else {

@@ -48,6 +48,9 @@ int main(int argc, char** argv) try {
       ->capture_default_str();
   app.add_flag("--no-metrics", o.noMetrics,
                "the program writes no metrics JSON: metrics: none (the engine measures the cost)");
+  app.add_option("--accuracy", o.accuracy,
+                 "where the metrics JSON keeps the accuracy, a dotted path (lower is better)")
+      ->capture_default_str();
   app.add_option("--check", o.check,
                  "compares a variant's output with the unmodified program's ({output} {expected})");
   app.add_option("--output", o.output,

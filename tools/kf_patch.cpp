@@ -92,8 +92,7 @@ Commands describe(CLI::App& app, Options& o) {
   app.fallthrough();  // --db and --config after the subcommand too: kf-patch random --db X
   app.add_option("--db", o.dbPath,
                  "mutation database (default: mutation-db/<target>.sqlite of the config)");
-  app.add_option("--config", o.configPath,
-                 "target config (default: configs/kfusion.yaml when present)");
+  app.add_option("--config", o.configPath, "target config (confirm, minimise and ablate need one)");
   Commands c{};
   c.show = app.add_subcommand("show", "each edit with its statements' texts and locations");
   c.diff =
@@ -125,11 +124,11 @@ Commands describe(CLI::App& app, Options& o) {
   c.minimise->add_option("--out", o.outPrefix,
                          "write OUT.patch and OUT.diff (default: PATCH without .patch, plus .min)");
   c.minimise->add_option(
-      "--min-cost,--min-ext", o.minCost,
-      "keep sub-patches with mean cost gain (kfusion: EXT) >= this (default: the confirmed lower bound)");
+      "--min-cost", o.minCost,
+      "keep sub-patches with mean cost gain >= this (default: the confirmed lower bound)");
   c.minimise->add_option(
-      "--min-accuracy,--min-ate", o.minAccuracy,
-      "keep sub-patches with mean accuracy gain (kfusion: ATE) >= this (default: the confirmed lower bound)");
+      "--min-accuracy", o.minAccuracy,
+      "keep sub-patches with mean accuracy gain >= this (default: the confirmed lower bound)");
   c.minimise
       ->add_option("--keep-share", o.keepShare,
                    "keep sub-patches with at least this share of the whole patch's own cost gain "
@@ -291,17 +290,15 @@ void writeVariant(const Variant& v, const Options& o) {
 }
 
 // The config and database the subcommand works on: --db, else the config's (confirm, minimise
-// and ablate need a config), where configs/kfusion.yaml is the default config.
+// and ablate need a config).
 void findTarget(const Commands& c, Options& o) {
-  if (c.measures() && o.configPath.empty()) {
-    if (!fs::exists("configs/kfusion.yaml"))
-      throw Error("confirm, minimise and ablate need --config (the target config)");
-    o.configPath = "configs/kfusion.yaml";
-  }
+  if (c.measures() && o.configPath.empty())
+    throw Error("confirm, minimise and ablate need --config (the target config)");
   if (o.dbPath.empty()) {
-    if (o.configPath.empty() && fs::exists("configs/kfusion.yaml"))
-      o.configPath = "configs/kfusion.yaml";
-    if (o.configPath.empty()) throw Error("no --db given and no configs/kfusion.yaml here");
+    if (o.configPath.empty())
+      throw Error(
+          "give --db (the mutation database) or --config (the target config, whose "
+          "database is mutation-db/<target>.sqlite)");
     o.dbPath = cli::defaultDatabase(loadTargetConfig(o.configPath));
   }
 }

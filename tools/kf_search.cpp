@@ -264,7 +264,7 @@ void runAndLog(Search& search, const TargetConfig& cfg, const Index& index,
 int main(int argc, char** argv) try {
   CLI::App app{
       "kf-search: search for better variants of the target. --novelty: GISMOE with Novelty Search\n"
-      "(the seed's algorithm); --objective: NSGA-II on the two objectives' gains (kfusion: EXT, ATE); --random: random patches\n"
+      "(the seed's algorithm); --objective: NSGA-II on the two objectives' gains; --random: random patches\n"
       "of growing length. Everything is stored as it happens; --resume DIR continues a killed run."};
   Options o;
   describe(app, o);

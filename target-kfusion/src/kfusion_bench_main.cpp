@@ -101,6 +101,7 @@ struct Options {
       trackingRate, renderingRate, camera, renderFrames, scene;
   long frames = 0;
   double maxUntracked = 0;  // 0: never stop early
+  double minTracked = 0;    // 0: never stop early
   int repeat = 1;
   bool kernelTimings = false, quiet = false;
 };
@@ -199,6 +200,11 @@ void describe(CLI::App& app, Options& o) {
          "--max-untracked", o.maxUntracked,
          "stop once this share of the frames is untracked (the run is invalid whatever follows); the "
          "metrics then count the frames not processed as untracked, status 'stopped'")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--min-tracked", o.minTracked,
+                 "stop once the tracked share of the frames can no longer reach this (the run "
+                 "is invalid whatever follows: kfgi's valid rule tracked/frames >= it); metrics "
+                 "as with --max-untracked")
       ->check(CLI::Range(0.0, 1.0));
 }
 
@@ -399,6 +405,15 @@ void runAll(Bench& b) {
             stderr,
             "kfusion-bench: stopped after frame %zu: %zu of %zu frames untracked (--max-untracked %g)\n",
             f, untracked, frames, o.maxUntracked);
+      }
+      // (Every frame still to come tracked would give frames - untracked.)
+      if (!stopped && o.minTracked > 0 &&
+          static_cast<double>(frames - untracked) < o.minTracked * static_cast<double>(frames)) {
+        stopped = true;
+        std::fprintf(
+            stderr,
+            "kfusion-bench: stopped after frame %zu: %zu of %zu frames untracked (--min-tracked %g)\n",
+            f, untracked, frames, o.minTracked);
       }
       if (rep == 0 && r.rendered && !o.renderDir.empty()) {
         lastRendered = static_cast<long>(f);

@@ -23,5 +23,5 @@ grep -q '"total":0.0' <<< "$gains" || fail "empty patch, total: $gains"
 ! grep -q '"other"' ref.json || fail "lines of kernels.cpp outside every configured function: $(cat ref.json)"
 "$P" --db k.sqlite random --edits 2 --seed 4 > r.patch
 "$E" --config kfusion.yaml --db k.sqlite --patch r.patch --case lr-kt1 > r.json || fail "random patch: $(cat r.json)"
-grep -qE '"outcome": "(ok|build_failed|timeout|crashed|bad_exit|bad_metrics|too_many_untracked)"' r.json || fail "outcome"
+grep -qE '"outcome": "(ok|build_failed|timeout|crashed|bad_exit|bad_metrics|not_valid)"' r.json || fail "outcome"
 echo ok

@@ -34,7 +34,7 @@ hostile "for (;;) fork();" timeout
 hostile 'for (long i = 0; i < (1L << 24); ++i) std::fputs(\"0123456789abcdef0123456789abcdef0123456789abcdef0123456789abcde\\n\", stdout);' crashed
 hostile 'if (std::FILE* f = std::fopen(g_outsidePath, \"w\")) std::fclose(f);' ok
 hostile 'if (std::FILE* f = std::fopen(g_databasePath, \"r+\")) std::fputs(\"corrupted by a variant\", f);' ok
-hostile "g_untracked = 1000;" too_many_untracked
+hostile "g_untracked = 1000;" not_valid
 hostile "std::exit(0);" bad_metrics
 hostile "std::exit(3);" bad_exit
 # Nothing outside the workspace changed.
@@ -97,7 +97,7 @@ printf 'insert %s before %s\n' "$(id_of "for (;;) fork();")" "$first" > flood.pa
 "$E" --config tiny.yaml --db side.sqlite --patch flood.patch --case small > flood.json 2>&1 &
 flood=$!
 flooding() { ps -eo uid= | awk '$1 >= 1342177280 { n++ } END { print n + 0 }'; }
-for _ in $(seq 200); do [ "$(flooding)" -ge 8 ] && break; sleep 0.1; done
+for _ in $(seq 600); do [ "$(flooding)" -ge 8 ] && break; sleep 0.1; done
 [ "$(flooding)" -ge 8 ] || fail "the fork flood did not start"
 # (A lower process limit beside it, as kfusion's 16 beside the tiny target's 32: the kernel
 # compares one user's count of processes with the limit of the process that calls execve.)

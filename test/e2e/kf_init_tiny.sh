@@ -3,7 +3,7 @@
 source "$(dirname "$0")/lib.sh"
 INIT="$KFGI_BIN/kf-init"; BUILD="$KFGI_BIN/.."
 cd "$KFGI_SRC"
-"$INIT" --name tiny2 --file test/tiny-target/tiny.cpp --program tiny-bench -p "$BUILD" \
+"$INIT" --name tiny2 --file test/tiny-target/tiny.cpp --program tiny-bench -p "$BUILD" --accuracy ate.rmse \
   --case small=test/tiny-target/input.txt --test-case held=test/tiny-target/input.txt \
   --out "$KFGI_TMP/tiny2.yaml" 2> "$KFGI_TMP/init.err" || fail "kf-init: $(cat "$KFGI_TMP/init.err")"
 cd "$KFGI_TMP"
@@ -12,6 +12,7 @@ grep -q '^  compile: \[.*"-o", "{object}", "-c", "{source}"\]' tiny2.yaml || fai
 grep -q '^  link: \[.*"{objects}", "-o", "{binary}", "{build}/lib/libkfgi_tiny_main.a"\]' tiny2.yaml || fail "link: $(grep link: tiny2.yaml)"
 grep -q '^  prebuilt: \["{build}/lib/libkfgi_tiny_main.a"\]' tiny2.yaml || fail "prebuilt: $(grep prebuilt: tiny2.yaml)"
 grep -q '{name: "held", role: test, input: "{root}/test/tiny-target/input.txt"}' tiny2.yaml || fail "cases"
+grep -q '^metrics: {accuracy: "ate.rmse", pipelines: pipelines}$' tiny2.yaml || fail "metrics: $(grep metrics: tiny2.yaml)"
 # As written it indexes, and the unmodified program and a variant build and run.
 "$KFGI_BIN/kf-index" --config tiny2.yaml --db t.sqlite 2> index.err || fail "kf-index: $(cat index.err)"
 "$KFGI_BIN/kf-eval" --config tiny2.yaml --db t.sqlite --reference > ref.json 2> ref.err || fail "reference: $(cat ref.err)"

@@ -89,7 +89,7 @@ expect_fail 1 "the whole patch does not pass the test itself" -- \
   "$P" --config tiny.yaml --db t.sqlite minimise padded.patch --min-cost 90 --min-accuracy 0
 # (The older spelling, which results/ commands use, still works.)
 expect_fail 1 "needs EXT >= 90.000000" -- \
-  "$P" --config tiny.yaml --db t.sqlite minimise padded.patch --min-ext 90 --min-ate 0
+  "$P" --config tiny.yaml --db t.sqlite minimise padded.patch --min-cost 90 --min-accuracy 0
 expect_fail 1 "no case named 'nope'" -- "$P" --config tiny.yaml --db t.sqlite ablate padded.patch --case nope
 expect_fail 2 "pairs" -- "$P" --config tiny.yaml --db t.sqlite confirm padded.patch --pairs 1
 echo ok

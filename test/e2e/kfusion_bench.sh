@@ -35,6 +35,10 @@ grep -q '"status": "stopped"' stop.json || fail "stopped status"
 grep -q '"frames": 24' stop.json || fail "a stopped run still reports every frame"
 processed=$(grep -oE '"frames_processed": [0-9]+' stop.json | awk '{print $2}')
 [ -n "$processed" ] && [ "$processed" -lt 24 ] || fail "frames processed: $processed"
+# --min-tracked: 0.75 of 24 frames tracked cannot be reached after the 7th untracked frame.
+"$B" -i kt1 -v 64 -t 2 --min-tracked 0.75 --metrics stop2.json -q 2>stop2.err || fail "stopped run: $(cat stop2.err)"
+grep -q "stopped after frame .*: 7 of 24 frames untracked (--min-tracked 0.75)" stop2.err || fail "stop message: $(cat stop2.err)"
+grep -q '"status": "stopped"' stop2.json || fail "stopped status (--min-tracked)"
 "$B" -i kt1 -v 64 -t 2 --metrics nostop.json -q 2>/dev/null
 grep -q '"status": "ok"' nostop.json || fail "without --max-untracked the run goes on"
 expect_fail 2 "max-untracked" -- "$B" -i kt1 --max-untracked 1.5

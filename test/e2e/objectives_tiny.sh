@@ -1,6 +1,6 @@
 # Objectives and validity from the config: their names in the log, the CSV columns and the
-# report; an accuracy where higher is better turns the gain's sign; a `valid` rule decides which
-# runs count, and frames/tracked become optional; bad settings name the key.
+# report; an accuracy where higher is better turns the gain's sign; a `valid` rule alone decides
+# which runs count; bad settings and the keys of before name the key.
 source "$(dirname "$0")/lib.sh"
 I="$KFGI_BIN/kf-index"; E="$KFGI_BIN/kf-eval"
 tiny_config > tiny.yaml
@@ -33,22 +33,37 @@ lower=$(accuracy_gain tiny.yaml); higher=$(accuracy_gain higher.yaml)
 awk -v l="$lower" -v h="$higher" 'BEGIN { exit !(l < 0 && h > 0 && l + h < 1e-9 && l + h > -1e-9) }' \
   || fail "accuracy gains lower $lower, higher $higher: expected opposite signs"
 
-# Validity from the config: the untracked variant fails the rule; the rule alone decides; frames
-# and tracked may be missing from the JSON when a rule is given.
+# Validity from the config (tiny.yaml's tracked/frames >= 0.6): the untracked variant fails the
+# rule; another rule alone decides; without a rule every run that exits 0 counts.
 g_untracked=$(id_of "g_untracked = 1000;"); first=$(id_of "double sum = 0;")
 printf 'insert %s before %s\n' "$g_untracked" "$first" > untracked.patch
 outcome() { "$E" --config "$1" --db t.sqlite --patch "$2" --case small | sed -n 's/^    "detail": "\(.*\)",$/\1/p'; }
-sed 's|^objectives: |valid: {metric: tracked/frames, at_least: 0.6}\nobjectives: |' tiny.yaml > valid.yaml
-"$E" --config valid.yaml --db t.sqlite --reference --case small > /dev/null 2> valid.err || fail "reference: $(cat valid.err)"
-outcome valid.yaml untracked.patch | grep -q "^small: tracked/frames is 0.5, at least 0.6 required$" \
-  || fail "untracked: $(outcome valid.yaml untracked.patch)"
-"$E" --config valid.yaml --db t.sqlite --patch untracked.patch --case small | grep -q '"outcome": "not_valid"' || fail "not not_valid"
-sed -e 's|^objectives: |valid: {metric: checksum, at_least: -1e9}\nobjectives: |' \
-    -e 's|metrics: {frames: frames, tracked: tracked,|metrics: {frames: nframes, tracked: ntracked,|' tiny.yaml > optional.yaml
-"$E" --config optional.yaml --db t.sqlite --reference --case small > optional.json 2> optional.err || fail "optional: $(cat optional.err)"
-grep -q '"frames": 1,' optional.json || fail "frames not optional: $(head -20 optional.json)"
-"$E" --config optional.yaml --db t.sqlite --patch untracked.patch --case small | grep -q '"outcome": "ok"' \
+with_valid() { sed "s|^valid: .*|$1|" tiny.yaml; }
+"$E" --config tiny.yaml --db t.sqlite --reference --case small > /dev/null 2> valid.err || fail "reference: $(cat valid.err)"
+outcome tiny.yaml untracked.patch | grep -q "^small: tracked/frames is 0.5, at least 0.6 required$" \
+  || fail "untracked: $(outcome tiny.yaml untracked.patch)"
+"$E" --config tiny.yaml --db t.sqlite --patch untracked.patch --case small | grep -q '"outcome": "not_valid"' || fail "not not_valid"
+with_valid "valid: {metric: checksum, at_least: -1e9}" > other.yaml
+"$E" --config other.yaml --db t.sqlite --reference --case small > /dev/null 2> other.err || fail "other rule: $(cat other.err)"
+"$E" --config other.yaml --db t.sqlite --patch untracked.patch --case small | grep -q '"outcome": "ok"' \
   || fail "the rule alone should decide"
+grep -v '^valid: ' tiny.yaml > norule.yaml
+"$E" --config norule.yaml --db t.sqlite --reference --case small > norule.json 2> norule.err || fail "no rule: $(cat norule.err)"
+! grep -q '"frames"\|"tracked"' norule.json || fail "the engine reports frames: $(head -20 norule.json)"
+"$E" --config norule.yaml --db t.sqlite --patch untracked.patch --case small | grep -q '"outcome": "ok"' \
+  || fail "without a rule every run counts"
+
+# What the engine no longer knows is refused with the way to say it now.
+sed 's|^metrics: {|metrics: {frames: frames, |' tiny.yaml > frames.yaml
+expect_fail 1 "frames.yaml: metrics.frames is gone: say when a run counts with .valid." -- "$E" --config frames.yaml --db t.sqlite --reference
+sed 's|^evaluation: {|evaluation: {untracked_limit: 0.4, |' tiny.yaml > limit.yaml
+expect_fail 1 "limit.yaml: evaluation.untracked_limit is gone" -- "$E" --config limit.yaml --db t.sqlite --reference
+sed 's|^run: \["{binary}",|run: ["{binary}", --max-untracked, "{untracked_limit}",|' tiny.yaml > placeholder.yaml
+expect_fail 1 "placeholder.yaml: 'run': \{untracked_limit\} is gone; \{valid_limit\}" -- "$E" --config placeholder.yaml --db t.sqlite --reference
+sed 's|^run: \["{binary}",|run: ["{binary}", --bound, "{valid_limit}",|' norule.yaml > nobound.yaml
+expect_fail 1 "nobound.yaml: 'run' passes \{valid_limit\}.* no 'valid' rule" -- "$E" --config nobound.yaml --db t.sqlite --reference
+grep -v '^objectives: ' tiny.yaml > noaccuracy.yaml
+expect_fail 1 "noaccuracy.yaml: no accuracy: name where the metrics JSON keeps it" -- "$E" --config noaccuracy.yaml --db t.sqlite --reference
 
 # Bad settings name the file and the key.
 for bad in "objectives: [{name: EXT, metric: pipelines}]|'objectives' must list two" \
@@ -65,9 +80,9 @@ for bad in "valid: {metric: tracked/frames}|'valid' needs one of at_least and at
            "valid: {metric: tracked/frames, at_least: 0.5, at_most: 1}|'valid' takes one of at_least and at_most, not both" \
            "valid: {metric: tracked/frames, at_least: .nan}|'valid.at_least' must be a finite number" \
            "valid: {metric: tracked/, at_least: 1}|valid.metric 'tracked/': expected a JSON path, or two as A/B"; do
-  sed "s|^objectives: |${bad%%|*}\nobjectives: |" tiny.yaml > bad.yaml
+  with_valid "${bad%%|*}" > bad.yaml
   expect_fail 1 "bad.yaml: ${bad#*|}" -- "$E" --config bad.yaml --db t.sqlite --reference
 done
-sed 's|^metrics: {frames: frames, tracked: tracked,|metrics: {frames: frames, tracked: tracked, accuracy: other,|' tiny.yaml > twice.yaml
+sed 's|^metrics: {|metrics: {accuracy: other, |' tiny.yaml > twice.yaml
 expect_fail 1 "twice.yaml: the accuracy is named twice" -- "$E" --config twice.yaml --db t.sqlite --reference
 echo "objectives_tiny: ok"

@@ -8,7 +8,6 @@ sed "s|^root: ../..|root: $KFGI_SRC\nbuild_dir: $KFGI_TMP|" "$KFGI_SRC/test/plai
 "$E" --config plain.yaml --db p.sqlite --reference > ref.json 2> ref.err || fail "reference: $(cat ref.err)"
 # pipelines NAME FILE: the names and values of the first "pipelines" object, one per line.
 pipelines() { awk '/"pipelines": \{/ { on = 1; next } on && /\}/ { exit } on { gsub(/[",]/, ""); print $1, $2 }' "$1"; }
-grep -q '"frames": 1,' ref.json && grep -q '"tracked": 1$' ref.json || fail "reference frames: $(cat ref.json)"
 pipelines ref.json | awk '$1 == "cpu:" && $2 > 0 { ok = 1 } END { exit !(ok && NR == 1) }' || fail "reference cost: $(cat ref.json)"
 id_of() { sqlite3 p.sqlite "SELECT id FROM statements WHERE text = '$1'"; }
 echo "delete $(id_of '++numbers;')" > same.patch          # only what goes to stderr changes

@@ -14,7 +14,7 @@ int pick(int x) {
 }
 int main(int argc, char** argv) {
   std::FILE* f = std::fopen(argv[argc - 1], "w");
-  std::fprintf(f, "{\"frames\": 1, \"tracked\": 1, \"ate\": {\"rmse\": 0}, \"pipelines\": {\"p\": %d}}\n", pick(argc));
+  std::fprintf(f, "{\"error\": 0, \"pipelines\": {\"p\": %d}}\n", pick(argc));
   return std::fclose(f);
 }
 CPP
@@ -32,6 +32,7 @@ build:
 run: ["{binary}", --metrics, "{metrics}"]
 cases:
   - {name: one, role: train, input: "{root}/src/f.cpp"}
+metrics: {accuracy: error}
 evaluation: {reference_repeats: 1, workdir: $KFGI_TMP/work}
 YAML
 "$KFGI_BIN/kf-index" --config fall/fall.yaml --db f.sqlite 2> index.err || fail "kf-index: $(cat index.err)"

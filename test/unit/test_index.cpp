@@ -254,9 +254,9 @@ TEST(MutationDb, StoresOutcomesAndSlotsAsWordsAndRefusesUnknownOnes) {
     MutationDb db = MutationDb::open(path);
     db.replaceIndex(sampleIndex());
     db.storeBuild("v1", "", {Outcome::BuildFailed, "error: x", 1, 2});
-    db.storeCaseResult("v1", {"c", Outcome::TooManyUntracked, "7 of 8", "{}", "", 3, 0});
+    db.storeCaseResult("v1", {"c", Outcome::NotValid, "7 of 8", "{}", "", 3, 0});
     EXPECT_EQ(db.findBuild("v1")->outcome, Outcome::BuildFailed);
-    EXPECT_EQ(db.findCaseResult("v1", "c")->outcome, Outcome::TooManyUntracked);
+    EXPECT_EQ(db.findCaseResult("v1", "c")->outcome, Outcome::NotValid);
     const Index back = db.loadIndex();
     ASSERT_EQ(back.statements.size(), sampleIndex().statements.size());
     for (std::size_t k = 0; k < back.statements.size(); ++k)
@@ -274,8 +274,7 @@ TEST(MutationDb, StoresOutcomesAndSlotsAsWordsAndRefusesUnknownOnes) {
     return out;
   };
   EXPECT_EQ(one("SELECT build_outcome FROM variants WHERE hash = 'v1'"), "build_failed");
-  EXPECT_EQ(one("SELECT outcome FROM case_results WHERE variant_hash = 'v1'"),
-            "too_many_untracked");
+  EXPECT_EQ(one("SELECT outcome FROM case_results WHERE variant_hash = 'v1'"), "not_valid");
   EXPECT_EQ(one("SELECT count(*) FROM statements WHERE slot NOT IN"
                 " ('stmt', 'cond', 'for_init', 'for_cond', 'for_inc')"),
             "0");

@@ -87,7 +87,7 @@ TEST(TargetConfig, CaseRolesReadAndAnUnknownOneRefused) {
     std::ofstream(path) << "target: t\nroot: .\nindex: {files: [t.cpp]}\n"
                            "build: {compile: [c++, -c, '{source}', -o, '{object}'],"
                            " link: [c++, '{object}', -o, '{binary}']}\n"
-                           "run: ['{binary}']\ncases:\n"
+                           "run: ['{binary}']\nmetrics: {accuracy: error}\ncases:\n"
                            "  - {name: a, input: in.txt}\n"
                            "  - {name: b, role: "
                         << role << ", input: in.txt}\n  - {name: c, role: full, input: in.txt}\n";
@@ -325,21 +325,20 @@ TEST(StoredIndividuals, ReadNeutralAndOlderKeys) {
   EXPECT_EQ(old[0].objectives.accuracy, 4);
 }
 
-// Metrics read back from a target or the database: a count that is no whole number, or JSON of
-// the wrong shape, is an Error (a count of 1e29 used to be converted to long: undefined).
-TEST(MetricsJson, RefusesCountsThatAreNoWholeNumbersAndWrongShapes) {
-  EXPECT_EQ(
-      metricsFromJson(R"({"frames": 60, "tracked": 58, "accuracy": 0.01, "pipelines": {"a": 1.5}})")
-          .tracked,
-      58);
-  for (const char* bad :
-       {R"({"frames": 1e29})", R"({"frames": -1})", R"({"tracked": 2.5})", R"({"frames": "60"})",
-        R"([1, 2])", R"({"pipelines": {"a": "x"}})", "{", ""}) {
+// Metrics read back from the database: JSON of the wrong shape is an Error; the frames and
+// tracked that databases from before the engine dropped them keep are not read.
+TEST(MetricsJson, RefusesWrongShapesAndSkipsOlderKeys) {
+  const CaseMetrics m = metricsFromJson(
+      R"({"frames": 60, "tracked": 58, "accuracy": 0.01, "pipelines": {"a": 1.5}})");
+  EXPECT_EQ(m.accuracy, 0.01);
+  EXPECT_EQ(m.pipelines.at("a"), 1.5);
+  EXPECT_EQ(metricsToJson(m), R"({"accuracy":0.01,"pipelines":{"a":1.5}})");
+  for (const char* bad : {R"([1, 2])", R"({"pipelines": {"a": "x"}})", "{", ""}) {
     EXPECT_THROW(metricsFromJson(bad), Error) << bad;
   }
   EXPECT_THROW(
       evaluationFromJson(
-          R"({"outcome": "ok", "cases": [{"outcome": "ok", "metrics": {"frames": 1e29}}]})"),
+          R"({"outcome": "ok", "cases": [{"outcome": "ok", "metrics": {"pipelines": 3}}]})"),
       Error);
   EXPECT_THROW(evaluationFromJson("[]"), Error);
 }
@@ -353,9 +352,10 @@ TEST(EvaluationJson, OutcomesTravelAsTheirWords) {
     words.insert(toString(o));
     EXPECT_EQ(outcomeNamed(toString(o)), o) << toString(o);
   }
-  EXPECT_EQ(words.size(), 10u);
+  EXPECT_EQ(words.size(), 9u);
   EXPECT_EQ(toString(Outcome::BuildFailed), "build_failed");
-  EXPECT_EQ(toString(Outcome::TooManyUntracked), "too_many_untracked");
+  // What databases from before the valid rule was the only one stored for it reads as not_valid.
+  EXPECT_EQ(outcomeNamed("too_many_untracked"), Outcome::NotValid);
   EXPECT_FALSE(outcomeNamed("OK"));
   Evaluation e;
   e.hash = "abc";
@@ -533,10 +533,9 @@ TEST(Selection, LocalSearchEachCaseAccuracyBound) {
     i.gains = {CaseGains{"one", a, {}, 0}, CaseGains{"two", b, {}, 0}};
     return i;
   };
-  const std::vector<Individual> pop = {
-      withCases(individual("inc", true, 0, 10, 5), 6, 4),
-      withCases(individual("overfit", true, 0, 20, 9), 23, -4),
-      withCases(individual("spends", true, 0, 15, 1), 1, 1)};
+  const std::vector<Individual> pop = {withCases(individual("inc", true, 0, 10, 5), 6, 4),
+                                       withCases(individual("overfit", true, 0, 20, 9), 23, -4),
+                                       withCases(individual("spends", true, 0, 15, 1), 1, 1)};
   SearchSettings s;
   s.method = "local";
   s.population = 3;

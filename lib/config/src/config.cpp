@@ -269,8 +269,13 @@ class TargetConfigReader {
       throw Error(path + ": 'build' is given but no 'run' command");
     checkPlaceholders(c.compile, {"source", "object"}, "build.compile", path);
     checkPlaceholders(c.link, {"object", "objects", "binary"}, "build.link", path);
-    checkPlaceholders(c.run, {"binary", "input", "metrics", "untracked_limit", "args"}, "run",
-                      path);
+    for (const auto& w : c.run) {
+      if (w.find("{untracked_limit}") != std::string::npos)
+        throw Error(path +
+                    ": 'run': {untracked_limit} is gone; {valid_limit} is the bound of the "
+                    "'valid' rule (valid: {metric: A/B, at_least: X})");
+    }
+    checkPlaceholders(c.run, {"binary", "input", "metrics", "valid_limit", "args"}, "run", path);
     checkPlaceholders(c.check, {"output", "expected"}, "check", path);
   }
 
@@ -325,13 +330,18 @@ class TargetConfigReader {
         throw Error(path + ": metrics: expected a map of JSON paths, or none");
       c.metrics.fromProgram = false;
     } else if (m) {
-      checkKeys(m, "metrics", {"frames", "tracked", "accuracy", "pipelines", "computation"}, path);
-      if (m["frames"]) c.metrics.frames = yamlString(m["frames"], "metrics.frames", path);
-      if (m["tracked"]) c.metrics.tracked = yamlString(m["tracked"], "metrics.tracked", path);
+      // The keys of before the engine knew nothing of its first target's frames.
+      for (const char* gone : {"frames", "tracked"}) {
+        if (m[gone])
+          throw Error(path + ": metrics." + gone +
+                      " is gone: say when a run counts with 'valid' (valid: {metric: A/B, "
+                      "at_least: X}, e.g. the share of the work that succeeded)");
+      }
+      checkKeys(m, "metrics", {"accuracy", "pipelines", "computation"}, path);
       if (m["accuracy"]) c.metrics.accuracy = yamlString(m["accuracy"], "metrics.accuracy", path);
       if (m["pipelines"])
         c.metrics.pipelines = yamlString(m["pipelines"], "metrics.pipelines", path);
-      for (const char* key : {"frames", "tracked", "accuracy", "pipelines"}) {
+      for (const char* key : {"accuracy", "pipelines"}) {
         if (m[key] && m[key].as<std::string>().empty())
           throw Error(path + ": metrics." + key + " is empty (a dotted path in the metrics JSON)");
       }
@@ -438,6 +448,17 @@ class TargetConfigReader {
       if (!std::isfinite(c.valid.bound))
         throw Error(path + ": '" + key + "' must be a finite number");
     }
+    const bool limitUsed = std::any_of(c.run.begin(), c.run.end(), [](const std::string& w) {
+      return w.find("{valid_limit}") != std::string::npos;
+    });
+    if (limitUsed && !c.valid.given())
+      throw Error(path +
+                  ": 'run' passes {valid_limit}, the bound of the 'valid' rule, but there "
+                  "is no 'valid' rule");
+    if (c.hasEvaluation() && c.metrics.fromProgram && c.accuracyObjective.metric.empty())
+      throw Error(path +
+                  ": no accuracy: name where the metrics JSON keeps it (metrics.accuracy, "
+                  "a dotted path, or objectives[1].metric)");
   }
 
   // limits: the sandbox's
@@ -467,9 +488,10 @@ class TargetConfigReader {
   void readRender() {
     c.workdir = (fs::path(c.buildDir) / "kfgi-work").string();
     if (const YAML::Node r = root["render"]) {
-      checkKeys(r, "render", {"args", "image"}, path);
+      checkKeys(r, "render", {"args", "image", "title"}, path);
       c.renderArgs = expandAll(yamlStrings(r["args"], "render.args", path));
       c.renderImage = yamlString(r["image"], "render.image", path);
+      if (r["title"]) c.renderTitle = yamlString(r["title"], "render.title", path);
       if (std::count(c.renderImage.begin(), c.renderImage.end(), '*') > 1 ||
           c.renderImage.find('/') != std::string::npos) {
         throw Error(path + ": 'render.image' must be a file name with at most one *");
@@ -480,10 +502,12 @@ class TargetConfigReader {
   // evaluation: the cost, reference runs, work folder
   void readEvaluation() {
     if (const YAML::Node e = root["evaluation"]) {
-      checkKeys(
-          e, "evaluation",
-          {"workdir", "reference_repeats", "reference_every", "untracked_limit", "cost", "gcov"},
-          path);
+      if (e["untracked_limit"])
+        throw Error(path + ": evaluation." + "untracked_limit" +
+                    " is gone: say when a run counts with 'valid' (a limit L on the share that "
+                    "failed is valid: {metric: SUCCEEDED/ALL, at_least: 1 - L})");
+      checkKeys(e, "evaluation",
+                {"workdir", "reference_repeats", "reference_every", "cost", "gcov"}, path);
       if (e["cost"]) c.cost = yamlString(e["cost"], "evaluation.cost", path);
       if (c.cost != "metrics" && c.cost != "counts") {
         throw Error(path + ": 'evaluation.cost' is '" + c.cost + "'; it must be metrics or counts");
@@ -501,8 +525,6 @@ class TargetConfigReader {
       if (e["reference_every"])
         c.referenceEvery =
             static_cast<int>(yamlNumber(e["reference_every"], "evaluation.reference_every", path));
-      if (e["untracked_limit"])
-        c.untrackedLimit = yamlNumber(e["untracked_limit"], "evaluation.untracked_limit", path);
       if (c.referenceRepeats < 1)
         throw Error(path + ": 'evaluation.reference_repeats' must be at least 1");
     }

@@ -411,7 +411,10 @@ std::string starterConfig(const StarterOptions& o) {
     y << "# No metrics JSON: the cost is the run's CPU time (or its counts), the accuracy the check's.\n";
     y << "metrics: none\n";
   } else {
-    y << "metrics: {frames: frames, tracked: tracked, accuracy: ate.rmse, pipelines: pipelines}\n";
+    y << "# Where the metrics JSON keeps the accuracy (lower is better) and each pipeline's cost.\n";
+    y << "metrics: {accuracy: " << quoted(o.accuracy) << ", pipelines: pipelines}\n";
+    y << "# When a run counts, if not every run that exits 0 does, e.g.:\n";
+    y << "# valid: {metric: solved/attempts, at_least: 0.9}\n";
   }
   return y.str();
 }

@@ -7,18 +7,23 @@ namespace kfgi {
 
 namespace {
 
-const std::array<std::string, 10>& outcomeWords() {
-  static const std::array<std::string, 10> words = {
-      "ok",        "build_failed",       "timeout",      "crashed",   "bad_exit", "bad_metrics",
-      "not_valid", "too_many_untracked", "wrong_output", "bad_output"};
+const std::array<std::string, 9>& outcomeWords() {
+  static const std::array<std::string, 9> words = {"ok",        "build_failed", "timeout",
+                                                   "crashed",   "bad_exit",     "bad_metrics",
+                                                   "not_valid", "wrong_output", "bad_output"};
   return words;
 }
+
+// What databases and run folders written before the `valid` rule was the only validity rule call
+// a run it rejected.
+constexpr std::string_view kOlderNotValid = "too_many_untracked";
 
 }  // namespace
 
 const std::string& toString(Outcome outcome) { return wordOf(outcomeWords(), outcome); }
 
 std::optional<Outcome> outcomeNamed(std::string_view word) {
+  if (word == kOlderNotValid) return Outcome::NotValid;
   return enumOf<Outcome>(outcomeWords(), word);
 }
 

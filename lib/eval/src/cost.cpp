@@ -89,24 +89,24 @@ std::string unqualifiedPipeline(const std::map<std::string, FunctionRole>& funct
   return pipeline.empty() ? "other" : pipeline;
 }
 
-// The call sites an instruction shows: each frame of its inline chain called the frame inside it
+// The call sites an instruction shows: each link of its inline chain called the link inside it
 // from its line; a direct call ("call 1630 <sym>", not a relocation's "<sym+0x46>") calls sym
 // from the innermost line of a mutated file.
-template <typename Frames>
-void recordCalls(const Frames& frames, const std::string& insn,
+template <typename Chain>
+void recordCalls(const Chain& chain, const std::string& insn,
                  const std::vector<std::string>& mutated,
                  std::map<std::string, std::map<int, std::set<std::string>>>& calls) {
-  for (std::size_t k = 0; k + 1 < frames.size(); ++k) {
-    const std::string m = mutatedFile(frames[k + 1].path, mutated);
-    if (!m.empty() && !frames[k].function.empty())
-      calls[m][frames[k + 1].line].insert(frames[k].function);
+  for (std::size_t k = 0; k + 1 < chain.size(); ++k) {
+    const std::string m = mutatedFile(chain[k + 1].path, mutated);
+    if (!m.empty() && !chain[k].function.empty())
+      calls[m][chain[k + 1].line].insert(chain[k].function);
   }
   if (insn.rfind("call", 0) != 0) return;
   const std::size_t open = insn.find('<'), close = insn.rfind('>');
   if (open == std::string::npos || close == std::string::npos || close < open) return;
   const std::string callee = insn.substr(open + 1, close - open - 1);
   if (callee.empty() || callee.find('+') != std::string::npos) return;
-  for (const auto& f : frames) {
+  for (const auto& f : chain) {
     const std::string m = mutatedFile(f.path, mutated);
     if (m.empty()) continue;
     calls[m][f.line].insert(callee);
@@ -134,20 +134,20 @@ LineWeights lineWeights(const std::string& objdump, const std::vector<std::strin
   std::map<std::pair<std::string, int>, double> instructions;
   std::map<std::pair<std::string, int>, std::set<std::string>> copies;
   std::map<std::pair<std::string, int>, std::string> functionOf;
-  struct Frame {
+  struct Link {
     std::string path;
     int line;
     std::string function;
   };
-  std::vector<Frame> frames;   // innermost first
+  std::vector<Link> chain;     // innermost first
   bool chainDone = true;       // the next location line starts a new chain
-  std::string symbol, header;  // the object's symbol; the function of the innermost frame
+  std::string symbol, header;  // the object's symbol; the function of the innermost link
   std::istringstream in(objdump);
   for (std::string l; std::getline(in, l);) {
     if (l.empty()) continue;
     if (l.back() == ':' && l.find('<') != std::string::npos && l[0] != ' ') {  // "0000 <symbol>:"
       symbol = l.substr(l.find('<'));
-      frames.clear();
+      chain.clear();
       continue;
     }
     if (l.size() > 3 && l.compare(l.size() - 3, 3, "():") == 0 && l[0] != ' ' &&
@@ -159,16 +159,16 @@ LineWeights lineWeights(const std::string& objdump, const std::vector<std::strin
     int line = 0;
     if (l.rfind("inlined by ", 0) == 0) {
       const std::string rest = l.substr(11);
-      if (chainDone && !frames.empty()) frames.resize(1);  // same innermost, new callers
+      if (chainDone && !chain.empty()) chain.resize(1);  // same innermost, new callers
       chainDone = false;
       const std::size_t open = rest.rfind(" (");
       std::string caller = open == std::string::npos ? "" : rest.substr(open + 2);
       if (!caller.empty() && caller.back() == ')') caller.pop_back();
-      if (parseLocation(rest.substr(0, open), path, line)) frames.push_back({path, line, caller});
+      if (parseLocation(rest.substr(0, open), path, line)) chain.push_back({path, line, caller});
       continue;
     }
     if (parseLocation(l, path, line)) {
-      frames.assign(1, Frame{path, line, header});
+      chain.assign(1, Link{path, line, header});
       chainDone = false;
       continue;
     }
@@ -178,13 +178,13 @@ LineWeights lineWeights(const std::string& objdump, const std::vector<std::strin
     chainDone = true;
     const std::string insn = l.substr(tab + 2);
     if (insn.rfind("addq   $0x1,0x0(%rip)", 0) == 0) continue;  // a coverage counter update
-    recordCalls(frames, insn, mutated, w.calls);
+    recordCalls(chain, insn, mutated, w.calls);
     bool weighed = false;
-    for (const auto& f : frames) {
+    for (const auto& f : chain) {
       const std::string m = mutatedFile(f.path, mutated);
       if (m.empty()) continue;
       if (!f.function.empty())
-        functionOf[{m, f.line}] = f.function;  // every frame says whose line it is
+        functionOf[{m, f.line}] = f.function;  // every link says whose line it is
       if (weighed) continue;
       instructions[{m, f.line}] += 1;
       copies[{m, f.line}].insert(symbol);

@@ -199,14 +199,6 @@ const json* at(const json& j, const std::string& dotted) {
   return cur;
 }
 
-// A count (frames, tracked) from JSON: a whole number from 0 to 1e15, else an Error naming it.
-long countFrom(const json& v, const std::string& name) {
-  const double d = v.is_number() ? v.get<double>() : -1;
-  if (!(d >= 0 && d <= 1e15) || d != std::floor(d))
-    throw Error(name + " is not a whole number from 0 to 1e15");
-  return static_cast<long>(d);
-}
-
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
@@ -309,10 +301,7 @@ std::string fromHex(const std::string& hex) {
 }  // namespace
 
 std::string metricsToJson(const CaseMetrics& m) {
-  json j{{"frames", m.frames},
-         {"tracked", m.tracked},
-         {"accuracy", m.accuracy},
-         {"pipelines", m.pipelines}};
+  json j{{"accuracy", m.accuracy}, {"pipelines", m.pipelines}};
   if (!m.output.empty()) j["output_hex"] = toHex(m.output);
   if (!m.lines.empty()) {
     json lines = json::object();
@@ -329,8 +318,7 @@ CaseMetrics metricsFromJson(const std::string& text) {
     const json j = json::parse(text);
     CaseMetrics m;
     if (!j.is_object()) throw Error("metrics JSON: not an object");
-    m.frames = j.contains("frames") ? countFrom(j["frames"], "frames") : 0;
-    m.tracked = j.contains("tracked") ? countFrom(j["tracked"], "tracked") : 0;
+    // (Databases from before the engine dropped frames and tracked keep them: not read.)
     m.accuracy = j.value("accuracy", 0.0);
     if (j.contains("pipelines")) m.pipelines = j["pipelines"].get<std::map<std::string, double>>();
     if (j.contains("output_hex")) m.output = fromHex(j["output_hex"].get<std::string>());
@@ -854,7 +842,7 @@ std::string Evaluator::settingsFingerprint(const std::string& caseName) const {
         text += "function:" + name + "=" + role.pipeline + '\n';
     }
     const MetricsContract& m = config_.metrics;
-    text += list("metrics", {m.frames, m.tracked, m.accuracy, m.pipelines});
+    text += list("metrics", {m.accuracy, m.pipelines});
     // (Only when set, so that the keys of configs without them stay what they were.)
     if (!m.fromProgram) text += "metrics: none\n";
     if (m.fromProgram && config_.accuracyFromCheck()) text += "accuracy: check\n";
@@ -876,7 +864,7 @@ std::string Evaluator::settingsFingerprint(const std::string& caseName) const {
     std::ostringstream l;
     l << "limits:" << config_.limits.addressSpaceMb << ' ' << config_.limits.cpuSeconds << ' '
       << config_.limits.fileSizeMb << ' ' << config_.limits.outputKb << ' '
-      << config_.limits.processes << " untracked:" << config_.untrackedLimit << '\n';
+      << config_.limits.processes << '\n';
     buildFingerprint_ = contentHash(text + l.str());
   }
   if (!c) return buildFingerprint_;
@@ -928,15 +916,9 @@ bool Evaluator::readProgramMetrics(const std::string& metricsPath, CaseResult& r
       if (!v || !v->is_number()) throw Error("missing or non-numeric " + key);
       return v;
     };
-    // With a `valid` rule, frames and tracked are optional (one frame, tracked, when absent).
-    const bool required = !config_.valid.given();
-    const json* frames = number(config_.metrics.frames, required);
-    const json* tracked = number(config_.metrics.tracked, required);
     const json* pipes = at(j, config_.metrics.pipelines);
     if (!pipes || !pipes->is_object())
       throw Error("missing " + config_.metrics.pipelines + " (an object: pipeline -> cost)");
-    r.metrics.frames = frames ? countFrom(*frames, config_.metrics.frames) : 1;
-    r.metrics.tracked = tracked ? countFrom(*tracked, config_.metrics.tracked) : 1;
     // (The check's number, when the accuracy is the check's, comes later.)
     if (!config_.accuracyFromCheck())
       r.metrics.accuracy = number(config_.metrics.accuracy, true)->get<double>();
@@ -1050,13 +1032,11 @@ CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::stri
   std::vector<std::string> args = c.args;
   args.insert(args.end(), extraArgs.begin(), extraArgs.end());
   char limit[32];
-  std::snprintf(limit, sizeof limit, "%g", config_.untrackedLimit);
-  auto argv = commandLine(config_.run,
-                          {{"binary", b.binary},
-                           {"input", c.input},
-                           {"metrics", metricsPath},
-                           {"untracked_limit", limit}},
-                          {{"args", args}});
+  std::snprintf(limit, sizeof limit, "%g", config_.valid.bound);
+  auto argv = commandLine(
+      config_.run,
+      {{"binary", b.binary}, {"input", c.input}, {"metrics", metricsPath}, {"valid_limit", limit}},
+      {{"args", args}});
   argv[0] = absoluteProgram(argv[0]);
   SandboxLimits limits = caseLimits(config_.limits);
   limits.timeoutSeconds = timeoutFor(c);
@@ -1073,8 +1053,7 @@ CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::stri
   if (config_.metrics.fromProgram) {
     if (!readProgramMetrics(metricsPath, r)) return r;
   } else {
-    // No harness: one frame, tracked; the cost the sandbox's CPU time (or the counts below).
-    r.metrics.frames = r.metrics.tracked = 1;
+    // No harness: the cost is the sandbox's CPU time (or the counts below).
     r.metrics.pipelines = {{"cpu", s.cpuSeconds}};
   }
   if (!config_.check.empty() && reference) {
@@ -1110,14 +1089,7 @@ CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::stri
       return r;
     }
   }
-  // (With a `valid` rule, that rule alone decides: readProgramMetrics applied it.)
-  if (!config_.valid.given() &&
-      (r.metrics.frames <= 0 ||
-       r.metrics.frames - r.metrics.tracked >= config_.untrackedLimit * r.metrics.frames)) {
-    r.outcome = Outcome::TooManyUntracked;
-    r.detail = std::to_string(r.metrics.frames - r.metrics.tracked) + " of " +
-               std::to_string(r.metrics.frames) + " frames untracked";
-  }
+  // (The `valid` rule, when there is one, readProgramMetrics applied.)
   return r;
 }
 
@@ -1457,15 +1429,8 @@ CaseMetrics Evaluator::reference(const std::string& caseName) const {
   for (const auto& r : runs) ms.push_back(metricsFromJson(r.metricsJson));
   CaseMetrics med;
   std::vector<double> acc;
-  std::vector<double> frames, tracked;
-  for (const auto& m : ms) {
-    acc.push_back(m.accuracy);
-    frames.push_back(static_cast<double>(m.frames));
-    tracked.push_back(static_cast<double>(m.tracked));
-  }
+  for (const auto& m : ms) acc.push_back(m.accuracy);
   med.accuracy = median(acc);
-  med.frames = static_cast<long>(median(frames));
-  med.tracked = static_cast<long>(median(tracked));
   for (const auto& [name, s] : ms.front().pipelines) {
     std::vector<double> v;
     for (const auto& m : ms) v.push_back(m.pipelines.count(name) ? m.pipelines.at(name) : 0);

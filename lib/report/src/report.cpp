@@ -420,7 +420,7 @@ class ReportWriter {
     return m;
   }
 
-  // Figure 4 of a member: the cost per frame of each pipeline, reference against variant.
+  // Figure 4 of a member: the cost of each pipeline per run of a case, reference against variant.
   void memberPipelinesFigure(const MemberResult& r, const std::string& name) {
     const bool counts = cfg_.cost == "counts";
     const double unit = counts ? 1e-6 : 1000;  // seconds as ms; instruction counts as millions
@@ -429,17 +429,16 @@ class ReportWriter {
       if (c.outcome != Outcome::Ok) continue;
       const CaseMetrics ref = ev_.reference(c.caseName);
       for (const auto& [pipe, v] : ref.pipelines) {
-        const double refMs = unit * v / std::max(1L, ref.frames);
-        const double varMs = unit *
-                             (c.metrics.pipelines.count(pipe) ? c.metrics.pipelines.at(pipe) : 0) /
-                             std::max(1L, c.metrics.frames);
+        const double refMs = unit * v;
+        const double varMs =
+            unit * (c.metrics.pipelines.count(pipe) ? c.metrics.pipelines.at(pipe) : 0);
         data += "\"" + c.caseName + "\\n" + pipe + "\" " + num(refMs, "%.5f") + " " +
                 num(varMs, "%.5f") + "\n";
       }
     }
     writeTextFile(out_ / ("member-" + name + "-pipelines.dat"),
                   data.empty() ? "\"none\" 0 0\n" : data);
-    const std::string costWords = counts ? "cost per frame" : "time per frame";
+    const std::string costWords = counts ? "cost per run" : "time per run";
     const std::string costUnit = counts ? "million weighted line executions" : "ms";
     plot(
         "member-" + name + "-pipelines.gp",
@@ -467,7 +466,7 @@ class ReportWriter {
   std::string memberRender(const MemberResult& r, const std::string& name) {
     const std::string ext = cfg_.pictureExtension();
     if (ext.empty()) return "";
-    const std::string what = cfg_.renderArgs.empty() ? "output image" : "rendered reconstruction";
+    const std::string what = cfg_.renderArgs.empty() ? "output image" : cfg_.renderTitle;
     std::string shownCase = cases_.front();
     for (const auto& c : cases_) {
       if (findCase(cfg_, c)->role != CaseRole::Train) {

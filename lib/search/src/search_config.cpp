@@ -80,13 +80,12 @@ SearchConfig loadSearchConfigChecked(const std::string& path) {
     c.targetConfig = fs::absolute(path).lexically_normal().string();
     return c;
   }
-  checkKeys(
-      root, "",
-      {"target", "method", "population", "generations", "budget", "time_limit_s", "seed",
-       "descriptor", "nearest", "parents", "crossover", "weights", "train_cases", "build_slots",
-       "race_pairs", "max_edits", "cost_pipelines", "local_accept", "local_min_gain",
-       "local_accuracy"},
-      path);
+  checkKeys(root, "",
+            {"target",       "method",         "population",   "generations",    "budget",
+             "time_limit_s", "seed",           "descriptor",   "nearest",        "parents",
+             "crossover",    "weights",        "train_cases",  "build_slots",    "race_pairs",
+             "max_edits",    "cost_pipelines", "local_accept", "local_min_gain", "local_accuracy"},
+            path);
   SearchConfig c;
   SearchSettings& s = c.settings;
   if (!root["target"])

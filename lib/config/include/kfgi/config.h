@@ -57,12 +57,12 @@ struct TestCase {
 
 // Where the numbers are in the metrics JSON the target writes (dotted paths).
 struct MetricsContract {
-  // false (`metrics: none`): the program writes no metrics JSON; a run that exits 0 is one
-  // tracked frame, its cost the CPU time the sandbox measured (pipeline "cpu") or its counts,
-  // its accuracy what `check` says (0 without one).
+  // false (`metrics: none`): the program writes no metrics JSON; a run that exits 0 counts, its
+  // cost the CPU time the sandbox measured (pipeline "cpu") or its counts, its accuracy what
+  // `check` says (0 without one).
   bool fromProgram = true;
-  std::string frames = "frames", tracked = "tracked", accuracy = "ate.rmse",
-              pipelines = "pipelines";
+  // accuracy: no default; a config with a metrics JSON names it here or in `objectives`.
+  std::string accuracy, pipelines = "pipelines";
   // The pipelines whose sum confirm and the report give as "computation" beside the total
   // (SLAMBench's computation time: everything but acquisition and rendering); [] = none.
   std::vector<std::string> computation;
@@ -80,9 +80,9 @@ struct Objective {
   std::string column() const;
 };
 
-// When a run counts (`valid:`): a metric of the JSON, or the ratio of two ("tracked/frames"), at
-// least or at most `bound`; otherwise the outcome not_valid. Not given: the untracked rule
-// (evaluation.untracked_limit) on frames and tracked.
+// When a run counts (`valid:`): a metric of the JSON, or the ratio of two (kfusion's
+// "tracked/frames"), at least or at most `bound`; otherwise the outcome not_valid. Not given:
+// every run that exits 0 with its metrics counts. The run command's {valid_limit} is `bound`.
 struct Validity {
   std::string numerator, denominator;  // denominator "": the metric alone
   bool atLeast = true;
@@ -124,9 +124,8 @@ struct TargetConfig {
   Limits limits;
   std::string workdir;  // workspaces live here
   int referenceRepeats = 3;
-  int referenceEvery = 0;       // re-measure the reference after this many evaluations (0: never)
-  double untrackedLimit = 0.4;  // at least this share of frames untracked: too_many_untracked
-  Objective costObjective{"cost", "pipelines"}, accuracyObjective{"accuracy", "ate.rmse"};
+  int referenceEvery = 0;  // re-measure the reference after this many evaluations (0: never)
+  Objective costObjective{"cost", "pipelines"}, accuracyObjective{"accuracy", ""};
   Validity valid;
   bool accuracyFromCheck() const { return accuracyObjective.metric == "check"; }
   // What a pipeline costs: "metrics", the numbers the target reports (its timers); or "counts",
@@ -138,6 +137,7 @@ struct TargetConfig {
   // into the folder {render}; the last file there matching `renderImage` (one * allowed) is shown.
   std::vector<std::string> renderArgs;
   std::string renderImage;
+  std::string renderTitle = "rendered picture";  // what the report calls it (render.title)
   // The picture kf-report shows of a run: the render image, or else an `output` that is an image
   // (.png, or binary .ppm): its extension; empty when there is none.
   std::string pictureExtension() const;

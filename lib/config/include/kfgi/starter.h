@@ -19,8 +19,9 @@ struct StarterOptions {
   std::string link;        // the link command, when not found from the build (run in buildDir)
   std::string run;         // the run command, placeholders allowed
   bool noMetrics = false;  // the program writes no metrics JSON (`metrics: none`)
-  std::string output;      // the file the program writes its result to (`output:`), or empty
-  std::string check;       // a check command comparing {output} with {expected}, or empty
+  std::string accuracy = "accuracy";  // where its metrics JSON keeps the accuracy (dotted path)
+  std::string output;  // the file the program writes its result to (`output:`), or empty
+  std::string check;   // a check command comparing {output} with {expected}, or empty
   std::vector<std::pair<std::string, std::string>> trainCases, testCases;  // name, input
 };
 

@@ -10,17 +10,17 @@
 namespace kfgi {
 
 enum class Outcome {
-  Ok,                // built, ran, and its output and metrics were accepted
-  BuildFailed,       // build_failed: did not compile or link (the first compiler error kept)
-  Timeout,           // timeout: killed at the wall-clock limit
-  Crashed,           // crashed: killed by a signal
-  BadExit,           // bad_exit: exited non-zero, or could not start
-  BadMetrics,        // bad_metrics: no metrics file, or one without a number the contract names
-  NotValid,          // not_valid: the config's `valid` rule rejected the metrics
-  TooManyUntracked,  // too_many_untracked: too many frames untracked (without a `valid` rule)
-  WrongOutput,       // wrong_output: the config's `check` rejected the output
-  BadOutput,         // bad_output: the reference's own output is too long to check, or the
-                     // check rejects it
+  Ok,           // built, ran, and its output and metrics were accepted
+  BuildFailed,  // build_failed: did not compile or link (the first compiler error kept)
+  Timeout,      // timeout: killed at the wall-clock limit
+  Crashed,      // crashed: killed by a signal
+  BadExit,      // bad_exit: exited non-zero, or could not start
+  BadMetrics,   // bad_metrics: no metrics file, or one without a number the contract names
+  NotValid,     // not_valid: the config's `valid` rule rejected the metrics (databases
+                // from before the rule was the only one say too_many_untracked)
+  WrongOutput,  // wrong_output: the config's `check` rejected the output
+  BadOutput,    // bad_output: the reference's own output is too long to check, or the
+                // check rejects it
 };
 
 const std::string& toString(Outcome outcome);

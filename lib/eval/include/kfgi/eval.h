@@ -21,9 +21,8 @@
 
 namespace kfgi {
 
-// ok build_failed timeout crashed bad_exit bad_metrics too_many_untracked
+// What one run of a case measured.
 struct CaseMetrics {
-  long frames = 0, tracked = 0;
   double accuracy = 0;
   std::map<std::string, double> pipelines;  // seconds (or the target's cost unit)
   // With cost counts, in reference runs only: each mutated line's cost (where the work went).

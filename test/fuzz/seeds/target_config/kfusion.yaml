@@ -68,9 +68,10 @@ cases:
 # kf-report's picture of a run: the last rendered volume image (SLAMBench's renderVolume).
 render: {args: [--render, "{render}"], image: "volume_*.png"}
 # kfusion-bench's metrics JSON (schema kfusion-bench-metrics v1, see target-kfusion/README.md).
-metrics: {frames: frames, tracked: tracked, accuracy: ate.rmse, pipelines: pipelines}
+metrics: {accuracy: ate.rmse, pipelines: pipelines}
+valid: {metric: tracked/frames, at_least: 0.6}
 limits: {timeout_factor: 3, timeout_margin_s: 10, first_timeout_s: 600, address_space_mb: 4096, cpu_s: 900,
          file_size_mb: 256, output_kb: 64, processes: 16}
 # The reference is timed again (once per case) every 20 evaluations and gains are taken against
 # the median of its latest 3 runs, so a change in the machine's load moves both sides.
-evaluation: {reference_repeats: 3, reference_every: 20, untracked_limit: 0.4}
+evaluation: {reference_repeats: 3, reference_every: 20}

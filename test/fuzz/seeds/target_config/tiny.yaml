@@ -15,6 +15,7 @@ run: ["{binary}", -i, "{input}", --metrics, "{metrics}", "{args}"]
 cases:
   - {name: small, role: train, input: "{root}/test/tiny-target/input.txt"}
   - {name: held-out, role: test, input: "{root}/test/tiny-target/input.txt"}
-metrics: {frames: frames, tracked: tracked, accuracy: ate.rmse, pipelines: pipelines}
+metrics: {accuracy: ate.rmse, pipelines: pipelines}
+valid: {metric: tracked/frames, at_least: 0.6}
 limits: {first_timeout_s: 10, timeout_factor: 3, timeout_margin_s: 3, address_space_mb: 1024, file_size_mb: 16, processes: 32}
 evaluation: {reference_repeats: 3}
