@@ -7,7 +7,7 @@ BUILD=${1:-build}
 DATA=${KFGI_DATA:-data}
 FRAMES=${FRAMES:-100}
 raw="$DATA/lr-kt0-raw-$FRAMES/lr-kt0.raw"
-[ -f "$raw" ] || "$BUILD/bin/kf-synth" --sequence lr-kt0 --out "$(dirname "$raw")" --frames "$FRAMES" --format raw --force >/dev/null
+[ -f "$raw" ] || "$BUILD/bin/kfusion-synth" --sequence lr-kt0 --out "$(dirname "$raw")" --frames "$FRAMES" --format raw --force >/dev/null
 for c in 2 1; do
   "$BUILD/bin/kfusion-bench" -i "$raw" -s 4.8 -p 0.34,0.5,0.24 -c $c -r 2 -z 4 -k 481.2,480,320,240 \
     -q --kernel-timings --metrics "$DATA/speed-c$c.json" 2>"$DATA/speed-c$c.err"

@@ -30,7 +30,7 @@ if [ ! -x "$SB" ]; then
     || { echo "SLAMBench build: see $SCRATCH/slambench.log" >&2; exit 1; }
 fi
 raw="$SCRATCH/data/$SEQUENCE-$FRAMES/$SEQUENCE.raw"
-[ -f "$raw" ] || "$BUILD/bin/kf-synth" --sequence "$SEQUENCE" --out "$(dirname "$raw")" --frames "$FRAMES" --format raw --force >/dev/null
+[ -f "$raw" ] || "$BUILD/bin/kfusion-synth" --sequence "$SEQUENCE" --out "$(dirname "$raw")" --frames "$FRAMES" --format raw --force >/dev/null
 OUT=$(mktemp -d)
 trap 'rm -rf "$OUT"' EXIT
 # Both write SLAMBench's per-frame log: frame acquisition preprocessing tracking integration

@@ -7,13 +7,13 @@ OUT=${KFGI_DEMO_OUT:-demo-out}
 mkdir -p "$OUT"
 echo "demo: results go to $OUT/"
 echo "demo: 1/8 generating a short ICL-NUIM-like sequence (lr-kt1, 60 frames, Kinect noise)"
-"$BIN/kf-synth" --sequence lr-kt1 --out "$OUT/data/lr-kt1" --frames 60 --force
-"$BIN/kf-synth" --contact-sheet "$OUT/contact-sheet.png" --every 100
+"$BIN/kfusion-synth" --sequence lr-kt1 --out "$OUT/data/lr-kt1" --frames 60 --force
+"$BIN/kfusion-synth" --contact-sheet "$OUT/contact-sheet.png" --every 100
 echo "demo: 2/8 benchmarking the target on it (SLAMBench ICL settings at -c 2)"
 "$BIN/kfusion-bench" -i "$OUT/data/lr-kt1" -c 2 --log "$OUT/lr-kt1.log" --trajectory "$OUT/lr-kt1.traj.txt" \
   --metrics "$OUT/lr-kt1.metrics.json" --render "$OUT/render"
-echo "demo: 3/8 scoring the trajectory with kf-ate"
-"$BIN/kf-ate" "$OUT/data/lr-kt1/groundtruth.txt" "$OUT/lr-kt1.traj.txt"
+echo "demo: 3/8 scoring the trajectory with kfusion-ate"
+"$BIN/kfusion-ate" "$OUT/data/lr-kt1/groundtruth.txt" "$OUT/lr-kt1.traj.txt"
 echo "demo: 4/8 indexing the target's kernels into the mutation database"
 "$BIN/kf-index" --config configs/kfusion.yaml -p "$BUILD" --db "$OUT/kfusion.sqlite" --stats
 echo "demo: 5/8 drawing a random 3-edit patch of the kernels and its diff"

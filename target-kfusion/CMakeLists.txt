@@ -8,8 +8,8 @@ add_library(kfusion_ate STATIC src/ate.cpp)
 target_include_directories(kfusion_ate PUBLIC include)
 target_link_libraries(kfusion_ate PRIVATE Eigen3::Eigen)
 
-add_executable(kf-ate src/kf_ate_main.cpp)
-target_link_libraries(kf-ate PRIVATE kfusion_ate CLI11::CLI11)
+add_executable(kfusion-ate src/kfusion_ate_main.cpp)
+target_link_libraries(kfusion-ate PRIVATE kfusion_ate CLI11::CLI11)
 
 find_package(PNG REQUIRED)
 find_package(nlohmann_json REQUIRED)
@@ -19,7 +19,7 @@ add_library(kfusion_io STATIC src/image_io.cpp)
 target_include_directories(kfusion_io PUBLIC include)
 target_link_libraries(kfusion_io PUBLIC PNG::PNG)
 
-# The analytic scene: what kf-synth renders and the true surface the map is measured against.
+# The analytic scene: what kfusion-synth renders and the true surface the map is measured against.
 add_library(kfusion_scene STATIC src/scene.cpp)
 target_include_directories(kfusion_scene PUBLIC include)
 target_link_libraries(kfusion_scene PRIVATE nlohmann_json::nlohmann_json)
@@ -29,9 +29,16 @@ add_library(kfusion_synth STATIC src/synth.cpp)
 target_include_directories(kfusion_synth PUBLIC include)
 target_link_libraries(kfusion_synth PUBLIC kfusion_scene kfusion_io kfusion_ate PRIVATE nlohmann_json::nlohmann_json)
 
-add_executable(kf-synth src/kf_synth_main.cpp)
-target_link_libraries(kf-synth PRIVATE kfusion_synth CLI11::CLI11)
-target_compile_definitions(kf-synth PRIVATE KFUSION_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+add_executable(kfusion-synth src/kfusion_synth_main.cpp)
+target_link_libraries(kfusion-synth PRIVATE kfusion_synth CLI11::CLI11)
+target_compile_definitions(kfusion-synth PRIVATE KFUSION_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+
+# The names these two tools had until 2026-12-18 (kf-synth, kf-ate), kept for one release as
+# links beside them, so that older commands (results/ READMEs) still run.
+foreach(tool synth ate)
+  add_custom_command(TARGET kfusion-${tool} POST_BUILD
+    COMMAND ${CMAKE_COMMAND} -E create_symlink kfusion-${tool} $<TARGET_FILE_DIR:kfusion-${tool}>/kf-${tool})
+endforeach()
 
 find_package(yaml-cpp REQUIRED)
 

@@ -181,9 +181,10 @@ void describe(CLI::App& app, Options& o) {
   app.add_option("--log", o.logFile, "per-frame SLAMBench log (default: stdout)");
   app.add_option("--trajectory", o.trajectoryFile, "estimated trajectory, TUM format");
   app.add_option("--metrics", o.metricsFile, "metrics JSON (schema in target-kfusion/README.md)");
-  app.add_option("--scene", o.scene,
-                 "kf-synth scene (JSON) to measure the final map against (default: camera.yaml's "
-                 "scene, when its file exists)");
+  app.add_option(
+      "--scene", o.scene,
+      "kfusion-synth scene (JSON) to measure the final map against (default: camera.yaml's "
+      "scene, when its file exists)");
   app.add_option("--timer", o.timer, "wall (CLOCK_MONOTONIC) or cpu (thread CPU time)")
       ->check(CLI::IsMember({"wall", "cpu"}))
       ->capture_default_str();

@@ -100,16 +100,16 @@ rm -rf work
 expect_fail 1 "nobuild.yaml: test/tiny-target/tiny.cpp does not compile as it is.*fno-such-flag" -- "$B/kf-eval" --config nobuild.yaml --db t.sqlite --reference
 [ -z "$(ls work 2>/dev/null)" ] || fail "a failed reference build left its workspace: $(ls work)"
 
-# kf-ate: no NaN printed as a result, no invalid JSON.
+# kfusion-ate: no NaN printed as a result, no invalid JSON.
 printf '1 0 0 0 0 0 0 1\n2 nan 0 0 0 0 0 1\n' > nan.txt
 printf '1 0 0 0 0 0 0 1\n2 1 0 0 0 0 0 1\n' > ok.txt
-expect_fail 1 "nan.txt:2: not a number: 'nan'" -- "$B/kf-ate" nan.txt ok.txt --json
+expect_fail 1 "nan.txt:2: not a number: 'nan'" -- "$B/kfusion-ate" nan.txt ok.txt --json
 : > none.txt
-expect_fail 1 "none.txt: no poses \(an empty trajectory file\)" -- "$B/kf-ate" none.txt ok.txt
-expect_fail 2 "max-diff: .*must be a finite number above 0" -- "$B/kf-ate" ok.txt ok.txt --max-diff nan
+expect_fail 1 "none.txt: no poses \(an empty trajectory file\)" -- "$B/kfusion-ate" none.txt ok.txt
+expect_fail 2 "max-diff: .*must be a finite number above 0" -- "$B/kfusion-ate" ok.txt ok.txt --max-diff nan
 
 # kfusion-bench: values no run can use.
-"$B/kf-synth" --sequence lr-kt0 --frames 3 --width 80 --height 60 --out seq > /dev/null
+"$B/kfusion-synth" --sequence lr-kt0 --frames 3 --width 80 --height 60 --out seq > /dev/null
 for bad in "-s 0|-s \(or kfusion.volume_size\): the volume size must be above 0" "-s -1|the volume size must be above 0" \
            "-k 0,0,0,0|fx must be above 0" "-k nan,480,320,240|not a comma-separated list of finite numbers" \
            "-m -1|mu must be above 0" "-y 0,0,0|at least one pyramid level needs an iteration"; do

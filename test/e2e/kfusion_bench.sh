@@ -1,6 +1,6 @@
-# kfusion-bench end to end on short kf-synth sequences: outputs, formats, conventions, errors.
+# kfusion-bench end to end on short kfusion-synth sequences: outputs, formats, conventions, errors.
 source "$(dirname "$0")/lib.sh"
-S="$KFGI_BIN/kf-synth"; B="$KFGI_BIN/kfusion-bench"
+S="$KFGI_BIN/kfusion-synth"; B="$KFGI_BIN/kfusion-bench"
 SMALL=(--frames 24 --width 160 --height 120)
 "$S" --sequence lr-kt1 --out kt1 "${SMALL[@]}" --format both >/dev/null
 "$S" --sequence lr-kt1 --out kt1neg "${SMALL[@]}" --negative-fy >/dev/null
@@ -23,8 +23,8 @@ done
 grep -q '"status": "ok"' m.json || fail status
 grep -q '"raycast": ' m.json || fail "kernel timings"
 [ "$(grep -vc '^#' traj.txt)" -eq 24 ] || fail "trajectory poses"
-# kf-ate on the written trajectory agrees with the metrics.
-"$KFGI_BIN/kf-ate" --json kt1/groundtruth.txt traj.txt | grep -q '"compared_pose_pairs": 24' || fail "kf-ate pairs"
+# kfusion-ate on the written trajectory agrees with the metrics.
+"$KFGI_BIN/kfusion-ate" --json kt1/groundtruth.txt traj.txt | grep -q '"compared_pose_pairs": 24' || fail "kfusion-ate pairs"
 for k in depth track volume; do [ -s render/${k}_0016.png ] || fail "render/${k}_0016.png"; done
 
 # --max-untracked: a run that has lost that share of its frames stops there (tracking every
@@ -49,7 +49,7 @@ grep -q "\"tracked\": $tracked" raw.json || fail "raw tracked $(grep tracked raw
 # Stored bottom-up with fy < 0 (real ICL-NUIM's convention): the same trajectory.
 "$B" -i kt1neg -v 128 -q --trajectory neg.txt --metrics neg.json 2>/dev/null
 grep -q "\"tracked\": $tracked" neg.json || fail "negative fy tracked $(grep tracked neg.json)"
-"$KFGI_BIN/kf-ate" traj.txt neg.txt | grep -qE "rmse 0\.000[0-9]+ m" || fail "negative fy trajectory differs"
+"$KFGI_BIN/kfusion-ate" traj.txt neg.txt | grep -qE "rmse 0\.000[0-9]+ m" || fail "negative fy trajectory differs"
 # Command-line options win over camera.yaml.
 "$B" -i kt1 -v 128 -q --frames 6 -s 4.0 --metrics s.json 2>/dev/null
 grep -A3 '"volume_size"' s.json | grep -q "4.0" || fail "-s did not override camera.yaml"
@@ -57,7 +57,7 @@ grep -A3 '"volume_size"' s.json | grep -q "4.0" || fail "-s did not override cam
 "$B" -i kt1 -v 64 -q --frames 6 --repeat 3 --timer cpu --metrics r.json 2>/dev/null
 grep -q '"repeat": 3' r.json && grep -q '"timer": "cpu"' r.json || fail "repeat/timer"
 
-# The map against the true surface (camera.yaml names kf-synth's scene): the final volume's zero
+# The map against the true surface (camera.yaml names kfusion-synth's scene): the final volume's zero
 # crossings lie within a voxel of it (128^3 over 5 m: 39 mm voxels); the same with the scene
 # given on the command line, and the same again with the sequence stored bottom-up.
 recon() { awk -v k="$2" '/"reconstruction"/ { r = 1 } r && $0 ~ "\"" k "\"" { gsub(/[",]/, ""); print $2; exit }' "$1"; }

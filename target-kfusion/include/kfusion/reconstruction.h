@@ -1,6 +1,6 @@
 // The map measured against the true surface: where the final TSDF volume says the surface is
 // (its zero crossings), moved into the scene's frame, and how far that is from the analytic
-// surface kf-synth rendered the sequence from. Outside the mutated file: a variant changes the
+// surface kfusion-synth rendered the sequence from. Outside the mutated file: a variant changes the
 // volume it leaves, never how the volume is measured.
 #pragma once
 

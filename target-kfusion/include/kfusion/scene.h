@@ -1,4 +1,4 @@
-// The analytic scene of kf-synth: boxes, vertical cylinders, spheres and the inside of a room,
+// The analytic scene of kfusion-synth: boxes, vertical cylinders, spheres and the inside of a room,
 // read from one JSON file. It is both what the synthetic camera sees (exact ray casting, no
 // meshing) and the ground-truth surface (distance from a point to the nearest surface).
 #pragma once

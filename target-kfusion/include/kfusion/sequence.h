@@ -13,12 +13,12 @@
 
 namespace kfusion {
 
-// What a camera.yaml beside the input (as kf-synth writes it) says.
+// What a camera.yaml beside the input (as kfusion-synth writes it) says.
 struct CameraFile {
   std::optional<double> fx, fy, cx, cy, depthScale, volumeSize;
   std::optional<std::array<double, 3>> initialPoseFactor;
   std::string sequence;
-  std::string scene;  // the analytic scene the sequence was rendered from (kf-synth), if any
+  std::string scene;  // the analytic scene the sequence was rendered from (kfusion-synth), if any
 };
 // Throws naming the file and key on malformed content.
 CameraFile readCameraFile(const std::string& path);

@@ -1,4 +1,4 @@
-// kf-synth's model: four ICL-NUIM-like living-room camera trajectories at 30 Hz, a pinhole
+// kfusion-synth's model: four ICL-NUIM-like living-room camera trajectories at 30 Hz, a pinhole
 // camera and the Kinect-like noise of Handa et al. 2014 (after Barron & Malik).
 #pragma once
 

@@ -1,4 +1,4 @@
-# Written by kf-synth. Read by kfusion-bench as its defaults for this folder.
+# Written by kfusion-synth. Read by kfusion-bench as its defaults for this folder.
 sequence: lr-kt0
 frames: 2
 rate_hz: 30

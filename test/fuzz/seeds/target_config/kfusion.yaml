@@ -49,22 +49,22 @@ run: ["{binary}", -i, "{input}", -q, --metrics, "{metrics}", "{args}"]
 # machine its spread is ~0.5 % of the mean against ~5.7 % for the wall clock (bench/eval.sh).
 cases:
   - {name: lr-kt1, role: train, input: "{root}/data/lr-kt1-60", args: [-c, "2", --timer, cpu],
-     prepare: ["{build}/bin/kf-synth", --sequence, lr-kt1, --frames, "60", --out, "{input}"]}
+     prepare: ["{build}/bin/kfusion-synth", --sequence, lr-kt1, --frames, "60", --out, "{input}"]}
   - {name: lr-kt3, role: train, input: "{root}/data/lr-kt3-60", args: [-c, "2", --timer, cpu],
-     prepare: ["{build}/bin/kf-synth", --sequence, lr-kt3, --frames, "60", --out, "{input}"]}
+     prepare: ["{build}/bin/kfusion-synth", --sequence, lr-kt3, --frames, "60", --out, "{input}"]}
   - {name: lr-kt0, role: test, input: "{root}/data/lr-kt0-60", args: [-c, "2", --timer, cpu],
-     prepare: ["{build}/bin/kf-synth", --sequence, lr-kt0, --frames, "60", --out, "{input}"]}
+     prepare: ["{build}/bin/kfusion-synth", --sequence, lr-kt0, --frames, "60", --out, "{input}"]}
   - {name: lr-kt2, role: test, input: "{root}/data/lr-kt2-60", args: [-c, "2", --timer, cpu],
-     prepare: ["{build}/bin/kf-synth", --sequence, lr-kt2, --frames, "60", --out, "{input}"]}
+     prepare: ["{build}/bin/kfusion-synth", --sequence, lr-kt2, --frames, "60", --out, "{input}"]}
 # The whole sequences (882 to 1510 frames), held out; only when asked (kf-report --full).
   - {name: lr-kt0-full, role: full, input: "{root}/data/lr-kt0", args: [-c, "2", --timer, cpu],
-     prepare: ["{build}/bin/kf-synth", --sequence, lr-kt0, --out, "{input}"]}
+     prepare: ["{build}/bin/kfusion-synth", --sequence, lr-kt0, --out, "{input}"]}
   - {name: lr-kt1-full, role: full, input: "{root}/data/lr-kt1", args: [-c, "2", --timer, cpu],
-     prepare: ["{build}/bin/kf-synth", --sequence, lr-kt1, --out, "{input}"]}
+     prepare: ["{build}/bin/kfusion-synth", --sequence, lr-kt1, --out, "{input}"]}
   - {name: lr-kt2-full, role: full, input: "{root}/data/lr-kt2", args: [-c, "2", --timer, cpu],
-     prepare: ["{build}/bin/kf-synth", --sequence, lr-kt2, --out, "{input}"]}
+     prepare: ["{build}/bin/kfusion-synth", --sequence, lr-kt2, --out, "{input}"]}
   - {name: lr-kt3-full, role: full, input: "{root}/data/lr-kt3", args: [-c, "2", --timer, cpu],
-     prepare: ["{build}/bin/kf-synth", --sequence, lr-kt3, --out, "{input}"]}
+     prepare: ["{build}/bin/kfusion-synth", --sequence, lr-kt3, --out, "{input}"]}
 # kf-report's picture of a run: the last rendered volume image (SLAMBench's renderVolume).
 render: {args: [--render, "{render}"], image: "volume_*.png"}
 # kfusion-bench's metrics JSON (schema kfusion-bench-metrics v1, see target-kfusion/README.md).

@@ -1,4 +1,4 @@
-// kf-synth: ICL-NUIM-like living-room sequences with exact ground truth.
+// kfusion-synth: ICL-NUIM-like living-room sequences with exact ground truth.
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -57,24 +57,24 @@ std::string cameraYaml(const Settings& s, const SequenceInfo& info, int frames,
   const double cyOut = s.negativeFy ? (cam.height - 1) - cam.cy : cam.cy;
   const double volumeSize = 5.0;
   char yaml[2048];
-  std::snprintf(yaml, sizeof yaml,
-                "# Written by kf-synth. Read by kfusion-bench as its defaults for this folder.\n"
-                "sequence: %s\nframes: %d\nrate_hz: 30\nwidth: %u\nheight: %u\n"
-                "fx: %.6f\nfy: %.6f\ncx: %.6f\ncy: %.6f\n"
-                "# fy > 0: image rows go down with the camera's y axis; fy < 0 (--negative-fy, as "
-                "real ICL-NUIM): rows are stored bottom-up.\n"
-                "depth_scale: 5000      # depth PNG units per metre, 0 = missing\n"
-                "depth_kind: z          # z-depth, not range along the ray\n"
-                "raw_depth_scale: 1000  # .raw depth is in millimetres\n"
-                "convention: camera x right, y down, z forward; world = KinectFusion volume "
-                "frame (frame 0 has the identity rotation); poses camera-to-world\n"
-                "noise: %s\nseed: %llu\nscene: %s\n"
-                "kfusion:\n  volume_size: %.3f\n  initial_pose_factor: [%.6f, %.6f, %.6f]\n",
-                info.name.c_str(), frames, cam.width, cam.height, cam.fx, fyOut, cam.cx, cyOut,
-                s.noise.c_str(), static_cast<unsigned long long>(s.seed),
-                fs::absolute(s.scene).lexically_normal().string().c_str(), volumeSize,
-                first.position.x / volumeSize, first.position.y / volumeSize,
-                first.position.z / volumeSize);
+  std::snprintf(
+      yaml, sizeof yaml,
+      "# Written by kfusion-synth. Read by kfusion-bench as its defaults for this folder.\n"
+      "sequence: %s\nframes: %d\nrate_hz: 30\nwidth: %u\nheight: %u\n"
+      "fx: %.6f\nfy: %.6f\ncx: %.6f\ncy: %.6f\n"
+      "# fy > 0: image rows go down with the camera's y axis; fy < 0 (--negative-fy, as "
+      "real ICL-NUIM): rows are stored bottom-up.\n"
+      "depth_scale: 5000      # depth PNG units per metre, 0 = missing\n"
+      "depth_kind: z          # z-depth, not range along the ray\n"
+      "raw_depth_scale: 1000  # .raw depth is in millimetres\n"
+      "convention: camera x right, y down, z forward; world = KinectFusion volume "
+      "frame (frame 0 has the identity rotation); poses camera-to-world\n"
+      "noise: %s\nseed: %llu\nscene: %s\n"
+      "kfusion:\n  volume_size: %.3f\n  initial_pose_factor: [%.6f, %.6f, %.6f]\n",
+      info.name.c_str(), frames, cam.width, cam.height, cam.fx, fyOut, cam.cx, cyOut,
+      s.noise.c_str(), static_cast<unsigned long long>(s.seed),
+      fs::absolute(s.scene).lexically_normal().string().c_str(), volumeSize,
+      first.position.x / volumeSize, first.position.y / volumeSize, first.position.z / volumeSize);
   return yaml;
 }
 
@@ -112,11 +112,13 @@ void generate(const Settings& s) {
     if (icl) {
       depthTxt.open(tmp / "depth.txt");
       rgbTxt.open(tmp / "rgb.txt");
-      depthTxt << "# depth maps\n# file: '" << info.name << "' (kf-synth)\n# timestamp filename\n";
-      rgbTxt << "# color images\n# file: '" << info.name << "' (kf-synth)\n# timestamp filename\n";
+      depthTxt << "# depth maps\n# file: '" << info.name
+               << "' (kfusion-synth)\n# timestamp filename\n";
+      rgbTxt << "# color images\n# file: '" << info.name
+             << "' (kfusion-synth)\n# timestamp filename\n";
     }
     gt << "# ground truth trajectory\n# file: '" << info.name
-       << "' (kf-synth)\n# timestamp tx ty tz qx qy qz qw\n";
+       << "' (kfusion-synth)\n# timestamp tx ty tz qx qy qz qw\n";
     char buf[256];
     for (int i = 0; i < frames; ++i) {
       const CameraPose pose = sequencePose(info.name, i);
@@ -188,7 +190,7 @@ void contactSheet(const std::string& path, const std::string& scenePath, int eve
 
 int main(int argc, char** argv) try {
   CLI::App app{
-      "kf-synth: ICL-NUIM-like living-room RGB-D sequences with exact ground truth.\n"
+      "kfusion-synth: ICL-NUIM-like living-room RGB-D sequences with exact ground truth.\n"
       "Writes the TUM-compatible ICL-NUIM layout (depth/NNNN.png 16-bit at 5000 per metre, rgb/,\n"
       "depth.txt, rgb.txt, groundtruth.txt, camera.yaml) and/or a SLAMBench 1 .raw file."};
   Settings s;
@@ -228,7 +230,7 @@ int main(int argc, char** argv) try {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "kf-synth: " << e.what() << " (see kf-synth --help)\n";
+    std::cerr << "kfusion-synth: " << e.what() << " (see kfusion-synth --help)\n";
     return 2;
   }
   if (list) {
@@ -241,17 +243,17 @@ int main(int argc, char** argv) try {
   }
   if (!sheet.empty()) {
     contactSheet(sheet, s.scene, every);
-    std::printf("kf-synth: wrote %s\n", sheet.c_str());
+    std::printf("kfusion-synth: wrote %s\n", sheet.c_str());
     return 0;
   }
   if (s.sequence.empty() || s.out.empty()) {
-    std::cerr << "kf-synth: --sequence and --out are required (or --list)\n";
+    std::cerr << "kfusion-synth: --sequence and --out are required (or --list)\n";
     return 2;
   }
   generate(s);
-  std::printf("kf-synth: wrote %s to %s\n", s.sequence.c_str(), s.out.c_str());
+  std::printf("kfusion-synth: wrote %s to %s\n", s.sequence.c_str(), s.out.c_str());
   return 0;
 } catch (const std::exception& e) {
-  std::cerr << "kf-synth: " << e.what() << "\n";
+  std::cerr << "kfusion-synth: " << e.what() << "\n";
   return 1;
 }

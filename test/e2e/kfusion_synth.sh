@@ -1,9 +1,11 @@
-# kf-synth: the files it writes, their formats, determinism, and its errors.
+# kfusion-synth: the files it writes, their formats, determinism, and its errors.
 source "$(dirname "$0")/lib.sh"
-S="$KFGI_BIN/kf-synth"
+S="$KFGI_BIN/kfusion-synth"
 "$S" --list > list.txt
 grep -qE "^lr-kt0 +1510 " list.txt || fail "list: $(cat list.txt)"
 grep -qE "^lr-kt3 +1242 " list.txt || fail "list: $(cat list.txt)"
+# Its name until 2026-12-18, kept for one release, runs the same tool.
+"$KFGI_BIN/kf-synth" --list | cmp -s - list.txt || fail "the kf-synth alias differs"
 
 "$S" --sequence lr-kt1 --out a --frames 4 --width 80 --height 60 --format both --seed 5 >/dev/null
 for f in camera.yaml depth.txt rgb.txt groundtruth.txt depth/0000.png depth/0003.png rgb/0003.png lr-kt1.raw; do
@@ -41,7 +43,7 @@ expect_fail 1 "unknown sequence 'lr-kt7'" -- "$S" --sequence lr-kt7 --out e
 expect_fail 1 "a: folder exists and is not empty" -- "$S" --sequence lr-kt1 --out a --frames 2
 cmp a/lr-kt1.raw b/lr-kt1.raw || fail "refused run changed a/"
 expect_fail 1 "lr-kt2 has only 882 frames" -- "$S" --sequence lr-kt2 --out f --frames 900
-expect_fail 2 "kf-synth: .*--bogus" -- "$S" --bogus
+expect_fail 2 "kfusion-synth: .*--bogus" -- "$S" --bogus
 expect_fail 2 "--format" -- "$S" --sequence lr-kt1 --out g --format jpeg
 echo '{"primitives": []}' > empty.json
 expect_fail 1 "empty.json: needs a non-empty 'primitives' array" -- "$S" --sequence lr-kt1 --out h --scene empty.json

@@ -1,4 +1,5 @@
-// kf-ate: absolute trajectory error of any two TUM-format trajectories, as TUM's evaluate_ate.py.
+// kfusion-ate: absolute trajectory error of any two TUM-format trajectories, as TUM's
+// evaluate_ate.py.
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
@@ -8,7 +9,7 @@
 
 int main(int argc, char** argv) try {
   CLI::App app{
-      "kf-ate: absolute trajectory error between a ground truth and an estimated trajectory\n"
+      "kfusion-ate: absolute trajectory error between a ground truth and an estimated trajectory\n"
       "(TUM format 'timestamp tx ty tz qx qy qz qw'), with the semantics of TUM's evaluate_ate.py:\n"
       "greedy timestamp association, Horn alignment (rotation + translation), errors in metres."};
   std::string gtPath, estPath;
@@ -36,7 +37,7 @@ int main(int argc, char** argv) try {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "kf-ate: " << e.what() << " (see kf-ate --help)\n";
+    std::cerr << "kfusion-ate: " << e.what() << " (see kfusion-ate --help)\n";
     return 2;
   }
   const auto gt = kfusion::readTumTrajectory(gtPath);
@@ -60,6 +61,6 @@ int main(int argc, char** argv) try {
   }
   return 0;
 } catch (const std::exception& e) {
-  std::cerr << "kf-ate: " << e.what() << "\n";
+  std::cerr << "kfusion-ate: " << e.what() << "\n";
   return 1;
 }
