@@ -1,3 +1,5 @@
+// lib/search: the search config and settings, descriptors, novelty, NSGA-II, selection, the
+// stored individuals.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -10,9 +12,7 @@
 #include <set>
 
 #include "kfgi/config.h"
-#include "kfgi/cost.h"
 #include "kfgi/error.h"
-#include "kfgi/executor.h"
 #include "kfgi/search.h"
 
 using namespace kfgi;
@@ -77,237 +77,6 @@ TEST(SearchSettings, AnUnknownMethodIsRefusedListingTheKnownOnes) {
   }
 }
 
-// A case's role is read from its word, and a word that is none of them is refused naming the
-// file, the case and the words allowed.
-TEST(TargetConfig, CaseRolesReadAndAnUnknownOneRefused) {
-  const std::string path = (std::filesystem::temp_directory_path() /
-                            ("kfgi-target-" + std::to_string(::getpid()) + ".yaml"))
-                               .string();
-  const auto config = [&](const std::string& role) {
-    std::ofstream(path) << "target: t\nroot: .\nindex: {files: [t.cpp]}\n"
-                           "build: {compile: [c++, -c, '{source}', -o, '{object}'],"
-                           " link: [c++, '{object}', -o, '{binary}']}\n"
-                           "run: ['{binary}']\nmetrics: {accuracy: error}\ncases:\n"
-                           "  - {name: a, input: in.txt}\n"
-                           "  - {name: b, role: "
-                        << role << ", input: in.txt}\n  - {name: c, role: full, input: in.txt}\n";
-  };
-  config("test");
-  const kfgi::TargetConfig c = kfgi::loadTargetConfig(path);
-  ASSERT_EQ(c.cases.size(), 3u);
-  EXPECT_EQ(c.cases[0].role, kfgi::CaseRole::Train);  // the default
-  EXPECT_EQ(c.cases[1].role, kfgi::CaseRole::Test);
-  EXPECT_EQ(c.cases[2].role, kfgi::CaseRole::Full);
-  EXPECT_EQ(kfgi::casesWithRole(c, kfgi::CaseRole::Test), std::vector<std::string>{"b"});
-  config("held_out");
-  try {
-    kfgi::loadTargetConfig(path);
-    ADD_FAILURE() << "an unknown role was accepted";
-  } catch (const kfgi::Error& e) {
-    EXPECT_EQ(std::string(e.what()),
-              path + ": case 'b': role must be train, test, full or screen, not 'held_out'");
-  }
-  std::filesystem::remove(path);
-}
-
-// The worker protocol is written and read in one place: what an executor runs is what a worker
-// reads back, and a wrong command line is refused naming the argument.
-TEST(WorkerCommand, ArgumentsReadBackAndBadOnesRefused) {
-  const kfgi::WorkerCommand w{
-      "/bin/kf-eval", "/t/target.yaml", "/t/db.sqlite", {"a", "b"}, 3, true};
-  const std::vector<std::string> args = w.toArgs({"/t/1.patch", "/t/2.patch"});
-  ASSERT_GE(args.size(), 2u);
-  EXPECT_EQ(args[0], "/bin/kf-eval");
-  EXPECT_EQ(args[1], "--worker");
-  const kfgi::WorkerJob job = kfgi::workerJobFromArgs({args.begin() + 2, args.end()});
-  EXPECT_EQ(job.command.config, w.config);
-  EXPECT_EQ(job.command.db, w.db);
-  EXPECT_EQ(job.command.cases, w.cases);
-  EXPECT_EQ(job.command.jobs, 3);
-  EXPECT_TRUE(job.command.keep);
-  EXPECT_EQ(job.patchFiles, (std::vector<std::string>{"/t/1.patch", "/t/2.patch"}));
-  const auto refused = [](const std::vector<std::string>& a, const std::string& says) {
-    try {
-      kfgi::workerJobFromArgs(a);
-      ADD_FAILURE() << "accepted: " << says;
-    } catch (const kfgi::Error& e) {
-      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
-    }
-  };
-  refused({"--config", "c", "--db", "d", "--bogus"}, "unknown argument '--bogus'");
-  refused({"--config", "c", "--db"}, "--db needs a value");
-  refused({"--config", "c", "--db", "d", "--jobs", "x"}, "--jobs 'x': not a count");
-  refused({"--config", "c"}, "needs --config and --db");
-}
-
-// Line weights from objdump -d -l --inlines: header code counts for the mutated line that
-// inlined it, counter updates not at all, a line in two copies weighs the mean of them.
-TEST(Cost, LineWeightsAndPipelineCosts) {
-  const std::string objdump =
-      "0000000000000000 <_Z1fv>:\n"
-      "_Z1fv():\n"
-      "/ws/src/k.cpp:10\n"
-      "       0:\tpush   %r12\n"
-      "       2:\tpxor   %xmm2,%xmm2\n"
-      "       6:\taddq   $0x1,0x0(%rip)        # e <_Z1fv+0xe>\n"
-      "_ZSt5floorf():\n"
-      "/usr/include/c++/12/cmath:261\n"
-      "inlined by /ws/src/k.cpp:11 (_Z1fv)\n"
-      "      20:\tmovss  0x0(%rip),%xmm5\n"
-      "inlined by /ws/src/k.cpp:11 (_Z1fv)\n"
-      "      28:\troundss $0x9,%xmm0,%xmm0\n"
-      "/ws/src/k.cpp:20 (discriminator 3)\n"
-      "      30:\tmov    %rax,%r9\n"
-      "0000000000000040 <_Z1gv>:\n"
-      "/ws/src/k.cpp:20\n"
-      "      40:\tmov    %rax,%r9\n"
-      "      43:\tmov    %rax,%r9\n"
-      "      46:\tmov    %rax,%r9\n"
-      "_Z10voxelIndexv():\n"
-      "/ws/src/k.cpp:29\n"
-      "inlined by /ws/src/k.cpp:21 (_Z1gv)\n"
-      "      50:\tmov    %rax,%r9\n";
-  const LineWeights w = lineWeights(objdump, {"src/k.cpp"});
-  ASSERT_EQ(w.weight.count("src/k.cpp"), 1u);
-  const auto& k = w.weight.at("src/k.cpp");
-  EXPECT_EQ(k.at(10), 2);  // push, pxor; not the counter update
-  EXPECT_EQ(k.at(11), 2);  // floorf's two instructions, inlined at line 11
-  EXPECT_EQ(k.at(20), 2);  // one in f, three in g: the mean of two copies
-  EXPECT_EQ(w.function.at("src/k.cpp").at(11), "_Z1fv");  // the call site's function
-  const std::string gcov = R"J({"files": [
-    {"file": "/usr/include/c++/12/cmath", "functions": [], "lines": [{"line_number": 261, "count": 99}]},
-    {"file": "/ws/src/k.cpp",
-     "functions": [{"name": "_Z1fv", "demangled_name": "ns::(anonymous namespace)::f()"},
-                   {"name": "_Z1gv", "demangled_name": "g(int, float)"}],
-     "lines": [{"line_number": 10, "count": 5, "function_name": "_Z1fv"},
-               {"line_number": 11, "count": 5, "function_name": "_Z1fv"},
-               {"line_number": 12, "count": 7, "function_name": "_Z1fv"},
-               {"line_number": 20, "count": 3, "function_name": "_Z1gv"},
-               {"line_number": 21, "count": 0, "function_name": "_Z1gv"},
-               {"line_number": 29, "count": 6},
-               {"line_number": 30, "count": 4, "function_name": "_Z1hv"}]}]})J";
-  const std::map<std::string, FunctionRole> roles = {
-      {"f", {"f", "tracking"}}, {"g", {"g", "raycasting"}}, {"voxelIndex", {"v", "integration"}}};
-  const auto cost = pipelineCosts(gcov, w, {"src/k.cpp"}, roles);
-  EXPECT_EQ(cost.at("tracking"), 5 * 2 + 5 * 2 + 7 * 1);  // line 12 has no instructions: weight 1
-  EXPECT_EQ(cost.at("raycasting"), 3 * 2);
-  EXPECT_EQ(cost.at("other"), 4);  // a function the config does not name
-  // An inline function never emitted alone: gcov names none, the line table does.
-  EXPECT_EQ(cost.at("integration"), 6);
-  EXPECT_EQ(cost.size(), 4u);  // the header's own lines are not counted
-  EXPECT_THROW(pipelineCosts("{", w, {"src/k.cpp"}, roles), Error);
-  // Each line's cost, for the search's hot draws: count times weight, by file and line.
-  LineCosts lines;
-  pipelineCosts(gcov, w, {"src/k.cpp"}, roles, &lines);
-  EXPECT_EQ(lines.at("src/k.cpp").at(10), 5 * 2);
-  EXPECT_EQ(lines.at("src/k.cpp").at(12), 7);
-  EXPECT_EQ(lines.at("src/k.cpp").count(21), 0u);  // never ran
-  EXPECT_EQ(lines.count("/usr/include/c++/12/cmath"), 0u);
-  // They travel in a reference run's metrics JSON.
-  CaseMetrics m;
-  m.lines = lines;
-  EXPECT_EQ(metricsFromJson(metricsToJson(m)).lines, lines);
-}
-
-// A helper that several pipelines call (pipeline: callers) is paid for by its callers, in
-// proportion to how often each call site ran: inlined into f (the line table's chain) and
-// called out of line from g (a direct call; a relocation's "<sym+0x48>" is no call site).
-TEST(Cost, HelpersAreChargedToTheirCallersPipelines) {
-  const std::string objdump =
-      "0000000000000000 <_Z1fv>:\n"
-      "_Z1fv():\n"
-      "/ws/k.cpp:10\n"
-      "       0:\tmov    %rax,%r9\n"
-      "_Z1hv():\n"
-      "/ws/k.cpp:30\n"
-      "inlined by /ws/k.cpp:11 (_Z1fv)\n"
-      "       3:\tmov    %rax,%r9\n"
-      "0000000000000010 <_Z1gv>:\n"
-      "_Z1gv():\n"
-      "/ws/k.cpp:20\n"
-      "      10:\tmov    %rax,%r9\n"
-      "/ws/k.cpp:21\n"
-      "      13:\tcall   40 <_Z1hv>\n"
-      "      18:\tcall   58 <_Z1gv+0x48>\n"
-      "0000000000000040 <_Z1hv>:\n"
-      "_Z1hv():\n"
-      "/ws/k.cpp:30\n"
-      "      40:\tmov    %rax,%r9\n"
-      "0000000000000050 <_Z1uv>:\n"
-      "_Z1uv():\n"
-      "/ws/k.cpp:40\n"
-      "      50:\tmov    %rax,%r9\n";
-  const LineWeights w = lineWeights(objdump, {"k.cpp"});
-  EXPECT_EQ(w.calls.at("k.cpp").at(11), std::set<std::string>{"_Z1hv"});
-  EXPECT_EQ(w.calls.at("k.cpp").at(21), std::set<std::string>{"_Z1hv"});
-  const std::string gcov = R"J({"files": [{"file": "/ws/k.cpp", "functions": [],
-     "lines": [{"line_number": 10, "count": 1, "function_name": "_Z1fv"},
-               {"line_number": 11, "count": 3, "function_name": "_Z1fv"},
-               {"line_number": 20, "count": 1, "function_name": "_Z1gv"},
-               {"line_number": 21, "count": 1, "function_name": "_Z1gv"},
-               {"line_number": 30, "count": 4, "function_name": "_Z1hv"},
-               {"line_number": 40, "count": 2, "function_name": "_Z1uv"}]}]})J";
-  const std::map<std::string, FunctionRole> roles = {{"f", {"f", "tracking"}},
-                                                     {"g", {"g", "raycasting"}},
-                                                     {"h", {"helpers", kCallersPipeline}},
-                                                     {"u", {"helpers", kCallersPipeline}}};
-  const auto cost = pipelineCosts(gcov, w, {"k.cpp"}, roles);
-  // f: 1 + 3 of its own, 3 of h's 4 calls; g: 1 + 1 x 2 instructions, 1 of h's calls; h's
-  // line weighs the mean of its two copies (1). u is called from nowhere that ran: other.
-  EXPECT_EQ(cost.at("tracking"), 1 + 3 + 3);
-  EXPECT_EQ(cost.at("raycasting"), 1 + 2 + 1);
-  EXPECT_EQ(cost.at("other"), 2);
-  EXPECT_EQ(cost.count(kCallersPipeline), 0u);
-  EXPECT_EQ(cost.size(), 3u);
-}
-
-// Templates: gcov names a member template's instantiation with its class's and its own template
-// arguments and its return type; debug information names an inlined function without its scope.
-// Both find the config's entry ("Tree::search"; "Cloud::get" for "get" alone, unless two entries
-// of different pipelines end in it).
-TEST(Cost, TemplateAndUnqualifiedFunctionNames) {
-  const std::string objdump =
-      "0000000000000000 <_ZNK2ns4TreeINS_12_GLOBAL__N_15CloudELi3EE6searchINS_3SetEEEbRT_>:\n"
-      "get():\n"
-      "/ws/t.h:5\n"
-      "inlined by /ws/t.h:12 (_ZNK2ns4TreeINS_12_GLOBAL__N_15CloudELi3EE6searchINS_3SetEEEbRT_)\n"
-      "       0:\tmov    %rax,%r9\n"
-      "init():\n"
-      "/ws/t.h:7\n"
-      "inlined by /ws/t.h:12 (_ZNK2ns4TreeINS_12_GLOBAL__N_15CloudELi3EE6searchINS_3SetEEEbRT_)\n"
-      "       3:\tmov    %rax,%r9\n";
-  const LineWeights w = lineWeights(objdump, {"t.h"});
-  const std::string gcov = R"J({"files": [{"file": "/ws/t.h", "functions": [],
-     "lines": [{"line_number": 12, "count": 2, "function_name": "_ZNK2ns4TreeINS_12_GLOBAL__N_15CloudELi3EE6searchINS_3SetEEEbRT_"},
-               {"line_number": 5, "count": 3}, {"line_number": 7, "count": 5}]}]})J";
-  const std::map<std::string, FunctionRole> roles = {{"Tree::search", {"search", "query"}},
-                                                     {"Cloud::get", {"get", "data"}},
-                                                     {"Set::init", {"i", "query"}},
-                                                     {"Tree::init", {"i", "build"}}};
-  const auto cost = pipelineCosts(gcov, w, {"t.h"}, roles);
-  EXPECT_EQ(cost.at("query"), 2);
-  EXPECT_EQ(cost.at("data"), 3);
-  EXPECT_EQ(cost.at("other"), 5);  // "init": two entries, two pipelines
-  EXPECT_EQ(cost.size(), 3u);
-}
-
-// A gain is positive when the variant is better: lower than the reference for a cost or an
-// error, higher for a score (an accuracy objective with better: higher).
-TEST(Gain, LowerOrHigherIsBetter) {
-  EXPECT_DOUBLE_EQ(gain(2, 1), 50);
-  EXPECT_DOUBLE_EQ(gain(2, 3), -50);
-  EXPECT_DOUBLE_EQ(gain(2, 3, true), 50);
-  EXPECT_DOUBLE_EQ(gain(-2, -1, true), 50);  // closer to zero from below is higher
-  EXPECT_DOUBLE_EQ(gain(0, 0, true), 0);
-  EXPECT_DOUBLE_EQ(gain(0, 1, true), 100);
-  EXPECT_DOUBLE_EQ(gain(0, -1, true), -100);
-  CaseMetrics ref, var;
-  ref.accuracy = 4;
-  var.accuracy = 5;
-  EXPECT_DOUBLE_EQ(gains(ref, var, "c", false).accuracy, -25);
-  EXPECT_DOUBLE_EQ(gains(ref, var, "c", true).accuracy, 25);
-}
-
 // A generation's individuals as stored: the objectives' gains under neutral keys since schema 9,
 // and those of older databases ("ext", "ate") still read.
 TEST(StoredIndividuals, ReadNeutralAndOlderKeys) {
@@ -323,60 +92,6 @@ TEST(StoredIndividuals, ReadNeutralAndOlderKeys) {
   EXPECT_EQ(now[0].objectives.accuracy, -2);
   EXPECT_EQ(old[0].objectives.cost, 3);
   EXPECT_EQ(old[0].objectives.accuracy, 4);
-}
-
-// Metrics read back from the database: JSON of the wrong shape is an Error; the frames and
-// tracked that databases from before the engine dropped them keep are not read.
-TEST(MetricsJson, RefusesWrongShapesAndSkipsOlderKeys) {
-  const CaseMetrics m = metricsFromJson(
-      R"({"frames": 60, "tracked": 58, "accuracy": 0.01, "pipelines": {"a": 1.5}})");
-  EXPECT_EQ(m.accuracy, 0.01);
-  EXPECT_EQ(m.pipelines.at("a"), 1.5);
-  EXPECT_EQ(metricsToJson(m), R"({"accuracy":0.01,"pipelines":{"a":1.5}})");
-  for (const char* bad : {R"([1, 2])", R"({"pipelines": {"a": "x"}})", "{", ""}) {
-    EXPECT_THROW(metricsFromJson(bad), Error) << bad;
-  }
-  EXPECT_THROW(
-      evaluationFromJson(
-          R"({"outcome": "ok", "cases": [{"outcome": "ok", "metrics": {"pipelines": 3}}]})"),
-      Error);
-  EXPECT_THROW(evaluationFromJson("[]"), Error);
-}
-
-// An evaluation's outcomes travel between kf-eval workers and kf-search, and into the run folder,
-// as their words: each one reads back as itself, and a word that names no outcome is refused.
-TEST(EvaluationJson, OutcomesTravelAsTheirWords) {
-  std::set<std::string> words;
-  for (int k = 0; k <= static_cast<int>(Outcome::BadOutput); ++k) {
-    const auto o = static_cast<Outcome>(k);
-    words.insert(toString(o));
-    EXPECT_EQ(outcomeNamed(toString(o)), o) << toString(o);
-  }
-  EXPECT_EQ(words.size(), 9u);
-  EXPECT_EQ(toString(Outcome::BuildFailed), "build_failed");
-  // What databases from before the valid rule was the only one stored for it reads as not_valid.
-  EXPECT_EQ(outcomeNamed("too_many_untracked"), Outcome::NotValid);
-  EXPECT_FALSE(outcomeNamed("OK"));
-  Evaluation e;
-  e.hash = "abc";
-  e.outcome = Outcome::WrongOutput;
-  e.cases.push_back({"c1", Outcome::Ok, "", "", {}, 1, 0, false});
-  e.cases.push_back({"c2", Outcome::WrongOutput, "differs", "", {}, 1, 0, false});
-  const std::string text = evaluationToJson(e);
-  EXPECT_NE(text.find(R"("outcome":"wrong_output")"), std::string::npos) << text;
-  const Evaluation back = evaluationFromJson(text);
-  EXPECT_EQ(back.outcome, Outcome::WrongOutput);
-  ASSERT_EQ(back.cases.size(), 2u);
-  EXPECT_EQ(back.cases[0].outcome, Outcome::Ok);
-  EXPECT_EQ(back.cases[1].outcome, Outcome::WrongOutput);
-  try {
-    evaluationFromJson(R"({"variant": "abc", "outcome": "meh"})");
-    ADD_FAILURE() << "an unknown outcome was read";
-  } catch (const Error& x) {
-    EXPECT_NE(std::string(x.what()).find("evaluation JSON of abc: unknown outcome 'meh'"),
-              std::string::npos)
-        << x.what();
-  }
 }
 
 TEST(Descriptor, BinEdgesAndBeyondBothEnds) {
@@ -473,6 +188,7 @@ Individual individual(const std::string& hash, bool valid, double novelty, doubl
   i.objectives = {cost, accuracy};
   return i;
 }
+
 }  // namespace
 
 TEST(Selection, NeverPicksAnInvalidIndividual) {
@@ -555,19 +271,4 @@ TEST(Selection, NsgaKeepsOneCopyOfEachVariant) {
   s.population = 3;
   s.method = "objective";
   EXPECT_EQ(selectParents(pop, s).parents, (std::vector<int>{0, 2}));
-}
-
-// The engine's safety flags go by the compiler's name; an unknown compiler gets none.
-TEST(SafetyFlags, ByCompilerName) {
-  auto has = [](const std::vector<std::string>& v, const std::string& f) {
-    return std::find(v.begin(), v.end(), f) != v.end();
-  };
-  EXPECT_TRUE(has(safetyFlags("g++"), "-Werror=return-type"));
-  EXPECT_TRUE(has(safetyFlags("/usr/bin/g++-12"), "-Werror=aggressive-loop-optimizations"));
-  EXPECT_TRUE(has(safetyFlags("clang++-19"), "-Werror=division-by-zero"));
-  EXPECT_FALSE(has(safetyFlags("clang++-19"), "-Werror=div-by-zero"));
-  EXPECT_TRUE(has(safetyFlags("/usr/bin/c++"), "-Werror=uninitialized"));
-  EXPECT_FALSE(
-      has(safetyFlags("c++"), "-Werror=div-by-zero"));  // g++ or clang: only what both accept
-  EXPECT_TRUE(safetyFlags("nvcc").empty());
 }
