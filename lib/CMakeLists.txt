@@ -30,7 +30,7 @@ target_include_directories(kfgi_config PUBLIC config/include)
 target_link_libraries(kfgi_config PUBLIC kfgi_core PRIVATE yaml-cpp nlohmann_json::nlohmann_json)
 
 # index: the only library that includes Clang headers.
-add_library(kfgi_index STATIC index/src/indexer.cpp)
+add_library(kfgi_index STATIC index/src/indexer.cpp index/src/file_indexer.cpp index/src/ast_names.cpp)
 target_include_directories(kfgi_index PUBLIC index/include)
 target_link_libraries(kfgi_index PUBLIC kfgi_db kfgi_config PRIVATE kfgi_clang)
 target_compile_definitions(kfgi_index PRIVATE KFGI_CLANG_RESOURCE_DIR="${KFGI_CLANG_RESOURCE_DIR}")
