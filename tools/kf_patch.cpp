@@ -76,8 +76,8 @@ std::string scoredText(const Scored& s, const TargetConfig& cfg) {
 // The command line: the options of every subcommand, and the subcommands themselves.
 struct Options {
   std::string dbPath, configPath, patchPath, outDir, outPrefix, againstPath;
-  bool force = false, sites = false;
-  int edits = 1, pairs = 10;
+  bool force = false, sites = false, heldOutOnly = false;
+  int edits = 1, pairs = 10, firstPairs = 3;
   std::uint64_t seed = 1;
   std::vector<std::string> cases, pipelines;
   double minCost = std::nan(""), minAccuracy = std::nan(""), keepShare = 0;
@@ -103,14 +103,19 @@ Commands describe(CLI::App& app, Options& o) {
   c.confirm =
       app.add_subcommand("confirm",
                          "interleaved A/B runs against the reference: median gain, bootstrap "
-                         "interval and Wilcoxon p per pipeline and in total");
+                         "interval and Wilcoxon p per pipeline and in total; of a patch, or of "
+                         "the front of a kf-search run folder (confirmed.csv; kf-search "
+                         "--confirm RUN is the same)");
   c.minimise = app.add_subcommand("minimise",
                                   "delta debugging down to the smallest sub-patch whose gains stay "
                                   "within the confirmed interval; writes it and its diff");
   c.ablate =
       app.add_subcommand("ablate", "each edit's contribution: the patch without it, and it alone");
   for (auto* sub : {c.show, c.diff, c.apply, c.check, c.confirm, c.minimise, c.ablate}) {
-    sub->add_option("PATCH", o.patchPath, "patch file, or - for stdin")->required();
+    sub->add_option("PATCH", o.patchPath,
+                    sub == c.confirm ? "patch file, - for stdin, or a kf-search run folder"
+                                     : "patch file, or - for stdin")
+        ->required();
   }
   for (auto* sub : {c.confirm, c.minimise, c.ablate}) {
     sub->add_option("--case", o.cases,
@@ -135,6 +140,14 @@ Commands describe(CLI::App& app, Options& o) {
                    "(its accuracy gain, or 0 when higher, the accuracy bound unless given)")
       ->check(CLI::Range(0.01, 1.0))
       ->excludes("--min-cost");
+  c.confirm
+      ->add_option("--first-pairs", o.firstPairs,
+                   "of a run folder: pairs every member gets before the race drops those slower "
+                   "beyond doubt")
+      ->check(CLI::Range(2, 10000))
+      ->capture_default_str();
+  c.confirm->add_flag("--held-out-only", o.heldOutOnly,
+                      "of a run folder: time the held-out cases alone (half the time)");
   c.confirm->add_option("--against", o.againstPath,
                         "time against this patch's variant (a staged search's base: what PATCH "
                         "adds to it) instead of the unmodified program");
@@ -311,6 +324,12 @@ int main(int argc, char** argv) try {
   Options o;
   const Commands c = describe(app, o);
   if (auto stop = cli::parse(app, "kf-patch", argc, argv)) return *stop;
+  // The front of a run folder: the run knows its config and database (--db overrides it).
+  if (*c.confirm && fs::is_directory(o.patchPath)) {
+    std::cout << confirmRunFolder(o.patchPath, o.dbPath, std::min(o.firstPairs, o.pairs), o.pairs,
+                                  !o.heldOutOnly);
+    return 0;
+  }
   findTarget(c, o);
   const MutationDb db = MutationDb::open(o.dbPath, false);
   const Index index = db.loadIndex();

@@ -38,7 +38,9 @@ head -1 run-novelty/pareto.csv | grep -q ',edits,confirmed.measure,confirmed.tim
 awk -F, 'NR > 1 && $(NF-7) == "computation" && $(NF-6) == 50.000 && $NF == "yes" { n++ } END { exit n ? 0 : 1 }' run-novelty/pareto.csv \
   || fail "pareto.csv rows: $(cat run-novelty/pareto.csv)"
 cp run-novelty/pareto.csv pareto.first
-"$S" --confirm run-novelty --pairs 2 --first-pairs 2 > /dev/null 2>confirm.err || fail "confirm again: $(cat confirm.err)"
+# One confirmation front end: kf-patch confirm takes the run folder as kf-search --confirm does.
+"$KFGI_BIN/kf-patch" confirm run-novelty --pairs 2 --first-pairs 2 > confirm.out 2>confirm.err || fail "confirm again: $(cat confirm.err)"
+grep -q "^A/B confirmation of the front of run-novelty" confirm.out || fail "kf-patch confirm RUN: $(head -3 confirm.out)"
 [ "$(head -1 run-novelty/pareto.csv)" = "$(head -1 pareto.first)" ] && [ "$(wc -l < run-novelty/pareto.csv)" -eq "$(wc -l < pareto.first)" ] \
   || fail "a second confirmation changed pareto.csv's shape: $(cat run-novelty/pareto.csv)"
 # kf-report shows it.

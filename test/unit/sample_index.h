@@ -10,7 +10,6 @@
 
 namespace kfgi::testing {
 
-
 inline const Index& sampleIndex() {
   static const Index index = [] {
     IndexOptions o;
@@ -25,7 +24,7 @@ inline const Index& sampleIndex() {
 }
 
 inline const Statement& byText(const Index& index, const std::string& text,
-                        const std::string& slot = "stmt") {
+                               const std::string& slot = "stmt") {
   for (const auto& s : index.statements) {
     if (s.text == text && toString(s.slot) == slot) return s;
   }
