@@ -330,7 +330,8 @@ class TargetConfigReader {
         throw Error(path + ": metrics: expected a map of JSON paths, or none");
       c.metrics.fromProgram = false;
     } else if (m) {
-      // The keys of before the engine knew nothing of its first target's frames.
+      // Keys of configs from before the engine dropped its first target's frames: refused with
+      // the rule that says the same.
       for (const char* gone : {"frames", "tracked"}) {
         if (m[gone])
           throw Error(path + ": metrics." + gone +
@@ -503,9 +504,10 @@ class TargetConfigReader {
   void readEvaluation() {
     if (const YAML::Node e = root["evaluation"]) {
       if (e["untracked_limit"])
-        throw Error(path + ": evaluation." + "untracked_limit" +
-                    " is gone: say when a run counts with 'valid' (a limit L on the share that "
-                    "failed is valid: {metric: SUCCEEDED/ALL, at_least: 1 - L})");
+        throw Error(path +
+                    ": evaluation.untracked_limit is gone: say when a run counts with 'valid' (a "
+                    "limit L on the share that failed is valid: {metric: SUCCEEDED/ALL, "
+                    "at_least: 1 - L})");
       checkKeys(e, "evaluation",
                 {"workdir", "reference_repeats", "reference_every", "cost", "gcov"}, path);
       if (e["cost"]) c.cost = yamlString(e["cost"], "evaluation.cost", path);

@@ -1,7 +1,5 @@
 // How the index names what Clang shows it: statement kinds, types (template parameters by their
 // template), declarations, and the jumps that escape a statement.
-#include "kfgi/indexer.h"
-
 #include <clang/AST/ASTConsumer.h>
 #include <clang/AST/ASTContext.h>
 #include <clang/AST/RecursiveASTVisitor.h>
@@ -31,10 +29,10 @@
 
 #include "indexer_internal.h"
 #include "kfgi/error.h"
+#include "kfgi/indexer.h"
 
 namespace fs = std::filesystem;
 using namespace clang;
-
 
 namespace kfgi::detail {
 

@@ -1,7 +1,5 @@
 // One translation unit's main file indexed: its functions' statements with their facts (names
 // used, declarations, jumps, returns) and their literal and operator sites.
-#include "kfgi/indexer.h"
-
 #include <clang/AST/ASTConsumer.h>
 #include <clang/AST/ASTContext.h>
 #include <clang/AST/RecursiveASTVisitor.h>
@@ -31,10 +29,10 @@
 
 #include "indexer_internal.h"
 #include "kfgi/error.h"
+#include "kfgi/indexer.h"
 
 namespace fs = std::filesystem;
 using namespace clang;
-
 
 namespace kfgi {
 
