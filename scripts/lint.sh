@@ -30,7 +30,9 @@ mutated_files() {
 cxx_files() {
   local keep
   keep=$(mutated_files) || exit 2
-  git ls-files '*.cpp' '*.h' | grep -Fxv -e "$keep" | grep -Ev "$KEEP_ALSO"
+  # (Files not yet added count too: a new file is formatted and checked before its commit.)
+  git ls-files --cached --others --exclude-standard '*.cpp' '*.h' | grep -Fxv -e "$keep" |
+    grep -Ev "$KEEP_ALSO"
 }
 
 if [ "${1:-}" = "--fix-format" ]; then
