@@ -38,4 +38,4 @@ echo "demo: report: $OUT/run/report/report.md (figures beside it)"
 echo
 echo "demo: done. Metrics: $OUT/lr-kt1.metrics.json, rendered reconstruction: $OUT/render/,"
 echo "      contact sheet: $OUT/contact-sheet.png, mutation database: $OUT/kfusion.sqlite"
-echo "demo: next, on a member's patch: $BIN/kf-patch --db $OUT/kfusion.sqlite confirm|minimise|ablate $OUT/run/pareto/000.patch"
+echo "demo: next, on a member's patch: $BIN/kf-patch --db $OUT/kfusion.sqlite --config configs/kfusion.yaml confirm|minimise|ablate $OUT/run/pareto/000.patch"
