@@ -45,7 +45,7 @@ build:
             -c, "{source}", -o, "{object}"]
   link: [g++, "{object}", "{build}/lib/libkfusion_bench_main.a", "{build}/lib/libkfusion_core.a",
          "{build}/lib/libkfusion_scene.a", "{build}/lib/libkfusion_solve.a", "{build}/lib/libkfusion_io.a", "{build}/lib/libkfusion_ate.a",
-         -lyaml-cpp, -lpng, -lz, -o, "{binary}"]
+         -lyaml-cpp, -lopencv_imgcodecs, -lopencv_imgproc, -lopencv_core, -o, "{binary}"]
   prebuilt: ["{build}/lib/libkfusion_bench_main.a", "{build}/lib/libkfusion_core.a", "{build}/lib/libkfusion_scene.a",
              "{build}/lib/libkfusion_solve.a", "{build}/lib/libkfusion_io.a", "{build}/lib/libkfusion_ate.a"]
 run: ["{binary}", -i, "{input}", -q, --metrics, "{metrics}", --min-tracked, "{valid_limit}", "{args}"]

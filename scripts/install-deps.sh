@@ -7,7 +7,7 @@ PACKAGES=(
   build-essential cmake ninja-build git pkg-config
   clang-19 clang-format-19 clang-tidy-19 libclang-19-dev libclang-cpp19-dev llvm-19-dev libclang-rt-19-dev
   libeigen3-dev libyaml-cpp-dev libsqlite3-dev sqlite3 libgtest-dev
-  libpng-dev zlib1g-dev nlohmann-json3-dev libcli11-dev
+  libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev nlohmann-json3-dev libcli11-dev
   libnanoflann-dev
   parallel gnuplot-nox patch util-linux time python3
 )

@@ -11,13 +11,22 @@ target_link_libraries(kfusion_ate PRIVATE Eigen3::Eigen)
 add_executable(kfusion-ate src/kfusion_ate_main.cpp)
 target_link_libraries(kfusion-ate PRIVATE kfusion_ate CLI11::CLI11)
 
-find_package(PNG REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
-# Image formats of the benchmark world (PNG via libpng, SLAMBench .raw).
+# OpenCV's core, imgproc and imgcodecs: Debian 12's split -dev packages (scripts/install-deps.sh)
+# ship no CMake config and no .pc file, so the headers and the three libraries are found here.
+find_path(KFUSION_OPENCV_INCLUDE opencv2/imgcodecs.hpp PATH_SUFFIXES opencv4 REQUIRED)
+add_library(kfusion_opencv INTERFACE)
+target_include_directories(kfusion_opencv SYSTEM INTERFACE ${KFUSION_OPENCV_INCLUDE})
+foreach(part imgcodecs imgproc core)
+  find_library(KFUSION_OPENCV_${part} opencv_${part} REQUIRED)
+  target_link_libraries(kfusion_opencv INTERFACE ${KFUSION_OPENCV_${part}})
+endforeach()
+
+# Image formats of the benchmark world (PNG via OpenCV's imgcodecs, SLAMBench .raw).
 add_library(kfusion_io STATIC src/image_io.cpp)
 target_include_directories(kfusion_io PUBLIC include)
-target_link_libraries(kfusion_io PUBLIC PNG::PNG)
+target_link_libraries(kfusion_io PRIVATE kfusion_opencv INTERFACE kfusion_opencv)
 
 # The analytic scene: what kfusion-synth renders and the true surface the map is measured against.
 add_library(kfusion_scene STATIC src/scene.cpp)

@@ -1,137 +1,153 @@
 #include "kfusion/image_io.h"
 
-#include <png.h>
-
-#include <csetjmp>
+#include <algorithm>
+#include <cerrno>
 #include <cstring>
-#include <memory>
+#include <fstream>
+#include <iterator>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
 namespace kfusion {
 
 namespace {
 
-struct PngError {
-  char message[256] = "unknown libpng error";
-};
-
-void pngErrorFn(png_structp png, png_const_charp msg) {
-  auto* err = static_cast<PngError*>(png_get_error_ptr(png));
-  std::snprintf(err->message, sizeof err->message, "%s", msg);
-  png_longjmp(png, 1);
+// OpenCV may run a conversion on a thread pool; the benchmark times its pipelines on one thread
+// and nothing here is large, so every call stays on the caller's thread.
+void singleThreaded() {
+  static const bool once = [] {
+    cv::setNumThreads(0);
+    return true;
+  }();
+  (void)once;
 }
-void pngWarningFn(png_structp, png_const_charp) {}
 
-struct FileCloser {
-  void operator()(std::FILE* f) const {
-    if (f) std::fclose(f);
+// Fast, deterministic settings: the same image always gives the same bytes.
+void writePng(const std::string& path, const cv::Mat& image) {
+  singleThreaded();
+  bool ok = false;
+  try {
+    ok = cv::imwrite(path, image, {cv::IMWRITE_PNG_COMPRESSION, 1});
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error(path + ": PNG write failed: " + e.what());
   }
-};
-using FilePtr = std::unique_ptr<std::FILE, FileCloser>;
+  if (!ok) throw std::runtime_error(path + ": cannot write PNG file (OpenCV's imwrite failed)");
+}
 
-// Writes rows of `bytesPerRow` bytes; 16-bit samples must already be big-endian.
-void writePng(const std::string& path, unsigned w, unsigned h, int bitDepth, int colorType,
-              const std::vector<std::uint8_t>& rows, std::size_t bytesPerRow) {
-  FilePtr f(std::fopen(path.c_str(), "wb"));
-  if (!f) throw std::runtime_error(path + ": cannot create file: " + std::strerror(errno));
-  PngError err;
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &err, pngErrorFn, pngWarningFn);
-  png_infop info = png ? png_create_info_struct(png) : nullptr;
-  if (!png || !info) {
-    png_destroy_write_struct(&png, &info);
-    throw std::runtime_error(path + ": out of memory in libpng");
-  }
-  if (setjmp(png_jmpbuf(png))) {
-    png_destroy_write_struct(&png, &info);
-    throw std::runtime_error(path + ": PNG write failed: " + err.message);
-  }
-  png_init_io(png, f.get());
-  // Fast, deterministic settings: the same image always gives the same bytes.
-  png_set_compression_level(png, 1);
-  png_set_IHDR(png, info, w, h, bitDepth, colorType, PNG_INTERLACE_NONE,
-               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  png_write_info(png, info);
-  for (unsigned y = 0; y < h; ++y) {
-    png_write_row(png, rows.data() + y * bytesPerRow);
-  }
-  png_write_end(png, nullptr);
-  png_destroy_write_struct(&png, &info);
-  if (std::fflush(f.get()) != 0) throw std::runtime_error(path + ": write failed");
+// An RGB image as the BGR matrix imgcodecs writes.
+cv::Mat toBgr(const RgbImage& image) {
+  if (image.pixels.size() != static_cast<std::size_t>(image.width) * image.height * 3)
+    throw std::invalid_argument("RgbImage: pixel count does not match its size");
+  const cv::Mat rgb(static_cast<int>(image.height), static_cast<int>(image.width), CV_8UC3,
+                    const_cast<std::uint8_t*>(image.pixels.data()));
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  return bgr;
+}
+
+std::string describe(const cv::Mat& m) {
+  const int depth = m.depth();
+  const std::string bits = depth == CV_8U || depth == CV_8S     ? "8-bit"
+                           : depth == CV_16U || depth == CV_16S ? "16-bit"
+                                                                : "floating-point";
+  return bits + (m.channels() == 1 ? " greyscale" : " colour");
 }
 
 }  // namespace
 
 void writeDepthPng(const std::string& path, const DepthImage16& image) {
-  std::vector<std::uint8_t> rows(image.pixels.size() * 2);
-  for (std::size_t i = 0; i < image.pixels.size(); ++i) {
-    rows[2 * i] = static_cast<std::uint8_t>(image.pixels[i] >> 8);
-    rows[2 * i + 1] = static_cast<std::uint8_t>(image.pixels[i] & 0xff);
-  }
-  writePng(path, image.width, image.height, 16, PNG_COLOR_TYPE_GRAY, rows, image.width * 2);
+  if (image.pixels.size() != static_cast<std::size_t>(image.width) * image.height)
+    throw std::invalid_argument(path + ": depth image's pixel count does not match its size");
+  const cv::Mat depth(static_cast<int>(image.height), static_cast<int>(image.width), CV_16UC1,
+                      const_cast<std::uint16_t*>(image.pixels.data()));
+  writePng(path, depth);
 }
 
 void writeRgbPng(const std::string& path, const RgbImage& image) {
-  writePng(path, image.width, image.height, 8, PNG_COLOR_TYPE_RGB, image.pixels, image.width * 3);
+  singleThreaded();
+  writePng(path, toBgr(image));
+}
+
+void writeRgbaPng(const std::string& path, const std::uint8_t* rgba, unsigned width,
+                  unsigned height) {
+  singleThreaded();
+  const cv::Mat in(static_cast<int>(height), static_cast<int>(width), CV_8UC4,
+                   const_cast<std::uint8_t*>(rgba));
+  cv::Mat bgr;
+  cv::cvtColor(in, bgr, cv::COLOR_RGBA2BGR);
+  writePng(path, bgr);
+}
+
+RgbImage tileImages(const std::vector<std::vector<RgbImage>>& rows, unsigned gap) {
+  unsigned cellW = 0, cellH = 0, columns = 0;
+  for (const auto& row : rows) {
+    columns = std::max(columns, static_cast<unsigned>(row.size()));
+    for (const auto& img : row) {
+      cellW = std::max(cellW, img.width);
+      cellH = std::max(cellH, img.height);
+    }
+  }
+  RgbImage sheet;
+  sheet.width = columns * (cellW + gap);
+  sheet.height = static_cast<unsigned>(rows.size()) * (cellH + gap);
+  sheet.pixels.assign(static_cast<std::size_t>(sheet.width) * sheet.height * 3, 255);
+  cv::Mat out(static_cast<int>(sheet.height), static_cast<int>(sheet.width), CV_8UC3,
+              sheet.pixels.data());
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    for (std::size_t c = 0; c < rows[r].size(); ++c) {
+      const RgbImage& img = rows[r][c];
+      if (img.pixels.size() != static_cast<std::size_t>(img.width) * img.height * 3)
+        throw std::invalid_argument("tileImages: an image's pixel count does not match its size");
+      const cv::Mat cell(static_cast<int>(img.height), static_cast<int>(img.width), CV_8UC3,
+                         const_cast<std::uint8_t*>(img.pixels.data()));
+      cell.copyTo(
+          out(cv::Rect(static_cast<int>(c * (cellW + gap)), static_cast<int>(r * (cellH + gap)),
+                       static_cast<int>(img.width), static_cast<int>(img.height))));
+    }
+  }
+  return sheet;
 }
 
 DepthImage16 readDepthPng(const std::string& path) {
-  FilePtr f(std::fopen(path.c_str(), "rb"));
-  if (!f) throw std::runtime_error(path + ": cannot open depth image: " + std::strerror(errno));
-  std::uint8_t sig[8];
-  if (std::fread(sig, 1, 8, f.get()) != 8 || png_sig_cmp(sig, 0, 8) != 0) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open depth image: " + std::strerror(errno));
+  const std::vector<std::uint8_t> bytes{std::istreambuf_iterator<char>(in),
+                                        std::istreambuf_iterator<char>()};
+  static constexpr std::uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (bytes.size() < 8 || !std::equal(kSignature, kSignature + 8, bytes.begin()))
     throw std::runtime_error(path + ": not a PNG file");
+  // No depth camera makes more than 16384 x 16384 pixels; a header claiming more is corrupt
+  // (IHDR's width and height are the big-endian words at bytes 16 and 20).
+  if (bytes.size() >= 24) {
+    auto word = [&](std::size_t at) {
+      return (std::uint32_t{bytes[at]} << 24) | (std::uint32_t{bytes[at + 1]} << 16) |
+             (std::uint32_t{bytes[at + 2]} << 8) | std::uint32_t{bytes[at + 3]};
+    };
+    if (word(16) > 16384 || word(20) > 16384)
+      throw std::runtime_error(path + ": corrupt PNG: image size " + std::to_string(word(16)) +
+                               "x" + std::to_string(word(20)) + " exceeds 16384x16384");
   }
-  // What libpng's longjmp may skip over lives on the heap behind a pointer set before setjmp,
-  // so that the throw after it frees everything (a vector made after setjmp would leak).
-  struct State {
-    PngError err;
-    DepthImage16 image;
-    std::vector<std::uint8_t> row;
-  };
-  const auto st = std::make_unique<State>();
-  png_structp png =
-      png_create_read_struct(PNG_LIBPNG_VER_STRING, &st->err, pngErrorFn, pngWarningFn);
-  png_infop info = png ? png_create_info_struct(png) : nullptr;
-  if (!png || !info) {
-    png_destroy_read_struct(&png, &info, nullptr);
-    throw std::runtime_error(path + ": out of memory in libpng");
+  singleThreaded();
+  cv::Mat m;
+  try {
+    m = cv::imdecode(bytes, cv::IMREAD_UNCHANGED);
+  } catch (const cv::Exception& e) {
+    throw std::runtime_error(path + ": corrupt PNG: " + e.what());
   }
-  if (setjmp(png_jmpbuf(png))) {
-    png_destroy_read_struct(&png, &info, nullptr);
-    throw std::runtime_error(path + ": corrupt PNG: " + st->err.message);
+  if (m.empty()) throw std::runtime_error(path + ": corrupt PNG: OpenCV could not decode it");
+  if (m.type() != CV_16UC1)
+    throw std::runtime_error(path + ": expected a 16-bit greyscale depth PNG, got " + describe(m));
+  DepthImage16 image;
+  image.width = static_cast<unsigned>(m.cols);
+  image.height = static_cast<unsigned>(m.rows);
+  image.pixels.resize(static_cast<std::size_t>(m.cols) * m.rows);
+  for (int y = 0; y < m.rows; ++y) {
+    const auto* row = m.ptr<std::uint16_t>(y);
+    std::copy(row, row + m.cols, image.pixels.begin() + static_cast<std::ptrdiff_t>(y) * m.cols);
   }
-  // No depth camera makes more than 16384 x 16384 pixels; a header claiming more is corrupt.
-  png_set_user_limits(png, 16384, 16384);
-  png_init_io(png, f.get());
-  png_set_sig_bytes(png, 8);
-  png_read_info(png, info);
-  const int bitDepth = png_get_bit_depth(png, info);
-  const int colorType = png_get_color_type(png, info);
-  if (bitDepth != 16 || colorType != PNG_COLOR_TYPE_GRAY) {
-    png_destroy_read_struct(&png, &info, nullptr);
-    throw std::runtime_error(path + ": expected a 16-bit greyscale depth PNG, got " +
-                             std::to_string(bitDepth) + "-bit " +
-                             (colorType == PNG_COLOR_TYPE_GRAY ? "greyscale" : "colour"));
-  }
-  if (png_get_interlace_type(png, info) != PNG_INTERLACE_NONE) {
-    png_destroy_read_struct(&png, &info, nullptr);
-    throw std::runtime_error(path + ": interlaced depth PNGs are not supported");
-  }
-  DepthImage16& image = st->image;
-  image.width = png_get_image_width(png, info);
-  image.height = png_get_image_height(png, info);
-  st->row.resize(static_cast<std::size_t>(image.width) * 2);
-  image.pixels.resize(static_cast<std::size_t>(image.width) * image.height);
-  for (unsigned y = 0; y < image.height; ++y) {
-    png_read_row(png, st->row.data(), nullptr);
-    std::uint16_t* out = image.pixels.data() + static_cast<std::size_t>(y) * image.width;
-    for (unsigned x = 0; x < image.width; ++x) {
-      out[x] = static_cast<std::uint16_t>((st->row[2 * x] << 8) | st->row[2 * x + 1]);
-    }
-  }
-  png_read_end(png, nullptr);
-  png_destroy_read_struct(&png, &info, nullptr);
-  return std::move(image);
+  return image;
 }
 
 RawWriter::RawWriter(const std::string& path) : path_(path) {

@@ -72,16 +72,8 @@ StampedPose toStamped(double stamp, const Matrix4& m) {
 }
 
 void writeRgba(const std::string& path, const std::vector<uchar4>& img, uint2 size) {
-  RgbImage out;
-  out.width = size.x;
-  out.height = size.y;
-  out.pixels.resize(img.size() * 3);
-  for (std::size_t i = 0; i < img.size(); ++i) {
-    out.pixels[3 * i] = img[i].x;
-    out.pixels[3 * i + 1] = img[i].y;
-    out.pixels[3 * i + 2] = img[i].z;
-  }
-  writeRgbPng(path, out);
+  static_assert(sizeof(uchar4) == 4, "uchar4 is four packed bytes");
+  writeRgbaPng(path, reinterpret_cast<const std::uint8_t*>(img.data()), size.x, size.y);
 }
 
 // The three rendered images of `frame`: depth_NNNN.png, track_NNNN.png, volume_NNNN.png.

@@ -159,31 +159,13 @@ void generate(const Settings& s) {
 void contactSheet(const std::string& path, const std::string& scenePath, int every) {
   const Scene scene = Scene::load(scenePath);
   const PinholeCamera cam = iclCamera(160, 120);
-  int columns = 0;
-  for (const auto& q : syntheticSequences())
-    columns = std::max(columns, (q.frames + every - 1) / every);
-  const unsigned gap = 2;
-  RgbImage sheet;
-  sheet.width = columns * (cam.width + gap);
-  sheet.height = syntheticSequences().size() * (cam.height + gap);
-  sheet.pixels.assign(static_cast<std::size_t>(sheet.width) * sheet.height * 3, 255);
-  int row = 0;
+  std::vector<std::vector<RgbImage>> rows;
   for (const auto& q : syntheticSequences()) {
-    for (int i = 0, c = 0; i < q.frames; i += every, ++c) {
-      const FrameImages img =
-          renderFrame(scene, cam, sequencePose(q.name, i), NoiseModel::None, 0, i);
-      for (unsigned y = 0; y < cam.height; ++y) {
-        const std::size_t dst =
-            ((row * (cam.height + gap) + y) * static_cast<std::size_t>(sheet.width) +
-             c * (cam.width + gap)) *
-            3;
-        std::copy_n(img.rgb.pixels.begin() + y * cam.width * 3, cam.width * 3,
-                    sheet.pixels.begin() + dst);
-      }
-    }
-    ++row;
+    auto& row = rows.emplace_back();
+    for (int i = 0; i < q.frames; i += every)
+      row.push_back(renderFrame(scene, cam, sequencePose(q.name, i), NoiseModel::None, 0, i).rgb);
   }
-  writeRgbPng(path, sheet);
+  writeRgbPng(path, tileImages(rows, 2));
 }
 
 }  // namespace

@@ -78,7 +78,7 @@ grep -q 'diff / mu) - 0.5f;' broken.cpp || fail "the integrate kernel changed: u
 L="$KFGI_BIN/../lib"
 g++ -std=c++20 -O2 -I"$KFGI_SRC/target-kfusion/include" -c broken.cpp -o broken.o
 g++ broken.o "$L/libkfusion_bench_main.a" "$L/libkfusion_core.a" "$L/libkfusion_scene.a" "$L/libkfusion_solve.a" \
-  "$L/libkfusion_io.a" "$L/libkfusion_ate.a" -lyaml-cpp -lpng -lz -o broken-bench
+  "$L/libkfusion_io.a" "$L/libkfusion_ate.a" -lyaml-cpp -lopencv_imgcodecs -lopencv_imgproc -lopencv_core -o broken-bench
 ./broken-bench -i kt1 -v 128 -q --metrics broken.json 2>/dev/null || fail "the broken kernels do not run"
 awk -v b="$(recon broken.json median)" -v m="$median" 'BEGIN { exit !(b > 2 * m) }' \
   || fail "broken integration: map error $(recon broken.json median) m, reference $median m"

@@ -1,6 +1,8 @@
 // Reading and writing the image formats of the benchmark world: 16-bit greyscale depth PNGs
 // (TUM / ICL-NUIM: 5000 units per metre, 0 = missing), 8-bit RGB PNGs, and SLAMBench 1 `.raw`.
-// Errors are std::runtime_error naming the file and the problem.
+// Errors are std::runtime_error naming the file and the problem. PNGs go through OpenCV's
+// imgcodecs (the field's loader: 16-bit depth read unchanged, written losslessly); none of this
+// is in the translation unit kfgi mutates.
 #pragma once
 
 #include <cstdint>
@@ -23,6 +25,12 @@ struct RgbImage {
 void writeDepthPng(const std::string& path, const DepthImage16& image);
 DepthImage16 readDepthPng(const std::string& path);  // refuses anything but 16-bit greyscale
 void writeRgbPng(const std::string& path, const RgbImage& image);
+// `rgba`: width x height pixels of 4 bytes (R, G, B, A), row-major; the alpha is dropped.
+void writeRgbaPng(const std::string& path, const std::uint8_t* rgba, unsigned width,
+                  unsigned height);
+// A contact sheet: rows of images, each in a cell the size of the largest, `gap` white pixels
+// between cells.
+RgbImage tileImages(const std::vector<std::vector<RgbImage>>& rows, unsigned gap);
 
 // SLAMBench 1 `.raw`: per frame uint32 w, uint32 h, w*h uint16 depth (mm), uint32 w, uint32 h,
 // w*h*3 uint8 RGB; no header. Little-endian, as SLAMBench writes it on x86.
