@@ -78,7 +78,12 @@ int main(int argc, char** argv) try {
     ev.measureReference(cases, repeats > 0 ? repeats : cfg.referenceRepeats);
     json out = json::object();
     for (const auto& c : cfg.cases) {
-      if (!cases.empty() && std::find(cases.begin(), cases.end(), c.name) == cases.end()) continue;
+      // The cases measureReference measured: the named ones, or every case but the full-length
+      // and screen ones (which run only when named).
+      const bool measured = cases.empty()
+                                ? c.role != CaseRole::Full && c.role != CaseRole::Screen
+                                : std::find(cases.begin(), cases.end(), c.name) != cases.end();
+      if (!measured) continue;
       out[c.name] = json::parse(metricsToJson(ev.reference(c.name)));
     }
     std::cout << json{{"reference", out}}.dump(2) << "\n";

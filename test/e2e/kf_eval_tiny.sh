@@ -11,6 +11,12 @@ grep -q "args: \[--outside" tiny.yaml || fail "config rewrite"
 "$I" --config tiny.yaml --db t.sqlite 2>/dev/null
 "$E" --config tiny.yaml --db t.sqlite --reference > ref.json || fail "reference"
 grep -q '"prepare": 0.008' ref.json && grep -q '"solve": 0.002' ref.json || fail "reference metrics: $(cat ref.json)"
+# A full-length case runs only when named: the reference of the rest leaves it out (it used to
+# fail printing the case it had not measured).
+sed 's|^  - {name: held-out, role: test, \(.*\)$|&\n  - {name: long, role: full, \1|' tiny.yaml > full.yaml
+grep -q "name: long, role: full" full.yaml || fail "full.yaml rewrite"
+"$E" --config full.yaml --db t.sqlite --reference --repeats 1 > full.json 2> full.err || fail "reference with a full case: $(cat full.err)"
+grep -q '"held-out"' full.json && ! grep -q '"long"' full.json || fail "full case in the reference: $(cat full.json)"
 "$I" --db t.sqlite --dump > dump.json
 # The id of the statement whose text is exactly $1.
 # (ENVIRON, not -v: awk would undo the JSON escapes in the text.)
