@@ -42,3 +42,43 @@ TEST(TargetConfig, CaseRolesReadAndAnUnknownOneRefused) {
   }
   std::filesystem::remove(path);
 }
+
+// evaluation.instruction_weights is read with cost counts, and refused without them, with an
+// unknown key, or with a weight that is not a positive number, naming the file and the key.
+TEST(TargetConfig, InstructionWeightsReadAndBadOnesRefused) {
+  const std::string path = (std::filesystem::temp_directory_path() /
+                            ("kfgi-weights-" + std::to_string(::getpid()) + ".yaml"))
+                               .string();
+  const auto config = [&](const std::string& evaluation) {
+    std::ofstream(path) << "target: t\nroot: .\nindex: {files: [t.cpp]}\n"
+                           "build: {compile: [c++, -c, '{source}', -o, '{object}'],"
+                           " link: [c++, '{object}', -o, '{binary}']}\n"
+                           "run: ['{binary}']\nmetrics: {accuracy: error}\n"
+                           "cases:\n  - {name: a, input: in.txt}\nevaluation: "
+                        << evaluation << "\n";
+  };
+  config("{cost: counts}");
+  EXPECT_FALSE(loadTargetConfig(path).instructionWeights.given());
+  config("{cost: counts, instruction_weights: {memory: 2.5}}");
+  const TargetConfig c = loadTargetConfig(path);
+  EXPECT_EQ(c.instructionWeights.memory, 2.5);
+  EXPECT_EQ(c.instructionWeights.divide, 1);
+  const auto refused = [&](const std::string& evaluation, const std::string& message) {
+    config(evaluation);
+    try {
+      loadTargetConfig(path);
+      ADD_FAILURE() << "accepted: " << evaluation;
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()), path + ": " + message);
+    }
+  };
+  refused("{instruction_weights: {memory: 2}}",
+          "'evaluation.instruction_weights' weighs counted instructions; it needs 'cost: counts'");
+  refused("{cost: counts, instruction_weights: {memory: 0}}",
+          "'evaluation.instruction_weights.memory' is 0; it must be a positive number");
+  refused("{cost: counts, instruction_weights: {divide: many}}",
+          "'evaluation.instruction_weights.divide' must be a number");
+  refused("{cost: counts, instruction_weights: 3}",
+          "'evaluation.instruction_weights' must be a mapping {memory: M, divide: D}");
+  std::filesystem::remove(path);
+}

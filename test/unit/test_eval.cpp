@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -202,6 +203,74 @@ TEST(Cost, TemplateAndUnqualifiedFunctionNames) {
 
 // A gain is positive when the variant is better: lower than the reference for a cost or an
 // error, higher for a score (an accuracy objective with better: higher).
+// evaluation.instruction_weights: a division or square root weighs `divide`, an instruction that
+// touches memory at a computed address `memory`; spills, constants, lea, nop and counter-free
+// code weigh 1; by default every instruction weighs 1.
+TEST(Cost, InstructionWeightsByKind) {
+  const TargetConfig::InstructionWeights w{3, 10};
+  EXPECT_EQ(instructionWeight("vdivss %xmm1,%xmm0,%xmm0", w), 10);
+  EXPECT_EQ(instructionWeight("sqrtss %xmm1,%xmm0", w), 10);
+  EXPECT_EQ(instructionWeight("idiv   %ecx", w), 10);
+  EXPECT_EQ(instructionWeight("fdivrp %st,%st(1)", w), 10);
+  EXPECT_EQ(instructionWeight("divss  0x4(%rax),%xmm0", w), 10);  // both: the larger
+  EXPECT_EQ(instructionWeight("movss  0x4(%rax,%rdx,4),%xmm0", w), 3);
+  EXPECT_EQ(instructionWeight("movw   %ax,(%rdi)", w), 3);
+  EXPECT_EQ(instructionWeight("rep stos %rax,%es:(%rdi)", w), 3);
+  EXPECT_EQ(instructionWeight("movss  0x10(%rsp),%xmm0", w), 1);  // a spill
+  EXPECT_EQ(instructionWeight("movss  0x0(%rip),%xmm5        # 28 <_Z1fv+0x28>", w), 1);
+  EXPECT_EQ(instructionWeight("lea    0x1(%rax,%rdx,1),%rcx", w), 1);
+  EXPECT_EQ(instructionWeight("nopw   0x0(%rax,%rax,1)", w), 1);
+  EXPECT_EQ(instructionWeight("rsqrtss %xmm0,%xmm1", w), 1);  // the fast estimate
+  EXPECT_EQ(instructionWeight("mulss  %xmm1,%xmm0", w), 1);
+  EXPECT_EQ(instructionWeight("vdivss %xmm1,%xmm0,%xmm0", {}), 1);
+  const std::string objdump =
+      "0000000000000000 <_Z1fv>:\n"
+      "/ws/k.cpp:10\n"
+      "       0:\tmovss  (%rdi,%rax,4),%xmm0\n"
+      "       5:\tdivss  %xmm1,%xmm0\n"
+      "       9:\taddq   $0x1,0x0(%rip)        # e <_Z1fv+0xe>\n"
+      "      11:\tmulss  %xmm1,%xmm0\n";
+  EXPECT_EQ(lineWeights(objdump, {"k.cpp"}).weight.at("k.cpp").at(10), 3);
+  EXPECT_EQ(lineWeights(objdump, {"k.cpp"}, w).weight.at("k.cpp").at(10), 3 + 10 + 1);
+}
+
+// The line table the counted build makes puts each instruction on a line of the file it came
+// from: compiled with the engine's counted flags, no instruction of the standard headers lands
+// on a line of the mutated file (a 12-line file here; std::function's inline code sits at lines
+// 150 to 300 of its header, where GCC 12's DWARF 5 and objdump 2.40 used to put it in ours).
+TEST(Cost, CountedLineTableKeepsHeaderCodeOutOfTheMutatedFile) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("kfgi-lines-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string source = (dir / "t.cpp").string(), object = (dir / "t.o").string();
+  std::ofstream(source) << "#include <functional>\n"
+                           "static int g;\n"
+                           "static void timed(const std::function<void()>& f) { f(); }\n"
+                           "void step(int n) {\n"
+                           "  for (int i = 0; i < n; ++i) {\n"
+                           "    timed([&] { g += i; });\n"
+                           "    timed([&] { g ^= i * 3; });\n"
+                           "  }\n"
+                           "}\n"
+                           "int value() { return g; }\n"
+                           "int twice() { return 2 * g; }\n"
+                           "int thrice() { return 3 * g; }\n";
+  std::string compile = "g++ -std=c++20 -O2 -c " + source + " -o " + object;
+  for (const auto& f : countedBuildFlags()) compile += " " + f;
+  ASSERT_EQ(std::system(compile.c_str()), 0) << compile;
+  const std::string dump = (dir / "t.dump").string();
+  ASSERT_EQ(
+      std::system(("objdump -d -l --inlines --no-show-raw-insn " + object + " > " + dump).c_str()),
+      0);
+  std::ifstream in(dump);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const LineWeights w = lineWeights(text, {"t.cpp"});
+  ASSERT_EQ(w.weight.count("t.cpp"), 1u) << text.substr(0, 2000);
+  for (const auto& [line, weight] : w.weight.at("t.cpp"))
+    EXPECT_LE(line, 12) << "an instruction of another file on line " << line << " of t.cpp";
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Gain, LowerOrHigherIsBetter) {
   EXPECT_DOUBLE_EQ(gain(2, 1), 50);
   EXPECT_DOUBLE_EQ(gain(2, 3), -50);

@@ -562,6 +562,39 @@ TEST(Mutation, RandomPatchIsRepeatedMutation) {
   }
 }
 
+// From a base that gave a literal site a value, the sweep sweeps around that value (never back
+// to the original text), and withEdit retunes the base's edit instead of adding a second one
+// that the splicer would skip.
+TEST(Mutation, SweepFromABaseRetunesItsLiterals) {
+  const Index& k = kernels();
+  const Mutator mutator(k);
+  const Site* site = nullptr;
+  for (const Site& x : k.sites)
+    if (x.kind == "literal" && x.text == "0.75f") site = &x;
+  ASSERT_NE(site, nullptr);
+  auto valuesAt = [&](const std::vector<Edit>& edits) {
+    std::vector<std::string> v;
+    for (const Edit& e : edits)
+      if (e.target == site->id) v.push_back(e.ingredient);
+    return v;
+  };
+  EXPECT_EQ(valuesAt(mutator.sweepEdits()), sweepValues(*site));
+  Patch base;
+  base.edits = {{Edit::Kind::Delete, k.statements.front().id, ""},
+                {Edit::Kind::Literal, site->id, "1.5f"}};
+  const std::vector<std::string> around = valuesAt(mutator.sweepEdits(base));
+  // 1.5 at x0.5 is the original 0.75f: left out; x0.75, x0.9, x1.1, x1.25, x1.5, x2 remain.
+  EXPECT_EQ(around,
+            (std::vector<std::string>{"1.125f", "1.35f", "1.65f", "1.875f", "2.25f", "3.0f"}))
+      << ::testing::PrintToString(around);
+  const Patch retuned = Mutator::withEdit(base, {Edit::Kind::Literal, site->id, "1.35f"});
+  ASSERT_EQ(retuned.edits.size(), 2u);
+  EXPECT_EQ(retuned.edits[1].ingredient, "1.35f");
+  EXPECT_EQ(retuned.edits[0], base.edits[0]);
+  const Patch added = Mutator::withEdit(base, {Edit::Kind::Delete, k.statements.back().id, ""});
+  EXPECT_EQ(added.edits.size(), 3u);
+}
+
 TEST(Mutation, Crossover) {
   Patch a, b;
   a.edits = {{Edit::Kind::Delete, "s000000000001", ""}, {Edit::Kind::Delete, "s000000000002", ""}};

@@ -500,6 +500,25 @@ class TargetConfigReader {
     }
   }
 
+  // evaluation.instruction_weights: {memory: M, divide: D}, each a positive number.
+  void readInstructionWeights(const YAML::Node& w) {
+    const std::string where = "evaluation.instruction_weights";
+    if (c.cost != "counts")
+      throw Error(path + ": '" + where + "' weighs counted instructions; it needs 'cost: counts'");
+    if (!w.IsMap())
+      throw Error(path + ": '" + where + "' must be a mapping {memory: M, divide: D}");
+    checkKeys(w, where, {"memory", "divide"}, path);
+    auto weight = [&](const char* key, double& out) {
+      if (!w[key]) return;
+      out = yamlNumber(w[key], where + "." + key, path);
+      if (!(out > 0) || !std::isfinite(out))
+        throw Error(path + ": '" + where + "." + key + "' is " + w[key].as<std::string>() +
+                    "; it must be a positive number");
+    };
+    weight("memory", c.instructionWeights.memory);
+    weight("divide", c.instructionWeights.divide);
+  }
+
   // evaluation: the cost, reference runs, work folder
   void readEvaluation() {
     if (const YAML::Node e = root["evaluation"]) {
@@ -509,11 +528,14 @@ class TargetConfigReader {
                     "limit L on the share that failed is valid: {metric: SUCCEEDED/ALL, "
                     "at_least: 1 - L})");
       checkKeys(e, "evaluation",
-                {"workdir", "reference_repeats", "reference_every", "cost", "gcov"}, path);
+                {"workdir", "reference_repeats", "reference_every", "cost", "gcov",
+                 "instruction_weights"},
+                path);
       if (e["cost"]) c.cost = yamlString(e["cost"], "evaluation.cost", path);
       if (c.cost != "metrics" && c.cost != "counts") {
         throw Error(path + ": 'evaluation.cost' is '" + c.cost + "'; it must be metrics or counts");
       }
+      if (const YAML::Node w = e["instruction_weights"]) readInstructionWeights(w);
       if (e["gcov"]) c.gcov = yamlStrings(e["gcov"], "evaluation.gcov", path);
       if (c.gcov.empty()) throw Error(path + ": 'evaluation.gcov' must name a program");
       if (e["workdir"])

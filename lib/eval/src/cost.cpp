@@ -129,7 +129,35 @@ bool sameFunction(const std::string& a, const std::string& b) {
 
 }  // namespace
 
-LineWeights lineWeights(const std::string& objdump, const std::vector<std::string>& mutated) {
+double instructionWeight(const std::string& insn, const TargetConfig::InstructionWeights& weights) {
+  if (!weights.given()) return 1;
+  std::istringstream words(insn.substr(0, insn.find('#')));  // "# 1a2b <sym>": objdump's note
+  std::string mnemonic, operands;
+  static const std::set<std::string> kPrefixes = {"rep",  "repz", "repe",    "repnz", "repne",
+                                                  "lock", "bnd",  "notrack", "data16"};
+  while (words >> mnemonic && kPrefixes.count(mnemonic) > 0) {
+  }
+  std::getline(words, operands);
+  std::string plain = mnemonic;
+  if (plain.size() > 1 && plain[0] == 'v') plain.erase(0, 1);  // AVX's v-forms
+  if (plain.size() > 1 && plain[0] == 'f') plain.erase(0, 1);  // x87's f-forms
+  const bool divide =
+      plain.rfind("div", 0) == 0 || plain.rfind("idiv", 0) == 0 || plain.rfind("sqrt", 0) == 0;
+  bool memory = false;
+  const std::size_t open = operands.find('(');
+  if (open != std::string::npos && mnemonic.rfind("lea", 0) != 0 && mnemonic.rfind("nop", 0) != 0 &&
+      mnemonic.rfind("prefetch", 0) != 0) {
+    const std::string base = operands.substr(open + 1, 4);
+    memory = base != "%rsp" && base != "%rip";
+  }
+  double w = 1;
+  if (divide) w = std::max(w, weights.divide);
+  if (memory) w = std::max(w, weights.memory);
+  return w;
+}
+
+LineWeights lineWeights(const std::string& objdump, const std::vector<std::string>& mutated,
+                        const TargetConfig::InstructionWeights& weights) {
   LineWeights w;
   std::map<std::pair<std::string, int>, double> instructions;
   std::map<std::pair<std::string, int>, std::set<std::string>> copies;
@@ -186,7 +214,7 @@ LineWeights lineWeights(const std::string& objdump, const std::vector<std::strin
       if (!f.function.empty())
         functionOf[{m, f.line}] = f.function;  // every link says whose line it is
       if (weighed) continue;
-      instructions[{m, f.line}] += 1;
+      instructions[{m, f.line}] += instructionWeight(insn, weights);
       copies[{m, f.line}].insert(symbol);
       weighed = true;
     }

@@ -377,11 +377,16 @@ std::shared_ptr<Evaluator::Workspace> Evaluator::newWorkspace(const std::string&
   return ws;
 }
 
+std::vector<std::string> countedBuildFlags() {
+  return {"--coverage", "-fprofile-update=single", "-g", "-gdwarf-4"};
+}
+
 namespace {
 // What each line of the mutated files costs: the instructions emitted for it, from the objects'
 // line tables (objdump -l).
 LineWeights lineWeightsOf(const std::vector<std::string>& objects, const std::string& workspace,
-                          const std::vector<std::string>& mutated, const SandboxLimits& limits) {
+                          const std::vector<std::string>& mutated, const SandboxLimits& limits,
+                          const TargetConfig::InstructionWeights& weights) {
   LineWeights all;
   SandboxLimits dump = limits;
   dump.keepOutputBytes = 512u << 20;
@@ -392,7 +397,7 @@ LineWeights lineWeightsOf(const std::vector<std::string>& objects, const std::st
     if (r.end != SandboxResult::End::Exited || r.exitCode != 0) {
       throw Error("objdump of " + object + " failed: " + firstError(r.stderrTail));
     }
-    const LineWeights w = lineWeights(r.stdoutTail, mutated);
+    const LineWeights w = lineWeights(r.stdoutTail, mutated, weights);
     for (const auto& [file, lines] : w.weight) {
       for (const auto& [line, n] : lines) all.weight[file][line] += n;
     }
@@ -463,8 +468,8 @@ Evaluator::Built Evaluator::build(const Variant& v, bool counted) {
     argv.insert(argv.begin() + 1, safety.begin(), safety.end());
     argv[0] = absoluteProgram(argv[0]);
     if (counted) {
-      // Counters on every arc, updated without atomics (one thread), and the line table.
-      argv.insert(argv.end(), {"--coverage", "-fprofile-update=single", "-g"});
+      const std::vector<std::string> flags = countedBuildFlags();
+      argv.insert(argv.end(), flags.begin(), flags.end());
       b.notes.push_back(object.substr(0, object.size() - 2) + ".gcno");
     }
     const SandboxResult r = runStarted(argv, b.workspace, limits, "compile");
@@ -482,7 +487,8 @@ Evaluator::Built Evaluator::build(const Variant& v, bool counted) {
   if (objects.empty())
     throw Error(config_.path +
                 ": index.files holds headers only; nothing to compile (list a .cpp)");
-  if (counted) b.weights = lineWeightsOf(objects, b.workspace, b.mutated, limits);
+  if (counted)
+    b.weights = lineWeightsOf(objects, b.workspace, b.mutated, limits, config_.instructionWeights);
   b.compileSeconds = seconds(t0);
   const auto t1 = std::chrono::steady_clock::now();
   b.binary = (ws / "target").string();

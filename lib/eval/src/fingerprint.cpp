@@ -2,6 +2,7 @@
 // the headers the units include, hashed into the cache's keys (so that it can never be stale).
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -154,6 +155,15 @@ std::string Evaluator::settingsFingerprint(const std::string& caseName) const {
     text += "cost:" + config_.cost + '\n';
     if (counting()) {
       text += list("gcov", config_.gcov);
+      text += list("counted flags", countedBuildFlags());
+      // (Only when set, so that the keys of configs without them stay what they were.)
+      if (config_.instructionWeights.given()) {
+        std::ostringstream w;
+        w << std::setprecision(17) << "instruction weights: memory "
+          << config_.instructionWeights.memory << " divide " << config_.instructionWeights.divide
+          << '\n';
+        text += w.str();
+      }
       for (const auto& [name, role] : config_.functions)
         text += "function:" + name + "=" + role.pipeline + '\n';
     }

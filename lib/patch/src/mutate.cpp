@@ -367,7 +367,22 @@ Patch Mutator::withoutOne(const Patch& p, Rng& rng) const {
   return out;
 }
 
-std::vector<Edit> Mutator::sweepEdits() const {
+Patch Mutator::withEdit(const Patch& p, const Edit& e) {
+  Patch out = p;
+  if (isSiteEdit(e.kind)) {
+    for (Edit& f : out.edits) {
+      if (f.kind == e.kind && f.target == e.target) {
+        f.ingredient = e.ingredient;
+        f.line = 0;
+        return out;
+      }
+    }
+  }
+  out.edits.push_back(e);
+  return out;
+}
+
+std::vector<Edit> Mutator::sweepEdits(const Patch& base) const {
   const std::map<std::string, double> heat =
       heat_.empty() ? std::map<std::string, double>{} : statementHeat(index_, heat_);
   std::vector<std::pair<double, const Site*>> sites;
@@ -382,7 +397,14 @@ std::vector<Edit> Mutator::sweepEdits() const {
                    [](const auto& a, const auto& b) { return a.first > b.first; });
   std::vector<Edit> out;
   for (const auto& [h, x] : sites) {
-    for (const auto& v : sweepValues(*x)) out.push_back({Edit::Kind::Literal, x->id, v, 0});
+    Site at = *x;
+    const auto given = std::find_if(base.edits.begin(), base.edits.end(), [&](const Edit& e) {
+      return e.kind == Edit::Kind::Literal && e.target == x->id;
+    });
+    if (given != base.edits.end()) at.text = given->ingredient;  // around the base's value
+    for (const auto& v : sweepValues(at)) {
+      if (v != x->text) out.push_back({Edit::Kind::Literal, x->id, v, 0});
+    }
   }
   return out;
 }

@@ -3,7 +3,9 @@
 // integer +-1; sweepValues), hottest sites first, each alone on the base; once every single edit
 // is evaluated, the good ones (a cost gain at no accuracy loss) are combined greedily: each
 // generation tries the best member so far with each good single edit it lacks, best singles
-// first. Deterministic: the seed decides nothing.
+// first. From a base (--from), a site the base already tuned is swept around the base's value,
+// the single then being the base with that value changed. Deterministic: the seed decides
+// nothing.
 #include <algorithm>
 
 #include "method.h"
@@ -30,42 +32,60 @@ class Sweep final : public Method {
  private:
   // Generation g's patches: the singles [g * population, ...), then greedy combinations.
   static std::vector<Patch> slice(std::size_t generation, const SearchSettings& s, Breeding& b) {
-    const std::vector<Edit> singles = b.mutator.sweepEdits();
     const Patch base = b.randomPatch(0);
+    const std::vector<Edit> singles = b.mutator.sweepEdits(base);
     const std::size_t n = static_cast<std::size_t>(s.population);
     std::vector<Patch> out;
-    for (std::size_t k = generation * n; k < singles.size() && out.size() < n; ++k) {
-      Patch p = base;
-      p.edits.push_back(singles[k]);
-      out.push_back(p);
-    }
+    for (std::size_t k = generation * n; k < singles.size() && out.size() < n; ++k)
+      out.push_back(Mutator::withEdit(base, singles[k]));
     if (out.size() < n) combine(base, s, b, out);
     while (out.size() < n) out.push_back(out.empty() ? base : out.back());  // cache hits
     return out;
   }
 
-  // The best member so far with each good single edit it lacks (best single first).
+  // The edit that makes p one of the base's singles (the base with it: withEdit), or null.
+  static const Edit* singleOf(const Patch& base, const Patch& p) {
+    if (p.edits.size() == base.edits.size() + 1 &&
+        std::equal(base.edits.begin(), base.edits.end(), p.edits.begin()))
+      return &p.edits.back();
+    if (p.edits.size() != base.edits.size()) return nullptr;
+    const Edit* changed = nullptr;
+    for (std::size_t k = 0; k < p.edits.size(); ++k) {
+      if (p.edits[k] == base.edits[k]) continue;
+      if (changed || p.edits[k].kind != base.edits[k].kind ||
+          p.edits[k].target != base.edits[k].target || !isSiteEdit(p.edits[k].kind))
+        return nullptr;
+      changed = &p.edits[k];
+    }
+    return changed;
+  }
+
+  // The best member so far with each good single edit it lacks (best single first); a single
+  // that retunes a site the best member already gives a value replaces that value.
   static void combine(const Patch& base, const SearchSettings& s, Breeding& b,
                       std::vector<Patch>& out) {
     const std::size_t n = static_cast<std::size_t>(s.population);
-    std::vector<const Individual*> good;
+    std::vector<std::pair<const Individual*, const Edit*>> good;
     const Individual* best = nullptr;
     for (const Individual& i : b.history) {
       if (!i.valid || i.objectives.accuracy < 0 || i.objectives.cost <= 0) continue;
-      if (i.patch.edits.size() == base.edits.size() + 1) good.push_back(&i);
+      if (const Edit* e = singleOf(base, i.patch)) good.emplace_back(&i, e);
       if (!best || i.objectives.cost > best->objectives.cost) best = &i;
     }
     if (!best) return;
-    std::stable_sort(good.begin(), good.end(), [](const Individual* x, const Individual* y) {
-      return x->objectives.cost > y->objectives.cost;
+    std::stable_sort(good.begin(), good.end(), [](const auto& x, const auto& y) {
+      return x.first->objectives.cost > y.first->objectives.cost;
     });
-    for (const Individual* g : good) {
+    for (const auto& [g, e] : good) {
       if (out.size() >= n) break;
-      const Edit& e = g->patch.edits.back();
-      if (Mutator::sameChange(best->patch, e)) continue;
-      Patch p = best->patch;
-      p.edits.push_back(e);
-      out.push_back(p);
+      const bool retune =
+          isSiteEdit(e->kind) && std::any_of(best->patch.edits.begin(), best->patch.edits.end(),
+                                             [&](const Edit& f) { return f.target == e->target; });
+      if (std::find(best->patch.edits.begin(), best->patch.edits.end(), *e) !=
+              best->patch.edits.end() ||
+          (!retune && Mutator::sameChange(best->patch, *e)))
+        continue;
+      out.push_back(Mutator::withEdit(best->patch, *e));
     }
   }
 };

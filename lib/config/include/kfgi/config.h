@@ -133,6 +133,13 @@ struct TargetConfig {
   // line weighted by the instructions emitted for it, summed per pipeline of `functions`.
   std::string cost = "metrics";
   std::vector<std::string> gcov = {"gcov"};  // the gcov of the compiler in build.compile
+  // With counts, what one emitted instruction weighs (evaluation.instruction_weights): 1, or
+  // `memory` for one that reads or writes memory through a computed address (not the stack, not
+  // a constant), `divide` for a division or square root. All 1: each line weighs its instructions.
+  struct InstructionWeights {
+    double memory = 1, divide = 1;
+    bool given() const { return memory != 1 || divide != 1; }
+  } instructionWeights;
   // Optional picture of a run (kf-report): `renderArgs` appended to a case's run write images
   // into the folder {render}; the last file there matching `renderImage` (one * allowed) is shown.
   std::vector<std::string> renderArgs;

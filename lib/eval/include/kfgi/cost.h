@@ -28,7 +28,17 @@ struct LineWeights {
   std::map<std::string, std::map<int, std::string>> function;  // file -> line -> function
   std::map<std::string, std::map<int, std::set<std::string>>> calls;  // file -> line -> callees
 };
-LineWeights lineWeights(const std::string& objdump, const std::vector<std::string>& mutated);
+// `weights` (the config's evaluation.instruction_weights) say what one instruction weighs
+// (instructionWeight); by default each weighs 1, so a line weighs its instructions.
+LineWeights lineWeights(const std::string& objdump, const std::vector<std::string>& mutated,
+                        const TargetConfig::InstructionWeights& weights = {});
+
+// What one instruction of objdump's AT&T text ("vdivss %xmm1,%xmm0,%xmm0", "movss
+// 0x4(%rax,%rdx,4),%xmm0") weighs: `divide` for a division or square root (div, idiv, the SSE,
+// AVX and x87 forms), `memory` for one whose operand is memory at a computed address (a base
+// register other than %rsp and %rip: not a spill, not a constant; lea, nop and prefetch touch
+// none), the larger of the two when both hold, else 1.
+double instructionWeight(const std::string& insn, const TargetConfig::InstructionWeights& weights);
 
 // gcov's JSON (gcov --json-format --stdout) -> cost per pipeline: for every line of a mutated
 // file, its execution count times its weight (1 when the line table has none), in the pipeline

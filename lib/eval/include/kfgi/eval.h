@@ -74,6 +74,13 @@ CaseGains gains(const CaseMetrics& reference, const CaseMetrics& variant,
 // g++/gcc, clang, another c++/cc (the flags both accept), anything else none.
 std::vector<std::string> safetyFlags(const std::string& compiler);
 
+// Flags the engine puts after the config's own when the cost is counts: counters on every arc,
+// updated without atomics (one thread), and a DWARF 4 line table. (With GCC 12's default DWARF 5,
+// binutils 2.40's objdump puts some instructions inlined from headers on the mutated file's line
+// of the same number, so an edit that moved lines moved weight between unrelated lines: one
+// inserted statement that compiles to nothing "gained" 5.6 % of kfusion's preprocessing.)
+std::vector<std::string> countedBuildFlags();
+
 std::string metricsToJson(const CaseMetrics& m);
 CaseMetrics metricsFromJson(const std::string& json);
 std::string evaluationToJson(const Evaluation& e);

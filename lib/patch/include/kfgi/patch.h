@@ -171,8 +171,12 @@ class Mutator {
   Patch withoutOne(const Patch& p, Rng& rng) const;
   // The sweep's single edits: every literal site of a pipeline of positive weight at each of its
   // sweepValues, the hottest sites first (their statement's inclusive cost in the heat the
-  // Mutator was given), then in index order.
-  std::vector<Edit> sweepEdits() const;
+  // Mutator was given), then in index order. A site that `base` already gives a literal is swept
+  // around the base's value (a staged search retunes what an earlier stage tuned).
+  std::vector<Edit> sweepEdits(const Patch& base = {}) const;
+  // p with e: e appended, or, when p already gives e's literal or operator site a value (the
+  // first such edit, the one that applies), that edit's value replaced by e's.
+  static Patch withEdit(const Patch& p, const Edit& e);
 
  private:
   const Statement& pickTarget(Rng& rng) const;
