@@ -122,6 +122,7 @@ def summary(args, names, pipelines):
     for label in labels:
         for case in args.case:
             pairs = {m: ([], []) for m in measures}
+            moved = {m: ([], []) for m in measures}  # where the timed interval excludes 0
             for name in names:
                 t = load(os.path.join(rows_dir, "%s.%s.time.json" % (name, case)))
                 c = load(os.path.join(rows_dir, "%s.%s@%s.json" % (name, case, label)))
@@ -140,8 +141,12 @@ def summary(args, names, pipelines):
                     if m in t and m in c:
                         pairs[m][0].append(c[m])
                         pairs[m][1].append(t[m])
+                        if t.get(m + ".lo", 0) > 0 or t.get(m + ".hi", 0) < 0:
+                            moved[m][0].append(c[m])
+                            moved[m][1].append(t[m])
             table.append((label, case, {m: (spearman(*pairs[m]), len(pairs[m][0]))
-                                        for m in measures}))
+                                        for m in measures},
+                          {m: (spearman(*moved[m]), len(moved[m][0])) for m in measures}))
     fields = ["variant", "case", "label", "outcome", "accuracy"] + \
         ["counted." + m for m in measures] + ["timed." + m for m in measures] + \
         ["timed.computation.lo", "timed.computation.hi"]
@@ -155,7 +160,14 @@ def summary(args, names, pipelines):
                  len(names), args.variants, args.pairs), "",
              "| cost | case | " + " | ".join(measures) + " |",
              "| --- | --- | " + " | ".join("---" for _ in measures) + " |"]
-    for label, case, rho in table:
+    for label, case, rho, _ in table:
+        lines.append("| %s | %s | " % (label, case) + " | ".join(
+            "%.2f (n=%d)" % rho[m] for m in measures) + " |")
+    lines += ["", "The same over the variants whose time in that pipeline moved (its 95 % interval "
+              "excludes 0):", "",
+              "| cost | case | " + " | ".join(measures) + " |",
+              "| --- | --- | " + " | ".join("---" for _ in measures) + " |"]
+    for label, case, _, rho in table:
         lines.append("| %s | %s | " % (label, case) + " | ".join(
             "%.2f (n=%d)" % rho[m] for m in measures) + " |")
     with open(os.path.join(args.out, "rank.md"), "w") as f:
