@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <random>
 
 #include "kfusion/image_io.h"
@@ -196,7 +198,24 @@ TEST(Synth, TrajectoriesAreSmoothAndStartAtIdentity) {
   EXPECT_THROW(sequencePose("lr-kt9", 0), std::runtime_error);
 }
 
-TEST(ImageIo, DepthPngRoundTripsAndRefusesOtherKinds) {
+// The image tests write their files in a scratch folder of their own, wherever they are run.
+class ImageIo : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    home_ = std::filesystem::current_path();
+    dir_ =
+        std::filesystem::temp_directory_path() / ("kfusion-image-io-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(dir_);
+    std::filesystem::current_path(dir_);
+  }
+  void TearDown() override {
+    std::filesystem::current_path(home_);
+    std::filesystem::remove_all(dir_);
+  }
+  std::filesystem::path home_, dir_;
+};
+
+TEST_F(ImageIo, DepthPngRoundTripsAndRefusesOtherKinds) {
   DepthImage16 img;
   img.width = 5;
   img.height = 3;
@@ -231,7 +250,7 @@ TEST(ImageIo, DepthPngRoundTripsAndRefusesOtherKinds) {
 // Corrupt input is refused with everything freed (the sanitizer build's LeakSanitizer checks):
 // a PNG cut inside its pixel data (libpng's longjmp used to skip the row buffer's destructor)
 // and a .raw whose size is no whole number of frames (the constructor used to keep its FILE).
-TEST(ImageIo, CorruptInputsAreRefusedWithoutLeaks) {
+TEST_F(ImageIo, CorruptInputsAreRefusedWithoutLeaks) {
   DepthImage16 img;
   img.width = img.height = 128;
   std::mt19937 gen(3);
