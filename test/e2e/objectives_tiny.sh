@@ -55,7 +55,7 @@ grep -v '^valid: ' tiny.yaml > norule.yaml
 
 # What the engine no longer knows is refused with the way to say it now.
 sed 's|^metrics: {|metrics: {frames: frames, |' tiny.yaml > frames.yaml
-expect_fail 1 "frames.yaml: metrics.frames is gone: say when a run counts with .valid." -- "$E" --config frames.yaml --db t.sqlite --reference
+expect_fail 1 "frames.yaml: unknown key 'metrics.frames' \(expected one of: accuracy, computation, pipelines\)" -- "$E" --config frames.yaml --db t.sqlite --reference
 sed 's|^evaluation: {|evaluation: {untracked_limit: 0.4, |' tiny.yaml > limit.yaml
 expect_fail 1 "limit.yaml: evaluation.untracked_limit is gone" -- "$E" --config limit.yaml --db t.sqlite --reference
 sed 's|^run: \["{binary}",|run: ["{binary}", --max-untracked, "{untracked_limit}",|' tiny.yaml > placeholder.yaml

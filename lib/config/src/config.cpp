@@ -330,14 +330,8 @@ class TargetConfigReader {
         throw Error(path + ": metrics: expected a map of JSON paths, or none");
       c.metrics.fromProgram = false;
     } else if (m) {
-      // Keys of configs from before the engine dropped its first target's frames: refused with
-      // the rule that says the same.
-      for (const char* gone : {"frames", "tracked"}) {
-        if (m[gone])
-          throw Error(path + ": metrics." + gone +
-                      " is gone: say when a run counts with 'valid' (valid: {metric: A/B, "
-                      "at_least: X}, e.g. the share of the work that succeeded)");
-      }
+      // (The two counts of configs from before 2026-12-18 are unknown keys here, like any
+      // other; docs/targets.md says how a `valid` rule says the same.)
       checkKeys(m, "metrics", {"accuracy", "pipelines", "computation"}, path);
       if (m["accuracy"]) c.metrics.accuracy = yamlString(m["accuracy"], "metrics.accuracy", path);
       if (m["pipelines"])
