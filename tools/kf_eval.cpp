@@ -32,17 +32,11 @@ json gainsJson(const Evaluator& ev, const Evaluation& e) {
   }
   return out;
 }
-// The reference's metrics of the cases measureReference measured: the named ones, or every case
-// but the full-length and screen ones (which run only when named).
-void printReference(const TargetConfig& cfg, const Evaluator& ev,
-                    const std::vector<std::string>& cases) {
+// The reference's metrics of the cases measureReference measured.
+void printReference(const Evaluator& ev, const std::vector<std::string>& cases) {
   json out = json::object();
-  for (const auto& c : cfg.cases) {
-    const bool measured = cases.empty()
-                              ? c.role != CaseRole::Full && c.role != CaseRole::Screen
-                              : std::find(cases.begin(), cases.end(), c.name) != cases.end();
-    if (measured) out[c.name] = json::parse(metricsToJson(ev.reference(c.name)));
-  }
+  for (const auto& name : ev.selectedCases(cases))
+    out[name] = json::parse(metricsToJson(ev.reference(name)));
   std::cout << json{{"reference", out}}.dump(2) << "\n";
 }
 }  // namespace
@@ -89,7 +83,7 @@ int main(int argc, char** argv) try {
   ev.keepWorkspaces(keep);
   if (reference) {
     ev.measureReference(cases, repeats > 0 ? repeats : cfg.referenceRepeats);
-    printReference(cfg, ev, cases);
+    printReference(ev, cases);
     return 0;
   }
   // A bad patch is refused here, naming its file, before any worker starts.

@@ -10,20 +10,30 @@
 
 using namespace kfgi;
 
+namespace {
+// A scratch config path of this process, and a minimal target config there: one compile and
+// link, one run, an accuracy, and `rest` (the cases and whatever else the test needs).
+std::string scratchConfig(const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          ("kfgi-" + name + "-" + std::to_string(::getpid()) + ".yaml"))
+      .string();
+}
+void writeConfig(const std::string& path, const std::string& rest) {
+  std::ofstream(path) << "target: t\nroot: .\nindex: {files: [t.cpp]}\n"
+                         "build: {compile: [c++, -c, '{source}', -o, '{object}'],"
+                         " link: [c++, '{object}', -o, '{binary}']}\n"
+                         "run: ['{binary}']\nmetrics: {accuracy: error}\n"
+                      << rest;
+}
+}  // namespace
+
 // A case's role is read from its word, and a word that is none of them is refused naming the
 // file, the case and the words allowed.
 TEST(TargetConfig, CaseRolesReadAndAnUnknownOneRefused) {
-  const std::string path = (std::filesystem::temp_directory_path() /
-                            ("kfgi-target-" + std::to_string(::getpid()) + ".yaml"))
-                               .string();
+  const std::string path = scratchConfig("target");
   const auto config = [&](const std::string& role) {
-    std::ofstream(path) << "target: t\nroot: .\nindex: {files: [t.cpp]}\n"
-                           "build: {compile: [c++, -c, '{source}', -o, '{object}'],"
-                           " link: [c++, '{object}', -o, '{binary}']}\n"
-                           "run: ['{binary}']\nmetrics: {accuracy: error}\ncases:\n"
-                           "  - {name: a, input: in.txt}\n"
-                           "  - {name: b, role: "
-                        << role << ", input: in.txt}\n  - {name: c, role: full, input: in.txt}\n";
+    writeConfig(path, "cases:\n  - {name: a, input: in.txt}\n  - {name: b, role: " + role +
+                          ", input: in.txt}\n  - {name: c, role: full, input: in.txt}\n");
   };
   config("test");
   const kfgi::TargetConfig c = kfgi::loadTargetConfig(path);
@@ -46,16 +56,9 @@ TEST(TargetConfig, CaseRolesReadAndAnUnknownOneRefused) {
 // evaluation.instruction_weights is read with cost counts, and refused without them, with an
 // unknown key, or with a weight that is not a positive number, naming the file and the key.
 TEST(TargetConfig, InstructionWeightsReadAndBadOnesRefused) {
-  const std::string path = (std::filesystem::temp_directory_path() /
-                            ("kfgi-weights-" + std::to_string(::getpid()) + ".yaml"))
-                               .string();
+  const std::string path = scratchConfig("weights");
   const auto config = [&](const std::string& evaluation) {
-    std::ofstream(path) << "target: t\nroot: .\nindex: {files: [t.cpp]}\n"
-                           "build: {compile: [c++, -c, '{source}', -o, '{object}'],"
-                           " link: [c++, '{object}', -o, '{binary}']}\n"
-                           "run: ['{binary}']\nmetrics: {accuracy: error}\n"
-                           "cases:\n  - {name: a, input: in.txt}\nevaluation: "
-                        << evaluation << "\n";
+    writeConfig(path, "cases:\n  - {name: a, input: in.txt}\nevaluation: " + evaluation + "\n");
   };
   config("{cost: counts}");
   EXPECT_FALSE(loadTargetConfig(path).instructionWeights.given());

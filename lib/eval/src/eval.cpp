@@ -305,6 +305,12 @@ void Evaluator::removeAbandonedWorkspaces() const {
   }
 }
 
+std::vector<std::string> Evaluator::selectedCases(const std::vector<std::string>& names) const {
+  std::vector<std::string> out;
+  for (const TestCase* c : selectCases(names)) out.push_back(c->name);
+  return out;
+}
+
 std::vector<const TestCase*> Evaluator::selectCases(const std::vector<std::string>& names) const {
   std::vector<const TestCase*> out;
   if (names.empty()) {  // every case but the full-length ones, which run only when named, and

@@ -133,6 +133,9 @@ class Evaluator {
   // re-measure it once per case every evaluation.reference_every evaluations, so that gains are
   // taken against a reference measured under the same machine load.
   void measureReference(const std::vector<std::string>& caseNames, int repeats);
+  // The cases `caseNames` select, by name: those named, or (none named) every case but the
+  // full-length and screen ones, which run only when named.
+  std::vector<std::string> selectedCases(const std::vector<std::string>& caseNames) const;
   // Measures it (evaluation.reference_repeats runs) for each of the cases, picked as evaluate
   // picks them, that has no stored reference run yet.
   void ensureReference(const std::vector<std::string>& caseNames);
