@@ -36,8 +36,10 @@ done
 case $BUDGET in ''|*[!0-9]*|0) echo "campaign: BUDGET '$BUDGET' is not a positive whole number" >&2; exit 1 ;; esac
 mkdir -p "$OUT/runs" "$RESULTS"
 done_runs=()
-for method in $METHODS; do
-  for seed in $SEEDS; do
+# Seed by seed, every method at each seed: a grid stopped part-way leaves every method with the
+# same number of finished seeds, so its partial comparison is a fair one.
+for seed in $SEEDS; do
+  for method in $METHODS; do
     run="$OUT/runs/$method-$seed"
     if [ -f "$run/done" ]; then
       say "$method seed $seed: done before, skipped"
