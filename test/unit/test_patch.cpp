@@ -595,6 +595,62 @@ TEST(Mutation, SweepFromABaseRetunesItsLiterals) {
   EXPECT_EQ(added.edits.size(), 3u);
 }
 
+// sweep_kinds beyond literal: every operator site at each other operator of its class (around
+// the base's operator, never back to the original) and every statement the rules let go,
+// deleted, merged with the literals in one order; the default sweeps literals alone.
+TEST(Mutation, SweepOfOperatorsAndDeletions) {
+  const Index& k = kernels();
+  const Mutator mutator(k);
+  const EditRules rules(k);
+  auto count = [](const std::vector<Edit>& edits, Edit::Kind kind) {
+    return std::count_if(edits.begin(), edits.end(), [&](const Edit& e) { return e.kind == kind; });
+  };
+  const std::vector<Edit> literal = mutator.sweepEdits();
+  EXPECT_EQ(count(literal, Edit::Kind::Operator) + count(literal, Edit::Kind::Delete), 0);
+  const std::vector<Edit> all =
+      mutator.sweepEdits({}, {Edit::Kind::Literal, Edit::Kind::Operator, Edit::Kind::Delete});
+  EXPECT_EQ(count(all, Edit::Kind::Literal), static_cast<long>(literal.size()));
+  std::size_t operators = 0, deletable = 0;
+  for (const Site& x : k.sites)
+    if (x.kind == "operator" && !operatorClass(x.type).empty())
+      operators += operatorClass(x.type).size() - 1;  // the class holds the site's own operator
+  for (const Statement& st : k.statements) deletable += rules.canDelete(st);
+  ASSERT_GT(operators, 0u);
+  ASSERT_GT(deletable, 0u);
+  EXPECT_EQ(count(all, Edit::Kind::Operator), static_cast<long>(operators));
+  EXPECT_EQ(count(all, Edit::Kind::Delete), static_cast<long>(deletable));
+  const Site* op = nullptr;
+  for (const Site& x : k.sites)
+    if (x.kind == "operator" && x.type == "relational") op = &x;
+  ASSERT_NE(op, nullptr);
+  std::set<std::string> at;
+  for (const Edit& e : all)
+    if (e.target == op->id) at.insert(e.ingredient);
+  EXPECT_EQ(at.size(), 3u);
+  EXPECT_FALSE(at.count(op->text));
+  // From a base that changed the operator and deleted a statement: around the base's operator,
+  // neither back to the original nor the base's own; the deleted statement not again.
+  const std::string other = *at.begin();
+  Patch base;
+  base.edits = {{Edit::Kind::Operator, op->id, other, 0}};
+  for (const Statement& st : k.statements) {
+    if (rules.canDelete(st)) {
+      base.edits.push_back({Edit::Kind::Delete, st.id, "", 0});
+      break;
+    }
+  }
+  const std::vector<Edit> from =
+      mutator.sweepEdits(base, {Edit::Kind::Operator, Edit::Kind::Delete});
+  std::set<std::string> around;
+  for (const Edit& e : from) {
+    if (e.target == op->id) around.insert(e.ingredient);
+    EXPECT_FALSE(e.kind == Edit::Kind::Delete && e.target == base.edits[1].target);
+  }
+  EXPECT_EQ(around.size(), 2u);
+  EXPECT_FALSE(around.count(op->text) || around.count(other));
+  EXPECT_EQ(count(from, Edit::Kind::Delete), static_cast<long>(deletable) - 1);
+}
+
 TEST(Mutation, Crossover) {
   Patch a, b;
   a.edits = {{Edit::Kind::Delete, "s000000000001", ""}, {Edit::Kind::Delete, "s000000000002", ""}};

@@ -37,6 +37,10 @@ TEST(SearchConfig, WrongValuesAreNamedAsInTheTargetConfig) {
           "'local_accept' is 'greedy'; it must be first or best");
   refused("target: t.yaml\nlocal_accuracy: mean\n",
           "'local_accuracy' is 'mean'; it must be incumbent or each_case");
+  refused("target: t.yaml\nsweep_kinds: [literal, insert]\n",
+          "'sweep_kinds' holds 'insert'; each must be literal, operator or delete");
+  refused("target: t.yaml\nsweep_kinds: [delete, delete]\n", "'sweep_kinds' names 'delete' twice");
+  refused("target: t.yaml\nsweep_kinds: []\n", "'sweep_kinds' is empty");
   refused("target: t.yaml\npopulation: 4294967298\n", "'population' is 4294967298, out of range");
   refused("target: t.yaml\nparents: half\n", "'parents' must be a number");
   refused("target: [t.yaml]\n", "'target' must be a string");

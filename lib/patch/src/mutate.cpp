@@ -382,30 +382,54 @@ Patch Mutator::withEdit(const Patch& p, const Edit& e) {
   return out;
 }
 
-std::vector<Edit> Mutator::sweepEdits(const Patch& base) const {
+std::vector<Edit> Mutator::sweepEdits(const Patch& base,
+                                      const std::vector<Edit::Kind>& kinds) const {
   const std::map<std::string, double> heat =
       heat_.empty() ? std::map<std::string, double>{} : statementHeat(index_, heat_);
-  std::vector<std::pair<double, const Site*>> sites;
-  for (const Site& x : index_.sites) {
-    const Function* f = index_.findFunction(x.functionId);
+  auto wanted = [&](Edit::Kind k) {
+    return std::find(kinds.begin(), kinds.end(), k) != kinds.end();
+  };
+  auto heatOf = [&](const std::string& statementId) {
+    const auto h = heat.find(statementId);
+    return h == heat.end() ? 0.0 : h->second;
+  };
+  auto inPipeline = [&](int functionId) {
+    const Function* f = index_.findFunction(functionId);
     const auto w = f ? weights_.pipeline.find(f->pipeline) : weights_.pipeline.end();
-    if (x.kind != "literal" || (w != weights_.pipeline.end() && w->second <= 0)) continue;
-    const auto h = heat.find(x.statementId);
-    sites.emplace_back(h == heat.end() ? 0.0 : h->second, &x);
-  }
-  std::stable_sort(sites.begin(), sites.end(),
-                   [](const auto& a, const auto& b) { return a.first > b.first; });
-  std::vector<Edit> out;
-  for (const auto& [h, x] : sites) {
-    Site at = *x;
+    return w == weights_.pipeline.end() || w->second > 0;
+  };
+  // (heat, rank of the kind, the site's or statement's edits), sorted hottest first.
+  std::vector<std::tuple<double, int, std::vector<Edit>>> groups;
+  for (const Site& x : index_.sites) {
+    const bool literal = x.kind == "literal";
+    if (!inPipeline(x.functionId) || !wanted(literal ? Edit::Kind::Literal : Edit::Kind::Operator))
+      continue;
+    const Edit::Kind kind = literal ? Edit::Kind::Literal : Edit::Kind::Operator;
+    Site at = x;
     const auto given = std::find_if(base.edits.begin(), base.edits.end(), [&](const Edit& e) {
-      return e.kind == Edit::Kind::Literal && e.target == x->id;
+      return e.kind == kind && e.target == x.id;
     });
     if (given != base.edits.end()) at.text = given->ingredient;  // around the base's value
-    for (const auto& v : sweepValues(at)) {
-      if (v != x->text) out.push_back({Edit::Kind::Literal, x->id, v, 0});
+    std::vector<Edit> edits;
+    const std::vector<std::string> values = literal ? sweepValues(at) : operatorClass(x.type);
+    for (const auto& v : values) {
+      if (v != x.text && v != at.text) edits.push_back({kind, x.id, v, 0});
+    }
+    if (!edits.empty()) groups.emplace_back(heatOf(x.statementId), literal ? 0 : 1, edits);
+  }
+  if (wanted(Edit::Kind::Delete)) {
+    for (const Statement& st : index_.statements) {
+      const Edit e{Edit::Kind::Delete, st.id, "", 0};
+      if (!inPipeline(st.functionId) || !rules_.canDelete(st) || sameChange(base, e)) continue;
+      groups.emplace_back(heatOf(st.id), 2, std::vector<Edit>{e});
     }
   }
+  std::stable_sort(groups.begin(), groups.end(), [](const auto& a, const auto& b) {
+    return std::get<0>(a) != std::get<0>(b) ? std::get<0>(a) > std::get<0>(b)
+                                            : std::get<1>(a) < std::get<1>(b);
+  });
+  std::vector<Edit> out;
+  for (const auto& g : groups) out.insert(out.end(), std::get<2>(g).begin(), std::get<2>(g).end());
   return out;
 }
 

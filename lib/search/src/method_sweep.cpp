@@ -1,6 +1,8 @@
 // The parameter-tuning baseline any claim of the search must beat: every literal site of the
 // pipelines the weights leave on (pipeline weight > 0), at fixed scales (floating x0.5 to x2,
-// integer +-1; sweepValues), hottest sites first, each alone on the base; once every single edit
+// integer +-1; sweepValues), hottest sites first, each alone on the base (with sweep_kinds
+// naming operator or delete, also every operator site's other operators and every deletable
+// statement, merged into the same order of heat); once every single edit
 // is evaluated, the good ones (a cost gain at no accuracy loss) are combined greedily: each
 // generation tries the best member so far with each good single edit it lacks, best singles
 // first. From a base (--from), a site the base already tuned is swept around the base's value,
@@ -33,7 +35,13 @@ class Sweep final : public Method {
   // Generation g's patches: the singles [g * population, ...), then greedy combinations.
   static std::vector<Patch> slice(std::size_t generation, const SearchSettings& s, Breeding& b) {
     const Patch base = b.randomPatch(0);
-    const std::vector<Edit> singles = b.mutator.sweepEdits(base);
+    std::vector<Edit::Kind> kinds;
+    for (const auto& k : s.sweepKinds) {
+      kinds.push_back(k == "operator" ? Edit::Kind::Operator
+                      : k == "delete" ? Edit::Kind::Delete
+                                      : Edit::Kind::Literal);
+    }
+    const std::vector<Edit> singles = b.mutator.sweepEdits(base, kinds);
     const std::size_t n = static_cast<std::size_t>(s.population);
     std::vector<Patch> out;
     for (std::size_t k = generation * n; k < singles.size() && out.size() < n; ++k)

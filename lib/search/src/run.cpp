@@ -112,6 +112,7 @@ std::string settingsToJson(const SearchSettings& s) {
               {"local_accept", s.localBest ? "best" : "first"},
               {"local_min_gain", s.localMinGain},
               {"local_accuracy", s.localEachCase ? "each_case" : "incumbent"},
+              {"sweep_kinds", s.sweepKinds},
               {"base", s.base}}
       .dump();
 }
@@ -146,6 +147,7 @@ SearchSettings settingsFromJson(const std::string& text) {
   s.localBest = j.value("local_accept", "first") == "best";  // runs from before: first
   s.localMinGain = j.value("local_min_gain", 0.0);
   s.localEachCase = j.value("local_accuracy", "incumbent") == "each_case";
+  s.sweepKinds = j.value("sweep_kinds", std::vector<std::string>{"literal"});  // before: literal
   return s;
 }
 

@@ -71,6 +71,22 @@ void checkSettings(const SearchSettings& s, const TargetConfig& target, const st
 }
 
 namespace {
+// sweep_kinds: a list of literal, operator, delete, each once.
+std::vector<std::string> sweepKindsOf(const YAML::Node& node, const std::string& path) {
+  std::vector<std::string> kinds = yamlStrings(node, "sweep_kinds", path);
+  if (kinds.empty())
+    throw Error(path + ": 'sweep_kinds' is empty; name at least one of literal, operator, delete");
+  for (std::size_t k = 0; k < kinds.size(); ++k) {
+    if (kinds[k] != "literal" && kinds[k] != "operator" && kinds[k] != "delete")
+      throw Error(path + ": 'sweep_kinds' holds '" + kinds[k] +
+                  "'; each must be literal, operator or delete");
+    if (std::find(kinds.begin(), kinds.begin() + static_cast<long>(k), kinds[k]) !=
+        kinds.begin() + static_cast<long>(k))
+      throw Error(path + ": 'sweep_kinds' names '" + kinds[k] + "' twice");
+  }
+  return kinds;
+}
+
 SearchConfig loadSearchConfigChecked(const std::string& path) {
   const YAML::Node root = loadYamlFile(path, "search config");
   // A target config given where a search config is asked for (it has a run command and cases):
@@ -84,7 +100,8 @@ SearchConfig loadSearchConfigChecked(const std::string& path) {
             {"target",       "method",         "population",   "generations",    "budget",
              "time_limit_s", "seed",           "descriptor",   "nearest",        "parents",
              "crossover",    "weights",        "train_cases",  "build_slots",    "race_pairs",
-             "max_edits",    "cost_pipelines", "local_accept", "local_min_gain", "local_accuracy"},
+             "max_edits",    "cost_pipelines", "local_accept", "local_min_gain", "local_accuracy",
+             "sweep_kinds"},
             path);
   SearchConfig c;
   SearchSettings& s = c.settings;
@@ -143,6 +160,7 @@ SearchConfig loadSearchConfigChecked(const std::string& path) {
       throw Error(path + ": 'local_accuracy' is '" + a + "'; it must be incumbent or each_case");
     s.localEachCase = a == "each_case";
   }
+  if (root["sweep_kinds"]) s.sweepKinds = sweepKindsOf(root["sweep_kinds"], path);
   return c;
 }
 }  // namespace

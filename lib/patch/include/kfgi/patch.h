@@ -169,11 +169,15 @@ class Mutator {
   static Patch onePointCrossover(const Patch& a, const Patch& b, Rng& rng);
   // p less one of its own edits (not the first `kept`), drawn at random; p when it has none.
   Patch withoutOne(const Patch& p, Rng& rng) const;
-  // The sweep's single edits: every literal site of a pipeline of positive weight at each of its
-  // sweepValues, the hottest sites first (their statement's inclusive cost in the heat the
-  // Mutator was given), then in index order. A site that `base` already gives a literal is swept
-  // around the base's value (a staged search retunes what an earlier stage tuned).
-  std::vector<Edit> sweepEdits(const Patch& base = {}) const;
+  // The sweep's single edits of the given kinds (Literal, Operator, Delete), in the pipelines of
+  // positive weight: every literal site at each of its sweepValues, every operator site at each
+  // other operator of its class, every statement the rules let go deleted; the hottest first
+  // (their statement's inclusive cost in the heat the Mutator was given), then in index order,
+  // literals before operators before deletions at equal heat. A site that `base` already gives a
+  // value is swept around the base's value (a staged search retunes what an earlier stage tuned),
+  // never back to the original; a statement the base already deletes or replaces is left out.
+  std::vector<Edit> sweepEdits(const Patch& base = {},
+                               const std::vector<Edit::Kind>& kinds = {Edit::Kind::Literal}) const;
   // p with e: e appended, or, when p already gives e's literal or operator site a value (the
   // first such edit, the one that applies), that edit's value replaced by e's.
   static Patch withEdit(const Patch& p, const Edit& e);

@@ -91,6 +91,11 @@ struct SearchSettings {
   // (local_accuracy: each_case), so an edit that buys accuracy on one case cannot pay for a loss
   // on another, and accuracy an earlier edit bought may be spent again.
   bool localEachCase = false;
+  // The sweep's (--sweep) single edits, by kind: literal (the parameter-tuning baseline, the
+  // default), operator (every operator site at each other operator of its class), delete (every
+  // statement the rules let go). sweep_kinds: [literal, operator, delete] makes the sweep an
+  // exhaustive first-order neighbourhood in order of heat.
+  std::vector<std::string> sweepKinds = {"literal"};
   // A patch (its text) the run starts from (kf-search --from): applied first to every member,
   // its variant the reference the run's gains are taken against; the members are whole patches,
   // the base's edits first. Empty: the unmodified program.
