@@ -1,6 +1,10 @@
 // lib/eval: costs from counts, gains, the metrics and evaluation JSON, the worker command line,
-// the safety flags.
+// the safety flags, the sandbox's word on a timeout.
 #include <gtest/gtest.h>
+#include <sched.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -17,6 +21,7 @@
 #include "kfgi/error.h"
 #include "kfgi/eval.h"
 #include "kfgi/executor.h"
+#include "kfgi/sandbox.h"
 
 using namespace kfgi;
 
@@ -353,4 +358,72 @@ TEST(SafetyFlags, ByCompilerName) {
   EXPECT_FALSE(
       has(safetyFlags("c++"), "-Werror=div-by-zero"));  // g++ or clang: only what both accept
   EXPECT_TRUE(safetyFlags("nvcc").empty());
+}
+
+// A timeout is the variant's own only when the variant had the CPU: a busy loop killed at its
+// timeout used it, a sleeping program did not wait for it, and both are timeouts; a busy loop
+// that spent its time waiting behind other work on a loaded machine was starved, and a timeout
+// stored for it would poison the cache with the machine's load.
+namespace {
+SandboxResult runFor(const std::vector<std::string>& argv, double timeout) {
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("kfgi-starve-" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  SandboxLimits limits;
+  limits.timeoutSeconds = timeout;
+  const SandboxResult r = runSandboxed(argv, dir.string(), limits);
+  std::filesystem::remove_all(dir);
+  return r;
+}
+}  // namespace
+
+TEST(Sandbox, TimeoutsOfBusyAndSleepingProgramsAreTheirOwn) {
+  const SandboxResult busy = runFor({"/bin/sh", "-c", "while :; do :; done"}, 1.0);
+  ASSERT_EQ(busy.end, SandboxResult::End::TimedOut);
+  ASSERT_TRUE(busy.usageKnown);
+  const SandboxResult sleeping = runFor({"/bin/sleep", "30"}, 1.0);
+  ASSERT_EQ(sleeping.end, SandboxResult::End::TimedOut);
+  ASSERT_TRUE(sleeping.usageKnown);
+  EXPECT_LT(sleeping.cpuSeconds, 0.2);
+  EXPECT_FALSE(starvedByLoad(sleeping, 1.0)) << sleeping.waitSeconds << " s waiting";
+  // (Unless the machine running the tests was itself loaded enough to starve the busy loop.)
+  if (busy.waitSeconds >= 0.5 * busy.wallSeconds)
+    GTEST_SKIP() << "the busy loop waited " << busy.waitSeconds << " s for a CPU: a loaded machine";
+  EXPECT_GT(busy.cpuSeconds, 0.3);
+  EXPECT_FALSE(starvedByLoad(busy, 1.0)) << busy.cpuSeconds << " s CPU, " << busy.waitSeconds;
+}
+
+TEST(Sandbox, ABusyLoopStarvedByLoadIsToldApart) {
+  // In a child of its own: pinned to one CPU beside three busy loops at nice 0, the sandboxed
+  // busy loop at nice 19 gets almost none of it.
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(0, &one);
+    if (sched_setaffinity(0, sizeof one, &one) != 0) _exit(3);
+    std::vector<pid_t> load;
+    for (int i = 0; i < 3; ++i) {
+      const pid_t p = fork();
+      if (p == 0) {
+        volatile unsigned long spin = 0;
+        for (;;) spin = spin + 1;
+      }
+      load.push_back(p);
+    }
+    if (setpriority(PRIO_PROCESS, 0, 19) != 0) _exit(4);
+    const SandboxResult r = runFor({"/bin/sh", "-c", "while :; do :; done"}, 1.0);
+    for (const pid_t p : load) kill(p, SIGKILL);
+    for (const pid_t p : load) waitpid(p, nullptr, 0);
+    if (r.end != SandboxResult::End::TimedOut || !r.usageKnown) _exit(5);
+    std::fprintf(stderr, "starved: %.3f s CPU, %.3f s waiting in %.3f s\n", r.cpuSeconds,
+                 r.waitSeconds, r.wallSeconds);
+    _exit(starvedByLoad(r, 1.0) ? 0 : 6);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "3: affinity, 4: nice, 5: no timeout or no usage, "
+                                       "6: not told apart";
 }

@@ -10,6 +10,7 @@
 #include <cctype>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -221,6 +222,30 @@ SandboxResult runStarted(const std::vector<std::string>& argv, const std::string
   throw InfrastructureError(what + ": the sandbox could not start " + argv[0] + " (" +
                             printableUtf8(s.stderrTail) +
                             ") in three tries; nothing stored for this variant");
+}
+
+// A run killed at its timeout while it mostly waited for a CPU was starved by the machine's load,
+// and its timeout would be stored as the variant's own (a cache poisoned by load): run it again
+// with the timeout doubled, twice at most, then fail the evaluation rather than store it.
+SandboxResult runUnstarved(const std::vector<std::string>& argv, const std::string& dir,
+                           SandboxLimits limits, const std::string& what) {
+  for (int attempt = 0;; ++attempt) {
+    const SandboxResult s = runStarted(argv, dir, limits, what);
+    if (!starvedByLoad(s, limits.timeoutSeconds)) return s;
+    char said[200];
+    std::snprintf(said, sizeof said,
+                  "killed at its %.0f s timeout after %.1f s of CPU, %.1f s waiting for one",
+                  limits.timeoutSeconds, s.cpuSeconds, s.waitSeconds);
+    if (attempt == 2) {
+      throw InfrastructureError(what + ": starved by the machine's load three times (last " + said +
+                                "); nothing stored for this variant");
+    }
+    std::fprintf(stderr, "kfgi: %s: %s: starved by the machine's load, run again\n", what.c_str(),
+                 said);
+    limits.timeoutSeconds *= 2;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir, ec)) fs::remove_all(e.path(), ec);
+  }
 }
 
 Outcome outcomeOfRun(const SandboxResult& r, std::string& detail) {
@@ -708,7 +733,7 @@ CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::stri
   // The counters go to this run's folder (gcov's GCOV_PREFIX; the object's own folder stripped).
   if (b.counted) limits.env = {"GCOV_PREFIX=" + runDir, "GCOV_PREFIX_STRIP=1000"};
   r.load = loadAverage();
-  const SandboxResult s = runStarted(argv, runDir, limits, "case " + c.name);
+  const SandboxResult s = runUnstarved(argv, runDir, limits, "case " + c.name);
   r.runSeconds = s.wallSeconds;
   r.sandbox = s.containment;
   r.outcome = outcomeOfRun(s, r.detail);

@@ -258,6 +258,34 @@ struct Job {
   _exit(0);
 }
 
+// CPU time and run-queue wait of a process and of everything below it, over all their threads,
+// from /proc (utime + stime and the reaped children's of /proc/PID/stat; the second field of each
+// thread's schedstat). False when /proc does not tell for `pid` itself.
+bool addTreeUsage(pid_t pid, double& cpu, double& waited, int depth = 0) {
+  const std::string dir = "/proc/" + std::to_string(pid);
+  std::ifstream stat(dir + "/stat");
+  std::string line;
+  if (!std::getline(stat, line)) return false;
+  const std::size_t close = line.rfind(')');
+  if (close == std::string::npos) return false;
+  std::istringstream fields(line.substr(close + 2));
+  std::vector<std::string> f;
+  for (std::string w; fields >> w && f.size() < 15;) f.push_back(w);
+  if (f.size() < 15) return false;
+  // (From the state, field 3: utime is field 14, stime 15, cutime 16, cstime 17.)
+  const double tick = static_cast<double>(sysconf(_SC_CLK_TCK));
+  cpu += (std::stod(f[11]) + std::stod(f[12]) + std::stod(f[13]) + std::stod(f[14])) / tick;
+  std::error_code ec;
+  for (const auto& task : fs::directory_iterator(dir + "/task", ec)) {
+    std::ifstream sched(task.path() / "schedstat");
+    double runNs = 0, waitNs = 0;
+    if (sched >> runNs >> waitNs) waited += waitNs * 1e-9;
+    std::ifstream children(task.path() / "children");
+    for (pid_t c; depth < 64 && children >> c;) addTreeUsage(c, cpu, waited, depth + 1);
+  }
+  return true;
+}
+
 // The evaluator's side: waits for the run (to its timeout), kills what is left, and reads how
 // it ended.
 SandboxResult awaitMonitor(const Job& job, pid_t monitor, int pipeFd[2], int flagFd[2],
@@ -285,6 +313,7 @@ SandboxResult awaitMonitor(const Job& job, pid_t monitor, int pipeFd[2], int fla
     if (!readAll(flagFd[0], message, length, 1000)) length = 0;
   }
   if (!finished) {
+    if (child > 0) result.usageKnown = addTreeUsage(child, result.cpuSeconds, result.waitSeconds);
     if (child > 0) kill(child, SIGKILL);
     kill(-monitor, SIGKILL);
   }
@@ -295,7 +324,7 @@ SandboxResult awaitMonitor(const Job& job, pid_t monitor, int pipeFd[2], int fla
   if (!(flags & 1)) kill(-monitor, SIGKILL);  // without a PID namespace: the group, at least
   result.wallSeconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  result.cpuSeconds = finished ? cpu : 0;
+  if (finished) result.cpuSeconds = cpu;
   std::string c = (flags & 1) ? "namespaces(pid,mount,net)" : "no namespaces";
   c += (flags & 2) ? "+read-only fs" : "";
   c += (flags & 4) ? "+own uid" : "";
@@ -321,6 +350,11 @@ SandboxResult awaitMonitor(const Job& job, pid_t monitor, int pipeFd[2], int fla
 }
 
 }  // namespace
+
+bool starvedByLoad(const SandboxResult& r, double timeoutSeconds) {
+  return r.end == SandboxResult::End::TimedOut && r.usageKnown &&
+         r.waitSeconds >= 0.5 * r.wallSeconds && r.cpuSeconds < timeoutSeconds / 3;
+}
 
 SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::string& workdir,
                            const SandboxLimits& limits) {

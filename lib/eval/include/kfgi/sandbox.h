@@ -26,10 +26,23 @@ struct SandboxResult {
   int exitCode = 0, signal = 0;
   double wallSeconds = 0;
   double cpuSeconds = 0;  // user + system time of the program and the processes it waited for
+  // Of a run killed at its timeout, read from /proc just before the kill, over the program and
+  // every process below it: cpuSeconds is their CPU time so far and waitSeconds how long their
+  // threads waited on a run queue for a CPU; usageKnown says whether /proc could tell.
+  double waitSeconds = 0;
+  bool usageKnown = false;
   std::string stdoutTail, stderrTail;
   std::string containment;  // what contained it, e.g. "namespaces(pid,mount,net)+read-only fs+own
                             // uid+rlimits"
 };
+
+// Whether a run killed at its timeout was starved by the machine's load rather than slow: its
+// processes waited on a run queue for at least half the time it ran and had used less than a
+// third of the timeout in CPU time (a timeout is a few times the reference's run time, so a run
+// that needs the reference's time is killed only below that share of a CPU). Such a kill says
+// nothing about the program (a busy loop uses its CPU, a sleeping program does not wait on a run
+// queue), so it must not be stored.
+bool starvedByLoad(const SandboxResult& r, double timeoutSeconds);
 
 // Runs argv[0] (an absolute path) in `workdir`. Output goes to files in workdir.
 SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::string& workdir,
