@@ -36,6 +36,15 @@ done
 [ -z "$(patches run-sweep 0 | grep -vE '^literal l[0-9a-f]{12} [^ ]+ \| $' || true)" ] || fail "sweep: not single literal edits: $(patches run-sweep 0)"
 "$S" --sweep --config search.yaml --db t.sqlite --run run-sweep2 --seed 99 --generations 1 2>/dev/null || fail "sweep, seed 99"
 [ "$(patches run-sweep 0)" = "$(patches run-sweep2 0)" ] || fail "sweep depends on the seed"
+# sweep_kinds [literal, operator, delete] with sweep_singles 3: the three hottest singles of any
+# kind, then at once the greedy combination, whose patches hold only edits of those singles.
+{ cat search.yaml; echo "sweep_kinds: [literal, operator, delete]"; echo "sweep_singles: 3"; } > sweep-all.yaml
+"$S" --sweep --config sweep-all.yaml --db t.sqlite --run run-sweep3 --generations 2 2> sweep3.err || fail "sweep, all kinds: $(cat sweep3.err)"
+singles=$(patches run-sweep3 0 | head -3)
+[ "$(echo "$singles" | grep -cE '^(literal|operator) [lo][0-9a-f]{12} [^ ]+ \| $|^delete s[0-9a-f]{12} \| $')" -eq 3 ] \
+  || fail "sweep, all kinds: not three single edits first: $singles"
+patches run-sweep3 0 | tail -n +4 | cat - <(patches run-sweep3 1) | tr '|' '\n' | sed 's/^ *//; s/ *$//' | grep . | sort -u |
+  while read -r e; do echo "$singles" | grep -qF "$e" || fail "sweep_singles 3: an edit beyond the three singles: $e"; done
 # MAP-Elites: one elite per filled cell and the QD score.
 [ -s run-map-elites/elites.csv ] && head -1 run-map-elites/elites.csv | grep -q '^cell,variant,ext_gain,ate_gain,edits$' \
   || fail "elites.csv: $(cat run-map-elites/elites.csv)"

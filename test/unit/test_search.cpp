@@ -41,6 +41,8 @@ TEST(SearchConfig, WrongValuesAreNamedAsInTheTargetConfig) {
           "'sweep_kinds' holds 'insert'; each must be literal, operator or delete");
   refused("target: t.yaml\nsweep_kinds: [delete, delete]\n", "'sweep_kinds' names 'delete' twice");
   refused("target: t.yaml\nsweep_kinds: []\n", "'sweep_kinds' is empty");
+  refused("target: t.yaml\nsweep_singles: -4\n",
+          "'sweep_singles' is -4; it must be 0 (all) or more");
   refused("target: t.yaml\npopulation: 4294967298\n", "'population' is 4294967298, out of range");
   refused("target: t.yaml\nparents: half\n", "'parents' must be a number");
   refused("target: [t.yaml]\n", "'target' must be a string");

@@ -122,7 +122,10 @@ class ParallelExecutor final : public Executor {
     if (ssh_.empty()) {
       argv.insert(argv.end(), {"-S", ":"});
     } else {
-      argv.insert(argv.end(), {"--sshloginfile", ssh_});
+      // A machine lost mid-run (its job fails: ssh ends 255) costs no evaluation: GNU Parallel
+      // runs the job again on another machine, where the results its first try stored are
+      // cache hits.
+      argv.insert(argv.end(), {"--sshloginfile", ssh_, "--retries", "3"});
     }
     const JobOutput all = runCapture(argv, jobsFile);
     std::filesystem::remove(jobsFile);

@@ -2,11 +2,11 @@
 // pipelines the weights leave on (pipeline weight > 0), at fixed scales (floating x0.5 to x2,
 // integer +-1; sweepValues), hottest sites first, each alone on the base (with sweep_kinds
 // naming operator or delete, also every operator site's other operators and every deletable
-// statement, merged into the same order of heat); once every single edit
-// is evaluated, the good ones (a cost gain at no accuracy loss) are combined greedily: each
-// generation tries the best member so far with each good single edit it lacks, best singles
-// first. From a base (--from), a site the base already tuned is swept around the base's value,
-// the single then being the base with that value changed. Deterministic: the seed decides
+// statement, merged into the same order of heat; sweep_singles: only the hottest that many); once
+// every single edit is evaluated, the good ones (a cost gain at no accuracy loss) are combined
+// greedily: each generation tries the best member so far with each good single edit it lacks, best
+// singles first. From a base (--from), a site the base already tuned is swept around the base's
+// value, the single then being the base with that value changed. Deterministic: the seed decides
 // nothing.
 #include <algorithm>
 
@@ -41,7 +41,9 @@ class Sweep final : public Method {
                       : k == "delete" ? Edit::Kind::Delete
                                       : Edit::Kind::Literal);
     }
-    const std::vector<Edit> singles = b.mutator.sweepEdits(base, kinds);
+    std::vector<Edit> singles = b.mutator.sweepEdits(base, kinds);
+    if (s.sweepSingles > 0 && singles.size() > static_cast<std::size_t>(s.sweepSingles))
+      singles.resize(static_cast<std::size_t>(s.sweepSingles));  // the hottest sweep_singles
     const std::size_t n = static_cast<std::size_t>(s.population);
     std::vector<Patch> out;
     for (std::size_t k = generation * n; k < singles.size() && out.size() < n; ++k)

@@ -113,6 +113,7 @@ std::string settingsToJson(const SearchSettings& s) {
               {"local_min_gain", s.localMinGain},
               {"local_accuracy", s.localEachCase ? "each_case" : "incumbent"},
               {"sweep_kinds", s.sweepKinds},
+              {"sweep_singles", s.sweepSingles},
               {"base", s.base}}
       .dump();
 }
@@ -148,6 +149,7 @@ SearchSettings settingsFromJson(const std::string& text) {
   s.localMinGain = j.value("local_min_gain", 0.0);
   s.localEachCase = j.value("local_accuracy", "incumbent") == "each_case";
   s.sweepKinds = j.value("sweep_kinds", std::vector<std::string>{"literal"});  // before: literal
+  s.sweepSingles = j.value("sweep_singles", 0L);                               // before: all
   return s;
 }
 

@@ -87,6 +87,31 @@ std::vector<std::string> sweepKindsOf(const YAML::Node& node, const std::string&
   return kinds;
 }
 
+// The settings of one method each: local search's acceptance, the sweep's kinds and singles.
+void readMethodSettings(const YAML::Node& root, const std::string& path, SearchSettings& s) {
+  if (root["local_accept"]) {
+    const std::string a = yamlString(root["local_accept"], "local_accept", path);
+    if (a != "first" && a != "best")
+      throw Error(path + ": 'local_accept' is '" + a + "'; it must be first or best");
+    s.localBest = a == "best";
+  }
+  if (root["local_min_gain"])
+    s.localMinGain = yamlNumber(root["local_min_gain"], "local_min_gain", path);
+  if (root["local_accuracy"]) {
+    const std::string a = yamlString(root["local_accuracy"], "local_accuracy", path);
+    if (a != "incumbent" && a != "each_case")
+      throw Error(path + ": 'local_accuracy' is '" + a + "'; it must be incumbent or each_case");
+    s.localEachCase = a == "each_case";
+  }
+  if (root["sweep_kinds"]) s.sweepKinds = sweepKindsOf(root["sweep_kinds"], path);
+  if (root["sweep_singles"]) {
+    s.sweepSingles = yamlInteger(root["sweep_singles"], "sweep_singles", path);
+    if (s.sweepSingles < 0)
+      throw Error(path + ": 'sweep_singles' is " + std::to_string(s.sweepSingles) +
+                  "; it must be 0 (all) or more");
+  }
+}
+
 SearchConfig loadSearchConfigChecked(const std::string& path) {
   const YAML::Node root = loadYamlFile(path, "search config");
   // A target config given where a search config is asked for (it has a run command and cases):
@@ -101,7 +126,7 @@ SearchConfig loadSearchConfigChecked(const std::string& path) {
              "time_limit_s", "seed",           "descriptor",   "nearest",        "parents",
              "crossover",    "weights",        "train_cases",  "build_slots",    "race_pairs",
              "max_edits",    "cost_pipelines", "local_accept", "local_min_gain", "local_accuracy",
-             "sweep_kinds"},
+             "sweep_kinds",  "sweep_singles"},
             path);
   SearchConfig c;
   SearchSettings& s = c.settings;
@@ -146,21 +171,7 @@ SearchConfig loadSearchConfigChecked(const std::string& path) {
   if (root["max_edits"]) s.maxEdits = yamlInt(root["max_edits"], "max_edits", path);
   if (root["cost_pipelines"])
     s.costPipelines = yamlStrings(root["cost_pipelines"], "cost_pipelines", path);
-  if (root["local_accept"]) {
-    const std::string a = yamlString(root["local_accept"], "local_accept", path);
-    if (a != "first" && a != "best")
-      throw Error(path + ": 'local_accept' is '" + a + "'; it must be first or best");
-    s.localBest = a == "best";
-  }
-  if (root["local_min_gain"])
-    s.localMinGain = yamlNumber(root["local_min_gain"], "local_min_gain", path);
-  if (root["local_accuracy"]) {
-    const std::string a = yamlString(root["local_accuracy"], "local_accuracy", path);
-    if (a != "incumbent" && a != "each_case")
-      throw Error(path + ": 'local_accuracy' is '" + a + "'; it must be incumbent or each_case");
-    s.localEachCase = a == "each_case";
-  }
-  if (root["sweep_kinds"]) s.sweepKinds = sweepKindsOf(root["sweep_kinds"], path);
+  readMethodSettings(root, path, s);
   return c;
 }
 }  // namespace

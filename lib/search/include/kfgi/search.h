@@ -96,6 +96,10 @@ struct SearchSettings {
   // statement the rules let go). sweep_kinds: [literal, operator, delete] makes the sweep an
   // exhaustive first-order neighbourhood in order of heat.
   std::vector<std::string> sweepKinds = {"literal"};
+  // How many of the sweep's singles (hottest first) run before the greedy combination starts;
+  // 0: all of them. With every kind the neighbourhood holds well over a thousand singles, and a
+  // sweep cut short by its budget never combined the good ones it found.
+  long sweepSingles = 0;
   // A patch (its text) the run starts from (kf-search --from): applied first to every member,
   // its variant the reference the run's gains are taken against; the members are whole patches,
   // the base's edits first. Empty: the unmodified program.
