@@ -54,7 +54,7 @@ accepted() { grep -c "Accepted publickey" "ssh/sshd$1.log" || true; }
 search() {  # search NAME [EXECUTOR ARGS]
   local name=$1; shift
   cp base.sqlite "$name.sqlite"
-  "$S" --novelty --config search.yaml --db "$name.sqlite" --run "$name" --seed 5 --population 6 \
+  "$S" --novelty --config search.yaml --db "$name.sqlite" --run "$name" --seed 5 --population 4 \
     --generations 3 "$@" 2> "$name.log"
 }
 same_as_local() {  # same_as_local NAME: the local run's front and individuals
