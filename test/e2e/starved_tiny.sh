@@ -1,7 +1,7 @@
 # A timeout the machine's load caused is not the variant's. On the tiny target a busy-looping
 # variant, run pinned to one CPU beside three busy loops (a quarter of it), is killed at its
 # timeout having mostly waited for the CPU: kf-eval runs it again with the timeout doubled and
-# says so; starved three times, it fails naming the load and stores nothing of the variant; and
+# says so; starved four times, it fails naming the load and stores nothing of the variant; and
 # once the load is gone, the timeout it then reaches is its own, and stored.
 source "$(dirname "$0")/lib.sh"
 I="$KFGI_BIN/kf-index"; E="$KFGI_BIN/kf-eval"
@@ -21,12 +21,12 @@ stored() { sqlite3 t.sqlite "SELECT count(*) FROM case_results"; }
 before=$(stored)
 
 start_load
-expect_fail 1 "case small: starved by the machine's load three times \(last killed at its [0-9]+ s timeout after [0-9.]+ s of CPU, [0-9.]+ s waiting for one\); nothing stored for this variant" -- \
+expect_fail 1 "case small: starved by the machine's load four times \(last killed at its [0-9]+ s timeout after [0-9.]+ s of CPU, [0-9.]+ s waiting for one\); nothing stored for this variant" -- \
   taskset -c 0 "$E" --config tiny.yaml --db t.sqlite --patch spin.patch --case small
-[ "$(grep -c "starved by the machine's load, run again" err.txt)" -eq 2 ] || fail "two reruns expected: $(cat err.txt)"
+[ "$(grep -c "starved by the machine's load, run again" err.txt)" -eq 3 ] || fail "three reruns expected: $(cat err.txt)"
 [ "$(stored)" -eq "$before" ] || fail "a starved run was stored: $(sqlite3 t.sqlite 'SELECT outcome, detail FROM case_results')"
 stop_load
-echo "  starved three times: failed, nothing stored"
+echo "  starved four times: failed, nothing stored"
 
 start_load
 taskset -c 0 "$E" --config tiny.yaml --db t.sqlite --patch spin.patch --case small > own.json 2> own.err &

@@ -226,7 +226,8 @@ SandboxResult runStarted(const std::vector<std::string>& argv, const std::string
 
 // A run killed at its timeout while it mostly waited for a CPU was starved by the machine's load,
 // and its timeout would be stored as the variant's own (a cache poisoned by load): run it again
-// with the timeout doubled, twice at most, then fail the evaluation rather than store it.
+// with the timeout doubled, three times at most, then fail the evaluation rather than store it.
+// (A busy loop gets there too while the load lasts: it is stored once it has had its third.)
 SandboxResult runUnstarved(const std::vector<std::string>& argv, const std::string& dir,
                            SandboxLimits limits, const std::string& what) {
   for (int attempt = 0;; ++attempt) {
@@ -236,8 +237,8 @@ SandboxResult runUnstarved(const std::vector<std::string>& argv, const std::stri
     std::snprintf(said, sizeof said,
                   "killed at its %.0f s timeout after %.1f s of CPU, %.1f s waiting for one",
                   limits.timeoutSeconds, s.cpuSeconds, s.waitSeconds);
-    if (attempt == 2) {
-      throw InfrastructureError(what + ": starved by the machine's load three times (last " + said +
+    if (attempt == 3) {
+      throw InfrastructureError(what + ": starved by the machine's load four times (last " + said +
                                 "); nothing stored for this variant");
     }
     std::fprintf(stderr, "kfgi: %s: %s: starved by the machine's load, run again\n", what.c_str(),
