@@ -493,6 +493,35 @@ TEST(SiteEdits, MutationDrawsThemByWeightAndThePatchChecks) {
   for (int i = 0; i < 100; ++i) EXPECT_EQ(plain.randomEdit(a), zeroSites.randomEdit(b));
 }
 
+TEST(Mutation, AConditionIsAsHotAsTheStatementItDecidesFor) {
+  const Index& k = kernels();
+  const Statement& skip = byText(k, "if (d == 0) continue;");  // integrateKernel's inner loop
+  LineHeat heat;
+  heat[k.findFile(skip.fileId)->path][skip.lineBegin] = 1e6;
+  const auto h = statementHeat(k, heat);
+  // integrateFrame's gate: its one comparison of a line costs nothing in the reference, but it
+  // decides whether the kernel runs (a sweep ranks its literal 3 with the kernel's work).
+  const Statement* gate = nullptr;
+  for (const auto& st : k.statements) {
+    if (st.slot == Slot::Cond && st.text.find("frame <= 3") != std::string::npos) gate = &st;
+  }
+  ASSERT_NE(gate, nullptr);
+  EXPECT_EQ(h.at(gate->parentId), 1e6);
+  EXPECT_EQ(h.at(gate->id), 1e6);
+  // A loop's condition weighs the loop; a condition that gates nothing costly stays cold.
+  for (const auto& st : k.statements) {
+    if (st.slot != Slot::Stmt && st.parentId == skip.id) {
+      EXPECT_EQ(h.at(st.id), 1e6);
+    }
+  }
+  const Statement& cold = byText(k, "if (frame % cfg_.renderingRate != 0) return false;");
+  for (const auto& st : k.statements) {
+    if (st.slot == Slot::Cond && st.parentId == cold.id) {
+      EXPECT_EQ(h.at(st.id), 0);
+    }
+  }
+}
+
 TEST(Mutation, HotDrawsAimAtTheReferencesCostlyLines) {
   const Index& k = kernels();
   const Site& hotLiteral = siteIn(k, "fTT < 0.8f", "0.8f");  // in marchRay

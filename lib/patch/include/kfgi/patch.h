@@ -119,7 +119,8 @@ using LineHeat = std::map<std::string, std::map<int, double>>;
 // of its lines (its nested statements included) plus, for every function of the index its text
 // calls (the function's name followed by '('), that function's inclusive cost (its body's lines
 // and its own callees', each function once). A call statement of the per-frame algorithm is as
-// hot as the kernel it calls, a constant passed to that kernel too.
+// hot as the kernel it calls, a constant passed to that kernel too; a condition (an if's, a
+// loop's, a for's init or increment) is as hot as the statement it decides for.
 std::map<std::string, double> statementHeat(const Index& index, const LineHeat& lines);
 
 // A deterministic generator with a portable bounded draw (the standard distributions are
