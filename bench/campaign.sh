@@ -13,7 +13,11 @@
 #     SEARCH=configs/search-campaign.yaml DB=mutation-db/kfusion.sqlite BUILD=build
 #     RESULTS=OUT/results  HELD_OUT=1 (kf-compare --held-out)  REFERENCE_POINT=0,-10
 # OUT/runs/<method>-<seed>/ are the run folders (OUT/runs/*/done marks a finished one);
-# OUT/campaign.log says what each call did.
+# OUT/campaign.log says what each call did. A run whose small files in RESULTS carry its done
+# mark and history.json is finished too, wherever it ran: a fresh checkout with the committed
+# RESULTS (and no OUT, no database) skips it and compares it from its history, so a grid can be
+# completed over sessions that each start from a clean clone. TARGET (default: the search
+# config's target) is the target config the held-out re-measurement of such runs uses.
 set -euo pipefail
 SRC="$(cd "$(dirname "$0")/.." && pwd)"
 OUT=${1:?usage: bench/campaign.sh OUT (METHODS, SEEDS, BUDGET, SEARCH, DB, RESULTS in the environment)}
@@ -27,6 +31,10 @@ RESULTS=${RESULTS:-$OUT/results}
 HELD_OUT=${HELD_OUT:-1}
 REFERENCE_POINT=${REFERENCE_POINT:-0,-10}
 BIN="$BUILD/bin"
+if [ -z "${TARGET:-}" ] && [ -f "$SEARCH" ]; then
+  target=$(sed -n 's/^target: *//p' "$SEARCH" | head -1)
+  case $target in /*) TARGET=$target ;; ?*) TARGET="$(cd "$(dirname "$SEARCH")" && pwd)/$target" ;; esac
+fi
 say() { echo "campaign: $*" | tee -a "$OUT/campaign.log" >&2; }
 for tool in kf-search kf-compare; do
   [ -x "$BIN/$tool" ] || { echo "campaign: $BIN/$tool is missing (make build, or BUILD=...)" >&2; exit 1; }
@@ -41,6 +49,12 @@ done_runs=()
 for seed in $SEEDS; do
   for method in $METHODS; do
     run="$OUT/runs/$method-$seed"
+    keep="$RESULTS/$method-$seed"
+    if [ ! -f "$run/done" ] && [ -f "$keep/done" ] && [ -f "$keep/history.json" ]; then
+      say "$method seed $seed: done before (its results alone), skipped"
+      done_runs+=("$keep")
+      continue
+    fi
     if [ -f "$run/done" ]; then
       say "$method seed $seed: done before, skipped"
     else
@@ -56,9 +70,8 @@ for seed in $SEEDS; do
       say "$method seed $seed: finished, $(tail -1 "$run/log.txt")"
     fi
     # The run's small files, for results/ (copied again on every call: cheap, and never stale).
-    keep="$RESULTS/$method-$seed"
     mkdir -p "$keep/pareto"
-    for f in pareto.csv log.txt settings.json target.yaml; do
+    for f in pareto.csv log.txt settings.json target.yaml history.json done; do
       [ -f "$run/$f" ] && cp "$run/$f" "$keep/"
     done
     for f in "$run"/pareto/*.patch "$run"/pareto/*.diff; do
@@ -68,6 +81,7 @@ for seed in $SEEDS; do
   done
 done
 held=(); [ "$HELD_OUT" = 1 ] && held=(--held-out)
+[ -n "${TARGET:-}" ] && held+=(--db "$DB" --target "$TARGET")
 "$BIN/kf-compare" "${held[@]}" --reference-point "$REFERENCE_POINT" --out "$RESULTS/compare" "${done_runs[@]}" \
   > /dev/null 2>> "$OUT/search.log"
 say "compared ${#done_runs[@]} run(s): $RESULTS/compare/compare.md"

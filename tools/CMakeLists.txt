@@ -12,7 +12,7 @@ target_link_libraries(kf-patch PRIVATE kfgi_cli kfgi_confirm kfgi_eval kfgi_patc
 add_executable(kf-eval kf_eval.cpp)
 target_link_libraries(kf-eval PRIVATE kfgi_cli kfgi_eval kfgi_patch kfgi_db kfgi_config CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_executable(kf-search kf_search.cpp)
-target_link_libraries(kf-search PRIVATE kfgi_cli kfgi_confirm kfgi_search kfgi_eval kfgi_patch kfgi_db kfgi_config CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(kf-search PRIVATE kfgi_cli kfgi_confirm kfgi_report kfgi_search kfgi_eval kfgi_patch kfgi_db kfgi_config CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_executable(kf-report kf_report.cpp)
 target_link_libraries(kf-report PRIVATE kfgi_cli kfgi_report kfgi_search kfgi_eval kfgi_patch kfgi_db kfgi_config CLI11::CLI11 nlohmann_json::nlohmann_json)
 add_executable(kf-init kf_init.cpp)

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include "common/cli.h"
 #include "kfgi/config.h"
@@ -31,6 +32,15 @@ int main(int argc, char** argv) try {
       ->capture_default_str();
   app.add_flag("--held-out", heldOut,
                "re-measure each front on the held-out cases (role test) and compare those gains");
+  std::string dbPath, targetPath;
+  app.add_option(
+      "--db", dbPath,
+      "for a RUN folder without run.json (its history.json alone, e.g. committed from a\n"
+      "finished campaign): the mutation database its --held-out re-measurement uses");
+  app.add_option(
+      "--target", targetPath,
+      "for such a folder: its target config (default: the folder's target.yaml, for the\n"
+      "objectives' names; --held-out needs the real one)");
   if (auto stop = cli::parse(app, "kf-compare", argc, argv)) return *stop;
   CompareOptions options;
   options.out = outDir;
@@ -43,18 +53,35 @@ int main(int argc, char** argv) try {
   options.referencePoint = {cost, accuracy};
   std::vector<ComparedRun> runs;
   for (const auto& dir : runDirs) {
-    const RunFolder r = readRunFolder(dir);
+    // A run folder (run.json: its database), or a run's history alone (history.json).
+    const bool history =
+        !fs::exists(fs::path(dir) / "run.json") && fs::exists(fs::path(dir) / "history.json");
+    if (history && heldOut && (dbPath.empty() || targetPath.empty()))
+      throw Error(dir +
+                  ": a run's history without its run folder: --held-out needs --db and --target");
+    const RunFolder r =
+        history
+            ? RunFolder{0, dbPath,
+                        targetPath.empty() ? (fs::path(dir) / "target.yaml").string() : targetPath}
+            : readRunFolder(dir);
     const TargetConfig cfg = loadTargetConfig(r.targetConfig);
     options.costName = cfg.costObjective.name;  // (the runs compared are of one target)
     options.accuracyName = cfg.accuracyObjective.name;
-    MutationDb db = MutationDb::open(r.db, false);
-    ComparedRun cr{loadRunData(db, r.runId)};
+    ComparedRun cr;
+    std::optional<MutationDb> opened;
+    if (history) {
+      cr.run = loadRunHistory((fs::path(dir) / "history.json").string());
+    } else {
+      opened.emplace(MutationDb::open(r.db, false));
+      cr.run = loadRunData(*opened, r.runId);
+    }
+    if (heldOut && !opened) opened.emplace(MutationDb::open(r.db, false));
     if (heldOut) {
       const std::vector<std::string> cases = casesWithRole(cfg, CaseRole::Test);
       if (cases.empty()) throw Error(cfg.path + ": no case has role test (needed by --held-out)");
       if (options.heldOutCases.empty()) options.heldOutCases = cases;
-      const Index index = db.loadIndex();
-      Evaluator evaluator(cfg, index, db);
+      const Index index = opened->loadIndex();
+      Evaluator evaluator(cfg, index, *opened);
       cr.bestHeldOutExt = bestHeldOutExt(evaluator, cr.run, cases, options.referencePoint.accuracy);
     }
     runs.push_back(std::move(cr));

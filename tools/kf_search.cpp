@@ -19,6 +19,7 @@
 #include "kfgi/error.h"
 #include "kfgi/eval.h"
 #include "kfgi/executor.h"
+#include "kfgi/report.h"
 #include "kfgi/run_folder.h"
 #include "kfgi/search.h"
 #include "kfgi/text_file.h"
@@ -230,7 +231,7 @@ int createRun(Search& search, MutationDb& db, Evaluator& evaluator, Options& o,
 
 // Runs the search, one line per generation in log.txt and on stderr, the front written as it goes.
 void runAndLog(Search& search, const TargetConfig& cfg, const Index& index,
-               const std::string& runDir) {
+               const std::string& runDir, const MutationDb& db, int runId) {
   std::ofstream log(fs::path(runDir) / "log.txt", std::ios::app);
   const bool terminal = isatty(2);
   int generationsThisProcess = 0;
@@ -254,6 +255,7 @@ void runAndLog(Search& search, const TargetConfig& cfg, const Index& index,
     else
       std::fprintf(stderr, "%s\n", line);
     writeFront(runDir, search, index);
+    writeRunHistory(db, runId, (fs::path(runDir) / "history.json").string());
   });
   if (terminal) std::fprintf(stderr, "\n");
   writeFront(runDir, search, index);
@@ -313,7 +315,7 @@ int main(int argc, char** argv) try {
   if (!runId) runId = createRun(search, db, evaluator, o, settings, targetPath);
   search.resume(runId);
   repairRunSettings(o.runDir, search.settings());
-  runAndLog(search, cfg, index, o.runDir);
+  runAndLog(search, cfg, index, o.runDir, db, runId);
   std::fprintf(stderr, "kf-search: run %d, %d generations; Pareto front (%zu members) in %s\n",
                runId, search.completedGenerations(), search.paretoMembers().size(),
                (fs::path(o.runDir) / "pareto.csv").c_str());

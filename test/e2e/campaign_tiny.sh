@@ -2,7 +2,9 @@
 # one database; a second call skips the finished runs and evaluates nothing; the runs share the
 # cache (the second method's first generation, drawn from the same seed, is answered by the
 # first's results, and counts in its budget all the same);
-# kf-compare writes the table with A12, the behaviour cells and the convergence figure.
+# kf-compare writes the table with A12, the behaviour cells and the convergence figure; a fresh
+# checkout (no campaign folder, a new database) with the committed results skips every finished
+# run and compares them from their histories to the same table.
 source "$(dirname "$0")/lib.sh"
 tiny_config > tiny.yaml
 sed -e "s|^target: tiny.yaml|target: $KFGI_TMP/tiny.yaml|" "$KFGI_SRC/test/tiny-target/search.yaml" > search.yaml
@@ -34,3 +36,20 @@ grep -q "^generation 1/4  evaluations 8  cache hits 0 .* 8 answered by results s
   || fail "the shared cache gave objective seed 1 more generations: $(tail -1 camp/runs/*-1/log.txt)"
 [ -s res/compare/convergence.png ] && grep -q 'filledcurves' res/compare/convergence.gp || fail "no convergence figure"
 echo "  $(grep -c . res/compare/convergence.dat) convergence points; objective seed 1 shared $shared variant(s)"
+# The next session: a clean clone holds only the committed results (their done marks and
+# histories); the campaign folder and the database are gone.
+grep '^| ' $md | grep -v 'held-out' > table.before || true
+rm -rf camp t.sqlite res/compare
+"$KFGI_BIN/kf-index" --config tiny.yaml --db t.sqlite 2>/dev/null
+grid 2> third.err || fail "third call: $(cat third.err; tail -5 camp/search.log)"
+[ "$(grep -c 'done before (its results alone), skipped' third.err)" -eq 4 ] || fail "results not taken as finished: $(cat third.err)"
+[ "$(sqlite3 t.sqlite "SELECT count(*) FROM runs")" -eq 0 ] || fail "the third call ran a search"
+grep -q 'compared 4 run(s)' third.err || fail "third call: $(cat third.err)"
+grep '^| ' $md | grep -v 'held-out' > table.after || true
+[ -s table.before ] && cmp -s table.before table.after || fail "the comparison from the histories differs: $(diff table.before table.after)"
+# A history that is not one is refused naming it; --held-out without a database for it too.
+mkdir -p bad && echo '{"schema": "something else"}' > bad/history.json
+expect_fail 1 "bad/history.json: not a run history of schema 'kfgi-run-history 1'" -- "$KFGI_BIN/kf-compare" --out cmp-bad --target tiny.yaml bad
+expect_fail 1 "res/novelty-1: a run's history without its run folder: --held-out needs --db and --target" -- \
+  "$KFGI_BIN/kf-compare" --held-out --out cmp-bad res/novelty-1
+echo ok

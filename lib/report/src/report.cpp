@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -106,13 +107,10 @@ void runGnuplot(const std::string& dir, const std::string& script) {
   }
 }
 
-RunData loadRunData(const MutationDb& db, int runId) {
-  RunData r;
-  r.record = db.loadRun(runId);
-  r.settings = settingsFromJson(r.record.settingsJson);
-  const auto gens = db.generations(runId);
-  if (gens.empty())
-    throw Error(db.path() + ": run " + std::to_string(runId) + " has no completed generation yet");
+namespace {
+// What loadRunData and loadRunHistory read alike: the generations' individuals, the front,
+// the counts and the run's wall time.
+void addGenerations(RunData& r, const std::vector<MutationDb::GenerationRecord>& gens) {
   std::vector<Individual> valid;
   for (const auto& g : gens) {
     r.generations.push_back(individualsFromJson(g.evaluatedJson));
@@ -122,6 +120,21 @@ RunData loadRunData(const MutationDb& db, int runId) {
     }
   }
   r.front = paretoOf(valid);
+  r.evaluations = gens.back().evaluations;
+  r.cacheHits = gens.back().cacheHits;
+  r.wallSeconds = std::max(0.0, gens.back().completedAt - r.record.startedAt);
+}
+constexpr const char* kHistorySchema = "kfgi-run-history 1";
+}  // namespace
+
+RunData loadRunData(const MutationDb& db, int runId) {
+  RunData r;
+  r.record = db.loadRun(runId);
+  r.settings = settingsFromJson(r.record.settingsJson);
+  const auto gens = db.generations(runId);
+  if (gens.empty())
+    throw Error(db.path() + ": run " + std::to_string(runId) + " has no completed generation yet");
+  addGenerations(r, gens);
   std::set<std::string> seen;
   for (const auto& g : r.generations) {
     for (const auto& i : g) {
@@ -131,10 +144,70 @@ RunData loadRunData(const MutationDb& db, int runId) {
       }
     }
   }
-  r.evaluations = gens.back().evaluations;
-  r.cacheHits = gens.back().cacheHits;
-  r.wallSeconds = std::max(0.0, gens.back().completedAt - r.record.startedAt);
   return r;
+}
+
+void writeRunHistory(const MutationDb& db, int runId, const std::string& file) {
+  const RunData r = loadRunData(db, runId);
+  // (its id in its database: the order of the runs, which a comparison's "shared" follows)
+  nlohmann::json j = {{"schema", kHistorySchema},
+                      {"run", r.record.id},
+                      {"method", r.record.method},
+                      {"seed", r.record.seed},
+                      {"started_at", r.record.startedAt},
+                      {"settings", nlohmann::json::parse(r.record.settingsJson)},
+                      {"loads", r.loads},
+                      {"generations", nlohmann::json::array()}};
+  for (const auto& g : db.generations(runId)) {
+    j["generations"].push_back({{"generation", g.generation},
+                                {"evaluations", g.evaluations},
+                                {"cache_hits", g.cacheHits},
+                                {"completed_at", g.completedAt},
+                                {"evaluated", nlohmann::json::parse(g.evaluatedJson)}});
+  }
+  // Written whole under another name and renamed: a reader never sees half a history.
+  const std::string part = file + ".part";
+  writeTextFile(part, j.dump(1) + "\n");
+  fs::rename(part, file);
+}
+
+RunData loadRunHistory(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw Error(file + ": cannot read the run's history");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(file + ": not a run history (" + e.what() + ")");
+  }
+  if (!j.is_object() || j.value("schema", "") != kHistorySchema)
+    throw Error(file + ": not a run history of schema '" + kHistorySchema + "'");
+  try {
+    RunData r;
+    r.record.id = j.at("run").get<int>();
+    r.record.method = j.at("method").get<std::string>();
+    r.record.seed = j.at("seed").get<std::uint64_t>();
+    r.record.startedAt = j.at("started_at").get<double>();
+    r.record.settingsJson = j.at("settings").dump();
+    r.record.folder = fs::absolute(fs::path(file).parent_path()).string();
+    r.settings = settingsFromJson(r.record.settingsJson);
+    r.loads = j.at("loads").get<std::vector<double>>();
+    std::vector<MutationDb::GenerationRecord> gens;
+    for (const auto& g : j.at("generations")) {
+      MutationDb::GenerationRecord rec;
+      rec.generation = g.at("generation").get<int>();
+      rec.evaluations = g.at("evaluations").get<long>();
+      rec.cacheHits = g.at("cache_hits").get<long>();
+      rec.completedAt = g.at("completed_at").get<double>();
+      rec.evaluatedJson = g.at("evaluated").dump();
+      gens.push_back(std::move(rec));
+    }
+    if (gens.empty()) throw Error("it holds no generation");
+    addGenerations(r, gens);
+    return r;
+  } catch (const std::exception& e) {
+    throw Error(file + ": a malformed run history: " + e.what());
+  }
 }
 
 std::vector<MemberResult> evaluateMembers(Evaluator& evaluator,

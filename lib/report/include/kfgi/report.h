@@ -28,6 +28,12 @@ struct RunData {
 };
 RunData loadRunData(const MutationDb& db,
                     int runId);  // throws naming the run when it has no generation
+// A run's history, portable: what loadRunData reads from the database (the generations'
+// individuals, the counts, the loads), as one JSON file (history.json in the run folder, which
+// kf-search rewrites after each generation). A run whose database is gone, or committed as its
+// small files from another machine, is compared from it as from the database.
+void writeRunHistory(const MutationDb& db, int runId, const std::string& file);
+RunData loadRunHistory(const std::string& file);  // throws naming the file
 
 // A member re-measured on every given case (the training ones come from the cache).
 struct MemberResult {

@@ -5,6 +5,8 @@
 //   settings.json      the settings the run was started with, and target.yaml, its target config
 //   pareto.csv         the front on the training cases, with pareto/NNN.patch and NNN.diff
 //   front-timings.csv  a raced run's A/B timings (race_pairs), raced out or not
+//   history.json       the run's generations, portable (kf-compare reads it where the database
+//                      is gone; writeRunHistory in kfgi/report.h)
 #pragma once
 
 #include <filesystem>
