@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <random>
 
@@ -64,24 +66,30 @@ TEST(Ate, AssociationIsGreedyAndOneToOne) {
 }
 
 TEST(Ate, ReaderSortsAndNamesBadLines) {
+  // In a folder of its own: the test must not write over files where it is run from.
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("kfusion-test-ate-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string traj = (dir / "traj.txt").string(), bad = (dir / "bad.txt").string();
   {
-    std::ofstream f("traj.txt");
+    std::ofstream f(traj);
     f << "# c\n\n2 1 1 1 0 0 0 1\n1,0,0,0\n";
   }
-  const auto t = kfusion::readTumTrajectory("traj.txt");
+  const auto t = kfusion::readTumTrajectory(traj);
   ASSERT_EQ(t.size(), 2u);
   EXPECT_EQ(t[0].stamp, 1);
   EXPECT_EQ(t[1].t[0], 1);
   {
-    std::ofstream f("bad.txt");
+    std::ofstream f(bad);
     f << "1 0 0 0\n2 0 0\n";
   }
   try {
-    kfusion::readTumTrajectory("bad.txt");
+    kfusion::readTumTrajectory(bad);
     FAIL() << "expected an error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("bad.txt:2:"), std::string::npos) << e.what();
   }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Ate, LargeFilesAssociateQuickly) {
