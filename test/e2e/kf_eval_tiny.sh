@@ -20,7 +20,6 @@ grep -q '"held-out"' full.json && ! grep -q '"long"' full.json || fail "full cas
 "$I" --db t.sqlite --dump > dump.json
 # The id of the statement whose text is exactly $1.
 # (ENVIRON, not -v: awk would undo the JSON escapes in the text.)
-id_of() { T="\"text\": \"$1\"," awk '/"id": / { id = $2 } index($0, ENVIRON["T"]) { gsub(/[",]/, "", id); print id; exit }' dump.json; }
 first=$(id_of "double sum = 0;")
 [ -n "$first" ] || fail "no id for the first statement of prepare"
 hostile() {  # hostile TEXT EXPECTED_OUTCOME

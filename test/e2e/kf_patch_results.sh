@@ -8,7 +8,6 @@ sed -e "s|^root: ../..|root: $KFGI_SRC\nbuild_dir: $KFGI_BIN/..|" \
     "$KFGI_SRC/test/tiny-target/tiny.yaml" > tiny.yaml
 "$I" --config tiny.yaml --db t.sqlite 2>/dev/null
 "$I" --db t.sqlite --dump > dump.json
-id_of() { T="\"text\": \"$1\"," awk '/"id": / { id = $2 } index($0, ENVIRON["T"]) { gsub(/[",]/, "", id); print id; exit }' dump.json; }
 loop=$(awk '/"id": / { id = $2 } /"text": "for \(std::size_t i = 0; i < data.size\(\); \+\+i\) \{\\n    check/ { gsub(/[",]/, "", id); print id; exit }' dump.json)
 [ -n "$loop" ] || fail "no id for the planted loop"
 {

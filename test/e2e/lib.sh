@@ -27,3 +27,5 @@ tiny_config() {
       -e "s|evaluation: {reference_repeats: 3}|evaluation: {reference_repeats: 1, workdir: $KFGI_TMP/work${1:+, $1}}|" \
       "$KFGI_SRC/test/tiny-target/tiny.yaml"
 }
+# id_of TEXT: the id of the first statement whose text is TEXT in dump.json (kf-index --dump).
+id_of() { T="\"text\": \"$1\"," awk '/"id": / { id = $2 } index($0, ENVIRON["T"]) { gsub(/[",]/, "", id); print id; exit }' dump.json; }

@@ -7,7 +7,6 @@ tiny_config > tiny.yaml
 grep -q '^objectives: \[{name: EXT, metric: pipelines}, {name: ATE, metric: ate.rmse}\]$' tiny.yaml || fail "tiny.yaml's objectives line"
 "$I" --config tiny.yaml --db t.sqlite 2>/dev/null
 "$I" --db t.sqlite --dump > dump.json
-id_of() { T="\"text\": \"$1\"," awk '/"id": / { id = $2 } index($0, ENVIRON["T"]) { gsub(/[",]/, "", id); print id; exit }' dump.json; }
 with_objectives() {  # with_objectives LINE > FILE: tiny.yaml with another objectives line
   sed "s|^objectives: .*|$1|" tiny.yaml
 }

@@ -9,7 +9,6 @@ grep -q "timeout_margin_s: 60" slow.yaml || fail "config rewrite"
 "$I" --config tiny.yaml --db t.sqlite 2>/dev/null
 "$E" --config tiny.yaml --db t.sqlite --reference > /dev/null || fail "reference"
 "$I" --db t.sqlite --dump > dump.json
-id_of() { T="\"text\": \"$1\"," awk '/"id": / { id = $2 } index($0, ENVIRON["T"]) { gsub(/[",]/, "", id); print id; exit }' dump.json; }
 printf 'insert %s before %s\n' "$(id_of "for (;;) ++g_spin;")" "$(id_of "double sum = 0;")" > spin.patch
 printf 'insert %s before %s\n' "$(id_of "for (;;) fork();")" "$(id_of "double sum = 0;")" > flood.patch
 # Processes of this test's sandboxes (users 0x50000000 + n, command lines naming this folder),

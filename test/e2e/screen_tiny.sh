@@ -9,7 +9,6 @@ tiny_config "cost: counts" | sed "s|^cases:|cases:\n  - {name: prefix, role: scr
 grep -q "role: screen" tiny.yaml || fail "config rewrite"
 "$I" --config tiny.yaml --db t.sqlite 2>/dev/null
 "$I" --db t.sqlite --dump > dump.json
-id_of() { T="\"text\": \"$1\"," awk '/"id": / { id = $2 } index($0, ENVIRON["T"]) { gsub(/[",]/, "", id); print id; exit }' dump.json; }
 first=$(id_of "double sum = 0;"); abort=$(id_of "std::abort();")
 [ -n "$first" ] && [ -n "$abort" ] || fail "no ids"
 printf 'insert %s before %s\n' "$abort" "$first" > crash.patch

@@ -11,7 +11,6 @@ grep -q "timeout_margin_s: 0.5" tiny.yaml || fail "config rewrite"
 "$I" --config tiny.yaml --db t.sqlite 2>/dev/null
 "$E" --config tiny.yaml --db t.sqlite --reference > /dev/null || fail "reference"
 "$I" --db t.sqlite --dump > dump.json
-id_of() { T="\"text\": \"$1\"," awk '/"id": / { id = $2 } index($0, ENVIRON["T"]) { gsub(/[",]/, "", id); print id; exit }' dump.json; }
 printf 'insert %s before %s\n' "$(id_of "for (;;) ++g_spin;")" "$(id_of "double sum = 0;")" > spin.patch
 load=()
 start_load() { for _ in 1 2 3; do taskset -c 0 sh -c 'while :; do :; done' & load+=($!); done; }
