@@ -1,0 +1,179 @@
+#!/usr/bin/env python3
+"""Is a variant's held-out ATE worse than the reference's beyond the sensor's noise?
+
+A case's ATE is deterministic: one sequence, one noise realisation, one number, so "no worse
+beyond noise" cannot be read from it. This measures it over noise: each held-out case is
+generated again with other seeds of the Kinect noise (kfusion-synth --seed; the case itself is
+seed 1), the reference (or --against BASE) and the variant run on every one (kf-eval, counted
+build: the ATE does not depend on the machine's load), and the paired ATE gains (%, positive:
+the variant's error is lower) are summarised per case and over all: median, 95 % bootstrap
+interval of the median, two-sided exact Wilcoxon signed-rank p. The variant's ATE is worse beyond
+noise when the interval lies below 0.
+
+  bench/ate-noise.py --config configs/kfusion.yaml --patch P [--against BASE] --out OUT
+      [--case lr-kt0 --case lr-kt2] [--seeds 10] [--bin build/bin]
+
+OUT gets noise.yaml (the target config with the extra cases, role full), noise.sqlite (its own
+mutation database), ate.csv (one row per case and seed) and ate.md (the table).
+"""
+import argparse
+import csv
+import itertools
+import json
+import os
+import random
+import re
+import subprocess
+import sys
+
+
+def derived_config(config, cases, seeds, out, build):
+    """The target config with each case again at seeds 2..seeds (name CASE-sN, role full)."""
+    text = open(config).read()
+    root = re.search(r"^root: *(.+)$", text, re.M)
+    if not root:
+        sys.exit(f"ate-noise: {config}: no 'root:' line")
+    absolute = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(config)),
+                                             root.group(1).strip()))
+    text = text.replace(root.group(0), f"root: {absolute}", 1)
+    if not re.search(r"^build_dir:", text, re.M):
+        text = text.replace(f"root: {absolute}", f"root: {absolute}\nbuild_dir: {build}", 1)
+    added = []
+    for case in cases:
+        # A case is one flow mapping over two lines: "- {name: C, ..." and "prepare: [...]}".
+        m = re.search(r"^( *- \{name: " + re.escape(case) + r", .*\n.*prepare: \[.*\]\})$", text, re.M)
+        if not m:
+            sys.exit(f"ate-noise: {config}: no case '{case}' written as '- {{name: {case}, ...}}'")
+        entry = m.group(1)
+        if "--seed" in entry:
+            sys.exit(f"ate-noise: {config}: case '{case}' sets a noise seed already")
+        for s in range(2, seeds + 1):
+            e = entry.replace(f"name: {case},", f"name: {case}-s{s},", 1)
+            e = re.sub(r"role: \w+", "role: full", e, count=1)
+            e = re.sub(r'input: "([^"]+)"', lambda q: f'input: "{q.group(1)}-s{s}"', e, count=1)
+            e = e.replace("--out, \"{input}\"]}", f"--out, \"{{input}}\", --seed, \"{s}\"]}}")
+            if f'--seed, "{s}"' not in e:
+                sys.exit(f"ate-noise: {config}: case '{case}': its prepare does not end with --out, \"{{input}}\"")
+            added.append(e)
+        text = text.replace(entry, entry + "\n" + "\n".join(added[-(seeds - 1):]), 1) if seeds > 1 else text
+    path = os.path.join(out, "noise.yaml")
+    open(path, "w").write(text)
+    return path
+
+
+def run_json(argv):
+    p = subprocess.run(argv, capture_output=True, text=True)
+    if p.returncode != 0:
+        sys.exit(f"ate-noise: {' '.join(argv)} failed ({p.returncode}): {p.stderr.strip()[-2000:]}")
+    return json.loads(p.stdout)
+
+
+def accuracies(evaluation):
+    out = {}
+    for c in evaluation["cases"]:
+        if c["outcome"] != "ok":
+            sys.exit(f"ate-noise: variant {evaluation.get('variant')} on {c['case']}: {c['outcome']} {c['detail']}")
+        out[c["case"]] = c["metrics"]["accuracy"]
+    return out
+
+
+def wilcoxon_p(d):
+    """Two-sided exact signed-rank p (zeros dropped, ties by mean rank)."""
+    d = [x for x in d if x != 0]
+    n = len(d)
+    if n == 0:
+        return 1.0
+    order = sorted(range(n), key=lambda i: abs(d[i]))
+    ranks = [0.0] * n
+    i = 0
+    while i < n:
+        j = i
+        while j + 1 < n and abs(d[order[j + 1]]) == abs(d[order[i]]):
+            j += 1
+        for k in range(i, j + 1):
+            ranks[order[k]] = (i + j) / 2 + 1
+        i = j + 1
+    w = sum(r for r, x in zip(ranks, d) if x > 0)
+    mean = n * (n + 1) / 4
+    extreme = 0
+    total = 0
+    for signs in itertools.product((0, 1), repeat=n):
+        total += 1
+        if abs(sum(r for r, s in zip(ranks, signs) if s) - mean) >= abs(w - mean) - 1e-9:
+            extreme += 1
+    return extreme / total
+
+
+def median(xs):
+    s = sorted(xs)
+    n = len(s)
+    return s[n // 2] if n % 2 else (s[n // 2 - 1] + s[n // 2]) / 2
+
+
+def bootstrap(xs, rng, rounds=10000):
+    ms = sorted(median([rng.choice(xs) for _ in xs]) for _ in range(rounds))
+    return ms[int(0.025 * rounds)], ms[int(0.975 * rounds) - 1]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--config", required=True)
+    ap.add_argument("--patch", required=True)
+    ap.add_argument("--against", help="a base patch measured in the reference's place")
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--case", action="append", default=[])
+    ap.add_argument("--seeds", type=int, default=10)
+    ap.add_argument("--bin", default="build/bin")
+    a = ap.parse_args()
+    cases = a.case or ["lr-kt0", "lr-kt2"]
+    if a.seeds < 2 or a.seeds > 20:
+        sys.exit("ate-noise: --seeds must lie in 2..20 (the exact Wilcoxon test enumerates 2^n signs)")
+    for p in [a.patch] + ([a.against] if a.against else []):
+        if not os.path.isfile(p):
+            sys.exit(f"ate-noise: {p}: no such patch file")
+    os.makedirs(a.out, exist_ok=True)
+    build = os.path.dirname(os.path.abspath(a.bin))
+    cfg = derived_config(a.config, cases, a.seeds, a.out, build)
+    db = os.path.join(a.out, "noise.sqlite")
+    if not os.path.exists(db):
+        subprocess.run([f"{a.bin}/kf-index", "--config", cfg, "-p", build, "--db", db], check=True,
+                       capture_output=True)
+    names = [c if s == 1 else f"{c}-s{s}" for c in cases for s in range(1, a.seeds + 1)]
+    case_args = [x for n in names for x in ("--case", n)]
+    evaluate = [f"{a.bin}/kf-eval", "--config", cfg, "--db", db] + case_args
+    if a.against:
+        base = accuracies(run_json(evaluate + ["--patch", a.against])["evaluation"])
+    else:
+        ref = run_json(evaluate + ["--reference"])["reference"]
+        base = {n: ref[n]["accuracy"] for n in names}
+    var = accuracies(run_json(evaluate + ["--patch", a.patch])["evaluation"])
+    rows = []
+    for c in cases:
+        for s in range(1, a.seeds + 1):
+            n = c if s == 1 else f"{c}-s{s}"
+            rows.append({"case": c, "seed": s, "base_ate": base[n], "variant_ate": var[n],
+                         "gain": 100 * (base[n] - var[n]) / base[n]})
+    with open(os.path.join(a.out, "ate.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=["case", "seed", "base_ate", "variant_ate", "gain"])
+        w.writeheader()
+        w.writerows(rows)
+    rng = random.Random(1)
+    against = f"`{a.against}`" if a.against else "the reference"
+    md = [f"# Held-out ATE over sensor noise: `{a.patch}` against {against}", "",
+          f"{a.seeds} noise seeds per case (seed 1 is the case itself); ATE gain % (positive: "
+          "the variant's error is lower), median, 95 % bootstrap interval, exact Wilcoxon p.", "",
+          "| case | seeds | median gain | interval | p | worse beyond noise |",
+          "| --- | --- | --- | --- | --- | --- |"]
+    for c in cases + ["all"]:
+        g = [r["gain"] for r in rows if c == "all" or r["case"] == c]
+        lo, hi = bootstrap(g, rng)
+        p = wilcoxon_p(g) if len(g) <= 20 else float("nan")
+        md.append(f"| {c} | {len(g)} | {median(g):+.2f} % | [{lo:+.2f}, {hi:+.2f}] | "
+                  f"{p:.4f} | {'yes' if hi < 0 else 'no'} |")
+    text = "\n".join(md) + "\n"
+    open(os.path.join(a.out, "ate.md"), "w").write(text)
+    print(text, end="")
+
+
+if __name__ == "__main__":
+    main()
