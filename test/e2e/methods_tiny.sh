@@ -45,6 +45,13 @@ singles=$(patches run-sweep3 0 | head -3)
   || fail "sweep, all kinds: not three single edits first: $singles"
 patches run-sweep3 0 | tail -n +4 | cat - <(patches run-sweep3 1) | tr '|' '\n' | sed 's/^ *//; s/ *$//' | grep . | sort -u |
   while read -r e; do echo "$singles" | grep -qF "$e" || fail "sweep_singles 3: an edit beyond the three singles: $e"; done
+# Given 30 generations, the same sweep ends when it has nothing left to try (every single
+# evaluated, every combination of its best member tried), not with 28 generations of repeats.
+"$S" --sweep --config sweep-all.yaml --db t.sqlite --run run-sweep4 --generations 30 2> sweep4.err || fail "sweep to its end: $(cat sweep4.err)"
+ran=$(grep -c '^generation ' run-sweep4/log.txt)
+[ "$ran" -lt 30 ] || fail "the sweep ran all 30 generations: $(tail -3 run-sweep4/log.txt)"
+[ "$(sqlite3 t.sqlite "SELECT count(*) - count(DISTINCT variant_hash) FROM individuals WHERE run_id = (SELECT max(id) FROM runs) AND generation > 0")" -le 3 ] \
+  || fail "the sweep repeated its variants: $(patches run-sweep4 1)"
 # MAP-Elites: one elite per filled cell and the QD score.
 [ -s run-map-elites/elites.csv ] && head -1 run-map-elites/elites.csv | grep -q '^cell,variant,ext_gain,ate_gain,edits$' \
   || fail "elites.csv: $(cat run-map-elites/elites.csv)"

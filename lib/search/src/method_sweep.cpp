@@ -5,9 +5,9 @@
 // statement, merged into the same order of heat; sweep_singles: only the hottest that many); once
 // every single edit is evaluated, the good ones (a cost gain at no accuracy loss) are combined
 // greedily: each generation tries the best member so far with each good single edit it lacks, best
-// singles first. From a base (--from), a site the base already tuned is swept around the base's
-// value, the single then being the base with that value changed. Deterministic: the seed decides
-// nothing.
+// singles first, until none is left to try (then the run ends). From a base (--from), a site the
+// base already tuned is swept around the base's value, the single then being the base with that
+// value changed. Deterministic: the seed decides nothing.
 #include <algorithm>
 
 #include "method.h"
@@ -49,6 +49,9 @@ class Sweep final : public Method {
     for (std::size_t k = generation * n; k < singles.size() && out.size() < n; ++k)
       out.push_back(Mutator::withEdit(base, singles[k]));
     if (out.size() < n) combine(base, s, b, out);
+    // Nothing left to try (every single evaluated, every combination of the best member tried):
+    // no next generation, and the run ends (generation 0 still evaluates the base alone).
+    if (out.empty() && generation > 0) return out;
     while (out.size() < n) out.push_back(out.empty() ? base : out.back());  // cache hits
     return out;
   }
@@ -71,7 +74,8 @@ class Sweep final : public Method {
   }
 
   // The best member so far with each good single edit it lacks (best single first); a single
-  // that retunes a site the best member already gives a value replaces that value.
+  // that retunes a site the best member already gives a value replaces that value. A
+  // combination evaluated before (it did not become the best) is not tried again.
   static void combine(const Patch& base, const SearchSettings& s, Breeding& b,
                       std::vector<Patch>& out) {
     const std::size_t n = static_cast<std::size_t>(s.population);
@@ -95,7 +99,10 @@ class Sweep final : public Method {
               best->patch.edits.end() ||
           (!retune && Mutator::sameChange(best->patch, *e)))
         continue;
-      out.push_back(Mutator::withEdit(best->patch, *e));
+      Patch tried = Mutator::withEdit(best->patch, *e);
+      if (std::none_of(b.history.begin(), b.history.end(),
+                       [&](const Individual& h) { return h.patch == tried; }))
+        out.push_back(std::move(tried));
     }
   }
 };

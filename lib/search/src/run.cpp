@@ -375,6 +375,7 @@ void Search::run(const std::function<void(const GenerationSummary&)>& progress) 
     throw Error("search settings: race_pairs needs a front timer (kf-search sets one)");
   const auto start = std::chrono::steady_clock::now();
   while (generation_ < settings_.generations) {
+    if (population_.empty()) break;  // the method has nothing left to try (a finished sweep)
     if (settings_.budget > 0 && evaluations_ >= settings_.budget) break;
     if (settings_.timeLimitSeconds > 0 &&
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >=
