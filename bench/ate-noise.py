@@ -14,7 +14,9 @@ noise when the interval lies below 0.
       [--case lr-kt0 --case lr-kt2] [--seeds 10] [--bin build/bin]
 
 OUT gets noise.yaml (the target config with the extra cases, role full), noise.sqlite (its own
-mutation database), ate.csv (one row per case and seed) and ate.md (the table).
+mutation database), reference.json (the reference's ATE per case, measured once: another patch
+measured into the same OUT reuses it and the database's builds), ate.csv (one row per case and
+seed) and ate.md (the table).
 """
 import argparse
 import csv
@@ -144,8 +146,13 @@ def main():
     if a.against:
         base = accuracies(run_json(evaluate + ["--patch", a.against])["evaluation"])
     else:
-        ref = run_json(evaluate + ["--reference"])["reference"]
-        base = {n: ref[n]["accuracy"] for n in names}
+        # Measured once per OUT (kf-eval --reference always measures): reference.json keeps it.
+        stored = os.path.join(a.out, "reference.json")
+        ref = json.load(open(stored)) if os.path.exists(stored) else {}
+        if not all(n in ref for n in names):
+            ref = {n: m["accuracy"] for n, m in run_json(evaluate + ["--reference"])["reference"].items()}
+            json.dump(ref, open(stored, "w"), indent=1)
+        base = {n: ref[n] for n in names}
     var = accuracies(run_json(evaluate + ["--patch", a.patch])["evaluation"])
     rows = []
     for c in cases:
@@ -170,6 +177,10 @@ def main():
         p = wilcoxon_p(g) if len(g) <= 20 else float("nan")
         md.append(f"| {c} | {len(g)} | {median(g):+.2f} % | [{lo:+.2f}, {hi:+.2f}] | "
                   f"{p:.4f} | {'yes' if hi < 0 else 'no'} |")
+    worse = [c for c in cases if "yes" in md[6 + cases.index(c)].rsplit("|", 2)[1]]
+    md += ["", "Worse beyond noise on some held-out case: " +
+           (f"**yes** ({', '.join(worse)})" if worse else "no") +
+           " (the pooled row mixes cases whose gains can have opposite signs; the verdict is per case)."]
     text = "\n".join(md) + "\n"
     open(os.path.join(a.out, "ate.md"), "w").write(text)
     print(text, end="")

@@ -167,7 +167,7 @@ void writeRunHistory(const MutationDb& db, int runId, const std::string& file) {
   }
   // Written whole under another name and renamed: a reader never sees half a history.
   const std::string part = file + ".part";
-  writeTextFile(part, j.dump(1) + "\n");
+  writeTextFile(part, j.dump() + "\n");  // (compact: about half the indented size)
   fs::rename(part, file);
 }
 
