@@ -884,12 +884,12 @@ class ComparisonWriter {
  public:
   ComparisonWriter(const std::vector<ComparedRun>& runs, const CompareOptions& options)
       : runs_(runs), o_(options), X_(options.costName), A_(options.accuracyName) {
-    // The variants each run shares with the compared runs started before it (a lower run id):
+    // The variants each run shares with the compared runs started before it (startOf):
     // in one database those were cache hits, evaluations the sharing saved.
     for (const auto& cr : runs) {
       for (const auto& g : cr.run.generations)
         for (const auto& i : g)
-          if (!i.hash.empty()) variantsOf_[cr.run.record.id].insert(i.hash);
+          if (!i.hash.empty()) variantsOf_[startOf(cr.run)].insert(i.hash);
     }
   }
 
@@ -934,10 +934,15 @@ class ComparisonWriter {
         "| --- |\n";
   }
 
-  long sharedWithEarlier(int id) {
+  // Runs in the order they started (their start time, then their id): runs compared from
+  // histories may come from other databases, whose ids collide with this one's.
+  static std::pair<double, int> startOf(const RunData& r) {
+    return {r.record.startedAt, r.record.id};
+  }
+  long sharedWithEarlier(const std::pair<double, int>& start) {
     long shared = 0;
-    for (const auto& h : variantsOf_[id]) {
-      shared += std::any_of(variantsOf_.begin(), variantsOf_.find(id),
+    for (const auto& h : variantsOf_[start]) {
+      shared += std::any_of(variantsOf_.begin(), variantsOf_.find(start),
                             [&](const auto& earlier) { return earlier.second.count(h) > 0; });
     }
     return shared;
@@ -958,7 +963,7 @@ class ComparisonWriter {
     const std::string& method = r.record.method;
     hvByMethod_[method].push_back(hv);
     bestByMethod_[method].push_back(o_.heldOutCases.empty() ? bestCost : heldOut);
-    const long shared = sharedWithEarlier(r.record.id);
+    const long shared = sharedWithEarlier(startOf(r));
     sharedInAll_ += shared;
     const double cells = cellsReached(r);
     cellsByMethod_[method].push_back(cells);
@@ -1003,7 +1008,7 @@ class ComparisonWriter {
   std::vector<Objectives> shown_;
   int block_ = 0;
   long sharedInAll_ = 0;
-  std::map<int, std::set<std::string>> variantsOf_;
+  std::map<std::pair<double, int>, std::set<std::string>> variantsOf_;
   std::map<std::string, std::vector<double>> hvByMethod_, bestByMethod_, cellsByMethod_;
   std::map<std::string, std::vector<Convergence>> convergenceByMethod_;
 };
