@@ -78,6 +78,17 @@ bool calls(const std::string& text, const std::string& name) {
   }
   return false;
 }
+// A condition (of an if, a loop, a for's init or increment) decides whether the statement it
+// belongs to runs its body, so it is as hot as that statement: `frame <= 3` gating a kernel's
+// call weighs the kernel, not the one comparison of its line. (A second pass: it does not rely
+// on parents being indexed before their children.)
+void conditionsAsHotAsTheirStatements(const Index& index, std::map<std::string, double>& heat) {
+  for (const Statement& s : index.statements) {
+    if (s.slot == Slot::Stmt || s.parentId.empty()) continue;
+    const auto parent = heat.find(s.parentId);
+    if (parent != heat.end()) heat[s.id] = std::max(heat[s.id], parent->second);
+  }
+}
 }  // namespace
 
 std::map<std::string, double> statementHeat(const Index& index, const LineHeat& lines) {
@@ -155,15 +166,7 @@ std::map<std::string, double> statementHeat(const Index& index, const LineHeat& 
                 inclusive(calledBy(s.text),
                           own == functionIndex.end() ? -1 : static_cast<int>(own->second));
   }
-  // A condition (of an if, a loop, a for's init or increment) decides whether the statement it
-  // belongs to runs its body, so it is as hot as that statement: `frame <= 3` gating a kernel's
-  // call weighs the kernel, not the one comparison of its line. (Parents are indexed before
-  // their children, but a second pass does not rely on it.)
-  for (const Statement& s : index.statements) {
-    if (s.slot == Slot::Stmt || s.parentId.empty()) continue;
-    const auto parent = out.find(s.parentId);
-    if (parent != out.end()) out[s.id] = std::max(out[s.id], parent->second);
-  }
+  conditionsAsHotAsTheirStatements(index, out);
   return out;
 }
 
