@@ -353,7 +353,8 @@ SandboxResult awaitMonitor(const Job& job, pid_t monitor, int pipeFd[2], int fla
 
 bool starvedByLoad(const SandboxResult& r, double timeoutSeconds) {
   return r.end == SandboxResult::End::TimedOut && r.usageKnown &&
-         r.waitSeconds >= 0.5 * r.wallSeconds && r.cpuSeconds < timeoutSeconds / 3;
+         r.waitSeconds >= 0.5 * std::min(r.wallSeconds, timeoutSeconds) &&
+         r.cpuSeconds < timeoutSeconds / 3;
 }
 
 SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::string& workdir,

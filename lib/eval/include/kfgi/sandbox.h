@@ -37,8 +37,10 @@ struct SandboxResult {
 };
 
 // Whether a run killed at its timeout was starved by the machine's load rather than slow: its
-// processes waited on a run queue for at least half the time it ran and had used less than a
-// third of the timeout in CPU time (a timeout is a few times the reference's run time, so a run
+// processes waited on a run queue for at least half the time it ran (or half the timeout: on a
+// loaded machine the sandbox's own set-up, before the program starts, can take longer than the
+// timeout, and the program waits only from its start) and had used less than a third of the
+// timeout in CPU time (a timeout is a few times the reference's run time, so a run
 // that needs the reference's time is killed only below that share of a CPU). Such a kill says
 // nothing about the program (a busy loop uses its CPU, a sleeping program does not wait on a run
 // queue), so it must not be stored.
