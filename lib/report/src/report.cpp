@@ -125,6 +125,21 @@ void addGenerations(RunData& r, const std::vector<MutationDb::GenerationRecord>&
   r.wallSeconds = std::max(0.0, gens.back().completedAt - r.record.startedAt);
 }
 constexpr const char* kHistorySchema = "kfgi-run-history 1";
+
+// The machine's load during the training runs of each variant (by hash, in the order evaluated;
+// a variant met again is counted once).
+std::vector<double> loadsOf(const MutationDb& db, const SearchSettings& settings,
+                            const std::vector<std::string>& hashes) {
+  std::vector<double> loads;
+  std::set<std::string> seen;
+  for (const auto& h : hashes) {
+    if (h.empty() || !seen.insert(h).second) continue;
+    for (const auto& c : settings.trainCases) {
+      if (const auto rec = db.newestCaseResult(h, c)) loads.push_back(rec->load);
+    }
+  }
+  return loads;
+}
 }  // namespace
 
 RunData loadRunData(const MutationDb& db, int runId) {
@@ -135,36 +150,42 @@ RunData loadRunData(const MutationDb& db, int runId) {
   if (gens.empty())
     throw Error(db.path() + ": run " + std::to_string(runId) + " has no completed generation yet");
   addGenerations(r, gens);
-  std::set<std::string> seen;
+  std::vector<std::string> hashes;
   for (const auto& g : r.generations) {
-    for (const auto& i : g) {
-      if (i.hash.empty() || !seen.insert(i.hash).second) continue;
-      for (const auto& c : r.settings.trainCases) {
-        if (const auto rec = db.newestCaseResult(i.hash, c)) r.loads.push_back(rec->load);
-      }
-    }
+    for (const auto& i : g) hashes.push_back(i.hash);
   }
+  r.loads = loadsOf(db, r.settings, hashes);
   return r;
 }
 
 void writeRunHistory(const MutationDb& db, int runId, const std::string& file) {
-  const RunData r = loadRunData(db, runId);
-  // (its id in its database: the order of the runs, which a comparison's "shared" follows)
-  nlohmann::json j = {{"schema", kHistorySchema},
-                      {"run", r.record.id},
-                      {"method", r.record.method},
-                      {"seed", r.record.seed},
-                      {"started_at", r.record.startedAt},
-                      {"settings", nlohmann::json::parse(r.record.settingsJson)},
-                      {"loads", r.loads},
-                      {"generations", nlohmann::json::array()}};
-  for (const auto& g : db.generations(runId)) {
-    j["generations"].push_back({{"generation", g.generation},
-                                {"evaluations", g.evaluations},
-                                {"cache_hits", g.cacheHits},
-                                {"completed_at", g.completedAt},
-                                {"evaluated", nlohmann::json::parse(g.evaluatedJson)}});
+  const MutationDb::RunRecord record = db.loadRun(runId);
+  const SearchSettings settings = settingsFromJson(record.settingsJson);
+  const auto gens = db.generations(runId);
+  if (gens.empty())
+    throw Error(db.path() + ": run " + std::to_string(runId) + " has no completed generation yet");
+  // Each generation's record parsed once: copied into the history as it is, and read for the
+  // variants whose loads the history keeps (no front is computed: a reader computes it).
+  nlohmann::json generations = nlohmann::json::array();
+  std::vector<std::string> hashes;
+  for (const auto& g : gens) {
+    nlohmann::json evaluated = nlohmann::json::parse(g.evaluatedJson);
+    for (const auto& i : evaluated) hashes.push_back(i.at("hash").get<std::string>());
+    generations.push_back({{"generation", g.generation},
+                           {"evaluations", g.evaluations},
+                           {"cache_hits", g.cacheHits},
+                           {"completed_at", g.completedAt},
+                           {"evaluated", std::move(evaluated)}});
   }
+  // (its id in its database: the order of the runs, which a comparison's "shared" follows)
+  const nlohmann::json j = {{"schema", kHistorySchema},
+                            {"run", record.id},
+                            {"method", record.method},
+                            {"seed", record.seed},
+                            {"started_at", record.startedAt},
+                            {"settings", nlohmann::json::parse(record.settingsJson)},
+                            {"loads", loadsOf(db, settings, hashes)},
+                            {"generations", std::move(generations)}};
   // Written whole under another name and renamed: a reader never sees half a history.
   const std::string part = file + ".part";
   writeTextFile(part, j.dump() + "\n");  // (compact: about half the indented size)
