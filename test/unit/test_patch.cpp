@@ -680,6 +680,52 @@ TEST(Mutation, SweepOfOperatorsAndDeletions) {
   EXPECT_EQ(count(from, Edit::Kind::Delete), static_cast<long>(deletable) - 1);
 }
 
+// sweep_kinds: condition: every if, loop or for condition replaced by each other condition of
+// its slot that the rules allow (never by its own text), and no other statement; a condition
+// the base already replaces is not swept again. On the kernels, raycastFrame's gate `frame > 2`
+// can take renderFrame's `frame % cfg_.renderingRate != 0` (both read only the frame and the
+// configuration) and never trackKernel's tests of its own locals.
+TEST(Mutation, SweepOfConditionReplacements) {
+  const Index& k = kernels();
+  const Mutator mutator(k);
+  const EditRules rules(k);
+  const std::vector<Edit> conditions = mutator.sweepEdits({}, {Edit::Kind::Replace});
+  ASSERT_FALSE(conditions.empty());
+  std::size_t fits = 0;
+  for (const Statement& a : k.statements) {
+    if (a.slot != Slot::Cond && a.slot != Slot::ForCond) continue;
+    for (const Statement& b : k.statements)
+      fits += b.slot == a.slot && b.text != a.text && rules.canReplace(a, b);
+  }
+  EXPECT_EQ(conditions.size(), fits);
+  const Statement *gate = nullptr, *render = nullptr;
+  for (const Statement& st : k.statements) {
+    if (st.slot == Slot::Cond && st.text == "frame > 2") gate = &st;
+    if (st.slot == Slot::Cond && st.text == "frame % cfg_.renderingRate != 0") render = &st;
+  }
+  ASSERT_TRUE(gate && render);
+  std::set<std::string> gateTakes;
+  for (const Edit& e : conditions) {
+    ASSERT_EQ(e.kind, Edit::Kind::Replace);
+    const Statement* a = k.findStatement(e.target);
+    const Statement* b = k.findStatement(e.ingredient);
+    ASSERT_TRUE(a && b);
+    EXPECT_TRUE(a->slot == Slot::Cond || a->slot == Slot::ForCond) << a->text;
+    EXPECT_EQ(a->slot, b->slot);
+    EXPECT_NE(a->text, b->text);
+    if (a == gate) gateTakes.insert(b->text);
+  }
+  EXPECT_TRUE(gateTakes.count(render->text)) << ::testing::PrintToString(gateTakes);
+  for (const std::string& t : gateTakes) EXPECT_EQ(t.find("row"), std::string::npos) << t;
+  // Literal and condition kinds together: the literals all there, the conditions as alone.
+  const std::vector<Edit> both = mutator.sweepEdits({}, {Edit::Kind::Literal, Edit::Kind::Replace});
+  EXPECT_EQ(both.size(), mutator.sweepEdits().size() + conditions.size());
+  Patch base;
+  base.edits = {{Edit::Kind::Replace, gate->id, render->id, 0}};
+  for (const Edit& e : mutator.sweepEdits(base, {Edit::Kind::Replace}))
+    EXPECT_NE(e.target, gate->id);
+}
+
 TEST(Mutation, Crossover) {
   Patch a, b;
   a.edits = {{Edit::Kind::Delete, "s000000000001", ""}, {Edit::Kind::Delete, "s000000000002", ""}};

@@ -38,7 +38,7 @@ TEST(SearchConfig, WrongValuesAreNamedAsInTheTargetConfig) {
   refused("target: t.yaml\nlocal_accuracy: mean\n",
           "'local_accuracy' is 'mean'; it must be incumbent or each_case");
   refused("target: t.yaml\nsweep_kinds: [literal, insert]\n",
-          "'sweep_kinds' holds 'insert'; each must be literal, operator or delete");
+          "'sweep_kinds' holds 'insert'; each must be literal, operator, delete or condition");
   refused("target: t.yaml\nsweep_kinds: [delete, delete]\n", "'sweep_kinds' names 'delete' twice");
   refused("target: t.yaml\nsweep_kinds: []\n", "'sweep_kinds' is empty");
   refused("target: t.yaml\nsweep_singles: -4\n",
@@ -51,6 +51,9 @@ TEST(SearchConfig, WrongValuesAreNamedAsInTheTargetConfig) {
           "'weights.pipelines.tracking' must be a number");
   refused("target: t.yaml\nseed: -1\n", "'seed' must be a whole number of 0 or more");
   refused("target: t.yaml\npopulation: [\n", "not valid YAML");
+  std::ofstream(path) << "target: t.yaml\nsweep_kinds: [literal, operator, delete, condition]\n";
+  EXPECT_EQ(kfgi::loadSearchConfig(path).settings.sweepKinds,
+            (std::vector<std::string>{"literal", "operator", "delete", "condition"}));
   std::filesystem::remove(path);
   try {
     kfgi::loadSearchConfig(path);

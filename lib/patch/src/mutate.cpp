@@ -436,6 +436,22 @@ std::vector<Edit> Mutator::sweepEdits(const Patch& base,
       groups.emplace_back(heatOf(st.id), 2, std::vector<Edit>{e});
     }
   }
+  if (wanted(Edit::Kind::Replace)) {
+    // Conditions only (an if's or loop's, a for's test): they decide which frames, pixels or
+    // voxels get work, and each has few that fit its scope, where replacing every statement by
+    // every other would be quadratic in the index.
+    for (const Statement& st : index_.statements) {
+      if ((st.slot != Slot::Cond && st.slot != Slot::ForCond) || !inPipeline(st.functionId) ||
+          sameChange(base, {Edit::Kind::Replace, st.id, "", 0}))
+        continue;
+      std::vector<Edit> edits;
+      for (const Statement* b : bySlot_.at(st.slot)) {
+        if (b->text != st.text && rules_.canReplace(st, *b))
+          edits.push_back({Edit::Kind::Replace, st.id, b->id, 0});
+      }
+      if (!edits.empty()) groups.emplace_back(heatOf(st.id), 3, edits);
+    }
+  }
   std::stable_sort(groups.begin(), groups.end(), [](const auto& a, const auto& b) {
     return std::get<0>(a) != std::get<0>(b) ? std::get<0>(a) > std::get<0>(b)
                                             : std::get<1>(a) < std::get<1>(b);

@@ -1,8 +1,9 @@
 // The parameter-tuning baseline any claim of the search must beat: every literal site of the
 // pipelines the weights leave on (pipeline weight > 0), at fixed scales (floating x0.5 to x2,
 // integer +-1; sweepValues), hottest sites first, each alone on the base (with sweep_kinds
-// naming operator or delete, also every operator site's other operators and every deletable
-// statement, merged into the same order of heat; sweep_singles: only the hottest that many); once
+// naming operator, delete or condition, also every operator site's other operators, every
+// deletable statement and every condition replaced by each other that fits, merged into the same
+// order of heat; sweep_singles: only the hottest that many); once
 // every single edit is evaluated, the good ones (a cost gain at no accuracy loss) are combined
 // greedily: each generation tries the best member so far with each good single edit it lacks, best
 // singles first, until none is left to try (then the run ends). From a base (--from), a site the
@@ -37,9 +38,10 @@ class Sweep final : public Method {
     const Patch base = b.randomPatch(0);
     std::vector<Edit::Kind> kinds;
     for (const auto& k : s.sweepKinds) {
-      kinds.push_back(k == "operator" ? Edit::Kind::Operator
-                      : k == "delete" ? Edit::Kind::Delete
-                                      : Edit::Kind::Literal);
+      kinds.push_back(k == "operator"    ? Edit::Kind::Operator
+                      : k == "delete"    ? Edit::Kind::Delete
+                      : k == "condition" ? Edit::Kind::Replace
+                                         : Edit::Kind::Literal);
     }
     std::vector<Edit> singles = b.mutator.sweepEdits(base, kinds);
     if (s.sweepSingles > 0 && singles.size() > static_cast<std::size_t>(s.sweepSingles))

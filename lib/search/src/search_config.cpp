@@ -71,15 +71,18 @@ void checkSettings(const SearchSettings& s, const TargetConfig& target, const st
 }
 
 namespace {
-// sweep_kinds: a list of literal, operator, delete, each once.
+// sweep_kinds: a list of literal, operator, delete, condition, each once.
 std::vector<std::string> sweepKindsOf(const YAML::Node& node, const std::string& path) {
   std::vector<std::string> kinds = yamlStrings(node, "sweep_kinds", path);
   if (kinds.empty())
-    throw Error(path + ": 'sweep_kinds' is empty; name at least one of literal, operator, delete");
+    throw Error(
+        path +
+        ": 'sweep_kinds' is empty; name at least one of literal, operator, delete, condition");
   for (std::size_t k = 0; k < kinds.size(); ++k) {
-    if (kinds[k] != "literal" && kinds[k] != "operator" && kinds[k] != "delete")
+    if (kinds[k] != "literal" && kinds[k] != "operator" && kinds[k] != "delete" &&
+        kinds[k] != "condition")
       throw Error(path + ": 'sweep_kinds' holds '" + kinds[k] +
-                  "'; each must be literal, operator or delete");
+                  "'; each must be literal, operator, delete or condition");
     if (std::find(kinds.begin(), kinds.begin() + static_cast<long>(k), kinds[k]) !=
         kinds.begin() + static_cast<long>(k))
       throw Error(path + ": 'sweep_kinds' names '" + kinds[k] + "' twice");

@@ -170,12 +170,14 @@ class Mutator {
   static Patch onePointCrossover(const Patch& a, const Patch& b, Rng& rng);
   // p less one of its own edits (not the first `kept`), drawn at random; p when it has none.
   Patch withoutOne(const Patch& p, Rng& rng) const;
-  // The sweep's single edits of the given kinds (Literal, Operator, Delete), in the pipelines of
-  // positive weight: every literal site at each of its sweepValues, every operator site at each
-  // other operator of its class, every statement the rules let go deleted; the hottest first
-  // (their statement's inclusive cost in the heat the Mutator was given), then in index order,
-  // literals before operators before deletions at equal heat. A site that `base` already gives a
-  // value is swept around the base's value (a staged search retunes what an earlier stage tuned),
+  // The sweep's single edits of the given kinds (Literal, Operator, Delete, Replace), in the
+  // pipelines of positive weight: every literal site at each of its sweepValues, every operator
+  // site at each other operator of its class, every statement the rules let go deleted, every
+  // condition (cond and for_cond slots; no other statement) replaced by each other condition of
+  // its slot the rules allow and whose text differs; the hottest first (their statement's
+  // inclusive cost in the heat the Mutator was given), then in index order, literals before
+  // operators before deletions before replacements at equal heat. A site that `base` already gives
+  // a value is swept around the base's value (a staged search retunes what an earlier stage tuned),
   // never back to the original; a statement the base already deletes or replaces is left out.
   std::vector<Edit> sweepEdits(const Patch& base = {},
                                const std::vector<Edit::Kind>& kinds = {Edit::Kind::Literal}) const;
