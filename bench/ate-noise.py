@@ -40,7 +40,6 @@ def derived_config(config, cases, seeds, out, build):
     text = text.replace(root.group(0), f"root: {absolute}", 1)
     if not re.search(r"^build_dir:", text, re.M):
         text = text.replace(f"root: {absolute}", f"root: {absolute}\nbuild_dir: {build}", 1)
-    added = []
     for case in cases:
         # A case is one flow mapping over two lines: "- {name: C, ..." and "prepare: [...]}".
         m = re.search(r"^( *- \{name: " + re.escape(case) + r", .*\n.*prepare: \[.*\]\})$", text, re.M)
@@ -49,6 +48,7 @@ def derived_config(config, cases, seeds, out, build):
         entry = m.group(1)
         if "--seed" in entry:
             sys.exit(f"ate-noise: {config}: case '{case}' sets a noise seed already")
+        added = []
         for s in range(2, seeds + 1):
             e = entry.replace(f"name: {case},", f"name: {case}-s{s},", 1)
             e = re.sub(r"role: \w+", "role: full", e, count=1)
@@ -57,7 +57,7 @@ def derived_config(config, cases, seeds, out, build):
             if f'--seed, "{s}"' not in e:
                 sys.exit(f"ate-noise: {config}: case '{case}': its prepare does not end with --out, \"{{input}}\"")
             added.append(e)
-        text = text.replace(entry, entry + "\n" + "\n".join(added[-(seeds - 1):]), 1) if seeds > 1 else text
+        text = text.replace(entry, "\n".join([entry] + added), 1)
     path = os.path.join(out, "noise.yaml")
     open(path, "w").write(text)
     return path
@@ -171,13 +171,15 @@ def main():
           "the variant's error is lower), median, 95 % bootstrap interval, exact Wilcoxon p.", "",
           "| case | seeds | median gain | interval | p | worse beyond noise |",
           "| --- | --- | --- | --- | --- | --- |"]
+    worse = []
     for c in cases + ["all"]:
         g = [r["gain"] for r in rows if c == "all" or r["case"] == c]
         lo, hi = bootstrap(g, rng)
         p = wilcoxon_p(g) if len(g) <= 20 else float("nan")
         md.append(f"| {c} | {len(g)} | {median(g):+.2f} % | [{lo:+.2f}, {hi:+.2f}] | "
                   f"{p:.4f} | {'yes' if hi < 0 else 'no'} |")
-    worse = [c for c in cases if "yes" in md[6 + cases.index(c)].rsplit("|", 2)[1]]
+        if hi < 0 and c != "all":
+            worse.append(c)
     md += ["", "Worse beyond noise on some held-out case: " +
            (f"**yes** ({', '.join(worse)})" if worse else "no") +
            " (the pooled row mixes cases whose gains can have opposite signs; the verdict is per case)."]
