@@ -10,6 +10,8 @@
 // base already tuned is swept around the base's value, the single then being the base with that
 // value changed. Deterministic: the seed decides nothing.
 #include <algorithm>
+#include <set>
+#include <string>
 
 #include "method.h"
 
@@ -92,6 +94,8 @@ class Sweep final : public Method {
     std::stable_sort(good.begin(), good.end(), [](const auto& x, const auto& y) {
       return x.first->objectives.cost > y.first->objectives.cost;
     });
+    std::set<std::string> evaluated;  // every patch of the history, in text form
+    for (const Individual& h : b.history) evaluated.insert(printPatch(h.patch));
     for (const auto& [g, e] : good) {
       if (out.size() >= n) break;
       const bool retune =
@@ -102,9 +106,7 @@ class Sweep final : public Method {
           (!retune && Mutator::sameChange(best->patch, *e)))
         continue;
       Patch tried = Mutator::withEdit(best->patch, *e);
-      if (std::none_of(b.history.begin(), b.history.end(),
-                       [&](const Individual& h) { return h.patch == tried; }))
-        out.push_back(std::move(tried));
+      if (!evaluated.count(printPatch(tried))) out.push_back(std::move(tried));
     }
   }
 };
