@@ -658,7 +658,9 @@ TEST(Mutation, SweepOfOperatorsAndDeletions) {
   EXPECT_EQ(at.size(), 3u);
   EXPECT_FALSE(at.count(op->text));
   // From a base that changed the operator and deleted a statement: around the base's operator,
-  // neither back to the original nor the base's own; the deleted statement not again.
+  // neither back to the original nor the base's own; the deleted statement not again, nor any
+  // statement or site inside it, nor a statement holding the rewritten operator (the splicer
+  // would skip each of those edits and the single would be the base again).
   const std::string other = *at.begin();
   Patch base;
   base.edits = {{Edit::Kind::Operator, op->id, other, 0}};
@@ -670,14 +672,34 @@ TEST(Mutation, SweepOfOperatorsAndDeletions) {
   }
   const std::vector<Edit> from =
       mutator.sweepEdits(base, {Edit::Kind::Operator, Edit::Kind::Delete});
+  const Statement* gone = k.findStatement(base.edits[1].target);
+  ASSERT_NE(gone, nullptr);
+  auto inGone = [&](int file, unsigned b, unsigned e) {
+    return file == gone->fileId && gone->begin <= b && e <= gone->end;
+  };
+  std::size_t blocked = 0;
+  for (const Statement& st : k.statements) {
+    const bool holdsOp = st.fileId == op->fileId && st.begin <= op->begin && op->end <= st.end;
+    blocked += rules.canDelete(st) && (inGone(st.fileId, st.begin, st.end) || holdsOp);
+  }
+  ASSERT_GT(blocked, 1u);  // the deleted statement and the operator's enclosing ones at least
   std::set<std::string> around;
   for (const Edit& e : from) {
     if (e.target == op->id) around.insert(e.ingredient);
-    EXPECT_FALSE(e.kind == Edit::Kind::Delete && e.target == base.edits[1].target);
+    if (e.kind == Edit::Kind::Delete) {
+      const Statement* st = k.findStatement(e.target);
+      ASSERT_NE(st, nullptr);
+      EXPECT_FALSE(inGone(st->fileId, st->begin, st->end)) << st->text;
+      EXPECT_FALSE(st->begin <= op->begin && op->end <= st->end) << st->text;
+    } else {
+      const Site* x = k.findSite(e.target);
+      ASSERT_NE(x, nullptr);
+      EXPECT_FALSE(inGone(x->fileId, x->begin, x->end)) << x->text;
+    }
   }
   EXPECT_EQ(around.size(), 2u);
   EXPECT_FALSE(around.count(op->text) || around.count(other));
-  EXPECT_EQ(count(from, Edit::Kind::Delete), static_cast<long>(deletable) - 1);
+  EXPECT_EQ(count(from, Edit::Kind::Delete), static_cast<long>(deletable - blocked));
 }
 
 // sweep_kinds: condition: every if, loop or for condition replaced by each other condition of
@@ -724,6 +746,19 @@ TEST(Mutation, SweepOfConditionReplacements) {
   base.edits = {{Edit::Kind::Replace, gate->id, render->id, 0}};
   for (const Edit& e : mutator.sweepEdits(base, {Edit::Kind::Replace}))
     EXPECT_NE(e.target, gate->id);
+  // Nor the gate's literal 2 and operator >: inside the replaced condition, the splicer would
+  // skip them.
+  std::set<std::string> gateSites;
+  for (const Site& x : k.sites)
+    if (x.statementId == gate->id) gateSites.insert(x.id);
+  ASSERT_EQ(gateSites.size(), 2u);
+  auto touchesGate = [&](const std::vector<Edit>& edits) {
+    return std::any_of(edits.begin(), edits.end(),
+                       [&](const Edit& e) { return gateSites.count(e.target) > 0; });
+  };
+  const std::vector<Edit::Kind> siteKinds{Edit::Kind::Literal, Edit::Kind::Operator};
+  EXPECT_TRUE(touchesGate(mutator.sweepEdits({}, siteKinds)));
+  EXPECT_FALSE(touchesGate(mutator.sweepEdits(base, siteKinds)));
 }
 
 TEST(Mutation, Crossover) {

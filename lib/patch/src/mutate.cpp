@@ -394,8 +394,46 @@ Patch Mutator::withEdit(const Patch& p, const Edit& e) {
   return out;
 }
 
+namespace {
+// Where a base leaves no room for another edit: inside a statement it deletes or replaces (the
+// splicer skips an edit there), and at a statement holding a site it rewrote (deleting or
+// replacing that statement is skipped too). A single there would be the base again.
+class BaseFootprint {
+ public:
+  BaseFootprint(const Index& index, const Patch& base) {
+    for (const Edit& e : base.edits) {
+      if (e.kind == Edit::Kind::Delete || e.kind == Edit::Kind::Replace) {
+        if (const Statement* s = index.findStatement(e.target))
+          removed_.emplace_back(s->fileId, s->begin, s->end);
+      } else if (isSiteEdit(e.kind)) {
+        if (const Site* x = index.findSite(e.target))
+          rewritten_.emplace_back(x->fileId, x->begin, x->end);
+      }
+    }
+  }
+  // [begin, end) lies in a statement the base deletes or replaces.
+  bool removed(int file, unsigned begin, unsigned end) const {
+    return std::any_of(removed_.begin(), removed_.end(), [&](const auto& r) {
+      return std::get<0>(r) == file && std::get<1>(r) <= begin && end <= std::get<2>(r);
+    });
+  }
+  // Deleting or replacing st would be skipped, or would be inside what the base removed.
+  bool blocks(const Statement& st) const {
+    return removed(st.fileId, st.begin, st.end) ||
+           std::any_of(rewritten_.begin(), rewritten_.end(), [&](const auto& x) {
+             return std::get<0>(x) == st.fileId && st.begin <= std::get<1>(x) &&
+                    std::get<2>(x) <= st.end;
+           });
+  }
+
+ private:
+  std::vector<std::tuple<int, unsigned, unsigned>> removed_, rewritten_;
+};
+}  // namespace
+
 std::vector<Edit> Mutator::sweepEdits(const Patch& base,
                                       const std::vector<Edit::Kind>& kinds) const {
+  const BaseFootprint footprint(index_, base);
   const std::map<std::string, double> heat =
       heat_.empty() ? std::map<std::string, double>{} : statementHeat(index_, heat_);
   auto wanted = [&](Edit::Kind k) {
@@ -414,7 +452,9 @@ std::vector<Edit> Mutator::sweepEdits(const Patch& base,
   std::vector<std::tuple<double, int, std::vector<Edit>>> groups;
   for (const Site& x : index_.sites) {
     const bool literal = x.kind == "literal";
-    if (!inPipeline(x.functionId) || !wanted(literal ? Edit::Kind::Literal : Edit::Kind::Operator))
+    if (!inPipeline(x.functionId) ||
+        !wanted(literal ? Edit::Kind::Literal : Edit::Kind::Operator) ||
+        footprint.removed(x.fileId, x.begin, x.end))
       continue;
     const Edit::Kind kind = literal ? Edit::Kind::Literal : Edit::Kind::Operator;
     Site at = x;
@@ -432,7 +472,7 @@ std::vector<Edit> Mutator::sweepEdits(const Patch& base,
   if (wanted(Edit::Kind::Delete)) {
     for (const Statement& st : index_.statements) {
       const Edit e{Edit::Kind::Delete, st.id, "", 0};
-      if (!inPipeline(st.functionId) || !rules_.canDelete(st) || sameChange(base, e)) continue;
+      if (!inPipeline(st.functionId) || !rules_.canDelete(st) || footprint.blocks(st)) continue;
       groups.emplace_back(heatOf(st.id), 2, std::vector<Edit>{e});
     }
   }
@@ -442,7 +482,7 @@ std::vector<Edit> Mutator::sweepEdits(const Patch& base,
     // every other would be quadratic in the index.
     for (const Statement& st : index_.statements) {
       if ((st.slot != Slot::Cond && st.slot != Slot::ForCond) || !inPipeline(st.functionId) ||
-          sameChange(base, {Edit::Kind::Replace, st.id, "", 0}))
+          footprint.blocks(st))
         continue;
       std::vector<Edit> edits;
       for (const Statement* b : bySlot_.at(st.slot)) {

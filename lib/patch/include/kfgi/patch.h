@@ -178,7 +178,9 @@ class Mutator {
   // inclusive cost in the heat the Mutator was given), then in index order, literals before
   // operators before deletions before replacements at equal heat. A site that `base` already gives
   // a value is swept around the base's value (a staged search retunes what an earlier stage tuned),
-  // never back to the original; a statement the base already deletes or replaces is left out.
+  // never back to the original. Left out, as the splicer would skip them and the single be the
+  // base again: edits inside a statement the base deletes or replaces (that statement's own
+  // included), and deleting or replacing a statement that holds a site the base rewrote.
   std::vector<Edit> sweepEdits(const Patch& base = {},
                                const std::vector<Edit::Kind>& kinds = {Edit::Kind::Literal}) const;
   // p with e: e appended, or, when p already gives e's literal or operator site a value (the
