@@ -18,6 +18,10 @@
 # RESULTS (and no OUT, no database) skips it and compares it from its history, so a grid can be
 # completed over sessions that each start from a clean clone. TARGET (default: the search
 # config's target) is the target config the held-out re-measurement of such runs uses.
+# An unfinished run survives a clean clone too: SAVE=1 bench/campaign.sh OUT copies each
+# unfinished run's small files (history.json, run.json among them) into RESULTS and runs nothing
+# (do it, and commit RESULTS, before a session ends); on a clone that holds them and not the run
+# folder, the run is resumed from them (kf-search --resume carries its history into DB).
 set -euo pipefail
 SRC="$(cd "$(dirname "$0")/.." && pwd)"
 OUT=${1:?usage: bench/campaign.sh OUT (METHODS, SEEDS, BUDGET, SEARCH, DB, RESULTS in the environment)}
@@ -44,6 +48,29 @@ done
 case $BUDGET in ''|*[!0-9]*|0) echo "campaign: BUDGET '$BUDGET' is not a positive whole number" >&2; exit 1 ;; esac
 mkdir -p "$OUT/runs" "$RESULTS"
 done_runs=()
+small_files="pareto.csv log.txt settings.json target.yaml history.json"
+# keep_small RUN KEEP: the run's small files into KEEP. A finished run's without run.json (it
+# names this checkout's database: kf-compare reads the history instead), an unfinished one's
+# with it (what --resume starts from).
+keep_small() {
+  mkdir -p "$2/pareto"
+  for f in $small_files "done"; do
+    if [ -f "$1/$f" ]; then cp "$1/$f" "$2/"; fi
+  done
+  if [ -f "$1/done" ]; then rm -f "$2/run.json"; else cp "$1/run.json" "$2/"; fi
+  for f in "$1"/pareto/*.patch "$1"/pareto/*.diff; do
+    if [ -f "$f" ]; then cp "$f" "$2/pareto/"; fi
+  done
+}
+if [ "${SAVE:-0}" = 1 ]; then
+  for run in "$OUT"/runs/*/; do
+    run=${run%/}
+    if [ ! -f "$run/run.json" ] || [ ! -f "$run/history.json" ] || [ -f "$run/done" ]; then continue; fi
+    keep_small "$run" "$RESULTS/$(basename "$run")"
+    say "$(basename "$run"): unfinished, its small files saved to $RESULTS/$(basename "$run")"
+  done
+  exit 0
+fi
 # Seed by seed, every method at each seed: a grid stopped part-way leaves every method with the
 # same number of finished seeds, so its partial comparison is a fair one.
 for seed in $SEEDS; do
@@ -58,6 +85,14 @@ for seed in $SEEDS; do
     if [ -f "$run/done" ]; then
       say "$method seed $seed: done before, skipped"
     else
+      if [ ! -f "$run/run.json" ] && [ -f "$keep/run.json" ] && [ -f "$keep/history.json" ]; then
+        # Saved unfinished from another checkout: its folder again from the small files.
+        mkdir -p "$run"
+        for f in $small_files run.json; do
+          if [ -f "$keep/$f" ]; then cp "$keep/$f" "$run/"; fi
+        done
+        say "$method seed $seed: unfinished in another checkout, resumed from its saved history"
+      fi
       if [ -f "$run/run.json" ]; then
         say "$method seed $seed: resumed"
         nice "$BIN/kf-search" --resume "$run" --db "$DB" 2>> "$OUT/search.log"
@@ -70,13 +105,7 @@ for seed in $SEEDS; do
       say "$method seed $seed: finished, $(tail -1 "$run/log.txt")"
     fi
     # The run's small files, for results/ (copied again on every call: cheap, and never stale).
-    mkdir -p "$keep/pareto"
-    for f in pareto.csv log.txt settings.json target.yaml history.json done; do
-      [ -f "$run/$f" ] && cp "$run/$f" "$keep/"
-    done
-    for f in "$run"/pareto/*.patch "$run"/pareto/*.diff; do
-      [ -f "$f" ] && cp "$f" "$keep/pareto/"
-    done
+    keep_small "$run" "$keep"
     done_runs+=("$run")
   done
 done

@@ -229,6 +229,25 @@ int createRun(Search& search, MutationDb& db, Evaluator& evaluator, Options& o,
   return runId;
 }
 
+// The run a --resume goes on with: run.json's, when this database holds it (and it is the run
+// of the folder's history.json, where there is one); else the folder's history.json carried into
+// this database as a new run (a run folder committed from another checkout, whose database is
+// gone), and run.json rewritten to name it.
+int resumedRunId(MutationDb& db, const Options& o, int runId) {
+  const std::string history = (fs::path(o.runDir) / "history.json").string();
+  if (!fs::exists(history) || historyIsRun(db, runId, history)) return runId;
+  const RunFolder before = readRunFolder(o.runDir);
+  const int id = importRunHistory(db, history, fs::absolute(o.runDir).string());
+  writeRunFolder(o.runDir, {id, fs::absolute(o.dbPath).string(), before.targetConfig});
+  char note[512];
+  std::snprintf(note, sizeof note,
+                "run %d of %s is not in %s: carried over from history.json as its run %d", runId,
+                before.db.c_str(), o.dbPath.c_str(), id);
+  std::fprintf(stderr, "kf-search: %s\n", note);
+  std::ofstream(fs::path(o.runDir) / "log.txt", std::ios::app) << "resume: " << note << "\n";
+  return id;
+}
+
 // Runs the search, one line per generation in log.txt and on stderr, the front written as it goes.
 void runAndLog(Search& search, const TargetConfig& cfg, const Index& index,
                const std::string& runDir, const MutationDb& db, int runId) {
@@ -312,7 +331,11 @@ int main(int argc, char** argv) try {
                   targetPath);
     evaluateOnWorkers(search, o, targetPath, index, exec);
   }
-  if (!runId) runId = createRun(search, db, evaluator, o, settings, targetPath);
+  if (!runId) {
+    runId = createRun(search, db, evaluator, o, settings, targetPath);
+  } else {
+    runId = resumedRunId(db, o, runId);
+  }
   search.resume(runId);
   repairRunSettings(o.runDir, search.settings());
   runAndLog(search, cfg, index, o.runDir, db, runId);

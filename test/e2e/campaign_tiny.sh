@@ -52,4 +52,28 @@ mkdir -p bad && echo '{"schema": "something else"}' > bad/history.json
 expect_fail 1 "bad/history.json: not a run history of schema 'kfgi-run-history 1'" -- "$KFGI_BIN/kf-compare" --out cmp-bad --target tiny.yaml bad
 expect_fail 1 "res/novelty-1: a run's history without its run folder: --held-out needs --db and --target" -- \
   "$KFGI_BIN/kf-compare" --held-out --out cmp-bad res/novelty-1
+# An unfinished run survives a clean clone: killed mid-run, its small files saved (SAVE=1, with
+# run.json and the history), then resumed from them in a new checkout (no campaign folder, a new
+# database): it ends as it did uninterrupted (the individuals of novelty seed 1 above), and its
+# saved run.json goes once it is finished (kf-compare reads a finished run from its history).
+grid2() {
+  METHODS=novelty SEEDS=1 BUDGET=12 SEARCH=search.yaml DB=t2.sqlite BUILD="$KFGI_BIN/.." \
+    RESULTS=res2 bash "$KFGI_SRC/bench/campaign.sh" camp2
+}
+"$KFGI_BIN/kf-index" --config tiny.yaml --db t2.sqlite 2>/dev/null
+(grid2 2> cut.err) & pid=$!
+for _ in $(seq 600); do [ -f camp2/runs/novelty-1/history.json ] && break; sleep 0.05; done
+pkill -9 -f "campaign.sh camp2" || true; pkill -9 -f "kf-search --novelty --config search.yaml --db t2.sqlite" || true
+wait $pid 2>/dev/null || true
+[ ! -f camp2/runs/novelty-1/done ] || fail "the run finished before it could be cut"
+SAVE=1 grid2 2> save.err || fail "save: $(cat save.err)"
+[ -f res2/novelty-1/run.json ] && [ -f res2/novelty-1/history.json ] && [ ! -f res2/novelty-1/done ] || fail "saved: $(ls res2/novelty-1)"
+rm -rf camp2 t2.sqlite
+"$KFGI_BIN/kf-index" --config tiny.yaml --db t2.sqlite 2>/dev/null
+grid2 2> resumed.err || fail "resumed in the new checkout: $(cat resumed.err; tail -5 camp2/search.log)"
+grep -q 'novelty seed 1: unfinished in another checkout, resumed from its saved history' resumed.err || fail "$(cat resumed.err)"
+[ -f camp2/runs/novelty-1/done ] && [ -f res2/novelty-1/done ] && [ ! -f res2/novelty-1/run.json ] || fail "finished: $(ls res2/novelty-1)"
+hashes_of_history() { python3 -c "import json,sys; print(','.join(i['hash'] for g in json.load(open(sys.argv[1]))['generations'] for i in g['evaluated']))" "$1"; }
+[ "$(hashes_of_history res2/novelty-1/history.json)" = "$(hashes_of_history res/novelty-1/history.json)" ] \
+  || fail "the resumed run differs from the uninterrupted one"
 echo ok

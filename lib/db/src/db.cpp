@@ -486,27 +486,62 @@ MutationDb::RunRecord MutationDb::loadRun(int id) const {
           static_cast<double>(s.i64(4))};
 }
 
+namespace {
+// A generation's row and its individuals' rows (inside the caller's transaction); completed
+// now, or at g.completedAt (Unix seconds) when keepTime.
+void insertGeneration(sqlite3* db, int runId, const MutationDb::GenerationRecord& g,
+                      const std::vector<MutationDb::IndividualRecord>& individuals, bool keepTime) {
+  Stmt gen(db,
+           keepTime
+               ? "INSERT INTO generations(run_id, generation, evaluated, archive, next, rng_state,"
+                 " evaluations, cache_hits, completed_at)"
+                 " VALUES (?, ?, ?, ?, ?, ?, ?, ?, datetime(?, 'unixepoch'))"
+               : "INSERT INTO generations(run_id, generation, evaluated, archive, next, rng_state,"
+                 " evaluations, cache_hits, completed_at)"
+                 " VALUES (?, ?, ?, ?, ?, ?, ?, ?, datetime('now'))");
+  gen.row(runId, g.generation, g.evaluatedJson, g.archiveJson, g.nextJson, g.rngState,
+          g.evaluations, g.cacheHits);
+  if (keepTime) gen.bind(9, static_cast<long long>(g.completedAt));
+  gen.run();
+  Stmt ind(
+      db,
+      "INSERT INTO individuals(run_id, generation, slot, patch, variant_hash, outcome, cost_gain, accuracy_gain,"
+      " novelty) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  for (const auto& i : individuals) {
+    ind.row(runId, g.generation, i.slot, i.patch, i.hash, i.outcome);  // gains: NULL unless valid
+    if (i.valid) ind.bindReal(7, i.costGain).bindReal(8, i.accuracyGain).bindReal(9, i.novelty);
+    ind.run();
+  }
+}
+}  // namespace
+
 void MutationDb::storeGeneration(int runId, const GenerationRecord& g,
                                  const std::vector<IndividualRecord>& individuals) {
   exec("BEGIN IMMEDIATE");
   try {
-    Stmt gen(
-        db_,
-        "INSERT INTO generations(run_id, generation, evaluated, archive, next, rng_state, evaluations,"
-        " cache_hits, completed_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, datetime('now'))");
-    gen.row(runId, g.generation, g.evaluatedJson, g.archiveJson, g.nextJson, g.rngState,
-            g.evaluations, g.cacheHits)
-        .run();
-    Stmt ind(
-        db_,
-        "INSERT INTO individuals(run_id, generation, slot, patch, variant_hash, outcome, cost_gain, accuracy_gain,"
-        " novelty) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
-    for (const auto& i : individuals) {
-      ind.row(runId, g.generation, i.slot, i.patch, i.hash, i.outcome);  // gains: NULL unless valid
-      if (i.valid) ind.bindReal(7, i.costGain).bindReal(8, i.accuracyGain).bindReal(9, i.novelty);
-      ind.run();
-    }
+    insertGeneration(db_, runId, g, individuals, false);
     exec("COMMIT");
+  } catch (...) {
+    rollback();
+    throw;
+  }
+}
+
+int MutationDb::importRun(const RunRecord& run,
+                          const std::vector<ImportedGeneration>& generations) {
+  exec("BEGIN IMMEDIATE");
+  try {
+    Stmt r(db_,
+           "INSERT INTO runs(method, seed, settings, folder, started_at)"
+           " VALUES (?, ?, ?, ?, datetime(?, 'unixepoch'))");
+    r.row(run.method, static_cast<long long>(run.seed), run.settingsJson, run.folder,
+          static_cast<long long>(run.startedAt))
+        .run();
+    const int id = static_cast<int>(sqlite3_last_insert_rowid(db_));
+    for (const auto& [g, individuals] : generations)
+      insertGeneration(db_, id, g, individuals, true);
+    exec("COMMIT");
+    return id;
   } catch (...) {
     rollback();
     throw;

@@ -168,6 +168,13 @@ void writeRunHistory(const MutationDb& db, int runId, const std::string& file) {
   // variants whose loads the history keeps (no front is computed: a reader computes it).
   nlohmann::json generations = nlohmann::json::array();
   std::vector<std::string> hashes;
+  // What --resume reads of the last generation (importRunHistory): kept for it alone, since
+  // the archive grows with every generation.
+  const auto& last = gens.back();
+  const nlohmann::json resume = {{"generation", last.generation},
+                                 {"archive", nlohmann::json::parse(last.archiveJson)},
+                                 {"next", nlohmann::json::parse(last.nextJson)},
+                                 {"rng", last.rngState}};
   for (const auto& g : gens) {
     nlohmann::json evaluated = nlohmann::json::parse(g.evaluatedJson);
     for (const auto& i : evaluated) hashes.push_back(i.at("hash").get<std::string>());
@@ -185,14 +192,16 @@ void writeRunHistory(const MutationDb& db, int runId, const std::string& file) {
                             {"started_at", record.startedAt},
                             {"settings", nlohmann::json::parse(record.settingsJson)},
                             {"loads", loadsOf(db, settings, hashes)},
-                            {"generations", std::move(generations)}};
+                            {"generations", std::move(generations)},
+                            {"resume", resume}};
   // Written whole under another name and renamed: a reader never sees half a history.
   const std::string part = file + ".part";
   writeTextFile(part, j.dump() + "\n");  // (compact: about half the indented size)
   fs::rename(part, file);
 }
 
-RunData loadRunHistory(const std::string& file) {
+namespace {
+nlohmann::json readHistory(const std::string& file) {
   std::ifstream in(file);
   if (!in) throw Error(file + ": cannot read the run's history");
   nlohmann::json j;
@@ -203,6 +212,79 @@ RunData loadRunHistory(const std::string& file) {
   }
   if (!j.is_object() || j.value("schema", "") != kHistorySchema)
     throw Error(file + ": not a run history of schema '" + kHistorySchema + "'");
+  return j;
+}
+}  // namespace
+
+bool historyIsRun(const MutationDb& db, int runId, const std::string& file) {
+  const nlohmann::json j = readHistory(file);
+  MutationDb::RunRecord r;
+  try {
+    r = db.loadRun(runId);
+  } catch (const Error&) {
+    return false;  // no such run here
+  }
+  try {
+    return r.method == j.at("method").get<std::string>() &&
+           r.seed == j.at("seed").get<std::uint64_t>() &&
+           static_cast<long long>(r.startedAt) ==
+               static_cast<long long>(j.at("started_at").get<double>());
+  } catch (const std::exception& e) {
+    throw Error(file + ": a malformed run history: " + e.what());
+  }
+}
+
+int importRunHistory(MutationDb& db, const std::string& file, const std::string& folder) {
+  const nlohmann::json j = readHistory(file);
+  try {
+    if (!j.contains("resume"))
+      throw Error(
+          "it was written before histories kept what a resumed run needs (the last "
+          "generation's archive, next population and generator state)");
+    const nlohmann::json& resume = j.at("resume");
+    MutationDb::RunRecord run;
+    run.method = j.at("method").get<std::string>();
+    run.seed = j.at("seed").get<std::uint64_t>();
+    run.startedAt = j.at("started_at").get<double>();
+    run.settingsJson = j.at("settings").dump();
+    run.folder = folder;
+    settingsFromJson(run.settingsJson);  // refused here rather than on resume
+    std::vector<MutationDb::ImportedGeneration> gens;
+    for (const auto& g : j.at("generations")) {
+      MutationDb::ImportedGeneration ig;
+      MutationDb::GenerationRecord& rec = ig.record;
+      rec.generation = g.at("generation").get<int>();
+      rec.evaluatedJson = g.at("evaluated").dump();
+      rec.evaluations = g.at("evaluations").get<long>();
+      rec.cacheHits = g.at("cache_hits").get<long>();
+      rec.completedAt = g.at("completed_at").get<double>();
+      // (Only the last generation's are ever read.)
+      rec.archiveJson = rec.nextJson = "[]";
+      const std::vector<Individual> individuals = individualsFromJson(rec.evaluatedJson);
+      for (std::size_t k = 0; k < individuals.size(); ++k) {
+        const Individual& i = individuals[k];
+        ig.individuals.push_back({static_cast<int>(k), printPatch(i.patch), i.hash, i.outcome,
+                                  i.valid, i.objectives.cost, i.objectives.accuracy, i.novelty});
+      }
+      gens.push_back(std::move(ig));
+    }
+    if (gens.empty()) throw Error("it holds no generation");
+    MutationDb::GenerationRecord& last = gens.back().record;
+    if (resume.at("generation").get<int>() != last.generation)
+      throw Error("its resume state is of generation " +
+                  std::to_string(resume.at("generation").get<int>()) + ", its last is " +
+                  std::to_string(last.generation));
+    last.archiveJson = resume.at("archive").dump();
+    last.nextJson = resume.at("next").dump();
+    last.rngState = resume.at("rng").get<std::string>();
+    return db.importRun(run, gens);
+  } catch (const std::exception& e) {
+    throw Error(file + ": cannot be resumed from: " + e.what());
+  }
+}
+
+RunData loadRunHistory(const std::string& file) {
+  const nlohmann::json j = readHistory(file);
   try {
     RunData r;
     r.record.id = j.at("run").get<int>();

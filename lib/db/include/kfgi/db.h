@@ -109,6 +109,14 @@ class MutationDb {
   void storeGeneration(int runId, const GenerationRecord& g,
                        const std::vector<IndividualRecord>& individuals);
   std::vector<GenerationRecord> generations(int runId) const;
+  // A run carried over from another database (a run history): its row with its own start time
+  // (run.startedAt; run.id is ignored) and each generation, with its individuals and its own
+  // completion time (completedAt), in one transaction; returns the run's id here.
+  struct ImportedGeneration {
+    GenerationRecord record;
+    std::vector<IndividualRecord> individuals;
+  };
+  int importRun(const RunRecord& run, const std::vector<ImportedGeneration>& generations);
   // A member entering a run's front, A/B-timed on the training cases during the search: gains
   // (%) of the time measure and the accuracy, mean over the cases, with 95 % intervals.
   struct FrontTiming {

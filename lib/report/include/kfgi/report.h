@@ -32,8 +32,18 @@ RunData loadRunData(const MutationDb& db,
 // individuals, the counts, the loads), as one JSON file (history.json in the run folder, which
 // kf-search rewrites after each generation). A run whose database is gone, or committed as its
 // small files from another machine, is compared from it as from the database.
+// It also keeps what a resumed run needs of its last generation (the novelty archive, the next
+// population, the generator's state), so that importRunHistory can carry an unfinished run into
+// another database.
 void writeRunHistory(const MutationDb& db, int runId, const std::string& file);
 RunData loadRunHistory(const std::string& file);  // throws naming the file
+// The run of a history stored into `db` as a new run (its start, settings, generations and
+// individuals as they were; folder: the run folder it now lives in), so that kf-search --resume
+// goes on with it where the history ends; returns its id. Throws naming the file when it is not
+// a run history or was written before histories kept the resume state.
+int importRunHistory(MutationDb& db, const std::string& file, const std::string& folder);
+// Whether run `runId` of `db` is the run the history holds (same method, seed and start).
+bool historyIsRun(const MutationDb& db, int runId, const std::string& file);
 
 // A member re-measured on every given case (the training ones come from the cache).
 struct MemberResult {
