@@ -83,16 +83,12 @@ struct Options {
   double minCost = std::nan(""), minAccuracy = std::nan(""), keepShare = 0;
 };
 struct Commands {
-  CLI::App *show, *diff, *apply, *check, *random, *confirm, *minimise, *ablate;
-  bool measures() const { return *confirm || *minimise || *ablate; }
+  CLI::App *show, *diff, *apply, *check, *random, *confirm, *minimise, *ablate, *sanitize;
+  bool measures() const { return *confirm || *minimise || *ablate || *sanitize; }
 };
 
-Commands describe(CLI::App& app, Options& o) {
-  app.require_subcommand(1);
-  app.fallthrough();  // --db and --config after the subcommand too: kf-patch random --db X
-  app.add_option("--db", o.dbPath,
-                 "mutation database (default: mutation-db/<target>.sqlite of the config)");
-  app.add_option("--config", o.configPath, "target config (confirm, minimise and ablate need one)");
+// The subcommands, each with its line of help.
+Commands subcommands(CLI::App& app) {
   Commands c{};
   c.show = app.add_subcommand("show", "each edit with its statements' texts and locations");
   c.diff =
@@ -111,7 +107,23 @@ Commands describe(CLI::App& app, Options& o) {
                                   "within the confirmed interval; writes it and its diff");
   c.ablate =
       app.add_subcommand("ablate", "each edit's contribution: the patch without it, and it alone");
-  for (auto* sub : {c.show, c.diff, c.apply, c.check, c.confirm, c.minimise, c.ablate}) {
+  c.sanitize = app.add_subcommand(
+      "sanitize",
+      "build the variant with AddressSanitizer and UBSan and run it on each case (default: the "
+      "test cases): exit 1 on a memory error or undefined behaviour, naming it");
+  return c;
+}
+
+Commands describe(CLI::App& app, Options& o) {
+  app.require_subcommand(1);
+  app.fallthrough();  // --db and --config after the subcommand too: kf-patch random --db X
+  app.add_option("--db", o.dbPath,
+                 "mutation database (default: mutation-db/<target>.sqlite of the config)");
+  app.add_option("--config", o.configPath,
+                 "target config (confirm, minimise, ablate and sanitize need one)");
+  const Commands c = subcommands(app);
+  for (auto* sub :
+       {c.show, c.diff, c.apply, c.check, c.confirm, c.minimise, c.ablate, c.sanitize}) {
     sub->add_option("PATCH", o.patchPath,
                     sub == c.confirm ? "patch file, - for stdin, or a kf-search run folder"
                                      : "patch file, or - for stdin")
@@ -121,6 +133,7 @@ Commands describe(CLI::App& app, Options& o) {
     sub->add_option("--case", o.cases,
                     "case to measure on (repeatable; default: the training cases)");
   }
+  c.sanitize->add_option("--case", o.cases, "case to run (repeatable; default: the test cases)");
   for (auto* sub : {c.confirm, c.minimise}) {
     sub->add_option("--pairs", o.pairs, "A/B pairs per case")
         ->check(CLI::Range(2, 100000))
@@ -267,11 +280,31 @@ void ablateCommand(Evaluator& ev, const Patch& p, const Options& o) {
   }
 }
 
-// confirm, minimise and ablate: they build and time the patch against the reference.
-void measure(const Commands& c, Options& o, const Index& index, const Patch& p) {
+// kf-patch sanitize: each case clean, or the sanitizer's report; false when any is not clean.
+bool sanitizeCommand(Evaluator& ev, const Patch& p, const Options& o) {
+  const std::vector<SanitizedRun> runs = ev.sanitize(p, o.cases);
+  std::size_t clean = 0;
+  for (const auto& r : runs) {
+    clean += r.clean;
+    std::printf("%s: %s\n", r.caseName.c_str(),
+                r.clean      ? "clean"
+                : r.reported ? "sanitizer report"
+                             : "not run to its end");
+    if (!r.clean) std::printf("%s%s", r.detail.c_str(), r.detail.ends_with("\n") ? "" : "\n");
+  }
+  std::printf("sanitize: variant %s, %zu of %zu case(s) clean (AddressSanitizer, UBSan)\n",
+              applyPatch(p, ev.index()).hash.c_str(), clean, runs.size());
+  return clean == runs.size();
+}
+
+// confirm, minimise, ablate and sanitize: they build the patch and run it.
+bool measure(const Commands& c, Options& o, const Index& index, const Patch& p) {
   const TargetConfig cfg = loadTargetConfig(o.configPath);
   MutationDb wdb = MutationDb::open(o.dbPath, false);
   Evaluator ev(cfg, index, wdb);
+  if (*c.sanitize) {
+    return sanitizeCommand(ev, p, o);  // (its cases: --case, else the config's test cases)
+  }
   if (o.cases.empty()) o.cases = casesWithRole(cfg, CaseRole::Train);
   ev.ensureReference(o.cases);
   if (*c.confirm) {
@@ -286,6 +319,7 @@ void measure(const Commands& c, Options& o, const Index& index, const Patch& p) 
     minimiseCommand(ev, p, o);
   else
     ablateCommand(ev, p, o);
+  return true;
 }
 
 // kf-patch apply: the variant's sources under --out.
@@ -306,7 +340,7 @@ void writeVariant(const Variant& v, const Options& o) {
 // and ablate need a config).
 void findTarget(const Commands& c, Options& o) {
   if (c.measures() && o.configPath.empty())
-    throw Error("confirm, minimise and ablate need --config (the target config)");
+    throw Error("confirm, minimise, ablate and sanitize need --config (the target config)");
   if (o.dbPath.empty()) {
     if (o.configPath.empty())
       throw Error(
@@ -339,7 +373,7 @@ int main(int argc, char** argv) try {
   }
   const Patch p = loadCheckedPatch(o.patchPath, index, db);
   if (c.measures()) {
-    measure(c, o, index, p);
+    if (!measure(c, o, index, p)) return 1;
   } else if (*c.check) {
     std::cout << o.patchPath << ": ok, " << p.edits.size() << " edit(s) against " << o.dbPath
               << "\n";

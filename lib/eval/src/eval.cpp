@@ -2,6 +2,7 @@
 
 #include <signal.h>
 #include <stdlib.h>
+#include <sys/resource.h>
 #include <sys/statvfs.h>
 #include <unistd.h>
 
@@ -478,9 +479,19 @@ std::vector<std::string> Evaluator::writeSources(const Variant& v, Built& b) con
   return paths;
 }
 
-Evaluator::Built Evaluator::build(const Variant& v, bool counted) {
+namespace {
+const std::vector<std::string>& sanitizerCompileFlags() {
+  static const std::vector<std::string> flags{"-g", "-fno-omit-frame-pointer",
+                                              "-fsanitize=address,undefined",
+                                              "-fno-sanitize-recover=undefined"};
+  return flags;
+}
+}  // namespace
+
+Evaluator::Built Evaluator::build(const Variant& v, bool counted, bool sanitized) {
   Built b;
   b.counted = counted;
+  b.sanitized = sanitized;
   b.dir = newWorkspace(v.hash);
   b.workspace = b.dir->path;
   const fs::path ws(b.workspace);
@@ -504,6 +515,8 @@ Evaluator::Built Evaluator::build(const Variant& v, bool counted) {
       argv.insert(argv.end(), flags.begin(), flags.end());
       b.notes.push_back(object.substr(0, object.size() - 2) + ".gcno");
     }
+    if (sanitized)
+      argv.insert(argv.end(), sanitizerCompileFlags().begin(), sanitizerCompileFlags().end());
     const SandboxResult r = runStarted(argv, b.workspace, limits, "compile");
     failIfKilled("compile of " + path + ": the compiler was", r);
     if (r.end != SandboxResult::End::Exited || r.exitCode != 0) {
@@ -528,6 +541,7 @@ Evaluator::Built Evaluator::build(const Variant& v, bool counted) {
                           {{"object", objects}, {"objects", objects}});
   argv[0] = absoluteProgram(argv[0]);
   if (counted) argv.push_back("--coverage");
+  if (sanitized) argv.push_back("-fsanitize=address,undefined");
   const SandboxResult r = runStarted(argv, b.workspace, limits, "link");
   b.linkSeconds = seconds(t1);
   failIfKilled("link: the linker was", r);
@@ -733,6 +747,13 @@ CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::stri
   limits.keepOutputBytes = config_.limits.outputKb << 10;
   // The counters go to this run's folder (gcov's GCOV_PREFIX; the object's own folder stripped).
   if (b.counted) limits.env = {"GCOV_PREFIX=" + runDir, "GCOV_PREFIX_STRIP=1000"};
+  if (b.sanitized) {
+    limits.addressSpaceBytes = RLIM_INFINITY;  // the shadow memory is reserved, not used
+    limits.timeoutSeconds *= 5;
+    limits.cpuSeconds *= 5;
+    limits.env = {"ASAN_OPTIONS=detect_leaks=0:halt_on_error=1:abort_on_error=0",
+                  "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1"};
+  }
   r.load = loadAverage();
   const SandboxResult s = runUnstarved(argv, runDir, limits, "case " + c.name);
   r.runSeconds = s.wallSeconds;

@@ -154,4 +154,57 @@ CaseMetrics Evaluator::reference(const std::string& caseName) const {
   return med;
 }
 
+namespace {
+// The first sanitizer report in a run's standard error (AddressSanitizer's ERROR line or UBSan's
+// "runtime error"), with the lines after it that hold the stack; empty when there is none.
+std::string sanitizerReport(const std::string& stderrFile) {
+  std::ifstream in(stderrFile);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  for (std::size_t k = 0; k < lines.size(); ++k) {
+    if (lines[k].find("ERROR: AddressSanitizer") == std::string::npos &&
+        lines[k].find("runtime error:") == std::string::npos)
+      continue;
+    std::string out;
+    for (std::size_t j = k; j < lines.size() && j < k + 12; ++j) out += lines[j] + "\n";
+    return out;
+  }
+  return "";
+}
+}  // namespace
+
+std::vector<SanitizedRun> Evaluator::sanitize(const Patch& patch,
+                                              const std::vector<std::string>& caseNames) {
+  if (config_.compile.empty() || safetyFlags(config_.compile.front()).empty())
+    throw Error(config_.path + ": the sanitizers need g++ or clang (build.compile runs '" +
+                (config_.compile.empty() ? std::string() : config_.compile.front()) + "')");
+  const std::vector<std::string> names =
+      caseNames.empty() ? casesWithRole(config_, CaseRole::Test) : caseNames;
+  if (names.empty()) throw Error(config_.path + ": no case has role test; name the cases (--case)");
+  const auto cases = selectCases(names);
+  if (!config_.check.empty()) ensureReference(names);  // a variant's output is checked against it
+  const Variant v = applyPatch(patch, index_);
+  const Built b = build(v, false, true);
+  std::vector<SanitizedRun> out;
+  for (const TestCase* c : cases) {
+    SanitizedRun s;
+    s.caseName = c->name;
+    if (b.outcome != Outcome::Ok) {
+      s.detail = "does not build with the sanitizers: " + b.detail;
+      out.push_back(s);
+      continue;
+    }
+    const fs::path runDir = fs::path(b.workspace) / ("sanitize-" + c->name);
+    const CaseResult r = runCase(b, *c, runDir.string(), {});
+    s.detail = sanitizerReport((runDir / "stderr.txt").string());
+    s.reported = !s.detail.empty();
+    s.clean = !s.reported && r.outcome == Outcome::Ok;
+    if (!s.reported && !s.clean)
+      s.detail = "no sanitizer report, but the run ended " + toString(r.outcome) +
+                 (r.detail.empty() ? "" : ": " + r.detail);
+    out.push_back(s);
+  }
+  return out;
+}
+
 }  // namespace kfgi

@@ -106,6 +106,14 @@ class VariantFailed : public Error {
   using Error::Error;
 };
 
+// One case of a variant built with AddressSanitizer and UBSan (Evaluator::sanitize).
+struct SanitizedRun {
+  std::string caseName;
+  bool clean = false;     // ran to its end, no sanitizer report
+  bool reported = false;  // a sanitizer report: a memory error or undefined behaviour
+  std::string detail;     // the report's first lines, or how the run ended when not clean
+};
+
 // Interleaved A/B runs of one case: reference[i] and variant[i] ran back to back.
 struct PairedRuns {
   std::string caseName;
@@ -153,6 +161,13 @@ class Evaluator {
   // Builds and runs afresh; nothing is stored. Throws when the config has neither or the run
   // wrote no image.
   void renderPicture(const Patch& patch, const std::string& caseName, const std::string& outPath);
+  // The variant built with AddressSanitizer and UBSan (the config's compile and link commands,
+  // the sanitizers' flags after them; g++ or clang only, else it throws) and run on each case
+  // (named, or the config's test cases) in the sandbox, its address-space limit lifted (the
+  // sanitizers reserve their shadow memory), timeouts five times longer, leaks not checked.
+  // The sandbox's "ok" does not prove an edit memory-safe: a read past a buffer can run and give
+  // plausible numbers. Builds and runs afresh; nothing is stored.
+  std::vector<SanitizedRun> sanitize(const Patch& patch, const std::vector<std::string>& caseNames);
   // Medians of the newest `repeats` reference runs of a case (throws when there are none); the
   // line costs are the newest run's (counts are deterministic).
   CaseMetrics reference(const std::string& caseName) const;
@@ -187,6 +202,7 @@ class Evaluator {
     double compileSeconds = 0, linkSeconds = 0;
     // With cost counts: instrumented for coverage; its notes files and line weights.
     bool counted = false;
+    bool sanitized = false;  // built with AddressSanitizer and UBSan (sanitize)
     std::vector<std::string> notes, mutated;
     LineWeights weights;
     std::map<std::size_t, CaseResult> ran;  // cases already run beside the build (cost counts)
@@ -206,7 +222,7 @@ class Evaluator {
                      const std::vector<std::string>& caseNames, Evaluation& e);
   // counted: compiled with coverage counters (the config's cost is counts and this build is
   // not one that times, as A/B pairs and pictures do).
-  Built build(const Variant& v, bool counted);
+  Built build(const Variant& v, bool counted, bool sanitized = false);
   // The variant's files and the target's own unindexed headers into b's workspace; the paths
   // of the variant's files.
   std::vector<std::string> writeSources(const Variant& v, Built& b) const;
