@@ -235,6 +235,11 @@ int createRun(Search& search, MutationDb& db, Evaluator& evaluator, Options& o,
 // gone), and run.json rewritten to name it.
 int resumedRunId(MutationDb& db, const Options& o, int runId) {
   const std::string history = (fs::path(o.runDir) / "history.json").string();
+  try {
+    if (db.loadRun(runId).folder == fs::absolute(o.runDir).string()) return runId;  // its own
+  } catch (const Error&) {
+    // not in this database: its history says which run it is
+  }
   if (!fs::exists(history) || historyIsRun(db, runId, history)) return runId;
   const RunFolder before = readRunFolder(o.runDir);
   const int id = importRunHistory(db, history, fs::absolute(o.runDir).string());
