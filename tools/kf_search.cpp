@@ -229,18 +229,24 @@ int createRun(Search& search, MutationDb& db, Evaluator& evaluator, Options& o,
   return runId;
 }
 
+// Whether run `runId` of db is the run of this very folder (then its history need not be read).
+bool holdsRunOfFolder(const MutationDb& db, int runId, const std::string& dir) {
+  try {
+    return db.loadRun(runId).folder == fs::absolute(dir).string();
+  } catch (const Error&) {
+    return false;  // not in this database: its history says which run it is
+  }
+}
+
 // The run a --resume goes on with: run.json's, when this database holds it (and it is the run
 // of the folder's history.json, where there is one); else the folder's history.json carried into
 // this database as a new run (a run folder committed from another checkout, whose database is
 // gone), and run.json rewritten to name it.
 int resumedRunId(MutationDb& db, const Options& o, int runId) {
   const std::string history = (fs::path(o.runDir) / "history.json").string();
-  try {
-    if (db.loadRun(runId).folder == fs::absolute(o.runDir).string()) return runId;  // its own
-  } catch (const Error&) {
-    // not in this database: its history says which run it is
-  }
-  if (!fs::exists(history) || historyIsRun(db, runId, history)) return runId;
+  if (holdsRunOfFolder(db, runId, o.runDir) || !fs::exists(history) ||
+      historyIsRun(db, runId, history))
+    return runId;
   const RunFolder before = readRunFolder(o.runDir);
   const int id = importRunHistory(db, history, fs::absolute(o.runDir).string());
   writeRunFolder(o.runDir, {id, fs::absolute(o.dbPath).string(), before.targetConfig});
