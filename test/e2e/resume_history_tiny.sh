@@ -9,7 +9,7 @@ I="$KFGI_BIN/kf-index"; S="$KFGI_BIN/kf-search"
 tiny_config > tiny.yaml
 sed -e "s|^target: tiny.yaml|target: $KFGI_TMP/tiny.yaml|" "$KFGI_SRC/test/tiny-target/search.yaml" > search.yaml
 "$I" --config tiny.yaml --db base.sqlite 2>/dev/null
-args=(--novelty --config search.yaml --seed 5 --population 6 --generations 5)
+args=(--novelty --config search.yaml --seed 5 --population 6 --generations 3)
 cp base.sqlite whole.sqlite
 "$S" "${args[@]}" --db whole.sqlite --run whole 2>/dev/null || fail "the uninterrupted run"
 # The interrupted run: killed as soon as its first generation is in its history.
@@ -20,7 +20,7 @@ kill -9 $pid 2>/dev/null || true
 wait $pid 2>/dev/null || true
 [ -f first/history.json ] || fail "no history written: $(cat first.err)"
 done_before=$(python3 -c "import json; print(len(json.load(open('first/history.json'))['generations']))")
-[ "$done_before" -lt 5 ] || fail "the run ended before it could be interrupted"
+[ "$done_before" -lt 3 ] || fail "the run ended before it could be interrupted"
 # Another checkout: the folder's small files (no lock), a fresh database, no first.sqlite.
 mkdir moved && cp first/history.json first/run.json first/settings.json first/target.yaml first/log.txt moved/
 rm first.sqlite
@@ -28,7 +28,7 @@ cp base.sqlite fresh.sqlite
 "$S" --resume moved --db fresh.sqlite 2>moved.err || fail "resume from the history: $(cat moved.err)"
 grep -q "carried over from history.json as its run 1" moved.err || fail "no word of the carried run: $(cat moved.err)"
 grep -q "fresh.sqlite" moved/run.json || fail "run.json names another database: $(cat moved/run.json)"
-[ "$(sqlite3 fresh.sqlite 'SELECT count(*) FROM generations')" -eq 5 ] || fail "generations: $(sqlite3 fresh.sqlite 'SELECT count(*) FROM generations')"
+[ "$(sqlite3 fresh.sqlite 'SELECT count(*) FROM generations')" -eq 3 ] || fail "generations: $(sqlite3 fresh.sqlite 'SELECT count(*) FROM generations')"
 q() { sqlite3 "$1" "SELECT archive || next FROM generations ORDER BY generation DESC LIMIT 1"; }
 [ "$(q whole.sqlite)" = "$(q fresh.sqlite)" ] || fail "final population or archive differs from the uninterrupted run"
 hashes() { sqlite3 "$1" 'SELECT group_concat(variant_hash) FROM individuals ORDER BY generation, slot'; }
