@@ -48,6 +48,7 @@ done
 case $BUDGET in ''|*[!0-9]*|0) echo "campaign: BUDGET '$BUDGET' is not a positive whole number" >&2; exit 1 ;; esac
 mkdir -p "$OUT/runs" "$RESULTS"
 done_runs=()
+retarget=()
 small_files="pareto.csv log.txt settings.json target.yaml history.json"
 # keep_small RUN KEEP: the run's small files into KEEP. A finished run's without run.json (it
 # names this checkout's database: kf-compare reads the history instead), an unfinished one's
@@ -86,16 +87,17 @@ for seed in $SEEDS; do
       say "$method seed $seed: done before, skipped"
     else
       if [ ! -f "$run/run.json" ] && [ -f "$keep/run.json" ] && [ -f "$keep/history.json" ]; then
-        # Saved unfinished from another checkout: its folder again from the small files.
-        mkdir -p "$run"
-        for f in $small_files run.json; do
-          if [ -f "$keep/$f" ]; then cp "$keep/$f" "$run/"; fi
-        done
+        # Saved unfinished from another checkout: its folder again from the small files (an
+        # unfinished run's keep has run.json and no done, so keep_small copies it back whole).
+        # (its run.json names that checkout's target config: this one's is TARGET)
+        keep_small "$keep" "$run"
+        [ -n "${TARGET:-}" ] && retarget=(--target "$TARGET")
         say "$method seed $seed: unfinished in another checkout, resumed from its saved history"
       fi
       if [ -f "$run/run.json" ]; then
         say "$method seed $seed: resumed"
-        nice "$BIN/kf-search" --resume "$run" --db "$DB" 2>> "$OUT/search.log"
+        nice "$BIN/kf-search" --resume "$run" --db "$DB" "${retarget[@]}" 2>> "$OUT/search.log"
+        retarget=()
       else
         say "$method seed $seed: started (budget $BUDGET evaluations)"
         nice "$BIN/kf-search" "--$method" --config "$SEARCH" --db "$DB" --run "$run" --seed "$seed" \

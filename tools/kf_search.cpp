@@ -64,7 +64,7 @@ struct Options {
   bool novelty = false, objective = false, random = false, local = false, sweep = false,
        mapElites = false, heldOutOnly = false, acceptConfigChange = false;
   std::string configPath = "configs/search.yaml", dbPath, runDir, resumeDir, timeLimit,
-              executor = "local", sshLoginFile, confirmDir, fromPath;
+              executor = "local", sshLoginFile, confirmDir, fromPath, resumeTarget;
   int jobs = 0, pairs = 10, firstPairs = 3;
   std::uint64_t seed = 0;
   int generations = 0, population = 0, buildSlots = 0, racePairs = 0;
@@ -92,6 +92,10 @@ void describe(CLI::App& app, Options& o) {
                  "start from this patch (a confirmed, minimised member, say): it is applied first "
                  "to every member, gains are taken against its variant, the front's patches hold "
                  "its edits and the new ones");
+  app.add_option("--target", o.resumeTarget,
+                 "--resume: the run's target config where this checkout keeps it (a run folder "
+                 "carried from a checkout elsewhere); it must hold the run's copy, target.yaml, "
+                 "and run.json is rewritten to name it");
   app.add_flag("--accept-config-change", o.acceptConfigChange,
                "--resume: go on although the target config changed since the run started");
   app.add_option("--confirm", o.confirmDir,
@@ -142,6 +146,9 @@ void validate(const CLI::App& app, Options& o) {
     throw CLI::ValidationError("--confirm",
                                "confirms a run: give it alone, without a method or --resume");
   }
+  if (!o.resumeTarget.empty() && o.resumeDir.empty())
+    throw CLI::ValidationError("--target",
+                               "names a resumed run's target config: give --resume DIR");
   if (!o.fromPath.empty() && !o.resumeDir.empty())
     throw CLI::ValidationError("--from", "starts a new run: a resumed run keeps its own base");
   if (o.firstPairs > o.pairs) {
@@ -238,17 +245,37 @@ bool holdsRunOfFolder(const MutationDb& db, int runId, const std::string& dir) {
   }
 }
 
+// --resume --target PATH: run.json's target config becomes PATH (a regular file, absolute,
+// holding the run's copy unless --accept-config-change); whether it changed.
+bool retargeted(RunFolder& run, const Options& o) {
+  const std::string& target = o.resumeTarget;
+  std::error_code ec;
+  if (!fs::is_regular_file(target, ec)) throw Error(target + ": --target: no such target config");
+  const std::string path = fs::absolute(target).lexically_normal().string();
+  if (path == run.targetConfig) return false;
+  const auto bytes = [](const fs::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const fs::path copy = fs::path(o.resumeDir) / "target.yaml";
+  if (fs::is_regular_file(copy, ec) && bytes(copy) != bytes(path) && !o.acceptConfigChange)
+    throw Error(target + ": --target: not the config the run started with (its copy: " +
+                copy.string() + "); give --accept-config-change to go on with it");
+  run.targetConfig = path;
+  return true;
+}
+
 // The run a --resume goes on with: run.json's, when this database holds it (and it is the run
 // of the folder's history.json, where there is one); else the folder's history.json carried into
 // this database as a new run (a run folder committed from another checkout, whose database is
 // gone), and run.json rewritten to name it.
 int resumedRunId(MutationDb& db, const Options& o, int runId) {
   const std::string history = (fs::path(o.runDir) / "history.json").string();
-  if (holdsRunOfFolder(db, runId, o.runDir) || !fs::exists(history) ||
-      historyIsRun(db, runId, history))
-    return runId;
+  if (holdsRunOfFolder(db, runId, o.runDir) || !fs::exists(history)) return runId;
   const RunFolder before = readRunFolder(o.runDir);
-  const int id = importRunHistory(db, history, fs::absolute(o.runDir).string());
+  const HistoryRun run = runOfHistory(db, runId, history, fs::absolute(o.runDir).string());
+  if (!run.imported) return runId;
+  const int id = run.id;
   writeRunFolder(o.runDir, {id, fs::absolute(o.dbPath).string(), before.targetConfig});
   char note[512];
   std::snprintf(note, sizeof note,
@@ -309,12 +336,14 @@ int main(int argc, char** argv) try {
   int runId = 0;
   SearchSettings settings;
   if (!o.resumeDir.empty()) {
-    const RunFolder r = readRunFolder(o.resumeDir);
+    RunFolder r = readRunFolder(o.resumeDir);
     runId = r.runId;
     if (o.dbPath.empty()) o.dbPath = r.db;
     o.runDir = o.resumeDir;
     lockRunFolder(o.runDir);
+    const bool retarget = !o.resumeTarget.empty() && retargeted(r, o);
     const ResumedConfig rc = resumedTargetConfig(o.runDir, r, o.acceptConfigChange);
+    if (retarget) writeRunFolder(o.runDir, r);  // (its bytes checked: from now on the run's)
     targetPath = rc.path;
     placedAt = rc.placedAt;
     if (!rc.note.empty()) {

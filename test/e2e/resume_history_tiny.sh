@@ -3,7 +3,8 @@
 # carries the history into the new database as a new run and goes on: the same individuals, the
 # same last archive and population and the same front as an uninterrupted run; run.json names
 # the new database; a second resume takes the run it imported (no second copy); a history
-# written without the resume state is refused naming the file.
+# written without the resume state is refused naming the file; a folder carried to a checkout at
+# another path resumes with --target naming that checkout's config.
 source "$(dirname "$0")/lib.sh"
 I="$KFGI_BIN/kf-index"; S="$KFGI_BIN/kf-search"
 tiny_config > tiny.yaml
@@ -47,4 +48,18 @@ sqlite3 other.sqlite "INSERT INTO runs(method, seed, settings, folder, started_a
 if "$S" --resume old --db other.sqlite 2>old.err; then fail "a history without its resume state was resumed"; fi
 grep -q "old/history.json: cannot be resumed from: it was written before histories kept" old.err || fail "refusal: $(cat old.err)"
 [ "$(sqlite3 other.sqlite 'SELECT count(*) FROM runs')" -eq 1 ] || fail "the refused import left a run behind"
+# Carried to a checkout at another path, where the config it names is gone: --target names the
+# config there (refused when it is not the run's, run.json as it was), and run.json then names it.
+mkdir -p elsewhere carried && cp tiny.yaml elsewhere/tiny.yaml && mv tiny.yaml tiny.yaml.gone
+cp first/history.json first/run.json first/settings.json first/target.yaml carried/
+{ cat elsewhere/tiny.yaml; echo "# edited"; } > edited.yaml
+cp base.sqlite carried.sqlite
+if "$S" --resume carried --db carried.sqlite --target edited.yaml 2>edited.err; then fail "another target config was taken"; fi
+grep -q "edited.yaml: --target: not the config the run started with" edited.err || fail "refusal: $(cat edited.err)"
+cmp -s first/run.json carried/run.json || fail "a refused --target changed run.json"
+if "$S" --novelty --config search.yaml --target elsewhere/tiny.yaml 2>notresumed.err; then fail "--target without --resume"; fi
+grep -q "give --resume DIR" notresumed.err || fail "refusal: $(cat notresumed.err)"
+"$S" --resume carried --db carried.sqlite --target elsewhere/tiny.yaml 2>carried.err || fail "resume with --target: $(cat carried.err)"
+grep -q "\"target_config\": \"$KFGI_TMP/elsewhere/tiny.yaml\"" carried/run.json || fail "run.json: $(cat carried/run.json)"
+cmp -s whole/pareto.csv carried/pareto.csv || fail "Pareto front differs: $(diff whole/pareto.csv carried/pareto.csv)"
 echo "  interrupted after $done_before generation(s), resumed in a fresh database: the same run"

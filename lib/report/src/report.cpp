@@ -216,68 +216,72 @@ nlohmann::json readHistory(const std::string& file) {
 }
 }  // namespace
 
-bool historyIsRun(const MutationDb& db, int runId, const std::string& file) {
-  const nlohmann::json j = readHistory(file);
+namespace {
+// A generation of a history as the database stores it (its archive and next population empty).
+MutationDb::GenerationRecord generationOfHistory(const nlohmann::json& g) {
+  MutationDb::GenerationRecord rec;
+  rec.generation = g.at("generation").get<int>();
+  rec.evaluations = g.at("evaluations").get<long>();
+  rec.cacheHits = g.at("cache_hits").get<long>();
+  rec.completedAt = g.at("completed_at").get<double>();
+  rec.evaluatedJson = g.at("evaluated").dump();
+  rec.archiveJson = rec.nextJson = "[]";
+  return rec;
+}
+
+// Whether run `runId` of `db` is the run the history holds (same method, seed and start).
+bool historyIsRun(const MutationDb& db, int runId, const nlohmann::json& j) {
   MutationDb::RunRecord r;
   try {
     r = db.loadRun(runId);
   } catch (const Error&) {
     return false;  // no such run here
   }
-  try {
-    return r.method == j.at("method").get<std::string>() &&
-           r.seed == j.at("seed").get<std::uint64_t>() &&
-           static_cast<long long>(r.startedAt) ==
-               static_cast<long long>(j.at("started_at").get<double>());
-  } catch (const std::exception& e) {
-    throw Error(file + ": a malformed run history: " + e.what());
-  }
+  return r.method == j.at("method").get<std::string>() &&
+         r.seed == j.at("seed").get<std::uint64_t>() &&
+         static_cast<long long>(r.startedAt) ==
+             static_cast<long long>(j.at("started_at").get<double>());
 }
 
-int importRunHistory(MutationDb& db, const std::string& file, const std::string& folder) {
+int importRunHistory(MutationDb& db, const nlohmann::json& j, const std::string& folder) {
+  if (!j.contains("resume"))
+    throw Error(
+        "it was written before histories kept what a resumed run needs (the last "
+        "generation's archive, next population and generator state)");
+  const nlohmann::json& resume = j.at("resume");
+  MutationDb::RunRecord run;
+  run.method = j.at("method").get<std::string>();
+  run.seed = j.at("seed").get<std::uint64_t>();
+  run.startedAt = j.at("started_at").get<double>();
+  run.settingsJson = j.at("settings").dump();
+  run.folder = folder;
+  settingsFromJson(run.settingsJson);  // refused here rather than on resume
+  std::vector<MutationDb::ImportedGeneration> gens;
+  for (const auto& g : j.at("generations")) {
+    MutationDb::ImportedGeneration ig;
+    ig.record = generationOfHistory(g);  // (only the last generation's archive is ever read)
+    ig.individuals = individualRows(individualsFromJson(ig.record.evaluatedJson));
+    gens.push_back(std::move(ig));
+  }
+  if (gens.empty()) throw Error("it holds no generation");
+  MutationDb::GenerationRecord& last = gens.back().record;
+  if (resume.at("generation").get<int>() != last.generation)
+    throw Error("its resume state is of generation " +
+                std::to_string(resume.at("generation").get<int>()) + ", its last is " +
+                std::to_string(last.generation));
+  last.archiveJson = resume.at("archive").dump();
+  last.nextJson = resume.at("next").dump();
+  last.rngState = resume.at("rng").get<std::string>();
+  return db.importRun(run, gens);
+}
+}  // namespace
+
+HistoryRun runOfHistory(MutationDb& db, int runId, const std::string& file,
+                        const std::string& folder) {
   const nlohmann::json j = readHistory(file);
   try {
-    if (!j.contains("resume"))
-      throw Error(
-          "it was written before histories kept what a resumed run needs (the last "
-          "generation's archive, next population and generator state)");
-    const nlohmann::json& resume = j.at("resume");
-    MutationDb::RunRecord run;
-    run.method = j.at("method").get<std::string>();
-    run.seed = j.at("seed").get<std::uint64_t>();
-    run.startedAt = j.at("started_at").get<double>();
-    run.settingsJson = j.at("settings").dump();
-    run.folder = folder;
-    settingsFromJson(run.settingsJson);  // refused here rather than on resume
-    std::vector<MutationDb::ImportedGeneration> gens;
-    for (const auto& g : j.at("generations")) {
-      MutationDb::ImportedGeneration ig;
-      MutationDb::GenerationRecord& rec = ig.record;
-      rec.generation = g.at("generation").get<int>();
-      rec.evaluatedJson = g.at("evaluated").dump();
-      rec.evaluations = g.at("evaluations").get<long>();
-      rec.cacheHits = g.at("cache_hits").get<long>();
-      rec.completedAt = g.at("completed_at").get<double>();
-      // (Only the last generation's are ever read.)
-      rec.archiveJson = rec.nextJson = "[]";
-      const std::vector<Individual> individuals = individualsFromJson(rec.evaluatedJson);
-      for (std::size_t k = 0; k < individuals.size(); ++k) {
-        const Individual& i = individuals[k];
-        ig.individuals.push_back({static_cast<int>(k), printPatch(i.patch), i.hash, i.outcome,
-                                  i.valid, i.objectives.cost, i.objectives.accuracy, i.novelty});
-      }
-      gens.push_back(std::move(ig));
-    }
-    if (gens.empty()) throw Error("it holds no generation");
-    MutationDb::GenerationRecord& last = gens.back().record;
-    if (resume.at("generation").get<int>() != last.generation)
-      throw Error("its resume state is of generation " +
-                  std::to_string(resume.at("generation").get<int>()) + ", its last is " +
-                  std::to_string(last.generation));
-    last.archiveJson = resume.at("archive").dump();
-    last.nextJson = resume.at("next").dump();
-    last.rngState = resume.at("rng").get<std::string>();
-    return db.importRun(run, gens);
+    if (historyIsRun(db, runId, j)) return {runId, false};
+    return {importRunHistory(db, j, folder), true};
   } catch (const std::exception& e) {
     throw Error(file + ": cannot be resumed from: " + e.what());
   }
@@ -296,15 +300,7 @@ RunData loadRunHistory(const std::string& file) {
     r.settings = settingsFromJson(r.record.settingsJson);
     r.loads = j.at("loads").get<std::vector<double>>();
     std::vector<MutationDb::GenerationRecord> gens;
-    for (const auto& g : j.at("generations")) {
-      MutationDb::GenerationRecord rec;
-      rec.generation = g.at("generation").get<int>();
-      rec.evaluations = g.at("evaluations").get<long>();
-      rec.cacheHits = g.at("cache_hits").get<long>();
-      rec.completedAt = g.at("completed_at").get<double>();
-      rec.evaluatedJson = g.at("evaluated").dump();
-      gens.push_back(std::move(rec));
-    }
+    for (const auto& g : j.at("generations")) gens.push_back(generationOfHistory(g));
     if (gens.empty()) throw Error("it holds no generation");
     addGenerations(r, gens);
     return r;

@@ -82,6 +82,16 @@ std::vector<Individual> individualsFromJson(const std::string& text) {
   return out;
 }
 
+std::vector<MutationDb::IndividualRecord> individualRows(const std::vector<Individual>& evaluated) {
+  std::vector<MutationDb::IndividualRecord> rows;
+  for (std::size_t k = 0; k < evaluated.size(); ++k) {
+    const Individual& i = evaluated[k];
+    rows.push_back({static_cast<int>(k), printPatch(i.patch), i.hash, i.outcome, i.valid,
+                    i.objectives.cost, i.objectives.accuracy, i.novelty});
+  }
+  return rows;
+}
+
 std::string settingsToJson(const SearchSettings& s) {
   return json{{"method", s.method},
               {"population", s.population},
@@ -405,13 +415,7 @@ void Search::run(const std::function<void(const GenerationSummary&)>& progress) 
     MutationDb::GenerationRecord rec;
     rec.generation = generation_;
     json ev = json::array();
-    std::vector<MutationDb::IndividualRecord> rows;
-    for (std::size_t k = 0; k < evaluated.size(); ++k) {
-      const Individual& i = evaluated[k];
-      ev.push_back(individualJson(i));
-      rows.push_back({static_cast<int>(k), printPatch(i.patch), i.hash, i.outcome, i.valid,
-                      i.objectives.cost, i.objectives.accuracy, i.novelty});
-    }
+    for (const auto& i : evaluated) ev.push_back(individualJson(i));
     json arch = json::array();
     for (const auto& d : archive_.items()) arch.push_back(d);
     rec.evaluatedJson = ev.dump();
@@ -420,7 +424,7 @@ void Search::run(const std::function<void(const GenerationSummary&)>& progress) 
     rec.rngState = rng_.state();
     rec.evaluations = evaluations_;
     rec.cacheHits = cacheHits_;
-    db_.storeGeneration(runId_, rec, rows);
+    db_.storeGeneration(runId_, rec, individualRows(evaluated));
     timeFront(summary);
     population_ = std::move(next);
     ++generation_;

@@ -87,7 +87,9 @@ ResumedConfig resumedTargetConfig(const std::string& dir, const RunFolder& run, 
   }
   if (!originalThere)
     return {copy.string(), run.targetConfig,
-            run.targetConfig + " is gone: resuming with the run's copy " + copy.string()};
+            run.targetConfig + " is gone: resuming with the run's copy " + copy.string() +
+                " (its paths taken from where the original stood; a folder carried from another "
+                "checkout: --target the config of this one)"};
   if (fileBytes(run.targetConfig) == kept) return {run.targetConfig, "", ""};
   if (!acceptChange) {
     throw Error(run.targetConfig +

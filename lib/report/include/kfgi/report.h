@@ -33,17 +33,21 @@ RunData loadRunData(const MutationDb& db,
 // kf-search rewrites after each generation). A run whose database is gone, or committed as its
 // small files from another machine, is compared from it as from the database.
 // It also keeps what a resumed run needs of its last generation (the novelty archive, the next
-// population, the generator's state), so that importRunHistory can carry an unfinished run into
+// population, the generator's state), so that runOfHistory can carry an unfinished run into
 // another database.
 void writeRunHistory(const MutationDb& db, int runId, const std::string& file);
 RunData loadRunHistory(const std::string& file);  // throws naming the file
-// The run of a history stored into `db` as a new run (its start, settings, generations and
-// individuals as they were; folder: the run folder it now lives in), so that kf-search --resume
-// goes on with it where the history ends; returns its id. Throws naming the file when it is not
-// a run history or was written before histories kept the resume state.
-int importRunHistory(MutationDb& db, const std::string& file, const std::string& folder);
-// Whether run `runId` of `db` is the run the history holds (same method, seed and start).
-bool historyIsRun(const MutationDb& db, int runId, const std::string& file);
+// The run a history holds, in `db`: `runId` when db's run of that id is it (same method, seed
+// and start); else the history stored into `db` as a new run (its start, settings, generations
+// and individuals as they were; folder: the run folder it now lives in), so that kf-search
+// --resume goes on with it where the history ends, and its new id. Throws naming the file when
+// it is not a run history or was written before histories kept the resume state.
+struct HistoryRun {
+  int id = 0;
+  bool imported = false;
+};
+HistoryRun runOfHistory(MutationDb& db, int runId, const std::string& file,
+                        const std::string& folder);
 
 // A member re-measured on every given case (the training ones come from the cache).
 struct MemberResult {

@@ -150,6 +150,8 @@ std::vector<Individual> elitesOf(const std::vector<Individual>& valid);
 
 // A generation's individuals as stored (GenerationRecord::evaluatedJson).
 std::vector<Individual> individualsFromJson(const std::string& json);
+// The rows of the database's individuals table for a generation's individuals, in order.
+std::vector<MutationDb::IndividualRecord> individualRows(const std::vector<Individual>& evaluated);
 
 struct GenerationSummary {
   int generation = 0, generations = 0;
