@@ -12,6 +12,9 @@
 #     METHODS="novelty objective local map-elites random" SEEDS="1 2 3 4 5" BUDGET=150
 #     SEARCH=configs/search-campaign.yaml DB=mutation-db/kfusion.sqlite BUILD=build
 #     RESULTS=OUT/results  HELD_OUT=1 (kf-compare --held-out)  REFERENCE_POINT=0,-10
+#     TIME_PAIRS=5 (each run's best held-out member at no accuracy loss A/B-timed on the held-out
+#     cases with this many pairs, kf-compare --time-pairs; 0: none; RESULTS/compare/timed.csv
+#     keeps the timings, so a later call times only the new runs' members)
 # OUT/runs/<method>-<seed>/ are the run folders (OUT/runs/*/done marks a finished one);
 # OUT/campaign.log says what each call did. A run whose small files in RESULTS carry its done
 # mark and history.json is finished too, wherever it ran: a fresh checkout with the committed
@@ -34,6 +37,7 @@ DB=${DB:-$SRC/mutation-db/kfusion.sqlite}
 RESULTS=${RESULTS:-$OUT/results}
 HELD_OUT=${HELD_OUT:-1}
 REFERENCE_POINT=${REFERENCE_POINT:-0,-10}
+TIME_PAIRS=${TIME_PAIRS:-5}
 BIN="$BUILD/bin"
 if [ -z "${TARGET:-}" ] && [ -f "$SEARCH" ]; then
   target=$(sed -n 's/^target: *//p' "$SEARCH" | head -1)
@@ -46,6 +50,7 @@ done
 [ -f "$SEARCH" ] || { echo "campaign: the search config $SEARCH does not exist" >&2; exit 1; }
 [ -f "$DB" ] || { echo "campaign: the database $DB does not exist (kf-index first)" >&2; exit 1; }
 case $BUDGET in ''|*[!0-9]*|0) echo "campaign: BUDGET '$BUDGET' is not a positive whole number" >&2; exit 1 ;; esac
+case $TIME_PAIRS in 0) ;; ''|*[!0-9]*|1) echo "campaign: TIME_PAIRS '$TIME_PAIRS' is not 0 or a whole number of at least 2" >&2; exit 1 ;; esac
 mkdir -p "$OUT/runs" "$RESULTS"
 done_runs=()
 retarget=()
@@ -112,6 +117,7 @@ for seed in $SEEDS; do
   done
 done
 held=(); [ "$HELD_OUT" = 1 ] && held=(--held-out)
+[ "$HELD_OUT" = 1 ] && [ "$TIME_PAIRS" != 0 ] && held+=(--time-pairs "$TIME_PAIRS")
 [ -n "${TARGET:-}" ] && held+=(--db "$DB" --target "$TARGET")
 "$BIN/kf-compare" "${held[@]}" --reference-point "$REFERENCE_POINT" --out "$RESULTS/compare" "${done_runs[@]}" \
   > /dev/null 2>> "$OUT/search.log"

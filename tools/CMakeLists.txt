@@ -18,4 +18,4 @@ target_link_libraries(kf-report PRIVATE kfgi_cli kfgi_report kfgi_search kfgi_ev
 add_executable(kf-init kf_init.cpp)
 target_link_libraries(kf-init PRIVATE kfgi_cli kfgi_config CLI11::CLI11)
 add_executable(kf-compare kf_compare.cpp)
-target_link_libraries(kf-compare PRIVATE kfgi_cli kfgi_report kfgi_search kfgi_eval kfgi_patch kfgi_db kfgi_config CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(kf-compare PRIVATE kfgi_cli kfgi_confirm kfgi_report kfgi_search kfgi_eval kfgi_patch kfgi_db kfgi_config CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -7,6 +7,7 @@
 
 #include "common/cli.h"
 #include "kfgi/config.h"
+#include "kfgi/confirm.h"
 #include "kfgi/db.h"
 #include "kfgi/error.h"
 #include "kfgi/eval.h"
@@ -17,78 +18,104 @@
 namespace fs = std::filesystem;
 using namespace kfgi;
 
+namespace {
+struct Options {
+  std::vector<std::string> runDirs;
+  std::string outDir = "compare", point = "0,-10", dbPath, targetPath;
+  bool heldOut = false;
+  int timePairs = 0;
+};
+
+void describe(CLI::App& app, Options& o) {
+  app.add_option("RUN", o.runDirs, "kf-search run folders")->required();
+  app.add_option("--out", o.outDir, "output folder")->capture_default_str();
+  app.add_option(
+         "--reference-point", o.point,
+         "hypervolume reference point: cost gain,accuracy gain in % (the objectives' names in the CSVs)")
+      ->capture_default_str();
+  app.add_flag("--held-out", o.heldOut,
+               "re-measure each front on the held-out cases (role test) and compare those gains");
+  app.add_option(
+      "--db", o.dbPath,
+      "for a RUN folder without run.json (its history.json alone, e.g. committed from a\n"
+      "finished campaign): the mutation database its --held-out re-measurement uses");
+  app.add_option(
+      "--target", o.targetPath,
+      "for such a folder: its target config (default: the folder's target.yaml, for the\n"
+      "objectives' names; --held-out needs the real one)");
+  app.add_option("--time-pairs", o.timePairs,
+                 "with --held-out: A/B-time each run's best held-out member at no accuracy loss on "
+                 "the held-out cases with this many interleaved pairs (timings kept in "
+                 "OUT/timed.csv are reused)")
+      ->check(CLI::Range(2, 10000));
+}
+
+// One run folder (run.json: its database) or a run's history alone (history.json), read and,
+// with --held-out, re-measured on the held-out cases (and its best member timed).
+ComparedRun compared(const std::string& dir, const Options& o, CompareOptions& options,
+                     TimingCache& timings) {
+  const bool history =
+      !fs::exists(fs::path(dir) / "run.json") && fs::exists(fs::path(dir) / "history.json");
+  if (history && o.heldOut && (o.dbPath.empty() || o.targetPath.empty()))
+    throw Error(dir +
+                ": a run's history without its run folder: --held-out needs --db and --target");
+  const RunFolder r =
+      history ? RunFolder{0, o.dbPath,
+                          o.targetPath.empty() ? (fs::path(dir) / "target.yaml").string()
+                                               : o.targetPath}
+              : readRunFolder(dir);
+  const TargetConfig cfg = loadTargetConfig(r.targetConfig);
+  options.costName = cfg.costObjective.name;  // (the runs compared are of one target)
+  options.accuracyName = cfg.accuracyObjective.name;
+  ComparedRun cr;
+  std::optional<MutationDb> opened;
+  if (history) {
+    cr.run = loadRunHistory((fs::path(dir) / "history.json").string());
+  } else {
+    opened.emplace(MutationDb::open(r.db, false));
+    cr.run = loadRunData(*opened, r.runId);
+  }
+  if (!o.heldOut) return cr;
+  if (!opened) opened.emplace(MutationDb::open(r.db, false));
+  const std::vector<std::string> cases = casesWithRole(cfg, CaseRole::Test);
+  if (cases.empty()) throw Error(cfg.path + ": no case has role test (needed by --held-out)");
+  if (options.heldOutCases.empty()) options.heldOutCases = cases;
+  const Index index = opened->loadIndex();
+  Evaluator evaluator(cfg, index, *opened);
+  cr.heldOut = heldOutFront(evaluator, cr.run, cases);
+  cr.heldOutMeasured = true;
+  if (o.timePairs > 0) {
+    if (const HeldOutMember* best = bestAtNoAccuracyLoss(cr.heldOut))
+      cr.timed = timings.time(best->member, cases, o.timePairs, timeOnCases(evaluator));
+  }
+  return cr;
+}
+}  // namespace
+
 int main(int argc, char** argv) try {
   CLI::App app{
       "kf-compare: kf-search runs side by side (methods, seeds): hypervolume of each front, best gains on\n"
       "the training and held-out cases, Mann-Whitney U tests between methods; compare.md and fronts.png."};
-  std::vector<std::string> runDirs;
-  std::string outDir = "compare", point = "0,-10";
-  bool heldOut = false;
-  app.add_option("RUN", runDirs, "kf-search run folders")->required();
-  app.add_option("--out", outDir, "output folder")->capture_default_str();
-  app.add_option(
-         "--reference-point", point,
-         "hypervolume reference point: cost gain,accuracy gain in % (the objectives' names in the CSVs)")
-      ->capture_default_str();
-  app.add_flag("--held-out", heldOut,
-               "re-measure each front on the held-out cases (role test) and compare those gains");
-  std::string dbPath, targetPath;
-  app.add_option(
-      "--db", dbPath,
-      "for a RUN folder without run.json (its history.json alone, e.g. committed from a\n"
-      "finished campaign): the mutation database its --held-out re-measurement uses");
-  app.add_option(
-      "--target", targetPath,
-      "for such a folder: its target config (default: the folder's target.yaml, for the\n"
-      "objectives' names; --held-out needs the real one)");
+  Options o;
+  describe(app, o);
   if (auto stop = cli::parse(app, "kf-compare", argc, argv)) return *stop;
+  if (o.timePairs > 0 && !o.heldOut)
+    throw Error("--time-pairs times the held-out best members: give --held-out with it");
   CompareOptions options;
-  options.out = outDir;
+  options.out = o.outDir;
   double cost = 0, accuracy = 0;
   char extra = 0;
-  if (std::sscanf(point.c_str(), "%lf,%lf%c", &cost, &accuracy, &extra) != 2) {
-    throw Error("--reference-point '" + point +
+  if (std::sscanf(o.point.c_str(), "%lf,%lf%c", &cost, &accuracy, &extra) != 2) {
+    throw Error("--reference-point '" + o.point +
                 "': expected the cost and accuracy gains (two numbers, e.g. 0,-10)");
   }
   options.referencePoint = {cost, accuracy};
+  TimingCache timings((fs::path(o.outDir) / "timed.csv").string());
   std::vector<ComparedRun> runs;
-  for (const auto& dir : runDirs) {
-    // A run folder (run.json: its database), or a run's history alone (history.json).
-    const bool history =
-        !fs::exists(fs::path(dir) / "run.json") && fs::exists(fs::path(dir) / "history.json");
-    if (history && heldOut && (dbPath.empty() || targetPath.empty()))
-      throw Error(dir +
-                  ": a run's history without its run folder: --held-out needs --db and --target");
-    const RunFolder r =
-        history
-            ? RunFolder{0, dbPath,
-                        targetPath.empty() ? (fs::path(dir) / "target.yaml").string() : targetPath}
-            : readRunFolder(dir);
-    const TargetConfig cfg = loadTargetConfig(r.targetConfig);
-    options.costName = cfg.costObjective.name;  // (the runs compared are of one target)
-    options.accuracyName = cfg.accuracyObjective.name;
-    ComparedRun cr;
-    std::optional<MutationDb> opened;
-    if (history) {
-      cr.run = loadRunHistory((fs::path(dir) / "history.json").string());
-    } else {
-      opened.emplace(MutationDb::open(r.db, false));
-      cr.run = loadRunData(*opened, r.runId);
-    }
-    if (heldOut && !opened) opened.emplace(MutationDb::open(r.db, false));
-    if (heldOut) {
-      const std::vector<std::string> cases = casesWithRole(cfg, CaseRole::Test);
-      if (cases.empty()) throw Error(cfg.path + ": no case has role test (needed by --held-out)");
-      if (options.heldOutCases.empty()) options.heldOutCases = cases;
-      const Index index = opened->loadIndex();
-      Evaluator evaluator(cfg, index, *opened);
-      cr.bestHeldOutExt = bestHeldOutExt(evaluator, cr.run, cases, options.referencePoint.accuracy);
-    }
-    runs.push_back(std::move(cr));
-  }
+  for (const auto& dir : o.runDirs) runs.push_back(compared(dir, o, options, timings));
   std::cout << writeComparison(runs, options);
-  std::cerr << "kf-compare: " << (fs::path(outDir) / "compare.md").string() << ", "
-            << (fs::path(outDir) / "fronts.png").string() << "\n";
+  std::cerr << "kf-compare: " << (fs::path(o.outDir) / "compare.md").string() << ", "
+            << (fs::path(o.outDir) / "fronts.png").string() << "\n";
   return 0;
 } catch (const std::exception& e) {
   return cli::fail("kf-compare", e);

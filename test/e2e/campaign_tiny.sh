@@ -2,7 +2,8 @@
 # one database; a second call skips the finished runs and evaluates nothing; the runs share the
 # cache (the second method's first generation, drawn from the same seed, is answered by the
 # first's results, and counts in its budget all the same);
-# kf-compare writes the table with A12, the behaviour cells and the convergence figure; a fresh
+# kf-compare writes the table with A12, the behaviour cells, the convergence figure and each run's
+# best held-out member A/B-timed (timed once: a second call reuses the timings); a fresh
 # checkout (no campaign folder, a new database) with the committed results skips every finished
 # run and compares them from their histories to the same table.
 source "$(dirname "$0")/lib.sh"
@@ -18,7 +19,14 @@ for r in novelty-1 novelty-2 objective-1 objective-2; do
   [ -f camp/runs/$r/done ] && [ -s res/$r/pareto.csv ] && [ -s res/$r/settings.json ] || fail "run $r: $(ls camp/runs/$r res/$r)"
 done
 variants=$(sqlite3 t.sqlite "SELECT count(*) FROM variants")
+# Each run's best held-out member at no accuracy loss A/B-timed (TIME_PAIRS, 5), kept in timed.csv.
+timed=$(grep -c . res/compare/timed.csv)
+[ "$timed" -ge 2 ] || fail "no member timed: $(cat res/compare/timed.csv)"
+grep -qE '^\| [0-9]+ \| novelty \| 1 \|.* \| [+-][0-9.]+ % \[[+-][0-9.]+ %, [+-][0-9.]+ %\] \(5 pairs\) \|$' res/compare/compare.md \
+  || fail "no timed column: $(grep '^| [0-9]' res/compare/compare.md)"
+cp res/compare/timed.csv timed.first
 grid 2> second.err || fail "second call: $(cat second.err)"
+cmp -s timed.first res/compare/timed.csv || fail "the second call timed again: $(diff timed.first res/compare/timed.csv)"
 [ "$(grep -c 'done before, skipped' second.err)" -eq 4 ] || fail "finished runs not skipped: $(cat second.err)"
 [ "$(sqlite3 t.sqlite "SELECT count(*) FROM variants")" -eq "$variants" ] || fail "the second call evaluated again"
 [ "$(sqlite3 t.sqlite "SELECT count(*) FROM runs")" -eq 4 ] || fail "runs in the database: $(sqlite3 t.sqlite 'SELECT id, method, seed FROM runs')"
@@ -39,7 +47,9 @@ echo "  $(grep -c . res/compare/convergence.dat) convergence points; objective s
 # The next session: a clean clone holds only the committed results (their done marks and
 # histories); the campaign folder and the database are gone.
 grep '^| ' $md | grep -v 'held-out' > table.before || true
-rm -rf camp t.sqlite res/compare
+# (its timings are committed with the results: kept, so the same table)
+rm -rf camp t.sqlite
+find res/compare -type f ! -name timed.csv -delete
 "$KFGI_BIN/kf-index" --config tiny.yaml --db t.sqlite 2>/dev/null
 grid 2> third.err || fail "third call: $(cat third.err; tail -5 camp/search.log)"
 [ "$(grep -c 'done before (its results alone), skipped' third.err)" -eq 4 ] || fail "results not taken as finished: $(cat third.err)"
@@ -52,6 +62,8 @@ mkdir -p bad && echo '{"schema": "something else"}' > bad/history.json
 expect_fail 1 "bad/history.json: not a run history of schema 'kfgi-run-history 1'" -- "$KFGI_BIN/kf-compare" --out cmp-bad --target tiny.yaml bad
 expect_fail 1 "res/novelty-1: a run's history without its run folder: --held-out needs --db and --target" -- \
   "$KFGI_BIN/kf-compare" --held-out --out cmp-bad res/novelty-1
+expect_fail 1 "--time-pairs times the held-out best members: give --held-out with it" -- \
+  "$KFGI_BIN/kf-compare" --time-pairs 3 --out cmp-bad res/novelty-1
 # An unfinished run survives a clean clone: killed mid-run, its small files saved (SAVE=1, with
 # run.json and the history), then resumed from them in a new checkout (no campaign folder, a new
 # database): it ends as it did uninterrupted (the individuals of novelty seed 1 above), and its

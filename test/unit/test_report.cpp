@@ -58,13 +58,16 @@ TEST(Compare, HypervolumeAndMannWhitneyOnHandMadeFronts) {
     EXPECT_NE(md.find(row), std::string::npos) << row << "\n" << md;
   }
   // Medians and quartiles (type 7): hypervolumes 100, 250, 300; best EXT 10, 20, 30; cells 1, 0, 0.
-  EXPECT_NE(md.find("| novelty | 3 | 250.000 [175.000, 275.000] | +20.00 % [+15.00 %, +25.00 %] | "
-                    "0.0 [0.0, 0.5] |"),
-            std::string::npos)
+  EXPECT_NE(
+      md.find("| novelty | 3 | 250.000 [175.000, 275.000] | - | +20.00 % [+15.00 %, +25.00 %] "
+              "| - | 0.0 [0.0, 0.5] |"),
+      std::string::npos)
       << md;
   // Every novelty hypervolume above every objective one: U = 9 of 9, exact p = 2/20, A12 = 1.
-  // Best EXT (train): 10, 20, 30 against 1, 2, 3: the same.
-  EXPECT_NE(md.find("| novelty vs objective | 9.0 | 0.1 | 1.00 | 9.0 | 0.1 | 1.00 |"),
+  // Best EXT (train): 10, 20, 30 against 1, 2, 3: the same. Cells 1, 0, 0 against 0, 0, 0: three
+  // wins and six ties, U = 6, A12 = 0.67 (with ties: the normal approximation).
+  EXPECT_NE(md.find("| novelty vs objective | 9.0 | 0.1 | 1.00 | 9.0 | 0.1 | 1.00 | 6.0 | 0.505 | "
+                    "0.67 |"),
             std::string::npos)
       << md;
   EXPECT_GT(fs::file_size(out / "fronts.png"), 1000u);
@@ -82,4 +85,98 @@ TEST(Compare, HypervolumeAndMannWhitneyOnHandMadeFronts) {
   text << saved.rdbuf();
   EXPECT_EQ(text.str(), md);
   fs::remove_all(out);
+}
+
+TEST(Compare, HeldOutHypervolumeBestAtNoAccuracyLossAndTimings) {
+  const fs::path out =
+      fs::temp_directory_path() / ("kfgi-compare-held-" + std::to_string(getpid()));
+  std::vector<ComparedRun> runs = {handMade(1, "novelty", {{10, 0}}),
+                                   handMade(2, "novelty", {{20, 0}}),
+                                   handMade(3, "random", {{5, 0}})};
+  const auto held = [](double cost, double accuracy) {
+    HeldOutMember m;
+    m.member.hash = "v" + std::to_string(cost);
+    m.gains = {cost, accuracy};
+    return m;
+  };
+  // Run 1: (8, 2) and (30, -1): hypervolume 8x12 + 22x9 = 294; best at no accuracy loss 8 (the 30
+  // loses accuracy). Run 2: (12, 0): 120, best 12, timed. Run 3: measured, every member failed.
+  runs[0].heldOutMeasured = runs[1].heldOutMeasured = runs[2].heldOutMeasured = true;
+  runs[0].heldOut = {held(8, 2), held(30, -1)};
+  runs[1].heldOut = {held(12, 0)};
+  EXPECT_EQ(bestAtNoAccuracyLoss(runs[0].heldOut), &runs[0].heldOut[0]);
+  EXPECT_EQ(bestAtNoAccuracyLoss(runs[2].heldOut), nullptr);
+  FrontTiming t;
+  t.measure = "computation";
+  t.pairs = 5;
+  t.timeMedian = 9.5;
+  t.timeLo = 8;
+  t.timeHi = 11;
+  runs[1].timed = t;
+  CompareOptions options;
+  options.out = out.string();
+  options.heldOutCases = {"kt0", "kt2"};
+  const std::string md = writeComparison(runs, options);
+  EXPECT_NE(md.find("| 294.000 | +8.00 % | - |\n"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 120.000 | +12.00 % | +9.50 % [+8.00 %, +11.00 %] (5 pairs) |\n"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| 0.000 | n/a | - |\n"), std::string::npos) << md;
+  // Methods: held-out hypervolumes 294, 120 (median 207); best 8, 12 (10); timed 9.5 alone.
+  EXPECT_NE(md.find("| novelty | 2 | 150.000 [125.000, 175.000] | 207.000 [163.500, 250.500] | "
+                    "+10.00 % [+9.00 %, +11.00 %] | +9.50 % [+9.50 %, +9.50 %] |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| U (hypervolume, held out) | p | A12 | U (best cost) |"), std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| U (timed cost) | p | A12 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("how much of the counted gain is real time"), std::string::npos) << md;
+  fs::remove_all(out);
+}
+
+TEST(Compare, TimingCacheTimesAMemberOnceForTheSameCasesAndPairs) {
+  const fs::path dir = fs::temp_directory_path() / ("kfgi-timed-" + std::to_string(getpid()));
+  const std::string file = (dir / "timed.csv").string();
+  int calls = 0;
+  const FrontTimer timer = [&](const Individual& m, const std::vector<std::string>&, int pairs) {
+    ++calls;
+    FrontTiming t;
+    t.hash = m.hash;
+    t.measure = "computation";
+    t.pairs = pairs;
+    t.timeMedian = 4.25;
+    t.timeLo = 1;
+    t.timeHi = 7.5;
+    if (m.hash == "bad") t.failure = "crashed, on kt0\nsignal 11";
+    return t;
+  };
+  Individual a, bad;
+  a.hash = "a";
+  bad.hash = "bad";
+  {
+    TimingCache cache(file);
+    EXPECT_EQ(cache.time(a, {"kt0", "kt2"}, 5, timer).timeMedian, 4.25);
+    cache.time(bad, {"kt0", "kt2"}, 5, timer);
+    EXPECT_EQ(calls, 2);
+  }
+  TimingCache again(file);  // read back from the file
+  const FrontTiming kept = again.time(a, {"kt0", "kt2"}, 5, timer);
+  EXPECT_EQ(calls, 2);
+  EXPECT_EQ(kept.timeHi, 7.5);
+  EXPECT_EQ(kept.measure, "computation");
+  EXPECT_EQ(again.time(bad, {"kt0", "kt2"}, 5, timer).failure, "crashed, on kt0 signal 11");
+  again.time(a, {"kt0", "kt2"}, 7, timer);  // other pairs: timed anew
+  again.time(a, {"kt0"}, 5, timer);         // other cases: timed anew
+  EXPECT_EQ(calls, 4);
+  {
+    std::ofstream(dir / "bad.csv") << "something else\n";
+  }
+  try {
+    TimingCache broken((dir / "bad.csv").string());
+    FAIL() << "a file that is not a table of timings was read";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.csv: not a table of timings"), std::string::npos)
+        << e.what();
+  }
+  fs::remove_all(dir);
 }

@@ -812,44 +812,134 @@ std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator,
   return ReportWriter(run, evaluator, options).write();
 }
 
-double bestHeldOutExt(Evaluator& evaluator, const RunData& run,
-                      const std::vector<std::string>& cases, double minAccuracy) {
-  double best = std::nan("");
+std::vector<HeldOutMember> heldOutFront(Evaluator& evaluator, const RunData& run,
+                                        const std::vector<std::string>& cases) {
+  std::vector<HeldOutMember> out;
   for (const auto& m : evaluateMembers(evaluator, run.front, cases)) {
     if (m.gains.size() != cases.size()) continue;  // failed on a held-out case
-    const Objectives o = meanGains(m.gains);
-    if (o.accuracy >= minAccuracy) best = std::isnan(best) ? o.cost : std::max(best, o.cost);
+    out.push_back({m.member, meanGains(m.gains)});
+  }
+  return out;
+}
+
+const HeldOutMember* bestAtNoAccuracyLoss(const std::vector<HeldOutMember>& members) {
+  const HeldOutMember* best = nullptr;
+  for (const auto& m : members) {
+    if (m.gains.accuracy >= 0 && (!best || m.gains.cost > best->gains.cost)) best = &m;
   }
   return best;
 }
 
 namespace {
-// Each pair of methods compared by Mann-Whitney U on the runs' hypervolumes and best cost gains,
-// with Vargha and Delaney's A12 (the chance that a run of the first beats one of the second).
-std::string mannWhitneyTable(const std::map<std::string, std::vector<double>>& hvByMethod,
-                             std::map<std::string, std::vector<double>>& bestByMethod,
-                             const std::string& X) {
-  std::string md =
-      "\n## Mann-Whitney U between methods (two-sided), with Vargha-Delaney A12\n\n"
-      "| methods | U (hypervolume) | p | A12 | U (best " +
-      X +
-      ") | p | A12 |\n"
-      "| --- | --- | --- | --- | --- | --- | --- |\n";
-  for (auto a = hvByMethod.begin(); a != hvByMethod.end(); ++a) {
-    for (auto b = std::next(a); b != hvByMethod.end(); ++b) {
-      const MannWhitney h = mannWhitneyU(a->second, b->second);
-      std::vector<double> x, y;
-      for (double v : bestByMethod[a->first])
-        if (std::isfinite(v)) x.push_back(v);
-      for (double v : bestByMethod[b->first])
-        if (std::isfinite(v)) y.push_back(v);
-      const MannWhitney e = mannWhitneyU(x, y);
-      md += "| " + a->first + " vs " + b->first + " | " + num(h.u, "%.1f") + " | " +
-            num(h.p, "%.3g") + " | " + num(h.a12, "%.2f") + " | " + num(e.u, "%.1f") + " | " +
-            num(e.p, "%.3g") + " | " + num(e.a12, "%.2f") + " |\n";
+constexpr const char* kTimedHeader =
+    "variant,cases,pairs,measure,time_median,time_lo,time_hi,accuracy_median,accuracy_lo,"
+    "accuracy_hi,failure";
+std::string joined(const std::vector<std::string>& cases) {
+  std::string out;
+  for (const auto& c : cases) {
+    if (!out.empty()) out += ' ';
+    out += c;
+  }
+  return out;
+}
+}  // namespace
+
+TimingCache::TimingCache(std::string file) : file_(std::move(file)) {
+  std::ifstream in(file_);
+  if (!in) return;  // nothing timed yet
+  std::string line;
+  std::getline(in, line);
+  if (line != kTimedHeader)
+    throw Error(file_ + ": not a table of timings (its first line is not '" +
+                std::string(kTimedHeader) + "')");
+  for (int n = 2; std::getline(in, line); ++n) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    try {
+      if (f.size() < 10) throw Error("too few fields");
+      FrontTiming t;
+      t.hash = f[0];
+      t.pairs = std::stoi(f[2]);
+      t.measure = f[3];
+      double* values[] = {&t.timeMedian,     &t.timeLo,     &t.timeHi,
+                          &t.accuracyMedian, &t.accuracyLo, &t.accuracyHi};
+      for (std::size_t k = 0; k < 6; ++k) values[k][0] = std::stod(f[4 + k]);
+      for (std::size_t k = 10; k < f.size(); ++k) {
+        if (k > 10) t.failure += ',';
+        t.failure += f[k];
+      }
+      rows_.emplace_back(f[1], t);
+    } catch (const std::exception& e) {
+      throw Error(file_ + ":" + std::to_string(n) + ": a malformed timing (" + e.what() + ")");
     }
   }
-  if (hvByMethod.size() < 2) md += "| (one method only: nothing to test) | | | | | | |\n";
+}
+
+FrontTiming TimingCache::time(const Individual& member, const std::vector<std::string>& cases,
+                              int pairs, const FrontTimer& timer) {
+  const std::string key = joined(cases);
+  for (const auto& [c, t] : rows_) {
+    if (t.hash == member.hash && c == key && t.pairs == pairs) return t;
+  }
+  FrontTiming t = timer(member, cases, pairs);
+  t.hash = member.hash;
+  std::replace(t.failure.begin(), t.failure.end(), '\n', ' ');
+  rows_.emplace_back(key, t);
+  std::string csv = std::string(kTimedHeader) + "\n";
+  for (const auto& [c, r] : rows_) {
+    csv += r.hash + "," + c + "," + std::to_string(r.pairs) + "," + r.measure + "," +
+           num(r.timeMedian, "%.4f") + "," + num(r.timeLo, "%.4f") + "," + num(r.timeHi, "%.4f") +
+           "," + num(r.accuracyMedian, "%.4f") + "," + num(r.accuracyLo, "%.4f") + "," +
+           num(r.accuracyHi, "%.4f") + "," + r.failure + "\n";
+  }
+  fs::create_directories(fs::path(file_).parent_path());
+  writeTextFile(file_, csv);
+  return t;
+}
+
+namespace {
+// Each pair of methods compared by Mann-Whitney U on each measure of their runs (NaN values, a
+// run without that measure, left out), with Vargha and Delaney's A12 (the chance that a run of
+// the first beats one of the second).
+using ByMethod = std::map<std::string, std::vector<double>>;
+std::string mannWhitneyTable(const std::vector<std::pair<std::string, const ByMethod*>>& measures) {
+  std::string md =
+      "\n## Mann-Whitney U between methods (two-sided), with Vargha-Delaney A12\n\n| methods |";
+  std::string rule = "| --- |";
+  for (const auto& [name, values] : measures) {
+    md += " U (" + name + ") | p | A12 |";
+    rule += " --- | --- | --- |";
+  }
+  md += "\n" + rule + "\n";
+  const auto finite = [](const ByMethod& by, const std::string& method) {
+    std::vector<double> x;
+    const auto it = by.find(method);
+    if (it == by.end()) return x;
+    for (double v : it->second)
+      if (std::isfinite(v)) x.push_back(v);
+    return x;
+  };
+  const ByMethod& methods = *measures.front().second;
+  for (auto a = methods.begin(); a != methods.end(); ++a) {
+    for (auto b = std::next(a); b != methods.end(); ++b) {
+      md += "| " + a->first + " vs " + b->first + " |";
+      for (const auto& [name, values] : measures) {
+        const MannWhitney t = mannWhitneyU(finite(*values, a->first), finite(*values, b->first));
+        for (const std::string& cell : {num(t.u, "%.1f"), num(t.p, "%.3g"), num(t.a12, "%.2f")}) {
+          md += ' ';
+          md += cell;
+          md += " |";
+        }
+      }
+      md += "\n";
+    }
+  }
+  if (methods.size() < 2) {
+    md += "| (one method only: nothing to test) |";
+    for (std::size_t k = 0; k < measures.size(); ++k) md += " | | |";
+    md += "\n";
+  }
   md +=
       "\nA12 above 0.5: the first method's runs tend to be higher (0.56, 0.64 and 0.71 are "
       "Vargha and Delaney's small, medium and large effects).\n";
@@ -983,6 +1073,12 @@ class ComparisonWriter {
  public:
   ComparisonWriter(const std::vector<ComparedRun>& runs, const CompareOptions& options)
       : runs_(runs), o_(options), X_(options.costName), A_(options.accuracyName) {
+    for (const auto& cr : runs) {
+      if (cr.timed) {
+        anyTimed_ = true;
+        timedMeasure_ = cr.timed->measure;
+      }
+    }
     // The variants each run shares with the compared runs started before it (startOf):
     // in one database those were cache hits, evaluations the sharing saved.
     for (const auto& cr : runs) {
@@ -1004,7 +1100,14 @@ class ComparisonWriter {
         " evaluations saved in all). Cells: distinct behaviour descriptors of its valid "
         "individuals.\n";
     methodsTable();
-    md_ += mannWhitneyTable(hvByMethod_, bestByMethod_, X_);
+    const bool heldOut = !o_.heldOutCases.empty();
+    std::vector<std::pair<std::string, const ByMethod*>> measures = {
+        {heldOut ? "hypervolume, held out" : "hypervolume",
+         heldOut ? &heldOutHvByMethod_ : &hvByMethod_},
+        {"best " + X_, &bestByMethod_},
+        {"cells", &cellsByMethod_}};
+    if (anyTimed_) measures.push_back({"timed " + X_, &timedByMethod_});
+    md_ += mannWhitneyTable(measures);
     frontsFigure(out, frontsData_, plot_, shown_, o_);
     const bool converged = convergenceFigure(out, convergenceByMethod_, X_);
     md_ += "\n![fronts](fronts.png)\n";
@@ -1022,15 +1125,33 @@ class ComparisonWriter {
     if (!o_.heldOutCases.empty()) {
       md_ += " Held out: the front's members re-measured on";
       for (const auto& c : o_.heldOutCases) md_ += " " + c;
-      md_ += "; best held-out " + X_ + " gain among members whose held-out " + A_ +
-             " gain is at least the reference point's.";
+      md_ +=
+          " (counted, as in the search); the hypervolume of those that ran ok on every one, "
+          "and the best held-out " +
+          X_ + " gain among them at no held-out " + A_ + " loss (" + A_ + " gain at least 0).";
+      if (anyTimed_) {
+        md_ +=
+            " Timed: that member A/B-timed on the held-out cases (interleaved pairs against the "
+            "unmodified program), the median gain of the mean " +
+            timedMeasure_ +
+            " time with its 95 % interval: how much of the counted gain is real time.";
+      }
     }
     md_ +=
         "\n\n| run | method | seed | generations | evaluations | cache hits | shared | cells | "
         "front | hypervolume | best " +
-        X_ + " (train) | best " + A_ + " (train) | best " + X_ +
+        X_ + " (train) | best " + A_ + " (train) | hypervolume (held out) | best " + X_ +
+        " (held out) | timed " + X_ +
         " (held out) |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- "
-        "| --- |\n";
+        "| --- | --- | --- |\n";
+  }
+
+  // "median [lo, hi] (N pairs)" of a timing, "-" when there is none, "failed" when it failed.
+  static std::string timing(const std::optional<FrontTiming>& t) {
+    if (!t) return "-";
+    if (!t->failure.empty()) return "failed";
+    return signedPct(t->timeMedian) + " [" + signedPct(t->timeLo) + ", " + signedPct(t->timeHi) +
+           "] (" + std::to_string(t->pairs) + " pairs)";
   }
 
   // Runs in the order they started (their start time, then their id): runs compared from
@@ -1058,9 +1179,18 @@ class ComparisonWriter {
                                               : std::max(bestAccuracy, m.objectives.accuracy);
     }
     const double hv = hypervolume(objs, o_.referencePoint);
-    const double heldOut = cr.bestHeldOutExt;
+    double heldOutHv = NAN, heldOut = NAN, timed = NAN;
+    if (cr.heldOutMeasured) {
+      std::vector<Objectives> held;
+      for (const auto& m : cr.heldOut) held.push_back(m.gains);
+      heldOutHv = hypervolume(held, o_.referencePoint);  // (dominated points add nothing)
+      if (const HeldOutMember* best = bestAtNoAccuracyLoss(cr.heldOut)) heldOut = best->gains.cost;
+    }
+    if (cr.timed && cr.timed->failure.empty()) timed = cr.timed->timeMedian;
     const std::string& method = r.record.method;
     hvByMethod_[method].push_back(hv);
+    heldOutHvByMethod_[method].push_back(heldOutHv);
+    timedByMethod_[method].push_back(timed);
     bestByMethod_[method].push_back(o_.heldOutCases.empty() ? bestCost : heldOut);
     const long shared = sharedWithEarlier(startOf(r));
     sharedInAll_ += shared;
@@ -1072,7 +1202,10 @@ class ComparisonWriter {
            std::to_string(r.evaluations) + " | " + std::to_string(r.cacheHits) + " | " +
            std::to_string(shared) + " | " + num(cells, "%.0f") + " | " +
            std::to_string(r.front.size()) + " | " + num(hv, "%.3f") + " | " + signedPct(bestCost) +
-           " | " + signedPct(bestAccuracy) + " | " + signedPct(heldOut) + " |\n";
+           " | " + signedPct(bestAccuracy) + " | " +
+           (cr.heldOutMeasured ? num(heldOutHv, "%.3f") : std::string("-")) + " | " +
+           (cr.heldOutMeasured ? signedPct(heldOut) : std::string("-")) + " | " + timing(cr.timed) +
+           " |\n";
     frontsData_ += "# run " + std::to_string(r.record.id) + "\n";
     for (const auto& m : r.front) {
       frontsData_ +=
@@ -1090,12 +1223,15 @@ class ComparisonWriter {
   void methodsTable() {
     md_ +=
         "\n## Methods\n\nMedian [first quartile, third quartile] over each method's runs.\n\n"
-        "| method | runs | hypervolume | best " +
-        X_ + " (" + std::string(o_.heldOutCases.empty() ? "train" : "held out") +
-        ") | behaviour cells reached |\n| --- | --- | --- | --- | --- |\n";
+        "| method | runs | hypervolume | hypervolume (held out) | best " +
+        X_ + " (" + std::string(o_.heldOutCases.empty() ? "train" : "held out") + ") | timed " +
+        X_ +
+        " (held out) | behaviour cells reached |\n| --- | --- | --- | --- | --- | --- | --- |\n";
     for (const auto& [m, hv] : hvByMethod_) {
       md_ += "| " + m + " | " + std::to_string(hv.size()) + " | " + medianIqr(hv, "%.3f", false) +
-             " | " + medianIqr(bestByMethod_[m], "", true) + " | " +
+             " | " + medianIqr(heldOutHvByMethod_[m], "%.3f", false) + " | " +
+             medianIqr(bestByMethod_[m], "", true) + " | " +
+             medianIqr(timedByMethod_[m], "", true) + " | " +
              medianIqr(cellsByMethod_[m], "%.1f", false) + " |\n";
     }
   }
@@ -1108,7 +1244,9 @@ class ComparisonWriter {
   int block_ = 0;
   long sharedInAll_ = 0;
   std::map<std::pair<double, int>, std::set<std::string>> variantsOf_;
-  std::map<std::string, std::vector<double>> hvByMethod_, bestByMethod_, cellsByMethod_;
+  ByMethod hvByMethod_, heldOutHvByMethod_, bestByMethod_, cellsByMethod_, timedByMethod_;
+  bool anyTimed_ = false;
+  std::string timedMeasure_;
   std::map<std::string, std::vector<Convergence>> convergenceByMethod_;
 };
 
