@@ -20,10 +20,8 @@ seed) and ate.md (the table).
 """
 import argparse
 import csv
-import itertools
 import json
 import os
-import random
 import re
 import subprocess
 import sys
@@ -79,42 +77,14 @@ def accuracies(evaluation):
     return out
 
 
-def wilcoxon_p(d):
-    """Two-sided exact signed-rank p (zeros dropped, ties by mean rank)."""
-    d = [x for x in d if x != 0]
-    n = len(d)
-    if n == 0:
-        return 1.0
-    order = sorted(range(n), key=lambda i: abs(d[i]))
-    ranks = [0.0] * n
-    i = 0
-    while i < n:
-        j = i
-        while j + 1 < n and abs(d[order[j + 1]]) == abs(d[order[i]]):
-            j += 1
-        for k in range(i, j + 1):
-            ranks[order[k]] = (i + j) / 2 + 1
-        i = j + 1
-    w = sum(r for r, x in zip(ranks, d) if x > 0)
-    mean = n * (n + 1) / 4
-    extreme = 0
-    total = 0
-    for signs in itertools.product((0, 1), repeat=n):
-        total += 1
-        if abs(sum(r for r, s in zip(ranks, signs) if s) - mean) >= abs(w - mean) - 1e-9:
-            extreme += 1
-    return extreme / total
-
-
-def median(xs):
-    s = sorted(xs)
-    n = len(s)
-    return s[n // 2] if n % 2 else (s[n // 2 - 1] + s[n // 2]) / 2
-
-
-def bootstrap(xs, rng, rounds=10000):
-    ms = sorted(median([rng.choice(xs) for _ in xs]) for _ in range(rounds))
-    return ms[int(0.025 * rounds)], ms[int(0.975 * rounds) - 1]
+def paired_stats(gains, bin_dir):
+    """median, 95 % bootstrap interval of the median and Wilcoxon's p: kf-stats (lib/stats, as
+    kf-patch confirm computes them)."""
+    r = subprocess.run([f"{bin_dir}/kf-stats", "paired"], input="\n".join(repr(g) for g in gains) + "\n",
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.exit(f"ate-noise: kf-stats failed: {r.stderr.strip()}")
+    return json.loads(r.stdout)
 
 
 def main():
@@ -128,8 +98,8 @@ def main():
     ap.add_argument("--bin", default="build/bin")
     a = ap.parse_args()
     cases = a.case or ["lr-kt0", "lr-kt2"]
-    if a.seeds < 2 or a.seeds > 20:
-        sys.exit("ate-noise: --seeds must lie in 2..20 (the exact Wilcoxon test enumerates 2^n signs)")
+    if a.seeds < 2 or a.seeds > 50:
+        sys.exit("ate-noise: --seeds must lie in 2..50 (each seed is a generated sequence per case)")
     for p in [a.patch] + ([a.against] if a.against else []):
         if not os.path.isfile(p):
             sys.exit(f"ate-noise: {p}: no such patch file")
@@ -164,20 +134,20 @@ def main():
         w = csv.DictWriter(f, fieldnames=["case", "seed", "base_ate", "variant_ate", "gain"])
         w.writeheader()
         w.writerows(rows)
-    rng = random.Random(1)
     against = f"`{a.against}`" if a.against else "the reference"
     md = [f"# Held-out ATE over sensor noise: `{a.patch}` against {against}", "",
           f"{a.seeds} noise seeds per case (seed 1 is the case itself); ATE gain % (positive: "
-          "the variant's error is lower), median, 95 % bootstrap interval, exact Wilcoxon p.", "",
+          "the variant's error is lower), median, 95 % bootstrap interval, Wilcoxon signed-rank p "
+          "(kf-stats: lib/stats, as kf-patch confirm computes them).", "",
           "| case | seeds | median gain | interval | p | worse beyond noise |",
           "| --- | --- | --- | --- | --- | --- |"]
     worse = []
     for c in cases + ["all"]:
         g = [r["gain"] for r in rows if c == "all" or r["case"] == c]
-        lo, hi = bootstrap(g, rng)
-        p = wilcoxon_p(g) if len(g) <= 20 else float("nan")
-        md.append(f"| {c} | {len(g)} | {median(g):+.2f} % | [{lo:+.2f}, {hi:+.2f}] | "
-                  f"{p:.4f} | {'yes' if hi < 0 else 'no'} |")
+        st = paired_stats(g, a.bin)
+        lo, hi = st["lo"], st["hi"]
+        md.append(f"| {c} | {len(g)} | {st['median']:+.2f} % | [{lo:+.2f}, {hi:+.2f}] | "
+                  f"{st['wilcoxon_p']:.4f} | {'yes' if hi < 0 else 'no'} |")
         if hi < 0 and c != "all":
             worse.append(c)
     md += ["", "Worse beyond noise on some held-out case: " +

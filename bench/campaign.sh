@@ -9,7 +9,8 @@
 # the convergence figure).
 #
 #   bench/campaign.sh OUT
-#     METHODS="novelty objective local map-elites random" SEEDS="1 2 3 4 5" BUDGET=150
+#     METHODS="novelty objective local map-elites random sweep" SEEDS="1 2 3 4 5" BUDGET=150
+#     (the sweep, deterministic, is the reference line: its seeds after the first are cache hits)
 #     SEARCH=configs/search-campaign.yaml DB=mutation-db/kfusion.sqlite BUILD=build
 #     RESULTS=OUT/results  HELD_OUT=1 (kf-compare --held-out)  REFERENCE_POINT=0,-10
 #     TIME_PAIRS=5 (each run's best held-out member at no accuracy loss A/B-timed on the held-out
@@ -28,7 +29,7 @@
 set -euo pipefail
 SRC="$(cd "$(dirname "$0")/.." && pwd)"
 OUT=${1:?usage: bench/campaign.sh OUT (METHODS, SEEDS, BUDGET, SEARCH, DB, RESULTS in the environment)}
-METHODS=${METHODS:-novelty objective local map-elites random}
+METHODS=${METHODS:-novelty objective local map-elites random sweep}
 SEEDS=${SEEDS:-1 2 3 4 5}
 BUDGET=${BUDGET:-150}
 SEARCH=${SEARCH:-$SRC/configs/search-campaign.yaml}

@@ -75,29 +75,17 @@ def timed(args, patch, case):
     return row
 
 
-def ranks(xs):
-    order = sorted(range(len(xs)), key=lambda i: xs[i])
-    r = [0.0] * len(xs)
-    i = 0
-    while i < len(order):
-        j = i
-        while j + 1 < len(order) and xs[order[j + 1]] == xs[order[i]]:
-            j += 1
-        for k in range(i, j + 1):
-            r[order[k]] = (i + j) / 2 + 1
-        i = j + 1
-    return r
-
-
-def spearman(xs, ys):
+def spearman(xs, ys, bin_dir):
+    """Spearman's rho by kf-stats (lib/stats, as kf-compare computes it); NaN under 3 pairs."""
     if len(xs) < 3:
         return float("nan")
-    rx, ry = ranks(xs), ranks(ys)
-    mx, my = sum(rx) / len(rx), sum(ry) / len(ry)
-    sxy = sum((a - mx) * (b - my) for a, b in zip(rx, ry))
-    sxx = sum((a - mx) ** 2 for a in rx)
-    syy = sum((b - my) ** 2 for b in ry)
-    return sxy / (sxx * syy) ** 0.5 if sxx > 0 and syy > 0 else float("nan")
+    r = subprocess.run([os.path.join(bin_dir, "kf-stats"), "spearman"],
+                       input="".join("%r %r\n" % (x, y) for x, y in zip(xs, ys)),
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        raise RuntimeError("kf-stats failed: " + r.stderr.strip())
+    rho = json.loads(r.stdout)["rho"]
+    return float("nan") if rho is None else rho
 
 
 def load(path):
@@ -144,9 +132,9 @@ def summary(args, names, pipelines):
                         if t.get(m + ".lo", 0) > 0 or t.get(m + ".hi", 0) < 0:
                             moved[m][0].append(c[m])
                             moved[m][1].append(t[m])
-            table.append((label, case, {m: (spearman(*pairs[m]), len(pairs[m][0]))
+            table.append((label, case, {m: (spearman(*pairs[m], args.bin), len(pairs[m][0]))
                                         for m in measures},
-                          {m: (spearman(*moved[m]), len(moved[m][0])) for m in measures}))
+                          {m: (spearman(*moved[m], args.bin), len(moved[m][0])) for m in measures}))
     fields = ["variant", "case", "label", "outcome", "accuracy"] + \
         ["counted." + m for m in measures] + ["timed." + m for m in measures] + \
         ["timed.computation.lo", "timed.computation.hi"]

@@ -1,0 +1,21 @@
+# kf-stats, lib/stats for the bench/ scripts (ate-noise.py, cost-rank.py): the median, bootstrap
+# interval and Wilcoxon p of paired gains, Spearman's rho of pairs, as kf-patch confirm and
+# kf-compare compute them; input that is not the numbers asked for is refused naming the line.
+source "$(dirname "$0")/lib.sh"
+K="$KFGI_BIN/kf-stats"
+out=$(printf '1\n2\n\n3\n4\n5\n' | "$K" paired)
+python3 - "$out" <<'PY' || fail "paired: $out"
+import json, sys
+j = json.loads(sys.argv[1])
+# 5 positive differences: exact two-sided p = 2 / 2^5; the interval holds the median.
+assert j["n"] == 5 and j["median"] == 3 and abs(j["wilcoxon_p"] - 0.0625) < 1e-12, j
+assert j["lo"] <= 3 <= j["hi"] and j["level"] == 0.95, j
+PY
+out=$(printf '1 10\n2 30\n3 20\n4 40\n' | "$K" spearman)
+# ranks (1 2 3 4) against (1 3 2 4): 1 - 6 * 2 / (4 * 15) = 0.8
+python3 -c "import json,sys; j=json.loads(sys.argv[1]); assert j['n'] == 4 and abs(j['rho'] - 0.8) < 1e-12, j" "$out" || fail "spearman: $out"
+expect_fail 1 "kf-stats: stdin:2: 'x' is not a finite number" -- bash -c "printf '1\nx\n' | '$K' paired"
+expect_fail 1 "kf-stats: stdin:1: 1 number\(s\), expected 2" -- bash -c "printf '1\n' | '$K' spearman"
+expect_fail 1 "kf-stats: stdin: no numbers" -- bash -c "printf '\n' | '$K' paired"
+expect_fail 2 "A subcommand is required" -- "$K"
+echo ok
