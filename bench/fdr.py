@@ -7,11 +7,13 @@ otherwise with the same value (0.75f -> 0.750f), and the empty patch (measured a
 Known effects make one kernel do more work: a top-level loop of a reached function run twice
 (the loop inserted before itself). Each control goes through `kf-patch confirm` at its default
 settings (or --pairs); a null "confirmed" faster is a false discovery, a known effect found
-slower is a detection. Results go to OUT/fdr.csv (one row per control, appended as each is
-measured, so an interrupted measurement goes on where it stopped) and OUT/fdr.md (the table).
+slower is a detection. Results go to OUT/fdr.csv (one row per control, case (each case alone and
+"mean", the verdict confirm gives) and number of pairs (the full count and each --also-pairs K:
+the first K pairs of the same runs), appended as each control is measured, so an interrupted
+measurement goes on where it stopped) and OUT/fdr.md (the tables).
 
   bench/fdr.py --config configs/kfusion.yaml --db mutation-db/kfusion.sqlite --out OUT
-      [--nulls 40] [--effects 20] [--pairs N] [--case NAME]... [--effect-pipeline P]...
+      [--nulls 40] [--effects 20] [--pairs N] [--also-pairs K]... [--case NAME]... [--effect-pipeline P]...
       [--bin build/bin] [--summary-only]
 """
 import argparse
@@ -24,7 +26,8 @@ import sqlite3
 import subprocess
 import sys
 
-FIELDS = ["control", "kind", "patch", "measure", "median", "lo", "hi", "p", "verdict", "detail"]
+FIELDS = ["control", "kind", "patch", "pairs", "case", "measure", "median", "lo", "hi", "p", "verdict",
+          "detail"]
 
 
 def reached_lines(db):
@@ -116,33 +119,46 @@ def load_controls(out):
     return controls
 
 
-LINE = re.compile(r"^mean +(computation|total) +([+-]?[0-9.]+)% +\[ *([+-]?[0-9.]+)%, *"
+HEADER = re.compile(r"^A/B confirmation of variant \S+: (\d+) interleaved pairs per case")
+LINE = re.compile(r"^(\S+) +(computation|total) +([+-]?[0-9.]+)% +\[ *([+-]?[0-9.]+)%, *"
                   r"([+-]?[0-9.]+)%\] +(\S+)$")
 
 
 def confirm(args, patch_path):
+    """One kf-patch confirm of the patch: a result per (pairs, case) it printed (the case "mean"
+    over the cases; with --also-pairs, the first K pairs too), or one failed result."""
     cmd = [os.path.join(args.bin, "kf-patch"), "--db", args.db, "--config", args.config,
            "confirm", patch_path]
     if args.pairs:
         cmd += ["--pairs", str(args.pairs)]
+    for k in args.also_pairs:
+        cmd += ["--also-pairs", str(k)]
     for c in args.case:
         cmd += ["--case", c]
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
         tail = (r.stderr.strip().splitlines() or ["exit %d" % r.returncode])[-1]
-        return {"verdict": "failed", "detail": tail}
-    found = {}
+        return [{"case": "mean", "verdict": "failed", "detail": tail}]
+    found = {}  # (pairs, case) -> {measure: match}
+    pairs = None
     for line in r.stdout.splitlines():
+        h = HEADER.match(line.strip())
+        if h:
+            pairs = h.group(1)
+            continue
         m = LINE.match(line.strip())
-        if m:
-            found[m.group(1)] = m
-    m = found.get("computation") or found.get("total")
-    if not m:
-        return {"verdict": "failed", "detail": "no mean line in kf-patch confirm's output"}
-    med, lo, hi = float(m.group(2)), float(m.group(3)), float(m.group(4))
-    verdict = "faster" if lo > 0 else "slower" if hi < 0 else "no difference"
-    return {"measure": m.group(1), "median": med, "lo": lo, "hi": hi, "p": m.group(5),
-            "verdict": verdict, "detail": ""}
+        if m and pairs:
+            found.setdefault((pairs, m.group(1)), {})[m.group(2)] = m
+    out = []
+    for (pairs, case), by in found.items():
+        m = by.get("computation") or by.get("total")
+        med, lo, hi = float(m.group(3)), float(m.group(4)), float(m.group(5))
+        verdict = "faster" if lo > 0 else "slower" if hi < 0 else "no difference"
+        out.append({"pairs": pairs, "case": case, "measure": m.group(2), "median": med, "lo": lo,
+                    "hi": hi, "p": m.group(6), "verdict": verdict, "detail": ""})
+    if not any(o["case"] == "mean" for o in out):
+        return [{"case": "mean", "verdict": "failed", "detail": "no mean line in kf-patch confirm's output"}]
+    return out
 
 
 def wilson(k, n):
@@ -155,33 +171,54 @@ def wilson(k, n):
     return (100 * max(0.0, centre - half), 100 * min(1.0, centre + half))
 
 
-def summary(args, rows):
+def rates(rows):
+    """(nulls measured, confirmed faster, found slower, effects measured, found faster, found
+    slower) of the rows."""
     nulls = [r for r in rows if r["kind"].startswith("null") and r["verdict"] != "failed"]
     effects = [r for r in rows if r["kind"].startswith("effect") and r["verdict"] != "failed"]
-    failed = [r for r in rows if r["verdict"] == "failed"]
-    fp = sum(r["verdict"] == "faster" for r in nulls)
-    slower_nulls = sum(r["verdict"] == "slower" for r in nulls)
-    found = sum(r["verdict"] == "slower" for r in effects)
-    lo, hi = wilson(fp, len(nulls))
-    plo, phi = wilson(found, len(effects))
-    pairs = args.pairs or "the default"
+    return (len(nulls), sum(r["verdict"] == "faster" for r in nulls),
+            sum(r["verdict"] == "slower" for r in nulls), len(effects),
+            sum(r["verdict"] == "faster" for r in effects),
+            sum(r["verdict"] == "slower" for r in effects))
+
+
+def summary(args, rows):
+    full = str(args.pairs or 10)
+    main_rows = [r for r in rows if r["case"] == "mean" and r["pairs"] in (full, "")]
+    n_null, fp, slower_nulls, n_eff, eff_faster, found = rates(main_rows)
+    lo, hi = wilson(fp, n_null)
+    plo, phi = wilson(found, n_eff)
     cases = " ".join(args.case) or "the training cases"
-    md = ["# How often confirmation lies: %d planted controls measured" % len(rows), "",
+    md = ["# How often confirmation lies: %d planted controls measured" % len(
+              {r["control"] for r in rows}), "",
           "`kf-patch confirm` with %s pairs on %s (config %s). A null control changes nothing the "
           "machine executes differently; a known effect runs one loop twice. A null confirmed "
           "faster (interval above 0) is a false discovery; a known effect whose interval lies "
-          "below 0 is detected." % (pairs, cases, args.config), "",
+          "below 0 is detected." % (full, cases, args.config), "",
           "| controls | measured | confirmed faster | found slower | rate (95 % Wilson) |",
           "| --- | --- | --- | --- | --- |",
           "| null | %d | %d | %d | false discoveries %.1f %% [%.1f, %.1f] |" % (
-              len(nulls), fp, slower_nulls, 100 * fp / max(1, len(nulls)), lo, hi),
+              n_null, fp, slower_nulls, 100 * fp / max(1, n_null), lo, hi),
           "| known effect | %d | %d | %d | power %.1f %% [%.1f, %.1f] |" % (
-              len(effects), sum(r["verdict"] == "faster" for r in effects), found,
-              100 * found / max(1, len(effects)), plo, phi),
-          "", "By kind:", "", "| kind | measured | faster | no difference | slower | median gain |",
-          "| --- | --- | --- | --- | --- | --- |"]
-    for kind in sorted({r["kind"] for r in rows}):
-        of = [r for r in rows if r["kind"] == kind and r["verdict"] != "failed"]
+              n_eff, eff_faster, found, 100 * found / max(1, n_eff), plo, phi)]
+    groups = sorted({(int(r["pairs"] or full), r["case"]) for r in rows if r["verdict"] != "failed"})
+    if len(groups) > 1:
+        md += ["", "By pairs and case, from the same runs (the first K pairs: what a K-pair "
+               "confirmation would have said; a case alone: its own interval, not the mean's):", "",
+               "| pairs | case | nulls | false discoveries (95 % Wilson) | nulls slower | effects | power (95 % Wilson) |",
+               "| --- | --- | --- | --- | --- | --- | --- |"]
+        for k, case in groups:
+            g = [r for r in rows if int(r["pairs"] or full) == k and r["case"] == case]
+            n0, f0, s0, n1, _, d1 = rates(g)
+            a, b = wilson(f0, n0)
+            c, d = wilson(d1, n1)
+            md.append("| %d | %s | %d | %d: %.1f %% [%.1f, %.1f] | %d | %d | %d: %.1f %% [%.1f, %.1f] |" % (
+                k, case, n0, f0, 100 * f0 / max(1, n0), a, b, s0, n1, d1, 100 * d1 / max(1, n1), c, d))
+    md += ["", "By kind:", "", "| kind | measured | faster | no difference | slower | median gain |",
+           "| --- | --- | --- | --- | --- | --- |"]
+    failed = [r for r in main_rows if r["verdict"] == "failed"]
+    for kind in sorted({r["kind"] for r in main_rows}):
+        of = [r for r in main_rows if r["kind"] == kind and r["verdict"] != "failed"]
         gains = sorted(float(r["median"]) for r in of)
         mid = gains[len(gains) // 2] if gains else float("nan")
         md.append("| %s | %d | %d | %d | %d | %+.2f %% |" % (
@@ -206,6 +243,8 @@ def main():
     ap.add_argument("--effects", type=int, default=20)
     ap.add_argument("--pairs", type=int, default=0)
     ap.add_argument("--case", action="append", default=[])
+    ap.add_argument("--also-pairs", action="append", type=int, default=[],
+                    help="also the verdicts of each control's first K pairs (kf-patch confirm --also-pairs)")
     ap.add_argument("--effect-pipeline", action="append", default=[],
                     help="known effects only in functions of these pipelines (default: any)")
     ap.add_argument("--bin", default=os.path.join(os.path.dirname(__file__), "..", "build", "bin"))
@@ -226,7 +265,19 @@ def main():
     rows = []
     if os.path.exists(csv_path):
         with open(csv_path) as f:
-            rows = list(csv.DictReader(f))
+            reader = csv.DictReader(f)
+            rows = list(reader)
+            header = reader.fieldnames
+        if header != FIELDS:
+            # Written before rows had their pairs and case: each was the mean at --pairs.
+            for r in rows:
+                r.setdefault("pairs", str(args.pairs or 10))
+                r.setdefault("case", "mean")
+            with open(csv_path + ".tmp", "w", newline="") as f:
+                w = csv.DictWriter(f, fieldnames=FIELDS, extrasaction="ignore")
+                w.writeheader()
+                w.writerows(rows)
+            os.replace(csv_path + ".tmp", csv_path)
     done = {r["control"] for r in rows}
     new_file = not os.path.exists(csv_path)
     with open(csv_path, "a", newline="") as f:
@@ -236,15 +287,16 @@ def main():
         for name, kind, text in controls:
             if name in done or args.summary_only:
                 continue
-            r = confirm(args, os.path.join(args.out, "controls", name + ".patch"))
-            row = {k: "" for k in FIELDS}
-            row.update({"control": name, "kind": kind,
-                        "patch": " | ".join(l for l in text.splitlines() if not l.startswith("#"))})
-            row.update({k: v for k, v in r.items() if k in FIELDS})
-            w.writerow(row)
+            for r in confirm(args, os.path.join(args.out, "controls", name + ".patch")):
+                row = {k: "" for k in FIELDS}
+                row.update({"control": name, "kind": kind, "pairs": str(args.pairs or 10),
+                            "patch": " | ".join(l for l in text.splitlines() if not l.startswith("#"))})
+                row.update({k: v for k, v in r.items() if k in FIELDS})
+                w.writerow(row)
+                rows.append({k: str(v) for k, v in row.items()})
+                if row["case"] == "mean" and row["pairs"] == str(args.pairs or 10):
+                    print("fdr: %s: %s %s" % (name, row["verdict"], row["median"]), file=sys.stderr)
             f.flush()
-            rows.append({k: str(v) for k, v in row.items()})
-            print("fdr: %s: %s %s" % (name, row["verdict"], row["median"]), file=sys.stderr)
     sys.stdout.write(summary(args, rows))
 
 

@@ -55,11 +55,16 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
-void printConfirmation(const Confirmation& c) {
+// `measured`: the pairs run, when c is the estimate of their first c.pairs alone.
+void printConfirmation(const Confirmation& c, int measured = 0) {
+  const std::string first = measured > c.pairs
+                                ? " (the first " + std::to_string(c.pairs) + " of the " +
+                                      std::to_string(measured) + " measured)"
+                                : "";
   std::printf(
-      "A/B confirmation of variant %s: %d interleaved pairs per case; median gain %%, %.0f %% bootstrap "
-      "interval, Wilcoxon signed-rank p\n",
-      c.hash.c_str(), c.pairs, 100 * c.level);
+      "A/B confirmation of variant %s: %d interleaved pairs per case%s; median gain %%, %.0f %% "
+      "bootstrap interval, Wilcoxon signed-rank p\n",
+      c.hash.c_str(), c.pairs, first.c_str(), 100 * c.level);
   std::printf("%-10s %-16s %9s %21s %10s\n", "case", "measure", "median", "interval", "p");
   for (const auto& e : c.estimates) {
     std::printf("%-10s %-16s %+8.2f%% [%+8.2f%%, %+8.2f%%] %10.3g\n", e.caseName.c_str(),
@@ -80,6 +85,7 @@ struct Options {
   int edits = 1, pairs = 10, firstPairs = 3;
   std::uint64_t seed = 1;
   std::vector<std::string> cases, pipelines;
+  std::vector<int> alsoPairs;  // confirm: the estimates of these first pairs too
   double minCost = std::nan(""), minAccuracy = std::nan(""), keepShare = 0;
 };
 struct Commands {
@@ -161,6 +167,11 @@ Commands describe(CLI::App& app, Options& o) {
       ->capture_default_str();
   c.confirm->add_flag("--held-out-only", o.heldOutOnly,
                       "of a run folder: time the held-out cases alone (half the time)");
+  c.confirm
+      ->add_option("--also-pairs", o.alsoPairs,
+                   "also the estimates of the first K pairs alone, from the same runs (what "
+                   "a K-pair confirmation would have said; repeatable, 2 <= K < --pairs)")
+      ->check(CLI::Range(2, 10000));
   c.confirm->add_option("--against", o.againstPath,
                         "time against this patch's variant (a staged search's base: what PATCH "
                         "adds to it) instead of the unmodified program");
@@ -314,7 +325,9 @@ bool measure(const Commands& c, Options& o, const Index& index, const Patch& p) 
       std::printf("against %s (variant %s), not the unmodified program\n", o.againstPath.c_str(),
                   applyPatch(against, index).hash.c_str());
     }
-    printConfirmation(confirm(ev, p, o.cases, o.pairs, 0.95, 1, against));
+    for (const Confirmation& k :
+         confirmWithPrefixes(ev, p, o.cases, o.pairs, o.alsoPairs, 0.95, 1, against))
+      printConfirmation(k, o.pairs);
   } else if (*c.minimise)
     minimiseCommand(ev, p, o);
   else

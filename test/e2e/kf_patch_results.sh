@@ -29,6 +29,14 @@ grep -qE '^mean +computation +\+50\.00% \[ *\+50\.00%, *\+50\.00%\] +0\.125$' co
 grep -qE '^mean +accuracy +\+0\.00% \[ *\+0\.00%, *\+0\.00%\] +1$' confirm.txt || fail "accuracy estimate"
 [ "$(sqlite3 t.sqlite "SELECT count(*) FROM ab_runs WHERE arm = 'variant'")" -eq 4 ] || fail "A/B runs not stored"
 [ "$(sqlite3 t.sqlite "SELECT count(*) FROM ab_runs WHERE arm = 'reference'")" -eq 4 ] || fail "A/B reference runs not stored"
+# --also-pairs K: from the same runs, the estimates of their first K pairs (what a K-pair
+# confirmation would say: two pairs all one way, exact p = 2/4); no run more than the 4 pairs.
+"$P" --config tiny.yaml --db t.sqlite confirm padded.patch --pairs 4 --also-pairs 2 > prefix.txt || fail "--also-pairs: $(cat prefix.txt)"
+[ "$(grep -c '^A/B confirmation of variant' prefix.txt)" -eq 2 ] || fail "--also-pairs tables: $(cat prefix.txt)"
+grep -q '^A/B confirmation of variant [0-9a-f]*: 2 interleaved pairs per case (the first 2 of the 4 measured);' prefix.txt || fail "prefix header: $(cat prefix.txt)"
+sed -n '/the first 2 of the 4/,$p' prefix.txt | grep -qE '^mean +computation +\+50\.00% \[ *\+50\.00%, *\+50\.00%\] +0\.5$' || fail "prefix estimate: $(cat prefix.txt)"
+[ "$(sqlite3 t.sqlite "SELECT count(*) FROM ab_runs WHERE arm = 'variant'")" -eq 8 ] || fail "--also-pairs ran more than its 4 pairs"
+expect_fail 1 "the first 4 of 4 pairs: a prefix needs 2 <= pairs < the pairs measured" -- "$P" --config tiny.yaml --db t.sqlite confirm padded.patch --pairs 4 --also-pairs 4
 # --against BASE: what the patch adds to its base. The padded patch against the planted edit
 # alone adds nothing (all gains 0: not faster beyond noise); the base's runs are stored as such.
 printf 'delete %s\n' "$loop" > base.patch

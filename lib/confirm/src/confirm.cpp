@@ -104,11 +104,35 @@ Confirmation estimateGains(const std::string& hash, const std::vector<PairedRuns
 Confirmation confirm(Evaluator& evaluator, const Patch& patch,
                      const std::vector<std::string>& cases, int pairs, double level,
                      std::uint64_t seed, const Patch& against) {
+  return confirmWithPrefixes(evaluator, patch, cases, pairs, {}, level, seed, against).front();
+}
+
+std::vector<Confirmation> confirmWithPrefixes(Evaluator& evaluator, const Patch& patch,
+                                              const std::vector<std::string>& cases, int pairs,
+                                              const std::vector<int>& prefixes, double level,
+                                              std::uint64_t seed, const Patch& against) {
   if (pairs < 2) throw Error("confirm needs at least 2 A/B pairs");
+  for (int k : prefixes) {
+    if (k < 2 || k >= pairs)
+      throw Error("confirm: the first " + std::to_string(k) + " of " + std::to_string(pairs) +
+                  " pairs: a prefix needs 2 <= pairs < the pairs measured");
+  }
   const auto runs = evaluator.measurePairs(patch, cases, pairs, against);
-  return estimateGains(applyPatch(patch, evaluator.index()).hash, runs, level, seed,
-                       evaluator.config().metrics.computation,
-                       evaluator.config().accuracyObjective.higherIsBetter);
+  const std::string hash = applyPatch(patch, evaluator.index()).hash;
+  const auto estimate = [&](const std::vector<PairedRuns>& r) {
+    return estimateGains(hash, r, level, seed, evaluator.config().metrics.computation,
+                         evaluator.config().accuracyObjective.higherIsBetter);
+  };
+  std::vector<Confirmation> out = {estimate(runs)};
+  for (int k : prefixes) {
+    std::vector<PairedRuns> first = runs;
+    for (auto& c : first) {
+      c.reference.resize(std::min(c.reference.size(), static_cast<std::size_t>(k)));
+      c.variant.resize(std::min(c.variant.size(), static_cast<std::size_t>(k)));
+    }
+    out.push_back(estimate(first));
+  }
+  return out;
 }
 
 namespace {

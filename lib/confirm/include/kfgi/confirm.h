@@ -35,6 +35,15 @@ struct Confirmation {
 Confirmation confirm(Evaluator& evaluator, const Patch& patch,
                      const std::vector<std::string>& cases, int pairs, double level = 0.95,
                      std::uint64_t seed = 1, const Patch& against = Patch{});
+// confirm, and from the same runs the estimates of their first k pairs for each k of `prefixes`
+// (each 2 <= k < pairs): what a k-pair confirmation would have said (the pairs are interleaved,
+// so the first k are one), for the price of one. The full confirmation first, then the prefixes
+// in the order given.
+std::vector<Confirmation> confirmWithPrefixes(Evaluator& evaluator, const Patch& patch,
+                                              const std::vector<std::string>& cases, int pairs,
+                                              const std::vector<int>& prefixes, double level = 0.95,
+                                              std::uint64_t seed = 1,
+                                              const Patch& against = Patch{});
 // The same from runs already made (what confirm computes after measurePairs).
 // `computation`: the pipelines summed as the measure "computation" (none when empty);
 // `accuracyHigherIsBetter`: the accuracy's direction (the config's accuracy objective).
