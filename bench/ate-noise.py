@@ -7,8 +7,8 @@ generated again with other seeds of the Kinect noise (kfusion-synth --seed; the 
 seed 1), the reference (or --against BASE) and the variant run on every one (kf-eval, counted
 build: the ATE does not depend on the machine's load), and the paired ATE gains (%, positive:
 the variant's error is lower) are summarised per case and over all: median, 95 % bootstrap
-interval of the median, two-sided exact Wilcoxon signed-rank p. The variant's ATE is worse beyond
-noise when the interval lies below 0.
+interval of the median, two-sided Wilcoxon signed-rank p (kf-stats: lib/stats, exact up to 25
+values). The variant's ATE is worse beyond noise when the interval lies below 0.
 
   bench/ate-noise.py --config configs/kfusion.yaml --patch P [--against BASE] --out OUT
       [--case lr-kt0 --case lr-kt2] [--seeds 10] [--bin build/bin]
