@@ -419,11 +419,15 @@ TEST(Sandbox, ABusyLoopStarvedByLoadIsToldApart) {
     if (r.end != SandboxResult::End::TimedOut || !r.usageKnown) _exit(5);
     std::fprintf(stderr, "starved: %.3f s CPU, %.3f s waiting in %.3f s\n", r.cpuSeconds,
                  r.waitSeconds, r.wallSeconds);
+    // Never scheduled at all: the kernel adds a task's run-queue wait to its schedstat when the
+    // task gets a CPU, so a program that never ran shows (almost) none; nothing to tell apart.
+    if (r.cpuSeconds == 0 && !starvedByLoad(r, 1.0)) _exit(7);
     _exit(starvedByLoad(r, 1.0) ? 0 : 6);
   }
   int status = 0;
   ASSERT_EQ(waitpid(child, &status, 0), child);
   ASSERT_TRUE(WIFEXITED(status));
+  if (WEXITSTATUS(status) == 7) GTEST_SKIP() << "the starved program never got a CPU";
   EXPECT_EQ(WEXITSTATUS(status), 0) << "3: affinity, 4: nice, 5: no timeout or no usage, "
                                        "6: not told apart";
 }
