@@ -385,6 +385,7 @@ TEST(Sandbox, TimeoutsOfBusyAndSleepingProgramsAreTheirOwn) {
   ASSERT_EQ(sleeping.end, SandboxResult::End::TimedOut);
   ASSERT_TRUE(sleeping.usageKnown);
   EXPECT_LT(sleeping.cpuSeconds, 0.2);
+  EXPECT_FALSE(sleeping.runnable);
   EXPECT_FALSE(starvedByLoad(sleeping, 1.0)) << sleeping.waitSeconds << " s waiting";
   // (Unless the machine running the tests was itself loaded enough to starve the busy loop.)
   if (busy.waitSeconds >= 0.5 * busy.wallSeconds)
@@ -417,17 +418,16 @@ TEST(Sandbox, ABusyLoopStarvedByLoadIsToldApart) {
     for (const pid_t p : load) kill(p, SIGKILL);
     for (const pid_t p : load) waitpid(p, nullptr, 0);
     if (r.end != SandboxResult::End::TimedOut || !r.usageKnown) _exit(5);
-    std::fprintf(stderr, "starved: %.3f s CPU, %.3f s waiting in %.3f s\n", r.cpuSeconds,
-                 r.waitSeconds, r.wallSeconds);
-    // Never scheduled at all: the kernel adds a task's run-queue wait to its schedstat when the
-    // task gets a CPU, so a program that never ran shows (almost) none; nothing to tell apart.
-    if (r.cpuSeconds == 0 && !starvedByLoad(r, 1.0)) _exit(7);
+    std::fprintf(stderr, "starved: %.3f s CPU, %.3f s waiting in %.3f s, %s at the kill\n",
+                 r.cpuSeconds, r.waitSeconds, r.wallSeconds,
+                 r.runnable ? "runnable" : "not runnable");
+    // (It may never have been scheduled at all: the kernel adds a task's run-queue wait to its
+    // schedstat when the task gets a CPU, so its runnable state at the kill must tell.)
     _exit(starvedByLoad(r, 1.0) ? 0 : 6);
   }
   int status = 0;
   ASSERT_EQ(waitpid(child, &status, 0), child);
   ASSERT_TRUE(WIFEXITED(status));
-  if (WEXITSTATUS(status) == 7) GTEST_SKIP() << "the starved program never got a CPU";
   EXPECT_EQ(WEXITSTATUS(status), 0) << "3: affinity, 4: nice, 5: no timeout or no usage, "
                                        "6: not told apart";
 }

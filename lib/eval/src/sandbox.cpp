@@ -258,10 +258,21 @@ struct Job {
   _exit(0);
 }
 
+// Whether the thread whose /proc stat file this is was runnable (state R: on a CPU or waiting on a
+// run queue for one).
+bool threadRunnable(const fs::path& statFile) {
+  std::ifstream in(statFile);
+  std::string line;
+  if (!std::getline(in, line)) return false;
+  const std::size_t close = line.rfind(')');
+  return close != std::string::npos && close + 2 < line.size() && line[close + 2] == 'R';
+}
+
 // CPU time and run-queue wait of a process and of everything below it, over all their threads,
 // from /proc (utime + stime and the reaped children's of /proc/PID/stat; the second field of each
-// thread's schedstat). False when /proc does not tell for `pid` itself.
-bool addTreeUsage(pid_t pid, double& cpu, double& waited, int depth = 0) {
+// thread's schedstat), and whether any of those threads is runnable now. False when /proc does
+// not tell for `pid` itself.
+bool addTreeUsage(pid_t pid, SandboxResult& usage, int depth = 0) {
   const std::string dir = "/proc/" + std::to_string(pid);
   std::ifstream stat(dir + "/stat");
   std::string line;
@@ -274,14 +285,16 @@ bool addTreeUsage(pid_t pid, double& cpu, double& waited, int depth = 0) {
   if (f.size() < 15) return false;
   // (From the state, field 3: utime is field 14, stime 15, cutime 16, cstime 17.)
   const double tick = static_cast<double>(sysconf(_SC_CLK_TCK));
-  cpu += (std::stod(f[11]) + std::stod(f[12]) + std::stod(f[13]) + std::stod(f[14])) / tick;
+  usage.cpuSeconds +=
+      (std::stod(f[11]) + std::stod(f[12]) + std::stod(f[13]) + std::stod(f[14])) / tick;
   std::error_code ec;
   for (const auto& task : fs::directory_iterator(dir + "/task", ec)) {
     std::ifstream sched(task.path() / "schedstat");
     double runNs = 0, waitNs = 0;
-    if (sched >> runNs >> waitNs) waited += waitNs * 1e-9;
+    if (sched >> runNs >> waitNs) usage.waitSeconds += waitNs * 1e-9;
+    if (threadRunnable(task.path() / "stat")) usage.runnable = true;
     std::ifstream children(task.path() / "children");
-    for (pid_t c; depth < 64 && children >> c;) addTreeUsage(c, cpu, waited, depth + 1);
+    for (pid_t c; depth < 64 && children >> c;) addTreeUsage(c, usage, depth + 1);
   }
   return true;
 }
@@ -313,7 +326,7 @@ SandboxResult awaitMonitor(const Job& job, pid_t monitor, int pipeFd[2], int fla
     if (!readAll(flagFd[0], message, length, 1000)) length = 0;
   }
   if (!finished) {
-    if (child > 0) result.usageKnown = addTreeUsage(child, result.cpuSeconds, result.waitSeconds);
+    if (child > 0) result.usageKnown = addTreeUsage(child, result);
     if (child > 0) kill(child, SIGKILL);
     kill(-monitor, SIGKILL);
   }
@@ -352,9 +365,10 @@ SandboxResult awaitMonitor(const Job& job, pid_t monitor, int pipeFd[2], int fla
 }  // namespace
 
 bool starvedByLoad(const SandboxResult& r, double timeoutSeconds) {
-  return r.end == SandboxResult::End::TimedOut && r.usageKnown &&
-         r.waitSeconds >= 0.5 * std::min(r.wallSeconds, timeoutSeconds) &&
-         r.cpuSeconds < timeoutSeconds / 3;
+  if (r.end != SandboxResult::End::TimedOut || !r.usageKnown) return false;
+  const bool waitedLong = r.waitSeconds >= 0.5 * std::min(r.wallSeconds, timeoutSeconds);
+  return (waitedLong && r.cpuSeconds < timeoutSeconds / 3) ||
+         (r.runnable && r.cpuSeconds < timeoutSeconds / 10);
 }
 
 SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::string& workdir,

@@ -28,8 +28,10 @@ struct SandboxResult {
   double cpuSeconds = 0;  // user + system time of the program and the processes it waited for
   // Of a run killed at its timeout, read from /proc just before the kill, over the program and
   // every process below it: cpuSeconds is their CPU time so far and waitSeconds how long their
-  // threads waited on a run queue for a CPU; usageKnown says whether /proc could tell.
+  // threads waited on a run queue for a CPU; runnable whether one of those threads was runnable
+  // (on a CPU or waiting for one) at the kill; usageKnown says whether /proc could tell.
   double waitSeconds = 0;
+  bool runnable = false;
   bool usageKnown = false;
   std::string stdoutTail, stderrTail;
   std::string containment;  // what contained it, e.g. "namespaces(pid,mount,net)+read-only fs+own
