@@ -245,26 +245,6 @@ bool holdsRunOfFolder(const MutationDb& db, int runId, const std::string& dir) {
   }
 }
 
-// --resume --target PATH: run.json's target config becomes PATH (a regular file, absolute,
-// holding the run's copy unless --accept-config-change); whether it changed.
-bool retargeted(RunFolder& run, const Options& o) {
-  const std::string& target = o.resumeTarget;
-  std::error_code ec;
-  if (!fs::is_regular_file(target, ec)) throw Error(target + ": --target: no such target config");
-  const std::string path = fs::absolute(target).lexically_normal().string();
-  if (path == run.targetConfig) return false;
-  const auto bytes = [](const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), {});
-  };
-  const fs::path copy = fs::path(o.resumeDir) / "target.yaml";
-  if (fs::is_regular_file(copy, ec) && bytes(copy) != bytes(path) && !o.acceptConfigChange)
-    throw Error(target + ": --target: not the config the run started with (its copy: " +
-                copy.string() + "); give --accept-config-change to go on with it");
-  run.targetConfig = path;
-  return true;
-}
-
 // The run a --resume goes on with: run.json's, when this database holds it (and it is the run
 // of the folder's history.json, where there is one); else the folder's history.json carried into
 // this database as a new run (a run folder committed from another checkout, whose database is
@@ -341,7 +321,8 @@ int main(int argc, char** argv) try {
     if (o.dbPath.empty()) o.dbPath = r.db;
     o.runDir = o.resumeDir;
     lockRunFolder(o.runDir);
-    const bool retarget = !o.resumeTarget.empty() && retargeted(r, o);
+    const bool retarget = !o.resumeTarget.empty() &&
+                          retargetRunFolder(o.runDir, r, o.resumeTarget, o.acceptConfigChange);
     const ResumedConfig rc = resumedTargetConfig(o.runDir, r, o.acceptConfigChange);
     if (retarget) writeRunFolder(o.runDir, r);  // (its bytes checked: from now on the run's)
     targetPath = rc.path;

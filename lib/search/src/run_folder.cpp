@@ -103,6 +103,21 @@ ResumedConfig resumedTargetConfig(const std::string& dir, const RunFolder& run, 
               " changed since the run started; going on with it (--accept-config-change)"};
 }
 
+bool retargetRunFolder(const std::string& dir, RunFolder& run, const std::string& target,
+                       bool acceptChange) {
+  std::error_code ec;
+  if (!fs::is_regular_file(target, ec)) throw Error(target + ": --target: no such target config");
+  const std::string path = fs::absolute(target).lexically_normal().string();
+  if (path == run.targetConfig) return false;
+  const fs::path copy = fs::path(dir) / "target.yaml";
+  const std::string kept = fileBytes(copy);
+  if (!kept.empty() && kept != fileBytes(path) && !acceptChange)
+    throw Error(target + ": --target: not the config the run started with (its copy: " +
+                copy.string() + "); give --accept-config-change to go on with it");
+  run.targetConfig = path;
+  return true;
+}
+
 void repairRunSettings(const std::string& dir, const SearchSettings& settings) {
   const fs::path p = fs::path(dir) / "settings.json";
   if (!fileBytes(p).empty()) return;

@@ -37,6 +37,12 @@ struct ResumedConfig {
   std::string path, placedAt, note;
 };
 ResumedConfig resumedTargetConfig(const std::string& dir, const RunFolder& run, bool acceptChange);
+// --resume --target PATH (a run folder carried to another checkout): run.targetConfig becomes
+// PATH, made absolute; refused, naming both, when PATH is not a regular file or does not hold the
+// bytes of the folder's copy (target.yaml), unless acceptChange. Whether it changed (the caller
+// writes run.json).
+bool retargetRunFolder(const std::string& dir, RunFolder& run, const std::string& target,
+                       bool acceptChange);
 // settings.json rewritten from the stored settings when it is missing or empty.
 void repairRunSettings(const std::string& dir, const SearchSettings& settings);
 
