@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "kfgi/report.h"
+#include "kfgi/text_file.h"
 
 using namespace kfgi;
 namespace fs = std::filesystem;
@@ -179,4 +180,13 @@ TEST(Compare, TimingCacheTimesAMemberOnceForTheSameCasesAndPairs) {
         << e.what();
   }
   fs::remove_all(dir);
+}
+
+// The tables kfgi reads back (pareto.csv, timed.csv) keep empty fields: a timing without a failure
+// ends in an empty column, a member without a confirmation has empty ones in the middle.
+TEST(CsvFields, EmptyFieldsKeepTheirPlace) {
+  EXPECT_EQ(csvFields("a,,b"), (std::vector<std::string>{"a", "", "b"}));
+  EXPECT_EQ(csvFields(",x"), (std::vector<std::string>{"", "x"}));
+  EXPECT_EQ(csvFields("a,"), (std::vector<std::string>{"a"}));
+  EXPECT_TRUE(csvFields("").empty());
 }

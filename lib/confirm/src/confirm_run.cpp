@@ -86,9 +86,7 @@ std::vector<FrontMember> readFront(const fs::path& runDir, const Index& index,
   std::string line;
   std::getline(csv, line);  // header: member,variant,<cost>_gain,<accuracy>_gain,...
   while (std::getline(csv, line)) {
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    const std::vector<std::string> f = csvFields(line);
     if (f.size() < 4)
       throw Error((runDir / "pareto.csv").string() + ": malformed row '" + line + "'");
     FrontMember m;

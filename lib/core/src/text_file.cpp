@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <sstream>
 
 #include "kfgi/error.h"
 
@@ -67,6 +68,13 @@ std::string printableUtf8(const std::string& bytes) {
     }
   }
   return out;
+}
+
+std::vector<std::string> csvFields(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream in(line);
+  for (std::string field; std::getline(in, field, ',');) fields.push_back(field);
+  return fields;
 }
 
 }  // namespace kfgi

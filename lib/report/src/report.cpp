@@ -853,9 +853,7 @@ TimingCache::TimingCache(std::string file) : file_(std::move(file)) {
     throw Error(file_ + ": not a table of timings (its first line is not '" +
                 std::string(kTimedHeader) + "')");
   for (int n = 2; std::getline(in, line); ++n) {
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
+    const std::vector<std::string> f = csvFields(line);
     try {
       if (f.size() < 10) throw Error("too few fields");
       FrontTiming t;

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace kfgi {
 
@@ -15,5 +16,9 @@ void writeTextFile(const std::filesystem::path& path, const std::string& text);
 // \xNN (and a backslash as it was). A program's or checker's message may hold any bytes; JSON and
 // terminals take only UTF-8.
 std::string printableUtf8(const std::string& bytes);
+
+// A line of a CSV file kfgi writes (no quoted fields) split at its commas: "a,,b" is {"a", "",
+// "b"}; a trailing comma ends the last field, "a," is {"a"}.
+std::vector<std::string> csvFields(const std::string& line);
 
 }  // namespace kfgi
