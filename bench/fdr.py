@@ -19,7 +19,6 @@ measurement goes on where it stopped) and OUT/fdr.md (the tables).
 import argparse
 import csv
 import json
-import math
 import os
 import re
 import sqlite3
@@ -161,14 +160,16 @@ def confirm(args, patch_path):
     return out
 
 
-def wilson(k, n):
-    """95 % Wilson score interval of a proportion, in %."""
+def wilson(args, k, n):
+    """95 % Wilson score interval of a proportion, in %: kf-stats (lib/stats)."""
     if n == 0:
         return (float("nan"), float("nan"))
-    z, p = 1.96, k / n
-    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
-    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
-    return (100 * max(0.0, centre - half), 100 * min(1.0, centre + half))
+    r = subprocess.run([os.path.join(args.bin, "kf-stats"), "proportion", str(k), str(n)],
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.exit("fdr: kf-stats failed: " + r.stderr.strip())
+    j = json.loads(r.stdout)
+    return (100 * j["lo"], 100 * j["hi"])
 
 
 def rates(rows):
@@ -186,8 +187,8 @@ def summary(args, rows):
     full = str(args.pairs or 10)
     main_rows = [r for r in rows if r["case"] == "mean" and r["pairs"] in (full, "")]
     n_null, fp, slower_nulls, n_eff, eff_faster, found = rates(main_rows)
-    lo, hi = wilson(fp, n_null)
-    plo, phi = wilson(found, n_eff)
+    lo, hi = wilson(args, fp, n_null)
+    plo, phi = wilson(args, found, n_eff)
     cases = " ".join(args.case) or "the training cases"
     md = ["# How often confirmation lies: %d planted controls measured" % len(
               {r["control"] for r in rows}), "",
@@ -210,8 +211,8 @@ def summary(args, rows):
         for k, case in groups:
             g = [r for r in rows if int(r["pairs"] or full) == k and r["case"] == case]
             n0, f0, s0, n1, _, d1 = rates(g)
-            a, b = wilson(f0, n0)
-            c, d = wilson(d1, n1)
+            a, b = wilson(args, f0, n0)
+            c, d = wilson(args, d1, n1)
             md.append("| %d | %s | %d | %d: %.1f %% [%.1f, %.1f] | %d | %d | %d: %.1f %% [%.1f, %.1f] |" % (
                 k, case, n0, f0, 100 * f0 / max(1, n0), a, b, s0, n1, d1, 100 * d1 / max(1, n1), c, d))
     md += ["", "By kind:", "", "| kind | measured | faster | no difference | slower | median gain |",

@@ -4,6 +4,8 @@
 //     one number per line: n, median, the bootstrap interval of the median, Wilcoxon's p
 //   kf-stats spearman < pairs
 //     two numbers per line (x y): n and Spearman's rho
+//   kf-stats proportion K N [--level 0.95]
+//     K successes of N trials: the rate and Wilson's score interval
 // Prints one JSON object; a line that is not the numbers asked for is an error naming it.
 #include <cmath>
 #include <cstdio>
@@ -69,6 +71,14 @@ int main(int argc, char** argv) try {
   paired->add_option("--seed", seed, "bootstrap seed")->capture_default_str();
   auto* spearman =
       app.add_subcommand("spearman", "two numbers per line (x y): n and Spearman's rho");
+  int successes = 0, trials = 0;
+  auto* proportion = app.add_subcommand(
+      "proportion", "K successes of N trials: the rate and Wilson's score interval");
+  proportion->add_option("K", successes, "successes")->required()->check(CLI::Range(0, 1000000000));
+  proportion->add_option("N", trials, "trials")->required()->check(CLI::Range(1, 1000000000));
+  proportion->add_option("--level", level, "the interval's level")
+      ->check(CLI::Range(0.5, 0.999))
+      ->capture_default_str();
   if (auto stop = cli::parse(app, "kf-stats", argc, argv)) return *stop;
   nlohmann::json out;
   if (paired->parsed()) {
@@ -84,6 +94,13 @@ int main(int argc, char** argv) try {
       y.push_back(r[1]);
     }
     out = {{"n", x.size()}, {"rho", kfgi::spearman(x, y)}};
+  } else if (proportion->parsed()) {
+    if (successes > trials)
+      throw Error("proportion: " + std::to_string(successes) + " successes of " +
+                  std::to_string(trials) + " trials: more successes than trials");
+    const Interval i = wilsonInterval(successes, trials, level);
+    out = {{"k", successes}, {"n", trials}, {"rate", static_cast<double>(successes) / trials},
+           {"lo", i.lo},     {"hi", i.hi},  {"level", level}};
   }
   std::cout << out.dump() << "\n";
   return 0;

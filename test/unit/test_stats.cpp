@@ -105,3 +105,19 @@ TEST(Stats, SpearmanRanksWithTiesAndRefusesConstants) {
   EXPECT_TRUE(std::isnan(spearman({1, 1, 1}, {1, 2, 3})));
   EXPECT_TRUE(std::isnan(spearman({1}, {2})));
 }
+
+// Wilson's interval by hand (z = 1.959964 at 95 %): 0 of 40 is [0, 8.76 %], 5 of 10 is
+// [23.66, 76.34 %], 40 of 40 is [91.24, 100 %]; no trials, no interval.
+TEST(Stats, WilsonIntervalOfAProportion) {
+  const Interval none = wilsonInterval(0, 40);
+  EXPECT_DOUBLE_EQ(none.lo, 0.0);
+  EXPECT_NEAR(none.hi, 0.08762, 1e-4);
+  const Interval half = wilsonInterval(5, 10);
+  EXPECT_NEAR(half.lo, 0.23659, 1e-4);
+  EXPECT_NEAR(half.hi, 0.76341, 1e-4);
+  const Interval all = wilsonInterval(40, 40);
+  EXPECT_NEAR(all.lo, 0.91238, 1e-4);
+  EXPECT_DOUBLE_EQ(all.hi, 1.0);
+  EXPECT_GT(wilsonInterval(0, 40, 0.99).hi, none.hi);
+  EXPECT_TRUE(std::isnan(wilsonInterval(0, 0).lo));
+}

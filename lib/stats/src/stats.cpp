@@ -36,6 +36,16 @@ double tieSum(const std::vector<int>& ties) {
 
 double twoSidedNormal(double z) { return std::min(1.0, std::erfc(std::fabs(z) / std::sqrt(2.0))); }
 
+// The z with two-sided normal tail 1 - level (1.96 at 0.95), by bisection.
+double normalCritical(double level) {
+  double lo = 0, hi = 40;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (twoSidedNormal(mid) > 1 - level ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 }  // namespace
 
 double median(std::vector<double> x) {
@@ -207,6 +217,15 @@ std::vector<double> ranks(const std::vector<double>& x) {
   return r;
 }
 }  // namespace
+
+Interval wilsonInterval(int successes, int trials, double level) {
+  if (trials <= 0) return {std::nan(""), std::nan("")};
+  const double n = trials, p = static_cast<double>(successes) / n, z = normalCritical(level);
+  const double shrink = 1 + z * z / n;
+  const double centre = (p + z * z / (2 * n)) / shrink;
+  const double half = z * std::sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / shrink;
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
 
 double spearman(const std::vector<double>& x, const std::vector<double>& y) {
   const std::size_t n = std::min(x.size(), y.size());

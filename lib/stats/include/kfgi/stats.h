@@ -22,6 +22,11 @@ struct Interval {
 Interval bootstrapMedian(const std::vector<double>& x, double level = 0.95, int resamples = 10000,
                          std::uint64_t seed = 1);
 
+// Wilson's score interval of a proportion, `successes` of `trials` (0 <= successes <= trials), at
+// `level`, as fractions within [0, 1]; both bounds NaN when trials is 0. (A false discovery rate
+// of 0 of 40 controls is at most 8.8 % at 95 %, not 0.)
+Interval wilsonInterval(int successes, int trials, double level = 0.95);
+
 // Two-sided p-value of Wilcoxon's signed-rank test that the paired differences are centred on
 // zero. Zero differences are dropped (Wilcoxon's method); exact null distribution for up to
 // 25 non-zero differences, the normal approximation with tie and continuity correction beyond.
