@@ -29,9 +29,16 @@ grep -q "^generation 4/4 " run-novelty/log.txt || fail "log lines"
 cat confirm.out
 head -1 run-novelty/confirmed.csv | grep -q '^member,variant,cost_ext_gain,cost_ate_gain,pairs,raced,train.computation.median' \
   || fail "confirmed.csv header: $(head -1 run-novelty/confirmed.csv)"
-confirmed=$(awk -F, 'NR > 1 && $16 == 50.000 && $17 == 50.000 && $22 >= 0 && $25 == 1 && $5 == 3 { n++ } END { print n + 0 }' \
+confirmed=$(awk -F, 'NR > 1 && $16 == 50.000 && $17 == 50.000 && $22 >= 0 && $26 == 1 && $5 == 3 { n++ } END { print n + 0 }' \
   run-novelty/confirmed.csv)
 [ "$confirmed" -ge 1 ] || fail "the planted improvement is not confirmed: $(cat run-novelty/confirmed.csv)"
+# Three pairs all faster: Wilcoxon's one-sided p is 1/8, and no correction makes it smaller, so no
+# member of the front holds at 5 % with it tested together with the others.
+head -1 run-novelty/confirmed.csv | grep -q ',front_p,confirmed,failure$' || fail "front_p column: $(head -1 run-novelty/confirmed.csv)"
+awk -F, 'NR > 1 && $27 == "" && $25 < 0.125 { bad = 1 } END { exit bad }' run-novelty/confirmed.csv \
+  || fail "a front p below 1/8 from 3 pairs: $(cat run-novelty/confirmed.csv)"
+grep -Eq "^[1-9][0-9]* of [0-9]+ member\(s\) timed confirmed; 0 of them with front p < 0.05" run-novelty/confirmed.txt \
+  || fail "confirmed.txt front line: $(cat run-novelty/confirmed.txt)"
 grep -q "rank correlation (Spearman) of cost EXT gain and held-out computation gain" run-novelty/confirmed.txt \
   || fail "confirmed.txt: $(cat run-novelty/confirmed.txt)"
 # pareto.csv carries the confirmation beside the cost gains; confirming again replaces it.

@@ -121,3 +121,16 @@ TEST(Stats, WilsonIntervalOfAProportion) {
   EXPECT_GT(wilsonInterval(0, 40, 0.99).hi, none.hi);
   EXPECT_TRUE(std::isnan(wilsonInterval(0, 0).lo));
 }
+
+// Holm by hand: p = (0.01, 0.04, 0.03, 0.5) sorted 0.01, 0.03, 0.04, 0.5 -> 4 x 0.01 = 0.04,
+// 3 x 0.03 = 0.09, 2 x 0.04 = 0.08 raised to 0.09 (step-down), 1 x 0.5; back in the given order.
+TEST(Stats, HolmAdjustmentStepsDown) {
+  const std::vector<double> a = holmAdjusted({0.01, 0.04, 0.03, 0.5});
+  ASSERT_EQ(a.size(), 4U);
+  EXPECT_NEAR(a[0], 0.04, 1e-12);
+  EXPECT_NEAR(a[1], 0.09, 1e-12);
+  EXPECT_NEAR(a[2], 0.09, 1e-12);
+  EXPECT_NEAR(a[3], 0.5, 1e-12);
+  EXPECT_DOUBLE_EQ(holmAdjusted({0.6, 0.7})[0], 1.0);  // capped at 1
+  EXPECT_TRUE(holmAdjusted({}).empty());
+}

@@ -41,6 +41,21 @@ GainEstimate estimate(const std::string& caseName, const std::string& measure,
   return e;
 }
 
+// Each timed member's frontP: the one-sided p (faster) of its time measure on the deciding cases,
+// Holm-adjusted over the members timed.
+void adjustOverFront(std::vector<ConfirmedMember>& members, bool heldOut) {
+  std::vector<double> p;
+  std::vector<ConfirmedMember*> timed;
+  for (auto& c : members) {
+    if (!c.failure.empty()) continue;
+    const GainEstimate& e = (heldOut ? c.heldOut : c.train).find("mean", c.timeMeasure);
+    p.push_back(e.median > 0 ? e.p / 2 : 1 - e.p / 2);
+    timed.push_back(&c);
+  }
+  const std::vector<double> adjusted = holmAdjusted(p);
+  for (std::size_t i = 0; i < timed.size(); ++i) timed[i]->frontP = adjusted[i];
+}
+
 Patch subPatch(const Patch& p, const std::vector<int>& keep) {
   Patch out;
   for (int k : keep) out.edits.push_back(p.edits[static_cast<std::size_t>(k)]);
@@ -203,6 +218,7 @@ std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator,
                   decisive.find("mean", "accuracy").interval.hi >= 0;
     out.push_back(std::move(c));
   }
+  adjustOverFront(out, !heldOutCases.empty());
   return out;
 }
 
@@ -245,7 +261,7 @@ std::string confirmedCsv(const std::vector<ConfirmedMember>& members, const Targ
         csv.append(",").append(set).append(".").append(m).append(".").append(part);
     }
   }
-  csv += ",confirmed,failure\n";
+  csv += ",front_p,confirmed,failure\n";
   auto num = [](double v) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.3f", v);
@@ -283,6 +299,9 @@ std::string confirmedCsv(const std::vector<ConfirmedMember>& members, const Targ
     for (char& ch : failure) {
       if (ch == ',' || ch == '\n' || ch == '"') ch = ch == '"' ? '\'' : ch == ',' ? ';' : ' ';
     }
+    char frontP[32] = "";
+    if (c.failure.empty()) std::snprintf(frontP, sizeof frontP, "%.4g", c.frontP);
+    csv.append(",").append(frontP);
     csv.append(c.confirmed ? ",1," : ",0,").append(failure).append("\n");
   }
   return csv;

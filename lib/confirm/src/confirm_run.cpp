@@ -109,15 +109,17 @@ std::string confirmedText(const fs::path& runDir, const TargetConfig& cfg,
       << ": members with a positive cost gain, " << firstPairs << " interleaved pairs each, up to "
       << pairs << " for those not raced out; held-out cases";
   for (const auto& c : heldOut) out << " " << c;
-  out << "; median gain % [95 % bootstrap interval]\n";
+  out << "; median gain % [95 % bootstrap interval]; front p: the one-sided Wilcoxon p of the "
+      << measure << " gain, Holm-adjusted over the members timed\n";
   char row[512];
-  std::snprintf(row, sizeof row, "%-7s %9s %9s %6s  %-32s %-32s %-32s %s\n", "member",
+  std::snprintf(row, sizeof row, "%-7s %9s %9s %6s  %-32s %-32s %-32s %-9s %s\n", "member",
                 ("cost " + cfg.costObjective.name).c_str(),
                 ("cost " + cfg.accuracyObjective.name).c_str(), "pairs",
                 ("held-out " + measure).c_str(), "held-out total",
-                ("held-out " + cfg.accuracyObjective.name).c_str(), "confirmed");
+                ("held-out " + cfg.accuracyObjective.name).c_str(), "front p", "confirmed");
   out << row;
   std::vector<double> cost, time;
+  int confirmedCount = 0, holding = 0;
   for (const auto& c : confirmed) {
     if (!c.failure.empty()) {
       std::snprintf(row, sizeof row, "%-7s %+8.2f%% %+8.2f%% %6s  failed: ", c.name.c_str(),
@@ -132,16 +134,20 @@ std::string confirmedText(const fs::path& runDir, const TargetConfig& cfg,
       std::snprintf(b, sizeof b, "%+7.2f [%+7.2f, %+7.2f]", e.median, e.interval.lo, e.interval.hi);
       return std::string(b);
     };
-    std::snprintf(row, sizeof row, "%-7s %+8.2f%% %+8.2f%% %6d  %-32s %-32s %-32s %s\n",
+    std::snprintf(row, sizeof row, "%-7s %+8.2f%% %+8.2f%% %6d  %-32s %-32s %-32s %-9.4g %s\n",
                   c.name.c_str(), c.searched.cost, c.searched.accuracy, h.pairs,
-                  cell(measure).c_str(), cell("total").c_str(), cell("accuracy").c_str(),
+                  cell(measure).c_str(), cell("total").c_str(), cell("accuracy").c_str(), c.frontP,
                   c.confirmed ? "yes"
                   : c.raced   ? "no (raced out)"
                               : "no");
     out << row;
+    confirmedCount += c.confirmed ? 1 : 0;
+    holding += c.confirmed && c.frontP < 0.05 ? 1 : 0;
     cost.push_back(c.searched.cost);
     time.push_back(h.find("mean", measure).median);
   }
+  out << confirmedCount << " of " << cost.size() << " member(s) timed confirmed; " << holding
+      << " of them with front p < 0.05 (their gain holds with the whole front tested at once)\n";
   const double rho = spearman(cost, time);
   out << "rank correlation (Spearman) of cost " << cfg.costObjective.name << " gain and held-out "
       << measure << " gain over " << cost.size()

@@ -218,6 +218,21 @@ std::vector<double> ranks(const std::vector<double>& x) {
 }
 }  // namespace
 
+std::vector<double> holmAdjusted(const std::vector<double>& p) {
+  std::vector<std::size_t> order(p.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return p[a] < p[b]; });
+  std::vector<double> adjusted(p.size());
+  double running = 0;  // step-down: never below the adjusted p of a smaller p
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const double m = static_cast<double>(order.size() - k);
+    running = std::max(running, std::min(1.0, m * p[order[k]]));
+    adjusted[order[k]] = running;
+  }
+  return adjusted;
+}
+
 Interval wilsonInterval(int successes, int trials, double level) {
   if (trials <= 0) return {std::nan(""), std::nan("")};
   const double n = trials, p = static_cast<double>(successes) / n, z = normalCritical(level);

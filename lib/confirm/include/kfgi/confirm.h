@@ -59,7 +59,8 @@ Confirmation estimateGains(const std::string& hash, const std::vector<PairedRuns
 // member is confirmed when, on the held-out cases (the training cases when there are none), that
 // interval lies above 0 and the accuracy interval does not lie below 0. A member that fails on a
 // case (the held-out ones were never run in the search) is recorded with its failure and not
-// confirmed; the reference failing is an Error.
+// confirmed; the reference failing is an Error. Each member's frontP corrects its time p for the
+// number of members timed.
 struct ConfirmedMember {
   std::string name, hash;  // name: the member's file name in the run's pareto/ folder
   Objectives searched;     // what the search saw (deterministic cost gains)
@@ -67,7 +68,11 @@ struct ConfirmedMember {
   bool raced = false;       // dropped after the first pairs
   std::string timeMeasure;  // computation or total
   bool confirmed = false;   // faster beyond noise, no accuracy loss beyond noise
-  std::string failure;      // not empty: the variant failed on a case (no estimates then)
+  // The front is many tests at once: the one-sided Wilcoxon p that the time measure's gain on
+  // the deciding cases is above 0, Holm-adjusted over every member timed (a raced-out one with
+  // its first pairs). Below 0.05: the gain holds even with the whole front tested together.
+  double frontP = 1;
+  std::string failure;  // not empty: the variant failed on a case (no estimates then)
 };
 struct FrontMember {
   std::string name;

@@ -33,6 +33,11 @@ Interval wilsonInterval(int successes, int trials, double level = 0.95);
 // 1 when every difference is zero.
 double wilcoxonSignedRank(const std::vector<double>& differences);
 
+// Holm's step-down adjustment of p-values tested together: rejecting those adjusted below alpha
+// keeps the chance of any false rejection among them at most alpha. In the order given; each at
+// most 1, and never below its own p.
+std::vector<double> holmAdjusted(const std::vector<double>& p);
+
 struct MannWhitney {
   double u = 0;  // U of the first sample: the pairs (a, b) with a > b, ties counting one half
   double p = 1;  // two-sided
