@@ -270,7 +270,11 @@ def main():
             rows = list(reader)
             header = reader.fieldnames
         if header != FIELDS:
-            # Written before rows had their pairs and case: each was the mean at --pairs.
+            # Written before rows had their pairs and case: each was the mean at the pairs it was
+            # measured with, which only the caller knows (the default would mislabel it for good).
+            if not args.pairs:
+                sys.exit("fdr: %s was written before its rows named their pairs: give --pairs N, "
+                         "the pairs it was measured with, to rewrite it" % csv_path)
             for r in rows:
                 r.setdefault("pairs", str(args.pairs or 10))
                 r.setdefault("case", "mean")

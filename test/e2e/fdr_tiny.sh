@@ -40,6 +40,11 @@ with open("old/fdr.csv", "w", newline="") as f:
     w.writeheader()
     w.writerows(rows)
 PY
+# (Which pairs its rows had only the caller knows: without --pairs it is refused, left as it was.)
+cp old/fdr.csv old.before
+expect_fail 1 "fdr: old/fdr.csv was written before its rows named their pairs: give --pairs N" -- \
+  python3 "$KFGI_SRC/bench/fdr.py" --config tiny.yaml --db t.sqlite --out old --summary-only --bin "$KFGI_BIN"
+cmp -s old/fdr.csv old.before || fail "old fdr.csv changed by a refused call"
 python3 "$KFGI_SRC/bench/fdr.py" --config tiny.yaml --db t.sqlite --out old --pairs 3 --summary-only --bin "$KFGI_BIN" \
   > old.out 2> old.err || fail "old fdr.csv: $(cat old.err)"
 head -1 old/fdr.csv | grep -q '^control,kind,patch,pairs,case,measure,' || fail "old fdr.csv not rewritten: $(head -1 old/fdr.csv)"
