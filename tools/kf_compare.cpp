@@ -68,6 +68,9 @@ ComparedRun compared(const std::string& dir, const Options& o, CompareOptions& o
   options.costName = cfg.costObjective.name;  // (the runs compared are of one target)
   options.accuracyName = cfg.accuracyObjective.name;
   ComparedRun cr;
+  cr.label = fs::path(dir).lexically_normal().filename().string();
+  if (cr.label.empty())
+    cr.label = fs::path(dir).lexically_normal().parent_path().filename().string();
   std::optional<MutationDb> opened;
   if (history) {
     cr.run = loadRunHistory((fs::path(dir) / "history.json").string());

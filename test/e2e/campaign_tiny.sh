@@ -22,8 +22,8 @@ variants=$(sqlite3 t.sqlite "SELECT count(*) FROM variants")
 # Each run's best held-out member at no accuracy loss A/B-timed (TIME_PAIRS, 5), kept in timed.csv.
 timed=$(grep -c . res/compare/timed.csv)
 [ "$timed" -ge 2 ] || fail "no member timed: $(cat res/compare/timed.csv)"
-grep -qE '^\| [0-9]+ \| novelty \| 1 \|.* \| [+-][0-9.]+ % \[[+-][0-9.]+ %, [+-][0-9.]+ %\] \(5 pairs\) \|$' res/compare/compare.md \
-  || fail "no timed column: $(grep '^| [0-9]' res/compare/compare.md)"
+grep -qE '^\| novelty-1 \| novelty \| 1 \|.* \| [+-][0-9.]+ % \[[+-][0-9.]+ %, [+-][0-9.]+ %\] \(5 pairs\) \|$' res/compare/compare.md \
+  || fail "no timed column: $(grep '^| [a-z]*-[0-9]' res/compare/compare.md)"
 cp res/compare/timed.csv timed.first
 grid 2> second.err || fail "second call: $(cat second.err)"
 cmp -s timed.first res/compare/timed.csv || fail "the second call timed again: $(diff timed.first res/compare/timed.csv)"
@@ -35,7 +35,7 @@ grep -q 'Vargha-Delaney A12' $md && grep -qE '^\| novelty vs objective \| [0-9.]
 grep -q 'behaviour cells reached' $md || fail "no cells: $(cat $md)"
 # objective seed 1 draws its first generation as novelty seed 1 did: those variants are shared.
 shared=$(awk -F'|' '$3 ~ /objective/ && $4 ~ / 1 / { gsub(/ /, "", $8); print $8 }' $md)
-[ -n "$shared" ] && [ "$shared" -gt 0 ] || fail "objective seed 1 shared nothing with novelty seed 1: $(grep '^| [0-9]' $md)"
+[ -n "$shared" ] && [ "$shared" -gt 0 ] || fail "objective seed 1 shared nothing with novelty seed 1: $(grep '^| [a-z]*-[0-9]' $md)"
 # ... and count in its budget as evaluations (answered by the other run's results, not computed),
 # so every run of the grid gets the same number of generations from the same budget.
 grep -q "^generation 1/4  evaluations 8  cache hits 0 .* 8 answered by results stored before the run" camp/runs/objective-1/log.txt \

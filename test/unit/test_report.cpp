@@ -58,6 +58,11 @@ TEST(Compare, HypervolumeAndMannWhitneyOnHandMadeFronts) {
                           "| 6 | objective | 6 | 0 | 0 | 0 | 0 | 0 | 1 | 0.000 |"}) {
     EXPECT_NE(md.find(row), std::string::npos) << row << "\n" << md;
   }
+  // The best at no accuracy loss of each front: run 6's one member loses accuracy, it has none.
+  EXPECT_NE(
+      md.find("| 6 | objective | 6 | 0 | 0 | 0 | 0 | 0 | 1 | 0.000 | +3.00 % | -20.00 % | n/a |"),
+      std::string::npos)
+      << md;
   // Medians and quartiles (type 7): hypervolumes 100, 250, 300; best EXT 10, 20, 30; cells 1, 0, 0.
   EXPECT_NE(
       md.find("| novelty | 3 | 250.000 [175.000, 275.000] | - | +20.00 % [+15.00 %, +25.00 %] "
@@ -65,9 +70,10 @@ TEST(Compare, HypervolumeAndMannWhitneyOnHandMadeFronts) {
       std::string::npos)
       << md;
   // Every novelty hypervolume above every objective one: U = 9 of 9, exact p = 2/20, A12 = 1.
-  // Best EXT (train): 10, 20, 30 against 1, 2, 3: the same. Cells 1, 0, 0 against 0, 0, 0: three
-  // wins and six ties, U = 6, A12 = 0.67 (with ties: the normal approximation).
-  EXPECT_NE(md.find("| novelty vs objective | 9.0 | 0.1 | 1.00 | 9.0 | 0.1 | 1.00 | 6.0 | 0.505 | "
+  // Best EXT at no ATE loss (train): 10, 20, 30 against 1, 2 (run 6 has none): U = 6 of 6, exact
+  // p = 2/10. Cells 1, 0, 0 against 0, 0, 0: three wins and six ties, U = 6, A12 = 0.67 (with
+  // ties: the normal approximation).
+  EXPECT_NE(md.find("| novelty vs objective | 9.0 | 0.1 | 1.00 | 6.0 | 0.2 | 1.00 | 6.0 | 0.505 | "
                     "0.67 |"),
             std::string::npos)
       << md;
@@ -128,7 +134,8 @@ TEST(Compare, HeldOutHypervolumeBestAtNoAccuracyLossAndTimings) {
                     "+10.00 % [+9.00 %, +11.00 %] | +9.50 % [+9.50 %, +9.50 %] |"),
             std::string::npos)
       << md;
-  EXPECT_NE(md.find("| U (hypervolume, held out) | p | A12 | U (best cost) |"), std::string::npos)
+  EXPECT_NE(md.find("| U (hypervolume, held out) | p | A12 | U (best cost at no accuracy loss) |"),
+            std::string::npos)
       << md;
   EXPECT_NE(md.find("| U (timed cost) | p | A12 |"), std::string::npos) << md;
   EXPECT_NE(md.find("how much of the counted gain is real time"), std::string::npos) << md;

@@ -1102,7 +1102,7 @@ class ComparisonWriter {
     std::vector<std::pair<std::string, const ByMethod*>> measures = {
         {heldOut ? "hypervolume, held out" : "hypervolume",
          heldOut ? &heldOutHvByMethod_ : &hvByMethod_},
-        {"best " + X_, &bestByMethod_},
+        {"best " + X_ + " at no " + A_ + " loss", &bestByMethod_},
         {"cells", &cellsByMethod_}};
     if (anyTimed_) measures.push_back({"timed " + X_, &timedByMethod_});
     md_ += mannWhitneyTable(measures);
@@ -1138,10 +1138,10 @@ class ComparisonWriter {
     md_ +=
         "\n\n| run | method | seed | generations | evaluations | cache hits | shared | cells | "
         "front | hypervolume | best " +
-        X_ + " (train) | best " + A_ + " (train) | hypervolume (held out) | best " + X_ +
-        " (held out) | timed " + X_ +
+        X_ + " (train) | best " + A_ + " (train) | best " + X_ + " at no " + A_ +
+        " loss (train) | hypervolume (held out) | best " + X_ + " (held out) | timed " + X_ +
         " (held out) |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- "
-        "| --- | --- | --- |\n";
+        "| --- | --- | --- | --- |\n";
   }
 
   // "median [lo, hi] (N pairs)" of a timing, "-" when there is none, "failed" when it failed.
@@ -1177,6 +1177,11 @@ class ComparisonWriter {
                                               : std::max(bestAccuracy, m.objectives.accuracy);
     }
     const double hv = hypervolume(objs, o_.referencePoint);
+    double bestNoLoss = NAN;  // (on the front: a member that dominates it qualifies too)
+    for (const auto& m : r.front) {
+      if (m.objectives.accuracy >= 0 && (std::isnan(bestNoLoss) || m.objectives.cost > bestNoLoss))
+        bestNoLoss = m.objectives.cost;
+    }
     double heldOutHv = NAN, heldOut = NAN, timed = NAN;
     if (cr.heldOutMeasured) {
       std::vector<Objectives> held;
@@ -1189,22 +1194,23 @@ class ComparisonWriter {
     hvByMethod_[method].push_back(hv);
     heldOutHvByMethod_[method].push_back(heldOutHv);
     timedByMethod_[method].push_back(timed);
-    bestByMethod_[method].push_back(o_.heldOutCases.empty() ? bestCost : heldOut);
+    bestByMethod_[method].push_back(o_.heldOutCases.empty() ? bestNoLoss : heldOut);
     const long shared = sharedWithEarlier(startOf(r));
     sharedInAll_ += shared;
     const double cells = cellsReached(r);
     cellsByMethod_[method].push_back(cells);
     convergenceByMethod_[method].push_back(convergenceOf(r));
-    md_ += "| " + std::to_string(r.record.id) + " | " + method + " | " +
-           std::to_string(r.record.seed) + " | " + std::to_string(r.generations.size()) + " | " +
-           std::to_string(r.evaluations) + " | " + std::to_string(r.cacheHits) + " | " +
-           std::to_string(shared) + " | " + num(cells, "%.0f") + " | " +
-           std::to_string(r.front.size()) + " | " + num(hv, "%.3f") + " | " + signedPct(bestCost) +
-           " | " + signedPct(bestAccuracy) + " | " +
+    const std::string label = cr.label.empty() ? std::to_string(r.record.id) : cr.label;
+    md_ += "| " + label + " | " + method + " | " + std::to_string(r.record.seed) + " | " +
+           std::to_string(r.generations.size()) + " | " + std::to_string(r.evaluations) + " | " +
+           std::to_string(r.cacheHits) + " | " + std::to_string(shared) + " | " +
+           num(cells, "%.0f") + " | " + std::to_string(r.front.size()) + " | " + num(hv, "%.3f") +
+           " | " + signedPct(bestCost) + " | " + signedPct(bestAccuracy) + " | " +
+           signedPct(bestNoLoss) + " | " +
            (cr.heldOutMeasured ? num(heldOutHv, "%.3f") : std::string("-")) + " | " +
            (cr.heldOutMeasured ? signedPct(heldOut) : std::string("-")) + " | " + timing(cr.timed) +
            " |\n";
-    frontsData_ += "# run " + std::to_string(r.record.id) + "\n";
+    frontsData_ += "# run " + label + "\n";
     for (const auto& m : r.front) {
       frontsData_ +=
           num(m.objectives.cost, "%.4f") + " " + num(m.objectives.accuracy, "%.4f") + "\n";
@@ -1214,16 +1220,15 @@ class ComparisonWriter {
     frontsData_ += "\n\n";
     plot_ += std::string(plot_.empty() ? "plot " : ", \\\n     ") + "'fronts.dat' index " +
              std::to_string(block_++) + " using 1:2 with linespoints pt 7 lw 2 title '" + method +
-             " seed " + std::to_string(r.record.seed) + " (run " + std::to_string(r.record.id) +
-             ")'";
+             " seed " + std::to_string(r.record.seed) + " (" + label + ")'";
   }
 
   void methodsTable() {
     md_ +=
         "\n## Methods\n\nMedian [first quartile, third quartile] over each method's runs.\n\n"
         "| method | runs | hypervolume | hypervolume (held out) | best " +
-        X_ + " (" + std::string(o_.heldOutCases.empty() ? "train" : "held out") + ") | timed " +
-        X_ +
+        X_ + " at no " + A_ + " loss (" +
+        std::string(o_.heldOutCases.empty() ? "train" : "held out") + ") | timed " + X_ +
         " (held out) | behaviour cells reached |\n| --- | --- | --- | --- | --- | --- | --- |\n";
     for (const auto& [m, hv] : hvByMethod_) {
       md_ += "| " + m + " | " + std::to_string(hv.size()) + " | " + medianIqr(hv, "%.3f", false) +

@@ -86,6 +86,7 @@ struct HeldOutMember {
 };
 struct ComparedRun {
   RunData run;
+  std::string label;  // how the tables name the run (kf-compare: its folder's name); else its id
   bool heldOutMeasured = false;
   std::vector<HeldOutMember> heldOut;  // the front's members that ran ok on every held-out case
   // The best of them at no accuracy loss (bestAtNoAccuracyLoss), A/B-timed on the held-out
