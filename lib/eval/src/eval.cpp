@@ -225,9 +225,10 @@ SandboxResult runStarted(const std::vector<std::string>& argv, const std::string
                             ") in three tries; nothing stored for this variant");
 }
 
-// A run killed at its timeout while it mostly waited for a CPU was starved by the machine's load,
-// and its timeout would be stored as the variant's own (a cache poisoned by load): run it again
-// with the timeout doubled, three times at most, then fail the evaluation rather than store it.
+// A run killed at its timeout while it mostly waited for a CPU (or, runnable, had hardly had
+// one) was starved by the machine's load, and its timeout would be stored as the variant's own
+// (a cache poisoned by load): run it again with the timeout doubled, three times at most, then
+// fail the evaluation rather than store it.
 // (A busy loop gets there too while the load lasts: it is stored once it has had its third.)
 SandboxResult runUnstarved(const std::vector<std::string>& argv, const std::string& dir,
                            SandboxLimits limits, const std::string& what) {
@@ -236,8 +237,9 @@ SandboxResult runUnstarved(const std::vector<std::string>& argv, const std::stri
     if (!starvedByLoad(s, limits.timeoutSeconds)) return s;
     char said[200];
     std::snprintf(said, sizeof said,
-                  "killed at its %.0f s timeout after %.1f s of CPU, %.1f s waiting for one",
-                  limits.timeoutSeconds, s.cpuSeconds, s.waitSeconds);
+                  "killed at its %.0f s timeout after %.1f s of CPU, %.1f s waiting for one%s",
+                  limits.timeoutSeconds, s.cpuSeconds, s.waitSeconds,
+                  s.runnable ? ", still waiting at the kill" : "");
     if (attempt == 3) {
       throw InfrastructureError(what + ": starved by the machine's load four times (last " + said +
                                 "); nothing stored for this variant");
