@@ -20,9 +20,9 @@ stored() { sqlite3 t.sqlite "SELECT count(*) FROM case_results"; }
 before=$(stored)
 
 start_load
-expect_fail 1 "case small: starved by the machine's load four times \(last killed at its [0-9]+ s timeout after [0-9.]+ s of CPU, [0-9.]+ s waiting for one\); nothing stored for this variant" -- \
+expect_fail 1 "case small: starved by the machine's load \(killed at its [0-9]+ s timeout after [0-9.]+ s of CPU, [0-9.]+ s waiting for one(, still waiting at the kill)?\), four times in a row; nothing stored for this variant" -- \
   taskset -c 0 "$E" --config tiny.yaml --db t.sqlite --patch spin.patch --case small
-[ "$(grep -c "starved by the machine's load, run again" err.txt)" -eq 3 ] || fail "three reruns expected: $(cat err.txt)"
+[ "$(grep -c "starved by the machine's load (.*), run again" err.txt)" -eq 3 ] || fail "three reruns expected: $(cat err.txt)"
 [ "$(stored)" -eq "$before" ] || fail "a starved run was stored: $(sqlite3 t.sqlite 'SELECT outcome, detail FROM case_results')"
 stop_load
 echo "  starved four times: failed, nothing stored"

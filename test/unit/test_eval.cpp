@@ -15,6 +15,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
 
 #include "kfgi/config.h"
 #include "kfgi/cost.h"
@@ -430,4 +431,64 @@ TEST(Sandbox, ABusyLoopStarvedByLoadIsToldApart) {
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 0) << "3: affinity, 4: nice, 5: no timeout or no usage, "
                                        "6: not told apart";
+}
+
+// A run the kernel's out-of-memory killer ended is the machine's: its SIGKILL (or timeout) says
+// nothing about the program and must not be stored. A program that kills itself the same way,
+// with no out-of-memory kill meanwhile, keeps its end.
+namespace {
+// A memory cgroup of `bytes` below this process's own (cgroup v1's memory hierarchy, or v2's),
+// or "" with `why` when none can be made here.
+std::string makeMemoryCgroup(std::uint64_t bytes, std::string& why) {
+  std::ifstream self("/proc/self/cgroup");
+  std::string v1, v2;
+  for (std::string line; std::getline(self, line);) {
+    const std::size_t a = line.find(':'), b = line.find(':', a + 1);
+    if (a == std::string::npos || b == std::string::npos) continue;
+    const std::string controllers = line.substr(a + 1, b - a - 1), path = line.substr(b + 1);
+    if (controllers == "memory") v1 = "/sys/fs/cgroup/memory" + path;
+    if (controllers.empty()) v2 = "/sys/fs/cgroup" + path;
+  }
+  const std::string name = "/kfgi-oom-" + std::to_string(getpid());
+  for (const auto& [base, limit] : {std::pair{v1, "memory.limit_in_bytes"}, {v2, "memory.max"}}) {
+    if (base.empty() || !std::filesystem::exists(base + "/" + limit)) continue;
+    std::error_code ec;
+    if (!std::filesystem::create_directory(base + name, ec)) continue;
+    std::ofstream(base + name + "/" + limit) << bytes << std::flush;
+    std::ifstream back(base + name + "/" + limit);
+    std::uint64_t set = 0;
+    if (back >> set && set == bytes) return base + name;
+    std::filesystem::remove(base + name, ec);
+  }
+  why = "no memory cgroup can be made here (/proc/self/cgroup names none this process may limit)";
+  return "";
+}
+}  // namespace
+
+TEST(Sandbox, AKillByTheOutOfMemoryKillerIsTheMachines) {
+  const SandboxResult own = runFor({"/bin/sh", "-c", "kill -9 $$"}, 10.0);
+  ASSERT_EQ(own.end, SandboxResult::End::Signaled);
+  EXPECT_EQ(own.signal, SIGKILL);
+  EXPECT_FALSE(own.machineOutOfMemory);
+  if (oomKillCount() < 0) GTEST_SKIP() << "/proc/vmstat has no oom_kill count";
+  std::string why;
+  const std::string cgroup = makeMemoryCgroup(64ull << 20, why);
+  if (cgroup.empty()) GTEST_SKIP() << why;
+  // In a child of its own, moved into the 64 MiB cgroup: dd's 256 MiB buffer, filled, cannot fit.
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    std::ofstream(cgroup + "/cgroup.procs") << getpid() << std::flush;
+    const SandboxResult r =
+        runFor({"/bin/dd", "if=/dev/zero", "of=/dev/null", "bs=256M", "count=1"}, 30.0);
+    std::fprintf(stderr, "in 64 MiB: %s, signal %d\n",
+                 r.end == SandboxResult::End::Signaled ? "signaled" : "not signaled", r.signal);
+    _exit(r.end != SandboxResult::End::Signaled ? 5 : r.machineOutOfMemory ? 0 : 6);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  std::error_code ec;
+  for (int i = 0; i < 50 && !std::filesystem::remove(cgroup, ec); ++i) usleep(100000);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "5: dd was not killed, 6: not told the machine's";
 }

@@ -225,28 +225,47 @@ SandboxResult runStarted(const std::vector<std::string>& argv, const std::string
                             ") in three tries; nothing stored for this variant");
 }
 
-// A run killed at its timeout while it mostly waited for a CPU (or, runnable, had hardly had
-// one) was starved by the machine's load, and its timeout would be stored as the variant's own
-// (a cache poisoned by load): run it again with the timeout doubled, three times at most, then
-// fail the evaluation rather than store it.
-// (A busy loop gets there too while the load lasts: it is stored once it has had its third.)
-SandboxResult runUnstarved(const std::vector<std::string>& argv, const std::string& dir,
-                           SandboxLimits limits, const std::string& what) {
+// What the machine, not the program, made of a run: "" when the run's end is the program's own.
+// Killed at its timeout while it mostly waited for a CPU (or, runnable, had hardly had one):
+// starved by the machine's load. Killed (or timed out) while the kernel's out-of-memory killer
+// killed a process: the machine's memory ran out.
+std::string machineCause(const SandboxResult& s, const SandboxLimits& limits) {
+  char said[200];
+  if (s.machineOutOfMemory) {
+    std::snprintf(said, sizeof said, "%s",
+                  s.end == SandboxResult::End::TimedOut
+                      ? "killed at its timeout"
+                      : ("killed by signal " + std::to_string(s.signal)).c_str());
+    return std::string("ended while the machine ran out of memory (") + said +
+           "; the kernel's out-of-memory killer killed a process meanwhile)";
+  }
+  if (!starvedByLoad(s, limits.timeoutSeconds)) return "";
+  std::snprintf(said, sizeof said,
+                "killed at its %.0f s timeout after %.1f s of CPU, %.1f s waiting for one%s",
+                limits.timeoutSeconds, s.cpuSeconds, s.waitSeconds,
+                s.runnable ? ", still waiting at the kill" : "");
+  return std::string("starved by the machine's load (") + said + ")";
+}
+
+// A run whose end was the machine's doing (machineCause) would store the machine's state as the
+// variant's (a cache poisoned by load or memory): run it again (a starved one with its timeout
+// doubled), three times at most, then fail the evaluation rather than store it. (A busy loop
+// gets starved too while the load lasts: it is stored once it has had its third.)
+SandboxResult runAsItsOwn(const std::vector<std::string>& argv, const std::string& dir,
+                          SandboxLimits limits, const std::string& what) {
   for (int attempt = 0;; ++attempt) {
     const SandboxResult s = runStarted(argv, dir, limits, what);
-    if (!starvedByLoad(s, limits.timeoutSeconds)) return s;
-    char said[200];
-    std::snprintf(said, sizeof said,
-                  "killed at its %.0f s timeout after %.1f s of CPU, %.1f s waiting for one%s",
-                  limits.timeoutSeconds, s.cpuSeconds, s.waitSeconds,
-                  s.runnable ? ", still waiting at the kill" : "");
+    const std::string cause = machineCause(s, limits);
+    if (cause.empty()) return s;
     if (attempt == 3) {
-      throw InfrastructureError(what + ": starved by the machine's load four times (last " + said +
-                                "); nothing stored for this variant");
+      throw InfrastructureError(what + ": " + cause +
+                                ", four times in a row; nothing stored for this variant");
     }
-    std::fprintf(stderr, "kfgi: %s: %s: starved by the machine's load, run again\n", what.c_str(),
-                 said);
-    limits.timeoutSeconds *= 2;
+    std::fprintf(stderr, "kfgi: %s: %s, run again\n", what.c_str(), cause.c_str());
+    if (s.machineOutOfMemory)
+      std::this_thread::sleep_for(std::chrono::seconds(5));
+    else
+      limits.timeoutSeconds *= 2;
     std::error_code ec;
     for (const auto& e : fs::directory_iterator(dir, ec)) fs::remove_all(e.path(), ec);
   }
@@ -757,7 +776,7 @@ CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::stri
                   "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1"};
   }
   r.load = loadAverage();
-  const SandboxResult s = runUnstarved(argv, runDir, limits, "case " + c.name);
+  const SandboxResult s = runAsItsOwn(argv, runDir, limits, "case " + c.name);
   r.runSeconds = s.wallSeconds;
   r.sandbox = s.containment;
   r.outcome = outcomeOfRun(s, r.detail);

@@ -403,7 +403,21 @@ SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::stri
   }
   const Job job{argv, workdir, limits, root, uid};
   if (monitor == 0) runMonitor(job, evaluator, pipeFd, flagFd);
-  return awaitMonitor(job, monitor, pipeFd, flagFd, start);
+  const long oomBefore = oomKillCount();
+  result = awaitMonitor(job, monitor, pipeFd, flagFd, start);
+  const bool ended =
+      result.end == SandboxResult::End::Signaled || result.end == SandboxResult::End::TimedOut;
+  result.machineOutOfMemory = ended && oomBefore >= 0 && oomKillCount() > oomBefore;
+  return result;
+}
+
+long oomKillCount() {
+  std::ifstream in("/proc/vmstat");
+  std::string key;
+  for (long value = 0; in >> key >> value;) {
+    if (key == "oom_kill") return value;
+  }
+  return -1;
 }
 
 }  // namespace kfgi

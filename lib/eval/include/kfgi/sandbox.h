@@ -33,6 +33,11 @@ struct SandboxResult {
   double waitSeconds = 0;
   bool runnable = false;
   bool usageKnown = false;
+  // Killed by a signal or at its timeout while the kernel's out-of-memory killer killed a
+  // process (its count in /proc/vmstat rose during the run; the program, or its sandbox's
+  // monitor): the machine ran out of memory, and how the run ended says nothing about the
+  // program (its own limit, the address space, makes an allocation fail instead).
+  bool machineOutOfMemory = false;
   std::string stdoutTail, stderrTail;
   std::string containment;  // what contained it, e.g. "namespaces(pid,mount,net)+read-only fs+own
                             // uid+rlimits"
@@ -47,6 +52,10 @@ struct SandboxResult {
 // nothing about the program (a busy loop uses its CPU, a sleeping program does not wait on a run
 // queue), so it must not be stored.
 bool starvedByLoad(const SandboxResult& r, double timeoutSeconds);
+
+// How many processes the kernel's out-of-memory killer has killed since boot (/proc/vmstat
+// oom_kill, a memory cgroup's kills included); -1 when the kernel does not say.
+long oomKillCount();
 
 // Runs argv[0] (an absolute path) in `workdir`. Output goes to files in workdir.
 SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::string& workdir,
