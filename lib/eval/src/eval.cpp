@@ -230,16 +230,15 @@ SandboxResult runStarted(const std::vector<std::string>& argv, const std::string
 // starved by the machine's load. Killed (or timed out) while the kernel's out-of-memory killer
 // killed a process: the machine's memory ran out.
 std::string machineCause(const SandboxResult& s, const SandboxLimits& limits) {
-  char said[200];
   if (s.machineOutOfMemory) {
-    std::snprintf(said, sizeof said, "%s",
-                  s.end == SandboxResult::End::TimedOut
-                      ? "killed at its timeout"
-                      : ("killed by signal " + std::to_string(s.signal)).c_str());
-    return std::string("ended while the machine ran out of memory (") + said +
+    const std::string how = s.end == SandboxResult::End::TimedOut
+                                ? "killed at its timeout"
+                                : "killed by signal " + std::to_string(s.signal);
+    return "ended while the machine ran out of memory (" + how +
            "; the kernel's out-of-memory killer killed a process meanwhile)";
   }
   if (!starvedByLoad(s, limits.timeoutSeconds)) return "";
+  char said[200];
   std::snprintf(said, sizeof said,
                 "killed at its %.0f s timeout after %.1f s of CPU, %.1f s waiting for one%s",
                 limits.timeoutSeconds, s.cpuSeconds, s.waitSeconds,
