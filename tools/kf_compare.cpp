@@ -6,12 +6,12 @@
 #include <optional>
 
 #include "common/cli.h"
+#include "kfgi/compare.h"
 #include "kfgi/config.h"
 #include "kfgi/confirm.h"
 #include "kfgi/db.h"
 #include "kfgi/error.h"
 #include "kfgi/eval.h"
-#include "kfgi/report.h"
 #include "kfgi/run_folder.h"
 #include "kfgi/search.h"
 

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "kfgi/compare.h"
 #include "kfgi/report.h"
 #include "kfgi/text_file.h"
 

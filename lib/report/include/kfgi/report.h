@@ -1,6 +1,6 @@
 // Reports of search runs: a self-contained folder (report.md and PNG figures made by gnuplot,
 // with the data and scripts that drew them), held-out re-evaluation of the Pareto members, and
-// the comparison of runs of different methods and seeds.
+// runs as stored or as portable histories. The comparison of runs is kfgi/compare.h.
 #pragma once
 
 #include <cmath>
@@ -71,52 +71,6 @@ struct ReportOptions {
 // Writes out/report.md and its figures; returns the files written (figures first).
 std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator,
                                      const ReportOptions& options);
-
-struct CompareOptions {
-  std::string out;
-  Objectives referencePoint{0, -10};  // the hypervolume's lower corner (cost %, accuracy %)
-  std::string costName = "cost",
-              accuracyName = "accuracy";  // the objectives, as the config names them
-  std::vector<std::string> heldOutCases;  // named in the page when the runs carry held-out gains
-};
-// A training front's member re-measured on the held-out cases (it ran ok on every one).
-struct HeldOutMember {
-  Individual member;
-  Objectives gains;  // its mean cost and accuracy gains over the held-out cases
-};
-struct ComparedRun {
-  RunData run;
-  std::string label;  // how the tables name the run (kf-compare: its folder's name); else its id
-  bool heldOutMeasured = false;
-  std::vector<HeldOutMember> heldOut;  // the front's members that ran ok on every held-out case
-  // The best of them at no accuracy loss (bestAtNoAccuracyLoss), A/B-timed on the held-out
-  // cases (kf-compare --time-pairs); none when not timed or no member qualified.
-  std::optional<FrontTiming> timed;
-};
-// Every front member on `cases`; those that ran ok on all of them, with their mean gains.
-std::vector<HeldOutMember> heldOutFront(Evaluator& evaluator, const RunData& run,
-                                        const std::vector<std::string>& cases);
-// The member with the highest cost gain among those whose accuracy gain is at least 0 (the first
-// of equals); null when none.
-const HeldOutMember* bestAtNoAccuracyLoss(const std::vector<HeldOutMember>& members);
-// A/B timings of members kept in a CSV file (kf-compare's OUT/timed.csv, one row per variant,
-// cases and pairs): a member timed before on the same cases with the same pairs is not timed
-// again, so a comparison redone as a campaign grows times only its new runs' members.
-class TimingCache {
- public:
-  explicit TimingCache(std::string file);  // reads it when it exists; throws naming it if malformed
-  FrontTiming time(const Individual& member, const std::vector<std::string>& cases, int pairs,
-                   const FrontTimer& timer);  // a new timing is written to the file at once
-
- private:
-  std::string file_;
-  std::vector<std::pair<std::string, FrontTiming>> rows_;  // (cases, timing)
-};
-// Runs side by side: best gains, hypervolumes (training and, where measured, held-out), the
-// A/B-timed best members, Mann-Whitney U with A12 between methods, the fronts' and convergence
-// figures.
-// Writes out/compare.md (+ figure, data); returns its text.
-std::string writeComparison(const std::vector<ComparedRun>& runs, const CompareOptions& options);
 
 // Runs gnuplot on a script in `dir`; throws with gnuplot's complaint when it fails.
 void runGnuplot(const std::string& dir, const std::string& script);
