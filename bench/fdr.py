@@ -5,8 +5,10 @@ Null controls change nothing the machine executes differently: the deletion of a
 case reaches (the reference's line counts say which lines ran), a floating literal spelt
 otherwise with the same value (0.75f -> 0.750f), and the empty patch (measured again each time).
 Known effects make one kernel do more work: a top-level loop of a reached function run twice
-(the loop inserted before itself). Each control goes through `kf-patch confirm` at its default
-settings (or --pairs); a null "confirmed" faster is a false discovery, a known effect found
+(the loop inserted before itself), then, where those are fewer than asked for, a loop nested in
+another run twice inside it; a controls folder planted with fewer effects than --effects is
+topped up, the new ones numbered after its last control. Each control goes through `kf-patch
+confirm` at its default settings (or --pairs); a null "confirmed" faster is a false discovery, a known effect found
 slower is a detection. Results go to OUT/fdr.csv (one row per control, case (each case alone and
 "mean", the verdict confirm gives) and number of pairs (the full count and each --also-pairs K:
 the first K pairs of the same runs), appended as each control is measured, so an interrupted
@@ -51,6 +53,50 @@ def respelt(text):
     return m.group(1) + "0" + (m.group(2) or "") + m.group(3)
 
 
+def effect_candidates(db, reached, pipelines):
+    """Known effects, in the order planted: each reached top-level loop (of a function of
+    `pipelines`, when given) run twice, the loop inserted before itself; then each reached loop
+    nested in another, run twice inside it: the first of each function's, then the second of
+    each, ... (so that a few of them are spread over the kernels)."""
+    rows = [r for r in db.execute(
+        "SELECT s.id, f.path, s.line_begin, fn.pipeline, s.parent_id IS NULL, fn.id FROM statements s "
+        "JOIN files f ON f.id = s.file_id JOIN functions fn ON fn.id = s.function_id "
+        "WHERE s.slot = 'stmt' AND s.kind = 'for' ORDER BY f.path, s.begin_offset").fetchall()
+            if r[1] in reached and r[2] in reached[r[1]] and (not pipelines or r[3] in pipelines)]
+    top = [("effect-loop-twice-" + r[0], "effect: a loop run twice",
+            "insert %s before %s\n" % (r[0], r[0])) for r in rows if r[4]]
+    seen = {}
+    ranked = []
+    for k, r in enumerate(x for x in rows if not x[4]):
+        seen[r[5]] = seen.get(r[5], -1) + 1
+        ranked.append((seen[r[5]], k, r[0]))
+    inner = [("effect-inner-loop-twice-" + sid, "effect: an inner loop run twice",
+              "insert %s before %s\n" % (sid, sid)) for _, _, sid in sorted(ranked)]
+    return top + inner
+
+
+def top_up_effects(db, out, controls, effects, pipelines):
+    """Known effects planted beside a folder's controls until it has `effects` of them (a folder
+    planted when fewer kinds existed), numbered after its last control; the new ones."""
+    have = [c for c in controls if c[1].startswith("effect")]
+    if len(have) >= effects:
+        return []
+    texts = {c[2].split("\n", 1)[-1] if c[2].startswith("# ") else c[2] for c in controls}
+    new = [c for c in effect_candidates(db, reached_lines(db), pipelines) if c[2] not in texts]
+    new = new[: effects - len(have)]
+    last = max([int(c[0].split("-", 1)[0]) for c in controls if c[0][:3].isdigit()] or [0])
+    out_controls = []
+    for k, (name, kind, text) in enumerate(new):
+        numbered = "%03d-%s" % (last + k + 1, name)
+        with open(os.path.join(out, "controls", numbered + ".patch"), "w") as f:
+            f.write("# %s\n%s" % (kind, text))
+        out_controls.append((numbered, kind, "# %s\n%s" % (kind, text)))
+    if len(have) + len(new) < effects:
+        print("fdr: only %d known effects can be planted (asked for %d)" % (len(have) + len(new), effects),
+              file=sys.stderr)
+    return out_controls
+
+
 def make_controls(db, out, nulls, effects, pipelines):
     reached = reached_lines(db)
     if not reached:
@@ -77,15 +123,7 @@ def make_controls(db, out, nulls, effects, pipelines):
     while sum(c[1].startswith("null") for c in controls) < nulls:
         k += 1
         controls.append(("null-empty-%02d" % k, "null: empty patch", ""))
-    loops = [r for r in db.execute(
-        "SELECT s.id, f.path, s.line_begin, fn.pipeline FROM statements s "
-        "JOIN files f ON f.id = s.file_id JOIN functions fn ON fn.id = s.function_id "
-        "WHERE s.slot = 'stmt' AND s.kind = 'for' AND s.parent_id IS NULL "
-        "ORDER BY f.path, s.begin_offset").fetchall()
-             if r[1] in reached and r[2] in reached[r[1]] and (not pipelines or r[3] in pipelines)]
-    for sid, *_ in loops[:effects]:
-        controls.append(("effect-loop-twice-" + sid, "effect: a loop run twice",
-                         "insert %s before %s\n" % (sid, sid)))
+    controls += effect_candidates(db, reached, pipelines)[:effects]
     # Kinds interleaved, in the order measured (the names say it), so that a measurement cut
     # short has some of every kind.
     by_kind = {}
@@ -259,6 +297,9 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     if os.path.isdir(os.path.join(args.out, "controls")):
         controls = load_controls(args.out)
+        if not args.summary_only:
+            db = sqlite3.connect("file:%s?mode=ro" % args.db, uri=True)
+            controls += top_up_effects(db, args.out, controls, args.effects, args.effect_pipeline)
     else:
         db = sqlite3.connect("file:%s?mode=ro" % args.db, uri=True)
         controls = make_controls(db, args.out, args.nulls, args.effects, args.effect_pipeline)

@@ -49,3 +49,16 @@ python3 "$KFGI_SRC/bench/fdr.py" --config tiny.yaml --db t.sqlite --out old --pa
   > old.out 2> old.err || fail "old fdr.csv: $(cat old.err)"
 head -1 old/fdr.csv | grep -q '^control,kind,patch,pairs,case,measure,' || fail "old fdr.csv not rewritten: $(head -1 old/fdr.csv)"
 grep -q '^| null | 6 | 0 | 0 |' old/fdr.md && grep -q '^| known effect | 2 | 0 | 2 |' old/fdr.md || fail "old rows: $(cat old/fdr.md)"
+# A folder planted with fewer known effects than asked for (fewer kinds of them existed then) is
+# topped up: the missing ones planted after its last control and measured, nothing else again.
+python3 "$KFGI_SRC/bench/fdr.py" --config tiny.yaml --db t.sqlite --out fdr --nulls 6 --effects 3 --pairs 3 \
+  --effect-pipeline prepare --effect-pipeline solve --bin "$KFGI_BIN" > up.out 2> up.err || fail "top-up: $(cat up.err)"
+ls fdr/controls/009-effect-loop-twice-s*.patch > /dev/null 2>&1 || fail "no control 009: $(ls fdr/controls)"
+[ "$(ls fdr/controls | wc -l)" -eq 9 ] || fail "controls after the top-up: $(ls fdr/controls)"
+[ "$(grep -c '^009-' fdr/fdr.csv)" -eq 2 ] && [ "$(wc -l < fdr/fdr.csv)" -eq "$((rows + 2))" ] \
+  || fail "the top-up measured other than control 009: $(cat up.err)"
+python3 "$KFGI_SRC/bench/fdr.py" --config tiny.yaml --db t.sqlite --out fdr --nulls 6 --effects 5 --pairs 3 \
+  --effect-pipeline prepare --effect-pipeline solve --bin "$KFGI_BIN" > up2.out 2> up2.err || fail "second top-up: $(cat up2.err)"
+grep -q "fdr: only 3 known effects can be planted (asked for 5)" up2.err && [ "$(wc -l < fdr/fdr.csv)" -eq "$((rows + 2))" ] \
+  || fail "second top-up: $(cat up2.err)"
+echo ok
