@@ -22,6 +22,8 @@
 # RESULTS (and no OUT, no database) skips it and compares it from its history, so a grid can be
 # completed over sessions that each start from a clean clone. TARGET (default: the search
 # config's target) is the target config the held-out re-measurement of such runs uses.
+# STATUS=1 bench/campaign.sh OUT says where the grid stands (each run done, unfinished or not
+# started, with its evaluations and minutes; the hours of runs left) and runs nothing.
 # An unfinished run survives a clean clone too: SAVE=1 bench/campaign.sh OUT copies each
 # unfinished run's small files (history.json, run.json among them) into RESULTS and runs nothing
 # (do it, and commit RESULTS, before a session ends); on a clone that holds them and not the run
@@ -45,12 +47,54 @@ if [ -z "${TARGET:-}" ] && [ -f "$SEARCH" ]; then
   case $target in /*) TARGET=$target ;; ?*) TARGET="$(cd "$(dirname "$SEARCH")" && pwd)/$target" ;; esac
 fi
 say() { echo "campaign: $*" | tee -a "$OUT/campaign.log" >&2; }
+case $BUDGET in ''|*[!0-9]*|0) echo "campaign: BUDGET '$BUDGET' is not a positive whole number" >&2; exit 1 ;; esac
+if [ "${STATUS:-0}" = 1 ]; then
+  # Where the grid stands, from the run folders and RESULTS (their histories): runs nothing.
+  python3 - "$OUT" "$RESULTS" "$BUDGET" "$METHODS" "$SEEDS" <<'PY'
+import json, os, statistics, sys
+out, results, budget, methods, seeds = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4].split(), sys.argv[5].split()
+def history(*dirs):
+    for d in dirs:
+        try:
+            with open(os.path.join(d, "history.json")) as f:
+                return json.load(f)
+        except (OSError, ValueError):
+            pass
+    return None
+done, minutes, left = 0, [], 0
+for seed in seeds:
+    for method in methods:
+        name = "%s-%s" % (method, seed)
+        run, keep = os.path.join(out, "runs", name), os.path.join(results, name)
+        h = history(run, keep)
+        gens = h["generations"] if h else []
+        evals = gens[-1]["evaluations"] if gens else 0
+        if os.path.exists(os.path.join(run, "done")) or (os.path.exists(os.path.join(keep, "done")) and h):
+            done += 1
+            took = (gens[-1]["completed_at"] - h["started_at"]) / 60 if gens else float("nan")
+            minutes.append(took)
+            print("%-16s done: %d evaluations, %d generations, %.0f min" % (name, evals, len(gens), took))
+        elif h:
+            left += max(0, budget - evals)
+            print("%-16s unfinished: %d evaluations, %d generations" % (name, evals, len(gens)))
+        else:
+            left += budget
+            print("%-16s not started" % name)
+total = len(seeds) * len(methods)
+line = "campaign: %d of %d runs done" % (done, total)
+finite = [m for m in minutes if m == m]
+if finite and done < total:
+    line += "; about %.1f h of runs left at the median %.0f min a run" % (
+        statistics.median(finite) * left / budget / 60, statistics.median(finite))
+print(line)
+PY
+  exit 0
+fi
 for tool in kf-search kf-compare; do
   [ -x "$BIN/$tool" ] || { echo "campaign: $BIN/$tool is missing (make build, or BUILD=...)" >&2; exit 1; }
 done
 [ -f "$SEARCH" ] || { echo "campaign: the search config $SEARCH does not exist" >&2; exit 1; }
 [ -f "$DB" ] || { echo "campaign: the database $DB does not exist (kf-index first)" >&2; exit 1; }
-case $BUDGET in ''|*[!0-9]*|0) echo "campaign: BUDGET '$BUDGET' is not a positive whole number" >&2; exit 1 ;; esac
 case $TIME_PAIRS in 0) ;; ''|*[!0-9]*|1) echo "campaign: TIME_PAIRS '$TIME_PAIRS' is not 0 or a whole number of at least 2" >&2; exit 1 ;; esac
 mkdir -p "$OUT/runs" "$RESULTS"
 done_runs=()

@@ -19,6 +19,12 @@ for r in novelty-1 novelty-2 objective-1 objective-2; do
   [ -f camp/runs/$r/done ] && [ -s res/$r/pareto.csv ] && [ -s res/$r/settings.json ] || fail "run $r: $(ls camp/runs/$r res/$r)"
 done
 variants=$(sqlite3 t.sqlite "SELECT count(*) FROM variants")
+# STATUS=1 says where the grid stands and runs nothing.
+STATUS=1 METHODS="novelty objective" SEEDS="1 2" BUDGET=12 SEARCH=search.yaml DB=t.sqlite BUILD="$KFGI_BIN/.." \
+  RESULTS=res bash "$KFGI_SRC/bench/campaign.sh" camp > status.txt 2>&1 || fail "STATUS=1: $(cat status.txt)"
+grep -qE '^objective-2 +done: [0-9]+ evaluations, [0-9]+ generations, [0-9]+ min$' status.txt \
+  && grep -qx 'campaign: 4 of 4 runs done' status.txt || fail "status: $(cat status.txt)"
+[ "$(sqlite3 t.sqlite "SELECT count(*) FROM variants")" -eq "$variants" ] || fail "STATUS=1 evaluated"
 # Each run's best held-out member at no accuracy loss A/B-timed (TIME_PAIRS, 5), kept in timed.csv.
 timed=$(grep -c . res/compare/timed.csv)
 [ "$timed" -ge 2 ] || fail "no member timed: $(cat res/compare/timed.csv)"
@@ -81,6 +87,8 @@ wait $pid 2>/dev/null || true
 SAVE=1 grid2 2> save.err || fail "save: $(cat save.err)"
 [ -f res2/novelty-1/run.json ] && [ -f res2/novelty-1/history.json ] && [ ! -f res2/novelty-1/done ] || fail "saved: $(ls res2/novelty-1)"
 rm -rf camp2 t2.sqlite
+STATUS=1 grid2 > status2.txt 2>&1 && grep -qE '^novelty-1 +unfinished: [0-9]+ evaluations, [1-9][0-9]* generations$' status2.txt \
+  && grep -qx 'campaign: 0 of 1 runs done' status2.txt || fail "status of the saved run: $(cat status2.txt)"
 "$KFGI_BIN/kf-index" --config tiny.yaml --db t2.sqlite 2>/dev/null
 grid2 2> resumed.err || fail "resumed in the new checkout: $(cat resumed.err; tail -5 camp2/search.log)"
 grep -q 'novelty seed 1: unfinished in another checkout, resumed from its saved history' resumed.err || fail "$(cat resumed.err)"
