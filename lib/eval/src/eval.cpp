@@ -227,15 +227,12 @@ SandboxResult runStarted(const std::vector<std::string>& argv, const std::string
 
 // What the machine, not the program, made of a run: "" when the run's end is the program's own.
 // Killed at its timeout while it mostly waited for a CPU (or, runnable, had hardly had one):
-// starved by the machine's load. Killed (or timed out) while the kernel's out-of-memory killer
+// starved by the machine's load. Killed by SIGKILL while the kernel's out-of-memory killer
 // killed a process: the machine's memory ran out.
 std::string machineCause(const SandboxResult& s, const SandboxLimits& limits) {
   if (s.machineOutOfMemory) {
-    const std::string how = s.end == SandboxResult::End::TimedOut
-                                ? "killed at its timeout"
-                                : "killed by signal " + std::to_string(s.signal);
-    return "ended while the machine ran out of memory (" + how +
-           "; the kernel's out-of-memory killer killed a process meanwhile)";
+    return "killed by SIGKILL while the machine ran out of memory (the kernel's out-of-memory "
+           "killer killed a process meanwhile)";
   }
   if (!starvedByLoad(s, limits.timeoutSeconds)) return "";
   char said[200];

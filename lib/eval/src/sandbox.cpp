@@ -405,9 +405,9 @@ SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::stri
   if (monitor == 0) runMonitor(job, evaluator, pipeFd, flagFd);
   const long oomBefore = oomKillCount();
   result = awaitMonitor(job, monitor, pipeFd, flagFd, start);
-  const bool ended =
-      result.end == SandboxResult::End::Signaled || result.end == SandboxResult::End::TimedOut;
-  result.machineOutOfMemory = ended && oomBefore >= 0 && oomKillCount() > oomBefore;
+  result.machineOutOfMemory = result.end == SandboxResult::End::Signaled &&
+                              result.signal == SIGKILL && oomBefore >= 0 &&
+                              oomKillCount() > oomBefore;
   return result;
 }
 

@@ -33,10 +33,9 @@ struct SandboxResult {
   double waitSeconds = 0;
   bool runnable = false;
   bool usageKnown = false;
-  // Killed by a signal or at its timeout while the kernel's out-of-memory killer killed a
-  // process (its count in /proc/vmstat rose during the run; the program, or its sandbox's
-  // monitor): the machine ran out of memory, and how the run ended says nothing about the
-  // program (its own limit, the address space, makes an allocation fail instead).
+  // Killed by SIGKILL while the kernel's out-of-memory killer killed a process (its count in
+  // /proc/vmstat rose during the run): the machine ran out of memory, and the kill says nothing
+  // about the program (its own limit, the address space, makes an allocation fail instead).
   bool machineOutOfMemory = false;
   std::string stdoutTail, stderrTail;
   std::string containment;  // what contained it, e.g. "namespaces(pid,mount,net)+read-only fs+own
