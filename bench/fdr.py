@@ -12,7 +12,8 @@ confirm` at its default settings (or --pairs); a null "confirmed" faster is a fa
 slower is a detection. Results go to OUT/fdr.csv (one row per control, case (each case alone and
 "mean", the verdict confirm gives) and number of pairs (the full count and each --also-pairs K:
 the first K pairs of the same runs), appended as each control is measured, so an interrupted
-measurement goes on where it stopped) and OUT/fdr.md (the tables).
+measurement goes on where it stopped), OUT/runs.csv (every A/B run each control's confirmation
+made, in the order run, for other judgements of the same runs) and OUT/fdr.md (the tables).
 
   bench/fdr.py --config configs/kfusion.yaml --db mutation-db/kfusion.sqlite --out OUT
       [--nulls 40] [--effects 20] [--pairs N] [--also-pairs K]... [--case NAME]... [--effect-pipeline P]...
@@ -29,6 +30,39 @@ import sys
 
 FIELDS = ["control", "kind", "patch", "pairs", "case", "measure", "median", "lo", "hi", "p", "verdict",
           "detail"]
+RUN_FIELDS = ["control", "case", "pair", "order", "arm", "run_s", "load", "accuracy", "pipelines"]
+
+
+def last_ab_run(db_path):
+    db = sqlite3.connect("file:%s?mode=ro" % db_path, uri=True)
+    try:
+        return db.execute("SELECT COALESCE(MAX(rowid), 0) FROM ab_runs").fetchone()[0]
+    finally:
+        db.close()
+
+
+def record_runs(db_path, after, control, path):
+    """Append the A/B runs kf-patch confirm stored after rowid `after` (the control's) to
+    runs.csv: one row per run in the order run, its pipelines' seconds as name=seconds, so any
+    other judgement of the same runs (blocks, floors, tests) can be made later without new runs."""
+    db = sqlite3.connect("file:%s?mode=ro" % db_path, uri=True)
+    try:
+        rows = db.execute("SELECT case_name, pair, arm, metrics, run_s, load FROM ab_runs "
+                          "WHERE rowid > ? ORDER BY rowid", (after,)).fetchall()
+    finally:
+        db.close()
+    new_file = not os.path.exists(path)
+    with open(path, "a", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=RUN_FIELDS)
+        if new_file:
+            w.writeheader()
+        for order, (case, pair, arm, metrics, run_s, load) in enumerate(rows):
+            m = json.loads(metrics)
+            pipes = m.get("pipelines", {})
+            w.writerow({"control": control, "case": case, "pair": pair, "order": order, "arm": arm,
+                        "run_s": "%.4f" % run_s, "load": "%.2f" % load,
+                        "accuracy": m.get("accuracy", ""),
+                        "pipelines": " ".join("%s=%.6f" % (k, pipes[k]) for k in sorted(pipes))})
 
 
 def reached_lines(db):
@@ -81,16 +115,14 @@ def top_up_effects(db, out, controls, effects, pipelines):
     have = [c for c in controls if c[1].startswith("effect")]
     if len(have) >= effects:
         return []
-    texts = {c[2].split("\n", 1)[-1] if c[2].startswith("# ") else c[2] for c in controls}
+    texts = {c[2] for c in controls}
     new = [c for c in effect_candidates(db, reached_lines(db), pipelines) if c[2] not in texts]
     new = new[: effects - len(have)]
     last = max([int(c[0].split("-", 1)[0]) for c in controls if c[0][:3].isdigit()] or [0])
-    out_controls = []
-    for k, (name, kind, text) in enumerate(new):
-        numbered = "%03d-%s" % (last + k + 1, name)
-        with open(os.path.join(out, "controls", numbered + ".patch"), "w") as f:
-            f.write("# %s\n%s" % (kind, text))
-        out_controls.append((numbered, kind, "# %s\n%s" % (kind, text)))
+    out_controls = [("%03d-%s" % (last + k + 1, name), kind, text)
+                    for k, (name, kind, text) in enumerate(new)]
+    for c in out_controls:
+        write_control(out, *c)
     if len(have) + len(new) < effects:
         print("fdr: only %d known effects can be planted (asked for %d)" % (len(have) + len(new), effects),
               file=sys.stderr)
@@ -137,13 +169,19 @@ def make_controls(db, out, nulls, effects, pipelines):
                 ordered.append(q.pop(0))
     controls = [("%03d-%s" % (k + 1, name), kind, text) for k, (name, kind, text) in enumerate(ordered)]
     os.makedirs(os.path.join(out, "controls"), exist_ok=True)
-    for name, kind, text in controls:
-        with open(os.path.join(out, "controls", name + ".patch"), "w") as f:
-            f.write("# %s\n%s" % (kind, text))
+    for c in controls:
+        write_control(out, *c)
     return controls
 
 
+def write_control(out, name, kind, text):
+    """OUT/controls/NAME.patch: a "# kind" line, then the patch (kf-patch reads # as a comment)."""
+    with open(os.path.join(out, "controls", name + ".patch"), "w") as f:
+        f.write("# %s\n%s" % (kind, text))
+
+
 def load_controls(out):
+    """The controls of OUT/controls: (name, kind, patch text without its "# kind" line)."""
     controls = []
     folder = os.path.join(out, "controls")
     for name in sorted(os.listdir(folder)):
@@ -151,8 +189,11 @@ def load_controls(out):
             continue
         with open(os.path.join(folder, name)) as f:
             text = f.read()
-        kind = text.splitlines()[0][2:] if text.startswith("# ") else "?"
-        controls.append((name[:-6], kind, text))
+        kind, body = "?", text
+        if text.startswith("# "):
+            first, _, body = text.partition("\n")
+            kind = first[2:]
+        controls.append((name[:-6], kind, body))
     return controls
 
 
@@ -325,6 +366,16 @@ def main():
                 w.writerows(rows)
             os.replace(csv_path + ".tmp", csv_path)
     done = {r["control"] for r in rows}
+    runs_path = os.path.join(args.out, "runs.csv")
+    if os.path.exists(runs_path) and not args.summary_only:
+        # A control interrupted after its runs were kept and before its verdict is measured again.
+        with open(runs_path) as f:
+            kept = [r for r in csv.DictReader(f) if r["control"] in done]
+        with open(runs_path + ".tmp", "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=RUN_FIELDS)
+            w.writeheader()
+            w.writerows(kept)
+        os.replace(runs_path + ".tmp", runs_path)
     new_file = not os.path.exists(csv_path)
     with open(csv_path, "a", newline="") as f:
         w = csv.DictWriter(f, fieldnames=FIELDS)
@@ -333,7 +384,10 @@ def main():
         for name, kind, text in controls:
             if name in done or args.summary_only:
                 continue
-            for r in confirm(args, os.path.join(args.out, "controls", name + ".patch")):
+            after = last_ab_run(args.db)
+            results = confirm(args, os.path.join(args.out, "controls", name + ".patch"))
+            record_runs(args.db, after, name, runs_path)
+            for r in results:
                 row = {k: "" for k in FIELDS}
                 row.update({"control": name, "kind": kind, "pairs": str(args.pairs or 10),
                             "patch": " | ".join(l for l in text.splitlines() if not l.startswith("#"))})
