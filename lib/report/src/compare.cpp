@@ -37,12 +37,23 @@ std::vector<HeldOutMember> heldOutFront(Evaluator& evaluator, const RunData& run
   return out;
 }
 
-const HeldOutMember* bestAtNoAccuracyLoss(const std::vector<HeldOutMember>& members) {
-  const HeldOutMember* best = nullptr;
+namespace {
+// The rule both tables use: of the members whose accuracy gain is not below 0, the one with the
+// best cost gain (the first of equals); nullptr when none.
+template <class Member, class GainsOf>
+const Member* bestOfNoAccuracyLoss(const std::vector<Member>& members, GainsOf gainsOf) {
+  const Member* best = nullptr;
   for (const auto& m : members) {
-    if (m.gains.accuracy >= 0 && (!best || m.gains.cost > best->gains.cost)) best = &m;
+    const Objectives& g = gainsOf(m);
+    if (g.accuracy >= 0 && (!best || g.cost > gainsOf(*best).cost)) best = &m;
   }
   return best;
+}
+}  // namespace
+
+const HeldOutMember* bestAtNoAccuracyLoss(const std::vector<HeldOutMember>& members) {
+  return bestOfNoAccuracyLoss(members,
+                              [](const HeldOutMember& m) -> const Objectives& { return m.gains; });
 }
 
 namespace {
@@ -393,10 +404,9 @@ class ComparisonWriter {
     }
     const double hv = hypervolume(objs, o_.referencePoint);
     double bestNoLoss = NAN;  // (on the front: a member that dominates it qualifies too)
-    for (const auto& m : r.front) {
-      if (m.objectives.accuracy >= 0 && (std::isnan(bestNoLoss) || m.objectives.cost > bestNoLoss))
-        bestNoLoss = m.objectives.cost;
-    }
+    if (const Individual* best = bestOfNoAccuracyLoss(
+            r.front, [](const Individual& m) -> const Objectives& { return m.objectives; }))
+      bestNoLoss = best->objectives.cost;
     double heldOutHv = NAN, heldOut = NAN, timed = NAN;
     if (cr.heldOutMeasured) {
       std::vector<Objectives> held;
