@@ -26,7 +26,9 @@ import re
 import subprocess
 import sys
 
-ROW = re.compile(r"^(\S+) +(\S+) +([+-]?[0-9.]+)% +\[ *([+-]?[0-9.]+)%, *([+-]?[0-9.]+)%\] +(\S+)$")
+# case, measure, median, interval, p, and the verdict of a time measure ("-" for the others)
+ROW = re.compile(r"^(\S+) +(\S+) +([+-]?[0-9.]+)% +\[ *([+-]?[0-9.]+)%, *([+-]?[0-9.]+)%\] +(\S+)"
+                 r"(?: +(?:faster|slower|no difference|-))?$")
 
 
 def run(cmd):

@@ -30,6 +30,7 @@ import sys
 
 FIELDS = ["control", "kind", "patch", "pairs", "case", "measure", "median", "lo", "hi", "p", "verdict",
           "detail"]
+FLOORS = [0.0, 0.25, 0.5, 1.0]  # the smallest gains claimed the summary judges the intervals at
 RUN_FIELDS = ["control", "case", "pair", "order", "arm", "run_s", "load", "accuracy", "pipelines"]
 
 
@@ -199,7 +200,7 @@ def load_controls(out):
 
 HEADER = re.compile(r"^A/B confirmation of variant \S+: (\d+) interleaved pairs per case")
 LINE = re.compile(r"^(\S+) +(computation|total) +([+-]?[0-9.]+)% +\[ *([+-]?[0-9.]+)%, *"
-                  r"([+-]?[0-9.]+)%\] +(\S+)$")
+                  r"([+-]?[0-9.]+)%\] +(\S+)(?: +(faster|slower|no difference))?$")
 
 
 def confirm(args, patch_path):
@@ -231,7 +232,8 @@ def confirm(args, patch_path):
     for (pairs, case), by in found.items():
         m = by.get("computation") or by.get("total")
         med, lo, hi = float(m.group(3)), float(m.group(4)), float(m.group(5))
-        verdict = "faster" if lo > 0 else "slower" if hi < 0 else "no difference"
+        # kf-patch's verdict (at its --min-gain); one written before it gave one: the interval's side of 0
+        verdict = m.group(7) or ("faster" if lo > 0 else "slower" if hi < 0 else "no difference")
         out.append({"pairs": pairs, "case": case, "measure": m.group(2), "median": med, "lo": lo,
                     "hi": hi, "p": m.group(6), "verdict": verdict, "detail": ""})
     if not any(o["case"] == "mean" for o in out):
@@ -273,8 +275,8 @@ def summary(args, rows):
               {r["control"] for r in rows}), "",
           "`kf-patch confirm` with %s pairs on %s (config %s). A null control changes nothing the "
           "machine executes differently; a known effect runs one loop twice. A null confirmed "
-          "faster (interval above 0) is a false discovery; a known effect whose interval lies "
-          "below 0 is detected." % (full, cases, args.config), "",
+          "faster (confirm's verdict: its interval above the smallest gain claimed, 0 before "
+          "kf-patch had --min-gain) is a false discovery; a known effect found slower is detected." % (full, cases, args.config), "",
           "| controls | measured | confirmed faster | found slower | rate (95 % Wilson) |",
           "| --- | --- | --- | --- | --- |",
           "| null | %d | %d | %d | false discoveries %.1f %% [%.1f, %.1f] |" % (
@@ -294,6 +296,22 @@ def summary(args, rows):
             c, d = wilson(args, d1, n1)
             md.append("| %d | %s | %d | %d: %.1f %% [%.1f, %.1f] | %d | %d | %d: %.1f %% [%.1f, %.1f] |" % (
                 k, case, n0, f0, 100 * f0 / max(1, n0), a, b, s0, n1, d1, 100 * d1 / max(1, n1), c, d))
+    judged = [r for r in main_rows if r["verdict"] != "failed"]
+    md += ["", "At other smallest gains claimed (`kf-patch confirm --min-gain F`: faster when the "
+           "interval lies above +F %, slower when below -F %), the same intervals judged again:", "",
+           "| smallest gain claimed | nulls confirmed faster (95 % Wilson) | nulls slower | effects found slower (95 % Wilson) |",
+           "| --- | --- | --- | --- |"]
+    for floor in FLOORS:
+        nulls = [r for r in judged if r["kind"].startswith("null")]
+        effects = [r for r in judged if r["kind"].startswith("effect")]
+        fp = sum(float(r["lo"]) > floor for r in nulls)
+        ns = sum(float(r["hi"]) < -floor for r in nulls)
+        found = sum(float(r["hi"]) < -floor for r in effects)
+        a, b = wilson(args, fp, len(nulls))
+        c, d = wilson(args, found, len(effects))
+        md.append("| %.2f %% | %d of %d: %.1f %% [%.1f, %.1f] | %d | %d of %d: %.1f %% [%.1f, %.1f] |" % (
+            floor, fp, len(nulls), 100 * fp / max(1, len(nulls)), a, b, ns, found, len(effects),
+            100 * found / max(1, len(effects)), c, d))
     md += ["", "By kind:", "", "| kind | measured | faster | no difference | slower | median gain |",
            "| --- | --- | --- | --- | --- | --- |"]
     failed = [r for r in main_rows if r["verdict"] == "failed"]

@@ -55,20 +55,25 @@ std::string fmt(const char* f, double v) {
   return buf;
 }
 
-// `measured`: the pairs run, when c is the estimate of their first c.pairs alone.
-void printConfirmation(const Confirmation& c, int measured = 0) {
+// `measured`: the pairs run, when c is the estimate of their first c.pairs alone. The time
+// measures (computation, total) get confirm's verdict at the smallest gain claimed, `minGain`.
+void printConfirmation(const Confirmation& c, double minGain, int measured = 0) {
   const std::string first = measured > c.pairs
                                 ? " (the first " + std::to_string(c.pairs) + " of the " +
                                       std::to_string(measured) + " measured)"
                                 : "";
   std::printf(
       "A/B confirmation of variant %s: %d interleaved pairs per case%s; median gain %%, %.0f %% "
-      "bootstrap interval, Wilcoxon signed-rank p\n",
-      c.hash.c_str(), c.pairs, first.c_str(), 100 * c.level);
-  std::printf("%-10s %-16s %9s %21s %10s\n", "case", "measure", "median", "interval", "p");
+      "bootstrap interval, Wilcoxon signed-rank p; a time gain is confirmed when its interval "
+      "lies above %+.2f %% (--min-gain)\n",
+      c.hash.c_str(), c.pairs, first.c_str(), 100 * c.level, minGain);
+  std::printf("%-10s %-16s %9s %21s %10s  %s\n", "case", "measure", "median", "interval", "p",
+              "verdict");
   for (const auto& e : c.estimates) {
-    std::printf("%-10s %-16s %+8.2f%% [%+8.2f%%, %+8.2f%%] %10.3g\n", e.caseName.c_str(),
-                e.measure.c_str(), e.median, e.interval.lo, e.interval.hi, e.p);
+    const bool time = e.measure == "computation" || e.measure == "total";
+    std::printf("%-10s %-16s %+8.2f%% [%+8.2f%%, %+8.2f%%] %10.3g  %s\n", e.caseName.c_str(),
+                e.measure.c_str(), e.median, e.interval.lo, e.interval.hi, e.p,
+                time ? toString(timeVerdict(e, minGain)) : "-");
   }
 }
 
@@ -87,6 +92,7 @@ struct Options {
   std::vector<std::string> cases, pipelines;
   std::vector<int> alsoPairs;  // confirm: the estimates of these first pairs too
   double minCost = std::nan(""), minAccuracy = std::nan(""), keepShare = 0;
+  double minGain = kMinGain;  // confirm: the smallest time gain (%) it claims
 };
 struct Commands {
   CLI::App *show, *diff, *apply, *check, *random, *confirm, *minimise, *ablate, *sanitize;
@@ -164,6 +170,13 @@ Commands describe(CLI::App& app, Options& o) {
                    "of a run folder: pairs every member gets before the race drops those slower "
                    "beyond doubt")
       ->check(CLI::Range(2, 10000))
+      ->capture_default_str();
+  c.confirm
+      ->add_option("--min-gain", o.minGain,
+                   "the smallest time gain (%) confirmed: its interval must lie above it "
+                   "(below its negative: slower); the default is what identical programs' "
+                   "intervals reached on a quiet machine")
+      ->check(CLI::Range(0.0, 100.0))
       ->capture_default_str();
   c.confirm->add_flag("--held-out-only", o.heldOutOnly,
                       "of a run folder: time the held-out cases alone (half the time)");
@@ -244,7 +257,7 @@ void minimiseCommand(Evaluator& ev, const Patch& p, Options& o) {
   }
   if (std::isnan(o.minCost) || std::isnan(o.minAccuracy)) {
     const Confirmation c = confirm(ev, p, o.cases, o.pairs);
-    printConfirmation(c);
+    printConfirmation(c, o.minGain);
     if (std::isnan(o.minCost)) o.minCost = c.find("mean", "total").interval.lo;
     if (std::isnan(o.minAccuracy)) o.minAccuracy = c.find("mean", "accuracy").interval.lo;
   }
@@ -327,7 +340,7 @@ bool measure(const Commands& c, Options& o, const Index& index, const Patch& p) 
     }
     for (const Confirmation& k :
          confirmWithPrefixes(ev, p, o.cases, o.pairs, o.alsoPairs, 0.95, 1, against))
-      printConfirmation(k, o.pairs);
+      printConfirmation(k, o.minGain, o.pairs);
   } else if (*c.minimise)
     minimiseCommand(ev, p, o);
   else
@@ -374,7 +387,7 @@ int main(int argc, char** argv) try {
   // The front of a run folder: the run knows its config and database (--db overrides it).
   if (*c.confirm && fs::is_directory(o.patchPath)) {
     std::cout << confirmRunFolder(o.patchPath, o.dbPath, std::min(o.firstPairs, o.pairs), o.pairs,
-                                  !o.heldOutOnly);
+                                  !o.heldOutOnly, o.minGain);
     return 0;
   }
   findTarget(c, o);

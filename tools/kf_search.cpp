@@ -66,6 +66,7 @@ struct Options {
   std::string configPath = "configs/search.yaml", dbPath, runDir, resumeDir, timeLimit,
               executor = "local", sshLoginFile, confirmDir, fromPath, resumeTarget;
   int jobs = 0, pairs = 10, firstPairs = 3;
+  double minGain = kMinGain;  // confirmation: the smallest time gain (%) confirmed
   std::uint64_t seed = 0;
   int generations = 0, population = 0, buildSlots = 0, racePairs = 0;
   long budget = 0;
@@ -106,6 +107,11 @@ void describe(CLI::App& app, Options& o) {
       ->check(CLI::Range(2, 10000));
   app.add_flag("--held-out-only", o.heldOutOnly,
                "confirmation: time the held-out cases alone (half the time)");
+  app.add_option("--min-gain", o.minGain,
+                 "confirmation: the smallest time gain (%) confirmed (its interval must lie "
+                 "above it)")
+      ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
   app.add_option("--first-pairs", o.firstPairs,
                  "confirmation: pairs every member gets before the race drops those "
                  "slower beyond doubt")
@@ -309,7 +315,8 @@ int main(int argc, char** argv) try {
   describe(app, o);
   if (auto stop = cli::parse(app, "kf-search", argc, argv, [&] { validate(app, o); })) return *stop;
   if (!o.confirmDir.empty()) {
-    std::cout << confirmRunFolder(o.confirmDir, o.dbPath, o.firstPairs, o.pairs, !o.heldOutOnly);
+    std::cout << confirmRunFolder(o.confirmDir, o.dbPath, o.firstPairs, o.pairs, !o.heldOutOnly,
+                                  o.minGain);
     return 0;
   }
   std::string targetPath, placedAt;
@@ -364,7 +371,8 @@ int main(int argc, char** argv) try {
                runId, search.completedGenerations(), search.paretoMembers().size(),
                (fs::path(o.runDir) / "pareto.csv").c_str());
   if (app.count("--pairs"))
-    std::cout << confirmRunFolder(o.runDir, o.dbPath, o.firstPairs, o.pairs, !o.heldOutOnly);
+    std::cout << confirmRunFolder(o.runDir, o.dbPath, o.firstPairs, o.pairs, !o.heldOutOnly,
+                                  o.minGain);
   return 0;
 } catch (const std::exception& e) {
   return cli::fail("kf-search", e);

@@ -21,12 +21,13 @@ loop=$(awk '/"id": / { id = $2 } /"text": "for \(std::size_t i = 0; i < data.siz
 # the intervals contain them; four pairs all one way: exact Wilcoxon p = 2/16.
 "$P" --config tiny.yaml --db t.sqlite confirm padded.patch --pairs 4 > confirm.txt || fail "confirm"
 cat confirm.txt
-grep -qE '^small +prepare +\+50\.00% \[ *\+50\.00%, *\+50\.00%\] +0\.125$' confirm.txt || fail "prepare estimate"
-grep -qE '^mean +total +\+40\.00% \[ *\+40\.00%, *\+40\.00%\] +0\.125$' confirm.txt || fail "mean total estimate"
+grep -qE '^small +prepare +\+50\.00% \[ *\+50\.00%, *\+50\.00%\] +0\.125 +-$' confirm.txt || fail "prepare estimate"
+grep -qE '^mean +total +\+40\.00% \[ *\+40\.00%, *\+40\.00%\] +0\.125 +faster$' confirm.txt || fail "mean total estimate"
 # computation (the config's metrics.computation: prepare alone here) beside the total.
-grep -qE '^small +computation +\+50\.00% \[ *\+50\.00%, *\+50\.00%\] +0\.125$' confirm.txt || fail "computation estimate"
-grep -qE '^mean +computation +\+50\.00% \[ *\+50\.00%, *\+50\.00%\] +0\.125$' confirm.txt || fail "mean computation estimate"
-grep -qE '^mean +accuracy +\+0\.00% \[ *\+0\.00%, *\+0\.00%\] +1$' confirm.txt || fail "accuracy estimate"
+grep -qE '^small +computation +\+50\.00% \[ *\+50\.00%, *\+50\.00%\] +0\.125 +faster$' confirm.txt || fail "computation estimate"
+grep -qE '^mean +computation +\+50\.00% \[ *\+50\.00%, *\+50\.00%\] +0\.125 +faster$' confirm.txt || fail "mean computation estimate"
+grep -qE '^mean +accuracy +\+0\.00% \[ *\+0\.00%, *\+0\.00%\] +1 +-$' confirm.txt || fail "accuracy estimate"
+grep -q 'a time gain is confirmed when its interval lies above +0.50 % (--min-gain)$' confirm.txt || fail "confirm's smallest gain claimed: $(head -1 confirm.txt)"
 [ "$(sqlite3 t.sqlite "SELECT count(*) FROM ab_runs WHERE arm = 'variant'")" -eq 4 ] || fail "A/B runs not stored"
 [ "$(sqlite3 t.sqlite "SELECT count(*) FROM ab_runs WHERE arm = 'reference'")" -eq 4 ] || fail "A/B reference runs not stored"
 # --also-pairs K: from the same runs, the estimates of their first K pairs (what a K-pair
@@ -34,8 +35,13 @@ grep -qE '^mean +accuracy +\+0\.00% \[ *\+0\.00%, *\+0\.00%\] +1$' confirm.txt |
 "$P" --config tiny.yaml --db t.sqlite confirm padded.patch --pairs 4 --also-pairs 2 > prefix.txt || fail "--also-pairs: $(cat prefix.txt)"
 [ "$(grep -c '^A/B confirmation of variant' prefix.txt)" -eq 2 ] || fail "--also-pairs tables: $(cat prefix.txt)"
 grep -q '^A/B confirmation of variant [0-9a-f]*: 2 interleaved pairs per case (the first 2 of the 4 measured);' prefix.txt || fail "prefix header: $(cat prefix.txt)"
-sed -n '/the first 2 of the 4/,$p' prefix.txt | grep -qE '^mean +computation +\+50\.00% \[ *\+50\.00%, *\+50\.00%\] +0\.5$' || fail "prefix estimate: $(cat prefix.txt)"
+sed -n '/the first 2 of the 4/,$p' prefix.txt | grep -qE '^mean +computation +\+50\.00% \[ *\+50\.00%, *\+50\.00%\] +0\.5 +faster$' || fail "prefix estimate: $(cat prefix.txt)"
 [ "$(sqlite3 t.sqlite "SELECT count(*) FROM ab_runs WHERE arm = 'variant'")" -eq 8 ] || fail "--also-pairs ran more than its 4 pairs"
+# --min-gain F: a gain confirmed only when its interval clears F (+50 % exactly is not above 50).
+"$P" --config tiny.yaml --db t.sqlite confirm padded.patch --pairs 2 --min-gain 50 > floor.txt || fail "--min-gain: $(cat floor.txt)"
+grep -qE '^mean +computation +\+50\.00% .* +no difference$' floor.txt || fail "--min-gain 50: $(cat floor.txt)"
+grep -qE '^mean +total +\+40\.00% .* +no difference$' floor.txt || fail "--min-gain 50, total: $(cat floor.txt)"
+expect_fail 2 "--min-gain" -- "$P" --config tiny.yaml --db t.sqlite confirm padded.patch --min-gain -1
 expect_fail 1 "the first 4 of 4 pairs: a prefix needs 2 <= pairs < the pairs measured" -- "$P" --config tiny.yaml --db t.sqlite confirm padded.patch --pairs 4 --also-pairs 4
 # --against BASE: what the patch adds to its base. The padded patch against the planted edit
 # alone adds nothing (all gains 0: not faster beyond noise); the base's runs are stored as such.

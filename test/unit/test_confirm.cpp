@@ -64,3 +64,24 @@ TEST(Confirmation, NoComputationHigherAccuracyAndDeterminism) {
   EXPECT_EQ(again.find("mean", "total").interval.hi, c.find("mean", "total").interval.hi);
   EXPECT_EQ(estimateGains("h", {}, 0.95, 1).estimates.size(), 0u);
 }
+
+// What confirm claims: a time gain is faster only when its whole interval clears the smallest
+// gain claimed, slower only when it lies below its negative (an interval above 0 but within the
+// floor is what identical programs reach on a drifting machine: no difference).
+TEST(Confirmation, TheVerdictNeedsTheIntervalBeyondTheSmallestGainClaimed) {
+  GainEstimate e;
+  e.interval = {0.32, 1.29};  // an empty patch's interval on kfusion
+  EXPECT_EQ(timeVerdict(e), Verdict::NoDifference);
+  EXPECT_EQ(timeVerdict(e, 0.0), Verdict::Faster);
+  e.interval = {0.51, 3.0};
+  EXPECT_EQ(timeVerdict(e, 0.5), Verdict::Faster);
+  EXPECT_EQ(timeVerdict(e, 0.51), Verdict::NoDifference);  // on the floor is not above it
+  e.interval = {-9.4, -0.6};
+  EXPECT_EQ(timeVerdict(e, 0.5), Verdict::Slower);
+  EXPECT_EQ(timeVerdict(e, 1.0), Verdict::NoDifference);
+  e.interval = {-0.4, 0.4};
+  EXPECT_EQ(timeVerdict(e, 0.0), Verdict::NoDifference);
+  EXPECT_STREQ(toString(Verdict::Faster), "faster");
+  EXPECT_STREQ(toString(Verdict::NoDifference), "no difference");
+  EXPECT_STREQ(toString(Verdict::Slower), "slower");
+}

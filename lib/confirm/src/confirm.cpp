@@ -64,6 +64,24 @@ Patch subPatch(const Patch& p, const std::vector<int>& keep) {
 
 }  // namespace
 
+Verdict timeVerdict(const GainEstimate& e, double minGain) {
+  if (e.interval.lo > minGain) return Verdict::Faster;
+  if (e.interval.hi < -minGain) return Verdict::Slower;
+  return Verdict::NoDifference;
+}
+
+const char* toString(Verdict v) {
+  switch (v) {
+    case Verdict::Faster:
+      return "faster";
+    case Verdict::Slower:
+      return "slower";
+    case Verdict::NoDifference:
+      break;
+  }
+  return "no difference";
+}
+
 const GainEstimate& Confirmation::find(const std::string& caseName,
                                        const std::string& measure) const {
   for (const auto& e : estimates) {
@@ -165,7 +183,7 @@ std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator,
                                           const std::vector<FrontMember>& front,
                                           const std::vector<std::string>& trainCases,
                                           const std::vector<std::string>& heldOutCases,
-                                          int firstPairs, int pairs) {
+                                          int firstPairs, int pairs, double minGain) {
   if (firstPairs < 2 || pairs < firstPairs) throw Error("confirm: need 2 <= first pairs <= pairs");
   const auto& computation = evaluator.config().metrics.computation;
   const bool higher = evaluator.config().accuracyObjective.higherIsBetter;
@@ -213,8 +231,8 @@ std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator,
       split();
     }
     const Confirmation& decisive = heldOutCases.empty() ? c.train : c.heldOut;
-    // Faster beyond noise, and no accuracy loss beyond noise.
-    c.confirmed = decisive.find("mean", measure).interval.lo > 0 &&
+    // Faster beyond noise and the smallest gain claimed, and no accuracy loss beyond noise.
+    c.confirmed = timeVerdict(decisive.find("mean", measure), minGain) == Verdict::Faster &&
                   decisive.find("mean", "accuracy").interval.hi >= 0;
     out.push_back(std::move(c));
   }

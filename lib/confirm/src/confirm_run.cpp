@@ -102,14 +102,20 @@ std::vector<FrontMember> readFront(const fs::path& runDir, const Index& index,
 // correlation of the search's cost gains with the timed ones.
 std::string confirmedText(const fs::path& runDir, const TargetConfig& cfg,
                           const std::vector<ConfirmedMember>& confirmed,
-                          const std::vector<std::string>& heldOut, int firstPairs, int pairs) {
+                          const std::vector<std::string>& heldOut, int firstPairs, int pairs,
+                          double minGain) {
   std::ostringstream out;
   const std::string measure = confirmed.empty() ? "total" : confirmed[0].timeMeasure;
   out << "A/B confirmation of the front of " << runDir.string()
       << ": members with a positive cost gain, " << firstPairs << " interleaved pairs each, up to "
       << pairs << " for those not raced out; held-out cases";
   for (const auto& c : heldOut) out << " " << c;
-  out << "; median gain % [95 % bootstrap interval]; front p: the one-sided Wilcoxon p of the "
+  char floor[32];
+  std::snprintf(floor, sizeof floor, "%+.2f", minGain);
+  out << "; median gain % [95 % bootstrap interval]; confirmed: the " << measure
+      << " gain's interval above " << floor
+      << " % (--min-gain) and the accuracy's not below 0; front p: the one-sided Wilcoxon p of "
+         "the "
       << measure << " gain, Holm-adjusted over the members timed\n";
   char row[512];
   std::snprintf(row, sizeof row, "%-7s %9s %9s %6s  %-32s %-32s %-32s %-9s %s\n", "member",
@@ -157,7 +163,7 @@ std::string confirmedText(const fs::path& runDir, const TargetConfig& cfg,
 }  // namespace
 
 std::string confirmRunFolder(const std::string& folder, const std::string& dbOverride,
-                             int firstPairs, int pairs, bool withTrain) {
+                             int firstPairs, int pairs, bool withTrain, double minGain) {
   const fs::path runDir = folder;
   const RunFolder r = readRunFolder(runDir.string());
   lockRunFolder(runDir.string());
@@ -179,10 +185,11 @@ std::string confirmRunFolder(const std::string& folder, const std::string& dbOve
   if (train.empty() && heldOut.empty())
     throw Error(r.targetConfig + ": no case to confirm on (no role train or test)");
   const std::vector<FrontMember> front = readFront(runDir, index, db);
-  const auto confirmed = confirmFront(evaluator, front, train, heldOut, firstPairs, pairs);
+  const auto confirmed = confirmFront(evaluator, front, train, heldOut, firstPairs, pairs, minGain);
   writeTextFile(runDir / "confirmed.csv", confirmedCsv(confirmed, cfg));
   annotateFront(runDir / "pareto.csv", confirmed, !heldOut.empty());
-  const std::string out = confirmedText(runDir, cfg, confirmed, heldOut, firstPairs, pairs);
+  const std::string out =
+      confirmedText(runDir, cfg, confirmed, heldOut, firstPairs, pairs, minGain);
   writeTextFile(runDir / "confirmed.txt", out);
   return out;
 }

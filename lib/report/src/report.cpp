@@ -353,7 +353,8 @@ std::string confirmationSection(const std::string& folder) {
   text << in.rdbuf();
   return md + "From `" + folder +
          "/confirmed.txt` (`kf-search --confirm`; the per-member numbers are in confirmed.csv "
-         "and pareto.csv). A member is confirmed when its held-out time gain's 95 % interval lies above 0 and its "
+         "and pareto.csv). A member is confirmed when its held-out time gain's 95 % interval lies above the "
+         "smallest gain claimed (`--min-gain`, confirmed.txt's first line says it) and its "
          "accuracy gain's does not lie below 0.\n\n```\n" +
          text.str() + "```\n\n";
 }

@@ -31,6 +31,18 @@ struct Confirmation {
   const GainEstimate& find(const std::string& caseName,
                            const std::string& measure) const;  // throws
 };
+// The smallest time gain (%) confirm claims: a gain is confirmed only when its interval lies
+// above it. Measured (results/fdr-kfusion-defaults/): on a quiet 2-core machine, the 95 %
+// intervals of 40 programs that execute the same as the reference (10 pairs on two cases) lay
+// above 0 for 3 of them (7.5 %), with lower bounds of up to +0.32 %, and above +0.5 % for none:
+// a run-time drift of a few percent over a minute or two makes neighbouring pairs lean alike.
+inline constexpr double kMinGain = 0.5;
+enum class Verdict { Faster, NoDifference, Slower };
+// confirm's verdict on a time gain: faster when its interval lies above +minGain, slower when it
+// lies below -minGain, else no difference.
+Verdict timeVerdict(const GainEstimate& e, double minGain = kMinGain);
+const char* toString(Verdict v);  // "faster", "no difference", "slower"
+
 // `against`: gains over that patch's variant instead of the unmodified program.
 Confirmation confirm(Evaluator& evaluator, const Patch& patch,
                      const std::vector<std::string>& cases, int pairs, double level = 0.95,
@@ -57,10 +69,10 @@ Confirmation estimateGains(const std::string& hash, const std::vector<PairedRuns
 // those whose time interval (computation where the config names it, else total) and accuracy
 // interval do not lie below 0 (those that could still be confirmed) get the rest up to `pairs`. A
 // member is confirmed when, on the held-out cases (the training cases when there are none), that
-// interval lies above 0 and the accuracy interval does not lie below 0. A member that fails on a
-// case (the held-out ones were never run in the search) is recorded with its failure and not
-// confirmed; the reference failing is an Error. Each member's frontP corrects its time p for the
-// number of members timed.
+// interval lies above +minGain (timeVerdict) and the accuracy interval does not lie below 0. A
+// member that fails on a case (the held-out ones were never run in the search) is recorded with its
+// failure and not confirmed; the reference failing is an Error. Each member's frontP corrects its
+// time p for the number of members timed.
 struct ConfirmedMember {
   std::string name, hash;  // name: the member's file name in the run's pareto/ folder
   Objectives searched;     // what the search saw (deterministic cost gains)
@@ -83,7 +95,7 @@ std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator,
                                           const std::vector<FrontMember>& front,
                                           const std::vector<std::string>& trainCases,
                                           const std::vector<std::string>& heldOutCases,
-                                          int firstPairs, int pairs);
+                                          int firstPairs, int pairs, double minGain = kMinGain);
 // The timer kf-search races front members with (race_pairs): interleaved pairs on the cases, the
 // mean gains of the time measure (computation where the config names it, else total) and of the
 // accuracy; out of the front when the time interval lies below 0 (slower beyond noise, whatever
@@ -100,7 +112,7 @@ std::string confirmedCsv(const std::vector<ConfirmedMember>& members, const Targ
 // and pareto.csv's confirmation columns (a second confirmation replaces them); returns the
 // text of confirmed.txt. `dbOverride`: another database than the run's.
 std::string confirmRunFolder(const std::string& runDir, const std::string& dbOverride,
-                             int firstPairs, int pairs, bool withTrain);
+                             int firstPairs, int pairs, bool withTrain, double minGain = kMinGain);
 
 // One evaluation of a patch on the cases (cached), as the search sees it.
 struct Scored {
