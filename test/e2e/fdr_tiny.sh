@@ -20,6 +20,12 @@ for g in '2 | mean' '2 | small' '3 | mean' '3 | small'; do
   grep -qE "^\| $g \| 6 \| 0: 0\.0 % .* \| 0 \| 2 \| 2: 100\.0 %" fdr/fdr.md || fail "pairs and case $g: $(cat fdr/fdr.md)"
 done
 [ "$(grep -c ',effect: a loop run twice,' fdr/fdr.csv)" -eq 8 ] || fail "rows per effect (2 pairs x 2 cases): $(cat fdr/fdr.csv)"
+# Every A/B run kept, in the order run: 8 controls x 3 pairs x 2 arms on the one case.
+[ "$(grep -c '^[0-9][0-9][0-9]-' fdr/runs.csv)" -eq 48 ] || fail "runs.csv: $(head -3 fdr/runs.csv)"
+awk -F, 'NR > 1 && $1 ~ /^001-/ { printf "%s%s ", $4, substr($5, 1, 1) }' fdr/runs.csv | grep -qx '0r 1v 2v 3r 4r 5v ' \
+  || fail "runs.csv order of control 001: $(grep '^001-' fdr/runs.csv)"
+# The floors table judges the same intervals again; op counts are exact, so every floor agrees.
+grep -qE '^\| 0\.50 % \| 0 of 6: 0\.0 % .* \| 0 \| 2 of 2: 100\.0 %' fdr/fdr.md || fail "floors: $(cat fdr/fdr.md)"
 rows=$(wc -l < fdr/fdr.csv)
 fdr > /dev/null 2> again.err || fail "second call: $(cat again.err)"
 [ "$(wc -l < fdr/fdr.csv)" -eq "$rows" ] && [ ! -s again.err ] || fail "the second call measured again: $(cat again.err)"
