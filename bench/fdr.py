@@ -17,6 +17,7 @@ made, in the order run, for other judgements of the same runs) and OUT/fdr.md (t
 
   bench/fdr.py --config configs/kfusion.yaml --db mutation-db/kfusion.sqlite --out OUT
       [--nulls 40] [--effects 20] [--pairs N] [--also-pairs K]... [--case NAME]... [--effect-pipeline P]...
+      [--min-gain F]
       [--bin build/bin] [--summary-only]
 """
 import argparse
@@ -214,6 +215,8 @@ def confirm(args, patch_path):
         cmd += ["--also-pairs", str(k)]
     for c in args.case:
         cmd += ["--case", c]
+    if args.min_gain is not None:
+        cmd += ["--min-gain", str(args.min_gain)]
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
         tail = (r.stderr.strip().splitlines() or ["exit %d" % r.returncode])[-1]
@@ -341,6 +344,9 @@ def main():
     ap.add_argument("--effects", type=int, default=20)
     ap.add_argument("--pairs", type=int, default=0)
     ap.add_argument("--case", action="append", default=[])
+    ap.add_argument("--min-gain", type=float, default=None,
+                    help="kf-patch confirm --min-gain F (default: confirm's); 0 judges as confirm "
+                         "did before it had one, as the rows of a folder measured then")
     ap.add_argument("--also-pairs", action="append", type=int, default=[],
                     help="also the verdicts of each control's first K pairs (kf-patch confirm --also-pairs)")
     ap.add_argument("--effect-pipeline", action="append", default=[],

@@ -67,4 +67,9 @@ python3 "$KFGI_SRC/bench/fdr.py" --config tiny.yaml --db t.sqlite --out fdr --nu
   --effect-pipeline prepare --effect-pipeline solve --bin "$KFGI_BIN" > up2.out 2> up2.err || fail "second top-up: $(cat up2.err)"
 grep -q "fdr: only 3 known effects can be planted (asked for 5)" up2.err && [ "$(wc -l < fdr/fdr.csv)" -eq "$((rows + 2))" ] \
   || fail "second top-up: $(cat up2.err)"
+# --min-gain F goes to kf-patch confirm: a known effect smaller than the floor is not claimed.
+mkdir -p floor && cp -r fdr/controls floor/
+python3 "$KFGI_SRC/bench/fdr.py" --config tiny.yaml --db t.sqlite --out floor --nulls 6 --effects 3 --pairs 2 \
+  --min-gain 99 --bin "$KFGI_BIN" > floor.out 2> floor.err || fail "--min-gain: $(cat floor.err)"
+grep -q '^| known effect | 3 | 0 | 0 | power 0\.0 %' floor/fdr.md || fail "--min-gain 99: $(cat floor/fdr.md)"
 echo ok
