@@ -22,14 +22,8 @@ import argparse
 import csv
 import json
 import os
-import re
 import subprocess
 import sys
-
-# case, measure, median, interval, p, and the verdict of a time measure ("-" for the others)
-ROW = re.compile(r"^(\S+) +(\S+) +([+-]?[0-9.]+)% +\[ *([+-]?[0-9.]+)%, *([+-]?[0-9.]+)%\] +(\S+)"
-                 r"(?: +(?:faster|slower|no difference|-))?$")
-
 
 def run(cmd):
     r = subprocess.run(cmd, capture_output=True, text=True)
@@ -62,18 +56,17 @@ def counted(args, patch, case, computation):
 
 
 def timed(args, patch, case):
-    """Median A/B time gains per pipeline (and computation, total) from kf-patch confirm."""
+    """Median A/B time gains per pipeline (and computation, total) from kf-patch confirm --json."""
     text = run([os.path.join(args.bin, "kf-patch"), "--db", args.db, "--config", args.config,
-                "confirm", patch, "--case", case, "--pairs", str(args.pairs)])
+                "confirm", patch, "--case", case, "--pairs", str(args.pairs), "--json"])
     row = {}
-    for line in text.splitlines():
-        m = ROW.match(line.strip())
-        if m and m.group(1) == case:
-            row[m.group(2)] = float(m.group(3))
-            row[m.group(2) + ".lo"] = float(m.group(4))
-            row[m.group(2) + ".hi"] = float(m.group(5))
+    for e in json.loads(text)[0]["estimates"]:
+        if e["case"] == case:
+            row[e["measure"]] = e["median"]
+            row[e["measure"] + ".lo"] = e["lo"]
+            row[e["measure"] + ".hi"] = e["hi"]
     if "computation" not in row:
-        raise RuntimeError("kf-patch confirm printed no computation line for " + case)
+        raise RuntimeError("kf-patch confirm gave no computation estimate for " + case)
     return row
 
 

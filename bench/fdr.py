@@ -199,16 +199,11 @@ def load_controls(out):
     return controls
 
 
-HEADER = re.compile(r"^A/B confirmation of variant \S+: (\d+) interleaved pairs per case")
-LINE = re.compile(r"^(\S+) +(computation|total) +([+-]?[0-9.]+)% +\[ *([+-]?[0-9.]+)%, *"
-                  r"([+-]?[0-9.]+)%\] +(\S+)(?: +(faster|slower|no difference))?$")
-
-
 def confirm(args, patch_path):
-    """One kf-patch confirm of the patch: a result per (pairs, case) it printed (the case "mean"
+    """One kf-patch confirm of the patch: a result per (pairs, case) it gave (the case "mean"
     over the cases; with --also-pairs, the first K pairs too), or one failed result."""
     cmd = [os.path.join(args.bin, "kf-patch"), "--db", args.db, "--config", args.config,
-           "confirm", patch_path]
+           "confirm", patch_path, "--json"]
     if args.pairs:
         cmd += ["--pairs", str(args.pairs)]
     for k in args.also_pairs:
@@ -221,27 +216,35 @@ def confirm(args, patch_path):
     if r.returncode != 0:
         tail = (r.stderr.strip().splitlines() or ["exit %d" % r.returncode])[-1]
         return [{"case": "mean", "verdict": "failed", "detail": tail}]
-    found = {}  # (pairs, case) -> {measure: match}
-    pairs = None
-    for line in r.stdout.splitlines():
-        h = HEADER.match(line.strip())
-        if h:
-            pairs = h.group(1)
-            continue
-        m = LINE.match(line.strip())
-        if m and pairs:
-            found.setdefault((pairs, m.group(1)), {})[m.group(2)] = m
+    found = {}  # (pairs, case) -> {measure: estimate}
+    for k in json.loads(r.stdout):
+        for e in k["estimates"]:
+            if e["measure"] in ("computation", "total"):
+                found.setdefault((str(k["pairs"]), e["case"]), {})[e["measure"]] = e
     out = []
     for (pairs, case), by in found.items():
-        m = by.get("computation") or by.get("total")
-        med, lo, hi = float(m.group(3)), float(m.group(4)), float(m.group(5))
-        # kf-patch's verdict (at its --min-gain); one written before it gave one: the interval's side of 0
-        verdict = m.group(7) or ("faster" if lo > 0 else "slower" if hi < 0 else "no difference")
-        out.append({"pairs": pairs, "case": case, "measure": m.group(2), "median": med, "lo": lo,
-                    "hi": hi, "p": m.group(6), "verdict": verdict, "detail": ""})
+        e = by.get("computation") or by.get("total")
+        # as the table printed them (the rows of fdr.csv before --json)
+        out.append({"pairs": pairs, "case": case, "measure": e["measure"],
+                    "median": round(e["median"], 2), "lo": round(e["lo"], 2),
+                    "hi": round(e["hi"], 2), "p": "%.3g" % e["p"], "verdict": e["verdict"],
+                    "detail": ""})
     if not any(o["case"] == "mean" for o in out):
-        return [{"case": "mean", "verdict": "failed", "detail": "no mean line in kf-patch confirm's output"}]
+        return [{"case": "mean", "verdict": "failed", "detail": "no mean estimate in kf-patch confirm's output"}]
     return out
+
+
+def verdicts(args, rows, floor):
+    """kf-patch confirm's verdict on each row's interval at smallest gain `floor`: kf-stats verdict
+    (lib/confirm's rule, not a copy of it)."""
+    if not rows:
+        return []
+    r = subprocess.run([os.path.join(args.bin, "kf-stats"), "verdict", "--min-gain", str(floor)],
+                       input="".join("%s %s\n" % (x["lo"], x["hi"]) for x in rows),
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.exit("fdr: kf-stats failed: " + r.stderr.strip())
+    return json.loads(r.stdout)["verdicts"]
 
 
 def wilson(args, k, n):
@@ -304,12 +307,11 @@ def summary(args, rows):
            "interval lies above +F %, slower when below -F %), the same intervals judged again:", "",
            "| smallest gain claimed | nulls confirmed faster (95 % Wilson) | nulls slower | effects found slower (95 % Wilson) |",
            "| --- | --- | --- | --- |"]
+    nulls = [r for r in judged if r["kind"].startswith("null")]
+    effects = [r for r in judged if r["kind"].startswith("effect")]
     for floor in FLOORS:
-        nulls = [r for r in judged if r["kind"].startswith("null")]
-        effects = [r for r in judged if r["kind"].startswith("effect")]
-        fp = sum(float(r["lo"]) > floor for r in nulls)
-        ns = sum(float(r["hi"]) < -floor for r in nulls)
-        found = sum(float(r["hi"]) < -floor for r in effects)
+        vn, ve = verdicts(args, nulls, floor), verdicts(args, effects, floor)
+        fp, ns, found = vn.count("faster"), vn.count("slower"), ve.count("slower")
         a, b = wilson(args, fp, len(nulls))
         c, d = wilson(args, found, len(effects))
         md.append("| %.2f %% | %d of %d: %.1f %% [%.1f, %.1f] | %d | %d of %d: %.1f %% [%.1f, %.1f] |" % (

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
@@ -77,6 +78,24 @@ void printConfirmation(const Confirmation& c, double minGain, int measured = 0) 
   }
 }
 
+// The same as JSON (kf-patch confirm --json): what bench/ scripts read instead of the table.
+nlohmann::json confirmationJson(const Confirmation& c, double minGain, int measured) {
+  nlohmann::json estimates = nlohmann::json::array();
+  for (const auto& e : c.estimates) {
+    const bool time = e.measure == "computation" || e.measure == "total";
+    estimates.push_back({{"case", e.caseName},
+                         {"measure", e.measure},
+                         {"median", e.median},
+                         {"lo", e.interval.lo},
+                         {"hi", e.interval.hi},
+                         {"p", e.p},
+                         {"verdict", time ? nlohmann::json(toString(timeVerdict(e, minGain)))
+                                          : nlohmann::json(nullptr)}});
+  }
+  return {{"variant", c.hash}, {"pairs", c.pairs},    {"measured", std::max(measured, c.pairs)},
+          {"level", c.level},  {"min_gain", minGain}, {"estimates", estimates}};
+}
+
 std::string scoredText(const Scored& s, const TargetConfig& cfg) {
   if (!s.ok) return toString(s.outcome);
   return cfg.costObjective.name + " " + fmt("%+.2f", s.gains.cost) + " %, " +
@@ -86,7 +105,7 @@ std::string scoredText(const Scored& s, const TargetConfig& cfg) {
 // The command line: the options of every subcommand, and the subcommands themselves.
 struct Options {
   std::string dbPath, configPath, patchPath, outDir, outPrefix, againstPath;
-  bool force = false, sites = false, heldOutOnly = false;
+  bool force = false, sites = false, heldOutOnly = false, json = false;
   int edits = 1, pairs = 10, firstPairs = 3;
   std::uint64_t seed = 1;
   std::vector<std::string> cases, pipelines;
@@ -174,10 +193,14 @@ Commands describe(CLI::App& app, Options& o) {
   c.confirm
       ->add_option("--min-gain", o.minGain,
                    "the smallest time gain (%) confirmed: its interval must lie above it "
-                   "(below its negative: slower); the default is what identical programs' "
-                   "intervals reached on a quiet machine")
+                   "(below its negative: slower); the default lies just above the largest "
+                   "lower bound that programs identical to the reference reached on a quiet "
+                   "machine (+0.32 %)")
       ->check(CLI::Range(0.0, 100.0))
       ->capture_default_str();
+  c.confirm->add_flag("--json", o.json,
+                      "of a patch: the estimates and verdicts as one JSON array (the full "
+                      "confirmation, then each --also-pairs) instead of the table");
   c.confirm->add_flag("--held-out-only", o.heldOutOnly,
                       "of a run folder: time the held-out cases alone (half the time)");
   c.confirm
@@ -335,12 +358,19 @@ bool measure(const Commands& c, Options& o, const Index& index, const Patch& p) 
     Patch against;
     if (!o.againstPath.empty()) {
       against = loadCheckedPatch(o.againstPath, index, wdb);
-      std::printf("against %s (variant %s), not the unmodified program\n", o.againstPath.c_str(),
-                  applyPatch(against, index).hash.c_str());
+      std::fprintf(o.json ? stderr : stdout,
+                   "against %s (variant %s), not the unmodified program\n", o.againstPath.c_str(),
+                   applyPatch(against, index).hash.c_str());
     }
+    nlohmann::json all = nlohmann::json::array();
     for (const Confirmation& k :
-         confirmWithPrefixes(ev, p, o.cases, o.pairs, o.alsoPairs, 0.95, 1, against))
-      printConfirmation(k, o.minGain, o.pairs);
+         confirmWithPrefixes(ev, p, o.cases, o.pairs, o.alsoPairs, 0.95, 1, against)) {
+      if (o.json)
+        all.push_back(confirmationJson(k, o.minGain, o.pairs));
+      else
+        printConfirmation(k, o.minGain, o.pairs);
+    }
+    if (o.json) std::cout << all.dump(2) << "\n";
   } else if (*c.minimise)
     minimiseCommand(ev, p, o);
   else
@@ -386,6 +416,9 @@ int main(int argc, char** argv) try {
   if (auto stop = cli::parse(app, "kf-patch", argc, argv)) return *stop;
   // The front of a run folder: the run knows its config and database (--db overrides it).
   if (*c.confirm && fs::is_directory(o.patchPath)) {
+    if (o.json)
+      throw Error(o.patchPath +
+                  ": --json is for a patch; a run folder's confirmation is RUN/confirmed.csv");
     std::cout << confirmRunFolder(o.patchPath, o.dbPath, std::min(o.firstPairs, o.pairs), o.pairs,
                                   !o.heldOutOnly, o.minGain);
     return 0;

@@ -6,6 +6,8 @@
 //     two numbers per line (x y): n and Spearman's rho
 //   kf-stats proportion K N [--level 0.95]
 //     K successes of N trials: the rate and Wilson's score interval
+//   kf-stats verdict [--min-gain 0.5] < intervals
+//     a time gain's interval per line (lo hi, %): kf-patch confirm's verdict on each (lib/confirm)
 // Prints one JSON object; a line that is not the numbers asked for is an error naming it.
 #include <cmath>
 #include <cstdio>
@@ -16,6 +18,7 @@
 #include <vector>
 
 #include "common/cli.h"
+#include "kfgi/confirm.h"
 #include "kfgi/error.h"
 #include "kfgi/stats.h"
 
@@ -79,6 +82,16 @@ int main(int argc, char** argv) try {
   proportion->add_option("--level", level, "the interval's level")
       ->check(CLI::Range(0.5, 0.999))
       ->capture_default_str();
+  double minGain = kMinGain;
+  auto* verdict = app.add_subcommand(
+      "verdict",
+      "a time gain's interval per line (lo hi, %): kf-patch confirm's verdict on each (faster, "
+      "no difference, slower)");
+  verdict
+      ->add_option("--min-gain", minGain,
+                   "the smallest time gain (%) confirmed, as kf-patch confirm --min-gain")
+      ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
   if (auto stop = cli::parse(app, "kf-stats", argc, argv)) return *stop;
   nlohmann::json out;
   if (paired->parsed()) {
@@ -101,6 +114,19 @@ int main(int argc, char** argv) try {
     const Interval i = wilsonInterval(successes, trials, level);
     out = {{"k", successes}, {"n", trials}, {"rate", static_cast<double>(successes) / trials},
            {"lo", i.lo},     {"hi", i.hi},  {"level", level}};
+  } else if (verdict->parsed()) {
+    nlohmann::json verdicts = nlohmann::json::array();
+    int n = 0;
+    for (const auto& r : readRows(2)) {
+      ++n;
+      if (r[0] > r[1])
+        throw Error("stdin: interval " + std::to_string(n) + ": lo " + std::to_string(r[0]) +
+                    " above hi " + std::to_string(r[1]));
+      GainEstimate e;
+      e.interval = {r[0], r[1]};
+      verdicts.push_back(toString(timeVerdict(e, minGain)));
+    }
+    out = {{"min_gain", minGain}, {"verdicts", verdicts}};
   }
   std::cout << out.dump() << "\n";
   return 0;

@@ -42,6 +42,20 @@ sed -n '/the first 2 of the 4/,$p' prefix.txt | grep -qE '^mean +computation +\+
 grep -qE '^mean +computation +\+50\.00% .* +no difference$' floor.txt || fail "--min-gain 50: $(cat floor.txt)"
 grep -qE '^mean +total +\+40\.00% .* +no difference$' floor.txt || fail "--min-gain 50, total: $(cat floor.txt)"
 expect_fail 2 "--min-gain" -- "$P" --config tiny.yaml --db t.sqlite confirm padded.patch --min-gain -1
+# --json: the same estimates and verdicts for scripts (bench/fdr.py, bench/cost-rank.py), the
+# full confirmation first, then each --also-pairs prefix; the table's verdict at the same floor.
+"$P" --config tiny.yaml --db t.sqlite confirm padded.patch --pairs 3 --also-pairs 2 --min-gain 45 --json > confirm.json || fail "--json: $(cat confirm.json)"
+python3 - confirm.json <<'PY' || fail "--json: $(cat confirm.json)"
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert [k["pairs"] for k in j] == [3, 2] and all(k["measured"] == 3 for k in j), j
+assert all(k["min_gain"] == 45 and len(k["variant"]) > 8 for k in j), j
+e = {(x["case"], x["measure"]): x for x in j[0]["estimates"]}
+assert e[("mean", "computation")]["median"] == 50 and e[("mean", "computation")]["verdict"] == "faster", e
+assert e[("mean", "total")]["lo"] == 40 and e[("mean", "total")]["verdict"] == "no difference", e
+assert e[("small", "prepare")]["verdict"] is None and e[("mean", "accuracy")]["p"] == 1, e
+PY
+mkdir -p run-folder && expect_fail 1 "run-folder: --json is for a patch" -- "$P" --config tiny.yaml --db t.sqlite confirm run-folder --json
 expect_fail 1 "the first 4 of 4 pairs: a prefix needs 2 <= pairs < the pairs measured" -- "$P" --config tiny.yaml --db t.sqlite confirm padded.patch --pairs 4 --also-pairs 4
 # --against BASE: what the patch adds to its base. The padded patch against the planted edit
 # alone adds nothing (all gains 0: not faster beyond noise); the base's runs are stored as such.
@@ -50,6 +64,10 @@ printf 'delete %s\n' "$loop" > base.patch
 grep -q '^against base.patch (variant [0-9a-f]*), not the unmodified program$' against.txt || fail "against: $(cat against.txt)"
 grep -qE '^mean +total +\+0\.00% \[ *\+0\.00%, *\+0\.00%\]' against.txt || fail "gain over the base: $(cat against.txt)"
 [ "$(sqlite3 t.sqlite "SELECT count(*) FROM ab_runs WHERE arm = 'base'")" -eq 2 ] || fail "base runs not stored as base"
+# with --json, stdout is the JSON alone (the base named on stderr).
+"$P" --config tiny.yaml --db t.sqlite confirm padded.patch --against base.patch --pairs 2 --json > against.json 2> against.err || fail "--against --json: $(cat against.err)"
+python3 -c "import json,sys; j=json.load(open(sys.argv[1])); assert j[0]['pairs'] == 2, j" against.json || fail "--against --json: $(cat against.json)"
+grep -q '^against base.patch' against.err || fail "--against --json: the base not named: $(cat against.err)"
 
 # minimise: down to the planted edit alone, written with its diff.
 "$P" --config tiny.yaml --db t.sqlite minimise padded.patch --pairs 3 > minimise.txt || fail "minimise: $(cat minimise.txt)"
