@@ -1,6 +1,8 @@
 # A result is the variant's, or it is not stored: a full workdir fails the evaluation loudly and
 # caches nothing (after space is freed the same command evaluates afresh); a checker that prints
-# bytes that are not UTF-8 is stored and shown escaped; run and check programs are found on PATH.
+# bytes that are not UTF-8 is stored and shown escaped; run and check programs are found on PATH;
+# a sandbox killed from outside while the variant runs is run again, and stores nothing when it
+# keeps being killed.
 source "$(dirname "$0")/lib.sh"
 I="$KFGI_BIN/kf-index"; E="$KFGI_BIN/kf-eval"
 tiny_config > tiny.yaml
@@ -99,4 +101,51 @@ head -c 2 ppm-report/render-small-reference.ppm | grep -q P6 || fail "no referen
 grep -q '!\[output image, reference and variant\](member-000-render.png)' ppm-report/report.md \
   || fail "no output image in the report: $(grep -n -i 'picture\|image' ppm-report/report.md)"
 [ -s ppm-report/member-000-render.png ] || fail "the picture was not drawn: $(cat ppm-report.out)"
+
+# 6. The sandbox's monitor killed from outside while the variant runs (a user, or the kernel's
+# out-of-memory killer choosing it): not the variant's timeout or crash. Killed once: run again,
+# the variant's own result stored; killed every time: the evaluation fails, nothing stored.
+sed "s|^root: ../..|root: $KFGI_SRC\nbuild_dir: $KFGI_TMP|" "$KFGI_SRC/test/plain-target/plain.yaml" > lost.yaml
+printf '#!/bin/sh\nsleep 1.713\nexec "$@"\n' > bin/slowwrap && chmod +x bin/slowwrap
+sed -i 's|^run: \["{binary}", "{input}"\]|run: [slowwrap, "{binary}", "{input}"]|' lost.yaml
+grep -q '^run: \[slowwrap' lost.yaml || fail "config rewrite (slowwrap)"
+"$I" --config lost.yaml --db l.sqlite 2>/dev/null
+PATH="$KFGI_TMP/bin:$PATH" "$E" --config lost.yaml --db l.sqlite --reference > /dev/null 2> lref.err || fail "reference: $(cat lref.err)"
+echo "delete $(sqlite3 l.sqlite "SELECT id FROM statements WHERE text = '++numbers;'")" > lsame.patch
+# kill_monitors PID N: each time the wrapper sleeps (the variant is running), SIGKILL the
+# sandbox's monitor, N times: the sleep's parent is the wrapper, its parent the sandbox's init,
+# and its parent the monitor (the init and the program die with it).
+ppid_of() { ps -o ppid= -p "$1" | tr -d ' '; }
+kill_monitors() {
+  local n=0 s m
+  while kill -0 "$1" 2>/dev/null && [ "$n" -lt "$2" ]; do
+    s=$(pgrep -f '^sleep 1\.713$' | head -1)
+    if [ -n "$s" ]; then
+      m=$(ppid_of "$(ppid_of "$(ppid_of "$s")")")
+      [ "$(ps -o comm= -p "$m")" = kf-eval ] || fail "the sleep's third ancestor $m is not the sandbox's monitor: $(ps -o pid,ppid,comm -e)"
+      kill -9 "$m" || true; n=$((n + 1))
+      while pgrep -f '^sleep 1\.713$' > /dev/null; do sleep 0.05; done
+    fi
+    sleep 0.05
+  done
+}
+lstored() { sqlite3 l.sqlite "SELECT count(*) FROM case_results"; }
+before=$(lstored)
+set +e
+PATH="$KFGI_TMP/bin:$PATH" "$E" --config lost.yaml --db l.sqlite --patch lsame.patch > lost1.json 2> lost1.err & pid=$!
+kill_monitors $pid 1; wait $pid; rc=$?
+set -e
+[ "$rc" -eq 0 ] || fail "a monitor killed once: exit $rc: $(cat lost1.err)"
+grep -q "monitor died after .* before the program's end (killed from outside?), run again" lost1.err || fail "the lost run not said: $(cat lost1.err)"
+grep -q '^    "outcome": "ok"' lost1.json || fail "after a lost run: $(cat lost1.json)"
+[ "$(lstored)" -eq $((before + 1)) ] || fail "the variant's own result not stored: $before -> $(lstored)"
+echo "delete $(sqlite3 l.sqlite "SELECT id FROM statements WHERE text = 'if (n % d == 0) return false;'")" > lwrong.patch
+before=$(lstored)
+set +e
+PATH="$KFGI_TMP/bin:$PATH" "$E" --config lost.yaml --db l.sqlite --patch lwrong.patch > lost3.json 2> lost3.err & pid=$!
+kill_monitors $pid 3; wait $pid; rc=$?
+set -e
+[ "$rc" -ne 0 ] || fail "a monitor killed three times: exit 0: $(cat lost3.json)"
+grep -q "the sandbox lost the run of .* in three tries; nothing stored for this variant" lost3.err || fail "the cause not said: $(cat lost3.err)"
+[ "$(lstored)" = "$before" ] || fail "a lost run was stored as the variant's: $before -> $(lstored)"
 echo ok

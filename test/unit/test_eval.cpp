@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "kfgi/config.h"
 #include "kfgi/cost.h"
@@ -464,6 +465,42 @@ std::string makeMemoryCgroup(std::uint64_t bytes, std::string& why) {
   return "";
 }
 }  // namespace
+
+// The sandbox's monitor killed from outside while the program runs (by a user, or chosen by the
+// out-of-memory killer): how the program would have ended is unknown, so the run is lost, not a
+// timeout (a timeout stored for it would be the machine's doing taken for the variant's).
+TEST(Sandbox, AMonitorKilledFromOutsideLosesTheRunInsteadOfTimingItOut) {
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    // In a child of its own: a thread kills every process this one forked (the monitor) after
+    // half a second, while the sandboxed sleep has 29.5 s to go before its 20 s timeout.
+    std::thread killer([parent = getpid()] {
+      usleep(500000);
+      for (const auto& e : std::filesystem::directory_iterator("/proc")) {
+        std::ifstream stat(e.path() / "stat");
+        std::string line;
+        if (!std::getline(stat, line) || line.rfind(')') == std::string::npos) continue;
+        std::istringstream rest(line.substr(line.rfind(')') + 2));
+        std::string state;
+        long ppid = 0;
+        rest >> state >> ppid;
+        if (ppid == parent) kill(std::stoi(e.path().filename().string()), SIGKILL);
+      }
+    });
+    const SandboxResult r = runFor({"/bin/sleep", "30"}, 20.0);
+    killer.join();
+    std::fprintf(stderr, "end %d after %.1f s: %s\n", static_cast<int>(r.end), r.wallSeconds,
+                 r.stderrTail.c_str());
+    const bool said = r.stderrTail.find("monitor died") != std::string::npos;
+    _exit(r.end != SandboxResult::End::MonitorLost ? 5 : r.wallSeconds > 10 ? 6 : !said ? 7 : 0);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0)
+      << "5: not told lost, 6: waited for the timeout, 7: the reason not said";
+}
 
 TEST(Sandbox, AKillByTheOutOfMemoryKillerIsTheMachines) {
   const SandboxResult own = runFor({"/bin/sh", "-c", "kill -9 $$"}, 10.0);

@@ -210,19 +210,26 @@ double median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-// A sandbox that cannot start the program (the machine out of processes, say) says nothing
-// about the variant: try again a little later, then fail the evaluation rather than store it.
+// A sandbox that cannot start the program (the machine out of processes, say), or whose monitor
+// died while the program ran, says nothing about the variant: try again a little later, then
+// fail the evaluation rather than store it.
 SandboxResult runStarted(const std::vector<std::string>& argv, const std::string& dir,
                          const SandboxLimits& limits, const std::string& what) {
   SandboxResult s;
   for (int attempt = 0; attempt < 3; ++attempt) {
     if (attempt > 0) std::this_thread::sleep_for(std::chrono::seconds(2 * attempt));
     s = runSandboxed(argv, dir, limits);
-    if (s.end != SandboxResult::End::StartFailed) return s;
+    if (s.end != SandboxResult::End::StartFailed && s.end != SandboxResult::End::MonitorLost)
+      return s;
+    if (s.end == SandboxResult::End::MonitorLost)
+      std::fprintf(stderr, "kfgi: %s: %s, run again\n", what.c_str(),
+                   printableUtf8(s.stderrTail).c_str());
   }
-  throw InfrastructureError(what + ": the sandbox could not start " + argv[0] + " (" +
-                            printableUtf8(s.stderrTail) +
-                            ") in three tries; nothing stored for this variant");
+  throw InfrastructureError(
+      what + ": the sandbox " +
+      (s.end == SandboxResult::End::MonitorLost ? "lost the run of " : "could not start ") +
+      argv[0] + " (" + printableUtf8(s.stderrTail) +
+      ") in three tries; nothing stored for this variant");
 }
 
 // What the machine, not the program, made of a run: "" when the run's end is the program's own.
@@ -269,7 +276,8 @@ SandboxResult runAsItsOwn(const std::vector<std::string>& argv, const std::strin
 
 Outcome outcomeOfRun(const SandboxResult& r, std::string& detail) {
   switch (r.end) {
-    case SandboxResult::End::StartFailed:  // runStarted throws these
+    case SandboxResult::End::StartFailed:  // runStarted throws these and the next
+    case SandboxResult::End::MonitorLost:
       detail = "could not start: " + r.stderrTail;
       return Outcome::BadExit;
     case SandboxResult::End::TimedOut:

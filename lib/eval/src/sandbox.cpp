@@ -94,24 +94,31 @@ void writeAll(int fd, const void* data, std::size_t n) {
   }
 }
 
-bool readAll(int fd, void* data, std::size_t n, int timeoutMs) {
+// How a read of n bytes ended: all read, the time out, or the writer gone (end of file, error).
+enum class Read { Done, TimedOut, Closed };
+Read readFor(int fd, void* data, std::size_t n, int timeoutMs) {
   char* p = static_cast<char*>(data);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeoutMs);
   while (n > 0) {
     const int left = static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(
                                           deadline - std::chrono::steady_clock::now())
                                           .count());
-    if (timeoutMs >= 0 && left <= 0) return false;
+    if (timeoutMs >= 0 && left <= 0) return Read::TimedOut;
     pollfd pfd{fd, POLLIN, 0};
     const int rc = poll(&pfd, 1, timeoutMs >= 0 ? left : -1);
     if (rc < 0 && errno == EINTR) continue;
-    if (rc <= 0) return false;
+    if (rc == 0) return Read::TimedOut;
+    if (rc < 0) return Read::Closed;
     const ssize_t r = read(fd, p, n);
-    if (r <= 0) return false;
+    if (r < 0 && errno == EINTR) continue;
+    if (r <= 0) return Read::Closed;
     p += r;
     n -= static_cast<std::size_t>(r);
   }
-  return true;
+  return Read::Done;
+}
+bool readAll(int fd, void* data, std::size_t n, int timeoutMs) {
+  return readFor(fd, data, n, timeoutMs) == Read::Done;
 }
 
 // The calling process dies with its parent: SIGKILL when the parent goes, and at once when it
@@ -317,7 +324,13 @@ SandboxResult awaitMonitor(const Job& job, pid_t monitor, int pipeFd[2], int fla
       timeoutMs - static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(
                                        std::chrono::steady_clock::now() - start)
                                        .count());
-  const bool finished = started && readAll(flagFd[0], &status, sizeof status, std::max(left, 1));
+  const Read end =
+      started ? readFor(flagFd[0], &status, sizeof status, std::max(left, 1)) : Read::Closed;
+  const bool finished = end == Read::Done;
+  // The status pipe closed before the program's end came through it: the monitor (or the init
+  // below it, which writes the end) died while the program ran: killed from outside, by the
+  // out-of-memory killer, say. What the program would have done is unknown, not a timeout.
+  const bool lost = started && end == Read::Closed;
   double cpu = 0;
   unsigned char length = 0;
   char message[256] = {};
@@ -344,6 +357,8 @@ SandboxResult awaitMonitor(const Job& job, pid_t monitor, int pipeFd[2], int fla
   result.containment = c + "+rlimits";
   if (!started || length > 0) {
     result.end = SandboxResult::End::StartFailed;
+  } else if (lost) {
+    result.end = SandboxResult::End::MonitorLost;
   } else if (!finished) {
     result.end = SandboxResult::End::TimedOut;
   } else if (WIFSIGNALED(status)) {
@@ -359,6 +374,10 @@ SandboxResult awaitMonitor(const Job& job, pid_t monitor, int pipeFd[2], int fla
     result.stderrTail = std::string(message, length);
   else if (!started)
     result.stderrTail = "the sandbox's monitor did not report";
+  else if (lost)
+    result.stderrTail = "the sandbox's monitor died after " +
+                        std::to_string(static_cast<int>(result.wallSeconds)) +
+                        " s, before the program's end (killed from outside?)";
   return result;
 }
 

@@ -20,8 +20,10 @@ struct SandboxLimits {
 
 struct SandboxResult {
   // StartFailed: the sandbox could not start the program (fork, setuid, chdir, execve...);
-  // stderrTail then says which step failed and why.
-  enum class End { Exited, Signaled, TimedOut, StartFailed };
+  // stderrTail then says which step failed and why. MonitorLost: the sandbox's own processes
+  // died while the program ran (killed from outside), so how the program would have ended is
+  // unknown; the program is killed with them.
+  enum class End { Exited, Signaled, TimedOut, StartFailed, MonitorLost };
   End end = End::StartFailed;
   int exitCode = 0, signal = 0;
   double wallSeconds = 0;
