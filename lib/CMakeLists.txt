@@ -62,4 +62,4 @@ target_link_libraries(kfgi_confirm PUBLIC kfgi_stats kfgi_search kfgi_eval kfgi_
 # figures, the comparison of runs.
 add_library(kfgi_report STATIC report/src/report.cpp report/src/compare.cpp)
 target_include_directories(kfgi_report PUBLIC report/include)
-target_link_libraries(kfgi_report PUBLIC kfgi_stats kfgi_search kfgi_eval kfgi_patch kfgi_db PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(kfgi_report PUBLIC kfgi_confirm kfgi_stats kfgi_search kfgi_eval kfgi_patch kfgi_db PRIVATE nlohmann_json::nlohmann_json)

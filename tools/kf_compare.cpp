@@ -24,6 +24,7 @@ struct Options {
   std::string outDir = "compare", point = "0,-10", dbPath, targetPath;
   bool heldOut = false;
   int timePairs = 0;
+  double minGain = kMinGain;
 };
 
 void describe(CLI::App& app, Options& o) {
@@ -48,6 +49,11 @@ void describe(CLI::App& app, Options& o) {
                  "the held-out cases with this many interleaved pairs (timings kept in "
                  "OUT/timed.csv are reused)")
       ->check(CLI::Range(2, 10000));
+  app.add_option("--min-gain", o.minGain,
+                 "with --time-pairs: a timed member is faster when its interval lies above this "
+                 "gain (%), as kf-patch confirm --min-gain")
+      ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
 }
 
 // One run folder (run.json: its database) or a run's history alone (history.json), read and,
@@ -113,6 +119,7 @@ int main(int argc, char** argv) try {
                 "': expected the cost and accuracy gains (two numbers, e.g. 0,-10)");
   }
   options.referencePoint = {cost, accuracy};
+  options.minGain = o.minGain;
   TimingCache timings((fs::path(o.outDir) / "timed.csv").string());
   std::vector<ComparedRun> runs;
   for (const auto& dir : o.runDirs) runs.push_back(compared(dir, o, options, timings));

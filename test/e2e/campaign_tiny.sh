@@ -28,8 +28,10 @@ grep -qE '^objective-2 +done: [0-9]+ evaluations, [0-9]+ generations, [0-9]+ min
 # Each run's best held-out member at no accuracy loss A/B-timed (TIME_PAIRS, 5), kept in timed.csv.
 timed=$(grep -c . res/compare/timed.csv)
 [ "$timed" -ge 2 ] || fail "no member timed: $(cat res/compare/timed.csv)"
-grep -qE '^\| novelty-1 \| novelty \| 1 \|.* \| [+-][0-9.]+ % \[[+-][0-9.]+ %, [+-][0-9.]+ %\] \(5 pairs\) \|$' res/compare/compare.md \
+grep -qE '^\| novelty-1 \| novelty \| 1 \|.* \| [+-][0-9.]+ % \[[+-][0-9.]+ %, [+-][0-9.]+ %\] \(5 pairs, (faster|no difference|slower)\) \|$' res/compare/compare.md \
   || fail "no timed column: $(grep '^| [a-z]*-[0-9]' res/compare/compare.md)"
+grep -qE '^\| novelty \| 2 \|.* \| [0-2] of [1-2] \| [0-9.]+ \[' res/compare/compare.md \
+  || fail "no count of timed faster: $(grep '^| novelty |' res/compare/compare.md)"
 cp res/compare/timed.csv timed.first
 grid 2> second.err || fail "second call: $(cat second.err)"
 cmp -s timed.first res/compare/timed.csv || fail "the second call timed again: $(diff timed.first res/compare/timed.csv)"

@@ -67,7 +67,7 @@ TEST(Compare, HypervolumeAndMannWhitneyOnHandMadeFronts) {
   // Medians and quartiles (type 7): hypervolumes 100, 250, 300; best EXT 10, 20, 30; cells 1, 0, 0.
   EXPECT_NE(
       md.find("| novelty | 3 | 250.000 [175.000, 275.000] | - | +20.00 % [+15.00 %, +25.00 %] "
-              "| - | 0.0 [0.0, 0.5] |"),
+              "| - | - | 0.0 [0.0, 0.5] |"),
       std::string::npos)
       << md;
   // Every novelty hypervolume above every objective one: U = 9 of 9, exact p = 2/20, A12 = 1.
@@ -126,15 +126,27 @@ TEST(Compare, HeldOutHypervolumeBestAtNoAccuracyLossAndTimings) {
   options.heldOutCases = {"kt0", "kt2"};
   const std::string md = writeComparison(runs, options);
   EXPECT_NE(md.find("| 294.000 | +8.00 % | - |\n"), std::string::npos) << md;
-  EXPECT_NE(md.find("| 120.000 | +12.00 % | +9.50 % [+8.00 %, +11.00 %] (5 pairs) |\n"),
+  EXPECT_NE(md.find("| 120.000 | +12.00 % | +9.50 % [+8.00 %, +11.00 %] (5 pairs, faster) |\n"),
             std::string::npos)
       << md;
   EXPECT_NE(md.find("| 0.000 | n/a | - |\n"), std::string::npos) << md;
   // Methods: held-out hypervolumes 294, 120 (median 207); best 8, 12 (10); timed 9.5 alone.
   EXPECT_NE(md.find("| novelty | 2 | 150.000 [125.000, 175.000] | 207.000 [163.500, 250.500] | "
-                    "+10.00 % [+9.00 %, +11.00 %] | +9.50 % [+9.50 %, +9.50 %] |"),
+                    "+10.00 % [+9.00 %, +11.00 %] | +9.50 % [+9.50 %, +9.50 %] | 1 of 1 |"),
             std::string::npos)
       << md;
+  EXPECT_NE(md.find("| random | 1 | 50.000 [50.000, 50.000] | 0.000 [0.000, 0.000] | - | - | - |"),
+            std::string::npos)
+      << md;
+  // The same timing judged at a smallest gain claimed above its lower bound: no difference, and
+  // not counted faster.
+  options.minGain = 8.5;
+  const std::string strict = writeComparison(runs, options);
+  EXPECT_NE(strict.find("| +9.50 % [+8.00 %, +11.00 %] (5 pairs, no difference) |\n"),
+            std::string::npos)
+      << strict;
+  EXPECT_NE(strict.find("| +9.50 % [+9.50 %, +9.50 %] | 0 of 1 |"), std::string::npos) << strict;
+  EXPECT_NE(strict.find("the interval lies above +8.50 %"), std::string::npos) << strict;
   EXPECT_NE(md.find("| U (hypervolume, held out) | p | A12 | U (best cost at no accuracy loss) |"),
             std::string::npos)
       << md;

@@ -358,7 +358,8 @@ class ComparisonWriter {
             " Timed: that member A/B-timed on the held-out cases (interleaved pairs against the "
             "unmodified program), the median gain of the mean " +
             timedMeasure_ +
-            " time with its 95 % interval: how much of the counted gain is real time.";
+            " time with its 95 % interval and confirm's verdict (faster: the interval lies above " +
+            signedPct(o_.minGain) + "): how much of the counted gain is real time.";
       }
     }
     md_ +=
@@ -370,12 +371,19 @@ class ComparisonWriter {
         "| --- | --- | --- | --- |\n";
   }
 
-  // "median [lo, hi] (N pairs)" of a timing, "-" when there is none, "failed" when it failed.
-  static std::string timing(const std::optional<FrontTiming>& t) {
+  // confirm's verdict on a timing's interval at the smallest gain claimed.
+  Verdict verdictOf(const FrontTiming& t) const {
+    GainEstimate e;
+    e.interval = {t.timeLo, t.timeHi};
+    return timeVerdict(e, o_.minGain);
+  }
+  // "median [lo, hi] (N pairs, verdict)" of a timing, "-" when there is none, "failed" when it
+  // failed.
+  std::string timing(const std::optional<FrontTiming>& t) const {
     if (!t) return "-";
     if (!t->failure.empty()) return "failed";
     return signedPct(t->timeMedian) + " [" + signedPct(t->timeLo) + ", " + signedPct(t->timeHi) +
-           "] (" + std::to_string(t->pairs) + " pairs)";
+           "] (" + std::to_string(t->pairs) + " pairs, " + toString(verdictOf(*t)) + ")";
   }
 
   // Runs in the order they started (their start time, then their id): runs compared from
@@ -414,8 +422,12 @@ class ComparisonWriter {
       heldOutHv = hypervolume(held, o_.referencePoint);  // (dominated points add nothing)
       if (const HeldOutMember* best = bestAtNoAccuracyLoss(cr.heldOut)) heldOut = best->gains.cost;
     }
-    if (cr.timed && cr.timed->failure.empty()) timed = cr.timed->timeMedian;
     const std::string& method = r.record.method;
+    if (cr.timed && cr.timed->failure.empty()) {
+      timed = cr.timed->timeMedian;
+      ++timedRuns_[method];
+      fasterRuns_[method] += verdictOf(*cr.timed) == Verdict::Faster;
+    }
     hvByMethod_[method].push_back(hv);
     heldOutHvByMethod_[method].push_back(heldOutHv);
     timedByMethod_[method].push_back(timed);
@@ -450,17 +462,25 @@ class ComparisonWriter {
 
   void methodsTable() {
     md_ +=
-        "\n## Methods\n\nMedian [first quartile, third quartile] over each method's runs.\n\n"
+        "\n## Methods\n\nMedian [first quartile, third quartile] over each method's runs; timed "
+        "faster: of the runs whose best member was timed, those confirmed faster (the interval "
+        "above " +
+        signedPct(o_.minGain) +
+        ").\n\n"
         "| method | runs | hypervolume | hypervolume (held out) | best " +
         X_ + " at no " + A_ + " loss (" +
         std::string(o_.heldOutCases.empty() ? "train" : "held out") + ") | timed " + X_ +
-        " (held out) | behaviour cells reached |\n| --- | --- | --- | --- | --- | --- | --- |\n";
+        " (held out) | timed faster | behaviour cells reached |\n| --- | --- | --- | --- | --- | "
+        "--- | --- | --- |\n";
     for (const auto& [m, hv] : hvByMethod_) {
+      const int timed = timedRuns_[m];
       md_ += "| " + m + " | " + std::to_string(hv.size()) + " | " + medianIqr(hv, "%.3f", false) +
              " | " + medianIqr(heldOutHvByMethod_[m], "%.3f", false) + " | " +
              medianIqr(bestByMethod_[m], "", true) + " | " +
              medianIqr(timedByMethod_[m], "", true) + " | " +
-             medianIqr(cellsByMethod_[m], "%.1f", false) + " |\n";
+             (timed ? std::to_string(fasterRuns_[m]) + " of " + std::to_string(timed)
+                    : std::string("-")) +
+             " | " + medianIqr(cellsByMethod_[m], "%.1f", false) + " |\n";
     }
   }
 
@@ -473,6 +493,7 @@ class ComparisonWriter {
   long sharedInAll_ = 0;
   std::map<std::pair<double, int>, std::set<std::string>> variantsOf_;
   ByMethod hvByMethod_, heldOutHvByMethod_, bestByMethod_, cellsByMethod_, timedByMethod_;
+  std::map<std::string, int> timedRuns_, fasterRuns_;  // per method: runs timed, those faster
   bool anyTimed_ = false;
   std::string timedMeasure_;
   std::map<std::string, std::vector<Convergence>> convergenceByMethod_;

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "kfgi/confirm.h"
 #include "kfgi/report.h"
 
 namespace kfgi {
@@ -15,6 +16,7 @@ struct CompareOptions {
   std::string costName = "cost",
               accuracyName = "accuracy";  // the objectives, as the config names them
   std::vector<std::string> heldOutCases;  // named in the page when the runs carry held-out gains
+  double minGain = kMinGain;  // a timed member is faster when its interval lies above it (%)
 };
 // A training front's member re-measured on the held-out cases (it ran ok on every one).
 struct HeldOutMember {
