@@ -39,6 +39,9 @@ cmp -s timed.first res/compare/timed.csv || fail "the second call timed again: $
 [ "$(sqlite3 t.sqlite "SELECT count(*) FROM variants")" -eq "$variants" ] || fail "the second call evaluated again"
 [ "$(sqlite3 t.sqlite "SELECT count(*) FROM runs")" -eq 4 ] || fail "runs in the database: $(sqlite3 t.sqlite 'SELECT id, method, seed FROM runs')"
 md=res/compare/compare.md
+# runs.csv: the same runs for scripts, a row each, the timed verdict in the last column.
+[ "$(grep -c . res/compare/runs.csv)" -eq 5 ] && head -1 res/compare/runs.csv | grep -q '^run,method,seed,.*,timed_verdict$' \
+  && grep -qE '^novelty-1,novelty,1,.*,5,(faster|no difference|slower)$' res/compare/runs.csv || fail "runs.csv: $(cat res/compare/runs.csv)"
 grep -q 'Vargha-Delaney A12' $md && grep -qE '^\| novelty vs objective \| [0-9.]+ \| [0-9.e-]+ \| [0-9.]+ \|' $md || fail "no A12: $(cat $md)"
 grep -q 'behaviour cells reached' $md || fail "no cells: $(cat $md)"
 # objective seed 1 draws its first generation as novelty seed 1 did: those variants are shared.

@@ -152,6 +152,21 @@ TEST(Compare, HeldOutHypervolumeBestAtNoAccuracyLossAndTimings) {
       << md;
   EXPECT_NE(md.find("| U (timed cost) | p | A12 |"), std::string::npos) << md;
   EXPECT_NE(md.find("how much of the counted gain is real time"), std::string::npos) << md;
+  // The same rows for scripts (runs.csv, of the last comparison written: at 8.5 %): the held-out
+  // figures and the timing with its verdict; empty fields where nothing was measured.
+  {
+    std::ifstream in(out / "runs.csv");
+    std::vector<std::string> lines;
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    ASSERT_EQ(lines.size(), 4u);
+    EXPECT_EQ(lines[0].substr(0, 19), "run,method,seed,gen");
+    EXPECT_EQ(std::count(lines[0].begin(), lines[0].end(), ','), 19) << lines[0];
+    for (const auto& l : lines) EXPECT_EQ(std::count(l.begin(), l.end(), ','), 19) << l;
+    EXPECT_NE(lines[2].find(",120.0000,12.0000,9.5000,8.0000,11.0000,5,no difference"),
+              std::string::npos)
+        << lines[2];
+    EXPECT_NE(lines[3].find(",0.0000,,,,,,"), std::string::npos) << lines[3];
+  }
   fs::remove_all(out);
 }
 

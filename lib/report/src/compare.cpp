@@ -337,11 +337,26 @@ class ComparisonWriter {
     md_ += "\n![fronts](fronts.png)\n";
     if (converged) md_ += "\n![convergence](convergence.png)\n";
     writeTextFile(out / "compare.md", md_);
+    writeTextFile(out / "runs.csv", csv_);
     return md_;
   }
 
  private:
+  // A CSV field: as it is, or quoted when it holds a comma, a quote or a line break.
+  static std::string csvQuoted(const std::string& v) {
+    if (v.find_first_of(",\"\n") == std::string::npos) return v;
+    std::string q = "\"";
+    for (char c : v) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+    return q + "\"";
+  }
+
   void header() {
+    // runs.csv: the runs' table for scripts, a row per run; gains in %, empty where not measured.
+    csv_ =
+        "run,method,seed,generations,evaluations,cache_hits,shared,cells,front,hypervolume,"
+        "best_cost_train,best_accuracy_train,best_cost_no_accuracy_loss_train,"
+        "hypervolume_held_out,best_cost_no_accuracy_loss_held_out,timed_median,timed_lo,"
+        "timed_hi,timed_pairs,timed_verdict\n";
     md_ = "# Comparison of " + std::to_string(runs_.size()) +
           " runs\n\nHypervolume of each training front on (mean " + X_ + " gain, mean " + A_ +
           " gain) above the reference point (" + num(o_.referencePoint.cost) + " %, " +
@@ -438,6 +453,20 @@ class ComparisonWriter {
     cellsByMethod_[method].push_back(cells);
     convergenceByMethod_[method].push_back(convergenceOf(r));
     const std::string label = cr.label.empty() ? std::to_string(r.record.id) : cr.label;
+    const auto field = [](double v) { return std::isfinite(v) ? num(v, "%.4f") : std::string(); };
+    const bool timedOk = cr.timed && cr.timed->failure.empty();
+    csv_ += csvQuoted(label) + "," + csvQuoted(method) + "," + std::to_string(r.record.seed) + "," +
+            std::to_string(r.generations.size()) + "," + std::to_string(r.evaluations) + "," +
+            std::to_string(r.cacheHits) + "," + std::to_string(shared) + "," + num(cells, "%.0f") +
+            "," + std::to_string(r.front.size()) + "," + field(hv) + "," + field(bestCost) + "," +
+            field(bestAccuracy) + "," + field(bestNoLoss) + "," +
+            (cr.heldOutMeasured ? field(heldOutHv) + "," + field(heldOut) : std::string(",")) +
+            "," +
+            (timedOk ? field(cr.timed->timeMedian) + "," + field(cr.timed->timeLo) + "," +
+                           field(cr.timed->timeHi) + "," + std::to_string(cr.timed->pairs) + "," +
+                           toString(verdictOf(*cr.timed))
+                     : std::string(cr.timed ? ",,,,failed" : ",,,,")) +
+            "\n";
     md_ += "| " + label + " | " + method + " | " + std::to_string(r.record.seed) + " | " +
            std::to_string(r.generations.size()) + " | " + std::to_string(r.evaluations) + " | " +
            std::to_string(r.cacheHits) + " | " + std::to_string(shared) + " | " +
@@ -487,7 +516,7 @@ class ComparisonWriter {
   const std::vector<ComparedRun>& runs_;
   const CompareOptions& o_;
   const std::string &X_, &A_;
-  std::string md_, frontsData_, plot_;
+  std::string md_, csv_, frontsData_, plot_;
   std::vector<Objectives> shown_;
   int block_ = 0;
   long sharedInAll_ = 0;

@@ -54,7 +54,8 @@ class TimingCache {
 // Runs side by side: best gains, hypervolumes (training and, where measured, held-out), the
 // A/B-timed best members, Mann-Whitney U with A12 between methods, the fronts' and convergence
 // figures.
-// Writes out/compare.md (+ figure, data); returns its text.
+// Writes out/compare.md (+ figure, data) and out/runs.csv (the runs' table, a row per run, for
+// scripts); returns compare.md's text.
 std::string writeComparison(const std::vector<ComparedRun>& runs, const CompareOptions& options);
 
 }  // namespace kfgi
