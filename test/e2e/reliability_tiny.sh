@@ -59,8 +59,9 @@ worker=$(ps -eo pid=,args= | awk -v t="$KFGI_TMP/" '/kf-eval/ && /--worker/ && i
 [ -n "$worker" ] || fail "no kf-eval worker found"
 kill -STOP "$worker"
 deadline=$(sqlite3 t.sqlite "SELECT 3 * run_s + 3 FROM reference_runs WHERE case_name LIKE 'small#%' LIMIT 1")
-# (The init's alarm is the deadline rounded up plus 2 s; a few seconds more for a loaded machine.)
-sleep "$(awk -v d="$deadline" 'BEGIN { print d + 6 }')"
+# (The init's alarm is four deadlines, the most a program held back by load may run, rounded up
+# plus 2 s; a few seconds more for a loaded machine.)
+sleep "$(awk -v d="$deadline" 'BEGIN { print 4 * d + 6 }')"
 left=$(variants)
 kill -CONT "$worker"
 wait $ev || fail "kf-eval after SIGSTOP/SIGCONT of its worker: $(cat stopped.json)"

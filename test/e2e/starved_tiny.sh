@@ -1,8 +1,9 @@
 # A timeout the machine's load caused is not the variant's. On the tiny target a busy-looping
-# variant, run pinned to one CPU beside three busy loops (a quarter of it), is killed at its
-# timeout having mostly waited for the CPU: kf-eval runs it again with the timeout doubled and
-# says so; starved four times, it fails naming the load and stores nothing of the variant; and
-# once the load is gone, the timeout it then reaches is its own, and stored.
+# variant, run pinned to one CPU beside seven busy loops (an eighth of it), is given its timeout
+# in CPU time for up to four timeouts of wall-clock time, and killed there short of it, having
+# mostly waited for the CPU: kf-eval runs it again with the timeout doubled and says so; starved
+# four times, it fails naming the load and stores nothing of the variant; and once the load is
+# gone, the timeout it then reaches is its own, and stored.
 source "$(dirname "$0")/lib.sh"
 I="$KFGI_BIN/kf-index"; E="$KFGI_BIN/kf-eval"
 # (A timeout margin of half a second: the timeouts, doubled twice, stay short.)
@@ -13,7 +14,7 @@ grep -q "timeout_margin_s: 0.5" tiny.yaml || fail "config rewrite"
 "$I" --db t.sqlite --dump > dump.json
 printf 'insert %s before %s\n' "$(id_of "for (;;) ++g_spin;")" "$(id_of "double sum = 0;")" > spin.patch
 load=()
-start_load() { for _ in 1 2 3; do taskset -c 0 sh -c 'while :; do :; done' & load+=($!); done; }
+start_load() { for _ in 1 2 3 4 5 6 7; do taskset -c 0 sh -c 'while :; do :; done' & load+=($!); done; }
 stop_load() { kill "${load[@]}" 2>/dev/null || true; wait "${load[@]}" 2>/dev/null || true; load=(); }
 trap stop_load EXIT
 stored() { sqlite3 t.sqlite "SELECT count(*) FROM case_results"; }

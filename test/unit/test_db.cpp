@@ -61,7 +61,8 @@ TEST(MutationDb, RoundTripsTheIndexAndRefusesForeignFiles) {
 }
 
 // A database made before the objectives had neutral names (schema 8: individuals.ext_gain and
-// ate_gain) opens with its individuals' gains kept, under cost_gain and accuracy_gain.
+// ate_gain) opens with its individuals' gains kept, under cost_gain and accuracy_gain, and with
+// the timeouts it stored by the wall clock alone dropped (schema 10).
 TEST(MutationDb, MigratesTheGainColumnsOfAnOlderDatabase) {
   const std::string path = "schema8.sqlite";
   fs::remove(path);
@@ -83,7 +84,9 @@ TEST(MutationDb, MigratesTheGainColumnsOfAnOlderDatabase) {
       sqlite3_exec(
           raw,
           "PRAGMA user_version = 8; INSERT INTO individuals(run_id, generation, slot, patch, "
-          "variant_hash, outcome, ext_gain, ate_gain, novelty) VALUES (1, 0, 0, '', 'h', 'ok', 1.5, -2, 3)",
+          "variant_hash, outcome, ext_gain, ate_gain, novelty) VALUES (1, 0, 0, '', 'h', 'ok', 1.5, -2, 3);"
+          "INSERT INTO case_results VALUES ('h', 'kt1', 'timeout', 'killed after 26 s', '{}', 26.8, 4, "
+          "'', ''), ('h', 'kt3', 'ok', '', '{}', 5, 1, '', '')",
           nullptr, nullptr, nullptr),
       SQLITE_OK);
   sqlite3_close(raw);
@@ -101,9 +104,20 @@ TEST(MutationDb, MigratesTheGainColumnsOfAnOlderDatabase) {
   cost = sqlite3_column_double(s, 0);
   accuracy = sqlite3_column_double(s, 1);
   sqlite3_finalize(s);
+  // Version 10: the timeouts stored by the wall clock alone are dropped (evaluated again when
+  // asked); every other result stays.
+  std::string kept;
+  ASSERT_EQ(
+      sqlite3_prepare_v2(raw, "SELECT group_concat(case_name || ' ' || outcome) FROM case_results",
+                         -1, &s, nullptr),
+      SQLITE_OK);
+  ASSERT_EQ(sqlite3_step(s), SQLITE_ROW);
+  kept = reinterpret_cast<const char*>(sqlite3_column_text(s, 0));
+  sqlite3_finalize(s);
   sqlite3_close(raw);
   EXPECT_EQ(cost, 1.5);
   EXPECT_EQ(accuracy, -2);
+  EXPECT_EQ(kept, "kt3 ok");
 }
 
 // Outcomes and slots are enums in the code and words in the database: a stored row reads back as

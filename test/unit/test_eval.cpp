@@ -434,6 +434,52 @@ TEST(Sandbox, ABusyLoopStarvedByLoadIsToldApart) {
                                        "6: not told apart";
 }
 
+// A program slowed by the machine's load, not stopped: it needs 0.8 s of CPU within a timeout of
+// 1.2 s, but shares its CPU with a busy loop (half of it each, so 1.6 s of wall-clock time). The
+// timeout is CPU time for a program held back by load: it runs to its end. (Killed at 1.2 s with
+// 0.6 s of CPU, it was stored as the variant's timeout: more than a third of the timeout in CPU
+// is not starved.) A program that needs more CPU than its timeout is still a timeout, its own.
+TEST(Sandbox, AProgramSlowedByLoadHasItsTimeoutInCpuTime) {
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(0, &one);
+    if (sched_setaffinity(0, sizeof one, &one) != 0) _exit(3);
+    const pid_t load = fork();
+    if (load == 0) {
+      volatile unsigned long spin = 0;
+      for (;;) spin = spin + 1;
+    }
+    // Spins until its own CPU time (utime + stime, in clock ticks of 1/100 s) reaches N ticks.
+    const auto spinFor = [](int ticks) {
+      return "while :; do read -r l < /proc/self/stat; set -- ${l#*) }; "
+             "[ $(( ${12} + ${13} )) -ge " +
+             std::to_string(ticks) + " ] && exit 0; done";
+    };
+    const SandboxResult slowed = runFor({"/bin/sh", "-c", spinFor(80)}, 1.2);
+    const SandboxResult tooLong = runFor({"/bin/sh", "-c", spinFor(300)}, 1.2);
+    kill(load, SIGKILL);
+    waitpid(load, nullptr, 0);
+    std::fprintf(stderr,
+                 "slowed: end %d after %.2f s, %.2f s CPU; too long: end %d after %.2f s, "
+                 "%.2f s CPU\n",
+                 static_cast<int>(slowed.end), slowed.wallSeconds, slowed.cpuSeconds,
+                 static_cast<int>(tooLong.end), tooLong.wallSeconds, tooLong.cpuSeconds);
+    if (slowed.end != SandboxResult::End::Exited || slowed.exitCode != 0) _exit(5);
+    if (slowed.wallSeconds < 1.2) _exit(6);  // (the load did not slow it: nothing was shown)
+    if (tooLong.end != SandboxResult::End::TimedOut || tooLong.cpuSeconds < 1.1) _exit(7);
+    _exit(starvedByLoad(tooLong, 1.2) ? 8 : 0);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0)
+      << "3: affinity, 5: the slowed program not run to its end, 6: not slowed, 7: the program "
+         "needing 3 s of CPU not timed out at 1.2 s of CPU, 8: its timeout taken for the machine's";
+}
+
 // A run the kernel's out-of-memory killer ended is the machine's: its SIGKILL (or timeout) says
 // nothing about the program and must not be stored. A program that kills itself the same way,
 // with no out-of-memory kill meanwhile, keeps its end.

@@ -282,6 +282,11 @@ Outcome outcomeOfRun(const SandboxResult& r, std::string& detail) {
       return Outcome::BadExit;
     case SandboxResult::End::TimedOut:
       detail = "killed after " + std::to_string(static_cast<int>(r.wallSeconds)) + " s";
+      if (r.usageKnown) {
+        char cpu[64];
+        std::snprintf(cpu, sizeof cpu, " (%.1f s of CPU)", r.cpuSeconds);
+        detail += cpu;
+      }
       return Outcome::Timeout;
     case SandboxResult::End::Signaled:
       detail = std::string("signal ") + std::to_string(r.signal) + " (" + strsignal(r.signal) + ")";

@@ -129,6 +129,10 @@ void dieWithParent(pid_t expectedParent) {
   if (expectedParent != 0 && getppid() != expectedParent) _exit(1);
 }
 
+// How many timeouts of wall-clock time a program held back by the machine's load may take to
+// have its timeout in CPU time.
+constexpr double kLoadedWallFactor = 4;
+
 // The init's own wall-clock limit: when the evaluator cannot enforce its timeout (it was
 // stopped, or is too busy), the init ends everything. With a PID namespace the init's exit
 // kills every process in it; without one, the monitor's process group goes.
@@ -197,8 +201,11 @@ struct Job {
   struct sigaction deadline{};
   deadline.sa_handler = onInitDeadline;
   sigaction(SIGALRM, &deadline, nullptr);
-  // A little after the evaluator's own deadline, which normally comes first.
-  alarm(static_cast<unsigned>(std::ceil(std::min(job.limits.timeoutSeconds, 1e6))) + 2);
+  // A little after the evaluator's own latest deadline (a program held back by load may have
+  // kLoadedWallFactor timeouts), which normally comes first.
+  alarm(static_cast<unsigned>(
+            std::ceil(std::min(kLoadedWallFactor * job.limits.timeoutSeconds, 1e6))) +
+        2);
   close(pipeOut);
   char flags = 0;  // bit 0: namespaces, bit 1: read-only fs, bit 2: a user of its own
   if (namespaces) flags |= 1;
@@ -306,8 +313,32 @@ bool addTreeUsage(pid_t pid, SandboxResult& usage, int depth = 0) {
   return true;
 }
 
-// The evaluator's side: waits for the run (to its timeout), kills what is left, and reads how
-// it ended.
+double secondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// The timeout is CPU time for a program that wants the CPU: one held back by the machine's load
+// (runnable, or a quarter of its time waiting on a run queue) that has not yet had its timeout
+// in CPU time gets the rest, up to kLoadedWallFactor timeouts in all. Otherwise a loaded machine
+// turns a slow variant into a timeout that is the machine's, not the variant's. Reads the
+// program's end into `status` if it comes meanwhile.
+Read awaitOwedCpu(int fd, int& status, pid_t child, const SandboxLimits& limits,
+                  std::chrono::steady_clock::time_point start) {
+  const double timeout = limits.timeoutSeconds;
+  for (;;) {
+    SandboxResult u;
+    const double wall = secondsSince(start);
+    if (!addTreeUsage(child, u) || u.cpuSeconds >= timeout || wall >= kLoadedWallFactor * timeout ||
+        !(u.runnable || u.waitSeconds >= 0.25 * wall))
+      return Read::TimedOut;
+    const double owed = std::min(timeout - u.cpuSeconds, kLoadedWallFactor * timeout - wall);
+    const Read r = readFor(fd, &status, sizeof status, std::max(50, static_cast<int>(owed * 1000)));
+    if (r != Read::TimedOut) return r;
+  }
+}
+
+// The evaluator's side: waits for the run (to its timeout, in CPU time for a program held back
+// by the machine's load), kills what is left, and reads how it ended.
 SandboxResult awaitMonitor(const Job& job, pid_t monitor, int pipeFd[2], int flagFd[2],
                            std::chrono::steady_clock::time_point start) {
   SandboxResult result;
@@ -324,8 +355,8 @@ SandboxResult awaitMonitor(const Job& job, pid_t monitor, int pipeFd[2], int fla
       timeoutMs - static_cast<int>(std::chrono::duration_cast<std::chrono::milliseconds>(
                                        std::chrono::steady_clock::now() - start)
                                        .count());
-  const Read end =
-      started ? readFor(flagFd[0], &status, sizeof status, std::max(left, 1)) : Read::Closed;
+  Read end = started ? readFor(flagFd[0], &status, sizeof status, std::max(left, 1)) : Read::Closed;
+  if (end == Read::TimedOut) end = awaitOwedCpu(flagFd[0], status, child, job.limits, start);
   const bool finished = end == Read::Done;
   // The status pipe closed before the program's end came through it: the monitor (or the init
   // below it, which writes the end) died while the program ran: killed from outside, by the
@@ -385,9 +416,10 @@ SandboxResult awaitMonitor(const Job& job, pid_t monitor, int pipeFd[2], int fla
 
 bool starvedByLoad(const SandboxResult& r, double timeoutSeconds) {
   if (r.end != SandboxResult::End::TimedOut || !r.usageKnown) return false;
-  const bool waitedLong = r.waitSeconds >= 0.5 * std::min(r.wallSeconds, timeoutSeconds);
-  return (waitedLong && r.cpuSeconds < timeoutSeconds / 3) ||
-         (r.runnable && r.cpuSeconds < timeoutSeconds / 10);
+  const bool waitedLong =
+      r.waitSeconds >= 0.25 * std::min(r.wallSeconds, kLoadedWallFactor * timeoutSeconds);
+  return r.cpuSeconds < 0.9 * timeoutSeconds &&
+         (waitedLong || (r.runnable && r.cpuSeconds < timeoutSeconds / 10));
 }
 
 SandboxResult runSandboxed(const std::vector<std::string>& argv, const std::string& workdir,

@@ -11,6 +11,8 @@
 namespace kfgi {
 
 struct SandboxLimits {
+  // Wall-clock seconds; for a program held back by the machine's load (runnable, or a quarter of
+  // its time waiting for a CPU), CPU seconds, up to four times as long in wall-clock time.
   double timeoutSeconds = 60;
   std::uint64_t addressSpaceBytes = 4ull << 30, cpuSeconds = 600, fileSizeBytes = 256ull << 20;
   int processes = 64;
@@ -44,14 +46,15 @@ struct SandboxResult {
                             // uid+rlimits"
 };
 
-// Whether a run killed at its timeout was starved by the machine's load rather than slow: its
-// processes waited on a run queue for at least half the time it ran (or half the timeout: on a
-// loaded machine the sandbox's own set-up, before the program starts, can take longer than the
-// timeout, and the program waits only from its start) and had used less than a third of the
-// timeout in CPU time (a timeout is a few times the reference's run time, so a run
-// that needs the reference's time is killed only below that share of a CPU). Such a kill says
-// nothing about the program (a busy loop uses its CPU, a sleeping program does not wait on a run
-// queue), so it must not be stored.
+// Whether a run killed at its timeout was starved by the machine's load rather than slow: it had
+// less than its timeout in CPU time (a program held back by load gets its timeout in CPU time,
+// up to four timeouts of wall-clock time: one killed short of it was held back for longer), and
+// its processes waited on a run queue for a quarter of the time it ran or more (of four timeouts
+// at most: on a loaded machine the sandbox's own set-up, before the program starts, can take
+// long, and the program waits only from its start), or were runnable at the kill having had
+// almost no CPU (the kernel adds a thread's wait to its count only when it gets a CPU). Such a
+// kill says nothing about the program (a busy loop uses its CPU, a sleeping program does not
+// wait on a run queue), so it must not be stored.
 bool starvedByLoad(const SandboxResult& r, double timeoutSeconds);
 
 // How many processes the kernel's out-of-memory killer has killed since boot (/proc/vmstat
