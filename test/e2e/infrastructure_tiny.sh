@@ -130,21 +130,23 @@ kill_monitors() {
   done
 }
 lstored() { sqlite3 l.sqlite "SELECT count(*) FROM case_results"; }
+# evaluate_killed PATCH N OUT: kf-eval of PATCH with its monitor killed N times; rc its exit.
+evaluate_killed() {
+  set +e
+  PATH="$KFGI_TMP/bin:$PATH" "$E" --config lost.yaml --db l.sqlite --patch "$1" > "$3.json" 2> "$3.err" &
+  local pid=$!
+  kill_monitors $pid "$2"; wait $pid; rc=$?
+  set -e
+}
 before=$(lstored)
-set +e
-PATH="$KFGI_TMP/bin:$PATH" "$E" --config lost.yaml --db l.sqlite --patch lsame.patch > lost1.json 2> lost1.err & pid=$!
-kill_monitors $pid 1; wait $pid; rc=$?
-set -e
+evaluate_killed lsame.patch 1 lost1
 [ "$rc" -eq 0 ] || fail "a monitor killed once: exit $rc: $(cat lost1.err)"
 grep -q "monitor died after .* before the program's end (killed from outside?), run again" lost1.err || fail "the lost run not said: $(cat lost1.err)"
 grep -q '^    "outcome": "ok"' lost1.json || fail "after a lost run: $(cat lost1.json)"
 [ "$(lstored)" -eq $((before + 1)) ] || fail "the variant's own result not stored: $before -> $(lstored)"
 echo "delete $(sqlite3 l.sqlite "SELECT id FROM statements WHERE text = 'if (n % d == 0) return false;'")" > lwrong.patch
 before=$(lstored)
-set +e
-PATH="$KFGI_TMP/bin:$PATH" "$E" --config lost.yaml --db l.sqlite --patch lwrong.patch > lost3.json 2> lost3.err & pid=$!
-kill_monitors $pid 3; wait $pid; rc=$?
-set -e
+evaluate_killed lwrong.patch 3 lost3
 [ "$rc" -ne 0 ] || fail "a monitor killed three times: exit 0: $(cat lost3.json)"
 grep -q "the sandbox lost the run of .* in three tries; nothing stored for this variant" lost3.err || fail "the cause not said: $(cat lost3.err)"
 [ "$(lstored)" = "$before" ] || fail "a lost run was stored as the variant's: $before -> $(lstored)"
