@@ -49,11 +49,7 @@ void describe(CLI::App& app, Options& o) {
                  "the held-out cases with this many interleaved pairs (timings kept in "
                  "OUT/timed.csv are reused)")
       ->check(CLI::Range(2, 10000));
-  app.add_option("--min-gain", o.minGain,
-                 "with --time-pairs: a timed member is faster when its interval lies above this "
-                 "gain (%), as kf-patch confirm --min-gain")
-      ->check(CLI::Range(0.0, 100.0))
-      ->capture_default_str();
+  cli::addMinGain(app, o.minGain, "with --time-pairs: ");
 }
 
 // One run folder (run.json: its database) or a run's history alone (history.json), read and,

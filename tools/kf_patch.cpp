@@ -190,14 +190,7 @@ Commands describe(CLI::App& app, Options& o) {
                    "beyond doubt")
       ->check(CLI::Range(2, 10000))
       ->capture_default_str();
-  c.confirm
-      ->add_option("--min-gain", o.minGain,
-                   "the smallest time gain (%) confirmed: its interval must lie above it "
-                   "(below its negative: slower); the default lies just above the largest "
-                   "lower bound that programs identical to the reference reached on a quiet "
-                   "machine (+0.32 %)")
-      ->check(CLI::Range(0.0, 100.0))
-      ->capture_default_str();
+  cli::addMinGain(*c.confirm, o.minGain);
   c.confirm->add_flag("--json", o.json,
                       "of a patch: the estimates and verdicts as one JSON array (the full "
                       "confirmation, then each --also-pairs) instead of the table");

@@ -107,11 +107,7 @@ void describe(CLI::App& app, Options& o) {
       ->check(CLI::Range(2, 10000));
   app.add_flag("--held-out-only", o.heldOutOnly,
                "confirmation: time the held-out cases alone (half the time)");
-  app.add_option("--min-gain", o.minGain,
-                 "confirmation: the smallest time gain (%) confirmed (its interval must lie "
-                 "above it)")
-      ->check(CLI::Range(0.0, 100.0))
-      ->capture_default_str();
+  cli::addMinGain(app, o.minGain, "confirmation: ");
   app.add_option("--first-pairs", o.firstPairs,
                  "confirmation: pairs every member gets before the race drops those "
                  "slower beyond doubt")

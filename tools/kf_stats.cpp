@@ -87,11 +87,7 @@ int main(int argc, char** argv) try {
       "verdict",
       "a time gain's interval per line (lo hi, %): kf-patch confirm's verdict on each (faster, "
       "no difference, slower)");
-  verdict
-      ->add_option("--min-gain", minGain,
-                   "the smallest time gain (%) confirmed, as kf-patch confirm --min-gain")
-      ->check(CLI::Range(0.0, 100.0))
-      ->capture_default_str();
+  cli::addMinGain(*verdict, minGain);
   if (auto stop = cli::parse(app, "kf-stats", argc, argv)) return *stop;
   nlohmann::json out;
   if (paired->parsed()) {
@@ -122,9 +118,7 @@ int main(int argc, char** argv) try {
       if (r[0] > r[1])
         throw Error("stdin: interval " + std::to_string(n) + ": lo " + std::to_string(r[0]) +
                     " above hi " + std::to_string(r[1]));
-      GainEstimate e;
-      e.interval = {r[0], r[1]};
-      verdicts.push_back(toString(timeVerdict(e, minGain)));
+      verdicts.push_back(toString(timeVerdict(Interval{r[0], r[1]}, minGain)));
     }
     out = {{"min_gain", minGain}, {"verdicts", verdicts}};
   }

@@ -24,6 +24,18 @@ int fail(const std::string& tool, const std::exception& e) {
   return 1;
 }
 
+CLI::Option* addMinGain(CLI::App& app, double& minGain, const std::string& context) {
+  return app
+      .add_option("--min-gain", minGain,
+                  context +
+                      "the smallest time gain (%) confirmed: its interval must lie above it "
+                      "(below its negative: slower); the default lies just above the largest "
+                      "lower bound that programs identical to the reference reached on a quiet "
+                      "machine (+0.32 %)")
+      ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
+}
+
 std::string defaultDatabase(const TargetConfig& cfg) {
   return (std::filesystem::path(cfg.root) / "mutation-db" / (cfg.name + ".sqlite")).string();
 }

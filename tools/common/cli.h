@@ -21,6 +21,11 @@ std::optional<int> parse(CLI::App& app, const std::string& tool, int argc, char*
 // A tool's failure: prints "<tool>: <what>" on stderr and returns 1.
 int fail(const std::string& tool, const std::exception& e);
 
+// --min-gain, as every tool that judges a time gain declares it (kf-patch confirm, kf-search's
+// confirmation, kf-compare's timings, kf-stats verdict): the smallest gain (%) called faster, in
+// [0, 100], its default shown. `context` opens the help ("confirmation: ").
+CLI::Option* addMinGain(CLI::App& app, double& minGain, const std::string& context = "");
+
 // mutation-db/<target>.sqlite under the config's root: the database when --db is not given.
 std::string defaultDatabase(const TargetConfig& cfg);
 

@@ -64,10 +64,14 @@ Patch subPatch(const Patch& p, const std::vector<int>& keep) {
 
 }  // namespace
 
-Verdict timeVerdict(const GainEstimate& e, double minGain) {
-  if (e.interval.lo > minGain) return Verdict::Faster;
-  if (e.interval.hi < -minGain) return Verdict::Slower;
+Verdict timeVerdict(const Interval& gain, double minGain) {
+  if (gain.lo > minGain) return Verdict::Faster;
+  if (gain.hi < -minGain) return Verdict::Slower;
   return Verdict::NoDifference;
+}
+
+Verdict timeVerdict(const GainEstimate& e, double minGain) {
+  return timeVerdict(e.interval, minGain);
 }
 
 const char* toString(Verdict v) {

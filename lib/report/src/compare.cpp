@@ -388,9 +388,7 @@ class ComparisonWriter {
 
   // confirm's verdict on a timing's interval at the smallest gain claimed.
   Verdict verdictOf(const FrontTiming& t) const {
-    GainEstimate e;
-    e.interval = {t.timeLo, t.timeHi};
-    return timeVerdict(e, o_.minGain);
+    return timeVerdict(Interval{t.timeLo, t.timeHi}, o_.minGain);
   }
   // "median [lo, hi] (N pairs, verdict)" of a timing, "-" when there is none, "failed" when it
   // failed.

@@ -38,9 +38,10 @@ struct Confirmation {
 // a run-time drift of a few percent over a minute or two makes neighbouring pairs lean alike.
 inline constexpr double kMinGain = 0.5;
 enum class Verdict { Faster, NoDifference, Slower };
-// confirm's verdict on a time gain: faster when its interval lies above +minGain, slower when it
+// confirm's verdict on a time gain's interval: faster when it lies above +minGain, slower when it
 // lies below -minGain, else no difference.
-Verdict timeVerdict(const GainEstimate& e, double minGain = kMinGain);
+Verdict timeVerdict(const Interval& gain, double minGain = kMinGain);
+Verdict timeVerdict(const GainEstimate& e, double minGain = kMinGain);  // of e.interval
 const char* toString(Verdict v);  // "faster", "no difference", "slower"
 
 // `against`: gains over that patch's variant instead of the unmodified program.
