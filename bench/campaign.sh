@@ -23,7 +23,8 @@
 # completed over sessions that each start from a clean clone. TARGET (default: the search
 # config's target) is the target config the held-out re-measurement of such runs uses.
 # STATUS=1 bench/campaign.sh OUT says where the grid stands (each run done, unfinished or not
-# started, with its evaluations and minutes; the hours of runs left) and runs nothing.
+# started, with its evaluations and minutes; the hours of runs left, a sweep after a finished one
+# counted as the cache hits it is where the database holds that one) and runs nothing.
 # An unfinished run survives a clean clone too: SAVE=1 bench/campaign.sh OUT copies each
 # unfinished run's small files (history.json, run.json among them) into RESULTS and runs nothing
 # (do it, and commit RESULTS, before a session ends); on a clone that holds them and not the run
@@ -61,7 +62,7 @@ def history(*dirs):
         except (OSError, ValueError):
             pass
     return None
-done, minutes, left = 0, [], 0
+done, minutes, left, sweep_done = 0, [], 0, None
 for seed in seeds:
     for method in methods:
         name = "%s-%s" % (method, seed)
@@ -72,18 +73,24 @@ for seed in seeds:
         if os.path.exists(os.path.join(run, "done")) or (os.path.exists(os.path.join(keep, "done")) and h):
             done += 1
             took = (gens[-1]["completed_at"] - h["started_at"]) / 60 if gens else float("nan")
-            minutes.append(took)
+            if method == "sweep":
+                sweep_done = sweep_done or name
+            else:
+                minutes.append(took)  # a sweep after the first is cache hits: not a run's time
             print("%-16s done: %d evaluations, %d generations, %.0f min" % (name, evals, len(gens), took))
         elif h:
             left += max(0, budget - evals)
             print("%-16s unfinished: %d evaluations, %d generations" % (name, evals, len(gens)))
+        elif method == "sweep" and sweep_done:
+            print("%-16s not started (deterministic: cache hits where the database holds %s)"
+                  % (name, sweep_done))
         else:
             left += budget
             print("%-16s not started" % name)
 total = len(seeds) * len(methods)
 line = "campaign: %d of %d runs done" % (done, total)
 finite = [m for m in minutes if m == m]
-if finite and done < total:
+if finite and left:
     line += "; about %.1f h of runs left at the median %.0f min a run" % (
         statistics.median(finite) * left / budget / 60, statistics.median(finite))
 print(line)
