@@ -13,8 +13,8 @@
 #     (the sweep, deterministic, is the reference line: its seeds after the first are cache hits)
 #     SEARCH=configs/search-campaign.yaml DB=mutation-db/kfusion.sqlite BUILD=build
 #     RESULTS=OUT/results  HELD_OUT=1 (kf-compare --held-out)  REFERENCE_POINT=0,-10
-#     TIME_PAIRS=5 (each run's best held-out member at no accuracy loss A/B-timed on the held-out
-#     cases with this many pairs, kf-compare --time-pairs; 0: none; RESULTS/compare/timed.csv
+#     TIME_PAIRS=5 (each run's pick, its best training EXT at no training ATE loss, A/B-timed on
+#     the held-out cases with this many pairs, kf-compare --time-pairs; 0: none; RESULTS/compare/timed.csv
 #     keeps the timings, so a later call times only the new runs' members)
 # OUT/runs/<method>-<seed>/ are the run folders (OUT/runs/*/done marks a finished one);
 # OUT/campaign.log says what each call did. A run whose small files in RESULTS carry its done

@@ -45,15 +45,15 @@ void describe(CLI::App& app, Options& o) {
       "for such a folder: its target config (default: the folder's target.yaml, for the\n"
       "objectives' names; --held-out needs the real one)");
   app.add_option("--time-pairs", o.timePairs,
-                 "with --held-out: A/B-time each run's best held-out member at no accuracy loss on "
-                 "the held-out cases with this many interleaved pairs (timings kept in "
-                 "OUT/timed.csv are reused)")
+                 "with --held-out: A/B-time each run's pick (its best training cost gain at no "
+                 "training accuracy loss) on the held-out cases with this many interleaved pairs "
+                 "(timings kept in OUT/timed.csv are reused)")
       ->check(CLI::Range(2, 10000));
   cli::addMinGain(app, o.minGain, "with --time-pairs: ");
 }
 
 // One run folder (run.json: its database) or a run's history alone (history.json), read and,
-// with --held-out, re-measured on the held-out cases (and its best member timed).
+// with --held-out, re-measured on the held-out cases (and its pick timed).
 ComparedRun compared(const std::string& dir, const Options& o, CompareOptions& options,
                      TimingCache& timings) {
   const bool history =
@@ -90,8 +90,8 @@ ComparedRun compared(const std::string& dir, const Options& o, CompareOptions& o
   cr.heldOut = heldOutFront(evaluator, cr.run, cases);
   cr.heldOutMeasured = true;
   if (o.timePairs > 0) {
-    if (const HeldOutMember* best = bestAtNoAccuracyLoss(cr.heldOut))
-      cr.timed = timings.time(best->member, cases, o.timePairs, timeOnCases(evaluator));
+    if (const HeldOutMember* pick = heldOutPick(cr))
+      cr.timed = timings.time(pick->member, cases, o.timePairs, timeOnCases(evaluator));
   }
   return cr;
 }
@@ -105,7 +105,8 @@ int main(int argc, char** argv) try {
   describe(app, o);
   if (auto stop = cli::parse(app, "kf-compare", argc, argv)) return *stop;
   if (o.timePairs > 0 && !o.heldOut)
-    throw Error("--time-pairs times the held-out best members: give --held-out with it");
+    throw Error(
+        "--time-pairs times the runs' picks on the held-out cases: give --held-out with it");
   CompareOptions options;
   options.out = o.outDir;
   double cost = 0, accuracy = 0;

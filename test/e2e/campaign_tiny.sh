@@ -3,7 +3,7 @@
 # cache (the second method's first generation, drawn from the same seed, is answered by the
 # first's results, and counts in its budget all the same);
 # kf-compare writes the table with A12, the behaviour cells, the convergence figure and each run's
-# best held-out member A/B-timed (timed once: a second call reuses the timings); a fresh
+# pick judged and A/B-timed on the held-out cases (timed once: a second call reuses the timings); a fresh
 # checkout (no campaign folder, a new database) with the committed results skips every finished
 # run and compares them from their histories to the same table.
 source "$(dirname "$0")/lib.sh"
@@ -25,12 +25,13 @@ STATUS=1 METHODS="novelty objective" SEEDS="1 2" BUDGET=12 SEARCH=search.yaml DB
 grep -qE '^objective-2 +done: [0-9]+ evaluations, [0-9]+ generations, [0-9]+ min$' status.txt \
   && grep -qx 'campaign: 4 of 4 runs done' status.txt || fail "status: $(cat status.txt)"
 [ "$(sqlite3 t.sqlite "SELECT count(*) FROM variants")" -eq "$variants" ] || fail "STATUS=1 evaluated"
-# Each run's best held-out member at no accuracy loss A/B-timed (TIME_PAIRS, 5), kept in timed.csv.
+# Each run's pick (best training EXT at no training ATE loss) A/B-timed on the held-out cases
+# (TIME_PAIRS, 5), kept in timed.csv.
 timed=$(grep -c . res/compare/timed.csv)
 [ "$timed" -ge 2 ] || fail "no member timed: $(cat res/compare/timed.csv)"
 grep -qE '^\| novelty-1 \| novelty \| 1 \|.* \| [+-][0-9.]+ % \[[+-][0-9.]+ %, [+-][0-9.]+ %\] \(5 pairs, (faster|no difference|slower)\) \|$' res/compare/compare.md \
   || fail "no timed column: $(grep '^| [a-z]*-[0-9]' res/compare/compare.md)"
-grep -qE '^\| novelty \| 2 \|.* \| [0-2] of [1-2] \| [0-9.]+ \[' res/compare/compare.md \
+grep -qE '^\| novelty \| 2 \|.* \| [0-2] of 2 \| [^|]+ \| [0-2] of [1-2] \| [0-9.]+ \[' res/compare/compare.md \
   || fail "no count of timed faster: $(grep '^| novelty |' res/compare/compare.md)"
 cp res/compare/timed.csv timed.first
 grid 2> second.err || fail "second call: $(cat second.err)"
@@ -42,6 +43,9 @@ md=res/compare/compare.md
 # runs.csv: the same runs for scripts, a row each, the timed verdict in the last column.
 [ "$(grep -c . res/compare/runs.csv)" -eq 5 ] && head -1 res/compare/runs.csv | grep -q '^run,method,seed,.*,timed_verdict$' \
   && grep -qE '^novelty-1,novelty,1,.*,5,(faster|no difference|slower)$' res/compare/runs.csv || fail "runs.csv: $(cat res/compare/runs.csv)"
+# The member timed is the run's pick (runs.csv's pick_variant), not one the held-out cases chose.
+pick=$(awk -F, '$1 == "novelty-1" { print $14 }' res/compare/runs.csv)
+[ -n "$pick" ] && grep -q "^$pick," res/compare/timed.csv || fail "novelty-1's pick '$pick' was not the member timed: $(cat res/compare/timed.csv)"
 grep -q 'Vargha-Delaney A12' $md && grep -qE '^\| novelty vs objective \| [0-9.]+ \| [0-9.e-]+ \| [0-9.]+ \|' $md || fail "no A12: $(cat $md)"
 grep -q 'behaviour cells reached' $md || fail "no cells: $(cat $md)"
 # objective seed 1 draws its first generation as novelty seed 1 did: those variants are shared.
@@ -73,7 +77,7 @@ mkdir -p bad && echo '{"schema": "something else"}' > bad/history.json
 expect_fail 1 "bad/history.json: not a run history of schema 'kfgi-run-history 1'" -- "$KFGI_BIN/kf-compare" --out cmp-bad --target tiny.yaml bad
 expect_fail 1 "res/novelty-1: a run's history without its run folder: --held-out needs --db and --target" -- \
   "$KFGI_BIN/kf-compare" --held-out --out cmp-bad res/novelty-1
-expect_fail 1 "--time-pairs times the held-out best members: give --held-out with it" -- \
+expect_fail 1 "--time-pairs times the runs' picks on the held-out cases: give --held-out with it" -- \
   "$KFGI_BIN/kf-compare" --time-pairs 3 --out cmp-bad res/novelty-1
 # An unfinished run survives a clean clone: killed mid-run, its small files saved (SAVE=1, with
 # run.json and the history), then resumed from them in a new checkout (no campaign folder, a new

@@ -21,6 +21,7 @@ ComparedRun handMade(int id, const std::string& method, const std::vector<Object
   for (const auto& o : front) {
     Individual i;
     i.valid = true;
+    i.hash = "r" + std::to_string(id) + "m" + std::to_string(r.run.front.size());
     i.objectives = o;
     r.run.front.push_back(i);
   }
@@ -67,7 +68,7 @@ TEST(Compare, HypervolumeAndMannWhitneyOnHandMadeFronts) {
   // Medians and quartiles (type 7): hypervolumes 100, 250, 300; best EXT 10, 20, 30; cells 1, 0, 0.
   EXPECT_NE(
       md.find("| novelty | 3 | 250.000 [175.000, 275.000] | - | +20.00 % [+15.00 %, +25.00 %] "
-              "| - | - | 0.0 [0.0, 0.5] |"),
+              "| - | - | - | 0.0 [0.0, 0.5] |"),
       std::string::npos)
       << md;
   // Every novelty hypervolume above every objective one: U = 9 of 9, exact p = 2/20, A12 = 1.
@@ -95,25 +96,37 @@ TEST(Compare, HypervolumeAndMannWhitneyOnHandMadeFronts) {
   fs::remove_all(out);
 }
 
-TEST(Compare, HeldOutHypervolumeBestAtNoAccuracyLossAndTimings) {
+// The held-out cases judge the run's pick (its best training gain at no training accuracy loss)
+// and choose nothing: a member that only the held-out cases would prefer is not what the run
+// hands over.
+TEST(Compare, HeldOutHypervolumeThePickJudgedThereAndItsTiming) {
   const fs::path out =
       fs::temp_directory_path() / ("kfgi-compare-held-" + std::to_string(getpid()));
-  std::vector<ComparedRun> runs = {handMade(1, "novelty", {{10, 0}}),
-                                   handMade(2, "novelty", {{20, 0}}),
-                                   handMade(3, "random", {{5, 0}})};
-  const auto held = [](double cost, double accuracy) {
+  std::vector<ComparedRun> runs = {
+      handMade(1, "novelty", {{10, 0}, {25, -3}}), handMade(2, "novelty", {{20, 0}}),
+      handMade(3, "random", {{5, 0}}), handMade(4, "objective", {{30, -5}})};
+  const auto held = [&](int run, std::size_t k, double cost, double accuracy) {
     HeldOutMember m;
-    m.member.hash = "v" + std::to_string(cost);
+    m.member = runs[static_cast<std::size_t>(run)].run.front[k];
     m.gains = {cost, accuracy};
     return m;
   };
-  // Run 1: (8, 2) and (30, -1): hypervolume 8x12 + 22x9 = 294; best at no accuracy loss 8 (the 30
-  // loses accuracy). Run 2: (12, 0): 120, best 12, timed. Run 3: measured, every member failed.
-  runs[0].heldOutMeasured = runs[1].heldOutMeasured = runs[2].heldOutMeasured = true;
-  runs[0].heldOut = {held(8, 2), held(30, -1)};
-  runs[1].heldOut = {held(12, 0)};
-  EXPECT_EQ(bestAtNoAccuracyLoss(runs[0].heldOut), &runs[0].heldOut[0]);
-  EXPECT_EQ(bestAtNoAccuracyLoss(runs[2].heldOut), nullptr);
+  // Run 1: its pick (10, 0) loses accuracy held out (8, -2), where the member it rejected, (25,
+  // -3), does best (30, 1): held-out hypervolume 30x11 = 330, the pick's +8 % not kept (0).
+  // Run 2: its pick holds, (12, 0): kept 12, timed. Run 3: its pick failed on a held-out case.
+  // Run 4: no member without a training accuracy loss, so no pick.
+  for (auto& r : runs) r.heldOutMeasured = true;
+  runs[0].heldOut = {held(0, 0, 8, -2), held(0, 1, 30, 1)};
+  runs[1].heldOut = {held(1, 0, 12, 0)};
+  runs[3].heldOut = {held(3, 0, 28, -4)};
+  EXPECT_EQ(trainingPick(runs[0].run), &runs[0].run.front[0]);
+  EXPECT_EQ(heldOutPick(runs[0]), &runs[0].heldOut[0]);
+  EXPECT_EQ(bestAtNoAccuracyLoss(runs[0].heldOut), &runs[0].heldOut[1]);  // chosen held out
+  EXPECT_EQ(keptGain(runs[0]), 0.0);
+  EXPECT_EQ(keptGain(runs[1]), 12.0);
+  EXPECT_EQ(heldOutPick(runs[2]), nullptr);
+  EXPECT_EQ(trainingPick(runs[3].run), nullptr);
+  EXPECT_EQ(keptGain(runs[3]), 0.0);
   FrontTiming t;
   t.measure = "computation";
   t.pairs = 5;
@@ -125,17 +138,25 @@ TEST(Compare, HeldOutHypervolumeBestAtNoAccuracyLossAndTimings) {
   options.out = out.string();
   options.heldOutCases = {"kt0", "kt2"};
   const std::string md = writeComparison(runs, options);
-  EXPECT_NE(md.find("| 294.000 | +8.00 % | - |\n"), std::string::npos) << md;
-  EXPECT_NE(md.find("| 120.000 | +12.00 % | +9.50 % [+8.00 %, +11.00 %] (5 pairs, faster) |\n"),
+  EXPECT_NE(md.find("| 330.000 | +8.00 % | -2.00 % | - |\n"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 120.000 | +12.00 % | +0.00 % | +9.50 % [+8.00 %, +11.00 %] (5 pairs, "
+                    "faster) |\n"),
             std::string::npos)
       << md;
-  EXPECT_NE(md.find("| 0.000 | n/a | - |\n"), std::string::npos) << md;
-  // Methods: held-out hypervolumes 294, 120 (median 207); best 8, 12 (10); timed 9.5 alone.
-  EXPECT_NE(md.find("| novelty | 2 | 150.000 [125.000, 175.000] | 207.000 [163.500, 250.500] | "
-                    "+10.00 % [+9.00 %, +11.00 %] | +9.50 % [+9.50 %, +9.50 %] | 1 of 1 |"),
+  EXPECT_NE(md.find("| 0.000 | failed | failed | - |\n"), std::string::npos) << md;
+  EXPECT_NE(md.find("| n/a | 168.000 | n/a | n/a | - |\n"), std::string::npos) << md;
+  // Methods: training hypervolumes 205 (25x7 + 10x3), 200; held out 330, 120; kept 0, 12; one
+  // pick of two kept its accuracy; timed 9.5 alone, faster.
+  EXPECT_NE(md.find("| novelty | 2 | 202.500 [201.250, 203.750] | 225.000 [172.500, 277.500] | "
+                    "+6.00 % [+3.00 %, +9.00 %] | 1 of 2 | +9.50 % [+9.50 %, +9.50 %] | 1 of 1 |"),
             std::string::npos)
       << md;
-  EXPECT_NE(md.find("| random | 1 | 50.000 [50.000, 50.000] | 0.000 [0.000, 0.000] | - | - | - |"),
+  EXPECT_NE(md.find("| random | 1 | 50.000 [50.000, 50.000] | 0.000 [0.000, 0.000] | +0.00 % "
+                    "[+0.00 %, +0.00 %] | 0 of 1 | - | - |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| objective | 1 | 150.000 [150.000, 150.000] | 168.000 [168.000, 168.000] "
+                    "| +0.00 % [+0.00 %, +0.00 %] | 0 of 1 | - | - |"),
             std::string::npos)
       << md;
   // The same timing judged at a smallest gain claimed above its lower bound: no difference, and
@@ -147,25 +168,31 @@ TEST(Compare, HeldOutHypervolumeBestAtNoAccuracyLossAndTimings) {
       << strict;
   EXPECT_NE(strict.find("| +9.50 % [+9.50 %, +9.50 %] | 0 of 1 |"), std::string::npos) << strict;
   EXPECT_NE(strict.find("the interval lies above +8.50 %"), std::string::npos) << strict;
-  EXPECT_NE(md.find("| U (hypervolume, held out) | p | A12 | U (best cost at no accuracy loss) |"),
+  EXPECT_NE(md.find("| U (hypervolume, held out) | p | A12 | U (pick's cost kept, held out) |"),
             std::string::npos)
       << md;
   EXPECT_NE(md.find("| U (timed cost) | p | A12 |"), std::string::npos) << md;
   EXPECT_NE(md.find("how much of the counted gain is real time"), std::string::npos) << md;
-  // The same rows for scripts (runs.csv, of the last comparison written: at 8.5 %): the held-out
-  // figures and the timing with its verdict; empty fields where nothing was measured.
+  // The same rows for scripts (runs.csv, of the last comparison written: at 8.5 %): the pick,
+  // its held-out figures, what is kept, the best member chosen held out and the timing with its
+  // verdict; empty fields where nothing was measured.
   {
     std::ifstream in(out / "runs.csv");
     std::vector<std::string> lines;
     for (std::string line; std::getline(in, line);) lines.push_back(line);
-    ASSERT_EQ(lines.size(), 4u);
+    ASSERT_EQ(lines.size(), 5u);
     EXPECT_EQ(lines[0].substr(0, 19), "run,method,seed,gen");
-    EXPECT_EQ(std::count(lines[0].begin(), lines[0].end(), ','), 19) << lines[0];
-    for (const auto& l : lines) EXPECT_EQ(std::count(l.begin(), l.end(), ','), 19) << l;
-    EXPECT_NE(lines[2].find(",120.0000,12.0000,9.5000,8.0000,11.0000,5,no difference"),
+    for (const auto& l : lines)
+      EXPECT_EQ(std::count(l.begin(), l.end(), ','), 23) << l;  // 24 fields
+    EXPECT_NE(lines[1].find(",10.0000,r1m0,330.0000,8.0000,-2.0000,0.0000,30.0000,,,,,"),
+              std::string::npos)
+        << lines[1];
+    EXPECT_NE(lines[2].find(",r2m0,120.0000,12.0000,0.0000,12.0000,12.0000,9.5000,8.0000,11.0000,"
+                            "5,no difference"),
               std::string::npos)
         << lines[2];
-    EXPECT_NE(lines[3].find(",0.0000,,,,,,"), std::string::npos) << lines[3];
+    EXPECT_NE(lines[3].find(",r3m0,0.0000,,,0.0000,,,,,,"), std::string::npos) << lines[3];
+    EXPECT_NE(lines[4].find(",,,168.0000,,,0.0000,,,,,,"), std::string::npos) << lines[4];
   }
   fs::remove_all(out);
 }

@@ -56,6 +56,24 @@ const HeldOutMember* bestAtNoAccuracyLoss(const std::vector<HeldOutMember>& memb
                               [](const HeldOutMember& m) -> const Objectives& { return m.gains; });
 }
 
+const Individual* trainingPick(const RunData& run) {
+  return bestOfNoAccuracyLoss(
+      run.front, [](const Individual& m) -> const Objectives& { return m.objectives; });
+}
+
+const HeldOutMember* heldOutPick(const ComparedRun& run) {
+  const Individual* pick = trainingPick(run.run);
+  if (!pick) return nullptr;
+  for (const auto& m : run.heldOut)
+    if (m.member.hash == pick->hash) return &m;
+  return nullptr;
+}
+
+double keptGain(const ComparedRun& run) {
+  const HeldOutMember* p = heldOutPick(run);
+  return p && p->gains.accuracy >= 0 && p->gains.cost >= 0 ? p->gains.cost : 0.0;
+}
+
 namespace {
 constexpr const char* kTimedHeader =
     "variant,cases,pairs,measure,time_median,time_lo,time_hi,accuracy_median,accuracy_lo,"
@@ -328,7 +346,8 @@ class ComparisonWriter {
     std::vector<std::pair<std::string, const ByMethod*>> measures = {
         {heldOut ? "hypervolume, held out" : "hypervolume",
          heldOut ? &heldOutHvByMethod_ : &hvByMethod_},
-        {"best " + X_ + " at no " + A_ + " loss", &bestByMethod_},
+        {heldOut ? "pick's " + X_ + " kept, held out" : "best " + X_ + " at no " + A_ + " loss",
+         &bestByMethod_},
         {"cells", &cellsByMethod_}};
     if (anyTimed_) measures.push_back({"timed " + X_, &timedByMethod_});
     md_ += mannWhitneyTable(measures);
@@ -354,9 +373,10 @@ class ComparisonWriter {
     // runs.csv: the runs' table for scripts, a row per run; gains in %, empty where not measured.
     csv_ =
         "run,method,seed,generations,evaluations,cache_hits,shared,cells,front,hypervolume,"
-        "best_cost_train,best_accuracy_train,best_cost_no_accuracy_loss_train,"
-        "hypervolume_held_out,best_cost_no_accuracy_loss_held_out,timed_median,timed_lo,"
-        "timed_hi,timed_pairs,timed_verdict\n";
+        "best_cost_train,best_accuracy_train,best_cost_no_accuracy_loss_train,pick_variant,"
+        "hypervolume_held_out,pick_cost_held_out,pick_accuracy_held_out,kept_cost_held_out,"
+        "best_cost_no_accuracy_loss_held_out,timed_median,timed_lo,timed_hi,timed_pairs,"
+        "timed_verdict\n";
     md_ = "# Comparison of " + std::to_string(runs_.size()) +
           " runs\n\nHypervolume of each training front on (mean " + X_ + " gain, mean " + A_ +
           " gain) above the reference point (" + num(o_.referencePoint.cost) + " %, " +
@@ -365,12 +385,17 @@ class ComparisonWriter {
       md_ += " Held out: the front's members re-measured on";
       for (const auto& c : o_.heldOutCases) md_ += " " + c;
       md_ +=
-          " (counted, as in the search); the hypervolume of those that ran ok on every one, "
-          "and the best held-out " +
-          X_ + " gain among them at no held-out " + A_ + " loss (" + A_ + " gain at least 0).";
+          " (counted, as in the search): the hypervolume of those that ran ok on every one, and "
+          "the run's pick there. The pick is the member a user takes from the training figures "
+          "alone, the best training " +
+          X_ + " gain at no training " + A_ + " loss (" + A_ +
+          " gain at least 0); the held-out cases judge it and choose nothing (\"failed\": it "
+          "failed on one of them). Kept: its held-out " +
+          X_ + " gain where it neither loses " + A_ +
+          " nor costs more there, else 0 (the unmodified program is kept).";
       if (anyTimed_) {
         md_ +=
-            " Timed: that member A/B-timed on the held-out cases (interleaved pairs against the "
+            " Timed: the pick A/B-timed on the held-out cases (interleaved pairs against the "
             "unmodified program), the median gain of the mean " +
             timedMeasure_ +
             " time with its 95 % interval and confirm's verdict (faster: the interval lies above " +
@@ -381,9 +406,10 @@ class ComparisonWriter {
         "\n\n| run | method | seed | generations | evaluations | cache hits | shared | cells | "
         "front | hypervolume | best " +
         X_ + " (train) | best " + A_ + " (train) | best " + X_ + " at no " + A_ +
-        " loss (train) | hypervolume (held out) | best " + X_ + " (held out) | timed " + X_ +
+        " loss (train) | hypervolume (held out) | pick's " + X_ + " (held out) | pick's " + A_ +
+        " (held out) | timed " + X_ +
         " (held out) |\n| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- "
-        "| --- | --- | --- | --- |\n";
+        "| --- | --- | --- | --- | --- |\n";
   }
 
   // confirm's verdict on a timing's interval at the smallest gain claimed.
@@ -413,6 +439,46 @@ class ComparisonWriter {
     return shared;
   }
 
+  // A run's held-out figures: the hypervolume of its front there, the best member chosen there,
+  // its pick there (null without a pick or where it failed; the table says "n/a" or "failed")
+  // and what is kept of it. NaN and "-" where the run was not measured held out.
+  struct HeldOutFigures {
+    double hv = NAN, best = NAN, kept = NAN;
+    const HeldOutMember* pick = nullptr;
+    std::string cost = "-", accuracy = "-";
+  };
+  HeldOutFigures heldOutFigures(const ComparedRun& cr) const {
+    HeldOutFigures f;
+    if (!cr.heldOutMeasured) return f;
+    std::vector<Objectives> points;
+    for (const auto& m : cr.heldOut) points.push_back(m.gains);
+    f.hv = hypervolume(points, o_.referencePoint);  // (dominated points add nothing)
+    if (const HeldOutMember* best = bestAtNoAccuracyLoss(cr.heldOut)) f.best = best->gains.cost;
+    f.kept = keptGain(cr);
+    f.pick = heldOutPick(cr);
+    f.cost = f.accuracy = !trainingPick(cr.run) ? "n/a" : "failed";
+    if (f.pick) {
+      f.cost = signedPct(f.pick->gains.cost);
+      f.accuracy = signedPct(f.pick->gains.accuracy);
+    }
+    return f;
+  }
+
+  // The run's training front in fronts.dat and the figure's plot command.
+  void frontOf(const std::string& label, const RunData& r) {
+    frontsData_ += "# run " + label + "\n";
+    for (const auto& m : r.front) {
+      frontsData_ +=
+          num(m.objectives.cost, "%.4f") + " " + num(m.objectives.accuracy, "%.4f") + "\n";
+      shown_.push_back(m.objectives);
+    }
+    if (r.front.empty()) frontsData_ += "? ?\n";
+    frontsData_ += "\n\n";
+    plot_ += std::string(plot_.empty() ? "plot " : ", \\\n     ") + "'fronts.dat' index " +
+             std::to_string(block_++) + " using 1:2 with linespoints pt 7 lw 2 title '" +
+             r.record.method + " seed " + std::to_string(r.record.seed) + " (" + label + ")'";
+  }
+
   void runRow(const ComparedRun& cr) {
     const RunData& r = cr.run;
     std::vector<Objectives> objs;
@@ -424,27 +490,25 @@ class ComparisonWriter {
                                               : std::max(bestAccuracy, m.objectives.accuracy);
     }
     const double hv = hypervolume(objs, o_.referencePoint);
-    double bestNoLoss = NAN;  // (on the front: a member that dominates it qualifies too)
-    if (const Individual* best = bestOfNoAccuracyLoss(
-            r.front, [](const Individual& m) -> const Objectives& { return m.objectives; }))
-      bestNoLoss = best->objectives.cost;
-    double heldOutHv = NAN, heldOut = NAN, timed = NAN;
-    if (cr.heldOutMeasured) {
-      std::vector<Objectives> held;
-      for (const auto& m : cr.heldOut) held.push_back(m.gains);
-      heldOutHv = hypervolume(held, o_.referencePoint);  // (dominated points add nothing)
-      if (const HeldOutMember* best = bestAtNoAccuracyLoss(cr.heldOut)) heldOut = best->gains.cost;
-    }
+    const Individual* pick = trainingPick(r);
+    const double bestNoLoss = pick ? pick->objectives.cost : NAN;
+    const HeldOutFigures h = heldOutFigures(cr);
+    const HeldOutMember* held = h.pick;
     const std::string& method = r.record.method;
+    if (cr.heldOutMeasured) {
+      ++pickedRuns_[method];
+      keptRuns_[method] += held && held->gains.accuracy >= 0;
+    }
+    double timed = NAN;
     if (cr.timed && cr.timed->failure.empty()) {
       timed = cr.timed->timeMedian;
       ++timedRuns_[method];
       fasterRuns_[method] += verdictOf(*cr.timed) == Verdict::Faster;
     }
     hvByMethod_[method].push_back(hv);
-    heldOutHvByMethod_[method].push_back(heldOutHv);
+    heldOutHvByMethod_[method].push_back(h.hv);
     timedByMethod_[method].push_back(timed);
-    bestByMethod_[method].push_back(o_.heldOutCases.empty() ? bestNoLoss : heldOut);
+    bestByMethod_[method].push_back(o_.heldOutCases.empty() ? bestNoLoss : h.kept);
     const long shared = sharedWithEarlier(startOf(r));
     sharedInAll_ += shared;
     const double cells = cellsReached(r);
@@ -453,61 +517,54 @@ class ComparisonWriter {
     const std::string label = cr.label.empty() ? std::to_string(r.record.id) : cr.label;
     const auto field = [](double v) { return std::isfinite(v) ? num(v, "%.4f") : std::string(); };
     const bool timedOk = cr.timed && cr.timed->failure.empty();
-    csv_ += csvQuoted(label) + "," + csvQuoted(method) + "," + std::to_string(r.record.seed) + "," +
-            std::to_string(r.generations.size()) + "," + std::to_string(r.evaluations) + "," +
-            std::to_string(r.cacheHits) + "," + std::to_string(shared) + "," + num(cells, "%.0f") +
-            "," + std::to_string(r.front.size()) + "," + field(hv) + "," + field(bestCost) + "," +
-            field(bestAccuracy) + "," + field(bestNoLoss) + "," +
-            (cr.heldOutMeasured ? field(heldOutHv) + "," + field(heldOut) : std::string(",")) +
-            "," +
-            (timedOk ? field(cr.timed->timeMedian) + "," + field(cr.timed->timeLo) + "," +
-                           field(cr.timed->timeHi) + "," + std::to_string(cr.timed->pairs) + "," +
-                           toString(verdictOf(*cr.timed))
-                     : std::string(cr.timed ? ",,,,failed" : ",,,,")) +
-            "\n";
+    csv_ +=
+        csvQuoted(label) + "," + csvQuoted(method) + "," + std::to_string(r.record.seed) + "," +
+        std::to_string(r.generations.size()) + "," + std::to_string(r.evaluations) + "," +
+        std::to_string(r.cacheHits) + "," + std::to_string(shared) + "," + num(cells, "%.0f") +
+        "," + std::to_string(r.front.size()) + "," + field(hv) + "," + field(bestCost) + "," +
+        field(bestAccuracy) + "," + field(bestNoLoss) + "," + (pick ? pick->hash : "") + "," +
+        field(h.hv) + "," +
+        (held ? field(held->gains.cost) + "," + field(held->gains.accuracy) : std::string(",")) +
+        "," + field(h.kept) + "," + field(h.best) + "," +
+        (timedOk ? field(cr.timed->timeMedian) + "," + field(cr.timed->timeLo) + "," +
+                       field(cr.timed->timeHi) + "," + std::to_string(cr.timed->pairs) + "," +
+                       toString(verdictOf(*cr.timed))
+                 : std::string(cr.timed ? ",,,,failed" : ",,,,")) +
+        "\n";
     md_ += "| " + label + " | " + method + " | " + std::to_string(r.record.seed) + " | " +
            std::to_string(r.generations.size()) + " | " + std::to_string(r.evaluations) + " | " +
            std::to_string(r.cacheHits) + " | " + std::to_string(shared) + " | " +
            num(cells, "%.0f") + " | " + std::to_string(r.front.size()) + " | " + num(hv, "%.3f") +
            " | " + signedPct(bestCost) + " | " + signedPct(bestAccuracy) + " | " +
            signedPct(bestNoLoss) + " | " +
-           (cr.heldOutMeasured ? num(heldOutHv, "%.3f") : std::string("-")) + " | " +
-           (cr.heldOutMeasured ? signedPct(heldOut) : std::string("-")) + " | " + timing(cr.timed) +
-           " |\n";
-    frontsData_ += "# run " + label + "\n";
-    for (const auto& m : r.front) {
-      frontsData_ +=
-          num(m.objectives.cost, "%.4f") + " " + num(m.objectives.accuracy, "%.4f") + "\n";
-      shown_.push_back(m.objectives);
-    }
-    if (r.front.empty()) frontsData_ += "? ?\n";
-    frontsData_ += "\n\n";
-    plot_ += std::string(plot_.empty() ? "plot " : ", \\\n     ") + "'fronts.dat' index " +
-             std::to_string(block_++) + " using 1:2 with linespoints pt 7 lw 2 title '" + method +
-             " seed " + std::to_string(r.record.seed) + " (" + label + ")'";
+           (cr.heldOutMeasured ? num(h.hv, "%.3f") : std::string("-")) + " | " + h.cost + " | " +
+           h.accuracy + " | " + timing(cr.timed) + " |\n";
+    frontOf(label, r);
   }
 
   void methodsTable() {
     md_ +=
-        "\n## Methods\n\nMedian [first quartile, third quartile] over each method's runs; timed "
-        "faster: of the runs whose best member was timed, those confirmed faster (the interval "
-        "above " +
-        signedPct(o_.minGain) +
-        ").\n\n"
-        "| method | runs | hypervolume | hypervolume (held out) | best " +
-        X_ + " at no " + A_ + " loss (" +
-        std::string(o_.heldOutCases.empty() ? "train" : "held out") + ") | timed " + X_ +
+        "\n## Methods\n\nMedian [first quartile, third quartile] over each method's runs; picks "
+        "keeping " +
+        A_ + ": of the runs measured on the held-out cases, those whose pick lost no " + A_ +
+        " there; timed faster: of the runs whose pick was timed, those confirmed faster (the "
+        "interval above " +
+        signedPct(o_.minGain) + ").\n\n| method | runs | hypervolume | hypervolume (held out) | " +
+        (o_.heldOutCases.empty() ? "best " + X_ + " at no " + A_ + " loss (train)"
+                                 : "pick's " + X_ + " kept (held out)") +
+        " | picks keeping " + A_ + " (held out) | timed " + X_ +
         " (held out) | timed faster | behaviour cells reached |\n| --- | --- | --- | --- | --- | "
-        "--- | --- | --- |\n";
+        "--- | --- | --- | --- |\n";
+    const auto kOfN = [](int k, int n) {
+      return n ? std::to_string(k) + " of " + std::to_string(n) : std::string("-");
+    };
     for (const auto& [m, hv] : hvByMethod_) {
-      const int timed = timedRuns_[m];
       md_ += "| " + m + " | " + std::to_string(hv.size()) + " | " + medianIqr(hv, "%.3f", false) +
              " | " + medianIqr(heldOutHvByMethod_[m], "%.3f", false) + " | " +
-             medianIqr(bestByMethod_[m], "", true) + " | " +
-             medianIqr(timedByMethod_[m], "", true) + " | " +
-             (timed ? std::to_string(fasterRuns_[m]) + " of " + std::to_string(timed)
-                    : std::string("-")) +
-             " | " + medianIqr(cellsByMethod_[m], "%.1f", false) + " |\n";
+             medianIqr(bestByMethod_[m], "", true) + " | " + kOfN(keptRuns_[m], pickedRuns_[m]) +
+             " | " + medianIqr(timedByMethod_[m], "", true) + " | " +
+             kOfN(fasterRuns_[m], timedRuns_[m]) + " | " +
+             medianIqr(cellsByMethod_[m], "%.1f", false) + " |\n";
     }
   }
 
@@ -521,6 +578,7 @@ class ComparisonWriter {
   std::map<std::pair<double, int>, std::set<std::string>> variantsOf_;
   ByMethod hvByMethod_, heldOutHvByMethod_, bestByMethod_, cellsByMethod_, timedByMethod_;
   std::map<std::string, int> timedRuns_, fasterRuns_;  // per method: runs timed, those faster
+  std::map<std::string, int> pickedRuns_, keptRuns_;   // per method: runs held out, picks kept
   bool anyTimed_ = false;
   std::string timedMeasure_;
   std::map<std::string, std::vector<Convergence>> convergenceByMethod_;

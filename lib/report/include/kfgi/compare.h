@@ -28,16 +28,26 @@ struct ComparedRun {
   std::string label;  // how the tables name the run (kf-compare: its folder's name); else its id
   bool heldOutMeasured = false;
   std::vector<HeldOutMember> heldOut;  // the front's members that ran ok on every held-out case
-  // The best of them at no accuracy loss (bestAtNoAccuracyLoss), A/B-timed on the held-out
-  // cases (kf-compare --time-pairs); none when not timed or no member qualified.
+  // The run's pick (trainingPick) A/B-timed on the held-out cases (kf-compare --time-pairs);
+  // none when not timed, the run has no pick or the pick failed on a held-out case.
   std::optional<FrontTiming> timed;
 };
 // Every front member on `cases`; those that ran ok on all of them, with their mean gains.
 std::vector<HeldOutMember> heldOutFront(Evaluator& evaluator, const RunData& run,
                                         const std::vector<std::string>& cases);
 // The member with the highest cost gain among those whose accuracy gain is at least 0 (the first
-// of equals); null when none.
+// of equals); null when none. Of held-out members it is chosen on the held-out cases.
 const HeldOutMember* bestAtNoAccuracyLoss(const std::vector<HeldOutMember>& members);
+// The run's pick: the front member a user takes from the training figures alone, the best
+// training cost gain at no training accuracy loss (the first of equals); null when none. The
+// held-out cases judge it, and choose nothing.
+const Individual* trainingPick(const RunData& run);
+// The pick re-measured on the held-out cases; null when the run has no pick or the pick failed
+// on one of them.
+const HeldOutMember* heldOutPick(const ComparedRun& run);
+// What a user who checks the pick on the held-out cases keeps: its held-out cost gain where it
+// neither loses accuracy nor costs more there, else 0 (they keep the unmodified program).
+double keptGain(const ComparedRun& run);
 // A/B timings of members kept in a CSV file (kf-compare's OUT/timed.csv, one row per variant,
 // cases and pairs): a member timed before on the same cases with the same pairs is not timed
 // again, so a comparison redone as a campaign grows times only its new runs' members.
