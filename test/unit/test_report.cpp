@@ -104,7 +104,7 @@ TEST(Compare, HeldOutHypervolumeThePickJudgedThereAndItsTiming) {
       fs::temp_directory_path() / ("kfgi-compare-held-" + std::to_string(getpid()));
   std::vector<ComparedRun> runs = {
       handMade(1, "novelty", {{10, 0}, {25, -3}}), handMade(2, "novelty", {{20, 0}}),
-      handMade(3, "random", {{5, 0}}), handMade(4, "objective", {{30, -5}})};
+      handMade(3, "random", {{5, 0}}), handMade(4, "objective", {{30, -5}, {60, -40}})};
   const auto held = [&](int run, std::size_t k, double cost, double accuracy) {
     HeldOutMember m;
     m.member = runs[static_cast<std::size_t>(run)].run.front[k];
@@ -114,11 +114,13 @@ TEST(Compare, HeldOutHypervolumeThePickJudgedThereAndItsTiming) {
   // Run 1: its pick (10, 0) loses accuracy held out (8, -2), where the member it rejected, (25,
   // -3), does best (30, 1): held-out hypervolume 30x11 = 330, the pick's +8 % not kept (0).
   // Run 2: its pick holds, (12, 0): kept 12, timed. Run 3: its pick failed on a held-out case.
-  // Run 4: no member without a training accuracy loss, so no pick.
+  // Run 4: no member without a training accuracy loss, so no pick; its (60, -40), below the
+  // reference point in training, adds nothing to the held-out hypervolume, though held out it
+  // would be all of it (70, 5): 168 = 28x6 alone.
   for (auto& r : runs) r.heldOutMeasured = true;
   runs[0].heldOut = {held(0, 0, 8, -2), held(0, 1, 30, 1)};
   runs[1].heldOut = {held(1, 0, 12, 0)};
-  runs[3].heldOut = {held(3, 0, 28, -4)};
+  runs[3].heldOut = {held(3, 0, 28, -4), held(3, 1, 70, 5)};
   EXPECT_EQ(trainingPick(runs[0].run), &runs[0].run.front[0]);
   EXPECT_EQ(heldOutPick(runs[0]), &runs[0].heldOut[0]);
   EXPECT_EQ(bestAtNoAccuracyLoss(runs[0].heldOut), &runs[0].heldOut[1]);  // chosen held out
@@ -192,7 +194,7 @@ TEST(Compare, HeldOutHypervolumeThePickJudgedThereAndItsTiming) {
               std::string::npos)
         << lines[2];
     EXPECT_NE(lines[3].find(",r3m0,0.0000,,,0.0000,,,,,,"), std::string::npos) << lines[3];
-    EXPECT_NE(lines[4].find(",,,168.0000,,,0.0000,,,,,,"), std::string::npos) << lines[4];
+    EXPECT_NE(lines[4].find(",,,168.0000,,,0.0000,70.0000,,,,,"), std::string::npos) << lines[4];
   }
   fs::remove_all(out);
 }

@@ -385,8 +385,9 @@ class ComparisonWriter {
       md_ += " Held out: the front's members re-measured on";
       for (const auto& c : o_.heldOutCases) md_ += " " + c;
       md_ +=
-          " (counted, as in the search): the hypervolume of those that ran ok on every one, and "
-          "the run's pick there. The pick is the member a user takes from the training figures "
+          " (counted, as in the search): the hypervolume of those that ran ok on every one and "
+          "lie above the reference point in training (a member the training figures call "
+          "worthless adds nothing, however it does held out), and the run's pick there. The pick is the member a user takes from the training figures "
           "alone, the best training " +
           X_ + " gain at no training " + A_ + " loss (" + A_ +
           " gain at least 0); the held-out cases judge it and choose nothing (\"failed\": it "
@@ -439,7 +440,9 @@ class ComparisonWriter {
     return shared;
   }
 
-  // A run's held-out figures: the hypervolume of its front there, the best member chosen there,
+  // A run's held-out figures: the hypervolume there of the members the training hypervolume
+  // counts (above the reference point on the training cases: a member the training figures call
+  // worthless adds nothing however it does held out), the best member chosen there,
   // its pick there (null without a pick or where it failed; the table says "n/a" or "failed")
   // and what is kept of it. NaN and "-" where the run was not measured held out.
   struct HeldOutFigures {
@@ -451,7 +454,11 @@ class ComparisonWriter {
     HeldOutFigures f;
     if (!cr.heldOutMeasured) return f;
     std::vector<Objectives> points;
-    for (const auto& m : cr.heldOut) points.push_back(m.gains);
+    for (const auto& m : cr.heldOut) {
+      if (m.member.objectives.cost > o_.referencePoint.cost &&
+          m.member.objectives.accuracy > o_.referencePoint.accuracy)
+        points.push_back(m.gains);
+    }
     f.hv = hypervolume(points, o_.referencePoint);  // (dominated points add nothing)
     if (const HeldOutMember* best = bestAtNoAccuracyLoss(cr.heldOut)) f.best = best->gains.cost;
     f.kept = keptGain(cr);
