@@ -404,10 +404,14 @@ TEST(Sandbox, TimeoutsOfBusyAndSleepingProgramsAreTheirOwn) {
   EXPECT_LT(sleeping.cpuSeconds, 0.2);
   EXPECT_FALSE(sleeping.runnable);
   EXPECT_FALSE(starvedByLoad(sleeping, 1.0)) << sleeping.waitSeconds << " s waiting";
-  // (Unless the machine running the tests was itself loaded enough to starve the busy loop.)
-  if (busy.waitSeconds >= 0.5 * busy.wallSeconds)
-    GTEST_SKIP() << "the busy loop waited " << busy.waitSeconds << " s for a CPU: a loaded machine";
-  EXPECT_GT(busy.cpuSeconds, 0.3);
+  // A loaded machine slows the busy loop but its timeout is CPU time: it has had its second of
+  // CPU when it is killed, within four seconds of wall clock. (Unless the machine was loaded
+  // enough to give it under a quarter of a CPU: starved, which the next test is about.)
+  if (busy.cpuSeconds < 0.9 && busy.wallSeconds > 3.9)
+    GTEST_SKIP() << "the busy loop had " << busy.cpuSeconds << " s of CPU in " << busy.wallSeconds
+                 << " s: a machine loaded beyond four runnable programs a CPU";
+  EXPECT_GE(busy.cpuSeconds, 0.9) << busy.wallSeconds << " s wall, " << busy.waitSeconds
+                                  << " s waiting";
   EXPECT_FALSE(starvedByLoad(busy, 1.0)) << busy.cpuSeconds << " s CPU, " << busy.waitSeconds;
 }
 
