@@ -124,11 +124,13 @@ TEST(Compare, HeldOutHypervolumeThePickJudgedThereAndItsTiming) {
   EXPECT_EQ(trainingPick(runs[0].run), &runs[0].run.front[0]);
   EXPECT_EQ(heldOutPick(runs[0]), &runs[0].heldOut[0]);
   EXPECT_EQ(bestAtNoAccuracyLoss(runs[0].heldOut), &runs[0].heldOut[1]);  // chosen held out
-  EXPECT_EQ(keptGain(runs[0]), 0.0);
-  EXPECT_EQ(keptGain(runs[1]), 12.0);
+  EXPECT_EQ(keptGain(heldOutPick(runs[0])), 0.0);
+  EXPECT_EQ(keptGain(heldOutPick(runs[1])), 12.0);
+  EXPECT_FALSE(keepsAccuracy(heldOutPick(runs[0])));
+  EXPECT_TRUE(keepsAccuracy(heldOutPick(runs[1])));
   EXPECT_EQ(heldOutPick(runs[2]), nullptr);
   EXPECT_EQ(trainingPick(runs[3].run), nullptr);
-  EXPECT_EQ(keptGain(runs[3]), 0.0);
+  EXPECT_EQ(keptGain(heldOutPick(runs[3])), 0.0);
   FrontTiming t;
   t.measure = "computation";
   t.pairs = 5;

@@ -61,17 +61,24 @@ const Individual* trainingPick(const RunData& run) {
       run.front, [](const Individual& m) -> const Objectives& { return m.objectives; });
 }
 
-const HeldOutMember* heldOutPick(const ComparedRun& run) {
-  const Individual* pick = trainingPick(run.run);
+namespace {
+// `pick` (a training pick of `run`, or null) among the run's held-out members.
+const HeldOutMember* heldOutOf(const ComparedRun& run, const Individual* pick) {
   if (!pick) return nullptr;
   for (const auto& m : run.heldOut)
     if (m.member.hash == pick->hash) return &m;
   return nullptr;
 }
+}  // namespace
 
-double keptGain(const ComparedRun& run) {
-  const HeldOutMember* p = heldOutPick(run);
-  return p && p->gains.accuracy >= 0 && p->gains.cost >= 0 ? p->gains.cost : 0.0;
+const HeldOutMember* heldOutPick(const ComparedRun& run) {
+  return heldOutOf(run, trainingPick(run.run));
+}
+
+bool keepsAccuracy(const HeldOutMember* pick) { return pick && pick->gains.accuracy >= 0; }
+
+double keptGain(const HeldOutMember* pick) {
+  return keepsAccuracy(pick) && pick->gains.cost >= 0 ? pick->gains.cost : 0.0;
 }
 
 namespace {
@@ -442,15 +449,15 @@ class ComparisonWriter {
 
   // A run's held-out figures: the hypervolume there of the members the training hypervolume
   // counts (above the reference point on the training cases: a member the training figures call
-  // worthless adds nothing however it does held out), the best member chosen there,
-  // its pick there (null without a pick or where it failed; the table says "n/a" or "failed")
-  // and what is kept of it. NaN and "-" where the run was not measured held out.
+  // worthless adds nothing however it does held out), the best member chosen there, the run's
+  // training pick `pick` there (null without a pick or where it failed; the table says "n/a" or
+  // "failed") and what is kept of it. NaN and "-" where the run was not measured held out.
   struct HeldOutFigures {
     double hv = NAN, best = NAN, kept = NAN;
     const HeldOutMember* pick = nullptr;
     std::string cost = "-", accuracy = "-";
   };
-  HeldOutFigures heldOutFigures(const ComparedRun& cr) const {
+  HeldOutFigures heldOutFigures(const ComparedRun& cr, const Individual* pick) const {
     HeldOutFigures f;
     if (!cr.heldOutMeasured) return f;
     std::vector<Objectives> points;
@@ -461,9 +468,9 @@ class ComparisonWriter {
     }
     f.hv = hypervolume(points, o_.referencePoint);  // (dominated points add nothing)
     if (const HeldOutMember* best = bestAtNoAccuracyLoss(cr.heldOut)) f.best = best->gains.cost;
-    f.kept = keptGain(cr);
-    f.pick = heldOutPick(cr);
-    f.cost = f.accuracy = !trainingPick(cr.run) ? "n/a" : "failed";
+    f.pick = heldOutOf(cr, pick);
+    f.kept = keptGain(f.pick);
+    f.cost = f.accuracy = !pick ? "n/a" : "failed";
     if (f.pick) {
       f.cost = signedPct(f.pick->gains.cost);
       f.accuracy = signedPct(f.pick->gains.accuracy);
@@ -499,12 +506,11 @@ class ComparisonWriter {
     const double hv = hypervolume(objs, o_.referencePoint);
     const Individual* pick = trainingPick(r);
     const double bestNoLoss = pick ? pick->objectives.cost : NAN;
-    const HeldOutFigures h = heldOutFigures(cr);
-    const HeldOutMember* held = h.pick;
+    const HeldOutFigures h = heldOutFigures(cr, pick);
     const std::string& method = r.record.method;
     if (cr.heldOutMeasured) {
       ++pickedRuns_[method];
-      keptRuns_[method] += held && held->gains.accuracy >= 0;
+      keptRuns_[method] += keepsAccuracy(h.pick);
     }
     double timed = NAN;
     if (cr.timed && cr.timed->failure.empty()) {
@@ -524,20 +530,20 @@ class ComparisonWriter {
     const std::string label = cr.label.empty() ? std::to_string(r.record.id) : cr.label;
     const auto field = [](double v) { return std::isfinite(v) ? num(v, "%.4f") : std::string(); };
     const bool timedOk = cr.timed && cr.timed->failure.empty();
-    csv_ +=
-        csvQuoted(label) + "," + csvQuoted(method) + "," + std::to_string(r.record.seed) + "," +
-        std::to_string(r.generations.size()) + "," + std::to_string(r.evaluations) + "," +
-        std::to_string(r.cacheHits) + "," + std::to_string(shared) + "," + num(cells, "%.0f") +
-        "," + std::to_string(r.front.size()) + "," + field(hv) + "," + field(bestCost) + "," +
-        field(bestAccuracy) + "," + field(bestNoLoss) + "," + (pick ? pick->hash : "") + "," +
-        field(h.hv) + "," +
-        (held ? field(held->gains.cost) + "," + field(held->gains.accuracy) : std::string(",")) +
-        "," + field(h.kept) + "," + field(h.best) + "," +
-        (timedOk ? field(cr.timed->timeMedian) + "," + field(cr.timed->timeLo) + "," +
-                       field(cr.timed->timeHi) + "," + std::to_string(cr.timed->pairs) + "," +
-                       toString(verdictOf(*cr.timed))
-                 : std::string(cr.timed ? ",,,,failed" : ",,,,")) +
-        "\n";
+    csv_ += csvQuoted(label) + "," + csvQuoted(method) + "," + std::to_string(r.record.seed) + "," +
+            std::to_string(r.generations.size()) + "," + std::to_string(r.evaluations) + "," +
+            std::to_string(r.cacheHits) + "," + std::to_string(shared) + "," + num(cells, "%.0f") +
+            "," + std::to_string(r.front.size()) + "," + field(hv) + "," + field(bestCost) + "," +
+            field(bestAccuracy) + "," + field(bestNoLoss) + "," + (pick ? pick->hash : "") + "," +
+            field(h.hv) + "," +
+            (h.pick ? field(h.pick->gains.cost) + "," + field(h.pick->gains.accuracy)
+                    : std::string(",")) +
+            "," + field(h.kept) + "," + field(h.best) + "," +
+            (timedOk ? field(cr.timed->timeMedian) + "," + field(cr.timed->timeLo) + "," +
+                           field(cr.timed->timeHi) + "," + std::to_string(cr.timed->pairs) + "," +
+                           toString(verdictOf(*cr.timed))
+                     : std::string(cr.timed ? ",,,,failed" : ",,,,")) +
+            "\n";
     md_ += "| " + label + " | " + method + " | " + std::to_string(r.record.seed) + " | " +
            std::to_string(r.generations.size()) + " | " + std::to_string(r.evaluations) + " | " +
            std::to_string(r.cacheHits) + " | " + std::to_string(shared) + " | " +

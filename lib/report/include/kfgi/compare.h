@@ -45,9 +45,11 @@ const Individual* trainingPick(const RunData& run);
 // The pick re-measured on the held-out cases; null when the run has no pick or the pick failed
 // on one of them.
 const HeldOutMember* heldOutPick(const ComparedRun& run);
+// Whether the pick re-measured held out (heldOutPick; null: none) keeps its accuracy there.
+bool keepsAccuracy(const HeldOutMember* pick);
 // What a user who checks the pick on the held-out cases keeps: its held-out cost gain where it
 // neither loses accuracy nor costs more there, else 0 (they keep the unmodified program).
-double keptGain(const ComparedRun& run);
+double keptGain(const HeldOutMember* pick);
 // A/B timings of members kept in a CSV file (kf-compare's OUT/timed.csv, one row per variant,
 // cases and pairs): a member timed before on the same cases with the same pairs is not timed
 // again, so a comparison redone as a campaign grows times only its new runs' members.
