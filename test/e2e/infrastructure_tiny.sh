@@ -106,33 +106,43 @@ grep -q '!\[output image, reference and variant\](member-000-render.png)' ppm-re
 # out-of-memory killer choosing it): not the variant's timeout or crash. Killed once: run again,
 # the variant's own result stored; killed every time: the evaluation fails, nothing stored.
 sed "s|^root: ../..|root: $KFGI_SRC\nbuild_dir: $KFGI_TMP|" "$KFGI_SRC/test/plain-target/plain.yaml" > lost.yaml
-printf '#!/bin/sh\nsleep 1.713\nexec "$@"\n' > bin/slowwrap && chmod +x bin/slowwrap
+# The wrapper sleeps 1.713 s, or 9.713 s while the file hold exists: a run to be killed waits for
+# the kill even where this script is starved of CPU by the tests beside it.
+printf '#!/bin/sh\nif [ -e %s/hold ]; then sleep 9.713; else sleep 1.713; fi\nexec "$@"\n' "$KFGI_TMP" > bin/slowwrap
+chmod +x bin/slowwrap
 sed -i 's|^run: \["{binary}", "{input}"\]|run: [slowwrap, "{binary}", "{input}"]|' lost.yaml
 grep -q '^run: \[slowwrap' lost.yaml || fail "config rewrite (slowwrap)"
 "$I" --config lost.yaml --db l.sqlite 2>/dev/null
 PATH="$KFGI_TMP/bin:$PATH" "$E" --config lost.yaml --db l.sqlite --reference > /dev/null 2> lref.err || fail "reference: $(cat lref.err)"
 echo "delete $(sqlite3 l.sqlite "SELECT id FROM statements WHERE text = '++numbers;'")" > lsame.patch
 # kill_monitors PID N: each time the wrapper sleeps (the variant is running), SIGKILL the
-# sandbox's monitor, N times: the sleep's parent is the wrapper, its parent the sandbox's init,
-# and its parent the monitor (the init and the program die with it).
+# sandbox's monitor, N times, then let the next run go: the sleep's parent is the wrapper, its
+# parent the sandbox's init, and its parent the monitor (the init and the program die with it).
 ppid_of() { ps -o ppid= -p "$1" | tr -d ' '; }
 kill_monitors() {
   local n=0 s m
   while kill -0 "$1" 2>/dev/null && [ "$n" -lt "$2" ]; do
-    s=$(pgrep -f '^sleep 1\.713$' | head -1)
+    s=$(pgrep -f '^sleep 9\.713$' | head -1)
     if [ -n "$s" ]; then
       m=$(ppid_of "$(ppid_of "$(ppid_of "$s")")")
-      [ "$(ps -o comm= -p "$m")" = kf-eval ] || fail "the sleep's third ancestor $m is not the sandbox's monitor: $(ps -o pid,ppid,comm -e)"
+      if [ "$(ps -o comm= -p "$m")" != kf-eval ]; then
+        # (A run that ended between the looks, its timeout say, is for the checks below to tell.)
+        kill -0 "$s" 2>/dev/null || continue
+        fail "the sleep's third ancestor $m is not the sandbox's monitor: $(ps -o pid,ppid,stat,comm -e)"
+      fi
       kill -9 "$m" || true; n=$((n + 1))
-      while pgrep -f '^sleep 1\.713$' > /dev/null; do sleep 0.05; done
+      [ "$n" -lt "$2" ] || rm -f hold
+      while pgrep -f '^sleep 9\.713$' > /dev/null; do sleep 0.05; done
     fi
     sleep 0.05
   done
+  rm -f hold
 }
 lstored() { sqlite3 l.sqlite "SELECT count(*) FROM case_results"; }
 # evaluate_killed PATCH N OUT: kf-eval of PATCH with its monitor killed N times; rc its exit.
 evaluate_killed() {
   set +e
+  touch hold
   PATH="$KFGI_TMP/bin:$PATH" "$E" --config lost.yaml --db l.sqlite --patch "$1" > "$3.json" 2> "$3.err" &
   local pid=$!
   kill_monitors $pid "$2"; wait $pid; rc=$?
