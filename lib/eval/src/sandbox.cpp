@@ -194,9 +194,15 @@ struct Job {
 
 // The init (in new namespaces when it could make them): runs the variant as its child, reaps
 // everything, and tells the evaluator on flagFd how it was contained and how the variant ended.
-[[noreturn]] void runInit(const Job& job, bool namespaces, pid_t monitorPid, int pipeOut,
-                          int flagOut) {
+// `lifeline`: the read end of a pipe whose write end only the monitor holds (-1: none).
+[[noreturn]] void runInit(const Job& job, bool namespaces, pid_t monitorPid, int lifeline,
+                          int pipeOut, int flagOut) {
   dieWithParent(namespaces ? 0 : monitorPid);
+  // In a PID namespace getppid() cannot tell whether the monitor died before the line above (a
+  // variant that floods forks would run on to the deadline below): its end of the lifeline can.
+  pollfd monitorEnd{lifeline, 0, 0};
+  if (lifeline >= 0 && poll(&monitorEnd, 1, 0) == 1 && (monitorEnd.revents & POLLHUP)) _exit(1);
+  if (lifeline >= 0) close(lifeline);
   g_initHasNamespace = namespaces;
   struct sigaction deadline{};
   deadline.sa_handler = onInitDeadline;
@@ -262,10 +268,14 @@ struct Job {
   setpgid(0, 0);
   const pid_t monitorPid = getpid();
   const bool namespaces = job.root && unshare(CLONE_NEWNS | CLONE_NEWNET | CLONE_NEWPID) == 0;
+  int lifeline[2] = {-1, -1};
+  if (pipe2(lifeline, O_CLOEXEC) != 0) lifeline[0] = lifeline[1] = -1;
   const pid_t init = fork();
   if (init == 0) {
-    runInit(job, namespaces, monitorPid, pipeFd[1], flagFd[1]);
+    if (lifeline[1] >= 0) close(lifeline[1]);
+    runInit(job, namespaces, monitorPid, lifeline[0], pipeFd[1], flagFd[1]);
   }
+  if (lifeline[0] >= 0) close(lifeline[0]);
   close(flagFd[1]);
   writeAll(pipeFd[1], &init, sizeof init);
   if (init > 0) waitpid(init, nullptr, 0);
