@@ -24,6 +24,16 @@ for h, cost in db.execute("SELECT variant_hash, cost_gain FROM individuals WHERE
 assert checked > 0, "no ok individual"
 print(f"  {checked} individuals: cost gain = solve's gain ({differs} differ from the whole cost's)")
 PY
+# Held out, the pick's cost gain is the same pipelines' (here the held-out case reads the training
+# case's input, so it is the training gain), not the whole cost's.
+"$KFGI_BIN/kf-compare" --held-out --db t.sqlite --target tiny.yaml --out cmp run > cmp.out 2>&1 || fail "kf-compare: $(cat cmp.out)"
+python3 - cmp/runs.csv <<'PY' || fail "the held-out cost gain is not the solve pipeline's: $(cat cmp/runs.csv)"
+import csv, sys
+row = next(csv.DictReader(open(sys.argv[1])))
+train, held = float(row["best_cost_no_accuracy_loss_train"]), float(row["pick_cost_held_out"])
+assert abs(train - held) < 1e-3, (train, held)
+print(f"  the pick: {train:+.4f} % in training (solve), {held:+.4f} % held out")
+PY
 printf 'target: %s/tiny.yaml\npopulation: 4\ngenerations: 1\ncost_pipelines: [nope]\n' "$KFGI_TMP" > bad.yaml
 expect_fail 1 "cost_pipelines names 'nope', which the reference's cost does not have \(pipelines: prepare, solve\)" -- \
   "$KFGI_BIN/kf-search" --random --config bad.yaml --db t.sqlite --run bad

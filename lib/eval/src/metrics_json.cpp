@@ -33,8 +33,20 @@ double gain(double reference, double variant, bool higherIsBetter) {
   return (variant - reference) / std::fabs(reference) * 100.0;
 }
 
+namespace {
+// The summed cost of the named pipelines.
+double costOf(const CaseMetrics& m, const std::vector<std::string>& pipelines) {
+  double sum = 0;
+  for (const auto& p : pipelines) {
+    const auto it = m.pipelines.find(p);
+    if (it != m.pipelines.end()) sum += it->second;
+  }
+  return sum;
+}
+}  // namespace
+
 CaseGains gains(const CaseMetrics& ref, const CaseMetrics& var, const std::string& caseName,
-                bool accuracyHigherIsBetter) {
+                bool accuracyHigherIsBetter, const std::vector<std::string>& costPipelines) {
   CaseGains g;
   g.caseName = caseName;
   g.accuracy = gain(ref.accuracy, var.accuracy, accuracyHigherIsBetter);
@@ -42,7 +54,8 @@ CaseGains gains(const CaseMetrics& ref, const CaseMetrics& var, const std::strin
     const auto it = var.pipelines.find(name);
     g.pipelines[name] = gain(s, it == var.pipelines.end() ? 0 : it->second);
   }
-  g.total = gain(ref.totalCost(), var.totalCost());
+  g.total = costPipelines.empty() ? gain(ref.totalCost(), var.totalCost())
+                                  : gain(costOf(ref, costPipelines), costOf(var, costPipelines));
   return g;
 }
 

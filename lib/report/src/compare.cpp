@@ -30,7 +30,7 @@ using figures::signedPct;
 std::vector<HeldOutMember> heldOutFront(Evaluator& evaluator, const RunData& run,
                                         const std::vector<std::string>& cases) {
   std::vector<HeldOutMember> out;
-  for (const auto& m : evaluateMembers(evaluator, run.front, cases)) {
+  for (const auto& m : evaluateMembers(evaluator, run.front, cases, run.settings.costPipelines)) {
     if (m.gains.size() != cases.size()) continue;  // failed on a held-out case
     out.push_back({m.member, meanGains(m.gains)});
   }

@@ -319,7 +319,9 @@ RunData loadRunHistory(const std::string& file) {
 
 std::vector<MemberResult> evaluateMembers(Evaluator& evaluator,
                                           const std::vector<Individual>& members,
-                                          const std::vector<std::string>& cases, int buildSlots) {
+                                          const std::vector<std::string>& cases,
+                                          const std::vector<std::string>& costPipelines,
+                                          int buildSlots) {
   evaluator.ensureReference(cases);
   std::vector<Patch> patches;
   for (const auto& m : members) patches.push_back(m.patch);
@@ -330,7 +332,8 @@ std::vector<MemberResult> evaluateMembers(Evaluator& evaluator,
     for (const auto& c : r.evaluation.cases) {
       if (c.outcome == Outcome::Ok)
         r.gains.push_back(gains(evaluator.reference(c.caseName), c.metrics, c.caseName,
-                                evaluator.config().accuracyObjective.higherIsBetter));
+                                evaluator.config().accuracyObjective.higherIsBetter,
+                                costPipelines));
     }
     out.push_back(std::move(r));
   }
@@ -422,7 +425,7 @@ class ReportWriter {
 
   std::vector<std::string> write() {
     fs::create_directories(out_);
-    members_ = evaluateMembers(ev_, run_.front, cases_);
+    members_ = evaluateMembers(ev_, run_.front, cases_, run_.settings.costPipelines);
     frontFigure();
     convergenceFigure();
     std::string memberSections;

@@ -164,16 +164,6 @@ SearchSettings settingsFromJson(const std::string& text) {
 }
 
 namespace {
-// The summed cost of the named pipelines (cost_pipelines).
-double costOf(const CaseMetrics& m, const std::vector<std::string>& pipelines) {
-  double sum = 0;
-  for (const auto& p : pipelines) {
-    const auto it = m.pipelines.find(p);
-    if (it != m.pipelines.end()) sum += it->second;
-  }
-  return sum;
-}
-
 // cost_pipelines names only pipelines the reference's cost has.
 void checkCostPipelines(const std::vector<std::string>& named, const CaseMetrics& reference) {
   for (const auto& p : named) {
@@ -326,10 +316,7 @@ std::vector<Individual> Search::evaluate(const std::vector<Patch>& patches) {
     if (i.valid) {
       for (const auto& c : e.cases) {
         i.gains.push_back(gains(reference_.at(c.caseName), c.metrics, c.caseName,
-                                config_.accuracyObjective.higherIsBetter));
-        if (!settings_.costPipelines.empty())
-          i.gains.back().total = gain(costOf(reference_.at(c.caseName), settings_.costPipelines),
-                                      costOf(c.metrics, settings_.costPipelines));
+                                config_.accuracyObjective.higherIsBetter, settings_.costPipelines));
       }
       i.objectives = meanGains(i.gains);
       i.descriptor = describe(i.gains, pipelines_, settings_.descriptor);

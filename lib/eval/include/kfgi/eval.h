@@ -63,8 +63,11 @@ struct CaseGains {
   double total = 0;
 };
 double gain(double reference, double variant, bool higherIsBetter = false);
+// `costPipelines` not empty (a search's cost_pipelines): the total is the gain of those
+// pipelines' summed cost, not of the whole cost.
 CaseGains gains(const CaseMetrics& reference, const CaseMetrics& variant,
-                const std::string& caseName, bool accuracyHigherIsBetter);
+                const std::string& caseName, bool accuracyHigherIsBetter,
+                const std::vector<std::string>& costPipelines = {});
 
 // Flags the engine puts before the config's own in every compile of a variant (so the config can
 // still override them): an edit can turn defined code into undefined behaviour that runs as a

@@ -32,7 +32,8 @@ struct ComparedRun {
   // none when not timed, the run has no pick or the pick failed on a held-out case.
   std::optional<FrontTiming> timed;
 };
-// Every front member on `cases`; those that ran ok on all of them, with their mean gains.
+// Every front member on `cases`; those that ran ok on all of them, with their mean gains (the cost
+// gain over the run's cost_pipelines where it names any, as in its training figures).
 std::vector<HeldOutMember> heldOutFront(Evaluator& evaluator, const RunData& run,
                                         const std::vector<std::string>& cases);
 // The member with the highest cost gain among those whose accuracy gain is at least 0 (the first

@@ -56,10 +56,13 @@ struct MemberResult {
   Evaluation evaluation;
   std::vector<CaseGains> gains;  // the cases that ran ok, in the order given
 };
-// Held-out evaluation: every member on `cases` (stored in the database as any evaluation).
+// Held-out evaluation: every member on `cases` (stored in the database as any evaluation), its
+// cost gains those of `costPipelines` where it names any (the run's cost_pipelines: the cost
+// the search optimised), else of the whole cost.
 std::vector<MemberResult> evaluateMembers(Evaluator& evaluator,
                                           const std::vector<Individual>& members,
                                           const std::vector<std::string>& cases,
+                                          const std::vector<std::string>& costPipelines,
                                           int buildSlots = 1);
 
 struct ReportOptions {
