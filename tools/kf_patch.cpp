@@ -109,7 +109,8 @@ struct Options {
   int edits = 1, pairs = 10, firstPairs = 3;
   std::uint64_t seed = 1;
   std::vector<std::string> cases, pipelines;
-  std::vector<int> alsoPairs;  // confirm: the estimates of these first pairs too
+  std::vector<std::string> costPipelines;  // minimise, ablate: the cost is these pipelines'
+  std::vector<int> alsoPairs;              // confirm: the estimates of these first pairs too
   double minCost = std::nan(""), minAccuracy = std::nan(""), keepShare = 0;
   double minGain = kMinGain;  // confirm: the smallest time gain (%) it claims
 };
@@ -163,6 +164,11 @@ Commands describe(CLI::App& app, Options& o) {
   for (auto* sub : {c.confirm, c.minimise, c.ablate}) {
     sub->add_option("--case", o.cases,
                     "case to measure on (repeatable; default: the training cases)");
+  }
+  for (auto* sub : {c.minimise, c.ablate}) {
+    sub->add_option("--cost-pipeline", o.costPipelines,
+                    "count the cost gain over these pipelines only (repeatable; a search's "
+                    "cost_pipelines, e.g. kfusion's computation; default: the whole cost)");
   }
   c.sanitize->add_option("--case", o.cases, "case to run (repeatable; default: the test cases)");
   for (auto* sub : {c.confirm, c.minimise}) {
@@ -264,7 +270,7 @@ void showEdits(const Patch& p, const Index& index) {
 void minimiseCommand(Evaluator& ev, const Patch& p, Options& o) {
   if (p.edits.empty()) throw Error(o.patchPath + ": no edits: nothing to minimise");
   if (o.keepShare > 0) {  // thresholds from the whole patch's own (counted) gains
-    const Scored full = score(ev, {p}, o.cases).front();
+    const Scored full = score(ev, {p}, o.cases, o.costPipelines).front();
     if (!full.ok)
       throw Error(o.patchPath +
                   ": the whole patch does not evaluate ok: " + toString(full.outcome));
@@ -281,7 +287,7 @@ void minimiseCommand(Evaluator& ev, const Patch& p, Options& o) {
       "minimise: keeping sub-patches with mean %s gain >= %.2f %% and mean %s gain >= %.2f %%\n",
       ev.config().costObjective.name.c_str(), o.minCost, ev.config().accuracyObjective.name.c_str(),
       o.minAccuracy);
-  const Minimisation m = minimise(ev, p, o.cases, o.minCost, o.minAccuracy);
+  const Minimisation m = minimise(ev, p, o.cases, o.minCost, o.minAccuracy, o.costPipelines);
   std::string prefix = o.outPrefix;
   if (prefix.empty()) {
     prefix = o.patchPath;
@@ -301,9 +307,12 @@ void minimiseCommand(Evaluator& ev, const Patch& p, Options& o) {
 // kf-patch ablate: each edit's effect, the patch without it and it alone, ranked.
 void ablateCommand(Evaluator& ev, const Patch& p, const Options& o) {
   const Index& index = ev.index();
-  const Ablation a = ablate(ev, p, o.cases);
-  std::printf("ablation of %zu edit(s) on %zu case(s); whole patch: %s\n", p.edits.size(),
-              o.cases.size(), scoredText(a.full, ev.config()).c_str());
+  const Ablation a = ablate(ev, p, o.cases, o.costPipelines);
+  std::string over;
+  for (const auto& q : o.costPipelines) over += (over.empty() ? " (cost: " : ", ") + q;
+  if (!over.empty()) over += ")";
+  std::printf("ablation of %zu edit(s) on %zu case(s)%s; whole patch: %s\n", p.edits.size(),
+              o.cases.size(), over.c_str(), scoredText(a.full, ev.config()).c_str());
   std::printf("%4s %5s %10s %10s  %-28s %-28s %s\n", "rank", "edit",
               (ev.config().costObjective.name + " effect").c_str(),
               (ev.config().accuracyObjective.name + " effect").c_str(), "without it", "it alone",
@@ -347,6 +356,8 @@ bool measure(const Commands& c, Options& o, const Index& index, const Patch& p) 
   }
   if (o.cases.empty()) o.cases = casesWithRole(cfg, CaseRole::Train);
   ev.ensureReference(o.cases);
+  for (const auto& k : o.cases)
+    checkCostPipelines(o.costPipelines, ev.reference(k), "--cost-pipeline");
   if (*c.confirm) {
     Patch against;
     if (!o.againstPath.empty()) {

@@ -34,6 +34,14 @@ train, held = float(row["best_cost_no_accuracy_loss_train"]), float(row["pick_co
 assert abs(train - held) < 1e-3, (train, held)
 print(f"  the pick: {train:+.4f} % in training (solve), {held:+.4f} % held out")
 PY
+# kf-patch ablate --cost-pipeline: the same cost (the front's first member's training gain), not
+# the whole cost's; a pipeline the reference lacks is refused.
+"$KFGI_BIN/kf-patch" --config tiny.yaml --db t.sqlite ablate run/pareto/000.patch --cost-pipeline solve > abl.out 2>&1 \
+  || fail "ablate: $(cat abl.out)"
+want=$(awk -F, 'NR == 2 { printf "%+.2f", $3 }' run/pareto.csv)
+grep -q "^ablation of .* (cost: solve); whole patch: EXT $want %" abl.out || fail "ablate's cost is not solve's ($want %): $(cat abl.out)"
+expect_fail 1 "--cost-pipeline names 'nope', which the reference's cost does not have \(pipelines: prepare, solve\)" -- \
+  "$KFGI_BIN/kf-patch" --config tiny.yaml --db t.sqlite ablate run/pareto/000.patch --cost-pipeline nope
 printf 'target: %s/tiny.yaml\npopulation: 4\ngenerations: 1\ncost_pipelines: [nope]\n' "$KFGI_TMP" > bad.yaml
 expect_fail 1 "cost_pipelines names 'nope', which the reference's cost does not have \(pipelines: prepare, solve\)" -- \
   "$KFGI_BIN/kf-search" --random --config bad.yaml --db t.sqlite --run bad

@@ -330,7 +330,8 @@ std::string confirmedCsv(const std::vector<ConfirmedMember>& members, const Targ
 }
 
 std::vector<Scored> score(Evaluator& evaluator, const std::vector<Patch>& patches,
-                          const std::vector<std::string>& cases) {
+                          const std::vector<std::string>& cases,
+                          const std::vector<std::string>& costPipelines) {
   const auto results = evaluator.evaluateBatch(patches, cases, 1);
   std::vector<Scored> out;
   for (const Evaluation& e : results) {
@@ -342,7 +343,7 @@ std::vector<Scored> score(Evaluator& evaluator, const std::vector<Patch>& patche
       std::vector<CaseGains> g;
       for (const auto& c : e.cases)
         g.push_back(gains(evaluator.reference(c.caseName), c.metrics, c.caseName,
-                          evaluator.config().accuracyObjective.higherIsBetter));
+                          evaluator.config().accuracyObjective.higherIsBetter, costPipelines));
       s.gains = meanGains(g);
     }
     out.push_back(s);
@@ -351,12 +352,13 @@ std::vector<Scored> score(Evaluator& evaluator, const std::vector<Patch>& patche
 }
 
 Minimisation minimise(Evaluator& evaluator, const Patch& patch,
-                      const std::vector<std::string>& cases, double minCost, double minAccuracy) {
+                      const std::vector<std::string>& cases, double minCost, double minAccuracy,
+                      const std::vector<std::string>& costPipelines) {
   Minimisation m;
   auto passes = [&](const Scored& s) {
     return s.ok && s.gains.cost >= minCost && s.gains.accuracy >= minAccuracy;
   };
-  m.full = score(evaluator, {patch}, cases).front();
+  m.full = score(evaluator, {patch}, cases, costPipelines).front();
   ++m.tests;
   if (!passes(m.full)) {
     const std::string& costName = evaluator.config().costObjective.name;
@@ -372,7 +374,7 @@ Minimisation minimise(Evaluator& evaluator, const Patch& patch,
   for (std::size_t k = 0; k < c.size(); ++k) c[k] = static_cast<int>(k);
   Scored best = m.full;
   auto test = [&](const std::vector<int>& keep) {
-    const Scored s = score(evaluator, {subPatch(patch, keep)}, cases).front();
+    const Scored s = score(evaluator, {subPatch(patch, keep)}, cases, costPipelines).front();
     ++m.tests;
     if (passes(s)) best = s;
     return passes(s);
@@ -415,11 +417,13 @@ Minimisation minimise(Evaluator& evaluator, const Patch& patch,
     }
   }
   m.minimal = subPatch(patch, c);
-  m.result = score(evaluator, {m.minimal}, cases).front();  // cached: the last passing test
+  m.result =
+      score(evaluator, {m.minimal}, cases, costPipelines).front();  // cached: the last passing test
   return m;
 }
 
-Ablation ablate(Evaluator& evaluator, const Patch& patch, const std::vector<std::string>& cases) {
+Ablation ablate(Evaluator& evaluator, const Patch& patch, const std::vector<std::string>& cases,
+                const std::vector<std::string>& costPipelines) {
   Ablation a;
   std::vector<Patch> batch = {patch};
   const int n = static_cast<int>(patch.edits.size());
@@ -431,7 +435,7 @@ Ablation ablate(Evaluator& evaluator, const Patch& patch, const std::vector<std:
     batch.push_back(subPatch(patch, rest));
     batch.push_back(subPatch(patch, {k}));
   }
-  const auto scored = score(evaluator, batch, cases);
+  const auto scored = score(evaluator, batch, cases, costPipelines);
   a.full = scored.front();
   for (int k = 0; k < n; ++k) {
     EditEffect e;

@@ -45,6 +45,17 @@ double costOf(const CaseMetrics& m, const std::vector<std::string>& pipelines) {
 }
 }  // namespace
 
+void checkCostPipelines(const std::vector<std::string>& costPipelines, const CaseMetrics& reference,
+                        const std::string& what) {
+  for (const auto& p : costPipelines) {
+    if (reference.pipelines.count(p)) continue;
+    std::string all;
+    for (const auto& [q, cost] : reference.pipelines) all += (all.empty() ? "" : ", ") + q;
+    throw Error(what + " names '" + p +
+                "', which the reference's cost does not have (pipelines: " + all + ")");
+  }
+}
+
 CaseGains gains(const CaseMetrics& ref, const CaseMetrics& var, const std::string& caseName,
                 bool accuracyHigherIsBetter, const std::vector<std::string>& costPipelines) {
   CaseGains g;

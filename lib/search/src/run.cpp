@@ -163,19 +163,6 @@ SearchSettings settingsFromJson(const std::string& text) {
   return s;
 }
 
-namespace {
-// cost_pipelines names only pipelines the reference's cost has.
-void checkCostPipelines(const std::vector<std::string>& named, const CaseMetrics& reference) {
-  for (const auto& p : named) {
-    if (reference.pipelines.count(p)) continue;
-    std::string all;
-    for (const auto& [q, cost] : reference.pipelines) all += (all.empty() ? "" : ", ") + q;
-    throw Error("search settings: cost_pipelines names '" + p +
-                "', which the reference's cost does not have (pipelines: " + all + ")");
-  }
-}
-}  // namespace
-
 Search::Search(const TargetConfig& config, const Index& index, MutationDb& db, Evaluator& evaluator)
     : config_(config), index_(index), db_(db), evaluator_(evaluator) {}
 
@@ -192,7 +179,8 @@ int Search::create(const SearchSettings& settings, const std::string& folder) {
   if (settings_.trainCases.empty()) throw Error(config_.path + ": no case has role train");
   if (!settings_.costPipelines.empty()) {  // refused before the run exists
     evaluator_.ensureReference(settings_.trainCases);
-    checkCostPipelines(settings_.costPipelines, evaluator_.reference(settings_.trainCases.front()));
+    checkCostPipelines(settings_.costPipelines, evaluator_.reference(settings_.trainCases.front()),
+                       "search settings: cost_pipelines");
   }
   runId_ = db_.createRun(settings_.method, settings_.seed, settingsToJson(settings_), folder);
   return runId_;
@@ -238,7 +226,8 @@ void Search::resume(int runId) {
   if (!base_.edits.empty()) measureBase();
   pipelines_.clear();
   for (const auto& [name, s] : reference_.begin()->second.pipelines) pipelines_.push_back(name);
-  checkCostPipelines(settings_.costPipelines, reference_.begin()->second);
+  checkCostPipelines(settings_.costPipelines, reference_.begin()->second,
+                     "search settings: cost_pipelines");
   archive_ = Archive();
   allValid_.clear();
   timings_.clear();

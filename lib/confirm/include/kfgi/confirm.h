@@ -122,8 +122,11 @@ struct Scored {
   bool ok = false;
   Objectives gains;  // mean total and accuracy gains over the cases
 };
+// `costPipelines` not empty: the cost gain is those pipelines' (a search's cost_pipelines), as
+// in minimise and ablate below.
 std::vector<Scored> score(Evaluator& evaluator, const std::vector<Patch>& patches,
-                          const std::vector<std::string>& cases);
+                          const std::vector<std::string>& cases,
+                          const std::vector<std::string>& costPipelines = {});
 
 // ddmin over the edits: the smallest sub-patch (1-minimal) whose evaluation is ok with mean cost
 // gain >= minCost and mean accuracy gain >= minAccuracy. `tests` counts the sub-patches scored.
@@ -133,7 +136,8 @@ struct Minimisation {
   int tests = 0;
 };
 Minimisation minimise(Evaluator& evaluator, const Patch& patch,
-                      const std::vector<std::string>& cases, double minCost, double minAccuracy);
+                      const std::vector<std::string>& cases, double minCost, double minAccuracy,
+                      const std::vector<std::string>& costPipelines = {});
 
 // Each edit's contribution: the patch without it and the edit alone. effect = full - without
 // (what is lost when the edit goes), sorted largest cost effect first.
@@ -147,6 +151,7 @@ struct Ablation {
   Scored full;
   std::vector<EditEffect> edits;
 };
-Ablation ablate(Evaluator& evaluator, const Patch& patch, const std::vector<std::string>& cases);
+Ablation ablate(Evaluator& evaluator, const Patch& patch, const std::vector<std::string>& cases,
+                const std::vector<std::string>& costPipelines = {});
 
 }  // namespace kfgi

@@ -68,6 +68,10 @@ double gain(double reference, double variant, bool higherIsBetter = false);
 CaseGains gains(const CaseMetrics& reference, const CaseMetrics& variant,
                 const std::string& caseName, bool accuracyHigherIsBetter,
                 const std::vector<std::string>& costPipelines = {});
+// Throws, naming `what` and the reference's pipelines, where `costPipelines` names one the
+// reference's cost does not have.
+void checkCostPipelines(const std::vector<std::string>& costPipelines, const CaseMetrics& reference,
+                        const std::string& what);
 
 // Flags the engine puts before the config's own in every compile of a variant (so the config can
 // still override them): an edit can turn defined code into undefined behaviour that runs as a
