@@ -168,7 +168,8 @@ Commands describe(CLI::App& app, Options& o) {
   for (auto* sub : {c.minimise, c.ablate}) {
     sub->add_option("--cost-pipeline", o.costPipelines,
                     "count the cost gain over these pipelines only (repeatable; a search's "
-                    "cost_pipelines, e.g. kfusion's computation; default: the whole cost)");
+                    "cost_pipelines, e.g. kfusion's computation; default: the whole cost)")
+        ->allow_extra_args(false);  // one name each: PATCH after it is not a pipeline
   }
   c.sanitize->add_option("--case", o.cases, "case to run (repeatable; default: the test cases)");
   for (auto* sub : {c.confirm, c.minimise}) {

@@ -36,7 +36,7 @@ print(f"  the pick: {train:+.4f} % in training (solve), {held:+.4f} % held out")
 PY
 # kf-patch ablate --cost-pipeline: the same cost (the front's first member's training gain), not
 # the whole cost's; a pipeline the reference lacks is refused.
-"$KFGI_BIN/kf-patch" --config tiny.yaml --db t.sqlite ablate run/pareto/000.patch --cost-pipeline solve > abl.out 2>&1 \
+"$KFGI_BIN/kf-patch" --config tiny.yaml --db t.sqlite ablate --cost-pipeline solve run/pareto/000.patch --case small > abl.out 2>&1 \
   || fail "ablate: $(cat abl.out)"
 want=$(awk -F, 'NR == 2 { printf "%+.2f", $3 }' run/pareto.csv)
 grep -q "^ablation of .* (cost: solve); whole patch: EXT $want %" abl.out || fail "ablate's cost is not solve's ($want %): $(cat abl.out)"
