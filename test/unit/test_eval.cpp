@@ -472,6 +472,11 @@ TEST(Sandbox, AProgramSlowedByLoadHasItsTimeoutInCpuTime) {
     // (A machine so loaded beside the test that even four timeouts gave neither its CPU time:
     // starved, as the rule says, and nothing shown.)
     if (starvedByLoad(slowed, 1.2) || starvedByLoad(tooLong, 1.2)) _exit(9);
+    // (Nor where the long one had under 1.1 s of CPU in the four timeouts of wall clock after
+    // which the rule stops waiting for its CPU time: killed at that cap, as the rule says.)
+    if (tooLong.end == SandboxResult::End::TimedOut && tooLong.cpuSeconds < 1.1 &&
+        tooLong.wallSeconds >= 4 * 1.2)
+      _exit(9);
     if (slowed.end != SandboxResult::End::Exited || slowed.exitCode != 0) _exit(5);
     if (slowed.wallSeconds < 1.2) _exit(6);  // (the load did not slow it: nothing was shown)
     if (tooLong.end != SandboxResult::End::TimedOut || tooLong.cpuSeconds < 1.1) _exit(7);
