@@ -129,6 +129,16 @@ void dieWithParent(pid_t expectedParent) {
   if (expectedParent != 0 && getppid() != expectedParent) _exit(1);
 }
 
+// The same for a process whose parent getppid() cannot name (in a new PID namespace the parent
+// is outside and getppid() says 0 whether it lives or not): `lifeline` is the read end of a pipe
+// whose write end only the parent holds, which hangs up once the parent has gone. Closes it.
+void dieWithParentOf(int lifeline) {
+  prctl(PR_SET_PDEATHSIG, SIGKILL);
+  pollfd parentEnd{lifeline, 0, 0};
+  if (poll(&parentEnd, 1, 0) == 1 && (parentEnd.revents & POLLHUP)) _exit(1);
+  close(lifeline);
+}
+
 // How many timeouts of wall-clock time a program held back by the machine's load may take to
 // have its timeout in CPU time.
 constexpr double kLoadedWallFactor = 4;
@@ -194,15 +204,11 @@ struct Job {
 
 // The init (in new namespaces when it could make them): runs the variant as its child, reaps
 // everything, and tells the evaluator on flagFd how it was contained and how the variant ended.
-// `lifeline`: the read end of a pipe whose write end only the monitor holds (-1: none).
-[[noreturn]] void runInit(const Job& job, bool namespaces, pid_t monitorPid, int lifeline,
-                          int pipeOut, int flagOut) {
-  dieWithParent(namespaces ? 0 : monitorPid);
-  // In a PID namespace getppid() cannot tell whether the monitor died before the line above (a
-  // variant that floods forks would run on to the deadline below): its end of the lifeline can.
-  pollfd monitorEnd{lifeline, 0, 0};
-  if (lifeline >= 0 && poll(&monitorEnd, 1, 0) == 1 && (monitorEnd.revents & POLLHUP)) _exit(1);
-  if (lifeline >= 0) close(lifeline);
+// `lifeline`: the read end of a pipe whose write end only the monitor holds. (An init whose
+// monitor died before it set its death signal would otherwise run a variant that floods forks
+// on to the deadline below.)
+[[noreturn]] void runInit(const Job& job, bool namespaces, int lifeline, int pipeOut, int flagOut) {
+  dieWithParentOf(lifeline);
   g_initHasNamespace = namespaces;
   struct sigaction deadline{};
   deadline.sa_handler = onInitDeadline;
@@ -266,16 +272,16 @@ struct Job {
   close(pipeFd[0]);
   close(flagFd[0]);
   setpgid(0, 0);
-  const pid_t monitorPid = getpid();
   const bool namespaces = job.root && unshare(CLONE_NEWNS | CLONE_NEWNET | CLONE_NEWPID) == 0;
+  // Without its lifeline no init is started (the evaluator reports that the monitor did not).
   int lifeline[2] = {-1, -1};
-  if (pipe2(lifeline, O_CLOEXEC) != 0) lifeline[0] = lifeline[1] = -1;
+  if (pipe2(lifeline, O_CLOEXEC) != 0) _exit(1);
   const pid_t init = fork();
   if (init == 0) {
-    if (lifeline[1] >= 0) close(lifeline[1]);
-    runInit(job, namespaces, monitorPid, lifeline[0], pipeFd[1], flagFd[1]);
+    close(lifeline[1]);
+    runInit(job, namespaces, lifeline[0], pipeFd[1], flagFd[1]);
   }
-  if (lifeline[0] >= 0) close(lifeline[0]);
+  close(lifeline[0]);
   close(flagFd[1]);
   writeAll(pipeFd[1], &init, sizeof init);
   if (init > 0) waitpid(init, nullptr, 0);
