@@ -8,14 +8,14 @@ set ylabel 'best EXT gain (%)'
 set grid
 set key outside right
 plot 'convergence.dat' index 0 using 1:3:4 with filledcurves lc 1 notitle, \
-     'convergence.dat' index 0 using 1:2 with lines lw 2 lc 1 title 'local (median of 3)', \
+     'convergence.dat' index 0 using 1:2 with lines lw 2 lc 1 title 'local (median of 5)', \
      'convergence.dat' index 1 using 1:3:4 with filledcurves lc 2 notitle, \
-     'convergence.dat' index 1 using 1:2 with lines lw 2 lc 2 title 'map-elites (median of 3)', \
+     'convergence.dat' index 1 using 1:2 with lines lw 2 lc 2 title 'map-elites (median of 5)', \
      'convergence.dat' index 2 using 1:3:4 with filledcurves lc 3 notitle, \
-     'convergence.dat' index 2 using 1:2 with lines lw 2 lc 3 title 'novelty (median of 4)', \
+     'convergence.dat' index 2 using 1:2 with lines lw 2 lc 3 title 'novelty (median of 5)', \
      'convergence.dat' index 3 using 1:3:4 with filledcurves lc 4 notitle, \
-     'convergence.dat' index 3 using 1:2 with lines lw 2 lc 4 title 'objective (median of 4)', \
+     'convergence.dat' index 3 using 1:2 with lines lw 2 lc 4 title 'objective (median of 5)', \
      'convergence.dat' index 4 using 1:3:4 with filledcurves lc 5 notitle, \
-     'convergence.dat' index 4 using 1:2 with lines lw 2 lc 5 title 'random (median of 3)', \
+     'convergence.dat' index 4 using 1:2 with lines lw 2 lc 5 title 'random (median of 5)', \
      'convergence.dat' index 5 using 1:3:4 with filledcurves lc 6 notitle, \
-     'convergence.dat' index 5 using 1:2 with lines lw 2 lc 6 title 'sweep (median of 3)'
+     'convergence.dat' index 5 using 1:2 with lines lw 2 lc 6 title 'sweep (median of 5)'
