@@ -1,5 +1,6 @@
 // kf-compare: runs of different methods and seeds side by side: hypervolume of each front, best
 // training and held-out gains, Mann-Whitney U between methods, a figure of the fronts.
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -64,7 +65,8 @@ ComparedRun compared(const std::string& dir, const Options& o, CompareOptions& o
   const RunFolder r =
       history ? RunFolder{0, o.dbPath,
                           o.targetPath.empty() ? (fs::path(dir) / "target.yaml").string()
-                                               : o.targetPath}
+                                               : o.targetPath,
+                          {}}
               : readRunFolder(dir);
   const TargetConfig cfg = loadTargetConfig(r.targetConfig);
   options.costName = cfg.costObjective.name;  // (the runs compared are of one target)
@@ -111,9 +113,10 @@ int main(int argc, char** argv) try {
   options.out = o.outDir;
   double cost = 0, accuracy = 0;
   char extra = 0;
-  if (std::sscanf(o.point.c_str(), "%lf,%lf%c", &cost, &accuracy, &extra) != 2) {
+  if (std::sscanf(o.point.c_str(), "%lf,%lf%c", &cost, &accuracy, &extra) != 2 ||
+      !std::isfinite(cost) || !std::isfinite(accuracy)) {
     throw Error("--reference-point '" + o.point +
-                "': expected the cost and accuracy gains (two numbers, e.g. 0,-10)");
+                "': expected the cost and accuracy gains (two finite numbers, e.g. 0,-10)");
   }
   options.referencePoint = {cost, accuracy};
   options.minGain = o.minGain;

@@ -181,14 +181,17 @@ Commands describe(CLI::App& app, Options& o) {
                          "write OUT.patch and OUT.diff (default: PATCH without .patch, plus .min)");
   c.minimise->add_option(
       "--min-cost", o.minCost,
-      "keep sub-patches with mean cost gain >= this (default: the confirmed lower bound)");
+      "keep sub-patches with mean cost gain >= this (default: the confirmed lower bound)")
+      ->check(cli::finiteNumber());
   c.minimise->add_option(
       "--min-accuracy", o.minAccuracy,
-      "keep sub-patches with mean accuracy gain >= this (default: the confirmed lower bound)");
+      "keep sub-patches with mean accuracy gain >= this (default: the confirmed lower bound)")
+      ->check(cli::finiteNumber());
   c.minimise
       ->add_option("--keep-share", o.keepShare,
                    "keep sub-patches with at least this share of the whole patch's own cost gain "
                    "(its accuracy gain, or 0 when higher, the accuracy bound unless given)")
+      ->check(cli::finiteNumber())
       ->check(CLI::Range(0.01, 1.0))
       ->excludes("--min-cost");
   c.confirm

@@ -226,7 +226,7 @@ int createRun(Search& search, MutationDb& db, Evaluator& evaluator, Options& o,
     // run.json first: from here on the run can be resumed, whenever it is killed.
     runId = search.create(settings, fs::absolute(o.runDir).string());
     writeRunFolder(o.runDir,
-                   {runId, fs::absolute(o.dbPath).string(), fs::absolute(targetPath).string()});
+                   {runId, fs::absolute(o.dbPath).string(), fs::absolute(targetPath).string(), {}});
     writeRunSettings(o.runDir, search.settings(), targetPath);
   } catch (...) {
     // Nothing half-made is left: not the folder, not the run's row.
@@ -251,21 +251,21 @@ bool holdsRunOfFolder(const MutationDb& db, int runId, const std::string& dir) {
 // of the folder's history.json, where there is one); else the folder's history.json carried into
 // this database as a new run (a run folder committed from another checkout, whose database is
 // gone), and run.json rewritten to name it.
-int resumedRunId(MutationDb& db, const Options& o, int runId) {
+// (run.json is rewritten by commitResume, once the resume is accepted: `folder` says how.)
+int resumedRunId(MutationDb& db, const Options& o, RunFolder& folder) {
+  const int runId = folder.runId;
   const std::string history = (fs::path(o.runDir) / "history.json").string();
   if (holdsRunOfFolder(db, runId, o.runDir) || !fs::exists(history)) return runId;
-  const RunFolder before = readRunFolder(o.runDir);
   const HistoryRun run = runOfHistory(db, runId, history, fs::absolute(o.runDir).string());
   if (!run.imported) return runId;
-  const int id = run.id;
-  writeRunFolder(o.runDir, {id, fs::absolute(o.dbPath).string(), before.targetConfig});
   char note[512];
   std::snprintf(note, sizeof note,
                 "run %d of %s is not in %s: carried over from history.json as its run %d", runId,
-                before.db.c_str(), o.dbPath.c_str(), id);
-  std::fprintf(stderr, "kf-search: %s\n", note);
-  std::ofstream(fs::path(o.runDir) / "log.txt", std::ios::app) << "resume: " << note << "\n";
-  return id;
+                folder.db.c_str(), o.dbPath.c_str(), run.id);
+  folder.runId = run.id;
+  folder.db = fs::absolute(o.dbPath).string();
+  folder.notes.emplace_back(note);
+  return run.id;
 }
 
 // Runs the search, one line per generation in log.txt and on stderr, the front written as it goes.
@@ -318,22 +318,21 @@ int main(int argc, char** argv) try {
   std::string targetPath, placedAt;
   int runId = 0;
   SearchSettings settings;
+  // A resume writes nothing into its folder until the run it goes on with is loaded
+  // (commitResume): a refused one leaves every byte as it was.
+  RunFolder before, after;
+  ResumedConfig rc;
   if (!o.resumeDir.empty()) {
-    RunFolder r = readRunFolder(o.resumeDir);
-    runId = r.runId;
-    if (o.dbPath.empty()) o.dbPath = r.db;
+    before = after = readRunFolder(o.resumeDir);
+    runId = before.runId;
+    if (o.dbPath.empty()) o.dbPath = before.db;
     o.runDir = o.resumeDir;
     lockRunFolder(o.runDir);
-    const bool retarget = !o.resumeTarget.empty() &&
-                          retargetRunFolder(o.runDir, r, o.resumeTarget, o.acceptConfigChange);
-    const ResumedConfig rc = resumedTargetConfig(o.runDir, r, o.acceptConfigChange);
-    if (retarget) writeRunFolder(o.runDir, r);  // (its bytes checked: from now on the run's)
+    if (!o.resumeTarget.empty())
+      retargetRunFolder(o.runDir, after, o.resumeTarget, o.acceptConfigChange);
+    rc = resumedTargetConfig(o.runDir, after, o.acceptConfigChange);
     targetPath = rc.path;
     placedAt = rc.placedAt;
-    if (!rc.note.empty()) {
-      std::fprintf(stderr, "kf-search: %s\n", rc.note.c_str());
-      std::ofstream(fs::path(o.runDir) / "log.txt", std::ios::app) << "resume: " << rc.note << "\n";
-    }
   } else {
     const SearchConfig sc = loadSearchConfig(o.configPath);
     settings = newRunSettings(app, o, sc);
@@ -358,9 +357,10 @@ int main(int argc, char** argv) try {
   if (!runId) {
     runId = createRun(search, db, evaluator, o, settings, targetPath);
   } else {
-    runId = resumedRunId(db, o, runId);
+    runId = resumedRunId(db, o, after);
   }
   search.resume(runId);
+  if (!o.resumeDir.empty()) commitResume(o.runDir, before, after, rc);
   repairRunSettings(o.runDir, search.settings());
   runAndLog(search, cfg, index, o.runDir, db, runId);
   std::fprintf(stderr, "kf-search: run %d, %d generations; Pareto front (%zu members) in %s\n",

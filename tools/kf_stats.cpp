@@ -66,6 +66,7 @@ int main(int argc, char** argv) try {
   auto* paired = app.add_subcommand(
       "paired", "one gain per line: n, median, bootstrap interval of the median, Wilcoxon's p");
   paired->add_option("--level", level, "the interval's level")
+      ->check(cli::finiteNumber())
       ->check(CLI::Range(0.5, 0.999))
       ->capture_default_str();
   paired->add_option("--resamples", resamples, "bootstrap resamples")
@@ -80,6 +81,7 @@ int main(int argc, char** argv) try {
   proportion->add_option("K", successes, "successes")->required()->check(CLI::Range(0, 1000000000));
   proportion->add_option("N", trials, "trials")->required()->check(CLI::Range(1, 1000000000));
   proportion->add_option("--level", level, "the interval's level")
+      ->check(cli::finiteNumber())
       ->check(CLI::Range(0.5, 0.999))
       ->capture_default_str();
   double minGain = kMinGain;

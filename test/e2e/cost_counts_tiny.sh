@@ -66,6 +66,19 @@ grep -q "^generation 2/2 " run-hot/log.txt || fail "hot search log: $(cat run-ho
 [ "$(sqlite3 t.sqlite "SELECT count(*) FROM reference_runs WHERE case_name LIKE 'small+counts#%' AND metrics LIKE '%\"lines\"%'")" -eq 1 ] &&
 [ "$(sqlite3 t.sqlite "SELECT count(*) FROM reference_runs WHERE case_name LIKE 'small+counts#%'")" -eq $((refs + 1)) ] ||
   fail "a reference without line costs was not measured again for weights.hot"
+# Counts at three reference runs (the default): each run counts afresh, so the reference is one
+# run's count and the empty patch gains nothing (the counters once added up to 1x, 2x, 3x: every
+# variant gained 50 %).
+sed 's/reference_repeats: 1,/reference_repeats: 3,/' counts.yaml > counts3.yaml
+grep -q "reference_repeats: 3," counts3.yaml || fail "config rewrite (3 repeats)"
+: > empty.patch
+"$I" --config counts3.yaml --db t3.sqlite 2>/dev/null
+"$E" --config counts3.yaml --db t3.sqlite --reference > ref3.json || fail "reference at 3 repeats"
+[ "$(sqlite3 t3.sqlite "SELECT count(DISTINCT json_extract(metrics, '\$.pipelines.prepare')) || ' ' || count(*) FROM reference_runs")" = "1 6" ] ||
+  fail "three counted reference runs differ: $(sqlite3 t3.sqlite "SELECT case_name, json_extract(metrics, '\$.pipelines') FROM reference_runs")"
+"$E" --config counts3.yaml --db t3.sqlite --patch empty.patch --case small > empty3.json
+tr -d ' \n' < empty3.json | grep -q '"pipelines":{"prepare":0.0,"solve":0.0}' ||
+  fail "the empty patch gains under counts at 3 repeats: $(grep -A8 '"gains"' empty3.json)"
 # A bad cost is refused, naming the key.
 sed 's/cost: counts/cost: cycles/' counts.yaml > bad.yaml
 expect_fail 1 "bad.yaml: 'evaluation.cost' is 'cycles'; it must be metrics or counts" -- "$E" --config bad.yaml --db t.sqlite --reference

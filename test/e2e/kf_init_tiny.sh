@@ -30,7 +30,10 @@ cd "$KFGI_TMP"
 grep -q '^metrics: none$' tiny3.yaml && grep -q '^check: \["cmp", "{output}", "{expected}"\]$' tiny3.yaml || fail "no-metrics config: $(cat tiny3.yaml)"
 "$KFGI_BIN/kf-index" --config tiny3.yaml --db t3.sqlite 2>/dev/null
 "$KFGI_BIN/kf-eval" --config tiny3.yaml --db t3.sqlite --reference > ref3.json 2> ref3.err || fail "reference 3: $(cat ref3.err)"
-grep -q '"cpu": ' ref3.json || fail "no cpu cost: $(cat ref3.json)"
+# The starter's cost is the counted one (load cannot move it): the mutated file's counts, in
+# its one pipeline ("other": no function is listed yet).
+grep -q '^evaluation: {cost: counts}$' tiny3.yaml || fail "starter cost: $(grep -A1 'cost' tiny3.yaml)"
+tr -d ' \n' < ref3.json | grep -qE '"pipelines":\{"other":[0-9]{4,}\.0\}' || fail "no counted cost: $(cat ref3.json)"
 # The target config itself stands for a search config with the default settings.
 "$KFGI_BIN/kf-search" --novelty --config tiny3.yaml --db t3.sqlite --run run3 --generations 1 --population 3 \
   > search3.out 2>&1 || fail "kf-search on the target config: $(cat search3.out)"
@@ -42,6 +45,17 @@ cd "$KFGI_SRC"
   2> "$KFGI_TMP/init5.err" || fail "kf-init --output: $(cat "$KFGI_TMP/init5.err")"
 cd "$KFGI_TMP"
 grep -q '^output: "result.ppm"$' tiny5.yaml && grep -q '^limits: {output_kb: 16384}$' tiny5.yaml || fail "--output: $(cat tiny5.yaml)"
+
+# A checker named bare (check.py, as a user types it) that is a file here and no program on
+# PATH: written as the file's path, not looked up on PATH.
+printf '#!/bin/sh\ncmp "$1" "$2"\n' > "$KFGI_TMP/kfgi-check-here.sh"; chmod +x "$KFGI_TMP/kfgi-check-here.sh"
+(cd "$KFGI_TMP" && "$INIT" --name tiny6 --file "$KFGI_SRC/test/tiny-target/tiny.cpp" --program tiny-bench -p "$BUILD" \
+  --no-metrics --check "kfgi-check-here.sh {output} {expected}" --case small="$KFGI_SRC/test/tiny-target/input.txt" \
+  --out "$KFGI_TMP/tiny6.yaml" 2> "$KFGI_TMP/init6.err") || fail "kf-init, bare checker: $(cat "$KFGI_TMP/init6.err")"
+grep -q "^check: \[\"$KFGI_TMP/kfgi-check-here.sh\", \"{output}\", \"{expected}\"\]$" "$KFGI_TMP/tiny6.yaml" ||
+  grep -q '^check: \["{[a-z]*}/[^"]*kfgi-check-here.sh", "{output}", "{expected}"\]$' "$KFGI_TMP/tiny6.yaml" ||
+  fail "bare checker: $(grep check: "$KFGI_TMP/tiny6.yaml")"
+# (One on PATH stays a PATH lookup, as the shell would run it: cmp above.)
 
 # A program that reads no input: cases without one; a relative program made {root}-relative.
 cd "$KFGI_SRC"

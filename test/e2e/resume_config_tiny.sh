@@ -34,6 +34,22 @@ mv tiny.yaml tiny.gone
 "$S" --resume b 2> gone.err || fail "resume with the original deleted: $(cat gone.err)"
 grep -q "tiny.yaml is gone: resuming with the run's copy" gone.err || fail "no note of the copy: $(cat gone.err)"
 grep -q '^generation 8/8 ' b/log.txt || fail "the resume from the copy did not finish: $(tail -2 b/log.txt)"
+# A refused resume changes nothing in the folder: another target's config, a file that is not
+# YAML, a search config, each given as --target with --accept-config-change.
+cp tiny.gone tiny.yaml
+killed_run c 13
+snapshot() { (cd c && find . -type f | LC_ALL=C sort | xargs sha256sum); }
+snapshot > c.before
+sed -e "s|^root: .*|root: $KFGI_SRC|" "$KFGI_SRC/test/plain-target/plain.yaml" > other.yaml
+printf 'not: [yaml\n' > broken.yaml
+for bad in other.yaml broken.yaml search.yaml; do
+  "$S" --resume c --target "$bad" --accept-config-change > bad.out 2>&1 && fail "--target $bad: accepted"
+  grep -q "^kf-search: " bad.out || fail "--target $bad: no message: $(cat bad.out)"
+  snapshot > c.after
+  cmp -s c.before c.after || fail "--target $bad ($(head -1 bad.out)) changed the folder: $(diff c.before c.after)"
+  cmp -s c/target.yaml tiny.yaml || fail "--target $bad replaced target.yaml"
+done
+# (its bytes unchanged, it resumes as a and b do)
 # --pairs 2 alone is not refused over a --first-pairs (default 3) nobody gave.
 expect_fail 1 "nowhere: not a kf-search run folder" -- "$S" --confirm nowhere --pairs 2
 expect_fail 2 "--first-pairs: must not exceed --pairs" -- "$S" --confirm nowhere --pairs 2 --first-pairs 3

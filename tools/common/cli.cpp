@@ -1,5 +1,7 @@
 #include "cli.h"
 
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
@@ -24,6 +26,19 @@ int fail(const std::string& tool, const std::exception& e) {
   return 1;
 }
 
+CLI::Validator finiteNumber() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const char* s = text.c_str();
+        char* end = nullptr;
+        const double v = std::strtod(s, &end);
+        if (end != s && !std::isfinite(v))
+          return "'" + text + "' is not a finite number (nan and inf mean no threshold)";
+        return {};
+      },
+      "FINITE", "finite");
+}
+
 CLI::Option* addMinGain(CLI::App& app, double& minGain, const std::string& context) {
   return app
       .add_option("--min-gain", minGain,
@@ -32,6 +47,7 @@ CLI::Option* addMinGain(CLI::App& app, double& minGain, const std::string& conte
                       "(below its negative: slower); the default lies just above the largest "
                       "lower bound that programs identical to the reference reached on a quiet "
                       "machine (+0.32 %)")
+      ->check(finiteNumber())
       ->check(CLI::Range(0.0, 100.0))
       ->capture_default_str();
 }

@@ -21,6 +21,10 @@ std::optional<int> parse(CLI::App& app, const std::string& tool, int argc, char*
 // A tool's failure: prints "<tool>: <what>" on stderr and returns 1.
 int fail(const std::string& tool, const std::exception& e);
 
+// A double option's check: refuses nan and inf by name (CLI::Range lets nan through, since
+// every comparison with it is false). Give it first, before a Range.
+CLI::Validator finiteNumber();
+
 // --min-gain, as every tool that judges a time gain declares it (kf-patch confirm, kf-search's
 // confirmation, kf-compare's timings, kf-stats verdict): the smallest gain (%) called faster, in
 // [0, 100], its default shown. `context` opens the help ("confirmation: ").

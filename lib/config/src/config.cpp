@@ -41,11 +41,15 @@ std::vector<std::string> yamlStrings(const YAML::Node& n, const std::string& key
 }
 
 double yamlNumber(const YAML::Node& n, const std::string& key, const std::string& file) {
+  double v = 0;
   try {
-    return n.as<double>();
+    v = n.as<double>();
   } catch (const YAML::Exception&) {
     throw Error(file + ": '" + key + "' must be a number");
   }
+  if (!std::isfinite(v))
+    throw Error(file + ": '" + key + "' is " + n.as<std::string>() + "; it must be a finite number");
+  return v;
 }
 
 long long yamlInteger(const YAML::Node& n, const std::string& key, const std::string& file) {

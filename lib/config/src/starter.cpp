@@ -1,7 +1,10 @@
 #include "kfgi/starter.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -324,11 +327,43 @@ namespace {
 
 // A command's program named by a relative path (./run.sh, tools/check) is written as the path
 // it names from here, under {root} or {build}: the engine runs it from the variant's folder.
+// A bare name (check.py) is looked up on PATH as a shell would, unless PATH has no such program
+// and a file of that name is here: then it is that file (a user's script beside the project).
+bool onPath(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  std::string dirs = path ? path : "";
+  for (std::size_t start = 0; start <= dirs.size();) {
+    const std::size_t end = std::min(dirs.find(':', start), dirs.size());
+    const fs::path dir = dirs.substr(start, end - start);
+    std::error_code ec;
+    if (!dir.empty() && fs::is_regular_file(dir / name, ec) &&
+        access((dir / name).c_str(), X_OK) == 0)
+      return true;
+    start = end + 1;
+  }
+  return false;
+}
+
 std::vector<std::string> programPlaced(std::vector<std::string> words, const Places& at) {
-  if (!words.empty() && words[0].find('/') != std::string::npos &&
-      !fs::path(words[0]).is_absolute() && words[0].find('{') == std::string::npos)
+  if (words.empty() || fs::path(words[0]).is_absolute() ||
+      words[0].find('{') != std::string::npos)
+    return words;
+  std::error_code ec;
+  const bool bareHere = words[0].find('/') == std::string::npos && !onPath(words[0]) &&
+                        fs::is_regular_file(words[0], ec);
+  if (words[0].find('/') != std::string::npos || bareHere)
     words[0] = placeholder(absoluteIn(words[0], fs::current_path()), at);
   return words;
+}
+
+// The counted cost's gcov for the compiler of the compile command: gcc's gcov, or clang's
+// llvm-cov gcov (of the same version suffix).
+std::string countedCostSettings(const std::vector<std::string>& compile) {
+  const std::string compiler = compile.empty() ? "" : fs::path(compile[0]).filename().string();
+  if (compiler.rfind("clang", 0) != 0) return "{cost: counts}";
+  const std::size_t dash = compiler.rfind('-');
+  const std::string suffix = dash == std::string::npos ? "" : compiler.substr(dash);
+  return "{cost: counts, gcov: [\"llvm-cov" + suffix + "\", gcov]}";
 }
 
 // What kf-init is told about the target itself: its name (a file name: configs/NAME.yaml and the
@@ -385,7 +420,8 @@ std::string starterConfig(const StarterOptions& o) {
   y << "build:\n";
   y << "  # The build's own command for " << fs::relative(units.front()->file, at.root).string()
     << " (dependency-file flags and a bare -Werror dropped).\n";
-  y << "  compile: " << list(compileCommand(*units.front(), at)) << "\n";
+  const std::vector<std::string> compile = compileCommand(*units.front(), at);
+  y << "  compile: " << list(compile) << "\n";
   y << "  link: " << list(linkWords) << "\n";
   y << "  prebuilt: " << list(prebuilt) << "\n";
   y << "run: " << list(programPlaced(splitCommand(o.run), at)) << "\n";
@@ -416,6 +452,10 @@ std::string starterConfig(const StarterOptions& o) {
     y << "# When a run counts, if not every run that exits 0 does, e.g.:\n";
     y << "# valid: {metric: solved/attempts, at_least: 0.9}\n";
   }
+  y << "# The search's cost: execution counts of the mutated files (gcov) weighted by each line's\n"
+       "# instructions, which no load on the machine can move (times can: confirmation measures\n"
+       "# them). 'cost: metrics' ranks by the program's own timings (or its CPU time) instead.\n";
+  y << "evaluation: " << countedCostSettings(compile) << "\n";
   return y.str();
 }
 

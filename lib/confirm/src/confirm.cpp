@@ -64,6 +64,12 @@ Patch subPatch(const Patch& p, const std::vector<int>& keep) {
 
 }  // namespace
 
+void checkMinGain(double minGain) {
+  if (!std::isfinite(minGain) || minGain < 0 || minGain > 100)
+    throw Error("--min-gain " + std::to_string(minGain) +
+                ": the smallest time gain confirmed must be a finite number in [0, 100] (%)");
+}
+
 Verdict timeVerdict(const Interval& gain, double minGain) {
   if (gain.lo > minGain) return Verdict::Faster;
   if (gain.hi < -minGain) return Verdict::Slower;
@@ -189,6 +195,7 @@ std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator,
                                           const std::vector<std::string>& heldOutCases,
                                           int firstPairs, int pairs, double minGain) {
   if (firstPairs < 2 || pairs < firstPairs) throw Error("confirm: need 2 <= first pairs <= pairs");
+  checkMinGain(minGain);
   const auto& computation = evaluator.config().metrics.computation;
   const bool higher = evaluator.config().accuracyObjective.higherIsBetter;
   const std::string measure = computation.empty() ? "total" : "computation";

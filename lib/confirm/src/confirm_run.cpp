@@ -69,7 +69,7 @@ void annotateFront(const fs::path& csvPath, const std::vector<ConfirmedMember>& 
                                : "no");
     out += line + cells + "\n";
   }
-  writeTextFile(csvPath, out);
+  replaceTextFile(csvPath, out);
 }
 
 }  // namespace
@@ -164,6 +164,7 @@ std::string confirmedText(const fs::path& runDir, const TargetConfig& cfg,
 
 std::string confirmRunFolder(const std::string& folder, const std::string& dbOverride,
                              int firstPairs, int pairs, bool withTrain, double minGain) {
+  checkMinGain(minGain);  // (before anything is measured or written)
   const fs::path runDir = folder;
   const RunFolder r = readRunFolder(runDir.string());
   lockRunFolder(runDir.string());
@@ -186,11 +187,11 @@ std::string confirmRunFolder(const std::string& folder, const std::string& dbOve
     throw Error(r.targetConfig + ": no case to confirm on (no role train or test)");
   const std::vector<FrontMember> front = readFront(runDir, index, db);
   const auto confirmed = confirmFront(evaluator, front, train, heldOut, firstPairs, pairs, minGain);
-  writeTextFile(runDir / "confirmed.csv", confirmedCsv(confirmed, cfg));
+  replaceTextFile(runDir / "confirmed.csv", confirmedCsv(confirmed, cfg));
   annotateFront(runDir / "pareto.csv", confirmed, !heldOut.empty());
   const std::string out =
       confirmedText(runDir, cfg, confirmed, heldOut, firstPairs, pairs, minGain);
-  writeTextFile(runDir / "confirmed.txt", out);
+  replaceTextFile(runDir / "confirmed.txt", out);
   return out;
 }
 

@@ -1,5 +1,7 @@
 #include "kfgi/text_file.h"
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -18,6 +20,25 @@ void writeTextFile(const std::filesystem::path& path, const std::string& text) {
   if (!out) {
     throw Error(path.string() + ": write failed" +
                 (errno ? std::string(": ") + std::strerror(errno) : std::string()));
+  }
+}
+
+void replaceTextFile(const std::filesystem::path& path, const std::string& text) {
+  std::filesystem::path beside = path;
+  beside += ".tmp-" + std::to_string(getpid());
+  try {
+    writeTextFile(beside, text);
+  } catch (...) {
+    std::error_code ec;
+    std::filesystem::remove(beside, ec);
+    throw;
+  }
+  std::error_code ec;
+  std::filesystem::rename(beside, path, ec);
+  if (ec) {
+    std::error_code ignored;
+    std::filesystem::remove(beside, ignored);
+    throw Error(path.string() + ": cannot replace it: " + ec.message());
   }
 }
 

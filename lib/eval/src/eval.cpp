@@ -585,6 +585,16 @@ Evaluator::Built Evaluator::build(const Variant& v, bool counted, bool sanitized
   return b;
 }
 
+namespace {
+void removeCounters(const std::string& runDir) {
+  std::vector<fs::path> stale;
+  for (const auto& e : fs::directory_iterator(runDir)) {
+    if (e.path().extension() == ".gcda") stale.push_back(e.path());
+  }
+  for (const auto& p : stale) fs::remove(p);
+}
+}  // namespace
+
 std::map<std::string, double> Evaluator::countedCosts(const Built& b, const std::string& runDir,
                                                       LineCosts* lines) {
   std::vector<std::string> argv = config_.gcov;
@@ -761,6 +771,9 @@ CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::stri
   r.caseName = c.name;
   prepare(c);
   fs::create_directories(runDir);
+  // gcov's counters add up over runs into the same folder (a reference measured three times in
+  // ref-CASE would count 1x, 2x, 3x): each counted run starts from none.
+  if (b.counted) removeCounters(runDir);
   const std::string metricsPath = (fs::path(runDir) / "metrics.json").string();
   std::vector<std::string> args = c.args;
   args.insert(args.end(), extraArgs.begin(), extraArgs.end());

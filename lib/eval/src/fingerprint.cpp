@@ -155,6 +155,9 @@ std::string Evaluator::settingsFingerprint(const std::string& caseName) const {
     text += "cost:" + config_.cost + '\n';
     if (counting()) {
       text += list("gcov", config_.gcov);
+      // Counters cleared before each run: results counted before (a reference measured N times
+      // in one folder added its runs up) are not answered from the cache.
+      text += "counters: per run\n";
       text += list("counted flags", countedBuildFlags());
       // (Only when set, so that the keys of configs without them stay what they were.)
       if (config_.instructionWeights.given()) {

@@ -39,6 +39,13 @@ const char* const kTimedColumns =
 
 }  // namespace
 
+namespace {
+std::string fileBytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return in ? std::string(std::istreambuf_iterator<char>(in), {}) : std::string();
+}
+}  // namespace
+
 RunFolder readRunFolder(const std::string& dir) {
   std::ifstream in(fs::path(dir) / "run.json");
   if (!in) throw Error(dir + ": not a kf-search run folder (no run.json)");
@@ -46,14 +53,14 @@ RunFolder readRunFolder(const std::string& dir) {
     json r;
     in >> r;
     return {r.at("run_id").get<int>(), r.at("db").get<std::string>(),
-            r.at("target_config").get<std::string>()};
+            r.at("target_config").get<std::string>(), {}};
   } catch (const json::exception& e) {
     throw Error(dir + "/run.json: " + e.what());
   }
 }
 
 void writeRunFolder(const std::string& dir, const RunFolder& run) {
-  writeTextFile(
+  replaceTextFile(
       fs::path(dir) / "run.json",
       json{{"run_id", run.runId}, {"db", run.db}, {"target_config", run.targetConfig}}.dump(2) +
           "\n");
@@ -63,15 +70,8 @@ void writeRunSettings(const std::string& dir, const SearchSettings& settings,
                       const std::string& targetConfig) {
   writeTextFile(fs::path(dir) / "settings.json",
                 json::parse(settingsToJson(settings)).dump(2) + "\n");
-  fs::copy_file(targetConfig, fs::path(dir) / "target.yaml", fs::copy_options::overwrite_existing);
+  replaceTextFile(fs::path(dir) / "target.yaml", fileBytes(targetConfig));
 }
-
-namespace {
-std::string fileBytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return in ? std::string(std::istreambuf_iterator<char>(in), {}) : std::string();
-}
-}  // namespace
 
 ResumedConfig resumedTargetConfig(const std::string& dir, const RunFolder& run, bool acceptChange) {
   const fs::path copy = fs::path(dir) / "target.yaml";
@@ -82,25 +82,26 @@ ResumedConfig resumedTargetConfig(const std::string& dir, const RunFolder& run, 
     if (!originalThere)
       throw Error(dir + ": the run keeps no target.yaml and its target config " + run.targetConfig +
                   " is gone: nothing to resume with");
-    fs::copy_file(run.targetConfig, copy, fs::copy_options::overwrite_existing);
-    return {run.targetConfig, "", "target.yaml was missing: copied from " + run.targetConfig};
+    return {run.targetConfig, "", "target.yaml was missing: copied from " + run.targetConfig,
+            run.targetConfig};
   }
   if (!originalThere)
     return {copy.string(), run.targetConfig,
             run.targetConfig + " is gone: resuming with the run's copy " + copy.string() +
                 " (its paths taken from where the original stood; a folder carried from another "
-                "checkout: --target the config of this one)"};
-  if (fileBytes(run.targetConfig) == kept) return {run.targetConfig, "", ""};
+                "checkout: --target the config of this one)",
+            ""};
+  if (fileBytes(run.targetConfig) == kept) return {run.targetConfig, "", "", ""};
   if (!acceptChange) {
     throw Error(run.targetConfig +
                 ": the target config changed since the run started (its copy: " + copy.string() +
                 "); a resumed run goes on as it began: restore it (cp " + copy.string() + " " +
                 run.targetConfig + "), or give --accept-config-change to go on with the new one");
   }
-  fs::copy_file(run.targetConfig, copy, fs::copy_options::overwrite_existing);
   return {run.targetConfig, "",
           "the target config " + run.targetConfig +
-              " changed since the run started; going on with it (--accept-config-change)"};
+              " changed since the run started; going on with it (--accept-config-change)",
+          run.targetConfig};
 }
 
 bool retargetRunFolder(const std::string& dir, RunFolder& run, const std::string& target,
@@ -116,6 +117,25 @@ bool retargetRunFolder(const std::string& dir, RunFolder& run, const std::string
                 copy.string() + "); give --accept-config-change to go on with it");
   run.targetConfig = path;
   return true;
+}
+
+void commitResume(const std::string& dir, const RunFolder& before, const RunFolder& after,
+                  const ResumedConfig& config) {
+  if (!config.adopt.empty()) {
+    const std::string bytes = fileBytes(config.adopt);
+    if (bytes.empty()) throw Error(config.adopt + ": the target config is empty or unreadable");
+    replaceTextFile(fs::path(dir) / "target.yaml", bytes);
+  }
+  if (after.runId != before.runId || after.db != before.db ||
+      after.targetConfig != before.targetConfig)
+    writeRunFolder(dir, after);
+  std::vector<std::string> notes = after.notes;
+  if (!config.note.empty()) notes.push_back(config.note);
+  std::ofstream log(fs::path(dir) / "log.txt", std::ios::app);
+  for (const auto& n : notes) {
+    std::fprintf(stderr, "kf-search: %s\n", n.c_str());
+    log << "resume: " << n << "\n";
+  }
 }
 
 void repairRunSettings(const std::string& dir, const SearchSettings& settings) {

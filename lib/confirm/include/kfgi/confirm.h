@@ -40,6 +40,9 @@ inline constexpr double kMinGain = 0.5;
 enum class Verdict { Faster, NoDifference, Slower };
 // confirm's verdict on a time gain's interval: faster when it lies above +minGain, slower when it
 // lies below -minGain, else no difference.
+// Refuses (Error naming "--min-gain" and the value) a floor that is not a finite number in
+// [0, 100]: with nan every comparison is false, and every verdict would be "no difference".
+void checkMinGain(double minGain);
 Verdict timeVerdict(const Interval& gain, double minGain = kMinGain);
 Verdict timeVerdict(const GainEstimate& e, double minGain = kMinGain);  // of e.interval
 const char* toString(Verdict v);  // "faster", "no difference", "slower"

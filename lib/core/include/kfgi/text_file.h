@@ -11,6 +11,9 @@ namespace kfgi {
 // Writes `text` to `path` whole (flushed and closed), or throws Error naming the file and the
 // system's reason (No space left on device, say).
 void writeTextFile(const std::filesystem::path& path, const std::string& text);
+// The same, atomically: written beside `path` (PATH.tmp-PID), then renamed over it, so `path`
+// holds either its old bytes or all of the new ones, whenever the process dies.
+void replaceTextFile(const std::filesystem::path& path, const std::string& text);
 
 // `bytes` as valid UTF-8: every byte that is not part of a well-formed UTF-8 sequence written as
 // \xNN (and a backslash as it was). A program's or checker's message may hold any bytes; JSON and

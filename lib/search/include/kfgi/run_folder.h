@@ -11,6 +11,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "kfgi/index_model.h"
 #include "kfgi/search.h"
@@ -20,9 +21,11 @@ namespace kfgi {
 struct RunFolder {
   int runId = 0;
   std::string db, targetConfig;  // absolute paths
+  std::vector<std::string> notes;  // (not stored) what a resume changed, for its log
 };
 // Throws naming the folder when it is not a run folder.
 RunFolder readRunFolder(const std::string& dir);
+// run.json replaced whole (written beside, then renamed over).
 void writeRunFolder(const std::string& dir, const RunFolder& run);
 void writeRunSettings(const std::string& dir, const SearchSettings& settings,
                       const std::string& targetConfig);
@@ -32,17 +35,24 @@ void writeRunSettings(const std::string& dir, const SearchSettings& settings,
 // read as if it stood at the original's place, when the original is gone; an original edited
 // since is refused naming both, unless acceptChange (then it is used and becomes the copy, and
 // the log says so). A folder whose creation was cut short (no or an empty target.yaml) gets the
-// original's copy. `note` says what was done, when anything was.
+// original's copy. `note` says what was done, when anything was. Nothing is written: `adopt`
+// names the config whose bytes become target.yaml once the resume is accepted (commitResume).
 struct ResumedConfig {
-  std::string path, placedAt, note;
+  std::string path, placedAt, note, adopt;
 };
 ResumedConfig resumedTargetConfig(const std::string& dir, const RunFolder& run, bool acceptChange);
 // --resume --target PATH (a run folder carried to another checkout): run.targetConfig becomes
 // PATH, made absolute; refused, naming both, when PATH is not a regular file or does not hold the
-// bytes of the folder's copy (target.yaml), unless acceptChange. Whether it changed (the caller
-// writes run.json).
+// bytes of the folder's copy (target.yaml), unless acceptChange. Whether it changed (nothing is
+// written: commitResume writes run.json).
 bool retargetRunFolder(const std::string& dir, RunFolder& run, const std::string& target,
                        bool acceptChange);
+// A resume accepted (the config read, checked against the database, the run loaded): the
+// folder changed only now, each file replaced atomically: target.yaml from config.adopt,
+// run.json when `after` differs from `before`; the notes (after.notes, config.note) on stderr and
+// in log.txt. Until this is called, a refused resume has changed no byte of the folder.
+void commitResume(const std::string& dir, const RunFolder& before, const RunFolder& after,
+                  const ResumedConfig& config);
 // settings.json rewritten from the stored settings when it is missing or empty.
 void repairRunSettings(const std::string& dir, const SearchSettings& settings);
 
