@@ -56,6 +56,26 @@ grep -q "^A/B confirmation of the front of run-novelty" confirm.out || fail "kf-
 "$KFGI_BIN/kf-report" run-novelty --out report --no-held-out 2> report.err || fail "kf-report: $(cat report.err)"
 grep -q "^## Confirmation (interleaved A/B timing)" report/report.md && grep -q "rank correlation (Spearman)" report/report.md \
   || fail "report.md has no confirmation: $(cat report/report.md)"
+# A threshold that is no number is refused by name before anything is measured or rewritten
+# (nan once made a member measured at +50 % [+50, +50] "confirmed: no").
+confirmed_sum() { (cd run-novelty && sha256sum confirmed.csv confirmed.txt pareto.csv); }
+confirmed_sum > confirmed.before
+for v in nan inf -inf; do
+  expect_fail 2 "--min-gain: '$v' is not a finite number" -- "$S" --confirm run-novelty --pairs 2 --first-pairs 2 --min-gain $v
+  expect_fail 2 "--min-gain: '$v' is not a finite number" -- "$KFGI_BIN/kf-patch" confirm run-novelty --pairs 2 --min-gain $v
+  expect_fail 2 "--min-gain: '$v' is not a finite number" -- "$KFGI_BIN/kf-compare" run-novelty --min-gain $v
+  echo "1 2" | expect_fail 2 "--min-gain: '$v' is not a finite number" -- "$KFGI_BIN/kf-stats" verdict --min-gain $v
+  echo 1 | expect_fail 2 "--level: '$v' is not a finite number" -- "$KFGI_BIN/kf-stats" paired --level $v
+  expect_fail 2 "--level: '$v' is not a finite number" -- "$KFGI_BIN/kf-stats" proportion 1 2 --level $v
+done
+expect_fail 2 "--min-cost: 'nan' is not a finite number" -- "$KFGI_BIN/kf-patch" --config tiny.yaml minimise x.patch --min-cost nan
+expect_fail 1 "--reference-point 'nan,0': expected the cost and accuracy gains \(two finite numbers" -- "$KFGI_BIN/kf-compare" run-novelty --reference-point nan,0
+confirmed_sum | cmp -s - confirmed.before || fail "a refused threshold rewrote the confirmation"
+# The same in a search config: a setting that is no finite number is refused naming the key.
+sed 's/^parents: 0.5$/parents: .nan/' search.yaml > nan.yaml
+grep -q '^parents: .nan$' nan.yaml || fail "config rewrite (nan)"
+expect_fail 1 "nan.yaml: 'parents' is .nan; it must be a finite number" -- "$S" --novelty --config nan.yaml --db base.sqlite --run run-nan
+[ ! -e run-nan ] || fail "a refused setting left a run folder"
 expect_fail 2 "confirms a run: give it alone" -- "$S" --confirm run-novelty --novelty
 expect_fail 1 "nowhere: not a kf-search run folder" -- "$S" --confirm nowhere
 
