@@ -55,8 +55,13 @@ void describe(CLI::App& app, Options& o) {
 
 // One run folder (run.json: its database) or a run's history alone (history.json), read and,
 // with --held-out, re-measured on the held-out cases (and its pick timed).
+// The target of the runs compared (the first run's), to refuse runs of another.
+struct FirstTarget {
+  std::string name, dir;
+};
+
 ComparedRun compared(const std::string& dir, const Options& o, CompareOptions& options,
-                     TimingCache& timings) {
+                     TimingCache& timings, FirstTarget& first) {
   const bool history =
       !fs::exists(fs::path(dir) / "run.json") && fs::exists(fs::path(dir) / "history.json");
   if (history && o.heldOut && (o.dbPath.empty() || o.targetPath.empty()))
@@ -69,6 +74,12 @@ ComparedRun compared(const std::string& dir, const Options& o, CompareOptions& o
                           {}}
               : readRunFolder(dir);
   const TargetConfig cfg = loadTargetConfig(r.targetConfig);
+  if (first.dir.empty()) {
+    first = {cfg.name, dir};
+  } else if (cfg.name != first.name) {
+    throw Error(dir + ": a run of target '" + cfg.name + "', but " + first.dir +
+                " is of target '" + first.name + "': compare runs of one target");
+  }
   options.costName = cfg.costObjective.name;  // (the runs compared are of one target)
   options.accuracyName = cfg.accuracyObjective.name;
   ComparedRun cr;
@@ -122,7 +133,8 @@ int main(int argc, char** argv) try {
   options.minGain = o.minGain;
   TimingCache timings((fs::path(o.outDir) / "timed.csv").string());
   std::vector<ComparedRun> runs;
-  for (const auto& dir : o.runDirs) runs.push_back(compared(dir, o, options, timings));
+  FirstTarget first;
+  for (const auto& dir : o.runDirs) runs.push_back(compared(dir, o, options, timings, first));
   std::cout << writeComparison(runs, options);
   std::cerr << "kf-compare: " << (fs::path(o.outDir) / "compare.md").string() << ", "
             << (fs::path(o.outDir) / "fronts.png").string() << "\n";

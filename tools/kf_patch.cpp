@@ -427,12 +427,21 @@ int main(int argc, char** argv) try {
     if (o.json)
       throw Error(o.patchPath +
                   ": --json is for a patch; a run folder's confirmation is RUN/confirmed.csv");
+    for (const char* option : {"--also-pairs", "--against", "--case", "--cost-pipeline"}) {
+      if (c.confirm->count(option))
+        throw Error(o.patchPath + ": " + option +
+                    " is for a patch; a run folder is confirmed on its training and held-out "
+                    "cases against the unmodified program (confirm RUN/pareto/NNN.patch to use it)");
+    }
     std::cout << confirmRunFolder(o.patchPath, o.dbPath, std::min(o.firstPairs, o.pairs), o.pairs,
                                   !o.heldOutOnly, o.minGain);
     return 0;
   }
   findTarget(c, o);
   const MutationDb db = MutationDb::open(o.dbPath, false);
+  // A config and a database of two targets: refused whatever the subcommand, before a patch of
+  // one is read against (or drawn from) the other.
+  if (!o.configPath.empty()) db.checkTarget(loadTargetConfig(o.configPath).name, o.configPath);
   const Index index = db.loadIndex();
   if (*c.random) {
     drawRandom(index, o);

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 
 #include "common/cli.h"
 #include "kfgi/config.h"
@@ -142,6 +143,34 @@ void describe(CLI::App& app, Options& o) {
                  "target's paths must be the same on every machine)");
 }
 
+// --resume DIR goes on with the settings the run started with: an option that would set one of
+// them is refused, naming the setting and the value the run keeps (RUN/settings.json).
+void refuseNewRunOptions(const CLI::App& app, const std::string& runDir) {
+  static const std::pair<const char*, const char*> kept[] = {
+      {"--novelty", "method"},       {"--objective", "method"},     {"--random", "method"},
+      {"--local", "method"},         {"--sweep", "method"},         {"--map-elites", "method"},
+      {"--seed", "seed"},            {"--generations", "generations"},
+      {"--population", "population"}, {"--budget", "budget"},       {"--time-limit", "time_limit_s"},
+      {"--build-slots", "build_slots"}, {"--race-pairs", "race_pairs"}, {"--config", ""}};
+  for (const auto& [option, setting] : kept) {
+    if (!app.count(option)) continue;
+    std::string value;
+    try {
+      std::ifstream in(fs::path(runDir) / "settings.json");
+      const auto j = nlohmann::json::parse(in);
+      if (*setting && j.contains(setting)) value = " " + j[setting].dump();
+    } catch (const std::exception&) {
+      // (no readable settings.json: the message names the setting without its value)
+    }
+    throw CLI::ValidationError(
+        option, std::string("--resume goes on with the settings the run started with: ") +
+                    (*setting ? "it keeps " + std::string(setting) + value
+                              : std::string("the search config is not read again")) +
+                    " (" + (fs::path(runDir) / "settings.json").string() +
+                    "); start a new run, or --from one of its members, to change it");
+  }
+}
+
 void validate(const CLI::App& app, Options& o) {
   const int methods = o.novelty + o.objective + o.random + o.local + o.sweep + o.mapElites;
   if (!o.confirmDir.empty() && (methods > 0 || !o.resumeDir.empty())) {
@@ -153,6 +182,7 @@ void validate(const CLI::App& app, Options& o) {
                                "names a resumed run's target config: give --resume DIR");
   if (!o.fromPath.empty() && !o.resumeDir.empty())
     throw CLI::ValidationError("--from", "starts a new run: a resumed run keeps its own base");
+  if (!o.resumeDir.empty()) refuseNewRunOptions(app, o.resumeDir);
   if (o.firstPairs > o.pairs) {
     if (app.count("--first-pairs"))
       throw CLI::ValidationError("--first-pairs", "must not exceed --pairs");
@@ -174,6 +204,9 @@ SearchSettings newRunSettings(const CLI::App& app, const Options& o, const Searc
                     : o.sweep     ? "sweep"
                     : o.mapElites ? "map-elites"
                                   : "random";
+  if (!sc.method.empty() && sc.method != settings.method)
+    throw Error(o.configPath + ": names method '" + sc.method + "', but --" + settings.method +
+                " was given (give the one it names, or drop 'method' from it)");
   if (app.count("--seed")) settings.seed = o.seed;
   if (app.count("--generations")) settings.generations = o.generations;
   if (app.count("--population")) settings.population = o.population;

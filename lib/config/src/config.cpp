@@ -1,5 +1,6 @@
 #include "kfgi/config.h"
 
+#include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -11,16 +12,27 @@
 
 #include "kfgi/error.h"
 #include "kfgi/names.h"
+#include "kfgi/text_file.h"
 
 namespace fs = std::filesystem;
 
 namespace kfgi {
 
 YAML::Node loadYamlFile(const std::string& path, const std::string& what) {
+  std::error_code ec;
+  const auto bytes = fs::file_size(path, ec);
+  if (!ec && bytes > kMaxConfigBytes) {
+    throw Error(path + ": " + std::to_string(bytes) + " bytes; a " + what + " may hold at most " +
+                std::to_string(kMaxConfigBytes) + " (1 MiB)");
+  }
   try {
     return YAML::LoadFile(path);
   } catch (const YAML::BadFile&) {
     throw Error(path + ": cannot open " + what);
+  } catch (const YAML::DeepRecursion& e) {
+    throw Error(path + ": nested deeper than " + std::to_string(e.depth()) + " levels at line " +
+                std::to_string(e.mark.line + 1) + "; a " + what + " may nest at most " +
+                std::to_string(e.depth()) + " (lists and maps within each other)");
   } catch (const YAML::Exception& e) {
     throw Error(path + ": not valid YAML: " + e.what());
   }
@@ -30,6 +42,22 @@ std::string yamlString(const YAML::Node& n, const std::string& key, const std::s
   if (!n) throw Error(file + ": missing '" + key + "' (a string)");
   if (!n.IsScalar()) throw Error(file + ": '" + key + "' must be a string");
   return n.as<std::string>();
+}
+
+std::string yamlName(const YAML::Node& n, const std::string& key, const std::string& file) {
+  std::string name = yamlString(n, key, file);
+  checkName(name, key, file);
+  return name;
+}
+
+void checkName(const std::string& name, const std::string& key, const std::string& file) {
+  if (name.size() > kMaxNameBytes)
+    throw Error(file + ": '" + key + "' is " + std::to_string(name.size()) +
+                " bytes long; a name may hold at most " + std::to_string(kMaxNameBytes) + " (" +
+                shownText(name, 40) + ")");
+  if (std::any_of(name.begin(), name.end(),
+                  [](char ch) { return static_cast<unsigned char>(ch) < 0x20 || ch == 0x7F; }))
+    throw Error(file + ": '" + key + "' holds a control character ('" + shownText(name) + "')");
 }
 
 std::vector<std::string> yamlStrings(const YAML::Node& n, const std::string& key,
@@ -48,7 +76,8 @@ double yamlNumber(const YAML::Node& n, const std::string& key, const std::string
     throw Error(file + ": '" + key + "' must be a number");
   }
   if (!std::isfinite(v))
-    throw Error(file + ": '" + key + "' is " + n.as<std::string>() + "; it must be a finite number");
+    throw Error(file + ": '" + key + "' is " + shownText(n.as<std::string>()) +
+                "; it must be a finite number");
   return v;
 }
 
@@ -80,7 +109,7 @@ std::map<std::string, double> yamlNumbers(const YAML::Node& n, const std::string
   if (!n.IsMap()) throw Error(file + ": '" + key + "' must map names to numbers");
   std::map<std::string, double> out;
   for (const auto& kv : n) {
-    const std::string name = yamlString(kv.first, key + " (a name)", file);
+    const std::string name = yamlName(kv.first, key + " (a name)", file);
     out[name] = yamlNumber(kv.second, key + "." + name, file);
   }
   return out;
@@ -207,7 +236,7 @@ class TargetConfigReader {
               {"target", "root", "build_dir", "index", "build", "run", "check", "output", "cases",
                "metrics", "objectives", "valid", "limits", "evaluation", "render"},
               path);
-    c.name = yamlString(root["target"], "target", path);
+    c.name = yamlName(root["target"], "target", path);
     const fs::path dir = fs::absolute(placed).parent_path();
     c.root = fs::weakly_canonical(
                  dir / (root["root"] ? yamlString(root["root"], "root", path) : std::string(".")))
@@ -233,13 +262,13 @@ class TargetConfigReader {
       if (!fns.IsMap())
         throw Error(path + ": 'index.functions' must map function names to {kernel, pipeline}");
       for (const auto& kv : fns) {
-        const std::string name = kv.first.as<std::string>();
+        const std::string name = yamlName(kv.first, "index.functions (a function's name)", path);
         const std::string where = "index.functions." + name;
         checkKeys(kv.second, where, {"kernel", "pipeline"}, path);
         FunctionRole role;
         role.kernel =
             kv.second["kernel"] ? yamlString(kv.second["kernel"], where + ".kernel", path) : name;
-        role.pipeline = yamlString(kv.second["pipeline"], where + ".pipeline", path);
+        role.pipeline = yamlName(kv.second["pipeline"], where + ".pipeline", path);
         c.functions[name] = role;
       }
     }
@@ -290,7 +319,7 @@ class TargetConfigReader {
       for (const auto& n : cases) {
         checkKeys(n, "cases[]", {"name", "role", "input", "args", "prepare"}, path);
         TestCase t;
-        t.name = yamlString(n["name"], "cases[].name", path);
+        t.name = yamlName(n["name"], "cases[].name", path);
         if (n["role"]) {
           const std::string word = yamlString(n["role"], "cases[].role", path);
           const auto role = enumOf<CaseRole>(roleWords(), word);

@@ -91,6 +91,25 @@ std::string printableUtf8(const std::string& bytes) {
   return out;
 }
 
+std::string shownText(const std::string& bytes, std::size_t max) {
+  const std::string cut = bytes.size() > max ? bytes.substr(0, max) : bytes;
+  std::string out;
+  for (const char ch : printableUtf8(cut)) {
+    const auto b = static_cast<unsigned char>(ch);
+    if (b == '\r') {
+      out += "\\r";
+    } else if ((b < 0x20 && b != '\n' && b != '\t') || b == 0x7F) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02X", b);
+      out += hex;
+    } else {
+      out += ch;
+    }
+  }
+  if (bytes.size() > max) out += "... (" + std::to_string(bytes.size()) + " bytes in all)";
+  return out;
+}
+
 std::vector<std::string> csvFields(const std::string& line) {
   std::vector<std::string> fields;
   std::stringstream in(line);

@@ -128,6 +128,20 @@ std::string firstError(const std::string& text) {
                                                                           : fallback);
 }
 
+// What a checker that refuses (or crashes) says, shown safely: its error line, and for a Python
+// traceback its last line, the exception itself (the first, "Traceback (most recent call
+// last):", says nothing).
+std::string checkerMessage(const std::string& text) {
+  std::istringstream in(text);
+  std::string line, last;
+  bool traceback = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("Traceback (most recent call last):", 0) == 0) traceback = true;
+    if (line.find_first_not_of(" \t\r") != std::string::npos) last = line;
+  }
+  return shownText(traceback ? "(Python traceback) " + last : firstError(text), 400);
+}
+
 // Whether a failure (its message) was the machine's lack of space, not the variant's doing:
 // the message says so, or the filesystem of `dir` has (nearly) nothing left.
 bool outOfSpace(const std::string& message, const std::string& dir) {
@@ -383,8 +397,10 @@ std::vector<const TestCase*> Evaluator::selectCases(const std::vector<std::strin
     if (it == config_.cases.end()) {
       std::string known;
       for (const auto& c : config_.cases) known += (known.empty() ? "" : ", ") + c.name;
-      throw Error(config_.path + ": no case named '" + n + "' (cases: " + known + ")");
+      throw Error(config_.path + ": no case named '" + shownText(n) + "' (cases: " + known + ")");
     }
+    if (std::find(out.begin(), out.end(), &*it) != out.end())
+      throw Error("case '" + n + "' is named twice (each case runs once per variant)");
     out.push_back(&*it);
   }
   return out;
@@ -750,7 +766,7 @@ void Evaluator::checkOutput(CaseResult& r, const TestCase& c, const std::string&
   const SandboxResult s = runStarted(argv, checkDir.string(), limits, "check of case " + c.name);
   if (s.end != SandboxResult::End::Exited || s.exitCode != 0) {
     r.outcome = Outcome::WrongOutput;
-    const std::string why = firstError(s.stdoutTail + s.stderrTail);
+    const std::string why = checkerMessage(s.stdoutTail + s.stderrTail);
     r.detail = "check: " +
                (s.end == SandboxResult::End::Exited ? "exit " + std::to_string(s.exitCode)
                                                     : std::string("did not finish")) +

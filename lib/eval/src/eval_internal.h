@@ -23,6 +23,8 @@ std::vector<std::string> commandLine(
 std::string absoluteProgram(const std::string& program);
 // The first error of a compiler's or linker's output.
 std::string firstError(const std::string& text);
+// A checker's refusal or crash as a message shows it (checkerMessage in eval.cpp).
+std::string checkerMessage(const std::string& text);
 // The limits of a build step.
 SandboxLimits buildLimits();
 // An InfrastructureError naming `what` when `message` or the disk says there is no space.

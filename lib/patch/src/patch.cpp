@@ -1,6 +1,7 @@
 #include "kfgi/patch.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -144,6 +145,15 @@ Patch parsePatch(const std::string& text, const std::string& origin) {
   int lineNo = 0;
   while (std::getline(in, raw)) {
     ++lineNo;
+    // A carriage return with text after it: lines that end in CR alone (CRLF's CR ends a line).
+    const std::size_t cr = raw.find('\r');
+    if (cr != std::string::npos &&
+        raw.find_first_not_of(" \t\r", cr) < raw.find('#')) {
+      throw Error(origin + ":" + std::to_string(lineNo) + ": a carriage return (\\r) at byte " +
+                  std::to_string(cr + 1) +
+                  " with more text after it: the file's lines end in CR alone; end them in LF "
+                  "(tr '\\r' '\\n')");
+    }
     const std::string line = raw.substr(0, raw.find('#'));
     std::istringstream words(line);
     std::vector<std::string> w;
@@ -276,13 +286,19 @@ Patch loadCheckedPatch(const std::string& path, const Index& index, const Mutati
   if (path == "-") {
     text << std::cin.rdbuf();
   } else {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+      throw Error(path + ": a folder, not a patch file (a run's member is RUN/pareto/NNN.patch)");
     std::ifstream in(path);
     if (!in) throw Error(path + ": cannot open patch");
     text << in.rdbuf();
+    if (in.bad()) throw Error(path + ": cannot read patch");
   }
   const Patch p = parsePatch(text.str(), path);
+  std::size_t unknown = 0;
   const auto problems = checkPatch(p, index, path, [&](const std::string& id) {
     const auto versions = db.statementHistory(id);
+    if (versions.empty()) ++unknown;
     return versions.empty() ? std::string() : versions.back().filePath;
   });
   if (!problems.empty()) {
@@ -290,6 +306,13 @@ Patch loadCheckedPatch(const std::string& path, const Index& index, const Mutati
     for (const auto& m : problems) {
       if (!all.empty()) all += '\n';
       all += m;
+    }
+    // No id of it ever indexed here: most likely a patch of another target (or database).
+    if (unknown > 0 && unknown == problems.size() && unknown >= p.edits.size()) {
+      const std::string target = db.indexedTarget();
+      all += "\n" + path + ": none of its statements was ever indexed in " + db.path() +
+             (target.empty() ? std::string() : ", the database of target '" + target + "'") +
+             ": a patch of another target or database?";
     }
     throw Error(all);
   }

@@ -8,6 +8,7 @@
 #include "kfgi/config.h"
 #include "kfgi/error.h"
 #include "kfgi/search.h"
+#include "kfgi/text_file.h"
 #include "method.h"
 
 namespace fs = std::filesystem;
@@ -55,15 +56,29 @@ void checkSettings(const SearchSettings& s, const TargetConfig& target, const st
   }
   if (s.weights.remove + s.weights.insert + s.weights.replace <= 0)
     refuse("'weights': delete, insert and replace are all 0");
-  for (const auto& [pipeline, w] : s.weights.pipeline)
+  std::set<std::string> pipelines = {"other"};  // (a function index.functions does not list)
+  for (const auto& [function, role] : target.functions) pipelines.insert(role.pipeline);
+  for (const auto& [pipeline, w] : s.weights.pipeline) {
+    if (!pipelines.count(pipeline)) {
+      std::string known;
+      for (const auto& p : pipelines) known += (known.empty() ? "" : ", ") + p;
+      refuse("'weights.pipelines' names '" + shownText(pipeline) + "', no pipeline of " +
+             target.path + "'s index.functions (pipelines: " + known + ")");
+    }
     range(("weights.pipelines." + pipeline).c_str(), w, 0, 1e9);
+  }
+  std::set<std::string> seen;
+  for (const auto& name : s.trainCases) {
+    if (!seen.insert(name).second) refuse("'train_cases' names '" + shownText(name) + "' twice");
+  }
   for (const auto& name : s.trainCases) {
     const bool known = std::any_of(target.cases.begin(), target.cases.end(),
                                    [&](const TestCase& c) { return c.name == name; });
     if (!known) {
       std::string all;
       for (const auto& c : target.cases) all += (all.empty() ? "" : ", ") + c.name;
-      refuse("train case '" + name + "' is not a case of " + target.path + " (cases: " + all + ")");
+      refuse("train case '" + shownText(name) + "' is not a case of " + target.path +
+             " (cases: " + all + ")");
     }
   }
   if (s.trainCases.empty() && casesWithRole(target, CaseRole::Train).empty())
@@ -138,7 +153,13 @@ SearchConfig loadSearchConfigChecked(const std::string& path) {
   c.targetConfig = (fs::absolute(path).parent_path() / yamlString(root["target"], "target", path))
                        .lexically_normal()
                        .string();
-  if (root["method"]) s.method = yamlString(root["method"], "method", path);
+  if (root["method"]) {
+    s.method = yamlString(root["method"], "method", path);
+    if (!isMethod(s.method))
+      throw Error(path + ": unknown search method '" + shownText(s.method) + "' (" +
+                  methodNames() + ")");
+    c.method = s.method;
+  }
   if (root["population"]) s.population = yamlInt(root["population"], "population", path);
   if (root["generations"]) s.generations = yamlInt(root["generations"], "generations", path);
   if (root["budget"]) s.budget = yamlInteger(root["budget"], "budget", path);
@@ -168,7 +189,10 @@ SearchConfig loadSearchConfigChecked(const std::string& path) {
     if (w["hot"]) s.weights.hot = yamlNumber(w["hot"], "weights.hot", path);
     if (w["pipelines"]) s.weights.pipeline = yamlNumbers(w["pipelines"], "weights.pipelines", path);
   }
-  if (root["train_cases"]) s.trainCases = yamlStrings(root["train_cases"], "train_cases", path);
+  if (root["train_cases"]) {
+    s.trainCases = yamlStrings(root["train_cases"], "train_cases", path);
+    for (const auto& name : s.trainCases) checkName(name, "train_cases[]", path);
+  }
   if (root["build_slots"]) s.buildSlots = yamlInt(root["build_slots"], "build_slots", path);
   if (root["race_pairs"]) s.racePairs = yamlInt(root["race_pairs"], "race_pairs", path);
   if (root["max_edits"]) s.maxEdits = yamlInt(root["max_edits"], "max_edits", path);

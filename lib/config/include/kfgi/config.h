@@ -22,7 +22,15 @@ void checkKeys(const YAML::Node& node, const std::string& where,
 // The readers of YAML values every kfgi config uses, each error naming the file and the key:
 // the file (what: "config", "search config"), a string, a list of strings, a number, a whole
 // number, a map of names to numbers.
+// Limits that keep reading linear and messages short (docs/targets.md): a config file of at
+// most 1 MiB, nested at most yaml-cpp's own limit (500 levels, named in the message), and names
+// (the target, cases, pipelines, functions) of at most 200 bytes without control characters.
+inline constexpr std::uintmax_t kMaxConfigBytes = 1u << 20;
+inline constexpr std::size_t kMaxNameBytes = 200;
 YAML::Node loadYamlFile(const std::string& path, const std::string& what);
+// A name (yamlString within the limits above); checkName the same check of a name read otherwise.
+std::string yamlName(const YAML::Node& n, const std::string& key, const std::string& file);
+void checkName(const std::string& name, const std::string& key, const std::string& file);
 std::string yamlString(const YAML::Node& n, const std::string& key, const std::string& file);
 std::vector<std::string> yamlStrings(const YAML::Node& n, const std::string& key,
                                      const std::string& file);

@@ -20,6 +20,11 @@ void replaceTextFile(const std::filesystem::path& path, const std::string& text)
 // terminals take only UTF-8.
 std::string printableUtf8(const std::string& bytes);
 
+// Text from outside (a name, a program's message) as a message shows it: printableUtf8, every
+// control byte but newline and tab escaped (\r, \x1B: a terminal shows no ESC sequence), and
+// cut at `max` bytes with the length it had ("... (N bytes in all)").
+std::string shownText(const std::string& bytes, std::size_t max = 200);
+
 // A line of a CSV file kfgi writes (no quoted fields) split at its commas: "a,,b" is {"a", "",
 // "b"}; a trailing comma ends the last field, "a," is {"a"}.
 std::vector<std::string> csvFields(const std::string& line);

@@ -114,6 +114,7 @@ void checkSettings(const SearchSettings& s, const TargetConfig& target, const st
 struct SearchConfig {
   std::string targetConfig;
   SearchSettings settings;
+  std::string method;  // the method the file names, "" when it names none
 };
 // A search config; a target config (one with `run` and `cases`) stands for the default settings
 // on that target.
