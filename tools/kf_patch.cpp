@@ -350,15 +350,34 @@ bool sanitizeCommand(Evaluator& ev, const Patch& p, const Options& o) {
   return clean == runs.size();
 }
 
+// minimise and ablate judge each sub-patch by one evaluation: a cost that does not repeat (a
+// timer's) would make them keep or drop edits by noise. They count instead (cost: counts), and
+// say so; a cost that repeats exactly (counts, or a target counting its own work) is kept.
+TargetConfig judgedConfig(const TargetConfig& cfg, const Index& index, MutationDb& db,
+                          const std::vector<std::string>& cases) {
+  Evaluator ev(cfg, index, db);
+  ev.ensureReference(cases);
+  if (std::all_of(cases.begin(), cases.end(), [&](const auto& k) { return ev.costRepeats(k); }))
+    return cfg;
+  TargetConfig counted = cfg;
+  counted.cost = "counts";
+  std::fprintf(stderr,
+               "kf-patch: %s's cost (%s) differs between runs of the unmodified program: each "
+               "sub-patch is judged on counted costs (cost: counts), which repeat exactly\n",
+               cfg.path.c_str(), cfg.cost.c_str());
+  return counted;
+}
+
 // confirm, minimise, ablate and sanitize: they build the patch and run it.
 bool measure(const Commands& c, Options& o, const Index& index, const Patch& p) {
-  const TargetConfig cfg = loadTargetConfig(o.configPath);
+  TargetConfig cfg = loadTargetConfig(o.configPath);
   MutationDb wdb = MutationDb::open(o.dbPath, false);
+  if (o.cases.empty() && !*c.sanitize) o.cases = casesWithRole(cfg, CaseRole::Train);
+  if (*c.minimise || *c.ablate) cfg = judgedConfig(cfg, index, wdb, o.cases);
   Evaluator ev(cfg, index, wdb);
   if (*c.sanitize) {
     return sanitizeCommand(ev, p, o);  // (its cases: --case, else the config's test cases)
   }
-  if (o.cases.empty()) o.cases = casesWithRole(cfg, CaseRole::Train);
   ev.ensureReference(o.cases);
   for (const auto& k : o.cases)
     checkCostPipelines(o.costPipelines, ev.reference(k), "--cost-pipeline");
@@ -428,7 +447,8 @@ int main(int argc, char** argv) try {
       throw Error(o.patchPath +
                   ": --json is for a patch; a run folder's confirmation is RUN/confirmed.csv");
     for (const char* option : {"--also-pairs", "--against", "--case", "--cost-pipeline"}) {
-      if (c.confirm->count(option))
+      const CLI::Option* given = c.confirm->get_option_no_throw(option);
+      if (given && given->count() > 0)
         throw Error(o.patchPath + ": " + option +
                     " is for a patch; a run folder is confirmed on its training and held-out "
                     "cases against the unmodified program (confirm RUN/pareto/NNN.patch to use it)");

@@ -4,8 +4,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -301,6 +303,27 @@ int resumedRunId(MutationDb& db, const Options& o, RunFolder& folder) {
   return run.id;
 }
 
+// SIGINT or SIGTERM (Ctrl-C, a scheduler's stop): a word on where the run stands before the
+// default action ends the process (the sandboxes' variants die with it, as before).
+char interruptedNote[1024];
+void sayInterrupted(int sig) {
+  const ssize_t ignored = write(2, interruptedNote, std::strlen(interruptedNote));
+  (void)ignored;
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+void noteInterruptions(const std::string& runDir) {
+  std::snprintf(interruptedNote, sizeof interruptedNote,
+                "\nkf-search: interrupted: every finished generation is stored; kf-search "
+                "--resume %s goes on from there\n",
+                runDir.c_str());
+  for (const int sig : {SIGINT, SIGTERM}) {
+    // (A signal the process was started ignoring, as a script's background job ignores SIGINT,
+    // stays ignored.)
+    if (std::signal(sig, sayInterrupted) == SIG_IGN) std::signal(sig, SIG_IGN);
+  }
+}
+
 // Runs the search, one line per generation in log.txt and on stderr, the front written as it goes.
 void runAndLog(Search& search, const TargetConfig& cfg, const Index& index,
                const std::string& runDir, const MutationDb& db, int runId) {
@@ -312,7 +335,7 @@ void runAndLog(Search& search, const TargetConfig& cfg, const Index& index,
     double eta = g.seconds / generationsThisProcess * (g.generations - g.generation - 1);
     // (A time limit starts no generation after it: the run ends by then, give or take one.)
     if (search.settings().timeLimitSeconds > 0)
-      eta = std::min(eta, std::max(0.0, search.settings().timeLimitSeconds - g.seconds));
+      eta = std::min(eta, std::max(0.0, search.settings().timeLimitSeconds - g.runSeconds));
     char line[256];
     std::snprintf(
         line, sizeof line,
@@ -393,7 +416,15 @@ int main(int argc, char** argv) try {
     runId = resumedRunId(db, o, after);
   }
   search.resume(runId);
-  if (!o.resumeDir.empty()) commitResume(o.runDir, before, after, rc);
+  if (!o.resumeDir.empty()) {
+    commitResume(o.runDir, before, after, rc);
+    std::fprintf(stderr,
+                 "kf-search: resuming run %d in %s: %d of %d generations done, %ld evaluations, "
+                 "%.0f s of search so far\n",
+                 runId, o.runDir.c_str(), search.completedGenerations(),
+                 search.settings().generations, search.evaluations(), search.runSeconds());
+  }
+  noteInterruptions(o.runDir);
   repairRunSettings(o.runDir, search.settings());
   runAndLog(search, cfg, index, o.runDir, db, runId);
   std::fprintf(stderr, "kf-search: run %d, %d generations; Pareto front (%zu members) in %s\n",

@@ -101,6 +101,16 @@ head -c 2 ppm-report/render-small-reference.ppm | grep -q P6 || fail "no referen
 grep -q '!\[output image, reference and variant\](member-000-render.png)' ppm-report/report.md \
   || fail "no output image in the report: $(grep -n -i 'picture\|image' ppm-report/report.md)"
 [ -s ppm-report/member-000-render.png ] || fail "the picture was not drawn: $(cat ppm-report.out)"
+# The same picture as an ASCII PPM (P3, the bytes as numbers): shown as well.
+sed -e 's|^output: result.txt|output: result.ppm|' \
+  -e 's|> result.txt|> r.txt; { printf \x27P3\\\\n2 1\\\\n255\\\\n\x27; head -c 6 r.txt \| od -An -tu1; } > result.ppm|' file.yaml > p3.yaml
+grep -q 'P3' p3.yaml || fail "config rewrite (P3): $(cat p3.yaml)"
+"$I" --config p3.yaml --db p3.sqlite 2>/dev/null
+"$KFGI_BIN/kf-search" --novelty --config p3.yaml --db p3.sqlite --run p3-run --generations 1 --population 3 \
+  > p3-search.out 2>&1 || fail "search with a P3 output: $(cat p3-search.out)"
+"$KFGI_BIN/kf-report" p3-run --db p3.sqlite --out p3-report > p3-report.out 2>&1 || fail "P3 report: $(cat p3-report.out)"
+head -c 2 p3-report/render-small-reference.ppm | grep -q P3 || fail "no P3 reference picture: $(ls p3-report)"
+[ -s p3-report/member-000-render.png ] || fail "the P3 picture was not drawn: $(cat p3-report.out)"
 
 # 6. The sandbox's monitor killed from outside while the variant runs (a user, or the kernel's
 # out-of-memory killer choosing it): not the variant's timeout or crash. Killed once: run again,

@@ -34,7 +34,7 @@ done
 # unknown.
 for bad in "method: bogus|unknown search method 'bogus' \(novelty, " "method: sweep|names method 'sweep', but --local was given" \
            "train_cases: [small, small]|'train_cases' names 'small' twice" \
-           "weights: {pipelines: {prepar: 0}}|'weights.pipelines' names 'prepar', no pipeline of .*tiny.yaml's index.functions \(pipelines: none, other, prepare, solve\)"; do
+           "weights: {pipelines: {prepar: 0}}|'weights.pipelines' names 'prepar', no pipeline of .*tiny.yaml's index.functions \(pipelines: \"\" \(functions not listed\), none, prepare, solve\)"; do
   { grep -v '^train_cases\|^weights' search.yaml; printf '%s\n' "${bad%%|*}"; } > bad.yaml
   case "$bad" in train_cases*) ;; *) echo 'train_cases: [small]' >> bad.yaml ;; esac
   expect_fail 1 "bad.yaml: ${bad#*|}" -- "$S" --local --config bad.yaml --db t.sqlite --run r3

@@ -39,7 +39,7 @@ awk -F, 'NR > 1 && $27 == "" && $25 < 0.125 { bad = 1 } END { exit bad }' run-no
   || fail "a front p below 1/8 from 3 pairs: $(cat run-novelty/confirmed.csv)"
 grep -Eq "^[1-9][0-9]* of [0-9]+ member\(s\) timed confirmed; 0 of them with front p < 0.05" run-novelty/confirmed.txt \
   || fail "confirmed.txt front line: $(cat run-novelty/confirmed.txt)"
-grep -q "rank correlation (Spearman) of cost EXT gain and held-out computation gain" run-novelty/confirmed.txt \
+grep -q "rank correlation (Spearman) of the search's EXT gain and held-out computation gain" run-novelty/confirmed.txt \
   || fail "confirmed.txt: $(cat run-novelty/confirmed.txt)"
 # pareto.csv carries the confirmation beside the cost gains; confirming again replaces it.
 head -1 run-novelty/pareto.csv | grep -q ',edits,confirmed.measure,confirmed.time.median,confirmed.time.lo,confirmed.time.hi,confirmed.accuracy.median,confirmed.accuracy.lo,confirmed.accuracy.hi,confirmed$' \

@@ -77,7 +77,7 @@ for bad in "objectives: [{name: EXT, metric: pipelines}]|'objectives' must list 
 done
 for bad in "valid: {metric: tracked/frames}|'valid' needs one of at_least and at_most" \
            "valid: {metric: tracked/frames, at_least: 0.5, at_most: 1}|'valid' takes one of at_least and at_most, not both" \
-           "valid: {metric: tracked/frames, at_least: .nan}|'valid.at_least' must be a finite number" \
+           "valid: {metric: tracked/frames, at_least: .nan}|'valid.at_least' (is .nan; it )?must be a finite number" \
            "valid: {metric: tracked/, at_least: 1}|valid.metric 'tracked/': expected a JSON path, or two as A/B"; do
   with_valid "${bad%%|*}" > bad.yaml
   expect_fail 1 "bad.yaml: ${bad#*|}" -- "$E" --config bad.yaml --db t.sqlite --reference

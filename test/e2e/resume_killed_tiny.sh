@@ -73,6 +73,28 @@ kill -9 $busy; wait $busy 2>/dev/null || true
 timeout 3 "$S" --resume busy 2>busy.err || true
 ! grep -q "in use" busy.err || fail "the lock outlived its process: $(cat busy.err)"
 
+# The time limit is the run's, over its pieces: the stored generations keep the search seconds
+# so far, a resume says where the run stands and starts no generation past the limit. SIGTERM
+# (as Ctrl-C) ends a run with a line saying how to go on.
+cp base.sqlite timed.sqlite
+"$S" --novelty --config search.yaml --db timed.sqlite --run timed --seed 5 --population 6 --generations 40 \
+  --time-limit 1h 2>timed1.err &
+t=$!
+for _ in $(seq 600); do grep -q '^generation 2/' timed/log.txt 2>/dev/null && break; sleep 0.05; done
+kill -TERM $t; wait $t 2>/dev/null || true
+grep -q "^kf-search: interrupted: every finished generation is stored; kf-search --resume timed goes on from there" timed1.err ||
+  fail "SIGTERM said nothing: $(tail -2 timed1.err)"
+gens=$(sqlite3 timed.sqlite 'SELECT count(*) FROM generations')
+[ "$gens" -ge 2 ] && [ "$gens" -lt 40 ] || fail "the run to be stopped has $gens generations"
+awk "BEGIN { exit !($(sqlite3 timed.sqlite 'SELECT max(search_seconds) FROM generations') > 0) }" ||
+  fail "no search seconds stored: $(sqlite3 timed.sqlite 'SELECT generation, search_seconds FROM generations')"
+sqlite3 timed.sqlite "UPDATE generations SET search_seconds = 3600"
+"$S" --resume timed 2>timed2.err || fail "resume past the limit: $(cat timed2.err)"
+grep -qE "^kf-search: resuming run [0-9]+ in timed: $gens of 40 generations done, [0-9]+ evaluations, 3600 s of search so far" timed2.err ||
+  fail "no resuming line: $(cat timed2.err)"
+[ "$(sqlite3 timed.sqlite 'SELECT count(*) FROM generations')" -eq "$gens" ] ||
+  fail "a run past its time limit went on after a resume (the limit started again)"
+
 # Errors.
 expect_fail 2 "exactly one of --novelty" -- "$S" --config search.yaml --db base.sqlite
 expect_fail 1 "nowhere: not a kf-search run folder" -- "$S" --resume nowhere

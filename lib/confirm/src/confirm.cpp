@@ -193,7 +193,8 @@ std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator,
                                           const std::vector<FrontMember>& front,
                                           const std::vector<std::string>& trainCases,
                                           const std::vector<std::string>& heldOutCases,
-                                          int firstPairs, int pairs, double minGain) {
+                                          int firstPairs, int pairs, double minGain,
+                                          const std::function<void(const std::string&)>& progress) {
   if (firstPairs < 2 || pairs < firstPairs) throw Error("confirm: need 2 <= first pairs <= pairs");
   checkMinGain(minGain);
   const auto& computation = evaluator.config().metrics.computation;
@@ -202,8 +203,17 @@ std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator,
   std::vector<std::string> cases = trainCases;
   cases.insert(cases.end(), heldOutCases.begin(), heldOutCases.end());
   std::vector<ConfirmedMember> out;
+  const auto timed = std::count_if(front.begin(), front.end(),
+                                   [](const FrontMember& m) { return m.searched.cost > 0; });
+  const auto say = [&](const std::string& line) {
+    if (progress) progress(line);
+  };
   for (const FrontMember& m : front) {
     if (m.searched.cost <= 0) continue;
+    say("member " + m.name + " (" + std::to_string(out.size() + 1) + " of " +
+        std::to_string(timed) + "): " + std::to_string(firstPairs) + " pairs on " +
+        std::to_string(cases.size()) + " case(s)" +
+        (pairs > firstPairs ? ", up to " + std::to_string(pairs) + " unless raced out" : ""));
     ConfirmedMember c;
     c.name = m.name;
     c.searched = m.searched;
@@ -214,6 +224,7 @@ std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator,
       runs = evaluator.measurePairs(m.patch, cases, firstPairs);
     } catch (const VariantFailed& e) {  // it fails where the search did not run it: not confirmed
       c.failure = e.what();
+      say("member " + m.name + ": fails (" + c.failure + ")");
       out.push_back(std::move(c));
       continue;
     }
@@ -245,6 +256,12 @@ std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator,
     // Faster beyond noise and the smallest gain claimed, and no accuracy loss beyond noise.
     c.confirmed = timeVerdict(decisive.find("mean", measure), minGain) == Verdict::Faster &&
                   decisive.find("mean", "accuracy").interval.hi >= 0;
+    const GainEstimate& t = decisive.find("mean", measure);
+    char line[160];
+    std::snprintf(line, sizeof line, "member %s: %s %+.2f %% [%+.2f, %+.2f]: %s", m.name.c_str(),
+                  measure.c_str(), t.median, t.interval.lo, t.interval.hi,
+                  c.confirmed ? "confirmed" : c.raced ? "raced out" : "not confirmed");
+    say(line);
     out.push_back(std::move(c));
   }
   adjustOverFront(out, !heldOutCases.empty());

@@ -119,8 +119,8 @@ std::string confirmedText(const fs::path& runDir, const TargetConfig& cfg,
       << measure << " gain, Holm-adjusted over the members timed\n";
   char row[512];
   std::snprintf(row, sizeof row, "%-7s %9s %9s %6s  %-32s %-32s %-32s %-9s %s\n", "member",
-                ("cost " + cfg.costObjective.name).c_str(),
-                ("cost " + cfg.accuracyObjective.name).c_str(), "pairs",
+                ("search " + cfg.costObjective.name).c_str(),
+                ("search " + cfg.accuracyObjective.name).c_str(), "pairs",
                 ("held-out " + measure).c_str(), "held-out total",
                 ("held-out " + cfg.accuracyObjective.name).c_str(), "front p", "confirmed");
   out << row;
@@ -155,7 +155,8 @@ std::string confirmedText(const fs::path& runDir, const TargetConfig& cfg,
   out << confirmedCount << " of " << cost.size() << " member(s) timed confirmed; " << holding
       << " of them with front p < 0.05 (their gain holds with the whole front tested at once)\n";
   const double rho = spearman(cost, time);
-  out << "rank correlation (Spearman) of cost " << cfg.costObjective.name << " gain and held-out "
+  out << "rank correlation (Spearman) of the search's " << cfg.costObjective.name
+      << " gain and held-out "
       << measure << " gain over " << cost.size()
       << " member(s): " << (std::isnan(rho) ? std::string("n/a") : std::to_string(rho)) << "\n";
   return out.str();
@@ -186,7 +187,9 @@ std::string confirmRunFolder(const std::string& folder, const std::string& dbOve
   if (train.empty() && heldOut.empty())
     throw Error(r.targetConfig + ": no case to confirm on (no role train or test)");
   const std::vector<FrontMember> front = readFront(runDir, index, db);
-  const auto confirmed = confirmFront(evaluator, front, train, heldOut, firstPairs, pairs, minGain);
+  const auto confirmed =
+      confirmFront(evaluator, front, train, heldOut, firstPairs, pairs, minGain,
+                   [](const std::string& line) { std::fprintf(stderr, "confirm: %s\n", line.c_str()); });
   replaceTextFile(runDir / "confirmed.csv", confirmedCsv(confirmed, cfg));
   annotateFront(runDir / "pareto.csv", confirmed, !heldOut.empty());
   const std::string out =

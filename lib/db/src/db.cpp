@@ -93,6 +93,7 @@ class Stmt {
     sqlite3_clear_bindings(s_);
   }
   long long i64(int c) const { return sqlite3_column_int64(s_, c); }
+  double f64(int c) const { return sqlite3_column_double(s_, c); }
   std::string text(int c) const {
     const auto* p = reinterpret_cast<const char*>(sqlite3_column_text(s_, c));
     return p ? std::string(p, sqlite3_column_bytes(s_, c)) : std::string();
@@ -494,14 +495,14 @@ void insertGeneration(sqlite3* db, int runId, const MutationDb::GenerationRecord
   Stmt gen(db,
            keepTime
                ? "INSERT INTO generations(run_id, generation, evaluated, archive, next, rng_state,"
-                 " evaluations, cache_hits, completed_at)"
-                 " VALUES (?, ?, ?, ?, ?, ?, ?, ?, datetime(?, 'unixepoch'))"
+                 " evaluations, cache_hits, search_seconds, completed_at)"
+                 " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, datetime(?, 'unixepoch'))"
                : "INSERT INTO generations(run_id, generation, evaluated, archive, next, rng_state,"
-                 " evaluations, cache_hits, completed_at)"
-                 " VALUES (?, ?, ?, ?, ?, ?, ?, ?, datetime('now'))");
+                 " evaluations, cache_hits, search_seconds, completed_at)"
+                 " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, datetime('now'))");
   gen.row(runId, g.generation, g.evaluatedJson, g.archiveJson, g.nextJson, g.rngState,
-          g.evaluations, g.cacheHits);
-  if (keepTime) gen.bind(9, static_cast<long long>(g.completedAt));
+          g.evaluations, g.cacheHits, g.searchSeconds);
+  if (keepTime) gen.bind(10, static_cast<long long>(g.completedAt));
   gen.run();
   Stmt ind(
       db,
@@ -552,13 +553,14 @@ std::vector<MutationDb::GenerationRecord> MutationDb::generations(int runId) con
   Stmt s(
       db_,
       "SELECT generation, evaluated, archive, next, rng_state, evaluations, cache_hits,"
-      " CAST(strftime('%s', completed_at) AS INTEGER) FROM generations WHERE run_id = ? ORDER BY generation");
+      " CAST(strftime('%s', completed_at) AS INTEGER), search_seconds FROM generations"
+      " WHERE run_id = ? ORDER BY generation");
   s.bind(1, runId);
   std::vector<GenerationRecord> out;
   while (s.step()) {
     out.push_back({static_cast<int>(s.i64(0)), s.text(1), s.text(2), s.text(3), s.text(4),
                    static_cast<long>(s.i64(5)), static_cast<long>(s.i64(6)),
-                   static_cast<double>(s.i64(7))});
+                   static_cast<double>(s.i64(7)), s.f64(8)});
   }
   return out;
 }

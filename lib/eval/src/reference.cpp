@@ -154,6 +154,16 @@ CaseMetrics Evaluator::reference(const std::string& caseName) const {
   return med;
 }
 
+bool Evaluator::costRepeats(const std::string& caseName) const {
+  if (counting()) return true;
+  const auto runs = db_.referenceRuns(referenceKey(caseName), config_.referenceRepeats);
+  if (runs.size() < 2) return false;
+  const auto first = metricsFromJson(runs.front().metricsJson).pipelines;
+  return std::all_of(runs.begin(), runs.end(), [&](const auto& r) {
+    return metricsFromJson(r.metricsJson).pipelines == first;
+  });
+}
+
 namespace {
 // The first sanitizer report in a run's standard error (AddressSanitizer's ERROR line or UBSan's
 // "runtime error"), with the lines after it that hold the stack; empty when there is none.

@@ -190,6 +190,7 @@ void writeRunHistory(const MutationDb& db, int runId, const std::string& file) {
                            {"evaluations", g.evaluations},
                            {"cache_hits", g.cacheHits},
                            {"completed_at", g.completedAt},
+                           {"search_seconds", g.searchSeconds},
                            {"evaluated", std::move(evaluated)}});
   }
   // (its id in its database: the order of the runs, which a comparison's "shared" follows)
@@ -232,6 +233,7 @@ MutationDb::GenerationRecord generationOfHistory(const nlohmann::json& g) {
   rec.evaluations = g.at("evaluations").get<long>();
   rec.cacheHits = g.at("cache_hits").get<long>();
   rec.completedAt = g.at("completed_at").get<double>();
+  rec.searchSeconds = g.value("search_seconds", 0.0);  // (histories written before it have none)
   rec.evaluatedJson = g.at("evaluated").dump();
   rec.archiveJson = rec.nextJson = "[]";
   return rec;
@@ -392,16 +394,39 @@ std::string imagePlot(const fs::path& file) {
     return !s.empty();
   };
   std::string ws, hs, ms;
-  if (!word(magic) || magic != "P6" || !word(ws) || !word(hs) || !word(ms))
-    throw Error(file.string() + ": not a binary PPM (P6)");
+  if (!word(magic) || (magic != "P6" && magic != "P3") || !word(ws) || !word(hs) || !word(ms))
+    throw Error(file.string() + ": not a PPM (P6, binary, or P3, ASCII)");
   try {
     w = std::stol(ws), h = std::stol(hs), maxval = std::stol(ms);
   } catch (const std::exception&) {
     throw Error(file.string() + ": the PPM header's size is not a number");
   }
-  if (w <= 0 || h <= 0 || w > 100000 || h > 100000 || maxval != 255)
-    throw Error(file.string() + ": a PPM of " + ws + "x" + hs + " and maxval " + ms +
-                " (only 8-bit P6 is shown)");
+  if (w <= 0 || h <= 0 || w > 100000 || h > 100000 || maxval < 1 || maxval > 65535 ||
+      (magic == "P6" && maxval != 255))
+    throw Error(file.string() + ": a " + magic + " PPM of " + ws + "x" + hs + " and maxval " + ms +
+                " (shown: 8-bit P6, and P3 of any maxval)");
+  if (magic == "P3") {
+    // ASCII samples, scaled to 8 bits and written beside it as the P6 gnuplot reads.
+    std::string bytes;
+    bytes.reserve(static_cast<std::size_t>(w * h * 3));
+    std::string sample;
+    for (long k = 0; k < w * h * 3; ++k) {
+      long v = -1;
+      try {
+        v = word(sample) ? std::stol(sample) : -1;
+      } catch (const std::exception&) {
+        v = -1;
+      }
+      if (v < 0 || v > maxval)
+        throw Error(file.string() + ": sample " + std::to_string(k + 1) + " of the P3 PPM is '" +
+                    shownText(sample, 20) + "', not a number from 0 to " + ms);
+      bytes += static_cast<char>((v * 255 + maxval / 2) / maxval);
+    }
+    fs::path binary = file;
+    binary.replace_extension(".p6.ppm");
+    writeTextFile(binary, "P6\n" + ws + " " + hs + "\n255\n" + bytes);
+    return imagePlot(binary);
+  }
   const auto skip = static_cast<long>(in.tellg());
   std::error_code ec;
   if (static_cast<long>(fs::file_size(file, ec)) < skip + w * h * 3)
@@ -461,17 +486,23 @@ class ReportWriter {
     return cases;
   }
 
-  // The members shown in detail: those asked for, else the best on each objective.
+  // The members shown in detail: those asked for, else what a user would merge: the best cost
+  // gain at no accuracy loss, and the best accuracy gain at no cost loss (the front's extremes,
+  // a variant that draws nothing or one 1.5x slower, are no one's pick). A front with no such
+  // member shows its best cost gain.
   std::vector<int> chosenMembers(const ReportOptions& options) const {
     std::vector<int> chosen = options.chosen;
     if (chosen.empty() && !run_.front.empty()) {
-      chosen.push_back(0);  // best cost gain (the front is sorted by it)
-      int bestAccuracy = 0;
-      for (int k = 0; k < static_cast<int>(run_.front.size()); ++k) {
-        if (run_.front[k].objectives.accuracy > run_.front[bestAccuracy].objectives.accuracy)
-          bestAccuracy = k;
+      const auto& f = run_.front;
+      int cost = -1, accuracy = -1;
+      for (int k = 0; k < static_cast<int>(f.size()); ++k) {
+        const Objectives& o = f[k].objectives;
+        if (o.accuracy >= 0 && (cost < 0 || o.cost > f[cost].objectives.cost)) cost = k;
+        if (o.cost >= 0 && (accuracy < 0 || o.accuracy > f[accuracy].objectives.accuracy))
+          accuracy = k;
       }
-      if (bestAccuracy != 0) chosen.push_back(bestAccuracy);
+      chosen.push_back(cost >= 0 ? cost : 0);  // (the front is sorted by cost gain)
+      if (accuracy >= 0 && accuracy != chosen.front()) chosen.push_back(accuracy);
     }
     for (int k : chosen) {
       if (k < 0 || k >= static_cast<int>(run_.front.size())) {

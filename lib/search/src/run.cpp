@@ -239,6 +239,7 @@ void Search::resume(int runId) {
     population_ = makeMethod(settings_.method)->first(settings_, b);
     generation_ = 0;
     evaluations_ = cacheHits_ = individuals_ = buildFailures_ = 0;
+    priorSeconds_ = 0;
     seen_.clear();
     return;
   }
@@ -260,6 +261,7 @@ void Search::resume(int runId) {
   generation_ = last.generation + 1;
   evaluations_ = last.evaluations;
   cacheHits_ = last.cacheHits;
+  priorSeconds_ = last.searchSeconds;
 }
 
 void Search::measureBase() {
@@ -360,14 +362,15 @@ void Search::run(const std::function<void(const GenerationSummary&)>& progress) 
   if (settings_.racePairs > 0 && !timer_)
     throw Error("search settings: race_pairs needs a front timer (kf-search sets one)");
   const auto start = std::chrono::steady_clock::now();
+  const auto here = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
   while (generation_ < settings_.generations) {
     if (population_.empty()) break;  // the method has nothing left to try (a finished sweep)
     if (settings_.budget > 0 && evaluations_ >= settings_.budget) break;
-    if (settings_.timeLimitSeconds > 0 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >=
-            settings_.timeLimitSeconds) {
+    // (The run's time, over every piece of it: a resumed run does not start its limit again.)
+    if (settings_.timeLimitSeconds > 0 && priorSeconds_ + here() >= settings_.timeLimitSeconds)
       break;
-    }
     std::vector<Individual> evaluated = evaluate(population_);
     GenerationSummary summary;
     summary.generation = generation_;
@@ -400,6 +403,7 @@ void Search::run(const std::function<void(const GenerationSummary&)>& progress) 
     rec.rngState = rng_.state();
     rec.evaluations = evaluations_;
     rec.cacheHits = cacheHits_;
+    rec.searchSeconds = priorSeconds_ + here();
     db_.storeGeneration(runId_, rec, individualRows(evaluated));
     timeFront(summary);
     population_ = std::move(next);
@@ -413,8 +417,8 @@ void Search::run(const std::function<void(const GenerationSummary&)>& progress) 
       summary.bestCost = std::max(summary.bestCost, i.objectives.cost);
       summary.bestAccuracy = std::max(summary.bestAccuracy, i.objectives.accuracy);
     }
-    summary.seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    summary.seconds = here();
+    summary.runSeconds = priorSeconds_ + summary.seconds;
     if (progress) progress(summary);
   }
 }

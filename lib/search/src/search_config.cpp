@@ -56,12 +56,15 @@ void checkSettings(const SearchSettings& s, const TargetConfig& target, const st
   }
   if (s.weights.remove + s.weights.insert + s.weights.replace <= 0)
     refuse("'weights': delete, insert and replace are all 0");
-  std::set<std::string> pipelines = {"other"};  // (a function index.functions does not list)
+  // The pipelines statements are drawn by: index.functions', and "" for the functions it does
+  // not list (whose costs count as "other").
+  std::set<std::string> pipelines = {""};
   for (const auto& [function, role] : target.functions) pipelines.insert(role.pipeline);
   for (const auto& [pipeline, w] : s.weights.pipeline) {
     if (!pipelines.count(pipeline)) {
       std::string known;
-      for (const auto& p : pipelines) known += (known.empty() ? "" : ", ") + p;
+      for (const auto& p : pipelines)
+        known += (known.empty() ? "" : ", ") + (p.empty() ? "\"\" (functions not listed)" : p);
       refuse("'weights.pipelines' names '" + shownText(pipeline) + "', no pipeline of " +
              target.path + "'s index.functions (pipelines: " + known + ")");
     }

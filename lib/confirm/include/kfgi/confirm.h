@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -99,7 +100,8 @@ std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator,
                                           const std::vector<FrontMember>& front,
                                           const std::vector<std::string>& trainCases,
                                           const std::vector<std::string>& heldOutCases,
-                                          int firstPairs, int pairs, double minGain = kMinGain);
+                                          int firstPairs, int pairs, double minGain = kMinGain,
+                                          const std::function<void(const std::string&)>& progress = {});
 // The timer kf-search races front members with (race_pairs): interleaved pairs on the cases, the
 // mean gains of the time measure (computation where the config names it, else total) and of the
 // accuracy; out of the front when the time interval lies below 0 (slower beyond noise, whatever
@@ -114,7 +116,8 @@ std::string confirmedCsv(const std::vector<ConfirmedMember>& members, const Targ
 // run's training cases (unless !withTrain) and the target's held-out ones, with `firstPairs` pairs
 // and up to `pairs` for the members not raced out: writes RUN/confirmed.csv, RUN/confirmed.txt
 // and pareto.csv's confirmation columns (a second confirmation replaces them); returns the
-// text of confirmed.txt. `dbOverride`: another database than the run's.
+// text of confirmed.txt. `dbOverride`: another database than the run's. A line on stderr as
+// each member starts and ends (the confirmation of a front takes minutes).
 std::string confirmRunFolder(const std::string& runDir, const std::string& dbOverride,
                              int firstPairs, int pairs, bool withTrain, double minGain = kMinGain);
 

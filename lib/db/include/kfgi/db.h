@@ -92,6 +92,7 @@ class MutationDb {
     std::string evaluatedJson, archiveJson, nextJson, rngState;
     long evaluations = 0, cacheHits = 0;
     double completedAt = 0;  // Unix seconds (set when loaded)
+    double searchSeconds = 0;  // the run's own seconds so far, over every process that ran it
   };
   struct IndividualRecord {
     int slot = 0;

@@ -178,6 +178,10 @@ class Evaluator {
   // Medians of the newest `repeats` reference runs of a case (throws when there are none); the
   // line costs are the newest run's (counts are deterministic).
   CaseMetrics reference(const std::string& caseName) const;
+  // Whether the cost repeats exactly: counted, or the case's newest `repeats` reference runs
+  // (at least two) report the very same pipeline costs (a target counting its own work). A
+  // single run of a cost that does not repeat is noise, not a measurement.
+  bool costRepeats(const std::string& caseName) const;
   int cacheHits() const { return cacheHits_; }
   // Results are stored under the variant's hash, and reference runs under the case's name, each
   // with "+counts" appended when the config's cost is counts, then "@" and the fingerprint of

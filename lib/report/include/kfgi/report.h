@@ -69,7 +69,9 @@ struct ReportOptions {
   std::string out;                 // the report folder
   std::vector<std::string> cases;  // the cases members are shown on (default: train and test ones)
   bool full = false;               // with the default cases, the full-length ones (role full) too
-  std::vector<int> chosen;  // front members shown in detail (default: best cost and best accuracy)
+  // Front members shown in detail (default: the best cost gain at no accuracy loss, and the best
+  // accuracy gain at no cost loss).
+  std::vector<int> chosen;
 };
 // Writes out/report.md and its figures; returns the files written (figures first).
 std::vector<std::string> writeReport(const RunData& run, Evaluator& evaluator,

@@ -163,7 +163,8 @@ struct GenerationSummary {
   long screenedOut = 0;    // this generation: variants a screen case rejected (train cases not run)
   long shared = 0;         // this generation: evaluations answered by results stored before the run
   double compileRate = 1;  // share of all individuals so far whose variant built
-  double bestCost = 0, bestAccuracy = 0, seconds = 0;
+  double bestCost = 0, bestAccuracy = 0, seconds = 0;  // seconds: this process's so far
+  double runSeconds = 0;  // the run's so far, every process that ran it (what time_limit_s limits)
 };
 
 // How the search has a batch of patches evaluated on the training cases: one Evaluation per
@@ -205,6 +206,8 @@ class Search {
   int runId() const { return runId_; }
   const TargetConfig& config() const { return config_; }
   int completedGenerations() const { return generation_; }
+  long evaluations() const { return evaluations_; }
+  double runSeconds() const { return priorSeconds_; }  // the run's own seconds before this process
   const SearchSettings& settings() const { return settings_; }
 
  private:
@@ -230,6 +233,7 @@ class Search {
   Archive archive_;
   std::vector<Individual> allValid_;
   long evaluations_ = 0, cacheHits_ = 0, individuals_ = 0, buildFailures_ = 0;
+  double priorSeconds_ = 0;  // the run's own seconds before this process (time_limit_s counts them)
   std::vector<std::string> trainCases_, pipelines_;
   long screenedOut_ = 0;  // in the last evaluated batch (not counting cache hits)
   // The variants this run has evaluated: a variant new to the run counts as an evaluation (of the
