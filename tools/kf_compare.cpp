@@ -68,7 +68,8 @@ ComparedRun compared(const std::string& dir, const Options& o, CompareOptions& o
     throw Error(dir +
                 ": a run's history without its run folder: --held-out needs --db and --target");
   const RunFolder r =
-      history ? RunFolder{0, o.dbPath,
+      history ? RunFolder{0,
+                          o.dbPath,
                           o.targetPath.empty() ? (fs::path(dir) / "target.yaml").string()
                                                : o.targetPath,
                           {}}
@@ -77,8 +78,8 @@ ComparedRun compared(const std::string& dir, const Options& o, CompareOptions& o
   if (first.dir.empty()) {
     first = {cfg.name, dir};
   } else if (cfg.name != first.name) {
-    throw Error(dir + ": a run of target '" + cfg.name + "', but " + first.dir +
-                " is of target '" + first.name + "': compare runs of one target");
+    throw Error(dir + ": a run of target '" + cfg.name + "', but " + first.dir + " is of target '" +
+                first.name + "': compare runs of one target");
   }
   options.costName = cfg.costObjective.name;  // (the runs compared are of one target)
   options.accuracyName = cfg.accuracyObjective.name;

@@ -146,6 +146,29 @@ Commands subcommands(CLI::App& app) {
   return c;
 }
 
+// minimise's own options: where it writes, and what a sub-patch must keep.
+void describeMinimise(CLI::App& minimise, Options& o) {
+  minimise.add_option("--out", o.outPrefix,
+                      "write OUT.patch and OUT.diff (default: PATCH without .patch, plus .min)");
+  minimise
+      .add_option(
+          "--min-cost", o.minCost,
+          "keep sub-patches with mean cost gain >= this (default: the confirmed lower bound)")
+      ->check(cli::finiteNumber());
+  minimise
+      .add_option(
+          "--min-accuracy", o.minAccuracy,
+          "keep sub-patches with mean accuracy gain >= this (default: the confirmed lower bound)")
+      ->check(cli::finiteNumber());
+  minimise
+      .add_option("--keep-share", o.keepShare,
+                  "keep sub-patches with at least this share of the whole patch's own cost gain "
+                  "(its accuracy gain, or 0 when higher, the accuracy bound unless given)")
+      ->check(cli::finiteNumber())
+      ->check(CLI::Range(0.01, 1.0))
+      ->excludes("--min-cost");
+}
+
 Commands describe(CLI::App& app, Options& o) {
   app.require_subcommand(1);
   app.fallthrough();  // --db and --config after the subcommand too: kf-patch random --db X
@@ -177,23 +200,7 @@ Commands describe(CLI::App& app, Options& o) {
         ->check(CLI::Range(2, 100000))
         ->capture_default_str();
   }
-  c.minimise->add_option("--out", o.outPrefix,
-                         "write OUT.patch and OUT.diff (default: PATCH without .patch, plus .min)");
-  c.minimise->add_option(
-      "--min-cost", o.minCost,
-      "keep sub-patches with mean cost gain >= this (default: the confirmed lower bound)")
-      ->check(cli::finiteNumber());
-  c.minimise->add_option(
-      "--min-accuracy", o.minAccuracy,
-      "keep sub-patches with mean accuracy gain >= this (default: the confirmed lower bound)")
-      ->check(cli::finiteNumber());
-  c.minimise
-      ->add_option("--keep-share", o.keepShare,
-                   "keep sub-patches with at least this share of the whole patch's own cost gain "
-                   "(its accuracy gain, or 0 when higher, the accuracy bound unless given)")
-      ->check(cli::finiteNumber())
-      ->check(CLI::Range(0.01, 1.0))
-      ->excludes("--min-cost");
+  describeMinimise(*c.minimise, o);
   c.confirm
       ->add_option("--first-pairs", o.firstPairs,
                    "of a run folder: pairs every member gets before the race drops those slower "
@@ -449,9 +456,10 @@ int main(int argc, char** argv) try {
     for (const char* option : {"--also-pairs", "--against", "--case", "--cost-pipeline"}) {
       const CLI::Option* given = c.confirm->get_option_no_throw(option);
       if (given && given->count() > 0)
-        throw Error(o.patchPath + ": " + option +
-                    " is for a patch; a run folder is confirmed on its training and held-out "
-                    "cases against the unmodified program (confirm RUN/pareto/NNN.patch to use it)");
+        throw Error(
+            o.patchPath + ": " + option +
+            " is for a patch; a run folder is confirmed on its training and held-out "
+            "cases against the unmodified program (confirm RUN/pareto/NNN.patch to use it)");
     }
     std::cout << confirmRunFolder(o.patchPath, o.dbPath, std::min(o.firstPairs, o.pairs), o.pairs,
                                   !o.heldOutOnly, o.minGain);

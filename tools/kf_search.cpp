@@ -4,8 +4,8 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
@@ -148,12 +148,20 @@ void describe(CLI::App& app, Options& o) {
 // --resume DIR goes on with the settings the run started with: an option that would set one of
 // them is refused, naming the setting and the value the run keeps (RUN/settings.json).
 void refuseNewRunOptions(const CLI::App& app, const std::string& runDir) {
-  static const std::pair<const char*, const char*> kept[] = {
-      {"--novelty", "method"},       {"--objective", "method"},     {"--random", "method"},
-      {"--local", "method"},         {"--sweep", "method"},         {"--map-elites", "method"},
-      {"--seed", "seed"},            {"--generations", "generations"},
-      {"--population", "population"}, {"--budget", "budget"},       {"--time-limit", "time_limit_s"},
-      {"--build-slots", "build_slots"}, {"--race-pairs", "race_pairs"}, {"--config", ""}};
+  static const std::pair<const char*, const char*> kept[] = {{"--novelty", "method"},
+                                                             {"--objective", "method"},
+                                                             {"--random", "method"},
+                                                             {"--local", "method"},
+                                                             {"--sweep", "method"},
+                                                             {"--map-elites", "method"},
+                                                             {"--seed", "seed"},
+                                                             {"--generations", "generations"},
+                                                             {"--population", "population"},
+                                                             {"--budget", "budget"},
+                                                             {"--time-limit", "time_limit_s"},
+                                                             {"--build-slots", "build_slots"},
+                                                             {"--race-pairs", "race_pairs"},
+                                                             {"--config", ""}};
   for (const auto& [option, setting] : kept) {
     if (!app.count(option)) continue;
     std::string value;
@@ -162,7 +170,7 @@ void refuseNewRunOptions(const CLI::App& app, const std::string& runDir) {
       const auto j = nlohmann::json::parse(in);
       if (*setting && j.contains(setting)) value = " " + j[setting].dump();
     } catch (const std::exception&) {
-      // (no readable settings.json: the message names the setting without its value)
+      value = " (settings.json unreadable)";
     }
     throw CLI::ValidationError(
         option, std::string("--resume goes on with the settings the run started with: ") +

@@ -7,13 +7,16 @@ endfunction()
 
 # (The target's own tests, test_ate, test_synth and test_kernels, are in target-kfusion/test.)
 find_package(SQLite3 REQUIRED)
-# One test file per module: config, eval, db, patch (edit rules and patches), index, search,
+# One test file per module: core, config, eval, db, patch (edit rules and patches), index, search,
 # confirm, report, stats.
 foreach(t test_index test_edit_rules test_db)
   kfgi_unit_test(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE kfgi_index kfgi_patch kfgi_db SQLite::SQLite3)
   target_compile_definitions(${t} PRIVATE KFGI_SRC="${CMAKE_SOURCE_DIR}")
 endforeach()
+
+kfgi_unit_test(test_core test_core.cpp)
+target_link_libraries(test_core PRIVATE kfgi_core)
 
 kfgi_unit_test(test_config test_config.cpp)
 target_link_libraries(test_config PRIVATE kfgi_config)

@@ -4,8 +4,8 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -345,8 +345,7 @@ bool onPath(const std::string& name) {
 }
 
 std::vector<std::string> programPlaced(std::vector<std::string> words, const Places& at) {
-  if (words.empty() || fs::path(words[0]).is_absolute() ||
-      words[0].find('{') != std::string::npos)
+  if (words.empty() || fs::path(words[0]).is_absolute() || words[0].find('{') != std::string::npos)
     return words;
   std::error_code ec;
   const bool bareHere = words[0].find('/') == std::string::npos && !onPath(words[0]) &&

@@ -260,7 +260,9 @@ std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator,
     char line[160];
     std::snprintf(line, sizeof line, "member %s: %s %+.2f %% [%+.2f, %+.2f]: %s", m.name.c_str(),
                   measure.c_str(), t.median, t.interval.lo, t.interval.hi,
-                  c.confirmed ? "confirmed" : c.raced ? "raced out" : "not confirmed");
+                  c.confirmed ? "confirmed"
+                  : c.raced   ? "raced out"
+                              : "not confirmed");
     say(line);
     out.push_back(std::move(c));
   }

@@ -156,8 +156,7 @@ std::string confirmedText(const fs::path& runDir, const TargetConfig& cfg,
       << " of them with front p < 0.05 (their gain holds with the whole front tested at once)\n";
   const double rho = spearman(cost, time);
   out << "rank correlation (Spearman) of the search's " << cfg.costObjective.name
-      << " gain and held-out "
-      << measure << " gain over " << cost.size()
+      << " gain and held-out " << measure << " gain over " << cost.size()
       << " member(s): " << (std::isnan(rho) ? std::string("n/a") : std::to_string(rho)) << "\n";
   return out.str();
 }
@@ -187,9 +186,9 @@ std::string confirmRunFolder(const std::string& folder, const std::string& dbOve
   if (train.empty() && heldOut.empty())
     throw Error(r.targetConfig + ": no case to confirm on (no role train or test)");
   const std::vector<FrontMember> front = readFront(runDir, index, db);
-  const auto confirmed =
-      confirmFront(evaluator, front, train, heldOut, firstPairs, pairs, minGain,
-                   [](const std::string& line) { std::fprintf(stderr, "confirm: %s\n", line.c_str()); });
+  const auto confirmed = confirmFront(
+      evaluator, front, train, heldOut, firstPairs, pairs, minGain,
+      [](const std::string& line) { std::fprintf(stderr, "confirm: %s\n", line.c_str()); });
   replaceTextFile(runDir / "confirmed.csv", confirmedCsv(confirmed, cfg));
   annotateFront(runDir / "pareto.csv", confirmed, !heldOut.empty());
   const std::string out =

@@ -550,11 +550,10 @@ int MutationDb::importRun(const RunRecord& run,
 }
 
 std::vector<MutationDb::GenerationRecord> MutationDb::generations(int runId) const {
-  Stmt s(
-      db_,
-      "SELECT generation, evaluated, archive, next, rng_state, evaluations, cache_hits,"
-      " CAST(strftime('%s', completed_at) AS INTEGER), search_seconds FROM generations"
-      " WHERE run_id = ? ORDER BY generation");
+  Stmt s(db_,
+         "SELECT generation, evaluated, archive, next, rng_state, evaluations, cache_hits,"
+         " CAST(strftime('%s', completed_at) AS INTEGER), search_seconds FROM generations"
+         " WHERE run_id = ? ORDER BY generation");
   s.bind(1, runId);
   std::vector<GenerationRecord> out;
   while (s.step()) {

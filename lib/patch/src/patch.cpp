@@ -147,8 +147,7 @@ Patch parsePatch(const std::string& text, const std::string& origin) {
     ++lineNo;
     // A carriage return with text after it: lines that end in CR alone (CRLF's CR ends a line).
     const std::size_t cr = raw.find('\r');
-    if (cr != std::string::npos &&
-        raw.find_first_not_of(" \t\r", cr) < raw.find('#')) {
+    if (cr != std::string::npos && raw.find_first_not_of(" \t\r", cr) < raw.find('#')) {
       throw Error(origin + ":" + std::to_string(lineNo) + ": a carriage return (\\r) at byte " +
                   std::to_string(cr + 1) +
                   " with more text after it: the file's lines end in CR alone; end them in LF "

@@ -52,8 +52,10 @@ RunFolder readRunFolder(const std::string& dir) {
   try {
     json r;
     in >> r;
-    return {r.at("run_id").get<int>(), r.at("db").get<std::string>(),
-            r.at("target_config").get<std::string>(), {}};
+    return {r.at("run_id").get<int>(),
+            r.at("db").get<std::string>(),
+            r.at("target_config").get<std::string>(),
+            {}};
   } catch (const json::exception& e) {
     throw Error(dir + "/run.json: " + e.what());
   }

@@ -159,8 +159,8 @@ SearchConfig loadSearchConfigChecked(const std::string& path) {
   if (root["method"]) {
     s.method = yamlString(root["method"], "method", path);
     if (!isMethod(s.method))
-      throw Error(path + ": unknown search method '" + shownText(s.method) + "' (" +
-                  methodNames() + ")");
+      throw Error(path + ": unknown search method '" + shownText(s.method) + "' (" + methodNames() +
+                  ")");
     c.method = s.method;
   }
   if (root["population"]) s.population = yamlInt(root["population"], "population", path);

@@ -96,12 +96,11 @@ struct FrontMember {
   Patch patch;
   Objectives searched;
 };
-std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator,
-                                          const std::vector<FrontMember>& front,
-                                          const std::vector<std::string>& trainCases,
-                                          const std::vector<std::string>& heldOutCases,
-                                          int firstPairs, int pairs, double minGain = kMinGain,
-                                          const std::function<void(const std::string&)>& progress = {});
+std::vector<ConfirmedMember> confirmFront(
+    Evaluator& evaluator, const std::vector<FrontMember>& front,
+    const std::vector<std::string>& trainCases, const std::vector<std::string>& heldOutCases,
+    int firstPairs, int pairs, double minGain = kMinGain,
+    const std::function<void(const std::string&)>& progress = {});
 // The timer kf-search races front members with (race_pairs): interleaved pairs on the cases, the
 // mean gains of the time measure (computation where the config names it, else total) and of the
 // accuracy; out of the front when the time interval lies below 0 (slower beyond noise, whatever

@@ -91,7 +91,7 @@ class MutationDb {
     int generation = 0;
     std::string evaluatedJson, archiveJson, nextJson, rngState;
     long evaluations = 0, cacheHits = 0;
-    double completedAt = 0;  // Unix seconds (set when loaded)
+    double completedAt = 0;    // Unix seconds (set when loaded)
     double searchSeconds = 0;  // the run's own seconds so far, over every process that ran it
   };
   struct IndividualRecord {

@@ -20,7 +20,7 @@ namespace kfgi {
 
 struct RunFolder {
   int runId = 0;
-  std::string db, targetConfig;  // absolute paths
+  std::string db, targetConfig;    // absolute paths
   std::vector<std::string> notes;  // (not stored) what a resume changed, for its log
 };
 // Throws naming the folder when it is not a run folder.
