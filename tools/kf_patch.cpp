@@ -368,10 +368,12 @@ TargetConfig judgedConfig(const TargetConfig& cfg, const Index& index, MutationD
     return cfg;
   TargetConfig counted = cfg;
   counted.cost = "counts";
-  std::fprintf(stderr,
-               "kf-patch: %s's cost (%s) differs between runs of the unmodified program: each "
-               "sub-patch is judged on counted costs (cost: counts), which repeat exactly\n",
-               cfg.path.c_str(), cfg.cost.c_str());
+  std::fprintf(
+      stderr,
+      "kf-patch: %s's cost (%s) is not known to repeat (its reference runs differ, or there "
+      "is one): each sub-patch is judged on counted costs (cost: counts), which repeat "
+      "exactly\n",
+      cfg.path.c_str(), cfg.cost.c_str());
   return counted;
 }
 

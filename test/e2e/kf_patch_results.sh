@@ -123,4 +123,15 @@ expect_fail 1 "needs EXT >= 90.000000" -- \
   "$P" --config tiny.yaml --db t.sqlite minimise padded.patch --min-cost 90 --min-accuracy 0
 expect_fail 1 "no case named 'nope'" -- "$P" --config tiny.yaml --db t.sqlite ablate padded.patch --case nope
 expect_fail 2 "pairs" -- "$P" --config tiny.yaml --db t.sqlite confirm padded.patch --pairs 1
+
+# A cost that does not repeat (here: one reference run, so nothing says it repeats) is not what
+# ablate judges edits by: it counts them, says so, and ranks the planted edit as before.
+sed 's/reference_repeats: 3,/reference_repeats: 1,/' tiny.yaml > once.yaml
+grep -q "reference_repeats: 1," once.yaml || fail "config rewrite (one reference run)"
+cp t.sqlite once.sqlite
+"$P" --config once.yaml --db once.sqlite ablate padded.patch > once.txt 2> once.err || fail "ablate on counts: $(cat once.err)"
+grep -q "once.yaml's cost (metrics) is not known to repeat (its reference runs differ, or there is one): each sub-patch is judged on counted costs (cost: counts)" once.err ||
+  fail "ablate did not say it counts: $(cat once.err)"
+sed -n 3p once.txt | grep -qE "^ +1 +4 +\+[1-9][0-9]\.[0-9]+% +\+0\.00% .* delete $loop " ||
+  fail "the planted edit is not ranked first on counts: $(cat once.txt)"
 echo ok
