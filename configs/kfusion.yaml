@@ -71,6 +71,25 @@ cases:
      prepare: ["{build}/bin/kfusion-synth", --sequence, lr-kt2, --out, "{input}"]}
   - {name: lr-kt3-full, role: full, input: "{root}/data/lr-kt3", args: [-c, "2", --timer, cpu],
      prepare: ["{build}/bin/kfusion-synth", --sequence, lr-kt3, --out, "{input}"]}
+# Validation cases: the program's contract beyond the benchmark's one setting, as its users run
+# it: rendering every frame (-z 1, to watch the model), integrating every frame (-r 1), the full
+# 640x480 compute size (-c 1), and faster motion (every second frame of a sequence). Never
+# fitness; every pick, stage base and confirmed patch must be valid on each and no less accurate
+# than the reference beyond validation.accuracy_tolerance. On the training sequences (lr-kt1,
+# lr-kt3), so that no held-out input informs a pick.
+  - {name: lr-kt1-z1, role: validation, input: "{root}/data/lr-kt1-60", args: [-c, "2", -z, "1", --timer, cpu],
+     prepare: ["{build}/bin/kfusion-synth", --sequence, lr-kt1, --frames, "60", --out, "{input}"]}
+  - {name: lr-kt1-r1, role: validation, input: "{root}/data/lr-kt1-60", args: [-c, "2", -r, "1", --timer, cpu],
+     prepare: ["{build}/bin/kfusion-synth", --sequence, lr-kt1, --frames, "60", --out, "{input}"]}
+  - {name: lr-kt3-c1, role: validation, input: "{root}/data/lr-kt3-60", args: [-c, "1", --timer, cpu],
+     prepare: ["{build}/bin/kfusion-synth", --sequence, lr-kt3, --frames, "60", --out, "{input}"]}
+  - {name: lr-kt3-step2, role: validation, input: "{root}/data/lr-kt3-60-step2", args: [-c, "2", --timer, cpu],
+     prepare: ["{build}/bin/kfusion-synth", --sequence, lr-kt3, --frames, "60", --step, "2", --out, "{input}"]}
+# How much worse than the reference's a validation case's ATE may be (%): edits that keep the
+# algorithm move ATE by several percent either way on these short sequences (results/
+# staged-kfusion-2026-12-16: held-out ATE -1.9 % to +53 % for kept patches); a failure of the
+# contract (a model never raycast, a pose lost) is hundreds of percent.
+validation: {accuracy_tolerance: 10}
 # kf-report's picture of a run: the last rendered volume image (SLAMBench's renderVolume).
 render: {args: [--render, "{render}"], image: "volume_*.png", title: "rendered reconstruction"}
 # kfusion-bench's metrics JSON (schema kfusion-bench-metrics v1, see target-kfusion/README.md); computation: the

@@ -17,6 +17,7 @@
 #include "kfgi/eval.h"
 #include "kfgi/patch.h"
 #include "kfgi/text_file.h"
+#include "kfgi/validation.h"
 
 namespace fs = std::filesystem;
 using namespace kfgi;
@@ -115,8 +116,9 @@ struct Options {
   double minGain = kMinGain;  // confirm: the smallest time gain (%) it claims
 };
 struct Commands {
-  CLI::App *show, *diff, *apply, *check, *random, *confirm, *minimise, *ablate, *sanitize;
-  bool measures() const { return *confirm || *minimise || *ablate || *sanitize; }
+  CLI::App *show, *diff, *apply, *check, *random, *confirm, *minimise, *ablate, *sanitize,
+      *validate;
+  bool measures() const { return *confirm || *minimise || *ablate || *sanitize || *validate; }
 };
 
 // The subcommands, each with its line of help.
@@ -143,6 +145,11 @@ Commands subcommands(CLI::App& app) {
       "sanitize",
       "build the variant with AddressSanitizer and UBSan and run it on each case (default: the "
       "test cases): exit 1 on a memory error or undefined behaviour, naming it");
+  c.validate = app.add_subcommand(
+      "validate",
+      "the validation rule on each case of role validation (default) or --case: the run valid "
+      "and its accuracy not worse than the reference's beyond validation.accuracy_tolerance; exit "
+      "1 naming the case and what failed");
   return c;
 }
 
@@ -175,10 +182,10 @@ Commands describe(CLI::App& app, Options& o) {
   app.add_option("--db", o.dbPath,
                  "mutation database (default: mutation-db/<target>.sqlite of the config)");
   app.add_option("--config", o.configPath,
-                 "target config (confirm, minimise, ablate and sanitize need one)");
+                 "target config (confirm, minimise, ablate, sanitize and validate need one)");
   const Commands c = subcommands(app);
-  for (auto* sub :
-       {c.show, c.diff, c.apply, c.check, c.confirm, c.minimise, c.ablate, c.sanitize}) {
+  for (auto* sub : {c.show, c.diff, c.apply, c.check, c.confirm, c.minimise, c.ablate, c.sanitize,
+                    c.validate}) {
     sub->add_option("PATCH", o.patchPath,
                     sub == c.confirm ? "patch file, - for stdin, or a kf-search run folder"
                                      : "patch file, or - for stdin")
@@ -195,6 +202,8 @@ Commands describe(CLI::App& app, Options& o) {
         ->allow_extra_args(false);  // one name each: PATCH after it is not a pipeline
   }
   c.sanitize->add_option("--case", o.cases, "case to run (repeatable; default: the test cases)");
+  c.validate->add_option("--case", o.cases,
+                         "case to judge on (repeatable; default: the validation cases)");
   for (auto* sub : {c.confirm, c.minimise}) {
     sub->add_option("--pairs", o.pairs, "A/B pairs per case")
         ->check(CLI::Range(2, 100000))
@@ -357,6 +366,27 @@ bool sanitizeCommand(Evaluator& ev, const Patch& p, const Options& o) {
   return clean == runs.size();
 }
 
+// kf-patch validate: each validation case's verdict; false (and the refusal on stderr) when one
+// refuses the patch.
+bool validateCommand(Evaluator& ev, const Patch& p, const Options& o) {
+  const Validation v = validateOnCases(ev, p, o.cases);
+  if (v.cases.empty())
+    throw Error(ev.config().path + ": no case has role validation (give --case NAME)");
+  for (const auto& c : v.cases) {
+    std::printf("%-24s %s\n", c.caseName.c_str(),
+                c.ok ? fmt("ok, accuracy %+.2f %%", c.accuracyGain).c_str()
+                     : ("refused: " + c.why).c_str());
+  }
+  std::printf("validate: variant %s, %zu of %zu case(s) valid\n",
+              applyPatch(p, ev.index()).hash.c_str(),
+              static_cast<std::size_t>(std::count_if(v.cases.begin(), v.cases.end(),
+                                                     [](const auto& c) { return c.ok; })),
+              v.cases.size());
+  if (!v.ok())
+    std::fprintf(stderr, "kf-patch: %s: %s\n", o.patchPath.c_str(), v.refusal(ev.config()).c_str());
+  return v.ok();
+}
+
 // minimise and ablate judge each sub-patch by one evaluation: a cost that does not repeat (a
 // timer's) would make them keep or drop edits by noise. They count instead (cost: counts), and
 // say so; a cost that repeats exactly (counts, or a target counting its own work) is kept.
@@ -381,6 +411,10 @@ TargetConfig judgedConfig(const TargetConfig& cfg, const Index& index, MutationD
 bool measure(const Commands& c, Options& o, const Index& index, const Patch& p) {
   TargetConfig cfg = loadTargetConfig(o.configPath);
   MutationDb wdb = MutationDb::open(o.dbPath, false);
+  if (*c.validate) {
+    Evaluator ev(cfg, index, wdb);
+    return validateCommand(ev, p, o);
+  }
   if (o.cases.empty() && !*c.sanitize) o.cases = casesWithRole(cfg, CaseRole::Train);
   if (*c.minimise || *c.ablate) cfg = judgedConfig(cfg, index, wdb, o.cases);
   Evaluator ev(cfg, index, wdb);
@@ -432,7 +466,8 @@ void writeVariant(const Variant& v, const Options& o) {
 // and ablate need a config).
 void findTarget(const Commands& c, Options& o) {
   if (c.measures() && o.configPath.empty())
-    throw Error("confirm, minimise, ablate and sanitize need --config (the target config)");
+    throw Error(
+        "confirm, minimise, ablate, sanitize and validate need --config (the target config)");
   if (o.dbPath.empty()) {
     if (o.configPath.empty())
       throw Error(

@@ -1,6 +1,6 @@
-// kf-search: GISMOE with Novelty Search (--novelty), NSGA-II (--objective) or random search
-// (--random) over patches of the target; resumable; writes a run folder. --confirm RUN A/B-times
-// its front.
+// kf-search: GISMOE with Novelty Search (--novelty), NSGA-II (--objective), random search
+// (--random), local search (--local), a sweep (--sweep) or MAP-Elites (--map-elites) over patches
+// of the target; resumable; writes a run folder. --confirm RUN A/B-times its front.
 #include <unistd.h>
 
 #include <algorithm>
@@ -26,6 +26,7 @@
 #include "kfgi/run_folder.h"
 #include "kfgi/search.h"
 #include "kfgi/text_file.h"
+#include "kfgi/validation.h"
 
 namespace fs = std::filesystem;
 using namespace kfgi;
@@ -364,13 +365,55 @@ void runAndLog(Search& search, const TargetConfig& cfg, const Index& index,
   writeFront(runDir, search, index);
 }
 
+// Where a run starts from: a resumed run's folder (read, locked, nothing written: a resume
+// writes nothing into its folder until the run it goes on with is loaded, commitResume, so a
+// refused one leaves every byte as it was), or a new run's search config and settings.
+struct Start {
+  std::string targetPath, placedAt;
+  int runId = 0;
+  SearchSettings settings;
+  RunFolder before, after;
+  ResumedConfig rc;
+};
+Start startOf(const CLI::App& app, Options& o) {
+  Start st;
+  if (!o.resumeDir.empty()) {
+    st.before = st.after = readRunFolder(o.resumeDir);
+    st.runId = st.before.runId;
+    if (o.dbPath.empty()) o.dbPath = st.before.db;
+    o.runDir = o.resumeDir;
+    lockRunFolder(o.runDir);
+    if (!o.resumeTarget.empty())
+      retargetRunFolder(o.runDir, st.after, o.resumeTarget, o.acceptConfigChange);
+    st.rc = resumedTargetConfig(o.runDir, st.after, o.acceptConfigChange);
+    st.targetPath = st.rc.path;
+    st.placedAt = st.rc.placedAt;
+  } else {
+    const SearchConfig sc = loadSearchConfig(o.configPath);
+    st.settings = newRunSettings(app, o, sc);
+    st.targetPath = sc.targetConfig;
+  }
+  return st;
+}
+
+// --from PATCH: a stage's base keeps the program's contract, valid on every validation case.
+std::string checkedBase(const std::string& path, const Index& index, const MutationDb& db,
+                        Evaluator& evaluator) {
+  const Patch base = loadCheckedPatch(path, index, db);
+  const Validation v = validateOnCases(evaluator, base);
+  if (!v.ok()) throw Error(path + ": refused as a base: " + v.refusal(evaluator.config()));
+  return printPatch(base);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) try {
   CLI::App app{
       "kf-search: search for better variants of the target. --novelty: GISMOE with Novelty Search\n"
-      "(the seed's algorithm); --objective: NSGA-II on the two objectives' gains; --random: random patches\n"
-      "of growing length. Everything is stored as it happens; --resume DIR continues a killed run."};
+      "(the seed's algorithm); --objective: NSGA-II on the two objectives' gains; --random: random\n"
+      "patches of growing length; --local: first-improvement local search; --sweep: every literal\n"
+      "site (and the kinds sweep_kinds names); --map-elites: an elite per behaviour cell. Everything\n"
+      "is stored as it happens; --resume DIR continues a killed run."};
   Options o;
   describe(app, o);
   if (auto stop = cli::parse(app, "kf-search", argc, argv, [&] { validate(app, o); })) return *stop;
@@ -379,35 +422,16 @@ int main(int argc, char** argv) try {
                                   o.minGain);
     return 0;
   }
-  std::string targetPath, placedAt;
-  int runId = 0;
-  SearchSettings settings;
-  // A resume writes nothing into its folder until the run it goes on with is loaded
-  // (commitResume): a refused one leaves every byte as it was.
-  RunFolder before, after;
-  ResumedConfig rc;
-  if (!o.resumeDir.empty()) {
-    before = after = readRunFolder(o.resumeDir);
-    runId = before.runId;
-    if (o.dbPath.empty()) o.dbPath = before.db;
-    o.runDir = o.resumeDir;
-    lockRunFolder(o.runDir);
-    if (!o.resumeTarget.empty())
-      retargetRunFolder(o.runDir, after, o.resumeTarget, o.acceptConfigChange);
-    rc = resumedTargetConfig(o.runDir, after, o.acceptConfigChange);
-    targetPath = rc.path;
-    placedAt = rc.placedAt;
-  } else {
-    const SearchConfig sc = loadSearchConfig(o.configPath);
-    settings = newRunSettings(app, o, sc);
-    targetPath = sc.targetConfig;
-  }
+  Start st = startOf(app, o);
+  std::string &targetPath = st.targetPath, &placedAt = st.placedAt;
+  int runId = st.runId;
+  SearchSettings& settings = st.settings;
   const TargetConfig cfg = loadTargetConfig(targetPath, placedAt);
   if (o.dbPath.empty()) o.dbPath = cli::defaultDatabase(cfg);
   MutationDb db = MutationDb::open(o.dbPath, false);
   const Index index = db.loadIndex();
   Evaluator evaluator(cfg, index, db);
-  if (!o.fromPath.empty()) settings.base = printPatch(loadCheckedPatch(o.fromPath, index, db));
+  if (!o.fromPath.empty()) settings.base = checkedBase(o.fromPath, index, db, evaluator);
   Search search(cfg, index, db, evaluator);
   search.setFrontTimer(timeOnCases(evaluator));
   std::unique_ptr<Executor> exec;
@@ -421,11 +445,11 @@ int main(int argc, char** argv) try {
   if (!runId) {
     runId = createRun(search, db, evaluator, o, settings, targetPath);
   } else {
-    runId = resumedRunId(db, o, after);
+    runId = resumedRunId(db, o, st.after);
   }
   search.resume(runId);
   if (!o.resumeDir.empty()) {
-    commitResume(o.runDir, before, after, rc);
+    commitResume(o.runDir, st.before, st.after, st.rc);
     std::fprintf(stderr,
                  "kf-search: resuming run %d in %s: %d of %d generations done, %ld evaluations, "
                  "%.0f s of search so far\n",

@@ -42,6 +42,7 @@ void flipRows(FrameImages& img, unsigned w, unsigned h) {
 struct Settings {
   std::string sequence, out, format = "icl", noise = "kinect", scene;
   int frames = 0;
+  int step = 1;  // every step-th frame of the sequence: the camera moves step times as fast
   std::uint64_t seed = 1;
   unsigned width = 640, height = 480;
   bool force = false;
@@ -60,7 +61,7 @@ std::string cameraYaml(const Settings& s, const SequenceInfo& info, int frames,
   std::snprintf(
       yaml, sizeof yaml,
       "# Written by kfusion-synth. Read by kfusion-bench as its defaults for this folder.\n"
-      "sequence: %s\nframes: %d\nrate_hz: 30\nwidth: %u\nheight: %u\n"
+      "sequence: %s\nframes: %d\nstep: %d\nrate_hz: %g\nwidth: %u\nheight: %u\n"
       "fx: %.6f\nfy: %.6f\ncx: %.6f\ncy: %.6f\n"
       "# fy > 0: image rows go down with the camera's y axis; fy < 0 (--negative-fy, as "
       "real ICL-NUIM): rows are stored bottom-up.\n"
@@ -71,8 +72,8 @@ std::string cameraYaml(const Settings& s, const SequenceInfo& info, int frames,
       "frame (frame 0 has the identity rotation); poses camera-to-world\n"
       "noise: %s\nseed: %llu\nscene: %s\n"
       "kfusion:\n  volume_size: %.3f\n  initial_pose_factor: [%.6f, %.6f, %.6f]\n",
-      info.name.c_str(), frames, cam.width, cam.height, cam.fx, fyOut, cam.cx, cyOut,
-      s.noise.c_str(), static_cast<unsigned long long>(s.seed),
+      info.name.c_str(), frames, s.step, 30.0 / s.step, cam.width, cam.height, cam.fx, fyOut,
+      cam.cx, cyOut, s.noise.c_str(), static_cast<unsigned long long>(s.seed),
       fs::absolute(s.scene).lexically_normal().string().c_str(), volumeSize,
       first.position.x / volumeSize, first.position.y / volumeSize, first.position.z / volumeSize);
   return yaml;
@@ -80,10 +81,14 @@ std::string cameraYaml(const Settings& s, const SequenceInfo& info, int frames,
 
 void generate(const Settings& s) {
   const SequenceInfo& info = findSequence(s.sequence);
-  const int frames = s.frames > 0 ? s.frames : info.frames;
-  if (frames > info.frames) {
-    throw std::runtime_error("--frames " + std::to_string(frames) + ": " + info.name +
-                             " has only " + std::to_string(info.frames) + " frames");
+  const int available = (info.frames - 1) / s.step + 1;  // frames 0, step, 2 step, ...
+  const int frames = s.frames > 0 ? s.frames : available;
+  if (frames > available) {
+    throw std::runtime_error(
+        "--frames " + std::to_string(frames) + ": " + info.name + " has only " +
+        std::to_string(info.frames) + " frames" +
+        (s.step > 1 ? ", " + std::to_string(available) + " at --step " + std::to_string(s.step)
+                    : std::string()));
   }
   const Scene scene = Scene::load(s.scene);
   const PinholeCamera cam = iclCamera(s.width, s.height);
@@ -121,10 +126,11 @@ void generate(const Settings& s) {
        << "' (kfusion-synth)\n# timestamp tx ty tz qx qy qz qw\n";
     char buf[256];
     for (int i = 0; i < frames; ++i) {
-      const CameraPose pose = sequencePose(info.name, i);
-      FrameImages img = renderFrame(scene, cam, pose, noise, s.seed, i);
+      const int source = i * s.step;  // the sequence's own frame, its pose, noise and time
+      const CameraPose pose = sequencePose(info.name, source);
+      FrameImages img = renderFrame(scene, cam, pose, noise, s.seed, source);
       if (s.negativeFy) flipRows(img, cam.width, cam.height);
-      std::snprintf(buf, sizeof buf, "%.6f", i / kFrameRate);
+      std::snprintf(buf, sizeof buf, "%.6f", source / kFrameRate);
       const std::string stamp = buf;
       std::snprintf(buf, sizeof buf, "%04d.png", i);
       const std::string file = buf;
@@ -190,6 +196,11 @@ int main(int argc, char** argv) try {
   app.add_option("--out", s.out, "output folder");
   app.add_option("--frames", s.frames, "the first N frames (default: the full sequence)")
       ->check(CLI::Range(1, 100000000));
+  app.add_option("--step", s.step,
+                 "every K-th frame of the sequence (faster camera motion; its poses and times "
+                 "are the sequence's own)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
   app.add_option("--format", s.format, "icl, raw or both")
       ->check(CLI::IsMember({"icl", "raw", "both"}))
       ->capture_default_str();

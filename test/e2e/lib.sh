@@ -16,7 +16,8 @@ shrunk_kfusion_config() {
   sed -e "s|^root: ..|root: $KFGI_SRC\nbuild_dir: $KFGI_BIN/..|" \
       -e "s|{root}/data/|$KFGI_TMP/data/|g" \
       -e 's|--frames, "60"|--frames, "16", --width, "160", --height, "120"|g' \
-      -e 's|args: \[-c, "2", --timer, cpu\]|args: [-c, "1", -v, "64", --timer, cpu]|g' \
+      -e 's|args: \[-c, "1", --timer|args: [-c, "1", -v, "64", --timer|g' \
+      -e 's|args: \[-c, "2", |args: [-c, "1", -v, "64", |g' \
       -e "s|^evaluation: {|evaluation: {workdir: $KFGI_TMP/work, |" \
       "$KFGI_SRC/configs/kfusion.yaml"
 }

@@ -47,9 +47,22 @@ TEST(TargetConfig, CaseRolesReadAndAnUnknownOneRefused) {
     kfgi::loadTargetConfig(path);
     ADD_FAILURE() << "an unknown role was accepted";
   } catch (const kfgi::Error& e) {
-    EXPECT_EQ(std::string(e.what()),
-              path + ": case 'b': role must be train, test, full or screen, not 'held_out'");
+    EXPECT_EQ(
+        std::string(e.what()),
+        path + ": case 'b': role must be train, test, full, screen or validation, not 'held_out'");
   }
+  // Validation cases, and how much worse their accuracy may be (0 to 100 %).
+  writeConfig(
+      path,
+      "cases:\n  - {name: a, input: in.txt}\n  - {name: z1, role: validation, input: in.txt, "
+      "args: [-z, '1']}\nvalidation: {accuracy_tolerance: 10}\n");
+  const kfgi::TargetConfig v = kfgi::loadTargetConfig(path);
+  EXPECT_EQ(kfgi::casesWithRole(v, kfgi::CaseRole::Validation), std::vector<std::string>{"z1"});
+  EXPECT_DOUBLE_EQ(v.validationTolerance, 10);
+  writeConfig(path, "cases:\n  - {name: a, input: in.txt}\nvalidation: {accuracy_tolerance: -1}\n");
+  EXPECT_THROW(kfgi::loadTargetConfig(path), kfgi::Error);
+  writeConfig(path, "cases:\n  - {name: a, input: in.txt}\nvalidation: {tolerance: 1}\n");
+  EXPECT_THROW(kfgi::loadTargetConfig(path), kfgi::Error);
   std::filesystem::remove(path);
 }
 

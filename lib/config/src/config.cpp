@@ -176,8 +176,8 @@ std::string expand(const std::string& text, const std::map<std::string, std::str
 
 namespace {
 
-const std::array<std::string, 4>& roleWords() {
-  static const std::array<std::string, 4> words = {"train", "test", "full", "screen"};
+const std::array<std::string, 5>& roleWords() {
+  static const std::array<std::string, 5> words = {"train", "test", "full", "screen", "validation"};
   return words;
 }
 
@@ -219,6 +219,7 @@ class TargetConfigReader {
     readLimits();
     readRender();
     readEvaluation();
+    readValidation();
     return c;
   }
 
@@ -234,7 +235,7 @@ class TargetConfigReader {
     c.path = path;
     checkKeys(root, "",
               {"target", "root", "build_dir", "index", "build", "run", "check", "output", "cases",
-               "metrics", "objectives", "valid", "limits", "evaluation", "render"},
+               "metrics", "objectives", "valid", "limits", "evaluation", "render", "validation"},
               path);
     c.name = yamlName(root["target"], "target", path);
     const fs::path dir = fs::absolute(placed).parent_path();
@@ -546,6 +547,21 @@ class TargetConfigReader {
     weight("divide", c.instructionWeights.divide);
   }
 
+  // validation: how far a variant's accuracy may fall on a validation case
+  void readValidation() {
+    const YAML::Node v = root["validation"];
+    if (!v) return;
+    if (!v.IsMap()) throw Error(path + ": 'validation' must be a mapping {accuracy_tolerance: P}");
+    checkKeys(v, "validation", {"accuracy_tolerance"}, path);
+    if (v["accuracy_tolerance"]) {
+      c.validationTolerance =
+          yamlNumber(v["accuracy_tolerance"], "validation.accuracy_tolerance", path);
+      if (c.validationTolerance < 0 || c.validationTolerance > 100)
+        throw Error(path + ": 'validation.accuracy_tolerance' is " +
+                    std::to_string(c.validationTolerance) + "; it must be from 0 to 100 (%)");
+    }
+  }
+
   // evaluation: the cost, reference runs, work folder
   void readEvaluation() {
     if (const YAML::Node e = root["evaluation"]) {
@@ -615,6 +631,13 @@ std::vector<std::string> casesWithRole(const TargetConfig& config, CaseRole role
     if (c.role == role) out.push_back(c.name);
   }
   return out;
+}
+
+const TestCase* findCase(const TargetConfig& config, const std::string& name) {
+  for (const auto& c : config.cases) {
+    if (c.name == name) return &c;
+  }
+  return nullptr;
 }
 
 std::string TargetConfig::pictureExtension() const {

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "kfgi/error.h"
+#include "kfgi/validation.h"
 
 namespace kfgi {
 
@@ -189,6 +190,56 @@ void appendPairs(std::vector<PairedRuns>& runs, const std::vector<PairedRuns>& m
 }
 }  // namespace
 
+namespace {
+// What confirmFront times each member with.
+struct FrontPlan {
+  std::vector<std::string> cases;  // the training cases, then the held-out ones
+  std::size_t trainCount = 0;
+  bool heldOut = false;  // held-out cases decide (else the training ones)
+  int firstPairs = 0, pairs = 0;
+  double minGain = kMinGain;
+  std::vector<std::string> computation;
+  bool higher = false;
+  std::string measure;
+};
+
+// One member A/B-timed: firstPairs, then up to pairs unless raced out; c.failure when it fails.
+void timeMember(Evaluator& evaluator, const FrontMember& m, const FrontPlan& p,
+                ConfirmedMember& c) {
+  std::vector<PairedRuns> runs;
+  try {
+    runs = evaluator.measurePairs(m.patch, p.cases, p.firstPairs);
+  } catch (const VariantFailed& e) {  // it fails where the search did not run it: not confirmed
+    c.failure = e.what();
+    return;
+  }
+  auto split = [&] {
+    const auto middle = runs.begin() + static_cast<long>(p.trainCount);
+    c.train = estimateGains(c.hash, {runs.begin(), middle}, 0.95, 1, p.computation, p.higher);
+    c.heldOut = estimateGains(c.hash, {middle, runs.end()}, 0.95, 1, p.computation, p.higher);
+  };
+  split();
+  const Confirmation& first = p.heldOut ? c.heldOut : c.train;
+  // Out of the race once it cannot be confirmed: slower, or less accurate, beyond noise.
+  if (first.find("mean", p.measure).interval.hi < 0 ||
+      first.find("mean", "accuracy").interval.hi < 0) {
+    c.raced = true;
+  } else if (p.pairs > p.firstPairs) {
+    try {
+      appendPairs(runs, evaluator.measurePairs(m.patch, p.cases, p.pairs - p.firstPairs));
+    } catch (const VariantFailed& e) {  // (a variant that fails now and then)
+      c.failure = e.what();
+      return;
+    }
+    split();
+  }
+  const Confirmation& decisive = p.heldOut ? c.heldOut : c.train;
+  // Faster beyond noise and the smallest gain claimed, and no accuracy loss beyond noise.
+  c.confirmed = timeVerdict(decisive.find("mean", p.measure), p.minGain) == Verdict::Faster &&
+                decisive.find("mean", "accuracy").interval.hi >= 0;
+}
+}  // namespace
+
 std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator,
                                           const std::vector<FrontMember>& front,
                                           const std::vector<std::string>& trainCases,
@@ -197,11 +248,17 @@ std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator,
                                           const std::function<void(const std::string&)>& progress) {
   if (firstPairs < 2 || pairs < firstPairs) throw Error("confirm: need 2 <= first pairs <= pairs");
   checkMinGain(minGain);
-  const auto& computation = evaluator.config().metrics.computation;
-  const bool higher = evaluator.config().accuracyObjective.higherIsBetter;
-  const std::string measure = computation.empty() ? "total" : "computation";
-  std::vector<std::string> cases = trainCases;
-  cases.insert(cases.end(), heldOutCases.begin(), heldOutCases.end());
+  FrontPlan p;
+  p.cases = trainCases;
+  p.cases.insert(p.cases.end(), heldOutCases.begin(), heldOutCases.end());
+  p.trainCount = trainCases.size();
+  p.heldOut = !heldOutCases.empty();
+  p.firstPairs = firstPairs;
+  p.pairs = pairs;
+  p.minGain = minGain;
+  p.computation = evaluator.config().metrics.computation;
+  p.higher = evaluator.config().accuracyObjective.higherIsBetter;
+  p.measure = p.computation.empty() ? "total" : "computation";
   std::vector<ConfirmedMember> out;
   const auto timed = std::count_if(front.begin(), front.end(),
                                    [](const FrontMember& m) { return m.searched.cost > 0; });
@@ -212,61 +269,34 @@ std::vector<ConfirmedMember> confirmFront(Evaluator& evaluator,
     if (m.searched.cost <= 0) continue;
     say("member " + m.name + " (" + std::to_string(out.size() + 1) + " of " +
         std::to_string(timed) + "): " + std::to_string(firstPairs) + " pairs on " +
-        std::to_string(cases.size()) + " case(s)" +
+        std::to_string(p.cases.size()) + " case(s)" +
         (pairs > firstPairs ? ", up to " + std::to_string(pairs) + " unless raced out" : ""));
     ConfirmedMember c;
     c.name = m.name;
     c.searched = m.searched;
-    c.timeMeasure = measure;
+    c.timeMeasure = p.measure;
     c.hash = applyPatch(m.patch, evaluator.index()).hash;
-    std::vector<PairedRuns> runs;
-    try {
-      runs = evaluator.measurePairs(m.patch, cases, firstPairs);
-    } catch (const VariantFailed& e) {  // it fails where the search did not run it: not confirmed
-      c.failure = e.what();
-      say("member " + m.name + ": fails (" + c.failure + ")");
-      out.push_back(std::move(c));
-      continue;
+    // Under the program's contract first: a member a validation case refuses is not timed.
+    if (const Validation v = validateOnCases(evaluator, m.patch); !v.ok()) {
+      c.failure = v.refusal(evaluator.config());
+    } else {
+      timeMember(evaluator, m, p, c);
     }
-    auto split = [&] {
-      const std::vector<PairedRuns> train(runs.begin(),
-                                          runs.begin() + static_cast<long>(trainCases.size()));
-      const std::vector<PairedRuns> held(runs.begin() + static_cast<long>(trainCases.size()),
-                                         runs.end());
-      c.train = estimateGains(c.hash, train, 0.95, 1, computation, higher);
-      c.heldOut = estimateGains(c.hash, held, 0.95, 1, computation, higher);
-    };
-    split();
-    const Confirmation& first = heldOutCases.empty() ? c.train : c.heldOut;
-    // Out of the race once it cannot be confirmed: slower, or less accurate, beyond noise.
-    if (first.find("mean", measure).interval.hi < 0 ||
-        first.find("mean", "accuracy").interval.hi < 0) {
-      c.raced = true;
-    } else if (pairs > firstPairs) {
-      try {
-        appendPairs(runs, evaluator.measurePairs(m.patch, cases, pairs - firstPairs));
-      } catch (const VariantFailed& e) {  // (a variant that fails now and then)
-        c.failure = e.what();
-        out.push_back(std::move(c));
-        continue;
-      }
-      split();
+    if (!c.failure.empty()) {
+      say("member " + m.name + ": " + c.failure);
+    } else {
+      const GainEstimate& t = (p.heldOut ? c.heldOut : c.train).find("mean", p.measure);
+      char line[160];
+      std::snprintf(line, sizeof line, "member %s: %s %+.2f %% [%+.2f, %+.2f]: %s", m.name.c_str(),
+                    p.measure.c_str(), t.median, t.interval.lo, t.interval.hi,
+                    c.confirmed ? "confirmed"
+                    : c.raced   ? "raced out"
+                                : "not confirmed");
+      say(line);
     }
-    const Confirmation& decisive = heldOutCases.empty() ? c.train : c.heldOut;
-    // Faster beyond noise and the smallest gain claimed, and no accuracy loss beyond noise.
-    c.confirmed = timeVerdict(decisive.find("mean", measure), minGain) == Verdict::Faster &&
-                  decisive.find("mean", "accuracy").interval.hi >= 0;
-    const GainEstimate& t = decisive.find("mean", measure);
-    char line[160];
-    std::snprintf(line, sizeof line, "member %s: %s %+.2f %% [%+.2f, %+.2f]: %s", m.name.c_str(),
-                  measure.c_str(), t.median, t.interval.lo, t.interval.hi,
-                  c.confirmed ? "confirmed"
-                  : c.raced   ? "raced out"
-                              : "not confirmed");
-    say(line);
     out.push_back(std::move(c));
   }
-  adjustOverFront(out, !heldOutCases.empty());
+  adjustOverFront(out, p.heldOut);
   return out;
 }
 

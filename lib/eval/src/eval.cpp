@@ -384,10 +384,11 @@ std::vector<std::string> Evaluator::selectedCases(const std::vector<std::string>
 
 std::vector<const TestCase*> Evaluator::selectCases(const std::vector<std::string>& names) const {
   std::vector<const TestCase*> out;
-  if (names.empty()) {  // every case but the full-length ones, which run only when named, and
-                        // the screen cases, which run before train cases
+  if (names.empty()) {  // every case but the full-length ones, which run only when named, the
+                        // screen cases, which run before train cases, and the validation ones
     for (const auto& c : config_.cases) {
-      if (c.role != CaseRole::Full && c.role != CaseRole::Screen) out.push_back(&c);
+      if (c.role != CaseRole::Full && c.role != CaseRole::Screen && c.role != CaseRole::Validation)
+        out.push_back(&c);
     }
     return out;
   }

@@ -78,13 +78,6 @@ std::string memberName(int k) {
   return buf;
 }
 
-const TestCase* findCase(const TargetConfig& cfg, const std::string& name) {
-  for (const auto& c : cfg.cases) {
-    if (c.name == name) return &c;
-  }
-  return nullptr;
-}
-
 // Mean gains over the held-out cases (test and full) that ran ok; NaN when none did.
 Objectives meanHeldOut(const MemberResult& r, const TargetConfig& cfg) {
   std::vector<CaseGains> g;

@@ -50,8 +50,11 @@ struct FunctionRole {
 // out and long (run only when asked), screen cases are the evaluation cascade's first step (a
 // short run, a prefix of a train case say, run before the train cases: a variant that fails it
 // is given that failure without the train cases being run; no gain is taken from it). Written
-// train, test, full and screen in configs and reports.
-enum class CaseRole { Train, Test, Full, Screen };
+// train, test, full and screen in configs and reports. Validation cases cover the program's
+// contract, the settings and inputs its users run it with beyond the benchmark's one (another
+// option of the program, faster motion): never fitness, they judge every candidate before it is
+// picked, confirmed or made a stage's base (validateOnCases in kfgi/eval.h). Written validation.
+enum class CaseRole { Train, Test, Full, Screen, Validation };
 const std::string& toString(CaseRole role);
 
 // One test case: a command line run on one input.
@@ -131,6 +134,10 @@ struct TargetConfig {
   MetricsContract metrics;
   Limits limits;
   std::string workdir;  // workspaces live here
+  // validation.accuracy_tolerance: how much worse (%) a variant's accuracy may be than the
+  // reference's on a validation case before it is refused (its noise, as the target's author
+  // measured it; default 0: not worse).
+  double validationTolerance = 0;
   int referenceRepeats = 3;
   int referenceEvery = 0;  // re-measure the reference after this many evaluations (0: never)
   Objective costObjective{"cost", "pipelines"}, accuracyObjective{"accuracy", ""};
@@ -177,5 +184,7 @@ FunctionRole roleOf(const std::map<std::string, FunctionRole>& functions, std::s
 
 // The names of the config's cases of one role (train, test or full), in config order.
 std::vector<std::string> casesWithRole(const TargetConfig& config, CaseRole role);
+// The case named `name`, or null.
+const TestCase* findCase(const TargetConfig& config, const std::string& name);
 
 }  // namespace kfgi
