@@ -5,7 +5,8 @@ find_package(nlohmann_json REQUIRED)
 
 # core: the shared vocabulary, a leaf: errors, the statement model (files, functions, statements,
 # declarations, sites, slots), outcomes, objectives, whole-file writes.
-add_library(kfgi_core STATIC core/src/index_model.cpp core/src/outcome.cpp core/src/text_file.cpp)
+add_library(kfgi_core STATIC core/src/index_model.cpp core/src/outcome.cpp core/src/text_file.cpp
+            core/src/shell.cpp)
 target_include_directories(kfgi_core PUBLIC core/include)
 
 # stats: bootstrap intervals, Wilcoxon, Mann-Whitney, hypervolume; a leaf over core.

@@ -23,12 +23,9 @@ json gainsJson(const Evaluator& ev, const Evaluation& e) {
   json out = json::array();
   for (const auto& c : e.cases) {
     if (c.outcome != Outcome::Ok) continue;
-    const CaseGains g = gains(ev.reference(c.caseName), c.metrics, c.caseName,
-                              ev.config().accuracyObjective.higherIsBetter);
-    out.push_back({{"case", g.caseName},
-                   {"accuracy", g.accuracy},
-                   {"pipelines", g.pipelines},
-                   {"total", g.total}});
+    out.push_back(
+        json::parse(caseGainsToJson(gains(ev.reference(c.caseName), c.metrics, c.caseName,
+                                          ev.config().accuracyObjective.higherIsBetter))));
   }
   return out;
 }

@@ -23,7 +23,7 @@ if "$P" --config tiny.yaml --db t.sqlite sanitize past-end.patch > dirty.out 2>&
 fi
 grep -q '^held-out: sanitizer report$' dirty.out && grep -q 'AddressSanitizer: heap-buffer-overflow' dirty.out \
   && grep -q 'tiny.cpp:2[0-9]' dirty.out && grep -q '0 of 1 case(s) clean' dirty.out || fail "report: $(cat dirty.out)"
-expect_fail 1 "confirm, minimise, ablate and sanitize need --config" -- "$P" --db t.sqlite sanitize empty.patch
+expect_fail 1 "confirm, minimise, ablate, sanitize and validate need --config" -- "$P" --db t.sqlite sanitize empty.patch
 sed 's/compile: \[g++,/compile: [nvcc,/' tiny.yaml > other.yaml
 grep -q 'compile: \[nvcc,' other.yaml || fail "config rewrite"
 expect_fail 1 "the sanitizers need g\\+\\+ or clang \\(build.compile runs 'nvcc'\\)" -- "$P" --config other.yaml --db t.sqlite sanitize empty.patch

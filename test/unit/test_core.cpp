@@ -3,12 +3,14 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 
 #include "kfgi/error.h"
 #include "kfgi/outcome.h"
+#include "kfgi/shell.h"
 #include "kfgi/text_file.h"
 
 namespace fs = std::filesystem;
@@ -69,4 +71,18 @@ TEST(Core, ShownTextEscapesControlBytesAndCutsLongText) {
 TEST(Core, CsvFieldsKeepEmptyFieldsButNotATrailingComma) {
   EXPECT_EQ(csvFields("a,,b"), (std::vector<std::string>{"a", "", "b"}));
   EXPECT_EQ(csvFields("a,"), (std::vector<std::string>{"a"}));
+}
+
+TEST(Core, ShellLineKeepsEachWordWholeThroughSh) {
+  EXPECT_EQ(shellQuote("plain"), "'plain'");
+  EXPECT_EQ(shellQuote("it's"), "'it'\\''s'");
+  // A folder with a space and a quote, made by a command line /bin/sh runs from the words.
+  const fs::path dir = scratch("a dir with 'quotes' and spaces");
+  const fs::path file = dir / "it's here.txt";
+  const std::string line =
+      shellLine({"/bin/sh", "-c", "mkdir -p \"$1\" && printf %s \"$3\" > \"$2\"", "sh",
+                 dir.string(), file.string(), "$HOME `id` ;|&"});
+  ASSERT_EQ(std::system(line.c_str()), 0) << line;
+  EXPECT_EQ(bytesOf(file), "$HOME `id` ;|&");  // nothing expanded, nothing run
+  fs::remove_all(dir.parent_path());
 }

@@ -204,7 +204,18 @@ TEST(MutationDb, KeepsTheIndexOfOlderFileVersions) {
   EXPECT_EQ(history[0].begin, v1.statements[0].begin);
   // An unchanged statement is in both versions.
   EXPECT_EQ(db.statementHistory(v1.statements[1].id).size(), 2u);
-  EXPECT_EQ(db.fileVersions(v1.files[0].path).size(), 2u);
+  // Both versions of the file are kept.
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+  sqlite3_stmt* q = nullptr;
+  ASSERT_EQ(
+      sqlite3_prepare_v2(raw, "SELECT count(*) FROM file_versions WHERE path = ?", -1, &q, nullptr),
+      SQLITE_OK);
+  sqlite3_bind_text(q, 1, v1.files[0].path.c_str(), -1, SQLITE_TRANSIENT);
+  ASSERT_EQ(sqlite3_step(q), SQLITE_ROW);
+  EXPECT_EQ(sqlite3_column_int(q, 0), 2);
+  sqlite3_finalize(q);
+  sqlite3_close(raw);
 }
 
 TEST(MutationDb, KeepsARunsFrontTimingsOnePerVariant) {

@@ -769,20 +769,6 @@ TEST(Mutation, Crossover) {
   const Patch c = mutator.crossover(a, b);
   ASSERT_EQ(c.edits.size(), 3u);
   EXPECT_EQ(c.edits[2].target, "s000000000003");
-  // One point: a prefix of a, then a suffix of b.
-  Rng rng(3);
-  std::set<std::size_t> sizes;
-  for (int i = 0; i < 50; ++i) {
-    const Patch d = Mutator::onePointCrossover(a, b, rng);
-    sizes.insert(d.edits.size());
-    std::size_t j = 0;
-    while (j < d.edits.size() && j < a.edits.size() && d.edits[j] == a.edits[j]) ++j;
-    const std::size_t rest = d.edits.size() - j;
-    ASSERT_LE(rest, b.edits.size());
-    for (std::size_t r = 0; r < rest; ++r)
-      EXPECT_EQ(d.edits[j + r], b.edits[b.edits.size() - rest + r]);
-  }
-  EXPECT_GE(sizes.size(), 3u);
 }
 
 // Each edit fits alone, but two that bring the same name into one scope do not compile

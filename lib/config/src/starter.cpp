@@ -15,6 +15,7 @@
 
 #include "kfgi/config.h"
 #include "kfgi/error.h"
+#include "kfgi/shell.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -160,12 +161,6 @@ std::string runOutput(const std::string& command, int& status) {
   for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) text.append(buf, n);
   status = pclose(p);
   return text;
-}
-
-std::string shellQuote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
 }
 
 struct Link {

@@ -341,14 +341,6 @@ void MutationDb::replaceIndex(const Index& index) {
   }
 }
 
-std::vector<std::string> MutationDb::fileVersions(const std::string& path) const {
-  Stmt s(db_, "SELECT hash FROM file_versions WHERE path = ? ORDER BY first_indexed_at, rowid");
-  s.bind(1, path);
-  std::vector<std::string> out;
-  while (s.step()) out.push_back(s.text(0));
-  return out;
-}
-
 std::vector<MutationDb::StatementVersion> MutationDb::statementHistory(
     const std::string& id) const {
   Stmt s(

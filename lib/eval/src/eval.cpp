@@ -24,6 +24,7 @@
 #include "eval_internal.h"
 #include "kfgi/error.h"
 #include "kfgi/sandbox.h"
+#include "kfgi/shell.h"
 #include "kfgi/text_file.h"
 
 namespace fs = std::filesystem;
@@ -432,9 +433,8 @@ void Evaluator::prepare(const TestCase& c) const {
     throw Error(config_.path + ": case '" + c.name + "': its input " + c.input +
                 " does not exist (and the case has no 'prepare' to make it)");
   }
-  std::string cmd;
-  for (const auto& a : c.prepare) cmd += "'" + a + "' ";
-  if (std::system((cmd + ">/dev/null").c_str()) != 0 || !fs::exists(c.input)) {
+  const std::string cmd = shellLine(c.prepare);
+  if (std::system((cmd + " >/dev/null").c_str()) != 0 || !fs::exists(c.input)) {
     throw Error("case '" + c.name + "': preparing " + c.input + " failed: " + cmd);
   }
 }

@@ -19,6 +19,7 @@
 #include "kfgi/error.h"
 #include "kfgi/eval.h"
 #include "kfgi/patch.h"
+#include "kfgi/shell.h"
 #include "kfgi/text_file.h"
 
 namespace kfgi {
@@ -156,17 +157,6 @@ class ParallelExecutor final : public Executor {
 };
 
 }  // namespace
-
-std::string shellQuote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) {
-    if (c == '\'')
-      q += "'\\''";
-    else
-      q += c;
-  }
-  return q + "'";
-}
 
 std::unique_ptr<Executor> makeExecutor(const std::string& kind, int jobs,
                                        const std::string& sshLoginFile) {

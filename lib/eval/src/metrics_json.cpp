@@ -99,6 +99,24 @@ std::string fromHex(const std::string& hex) {
 
 }  // namespace
 
+std::string caseGainsToJson(const CaseGains& g) {
+  return json{{"case", g.caseName},
+              {"accuracy", g.accuracy},
+              {"pipelines", g.pipelines},
+              {"total", g.total}}
+      .dump();
+}
+
+CaseGains caseGainsFromJson(const std::string& text) {
+  const json j = json::parse(text);
+  CaseGains g;
+  g.caseName = j.at("case").get<std::string>();
+  g.accuracy = j.at("accuracy").get<double>();
+  g.pipelines = j.at("pipelines").get<std::map<std::string, double>>();
+  g.total = j.at("total").get<double>();
+  return g;
+}
+
 std::string metricsToJson(const CaseMetrics& m) {
   json j{{"accuracy", m.accuracy}, {"pipelines", m.pipelines}};
   if (!m.output.empty()) j["output_hex"] = toHex(m.output);

@@ -501,13 +501,4 @@ std::vector<Edit> Mutator::sweepEdits(const Patch& base,
   return out;
 }
 
-Patch Mutator::onePointCrossover(const Patch& a, const Patch& b, Rng& rng) {
-  const std::size_t cutA = rng.below(a.edits.size() + 1), cutB = rng.below(b.edits.size() + 1);
-  Patch child;
-  child.edits.assign(a.edits.begin(), a.edits.begin() + cutA);
-  child.edits.insert(child.edits.end(), b.edits.begin() + cutB, b.edits.end());
-  for (Edit& e : child.edits) e.line = 0;
-  return child;
-}
-
 }  // namespace kfgi

@@ -15,9 +15,9 @@
 
 #include "figures.h"
 #include "kfgi/error.h"
-#include "kfgi/executor.h"
 #include "kfgi/patch.h"
 #include "kfgi/run_folder.h"
+#include "kfgi/shell.h"
 #include "kfgi/stats.h"
 #include "kfgi/text_file.h"
 

@@ -16,21 +16,8 @@ namespace kfgi {
 
 namespace {
 
-json gainsJson(const CaseGains& g) {
-  return {{"case", g.caseName},
-          {"accuracy", g.accuracy},
-          {"pipelines", g.pipelines},
-          {"total", g.total}};
-}
-
-CaseGains gainsFrom(const json& j) {
-  CaseGains g;
-  g.caseName = j.at("case").get<std::string>();
-  g.accuracy = j.at("accuracy").get<double>();
-  g.pipelines = j.at("pipelines").get<std::map<std::string, double>>();
-  g.total = j.at("total").get<double>();
-  return g;
-}
+json gainsJson(const CaseGains& g) { return json::parse(caseGainsToJson(g)); }
+CaseGains gainsFrom(const json& j) { return caseGainsFromJson(j.dump()); }
 
 json individualJson(const Individual& i) {
   json gains = json::array();

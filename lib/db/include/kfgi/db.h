@@ -39,8 +39,6 @@ class MutationDb {
   // SQLite's quick_check: throws naming the database and the first problems when it fails (a
   // tool about to write into it, kf-index, refuses a damaged file rather than build on it).
   void checkIntegrity() const;
-  // Hashes of every version of `path` ever indexed, oldest first (the current one included).
-  std::vector<std::string> fileVersions(const std::string& path) const;
 
   // Where statement `id` was in each indexed file version that had it (oldest first): a patch
   // naming an id that is here but not in the current index is stale.

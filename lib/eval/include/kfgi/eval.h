@@ -89,6 +89,10 @@ std::vector<std::string> safetyFlags(const std::string& compiler);
 std::vector<std::string> countedBuildFlags();
 
 std::string metricsToJson(const CaseMetrics& m);
+// A case's gains as JSON, {"case", "accuracy", "pipelines", "total"}: kf-eval's output and a
+// run's stored individuals (one writer, one reader); the reader throws on another shape.
+std::string caseGainsToJson(const CaseGains& g);
+CaseGains caseGainsFromJson(const std::string& json);
 CaseMetrics metricsFromJson(const std::string& json);
 std::string evaluationToJson(const Evaluation& e);
 Evaluation evaluationFromJson(const std::string& json);

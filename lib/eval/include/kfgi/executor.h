@@ -22,9 +22,6 @@ class Executor {
   virtual std::string name() const = 0;
 };
 
-// s as one word for /bin/sh ('...' with embedded quotes escaped).
-std::string shellQuote(const std::string& s);
-
 // kind: "local" or "parallel"; jobs <= 0 means the number of cores.
 std::unique_ptr<Executor> makeExecutor(const std::string& kind, int jobs,
                                        const std::string& sshLoginFile = "");

@@ -167,7 +167,6 @@ class Mutator {
   // those can apply; the splicer skips the rest).
   static bool sameChange(const Patch& p, const Edit& e);
   bool redeclares(const Patch& p, const Edit& e) const;  // the clash mutate and crossover avoid
-  static Patch onePointCrossover(const Patch& a, const Patch& b, Rng& rng);
   // p less one of its own edits (not the first `kept`), drawn at random; p when it has none.
   Patch withoutOne(const Patch& p, Rng& rng) const;
   // The sweep's single edits of the given kinds (Literal, Operator, Delete, Replace), in the

@@ -1,6 +1,7 @@
 // The search: GISMOE with Novelty Search (the seed's algorithm), NSGA-II on (cost gain, accuracy
-// gain) as the objective-based baseline, and random search; behaviour descriptors, novelty, Pareto
-// fronts.
+// gain) as the objective-based baseline, random search, first-improvement local search, the sweep
+// of single edits and MAP-Elites (one file each behind src/method.h); behaviour descriptors,
+// novelty, Pareto fronts.
 #pragma once
 
 #include <cstdint>
