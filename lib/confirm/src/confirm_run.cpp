@@ -182,7 +182,11 @@ std::string confirmRunFolder(const std::string& folder, const std::string& dbOve
     }
   }
   if (!withTrain) train.clear();
-  const std::vector<std::string> heldOut = casesWithRole(cfg, CaseRole::Test);
+  // (A case the run trained on is not held out, whatever its role.)
+  std::vector<std::string> heldOut;
+  for (const auto& c : casesWithRole(cfg, CaseRole::Test)) {
+    if (std::find(train.begin(), train.end(), c) == train.end()) heldOut.push_back(c);
+  }
   if (train.empty() && heldOut.empty())
     throw Error(r.targetConfig + ": no case to confirm on (no role train or test)");
   const std::vector<FrontMember> front = readFront(runDir, index, db);
