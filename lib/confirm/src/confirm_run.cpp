@@ -117,13 +117,23 @@ std::string confirmedText(const fs::path& runDir, const TargetConfig& cfg,
       << " % (--min-gain) and the accuracy's not below 0; front p: the one-sided Wilcoxon p of "
          "the "
       << measure << " gain, Holm-adjusted over the members timed\n";
+  // The time measure's column, the total's unless the measure is the total, the accuracy's: of
+  // the held-out cases, or of the training ones when there are none.
+  const std::string on = heldOut.empty() ? "train " : "held-out ";
+  std::vector<std::string> measures = {measure};
+  if (measure != "total") measures.emplace_back("total");
+  measures.emplace_back("accuracy");
   char row[512];
-  std::snprintf(row, sizeof row, "%-7s %9s %9s %6s  %-32s %-32s %-32s %-9s %s\n", "member",
+  std::snprintf(row, sizeof row, "%-7s %9s %9s %6s  ", "member",
                 ("search " + cfg.costObjective.name).c_str(),
-                ("search " + cfg.accuracyObjective.name).c_str(), "pairs",
-                ("held-out " + measure).c_str(), "held-out total",
-                ("held-out " + cfg.accuracyObjective.name).c_str(), "front p", "confirmed");
+                ("search " + cfg.accuracyObjective.name).c_str(), "pairs");
   out << row;
+  for (const auto& m : measures) {
+    std::snprintf(row, sizeof row, "%-32s ",
+                  (on + (m == "accuracy" ? cfg.accuracyObjective.name : m)).c_str());
+    out << row;
+  }
+  out << "front p   confirmed\n";
   std::vector<double> cost, time;
   int confirmedCount = 0, holding = 0;
   for (const auto& c : confirmed) {
@@ -140,9 +150,14 @@ std::string confirmedText(const fs::path& runDir, const TargetConfig& cfg,
       std::snprintf(b, sizeof b, "%+7.2f [%+7.2f, %+7.2f]", e.median, e.interval.lo, e.interval.hi);
       return std::string(b);
     };
-    std::snprintf(row, sizeof row, "%-7s %+8.2f%% %+8.2f%% %6d  %-32s %-32s %-32s %-9.4g %s\n",
-                  c.name.c_str(), c.searched.cost, c.searched.accuracy, h.pairs,
-                  cell(measure).c_str(), cell("total").c_str(), cell("accuracy").c_str(), c.frontP,
+    std::snprintf(row, sizeof row, "%-7s %+8.2f%% %+8.2f%% %6d  ", c.name.c_str(), c.searched.cost,
+                  c.searched.accuracy, h.pairs);
+    out << row;
+    for (const auto& m : measures) {
+      std::snprintf(row, sizeof row, "%-32s ", cell(m).c_str());
+      out << row;
+    }
+    std::snprintf(row, sizeof row, "%-9.4g %s\n", c.frontP,
                   c.confirmed ? "yes"
                   : c.raced   ? "no (raced out)"
                               : "no");
