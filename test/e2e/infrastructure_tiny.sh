@@ -90,27 +90,23 @@ expect_fail 1 "badout.yaml: 'output' '../outside.txt': a file the program writes
 
 # 5. An output that is an image (a binary PPM, here the program's first six bytes as two pixels):
 # kf-report shows it, reference beside variant, with no render section.
-sed -e 's|^output: result.txt|output: result.ppm|' \
-  -e 's|> result.txt|> r.txt; { printf \x27P6\\\\n2 1\\\\n255\\\\n\x27; head -c 6 r.txt; } > result.ppm|' file.yaml > ppm.yaml
-grep -q 'result.ppm' ppm.yaml || fail "config rewrite (ppm): $(cat ppm.yaml)"
-"$I" --config ppm.yaml --db ppm.sqlite 2>/dev/null
-"$KFGI_BIN/kf-search" --novelty --config ppm.yaml --db ppm.sqlite --run ppm-run --generations 1 --population 3 \
-  > ppm-search.out 2>&1 || fail "search with a PPM output: $(cat ppm-search.out)"
-"$KFGI_BIN/kf-report" ppm-run --db ppm.sqlite --out ppm-report > ppm-report.out 2>&1 || fail "report: $(cat ppm-report.out)"
-head -c 2 ppm-report/render-small-reference.ppm | grep -q P6 || fail "no reference picture: $(ls ppm-report)"
+# image_report NAME MAGIC SED: the run rewritten by SED to write its first bytes as the PPM
+# result.ppm; a search and its report, which shows the reference's picture and member 000's.
+image_report() {
+  sed -e 's|^output: result.txt|output: result.ppm|' -e "$3" file.yaml > "$1.yaml"
+  grep -q "$2" "$1.yaml" || fail "config rewrite ($2): $(cat "$1.yaml")"
+  "$I" --config "$1.yaml" --db "$1.sqlite" 2>/dev/null
+  "$KFGI_BIN/kf-search" --novelty --config "$1.yaml" --db "$1.sqlite" --run "$1-run" --generations 1 --population 3 \
+    > "$1-search.out" 2>&1 || fail "search with a $2 output: $(cat "$1-search.out")"
+  "$KFGI_BIN/kf-report" "$1-run" --db "$1.sqlite" --out "$1-report" > "$1-report.out" 2>&1 || fail "$2 report: $(cat "$1-report.out")"
+  head -c 2 "$1-report/render-small-reference.ppm" | grep -q "$2" || fail "no $2 reference picture: $(ls "$1-report")"
+  [ -s "$1-report/member-000-render.png" ] || fail "the $2 picture was not drawn: $(cat "$1-report.out")"
+}
+image_report ppm P6 's|> result.txt|> r.txt; { printf \x27P6\\\\n2 1\\\\n255\\\\n\x27; head -c 6 r.txt; } > result.ppm|'
 grep -q '!\[output image, reference and variant\](member-000-render.png)' ppm-report/report.md \
   || fail "no output image in the report: $(grep -n -i 'picture\|image' ppm-report/report.md)"
-[ -s ppm-report/member-000-render.png ] || fail "the picture was not drawn: $(cat ppm-report.out)"
 # The same picture as an ASCII PPM (P3, the bytes as numbers): shown as well.
-sed -e 's|^output: result.txt|output: result.ppm|' \
-  -e 's|> result.txt|> r.txt; { printf \x27P3\\\\n2 1\\\\n255\\\\n\x27; head -c 6 r.txt \| od -An -tu1; } > result.ppm|' file.yaml > p3.yaml
-grep -q 'P3' p3.yaml || fail "config rewrite (P3): $(cat p3.yaml)"
-"$I" --config p3.yaml --db p3.sqlite 2>/dev/null
-"$KFGI_BIN/kf-search" --novelty --config p3.yaml --db p3.sqlite --run p3-run --generations 1 --population 3 \
-  > p3-search.out 2>&1 || fail "search with a P3 output: $(cat p3-search.out)"
-"$KFGI_BIN/kf-report" p3-run --db p3.sqlite --out p3-report > p3-report.out 2>&1 || fail "P3 report: $(cat p3-report.out)"
-head -c 2 p3-report/render-small-reference.ppm | grep -q P3 || fail "no P3 reference picture: $(ls p3-report)"
-[ -s p3-report/member-000-render.png ] || fail "the P3 picture was not drawn: $(cat p3-report.out)"
+image_report p3 P3 's|> result.txt|> r.txt; { printf \x27P3\\\\n2 1\\\\n255\\\\n\x27; head -c 6 r.txt \| od -An -tu1; } > result.ppm|'
 
 # 6. The sandbox's monitor killed from outside while the variant runs (a user, or the kernel's
 # out-of-memory killer choosing it): not the variant's timeout or crash. Killed once: run again,

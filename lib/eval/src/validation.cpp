@@ -31,15 +31,17 @@ Validation validateOnCases(Evaluator& evaluator, const Patch& patch,
   Validation v;
   if (cases.empty()) return v;
   evaluator.ensureReference(cases);
-  // One case at a time: a case that fails does not keep the others from being judged.
+  // One evaluation, one build: every case runs (only screen cases stop the others), so each is
+  // judged whatever another did.
+  const Evaluation e = evaluator.evaluate(patch, cases);
   for (const auto& name : cases) {
     CaseValidation c;
     c.caseName = name;
-    const Evaluation e = evaluator.evaluate(patch, {name});
-    const CaseResult* r = e.cases.empty() ? nullptr : &e.cases.front();
-    if (!r || r->outcome != Outcome::Ok) {
-      const Outcome o = r ? r->outcome : e.outcome;
-      const std::string detail = r ? r->detail : e.detail;
+    const auto r = std::find_if(e.cases.begin(), e.cases.end(),
+                                [&](const CaseResult& x) { return x.caseName == name; });
+    if (r == e.cases.end() || r->outcome != Outcome::Ok) {
+      const Outcome o = r != e.cases.end() ? r->outcome : e.outcome;
+      const std::string& detail = r != e.cases.end() ? r->detail : e.detail;
       c.why = toString(o) + (detail.empty() ? "" : ": " + detail);
       v.cases.push_back(c);
       continue;
