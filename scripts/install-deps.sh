@@ -9,7 +9,7 @@ PACKAGES=(
   libeigen3-dev libyaml-cpp-dev libsqlite3-dev sqlite3 libgtest-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev nlohmann-json3-dev libcli11-dev
   libnanoflann-dev
-  parallel openssh-client openssh-server gnuplot-nox patch util-linux time python3
+  parallel openssh-client openssh-server gnuplot-nox patch util-linux time python3 valgrind
 )
 
 missing=()

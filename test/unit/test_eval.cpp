@@ -23,6 +23,7 @@
 #include "kfgi/error.h"
 #include "kfgi/eval.h"
 #include "kfgi/executor.h"
+#include "kfgi/memory.h"
 #include "kfgi/sandbox.h"
 
 using namespace kfgi;
@@ -276,6 +277,69 @@ TEST(Cost, CountedLineTableKeepsHeaderCodeOutOfTheMutatedFile) {
   for (const auto& [line, weight] : w.weight.at("t.cpp"))
     EXPECT_LE(line, 12) << "an instruction of another file on line " << line << " of t.cpp";
   std::filesystem::remove_all(dir);
+}
+
+// The cache simulation's output read as extra cost: a mutated line's own misses (its
+// instructions are counted already), a call out of the mutated files whole (instructions and
+// misses), a header's code inlined into a mutated function by the function; calls into a
+// mutated file and lines elsewhere not at all.
+TEST(Memory, CallgrindCostsByLineAndCall) {
+  const std::string out =
+      "# callgrind format\n"
+      "version: 1\n"
+      "positions: line\n"
+      "events: Ir Dr Dw I1mr D1mr D1mw ILmr DLmr DLmw\n"
+      "summary: 1000\n"
+      "ob=/ws/target\n"
+      "fl=/ws/src/k.cpp\n"
+      "fn=walk(int)\n"
+      "8 400 100 0 0 16 0 0 2\n"  // 16 D1 misses, 2 LL misses
+      "8 4 1\n"                   // no misses: nothing
+      "fi=/usr/include/c++/12/bits/stl_vector.h\n"
+      "1126 10 5 0 0 3\n"  // inlined header code: 3 D1 misses, by the function
+      "fe=/ws/src/k.cpp\n"
+      "cob=/usr/lib/x86_64-linux-gnu/libm.so.6\n"
+      "cfi=./math/e_expf.c\n"
+      "cfn=__expf_fma\n"
+      "calls=100 67\n"
+      "9 2900 800 0 0 1 0 0 1\n"  // exp's 2900 instructions and its misses
+      "cfn=helper(int)\n"
+      "calls=5 30\n"
+      "9 500 10 0 0 4\n"  // a call into the mutated file: its own lines count it
+      "fn=helper(int)\n"
+      "30 50 10 0 0 1\n"
+      "fl=/usr/src/other.cpp\n"
+      "fn=(below main)\n"
+      "3 10 10 0 0 7 0 0 7\n";  // not a mutated file
+  TargetConfig::Memory memory;
+  memory.d1Miss = 10;
+  memory.llMiss = 100;
+  const MemoryCosts c = callgrindCosts(out, {"src/k.cpp"}, memory);
+  const auto& k = c.lines.at("src/k.cpp");
+  EXPECT_DOUBLE_EQ(k.at(8), 16 * 10 + 2 * 100);
+  EXPECT_DOUBLE_EQ(k.at(9), 2900 + 1 * 10 + 1 * 100);
+  EXPECT_DOUBLE_EQ(k.at(30), 10);
+  EXPECT_EQ(k.size(), 3u);
+  EXPECT_EQ(c.lines.size(), 1u);
+  EXPECT_DOUBLE_EQ(c.functions.at("walk(int)"), 30);
+  EXPECT_DOUBLE_EQ(c.total(), 360 + 3010 + 10 + 30);
+  // Added to the pipelines beside the counts: a line's extra in its function's pipeline.
+  const std::string gcov = R"J({"files": [{"file": "/ws/src/k.cpp", "functions": [],
+     "lines": [{"line_number": 8, "count": 4, "function_name": "_Z4walki"},
+               {"line_number": 9, "count": 1, "function_name": "_Z4walki"},
+               {"line_number": 30, "count": 5, "function_name": "_Z6helperi"}]}]})J";
+  const std::map<std::string, FunctionRole> roles = {{"walk", {"walk", "walk"}},
+                                                     {"helper", {"helper", "help"}}};
+  LineCosts lines;
+  const auto cost = pipelineCosts(gcov, {}, {"src/k.cpp"}, roles, &lines, &c);
+  EXPECT_DOUBLE_EQ(cost.at("walk"), 4 + 1 + 360 + 3010 + 30);  // weight 1 per line, no objdump
+  EXPECT_DOUBLE_EQ(cost.at("help"), 5 + 10);
+  EXPECT_DOUBLE_EQ(lines.at("src/k.cpp").at(9), 1 + 3010);
+  // Not a callgrind file, or one compressed: refused.
+  EXPECT_THROW(callgrindCosts("fn=f\n8 1\n", {"src/k.cpp"}, memory), Error);
+  EXPECT_THROW(
+      callgrindCosts("events: Ir\nfl=(1) /ws/src/k.cpp\nfn=(2) f\n+2 1\n", {"src/k.cpp"}, memory),
+      Error);
 }
 
 TEST(Gain, LowerOrHigherIsBetter) {

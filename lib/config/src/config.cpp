@@ -547,6 +547,41 @@ class TargetConfigReader {
     weight("divide", c.instructionWeights.divide);
   }
 
+  // evaluation.memory: {simulate: every_run, miss_weights: {d1: W, ll: W}, valgrind: [...]}
+  void readMemory(const YAML::Node& m) {
+    const std::string where = "evaluation.memory";
+    if (c.cost != "counts")
+      throw Error(path + ": '" + where + "' adds to counted instructions; it needs 'cost: counts'");
+    if (!m.IsMap())
+      throw Error(path + ": '" + where +
+                  "' must be a mapping {simulate: every_run, miss_weights: {d1: W, ll: W}}");
+    checkKeys(m, where, {"simulate", "miss_weights", "valgrind"}, path);
+    const std::string simulate =
+        m["simulate"] ? yamlString(m["simulate"], where + ".simulate", path) : "every_run";
+    if (simulate != "every_run" && simulate != "none")
+      throw Error(path + ": '" + where + ".simulate' is '" + shownText(simulate) +
+                  "'; it must be every_run or none");
+    c.memory.simulate = simulate == "every_run";
+    if (const YAML::Node w = m["miss_weights"]) {
+      if (!w.IsMap())
+        throw Error(path + ": '" + where + ".miss_weights' must be a mapping {d1: W, ll: W}");
+      checkKeys(w, where + ".miss_weights", {"d1", "ll"}, path);
+      auto weight = [&](const char* key, double& out) {
+        if (!w[key]) return;
+        const std::string name = where + ".miss_weights." + key;
+        out = yamlNumber(w[key], name, path);
+        if (!(out >= 0) || !std::isfinite(out))
+          throw Error(path + ": '" + name + "' is " + w[key].as<std::string>() +
+                      "; it must be a number of instructions, 0 or more");
+      };
+      weight("d1", c.memory.d1Miss);
+      weight("ll", c.memory.llMiss);
+    }
+    if (m["valgrind"]) c.memory.valgrind = yamlStrings(m["valgrind"], where + ".valgrind", path);
+    if (c.memory.valgrind.empty())
+      throw Error(path + ": '" + where + ".valgrind' must name a program");
+  }
+
   // validation: how far a variant's accuracy may fall on a validation case
   void readValidation() {
     const YAML::Node v = root["validation"];
@@ -572,13 +607,14 @@ class TargetConfigReader {
                     "at_least: 1 - L})");
       checkKeys(e, "evaluation",
                 {"workdir", "reference_repeats", "reference_every", "cost", "gcov",
-                 "instruction_weights"},
+                 "instruction_weights", "memory"},
                 path);
       if (e["cost"]) c.cost = yamlString(e["cost"], "evaluation.cost", path);
       if (c.cost != "metrics" && c.cost != "counts") {
         throw Error(path + ": 'evaluation.cost' is '" + c.cost + "'; it must be metrics or counts");
       }
       if (const YAML::Node w = e["instruction_weights"]) readInstructionWeights(w);
+      if (const YAML::Node m = e["memory"]) readMemory(m);
       if (e["gcov"]) c.gcov = yamlStrings(e["gcov"], "evaluation.gcov", path);
       if (c.gcov.empty()) throw Error(path + ": 'evaluation.gcov' must name a program");
       if (e["workdir"])

@@ -15,9 +15,6 @@ using nlohmann::json;
 
 namespace kfgi {
 
-namespace {
-
-// The mutated file `path` is (by its ending), or "" when it is none of them.
 std::string mutatedFile(const std::string& path, const std::vector<std::string>& mutated) {
   for (const auto& m : mutated) {
     if (path == m ||
@@ -28,6 +25,8 @@ std::string mutatedFile(const std::string& path, const std::vector<std::string>&
   }
   return "";
 }
+
+namespace {
 
 // "PATH:LINE" (objdump's location lines, possibly followed by " (discriminator N)").
 bool parseLocation(const std::string& text, std::string& path, int& line) {
@@ -271,6 +270,27 @@ RanLines ranLines(const json& j, const LineWeights& weights,
   return out;
 }
 
+// The extra costs added to the functions they were spent in: a line's to the function gcov (or
+// else the line table) puts it in, a function's to itself.
+void addExtra(const ExtraCosts& extra, const LineWeights& weights, RanLines& ran,
+              LineCosts* lines) {
+  for (const auto& [file, costs] : extra.lines) {
+    const auto fileFunctions = weights.function.find(file);
+    for (const auto& [line, c] : costs) {
+      std::string fn;
+      if (const auto it = ran.ran.find({file, line}); it != ran.ran.end()) {
+        fn = it->second.second;
+      } else if (fileFunctions != weights.function.end()) {
+        const auto f = fileFunctions->second.find(line);
+        if (f != fileFunctions->second.end()) fn = f->second;
+      }
+      ran.costOf[fn] += c;
+      if (lines) (*lines)[file][line] += c;
+    }
+  }
+  for (const auto& [fn, c] : extra.functions) ran.costOf[fn] += c;
+}
+
 // Each function's share of pipelines: its own, or for a `callers` helper its call sites'
 // (transitively, in proportion to how often each site ran).
 class PipelineShares {
@@ -332,14 +352,15 @@ class PipelineShares {
 std::map<std::string, double> pipelineCosts(const std::string& gcovJson, const LineWeights& weights,
                                             const std::vector<std::string>& mutated,
                                             const std::map<std::string, FunctionRole>& functions,
-                                            LineCosts* lines) {
+                                            LineCosts* lines, const ExtraCosts* extra) {
   json j;
   try {
     j = json::parse(gcovJson);
   } catch (const json::exception& e) {
     throw Error(std::string("gcov JSON: ") + e.what());
   }
-  const RanLines ran = ranLines(j, weights, mutated, lines);
+  RanLines ran = ranLines(j, weights, mutated, lines);
+  if (extra) addExtra(*extra, weights, ran, lines);
   PipelineShares shares(weights, ran, functions);
   std::map<std::string, double> cost;
   for (const auto& [fn, c] : ran.costOf) {

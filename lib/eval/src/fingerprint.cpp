@@ -10,6 +10,7 @@
 #include "eval_internal.h"
 #include "kfgi/error.h"
 #include "kfgi/eval.h"
+#include "kfgi/memory.h"
 #include "kfgi/sandbox.h"
 #include "kfgi/text_file.h"
 
@@ -125,6 +126,35 @@ const Evaluator::Dependencies& Evaluator::dependencies() const {
   return *dependencies_;
 }
 
+namespace {
+// What decides a counted cost, for the fingerprint (`list` writes a named list of arguments).
+template <typename List>
+std::string countedSettings(const TargetConfig& config, const List& list) {
+  std::string text;
+  text += list("gcov", config.gcov);
+  // Counters cleared before each run: results counted before (a reference measured N times
+  // in one folder added its runs up) are not answered from the cache.
+  text += "counters: per run\n";
+  text += list("counted flags", countedBuildFlags());
+  // (Only when set, so that the keys of configs without them stay what they were.)
+  if (config.instructionWeights.given()) {
+    std::ostringstream w;
+    w << std::setprecision(17) << "instruction weights: memory " << config.instructionWeights.memory
+      << " divide " << config.instructionWeights.divide << '\n';
+    text += w.str();
+  }
+  if (config.memory.simulate) {
+    std::ostringstream w;
+    w << std::setprecision(17) << "memory: every run, misses d1 " << config.memory.d1Miss << " ll "
+      << config.memory.llMiss << '\n';
+    text += w.str() + list("simulated by", callgrindArgs(config.memory, "callgrind.out"));
+  }
+  for (const auto& [name, role] : config.functions)
+    text += "function:" + name + "=" + role.pipeline + '\n';
+  return text;
+}
+}  // namespace
+
 std::string Evaluator::settingsFingerprint(const std::string& caseName) const {
   const TestCase* c = caseName.empty() ? nullptr : selectCases({caseName}).front();
   std::lock_guard<std::mutex> lock(fingerprintMutex_);
@@ -153,23 +183,7 @@ std::string Evaluator::settingsFingerprint(const std::string& caseName) const {
     // copies ahead of the originals on the include path (overlayFlags). Bump when that changes.
     text += "build scheme: 2\n";
     text += "cost:" + config_.cost + '\n';
-    if (counting()) {
-      text += list("gcov", config_.gcov);
-      // Counters cleared before each run: results counted before (a reference measured N times
-      // in one folder added its runs up) are not answered from the cache.
-      text += "counters: per run\n";
-      text += list("counted flags", countedBuildFlags());
-      // (Only when set, so that the keys of configs without them stay what they were.)
-      if (config_.instructionWeights.given()) {
-        std::ostringstream w;
-        w << std::setprecision(17) << "instruction weights: memory "
-          << config_.instructionWeights.memory << " divide " << config_.instructionWeights.divide
-          << '\n';
-        text += w.str();
-      }
-      for (const auto& [name, role] : config_.functions)
-        text += "function:" + name + "=" + role.pipeline + '\n';
-    }
+    if (counting()) text += countedSettings(config_, list);
     const MetricsContract& m = config_.metrics;
     text += list("metrics", {m.accuracy, m.pipelines});
     // (Only when set, so that the keys of configs without them stay what they were.)

@@ -155,6 +155,17 @@ struct TargetConfig {
     double memory = 1, divide = 1;
     bool given() const { return memory != 1 || divide != 1; }
   } instructionWeights;
+  // With counts, the work the counts do not see (evaluation.memory): `simulate: every_run` runs
+  // each counted run under valgrind's callgrind with fixed caches (32 KiB 8-way L1s, an 8 MiB
+  // 16-way last level, 64-byte lines: the same misses on any machine) and adds to each line of
+  // a mutated file its cache misses (a first-level miss weighs `d1` instructions, one that also
+  // misses the last level `ll` more) and what its calls out of the mutated files (libm,
+  // libstdc++, the prebuilt rest) execute, their misses included.
+  struct Memory {
+    bool simulate = false;
+    double d1Miss = 10, llMiss = 100;
+    std::vector<std::string> valgrind = {"valgrind"};
+  } memory;
   // Optional picture of a run (kf-report): `renderArgs` appended to a case's run write images
   // into the folder {render}; the last file there matching `renderImage` (one * allowed) is shown.
   std::vector<std::string> renderArgs;

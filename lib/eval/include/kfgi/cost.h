@@ -14,6 +14,9 @@
 
 namespace kfgi {
 
+// The mutated file `path` is (the entry of `mutated` it ends with, after a '/'), or "".
+std::string mutatedFile(const std::string& path, const std::vector<std::string>& mutated);
+
 // Instructions per source line of the mutated files, from `objdump -d -l --inlines` of one
 // object: each instruction counts for the innermost inlined frame that lies in a mutated file
 // (code inlined from a header counts for the line that called it), the coverage counter
@@ -48,12 +51,19 @@ double instructionWeight(const std::string& insn, const TargetConfig::Instructio
 // functions that call it, in proportion to how often each call site ran (transitively, when a
 // caller is itself such a helper; "other" when no call site ran). With `lines`, also each line's
 // cost (count times weight), by file and line: where the run spent its work, which a search aims
-// its edits at (weights.hot).
+// its edits at (weights.hot). With `extra` (a line's cost beyond its instructions: its cache
+// misses and library calls, memory.h), each line's extra adds to its cost, in the pipeline of its
+// function, and each function's extra to that function's.
 using LineCosts = std::map<std::string, std::map<int, double>>;  // file -> line -> cost
 inline constexpr const char* kCallersPipeline = "callers";
+struct ExtraCosts {
+  LineCosts lines;                          // file -> line -> cost
+  std::map<std::string, double> functions;  // function -> cost at no line of a mutated file
+};
 std::map<std::string, double> pipelineCosts(const std::string& gcovJson, const LineWeights& weights,
                                             const std::vector<std::string>& mutated,
                                             const std::map<std::string, FunctionRole>& functions,
-                                            LineCosts* lines = nullptr);
+                                            LineCosts* lines = nullptr,
+                                            const ExtraCosts* extra = nullptr);
 
 }  // namespace kfgi

@@ -21,6 +21,8 @@
 
 namespace kfgi {
 
+struct SandboxLimits;
+
 // What one run of a case measured.
 struct CaseMetrics {
   double accuracy = 0;
@@ -242,7 +244,13 @@ class Evaluator {
   // of the variant's files.
   std::vector<std::string> writeSources(const Variant& v, Built& b) const;
   bool counting() const { return config_.cost == "counts"; }
-  // Reads the execution counts a counted run left in runDir into pipeline costs.
+  // Makes a case's run a counted one (its counters in runDir; under the cache simulation with
+  // evaluation.memory); timeoutKnown: a reference run of the case sets its timeout.
+  void countedRun(const std::string& runDir, std::vector<std::string>& argv, SandboxLimits& limits,
+                  bool timeoutKnown) const;
+  static constexpr const char* kCallgrindOut = "callgrind.out";
+  // Reads the execution counts a counted run left in runDir into pipeline costs (and the cache
+  // simulation's misses and library calls with evaluation.memory).
   std::map<std::string, double> countedCosts(const Built& b, const std::string& runDir,
                                              LineCosts* lines);
   // reference: a run of the unmodified program (with a check, its output is kept; a variant's
@@ -259,6 +267,7 @@ class Evaluator {
   std::vector<const TestCase*> selectCases(const std::vector<std::string>& names) const;
   void prepare(const TestCase& c) const;
   double timeoutFor(const TestCase& c) const;
+  bool timeoutKnown(const TestCase& c) const;
   std::shared_ptr<Workspace> newWorkspace(const std::string& hash) const;
   // The files the original units include, found once by the compiler (-M): the fingerprint of
   // those not indexed, and the target's own headers among them (under the root, relative to it),
