@@ -158,6 +158,21 @@ def summary(args, names, pipelines):
     print("\n".join(lines))
 
 
+def seed_timings(path, rows_dir, pipelines):
+    """OUT/rows/NAME.CASE.time.json from a variants.csv's timed columns, where none is there."""
+    with open(path) as f:
+        for r in csv.DictReader(f):
+            tpath = os.path.join(rows_dir, "%s.%s.time.json" % (r["variant"], r["case"]))
+            if os.path.exists(tpath) or not r.get("timed.computation"):
+                continue
+            row = {m: float(r["timed." + m]) for m in pipelines + ["computation"]
+                   if r.get("timed." + m)}
+            for end in ("lo", "hi"):
+                if r.get("timed.computation." + end):
+                    row["computation." + end] = float(r["timed.computation." + end])
+            save(tpath, row)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--config", required=True)
@@ -171,6 +186,8 @@ def main():
     ap.add_argument("--summary-only", action="store_true")
     ap.add_argument("--bin", default="build/bin")
     ap.add_argument("--pipelines", default="preprocessing,tracking,integration,raycasting")
+    ap.add_argument("--timings", help="a committed variants.csv whose timed columns stand for the "
+                    "time side (reused, not measured again; its intervals are the computation's)")
     args = ap.parse_args()
     if not args.case:
         sys.exit("cost-rank: name at least one --case (a held-out case)")
@@ -184,6 +201,8 @@ def main():
     pipelines = args.pipelines.split(",")
     rows_dir = os.path.join(args.out, "rows")
     os.makedirs(rows_dir, exist_ok=True)
+    if args.timings:
+        seed_timings(args.timings, rows_dir, pipelines)
     if not args.summary_only:
         for k, name in enumerate(names):
             patch = os.path.join(args.variants, name + ".patch")

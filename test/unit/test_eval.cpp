@@ -342,6 +342,32 @@ TEST(Memory, CallgrindCostsByLineAndCall) {
       Error);
 }
 
+// Calibrated once on the original: a line's extra per execution, a function's spread over its
+// lines by their counted cost; a variant's extra is its counts times the rates of the lines its
+// lines stand for.
+TEST(Memory, RatesPerExecutionAndTheirUseOnAVariant) {
+  const std::string calibration = R"J({"files": [{"file": "/ws/src/k.cpp", "functions": [],
+     "lines": [{"line_number": 8, "count": 4, "function_name": "_Z4walki"},
+               {"line_number": 9, "count": 2, "function_name": "_Z4walki"}]}]})J";
+  LineWeights w;
+  w.weight["src/k.cpp"] = {{8, 3}, {9, 1}};
+  ExtraCosts extra;
+  extra.lines["src/k.cpp"][8] = 40;
+  extra.functions["walk(int)"] = 70;  // over 4 x 3 + 2 x 1 = 14 of counted cost
+  const LineCosts rates = extraPerExecution(calibration, w, {"src/k.cpp"}, extra);
+  EXPECT_DOUBLE_EQ(rates.at("src/k.cpp").at(8), 40.0 / 4 + 70.0 * 3 / 14);
+  EXPECT_DOUBLE_EQ(rates.at("src/k.cpp").at(9), 70.0 * 1 / 14);
+  // A variant: a new line 1 on top (lines 9 and 10 are the old 8 and 9), line 8 runs twice as
+  // often, line 9 not at all.
+  const std::string variant = R"J({"files": [{"file": "/ws/src/k.cpp", "functions": [],
+     "lines": [{"line_number": 1, "count": 5}, {"line_number": 9, "count": 8},
+               {"line_number": 10, "count": 0}]}]})J";
+  const ExtraCosts v = extraFromRates(variant, {"src/k.cpp"}, rates,
+                                      {{"src/k.cpp", {0, 0, 0, 0, 0, 0, 0, 0, 0, 8, 9}}});
+  EXPECT_DOUBLE_EQ(v.lines.at("src/k.cpp").at(9), 8 * rates.at("src/k.cpp").at(8));
+  EXPECT_EQ(v.lines.at("src/k.cpp").size(), 1u);  // line 1 stands for nothing, line 10 never ran
+}
+
 TEST(Gain, LowerOrHigherIsBetter) {
   EXPECT_DOUBLE_EQ(gain(2, 1), 50);
   EXPECT_DOUBLE_EQ(gain(2, 3), -50);

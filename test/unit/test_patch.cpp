@@ -131,6 +131,26 @@ TEST(Patch, DiffAppliedWithGitAndPatchGivesTheSameBytes) {
 // The diff is a shortest edit script: with context enough for one hunk, its ' '/'-' lines give
 // `before`, its ' '/'+' lines give `after`, and it changes N + M - 2 LCS lines (a textbook
 // dynamic programme on small random files over a few distinct lines, many repeated).
+// What each line of a variant stands for in the original: its old place when unchanged, the
+// line it copies (an inserted statement), the line it changes in place, or none.
+TEST(Diff, LineMapFollowsEditsThroughShiftedLines) {
+  const std::string before = "a();\n  b = 1;\n  c();\nd();\n";
+  // b's literal changed, c copied before d, a new line at the top.
+  const std::string after = "x();\na();\n  b = 2;\n  c();\n    c();\nd();\n";
+  const std::vector<int> m = lineMap(before, after);
+  ASSERT_EQ(m.size(), 7u);
+  EXPECT_EQ(m[1], 0);  // x(): new, no original
+  EXPECT_EQ(m[2], 1);
+  EXPECT_EQ(m[3], 2);  // b = 2 stands for b = 1 (changed in place)
+  EXPECT_EQ(m[4], 3);
+  EXPECT_EQ(m[5], 3);  // the copy of c() stands for c()
+  EXPECT_EQ(m[6], 4);
+  // A deleted line: the ones after it move up.
+  const std::vector<int> d = lineMap(before, "a();\n  c();\nd();\n");
+  EXPECT_EQ(d, (std::vector<int>{0, 1, 3, 4}));
+  EXPECT_EQ(lineMap(before, before), (std::vector<int>{0, 1, 2, 3, 4}));
+}
+
 TEST(Diff, ShortestEditScriptOnRandomFiles) {
   Rng rng(11);
   for (int trial = 0; trial < 400; ++trial) {

@@ -547,7 +547,8 @@ class TargetConfigReader {
     weight("divide", c.instructionWeights.divide);
   }
 
-  // evaluation.memory: {simulate: every_run, miss_weights: {d1: W, ll: W}, valgrind: [...]}
+  // evaluation.memory: {simulate: every_run | reference | none, calibration_args: [...],
+  // miss_weights: {d1: W, ll: W}, valgrind: [...]}
   void readMemory(const YAML::Node& m) {
     const std::string where = "evaluation.memory";
     if (c.cost != "counts")
@@ -555,31 +556,44 @@ class TargetConfigReader {
     if (!m.IsMap())
       throw Error(path + ": '" + where +
                   "' must be a mapping {simulate: every_run, miss_weights: {d1: W, ll: W}}");
-    checkKeys(m, where, {"simulate", "miss_weights", "valgrind"}, path);
+    checkKeys(m, where, {"simulate", "miss_weights", "valgrind", "calibration_args"}, path);
     const std::string simulate =
         m["simulate"] ? yamlString(m["simulate"], where + ".simulate", path) : "every_run";
-    if (simulate != "every_run" && simulate != "none")
+    using S = TargetConfig::Memory::Simulate;
+    if (simulate == "every_run")
+      c.memory.simulate = S::EveryRun;
+    else if (simulate == "reference")
+      c.memory.simulate = S::Reference;
+    else if (simulate != "none")
       throw Error(path + ": '" + where + ".simulate' is '" + shownText(simulate) +
-                  "'; it must be every_run or none");
-    c.memory.simulate = simulate == "every_run";
-    if (const YAML::Node w = m["miss_weights"]) {
-      if (!w.IsMap())
-        throw Error(path + ": '" + where + ".miss_weights' must be a mapping {d1: W, ll: W}");
-      checkKeys(w, where + ".miss_weights", {"d1", "ll"}, path);
-      auto weight = [&](const char* key, double& out) {
-        if (!w[key]) return;
-        const std::string name = where + ".miss_weights." + key;
-        out = yamlNumber(w[key], name, path);
-        if (!(out >= 0) || !std::isfinite(out))
-          throw Error(path + ": '" + name + "' is " + w[key].as<std::string>() +
-                      "; it must be a number of instructions, 0 or more");
-      };
-      weight("d1", c.memory.d1Miss);
-      weight("ll", c.memory.llMiss);
+                  "'; it must be every_run, reference or none");
+    if (m["calibration_args"]) {
+      if (!c.memory.calibrated())
+        throw Error(path + ": '" + where +
+                    ".calibration_args' shorten the reference's simulation; they need 'simulate: "
+                    "reference'");
+      c.memory.calibrationArgs =
+          yamlStrings(m["calibration_args"], where + ".calibration_args", path);
     }
+    if (const YAML::Node w = m["miss_weights"]) readMissWeights(w, where + ".miss_weights");
     if (m["valgrind"]) c.memory.valgrind = yamlStrings(m["valgrind"], where + ".valgrind", path);
     if (c.memory.valgrind.empty())
       throw Error(path + ": '" + where + ".valgrind' must name a program");
+  }
+
+  void readMissWeights(const YAML::Node& w, const std::string& where) {
+    if (!w.IsMap()) throw Error(path + ": '" + where + "' must be a mapping {d1: W, ll: W}");
+    checkKeys(w, where, {"d1", "ll"}, path);
+    auto weight = [&](const char* key, double& out) {
+      if (!w[key]) return;
+      const std::string name = where + "." + key;
+      out = yamlNumber(w[key], name, path);
+      if (!(out >= 0) || !std::isfinite(out))
+        throw Error(path + ": '" + name + "' is " + w[key].as<std::string>() +
+                    "; it must be a number of instructions, 0 or more");
+    };
+    weight("d1", c.memory.d1Miss);
+    weight("ll", c.memory.llMiss);
   }
 
   // validation: how far a variant's accuracy may fall on a validation case

@@ -369,4 +369,74 @@ std::map<std::string, double> pipelineCosts(const std::string& gcovJson, const L
   return cost;
 }
 
+namespace {
+// gcov's lines of the mutated files that ran: count and function (gcov's name, or else the line
+// table's), by file and line.
+std::map<std::pair<std::string, int>, std::pair<double, std::string>> countsOf(
+    const std::string& gcovJson, const LineWeights& weights,
+    const std::vector<std::string>& mutated) {
+  json j;
+  try {
+    j = json::parse(gcovJson);
+  } catch (const json::exception& e) {
+    throw Error(std::string("gcov JSON: ") + e.what());
+  }
+  return ranLines(j, weights, mutated, nullptr).ran;
+}
+}  // namespace
+
+LineCosts extraPerExecution(const std::string& gcovJson, const LineWeights& weights,
+                            const std::vector<std::string>& mutated, const ExtraCosts& extra) {
+  const auto ran = countsOf(gcovJson, weights, mutated);
+  LineCosts rates;
+  std::map<std::string, double> spread = extra.functions;  // by function: what lines cannot take
+  for (const auto& [file, costs] : extra.lines) {
+    const auto fileFunctions = weights.function.find(file);
+    for (const auto& [line, c] : costs) {
+      const auto it = ran.find({file, line});
+      if (it != ran.end() && it->second.first > 0) {
+        rates[file][line] += c / it->second.first;
+      } else if (fileFunctions != weights.function.end() && fileFunctions->second.count(line)) {
+        spread[fileFunctions->second.at(line)] += c;
+      }
+    }
+  }
+  auto weightOf = [&](const std::string& file, int line) {
+    const auto f = weights.weight.find(file);
+    if (f == weights.weight.end()) return 1.0;
+    const auto w = f->second.find(line);
+    return w == f->second.end() ? 1.0 : w->second;
+  };
+  for (const auto& [fn, c] : spread) {
+    double total = 0;
+    for (const auto& [at, run] : ran) {
+      if (sameFunction(run.second, fn)) total += run.first * weightOf(at.first, at.second);
+    }
+    if (total <= 0) continue;
+    for (const auto& [at, run] : ran) {
+      if (sameFunction(run.second, fn))
+        rates[at.first][at.second] += c * weightOf(at.first, at.second) / total;
+    }
+  }
+  return rates;
+}
+
+ExtraCosts extraFromRates(const std::string& gcovJson, const std::vector<std::string>& mutated,
+                          const LineCosts& rates,
+                          const std::map<std::string, std::vector<int>>& lineMaps) {
+  ExtraCosts extra;
+  for (const auto& [at, run] : countsOf(gcovJson, {}, mutated)) {
+    const auto& [file, line] = at;
+    const auto fileRates = rates.find(file);
+    if (fileRates == rates.end()) continue;
+    int original = line;
+    if (const auto map = lineMaps.find(file); map != lineMaps.end())
+      original =
+          line > 0 && static_cast<std::size_t>(line) < map->second.size() ? map->second[line] : 0;
+    const auto rate = fileRates->second.find(original);
+    if (rate != fileRates->second.end()) extra.lines[file][line] += run.first * rate->second;
+  }
+  return extra;
+}
+
 }  // namespace kfgi

@@ -23,7 +23,6 @@
 
 #include "eval_internal.h"
 #include "kfgi/error.h"
-#include "kfgi/memory.h"
 #include "kfgi/sandbox.h"
 #include "kfgi/shell.h"
 #include "kfgi/text_file.h"
@@ -613,73 +612,6 @@ void removeCounters(const std::string& runDir) {
 }
 }  // namespace
 
-namespace {
-std::string wholeFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in) throw Error("cannot read " + p.string());
-  return text.str();
-}
-}  // namespace
-
-// A counted run: its counters go to its own folder (gcov's GCOV_PREFIX; the object's own folder
-// stripped), and with evaluation.memory it runs under callgrind, which writes callgrind.out
-// there. The simulation is some 35 to 60 times slower than the program: without a reference
-// run to time it by, the first timeout is stretched as much.
-void Evaluator::countedRun(const std::string& runDir, std::vector<std::string>& argv,
-                           SandboxLimits& limits, bool timeoutKnown) const {
-  limits.env = {"GCOV_PREFIX=" + runDir, "GCOV_PREFIX_STRIP=1000"};
-  if (!config_.memory.simulate) return;
-  std::vector<std::string> sim =
-      callgrindArgs(config_.memory, (fs::path(runDir) / kCallgrindOut).string());
-  sim[0] = absoluteProgram(sim[0]);
-  argv.insert(argv.begin(), sim.begin(), sim.end());
-  limits.addressSpaceBytes = RLIM_INFINITY;  // valgrind reserves its own address space
-  limits.cpuSeconds *= 60;
-  if (!timeoutKnown) limits.timeoutSeconds *= 60;
-}
-
-std::map<std::string, double> Evaluator::countedCosts(const Built& b, const std::string& runDir,
-                                                      LineCosts* lines) {
-  std::vector<std::string> argv = config_.gcov;
-  argv[0] = absoluteProgram(argv[0]);
-  argv.insert(argv.end(), {"--json-format", "--stdout"});
-  for (const auto& notes : b.notes) {
-    const fs::path name = fs::path(notes).filename();
-    const fs::path counts = fs::path(runDir) / name.stem().concat(".gcda");
-    if (!fs::exists(counts))
-      throw Error("no execution counts written (" + counts.filename().string() +
-                  "): the run did not end normally");
-    fs::copy_file(notes, fs::path(runDir) / name, fs::copy_options::overwrite_existing);
-    argv.push_back(counts.string());
-  }
-  SandboxLimits limits;
-  limits.timeoutSeconds = 120;
-  limits.keepOutputBytes = 512u << 20;
-  const SandboxResult r = runStarted(argv, runDir, limits, "gcov");
-  if (r.end != SandboxResult::End::Exited || r.exitCode != 0) {
-    std::string why = firstError(r.stderrTail + "\n" + r.stdoutTail.substr(0, 4096));
-    if (why.empty()) {
-      why = r.end == SandboxResult::End::Exited
-                ? "exit " + std::to_string(r.exitCode) + ", no message"
-            : r.end == SandboxResult::End::TimedOut
-                ? "timed out after 120 s"
-                : "killed by signal " + std::to_string(r.signal);
-    }
-    failIfOutOfSpace("gcov", why, runDir);
-    throw Error("gcov failed (" + argv[0] + " on " + std::to_string(b.notes.size()) +
-                " counts file(s) in " + runDir + "): " + why);
-  }
-  if (!config_.memory.simulate)
-    return pipelineCosts(r.stdoutTail, b.weights, b.mutated, config_.functions, lines);
-  const fs::path simulated = fs::path(runDir) / kCallgrindOut;
-  if (!fs::exists(simulated))
-    throw Error("no cache simulation written (" + simulated.string() + "): did valgrind run?");
-  const MemoryCosts extra = callgrindCosts(wholeFile(simulated), b.mutated, config_.memory);
-  return pipelineCosts(r.stdoutTail, b.weights, b.mutated, config_.functions, lines, &extra);
-}
-
 std::string Evaluator::outputPath(const std::string& runDir) const {
   return (fs::path(runDir) / (config_.output.empty() ? "stdout.txt" : config_.output)).string();
 }
@@ -843,7 +775,7 @@ CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::stri
   limits.timeoutSeconds = timeoutFor(c);
   limits.cpuSeconds = config_.limits.cpuSeconds;
   limits.keepOutputBytes = config_.limits.outputKb << 10;
-  if (b.counted) countedRun(runDir, argv, limits, timeoutKnown(c));
+  if (b.counted) countedRun(b, runDir, argv, limits, timeoutKnown(c));
   if (b.sanitized) {
     limits.addressSpaceBytes = RLIM_INFINITY;  // the shadow memory is reserved, not used
     limits.timeoutSeconds *= 5;
@@ -887,7 +819,7 @@ CaseResult Evaluator::runCase(const Built& b, const TestCase& c, const std::stri
   }
   if (b.counted) {
     try {
-      r.metrics.pipelines = countedCosts(b, runDir, &r.metrics.lines);
+      r.metrics.pipelines = countedCosts(b, c, runDir, &r.metrics.lines);
     } catch (const InfrastructureError&) {
       throw;
     } catch (const Error& e) {

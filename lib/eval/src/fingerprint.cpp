@@ -143,11 +143,13 @@ std::string countedSettings(const TargetConfig& config, const List& list) {
       << " divide " << config.instructionWeights.divide << '\n';
     text += w.str();
   }
-  if (config.memory.simulate) {
+  if (config.memory.simulate != TargetConfig::Memory::Simulate::None) {
     std::ostringstream w;
-    w << std::setprecision(17) << "memory: every run, misses d1 " << config.memory.d1Miss << " ll "
-      << config.memory.llMiss << '\n';
+    w << std::setprecision(17)
+      << (config.memory.everyRun() ? "memory: every run" : "memory: calibrated/1") << ", misses d1 "
+      << config.memory.d1Miss << " ll " << config.memory.llMiss << '\n';
     text += w.str() + list("simulated by", callgrindArgs(config.memory, "callgrind.out"));
+    if (config.memory.calibrated()) text += list("calibrated with", config.memory.calibrationArgs);
   }
   for (const auto& [name, role] : config.functions)
     text += "function:" + name + "=" + role.pipeline + '\n';

@@ -31,6 +31,9 @@ void Evaluator::measureReference(const std::vector<std::string>& caseNames, int 
   const Variant v = applyPatch(Patch{}, index_);
   const Built b = build(v, counting());
   if (b.outcome != Outcome::Ok) throw Error("the unmodified target does not build: " + b.detail);
+  if (counting() && config_.memory.calibrated()) {
+    for (const TestCase* c : cases) calibrateMemory(b, *c);
+  }
   for (int r = 0; r < repeats; ++r) {
     for (const TestCase* c : cases) {
       const CaseResult res =

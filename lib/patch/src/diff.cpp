@@ -185,6 +185,43 @@ std::string unifiedDiff(const std::string& path, const std::string& before,
   return out;
 }
 
+std::vector<int> lineMap(const std::string& before, const std::string& after) {
+  const auto a = splitLines(before), b = splitLines(after);
+  const auto ops = shortestEditScript(a, b);
+  std::vector<int> map(b.size() + 1, 0);
+  std::unordered_map<std::string_view, int> firstWithText;  // trimmed text -> its first line
+  auto trimmed = [](std::string_view l) {
+    const std::size_t s = l.find_first_not_of(" \t\r\n"), e = l.find_last_not_of(" \t\r\n");
+    return s == std::string_view::npos ? std::string_view() : l.substr(s, e - s + 1);
+  };
+  for (std::size_t k = a.size(); k-- > 0;) firstWithText[trimmed(a[k])] = static_cast<int>(k) + 1;
+  std::size_t i = 0, ai = 0, bi = 0;
+  while (i < ops.size()) {
+    if (ops[i] == Op::Equal) {
+      map[++bi] = static_cast<int>(++ai);
+      ++i;
+      continue;
+    }
+    // A change: its k-th new line stands for its k-th old one; new lines beyond them for an
+    // old line of the same text anywhere (a copied statement), else for none.
+    std::vector<int> removed, added;
+    for (; i < ops.size() && ops[i] != Op::Equal; ++i) {
+      if (ops[i] == Op::Delete)
+        removed.push_back(static_cast<int>(++ai));
+      else
+        added.push_back(static_cast<int>(++bi));
+    }
+    for (std::size_t k = 0; k < added.size(); ++k) {
+      const auto same = firstWithText.find(trimmed(b[added[k] - 1]));
+      if (same != firstWithText.end() && !same->first.empty())
+        map[added[k]] = same->second;
+      else if (k < removed.size())
+        map[added[k]] = removed[k];
+    }
+  }
+  return map;
+}
+
 std::string unifiedDiff(const Index& index, const Variant& variant, int context) {
   std::string out;
   for (const SourceFile& f : index.files) {

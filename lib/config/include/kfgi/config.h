@@ -155,16 +155,23 @@ struct TargetConfig {
     double memory = 1, divide = 1;
     bool given() const { return memory != 1 || divide != 1; }
   } instructionWeights;
-  // With counts, the work the counts do not see (evaluation.memory): `simulate: every_run` runs
-  // each counted run under valgrind's callgrind with fixed caches (32 KiB 8-way L1s, an 8 MiB
-  // 16-way last level, 64-byte lines: the same misses on any machine) and adds to each line of
-  // a mutated file its cache misses (a first-level miss weighs `d1` instructions, one that also
-  // misses the last level `ll` more) and what its calls out of the mutated files (libm,
-  // libstdc++, the prebuilt rest) execute, their misses included.
+  // With counts, the work the counts do not see (evaluation.memory), from valgrind's callgrind
+  // with fixed caches (32 KiB 8-way L1s, an 8 MiB 16-way last level, 64-byte lines: the same
+  // misses on any machine): a line of a mutated file costs, beside its instructions, its cache
+  // misses (a first-level miss weighs `d1` instructions, one that also misses the last level
+  // `ll` more) and what its calls out of the mutated files (libm, libstdc++, the prebuilt rest)
+  // execute, their misses included. `every_run`: each counted run is simulated (exact; some 35
+  // to 60 times slower). `reference`: the unmodified program is simulated once per case (with
+  // `calibration_args` appended, e.g. fewer frames), which gives each line its extra cost per
+  // execution; a variant's runs are native, each line's extra its count times the rate of the
+  // line it stands for in the original (lineMap).
   struct Memory {
-    bool simulate = false;
+    enum class Simulate { None, EveryRun, Reference } simulate = Simulate::None;
     double d1Miss = 10, llMiss = 100;
     std::vector<std::string> valgrind = {"valgrind"};
+    std::vector<std::string> calibrationArgs;
+    bool everyRun() const { return simulate == Simulate::EveryRun; }
+    bool calibrated() const { return simulate == Simulate::Reference; }
   } memory;
   // Optional picture of a run (kf-report): `renderArgs` appended to a case's run write images
   // into the folder {render}; the last file there matching `renderImage` (one * allowed) is shown.

@@ -66,4 +66,17 @@ std::map<std::string, double> pipelineCosts(const std::string& gcovJson, const L
                                             LineCosts* lines = nullptr,
                                             const ExtraCosts* extra = nullptr);
 
+// A calibration run's extra cost (its cache simulation) per execution of each line: a line's
+// extra over its count; a function's extra (code at no line of a mutated file) and that of a
+// line gcov never saw run spread over the function's lines that ran, in proportion to their
+// counted cost (count times weight), then over their counts.
+LineCosts extraPerExecution(const std::string& gcovJson, const LineWeights& weights,
+                            const std::vector<std::string>& mutated, const ExtraCosts& extra);
+// A native run's extra cost from those rates: each line's count times the rate of the line it
+// stands for in the calibrated program (`lineMaps[file][line]`, lineMap's; a file without one is
+// unchanged; 0 stands for no line, whose extra is then none).
+ExtraCosts extraFromRates(const std::string& gcovJson, const std::vector<std::string>& mutated,
+                          const LineCosts& rates,
+                          const std::map<std::string, std::vector<int>>& lineMaps);
+
 }  // namespace kfgi

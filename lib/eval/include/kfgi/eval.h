@@ -223,6 +223,7 @@ class Evaluator {
     std::vector<std::string> notes, mutated;
     LineWeights weights;
     std::map<std::size_t, CaseResult> ran;  // cases already run beside the build (cost counts)
+    bool simulated = false;  // its counted runs under the cache simulation (a calibration)
   };
   // evaluateBatch's parts: the plan of each variant (its code, what the cache holds), the builds
   // that run ahead, and each variant's evaluation from its plan and build.
@@ -246,13 +247,20 @@ class Evaluator {
   bool counting() const { return config_.cost == "counts"; }
   // Makes a case's run a counted one (its counters in runDir; under the cache simulation with
   // evaluation.memory); timeoutKnown: a reference run of the case sets its timeout.
-  void countedRun(const std::string& runDir, std::vector<std::string>& argv, SandboxLimits& limits,
-                  bool timeoutKnown) const;
-  static constexpr const char* kCallgrindOut = "callgrind.out";
+  void countedRun(const Built& b, const std::string& runDir, std::vector<std::string>& argv,
+                  SandboxLimits& limits, bool timeoutKnown) const;
   // Reads the execution counts a counted run left in runDir into pipeline costs (and the cache
   // simulation's misses and library calls with evaluation.memory).
-  std::map<std::string, double> countedCosts(const Built& b, const std::string& runDir,
-                                             LineCosts* lines);
+  std::map<std::string, double> countedCosts(const Built& b, const TestCase& c,
+                                             const std::string& runDir, LineCosts* lines);
+  std::string gcovJsonOf(const Built& b, const std::string& runDir) const;
+  // With memory: reference, the unmodified program's extra cost per execution of each line of
+  // case c, simulated once (calibrateMemory, from measureReference) and stored beside the
+  // reference runs; a variant's extra cost from them (its lines mapped to the original's).
+  void calibrateMemory(const Built& reference, const TestCase& c);
+  std::string calibrationKey(const std::string& caseName) const;
+  const LineCosts& memoryRates(const TestCase& c) const;
+  ExtraCosts calibratedExtra(const Built& b, const TestCase& c, const std::string& gcovJson) const;
   // reference: a run of the unmodified program (with a check, its output is kept; a variant's
   // run is checked against it).
   CaseResult runCase(const Built& b, const TestCase& c, const std::string& runDir,
@@ -290,6 +298,8 @@ class Evaluator {
   std::string referenceHash_;  // the unmodified variant's content hash
   mutable std::optional<Dependencies> dependencies_;
   int runsSinceReference_ = 0;
+  mutable std::mutex ratesMutex_;
+  mutable std::map<std::string, LineCosts> memoryRates_;  // by case (memory: reference)
   mutable std::mutex fingerprintMutex_;
   mutable std::string buildFingerprint_;  // the case-independent part
   mutable std::map<std::string, std::string> caseFingerprint_;

@@ -88,6 +88,12 @@ std::string unifiedDiff(const Index& index, const Variant& variant, int context 
 std::string unifiedDiff(const std::string& path, const std::string& before,
                         const std::string& after, int context = 3);
 
+// For each line of `after` (1-based; element 0 unused), the line of `before` it stands for, or
+// 0: an unchanged line its old place; a line of a change whose text is an old line's (a copied
+// statement) that line; else, the k-th new line of a change its k-th old line (a literal or
+// operator changed in place); else none (a deleted line stands for nothing).
+std::vector<int> lineMap(const std::string& before, const std::string& after);
+
 // Site edits' values. The operators an operator of `cls` may become (itself included; empty
 // for an unknown class), and whether `text` is a literal that may stand where a literal of
 // `type` is (decimal or floating forms of that type; "" when it may, else why not).
