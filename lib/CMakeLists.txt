@@ -44,7 +44,7 @@ target_link_libraries(kfgi_patch PUBLIC kfgi_db)
 
 # eval: build and run variants in a sandbox, classify, cache by content hash, executors.
 add_library(kfgi_eval STATIC eval/src/sandbox.cpp eval/src/eval.cpp eval/src/metrics_json.cpp
-            eval/src/fingerprint.cpp eval/src/reference.cpp eval/src/executor.cpp eval/src/cost.cpp eval/src/memory.cpp eval/src/counted.cpp
+            eval/src/fingerprint.cpp eval/src/reference.cpp eval/src/executor.cpp eval/src/cost.cpp eval/src/memory.cpp eval/src/counted.cpp eval/src/workspace.cpp eval/src/run_case.cpp
             eval/src/validation.cpp)
 target_include_directories(kfgi_eval PUBLIC eval/include)
 target_link_libraries(kfgi_eval PUBLIC kfgi_patch kfgi_config kfgi_db PRIVATE nlohmann_json::nlohmann_json Threads::Threads)

@@ -1,8 +1,9 @@
-// What the evaluator's translation units (eval.cpp, fingerprint.cpp, reference.cpp,
-// metrics_json.cpp) share and its public header does not show: helpers of eval.cpp, and the
-// definition of a variant's workspace.
+// What the evaluator's translation units (eval.cpp, workspace.cpp, run_case.cpp, counted.cpp,
+// fingerprint.cpp, reference.cpp, metrics_json.cpp) share and its public header does not show:
+// helpers of eval.cpp, and the definition of a variant's workspace.
 #pragma once
 
+#include <chrono>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -40,6 +41,16 @@ double median(std::vector<double> v);
 // Runs a command in the sandbox, retrying a start that failed for want of resources.
 SandboxResult runStarted(const std::vector<std::string>& argv, const std::string& dir,
                          const SandboxLimits& limits, const std::string& what);
+
+double seconds(std::chrono::steady_clock::time_point since);
+double loadAverage();
+// Throws an InfrastructureError when a build step was killed from outside (not its own doing).
+void failIfKilled(const std::string& what, const SandboxResult& r);
+// Runs a variant's program as a user of its own, again when its end was the machine's doing.
+SandboxResult runAsItsOwn(const std::vector<std::string>& argv, const std::string& dir,
+                          SandboxLimits limits, const std::string& what);
+// The outcome of a case's run (and its detail) from how the sandbox saw it end.
+Outcome outcomeOfRun(const SandboxResult& r, std::string& detail);
 
 }  // namespace kfgi::detail
 
