@@ -47,7 +47,7 @@ add_library(kfgi_eval STATIC eval/src/sandbox.cpp eval/src/eval.cpp eval/src/met
             eval/src/fingerprint.cpp eval/src/reference.cpp eval/src/executor.cpp eval/src/cost.cpp eval/src/memory.cpp eval/src/counted.cpp eval/src/workspace.cpp eval/src/run_case.cpp
             eval/src/validation.cpp)
 target_include_directories(kfgi_eval PUBLIC eval/include)
-target_link_libraries(kfgi_eval PUBLIC kfgi_patch kfgi_config kfgi_db PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(kfgi_eval PUBLIC kfgi_patch kfgi_config kfgi_db PRIVATE kfgi_stats nlohmann_json::nlohmann_json Threads::Threads)
 
 # search: GISMOE + Novelty Search, NSGA-II, random; descriptors, archive, fronts; resumable runs.
 add_library(kfgi_search STATIC search/src/novelty.cpp search/src/pareto.cpp search/src/method.cpp search/src/method_novelty.cpp search/src/method_nsga2.cpp search/src/method_random.cpp search/src/method_local.cpp search/src/method_sweep.cpp search/src/method_map_elites.cpp search/src/run.cpp search/src/run_folder.cpp search/src/search_config.cpp)

@@ -215,12 +215,6 @@ const json* at(const json& j, const std::string& dotted) {
   return cur;
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 // A sandbox that cannot start the program (the machine out of processes, say), or whose monitor
 // died while the program ran, says nothing about the variant: try again a little later, then
 // fail the evaluation rather than store it.

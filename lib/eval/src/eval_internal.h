@@ -37,7 +37,6 @@ std::vector<std::string> overlayFlags(const std::vector<std::string>& argv,
                                       const std::vector<std::string>& paths);
 // The value at a dotted path of a JSON object, or null.
 const nlohmann::json* at(const nlohmann::json& j, const std::string& dotted);
-double median(std::vector<double> v);
 // Runs a command in the sandbox, retrying a start that failed for want of resources.
 SandboxResult runStarted(const std::vector<std::string>& argv, const std::string& dir,
                          const SandboxLimits& limits, const std::string& what);

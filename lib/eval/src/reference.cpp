@@ -10,6 +10,7 @@
 #include "kfgi/error.h"
 #include "kfgi/eval.h"
 #include "kfgi/sandbox.h"
+#include "kfgi/stats.h"
 #include "kfgi/text_file.h"
 
 namespace fs = std::filesystem;

@@ -26,6 +26,7 @@
 #include "kfgi/eval.h"
 #include "kfgi/sandbox.h"
 #include "kfgi/shell.h"
+#include "kfgi/stats.h"
 #include "kfgi/text_file.h"
 
 namespace fs = std::filesystem;
