@@ -104,7 +104,8 @@ void describe(CLI::App& app, Options& o) {
   app.add_flag("--accept-config-change", o.acceptConfigChange,
                "--resume: go on although the target config changed since the run started");
   app.add_option("--confirm", o.confirmDir,
-                 "A/B-time the front of the run in this folder (no search): confirmed.csv");
+                 "A/B-time the front of the run in this folder (no search): confirmed.csv; an "
+                 "alias of kf-patch confirm RUN (one implementation, confirmRunFolder)");
   app.add_option("--pairs", o.pairs,
                  "confirmation: interleaved A/B pairs per member (given with a search: confirm its "
                  "front when it ends)")
