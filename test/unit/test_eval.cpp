@@ -335,6 +335,29 @@ TEST(Memory, CallgrindCostsByLineAndCall) {
   EXPECT_DOUBLE_EQ(cost.at("walk"), 4 + 1 + 360 + 3010 + 30);  // weight 1 per line, no objdump
   EXPECT_DOUBLE_EQ(cost.at("help"), 5 + 10);
   EXPECT_DOUBLE_EQ(lines.at("src/k.cpp").at(9), 1 + 3010);
+  // A call out of the mutated files that comes back into them (std::function's invoker calling
+  // the kernel): only the part spent outside is charged. The invoker spends 100 itself and
+  // calls kernel (in k.cpp) for 900: the call site pays 100 of its 1000.
+  const std::string invoke =
+      "events: Ir D1mr\n"
+      "fl=/ws/src/k.cpp\n"
+      "fn=frame()\n"
+      "cfi=/usr/include/c++/12/bits/std_function.h\n"
+      "cfn=std::_Function_handler::_M_invoke\n"
+      "calls=1 10\n"
+      "40 1000\n"
+      "fn=kernel()\n"
+      "50 900\n"
+      "fl=/usr/include/c++/12/bits/std_function.h\n"
+      "fn=std::_Function_handler::_M_invoke\n"
+      "10 100\n"
+      "cfi=/ws/src/k.cpp\n"
+      "cfn=kernel()\n"
+      "calls=1 50\n"
+      "11 900\n";
+  const MemoryCosts back = callgrindCosts(invoke, {"src/k.cpp"}, memory);
+  EXPECT_DOUBLE_EQ(back.lines.at("src/k.cpp").at(40), 100);
+  EXPECT_EQ(back.lines.at("src/k.cpp").count(50), 0u);  // kernel's own instructions: counted
   // Not a callgrind file, or one compressed: refused.
   EXPECT_THROW(callgrindCosts("fn=f\n8 1\n", {"src/k.cpp"}, memory), Error);
   EXPECT_THROW(

@@ -291,6 +291,25 @@ void addExtra(const ExtraCosts& extra, const LineWeights& weights, RanLines& ran
   for (const auto& [fn, c] : extra.functions) ran.costOf[fn] += c;
 }
 
+// A run's extra cost from calibrated rates (extraFromRates), from its lines that ran.
+ExtraCosts fromRates(
+    const std::map<std::pair<std::string, int>, std::pair<double, std::string>>& ran,
+    const LineRates& rates) {
+  ExtraCosts extra;
+  for (const auto& [at, run] : ran) {
+    const auto& [file, line] = at;
+    const auto fileRates = rates.perExecution.find(file);
+    if (fileRates == rates.perExecution.end()) continue;
+    int original = line;
+    if (const auto map = rates.lineMaps.find(file); map != rates.lineMaps.end())
+      original =
+          line > 0 && static_cast<std::size_t>(line) < map->second.size() ? map->second[line] : 0;
+    const auto rate = fileRates->second.find(original);
+    if (rate != fileRates->second.end()) extra.lines[file][line] += run.first * rate->second;
+  }
+  return extra;
+}
+
 // Each function's share of pipelines: its own, or for a `callers` helper its call sites'
 // (transitively, in proportion to how often each site ran).
 class PipelineShares {
@@ -352,7 +371,8 @@ class PipelineShares {
 std::map<std::string, double> pipelineCosts(const std::string& gcovJson, const LineWeights& weights,
                                             const std::vector<std::string>& mutated,
                                             const std::map<std::string, FunctionRole>& functions,
-                                            LineCosts* lines, const ExtraCosts* extra) {
+                                            LineCosts* lines, const ExtraCosts* extra,
+                                            const LineRates* rates) {
   json j;
   try {
     j = json::parse(gcovJson);
@@ -361,6 +381,7 @@ std::map<std::string, double> pipelineCosts(const std::string& gcovJson, const L
   }
   RanLines ran = ranLines(j, weights, mutated, lines);
   if (extra) addExtra(*extra, weights, ran, lines);
+  if (rates) addExtra(fromRates(ran.ran, *rates), weights, ran, lines);
   PipelineShares shares(weights, ran, functions);
   std::map<std::string, double> cost;
   for (const auto& [fn, c] : ran.costOf) {
@@ -424,19 +445,7 @@ LineCosts extraPerExecution(const std::string& gcovJson, const LineWeights& weig
 ExtraCosts extraFromRates(const std::string& gcovJson, const std::vector<std::string>& mutated,
                           const LineCosts& rates,
                           const std::map<std::string, std::vector<int>>& lineMaps) {
-  ExtraCosts extra;
-  for (const auto& [at, run] : countsOf(gcovJson, {}, mutated)) {
-    const auto& [file, line] = at;
-    const auto fileRates = rates.find(file);
-    if (fileRates == rates.end()) continue;
-    int original = line;
-    if (const auto map = lineMaps.find(file); map != lineMaps.end())
-      original =
-          line > 0 && static_cast<std::size_t>(line) < map->second.size() ? map->second[line] : 0;
-    const auto rate = fileRates->second.find(original);
-    if (rate != fileRates->second.end()) extra.lines[file][line] += run.first * rate->second;
-  }
-  return extra;
+  return fromRates(countsOf(gcovJson, {}, mutated), LineRates{rates, lineMaps});
 }
 
 }  // namespace kfgi

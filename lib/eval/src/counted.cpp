@@ -104,8 +104,9 @@ std::map<std::string, double> Evaluator::countedCosts(const Built& b, const Test
     return pipelineCosts(gcov, b.weights, b.mutated, config_.functions, lines, &extra);
   }
   if (config_.memory.calibrated()) {
-    const ExtraCosts extra = calibratedExtra(b, c, gcov);
-    return pipelineCosts(gcov, b.weights, b.mutated, config_.functions, lines, &extra);
+    const std::map<std::string, std::vector<int>> maps = changedLineMaps(b);
+    const LineRates rates{memoryRates(c), maps};
+    return pipelineCosts(gcov, b.weights, b.mutated, config_.functions, lines, nullptr, &rates);
   }
   return pipelineCosts(gcov, b.weights, b.mutated, config_.functions, lines);
 }
@@ -162,8 +163,7 @@ const LineCosts& Evaluator::memoryRates(const TestCase& c) const {
   return memoryRates_[c.name] = std::move(rates);
 }
 
-ExtraCosts Evaluator::calibratedExtra(const Built& b, const TestCase& c,
-                                      const std::string& gcovJson) const {
+std::map<std::string, std::vector<int>> Evaluator::changedLineMaps(const Built& b) const {
   std::map<std::string, std::vector<int>> maps;
   for (const auto& path : b.mutated) {
     const SourceFile* original = nullptr;
@@ -174,7 +174,7 @@ ExtraCosts Evaluator::calibratedExtra(const Built& b, const TestCase& c,
     const std::string text = wholeFile(fs::path(b.workspace) / "src" / path);
     if (text != original->content) maps[path] = lineMap(original->content, text);
   }
-  return extraFromRates(gcovJson, b.mutated, memoryRates(c), maps);
+  return maps;
 }
 
 }  // namespace kfgi

@@ -144,10 +144,11 @@ std::string countedSettings(const TargetConfig& config, const List& list) {
     text += w.str();
   }
   if (config.memory.simulate != TargetConfig::Memory::Simulate::None) {
+    // ("/2": a call that comes back into the mutated files charged only its share outside.)
     std::ostringstream w;
     w << std::setprecision(17)
-      << (config.memory.everyRun() ? "memory: every run" : "memory: calibrated/1") << ", misses d1 "
-      << config.memory.d1Miss << " ll " << config.memory.llMiss << '\n';
+      << (config.memory.everyRun() ? "memory: every run/2" : "memory: calibrated/2")
+      << ", misses d1 " << config.memory.d1Miss << " ll " << config.memory.llMiss << '\n';
     text += w.str() + list("simulated by", callgrindArgs(config.memory, "callgrind.out"));
     if (config.memory.calibrated()) text += list("calibrated with", config.memory.calibrationArgs);
   }

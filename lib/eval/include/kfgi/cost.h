@@ -60,11 +60,18 @@ struct ExtraCosts {
   LineCosts lines;                          // file -> line -> cost
   std::map<std::string, double> functions;  // function -> cost at no line of a mutated file
 };
+// The calibrated form of an extra cost (memory: reference): each original line's extra per
+// execution, and the line maps of the files a variant changed (extraFromRates).
+struct LineRates {
+  const LineCosts& perExecution;
+  const std::map<std::string, std::vector<int>>& lineMaps;
+};
 std::map<std::string, double> pipelineCosts(const std::string& gcovJson, const LineWeights& weights,
                                             const std::vector<std::string>& mutated,
                                             const std::map<std::string, FunctionRole>& functions,
                                             LineCosts* lines = nullptr,
-                                            const ExtraCosts* extra = nullptr);
+                                            const ExtraCosts* extra = nullptr,
+                                            const LineRates* rates = nullptr);
 
 // A calibration run's extra cost (its cache simulation) per execution of each line: a line's
 // extra over its count; a function's extra (code at no line of a mutated file) and that of a

@@ -260,7 +260,8 @@ class Evaluator {
   void calibrateMemory(const Built& reference, const TestCase& c);
   std::string calibrationKey(const std::string& caseName) const;
   const LineCosts& memoryRates(const TestCase& c) const;
-  ExtraCosts calibratedExtra(const Built& b, const TestCase& c, const std::string& gcovJson) const;
+  // For each file the variant changed, what each of its lines stands for in the original.
+  std::map<std::string, std::vector<int>> changedLineMaps(const Built& b) const;
   // reference: a run of the unmodified program (with a check, its output is kept; a variant's
   // run is checked against it).
   CaseResult runCase(const Built& b, const TestCase& c, const std::string& runDir,

@@ -26,8 +26,10 @@ std::vector<std::string> callgrindArgs(const TargetConfig::Memory& memory,
 //   its instructions and its misses, weighed the same;
 // - `functions`: the same for code of a mutated file's function whose line lies in another
 //   file (a header's code inlined there), by the function's name as callgrind gives it.
-// A call back into a mutated file from a library (a comparator given to std::sort) is then
-// counted twice, by its lines' counts and in the call's total; a malformed file is an Error.
+// A call out of the mutated files that comes back into them (std::function's invoker calling a
+// kernel, a comparator given to std::sort) is charged only the share of its total spent outside
+// them (from the call graph outside the mutated files, transitively); a malformed file is an
+// Error.
 struct MemoryCosts : ExtraCosts {
   double total() const;
 };
