@@ -123,11 +123,13 @@ void Evaluator::calibrateMemory(const Built& reference, const TestCase& c) {
   sim.simulated = true;
   const std::string runDir = (fs::path(reference.workspace) / ("calibrate-" + c.name)).string();
   const CaseResult r = runCase(sim, c, runDir, config_.memory.calibrationArgs, true);
-  if (r.outcome != Outcome::Ok)
+  if (r.outcome != Outcome::Ok) {
+    std::string args;
+    for (const auto& a : config_.memory.calibrationArgs) args += " " + a;
     throw Error("the cache simulation of the unmodified target fails on case '" + c.name +
-                "' (evaluation.memory.calibration_args " +
-                std::to_string(config_.memory.calibrationArgs.size()) +
-                " argument(s)): " + toString(r.outcome) + " " + r.detail);
+                "' (with evaluation.memory.calibration_args:" + (args.empty() ? " none" : args) +
+                "): " + toString(r.outcome) + " " + r.detail);
+  }
   const LineCosts rates = extraPerExecution(gcovJsonOf(sim, runDir), sim.weights, sim.mutated,
                                             simulatedCosts(runDir, sim.mutated, config_.memory));
   json j = json::object();
