@@ -68,6 +68,51 @@ TEST(TargetConfig, CaseRolesReadAndAnUnknownOneRefused) {
 
 // evaluation.instruction_weights is read with cost counts, and refused without them, with an
 // unknown key, or with a weight that is not a positive number, naming the file and the key.
+TEST(TargetConfig, MemorySettingsReadAndBadOnesRefused) {
+  const std::string path = scratchConfig("memory");
+  const auto config = [&](const std::string& evaluation) {
+    writeConfig(path, "cases:\n  - {name: a, input: in.txt}\nevaluation: " + evaluation + "\n");
+  };
+  using S = TargetConfig::Memory::Simulate;
+  config("{cost: counts}");
+  EXPECT_EQ(loadTargetConfig(path).memory.simulate, S::None);
+  config("{cost: counts, memory: {}}");  // simulate defaults to every_run
+  EXPECT_TRUE(loadTargetConfig(path).memory.everyRun());
+  config(
+      "{cost: counts, memory: {simulate: reference, calibration_args: [--frames, '4'], "
+      "miss_weights: {ll: 250}, valgrind: [/opt/vg/bin/valgrind]}}");
+  const TargetConfig c = loadTargetConfig(path);
+  EXPECT_TRUE(c.memory.calibrated());
+  EXPECT_EQ(c.memory.calibrationArgs, (std::vector<std::string>{"--frames", "4"}));
+  EXPECT_EQ(c.memory.d1Miss, 10);
+  EXPECT_EQ(c.memory.llMiss, 250);
+  EXPECT_EQ(c.memory.valgrind, (std::vector<std::string>{"/opt/vg/bin/valgrind"}));
+  const auto refused = [&](const std::string& evaluation, const std::string& message) {
+    config(evaluation);
+    try {
+      loadTargetConfig(path);
+      ADD_FAILURE() << "accepted: " << evaluation;
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()), path + ": " + message);
+    }
+  };
+  refused("{memory: {simulate: every_run}}",
+          "'evaluation.memory' adds to counted instructions; it needs 'cost: counts'");
+  refused("{cost: counts, memory: {simulate: sometimes}}",
+          "'evaluation.memory.simulate' is 'sometimes'; it must be every_run, reference or none");
+  refused("{cost: counts, memory: {calibration_args: [-f]}}",
+          "'evaluation.memory.calibration_args' shorten the reference's simulation; they need "
+          "'simulate: reference'");
+  refused("{cost: counts, memory: {miss_weights: {l2: 3}}}",
+          "unknown key 'evaluation.memory.miss_weights.l2' (expected one of: d1, ll)");
+  refused("{cost: counts, memory: {valgrind: []}}",
+          "'evaluation.memory.valgrind' must name a program");
+  refused(
+      "{cost: counts, memory: every_run}",
+      "'evaluation.memory' must be a mapping {simulate: every_run, miss_weights: {d1: W, ll: W}}");
+  std::filesystem::remove(path);
+}
+
 TEST(TargetConfig, InstructionWeightsReadAndBadOnesRefused) {
   const std::string path = scratchConfig("weights");
   const auto config = [&](const std::string& evaluation) {
