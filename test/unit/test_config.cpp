@@ -68,6 +68,17 @@ TEST(TargetConfig, CaseRolesReadAndAnUnknownOneRefused) {
 
 // evaluation.instruction_weights is read with cost counts, and refused without them, with an
 // unknown key, or with a weight that is not a positive number, naming the file and the key.
+// The config at `path` (written with `evaluation`) is refused with exactly `message`.
+void expectRefused(const std::string& path, const std::string& evaluation,
+                   const std::string& message) {
+  try {
+    loadTargetConfig(path);
+    ADD_FAILURE() << "accepted: " << evaluation;
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()), path + ": " + message);
+  }
+}
+
 TEST(TargetConfig, MemorySettingsReadAndBadOnesRefused) {
   const std::string path = scratchConfig("memory");
   const auto config = [&](const std::string& evaluation) {
@@ -89,12 +100,7 @@ TEST(TargetConfig, MemorySettingsReadAndBadOnesRefused) {
   EXPECT_EQ(c.memory.valgrind, (std::vector<std::string>{"/opt/vg/bin/valgrind"}));
   const auto refused = [&](const std::string& evaluation, const std::string& message) {
     config(evaluation);
-    try {
-      loadTargetConfig(path);
-      ADD_FAILURE() << "accepted: " << evaluation;
-    } catch (const Error& e) {
-      EXPECT_EQ(std::string(e.what()), path + ": " + message);
-    }
+    expectRefused(path, evaluation, message);
   };
   refused("{memory: {simulate: every_run}}",
           "'evaluation.memory' adds to counted instructions; it needs 'cost: counts'");
@@ -126,12 +132,7 @@ TEST(TargetConfig, InstructionWeightsReadAndBadOnesRefused) {
   EXPECT_EQ(c.instructionWeights.divide, 1);
   const auto refused = [&](const std::string& evaluation, const std::string& message) {
     config(evaluation);
-    try {
-      loadTargetConfig(path);
-      ADD_FAILURE() << "accepted: " << evaluation;
-    } catch (const Error& e) {
-      EXPECT_EQ(std::string(e.what()), path + ": " + message);
-    }
+    expectRefused(path, evaluation, message);
   };
   refused("{instruction_weights: {memory: 2}}",
           "'evaluation.instruction_weights' weighs counted instructions; it needs 'cost: counts'");
